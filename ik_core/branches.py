@@ -37,6 +37,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .model.chain import COMPONENT_FK_MIN_BATCH
+
 MERGE_TOL = 1e-6
 ORDER_RESOLUTION = 1e9  # branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
 DOUBLE_ROOT = 1
@@ -221,8 +223,12 @@ def target_residuals(chain, q, targets):
     res = np.full(N * K, np.nan)
     if not np.any(ok):
         return res.reshape(N, K)
-    T = chain.fk(flat[ok])
     tgt = np.repeat(targets, K, axis=0)[ok]
+    if ok.sum() >= COMPONENT_FK_MIN_BATCH:
+        fkc = chain.component_fk
+        res[ok] = fkc.point_errors(flat[ok], tgt) if tgt.ndim == 2 else fkc.pose_errors(flat[ok], tgt)
+        return res.reshape(N, K)
+    T = chain.fk(flat[ok])
     if tgt.ndim == 2:
         res[ok] = np.linalg.norm(T[:, :3, 3] - tgt, axis=1)
     else:

@@ -26,6 +26,10 @@ import numpy as np
 
 from ..geometry import skew
 
+# from this many configurations on, FK runs on component arrays (ik_core.model.fk_components);
+# below it, stacked 4×4 products are cheaper (fewer numpy calls)
+COMPONENT_FK_MIN_BATCH = 48
+
 
 @dataclass(frozen=True)
 class AxisRelation:
@@ -183,9 +187,25 @@ class Chain:
         E[..., 3, 3] = 1.0
         return E
 
+    @cached_property
+    def component_fk(self):
+        """This chain's :class:`~ik_core.model.fk_components.ComponentFK` (FK of large batches)."""
+        from .fk_components import ComponentFK
+
+        return ComponentFK(self)
+
     def fk(self, q):
         """Tool pose(s) in the base frame: (4, 4) for q of shape (n,), (N, 4, 4) for (N, n)."""
         q = self.check_q(q)
+        if q.ndim == 2 and q.shape[0] >= COMPONENT_FK_MIN_BATCH:
+            R, t = self.component_fk.poses(q)
+            T = np.zeros((q.shape[0], 4, 4))
+            for j in range(3):
+                for k in range(3):
+                    T[:, j, k] = R[j][k]
+                T[:, j, 3] = t[j]
+            T[:, 3, 3] = 1.0
+            return T
         E = self.joint_exponentials(q)
         T = E[..., 0, :, :]
         for i in range(1, self.n):
