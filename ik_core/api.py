@@ -13,13 +13,13 @@ from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
 from .refine import refine_branches
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
-from .solvers.base import validate_targets
+from .solvers.base import validate_target_fast, validate_targets
 
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
 
 def _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch):
-    kind, arr = validate_targets(targets, batch=batch)
+    kind, arr = validate_targets(targets, batch=True) if batch else validate_target_fast(targets)
     choice = choose_solver(chain, solver, structure_tolerance)
     s = choice.solver
     if kind != s.target_kind(chain):

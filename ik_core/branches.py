@@ -353,50 +353,86 @@ def _finalize_per_target(chain, targets, cand: Candidates, solver: str, respect_
     return BatchSolution(q_out, count, r_out, b_out, reasons, solver)
 
 
+_TWO_PI = 2.0 * math.pi
+
+
 def _wrap_scalar(a):
     """:func:`wrap_angle` for one float."""
-    w = a - 2.0 * math.pi * math.floor((a + math.pi) / (2.0 * math.pi))
+    w = a - _TWO_PI * math.floor((a + math.pi) / _TWO_PI)
     return math.pi if w == -math.pi else w
 
 
-def single_solution(found, limits, respect_limits, solver, names):
+class LimitPlan:
+    """A chain's joint limits as plain floats, for the scalar fast paths (built once per chain).
+
+    ``multi_turn``: some joint may turn more than once (every 2π copy is
+    expanded, on the vectorized path).  ``shift(v, j)`` is step 4 of the
+    module doc for one wrapped angle: the copy of ``v`` inside joint j's
+    limits, or None.
+    """
+
+    def __init__(self, limits):
+        self.lo = [float(v) for v in limits[:, 0]]
+        self.hi = [float(v) for v in limits[:, 1]]
+        self.multi_turn = any(math.isfinite(a) and math.isfinite(b) and b - a > _TWO_PI + 1e-9 for a, b in zip(self.lo, self.hi))
+        self.unlimited = all(not math.isfinite(a) and not math.isfinite(b) for a, b in zip(self.lo, self.hi))
+
+    def shift(self, v, j):
+        a, b = self.lo[j], self.hi[j]
+        if a <= v <= b:
+            return v  # inside already: the copy every branch of the rule below picks
+        fa, fb = a > -math.inf, b < math.inf
+        if fa and fb:
+            k = math.ceil((a - 1e-9 - v) / _TWO_PI)
+        elif fa:
+            k = max(math.ceil((a - 1e-9 - v) / _TWO_PI), 0)
+        elif fb:
+            k = min(math.floor((b + 1e-9 - v) / _TWO_PI), 0)
+        else:
+            return v
+        w = v + _TWO_PI * k if k else v
+        if w < a - 1e-9 or w > b + 1e-9:
+            return None
+        return a if w < a else (b if w > b else w)
+
+
+def single_solution(found, plan, respect_limits, solver, names):
     """The :class:`Solution` of a scalar fast path from its FK-checked branches, or None.
 
-    ``found``: ``[(q tuple, residual), ...]``.  Steps 2–5 of the module doc
-    for one target; None (take the vectorized path) when there is no branch,
-    when two branches merge (they get the ``double_root`` flag there), when
-    every branch is outside the limits (the reason is worded there) or when a
-    joint may turn more than once (every 2π copy is expanded there).
+    ``found``: ``[(q tuple, residual), ...]``; ``plan`` the chain's
+    :class:`LimitPlan`.  Steps 2–5 of the module doc for one target; None
+    (take the vectorized path) when there is no branch, when two branches
+    merge (they get the ``double_root`` flag there), when every branch is
+    outside the limits (the reason is worded there) or when a joint may turn
+    more than once (every 2π copy is expanded there).
     """
-    if not found:
+    if not found or (respect_limits and plan.multi_turn):
         return None
-    two_pi = 2.0 * math.pi
-    wrapped = [(tuple(_wrap_scalar(v) for v in q), res) for q, res in found]
-    for i in range(len(wrapped)):
+    pi, wrap = math.pi, _wrap_scalar
+    wrapped = [[v if -pi < v <= pi else wrap(v) for v in q] for q, _ in found]
+    for i in range(1, len(wrapped)):
+        qi = wrapped[i]
         for j in range(i):
-            if all(abs(_wrap_scalar(a - b)) < MERGE_TOL for a, b in zip(wrapped[i][0], wrapped[j][0])):
+            for a, b in zip(qi, wrapped[j]):  # merged only if every joint is within MERGE_TOL (wrap-aware)
+                d = abs(a - b)
+                if d >= MERGE_TOL and abs(d - 2.0 * pi) >= MERGE_TOL:
+                    break
+            else:
                 return None
-    lo, hi = limits[:, 0].tolist(), limits[:, 1].tolist()
-    out = []
-    for q, res in wrapped:
-        if not respect_limits:
-            out.append((q, q, res))
-            continue
-        shifted = []
-        for v, a, b in zip(q, lo, hi):
-            fa, fb = math.isfinite(a), math.isfinite(b)
-            if fa and fb and b - a > two_pi + 1e-9:
-                return None
-            k = math.ceil((a - 1e-9 - v) / two_pi) if fa else (min(math.floor((b + 1e-9 - v) / two_pi), 0) if fb else 0)
-            k = max(k, 0) if fa and not fb else k
-            w = v + two_pi * k
-            if w < a - 1e-9 or w > b + 1e-9:
-                break
-            shifted.append(min(max(w, a), b))
-        else:
-            out.append((q, tuple(shifted), res))
-    if not out:
+    keyed = []
+    limited = respect_limits and not plan.unlimited
+    n = len(plan.lo)
+    for q, (_, res) in zip(wrapped, found):
+        shifted = q
+        if limited:
+            shifted = [plan.shift(q[j], j) for j in range(n)]
+            if None in shifted:
+                continue
+        keyed.append(([round(v * ORDER_RESOLUTION) for v in q], shifted, res))
+    if not keyed:
         return None
-    out.sort(key=lambda item: tuple(round(v * ORDER_RESOLUTION) for v in item[0]))
-    empty = frozenset()
-    return Solution(np.array([o[1] for o in out]), np.array([o[2] for o in out]), [empty] * len(out), "", solver, list(names))
+    keyed.sort(key=lambda item: item[0])
+    return Solution(np.array([o[1] for o in keyed]), np.array([o[2] for o in keyed]), [_NO_FLAGS] * len(keyed), "", solver, list(names))
+
+
+_NO_FLAGS = frozenset()

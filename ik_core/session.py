@@ -25,17 +25,20 @@ the error.  Rules:
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
-from .branches import closest_branch, joint_difference
+from .branches import continuous_joints
 from .paths import PathReport, continuous_trajectory, finite_difference_velocities, follow_branches, timestamps
 from .errors import UnsupportedChain
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS, choose_solver
+
+_TWO_PI = 2.0 * math.pi
 
 SINGULAR_POLICIES = ("reject", "representative")
 
@@ -104,6 +107,7 @@ class IkSession:
         self._reference_event = self._chosen_event = -1
         self.jump_threshold = np.radians(10.0)  # rad: a larger step between consecutive answers is reported
         self.stats = SessionStats()
+        self._continuous = continuous_joints(chain.limits).tolist()
 
     # ------------------------------------------------------------ settings
     def check_solver(self, name):
@@ -161,18 +165,41 @@ class IkSession:
         if self.reference is not None and self._reference_event > self._chosen_event:
             return self.reference, "external joint_states"
         if self.last_chosen is not None:
-            return self.last_chosen, "last answer"
+            return np.array(self.last_chosen), "last answer"
         return np.zeros(self.chain.n), "zero configuration"
 
+    def _reference_list(self):
+        """:meth:`current_reference`'s q as a list of floats (the per-target path, without array round trips)."""
+        if self.reference is not None and self._reference_event > self._chosen_event:
+            return self.reference.tolist()
+        if self.last_chosen is not None:
+            return self.last_chosen
+        return [0.0] * self.chain.n
+
+    def _difference(self, a, b):
+        """:func:`~ik_core.branches.joint_difference` for one pair of joint lists (wrapped on continuous joints)."""
+        out = []
+        for x, y, wrap in zip(a, b, self._continuous):
+            d = x - y
+            if wrap:
+                d -= _TWO_PI * math.floor((d + math.pi) / _TWO_PI)
+            out.append(d)
+        return out
+
+    def _distance(self, a, b):
+        """:func:`~ik_core.branches.joint_distance` (squared: the same order) for one pair."""
+        return sum(d * d for d in self._difference(a, b))
+
     def _chose(self, q):
-        self.last_chosen = np.array(q, dtype=float)
+        self.last_chosen = [float(v) for v in q]
         self._events += 1
         self._chosen_event = self._events
 
     # ------------------------------------------------------------ targets
     def _to_base(self, frame_id):
+        """The transform from ``frame_id`` to the base; None for the base itself (nothing to do)."""
         if frame_id in ("", self.chain.base_link):
-            return np.eye(4)
+            return None
         T = self.chain.fixed_frames.get(frame_id)
         if T is None:
             known = sorted(self.chain.fixed_frames)
@@ -195,8 +222,9 @@ class IkSession:
             T_base = self._to_base(frame_id)
         except ValueError as e:
             return self._fail(str(e))
-        p = T_base[:3, :3] @ p + T_base[:3, 3]
-        self.stats.last_target = f"point {np.round(p, 6).tolist()} m"
+        if T_base is not None:
+            p = T_base[:3, :3] @ p + T_base[:3, 3]
+        self.stats.last_target = "point [{:.6f}, {:.6f}, {:.6f}] m".format(*p.tolist())
         if self.choice.solver.target_kind(self.chain) == "pose":
             R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
             return self._solve(homogeneous(R, p))
@@ -209,12 +237,14 @@ class IkSession:
             T = np.asarray(T, dtype=float)
             if T.shape != (4, 4) or not np.all(np.isfinite(T)):
                 raise ValueError(f"target pose must be finite, got {T.tolist()}")
-            T = self._to_base(frame_id) @ T
+            T_base = self._to_base(frame_id)
+            if T_base is not None:
+                T = T_base @ T
             if self.choice.solver.target_kind(self.chain) != "pose":
                 raise ValueError(f"pose targets need a 6-joint arm; this chain has {self.chain.n} joints (send a PointStamped to ~/target)")
         except ValueError as e:
             return self._fail(str(e))
-        self.stats.last_target = f"pose p={np.round(T[:3, 3], 6).tolist()} m"
+        self.stats.last_target = "pose p=[{:.6f}, {:.6f}, {:.6f}] m".format(*T[:3, 3].tolist())
         return self._solve(T)
 
     def _solve(self, target):
@@ -236,10 +266,11 @@ class IkSession:
             if self.singular_policy == "reject":
                 return self._fail(msg + "; singular_policy is 'reject'", target, us)
             warning = msg + "; publishing the documented representatives"
-        ref, _ = self.current_reference()
-        k = closest_branch(sol.q, ref, self.chain.limits)
+        ref = self._reference_list()
+        branches = sol.q.tolist()
+        k = min(range(len(branches)), key=lambda i: self._distance(branches[i], ref))
         if self.last_chosen is not None:
-            step = float(np.max(np.abs(joint_difference(sol.q[k], self.last_chosen, self.chain.limits))))
+            step = max(abs(d) for d in self._difference(branches[k], self.last_chosen))
             if step > self.jump_threshold:
                 warning = (warning + "; " if warning else "") + f"joint jump of {np.degrees(step):.2f} deg from the previous answer"
         self._chose(sol.q[k])
@@ -268,7 +299,7 @@ class IkSession:
             if M == 0:
                 raise ValueError("the path has no poses")
             frames = [""] * M if frames is None else list(frames)
-            base = np.stack([self._to_base(f) for f in frames])
+            base = np.stack([np.eye(4) if T is None else T for T in (self._to_base(f) for f in frames)])
             if targets.ndim == 2:
                 pts = np.einsum("mij,mj->mi", base[:, :3, :3], targets) + base[:, :3, 3]
                 if self.choice.solver.target_kind(self.chain) == "pose":

@@ -12,7 +12,8 @@ Topics (relative to the node; remap as usual):
   stamp), ``~/joint_states`` (the chosen branch; after a path, the path's
   joint states streamed at ``trajectory.rate_hz``), ``~/trajectory``
   (trajectory_msgs/JointTrajectory of a fully solved path), ``/diagnostics``
-  (DiagnosticArray at 1 Hz and after every error; the last path's report).
+  (DiagnosticArray at 1 Hz and after every error — a burst of errors
+  coalesced to 10 Hz; the last path's report).
 
 QoS: reliable, depth 10, for subscriptions and publishers; with
 ``qos.sensor_data`` the target subscriptions use the sensor-data profile
@@ -24,6 +25,7 @@ subscriber).  Parameters: see ``config/ik_node.yaml`` and README.
 from __future__ import annotations
 
 import sys
+import time
 import traceback
 from pathlib import Path
 
@@ -48,6 +50,9 @@ from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from . import conversions as conv
 
 NODE_NAME = "ik_node"
+WARN_PERIOD_S = 1.0  # a repeated warning is logged at most once per second (per kind)
+DIAGNOSTICS_MIN_PERIOD_S = 0.1  # an error is reported at once, a burst of them coalesced to 10 Hz
+DIAGNOSTICS_PERIOD_S = 1.0
 
 
 class StartupError(RuntimeError):
@@ -115,7 +120,10 @@ class IkNode(Node):
         self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable)
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
-        self.create_timer(1.0, self.publish_diagnostics)
+        self._warned_at = {}  # kind of warning -> monotonic time it was last logged
+        self._diag_at = 0.0  # monotonic time of the last /diagnostics message
+        self._diag_pending = False
+        self.create_timer(DIAGNOSTICS_MIN_PERIOD_S, self._diagnostics_tick)
         c = self.session.chain
         self.get_logger().info(f"robot '{c.name}': {c.n} joints {c.joint_names} ({c.base_link} -> {c.tip_link}); solver {self.session.choice.why}")
 
@@ -196,7 +204,7 @@ class IkNode(Node):
             self.session.stats.last_ok = False
             self.session.stats.last_error = f"internal error in {what}: {type(e).__name__}: {e}"
             self.get_logger().error(self.session.stats.last_error + "\n" + traceback.format_exc())
-            self.publish_diagnostics()
+            self.report()
 
     def on_target(self, msg):
         def work():
@@ -221,8 +229,8 @@ class IkNode(Node):
         frames, targets, times = conv.path_content(msg, self.session.chain.n == 6)
         result = self.session.solve_path(targets, frames, times, rate)
         if not result.ok:
-            self.get_logger().warn(result.error, throttle_duration_sec=1.0)
-            self.publish_diagnostics()
+            self.warn_throttled("path", result.error)
+            self.report()
             return
         if result.report.jumps:
             self.get_logger().warn(self.session.stats.last_warning)
@@ -255,18 +263,42 @@ class IkNode(Node):
     def answer(self, stamp, result):
         names = self.session.chain.joint_names
         if not result.ok:
-            self.get_logger().warn(f"target not answered: {result.error}", throttle_duration_sec=1.0)
-            self.publish_diagnostics()
+            self.warn_throttled("target", f"target not answered: {result.error}")
+            self.report()
             return
         if result.warning:
-            self.get_logger().warn(result.warning, throttle_duration_sec=1.0)
+            self.warn_throttled("answer", result.warning)
         for q in result.q:
             self.pub_solutions.publish(conv.joint_state(stamp, names, q))
         chosen = result.chosen_q
         self._last_output = (list(names), [float(v) for v in chosen])
         self.pub_joint_states.publish(conv.joint_state(stamp, names, chosen))
 
+    def warn_throttled(self, kind, text):
+        """Log a warning at most once per ``WARN_PERIOD_S`` per kind.
+
+        (rclpy's own ``throttle_duration_sec`` inspects the caller's frame on
+        every call, ~0.3 ms, even when it then logs nothing.)
+        """
+        now = time.monotonic()
+        if now - self._warned_at.get(kind, -1e9) >= WARN_PERIOD_S:
+            self._warned_at[kind] = now
+            self.get_logger().warn(text)
+
+    def report(self):
+        """Report an error on /diagnostics now, or within 0.1 s if one was just published (bursts are coalesced)."""
+        if time.monotonic() - self._diag_at >= DIAGNOSTICS_MIN_PERIOD_S:
+            self.publish_diagnostics()
+        else:
+            self._diag_pending = True
+
+    def _diagnostics_tick(self):
+        if self._diag_pending or time.monotonic() - self._diag_at >= DIAGNOSTICS_PERIOD_S - 1e-3:
+            self.publish_diagnostics()
+
     def publish_diagnostics(self):
+        self._diag_at = time.monotonic()
+        self._diag_pending = False
         level, message, values = self.session.diagnostics()
         self.pub_diagnostics.publish(conv.diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: IK", self.session.chain.name,
                                                            level, message, values))

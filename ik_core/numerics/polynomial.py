@@ -5,8 +5,9 @@ Coefficients are in **descending** order, ``c[0] tⁿ + ... + c[n]``.
 The method: scale each polynomial by its largest coefficient, drop leading
 coefficients that vanish relative to it (a root has gone to infinity; the
 caller decides what infinity means, e.g. ``θ = π`` for ``t = tan(θ/2)``),
-take the eigenvalues of the companion matrix (``numpy.linalg.eigvals`` over
-a whole batch at once), keep the roots whose imaginary part is small
+take Ferrari's closed form where it passes its check
+(:mod:`.quartic_closed_form`), else the eigenvalues of the companion matrix
+(``numpy.linalg.eigvals`` over the rest of the batch at once), keep the roots whose imaginary part is small
 relative to ``1 + |t|`` — a double root splits into a complex pair with an
 imaginary part of order √ε, so near-real pairs are kept as candidates, not
 dropped — and polish each kept root with Newton steps on the polynomial
@@ -18,8 +19,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .quartic_closed_form import quartic_roots_batch
+
 LEADING_TOL = 1e-13
 IMAG_TOL = 1e-6
+AMBIGUOUS_IMAG = 1e-3  # closed-form roots this close to real are recomputed by eigenvalues
 
 
 def _horner(c, t):
@@ -72,10 +76,16 @@ def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_
     full = degree == 4
     if np.any(full):
         cf = cs[full]
-        comp = np.zeros((cf.shape[0], 4, 4))
-        comp[:, 0, :] = -cf[:, 1:] / cf[:, :1]
-        comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
-        ev = np.linalg.eigvals(comp)
+        ev, ok = quartic_roots_batch(cf)  # closed form, verified; the rest by eigenvalues
+        # a near-real pair the closed form cannot resolve (a near-double root: Ferrari is less
+        # accurate there than the eigenvalues) goes to the eigenvalues too, so no root is lost
+        ok &= ~np.any((np.abs(ev.imag) > imag_tol * (1.0 + np.abs(ev))) & (np.abs(ev.imag) < AMBIGUOUS_IMAG * (1.0 + np.abs(ev))), axis=1)
+        if not np.all(ok):
+            bad = ~ok
+            comp = np.zeros((int(bad.sum()), 4, 4))
+            comp[:, 0, :] = -cf[bad, 1:] / cf[bad, :1]
+            comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
+            ev[bad] = np.linalg.eigvals(comp)
         near_real = np.abs(ev.imag) <= imag_tol * (1.0 + np.abs(ev))
         r = np.where(near_real, ev.real, np.nan)
         roots[full] = polish_roots(cf, r) if polish else r

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branches import single_solution, target_residuals
+from ..branches import LimitPlan, single_solution, target_residuals
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
 from ..subproblems.scalar import add, dot, norm, pk1, pk2, pk3, rotate, sub
 
@@ -36,7 +36,7 @@ class SingleTargetPK:
         self.points = [_tup(p) for p in chain.points]
         self.home_p = _tup(chain.home[:3, 3])
         self.home_R = [_tup(chain.home[:3, j]) for j in range(3)]  # columns
-        self.limits = chain.limits
+        self.limits = LimitPlan(chain.limits)
         self.c = _tup(family.point) if family.point is not None else None
         if self.n == 6:
             self.w = _tup(family.wrist_center)

@@ -2,7 +2,8 @@
 
 numpy's cost per operation on one-element arrays dominates a single 3R solve,
 so for one point target the generic case is done here with Python floats and
-``math`` (one 4×4 eigenvalue call for the quartic).  It follows
+``math`` (the quartic by Ferrari's closed form, verified, else one 4×4
+eigenvalue call).  It follows
 :mod:`.pieper` step for step — invariants, conic, quartic in tan(θ3/2),
 polish on the closure, θ2 and θ1 by oriented angles, FK check on the POE
 chain, limits, ordering — and gives the same :class:`~ik_core.branches.Solution`.
@@ -18,7 +19,9 @@ import math
 
 import numpy as np
 
-from ..branches import single_solution
+from ..branches import LimitPlan, single_solution
+from ..numerics.polynomial import AMBIGUOUS_IMAG
+from ..numerics.quartic_closed_form import quartic_roots_scalar
 
 
 
@@ -43,7 +46,7 @@ class SingleTarget:
         self.axes = [tuple(map(float, a)) for a in chain.axes]
         self.points = [tuple(map(float, p)) for p in chain.points]
         self.tool = tuple(map(float, chain.home[:3, 3]))
-        self.limits = chain.limits
+        self.limits = LimitPlan(chain.limits)
         self.F1, self.F2, self.uz, self.F3, self.F4 = (tuple(map(float, v)) for v in (model.F1, model.F2, model.uz, model.F3, model.F4))
         self.off = tuple(map(float, model.theta_offset))
         s2 = model.s_alpha1**2 if not model.parallel_12 else 1.0  # parallel_12 never takes this path
@@ -76,17 +79,22 @@ class SingleTarget:
         magnitude = self.mag_const + (R * R + sum(v * v for v in F3)) * inv2a * inv2a * 4.0 + z * z * inv_s * inv_s
         if big <= 1e-13 * magnitude or abs(coeffs[0]) <= 1e-13 * big:
             return None  # closure ≡ 0 or a root at t = ∞ (θ3 = π): the general path checks them
-        lead = coeffs[0]
-        comp = np.zeros((4, 4))
-        comp[0] = [-c / lead for c in coeffs[1:]]
-        comp[1, 0] = comp[2, 1] = comp[3, 2] = 1.0
+        roots = quartic_roots_scalar(*coeffs)
+        if roots is None or any(0.0 < abs(ti) < AMBIGUOUS_IMAG * (1.0 + abs(tr)) for tr, ti in roots):
+            # the closed form failed its check, or a pair is nearly real (a near-double root, where
+            # the eigenvalues are more accurate): eigenvalues of the companion matrix
+            lead = coeffs[0]
+            comp = np.zeros((4, 4))
+            comp[0] = [-c / lead for c in coeffs[1:]]
+            comp[1, 0] = comp[2, 1] = comp[3, 2] = 1.0
+            roots = [(t.real, t.imag) for t in np.linalg.eigvals(comp).tolist()]
         conv = 1e-15 * magnitude
         tol = m.length_tol
         found = []
-        for t in np.linalg.eigvals(comp).tolist():
-            if abs(t.imag) > 1e-6 * (1.0 + abs(t)):
+        for t, t_imag in roots:
+            if abs(t_imag) > 1e-6 * (1.0 + math.hypot(t, t_imag)):
                 continue
-            th3 = 2.0 * math.atan(t.real)
+            th3 = 2.0 * math.atan(t)
             g = 0.0
             for _ in range(5):  # Newton on the closure g(θ3) (seed 000's conic on the unit circle)
                 c, s = math.cos(th3), math.sin(th3)
