@@ -14,6 +14,7 @@ ik_node:
     singular_policy: reject       # reject | representative
     qos:
       sensor_data: false          # best-effort target subscriptions; read-only
+      depth: 100                  # history depth of subscriptions and publishers; read-only
     trajectory:
       steps: 50
       rate_hz: 50.0

@@ -15,7 +15,7 @@ Topics (relative to the node; remap as usual):
   (DiagnosticArray at 1 Hz and after every error — a burst of errors
   coalesced to 10 Hz; the last path's report).
 
-QoS: reliable, depth 10, for subscriptions and publishers; with
+QoS: reliable, depth ``qos.depth`` (100), for subscriptions and publishers; with
 ``qos.sensor_data`` the target subscriptions use the sensor-data profile
 (best effort), which matches both reliable and best-effort publishers of
 high-rate streams.  Publishers stay reliable (they match either kind of
@@ -50,6 +50,7 @@ from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from . import conversions as conv
 
 NODE_NAME = "ik_node"
+QOS_DEPTH = 100  # history depth: at 1 kHz, 0.1 s of targets or answers queued before any is lost
 WARN_PERIOD_S = 1.0  # a repeated warning is logged at most once per second (per kind)
 DIAGNOSTICS_MIN_PERIOD_S = 0.1  # an error is reported at once, a burst of them coalesced to 10 Hz
 DIAGNOSTICS_PERIOD_S = 1.0
@@ -103,13 +104,17 @@ class IkNode(Node):
         self.declare_parameter("trajectory.jump_threshold", 0.17453292519943295, _descriptor(
             "rad: a larger joint step between consecutive answers or path steps is reported", P.PARAMETER_DOUBLE, False, "> 0"))
         self.declare_parameter("qos.sensor_data", False, _descriptor("best-effort target subscriptions for high-rate streams", P.PARAMETER_BOOL, True))
+        self.declare_parameter("qos.depth", QOS_DEPTH, _descriptor(
+            "history depth of every subscription and publisher: a 1 kHz stream survives a stall of depth ms", P.PARAMETER_INTEGER, True, ">= 1"))
 
         self.session = self._load_session()
         self.session.jump_threshold = float(self.get_parameter("trajectory.jump_threshold").value)
         self._last_output = None
         self._stream = None  # (timer, joint path, next index) of the joint-state stream of the last path
-        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        targets_qos = qos_profile_sensor_data if self.get_parameter("qos.sensor_data").value else reliable
+        depth = max(1, int(self.get_parameter("qos.depth").value))
+        reliable = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+        sensor = QoSProfile(depth=depth, reliability=qos_profile_sensor_data.reliability, durability=qos_profile_sensor_data.durability)
+        targets_qos = sensor if self.get_parameter("qos.sensor_data").value else reliable
         self.pub_solutions = self.create_publisher(JointState, "~/solutions", reliable)
         self.pub_joint_states = self.create_publisher(JointState, "~/joint_states", reliable)
         self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
