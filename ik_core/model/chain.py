@@ -196,6 +196,12 @@ class Chain:
         """Tool point(s) only, shape (3,) or (N, 3)."""
         return self.fk(q)[..., :3, 3]
 
+    def skeleton(self, q):
+        """Joint positions and axes at ``q`` for drawing the arm; see :func:`ik_core.model.skeleton.skeleton`."""
+        from .skeleton import skeleton
+
+        return skeleton(self, q)
+
     # ------------------------------------------------------------------ structure
     def axis_relation(self, i, j, tol=None, angle_tol=1e-9) -> AxisRelation:
         """Relation of joint axes ``i`` and ``j`` (0-based) at the zero configuration.
