@@ -25,7 +25,7 @@ install: $(STAMP)
 
 $(STAMP): setup.py setup.cfg package.xml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[ros,test]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[ros,plot,test]'
 	touch $(STAMP)
 
 run: $(STAMP)

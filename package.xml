@@ -14,6 +14,8 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <!-- the PNG pictures (python -m ik_core plot ..., the make-run demo) -->
+  <exec_depend>python3-matplotlib</exec_depend>
   <!-- yourdfpy is on PyPI only: rosdep's pip key -->
   <exec_depend>python3-yourdfpy-pip</exec_depend>
 

@@ -6,6 +6,9 @@
 prints every branch in degrees with its FK residual and flags.  Exit status:
 0 with at least one branch, 1 when the target is unreachable (the reason is
 printed), 2 on a bad input or an unsupported chain.
+
+``python -m ik_core plot branches|path ...`` writes pictures (see
+:mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces seed 001.
 """
 
 from __future__ import annotations
@@ -40,6 +43,9 @@ def _parser():
     e.add_argument("--out", default="out", help="directory for the PNG files (default out/)")
     e.add_argument("--steps", type=int, default=50, help="control steps per segment (default 50)")
     e.add_argument("--solver", default="dual_quaternion", choices=["auto", *SOLVERS])
+    from .plot import commands as plot_commands
+
+    plot_commands.add_parsers(sub, SOLVERS)
     return p
 
 
@@ -65,6 +71,10 @@ def main(argv=None):
 
         dq_paper.main(args.out, steps=args.steps, solver=args.solver)
         return 0
+    if args.command == "plot":
+        from .plot import commands as plot_commands
+
+        return plot_commands.run(args)
     try:
         chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
         why = choose_solver(chain, args.solver).why

@@ -66,10 +66,16 @@ class PathRun:
         return float(np.max(np.linalg.norm(self.verified[ok] - self.points[ok], axis=1))) if np.any(ok) else np.nan
 
 
-def run_path(chain, name, points, solver="dual_quaternion", R=None):
-    poses = poses_with_orientation(points, chain.home[:3, :3] if R is None else R)
-    batch = solve_batch(chain, poses, solver=solver)
-    report = follow_branches(chain, batch)
+def run_path(chain, name, points, solver="dual_quaternion", R=None, jump_threshold=np.radians(10.0)):
+    """Solve ``points`` (M, 3) m as one batch and follow the closest branch from the zero configuration.
+
+    A 6-joint arm gets poses with the tool orientation ``R`` (default its
+    home orientation); a 3-joint arm gets the points.  A joint step above
+    ``jump_threshold`` (rad) is reported as a jump.
+    """
+    targets = poses_with_orientation(points, chain.home[:3, :3] if R is None else R) if chain.n == 6 else points
+    batch = solve_batch(chain, targets, solver=solver)
+    report = follow_branches(chain, batch, jump_threshold=jump_threshold)
     verified = np.full_like(points, np.nan)
     ok = np.all(np.isfinite(report.q), axis=1)
     if np.any(ok):
@@ -109,47 +115,27 @@ def orientation_free_reach(chain, points):
 
 
 def plot_run(run, out_dir):
-    """Two PNGs per path, like the paper's Figs. 5–8: the path and verified path in 3D; the joint trajectories."""
-    import matplotlib
+    """Two PNGs per path, like the paper's Figs. 5–8: the path and verified path in 3D (mm); the joint trajectories."""
+    from ..plot.backend import pyplot, save_png
+    from ..plot.path_figure import draw_joint_trajectories, draw_path_3d
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    pts_mm, ver_mm = run.points / MM, run.verified / MM
     fig = plt.figure(figsize=(6.4, 5.2))
     ax = fig.add_subplot(projection="3d")
-    ax.plot(*pts_mm.T, "-", color="tab:blue", lw=1.5, label="path (IK input)")
-    ax.plot(*ver_mm.T, "o", color="tab:orange", ms=3, mfc="none", label="verified path (FK of solution)")
-    bad = ~np.all(np.isfinite(run.verified), axis=1)
-    if np.any(bad):
-        ax.plot(*pts_mm[bad].T, "x", color="tab:red", ms=5, label=f"unreachable ({int(bad.sum())} steps)")
-    ax.quiver(*pts_mm[0], *(pts_mm[min(5, len(pts_mm) - 1)] - pts_mm[0]), color="k", arrow_length_ratio=0.3)
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_zlabel("z [mm]")
-    ax.set_title(f"{run.name}: end-effector path ({run.solver})")
-    ax.legend(loc="upper left", fontsize=8)
+    draw_path_3d(ax, run.points, run.verified, run.report, unit="mm", title=f"{run.name}: end-effector path ({run.solver})")
     f1 = out_dir / f"{run.name}_path.png"
     fig.tight_layout()
-    fig.savefig(f1, dpi=110)
+    save_png(fig, f1, dpi=110)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    steps = np.arange(len(run.points))
-    for j in range(run.report.q.shape[1]):
-        ax.plot(steps, np.degrees(run.report.q[:, j]), ".-", ms=3, label=f"θ{j + 1}")
-    for i, _ in run.report.unreachable:
-        ax.axvspan(i - 0.5, i + 0.5, color="tab:red", alpha=0.12, lw=0)
-    for i, _ in run.report.jumps:
-        ax.axvline(i, color="k", ls=":", lw=1)
-    ax.set_xlabel("control step")
-    ax.set_ylabel("joint angle [deg]")
-    ax.set_title(f"{run.name}: joint trajectories" + (" (red: unreachable)" if run.report.unreachable else ""))
-    ax.legend(ncol=6, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18))
+    draw_joint_trajectories(ax, run.report)
+    ax.set_xlabel("control step", fontsize=8)
+    ax.set_title(f"{run.name}: joint trajectories" + (" (red: unreachable)" if run.report.unreachable else ""), fontsize=10)
     f2 = out_dir / f"{run.name}_joints.png"
     fig.tight_layout()
-    fig.savefig(f2, dpi=110)
+    save_png(fig, f2, dpi=110)
     plt.close(fig)
     return [f1, f2]
 
