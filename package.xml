@@ -13,6 +13,7 @@
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- the PNG pictures (python -m ik_core plot ..., the make-run demo) -->
   <exec_depend>python3-matplotlib</exec_depend>

@@ -17,3 +17,6 @@ ik_node:
     trajectory:
       steps: 50
       rate_hz: 50.0
+    markers:
+      enabled: true               # publish ~/markers (every branch as an arm, for RViz)
+      max_rate_hz: 10.0           # at most this many MarkerArrays a second; 0: one per target

@@ -12,7 +12,9 @@ Topics (relative to the node; remap as usual):
   stamp), ``~/joint_states`` (the chosen branch; after a path, the path's
   joint states streamed at ``trajectory.rate_hz``), ``~/trajectory``
   (trajectory_msgs/JointTrajectory of a fully solved path), ``/diagnostics``
-  (DiagnosticArray at 1 Hz and after every error; the last path's report).
+  (DiagnosticArray at 1 Hz and after every error; the last path's report),
+  ``~/markers`` (visualization_msgs/MarkerArray: every branch as an arm, see
+  :mod:`ik_node.markers`).
 
 QoS: reliable, depth 10, for subscriptions and publishers; with
 ``qos.sensor_data`` the target subscriptions use the sensor-data profile
@@ -46,6 +48,7 @@ from ik_core.session import SINGULAR_POLICIES, IkSession
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 
 from . import conversions as conv
+from .markers import BranchMarkers
 
 NODE_NAME = "ik_node"
 
@@ -116,6 +119,7 @@ class IkNode(Node):
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
         self.create_timer(1.0, self.publish_diagnostics)
+        self.markers = BranchMarkers(self, self.session.chain)  # ~/markers for RViz; its markers.* parameters are declared there
         c = self.session.chain
         self.get_logger().info(f"robot '{c.name}': {c.n} joints {c.joint_names} ({c.base_link} -> {c.tip_link}); solver {self.session.choice.why}")
 
@@ -257,6 +261,7 @@ class IkNode(Node):
         if not result.ok:
             self.get_logger().warn(f"target not answered: {result.error}", throttle_duration_sec=1.0)
             self.publish_diagnostics()
+            self.markers.update(stamp, result)
             return
         if result.warning:
             self.get_logger().warn(result.warning, throttle_duration_sec=1.0)
@@ -265,6 +270,7 @@ class IkNode(Node):
         chosen = result.chosen_q
         self._last_output = (list(names), [float(v) for v in chosen])
         self.pub_joint_states.publish(conv.joint_state(stamp, names, chosen))
+        self.markers.update(stamp, result)
 
     def publish_diagnostics(self):
         level, message, values = self.session.diagnostics()
