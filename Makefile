@@ -29,7 +29,7 @@ $(STAMP): setup.py setup.cfg package.xml
 	touch $(STAMP)
 
 run: $(STAMP)
-	@echo "== ik_node on the default robot (urdf/custom_3R_new.urdf): the seed target, every branch, a solver switch"
+	@echo "== ik_node on the default robot (urdf/custom_3R_new.urdf): the seed target, every branch, a solver switch, pictures in out/"
 	$(PY) -m ik_node.demo
 
 test: $(STAMP)

@@ -3,6 +3,9 @@
 It starts ik_node on the default robot, sends the seed target, prints every
 branch, switches the solver at run time, streams an arc to it with
 ``ik_stream`` (as points, then as one Path), and stops the node by its pid.
+Then it draws the seed target's branches (as the node returned them) to
+``out/branches_seed.png`` and the paper's line path to
+``out/path_dq_paper_line.png``, and prints where they are.
 
 Every ROS process here stays on this host: SHM transport, localhost
 discovery, and a ROS domain of its own (the Makefile exports them; run by
@@ -18,14 +21,38 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 SEED_TARGET = (1.7018, 0.0164, 1.8294)
+URDF_DIR = Path(__file__).resolve().parents[1] / "urdf"
+OUT_DIR = Path("out")
 
 
 def _ros_env():
     os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "SHM")
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))
+
+
+def write_pictures(seed_branches, seed_chosen, out_dir=OUT_DIR):
+    """out/branches_seed.png (the node's branches of the seed target) and out/path_dq_paper_line.png; prints where they are."""
+    from ik_core import load_urdf
+    from ik_core.experiments.dq_paper import run_path
+    from ik_core.plot.branches_figure import write_branches_figure
+    from ik_core.plot.path_figure import write_path_figure
+    from ik_core.presets import preset
+
+    print("$ pictures (python -m ik_core plot branches|path)")
+    chain = load_urdf(URDF_DIR / "custom_3R_new.urdf")
+    chosen = seed_branches.index(seed_chosen) if seed_chosen in seed_branches else None
+    f1 = write_branches_figure(out_dir / "branches_seed.png", chain, SEED_TARGET, seed_branches, chosen=chosen,
+                               title=f"custom_3R_new: the {len(seed_branches)} branches ik_node returned for the seed target")
+    line = preset("dq_paper_line")
+    arm = load_urdf(URDF_DIR / line.robot)
+    run = run_path(arm, "dq_paper_line", line.points, "auto", line.orientation)
+    f2 = write_path_figure(out_dir / "path_dq_paper_line.png", arm, line.points, run.report, run.verified, unit="mm",
+                           title="dq_6r: the dual-quaternion paper's line (seed 001, Figs. 5-6)", rate_hz=50.0)
+    print(f"  wrote {f1.resolve()}\n  wrote {f2.resolve()}")
 
 
 def main():
@@ -68,7 +95,7 @@ def main():
                 break
         else:
             print("  no answer!")
-            return
+            return [], None
         spin_until(lambda: False, 0.05)
         mine = []
         for m in solutions:  # a resent target is answered twice: keep each branch once
@@ -79,6 +106,7 @@ def main():
         for m in mine:
             mark = "   <- chosen (/ik_node/joint_states)" if list(m.position) == list(pick.position) else ""
             print("    " + "  ".join(f"{n}={v:9.3f}" for n, v in zip(m.name, np.degrees(m.position))) + mark)
+        return [list(m.position) for m in mine], list(pick.position)
 
     def set_solver(name):
         req = SetParameters.Request(parameters=[Parameter(name="solver", value=ParameterValue(type=ParameterType.PARAMETER_STRING, string_value=name))])
@@ -94,7 +122,7 @@ def main():
         print(node_proc.communicate()[0])
         return 1
     print(f"$ publish /ik_node/target {SEED_TARGET} (the seed lecture's target, m)")
-    ask(1)
+    seed_branches, seed_chosen = ask(1)
     set_solver("pieper")
     print(f"$ publish /ik_node/target {SEED_TARGET}")
     ask(2)
@@ -115,6 +143,7 @@ def main():
     print("  node log:")
     for line in out.strip().splitlines():
         print("    " + (line if len(line) < 200 else line[:197] + "..."))
+    write_pictures(seed_branches, seed_chosen)
     print("\nik_core alone: python -m ik_core solve --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294")
     return 0 if node_proc.returncode == 0 else 1
 

@@ -65,6 +65,23 @@ def _equal_3d(ax, pts):
     ax.set_ylim(c[1] - h, c[1] + h)
     ax.set_zlim(c[2] - h, c[2] + h)
     ax.set_box_aspect((1, 1, 1))
+    ax.view_init(*_face_on_view(ok))
+
+
+def _face_on_view(pts):
+    """``(elevation, azimuth)`` in degrees looking along the normal of the path's best-fit plane, elevation kept in [20, 60]."""
+    if len(pts) < 3:
+        return 22.0, -58.0
+    centred = pts - pts.mean(axis=0)
+    _, sv, vt = np.linalg.svd(centred, full_matrices=False)
+    if sv[1] < 1e-9 * max(sv[0], 1e-300):  # a straight line: look at it from the side
+        normal = np.cross(vt[0], [0.0, 0.0, 1.0]) if abs(vt[0][2]) < 0.99 else np.array([0.0, 1.0, 0.0])
+    else:
+        normal = vt[2]
+    if normal[2] < 0:
+        normal = -normal
+    elev = float(np.clip(np.degrees(np.arcsin(np.clip(normal[2] / np.linalg.norm(normal), -1, 1))), 20.0, 60.0))
+    return elev, float(np.degrees(np.arctan2(normal[1], normal[0])))
 
 
 def draw_joint_trajectories(ax, report, joint_names=None, rate_hz=None):
