@@ -79,8 +79,9 @@ def branches_figure(chain, target, q, reason="", chosen=None, title=None):
     target = np.asarray(target, dtype=float)
     p = target[:3, 3] if target.shape == (4, 4) else target
     arms = [chain.skeleton(qi) for qi in q] or [chain.skeleton(np.zeros(chain.n))]
-    lo, hi = _cube(np.vstack([p[None]] + [a.polyline for a in arms]))
     arrow = AXIS_ARROW * chain.scale
+    frame = p + 1.5 * arrow * target[:3, :3].T if target.shape == (4, 4) else p[None]  # a pose target's x, y, z tips
+    lo, hi = _cube(np.vstack([p[None], frame] + [a.polyline for a in arms]))
     cols = 0 if k <= 1 else int(np.ceil(k / 2))
     main_w = 5.2  # inches: the overlay panel; each column of small panels adds 2.4
     fig = plt.figure(figsize=(main_w + 2.4 * cols, 5.6))
@@ -95,8 +96,8 @@ def branches_figure(chain, target, q, reason="", chosen=None, title=None):
         draw_arm(main, sk, branch_color(i), arrow, alpha=0.9, lw=3.0 if chosen == i else 2.2, label=f"{i + 1}: {_angles(q[i])}{mark}")
     main.plot(*p, "*", color=TARGET_COLOR, ms=14, mec="k", mew=0.5, label=f"target ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m", zorder=10)
     if target.shape == (4, 4):  # a pose target: its frame, x y z in red green blue
-        for axis, rgb in zip(target[:3, :3].T, ("r", "g", "b")):
-            main.plot(*np.stack([p, p + 1.5 * arrow * axis]).T, "-", color=rgb, lw=1.5)
+        for tip, rgb in zip(frame, ("r", "g", "b")):
+            main.plot(*np.stack([p, tip]).T, "-", color=rgb, lw=1.5)
     _style(main, lo, hi, "", small=False)
     fig.suptitle(head, x=0.02, ha="left", fontsize=11)
     names = ", ".join(chain.joint_names)
