@@ -46,7 +46,7 @@ def add_parsers(sub, solvers):
     p.add_argument("--rate", type=float, default=50.0, help="control rate, Hz, for the time axis (default 50)")
     p.add_argument("--jump-deg", type=float, default=10.0, help="a larger joint step is marked as a jump (default 10)")
     p.add_argument("--unit", choices=["m", "mm"], default="m", help="length unit of the 3D panel (default m)")
-    p.add_argument("--out", default=None, help="PNG file (default out/path_<preset>.png or out/path.png)")
+    p.add_argument("--out", default=None, help="PNG file (default out/path_<preset>.png, out/path_line.png or out/path_arc.png)")
     for parser in (b, p):
         parser.add_argument("--solver", default="auto", choices=["auto", *solvers], help="solver (default auto)")
         parser.add_argument("--base-link", default=None)
