@@ -13,7 +13,9 @@ Topics (relative to the node; remap as usual):
   joint states streamed at ``trajectory.rate_hz``), ``~/trajectory``
   (trajectory_msgs/JointTrajectory of a fully solved path), ``/diagnostics``
   (DiagnosticArray at 1 Hz and after every error — a burst of errors
-  coalesced to 10 Hz; the last path's report).
+  coalesced to 10 Hz; the last path's report), ``~/markers``
+  (visualization_msgs/MarkerArray: every branch as an arm, see
+  :mod:`ik_node.markers`).
 
 QoS: reliable, depth ``qos.depth`` (100), for subscriptions and publishers; with
 ``qos.sensor_data`` the target subscriptions use the sensor-data profile
@@ -48,6 +50,7 @@ from ik_core.session import SINGULAR_POLICIES, IkSession
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 
 from . import conversions as conv
+from .markers import BranchMarkers
 
 NODE_NAME = "ik_node"
 QOS_DEPTH = 100  # history depth: at 1 kHz, 0.1 s of targets or answers queued before any is lost
@@ -129,6 +132,7 @@ class IkNode(Node):
         self._diag_at = 0.0  # monotonic time of the last /diagnostics message
         self._diag_pending = False
         self.create_timer(DIAGNOSTICS_MIN_PERIOD_S, self._diagnostics_tick)
+        self.markers = BranchMarkers(self, self.session.chain)  # ~/markers for RViz; its markers.* parameters are declared there
         c = self.session.chain
         self.get_logger().info(f"robot '{c.name}': {c.n} joints {c.joint_names} ({c.base_link} -> {c.tip_link}); solver {self.session.choice.why}")
 
@@ -270,6 +274,7 @@ class IkNode(Node):
         if not result.ok:
             self.warn_throttled("target", f"target not answered: {result.error}")
             self.report()
+            self.markers.update(stamp, result)
             return
         if result.warning:
             self.warn_throttled("answer", result.warning)
@@ -278,6 +283,7 @@ class IkNode(Node):
         chosen = result.chosen_q
         self._last_output = (list(names), [float(v) for v in chosen])
         self.pub_joint_states.publish(conv.joint_state(stamp, names, chosen))
+        self.markers.update(stamp, result)
 
     def warn_throttled(self, kind, text):
         """Log a warning at most once per ``WARN_PERIOD_S`` per kind.
