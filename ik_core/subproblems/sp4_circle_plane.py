@@ -4,20 +4,23 @@ Find every θ with ``hᵀ R(k, θ) p = d`` for unit ``h``, unit ``k`` through th
 origin.  With Rodrigues (seed 002), ``R p = (kᵀp) k + cθ p⊥ + sθ (k × p)``::
 
     A cθ + B sθ = e,   A = hᵀp⊥,  B = hᵀ(k × p),  e = d - (hᵀk)(kᵀp)
-    θ = atan2(B, A) ± arccos(e / √(A² + B²))
+    θ = atan2(B, A) ± φ,   φ = atan2(√(A² + B² - e²), e)   (= arccos(e / √(A² + B²)))
 
 Two solutions, one (tangent, clamped within ``PK_TOL``), or none exactly —
 then the closest θ (``atan2(B, A)`` for ``e`` above the reach, ``+ π`` below)
 with ``exact`` False.  If ``A = B = 0`` the height does not depend on θ
-(``free``; exact iff ``e = 0``).  Used for 3R arms with parallel axes 2 ∥ 3:
-the height along those axes fixes θ1.
+(``free``; exact iff ``e = 0``).  ``A² + B² - e²`` within rounding of 0
+(relative ``SNAP_SQ``) is 0: a tangency stays one exact solution instead of
+two √ε apart (as in PK3).  Used for 3R arms with parallel axes 2 ∥ 3
+(the height along those axes fixes θ1) and for the three-parallel 6R
+family (θ1 from the offset along the parallel axes, θ5 from orientation).
 """
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._common import PK_TOL, angle_pair, as_batch, dot, norm
+from ._common import PK_TOL, angle_pair, as_batch, dot, norm, sqrt_snapped
 
 
 @dataclass
@@ -40,10 +43,8 @@ def sp4_circle_plane(h, k, p, d, tol=PK_TOL) -> SP4Result:
     rho = np.hypot(A, B)
     free = rho <= ltol
     base = np.arctan2(B, A)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = e / rho
     feasible = np.abs(e) <= rho + ltol
-    phi = np.arccos(np.clip(ratio, -1.0, 1.0))
+    phi = np.arctan2(sqrt_snapped(rho**2 - e**2, rho**2), e)
     theta = angle_pair(base, phi, feasible & ~free)
     ls = ~feasible & ~free
     theta[ls, 0] = np.where(e[ls] > 0, base[ls], base[ls] + np.pi)
