@@ -4,6 +4,7 @@
 * :func:`pk2_two_axes` — PK2, two intersecting axes (seed 000)
 * :func:`pk3_circle_sphere` — PK3, a rotated point at a distance (seed 000)
 * :func:`sp4_circle_plane` — rotated point at a height along a direction (beyond the seed)
+* :func:`sp6_two_circles` — two angles in two circle–plane equations (beyond the seed)
 
 All are vectorized over a batch; conventions in :mod:`._common`.
 """
@@ -13,6 +14,7 @@ from .pk1_point_registration import PK1Result, pk1_rotate_onto
 from .pk2_two_axes import PK2Result, pk2_two_axes
 from .pk3_circle_sphere import PK3Result, pk3_circle_sphere
 from .sp4_circle_plane import SP4Result, sp4_circle_plane
+from .sp6_two_circles import SP6Result, sp6_two_circles
 
 __all__ = [
     "PK_TOL",
@@ -20,8 +22,10 @@ __all__ = [
     "PK2Result",
     "PK3Result",
     "SP4Result",
+    "SP6Result",
     "pk1_rotate_onto",
     "pk2_two_axes",
     "pk3_circle_sphere",
     "sp4_circle_plane",
+    "sp6_two_circles",
 ]

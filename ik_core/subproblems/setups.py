@@ -120,3 +120,36 @@ def is_at_local_min(error_fn, theta, eps=1e-5):
     """True where the error at θ is no larger than at θ ± eps (a least-squares answer)."""
     e0 = error_fn(theta)
     return (e0 <= error_fn(theta + eps) + 1e-12) & (e0 <= error_fn(theta - eps) + 1e-12)
+
+
+# -- SP6
+def sp6_setup(rng, n):
+    """Random h1..h4, k1, k2, p1..p4 and known (θ1, θ2); d1, d2 from them."""
+    prob = {f"h{i}": random_unit(rng, n) for i in range(1, 5)}
+    prob.update(k1=random_unit(rng, n), k2=random_unit(rng, n), **{f"p{i}": rng.normal(size=(n, 3)) for i in range(1, 5)})
+    prob["theta1"], prob["theta2"] = rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)
+    prob["d1"], prob["d2"] = sp6_lhs(prob, prob["theta1"], prob["theta2"])
+    return prob
+
+
+def sp6_lhs(prob, theta1, theta2):
+    """The two left-hand sides of SP6 at (θ1, θ2)."""
+    def term(h, k, p, t):
+        return np.sum(prob[h] * rotate(prob[k], t, prob[p]), axis=1)
+
+    return (term("h1", "k1", "p1", theta1) + term("h2", "k2", "p2", theta2),
+            term("h3", "k1", "p3", theta1) + term("h4", "k2", "p4", theta2))
+
+
+def sp6_setup_ls(rng, n):
+    """Infeasible: d1 beyond what the first equation's two terms can reach together."""
+    prob = sp6_setup(rng, n)
+    reach = np.linalg.norm(prob["p1"], axis=1) + np.linalg.norm(prob["p2"], axis=1)
+    prob["d1"] = np.sign(rng.normal(size=n)) * (1.5 * reach + 0.1)
+    return prob
+
+
+def sp6_error(prob, theta1, theta2):
+    """Largest absolute residual of the two equations."""
+    l1, l2 = sp6_lhs(prob, theta1, theta2)
+    return np.maximum(np.abs(l1 - prob["d1"]), np.abs(l2 - prob["d2"]))
