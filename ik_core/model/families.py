@@ -9,10 +9,15 @@ Families (adjacent-axis relations, see :meth:`Chain.axis_relation`):
 ``3r_generic``          3 joints, none of the above (Pieper's quartic)
 ``6r_spherical_wrist``  6 joints, axes 4, 5, 6 meet in one point w; the first
                         three joints (tool point w) form one of the 3R families
+``6r_three_parallel``   6 joints, no spherical wrist, axes 2 ∥ 3 ∥ 4 (the UR
+                        family); ``position`` is the variant: ``56_intersecting``
+                        (axes 5 and 6 meet at ``point``, as on the UR arms) or
+                        ``56_skew``
 ``unsupported``         anything else (the reason says what was measured)
 ======================  ===================================================
 
-The first matching row wins (1–2 before 2–3 before parallel).  Lengths are
+The first matching row wins (1–2 before 2–3 before parallel; a spherical
+wrist before three parallel axes).  Lengths are
 compared with ``length_tol`` (default ``1e-9 · chain.scale``), directions
 with ``angle_tol`` rad.  :func:`idealize` turns a chain that is *nearly*
 of a family (a calibrated URDF whose axes miss by 1e-4 m) into one that is
@@ -33,6 +38,9 @@ INTERSECTING_23 = "3r_intersecting_23"
 PARALLEL_23 = "3r_parallel_23"
 GENERIC_3R = "3r_generic"
 SPHERICAL_WRIST = "6r_spherical_wrist"
+THREE_PARALLEL = "6r_three_parallel"
+AXES_56_INTERSECTING = "56_intersecting"
+AXES_56_SKEW = "56_skew"
 UNSUPPORTED = "unsupported"
 
 
@@ -41,9 +49,10 @@ class Family:
     """A chain's family and the geometry that defines it.
 
     ``point``: the intersection point c of the defining pair (3R families
-    that have one); ``wrist_center``: w for 6R spherical wrists;
-    ``position``: the family of the first three joints (6R) or ``name``
-    itself (3R); ``deviation``: how far (m or rad) the chain is from the
+    that have one; axes 5 and 6 of a ``56_intersecting`` three-parallel arm);
+    ``wrist_center``: w for 6R spherical wrists; ``position``: the family of
+    the first three joints (6R spherical wrist), the variant (6R three
+    parallel) or ``name`` itself (3R); ``deviation``: how far (m or rad) the chain is from the
     exact family; ``reason``: a sentence of what was measured.
     """
 
@@ -76,6 +85,23 @@ def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):
                   f"({r23.distance:.4g} m, {np.degrees(r23.angle):.3g} deg)")
 
 
+def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist: str) -> Family:
+    """6R without a spherical wrist (``no_wrist`` says why): the three-parallel family, or unsupported."""
+    r23 = chain.axis_relation(1, 2, tol=length_tol, angle_tol=angle_tol)
+    r34 = chain.axis_relation(2, 3, tol=length_tol, angle_tol=angle_tol)
+    if r23.kind != "parallel" or r34.kind != "parallel":
+        return Family(UNSUPPORTED, None, f"6 joints but {no_wrist}, and axes 2, 3, 4 are not parallel with distinct lines (axes 2-3 {r23.kind}, "
+                      f"{np.degrees(r23.angle):.3g} deg; axes 3-4 {r34.kind}, {np.degrees(r34.angle):.3g} deg)")
+    parallel = f"axes 2, 3, 4 are parallel ({r23.distance:.4g} m and {r34.distance:.4g} m apart; no spherical wrist)"
+    pairs = ((1, 2, "parallel"), (2, 3, "parallel"))
+    dev = max(r23.angle, r34.angle)
+    if r56.kind == "intersecting":
+        c = 0.5 * (r56.point_i + r56.point_j)
+        return Family(THREE_PARALLEL, AXES_56_INTERSECTING, f"{parallel}; axes 5 and 6 intersect at {np.round(c, 6).tolist()}", point=c,
+                      deviation=max(dev, r56.distance), pairs=pairs + ((4, 5, "intersecting"),))
+    return Family(THREE_PARALLEL, AXES_56_SKEW, f"{parallel}; axes 5 and 6 are {r56.kind} ({r56.distance:.4g} m apart)", deviation=dev, pairs=pairs)
+
+
 def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
     """The chain's :class:`Family` (see the module table)."""
     length_tol = 1e-9 * chain.scale if length_tol is None else length_tol
@@ -85,12 +111,14 @@ def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
         r45 = chain.axis_relation(3, 4, tol=length_tol, angle_tol=angle_tol)
         r56 = chain.axis_relation(4, 5, tol=length_tol, angle_tol=angle_tol)
         if r45.kind != "intersecting" or r56.kind != "intersecting":
-            return Family(UNSUPPORTED, None, f"6 joints but axes 4, 5, 6 do not meet in one point (axes 4-5 {r45.kind}, "
-                          f"{r45.distance:.4g} m apart; axes 5-6 {r56.kind}, {r56.distance:.4g} m apart)")
+            why = (f"axes 4, 5, 6 do not meet in one point (axes 4-5 {r45.kind}, {r45.distance:.4g} m apart; "
+                   f"axes 5-6 {r56.kind}, {r56.distance:.4g} m apart)")
+            return _classify_three_parallel(chain, r56, length_tol, angle_tol, why)
         w45, w56 = 0.5 * (r45.point_i + r45.point_j), 0.5 * (r56.point_i + r56.point_j)
         miss = float(np.linalg.norm(w45 - w56))
         if miss > length_tol:
-            return Family(UNSUPPORTED, None, f"6 joints but axes 4, 5, 6 do not meet in one point (axis 4 meets 5 and 6 meets 5 {miss:.4g} m apart)")
+            why = f"axes 4, 5, 6 do not meet in one point (axis 4 meets 5 and 6 meets 5 {miss:.4g} m apart)"
+            return _classify_three_parallel(chain, r56, length_tol, angle_tol, why)
         w = 0.5 * (w45 + w56)
         sub = Chain(chain.axes[:3], chain.points[:3], translation(w))
         pos = _classify_3r(sub, (0, 1, 2), length_tol, angle_tol)
@@ -104,15 +132,16 @@ def idealize(chain: Chain, family: Family) -> Chain:
     """A copy of ``chain`` made exactly of ``family`` (found with a loose tolerance).
 
     Intersecting pairs: the second axis is moved along the common normal onto
-    the first (for a spherical wrist, axes 4–6 are moved to pass through w).
+    the first (for a spherical wrist, axes 4–6 are moved to pass through w;
+    for a three-parallel arm, axis 6 onto axis 5).
     Parallel pairs: the second axis direction is set to ±the first.  Home pose,
     names and limits are kept.
     """
     axes = chain.axes.copy()
     points = chain.points.copy()
     for i, j, kind in family.pairs:
-        if i >= 3:
-            continue  # wrist axes: below
+        if i >= 3 and family.wrist_center is not None:
+            continue  # spherical-wrist axes: below
         if kind == "parallel":
             axes[j] = axes[i] * np.sign(axes[i] @ axes[j])
         else:

@@ -24,6 +24,10 @@ another constraint.  ``r_i`` is a point of axis i, ``ω_i`` its direction,
 3R decomposition above that fits the first three axes (Pieper's quartic
 when none does), then PK2 + PK1 for the wrist: up to 8 branches.
 
+6R with axes 2 ∥ 3 ∥ 4 (the UR family): :mod:`.three_parallel` — θ1 and θ5
+by subproblem 4 (axes 5, 6 intersecting) or 6 (not), θ6 by PK1, the planar
+elbow by PK3 + PK1: up to 8 branches.
+
 Subproblem answers that are only least-squares are kept as candidates (a
 target just on the workspace boundary is exact up to rounding) and are
 judged, like every candidate, by the FK check in :mod:`ik_core.branches`.
@@ -35,8 +39,9 @@ import numpy as np
 
 from ..branches import Candidates, joint_free_flag
 from ..geometry import rotate_about_axis
-from ..model.families import GENERIC_3R, INTERSECTING_12, INTERSECTING_23, PARALLEL_23, SPHERICAL_WRIST, classify_chain
+from ..model.families import GENERIC_3R, INTERSECTING_12, INTERSECTING_23, PARALLEL_23, SPHERICAL_WRIST, THREE_PARALLEL, classify_chain
 from ..subproblems import pk1_rotate_onto, pk2_two_axes, pk3_circle_sphere, sp4_circle_plane
+from . import three_parallel
 from .spherical_wrist import position_subchain, wrist_candidates, wrist_center_targets
 
 
@@ -148,7 +153,7 @@ def solve_position_3r(family, axes, points, p0, targets):
 
 
 class PadenKahanSolver:
-    """Paden–Kahan decompositions for 3R position IK and 6R spherical-wrist pose IK."""
+    """Paden–Kahan decompositions for 3R position IK and 6R pose IK (spherical wrist, three parallel axes)."""
 
     name = "paden_kahan"
 
@@ -169,6 +174,8 @@ class PadenKahanSolver:
                     return "all three axes are parallel: the position workspace is planar"
                 return None
             return f"{fam.reason}; paden_kahan needs axes 1 and 2 or axes 2 and 3 to intersect, or axes 2 and 3 to be parallel"
+        if fam.name == THREE_PARALLEL:
+            return three_parallel.support(chain, fam)
         if fam.name != SPHERICAL_WRIST:
             return fam.reason
         if any(np.linalg.norm(np.cross(chain.axes[i], chain.axes[i + 1])) < 1e-9 for i in (3, 4)):
@@ -183,6 +190,8 @@ class PadenKahanSolver:
 
     def solve_single(self, chain, target, tolerance, respect_limits):
         """One target (3R point, 6R pose) by the scalar fast path, or None to take the general path."""
+        if self.family(chain).name == THREE_PARALLEL:
+            return None  # no scalar fast path for this family: the vectorized one serves single targets
         cache = chain.solver_cache
         if "pk_single" not in cache:
             from .paden_kahan_single import SingleTargetPK
@@ -201,6 +210,10 @@ class PadenKahanSolver:
         if chain.n == 3:
             theta, flags, reasons = solve_position_3r(fam, chain.axes, chain.points, chain.home[:3, 3], targets)
             return Candidates(theta, flags, reasons)
+        if fam.name == THREE_PARALLEL:
+            if "three_parallel" not in chain.solver_cache:
+                chain.solver_cache["three_parallel"] = three_parallel.geometry(chain, fam)
+            return three_parallel.candidates(chain, chain.solver_cache["three_parallel"], targets)
         pw = wrist_center_targets(chain, fam.wrist_center, targets)
         sub = self._subchain(chain)
         if fam.position == GENERIC_3R:

@@ -10,8 +10,8 @@ Two solutions, one (tangent, clamped within ``PK_TOL``), or none exactly —
 then the closest θ (``atan2(B, A)`` for ``e`` above the reach, ``+ π`` below)
 with ``exact`` False.  If ``A = B = 0`` the height does not depend on θ
 (``free``; exact iff ``e = 0``).  ``A² + B² - e²`` within rounding of 0
-(relative ``SNAP_SQ``) is 0: a tangency stays one exact solution instead of
-two √ε apart (as in PK3).  Used for 3R arms with parallel axes 2 ∥ 3
+(``TANGENT_SQ`` relative to ``A² + B²``, i.e. φ below 4e-8 rad) is 0: a
+tangency stays one exact solution instead of two √ε apart (as in PK3).  Used for 3R arms with parallel axes 2 ∥ 3
 (the height along those axes fixes θ1) and for the three-parallel 6R
 family (θ1 from the offset along the parallel axes, θ5 from orientation).
 """
@@ -20,7 +20,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._common import PK_TOL, angle_pair, as_batch, dot, norm, sqrt_snapped
+from ._common import PK_TOL, SNAP_SQ, angle_pair, as_batch, dot, norm, sqrt_snapped
+
+TANGENT_SQ = 8 * np.finfo(float).eps  # the rounding of e² (a few ε): smaller than PK3's snap, so a true φ of 1e-7 is kept
 
 
 @dataclass
@@ -44,7 +46,7 @@ def sp4_circle_plane(h, k, p, d, tol=PK_TOL) -> SP4Result:
     free = rho <= ltol
     base = np.arctan2(B, A)
     feasible = np.abs(e) <= rho + ltol
-    phi = np.arctan2(sqrt_snapped(rho**2 - e**2, rho**2), e)
+    phi = np.arctan2(sqrt_snapped(rho**2 - e**2, TANGENT_SQ / SNAP_SQ * rho**2), e)
     theta = angle_pair(base, phi, feasible & ~free)
     ls = ~feasible & ~free
     theta[ls, 0] = np.where(e[ls] > 0, base[ls], base[ls] + np.pi)
