@@ -212,19 +212,19 @@ def _elbow(g: ThreeParallelGeometry, th1, th5, th6, R1, R5, R234, pd):
     c2 = r2 + ((q4 - r2) @ h2)[:, None] * h2
     s3 = pk3_circle_sphere(h3, r4 - r3, c2 - r3, np.linalg.norm(q4 - c2, axis=1))
     tan3 = _tangent(s3.theta, s3.exact, s3.free)
-    q = np.full((n, 2, 6), np.nan)
-    flags = np.zeros((n, 2), dtype=np.int64)
-    for m in range(2):
-        th3 = s3.theta[:, m]
-        use = np.isfinite(th3)
-        th3z = np.nan_to_num(th3)
-        x = _rot_rows(h3, th3z, r4 - r3) + r3
-        s2 = pk1_rotate_onto(h2, x - r2, q4 - r2)
-        R4 = np.swapaxes(rodrigues(h2, s2.theta) @ rodrigues(h3, th3z), 1, 2) @ R234  # R3ᵀ R2ᵀ R234
-        th4 = pk1_rotate_onto(h4, g.u4, R4 @ g.u4).theta
-        q[use, m] = np.stack([th1, s2.theta, th3, th4, th5, th6], axis=1)[use]
-        flags[use, m] = (np.where(s3.free, joint_free_flag(2), 0) | np.where(s2.free, joint_free_flag(1), 0) | np.where(tan3, DOUBLE_ROOT, 0))[use]
-    return q, flags, s3.exact
+    th3 = s3.theta.T.ravel()  # both elbow slots as one batch of 2n rows: slot m of row i at m·n + i
+    use = np.isfinite(th3)
+    th3z = np.nan_to_num(th3)
+    q4_2, R234_2 = np.tile(q4, (2, 1)), np.tile(R234, (2, 1, 1))
+    x = _rot_rows(h3, th3z, r4 - r3) + r3
+    s2 = pk1_rotate_onto(h2, x - r2, q4_2 - r2)
+    R4 = np.swapaxes(rodrigues(h2, s2.theta) @ rodrigues(h3, th3z), 1, 2) @ R234_2  # R3ᵀ R2ᵀ R234
+    th4 = pk1_rotate_onto(h4, g.u4, R4 @ g.u4).theta
+    q = np.stack([np.tile(th1, 2), s2.theta, th3, th4, np.tile(th5, 2), np.tile(th6, 2)], axis=1)
+    q[~use] = np.nan
+    flags = np.where(use, np.tile(np.where(s3.free, joint_free_flag(2), 0) | np.where(tan3, DOUBLE_ROOT, 0), 2)
+                     | np.where(s2.free, joint_free_flag(1), 0), 0)
+    return q.reshape(2, n, 6).transpose(1, 0, 2), flags.reshape(2, n).T, s3.exact
 
 
 def candidates(chain, g: ThreeParallelGeometry, targets) -> Candidates:
@@ -234,6 +234,7 @@ def candidates(chain, g: ThreeParallelGeometry, targets) -> Candidates:
     degenerate), and, where the wrist is within ``WRIST_SINGULAR_TOL`` of
     singular, two more with the representative of the singular case — so a
     branch is not lost to a θ6 that rounding noise has made arbitrary.
+    All (target, θ1, θ5) rows are solved as one batch.
     """
     N = targets.shape[0]
     h1, h5, h6 = g.axes[0], g.axes[4], g.axes[5]
@@ -243,16 +244,15 @@ def candidates(chain, g: ThreeParallelGeometry, targets) -> Candidates:
     w = np.einsum("nij,j->ni", RdM, g.points[5] - g.home_t) + pd
     v = np.einsum("nij,j->ni", RdM, h6)
     t1, t5, f15, reasons = theta1_theta5(g, w, v)
-    q = np.full((N, 4, 4, 6), np.nan)
-    flags = np.zeros((N, 4, 4), dtype=np.int64)
-    elbow_ok = np.zeros(N, dtype=bool)
-    for k in range(4):
-        idx = np.flatnonzero(np.isfinite(t1[:, k]) & np.isfinite(t5[:, k]))
-        if idx.size == 0:
-            continue
-        th1, th5 = t1[idx, k], t5[idx, k]
+    q = np.full((N * 4, 4, 6), np.nan)
+    flags = np.zeros((N * 4, 4), dtype=np.int64)
+    elbow_ok = np.zeros(N * 4, dtype=bool)
+    idx = np.flatnonzero(np.isfinite(t1.ravel()) & np.isfinite(t5.ravel()))  # rows (target, slot) = target·4 + slot
+    tgt = idx // 4
+    if idx.size:
+        th1, th5 = t1.ravel()[idx], t5.ravel()[idx]
         R1, R5 = rodrigues(h1, th1), rodrigues(h5, th5)
-        Rw = np.einsum("nji,njk->nik", R1, RdM[idx])  # R1ᵀ R_d R_Mᵀ
+        Rw = np.einsum("nji,njk->nik", R1, RdM[tgt])  # R1ᵀ R_d R_Mᵀ
         p6 = np.einsum("nji,j->ni", Rw, g.h)  # R_wᵀ h
         s6 = pk1_rotate_onto(h6, p6, np.einsum("nji,j->ni", R5, g.h))  # step 4: R6 (R_wᵀ h) = R5ᵀ h
         generic = ~s6.free
@@ -265,12 +265,13 @@ def candidates(chain, g: ThreeParallelGeometry, targets) -> Candidates:
                 th6 = s6.theta[rows]
                 R234 = Rw[rows] @ np.swapaxes(rodrigues(h6, th6), 1, 2) @ np.swapaxes(R5[rows], 1, 2)
             else:
-                q1w = np.einsum("nji,nj->ni", R1[rows], w[sel] - r1) + r1  # e1⁻¹(w)
+                q1w = np.einsum("nji,nj->ni", R1[rows], w[tgt[rows]] - r1) + r1  # e1⁻¹(w)
                 R234, th6 = singular_wrist_rotation(g, q1w, R5[rows], Rw[rows])
-            qe, fe, ok = _elbow(g, th1[rows], th5[rows], th6, R1[rows], R5[rows], R234, pd[sel])
-            q[sel, k, slot:slot + 2] = qe
-            flags[sel, k, slot:slot + 2] = fe | (f15[sel, k] | extra)[:, None]
+            qe, fe, ok = _elbow(g, th1[rows], th5[rows], th6, R1[rows], R5[rows], R234, pd[tgt[rows]])
+            q[sel, slot:slot + 2] = qe
+            flags[sel, slot:slot + 2] = fe | (f15.ravel()[sel] | extra)[:, None]
             elbow_ok[sel] |= ok
+    elbow_ok = elbow_ok.reshape(N, 4).any(axis=1)
     for i in np.flatnonzero(~elbow_ok):
         if not reasons[i]:
             reasons[i] = "the planar elbow (axes 2, 3) cannot reach the point q4 its wrist needs (PK3 infeasible)"

@@ -28,21 +28,23 @@ def sqrt_snapped(x_sq, scale_sq):
     return np.where(np.abs(x_sq) <= SNAP_SQ * scale_sq, 0.0, np.sqrt(np.maximum(x_sq, 0.0)))
 
 
-def as_batch(*arrays):
-    """Broadcast vectors (…, 3) and scalars to a common batch size N; returns 2-D / 1-D arrays."""
+def as_batch(*arrays, scalars=0):
+    """Broadcast vectors (…, 3) and scalars to a common batch size N; returns 2-D / 1-D arrays.
+
+    The last ``scalars`` arguments are scalars (shape () or (N,)), the others
+    vectors (shape (3,) or (N, 3)) — said explicitly, because a batch of
+    three scalars has the shape of one vector.
+    """
     arrs = [np.asarray(a, dtype=float) for a in arrays]
+    is_scalar = [i >= len(arrs) - scalars for i in range(len(arrs))]
     n = 1
-    for a in arrs:
-        if a.ndim == 2:
-            n = max(n, a.shape[0])
-        elif a.ndim == 1 and a.shape[0] != 3:
+    for a, sc in zip(arrs, is_scalar):
+        if (a.ndim == 2 and not sc) or (a.ndim == 1 and sc):
             n = max(n, a.shape[0])
     out = []
-    for a in arrs:
-        if a.ndim == 0:
-            out.append(np.full(n, float(a)))
-        elif a.ndim == 1 and a.shape[0] != 3:
-            out.append(np.broadcast_to(a, (n,)))
+    for a, sc in zip(arrs, is_scalar):
+        if sc:
+            out.append(np.full(n, float(a)) if a.ndim == 0 else np.broadcast_to(a, (n,)))
         else:
             out.append(np.broadcast_to(a.reshape(-1, 3), (n, 3)))
     return out

@@ -35,7 +35,7 @@ class PK3Result:
 
 def pk3_circle_sphere(k, p, q, delta, tol=PK_TOL) -> PK3Result:
     """Every θ with ``|R(k, θ) p - q| = δ`` (batched; see the module docstring)."""
-    k, p, q, delta = as_batch(k, p, q, delta)
+    k, p, q, delta = as_batch(k, p, q, delta, scalars=1)
     scale = np.maximum(np.maximum(np.maximum(norm(p), norm(q)), np.abs(delta)), 1e-300)
     ltol = tol * scale
     c = dot(k, p)[:, None] * k

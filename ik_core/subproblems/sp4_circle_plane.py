@@ -34,7 +34,7 @@ class SP4Result:
 
 def sp4_circle_plane(h, k, p, d, tol=PK_TOL) -> SP4Result:
     """Every θ with ``hᵀ R(k, θ) p = d`` (batched)."""
-    h, k, p, d = as_batch(h, k, p, d)
+    h, k, p, d = as_batch(h, k, p, d, scalars=1)
     scale = np.maximum(np.maximum(norm(p), np.abs(d)), 1e-300)
     ltol = tol * scale
     kp = dot(k, p)

@@ -92,7 +92,7 @@ def _conic_on_unit_circle(B, g):
 
 def sp6_two_circles(h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2, tol=PK_TOL) -> SP6Result:
     """Every (θ1, θ2) solving the two equations of the module docstring (batched)."""
-    h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2 = as_batch(h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2)
+    h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2 = as_batch(h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2, scalars=2)
     a1, b1, e1 = _term(h1, k1, p1)
     a2, b2, e2 = _term(h2, k2, p2)
     a3, b3, e3 = _term(h3, k1, p3)

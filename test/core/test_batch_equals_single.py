@@ -32,3 +32,14 @@ def test_batch_equals_single_on_1e4_targets(robot):
         assert np.allclose(one.q, bat.q[i, :k], atol=1e-9), i
         assert one.flags == bat[i].flags, i
         assert (one.reason == "") == (bat.reasons[i] == ""), i
+
+
+def test_a_batch_of_three_targets_is_not_mistaken_for_one_vector():
+    """Regression: the subproblems took a (3,) array of per-target distances for a single 3-vector."""
+
+    chain = load_urdf(URDF_DIR / "custom_3R_new_0.urdf")
+    q = np.random.default_rng(3).uniform(-3, 3, (3, 3))
+    bat = solve_batch(chain, chain.fk_position(q))
+    for i in range(3):
+        one = solve(chain, chain.fk_position(q[i]))
+        assert bat.count[i] == one.count and np.allclose(bat.q[i, : one.count], one.q)
