@@ -172,9 +172,9 @@ def theta1_theta5(g: ThreeParallelGeometry, w, v):
                 t1[use, k] = -tau[use]
                 t5[use, k] = s5.theta[use, m]
                 flags[use, k] |= np.where(s1.free[use], joint_free_flag(0), 0) | np.where(tan1[use] | tan5[use], DOUBLE_ROOT, 0)
-        reason1 = np.where(~s1.exact, "joint 1 cannot bring the point w to the offset {:.6g} m along axes 2-4 (circle-plane infeasible)".format(g.offset), "")
-        reason5 = np.where(~ok5, "no θ5 gives axis 6 its direction along axes 2-4 (circle-plane infeasible)", "")
-        reasons = [a or b for a, b in zip(reason1.tolist(), reason5.tolist())]
+        no1 = f"joint 1 cannot bring the point w to the offset {g.offset:.6g} m along axes 2-4 (circle-plane infeasible)"
+        no5 = "no θ5 gives axis 6 its direction along axes 2-4 (circle-plane infeasible)"
+        reasons = ["" if a and b else (no1 if not a else no5) for a, b in zip(s1.exact.tolist(), ok5.tolist())]
         return t1, t5, flags, reasons
     r5, r6 = g.points[4], g.points[5]
     s = sp6_two_circles(h, h, h, h, h1, h5, w - r1, -(r6 - r5), v, -h6, g.offset, 0.0)

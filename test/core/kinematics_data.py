@@ -36,6 +36,14 @@ def puma560_standard():
     )
 
 
+UR5E_DH = dict(d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996], a=[0, -0.425, -0.3922, 0, 0, 0], alpha=np.radians([90, 0, 0, 90, -90, 0]))
+
+
+def ur5e_dh():
+    """The UR5e in standard D–H (REFERENCE_CASES): three parallel axes 2, 3, 4; axes 5 and 6 meet."""
+    return Chain.from_dh(**UR5E_DH)
+
+
 def wrapped_close(q1, q2, tol):
     """Wrap-aware: every joint of q1 within tol of q2."""
     d = np.mod(np.asarray(q1) - np.asarray(q2) + np.pi, 2 * np.pi) - np.pi

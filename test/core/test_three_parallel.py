@@ -9,14 +9,10 @@ from ik_core import Chain, UnsupportedChain, solve, solve_batch
 from ik_core.geometry import homogeneous, rodrigues
 from ik_core.model.families import classify_chain
 
-from .kinematics_data import contains_config, same_branch_sets
+from .kinematics_data import UR5E_DH, contains_config, same_branch_sets, ur5e_dh
 
 RNG = np.random.default_rng(88)
-UR5E_DH = dict(d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996], a=[0, -0.425, -0.3922, 0, 0, 0], alpha=np.radians([90, 0, 0, 90, -90, 0]))
-
-
-def ur5e():
-    return Chain.from_dh(**UR5E_DH)
+ur5e = ur5e_dh
 
 
 def _unit(rng):
