@@ -27,9 +27,10 @@ import numpy as np
 from ik_core import SOLVERS, load_urdf, solve, solve_batch
 from ik_core.branches import rotation_angle
 from ik_core.model.dh import standard_dh_from_chain
+from ik_core.model.families import THREE_PARALLEL, classify_chain
 
 REPO = Path(__file__).resolve().parents[1]
-ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r"]
+ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r", "ur5e"]
 TOL = 1e-6
 
 
@@ -126,6 +127,11 @@ def eaik_rows(chain, targets, q_true, calls, true):
     return [score("EAIK", chain, targets[:calls], q_true, per, us, true, batch_us, f"{fam}; batch = IK_batched, 2 threads")]
 
 
+# the ik_geo constructors tried, per family of ours (None: every other 6R arm)
+IKGEO_CONSTRUCTORS = {THREE_PARALLEL: ("three_parallel_two_intersecting", "three_parallel"),
+                      None: ("spherical_two_parallel", "spherical_two_intersecting", "spherical", "gen_six_dof")}
+
+
 def ikgeo_rows(chain, targets, q_true, calls, true):
     import ik_geo
 
@@ -135,7 +141,7 @@ def ikgeo_rows(chain, targets, q_true, calls, true):
     RM = chain.home[:3, :3]
     cols = lambda T: (T[:3, :3] @ RM.T).T.tolist()  # noqa: E731  ik_geo passes rotations as lists of columns
     probe = targets[0]
-    for ctor in ("spherical_two_parallel", "spherical_two_intersecting", "spherical", "gen_six_dof"):
+    for ctor in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None]):
         robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
         sols = robot.get_ik(cols(probe), probe[:3, 3].tolist())
         if any(not ls and np.all(np.isfinite(q)) and residuals(chain, [q], probe)[0] < TOL for q, ls in sols):
@@ -168,6 +174,27 @@ def rtb_rows(chain, targets, q_true, calls, true, rng):
         per, us = timed_calls(call, targets[:calls])
         rows.append(score(f"RTB ik_LM ({guess} guess)", chain, targets[:calls], q_true, per, us, true, note="C++ Levenberg-Marquardt, one solution, tol=1e-13"))
     return rows
+
+
+def rtb_analytic_rows(chain, targets, q_true, calls, true):
+    """RTB's closed-form ``DHRobot.analytic_ik()`` (symbolic derivation once, then every solution per pose)."""
+    import roboticstoolbox as rtb
+    from spatialmath import SE3
+
+    dh = standard_dh_from_chain(chain)
+    links = [rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o) for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)]
+    robot = rtb.DHRobot(links, base=SE3(dh.base, check=False))
+    t0 = time.perf_counter()
+    solver = robot.analytic_ik()
+    derive_s = time.perf_counter() - t0
+    tool_inv = np.linalg.inv(dh.tool)
+    per, us = timed_calls(lambda t: np.asarray(solver.solve(t @ tool_inv, joint_limits=False).q).reshape(-1, chain.n), targets[:calls])
+    return [score("RTB analytic_ik", chain, targets[:calls], q_true, per, us, true,
+                  note=f"{type(solver).__name__}, every solution; symbolic derivation {derive_s:.1f} s once")]
+
+
+# peers run only for some robots (slow to set up, or only meaningful there)
+EXTRA_PEERS = {"ur5e": (rtb_analytic_rows,)}
 
 
 def ikpy_rows(chain, urdf, targets, q_true, calls, true, rng):
@@ -295,6 +322,8 @@ def main():
         rows += run_peer(eaik_rows, chain, targets, q_true, args.calls, true)
         rows += run_peer(ikgeo_rows, chain, targets, q_true, args.calls, true)
         rows += run_peer(rtb_rows, chain, targets, q_true, args.calls, true, rng)
+        for extra in EXTRA_PEERS.get(robot, ()):
+            rows += run_peer(extra, chain, targets, q_true, args.calls, true)
         rows += run_peer(ikpy_rows, chain, urdf, targets, q_true, args.slow_calls, true, rng)
         rows += run_peer(pybullet_rows, chain, urdf, targets, q_true, args.slow_calls, true, rng)
         table = fmt(rows, robot)

@@ -228,7 +228,7 @@ def _elbow(g: ThreeParallelGeometry, th1, th5, th6, R1, R5, R234, pd):
 
 
 def candidates(chain, g: ThreeParallelGeometry, targets) -> Candidates:
-    """Raw candidates (N, 16, 6) for pose targets (N, 4, 4): steps 1–6 of the module docstring.
+    """Raw candidates (N, K ≤ 16, 6) for pose targets (N, 4, 4): steps 1–6 of the module docstring.
 
     Per (θ1, θ5): two elbow branches with θ6 from step 4 (unless step 4 is
     degenerate), and, where the wrist is within ``WRIST_SINGULAR_TOL`` of
@@ -275,4 +275,6 @@ def candidates(chain, g: ThreeParallelGeometry, targets) -> Candidates:
     for i in np.flatnonzero(~elbow_ok):
         if not reasons[i]:
             reasons[i] = "the planar elbow (axes 2, 3) cannot reach the point q4 its wrist needs (PK3 infeasible)"
-    return Candidates(q.reshape(N, 16, 6), flags.reshape(N, 16), ["unreachable: " + r if r else "" for r in reasons])
+    q, flags = q.reshape(N, 16, 6), flags.reshape(N, 16)
+    used = np.any(np.isfinite(q[:, :, 0]), axis=0)  # the singular slots are mostly empty: do not make finalize pay for them
+    return Candidates(q[:, used], flags[:, used], ["unreachable: " + r if r else "" for r in reasons])
