@@ -68,7 +68,9 @@ Singular cases (flagged, never dropped)
   offset is 0 and ``w`` lies on axis 1, (1) holds for every θ1: **θ1 = 0** is
   returned as the representative, flagged ``joint1_free`` (the solutions form
   a curve over θ1; the representative is returned when θ1 = 0 is on it).
-  With a nonzero offset, ``w`` on axis 1 is out of reach.
+  With a nonzero offset, ``w`` on axis 1 is out of reach.  (``56_skew``:
+  subproblem 6 reports no free angle; there a tangent or free θ1 is judged
+  by the merging of near-equal roots in :mod:`ik_core.branches` only.)
 * **Elbow**: a tangent subproblem 3 (the arm stretched or folded) gives one
   θ3, flagged ``double_root``; ``q4`` on axis 2 frees θ2 (``joint2_free``).
 
