@@ -71,9 +71,11 @@ def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):
     if r23.kind == "parallel":
         return Family(PARALLEL_23, PARALLEL_23, f"axes {j + 1} and {k + 1} are parallel ({r23.distance:.4g} m apart)",
                       deviation=r23.angle, pairs=((j, k, "parallel"),))
+    # axes 1 ∥ 2 stays generic (Pieper's reduced problem solves it); recorded so that a nearly parallel pair is idealized
+    pairs = ((i, j, "parallel"),) if r12.kind == "parallel" else ()
     return Family(GENERIC_3R, GENERIC_3R,
                   f"axes {i + 1} and {j + 1} are {r12.distance:.4g} m apart ({r12.kind}), axes {j + 1} and {k + 1} are {r23.kind} "
-                  f"({r23.distance:.4g} m, {np.degrees(r23.angle):.3g} deg)")
+                  f"({r23.distance:.4g} m, {np.degrees(r23.angle):.3g} deg)", deviation=r12.angle if pairs else 0.0, pairs=pairs)
 
 
 def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:

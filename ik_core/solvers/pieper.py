@@ -67,7 +67,16 @@ from ..geometry import transform_inverse
 from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots
+from ..numerics.polynomial import IMAG_TOL
 from .spherical_wrist import position_subchain, wrist_center_targets, wrist_candidates
+
+# Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
+# (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see ik_core.solvers)
+CONDITION_RATIO = 1e-3
+# how many times √(ε · magnitude / |coefficients|) a double root's imaginary part may reach and still be kept
+DOUBLE_ROOT_SPLIT = 4.0
+# how far past |cos| = 1 the reduced problem (axes 1 ∥ 2) still takes the clamped θ2 as a candidate
+REDUCED_SLACK = 1e-6
 
 # t = tan(θ/2) maps [t², t, 1] to (1 + t²)·[c, s, 1]: w = M [t², t, 1]
 _HALF_ANGLE = np.array([[-1.0, 0.0, 1.0], [0.0, 2.0, 0.0], [1.0, 0.0, 1.0]])
@@ -253,6 +262,15 @@ class PieperSolver:
             if model.parallel_12:
                 return "axes 1 and 2 coincide: the chain is degenerate"
             return f"axes 1 and 2 intersect (a1 = {model.a1:.3g} m): E = (R - F3)/(2 a1) is undefined; paden_kahan applies"
+        # the elimination divides by a1 and by sin α1: the closure's coefficients then carry (size/a1)² and
+        # 1/sin²α1 times the rounding error (E² and z_m² cancel down to the conic); below CONDITION_RATIO the
+        # branches would fail the FK check, so the chain goes to its idealized family instead (then refined)
+        if abs(model.a1) < CONDITION_RATIO * chain.scale:
+            return (f"axes 1 and 2 nearly intersect (a1 = {model.a1:.3g} m, {abs(model.a1) / chain.scale:.2g} of the robot's size, below "
+                    f"{CONDITION_RATIO:g}): E = (R - F3)/(2 a1) is ill-conditioned; paden_kahan applies to the idealized chain")
+        if not model.parallel_12 and abs(model.s_alpha1) < CONDITION_RATIO:
+            return (f"axes 1 and 2 are nearly parallel (sin α1 = {model.s_alpha1:.3g}, below {CONDITION_RATIO:g}): z_m = (z - F4)/sin α1 is "
+                    "ill-conditioned; the idealized chain (axes 1 and 2 parallel) is solved instead")
         if abs(dh.a[2]) < tol:
             return "the tool point lies on axis 3: joint 3 does not move it, so 3R position IK is underdetermined"
         if model.parallel_12 and abs(model.uz[1]) < tol:
@@ -295,6 +313,13 @@ class PieperSolver:
         magnitude = 4.0 * (np.sum(model.F1**2) + np.sum(model.F2**2) + (R**2 + np.sum(model.F3**2)) / (2 * model.a1) ** 2)
         magnitude = magnitude + (z**2 + np.sum(model.F4**2)) / model.s_alpha1**2
         roots, degree = quartic_real_roots(b, zero_scale=magnitude, polish=False)  # polished on the closure below
+        # a double root splits into a complex pair of imaginary part ~ √(rounding of the coefficients); where they
+        # cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds the default near-real test
+        # and a tangent branch would be dropped: keep such pairs as candidates (the FK check still judges them)
+        imag_tol = DOUBLE_ROOT_SPLIT * np.sqrt(np.finfo(float).eps * magnitude / np.maximum(np.max(np.abs(b), axis=1), 1e-300))
+        for i in np.flatnonzero(imag_tol > IMAG_TOL).tolist():
+            r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False)
+            roots[i], degree[i] = r[0], dg[0]
         th = 2.0 * np.arctan(roots)
         # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4)
         at_pi = (degree >= 0) & (degree < 4)
@@ -389,7 +414,8 @@ def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
         # reduced problem: E = √n2 cos(θ2 - φ), φ = atan2(F2, F1); columns 0,1 take +acos, 2,3 -acos
         with np.errstate(invalid="ignore", divide="ignore"):
             ratio = E / np.sqrt(n2)
-        reach = np.abs(ratio) <= 1.0 + 1e-12
+        reach = np.abs(ratio) <= 1.0 + REDUCED_SLACK  # clamped just outside: a least-squares candidate (the FK check judges; refinement
+        # on a near-parallel chain starts from it when the idealized problem is barely infeasible)
         sign = np.array([1.0, 1.0, -1.0, -1.0])[: th3.shape[1]]
         th2 = np.arctan2(F2, F1) + sign * np.arccos(np.clip(ratio, -1.0, 1.0))
         th2 = np.where(th2_free, model.theta_offset[1], np.where(reach, th2, np.nan))

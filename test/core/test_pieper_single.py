@@ -11,6 +11,8 @@ RNG = np.random.default_rng(77)
 
 
 def check_same(chain, p, respect_limits=True):
+    if SOLVERS["pieper"].support(chain) is not None:
+        return False  # e.g. sin α1 below pieper's CONDITION_RATIO: solved on the idealized chain, never by the fast path
     fast = SOLVERS["pieper"].solve_single(chain, np.asarray(p, dtype=float), 1e-6, respect_limits)
     general = solve_batch(chain, np.asarray(p)[None], solver="pieper", respect_limits=respect_limits)[0]
     if fast is None:

@@ -1,0 +1,81 @@
+"""Regression tests for what the solver fuzzing (test_fuzz_solvers.py) found, one named test per finding."""
+
+import numpy as np
+import pytest
+
+from ik_core import Chain, UnsupportedChain, choose_solver, solve, solve_batch
+
+from .kinematics_data import contains_config
+
+
+def _custom_3r(a1=1.0, alpha1=-np.pi / 2):
+    """The seed-000 robot with axis 1 moved: a1 (m) and α1 (rad) free."""
+    return Chain.from_dh(a=[a1, 2.0, 1.5], alpha=[alpha1, np.pi / 2, 0.0], d=[1.0, 1.25, 0.75])
+
+
+@pytest.mark.parametrize("a1", [1e-8, 1e-6, 1e-4])
+def test_regression_pieper_nearly_intersecting_axes_1_2_lost_every_branch(a1):
+    """a1 just above the exactness threshold: E = (R - F3)/(2 a1) cancelled (size/a1)² of the precision away.
+
+    Before: ``auto`` chose pieper, whose candidates all failed the FK check (199 of 200 random
+    targets answered "unreachable" at a1 = 1e-6 m).  Now pieper refuses such chains with the
+    reason, and ``auto`` solves the idealized chain (axes 1-2 intersecting) with paden_kahan
+    and refines every branch on the true chain.
+    """
+    chain = _custom_3r(a1=a1)
+    with pytest.raises(UnsupportedChain, match="nearly intersect"):
+        solve(chain, [1.7, 0.0, 1.8], solver="pieper")
+    choice = choose_solver(chain)
+    assert choice.name == "paden_kahan" and choice.refine
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(-np.pi, np.pi, (40, 3)):
+        p = chain.fk_position(q)
+        sol = solve(chain, p)
+        assert contains_config(sol.q, q), (q, sol.q, sol.reason)
+        assert np.all(np.linalg.norm(chain.fk_position(sol.q) - p, axis=1) <= 1e-6)
+
+
+@pytest.mark.parametrize("alpha1", [1e-9, 1e-6, np.pi - 1e-6])
+def test_regression_pieper_nearly_parallel_axes_1_2_lost_every_branch(alpha1):
+    """sin α1 just above 1e-12: z_m = (z - F4)/sin α1 lost 1/sin²α1 of the precision (164 of 200 lost at 1e-6).
+
+    Now the family records axes 1 ∥ 2 for idealization, pieper's elimination refuses the nearly
+    parallel chain exactly, and pieper (requested or by auto) runs its reduced problem on the
+    idealized (exactly parallel) chain, then refines on the true chain.
+    """
+    chain = _custom_3r(alpha1=alpha1)
+    from ik_core.solvers import SOLVERS
+
+    assert "nearly parallel" in SOLVERS["pieper"].support(chain)
+    for name in ("auto", "pieper"):
+        choice = choose_solver(chain, name)
+        assert choice.name == "pieper" and choice.refine
+    rng = np.random.default_rng(4)
+    for q in rng.uniform(-np.pi, np.pi, (40, 3)):
+        p = chain.fk_position(q)
+        sol = solve(chain, p)
+        assert contains_config(sol.q, q), (q, sol.q, sol.reason)
+
+
+def test_regression_pieper_batch_dropped_a_double_root_of_a_nearly_degenerate_quartic():
+    """Axes 2 and 3 nearly coincide: the closure's coefficients (1e-7) cancel far below their magnitude (1).
+
+    The tangent (double) root then splits into a complex pair with imaginary part 2.9e-5, above
+    the near-real test of 1e-6: ``solve_batch`` answered "unreachable" while the scalar path
+    found the branch (residual 2e-16).  Pairs within √(ε · magnitude / |coefficients|) are kept now.
+    The two paths may still split the tangent differently (two branches 6e-5 rad apart, or one
+    merged): both reach the target.
+    """
+    chain = Chain(
+        [[0.0, 0.0, 1.0], [0.5326027495878005, 0.6540171957256862, -0.5372111492017121],
+         [-0.5326027077117331, -0.6540171609295979, 0.5372112330803579]],
+        [[0.0, 0.0, 0.0], [-0.2082123670099519, 0.16955896556303546, 1e-07], [-0.20821249382115015, 0.16955896733160356, 1.625762907914e-07]],
+        [[-0.47199539429433945, 0.47871958361216704, 0.7403025787008473, 0.4949015664870502],
+         [-0.41116829938391225, 0.6232694262783524, -0.6651885836726266, -0.10867044914258658],
+         [-0.779846765298589, -0.6183549001446069, -0.09734598153226828, -0.6589360083198951], [0.0, 0.0, 0.0, 1.0]])
+    target = np.array([-0.09226513971076988, -0.8509406594733347, 0.2757080764310697])
+    batch = solve_batch(chain, target[None], solver="pieper")
+    single = solve(chain, target, solver="pieper")
+    assert batch.count[0] >= 1, batch.reasons[0]
+    assert np.all(np.linalg.norm(chain.fk_position(batch[0].q) - target, axis=1) <= 1e-12)
+    assert all(contains_config(single.q, q, tol=1e-4) for q in batch[0].q)
