@@ -1,0 +1,137 @@
+"""A mixed-traffic soak of a running ik_node: the driver shared by test_node_soak.py and bench/robustness.py.
+
+Targets at ``rate`` Hz for ``seconds`` on ``/<node>/target``, in random order:
+valid (FK of random configurations of custom_3R_new), NaN, inf, huge (1e300),
+unreachable (30 m away), and a wrong ``frame_id``.  Every message has a unique
+header stamp (``sec``), so each answer on ``~/joint_states`` and
+``~/solutions`` is matched to the target that caused it.  Optionally the
+``solver`` parameter is switched between ``auto`` and ``pieper`` during the
+stream (both solve this robot).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from geometry_msgs.msg import PointStamped
+from rcl_interfaces.srv import SetParameters
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+
+from ik_core import load_urdf
+
+from .ros_helpers import REPO
+
+KINDS = ("valid", "nan", "inf", "huge", "unreachable", "wrong_frame")
+WEIGHTS = (0.6, 0.08, 0.08, 0.08, 0.08, 0.08)
+STAMP0 = 1_000_000
+
+
+def rss_mb(pid):
+    """Resident memory of a process (VmRSS from /proc), MB."""
+    with open(f"/proc/{pid}/status") as f:
+        return next(int(line.split()[1]) for line in f if line.startswith("VmRSS:")) / 1024.0
+
+
+@dataclass
+class SoakResult:
+    """What was sent and what came back, by kind."""
+
+    sent: dict = field(default_factory=dict)
+    answered: dict = field(default_factory=dict)
+    wrong: list = field(default_factory=list)  # (stamp, why) of answers that must not exist or do not reach their target
+    solutions_for_invalid: int = 0
+    seconds: float = 0.0
+    rate: float = 0.0
+    param_switches: int = 0
+    rss_before: float = 0.0
+    rss_after: float = 0.0
+
+    @property
+    def valid_missing(self):
+        return self.sent.get("valid", 0) - self.answered.get("valid", 0)
+
+
+def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False, seed=9, drain=3.0):
+    """Drive the node; returns a :class:`SoakResult` (no assertion here)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    chain = load_urdf(REPO / "urdf" / "custom_3R_new.urdf")
+    rng = np.random.default_rng(seed)
+    node = rclpy.create_node(f"soak_client_{node_name}", context=context)
+    ex = SingleThreadedExecutor(context=context)
+    ex.add_node(node)
+    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    chosen, solutions = {}, []
+    node.create_subscription(JointState, f"/{node_name}/joint_states", lambda m: chosen.setdefault(m.header.stamp.sec, list(m.position)), qos)
+    node.create_subscription(JointState, f"/{node_name}/solutions", lambda m: solutions.append(m.header.stamp.sec), qos)
+    pub = node.create_publisher(PointStamped, f"/{node_name}/target", qos)
+    params = node.create_client(SetParameters, f"/{node_name}/set_parameters")
+    deadline = time.monotonic() + 20.0
+    while time.monotonic() < deadline and not (pub.get_subscription_count() and node.count_publishers(f"/{node_name}/joint_states")):
+        ex.spin_once(timeout_sec=0.05)
+    # probe handshake: offer a reachable target until it is answered, so no answer is lost to matching
+    probe = chain.fk_position(np.array([0.3, -0.4, 1.0]))
+    stamp = 1
+    while time.monotonic() < deadline:
+        msg = PointStamped()
+        msg.header.stamp.sec = stamp
+        msg.point.x, msg.point.y, msg.point.z = (float(v) for v in probe)
+        pub.publish(msg)
+        t_end = time.monotonic() + 0.2
+        while time.monotonic() < t_end and stamp not in chosen:
+            ex.spin_once(timeout_sec=0.02)
+        if stamp in chosen:
+            break
+        stamp += 1
+    res = SoakResult(rate=rate, seconds=seconds)
+    res.rss_before = rss_mb(pid)
+    n = int(seconds * rate)
+    kinds = rng.choice(len(KINDS), size=n, p=WEIGHTS)
+    q = rng.uniform(-np.pi, np.pi, (n, 3))
+    points = chain.fk_position(q)
+    targets, kind_of = {}, {}
+    period = 1.0 / rate
+    t0 = time.perf_counter()
+    from rcl_interfaces.msg import Parameter as ParameterMsg
+    from rcl_interfaces.msg import ParameterType, ParameterValue
+
+    for i in range(n):
+        kind = KINDS[kinds[i]]
+        p = {"valid": points[i], "nan": (float("nan"), 0.0, 1.0), "inf": (0.0, float("inf"), 1.0), "huge": (1e300, 0.0, 0.0),
+             "unreachable": (30.0, 0.0, 0.0), "wrong_frame": points[i]}[kind]
+        msg = PointStamped()
+        msg.header.stamp.sec = STAMP0 + i
+        msg.header.frame_id = "camera_link" if kind == "wrong_frame" else ""
+        msg.point.x, msg.point.y, msg.point.z = (float(v) for v in p)
+        targets[STAMP0 + i], kind_of[STAMP0 + i] = np.asarray(p, dtype=float), kind
+        res.sent[kind] = res.sent.get(kind, 0) + 1
+        pub.publish(msg)
+        if switch_solver and i % int(rate) == int(rate) // 2 and params.service_is_ready():
+            value = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="pieper" if res.param_switches % 2 == 0 else "auto")
+            params.call_async(SetParameters.Request(parameters=[ParameterMsg(name="solver", value=value)]))
+            res.param_switches += 1
+        due = t0 + (i + 1) * period
+        while time.perf_counter() < due:
+            ex.spin_once(timeout_sec=max(0.0, due - time.perf_counter()))
+    valid = [s for s, k in kind_of.items() if k == "valid"]
+    t_end = time.monotonic() + drain
+    while time.monotonic() < t_end and not all(s in chosen for s in valid):
+        ex.spin_once(timeout_sec=0.01)
+    res.rss_after = rss_mb(pid)
+    for s, pos in chosen.items():
+        if s not in kind_of:
+            continue  # the probe
+        kind = kind_of[s]
+        res.answered[kind] = res.answered.get(kind, 0) + 1
+        if kind != "valid":
+            res.wrong.append((s, f"{kind} target answered"))
+        elif np.linalg.norm(chain.fk_position(np.array(pos)) - targets[s]) > 1e-6:
+            res.wrong.append((s, "answer does not reach its target"))
+    res.solutions_for_invalid = sum(1 for s in solutions if s in kind_of and kind_of[s] != "valid")
+    ex.remove_node(node)
+    node.destroy_node()
+    return res
