@@ -237,6 +237,21 @@ def target_residuals(chain, q, targets):
     return res.reshape(N, K)
 
 
+def pose_residuals_small(chain, q, pose):
+    """FK error of a few candidates ``q`` (k, n), all finite, against one pose (4, 4): a list of k floats.
+
+    The residual of :func:`target_residuals` (``max(|Δp|, rotation angle)``,
+    the angle from ``‖R − R_d‖_F² = 8 sin²(θ/2)``) with the fewest numpy
+    calls, for the single-target fast paths.
+    """
+    T = chain.fk_products(q)
+    d = T[:, :3, 3] - pose[:3, 3]
+    dp = np.sqrt(np.einsum("ki,ki->k", d, d))
+    e = T[:, :3, :3] - pose[:3, :3]
+    angle = 2.0 * np.arcsin(np.minimum(np.sqrt(0.125 * np.einsum("kij,kij->k", e, e)), 1.0))
+    return np.maximum(dp, angle).tolist()
+
+
 def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True, tolerance=1e-6) -> BatchSolution:
     """Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5), vectorized over the batch.
 

@@ -206,6 +206,10 @@ class Chain:
                 T[:, j, 3] = t[j]
             T[:, 3, 3] = 1.0
             return T
+        return self.fk_products(q)
+
+    def fk_products(self, q):
+        """:meth:`fk` of checked joint vectors by stacked 4×4 products (no input check: callers pass finite (…, n) arrays)."""
         E = self.joint_exponentials(q)
         T = E[..., 0, :, :]
         for i in range(1, self.n):

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branches import LimitPlan, single_solution, target_residuals
+from ..branches import LimitPlan, pose_residuals_small, single_solution
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
 from ..subproblems.scalar import add, dot, norm, pk1, pk2, pk3, rotate, sub
 
@@ -132,7 +132,7 @@ class SingleTargetPK:
         if not candidates:
             return None
         # the FK check of all branches at once: one numpy call beats eight scalar 6-joint products
-        res = target_residuals(self.chain, np.array(candidates)[None], target[None])[0]
-        found = [(q, float(r)) for q, r in zip(candidates, res.tolist()) if r <= tolerance]
+        res = pose_residuals_small(self.chain, np.array(candidates), target)
+        found = [(q, r) for q, r in zip(candidates, res) if r <= tolerance]
         return single_solution(found, self.limits, respect_limits, "paden_kahan", names)
 

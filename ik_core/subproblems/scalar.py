@@ -46,21 +46,33 @@ def norm(a):
 def rotate(k, th, v):
     """R(k, θ) v by Rodrigues (seed 002), k a unit axis through the origin."""
     c, s = math.cos(th), math.sin(th)
-    d = dot(k, v) * (1.0 - c)
-    kv = cross(k, v)
-    return (v[0] * c + kv[0] * s + k[0] * d, v[1] * c + kv[1] * s + k[1] * d, v[2] * c + kv[2] * s + k[2] * d)
+    kx, ky, kz = k
+    vx, vy, vz = v
+    d = (kx * vx + ky * vy + kz * vz) * (1.0 - c)
+    return (vx * c + (ky * vz - kz * vy) * s + kx * d,
+            vy * c + (kz * vx - kx * vz) * s + ky * d,
+            vz * c + (kx * vy - ky * vx) * s + kz * d)
 
 
 def pk1(k, p, q):
-    """θ with R(k, θ) p = q, or None if p is on the axis or the problem is not exact."""
-    kp, kq = dot(k, p), dot(k, q)
-    pp = sub(p, scale(kp, k))
-    qp = sub(q, scale(kq, k))
-    sc = max(norm(p), norm(q), 1e-300)
-    rp, rq = norm(pp), norm(qp)
-    if rp <= PK_TOL * sc or abs(kp - kq) > PK_TOL * sc or abs(rp - rq) > PK_TOL * sc:
+    """θ with R(k, θ) p = q, or None if p is on the axis or the problem is not exact.
+
+    (Written out without the vector helpers: the 6R fast path calls it ~30 times per pose.)
+    """
+    kx, ky, kz = k
+    px, py, pz = p
+    qx, qy, qz = q
+    kp = kx * px + ky * py + kz * pz
+    kq = kx * qx + ky * qy + kz * qz
+    ax, ay, az = px - kp * kx, py - kp * ky, pz - kp * kz  # p ⟂ k
+    bx, by, bz = qx - kq * kx, qy - kq * ky, qz - kq * kz  # q ⟂ k
+    sc = max(math.sqrt(px * px + py * py + pz * pz), math.sqrt(qx * qx + qy * qy + qz * qz), 1e-300)
+    rp = math.sqrt(ax * ax + ay * ay + az * az)
+    rq = math.sqrt(bx * bx + by * by + bz * bz)
+    tol = PK_TOL * sc
+    if rp <= tol or abs(kp - kq) > tol or abs(rp - rq) > tol:
         return None
-    return math.atan2(dot(k, cross(pp, qp)), dot(pp, qp))
+    return math.atan2(kx * (ay * bz - az * by) + ky * (az * bx - ax * bz) + kz * (ax * by - ay * bx), ax * bx + ay * by + az * bz)
 
 
 def pk2(k1, k2, p, q):
@@ -72,10 +84,11 @@ def pk2(k1, k2, p, q):
     np_, nq = norm(p), norm(q)
     if np_ <= 1e-300 or abs(np_ - nq) > PK_TOL * max(np_, nq):
         return None
-    pu, qu = scale(1.0 / np_, p), scale(1.0 / nq, q)
+    ip, iq = 1.0 / np_, 1.0 / nq
     b = dot(k1, k2)
-    alpha = (dot(k1, qu) - b * dot(k2, pu)) / s2
-    beta = (dot(k2, pu) - b * dot(k1, qu)) / s2
+    k1q, k2p = dot(k1, q) * iq, dot(k2, p) * ip
+    alpha = (k1q - b * k2p) / s2
+    beta = (k2p - b * k1q) / s2
     g2 = (1.0 - alpha * alpha - beta * beta - 2 * alpha * beta * b) / s2
     if g2 < -CLEARLY_INFEASIBLE:
         return []  # its closest answer misses by more than √1e-4 = 1 % of |p|: no FK check would pass it
@@ -84,7 +97,8 @@ def pk2(k1, k2, p, q):
     g = math.sqrt(g2)
     out = []
     for sign in (1.0, -1.0):
-        x = scale(np_, add(add(scale(alpha, k1), scale(beta, k2)), scale(sign * g, n12)))
+        sg = sign * g
+        x = tuple(np_ * (alpha * k1[i] + beta * k2[i] + sg * n12[i]) for i in range(3))
         t2, t1 = pk1(k2, p, x), pk1(k1, x, q)
         if t1 is None or t2 is None:
             return None
