@@ -32,6 +32,8 @@ Per-branch flags (bit masks in the solvers, names in results):
 
 from __future__ import annotations
 
+import functools
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -52,8 +54,9 @@ def joint_free_flag(i: int) -> int:
     return 1 << (_JOINT_FREE_SHIFT + i)
 
 
+@functools.lru_cache(maxsize=4096)
 def flag_names(bits: int, n: int) -> frozenset:
-    """The names of the flag bits set in ``bits`` for an n-joint chain."""
+    """The names of the flag bits set in ``bits`` for an n-joint chain (cached: a handful of distinct values)."""
     names = set()
     if bits & DOUBLE_ROOT:
         names.add("double_root")
@@ -350,7 +353,11 @@ def _finalize_per_target(chain, targets, cand: Candidates, solver: str, respect_
         else:
             valid = np.isfinite(res) & (res <= tolerance)
             reason = _no_branch_reason(cand, res, valid, valid, t, tolerance)
-        order = sorted(range(len(out_q)), key=lambda i: tuple(np.round(wrap_angle(out_q[i]) * ORDER_RESOLUTION)))
+        if out_q:
+            keys = np.round(wrap_angle(np.array(out_q)) * ORDER_RESOLUTION)
+            order = np.lexsort(keys.T[::-1]).tolist()  # lexicographic by the wrapped angles, joint 1 first
+        else:
+            order = []
         per_q.append([out_q[i] for i in order])
         per_res.append([out_r[i] for i in order])
         per_bits.append([out_f[i] for i in order])
@@ -392,6 +399,15 @@ class LimitPlan:
         self.multi_turn = any(math.isfinite(a) and math.isfinite(b) and b - a > _TWO_PI + 1e-9 for a, b in zip(self.lo, self.hi))
         self.unlimited = all(not math.isfinite(a) and not math.isfinite(b) for a, b in zip(self.lo, self.hi))
 
+    def copies(self, v, j):
+        """Every ``v + 2πk`` inside joint j's limits (both finite), else ``[shift(v, j)]``: :func:`expand_into_limits` for one joint."""
+        a, b = self.lo[j], self.hi[j]
+        if a > -math.inf and b < math.inf:
+            k_lo, k_hi = math.ceil((a - 1e-9 - v) / _TWO_PI), math.floor((b + 1e-9 - v) / _TWO_PI)
+            return [min(max(v + _TWO_PI * k, a), b) for k in range(k_lo, k_hi + 1)]
+        w = self.shift(v, j)
+        return [] if w is None else [w]
+
     def shift(self, v, j):
         a, b = self.lo[j], self.hi[j]
         if a <= v <= b:
@@ -417,11 +433,12 @@ def single_solution(found, plan, respect_limits, solver, names):
     ``found``: ``[(q tuple, residual), ...]``; ``plan`` the chain's
     :class:`LimitPlan`.  Steps 2–5 of the module doc for one target; None
     (take the vectorized path) when there is no branch, when two branches
-    merge (they get the ``double_root`` flag there), when every branch is
-    outside the limits (the reason is worded there) or when a joint may turn
-    more than once (every 2π copy is expanded there).
+    merge (they get the ``double_root`` flag there) or when every branch is
+    outside the limits (the reason is worded there).  A joint whose limits
+    span more than one turn gives every 2π copy of each branch, in the order
+    of :func:`_finalize_per_target`.
     """
-    if not found or (respect_limits and plan.multi_turn):
+    if not found:
         return None
     pi, wrap = math.pi, _wrap_scalar
     wrapped = [[v if -pi < v <= pi else wrap(v) for v in q] for q, _ in found]
@@ -438,12 +455,17 @@ def single_solution(found, plan, respect_limits, solver, names):
     limited = respect_limits and not plan.unlimited
     n = len(plan.lo)
     for q, (_, res) in zip(wrapped, found):
+        key = [round(v * ORDER_RESOLUTION) for v in q]
+        if limited and plan.multi_turn:  # every 2π copy inside the limits, as expand_into_limits
+            for copy in itertools.product(*[plan.copies(q[j], j) for j in range(n)]):
+                keyed.append((key, copy, res))
+            continue
         shifted = q
         if limited:
             shifted = [plan.shift(q[j], j) for j in range(n)]
             if None in shifted:
                 continue
-        keyed.append(([round(v * ORDER_RESOLUTION) for v in q], shifted, res))
+        keyed.append((key, shifted, res))
     if not keyed:
         return None
     keyed.sort(key=lambda item: item[0])

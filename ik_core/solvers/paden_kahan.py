@@ -190,9 +190,15 @@ class PadenKahanSolver:
 
     def solve_single(self, chain, target, tolerance, respect_limits):
         """One target (3R point, 6R pose) by the scalar fast path, or None to take the general path."""
-        if self.family(chain).name == THREE_PARALLEL:
-            return None  # no scalar fast path for this family: the vectorized one serves single targets
         cache = chain.solver_cache
+        if self.family(chain).name == THREE_PARALLEL:
+            if "tp_single" not in cache:
+                from .three_parallel_single import SingleTargetThreeParallel
+
+                if "three_parallel" not in cache:
+                    cache["three_parallel"] = three_parallel.geometry(chain, self.family(chain))
+                cache["tp_single"] = SingleTargetThreeParallel(chain, cache["three_parallel"])
+            return cache["tp_single"].solve(target, tolerance, respect_limits, chain.joint_names)
         if "pk_single" not in cache:
             from .paden_kahan_single import SingleTargetPK
 

@@ -130,3 +130,34 @@ def pk3(k, p, q, delta):
     gamma = math.atan2(dot(k, cross(pp, qp)), dot(pp, qp))
     phi = math.acos(cos_phi)
     return [gamma + phi, gamma - phi]
+
+
+def sp4(h, k, p, d):
+    """[θ, θ'] with hᵀ R(k, θ) p = d (two), or None outside the generic case (see :mod:`.sp4_circle_plane`).
+
+    ``[]`` when the plane misses the circle by more than ``CLEARLY_INFEASIBLE``
+    (relative); None when the height does not depend on θ, or for a tangent
+    or barely infeasible problem.
+    """
+    hx, hy, hz = h
+    kx, ky, kz = k
+    px, py, pz = p
+    sc = max(math.sqrt(px * px + py * py + pz * pz), abs(d), 1e-300)
+    kp = kx * px + ky * py + kz * pz
+    A = hx * (px - kp * kx) + hy * (py - kp * ky) + hz * (pz - kp * kz)
+    B = hx * (ky * pz - kz * py) + hy * (kz * px - kx * pz) + hz * (kx * py - ky * px)
+    e = d - (hx * kx + hy * ky + hz * kz) * kp
+    rho2 = A * A + B * B
+    if rho2 <= (PK_TOL * sc) ** 2:
+        return None  # free: the vectorized form's representative
+    s2 = rho2 - e * e
+    if s2 <= 1e-12 * rho2:  # tangent (φ ≲ 1e-6) or infeasible
+        return [] if abs(e) - math.sqrt(rho2) > CLEARLY_INFEASIBLE * sc else None
+    base = math.atan2(B, A)
+    phi = math.atan2(math.sqrt(s2), e)
+    return [_wrap(base + phi), _wrap(base - phi)]
+
+
+def _wrap(a):
+    """The angle wrapped to [-π, π), as the vectorized subproblems return angles."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi

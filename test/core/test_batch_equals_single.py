@@ -12,11 +12,15 @@ from ik_core import load_urdf, solve, solve_batch
 from .kinematics_data import URDF_DIR
 
 
-@pytest.mark.parametrize("robot", ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r"])
-def test_batch_equals_single_on_1e4_targets(robot):
+@pytest.mark.parametrize("robot, count, respect_limits", [
+    ("custom_3R_new", 10_000, True), ("custom_3R_new_0", 10_000, True), ("puma560", 10_000, True), ("dq_6r", 10_000, True),
+    ("ur5e", 10_000, False),
+    ("ur5e", 300, True),  # ±2π limits: 512 branches per pose (every 2π copy), so fewer poses
+])
+def test_batch_equals_single_on_1e4_targets(robot, count, respect_limits):
     chain = load_urdf(URDF_DIR / f"{robot}.urdf")
     rng = np.random.default_rng(2026)
-    q = rng.uniform(-np.pi, np.pi, (10_000, chain.n))
+    q = rng.uniform(-np.pi, np.pi, (count, chain.n))
     T = chain.fk(q)
     targets = T if chain.n == 6 else T[:, :3, 3]
     targets = targets.copy()
@@ -24,9 +28,9 @@ def test_batch_equals_single_on_1e4_targets(robot):
         targets[::997, :3, 3] *= 40.0  # a few unreachable ones
     else:
         targets[::997] *= 40.0
-    bat = solve_batch(chain, targets)
+    bat = solve_batch(chain, targets, respect_limits=respect_limits)
     for i in range(len(targets)):
-        one = solve(chain, targets[i])
+        one = solve(chain, targets[i], respect_limits=respect_limits)
         k = int(bat.count[i])
         assert one.count == k, i
         assert np.allclose(one.q, bat.q[i, :k], atol=1e-9), i

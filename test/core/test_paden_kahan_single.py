@@ -55,3 +55,29 @@ def test_singular_wrist_falls_back_with_its_flags():
     T = chain.fk(np.array([0.3, -0.5, 0.9, 0.7, 0.0, -0.4]))
     assert SOLVERS["paden_kahan"].solve_single(chain, T, 1e-6, True) is None
     assert any("wrist_singular" in f for f in solve(chain, T).flags)
+
+
+@pytest.mark.parametrize("variant", ["56_intersecting", "56_skew"])
+def test_fast_path_equals_general_path_three_parallel(variant):
+    from .test_three_parallel import random_three_parallel, random_ur_like_dh
+
+    used = 0
+    rng = np.random.default_rng(17)
+    for i in range(150):
+        if variant == "56_intersecting":  # UR-shaped D–H chains and arbitrary members of the family
+            chain = random_ur_like_dh(rng) if i % 2 else random_three_parallel(rng, variant)[0]
+        else:
+            chain = random_three_parallel(rng, variant)[0]
+        used += check_same(chain, chain.fk(rng.uniform(-np.pi, np.pi, 6)), respect_limits=False)
+    if variant == "56_intersecting":
+        assert used > 130
+    else:
+        assert used == 0  # subproblem 6: the vectorized path serves it
+
+
+def test_fast_path_on_ur5e_expands_every_turn():
+    chain = load_urdf(URDF_DIR / "ur5e.urdf")
+    used = 0
+    for q in RNG.uniform(-np.pi, np.pi, (40, 6)):
+        used += check_same(chain, chain.fk(q))  # ±2π limits: 64 copies of each branch
+    assert used > 35

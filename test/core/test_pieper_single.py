@@ -51,5 +51,6 @@ def test_solve_uses_the_fast_path_and_falls_back_when_it_should():
     sol = solve(chain, [30.0, 0.0, 0.0])
     assert sol.count == 0 and "unreachable" in sol.reason
     wide = Chain(chain.axes, chain.points, chain.home, limits=[[-2 * np.pi, 2 * np.pi]] * 3)
-    assert SOLVERS["pieper"].solve_single(wide, np.array([1.7018, 0.0164, 1.8294]), 1e-6, True) is None  # several turns
-    assert solve(wide, [1.7018, 0.0164, 1.8294]).count == 32
+    fast = SOLVERS["pieper"].solve_single(wide, np.array([1.7018, 0.0164, 1.8294]), 1e-6, True)  # several turns: every copy
+    general = solve_batch(wide, np.array([[1.7018, 0.0164, 1.8294]]))[0]
+    assert fast.count == general.count == 32 and np.allclose(fast.q, general.q, atol=1e-12)
