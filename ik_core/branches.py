@@ -272,8 +272,12 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
     order = np.argsort(np.where(valid, res, np.inf), axis=1, kind="stable")
     take = lambda a: np.take_along_axis(a, order.reshape(N, K, *([1] * (a.ndim - 2))), axis=1)  # noqa: E731
     q, res, valid, bits = wrap_angle(take(cand.q)), take(res), take(valid), take(cand.flags.astype(np.int64))
-    close = np.all(angle_distance(q[:, :, None, :], q[:, None, :, :]) < MERGE_TOL, axis=-1)
-    close &= valid[:, :, None] & valid[:, None, :] & np.tri(K, k=-1, dtype=bool).T[None]  # i < j
+    # pairs i < j only; q is wrapped to (-π, π], so the wrap-aware distance is min(|d|, 2π - |d|)
+    pi_, pj_ = np.triu_indices(K, 1)
+    d = np.abs(q[:, pi_] - q[:, pj_])
+    pair_close = np.all((d < MERGE_TOL) | (np.abs(d - 2.0 * np.pi) < MERGE_TOL), axis=-1) & valid[:, pi_] & valid[:, pj_]
+    close = np.zeros((N, K, K), dtype=bool)
+    close[:, pi_, pj_] = pair_close
     dup = np.any(close, axis=1)
     if np.any(dup):
         t_idx, j_idx = np.nonzero(dup)

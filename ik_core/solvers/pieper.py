@@ -208,32 +208,50 @@ def polish_theta3(Q, th, iterations=4, converged=0.0):
     """Refine θ3 candidates on the closure ``g(θ) = 0`` itself.
 
     Newton on ``g`` (simple roots), each step kept only where it lowers
-    ``|g|``, stopping once every ``|g| ≤ converged``; then, only for the
-    candidates still above that, Newton on ``g'`` (a double root is a
-    tangent point, where ``g`` and ``g'`` vanish together and Newton on ``g``
-    alone is slow), keeping whichever of the two ends lower.
+    ``|g|``, until ``|g| ≤ converged``; then, only for the candidates still
+    above that, Newton on ``g'`` (a double root is a tangent point, where
+    ``g`` and ``g'`` vanish together and Newton on ``g`` alone is slow),
+    keeping whichever of the two ends lower.  Each step works on the
+    candidates still unconverged only (a candidate whose step was refused
+    would be refused again: it stops too), so a batch pays for its few hard
+    roots only.
     """
-    coef = tuple(Q[:, i, j][:, None] for i, j in ((0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)))
-    conv = np.asarray(converged, dtype=float).reshape(-1, 1)
+    Qc = np.stack([Q[:, 0, 0], Q[:, 0, 1], Q[:, 1, 1], Q[:, 0, 2], Q[:, 1, 2], Q[:, 2, 2]], axis=1)  # (N, 6): A B C D E F
+    rows = np.broadcast_to(np.arange(th.shape[0])[:, None], th.shape)
+    conv = np.broadcast_to(np.asarray(converged, dtype=float).reshape(-1, 1), th.shape)
 
-    def newton(start, use_derivative):
-        cur = start
-        g, dg, ddg = _conic_value(coef, cur)
+    def newton(start, use_derivative, only=None):
+        cur = start.copy()
+        flat_cur = cur.ravel()
+        active = np.arange(cur.size) if only is None else only  # flat indices still to improve
+        g, dg, ddg = _conic_value(tuple(Qc[rows.ravel()[active]].T), flat_cur[active])
+        g_abs = np.full(cur.shape, np.inf)
+        flat_g = g_abs.ravel()
+        flat_g[active] = np.abs(g)
+        keep = flat_g[active] > conv.ravel()[active]
+        num, den = ((dg, ddg) if use_derivative else (g, dg))
+        active, num, den = active[keep], num[keep], den[keep]
         for _ in range(iterations):
-            if np.all(np.abs(g) <= conv):
+            if active.size == 0:
                 break
-            num, den = (dg, ddg) if use_derivative else (g, dg)
+            coef = tuple(Qc[rows.ravel()[active]].T)
             with np.errstate(divide="ignore", invalid="ignore"):
-                new = cur - np.where(den != 0.0, num / den, 0.0)
-            g_new, dg_new, ddg_new = _conic_value(coef, new)
-            better = np.abs(g_new) < np.abs(g)
-            cur = np.where(better, new, cur)
-            g, dg, ddg = (np.where(better, x, y) for x, y in ((g_new, g), (dg_new, dg), (ddg_new, ddg)))
-        return cur, np.abs(g)
+                new = flat_cur[active] - np.where(den != 0.0, num / den, 0.0)
+            g_n, dg_n, ddg_n = _conic_value(coef, new)
+            better = np.abs(g_n) < flat_g[active]
+            idx = active[better]
+            flat_cur[idx] = new[better]
+            flat_g[idx] = np.abs(g_n[better])
+            keep = better & (np.abs(g_n) > conv.ravel()[active])
+            active = active[keep]
+            num, den = ((dg_n, ddg_n) if use_derivative else (g_n, dg_n))
+            num, den = num[keep], den[keep]
+        return cur, g_abs
 
     best, g_best = newton(th, False)
-    if np.any(g_best > conv):
-        alt, g_alt = newton(th, True)
+    hard = np.flatnonzero(g_best.ravel() > conv.ravel())
+    if hard.size:
+        alt, g_alt = newton(th, True, hard)
         take = g_alt < g_best
         best = np.where(take, alt, best)
     return best
