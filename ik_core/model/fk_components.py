@@ -80,7 +80,27 @@ class ComponentFK:
         G = [_frame_on_axis(h, p) for h, p in zip(chain.axes, chain.points)]
         C = [G[0]] + [_rigid_inverse(G[i]) @ G[i + 1] for i in range(chain.n - 1)] + [_rigid_inverse(G[-1]) @ chain.home]
         self.C = [_snap(c)[:3].tolist() for c in C]  # 3×4 rows of floats
+        self.G_inv = [_snap(_rigid_inverse(g))[:3, :3].tolist() for g in G]  # rotation parts of G_i⁻¹
         self.n = chain.n
+
+    def rotation_prefix(self, q, k):
+        """Rotation of ``exp(ξ_1 q_1) ⋯ exp(ξ_k q_k)`` for ``q`` (M, ≥ k): a (M, 3, 3) array.
+
+        ``= C_0 Rz(q_1) C_1 ⋯ Rz(q_k) G_k⁻¹`` (rotation parts), element-wise.
+        """
+        qT = np.asarray(q, dtype=float)[:, :k].T
+        cq, sq = np.cos(qT), np.sin(qT)
+        C = self.C
+        R = [row[:3] for row in C[0]]
+        for i in range(k):
+            R = [[*_turn(row[0], row[1], cq[i], sq[i]), row[2]] for row in R]
+            B = C[i + 1] if i + 1 < k else self.G_inv[k - 1]
+            R = [[_lincomb(((B[0][m], R[j][0]), (B[1][m], R[j][1]), (B[2][m], R[j][2]))) for m in range(3)] for j in range(3)]
+        out = np.empty((qT.shape[1], 3, 3))
+        for j in range(3):
+            for m in range(3):
+                out[:, j, m] = R[j][m]
+        return out
 
     def points(self, q):
         """Tool points of configurations ``q`` (M, n): three arrays (M,), base frame.

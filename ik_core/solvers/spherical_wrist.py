@@ -57,10 +57,7 @@ def wrist_candidates(chain: Chain, q123, flags123, poses):
     out_f = np.zeros((N * K, 2), dtype=np.int64)
     out_f[:] = flags123.reshape(N * K, 1)
     if np.any(ok):
-        qfull = np.zeros((int(ok.sum()), 6))
-        qfull[:, :3] = flat[ok]
-        E = chain.joint_exponentials(qfull)
-        R123 = E[:, 0, :3, :3] @ E[:, 1, :3, :3] @ E[:, 2, :3, :3]
+        R123 = chain.component_fk.rotation_prefix(flat[ok], 3)
         Rd = np.repeat(poses[:, :3, :3], K, axis=0)[ok]
         Rw = np.einsum("nji,njk->nik", R123, Rd) @ chain.home[:3, :3].T
         r2 = pk2_two_axes(w4, w5, w6, Rw @ w6)

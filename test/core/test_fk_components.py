@@ -62,3 +62,15 @@ def test_component_residuals_match_the_small_batch_path():
     tilted = np.repeat((chain.fk(np.zeros(6)) @ Rz)[None], 64, axis=0)
     r = target_residuals(chain, q0[:, None, :], tilted)[:, 0]
     assert np.allclose(r, eps, rtol=1e-5)
+
+
+@pytest.mark.parametrize("chain", list(_chains())[:8])
+def test_rotation_prefix_is_the_product_of_the_first_joint_rotations(chain):
+    rng = np.random.default_rng(8)
+    q = rng.uniform(-4, 4, (50, chain.n))
+    E = chain.joint_exponentials(q)
+    for k in range(1, chain.n + 1):
+        R = np.broadcast_to(np.eye(3), (50, 3, 3))
+        for i in range(k):
+            R = R @ E[:, i, :3, :3]
+        assert np.abs(chain.component_fk.rotation_prefix(q, k) - R).max() < 1e-14
