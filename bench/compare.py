@@ -1,15 +1,16 @@
 """One benchmark, every solver in the same process on the same targets: ours and the peers a user
-would pick instead (EAIK, IK-Geo, Robotics Toolbox, ikpy, PyBullet). Prints a table per robot and writes
+would pick instead (EAIK, IK-Geo, Robotics Toolbox ik_LM / ikine_LM / analytic_ik, ikpy, PyBullet). Prints a table per robot and writes
 bench/RESULTS.md. Run by ``make bench`` in its own venv (.venv-bench) with the peers from PyPI.
 
 Per robot, 10^4 targets are made by FK of random configurations (seed 0). For every solver:
-per-call median and p99 µs (over the first ``--calls`` targets), batched µs per target at the full N
+per-call median and p99 µs (over the first ``--calls`` targets; ``--slow-calls`` for the Python numerical peers), batched µs per target at the full N
 where the solver has a batch form, the success rate (some returned solution reproduces the target
 within 1e-6 m and 1e-6 rad, by *our* FK), mean branches found against the true count (the most
 any analytic solver found for that target), how often the generating configuration is among
 them, and the worst residual of the returned solutions. Numerical peers get the zero
 configuration and a random configuration as initial guesses (two rows). A peer that cannot solve
-a robot gets a row that says what happened.
+a robot gets a row that says what happened.  Issue 7's targets are printed as pass / falls-short
+lines from the same run (never asserted: these machines are noisy).
 """
 
 from __future__ import annotations
@@ -193,6 +194,69 @@ def rtb_analytic_rows(chain, targets, q_true, calls, true):
                   note=f"{type(solver).__name__}, every solution; symbolic derivation {derive_s:.1f} s once")]
 
 
+def rtb_python_rows(chain, targets, q_true, calls, true, rng):
+    """RTB's pure-Python ``ikine_LM`` (a Python numerical peer: the ≥ 100× target is measured against it)."""
+    import roboticstoolbox as rtb
+    from spatialmath import SE3
+
+    dh = standard_dh_from_chain(chain)
+    links = [rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o) for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)]
+    robot = rtb.DHRobot(links, base=SE3(dh.base, check=False))
+    tool_inv = np.linalg.inv(dh.tool)
+    mask = [1, 1, 1, 0, 0, 0] if chain.n == 3 else [1] * 6
+    rows = []
+    for guess in ("zero", "random"):
+        q0s = np.zeros((calls, chain.n)) if guess == "zero" else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+        it = iter(q0s)
+
+        def call(t):
+            T = t @ tool_inv if np.ndim(t) == 2 else np.block([[np.eye(3), t[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
+            sol = robot.ikine_LM(SE3(T, check=False), q0=next(it), mask=mask, tol=1e-13, ilimit=100, slimit=1, joint_limits=False)
+            return np.asarray(sol.q)[None] if sol.success else np.zeros((0, chain.n))
+
+        per, us = timed_calls(call, targets[:calls])
+        rows.append(score(f"RTB ikine_LM ({guess} guess)", chain, targets[:calls], q_true, per, us, true, note="Python Levenberg-Marquardt, one solution"))
+    return rows
+
+
+def target_lines(results):
+    """Issue 7's targets as pass / falls-short lines, from the rows of this run (ours and the peers, same process)."""
+    def row(robot, name):
+        return next((r for r in results.get(robot, []) if r.solver == name), None)
+
+    def line(ok, text):
+        return f"- {'PASS' if ok else 'FALLS SHORT'}: {text}"
+
+    out = ["## Targets (issue 7), from this run", ""]
+    r = row("custom_3R_new", "ik_node pieper")
+    if r:
+        out.append(line(r.median_us <= 20.0, f"`pieper` 3R, one target: median {r.median_us:.1f} µs (target ≤ 20 µs)"))
+    for robot in ("puma560", "dq_6r", "ur5e"):
+        r = row(robot, "ik_node auto")
+        if r:
+            out.append(line(r.median_us <= 40.0, f"`auto` 6R {robot}, one pose, every branch: median {r.median_us:.1f} µs (target ≤ 40 µs)"))
+    for robot in ("custom_3R_new", "custom_3R_new_0"):
+        r = row(robot, "ik_node auto")
+        if r:
+            out.append(line(r.batch_us <= 1.0, f"`solve_batch` 3R {robot}, N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 1.0 µs)"))
+    for robot in ("puma560", "dq_6r", "ur5e"):
+        r, e = row(robot, "ik_node auto"), row(robot, "EAIK")
+        if r and e and np.isfinite(e.batch_us):
+            out.append(line(r.batch_us <= e.batch_us, f"`solve_batch` 6R {robot}, N = 10⁴: {r.batch_us:.2f} µs/pose vs EAIK IK_batched (2 threads) "
+                                                      f"{e.batch_us:.2f} µs/pose (target: no slower)"))
+    for robot in results:
+        r = row(robot, "ik_node auto")
+        complete = r is not None and r.success == 1.0 and r.branches >= r.true_count
+        for peer in ("ikpy (zero guess)", "RTB ikine_LM (zero guess)"):
+            p = row(robot, peer)
+            if r and p and np.isfinite(p.median_us):
+                ratio = p.median_us / r.median_us
+                out.append(line(ratio >= 100.0 and complete, f"{robot}: {ratio:.0f}× faster per call than {peer.split(' (')[0]} "
+                                                             f"({p.median_us:.0f} vs {r.median_us:.1f} µs), ours {r.success:.1%} success, every branch: "
+                                                             f"{'yes' if complete else 'no'} (target ≥ 100×, 100 %, every branch)"))
+    return "\n".join(out) + "\n"
+
+
 # peers run only for some robots (slow to set up, or only meaningful there)
 EXTRA_PEERS = {"ur5e": (rtb_analytic_rows,)}
 
@@ -309,6 +373,7 @@ def main():
     sections = [f"# Benchmark results\n\n{time.strftime('%Y-%m-%d')} on {machine()}.\n",
                 f"{args.n} targets per robot by FK of random configurations (seed 0); single calls timed on the first "
                 f"{args.calls} ({args.slow_calls} for ikpy and PyBullet); success = a solution within {TOL:g} m / rad by our FK.\n"]
+    results = {}
     for robot in args.robots:
         urdf = REPO / "urdf" / f"{robot}.urdf"
         chain = load_urdf(urdf)
@@ -324,11 +389,16 @@ def main():
         rows += run_peer(rtb_rows, chain, targets, q_true, args.calls, true, rng)
         for extra in EXTRA_PEERS.get(robot, ()):
             rows += run_peer(extra, chain, targets, q_true, args.calls, true)
+        rows += run_peer(rtb_python_rows, chain, targets, q_true, args.slow_calls, true, rng)
         rows += run_peer(ikpy_rows, chain, urdf, targets, q_true, args.slow_calls, true, rng)
         rows += run_peer(pybullet_rows, chain, urdf, targets, q_true, args.slow_calls, true, rng)
         table = fmt(rows, robot)
         print(table + "\n", flush=True)
         sections.append(table + "\n")
+        results[robot] = rows
+    targets_md = target_lines(results)
+    print(targets_md)
+    sections.insert(2, targets_md)
     Path(args.out).write_text("\n".join(sections))
     print(f"wrote {args.out}")
 
