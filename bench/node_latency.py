@@ -70,6 +70,8 @@ def main():
     rng = np.random.default_rng(0)
     print(f"{'rate Hz':>8}{'sent':>8}{'answered':>10}{'dropped':>9}{'median ms':>11}{'p99 ms':>9}{'node CPU %':>12}{'RSS start MB':>14}{'RSS end MB':>12}")
     key = 0
+    verdicts = []
+    rss_first = proc_stats(node_proc.pid)[1]
     for rate in args.rates:
         cpu0, rss0 = proc_stats(node_proc.pid)
         t_start = time.perf_counter()
@@ -96,6 +98,12 @@ def main():
         got = lat.size
         med, p99 = (np.median(lat), np.percentile(lat, 99)) if got else (np.nan, np.nan)
         print(f"{rate:8.0f}{n:8d}{got:10d}{n - got:9d}{med:11.3f}{p99:9.3f}{100 * (cpu1 - cpu0) / wall:12.1f}{rss0:14.1f}{rss1:12.1f}", flush=True)
+        verdicts.append((rate, n - got, med, p99, rss1 - rss_first))
+    print("\nTargets (issue 7): median ≤ 1 ms, p99 ≤ 5 ms, no drops at 1000 Hz, memory growth ≤ 5 MB")
+    for rate, dropped, med, p99, growth in verdicts:
+        checks = [("median", med <= 1.0, f"{med:.3f} ms"), ("p99", p99 <= 5.0, f"{p99:.3f} ms"),
+                  ("drops", dropped == 0, str(dropped)), ("memory growth", growth <= 5.0, f"{growth:+.1f} MB")]
+        print(f"- {rate:.0f} Hz: " + "; ".join(f"{'PASS' if ok else 'FALLS SHORT'} {name} {value}" for name, ok, value in checks))
     ex.remove_node(client)
     client.destroy_node()
     rclpy.shutdown()
