@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
-from .branches import continuous_joints
+from .branches import closest_branch, continuous_joints
 from .paths import PathReport, continuous_trajectory, finite_difference_velocities, follow_branches, timestamps
 from .errors import UnsupportedChain
 from .geometry import homogeneous, xyz_fixed_to_matrix
@@ -267,8 +267,12 @@ class IkSession:
                 return self._fail(msg + "; singular_policy is 'reject'", target, us)
             warning = msg + "; publishing the documented representatives"
         ref = self._reference_list()
-        branches = sol.q.tolist()
-        k = min(range(len(branches)), key=lambda i: self._distance(branches[i], ref))
+        if sol.count > 32:  # many branches (joints that turn more than once): one vectorized distance
+            k = closest_branch(sol.q, np.asarray(ref), self.chain.limits)
+            branches = {k: sol.q[k].tolist()}
+        else:  # a few: plain floats beat numpy's per-call cost
+            branches = sol.q.tolist()
+            k = min(range(len(branches)), key=lambda i: self._distance(branches[i], ref))
         if self.last_chosen is not None:
             step = max(abs(d) for d in self._difference(branches[k], self.last_chosen))
             if step > self.jump_threshold:
