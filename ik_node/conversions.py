@@ -39,6 +39,26 @@ def joint_state(stamp, names, q):
     return msg
 
 
+class JointStateWriter:
+    """Builds JointStates for one fixed list of joint names, reusing one message.
+
+    ``publish`` serializes a message at once, so the same object can be
+    filled and published again: the names (validated element by element by
+    the message class) are set once, and per message only the stamp and the
+    positions change.  Use it only to publish right away.
+    """
+
+    def __init__(self, names):
+        self.msg = JointState()
+        self.msg.name = list(names)
+
+    def fill(self, stamp, q):
+        """The reused message with this stamp and positions ``q`` (radians)."""
+        self.msg.header.stamp = stamp
+        self.msg.position = q.tolist() if isinstance(q, np.ndarray) else [float(v) for v in q]
+        return self.msg
+
+
 def joint_state_content(msg):
     """``(names, positions)`` of a JointState."""
     return list(msg.name), list(msg.position)

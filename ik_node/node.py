@@ -128,6 +128,7 @@ class IkNode(Node):
         self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable)
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
+        self._writer = conv.JointStateWriter(self.session.chain.joint_names)
         self._warned_at = {}  # kind of warning -> monotonic time it was last logged
         self._diag_at = 0.0  # monotonic time of the last /diagnostics message
         self._diag_pending = False
@@ -278,11 +279,12 @@ class IkNode(Node):
             return
         if result.warning:
             self.warn_throttled("answer", result.warning)
+        writer = self._writer
         for q in result.q:
-            self.pub_solutions.publish(conv.joint_state(stamp, names, q))
+            self.pub_solutions.publish(writer.fill(stamp, q))
         chosen = result.chosen_q
         self._last_output = (list(names), [float(v) for v in chosen])
-        self.pub_joint_states.publish(conv.joint_state(stamp, names, chosen))
+        self.pub_joint_states.publish(writer.fill(stamp, chosen))
         self.markers.update(stamp, result)
 
     def warn_throttled(self, kind, text):
