@@ -79,3 +79,35 @@ def test_regression_pieper_batch_dropped_a_double_root_of_a_nearly_degenerate_qu
     assert batch.count[0] >= 1, batch.reasons[0]
     assert np.all(np.linalg.norm(chain.fk_position(batch[0].q) - target, axis=1) <= 1e-12)
     assert all(contains_config(single.q, q, tol=1e-4) for q in batch[0].q)
+
+
+# A 0.1 m spherical-wrist arm whose axes 2 and 3 miss each other by 1e-12 m (the fuzz's intersecting_23, near = 1e-12)
+_ARM_01 = Chain(
+    [[0.16021416297716448, -0.818128926665578, 0.5522648652001644], [0.7415052042025201, 0.5385471155343273, -0.4001712589507583],
+     [-0.8967022761251738, -0.4416644114201207, 0.029284393059288184], [0.0791387686631712, -0.6258714710442911, -0.7759007391589032],
+     [-0.5315316099405186, 0.6319738850102234, -0.5639886136254219], [-0.34784372001688363, -0.2647795747775278, 0.8993867484155231]],
+    [[-0.23250307746388343, -0.021879166393254573, -0.12459109472530652], [-0.07322673547034517, -0.054425898285730995, -0.031630015636915455],
+     [0.028097242005611967, 0.019164597769323936, -0.08631195636815603]] + [[0.01257302210933933, -0.013210486329130189, 0.06404226504432821]] * 3,
+    [[-0.632613074995402, 0.7650899144944678, -0.12015872870378475, 0.09097056911547229],
+     [-0.31530161186485334, -0.39614099079881937, -0.8623556163001171, 0.1361326281929459],
+     [-0.7073793825807245, -0.5076511973272371, 0.4918380535826149, -0.06186428816608382], [0.0, 0.0, 0.0, 1.0]])
+
+
+def test_regression_standard_dh_of_axes_1e12_apart_missed_the_chain_by_1e6():
+    """The D–H x axis between axes 1e-12 m apart was the difference of the two feet: 1e-5 rad off the common normal.
+
+    Before: pieper's branches on this 0.1 m arm all missed the pose by 1.1e-6 m (> the 1e-6 m tolerance:
+    "no candidate passed the FK check"), because its D–H model (α2, θ3 offset built on that x axis) was
+    not the chain.  Now x_i is z_{i-1} × z_i for non-parallel axes (the feet only pick its sign), and
+    otherwise the feet's difference with its z_{i-1} part removed: the D–H model is the chain to rounding.
+    """
+    from ik_core.model.dh import standard_dh_from_chain
+
+    dh = standard_dh_from_chain(_ARM_01)
+    rng = np.random.default_rng(5)
+    for q in rng.uniform(-np.pi, np.pi, (20, 6)):
+        assert np.max(np.abs(dh.fk(q) - _ARM_01.fk(q))) <= 1e-14  # was 7e-6
+    q_gen = np.array([0.86055566, -1.44647274, -2.88414841, -3.03774646, 1.96833496, 2.59341978])
+    sol = solve(_ARM_01, _ARM_01.fk(q_gen), solver="pieper")
+    assert sol.count == 8 and np.all(sol.residual <= 1e-14), (sol.residual, sol.reason)
+    assert contains_config(sol.q, q_gen)
