@@ -39,10 +39,14 @@ sign and its ``t'`` built from θ3 itself are errors)::
 follow from the same formula (the first Paden–Kahan sub-problem in
 quaternion form): t onto v about ω2, and C onto B about ω1.
 
-**Step 3 — the wrist.**  A point on k6 (``w + ω6``) must reach its target:
+**Step 3 — the wrist.**  The axis k6 must reach its target line:
 the special case ``r3 = r4 = 0`` of the new sub-problem, i.e. the same
-corrected eq. (11)–(12) about (ω5, ω4) with ``u = ω6`` and
-``v = q̂_123⁻¹(q̂_d q̂_M⁻¹(w + ω6)) - w``.  θ6 from the tool's imaginary
+corrected eq. (11)–(12) about (ω5, ω4) with ``u = ω6`` and ``v`` the
+direction of the home k6 line moved by ``q̂_123⁻¹ q̂_d q̂_M⁻¹`` (eq. (6)).
+(The difference of the moved points ``w + ω6`` and ``w`` would carry the
+position step's residual — how far the wrist centre is from ``P_w`` — into
+the wrist angles, 1e-6 rad on a 1000 m arm whose axes 2 and 3 miss by
+1e-6 m; a direction does not.)  θ6 from the tool's imaginary
 axes (eq. (23)): the tool X line (or Y, whichever is further from k6) moved
 by ``q̂_15`` is turned about the moved k6 onto the target's.  Where the wrist
 is singular (the moved k6 on k4) θ4 = 0 is returned, flagged
@@ -247,7 +251,7 @@ class DualQuaternionSolver:
         w4, w5, w6 = chain.axes[3], chain.axes[4], chain.axes[5]
         q = np.full((N, 2 * K, 6), np.nan)
         flags = np.zeros((N, 2 * K), dtype=np.int64)
-        B6 = dq_transform_point(q_dm, A + w6)
+        k6_home = plucker_line(A, w6)
         home_axes = chain.home[:3, :3]
         pick = int(np.argmin(np.abs(home_axes.T @ w6)[:2]))  # X (paper's ω8) or Y (ω7): the one further from k6
         tool_line = plucker_line(chain.home[:3, 3], home_axes[:, pick])
@@ -260,14 +264,16 @@ class DualQuaternionSolver:
             q_123 = dq_multiply(dq_multiply(dq_from_screw(chain.axes[0], chain.points[0], th[:, 0]),
                                             dq_from_screw(chain.axes[1], chain.points[1], th[:, 1])),
                                 dq_from_screw(chain.axes[2], chain.points[2], th[:, 2]))
-            v6 = dq_transform_point(dq_conjugate(q_123), B6) - A
+            # the target's axis-6 line moved back by q̂_123 (eq. (6)); only its direction is used: a point difference
+            # B6 - A would carry the position step's residual (w reached to 1e-6 m on a 1000 m arm) into the wrist angles
+            v6 = dq_transform_line(dq_multiply(dq_conjugate(q_123), q_dm), k6_home)[:, :3]
             t, ok_t, _ = intermediate_vectors(w5, w4, np.broadcast_to(w6, (N, 3)), v6)
             for m in range(2):
                 th5, _ = rotation_onto(w5, np.broadcast_to(w6, (N, 3)), t[:, m])
                 th4, f4 = rotation_onto(w4, t[:, m], v6)
                 q_15 = dq_multiply(dq_multiply(q_123, dq_from_screw(w4, A, th4)), dq_from_screw(w5, A, th5))
                 moved = dq_transform_line(q_15, tool_line)[:, :3]
-                k6 = dq_transform_line(q_15, plucker_line(A, w6))[:, :3]
+                k6 = dq_transform_line(q_15, k6_home)[:, :3]
                 th6, _ = rotation_onto(k6, moved, target_dir)
                 use = has & ok_t
                 s = 2 * k + m

@@ -111,3 +111,31 @@ def test_regression_standard_dh_of_axes_1e12_apart_missed_the_chain_by_1e6():
     sol = solve(_ARM_01, _ARM_01.fk(q_gen), solver="pieper")
     assert sol.count == 8 and np.all(sol.residual <= 1e-14), (sol.residual, sol.reason)
     assert contains_config(sol.q, q_gen)
+
+
+def _arm_1km():
+    """A 1000 m spherical-wrist arm whose axes 2 and 3 miss by 1e-6 m (1e-9 of its size: "intersecting" to the structure test)."""
+    points = np.array([[-2.3250307746388343, -0.21879166393254573, -1.2459109472530652], [-0.7322673547034516, -0.5442589828573099, -0.31630015636915454],
+                       [0.28097241949599777, 0.19164597798922572, -0.8631195629208004]] + [[0.1257302210933933, -0.1321048632913019, 0.6404226504432821]] * 3)
+    home = _ARM_01.home.copy()
+    home[:3, 3] = [909.7056911547228, 1361.326281929459, -618.6428816608381]
+    return Chain(_ARM_01.axes, 1000.0 * points, home)
+
+
+def test_regression_dual_quaternion_wrist_took_the_position_residual_into_its_angles():
+    """Step 3 aimed the wrist at a point 1 m along k6 from the reached wrist centre: the 1e-6 m position residual became 1e-6 rad.
+
+    Before: on this 1000 m arm every dual_quaternion branch missed the pose by 1.9e-3 to 2.9e-3 m (the wrist
+    angles 1e-6 rad off, times the 1000 m tool lever) and the answer at tolerance 1e-3 m was empty, while
+    the same arm at 1 m had all 8 branches.  Now v6 is the direction of the target's axis-6 line moved back
+    by q̂_123 (eq. (6)): the wrist angles do not depend on how exactly the wrist centre was reached.
+    """
+    chain = _arm_1km()
+    q_gen = np.array([0.86055566, -1.44647274, -2.88414841, -3.03774646, 1.96833496, 2.59341978])
+    target = chain.fk(q_gen)
+    sol = solve(chain, target, solver="dual_quaternion", position_tolerance=1e-3)
+    assert sol.count == 8, sol.reason
+    assert np.all(sol.residual <= 1e-5), sol.residual  # the position step's own miss (axes 2, 3 1e-6 m apart), not 1e-3
+    assert contains_config(sol.q, q_gen, tol=1e-8)
+    ref = solve(chain, target, solver="pieper", position_tolerance=1e-3)
+    assert all(contains_config(ref.q, q, tol=1e-8) for q in sol.q)
