@@ -44,6 +44,10 @@ Degenerate cases, each with its own path:
   roots ``asin``, ``π - asin``), then ``E = F1 c2 + F2 s2`` for θ2 (two
   roots ``atan2(F2, F1) ± acos(E/√(F1²+F2²))``).  If also ``s_α2 a3 = 0``
   the height never changes: ``UnsupportedChain`` (planar position workspace).
+* ill-conditioned D–H data (``|a1|`` or ``|sin α1|`` below ``CONDITION_RATIO``
+  of the size, or D–H offsets beyond ``size / CONDITION_RATIO`` — axes 2 and 3
+  nearly parallel put the common normal's feet far out): ``UnsupportedChain``,
+  and the chain is solved on its idealized family, then refined.
 * tool point on axis 3 (``a3 = 0`` with the tool frame built as above):
   θ3 does not move the tool → ``UnsupportedChain``.
 * ``F1² + F2² = 0`` at a root (the point ``u`` is on axis 2): θ2 is not
@@ -75,6 +79,8 @@ from .spherical_wrist import position_subchain, wrist_center_targets, wrist_cand
 CONDITION_RATIO = 1e-3
 # how many times √(ε · magnitude / |coefficients|) a double root's imaginary part may reach and still be kept
 DOUBLE_ROOT_SPLIT = 4.0
+# how exactly (relative to the robot's size) the D–H model is the chain: the structure tests' 1e-9 (lengths, and radians)
+MODEL_EXACTNESS = 1e-9
 # how far past |cos| = 1 the reduced problem (axes 1 ∥ 2) still takes the clamped θ2 as a candidate
 REDUCED_SLACK = 1e-6
 
@@ -271,6 +277,16 @@ class PieperSolver:
         if not model.parallel_12 and abs(model.s_alpha1) < CONDITION_RATIO:
             return (f"axes 1 and 2 are nearly parallel (sin α1 = {model.s_alpha1:.3g}, below {CONDITION_RATIO:g}): z_m = (z - F4)/sin α1 is "
                     "ill-conditioned; the idealized chain (axes 1 and 2 parallel) is solved instead")
+        # the D–H frames sit on the common normals; between nearly parallel axes (sin α2 ≪ 1) its feet lie ~size/sin α2
+        # out along the axes: d2, d3 ~ 1e6 m on a 1 m arm at sin α2 = 8e-7, and F3 = |u|² + a1² (terms d², cancelling
+        # down to size²) keeps only ε·(d/size)² of the precision (branches 2e-4 m off); below size/CONDITION_RATIO the
+        # loss is at most ε·1e6 — the same bound as for a1 and sin α1 above.  Such chains go to the idealized family.
+        lever = float(max(np.max(np.abs(dh.d[:3])), np.max(np.abs(dh.a[:3]))))
+        if lever > chain.scale / CONDITION_RATIO:
+            sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
+            return (f"the D–H frames lie {lever:.3g} m out along the axes ({lever / chain.scale:.3g} times the robot's size, above "
+                    f"1/{CONDITION_RATIO:g}; axes 2 and 3 at sin α2 = {sin23:.3g}): the elimination would cancel that squared of the precision; "
+                    "the idealized chain is solved instead")
         if abs(dh.a[2]) < tol:
             return "the tool point lies on axis 3: joint 3 does not move it, so 3R position IK is underdetermined"
         if model.parallel_12 and abs(model.uz[1]) < tol:
@@ -313,10 +329,15 @@ class PieperSolver:
         magnitude = 4.0 * (np.sum(model.F1**2) + np.sum(model.F2**2) + (R**2 + np.sum(model.F3**2)) / (2 * model.a1) ** 2)
         magnitude = magnitude + (z**2 + np.sum(model.F4**2)) / model.s_alpha1**2
         roots, degree = quartic_real_roots(b, zero_scale=magnitude, polish=False)  # polished on the closure below
-        # a double root splits into a complex pair of imaginary part ~ √(rounding of the coefficients); where they
+        # a double root splits into a complex pair of imaginary part ~ √(error of the coefficients / their size); where they
         # cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds the default near-real test
-        # and a tangent branch would be dropped: keep such pairs as candidates (the FK check still judges them)
-        imag_tol = DOUBLE_ROOT_SPLIT * np.sqrt(np.finfo(float).eps * magnitude / np.maximum(np.max(np.abs(b), axis=1), 1e-300))
+        # and a tangent branch would be dropped: keep such pairs as candidates (the FK check still judges them).  The
+        # error is rounding (ε·magnitude) plus the model's: the D–H frames are exact only to MODEL_EXACTNESS of the size
+        # (axes within 1e-9 rad are taken as parallel), which moves the closure by up to MODEL_EXACTNESS·magnitude —
+        # a target on the boundary of the true chain's workspace may lie that far outside the model's (a tangent
+        # branch of a 0.1 m arm with axes 2, 3 1e-11 rad from parallel split into t = ±2.3e-6 i and was lost)
+        coef_err = (np.finfo(float).eps + MODEL_EXACTNESS) * magnitude
+        imag_tol = DOUBLE_ROOT_SPLIT * np.sqrt(coef_err / np.maximum(np.max(np.abs(b), axis=1), 1e-300))
         for i in np.flatnonzero(imag_tol > IMAG_TOL).tolist():
             r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False)
             roots[i], degree[i] = r[0], dg[0]

@@ -139,3 +139,54 @@ def test_regression_dual_quaternion_wrist_took_the_position_residual_into_its_an
     assert contains_config(sol.q, q_gen, tol=1e-8)
     ref = solve(chain, target, solver="pieper", position_tolerance=1e-3)
     assert all(contains_config(ref.q, q, tol=1e-8) for q in sol.q)
+
+
+def test_regression_pieper_nearly_parallel_axes_2_3_put_the_dh_frames_1e6_m_out():
+    """Axes 2 and 3 at 8e-7 rad: the common normal's feet, where the D–H frames sit, are 1.3e6 m out along them.
+
+    Before: pieper (and paden_kahan's wrist-centre step, which uses it) built d2, d3 ~ 1.3e6 m on this 1 m
+    arm; F3 = |u|² + a1² cancels 1e12 m² down to 1 m², and every branch missed the pose by 2e-4 m
+    ("no candidate passed the FK check").  Now pieper refuses D–H levers above size/CONDITION_RATIO, and the
+    chain is solved on its idealized family (axes 2 ∥ 3) and refined.
+    """
+    chain = Chain(
+        [[0.16021416297716448, -0.818128926665578, 0.5522648652001644], [0.7415052042025201, 0.5385471155343273, -0.4001712589507583],
+         [-0.741505350271208, -0.5385465117272039, 0.4001718008876112], [0.0791387686631712, -0.6258714710442911, -0.7759007391589032],
+         [-0.5315316099405186, 0.6319738850102234, -0.5639886136254219], [-0.34784372001688363, -0.2647795747775278, 0.8993867484155231]],
+        [[-2.3250307746388343, -0.21879166393254573, -1.2459109472530652], [-0.7322673547034516, -0.5442589828573099, -0.31630015636915454],
+         [0.4116305363741328, 1.0425133694426776, -0.12853466294403426]] + [[0.1257302210933933, -0.1321048632913019, 0.6404226504432821]] * 3,
+        np.vstack([np.column_stack([_ARM_01.home[:3, :3], [0.9097056911547228, 1.361326281929459, -0.6186428816608381]]), [0.0, 0.0, 0.0, 1.0]]))
+    q_gen = np.array([0.86055566, -1.44647274, -2.88414841, -3.03774646, 1.96833496, 2.59341978])
+    target = chain.fk(q_gen)
+    from ik_core.solvers import SOLVERS
+
+    assert "D–H frames lie" in (SOLVERS["pieper"].support(chain) or "")
+    for name in ("auto", "pieper", "paden_kahan"):
+        choice = choose_solver(chain, name)
+        assert choice.refine, (name, choice.why)
+        sol = solve(chain, target, solver=name)
+        assert sol.count == 8 and np.all(sol.residual <= 1e-12), (name, sol.reason)
+        assert contains_config(sol.q, q_gen), name
+
+
+def test_regression_pieper_lost_a_tangent_branch_of_axes_1e11_rad_from_parallel():
+    """Axes 2 and 3 of a 0.1 m arm 1e-11 rad from parallel (taken as parallel by the D–H frames, exact to 1e-9).
+
+    The target is FK at a double root (the elbow stretched, θ3 ≈ 1e-10).  The model's 1e-12 m miss puts it
+    just outside the model's workspace: the double root split into t = ±2.3e-6 i, above the kept split
+    √(ε · magnitude / |b|), and pieper answered "unreachable" while paden_kahan found the branch.  The kept
+    split now also covers the model's exactness (MODEL_EXACTNESS · magnitude); the FK check judges the pair.
+    """
+    chain = Chain(
+        [[-0.7495768210882333, -0.5975934847268614, -0.2846341797804071], [-0.9141490681831038, -0.10496149644078663, -0.3915540389331644],
+         [0.9141490681857625, 0.10496149643367327, 0.39155403892886387], [0.26663993258126634, 0.9545749358144424, -0.13300315134578955],
+         [-0.5628049309897545, 0.04218684569423592, -0.8255124951834397], [-0.26621620669751633, 0.8053818352398316, 0.5296121512553371]],
+        [[-0.02812874181513504, -0.06680463461089502, -0.10551505512051214], [-0.039080097723465476, 0.04819453885067859, -0.02385536065733667],
+         [0.09577587029597641, -0.019980212906658, 0.0024259565076664626]] + [[0.20409191213851827, -0.2555665031314182, 0.04180988467257789]] * 3,
+        [[0.17482155151397713, 0.9637307886498703, 0.20164422167407817, 0.1081274361577041],
+         [-0.9517498642896811, 0.21786684043530563, -0.21611625497243528, -0.42242848739701516],
+         [-0.2522094783128093, -0.15413308161143083, 0.9553184663776497, 0.06945446062467786], [0.0, 0.0, 0.0, 1.0]])
+    q_gen = np.array([0.67001234, 1.44196942, 0.31350804, -3.03774646, 1.96833496, 2.59341978])
+    sol = solve(chain, chain.fk(q_gen), solver="pieper")
+    assert sol.count >= 1, sol.reason
+    assert contains_config(sol.q, q_gen, tol=1e-4)  # a tangent: √(model error / size) in angle, see test_fuzz_solvers
