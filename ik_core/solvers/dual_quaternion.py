@@ -73,6 +73,8 @@ from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..subproblems._common import sqrt_snapped
 
 TOL = 1e-9
+# the smallest sine of the angle between axes 2 and 3 (and wrist axes 4 and 5) that eq. (11) is used with
+CONDITION_SIN = 1e-3
 
 
 def SR(*vectors):
@@ -102,15 +104,25 @@ def rotation_onto(omega, a, b):
 
 
 def intermediate_vectors(w3, w2, u, v):
-    """Corrected eq. (11): the two ``t`` with ``R(ω3,·) u = t = R(ω2,·)⁻¹ v``; (…, 2, 3) and feasibility."""
+    """Corrected eq. (11): the two ``t`` with ``R(ω3,·) u = t = R(ω2,·)⁻¹ v``; (…, 2, 3) and feasibility.
+
+    Both denominators, ``SR{ω3∘ω2}² - 1`` and ``|VR{ω3∘ω2}|²``, are ``-sin²`` and ``sin²`` of the angle
+    between the axes: the solver refuses chains where it is below ``CONDITION_SIN`` (see ``_analyse``).
+    Called with coincident axes anyway (``sin = 0``), t is not determined by eq. (11) and no candidate is
+    returned (``feasible`` False), rather than inf/NaN arithmetic.
+    """
     s = SR(w3, w2)
     denom = s * s - 1.0
-    e1 = (s * SR(w2, v) + SR(w3, u)) / denom
-    e2 = (s * SR(w3, u) + SR(w2, v)) / denom
     n = VR(w3, w2)
-    e3_sq = (np.sum(u * u, axis=-1) - e1**2 - e2**2 + 2 * e1 * e2 * s) / np.sum(n * n, axis=-1)
+    nn = np.sum(n * n, axis=-1)
+    determined = (denom != 0.0) & (nn > 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e1 = (s * SR(w2, v) + SR(w3, u)) / denom
+        e2 = (s * SR(w3, u) + SR(w2, v)) / denom
+        e3_sq = (np.sum(u * u, axis=-1) - e1**2 - e2**2 + 2 * e1 * e2 * s) / nn
+    e1, e2, e3_sq = (np.where(determined, x, 0.0) for x in (e1, e2, e3_sq))
     scale = np.maximum(np.sum(u * u, axis=-1), 1e-300)
-    feasible = e3_sq >= -TOL * scale
+    feasible = (e3_sq >= -TOL * scale) & determined
     e3 = sqrt_snapped(e3_sq, scale)
     base = e1[..., None] * w3 + e2[..., None] * w2
     t = np.stack([base + e3[..., None] * n, base - e3[..., None] * n], axis=-2)
@@ -225,10 +237,20 @@ class DualQuaternionSolver:
         off = D - chain.points[0]
         if np.linalg.norm(off - (off @ chain.axes[0]) * chain.axes[0]) < tol:
             return ("axes 1, 2 and 3 meet in one point: the spheres of eq. (9) and about D are coaxial (use paden_kahan)", None, None)
+        # eq. (11) divides by 1 - SR{ω3∘ω2}² = sin² and |VR{ω3∘ω2}|² = sin² of the angle between axes 2 and 3: the
+        # branches' FK error grows like ε·size/sin (measured: 1e-15 of the size at sin = 0.1, 1e-12 at 1e-3, 3e-10 at
+        # 1e-5, where a fifth of the generating configurations are lost); below CONDITION_SIN the chain is refused
+        sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
+        if sin23 < CONDITION_SIN:
+            return (f"axes 2 and 3 meet at {np.degrees(np.arcsin(min(sin23, 1.0))):.3g} deg (sin {sin23:.3g}, below {CONDITION_SIN:g}): eq. (11) "
+                    "divides by sin² of that angle and is ill-conditioned (use paden_kahan)", None, None)
         if np.linalg.norm(A - D) < tol:
             return ("the tool point is the intersection of axes 2 and 3: joints 2 and 3 do not move it", None, None)
         if chain.n == 6 and any(np.linalg.norm(np.cross(chain.axes[i], chain.axes[i + 1])) < 1e-9 for i in (3, 4)):
             return ("two adjacent wrist axes coincide: the wrist is degenerate", None, None)
+        if chain.n == 6 and np.linalg.norm(np.cross(chain.axes[3], chain.axes[4])) < CONDITION_SIN:
+            return (f"wrist axes 4 and 5 are nearly parallel (sin below {CONDITION_SIN:g}): eq. (11) for the wrist is ill-conditioned "
+                    "(use paden_kahan)", None, None)
         return (None, D, A)
 
     def support(self, chain):

@@ -190,3 +190,29 @@ def test_regression_pieper_lost_a_tangent_branch_of_axes_1e11_rad_from_parallel(
     sol = solve(chain, chain.fk(q_gen), solver="pieper")
     assert sol.count >= 1, sol.reason
     assert contains_config(sol.q, q_gen, tol=1e-4)  # a tangent: √(model error / size) in angle, see test_fuzz_solvers
+
+
+@pytest.mark.parametrize("alpha2", [1e-8, 1e-5, np.pi - 1e-8])
+def test_regression_dual_quaternion_divided_by_zero_when_axes_2_3_meet_nearly_parallel(alpha2):
+    """Axes 2 and 3 intersect (a2 = 0) at 1e-8 rad: SR{ω3∘ω2}² rounds to 1 and eq. (11) divided 0 by 0.
+
+    Before: RuntimeWarnings (divide by zero, invalid value) and inf/NaN arithmetic in the candidates;
+    at 1e-5 rad the divisions were finite but ill-conditioned.  Now dual_quaternion refuses angles with
+    sin below CONDITION_SIN with the reason, ``auto`` still solves the chain, and eq. (11) called on
+    exactly coincident axes returns no candidate (infeasible) without warnings.
+    """
+    import warnings
+
+    from ik_core.solvers.dual_quaternion import intermediate_vectors
+
+    chain = Chain.from_dh(a=[1.0, 0.0, 1.5], alpha=[-np.pi / 2, alpha2, 0.0], d=[1.0, 1.25, 0.75])
+    q = np.array([0.3, -1.1, 2.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(UnsupportedChain, match="eq. \\(11\\)"):
+            solve(chain, chain.fk_position(q), solver="dual_quaternion")
+        sol = solve(chain, chain.fk_position(q))
+        assert sol.count >= 1 and np.all(sol.residual <= 1e-6), sol.reason
+        w = np.array([0.0, 0.0, 1.0])
+        t, feasible, _ = intermediate_vectors(w, w, np.array([[1.0, 0.0, 0.5]]), np.array([[0.0, 1.0, 0.5]]))
+        assert not feasible.any() and np.all(np.isfinite(t))
