@@ -67,6 +67,8 @@ settings.register_profile("ik_default", max_examples=300, derandomize=True, dead
                           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large])
 settings.register_profile("ik_long", max_examples=5000, deadline=None, suppress_health_check=list(HealthCheck))
 PROFILE = "ik_long" if os.environ.get("IK_FUZZ_LONG") == "1" else "ik_default"
+# a RuntimeWarning (overflow, division by zero, invalid value) is a finding too
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 
 def _tangent_bound(case):
@@ -125,13 +127,6 @@ def check_case(case, solver):
     return sol
 
 
-# OPEN FINDING (not fixed yet): on 6R arms, dual_quaternion misses the generating configuration
-# of some well-conditioned pose targets (a wrist-singular pose at 1000 m scale, and a random pose
-# whose branches differ between 1 m and 1000 m); the other solvers agree on the same examples.
-# It is excluded from the 6R and units fuzz until fixed (see the branch report).
-SOLVERS_6R = tuple(s for s in SOLVER_NAMES if s != "dual_quaternion")
-
-
 def _run_all_solvers(case, solvers=SOLVER_NAMES):
     return [s for s in solvers if check_case(case, s) is not None]
 
@@ -142,12 +137,10 @@ def test_fuzz_3r_chains_every_solver(case):
     _run_all_solvers(case)
 
 
-@pytest.mark.xfail(strict=False, reason="OPEN FINDINGS on 6R arms: dual_quaternion misses generating configurations; pieper's "
-                   "branches miss the FK tolerance (1.1e-6 > 1e-6 m) on a 0.1 m arm; not fixed yet, see the branch report")
 @settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
 @given(cases(wrist_6r_chains(), TARGET_KINDS_6R))
 def test_fuzz_6r_spherical_wrists_every_solver(case):
-    _run_all_solvers(case, SOLVERS_6R)
+    _run_all_solvers(case)
 
 
 def _scaled(chain, k):
@@ -164,7 +157,7 @@ def test_fuzz_units_do_not_matter(case):
     target = case.target * 1000.0 if case.target.shape == (3,) else case.target.copy()
     if target.shape == (4, 4):
         target[:3, 3] *= 1000.0
-    for solver in SOLVER_NAMES if case.chain.n == 3 else SOLVERS_6R:
+    for solver in SOLVER_NAMES:
         try:
             small = solve(case.chain, case.target, solver=solver)
         except UnsupportedChain:
