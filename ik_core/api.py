@@ -9,11 +9,13 @@ limits and ordering.
 
 from __future__ import annotations
 
+import numpy as np
+
 from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
 from .refine import refine_branches
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
-from .solvers.base import validate_target_fast, validate_targets
+from .solvers.base import FAR_FACTOR, beyond_reach, reach_bound, validate_target_fast, validate_targets
 
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
@@ -24,6 +26,10 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     s = choice.solver
     if kind != s.target_kind(chain):
         raise UnsupportedChain(s.name, f"a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}")
+    far = beyond_reach(chain, arr, position_tolerance)
+    if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
+        return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
+                                                                         structure_tolerance, batch=True), batch)
     if not batch and not choice.refine and hasattr(s, "solve_single"):
         fast = s.solve_single(chain, arr[0], position_tolerance, respect_limits)
         if fast is not None:
@@ -33,6 +39,29 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
     return finalize(chain, arr, cand, s.name, respect_limits=respect_limits, tolerance=position_tolerance)
+
+
+def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
+    """Zero branches and the reason for targets beyond :func:`~ik_core.solvers.base.reach_bound`; the others by ``run_near``."""
+    mask, dist = far
+    N, n = arr.shape[0], chain.n
+    out = BatchSolution(np.full((N, 0, n), np.nan), np.zeros(N, dtype=np.int64), np.full((N, 0), np.nan), np.zeros((N, 0), dtype=np.int64),
+                        [""] * N, solver_name)
+    bound = reach_bound(chain)
+    for i in np.flatnonzero(mask).tolist():
+        out.reasons[i] = (f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, beyond the arm's reach "
+                          f"(at most {bound:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times")
+    if not np.all(mask):
+        near = run_near(arr[~mask])
+        K = near.q.shape[1]
+        out.q = np.full((N, K, n), np.nan)
+        out.residual = np.full((N, K), np.nan)
+        out.flag_bits = np.zeros((N, K), dtype=np.int64)
+        idx = np.flatnonzero(~mask)
+        out.q[idx], out.residual[idx], out.flag_bits[idx], out.count[idx] = near.q, near.residual, near.flag_bits, near.count
+        for j, i in enumerate(idx.tolist()):
+            out.reasons[i] = near.reasons[j]
+    return out if batch else [out[0]]
 
 
 def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,

@@ -216,3 +216,37 @@ def test_regression_dual_quaternion_divided_by_zero_when_axes_2_3_meet_nearly_pa
         w = np.array([0.0, 0.0, 1.0])
         t, feasible, _ = intermediate_vectors(w, w, np.array([[1.0, 0.0, 0.5]]), np.array([[0.0, 1.0, 0.5]]))
         assert not feasible.any() and np.all(np.isfinite(t))
+
+
+@pytest.mark.parametrize("urdf", ["custom_3R_new.urdf", "custom_3R_new_0.urdf", "dq_6r.urdf", "ur5e.urdf"])
+@pytest.mark.parametrize("far", [1e300, -1.7e308, 1e100, 1e9])
+def test_regression_a_1e300_m_target_overflowed_in_every_solver(urdf_dir, urdf, far):
+    """A target 1e300 m away: overflow / invalid-value RuntimeWarnings from pieper, the subproblems and linalg (in the node log).
+
+    Now a target beyond FAR_FACTOR (1e6) reach bounds (the sum of its links from joint 1's axis point; 1e9 m here) is answered
+    "unreachable" with that reason before any solver runs, by ``solve``, ``solve_batch`` (also among
+    reachable targets) and ``IkSession.solve_point``, with no warning.
+    """
+    import warnings
+
+    from ik_core import load_urdf
+    from ik_core.session import IkSession
+    from ik_core.solvers import SOLVERS
+
+    chain = load_urdf(str(urdf_dir / urdf))
+    p = np.array([far, 0.5 * far, -far])
+    target = p if chain.n == 3 else np.vstack([np.column_stack([np.eye(3), p]), [0.0, 0.0, 0.0, 1.0]])
+    near = chain.fk_position(np.full(chain.n, 0.3)) if chain.n == 3 else chain.fk(np.full(chain.n, 0.3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for solver in ("auto", *SOLVERS):
+            try:
+                sol = solve(chain, target, solver=solver)
+            except UnsupportedChain:
+                continue
+            assert sol.count == 0 and "beyond the arm's reach" in sol.reason, (solver, sol.reason)
+            bat = solve_batch(chain, np.stack([near, target, near]), solver=solver, respect_limits=False)
+            assert list(bat.count[[1]]) == [0] and "beyond the arm's reach" in bat.reasons[1]
+            assert bat.count[0] >= 1 and bat.count[2] == bat.count[0] and np.allclose(bat[0].q, bat[2].q), solver
+        result = IkSession(chain).solve_point(p)
+        assert not result.ok and "beyond the arm's reach" in result.error
