@@ -1,7 +1,8 @@
 """Hypothesis strategies for the solver fuzz tests: chains per family, targets per kind, the invariants.
 
 A drawn case is a :class:`Case`: a chain (3R in standard or modified D–H with
-exact and near degeneracies, or a 6R spherical-wrist arm in POE form), one
+exact and near degeneracies, a 6R spherical-wrist arm in POE form, or a 6R arm
+of the UR family — :func:`three_parallel_cases`), one
 target and, when the target was made by FK, the configuration that generated
 it.  Hypothesis draws the discrete choices (family, which parameters are
 degenerate and how, the scale, the target kind) and one integer seed for the
@@ -134,6 +135,66 @@ def wrist_6r_chains(draw):
     home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), w + scale * rng.normal(size=3))
     chain = Chain(np.vstack([axes, [w4, w5, w6]]), np.vstack([points, [w, w, w]]), home)
     return chain, scale, {"seed": seed, "family": family, "near": near, "wrist": wrist}
+
+
+@st.composite
+def three_parallel_6r_chains(draw):
+    """A 6R arm of the UR family: axes 2 ∥ 3 ∥ 4 (exactly or nearly), axes 5 and 6 intersecting or skew (also nearly).
+
+    ``wrist="ur_like"``: axes 1 and 5 ⟂ the parallel direction h and axis 6 ⟂ axis 5, as on the UR
+    arms (the wrist is singular where axis 6 turns parallel to h); ``"random"``: any directions.
+    ``near``: axes 3 and 4 tilted by near/scale rad from h, and (``56_intersecting``) axis 6 moved
+    ``near`` m off axis 5.  No joint limits.  Returns ``(chain, scale, notes)``.
+    """
+    seed = draw(st.integers(0, 2**32 - 1))
+    scale = 10.0 ** draw(st.floats(-3.0, 3.0))
+    variant = draw(st.sampled_from(("56_intersecting", "56_intersecting", "56_skew")))
+    near = draw(st.sampled_from((0.0, 0.0, 1e-12, 1e-9, 1e-6, 1e-4)))
+    wrist = draw(st.sampled_from(("ur_like", "random")))
+    rng = np.random.default_rng(seed)
+    h = _unit(rng)
+
+    def perp(v):
+        x = _unit(rng)
+        x = x - (x @ v) * v
+        return x / np.linalg.norm(x)
+
+    h1 = perp(h) if wrist == "ur_like" else _unit(rng)
+    h5 = perp(h) if wrist == "ur_like" else _unit(rng)
+    h6 = perp(h5) if wrist == "ur_like" else _unit(rng)
+    tilt = [near / scale * _unit(rng) for _ in range(2)]
+    h3 = h * rng.choice([-1.0, 1.0]) + tilt[0]
+    h4 = h * rng.choice([-1.0, 1.0]) + tilt[1]
+    axes = [h1, h, h3 / np.linalg.norm(h3), h4 / np.linalg.norm(h4), h5, h6]
+    points = [scale * rng.normal(size=3) for _ in range(5)]
+    if variant == "56_intersecting":
+        points.append(points[4] + scale * rng.normal() * h5 + near * _unit(rng))
+    else:
+        points.append(points[4] + scale * rng.uniform(0.2, 1.0) * perp(h5) + scale * rng.normal() * h5)
+    home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), points[5] + scale * rng.normal(size=3))
+    chain = Chain(np.array(axes), np.array(points), home)
+    return chain, scale, {"seed": seed, "family": "three_parallel", "variant": variant, "near": near, "wrist": wrist}
+
+
+@st.composite
+def three_parallel_cases(draw):
+    """A :class:`Case` on a UR-family arm: FK of a random configuration, home, a wrist-singular pose (axis 6 ∥ h), or far."""
+    chain, scale, notes = draw(three_parallel_6r_chains())
+    kind = draw(st.sampled_from(("random", "random", "wrist_singular", "home", "far")))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    q = rng.uniform(-np.pi, np.pi, 6)
+    if kind == "home":
+        q = np.zeros(6)
+    elif kind == "far":
+        return Case(chain, _far(chain, rng, chain.fk), kind, None, scale, notes)
+    elif kind == "wrist_singular":
+        # θ5 turning axis 6 (as moved by joint 5 alone, at q5 = 0 ⟂ h5 on ur_like wrists) onto ±h
+        h, h5, h6 = chain.axes[1], chain.axes[4], chain.axes[5]
+        if notes["wrist"] != "ur_like":
+            kind = "random"
+        else:
+            q[4] = float(np.arctan2(np.cross(h6, h) @ h5, h6 @ h)) + rng.choice([0.0, np.pi])
+    return Case(chain, chain.fk(q), kind, q, scale, dict(notes, eps=None))
 
 
 def position_jacobian_det(chain, q):
@@ -286,11 +347,15 @@ def math_isclose_sets(qa, qb, tol):
 
 
 __all__ = ["Case", "SOLVER_NAMES", "TARGET_KINDS_3R", "TARGET_KINDS_6R", "branch_matches", "cases", "dh_3r_chains", "fk_error",
-           "math_isclose_sets", "math", "singular_configuration", "wrist_6r_chains", "wrapped_diff"]
+           "math_isclose_sets", "math", "singular_configuration", "three_parallel_6r_chains", "three_parallel_cases", "wrist_6r_chains",
+           "wrapped_diff"]
 
 
 def conditioning(case):
     """How well the generating configuration is determined by the target: ``(sigma, fold)``, relative to the robot's size.
+
+    UR-family arms (no wrist centre): ``sigma`` are the largest and the two smallest singular values
+    of the full 6×6 Jacobian at ``q_gen`` (position rows divided by the size), and ``fold`` is 0.
 
     ``sigma``: the singular values of the position Jacobian of joints 1–3 at
     ``q_gen`` (for 6R, of the wrist centre).  ``fold``: at a singular
@@ -300,6 +365,12 @@ def conditioning(case):
     almost coincident) has a flat singular set and ``fold`` ≈ 0 — there a
     branch within the FK tolerance may lie far from ``q_gen`` in angle.
     """
+    if case.notes.get("family") == "three_parallel":
+        J, _ = jacobian_and_pose(case.chain, np.asarray(case.q_gen, dtype=float)[None])
+        J = J[0].copy()
+        J[:3] /= case.chain.scale
+        S = np.linalg.svd(J, compute_uv=False)
+        return S[[0, -2, -1]], 0.0
     point = wrist_point(case.chain)
     J, _ = _position_point_jacobian(case.chain, case.q_gen, point)
     U, S, Vt = np.linalg.svd(J)

@@ -4,6 +4,10 @@ Strategies are in :mod:`fuzz_strategies`.  The default profile is bounded and
 deterministic (``derandomize=True``) so CI sees the same examples every run;
 ``IK_FUZZ_LONG=1`` runs a long randomized profile.
 
+Families: 3R chains (D–H, exact and near degeneracies), 6R spherical-wrist arms, and 6R arms of the
+UR family (``6r_three_parallel``: axes 2 ∥ 3 ∥ 4, axes 5 and 6 intersecting or skew; generated
+without joint limits, so no branch is expanded over a ±2π range).
+
 Invariants on every example and every solver that accepts the chain
 (``auto``, ``pieper``, ``paden_kahan``, ``dual_quaternion``), through both
 ``solve`` (the scalar fast paths) and ``solve_batch`` (the vectorized one):
@@ -56,6 +60,7 @@ from .fuzz_strategies import (
     dh_3r_chains,
     fk_error,
     math_isclose_sets,
+    three_parallel_cases,
     wrist_6r_chains,
 )
 
@@ -143,6 +148,13 @@ def test_fuzz_6r_spherical_wrists_every_solver(case):
     _run_all_solvers(case)
 
 
+@settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
+@given(three_parallel_cases())
+def test_fuzz_6r_three_parallel_every_solver(case):
+    """UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly), no joint limits."""
+    assert "paden_kahan" in _run_all_solvers(case)
+
+
 def _scaled(chain, k):
     home = chain.home.copy()
     home[:3, 3] *= k
@@ -150,7 +162,7 @@ def _scaled(chain, k):
 
 
 @settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
-@given(cases(st.one_of(dh_3r_chains(), wrist_6r_chains()), ("random",)))
+@given(st.one_of(cases(st.one_of(dh_3r_chains(), wrist_6r_chains()), ("random",)), three_parallel_cases().filter(lambda c: c.kind == "random")))
 def test_fuzz_units_do_not_matter(case):
     """The robot and the target scaled by 1000 (and the tolerance with them): the same branches."""
     big = _scaled(case.chain, 1000.0)
