@@ -31,6 +31,9 @@ AUTO_ORDER = ("paden_kahan", "pieper", "dual_quaternion")
 
 # relative to the chain's size (lengths) and in radians (directions)
 DEFAULT_STRUCTURE_TOLERANCE = 1e-3
+# a chain of an exact family deviating from it by more than this (m or rad: a family's deviation is the larger of its
+# pairs' misses) is still solved on its idealized copy and refined; a URDF's rounding (1e-16 of its size) stays exact
+REFINE_DEVIATION = 1e-12
 
 
 @dataclass
@@ -84,9 +87,18 @@ def _choose(chain, solver, structure_tolerance):
     for name in names:
         reason = SOLVERS[name].support(chain)
         if reason is None:
-            why = f"{'auto: ' if solver == 'auto' else 'requested: '}{name} supports this chain ({classify_chain(chain).reason})"
+            fam = classify_chain(chain)
+            why = f"{'auto: ' if solver == 'auto' else 'requested: '}{name} supports this chain ({fam.reason})"
             if refusals:
                 why += "; not " + "; ".join(refusals)
+            if fam.pairs and fam.deviation > REFINE_DEVIATION:
+                # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
+                # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50 poses lost) —
+                # so the idealized copy is solved and the branches refined on the true chain
+                ideal = idealize(chain, fam)
+                if SOLVERS[name].support(ideal) is None:
+                    return SolverChoice(SOLVERS[name], why + f"; the chain deviates by {fam.deviation:.3g} from it: solved idealized, refined",
+                                        ideal, refine=True, deviation=fam.deviation)
             return SolverChoice(SOLVERS[name], why, chain)
         refusals.append(f"{name}: {reason}")
     fam, ideal = _idealized(chain, structure_tolerance)

@@ -250,3 +250,29 @@ def test_regression_a_1e300_m_target_overflowed_in_every_solver(urdf_dir, urdf, 
             assert bat.count[0] >= 1 and bat.count[2] == bat.count[0] and np.allclose(bat[0].q, bat[2].q), solver
         result = IkSession(chain).solve_point(p)
         assert not result.ok and "beyond the arm's reach" in result.error
+
+
+def test_regression_three_parallel_arm_1000_m_within_exactness_lost_most_poses():
+    """A 1000 m UR-like arm whose axes 5 and 6 miss by 4.3e-7 m and axes 3, 4 tilt 1e-9 rad: "exact" to the structure tests.
+
+    Found by the UR-family fuzz (long profile).  Before: solved as exact, the branches missed by up to
+    2.2e-6 m (1e-9 of the size) and 42 of 50 random poses had no branch within the 1e-6 m tolerance.  Now
+    a chain deviating from its family by more than REFINE_DEVIATION (1e-12) is solved on its idealized
+    copy and every branch refined on the true chain.
+    """
+    chain = Chain(
+        [[0.2749079399193394, -0.8575808007697356, -0.4347192136545657], [-0.8467446225076862, -0.0017580233863818773, -0.5319966669144545],
+         [-0.8467446224353287, -0.0017580224790961268, -0.5319966670326194], [-0.8467446228627471, -0.0017580226526495769, -0.5319966663517517],
+         [0.44903667378278017, -0.5386161147457716, -0.7129226792116147], [-0.4378284974810551, -0.8281690283775879, 0.3499175148940158]],
+        [[-644.8582497279583, 260.7555054379195, -40.065472928179105], [-52.76904821336818, -60.002116285502396, 944.3337018216996],
+         [294.9467263377871, 1134.3608872983234, 166.12945625531853], [1162.32782535027, -962.3173624105707, -387.2798231685502],
+         [-340.6137366697352, -648.2608835090537, -1415.221748553239], [9.524605976794392, -1068.2491947021638, -1971.1263780965742]],
+        [[-0.16905032324336078, 0.9851721351364976, -0.02928911678268154, -1034.5965462869],
+         [0.9798740070677753, 0.17119336825419562, 0.10266333785107862, -1731.8689232954343],
+         [0.1061551623062045, -0.011344373776354999, -0.9942848619482073, -2490.410343166247], [0.0, 0.0, 0.0, 1.0]])
+    assert choose_solver(chain).refine
+    rng = np.random.default_rng(0)
+    for q in rng.uniform(-np.pi, np.pi, (20, 6)):
+        sol = solve(chain, chain.fk(q))
+        assert sol.count >= 1 and np.all(sol.residual <= 1e-9), sol.reason
+        assert contains_config(sol.q, q, tol=1e-6)
