@@ -22,7 +22,6 @@ import math
 import numpy as np
 
 
-
 def reach_bound(chain):
     """An upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
 
@@ -62,6 +61,7 @@ def beyond_reach(chain, targets, tolerance):
     dist = np.max(np.abs(pos - r1), axis=1)
     far = dist > limit
     return (far, dist) if np.any(far) else None
+
 
 def validate_target_fast(target):
     """:func:`validate_targets` for one target, in scalar arithmetic: ``(kind, array (1, …))``.

@@ -79,8 +79,10 @@ from .spherical_wrist import position_subchain, wrist_center_targets, wrist_cand
 CONDITION_RATIO = 1e-3
 # how many times √(ε · magnitude / |coefficients|) a double root's imaginary part may reach and still be kept
 DOUBLE_ROOT_SPLIT = 4.0
-# how exactly (relative to the robot's size) the D–H model is the chain: the structure tests' 1e-9 (lengths, and radians)
-MODEL_EXACTNESS = 1e-9
+# a model miss (relative) below this is rounding, already the ε of the coefficients: exact chains keep their near-real test
+MODEL_MISS_ROUNDING = 1e-13
+# the configurations at which pieper_model measures how far its D–H model is from the chain (fixed: deterministic)
+_PROBE_Q = np.array([[0.0, 0.0, 0.0], [0.7, -1.9, 2.6], [-2.3, 1.1, -0.4], [2.9, 2.2, 1.3]])
 # how far past |cos| = 1 the reduced problem (axes 1 ∥ 2) still takes the clamped θ2 as a candidate
 REDUCED_SLACK = 1e-6
 
@@ -109,6 +111,7 @@ class PieperModel:
     theta_offset: np.ndarray
     parallel_12: bool
     length_tol: float
+    model_miss: float = 0.0  # how far the model's tool point is from the chain's, relative to the size; 0 at rounding level
 
 
 def pieper_model(chain):
@@ -118,6 +121,10 @@ def pieper_model(chain):
     d1, d2, d3 = dh.d
     sa1, ca1 = np.sin(dh.alpha[0]), np.cos(dh.alpha[0])
     sa2, ca2 = np.sin(dh.alpha[1]), np.cos(dh.alpha[1])
+    # the model is the chain only to rounding when the chain is exact; within the structure tests (axes 1e-9 rad from
+    # parallel are taken as parallel, twists below 1e-12 snapped to 0) it may miss by more, measured here once
+    miss = max(float(np.linalg.norm(dh.fk(q)[:3, 3] - chain.fk_position(q))) for q in _PROBE_Q) / chain.scale
+    snapped = sum(abs(v) for v in (sa1, ca1, sa2, ca2) if abs(v) < 1e-12)
     # exact zeros for exactly degenerate twists (sin(pi) is 1.2e-16, not 0)
     sa1 = 0.0 if abs(sa1) < 1e-12 else sa1
     ca1 = 0.0 if abs(ca1) < 1e-12 else ca1
@@ -143,6 +150,7 @@ def pieper_model(chain):
         theta_offset=dh.theta_offset.copy(),
         parallel_12=abs(sa1) < 1e-12,
         length_tol=1e-9 * chain.scale,
+        model_miss=miss + snapped if miss + snapped > MODEL_MISS_ROUNDING else 0.0,
     ), dh
 
 
@@ -332,11 +340,11 @@ class PieperSolver:
         # a double root splits into a complex pair of imaginary part ~ √(error of the coefficients / their size); where they
         # cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds the default near-real test
         # and a tangent branch would be dropped: keep such pairs as candidates (the FK check still judges them).  The
-        # error is rounding (ε·magnitude) plus the model's: the D–H frames are exact only to MODEL_EXACTNESS of the size
-        # (axes within 1e-9 rad are taken as parallel), which moves the closure by up to MODEL_EXACTNESS·magnitude —
-        # a target on the boundary of the true chain's workspace may lie that far outside the model's (a tangent
-        # branch of a 0.1 m arm with axes 2, 3 1e-11 rad from parallel split into t = ±2.3e-6 i and was lost)
-        coef_err = (np.finfo(float).eps + MODEL_EXACTNESS) * magnitude
+        # error is rounding (ε·magnitude) plus the model's: a D–H model missing the chain by model_miss of the size
+        # (axes within 1e-9 rad taken as parallel) moves the closure by up to model_miss·magnitude — a target on the
+        # boundary of the true chain's workspace may lie that far outside the model's (a tangent branch of a 0.1 m arm
+        # with axes 2, 3 1e-11 rad from parallel split into t = ±2.3e-6 i and was lost); exact chains: ε alone
+        coef_err = (np.finfo(float).eps + model.model_miss) * magnitude
         imag_tol = DOUBLE_ROOT_SPLIT * np.sqrt(coef_err / np.maximum(np.max(np.abs(b), axis=1), 1e-300))
         for i in np.flatnonzero(imag_tol > IMAG_TOL).tolist():
             r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False)

@@ -175,7 +175,7 @@ def test_regression_pieper_lost_a_tangent_branch_of_axes_1e11_rad_from_parallel(
     The target is FK at a double root (the elbow stretched, θ3 ≈ 1e-10).  The model's 1e-12 m miss puts it
     just outside the model's workspace: the double root split into t = ±2.3e-6 i, above the kept split
     √(ε · magnitude / |b|), and pieper answered "unreachable" while paden_kahan found the branch.  The kept
-    split now also covers the model's exactness (MODEL_EXACTNESS · magnitude); the FK check judges the pair.
+    split now also covers the model's measured miss (model_miss · magnitude); the FK check judges the pair.
     """
     chain = Chain(
         [[-0.7495768210882333, -0.5975934847268614, -0.2846341797804071], [-0.9141490681831038, -0.10496149644078663, -0.3915540389331644],
