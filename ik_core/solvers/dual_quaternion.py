@@ -39,10 +39,14 @@ sign and its ``t'`` built from θ3 itself are errors)::
 follow from the same formula (the first Paden–Kahan sub-problem in
 quaternion form): t onto v about ω2, and C onto B about ω1.
 
-**Step 3 — the wrist.**  A point on k6 (``w + ω6``) must reach its target:
+**Step 3 — the wrist.**  The axis k6 must reach its target line:
 the special case ``r3 = r4 = 0`` of the new sub-problem, i.e. the same
-corrected eq. (11)–(12) about (ω5, ω4) with ``u = ω6`` and
-``v = q̂_123⁻¹(q̂_d q̂_M⁻¹(w + ω6)) - w``.  θ6 from the tool's imaginary
+corrected eq. (11)–(12) about (ω5, ω4) with ``u = ω6`` and ``v`` the
+direction of the home k6 line moved by ``q̂_123⁻¹ q̂_d q̂_M⁻¹`` (eq. (6)).
+(The difference of the moved points ``w + ω6`` and ``w`` would carry the
+position step's residual — how far the wrist centre is from ``P_w`` — into
+the wrist angles, 1e-6 rad on a 1000 m arm whose axes 2 and 3 miss by
+1e-6 m; a direction does not.)  θ6 from the tool's imaginary
 axes (eq. (23)): the tool X line (or Y, whichever is further from k6) moved
 by ``q̂_15`` is turned about the moved k6 onto the target's.  Where the wrist
 is singular (the moved k6 on k4) θ4 = 0 is returned, flagged
@@ -69,6 +73,8 @@ from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..subproblems._common import sqrt_snapped
 
 TOL = 1e-9
+# the smallest sine of the angle between axes 2 and 3 (and wrist axes 4 and 5) that eq. (11) is used with
+CONDITION_SIN = 1e-3
 
 
 def SR(*vectors):
@@ -98,15 +104,25 @@ def rotation_onto(omega, a, b):
 
 
 def intermediate_vectors(w3, w2, u, v):
-    """Corrected eq. (11): the two ``t`` with ``R(ω3,·) u = t = R(ω2,·)⁻¹ v``; (…, 2, 3) and feasibility."""
+    """Corrected eq. (11): the two ``t`` with ``R(ω3,·) u = t = R(ω2,·)⁻¹ v``; (…, 2, 3) and feasibility.
+
+    Both denominators, ``SR{ω3∘ω2}² - 1`` and ``|VR{ω3∘ω2}|²``, are ``-sin²`` and ``sin²`` of the angle
+    between the axes: the solver refuses chains where it is below ``CONDITION_SIN`` (see ``_analyse``).
+    Called with coincident axes anyway (``sin = 0``), t is not determined by eq. (11) and no candidate is
+    returned (``feasible`` False), rather than inf/NaN arithmetic.
+    """
     s = SR(w3, w2)
     denom = s * s - 1.0
-    e1 = (s * SR(w2, v) + SR(w3, u)) / denom
-    e2 = (s * SR(w3, u) + SR(w2, v)) / denom
     n = VR(w3, w2)
-    e3_sq = (np.sum(u * u, axis=-1) - e1**2 - e2**2 + 2 * e1 * e2 * s) / np.sum(n * n, axis=-1)
+    nn = np.sum(n * n, axis=-1)
+    determined = (denom != 0.0) & (nn > 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e1 = (s * SR(w2, v) + SR(w3, u)) / denom
+        e2 = (s * SR(w3, u) + SR(w2, v)) / denom
+        e3_sq = (np.sum(u * u, axis=-1) - e1**2 - e2**2 + 2 * e1 * e2 * s) / nn
+    e1, e2, e3_sq = (np.where(determined, x, 0.0) for x in (e1, e2, e3_sq))
     scale = np.maximum(np.sum(u * u, axis=-1), 1e-300)
-    feasible = e3_sq >= -TOL * scale
+    feasible = (e3_sq >= -TOL * scale) & determined
     e3 = sqrt_snapped(e3_sq, scale)
     base = e1[..., None] * w3 + e2[..., None] * w2
     t = np.stack([base + e3[..., None] * n, base - e3[..., None] * n], axis=-2)
@@ -221,10 +237,20 @@ class DualQuaternionSolver:
         off = D - chain.points[0]
         if np.linalg.norm(off - (off @ chain.axes[0]) * chain.axes[0]) < tol:
             return ("axes 1, 2 and 3 meet in one point: the spheres of eq. (9) and about D are coaxial (use paden_kahan)", None, None)
+        # eq. (11) divides by 1 - SR{ω3∘ω2}² = sin² and |VR{ω3∘ω2}|² = sin² of the angle between axes 2 and 3: the
+        # branches' FK error grows like ε·size/sin (measured: 1e-15 of the size at sin = 0.1, 1e-12 at 1e-3, 3e-10 at
+        # 1e-5, where a fifth of the generating configurations are lost); below CONDITION_SIN the chain is refused
+        sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
+        if sin23 < CONDITION_SIN:
+            return (f"axes 2 and 3 meet at {np.degrees(np.arcsin(min(sin23, 1.0))):.3g} deg (sin {sin23:.3g}, below {CONDITION_SIN:g}): eq. (11) "
+                    "divides by sin² of that angle and is ill-conditioned (use paden_kahan)", None, None)
         if np.linalg.norm(A - D) < tol:
             return ("the tool point is the intersection of axes 2 and 3: joints 2 and 3 do not move it", None, None)
         if chain.n == 6 and any(np.linalg.norm(np.cross(chain.axes[i], chain.axes[i + 1])) < 1e-9 for i in (3, 4)):
             return ("two adjacent wrist axes coincide: the wrist is degenerate", None, None)
+        if chain.n == 6 and np.linalg.norm(np.cross(chain.axes[3], chain.axes[4])) < CONDITION_SIN:
+            return (f"wrist axes 4 and 5 are nearly parallel (sin below {CONDITION_SIN:g}): eq. (11) for the wrist is ill-conditioned "
+                    "(use paden_kahan)", None, None)
         return (None, D, A)
 
     def support(self, chain):
@@ -247,7 +273,7 @@ class DualQuaternionSolver:
         w4, w5, w6 = chain.axes[3], chain.axes[4], chain.axes[5]
         q = np.full((N, 2 * K, 6), np.nan)
         flags = np.zeros((N, 2 * K), dtype=np.int64)
-        B6 = dq_transform_point(q_dm, A + w6)
+        k6_home = plucker_line(A, w6)
         home_axes = chain.home[:3, :3]
         pick = int(np.argmin(np.abs(home_axes.T @ w6)[:2]))  # X (paper's ω8) or Y (ω7): the one further from k6
         tool_line = plucker_line(chain.home[:3, 3], home_axes[:, pick])
@@ -260,14 +286,16 @@ class DualQuaternionSolver:
             q_123 = dq_multiply(dq_multiply(dq_from_screw(chain.axes[0], chain.points[0], th[:, 0]),
                                             dq_from_screw(chain.axes[1], chain.points[1], th[:, 1])),
                                 dq_from_screw(chain.axes[2], chain.points[2], th[:, 2]))
-            v6 = dq_transform_point(dq_conjugate(q_123), B6) - A
+            # the target's axis-6 line moved back by q̂_123 (eq. (6)); only its direction is used: a point difference
+            # B6 - A would carry the position step's residual (w reached to 1e-6 m on a 1000 m arm) into the wrist angles
+            v6 = dq_transform_line(dq_multiply(dq_conjugate(q_123), q_dm), k6_home)[:, :3]
             t, ok_t, _ = intermediate_vectors(w5, w4, np.broadcast_to(w6, (N, 3)), v6)
             for m in range(2):
                 th5, _ = rotation_onto(w5, np.broadcast_to(w6, (N, 3)), t[:, m])
                 th4, f4 = rotation_onto(w4, t[:, m], v6)
                 q_15 = dq_multiply(dq_multiply(q_123, dq_from_screw(w4, A, th4)), dq_from_screw(w5, A, th5))
                 moved = dq_transform_line(q_15, tool_line)[:, :3]
-                k6 = dq_transform_line(q_15, plucker_line(A, w6))[:, :3]
+                k6 = dq_transform_line(q_15, k6_home)[:, :3]
                 th6, _ = rotation_onto(k6, moved, target_dir)
                 use = has & ok_t
                 s = 2 * k + m

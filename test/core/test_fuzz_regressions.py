@@ -79,3 +79,200 @@ def test_regression_pieper_batch_dropped_a_double_root_of_a_nearly_degenerate_qu
     assert batch.count[0] >= 1, batch.reasons[0]
     assert np.all(np.linalg.norm(chain.fk_position(batch[0].q) - target, axis=1) <= 1e-12)
     assert all(contains_config(single.q, q, tol=1e-4) for q in batch[0].q)
+
+
+# A 0.1 m spherical-wrist arm whose axes 2 and 3 miss each other by 1e-12 m (the fuzz's intersecting_23, near = 1e-12)
+_ARM_01 = Chain(
+    [[0.16021416297716448, -0.818128926665578, 0.5522648652001644], [0.7415052042025201, 0.5385471155343273, -0.4001712589507583],
+     [-0.8967022761251738, -0.4416644114201207, 0.029284393059288184], [0.0791387686631712, -0.6258714710442911, -0.7759007391589032],
+     [-0.5315316099405186, 0.6319738850102234, -0.5639886136254219], [-0.34784372001688363, -0.2647795747775278, 0.8993867484155231]],
+    [[-0.23250307746388343, -0.021879166393254573, -0.12459109472530652], [-0.07322673547034517, -0.054425898285730995, -0.031630015636915455],
+     [0.028097242005611967, 0.019164597769323936, -0.08631195636815603]] + [[0.01257302210933933, -0.013210486329130189, 0.06404226504432821]] * 3,
+    [[-0.632613074995402, 0.7650899144944678, -0.12015872870378475, 0.09097056911547229],
+     [-0.31530161186485334, -0.39614099079881937, -0.8623556163001171, 0.1361326281929459],
+     [-0.7073793825807245, -0.5076511973272371, 0.4918380535826149, -0.06186428816608382], [0.0, 0.0, 0.0, 1.0]])
+
+
+def test_regression_standard_dh_of_axes_1e12_apart_missed_the_chain_by_1e6():
+    """The D–H x axis between axes 1e-12 m apart was the difference of the two feet: 1e-5 rad off the common normal.
+
+    Before: pieper's branches on this 0.1 m arm all missed the pose by 1.1e-6 m (> the 1e-6 m tolerance:
+    "no candidate passed the FK check"), because its D–H model (α2, θ3 offset built on that x axis) was
+    not the chain.  Now x_i is z_{i-1} × z_i for non-parallel axes (the feet only pick its sign), and
+    otherwise the feet's difference with its z_{i-1} part removed: the D–H model is the chain to rounding.
+    """
+    from ik_core.model.dh import standard_dh_from_chain
+
+    dh = standard_dh_from_chain(_ARM_01)
+    rng = np.random.default_rng(5)
+    for q in rng.uniform(-np.pi, np.pi, (20, 6)):
+        assert np.max(np.abs(dh.fk(q) - _ARM_01.fk(q))) <= 1e-14  # was 7e-6
+    q_gen = np.array([0.86055566, -1.44647274, -2.88414841, -3.03774646, 1.96833496, 2.59341978])
+    sol = solve(_ARM_01, _ARM_01.fk(q_gen), solver="pieper")
+    assert sol.count == 8 and np.all(sol.residual <= 1e-14), (sol.residual, sol.reason)
+    assert contains_config(sol.q, q_gen)
+
+
+def _arm_1km():
+    """A 1000 m spherical-wrist arm whose axes 2 and 3 miss by 1e-6 m (1e-9 of its size: "intersecting" to the structure test)."""
+    points = np.array([[-2.3250307746388343, -0.21879166393254573, -1.2459109472530652], [-0.7322673547034516, -0.5442589828573099, -0.31630015636915454],
+                       [0.28097241949599777, 0.19164597798922572, -0.8631195629208004]] + [[0.1257302210933933, -0.1321048632913019, 0.6404226504432821]] * 3)
+    home = _ARM_01.home.copy()
+    home[:3, 3] = [909.7056911547228, 1361.326281929459, -618.6428816608381]
+    return Chain(_ARM_01.axes, 1000.0 * points, home)
+
+
+def test_regression_dual_quaternion_wrist_took_the_position_residual_into_its_angles():
+    """Step 3 aimed the wrist at a point 1 m along k6 from the reached wrist centre: the 1e-6 m position residual became 1e-6 rad.
+
+    Before: on this 1000 m arm every dual_quaternion branch missed the pose by 1.9e-3 to 2.9e-3 m (the wrist
+    angles 1e-6 rad off, times the 1000 m tool lever) and the answer at tolerance 1e-3 m was empty, while
+    the same arm at 1 m had all 8 branches.  Now v6 is the direction of the target's axis-6 line moved back
+    by q̂_123 (eq. (6)): the wrist angles do not depend on how exactly the wrist centre was reached.
+    """
+    chain = _arm_1km()
+    q_gen = np.array([0.86055566, -1.44647274, -2.88414841, -3.03774646, 1.96833496, 2.59341978])
+    target = chain.fk(q_gen)
+    sol = solve(chain, target, solver="dual_quaternion", position_tolerance=1e-3)
+    assert sol.count == 8, sol.reason
+    assert np.all(sol.residual <= 1e-5), sol.residual  # the position step's own miss (axes 2, 3 1e-6 m apart), not 1e-3
+    assert contains_config(sol.q, q_gen, tol=1e-8)
+    ref = solve(chain, target, solver="pieper", position_tolerance=1e-3)
+    assert all(contains_config(ref.q, q, tol=1e-8) for q in sol.q)
+
+
+def test_regression_pieper_nearly_parallel_axes_2_3_put_the_dh_frames_1e6_m_out():
+    """Axes 2 and 3 at 8e-7 rad: the common normal's feet, where the D–H frames sit, are 1.3e6 m out along them.
+
+    Before: pieper (and paden_kahan's wrist-centre step, which uses it) built d2, d3 ~ 1.3e6 m on this 1 m
+    arm; F3 = |u|² + a1² cancels 1e12 m² down to 1 m², and every branch missed the pose by 2e-4 m
+    ("no candidate passed the FK check").  Now pieper refuses D–H levers above size/CONDITION_RATIO, and the
+    chain is solved on its idealized family (axes 2 ∥ 3) and refined.
+    """
+    chain = Chain(
+        [[0.16021416297716448, -0.818128926665578, 0.5522648652001644], [0.7415052042025201, 0.5385471155343273, -0.4001712589507583],
+         [-0.741505350271208, -0.5385465117272039, 0.4001718008876112], [0.0791387686631712, -0.6258714710442911, -0.7759007391589032],
+         [-0.5315316099405186, 0.6319738850102234, -0.5639886136254219], [-0.34784372001688363, -0.2647795747775278, 0.8993867484155231]],
+        [[-2.3250307746388343, -0.21879166393254573, -1.2459109472530652], [-0.7322673547034516, -0.5442589828573099, -0.31630015636915454],
+         [0.4116305363741328, 1.0425133694426776, -0.12853466294403426]] + [[0.1257302210933933, -0.1321048632913019, 0.6404226504432821]] * 3,
+        np.vstack([np.column_stack([_ARM_01.home[:3, :3], [0.9097056911547228, 1.361326281929459, -0.6186428816608381]]), [0.0, 0.0, 0.0, 1.0]]))
+    q_gen = np.array([0.86055566, -1.44647274, -2.88414841, -3.03774646, 1.96833496, 2.59341978])
+    target = chain.fk(q_gen)
+    from ik_core.solvers import SOLVERS
+
+    assert "D–H frames lie" in (SOLVERS["pieper"].support(chain) or "")
+    for name in ("auto", "pieper", "paden_kahan"):
+        choice = choose_solver(chain, name)
+        assert choice.refine, (name, choice.why)
+        sol = solve(chain, target, solver=name)
+        assert sol.count == 8 and np.all(sol.residual <= 1e-12), (name, sol.reason)
+        assert contains_config(sol.q, q_gen), name
+
+
+def test_regression_pieper_lost_a_tangent_branch_of_axes_1e11_rad_from_parallel():
+    """Axes 2 and 3 of a 0.1 m arm 1e-11 rad from parallel (taken as parallel by the D–H frames, exact to 1e-9).
+
+    The target is FK at a double root (the elbow stretched, θ3 ≈ 1e-10).  The model's 1e-12 m miss puts it
+    just outside the model's workspace: the double root split into t = ±2.3e-6 i, above the kept split
+    √(ε · magnitude / |b|), and pieper answered "unreachable" while paden_kahan found the branch.  The kept
+    split now also covers the model's measured miss (model_miss · magnitude); the FK check judges the pair.
+    """
+    chain = Chain(
+        [[-0.7495768210882333, -0.5975934847268614, -0.2846341797804071], [-0.9141490681831038, -0.10496149644078663, -0.3915540389331644],
+         [0.9141490681857625, 0.10496149643367327, 0.39155403892886387], [0.26663993258126634, 0.9545749358144424, -0.13300315134578955],
+         [-0.5628049309897545, 0.04218684569423592, -0.8255124951834397], [-0.26621620669751633, 0.8053818352398316, 0.5296121512553371]],
+        [[-0.02812874181513504, -0.06680463461089502, -0.10551505512051214], [-0.039080097723465476, 0.04819453885067859, -0.02385536065733667],
+         [0.09577587029597641, -0.019980212906658, 0.0024259565076664626]] + [[0.20409191213851827, -0.2555665031314182, 0.04180988467257789]] * 3,
+        [[0.17482155151397713, 0.9637307886498703, 0.20164422167407817, 0.1081274361577041],
+         [-0.9517498642896811, 0.21786684043530563, -0.21611625497243528, -0.42242848739701516],
+         [-0.2522094783128093, -0.15413308161143083, 0.9553184663776497, 0.06945446062467786], [0.0, 0.0, 0.0, 1.0]])
+    q_gen = np.array([0.67001234, 1.44196942, 0.31350804, -3.03774646, 1.96833496, 2.59341978])
+    sol = solve(chain, chain.fk(q_gen), solver="pieper")
+    assert sol.count >= 1, sol.reason
+    assert contains_config(sol.q, q_gen, tol=1e-4)  # a tangent: √(model error / size) in angle, see test_fuzz_solvers
+
+
+@pytest.mark.parametrize("alpha2", [1e-8, 1e-5, np.pi - 1e-8])
+def test_regression_dual_quaternion_divided_by_zero_when_axes_2_3_meet_nearly_parallel(alpha2):
+    """Axes 2 and 3 intersect (a2 = 0) at 1e-8 rad: SR{ω3∘ω2}² rounds to 1 and eq. (11) divided 0 by 0.
+
+    Before: RuntimeWarnings (divide by zero, invalid value) and inf/NaN arithmetic in the candidates;
+    at 1e-5 rad the divisions were finite but ill-conditioned.  Now dual_quaternion refuses angles with
+    sin below CONDITION_SIN with the reason, ``auto`` still solves the chain, and eq. (11) called on
+    exactly coincident axes returns no candidate (infeasible) without warnings.
+    """
+    import warnings
+
+    from ik_core.solvers.dual_quaternion import intermediate_vectors
+
+    chain = Chain.from_dh(a=[1.0, 0.0, 1.5], alpha=[-np.pi / 2, alpha2, 0.0], d=[1.0, 1.25, 0.75])
+    q = np.array([0.3, -1.1, 2.0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(UnsupportedChain, match="eq. \\(11\\)"):
+            solve(chain, chain.fk_position(q), solver="dual_quaternion")
+        sol = solve(chain, chain.fk_position(q))
+        assert sol.count >= 1 and np.all(sol.residual <= 1e-6), sol.reason
+        w = np.array([0.0, 0.0, 1.0])
+        t, feasible, _ = intermediate_vectors(w, w, np.array([[1.0, 0.0, 0.5]]), np.array([[0.0, 1.0, 0.5]]))
+        assert not feasible.any() and np.all(np.isfinite(t))
+
+
+@pytest.mark.parametrize("urdf", ["custom_3R_new.urdf", "custom_3R_new_0.urdf", "dq_6r.urdf", "ur5e.urdf"])
+@pytest.mark.parametrize("far", [1e300, -1.7e308, 1e100, 1e9])
+def test_regression_a_1e300_m_target_overflowed_in_every_solver(urdf_dir, urdf, far):
+    """A target 1e300 m away: overflow / invalid-value RuntimeWarnings from pieper, the subproblems and linalg (in the node log).
+
+    Now a target beyond FAR_FACTOR (1e6) reach bounds (the sum of its links from joint 1's axis point; 1e9 m here) is answered
+    "unreachable" with that reason before any solver runs, by ``solve``, ``solve_batch`` (also among
+    reachable targets) and ``IkSession.solve_point``, with no warning.
+    """
+    import warnings
+
+    from ik_core import load_urdf
+    from ik_core.session import IkSession
+    from ik_core.solvers import SOLVERS
+
+    chain = load_urdf(str(urdf_dir / urdf))
+    p = np.array([far, 0.5 * far, -far])
+    target = p if chain.n == 3 else np.vstack([np.column_stack([np.eye(3), p]), [0.0, 0.0, 0.0, 1.0]])
+    near = chain.fk_position(np.full(chain.n, 0.3)) if chain.n == 3 else chain.fk(np.full(chain.n, 0.3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for solver in ("auto", *SOLVERS):
+            try:
+                sol = solve(chain, target, solver=solver)
+            except UnsupportedChain:
+                continue
+            assert sol.count == 0 and "beyond the arm's reach" in sol.reason, (solver, sol.reason)
+            bat = solve_batch(chain, np.stack([near, target, near]), solver=solver, respect_limits=False)
+            assert list(bat.count[[1]]) == [0] and "beyond the arm's reach" in bat.reasons[1]
+            assert bat.count[0] >= 1 and bat.count[2] == bat.count[0] and np.allclose(bat[0].q, bat[2].q), solver
+        result = IkSession(chain).solve_point(p)
+        assert not result.ok and "beyond the arm's reach" in result.error
+
+
+def test_regression_three_parallel_arm_1000_m_within_exactness_lost_most_poses():
+    """A 1000 m UR-like arm whose axes 5 and 6 miss by 4.3e-7 m and axes 3, 4 tilt 1e-9 rad: "exact" to the structure tests.
+
+    Found by the UR-family fuzz (long profile).  Before: solved as exact, the branches missed by up to
+    2.2e-6 m (1e-9 of the size) and 42 of 50 random poses had no branch within the 1e-6 m tolerance.  Now
+    a chain deviating from its family by more than REFINE_DEVIATION (1e-12) is solved on its idealized
+    copy and every branch refined on the true chain.
+    """
+    chain = Chain(
+        [[0.2749079399193394, -0.8575808007697356, -0.4347192136545657], [-0.8467446225076862, -0.0017580233863818773, -0.5319966669144545],
+         [-0.8467446224353287, -0.0017580224790961268, -0.5319966670326194], [-0.8467446228627471, -0.0017580226526495769, -0.5319966663517517],
+         [0.44903667378278017, -0.5386161147457716, -0.7129226792116147], [-0.4378284974810551, -0.8281690283775879, 0.3499175148940158]],
+        [[-644.8582497279583, 260.7555054379195, -40.065472928179105], [-52.76904821336818, -60.002116285502396, 944.3337018216996],
+         [294.9467263377871, 1134.3608872983234, 166.12945625531853], [1162.32782535027, -962.3173624105707, -387.2798231685502],
+         [-340.6137366697352, -648.2608835090537, -1415.221748553239], [9.524605976794392, -1068.2491947021638, -1971.1263780965742]],
+        [[-0.16905032324336078, 0.9851721351364976, -0.02928911678268154, -1034.5965462869],
+         [0.9798740070677753, 0.17119336825419562, 0.10266333785107862, -1731.8689232954343],
+         [0.1061551623062045, -0.011344373776354999, -0.9942848619482073, -2490.410343166247], [0.0, 0.0, 0.0, 1.0]])
+    assert choose_solver(chain).refine
+    rng = np.random.default_rng(0)
+    for q in rng.uniform(-np.pi, np.pi, (20, 6)):
+        sol = solve(chain, chain.fk(q))
+        assert sol.count >= 1 and np.all(sol.residual <= 1e-9), sol.reason
+        assert contains_config(sol.q, q, tol=1e-6)

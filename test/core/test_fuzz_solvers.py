@@ -4,6 +4,10 @@ Strategies are in :mod:`fuzz_strategies`.  The default profile is bounded and
 deterministic (``derandomize=True``) so CI sees the same examples every run;
 ``IK_FUZZ_LONG=1`` runs a long randomized profile.
 
+Families: 3R chains (D–H, exact and near degeneracies), 6R spherical-wrist arms, and 6R arms of the
+UR family (``6r_three_parallel``: axes 2 ∥ 3 ∥ 4, axes 5 and 6 intersecting or skew; generated
+without joint limits, so no branch is expanded over a ±2π range).
+
 Invariants on every example and every solver that accepts the chain
 (``auto``, ``pieper``, ``paden_kahan``, ``dual_quaternion``), through both
 ``solve`` (the scalar fast paths) and ``solve_batch`` (the vectorized one):
@@ -56,6 +60,7 @@ from .fuzz_strategies import (
     dh_3r_chains,
     fk_error,
     math_isclose_sets,
+    three_parallel_cases,
     wrist_6r_chains,
 )
 
@@ -67,6 +72,8 @@ settings.register_profile("ik_default", max_examples=300, derandomize=True, dead
                           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large])
 settings.register_profile("ik_long", max_examples=5000, deadline=None, suppress_health_check=list(HealthCheck))
 PROFILE = "ik_long" if os.environ.get("IK_FUZZ_LONG") == "1" else "ik_default"
+# a RuntimeWarning (overflow, division by zero, invalid value) is a finding too
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
 
 
 def _tangent_bound(case):
@@ -125,13 +132,6 @@ def check_case(case, solver):
     return sol
 
 
-# OPEN FINDING (not fixed yet): on 6R arms, dual_quaternion misses the generating configuration
-# of some well-conditioned pose targets (a wrist-singular pose at 1000 m scale, and a random pose
-# whose branches differ between 1 m and 1000 m); the other solvers agree on the same examples.
-# It is excluded from the 6R and units fuzz until fixed (see the branch report).
-SOLVERS_6R = tuple(s for s in SOLVER_NAMES if s != "dual_quaternion")
-
-
 def _run_all_solvers(case, solvers=SOLVER_NAMES):
     return [s for s in solvers if check_case(case, s) is not None]
 
@@ -142,12 +142,17 @@ def test_fuzz_3r_chains_every_solver(case):
     _run_all_solvers(case)
 
 
-@pytest.mark.xfail(strict=False, reason="OPEN FINDINGS on 6R arms: dual_quaternion misses generating configurations; pieper's "
-                   "branches miss the FK tolerance (1.1e-6 > 1e-6 m) on a 0.1 m arm; not fixed yet, see the branch report")
 @settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
 @given(cases(wrist_6r_chains(), TARGET_KINDS_6R))
 def test_fuzz_6r_spherical_wrists_every_solver(case):
-    _run_all_solvers(case, SOLVERS_6R)
+    _run_all_solvers(case)
+
+
+@settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
+@given(three_parallel_cases())
+def test_fuzz_6r_three_parallel_every_solver(case):
+    """UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly), no joint limits."""
+    assert "paden_kahan" in _run_all_solvers(case)
 
 
 def _scaled(chain, k):
@@ -157,14 +162,14 @@ def _scaled(chain, k):
 
 
 @settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
-@given(cases(st.one_of(dh_3r_chains(), wrist_6r_chains()), ("random",)))
+@given(st.one_of(cases(st.one_of(dh_3r_chains(), wrist_6r_chains()), ("random",)), three_parallel_cases().filter(lambda c: c.kind == "random")))
 def test_fuzz_units_do_not_matter(case):
     """The robot and the target scaled by 1000 (and the tolerance with them): the same branches."""
     big = _scaled(case.chain, 1000.0)
     target = case.target * 1000.0 if case.target.shape == (3,) else case.target.copy()
     if target.shape == (4, 4):
         target[:3, 3] *= 1000.0
-    for solver in SOLVER_NAMES if case.chain.n == 3 else SOLVERS_6R:
+    for solver in SOLVER_NAMES:
         try:
             small = solve(case.chain, case.target, solver=solver)
         except UnsupportedChain:
