@@ -57,6 +57,10 @@ QOS_DEPTH = 100  # history depth: at 1 kHz, 0.1 s of targets or answers queued b
 WARN_PERIOD_S = 1.0  # a repeated warning is logged at most once per second (per kind)
 DIAGNOSTICS_MIN_PERIOD_S = 0.1  # an error is reported at once, a burst of them coalesced to 10 Hz
 DIAGNOSTICS_PERIOD_S = 1.0
+# a target callback also takes up to this many more queued targets of its topic: rclpy's executor builds a
+# whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz soak (measured);
+# a batch costs one.  Bounded, so timers and services wait at most a batch (~10 ms).
+TAKE_BATCH = 50
 
 
 class StartupError(RuntimeError):
@@ -122,8 +126,8 @@ class IkNode(Node):
         self.pub_joint_states = self.create_publisher(JointState, "~/joint_states", reliable)
         self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
         self.pub_trajectory = self.create_publisher(JointTrajectory, "~/trajectory", reliable)
-        self.create_subscription(PointStamped, "~/target", self.on_target, targets_qos)
-        self.create_subscription(PoseStamped, "~/target_pose", self.on_target_pose, targets_qos)
+        self.sub_target = self.create_subscription(PointStamped, "~/target", self.on_target, targets_qos)
+        self.sub_target_pose = self.create_subscription(PoseStamped, "~/target_pose", self.on_target_pose, targets_qos)
         self.create_subscription(PathMsg, "~/path", self.on_path, reliable)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable)
         self.add_on_set_parameters_callback(self.validate_parameters)
@@ -215,19 +219,36 @@ class IkNode(Node):
             self.get_logger().error(self.session.stats.last_error + "\n" + traceback.format_exc())
             self.report()
 
-    def on_target(self, msg):
-        def work():
-            frame, p = conv.point_of(msg)
-            self.answer(msg.header.stamp, self.session.solve_point(p, frame))
+    def _queued(self, sub, msg):
+        """``msg``, then up to ``TAKE_BATCH`` more messages already queued on ``sub`` (see TAKE_BATCH)."""
+        yield msg
+        for _ in range(TAKE_BATCH):
+            if not self.context.ok():
+                return
+            try:
+                with sub.handle:
+                    taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            except Exception:  # destroyed, or the context is shutting down: the executor takes it from here
+                return
+            if taken is None:
+                return
+            yield taken[0]
 
-        self._guarded("~/target", work)
+    def on_target(self, msg):
+        for m in self._queued(self.sub_target, msg):
+            self._guarded("~/target", lambda m=m: self._point(m))
 
     def on_target_pose(self, msg):
-        def work():
-            frame, T = conv.pose_of(msg)
-            self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
+        for m in self._queued(self.sub_target_pose, msg):
+            self._guarded("~/target_pose", lambda m=m: self._pose(m))
 
-        self._guarded("~/target_pose", work)
+    def _point(self, msg):
+        frame, p = conv.point_of(msg)
+        self.answer(msg.header.stamp, self.session.solve_point(p, frame))
+
+    def _pose(self, msg):
+        frame, T = conv.pose_of(msg)
+        self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
 
     def on_path(self, msg):
         """A nav_msgs/Path → one JointTrajectory point per pose (not resampled) and a joint-state stream."""

@@ -11,10 +11,12 @@ stream (both solve this robot).
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
 from rcl_interfaces.srv import SetParameters
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -30,9 +32,22 @@ STAMP0 = 1_000_000
 
 
 def rss_mb(pid):
-    """Resident memory of a process (VmRSS from /proc), MB."""
-    with open(f"/proc/{pid}/status") as f:
-        return next(int(line.split()[1]) for line in f if line.startswith("VmRSS:")) / 1024.0
+    """Resident memory of a process (VmRSS from /proc), MB; NaN once it has exited."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            return next(int(line.split()[1]) for line in f if line.startswith("VmRSS:")) / 1024.0
+    except (OSError, StopIteration):
+        return float("nan")
+
+
+def cpu_s(pid):
+    """CPU time (user + system) a process has used, s; NaN once it has been reaped."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 @dataclass
@@ -48,14 +63,24 @@ class SoakResult:
     param_switches: int = 0
     rss_before: float = 0.0
     rss_after: float = 0.0
+    drain_seconds: float = 0.0  # after the last target: until every valid one was answered, or the drain timeout
+    send_seconds: float = 0.0  # how long publishing took (the client keeps the rate if this is ~seconds)
+    node_cpu: float = 0.0  # CPU seconds the node used while the stream was sent and drained
+    client_cpu: float = 0.0
+    node_values: dict = field(default_factory=dict)  # the node's last /diagnostics key/values
 
     @property
     def valid_missing(self):
         return self.sent.get("valid", 0) - self.answered.get("valid", 0)
 
 
-def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False, seed=9, drain=3.0):
-    """Drive the node; returns a :class:`SoakResult` (no assertion here)."""
+def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False, seed=9, drain=3.0, depth=1000, hooks=None):
+    """Drive the node; returns a :class:`SoakResult` (no assertion here).
+
+    ``depth``: the history of the client's publisher and subscriptions.  ``hooks``:
+    ``{i: fn}``, ``fn()`` called right after target ``i`` is published (a fault
+    injected mid-stream).
+    """
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
@@ -64,10 +89,19 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     node = rclpy.create_node(f"soak_client_{node_name}", context=context)
     ex = SingleThreadedExecutor(context=context)
     ex.add_node(node)
-    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
     chosen, solutions = {}, []
     node.create_subscription(JointState, f"/{node_name}/joint_states", lambda m: chosen.setdefault(m.header.stamp.sec, list(m.position)), qos)
     node.create_subscription(JointState, f"/{node_name}/solutions", lambda m: solutions.append(m.header.stamp.sec), qos)
+    diag = {}
+
+    def on_diag(msg):
+        for st in msg.status:
+            if st.name.startswith(f"{node_name}:"):
+                diag.clear()
+                diag.update((kv.key, kv.value) for kv in st.values)
+
+    node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, qos)
     pub = node.create_publisher(PointStamped, f"/{node_name}/target", qos)
     params = node.create_client(SetParameters, f"/{node_name}/set_parameters")
     deadline = time.monotonic() + 20.0
@@ -89,6 +123,7 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         stamp += 1
     res = SoakResult(rate=rate, seconds=seconds)
     res.rss_before = rss_mb(pid)
+    cpu0, ccpu0 = cpu_s(pid), time.process_time()
     n = int(seconds * rate)
     kinds = rng.choice(len(KINDS), size=n, p=WEIGHTS)
     q = rng.uniform(-np.pi, np.pi, (n, 3))
@@ -110,6 +145,8 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         targets[STAMP0 + i], kind_of[STAMP0 + i] = np.asarray(p, dtype=float), kind
         res.sent[kind] = res.sent.get(kind, 0) + 1
         pub.publish(msg)
+        if hooks and i in hooks:
+            hooks[i]()
         if switch_solver and i % int(rate) == int(rate) // 2 and params.service_is_ready():
             value = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="pieper" if res.param_switches % 2 == 0 else "auto")
             params.call_async(SetParameters.Request(parameters=[ParameterMsg(name="solver", value=value)]))
@@ -117,10 +154,18 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         due = t0 + (i + 1) * period
         while time.perf_counter() < due:
             ex.spin_once(timeout_sec=max(0.0, due - time.perf_counter()))
+    res.send_seconds = time.perf_counter() - t0
     valid = [s for s, k in kind_of.items() if k == "valid"]
     t_end = time.monotonic() + drain
     while time.monotonic() < t_end and not all(s in chosen for s in valid):
         ex.spin_once(timeout_sec=0.01)
+    res.drain_seconds = time.perf_counter() - t0 - res.send_seconds
+    res.node_cpu, res.client_cpu = cpu_s(pid) - cpu0, time.process_time() - ccpu0
+    t_end = time.monotonic() + 1.5  # the node's next 1 Hz diagnostics carry its final counts
+    n_diag = diag.get("targets_received")
+    while time.monotonic() < t_end and diag.get("targets_received") == n_diag:
+        ex.spin_once(timeout_sec=0.05)
+    res.node_values = dict(diag)
     res.rss_after = rss_mb(pid)
     for s, pos in chosen.items():
         if s not in kind_of:
