@@ -133,6 +133,7 @@ class IkNode(Node):
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
         self._warned_at = {}  # kind of warning -> monotonic time it was last logged
+        self._shutdown_noted = False
         self._diag_at = 0.0  # monotonic time of the last /diagnostics message
         self._diag_pending = False
         self.create_timer(DIAGNOSTICS_MIN_PERIOD_S, self._diagnostics_tick)
@@ -209,10 +210,21 @@ class IkNode(Node):
 
     # ------------------------------------------------------------ callbacks
     def _guarded(self, what, fn):
-        """Run a callback's work; an unexpected exception is logged and reported, and the node goes on."""
+        """Run a callback's work; an unexpected exception is logged and reported, and the node goes on.
+
+        Once SIGINT/SIGTERM has shut the context down, a callback still running fails
+        to publish: that is the end of the node, not a bug, and one line says so.
+        """
         try:
             fn()
-        except Exception as e:  # a bug must not take the node down: report it, keep serving
+        except Exception as e:
+            if not self.context.ok():
+                if not self._shutdown_noted:
+                    self._shutdown_noted = True
+                    # not the node's logger: that one would also try /rosout and print why it cannot
+                    rclpy.logging.get_logger(f"{self.get_name()}.shutdown").info(f"a message on {what} was not answered ({type(e).__name__})")
+                return
+            # a bug must not take the node down: report it, keep serving
             self.session.stats.errors += 1
             self.session.stats.last_ok = False
             self.session.stats.last_error = f"internal error in {what}: {type(e).__name__}: {e}"

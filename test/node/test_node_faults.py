@@ -17,17 +17,17 @@ BAD = REPO / "test" / "data" / "bad_urdf"
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_signal_during_a_busy_stream_exits_cleanly(ros_context, sig):
+    """The signal arrives half-way through a 1 kHz mixed stream, most likely while a callback is solving."""
     proc = NodeProcess(f"ik_sig_{sig.name.lower()}")
     try:
-        res = run_soak(ros_context, proc.name, proc.proc.pid, 1.0, drain=0.0)
+        res = run_soak(ros_context, proc.name, proc.proc.pid, 1.0, drain=0.0, hooks={500: lambda: proc.proc.send_signal(sig)})
         assert not res.wrong
-        # still busy: the node's queue holds the tail of the stream when the signal arrives
+        proc.proc.wait(timeout=10.0)
     finally:
         code, secs, out = proc.stop(sig)
     assert code == 0, out
-    # OPEN FINDING (ik_node/node.py, the lead's file): a callback still running when SIGTERM shuts the
-    # context down logs "internal error in ~/target: RCLError: ... publisher's context is invalid" with a
-    # traceback (exit code still 0); _guarded should stay quiet once the context is shut down.
+    # a callback still running when the signal shuts the context down cannot publish: one calm line, no error
+    assert "Traceback" not in out and "internal error" not in out and "[ERROR]" not in out and "Failed to publish" not in out, out
 
 
 def test_restart_while_a_client_keeps_publishing(ros_context):
