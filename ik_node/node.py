@@ -13,7 +13,8 @@ Topics (relative to the node; remap as usual):
   joint states streamed at ``trajectory.rate_hz``), ``~/trajectory``
   (trajectory_msgs/JointTrajectory of a fully solved path), ``/diagnostics``
   (DiagnosticArray at 1 Hz and after every error — a burst of errors
-  coalesced to 10 Hz; the last path's report), ``~/markers``
+  coalesced to 10 Hz; counts of targets received, answered and
+  ``rejected: <reason>``; the last path's report), ``~/markers``
   (visualization_msgs/MarkerArray: every branch as an arm, see
   :mod:`ik_node.markers`).
 
@@ -61,6 +62,12 @@ DIAGNOSTICS_PERIOD_S = 1.0
 # whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz soak (measured);
 # a batch costs one.  Bounded, so timers and services wait at most a batch (~10 ms).
 TAKE_BATCH = 50
+# /diagnostics counts unanswered targets by reason, "rejected: <reason>": the first of these that occurs in
+# the session's error message (ik_core.session words them), else "other"
+REJECTION_REASONS = (("not finite", ("must be three finite numbers", "must be finite")), ("unknown frame", ("frame_id",)),
+                     ("unreachable", ("unreachable",)), ("singular", ("singular target",)),
+                     ("outside joint limits", ("outside the joint limits",)), ("FK check failed", ("passed the FK check",)),
+                     ("pose on a short arm", ("pose targets need",)))
 
 
 class StartupError(RuntimeError):
@@ -305,6 +312,9 @@ class IkNode(Node):
     def answer(self, stamp, result):
         names = self.session.chain.joint_names
         if not result.ok:
+            reason = next((r for r, words in REJECTION_REASONS if any(w in result.error for w in words)), "other")
+            key = f"rejected: {reason}"
+            self.session.stats.extra[key] = str(int(self.session.stats.extra.get(key, 0)) + 1)
             self.warn_throttled("target", f"target not answered: {result.error}")
             self.report()
             self.markers.update(stamp, result)
