@@ -73,6 +73,11 @@ class SoakResult:
     def valid_missing(self):
         return self.sent.get("valid", 0) - self.answered.get("valid", 0)
 
+    @property
+    def rejected(self):
+        """The node's own count of unanswered targets by reason (its last /diagnostics)."""
+        return {k.split(": ", 1)[1]: int(v) for k, v in self.node_values.items() if k.startswith("rejected: ")}
+
 
 def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False, seed=9, drain=3.0, depth=1000, hooks=None):
     """Drive the node; returns a :class:`SoakResult` (no assertion here).
@@ -93,13 +98,14 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     chosen, solutions = {}, []
     node.create_subscription(JointState, f"/{node_name}/joint_states", lambda m: chosen.setdefault(m.header.stamp.sec, list(m.position)), qos)
     node.create_subscription(JointState, f"/{node_name}/solutions", lambda m: solutions.append(m.header.stamp.sec), qos)
-    diag = {}
+    diag, n_diag = {}, [0]
 
     def on_diag(msg):
         for st in msg.status:
             if st.name.startswith(f"{node_name}:"):
                 diag.clear()
                 diag.update((kv.key, kv.value) for kv in st.values)
+                n_diag[0] += 1
 
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, qos)
     pub = node.create_publisher(PointStamped, f"/{node_name}/target", qos)
@@ -126,6 +132,7 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     cpu0, ccpu0 = cpu_s(pid), time.process_time()
     n = int(seconds * rate)
     kinds = rng.choice(len(KINDS), size=n, p=WEIGHTS)
+    kinds[-1] = 0  # the last target is valid: the node answers in order, so its answer means every target was handled
     q = rng.uniform(-np.pi, np.pi, (n, 3))
     points = chain.fk_position(q)
     targets, kind_of = {}, {}
@@ -157,13 +164,13 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     res.send_seconds = time.perf_counter() - t0
     valid = [s for s, k in kind_of.items() if k == "valid"]
     t_end = time.monotonic() + drain
-    while time.monotonic() < t_end and not all(s in chosen for s in valid):
+    while time.monotonic() < t_end and not (STAMP0 + n - 1 in chosen and all(s in chosen for s in valid)):
         ex.spin_once(timeout_sec=0.01)
     res.drain_seconds = time.perf_counter() - t0 - res.send_seconds
     res.node_cpu, res.client_cpu = cpu_s(pid) - cpu0, time.process_time() - ccpu0
-    t_end = time.monotonic() + 1.5  # the node's next 1 Hz diagnostics carry its final counts
-    n_diag = diag.get("targets_received")
-    while time.monotonic() < t_end and diag.get("targets_received") == n_diag:
+    # the second /diagnostics (1 Hz) received from now on was published after the drain: the node's final counts
+    t_end, first = time.monotonic() + 3.0, n_diag[0]
+    while time.monotonic() < t_end and n_diag[0] < first + 2:
         ex.spin_once(timeout_sec=0.05)
     res.node_values = dict(diag)
     res.rss_after = rss_mb(pid)

@@ -1,7 +1,19 @@
 """ik_node under 1 kHz mixed traffic (issue 9): every valid target answered, no invalid one, memory flat.
 
-10 s by default; ``IK_SOAK_LONG=1`` for 60 s.  The figures go to stdout (``-s``)
-and, through bench/robustness.py, to bench/RESULTS.md.
+10 s by default; ``IK_SOAK_LONG=1`` for 60 s.  The figures go to stdout (``-s``);
+bench/robustness.py runs the same driver for the record in bench/RESULTS.md.
+
+Why the node runs with ``qos.depth`` 10000 here, not its default 100: at the
+default, a target is lost when the node falls more than 0.1 s (100 targets)
+behind, and whether it does is a matter of CPU time, not of correctness.  On
+this shared 2-core machine (other suites running, load ~3) the node lagged
+by up to 3.6 s before it took queued targets in batches, and still loses 1-2 %
+of the valid ones at depth 100 (every loss before its callback: its
+``targets_received`` falls short, every answer it publishes arrives).  That
+figure is measured, not asserted, by bench/robustness.py.  With a history
+that holds the whole 10 s stream on both sides (the client's too), reliable
+delivery may lose nothing, so every valid target must be answered: strict.
+(60 s at 1 kHz would overflow it only if the node fell 10 s behind.)
 """
 
 import os
@@ -11,25 +23,29 @@ from .ros_helpers import NodeProcess
 from .soak import run_soak
 
 SECONDS = 60.0 if os.environ.get("IK_SOAK_LONG") == "1" else 10.0
-# MEASURED, NOT MET: with 40 % invalid targets the node answered only 2864 of 6000 valid ones at
-# 1 kHz on this shared 2-core machine (every error publishes /diagnostics; see the branch report).
-# "Every valid target answered" is a latency matter for the lead; until then this bound only
-# catches a collapse.  An answer may be missing, never wrong (asserted strictly below).
-MAX_MISSING_FRACTION = 0.75
+DEPTH = 10_000  # node and client history: 10 s of 1 kHz
 
 
 def test_soak_mixed_traffic_at_1khz_with_solver_switches(ros_context):
-    proc = NodeProcess("ik_soak", [("qos.sensor_data", "false")])
+    proc = NodeProcess("ik_soak", [("qos.sensor_data", "false"), ("qos.depth", str(DEPTH))])
     try:
-        res = run_soak(ros_context, "ik_soak", proc.proc.pid, SECONDS, switch_solver=True)
+        # drain: a bound on the wait for a lagging node, not a timing requirement
+        res = run_soak(ros_context, "ik_soak", proc.proc.pid, SECONDS, switch_solver=True, depth=DEPTH, drain=60.0)
         alive = proc.proc.poll() is None
     finally:
         code, _, out = proc.stop(signal.SIGTERM)
     print(f"\nsoak {SECONDS:.0f} s at {res.rate:.0f} Hz: sent {res.sent}, answered {res.answered}, missing valid {res.valid_missing}, "
-          f"switches {res.param_switches}, RSS {res.rss_before:.1f} -> {res.rss_after:.1f} MB")
+          f"rejected by the node {res.rejected}, switches {res.param_switches}, drain {res.drain_seconds:.2f} s, "
+          f"node CPU {res.node_cpu:.1f} s, RSS {res.rss_before:.1f} -> {res.rss_after:.1f} MB")
     assert alive, out
     assert code == 0, out
-    assert not res.wrong, res.wrong[:5]  # no invalid target answered, every answer reaches its target (strict)
+    assert "internal error" not in out and "Traceback" not in out, out
+    assert not res.wrong, res.wrong[:5]  # no invalid target answered, every answer reaches its target
     assert res.solutions_for_invalid == 0
-    assert res.valid_missing <= MAX_MISSING_FRACTION * res.sent["valid"], (res.sent, res.answered)
+    assert res.valid_missing == 0, (res.sent, res.answered, res.node_values)
+    invalid = sum(res.sent.values()) - res.sent["valid"]
+    rejected = res.rejected
+    assert sum(rejected.values()) == invalid, (res.sent, rejected)  # every invalid target reached the node and was refused
+    assert rejected.get("not finite", 0) == res.sent["nan"] + res.sent["inf"], (res.sent, rejected)
+    assert rejected.get("unknown frame", 0) == res.sent["wrong_frame"], (res.sent, rejected)
     assert res.rss_after - res.rss_before < 20.0, (res.rss_before, res.rss_after)
