@@ -1,16 +1,22 @@
-"""ik_node under faults: signals during a busy stream, a restart while clients keep publishing, bad robot files."""
+"""ik_node under faults: signals during a busy stream, a restart while clients keep publishing, a publisher
+killed mid-stream, subscribers that come and go, bad robot files."""
 
 import signal
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from sensor_msgs.msg import JointState
 
 from ik_core import load_urdf
 
 from .ros_helpers import IK_NODE, REPO, Client, NodeProcess, spin_until
 from .soak import run_soak
+from .target_publisher import target_of
 
 BAD = REPO / "test" / "data" / "bad_urdf"
 
@@ -63,6 +69,92 @@ def test_restart_while_a_client_keeps_publishing(ros_context):
         client.destroy()
         code, _, out = proc.stop()
         assert code == 0, out
+
+
+def _wrong_answers(chain, messages, target_of_stamp):
+    """Answers (JointState) whose FK misses the target their stamp names; stamps not in ``target_of_stamp`` are skipped."""
+    wrong = []
+    for m in messages:
+        p = target_of_stamp(m.header.stamp.sec)
+        if p is not None and np.linalg.norm(chain.fk_position(np.array(m.position)) - p) > 1e-6:
+            wrong.append(m.header.stamp.sec)
+    return wrong
+
+
+def _start_publisher(node_name, first_stamp, rate_hz=200):
+    return subprocess.Popen([sys.executable, "-m", "test.node.target_publisher", node_name, str(first_stamp), str(rate_hz)],
+                            cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def test_a_publisher_killed_mid_stream_then_a_new_one(ros_context):
+    """A separate client process is SIGKILLed while publishing; the node goes on and answers its successor."""
+    chain = load_urdf(REPO / "urdf" / "custom_3R_new.urdf")
+    first = {"killed": 10_000_000, "new": 20_000_000}
+    proc = NodeProcess("ik_pubkill")
+    client = Client(ros_context, "ik_pubkill")
+    publishers = []
+
+    def answers(who):
+        return [m for m in client.chosen if first[who] <= m.header.stamp.sec < first[who] + 1_000_000]
+
+    def target_of_stamp(stamp):
+        return target_of(chain, stamp) if stamp >= first["killed"] else None
+
+    try:
+        assert client.wait_connected(), proc.stop()[2]
+        publishers.append(_start_publisher("ik_pubkill", first["killed"]))
+        assert spin_until(client.executor, lambda: len(answers("killed")) >= 200, 30.0), publishers[-1].stdout.read()
+        publishers[-1].kill()  # SIGKILL: no goodbye to the node, its writer just stops
+        publishers[-1].wait()
+        publishers.append(_start_publisher("ik_pubkill", first["new"]))
+        assert spin_until(client.executor, lambda: len(answers("new")) >= 200, 30.0), publishers[-1].stdout.read()
+        assert proc.proc.poll() is None
+        assert not _wrong_answers(chain, client.chosen + client.solutions, target_of_stamp)
+    finally:
+        for p in publishers:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        client.destroy()
+        code, _, out = proc.stop()
+    assert code == 0, out
+    assert "internal error" not in out and "Traceback" not in out, out
+
+
+def test_subscribers_that_come_and_go_while_targets_stream(ros_context):
+    """20 times: a subscriber to ~/joint_states appears (reliable or best effort), hears a few answers, goes away."""
+    chain = load_urdf(REPO / "urdf" / "custom_3R_new.urdf")
+    rng = np.random.default_rng(33)
+    proc = NodeProcess("ik_subflap")
+    client = Client(ros_context, "ik_subflap")
+    sent, heard = {}, []
+    try:
+        assert client.wait_connected(), proc.stop()[2]
+        for cycle in range(20):
+            extra = rclpy.create_node(f"flapping_subscriber_{cycle}", context=ros_context)
+            qos = qos_profile_sensor_data if cycle % 2 else QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+            sub = extra.create_subscription(JointState, "/ik_subflap/joint_states", heard.append, qos)
+            client.executor.add_node(extra)
+            spin_until(client.executor, lambda: sub.get_publisher_count() > 0, 5.0)
+            for _ in range(10):
+                p = chain.fk_position(rng.uniform(-np.pi, np.pi, 3))
+                sent[client.send_point(p)] = p
+                spin_until(client.executor, lambda: False, 0.005)
+            if cycle % 4 < 2:
+                extra.destroy_subscription(sub)  # the subscription goes, its node stays a moment
+                spin_until(client.executor, lambda: False, 0.01)
+            client.executor.remove_node(extra)
+            extra.destroy_node()
+        assert spin_until(client.executor, lambda: set(sent) <= {m.header.stamp.sec for m in client.chosen}, 10.0), \
+            sorted(set(sent) - {m.header.stamp.sec for m in client.chosen})[:10]
+        assert proc.proc.poll() is None
+        assert heard  # the transient subscribers were served too
+        assert not _wrong_answers(chain, client.chosen + client.solutions + heard, sent.get)
+    finally:
+        client.destroy()
+        code, _, out = proc.stop()
+    assert code == 0, out
+    assert "internal error" not in out and "Traceback" not in out, out
 
 
 # each corpus file: the node exits non-zero at start-up and its log names the problem (urdf file, expected words)
