@@ -41,10 +41,11 @@ $(BENCH_VENV)/.installed: setup.py setup.cfg
 	$(BENCH_PY) -m pip install --quiet --disable-pip-version-check -e . $(BENCH_PEERS)
 	touch $@
 
-bench: $(BENCH_VENV)/.installed
+bench: $(BENCH_VENV)/.installed $(STAMP)
 	$(BENCH_PY) bench/compare.py
 	$(BENCH_PY) bench/bench_pieper.py
 	$(BENCH_PY) bench/dq_vs_poe.py
+	$(PY) bench/robustness.py  # ROS: in .venv; its section of bench/RESULTS.md survives compare.py
 
 clean:
 	rm -rf $(VENV) $(BENCH_VENV) build *.egg-info .pytest_cache .hypothesis

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import importlib.metadata as md
 import platform
+import re
 import subprocess
 import time
 from dataclasses import dataclass
@@ -329,7 +330,10 @@ def main():
         table = fmt(rows, robot)
         print(table + "\n", flush=True)
         sections.append(table + "\n")
-    Path(args.out).write_text("\n".join(sections))
+    out = Path(args.out)
+    # sections other scripts write between marker comments (bench/robustness.py: <!-- robustness:begin/end -->) are kept
+    kept = re.finditer(r"<!-- (\w+):begin -->.*?<!-- \1:end -->\n?", out.read_text() if out.is_file() else "", re.S)
+    out.write_text("\n".join(sections + [m.group(0) for m in kept]))
     print(f"wrote {args.out}")
 
 

@@ -61,6 +61,7 @@ class SoakResult:
     seconds: float = 0.0
     rate: float = 0.0
     param_switches: int = 0
+    probes: int = 0  # handshake targets sent before the stream (the node counts those it received)
     rss_before: float = 0.0
     rss_after: float = 0.0
     drain_seconds: float = 0.0  # after the last target: until every valid one was answered, or the drain timeout
@@ -127,7 +128,7 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         if stamp in chosen:
             break
         stamp += 1
-    res = SoakResult(rate=rate, seconds=seconds)
+    res = SoakResult(rate=rate, seconds=seconds, probes=stamp)
     res.rss_before = rss_mb(pid)
     cpu0, ccpu0 = cpu_s(pid), time.process_time()
     n = int(seconds * rate)
