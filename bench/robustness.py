@@ -93,9 +93,9 @@ def section(runs, seconds, rate, load):
     row("**invalid targets answered, answers off their target**", [len(r.wrong) for r in results])
     row("**~/solutions messages for invalid targets**", [r.solutions_for_invalid for r in results])
     row("solver switches during the stream", [r.param_switches for r in results])
-    row("node lag at the end of the stream, s", [f"{r.drain_seconds:.2f}" for r in results])
-    row("node CPU, s (% of one core over the stream)", [f"{r.node_cpu:.1f} ({100.0 * r.node_cpu / (r.send_seconds + r.drain_seconds):.0f} %)"
-                                                        for r in results])
+    row("last answer after the last target, s (how far behind the node was)", [f"{r.lag_seconds:.2f}" for r in results])
+    row("node CPU, s (per target received)", [f"{r.node_cpu:.1f} ({1e3 * r.node_cpu / max(1, int(r.node_values.get('targets_received', 1))):.2f} ms)"
+                                              for r in results])
     row("node resident memory before → after, MB", [f"{r.rss_before:.1f} → {r.rss_after:.1f}" for r in results])
     row("SIGTERM after the stream: exit code (s to exit)", [f"{code} ({secs:.2f})" for _, _, code, secs, _ in runs])
     row("internal errors logged", [n for *_, n in runs])

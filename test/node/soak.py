@@ -65,6 +65,7 @@ class SoakResult:
     rss_before: float = 0.0
     rss_after: float = 0.0
     drain_seconds: float = 0.0  # after the last target: until every valid one was answered, or the drain timeout
+    lag_seconds: float = 0.0  # after the last target: until the last answer arrived (how far behind the node was)
     send_seconds: float = 0.0  # how long publishing took (the client keeps the rate if this is ~seconds)
     node_cpu: float = 0.0  # CPU seconds the node used while the stream was sent and drained
     client_cpu: float = 0.0
@@ -97,7 +98,13 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     ex.add_node(node)
     qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
     chosen, solutions = {}, []
-    node.create_subscription(JointState, f"/{node_name}/joint_states", lambda m: chosen.setdefault(m.header.stamp.sec, list(m.position)), qos)
+    last_arrival = [0.0]
+
+    def on_chosen(m):
+        chosen.setdefault(m.header.stamp.sec, list(m.position))
+        last_arrival[0] = time.perf_counter()
+
+    node.create_subscription(JointState, f"/{node_name}/joint_states", on_chosen, qos)
     node.create_subscription(JointState, f"/{node_name}/solutions", lambda m: solutions.append(m.header.stamp.sec), qos)
     diag, n_diag = {}, [0]
 
@@ -168,6 +175,7 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     while time.monotonic() < t_end and not (STAMP0 + n - 1 in chosen and all(s in chosen for s in valid)):
         ex.spin_once(timeout_sec=0.01)
     res.drain_seconds = time.perf_counter() - t0 - res.send_seconds
+    res.lag_seconds = max(0.0, last_arrival[0] - t0 - res.send_seconds)
     res.node_cpu, res.client_cpu = cpu_s(pid) - cpu0, time.process_time() - ccpu0
     # the second /diagnostics (1 Hz) received from now on was published after the drain: the node's final counts
     t_end, first = time.monotonic() + 3.0, n_diag[0]
