@@ -7,8 +7,9 @@ Why the node runs with ``qos.depth`` 10000 here, not its default 100: at the
 default, a target is lost when the node falls more than 0.1 s (100 targets)
 behind, and whether it does is a matter of CPU time, not of correctness.  On
 this shared 2-core machine (other suites running, load ~3) the node lagged
-by up to 3.6 s before it took queued targets in batches, and still loses 1-2 %
-of the valid ones at depth 100 (every loss before its callback: its
+by up to 3.6 s before it took queued targets in batches, and at depth 100 it
+still loses valid ones, more or fewer with the machine's load (1-2 % in 10 s
+runs, 1-12 % in 60 s runs; every loss before its callback: its
 ``targets_received`` falls short, every answer it publishes arrives).  That
 figure is measured, not asserted, by bench/robustness.py.  With a history
 that holds the whole 10 s stream on both sides (the client's too), reliable
