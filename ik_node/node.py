@@ -13,11 +13,12 @@ Topics (relative to the node; remap as usual):
   joint states streamed at ``trajectory.rate_hz``), ``~/trajectory``
   (trajectory_msgs/JointTrajectory of a fully solved path), ``/diagnostics``
   (DiagnosticArray at 1 Hz and after every error — a burst of errors
-  coalesced to 10 Hz; the last path's report), ``~/markers``
+  coalesced to 10 Hz; counts of targets received, answered and
+  ``rejected: <reason>``; the last path's report), ``~/markers``
   (visualization_msgs/MarkerArray: every branch as an arm, see
   :mod:`ik_node.markers`).
 
-QoS: reliable, depth ``qos.depth`` (100), for subscriptions and publishers; with
+QoS: reliable, depth ``qos.depth`` (1000), for subscriptions and publishers; with
 ``qos.sensor_data`` the target subscriptions use the sensor-data profile
 (best effort), which matches both reliable and best-effort publishers of
 high-rate streams.  Publishers stay reliable (they match either kind of
@@ -53,10 +54,20 @@ from . import conversions as conv
 from .markers import BranchMarkers
 
 NODE_NAME = "ik_node"
-QOS_DEPTH = 100  # history depth: at 1 kHz, 0.1 s of targets or answers queued before any is lost
+QOS_DEPTH = 1000  # history depth: at 1 kHz, a 1 s stall of a loaded machine is queued, not lost (newest-only streams: qos.sensor_data)
 WARN_PERIOD_S = 1.0  # a repeated warning is logged at most once per second (per kind)
 DIAGNOSTICS_MIN_PERIOD_S = 0.1  # an error is reported at once, a burst of them coalesced to 10 Hz
 DIAGNOSTICS_PERIOD_S = 1.0
+# a target callback also takes up to this many more queued targets of its topic: rclpy's executor builds a
+# whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz soak (measured);
+# a batch costs one.  Bounded, so timers and services wait at most a batch (~10 ms).
+TAKE_BATCH = 50
+# /diagnostics counts unanswered targets by reason, "rejected: <reason>": the first of these that occurs in
+# the session's error message (ik_core.session words them), else "other"
+REJECTION_REASONS = (("not finite", ("must be three finite numbers", "must be finite")), ("unknown frame", ("frame_id",)),
+                     ("unreachable", ("unreachable",)), ("singular", ("singular target",)),
+                     ("outside joint limits", ("outside the joint limits",)), ("FK check failed", ("passed the FK check",)),
+                     ("pose on a short arm", ("pose targets need",)))
 
 
 class StartupError(RuntimeError):
@@ -122,14 +133,15 @@ class IkNode(Node):
         self.pub_joint_states = self.create_publisher(JointState, "~/joint_states", reliable)
         self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
         self.pub_trajectory = self.create_publisher(JointTrajectory, "~/trajectory", reliable)
-        self.create_subscription(PointStamped, "~/target", self.on_target, targets_qos)
-        self.create_subscription(PoseStamped, "~/target_pose", self.on_target_pose, targets_qos)
+        self.sub_target = self.create_subscription(PointStamped, "~/target", self.on_target, targets_qos)
+        self.sub_target_pose = self.create_subscription(PoseStamped, "~/target_pose", self.on_target_pose, targets_qos)
         self.create_subscription(PathMsg, "~/path", self.on_path, reliable)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable)
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
         self._writer = conv.JointStateWriter(self.session.chain.joint_names)
         self._warned_at = {}  # kind of warning -> monotonic time it was last logged
+        self._shutdown_noted = False
         self._diag_at = 0.0  # monotonic time of the last /diagnostics message
         self._diag_pending = False
         self.create_timer(DIAGNOSTICS_MIN_PERIOD_S, self._diagnostics_tick)
@@ -206,29 +218,57 @@ class IkNode(Node):
 
     # ------------------------------------------------------------ callbacks
     def _guarded(self, what, fn):
-        """Run a callback's work; an unexpected exception is logged and reported, and the node goes on."""
+        """Run a callback's work; an unexpected exception is logged and reported, and the node goes on.
+
+        Once SIGINT/SIGTERM has shut the context down, a callback still running fails
+        to publish: that is the end of the node, not a bug, and one line says so.
+        """
         try:
             fn()
-        except Exception as e:  # a bug must not take the node down: report it, keep serving
+        except Exception as e:
+            if not self.context.ok():
+                if not self._shutdown_noted:
+                    self._shutdown_noted = True
+                    # not the node's logger: that one would also try /rosout and print why it cannot
+                    rclpy.logging.get_logger(f"{self.get_name()}.shutdown").info(f"a message on {what} was not answered ({type(e).__name__})")
+                return
+            # a bug must not take the node down: report it, keep serving
             self.session.stats.errors += 1
             self.session.stats.last_ok = False
             self.session.stats.last_error = f"internal error in {what}: {type(e).__name__}: {e}"
             self.get_logger().error(self.session.stats.last_error + "\n" + traceback.format_exc())
             self.report()
 
-    def on_target(self, msg):
-        def work():
-            frame, p = conv.point_of(msg)
-            self.answer(msg.header.stamp, self.session.solve_point(p, frame))
+    def _queued(self, sub, msg):
+        """``msg``, then up to ``TAKE_BATCH`` more messages already queued on ``sub`` (see TAKE_BATCH)."""
+        yield msg
+        for _ in range(TAKE_BATCH):
+            if not self.context.ok():
+                return
+            try:
+                with sub.handle:
+                    taken = sub.handle.take_message(sub.msg_type, sub.raw)
+            except Exception:  # destroyed, or the context is shutting down: the executor takes it from here
+                return
+            if taken is None:
+                return
+            yield taken[0]
 
-        self._guarded("~/target", work)
+    def on_target(self, msg):
+        for m in self._queued(self.sub_target, msg):
+            self._guarded("~/target", lambda m=m: self._point(m))
 
     def on_target_pose(self, msg):
-        def work():
-            frame, T = conv.pose_of(msg)
-            self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
+        for m in self._queued(self.sub_target_pose, msg):
+            self._guarded("~/target_pose", lambda m=m: self._pose(m))
 
-        self._guarded("~/target_pose", work)
+    def _point(self, msg):
+        frame, p = conv.point_of(msg)
+        self.answer(msg.header.stamp, self.session.solve_point(p, frame))
+
+    def _pose(self, msg):
+        frame, T = conv.pose_of(msg)
+        self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
 
     def on_path(self, msg):
         """A nav_msgs/Path → one JointTrajectory point per pose (not resampled) and a joint-state stream."""
@@ -273,6 +313,9 @@ class IkNode(Node):
     def answer(self, stamp, result):
         names = self.session.chain.joint_names
         if not result.ok:
+            reason = next((r for r, words in REJECTION_REASONS if any(w in result.error for w in words)), "other")
+            key = f"rejected: {reason}"
+            self.session.stats.extra[key] = str(int(self.session.stats.extra.get(key, 0)) + 1)
             self.warn_throttled("target", f"target not answered: {result.error}")
             self.report()
             self.markers.update(stamp, result)
