@@ -3,7 +3,9 @@
 Starts the node (console script) on custom_3R_new, offers targets at 100 Hz and
 1000 Hz for ``--seconds`` each, and prints per rate: answers received,
 dropped, latency median and p99 (ms, send to receive, one clock), the node's
-CPU use, and its resident memory at start and end.  Every ROS process here
+CPU use, and its resident memory at start and end, with issue 7's targets as
+pass / falls-short lines; the same goes into a marked section of
+bench/RESULTS.md (``--out``).  Every ROS process here
 uses SHM transport, localhost discovery and its own ROS_DOMAIN_ID.  Not a test.
 
     .venv/bin/python bench/node_latency.py [--seconds 30] [--rates 100 1000]
@@ -32,8 +34,10 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from ik_core import load_urdf  # noqa: E402
+from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
 
 REPO = Path(__file__).resolve().parents[1]
+BEGIN, END = markers("node_latency")
 
 
 def proc_stats(pid):
@@ -51,6 +55,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=30.0)
     ap.add_argument("--rates", type=float, nargs="*", default=[100.0, 1000.0])
+    ap.add_argument("--out", default=str(REPO / "bench" / "RESULTS.md"), help="markdown file to put the section in ('' for none)")
     args = ap.parse_args()
     exe = str(Path(sys.executable).parent / "ik_node")
     node_proc = subprocess.Popen([exe, "--ros-args", "-r", "__node:=ik_latency"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -68,7 +73,8 @@ def main():
         ex.spin_once(timeout_sec=0.05)
     chain = load_urdf(REPO / "urdf" / "custom_3R_new.urdf")
     rng = np.random.default_rng(0)
-    print(f"{'rate Hz':>8}{'sent':>8}{'answered':>10}{'dropped':>9}{'median ms':>11}{'p99 ms':>9}{'node CPU %':>12}{'RSS start MB':>14}{'RSS end MB':>12}")
+    table = [f"{'rate Hz':>8}{'sent':>8}{'answered':>10}{'dropped':>9}{'median ms':>11}{'p99 ms':>9}{'node CPU %':>12}{'RSS start MB':>14}{'RSS end MB':>12}"]
+    print(table[0])
     key = 0
     verdicts = []
     rss_first = proc_stats(node_proc.pid)[1]
@@ -97,13 +103,21 @@ def main():
         lat = np.array([(received[k] - sent[k]) * 1e3 for k in range(first + 1, key + 1) if k in received])
         got = lat.size
         med, p99 = (np.median(lat), np.percentile(lat, 99)) if got else (np.nan, np.nan)
-        print(f"{rate:8.0f}{n:8d}{got:10d}{n - got:9d}{med:11.3f}{p99:9.3f}{100 * (cpu1 - cpu0) / wall:12.1f}{rss0:14.1f}{rss1:12.1f}", flush=True)
+        table.append(f"{rate:8.0f}{n:8d}{got:10d}{n - got:9d}{med:11.3f}{p99:9.3f}{100 * (cpu1 - cpu0) / wall:12.1f}{rss0:14.1f}{rss1:12.1f}")
+        print(table[-1], flush=True)
         verdicts.append((rate, n - got, med, p99, rss1 - rss_first))
-    print("\nTargets (issue 7): median ≤ 1 ms, p99 ≤ 5 ms, no drops at 1000 Hz, memory growth ≤ 5 MB")
+    lines = ["Targets (issue 7): median ≤ 1 ms, p99 ≤ 5 ms, no drops at 1000 Hz, memory growth ≤ 5 MB"]
     for rate, dropped, med, p99, growth in verdicts:
         checks = [("median", med <= 1.0, f"{med:.3f} ms"), ("p99", p99 <= 5.0, f"{p99:.3f} ms"),
                   ("drops", dropped == 0, str(dropped)), ("memory growth", growth <= 5.0, f"{growth:+.1f} MB")]
-        print(f"- {rate:.0f} Hz: " + "; ".join(f"{'PASS' if ok else 'FALLS SHORT'} {name} {value}" for name, ok, value in checks))
+        lines.append(f"- {rate:.0f} Hz: " + "; ".join(f"{'PASS' if ok else 'FALLS SHORT'} {name} {value}" for name, ok, value in checks))
+    print("\n" + "\n".join(lines))
+    if args.out:
+        body = (f"{BEGIN}\n## The node's latency (bench/node_latency.py)\n\n{time.strftime('%Y-%m-%d')}: PointStamped → ~/joint_states over SHM, "
+                f"custom_3R_new, {args.seconds:g} s per rate, send and receive on one clock.\n\n```\n" + "\n".join(table) + "\n```\n\n"
+                + "\n".join(lines) + f"\n{END}\n")
+        write_section(Path(args.out), "node_latency", body)
+        print(f"wrote {args.out}")
     ex.remove_node(client)
     client.destroy_node()
     rclpy.shutdown()

@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import os
 import random
-import re
 import signal
 import sys
 import time
@@ -36,7 +35,9 @@ import rclpy  # noqa: E402
 from test.node.ros_helpers import NodeProcess  # noqa: E402
 from test.node.soak import KINDS, run_soak  # noqa: E402
 
-BEGIN, END = "<!-- robustness:begin -->", "<!-- robustness:end -->"
+from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
+
+BEGIN, END = markers("robustness")
 
 
 def run(context, seconds, rate, depth):
@@ -119,17 +120,6 @@ def section(runs, seconds, rate, load):
     return "\n".join(lines) + "\n"
 
 
-def write_section(path, text):
-    """Replace the marked section in ``path``, or append it."""
-    old = path.read_text() if path.is_file() else ""
-    pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END) + r"\n?", re.S)
-    if pattern.search(old):
-        new = pattern.sub(lambda _: text, old)
-    else:
-        new = old.rstrip("\n") + "\n\n" + text if old else text
-    path.write_text(new)
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=60.0)
@@ -150,7 +140,7 @@ def main():
     finally:
         rclpy.shutdown(context=context)
     text = section(runs, args.seconds, args.rate, load)
-    write_section(Path(args.out), text)
+    write_section(Path(args.out), "robustness", text)
     print(text)
     print(f"wrote {args.out}")
     ok = all(code == 0 and not res.wrong and res.solutions_for_invalid == 0 and not internal for _, res, code, _, internal in runs)

@@ -34,6 +34,7 @@ import time
 import numpy as np
 from geometry_msgs.msg import Point
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
@@ -117,7 +118,8 @@ class BranchMarkers:
             description="at most this many ~/markers messages per second (0: one per target)", type=ParameterType.PARAMETER_DOUBLE,
             additional_constraints=">= 0"))
         self.enabled = bool(node.get_parameter("markers.enabled").value)
-        self.publisher = node.create_publisher(MarkerArray, "~/markers", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.publisher = node.create_publisher(MarkerArray, "~/markers", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
+                                               event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))  # see IkNode: no per-wake-up cost
         self._pending = None  # (stamp, result) held by the rate cap
         self._last = -np.inf  # time.monotonic() of the last publish
         self._timer = None

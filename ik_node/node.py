@@ -36,6 +36,7 @@ import numpy as np
 import rclpy
 from geometry_msgs.msg import PointStamped, PoseStamped
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -129,14 +130,19 @@ class IkNode(Node):
         reliable = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
         sensor = QoSProfile(depth=depth, reliability=qos_profile_sensor_data.reliability, durability=qos_profile_sensor_data.durability)
         targets_qos = sensor if self.get_parameter("qos.sensor_data").value else reliable
-        self.pub_solutions = self.create_publisher(JointState, "~/solutions", reliable)
-        self.pub_joint_states = self.create_publisher(JointState, "~/joint_states", reliable)
-        self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", reliable)
-        self.pub_trajectory = self.create_publisher(JointTrajectory, "~/trajectory", reliable)
+        # QoS event handlers are waitables that rclpy's executor adds to its wait set on every wake-up
+        # (~20 µs each here); only the target subscriptions keep the default incompatible-QoS/type
+        # warnings, where a mismatch is a user's usual mistake
+        quiet = {"event_callbacks": PublisherEventCallbacks(use_default_callbacks=False)}
+        self.pub_solutions = self.create_publisher(JointState, "~/solutions", reliable, **quiet)
+        self.pub_joint_states = self.create_publisher(JointState, "~/joint_states", reliable, **quiet)
+        self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", reliable, **quiet)
+        self.pub_trajectory = self.create_publisher(JointTrajectory, "~/trajectory", reliable, **quiet)
         self.sub_target = self.create_subscription(PointStamped, "~/target", self.on_target, targets_qos)
         self.sub_target_pose = self.create_subscription(PoseStamped, "~/target_pose", self.on_target_pose, targets_qos)
-        self.create_subscription(PathMsg, "~/path", self.on_path, reliable)
-        self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable)
+        quiet_sub = {"event_callbacks": SubscriptionEventCallbacks(use_default_callbacks=False)}
+        self.create_subscription(PathMsg, "~/path", self.on_path, reliable, **quiet_sub)
+        self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable, **quiet_sub)
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
         self._writer = conv.JointStateWriter(self.session.chain.joint_names)
