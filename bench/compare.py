@@ -4,7 +4,7 @@ bench/RESULTS.md. Run by ``make bench`` in its own venv (.venv-bench) with the p
 
 Per robot, 10^4 targets are made by FK of random configurations (seed 0). For every solver:
 per-call median and p99 µs (over the first ``--calls`` targets; ``--slow-calls`` for the Python numerical peers), batched µs per target at the full N
-where the solver has a batch form, the success rate (some returned solution reproduces the target
+where the solver has a batch form (the best of 3 runs), the success rate (some returned solution reproduces the target
 within 1e-6 m and 1e-6 rad, by *our* FK), mean branches found against the true count (the most
 any analytic solver found for that target), how often the generating configuration is among
 them, and the worst residual of the returned solutions. Numerical peers get the zero
@@ -89,14 +89,26 @@ def timed_calls(fn, targets):
     return out, np.array(us)
 
 
+BATCH_REPEATS = 3  # batches are timed as the best of 3 runs, ours and EAIK's alike (the first run pays for fresh memory pages)
+
+
+def best_of(repeats, fn):
+    """``(result, µs)``: the last result and the shortest of ``repeats`` timed runs of ``fn()``."""
+    best = np.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, (time.perf_counter() - t0) * 1e6)
+    return out, best
+
+
 # ------------------------------------------------------------------ ours
 def ours(chain, targets, q_true, calls):
     rows, true = [], None
     names = ["auto"] + [s for s in SOLVERS if SOLVERS[s].support(chain) is None]
     for name in names:
-        t0 = time.perf_counter()
-        bat = solve_batch(chain, targets, solver=name, respect_limits=False)
-        batch_us = (time.perf_counter() - t0) * 1e6 / len(targets)
+        bat, batch_us = best_of(BATCH_REPEATS, lambda: solve_batch(chain, targets, solver=name, respect_limits=False))
+        batch_us /= len(targets)
         per, us = timed_calls(lambda t: solve(chain, t, solver=name, respect_limits=False).q, targets[:calls])
         counts = bat.count
         true = counts if true is None else np.maximum(true, counts)
@@ -122,9 +134,8 @@ def eaik_rows(chain, targets, q_true, calls, true):
     conv = targets.copy()
     conv[:, :3, :3] = targets[:, :3, :3] @ RM.T  # EAIK's tool frame has the last joint's orientation
     per, us = timed_calls(lambda T: robot.IK(T).Q, conv[:calls])
-    t0 = time.perf_counter()
-    robot.IK_batched(conv, 2)
-    batch_us = (time.perf_counter() - t0) * 1e6 / len(conv)
+    _, batch_us = best_of(BATCH_REPEATS, lambda: robot.IK_batched(conv, 2))
+    batch_us /= len(conv)
     fam = robot.getKinematicFamily()
     return [score("EAIK", chain, targets[:calls], q_true, per, us, true, batch_us, f"{fam}; batch = IK_batched, 2 threads")]
 
