@@ -255,6 +255,19 @@ def pose_residuals_small(chain, q, pose):
     return np.maximum(dp, angle).tolist()
 
 
+def single_pose_solution(chain, candidates, pose, tolerance, plan, respect_limits, solver, names):
+    """A 6R fast path's :class:`Solution` from its raw candidates (list of 6-tuples), or None.
+
+    Every candidate is FK-checked against ``pose`` at once (one numpy call
+    beats eight scalar 6-joint products), then :func:`single_solution`.
+    """
+    if not candidates:
+        return None
+    res = pose_residuals_small(chain, np.array(candidates), pose)
+    found = [(q, r) for q, r in zip(candidates, res) if r <= tolerance]
+    return single_solution(found, plan, respect_limits, solver, names)
+
+
 def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True, tolerance=1e-6) -> BatchSolution:
     """Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5), vectorized over the batch.
 

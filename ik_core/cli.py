@@ -24,15 +24,20 @@ from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import SOLVERS, choose_solver
 
 
+def add_target_arguments(parser):
+    """``--urdf`` and one of ``--point X Y Z`` / ``--pose X Y Z R P Yaw``: the target options of ``solve`` and ``plot branches``."""
+    parser.add_argument("--urdf", required=True, help="robot file")
+    tgt = parser.add_mutually_exclusive_group(required=True)
+    tgt.add_argument("--point", nargs=3, type=float, metavar=("X", "Y", "Z"), help="position target in the base frame, m (3-joint arms)")
+    tgt.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "R", "P", "Yaw"),
+                     help="pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)")
+
+
 def _parser():
     p = argparse.ArgumentParser(prog="python -m ik_core", description="Analytic IK: every branch, no initial guess.")
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("solve", help="solve a point target and print every branch")
-    s.add_argument("--urdf", required=True, help="robot file")
-    tgt = s.add_mutually_exclusive_group(required=True)
-    tgt.add_argument("--point", nargs=3, type=float, metavar=("X", "Y", "Z"), help="position target in the base frame, m (3-joint arms)")
-    tgt.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "R", "P", "Yaw"),
-                     help="pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)")
+    add_target_arguments(s)
     s.add_argument("--solver", default="auto", choices=["auto", *SOLVERS], help="solver (default auto)")
     s.add_argument("--base-link", default=None)
     s.add_argument("--tip-link", default=None)

@@ -26,11 +26,9 @@ def add_parsers(sub, solvers):
     plot = sub.add_parser("plot", help="write a PNG picture of every branch of a target, or of a path followed by IK")
     kinds = plot.add_subparsers(dest="picture", required=True)
     b = kinds.add_parser("branches", help="the arm drawn once per IK branch of one target")
-    b.add_argument("--urdf", required=True, help="robot file")
-    tgt = b.add_mutually_exclusive_group(required=True)
-    tgt.add_argument("--point", nargs=3, type=float, metavar=("X", "Y", "Z"), help="position target in the base frame, m (3-joint arms)")
-    tgt.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "R", "P", "Yaw"),
-                     help="pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)")
+    from ..cli import add_target_arguments
+
+    add_target_arguments(b)
     b.add_argument("--out", default="out/branches.png", help="PNG file (default out/branches.png)")
     p = kinds.add_parser("path", help="a Cartesian path and its FK-verified path in 3D, the joint trajectories, jumps and singular steps")
     src = p.add_mutually_exclusive_group(required=True)

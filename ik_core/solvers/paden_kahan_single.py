@@ -14,9 +14,8 @@ which handles them all.
 
 from __future__ import annotations
 
-import numpy as np
 
-from ..branches import LimitPlan, pose_residuals_small, single_solution
+from ..branches import LimitPlan, single_pose_solution, single_solution
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
 from ..subproblems.scalar import add, dot, norm, pk1, pk2, pk3, rotate, sub
 
@@ -129,10 +128,5 @@ class SingleTargetPK:
                 if t6 is None:
                     return None
                 candidates.append((t1, t2, t3, t4, t5, t6))
-        if not candidates:
-            return None
-        # the FK check of all branches at once: one numpy call beats eight scalar 6-joint products
-        res = pose_residuals_small(self.chain, np.array(candidates), target)
-        found = [(q, r) for q, r in zip(candidates, res) if r <= tolerance]
-        return single_solution(found, self.limits, respect_limits, "paden_kahan", names)
+        return single_pose_solution(self.chain, candidates, target, tolerance, self.limits, respect_limits, "paden_kahan", names)
 

@@ -13,9 +13,8 @@ handles them all and words the reasons.
 
 from __future__ import annotations
 
-import numpy as np
 
-from ..branches import LimitPlan, pose_residuals_small, single_solution
+from ..branches import LimitPlan, single_pose_solution
 from ..subproblems.scalar import cross, dot, norm, pk1, pk3, rotate, sp4
 from .three_parallel import WRIST_SINGULAR_TOL
 
@@ -110,8 +109,4 @@ class SingleTargetThreeParallel:
                     if th4 is None:
                         return None
                     candidates.append((th1, th2, th3, th4, th5, th6))
-        if not candidates:
-            return None
-        res = pose_residuals_small(self.chain, np.array(candidates), target)
-        found = [(q, r) for q, r in zip(candidates, res) if r <= tolerance]
-        return single_solution(found, self.limits, respect_limits, "paden_kahan", names)
+        return single_pose_solution(self.chain, candidates, target, tolerance, self.limits, respect_limits, "paden_kahan", names)
