@@ -404,8 +404,9 @@ def _wrap_scalar(a):
 class LimitPlan:
     """A chain's joint limits as plain floats, for the scalar fast paths (built once per chain).
 
-    ``multi_turn``: some joint may turn more than once (every 2π copy is
-    expanded, on the vectorized path).  ``shift(v, j)`` is step 4 of the
+    ``multi_turn``: some joint may turn more than once; then ``copies(v, j)``
+    gives every 2π copy of a wrapped angle inside joint j's limits (as
+    :func:`expand_into_limits`).  Otherwise ``shift(v, j)`` is step 4 of the
     module doc for one wrapped angle: the copy of ``v`` inside joint j's
     limits, or None.
     """
