@@ -72,6 +72,7 @@ from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots
 from ..numerics.polynomial import IMAG_TOL
+from .pieper_single import NO_REAL_THETA3
 from .spherical_wrist import position_subchain, wrist_center_targets, wrist_candidates
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
@@ -379,8 +380,7 @@ class PieperSolver:
             th[zero, 0] = model.theta_offset[2]  # q3 = 0
             flags[zero, 0] |= joint_free_flag(2)
         th = np.where(np.isnan(th), th, polish_theta3(Q, np.nan_to_num(th), converged=1e-15 * magnitude))
-        why = "unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)"
-        reasons = ["" if ok else why for ok in np.any(np.isfinite(th), axis=1).tolist()]
+        reasons = ["" if ok else NO_REAL_THETA3 for ok in np.any(np.isfinite(th), axis=1).tolist()]
         return th, flags, reasons
 
     def _theta3_parallel(self, model, z, flags):

@@ -19,9 +19,12 @@ import math
 
 import numpy as np
 
-from ..branches import LimitPlan, single_solution
+from ..branches import LimitPlan, Solution, single_solution
 from ..numerics.polynomial import AMBIGUOUS_IMAG
 from ..numerics.quartic_closed_form import quartic_roots_scalar
+
+NO_REAL_THETA3 = "unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)"
+CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 1 + |t|): no real root, nearly double or not
 
 
 
@@ -88,6 +91,9 @@ class SingleTarget:
             comp[0] = [-c / lead for c in coeffs[1:]]
             comp[1, 0] = comp[2, 1] = comp[3, 2] = 1.0
             roots = [(t.real, t.imag) for t in np.linalg.eigvals(comp).tolist()]
+        if all(abs(ti) >= CLEARLY_COMPLEX * (1.0 + abs(tr)) for tr, ti in roots):
+            # no root anywhere near the real axis: unreachable, in the general path's words (no fallback needed)
+            return Solution(np.empty((0, 3)), np.empty(0), [], NO_REAL_THETA3, "pieper", list(names))
         conv = 1e-15 * magnitude
         tol = m.length_tol
         found = []

@@ -36,6 +36,8 @@ def test_batch_equals_single_on_1e4_targets(robot, count, respect_limits):
         assert np.allclose(one.q, bat.q[i, :k], atol=1e-9), i
         assert one.flags == bat[i].flags, i
         assert (one.reason == "") == (bat.reasons[i] == ""), i
+        if robot == "custom_3R_new":  # pieper's fast path words "unreachable" itself: the same words
+            assert one.reason == bat.reasons[i], i
 
 
 def test_a_batch_of_three_targets_is_not_mistaken_for_one_vector():

@@ -47,7 +47,10 @@ def test_fast_path_with_limits_and_on_the_shipped_robots():
 def test_solve_uses_the_fast_path_and_falls_back_when_it_should():
     chain = load_urdf(URDF_DIR / "custom_3R_new.urdf")
     assert SOLVERS["pieper"].solve_single(chain, np.array([1.7018, 0.0164, 1.8294]), 1e-6, True) is not None
-    assert SOLVERS["pieper"].solve_single(chain, np.array([30.0, 0.0, 0.0]), 1e-6, True) is None  # unreachable: the general path words it
+    # far out of reach: the quartic's roots are all clearly complex, and the fast path says so in the general path's words
+    fast = SOLVERS["pieper"].solve_single(chain, np.array([30.0, 0.0, 0.0]), 1e-6, True)
+    general = solve_batch(chain, np.array([[30.0, 0.0, 0.0]]))[0]
+    assert fast.count == general.count == 0 and fast.reason == general.reason and "unreachable" in fast.reason
     sol = solve(chain, [30.0, 0.0, 0.0])
     assert sol.count == 0 and "unreachable" in sol.reason
     wide = Chain(chain.axes, chain.points, chain.home, limits=[[-2 * np.pi, 2 * np.pi]] * 3)
