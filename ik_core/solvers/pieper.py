@@ -72,7 +72,7 @@ from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots
 from ..numerics.polynomial import IMAG_TOL
-from .pieper_single import NO_REAL_THETA3
+from .pieper_single import NEAR_PI_LEAD, NO_REAL_THETA3
 from .spherical_wrist import position_subchain, wrist_center_targets, wrist_candidates
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
@@ -369,8 +369,13 @@ class PieperSolver:
             r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False)
             roots[i], degree[i] = r[0], dg[0]
         th = 2.0 * np.arctan(roots)
-        # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4)
-        at_pi = (degree >= 0) & (degree < 4)
+        # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4).  When it nearly
+        # vanishes, a root near θ3 = π is a huge t, and a double one there (a tangent at θ3 ≈ π) may split
+        # into a huge imaginary pair and be lost: θ3 = π is then a candidate too, polished on the closure
+        # below and judged by FK like every other
+        lead = np.abs(b[:, 0]) / np.maximum(np.max(np.abs(b), axis=1), 1e-300)
+        at_pi = ((degree >= 0) & (degree < 4)) | ((degree == 4) & (lead <= NEAR_PI_LEAD)
+                                                  & ~np.any(np.abs(th) > np.pi - 1e-3, axis=1) & np.any(np.isnan(th), axis=1))
         if np.any(at_pi):
             slot = np.argmax(np.isnan(th), axis=1)
             th[at_pi, slot[at_pi]] = np.pi

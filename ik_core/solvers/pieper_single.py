@@ -23,6 +23,7 @@ from ..branches import LimitPlan, Solution, single_solution
 from ..numerics.polynomial import AMBIGUOUS_IMAG
 from ..numerics.quartic_closed_form import quartic_roots_scalar
 
+NEAR_PI_LEAD = 1e-6  # below this relative t⁴ coefficient θ3 = π is also tried: the general path's business
 NO_REAL_THETA3 = "unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)"
 CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 1 + |t|): no real root, nearly double or not
 
@@ -80,8 +81,8 @@ class SingleTarget:
         coeffs = (A - 2 * D + F, -4 * Bc + 4 * Ec, -2 * A + 4 * C + 2 * F, 4 * Bc + 4 * Ec, A + 2 * D + F)
         big = max(abs(c) for c in coeffs)
         magnitude = self.mag_const + (R * R + sum(v * v for v in F3)) * inv2a * inv2a * 4.0 + z * z * inv_s * inv_s
-        if big <= 1e-13 * magnitude or abs(coeffs[0]) <= 1e-13 * big:
-            return None  # closure ≡ 0 or a root at t = ∞ (θ3 = π): the general path checks them
+        if big <= 1e-13 * magnitude or abs(coeffs[0]) <= NEAR_PI_LEAD * big:
+            return None  # closure ≡ 0 or a root at or near t = ∞ (θ3 ≈ π): the general path checks them
         roots = quartic_roots_scalar(*coeffs)
         if roots is None or any(0.0 < abs(ti) < AMBIGUOUS_IMAG * (1.0 + abs(tr)) for tr, ti in roots):
             # the closed form failed its check, or a pair is nearly real (a near-double root, where

@@ -276,3 +276,48 @@ def test_regression_three_parallel_arm_1000_m_within_exactness_lost_most_poses()
         sol = solve(chain, chain.fk(q))
         assert sol.count >= 1 and np.all(sol.residual <= 1e-9), sol.reason
         assert contains_config(sol.q, q, tol=1e-6)
+
+
+def test_regression_pieper_lost_a_tangent_wrist_centre_at_theta3_near_pi():
+    """A 6R arm, axes 2 and 3 1e-12 rad from parallel, the wrist centre at a tangent with θ3 (D–H) ≈ π.
+
+    The closure quartic's t⁴ coefficient was 2e-13 of the others (t = tan(θ3/2) ≈ 5e12): above the
+    "vanishes" test, so θ3 = π was not tried, and the double root at t = ∞ had split into the pair
+    ±2.3e6 i, so both branches through the generating configuration were lost (found by the 6R fuzz,
+    1500 derandomized examples).  θ3 = π is now a candidate whenever that coefficient is below 1e-6 of
+    the others; the single-target path hands such targets to the general one.
+    """
+    axes = np.array([
+        [0.470714445298225, 0.8203564303705381, -0.3247202459614939],
+        [0.6774485704983351, 0.3948885926493651, -0.6205855571354897],
+        [-0.6774485704988681, -0.3948885926485203, 0.6205855571354454],
+        [-0.3044276216691661, 0.6409652210455391, -0.7046186263326414],
+        [0.5654426888117832, -0.47369167724318206, -0.675196830990669],
+        [-0.47570596483836963, -0.8369718376996369, -0.2705216773474701],
+    ])
+    points = np.array([
+        [-0.047632237192333934, 2.5223274107494347, 0.8262182491746161],
+        [0.27778052697538275, -0.6574310585061062, 1.3924692044318112],
+        [-0.5062891144787869, 1.569949132247599, -0.39836128088991196],
+        [-0.8028369359828766, 0.2428499070790021, -1.656345427042233],
+        [-0.8028369359828766, 0.2428499070790021, -1.656345427042233],
+        [-0.8028369359828766, 0.2428499070790021, -1.656345427042233],
+    ])
+    home = np.array([
+        [0.753094316233568, -0.6554935482275864, 0.056366293906050885, -0.7115341105546509],
+        [-0.6490765327545928, -0.7262539545335157, 0.22639533597604453, -0.11100912215158212],
+        [-0.10746443822944612, -0.20708307935811401, -0.9724032048279102, -1.6282160876091114],
+        [0.0, 0.0, 0.0, 1.0],
+    ])
+    chain = Chain(axes, points, home)
+    target = np.array([
+        [0.012395584639273486, 0.9934293928216901, -0.11377341938862197, -2.754058288297631],
+        [0.5669919126161551, -0.10070470138542328, -0.8175443316094537, 2.1229510868404917],
+        [-0.8236300871807233, -0.05437466870521131, -0.5645147251346719, -0.8665982318651729],
+        [0.0, 0.0, 0.0, 1.0],
+    ])
+    q_gen = np.array([2.264420081346735, 2.6278645257488096, 1.454959804045437, 1.743798072045628, 1.3576369379793922, 2.6099102699604435])
+    for solve_one in (lambda: solve(chain, target, solver="pieper"), lambda: solve_batch(chain, target[None], solver="pieper")[0]):
+        sol = solve_one()
+        assert contains_config(sol.q, q_gen, 1e-4), sol.q
+        assert sol.count == solve(chain, target, solver="paden_kahan").count == 4
