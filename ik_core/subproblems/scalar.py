@@ -75,6 +75,21 @@ def pk1(k, p, q):
     return math.atan2(kx * (ay * bz - az * by) + ky * (az * bx - ax * bz) + kz * (ax * by - ay * bx), ax * bx + ay * by + az * bz)
 
 
+def angle_about(k, p, q):
+    """The angle that turns p to q about the unit axis k, without PK1's feasibility checks.
+
+    ``atan2(k·(p × q), p·q − (k·p)(k·q))`` (the components along k drop out
+    of both).  For points built to lie on the same circle about k, as PK2's
+    intersection point is.
+    """
+    kx, ky, kz = k
+    px, py, pz = p
+    qx, qy, qz = q
+    s = kx * (py * qz - pz * qy) + ky * (pz * qx - px * qz) + kz * (px * qy - py * qx)
+    c = px * qx + py * qy + pz * qz - (kx * px + ky * py + kz * pz) * (kx * qx + ky * qy + kz * qz)
+    return math.atan2(s, c)
+
+
 def pk2(k1, k2, p, q):
     """[(θ1, θ2), ...] with R(k1, θ1) R(k2, θ2) p = q (two), or None outside the generic case."""
     n12 = cross(k1, k2)
@@ -99,10 +114,8 @@ def pk2(k1, k2, p, q):
     for sign in (1.0, -1.0):
         sg = sign * g
         x = tuple(np_ * (alpha * k1[i] + beta * k2[i] + sg * n12[i]) for i in range(3))
-        t2, t1 = pk1(k2, p, x), pk1(k1, x, q)
-        if t1 is None or t2 is None:
-            return None
-        out.append((t1, t2))
+        # x lies on both circles by construction (g² > PK_TOL: well away from tangency), so PK1's checks would pass
+        out.append((angle_about(k1, x, q), angle_about(k2, p, x)))
     return out
 
 
