@@ -321,3 +321,37 @@ def test_regression_pieper_lost_a_tangent_wrist_centre_at_theta3_near_pi():
         sol = solve_one()
         assert contains_config(sol.q, q_gen, 1e-4), sol.q
         assert sol.count == solve(chain, target, solver="paden_kahan").count == 4
+
+
+@pytest.mark.xfail(strict=True, reason="OPEN (found by IK_FUZZ_LONG=1 at the end of session 2): a tangent branch pair of the "
+                   "generic 3R elimination is lost when axes 2 and 3 are 4e-4 rad from parallel; not fixed yet")
+def test_open_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_parallel():
+    """A 6R spherical wrist whose axes 2, 3 miss parallel by 1e-4 m / 0.237 m: too far to be idealized as parallel_23.
+
+    It is solved exactly as a generic first three (Pieper's quartic for the wrist centre).  At a
+    double-root target (the elbow at a tangent) all three solvers return 4 branches, and none is within
+    2.4 rad of the generating configuration: both branches of the tangent pair are lost.  The chain is
+    the fuzz strategy's (wrist_6r_chains: seed 1000000, scale 0.2371…, parallel_23, near 1e-4, random
+    wrist), rebuilt here.
+    """
+    from ik_core.geometry import homogeneous, rodrigues
+
+    def unit(rng):
+        v = rng.normal(size=3)
+        return v / np.linalg.norm(v)
+
+    scale, near = 0.23713737056616552, 1e-4
+    rng = np.random.default_rng(1000000)
+    w = scale * rng.normal(size=3)
+    axes = [unit(rng) for _ in range(3)]
+    points = [scale * rng.normal(size=3) for _ in range(3)]
+    axes[2] = axes[1] * rng.choice([-1.0, 1.0]) + near / scale * unit(rng)
+    axes[2] /= np.linalg.norm(axes[2])
+    w4, w5 = unit(rng), unit(rng)
+    w5 = (w5 - (w5 @ w4) * w4) / np.linalg.norm(w5 - (w5 @ w4) * w4)
+    w6 = unit(rng)
+    home = homogeneous(rodrigues(unit(rng), rng.uniform(-np.pi, np.pi)), w + scale * rng.normal(size=3))
+    chain = Chain(np.vstack([axes, [w4, w5, w6]]), np.vstack([points, [w, w, w]]), home)
+    q_gen = np.array([0.67001234, 1.44196942, 0.79982026, -3.03774646, 1.96833496, 2.59341978])
+    sol = solve(chain, chain.fk(q_gen), respect_limits=False)
+    assert contains_config(sol.q, q_gen, 1.5e-3), sol.q  # the fuzz's tangent bound for this arm
