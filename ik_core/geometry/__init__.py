@@ -18,6 +18,7 @@ from .rotations import (
     rot_z,
     rotate_about_axis,
     skew,
+    perpendicular_unit,
     unit_vector,
     xyz_fixed_to_matrix,
 )
@@ -43,6 +44,7 @@ __all__ = [
     "transform_inverse",
     "transform_point",
     "translation",
+    "perpendicular_unit",
     "unit_vector",
     "xyz_fixed_to_matrix",
 ]

@@ -94,6 +94,18 @@ def unit_vector(v, what="vector"):
     return v / n
 
 
+def perpendicular_unit(v):
+    """A unit vector ⟂ the unit vector ``v``: x (or y when v is near x) with its v component removed.
+
+    The same for a given ``v`` everywhere it is used (the wrist's reference
+    vector ⟂ axis 6, the frame on a joint axis), so fast and general paths agree.
+    """
+    v = np.asarray(v, dtype=float)
+    a = np.array([1.0, 0.0, 0.0]) if abs(v[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = a - (a @ v) * v
+    return x / np.linalg.norm(x)
+
+
 def xyz_fixed_to_matrix(gamma, beta, alpha):
     """X-Y-Z fixed angles to a matrix: ``Rz(α) Ry(β) Rx(γ)`` (seed 002).
 

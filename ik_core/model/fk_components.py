@@ -26,22 +26,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry import perpendicular_unit, transform_inverse
+
 
 def _frame_on_axis(h, p):
     """A rigid frame (4, 4) with z axis ``h`` (unit) and origin ``p``."""
-    a = np.array([1.0, 0.0, 0.0]) if abs(h[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = a - (a @ h) * h
-    x /= np.linalg.norm(x)
+    x = perpendicular_unit(h)
     G = np.eye(4)
     G[:3, 0], G[:3, 1], G[:3, 2], G[:3, 3] = x, np.cross(h, x), h, p
     return G
-
-
-def _rigid_inverse(T):
-    out = np.eye(4)
-    out[:3, :3] = T[:3, :3].T
-    out[:3, 3] = -T[:3, :3].T @ T[:3, 3]
-    return out
 
 
 def _snap(M, eps=1e-15):
@@ -78,9 +71,9 @@ class ComponentFK:
 
     def __init__(self, chain):
         G = [_frame_on_axis(h, p) for h, p in zip(chain.axes, chain.points)]
-        C = [G[0]] + [_rigid_inverse(G[i]) @ G[i + 1] for i in range(chain.n - 1)] + [_rigid_inverse(G[-1]) @ chain.home]
+        C = [G[0]] + [transform_inverse(G[i]) @ G[i + 1] for i in range(chain.n - 1)] + [transform_inverse(G[-1]) @ chain.home]
         self.C = [_snap(c)[:3].tolist() for c in C]  # 3×4 rows of floats
-        self.G_inv = [_snap(_rigid_inverse(g))[:3, :3].tolist() for g in G]  # rotation parts of G_i⁻¹
+        self.G_inv = [_snap(transform_inverse(g))[:3, :3].tolist() for g in G]  # rotation parts of G_i⁻¹
         self.n = chain.n
 
     def rotation_prefix(self, q, k):

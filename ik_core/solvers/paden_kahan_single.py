@@ -16,6 +16,7 @@ from __future__ import annotations
 
 
 from ..branches import LimitPlan, single_pose_solution, single_solution
+from ..geometry import perpendicular_unit
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
 from ..subproblems.scalar import add, dot, norm, pk1, pk2, pk3, rotate, sub
 
@@ -39,11 +40,7 @@ class SingleTargetPK:
         self.c = _tup(family.point) if family.point is not None else None
         if self.n == 6:
             self.w = _tup(family.wrist_center)
-            w6 = self.axes[5]
-            a = (1.0, 0.0, 0.0) if abs(w6[0]) < 0.9 else (0.0, 1.0, 0.0)
-            x = sub(a, tuple(dot(a, w6) * v for v in w6))
-            nx = norm(x)
-            self.x6 = tuple(v / nx for v in x)  # a unit vector ⟂ axis 6
+            self.x6 = _tup(perpendicular_unit(chain.axes[5]))  # a unit vector ⟂ axis 6, as spherical_wrist's
             self.minv_w = tuple(dot(col, sub(self.w, self.home_p)) for col in self.home_R)  # M⁻¹ w
         self.supported = family.position in (INTERSECTING_12, INTERSECTING_23) and (self.n == 3 or family.name == SPHERICAL_WRIST)
 

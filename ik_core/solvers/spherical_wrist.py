@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..branches import WRIST_SINGULAR, joint_free_flag
-from ..geometry import rodrigues, translation
+from ..geometry import perpendicular_unit, rodrigues, translation
 from ..model.chain import Chain
 from ..subproblems import pk1_rotate_onto, pk2_two_axes
 
@@ -36,12 +36,6 @@ def wrist_center_targets(chain: Chain, w, poses):
     """``p_w = T_d M⁻¹ w`` for every pose (N, 4, 4) → (N, 3)."""
     Minv_w = chain.home[:3, :3].T @ (np.asarray(w) - chain.home[:3, 3])
     return np.einsum("nij,j->ni", poses[:, :3, :3], Minv_w) + poses[:, :3, 3]
-
-
-def _perpendicular_unit(v):
-    a = np.array([1.0, 0.0, 0.0]) if abs(v[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = a - (a @ v) * v
-    return x / np.linalg.norm(x)
 
 
 def wrist_candidates(chain: Chain, q123, flags123, poses):
@@ -61,7 +55,7 @@ def wrist_candidates(chain: Chain, q123, flags123, poses):
         Rd = np.repeat(poses[:, :3, :3], K, axis=0)[ok]
         Rw = np.einsum("nji,njk->nik", R123, Rd) @ chain.home[:3, :3].T
         r2 = pk2_two_axes(w4, w5, w6, Rw @ w6)
-        x = _perpendicular_unit(w6)
+        x = perpendicular_unit(w6)
         idx = np.flatnonzero(ok)
         for j in range(2):
             t4, t5 = r2.theta1[:, j], r2.theta2[:, j]

@@ -85,7 +85,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..branches import DOUBLE_ROOT, WRIST_SINGULAR, Candidates, joint_free_flag
-from ..geometry import rodrigues, rotate_about_axis
+from ..geometry import perpendicular_unit, rodrigues, rotate_about_axis
 from ..model.families import AXES_56_INTERSECTING
 from ..subproblems import pk1_rotate_onto, pk3_circle_sphere, sp4_circle_plane, sp6_two_circles
 
@@ -109,12 +109,6 @@ class ThreeParallelGeometry:
 WRIST_SINGULAR_TOL = 1e-7  # |R_wᵀh × h6| (the sine of axis 6's angle to axes 2-4) below which the singular representative is added
 
 
-def _perpendicular_unit(v):
-    a = np.array([1.0, 0.0, 0.0]) if abs(v[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = a - (a @ v) * v
-    return x / np.linalg.norm(x)
-
-
 def geometry(chain, family) -> ThreeParallelGeometry:
     """The decomposition's constants for a chain of the three-parallel family."""
     points = chain.points.copy()
@@ -124,7 +118,7 @@ def geometry(chain, family) -> ThreeParallelGeometry:
     h = chain.axes[1]
     perp = lambda v: float(np.linalg.norm(v - (v @ h) * h))  # noqa: E731
     return ThreeParallelGeometry(chain.axes, points, h, intersecting, float(h @ (points[4] - points[0])), chain.home[:3, :3], chain.home[:3, 3],
-                                 _perpendicular_unit(chain.axes[3]), _perpendicular_unit(chain.axes[5]),
+                                 perpendicular_unit(chain.axes[3]), perpendicular_unit(chain.axes[5]),
                                  max(perp(points[2] - points[1]), perp(points[3] - points[2])))
 
 

@@ -198,3 +198,13 @@ def test_is_rotation_matrix():
     assert is_rotation_matrix(rodrigues(random_unit(), 0.4))
     assert not is_rotation_matrix(np.diag([1.0, 1.0, -1.0]))  # a reflection
     assert not is_rotation_matrix(np.full((3, 3), np.nan))
+
+
+def test_perpendicular_unit_is_unit_and_perpendicular():
+    from ik_core.geometry import perpendicular_unit
+
+    rng = np.random.default_rng(12)
+    for v in list(rng.normal(size=(200, 3))) + [np.array([1.0, 0, 0]), np.array([0, 0, -1.0]), np.array([0.95, 0.3122, 0])]:
+        v = v / np.linalg.norm(v)
+        x = perpendicular_unit(v)
+        assert abs(np.linalg.norm(x) - 1.0) < 1e-15 and abs(x @ v) < 1e-15
