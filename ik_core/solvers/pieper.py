@@ -72,14 +72,12 @@ from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots
 from ..numerics.polynomial import IMAG_TOL
-from .pieper_single import NEAR_PI_LEAD, NO_REAL_THETA3
+from .pieper_single import DOUBLE_ROOT_SPLIT, NEAR_PI_LEAD, NO_REAL_THETA3
 from .spherical_wrist import position_subchain, wrist_center_targets, wrist_candidates
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
 # (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see ik_core.solvers)
 CONDITION_RATIO = 1e-3
-# how many times √(ε · magnitude / |coefficients|) a double root's imaginary part may reach and still be kept
-DOUBLE_ROOT_SPLIT = 4.0
 # a model miss (relative) below this is rounding, already the ε of the coefficients: exact chains keep their near-real test
 MODEL_MISS_ROUNDING = 1e-13
 # the configurations at which pieper_model measures how far its D–H model is from the chain (fixed: deterministic)
@@ -113,6 +111,10 @@ class PieperModel:
     parallel_12: bool
     length_tol: float
     model_miss: float = 0.0  # how far the model's tool point is from the chain's, relative to the size; 0 at rounding level
+    # the sizes of F3's and u_z's constant terms before their terms cancel (d2² + d3² against 2 d2 c_α2 d3 when the D–H
+    # frames lie far out along nearly parallel axes 2, 3): their rounding is ε times these, not ε times F3, u_z
+    F3_gross: float = 0.0
+    uz_gross: float = 0.0
 
 
 def pieper_model(chain):
@@ -152,6 +154,8 @@ def pieper_model(chain):
         parallel_12=abs(sa1) < 1e-12,
         length_tol=1e-9 * chain.scale,
         model_miss=miss + snapped if miss + snapped > MODEL_MISS_ROUNDING else 0.0,
+        F3_gross=float(a2**2 + d2**2 + a3**2 + d3**2 + 2 * abs(d2 * ca2 * d3) + a1**2),
+        uz_gross=float(abs(d2) + abs(ca2 * d3)),
     ), dh
 
 
@@ -217,6 +221,22 @@ def _conic_value(coef, th):
     dg = 2.0 * ((C - A) * cs + B * c2s2 - D * s + E * c)
     ddg = 2.0 * ((C - A) * c2s2 - 4.0 * B * cs - D * c - E * s)
     return g, dg, ddg
+
+
+def closure_rounding(model: PieperModel, R, z, magnitude):
+    """Absolute rounding error of the closure's coefficients (per target), from the sizes before cancellation.
+
+    The conic is ``E² + z_m² - F1² - F2²`` with ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin α1``
+    (seed 000); ``magnitude`` bounds its terms' squares, so their products round by ``ε·magnitude``.  E and
+    z_m themselves are differences: they carry ``ε (R + F3_gross)/(2|a1|)`` and ``ε (|z| + u_z gross)/|sin α1|``,
+    times ``2√magnitude`` in the squares.  On ordinary arms this is ε·magnitude again; where the D–H frames
+    lie far out (axes 2, 3 within 1e-3 rad of parallel: d2 ≈ −d3 ≈ 400 m on a 0.24 m arm) it dominates —
+    a tangent branch pair then splits into ±3e-5 i, not ±1e-8 i, and must still be kept.
+    """
+    eps = np.finfo(float).eps
+    dE = eps * (np.abs(R) + model.F3_gross) / (2.0 * abs(model.a1))
+    dz = eps * (np.abs(z) + model.uz_gross) / abs(model.s_alpha1)
+    return eps * magnitude + 2.0 * np.sqrt(magnitude) * (dE + dz)
 
 
 def polish_theta3(Q, th, iterations=4, converged=0.0):
@@ -363,7 +383,7 @@ class PieperSolver:
         # (axes within 1e-9 rad taken as parallel) moves the closure by up to model_miss·magnitude — a target on the
         # boundary of the true chain's workspace may lie that far outside the model's (a tangent branch of a 0.1 m arm
         # with axes 2, 3 1e-11 rad from parallel split into t = ±2.3e-6 i and was lost); exact chains: ε alone
-        coef_err = (np.finfo(float).eps + model.model_miss) * magnitude
+        coef_err = closure_rounding(model, R, z, magnitude) + model.model_miss * magnitude
         imag_tol = DOUBLE_ROOT_SPLIT * np.sqrt(coef_err / np.maximum(np.max(np.abs(b), axis=1), 1e-300))
         for i in np.flatnonzero(imag_tol > IMAG_TOL).tolist():
             r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False)

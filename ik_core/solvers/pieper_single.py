@@ -23,6 +23,7 @@ from ..branches import LimitPlan, Solution, single_solution
 from ..numerics.polynomial import AMBIGUOUS_IMAG
 from ..numerics.quartic_closed_form import quartic_roots_scalar
 
+DOUBLE_ROOT_SPLIT = 4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach (pieper's too)
 NEAR_PI_LEAD = 1e-6  # below this relative t⁴ coefficient θ3 = π is also tried: the general path's business
 NO_REAL_THETA3 = "unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)"
 CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 1 + |t|): no real root, nearly double or not
@@ -62,6 +63,14 @@ class SingleTarget:
             x = _rotate_point(self.axes[i], self.points[i], q[i], x)
         return x
 
+    def _double_root_split(self, R, z, magnitude, big):
+        """How far a double root may split off the real axis here (the general path's tolerance, same formula)."""
+        m = self.m
+        eps = 2.220446049250313e-16
+        err = eps * magnitude + 2.0 * math.sqrt(magnitude) * eps * (
+            (abs(R) + m.F3_gross) / (2.0 * abs(m.a1)) + (abs(z) + m.uz_gross) / abs(m.s_alpha1))
+        return DOUBLE_ROOT_SPLIT * math.sqrt((err + m.model_miss * magnitude) / big)
+
     def solve(self, p, tolerance, respect_limits, names):
         m = self.m
         if m.parallel_12:
@@ -100,6 +109,8 @@ class SingleTarget:
         found = []
         for t, t_imag in roots:
             if abs(t_imag) > 1e-6 * (1.0 + math.hypot(t, t_imag)):
+                if abs(t_imag) <= self._double_root_split(R, z, magnitude, big):
+                    return None  # a tangent pair split by the coefficients' rounding: the general path keeps it
                 continue
             th3 = 2.0 * math.atan(t)
             g = 0.0

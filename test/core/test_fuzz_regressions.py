@@ -323,14 +323,16 @@ def test_regression_pieper_lost_a_tangent_wrist_centre_at_theta3_near_pi():
         assert sol.count == solve(chain, target, solver="paden_kahan").count == 4
 
 
-@pytest.mark.xfail(strict=True, reason="OPEN (found by IK_FUZZ_LONG=1 at the end of session 2): a tangent branch pair of the "
-                   "generic 3R elimination is lost when axes 2 and 3 are 4e-4 rad from parallel; not fixed yet")
-def test_open_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_parallel():
+def test_regression_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_parallel():
     """A 6R spherical wrist whose axes 2, 3 miss parallel by 1e-4 m / 0.237 m: too far to be idealized as parallel_23.
 
     It is solved exactly as a generic first three (Pieper's quartic for the wrist centre).  At a
-    double-root target (the elbow at a tangent) all three solvers return 4 branches, and none is within
-    2.4 rad of the generating configuration: both branches of the tangent pair are lost.  The chain is
+    double-root target (the elbow at a tangent) all three solvers returned 4 branches, none within
+    2.4 rad of the generating configuration: the tangent pair was lost.  The D–H frames lie 397 m out
+    along axes 2, 3, so F3's constant term (d2² + d3² + 2 d2 c_α2 d3) cancels from 3e5 m² down to the
+    arm's size²: the coefficients carried ε·(d/size)² of rounding, the pair split into ±2.9e-5 i and the
+    kept tolerance (from ε·magnitude after the cancellation) dropped it.  ``closure_rounding`` now counts
+    the sizes before cancellation.  The chain is
     the fuzz strategy's (wrist_6r_chains: seed 1000000, scale 0.2371…, parallel_23, near 1e-4, random
     wrist), rebuilt here.
     """
@@ -353,5 +355,19 @@ def test_open_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_parallel()
     home = homogeneous(rodrigues(unit(rng), rng.uniform(-np.pi, np.pi)), w + scale * rng.normal(size=3))
     chain = Chain(np.vstack([axes, [w4, w5, w6]]), np.vstack([points, [w, w, w]]), home)
     q_gen = np.array([0.67001234, 1.44196942, 0.79982026, -3.03774646, 1.96833496, 2.59341978])
-    sol = solve(chain, chain.fk(q_gen), respect_limits=False)
-    assert contains_config(sol.q, q_gen, 1.5e-3), sol.q  # the fuzz's tangent bound for this arm
+    target = chain.fk(q_gen)
+    for name in ("pieper", "paden_kahan", "auto"):  # dual_quaternion refuses it: axes 2, 3 skew
+        for sol in (solve(chain, target, solver=name, respect_limits=False),
+                    solve_batch(chain, target[None], solver=name, respect_limits=False)[0]):
+            assert contains_config(sol.q, q_gen, 1.5e-3), (name, sol.q)  # the fuzz's tangent bound for this arm
+            assert sol.count == 6, (name, sol.q)  # 2 simple wrist centres + the merged tangent one, × 2 wrist flips
+    # the 3R position problem of the same arm, through pieper's scalar fast path (which must hand this root on)
+    from ik_core.model.families import classify_chain
+    from ik_core.solvers.spherical_wrist import position_subchain, wrist_center_targets
+
+    fam = classify_chain(chain)
+    sub = position_subchain(chain, fam.wrist_center)
+    centre = wrist_center_targets(chain, fam.wrist_center, target[None])[0]
+    sol3 = solve(sub, centre, solver="pieper", respect_limits=False)
+    assert contains_config(sol3.q, q_gen[:3], 1.5e-3), sol3.q
+    assert sol3.count == 3
