@@ -49,7 +49,7 @@ def polish_roots(c, t, iterations=3):
     return t
 
 
-def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_scale=None, polish=True):
+def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_scale=None, polish=True, half_angle=False):
     """Real roots of a batch of quartics.
 
     ``coeffs``: (N, 5) descending.  Returns ``(roots, degree)``: ``roots``
@@ -61,7 +61,13 @@ def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_
     (N,), the magnitude the coefficients would have without cancellation;
     without it only exact zeros count.  ``polish=False`` skips the Newton
     steps on the polynomial (for callers that polish on a better-conditioned
-    form of their own equation).
+    form of their own equation).  A root counts as real when its imaginary
+    part is at most ``imag_tol·(1 + |t|)``; with ``half_angle`` (a polynomial
+    in t = tan(θ/2)) at most ``imag_tol·(1 + |t|²)``: dθ = 2 dt/(1 + t²), so
+    that is the same split in θ wherever the root lies — a double root near
+    θ = π (|t| ≈ 74) splits in t by 5e3 times its split in θ, not 75 times;
+    and a kept pair's real root is then ``tan(Re atan t)``, the real part of
+    its angle (a pair ±2e6 i lies at θ ≈ π, not at t = 0).
     """
     c = np.atleast_2d(np.asarray(coeffs, dtype=float))
     N = c.shape[0]
@@ -79,15 +85,21 @@ def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_
         ev, ok = quartic_roots_batch(cf)  # closed form, verified; the rest by eigenvalues
         # a near-real pair the closed form cannot resolve (a near-double root: Ferrari is less
         # accurate there than the eigenvalues) goes to the eigenvalues too, so no root is lost
-        ok &= ~np.any((np.abs(ev.imag) > imag_tol * (1.0 + np.abs(ev))) & (np.abs(ev.imag) < AMBIGUOUS_IMAG * (1.0 + np.abs(ev))), axis=1)
+        size = 1.0 + np.abs(ev) ** 2 if half_angle else 1.0 + np.abs(ev)
+        ok &= ~np.any((np.abs(ev.imag) > imag_tol * size) & (np.abs(ev.imag) < AMBIGUOUS_IMAG * (1.0 + np.abs(ev))), axis=1)
         if not np.all(ok):
             bad = ~ok
             comp = np.zeros((int(bad.sum()), 4, 4))
             comp[:, 0, :] = -cf[bad, 1:] / cf[bad, :1]
             comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
             ev[bad] = np.linalg.eigvals(comp)
-        near_real = np.abs(ev.imag) <= imag_tol * (1.0 + np.abs(ev))
-        r = np.where(near_real, ev.real, np.nan)
+        size = 1.0 + np.abs(ev) ** 2 if half_angle else 1.0 + np.abs(ev)
+        near_real = np.abs(ev.imag) <= imag_tol * size
+        if half_angle:  # the real angle of a near-real pair: Re θ = 2 Re atan(t) (a pair ±2e6 i lies at θ ≈ π, not at t = 0)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                r = np.where(near_real, np.where(ev.imag == 0.0, ev.real, np.tan(np.arctan(ev).real)), np.nan)
+        else:
+            r = np.where(near_real, ev.real, np.nan)
         roots[full] = polish_roots(cf, r) if polish else r
     for k in np.flatnonzero((degree >= 1) & (degree < 4)):
         roots[k, : degree[k]] = polynomial_real_roots(cs[k, 4 - degree[k] :], imag_tol)[: degree[k]]

@@ -375,7 +375,7 @@ class PieperSolver:
         # the size the coefficients have before cancellation: |E|² + |z_m|² + |F1|² + |F2|² ~ L²
         magnitude = 4.0 * (np.sum(model.F1**2) + np.sum(model.F2**2) + (R**2 + np.sum(model.F3**2)) / (2 * model.a1) ** 2)
         magnitude = magnitude + (z**2 + np.sum(model.F4**2)) / model.s_alpha1**2
-        roots, degree = quartic_real_roots(b, zero_scale=magnitude, polish=False)  # polished on the closure below
+        roots, degree = quartic_real_roots(b, zero_scale=magnitude, polish=False, half_angle=True)  # polished on the closure below
         # a double root splits into a complex pair of imaginary part ~ √(error of the coefficients / their size); where they
         # cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds the default near-real test
         # and a tangent branch would be dropped: keep such pairs as candidates (the FK check still judges them).  The
@@ -386,7 +386,8 @@ class PieperSolver:
         coef_err = closure_rounding(model, R, z, magnitude) + model.model_miss * magnitude
         imag_tol = DOUBLE_ROOT_SPLIT * np.sqrt(coef_err / np.maximum(np.max(np.abs(b), axis=1), 1e-300))
         for i in np.flatnonzero(imag_tol > IMAG_TOL).tolist():
-            r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False)
+            r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False,
+                                       half_angle=True)
             roots[i], degree[i] = r[0], dg[0]
         th = 2.0 * np.arctan(roots)
         # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4).  When it nearly

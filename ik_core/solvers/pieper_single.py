@@ -15,18 +15,19 @@ None and the caller takes the vectorized path, which handles them all.
 
 from __future__ import annotations
 
+import cmath
 import math
 
 import numpy as np
 
 from ..branches import LimitPlan, Solution, single_solution
-from ..numerics.polynomial import AMBIGUOUS_IMAG
+from ..numerics.polynomial import AMBIGUOUS_IMAG, IMAG_TOL
 from ..numerics.quartic_closed_form import quartic_roots_scalar
 
 DOUBLE_ROOT_SPLIT = 4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach (pieper's too)
 NEAR_PI_LEAD = 1e-6  # below this relative t⁴ coefficient θ3 = π is also tried: the general path's business
 NO_REAL_THETA3 = "unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)"
-CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 1 + |t|): no real root, nearly double or not
+CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 1 + |t|²): no real root, nearly double or not
 
 
 
@@ -101,18 +102,19 @@ class SingleTarget:
             comp[0] = [-c / lead for c in coeffs[1:]]
             comp[1, 0] = comp[2, 1] = comp[3, 2] = 1.0
             roots = [(t.real, t.imag) for t in np.linalg.eigvals(comp).tolist()]
-        if all(abs(ti) >= CLEARLY_COMPLEX * (1.0 + abs(tr)) for tr, ti in roots):
+        if all(abs(ti) >= CLEARLY_COMPLEX * (1.0 + tr * tr + ti * ti) for tr, ti in roots):  # in θ, as below
             # no root anywhere near the real axis: unreachable, in the general path's words (no fallback needed)
             return Solution(np.empty((0, 3)), np.empty(0), [], NO_REAL_THETA3, "pieper", list(names))
         conv = 1e-15 * magnitude
         tol = m.length_tol
         found = []
         for t, t_imag in roots:
-            if abs(t_imag) > 1e-6 * (1.0 + math.hypot(t, t_imag)):
-                if abs(t_imag) <= self._double_root_split(R, z, magnitude, big):
+            size = 1.0 + t * t + t_imag * t_imag  # t = tan(θ/2): dθ = 2 dt/(1 + t²), as quartic_real_roots(half_angle=True)
+            if abs(t_imag) > IMAG_TOL * size:
+                if abs(t_imag) <= self._double_root_split(R, z, magnitude, big) * size:
                     return None  # a tangent pair split by the coefficients' rounding: the general path keeps it
                 continue
-            th3 = 2.0 * math.atan(t)
+            th3 = 2.0 * math.atan(t) if t_imag == 0.0 else 2.0 * cmath.atan(complex(t, t_imag)).real  # a near-real pair: Re θ
             g = 0.0
             for _ in range(5):  # Newton on the closure g(θ3) (seed 000's conic on the unit circle)
                 c, s = math.cos(th3), math.sin(th3)

@@ -371,3 +371,30 @@ def test_regression_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_para
     sol3 = solve(sub, centre, solver="pieper", respect_limits=False)
     assert contains_config(sol3.q, q_gen[:3], 1.5e-3), sol3.q
     assert sol3.count == 3
+
+
+def test_regression_tangent_pair_near_theta3_pi_judged_in_theta_not_in_t():
+    """A 1 mm 3R arm (a1 = 0.1 mm, α2 = 0.1 rad) at a double root near θ3 = π (t = tan(θ3/2) ≈ −73.8).
+
+    Found by IK_FUZZ_LONG=1 (dh_3r_chains seed 4).  The tangent pair split into −73.845 ± 4e-4 i: in θ a
+    split of 1.5e-7 rad, but the near-real test was relative to 1 + |t| (5.4e-6 > 1e-6) and dropped it;
+    pieper returned 2 branches, the nearest 0.61 rad from the generating configuration.  The test is now
+    relative to 1 + |t|² (dθ = 2 dt/(1 + t²)), in the vectorized and the scalar path.
+    """
+    from ik_core.geometry import homogeneous, rodrigues
+
+    from .fuzz_strategies import _alpha, _length, _unit
+
+    scale, tiny = 0.001, 1e-4
+    rng = np.random.default_rng(4)
+    a = [_length(k, rng, scale, tiny) for k in ("tiny", "random", "random")]
+    d = [_length(k, rng, scale, tiny) for k in ("random", "random", "zero")]
+    alpha = [_alpha(k, rng, tiny / scale) for k in ("random", "tiny")] + [rng.uniform(-np.pi, np.pi)]
+    offset = rng.uniform(-np.pi, np.pi, 3)
+    tool = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), np.zeros(3))
+    chain = Chain.from_dh(a=a, alpha=alpha, d=d, theta_offset=offset, convention="standard", tool=tool)
+    q_gen = np.array([2.81894761, -1.18229786, 1.35316895])
+    target = chain.fk_position(q_gen)
+    for sol in (solve(chain, target, solver="pieper"), solve_batch(chain, target[None], solver="pieper")[0]):
+        assert sol.count == 3, sol.q  # two simple branches and the merged tangent pair
+        assert contains_config(sol.q, q_gen, 1e-6), sol.q
