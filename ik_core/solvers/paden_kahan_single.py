@@ -15,7 +15,7 @@ which handles them all.
 from __future__ import annotations
 
 
-from ..branches import LimitPlan, single_pose_solution, single_solution
+from ..branches import LimitPlan, angles_distinct, single_pose_solution, single_solution
 from ..geometry import perpendicular_unit
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
 from ..subproblems.scalar import add, dot, norm, pk1, pk2, pk3, rotate, sub
@@ -112,6 +112,8 @@ class SingleTargetPK:
 
         u6, ux = Rd_RMt(w6), Rd_RMt(self.x6)
         candidates = []
+        # distinct position triples and, under each, distinct (θ4, θ5) pairs: no two branches merge
+        distinct = angles_distinct(position)
         for t1, t2, t3 in position:
             def undo123(v):  # R123ᵀ v
                 return rotate(a[2], -t3, rotate(a[1], -t2, rotate(a[0], -t1, v)))
@@ -120,10 +122,11 @@ class SingleTargetPK:
             if pairs is None:
                 return None  # wrist singular or degenerate
             vx = undo123(ux)
+            distinct = distinct and angles_distinct(pairs)
             for t4, t5 in pairs:
                 t6 = pk1(w6, self.x6, rotate(w5, -t5, rotate(w4, -t4, vx)))
                 if t6 is None:
                     return None
                 candidates.append((t1, t2, t3, t4, t5, t6))
-        return single_pose_solution(self.chain, candidates, target, tolerance, self.limits, respect_limits, "paden_kahan", names)
+        return single_pose_solution(self.chain, candidates, target, tolerance, self.limits, respect_limits, "paden_kahan", names, distinct)
 

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from ..branches import LimitPlan, Solution, single_solution
+from ..branches import LimitPlan, Solution, angles_distinct, single_solution
 from ..numerics.polynomial import AMBIGUOUS_IMAG, IMAG_TOL
 from ..numerics.quartic_closed_form import quartic_roots_scalar
 
@@ -143,4 +143,5 @@ class SingleTarget:
             res = math.sqrt((fx[0] - p[0]) ** 2 + (fx[1] - p[1]) ** 2 + (fx[2] - p[2]) ** 2)
             if res <= tolerance:
                 found.append((q, res))
-        return single_solution(found, self.limits, respect_limits, "pieper", names)
+        # the branches differ where their θ3 differ (θ1, θ2 follow from θ3)
+        return single_solution(found, self.limits, respect_limits, "pieper", names, angles_distinct([(q[2],) for q, _ in found]))

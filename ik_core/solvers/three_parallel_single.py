@@ -14,7 +14,7 @@ handles them all and words the reasons.
 from __future__ import annotations
 
 
-from ..branches import LimitPlan, single_pose_solution
+from ..branches import LimitPlan, angles_distinct, single_pose_solution
 from ..subproblems.scalar import cross, dot, norm, pk1, pk3, rotate, sp4
 from .three_parallel import WRIST_SINGULAR_TOL
 
@@ -71,6 +71,8 @@ class SingleTargetThreeParallel:
             return None
         y_home = _sub(self.t, r6)
         candidates = []
+        # siblings distinct at every level of the tree (θ1, then θ5, then θ3): no two branches merge
+        distinct = angles_distinct([(v,) for v in taus])
         for tau in taus:
             th1 = -tau
             f = dot(h, rotate(h1, tau, v))
@@ -80,6 +82,7 @@ class SingleTargetThreeParallel:
             if not th5s:
                 continue  # this θ1 has no θ5; the other may
             q1 = _add(rotate(h1, tau, _sub(pd, r1)), r1)  # e1⁻¹(p_d)
+            distinct = distinct and angles_distinct([(v,) for v in th5s])
             p6 = rdm_t(rotate(h1, th1, h))  # R_wᵀ h, R_w = R1ᵀ R_d R_Mᵀ
             if norm(cross(p6, h6)) <= WRIST_SINGULAR_TOL:
                 return None  # (near) singular wrist: the vectorized path adds its representative
@@ -100,6 +103,7 @@ class SingleTargetThreeParallel:
                 if th3s is None:
                     return None
                 R234_u4 = r234(self.u4)
+                distinct = distinct and angles_distinct([(v,) for v in th3s])
                 for th3 in th3s:
                     x = _add(rotate(h3, th3, _sub(r4, r3)), r3)
                     th2 = pk1(h2, _sub(x, r2), _sub(q4, r2))
@@ -109,4 +113,4 @@ class SingleTargetThreeParallel:
                     if th4 is None:
                         return None
                     candidates.append((th1, th2, th3, th4, th5, th6))
-        return single_pose_solution(self.chain, candidates, target, tolerance, self.limits, respect_limits, "paden_kahan", names)
+        return single_pose_solution(self.chain, candidates, target, tolerance, self.limits, respect_limits, "paden_kahan", names, distinct)
