@@ -49,6 +49,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ik_core import Chain, UnsupportedChain, choose_solver, solve, solve_batch
+from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE
 
 from .fuzz_strategies import (
     SOLVER_NAMES,
@@ -151,8 +152,19 @@ def test_fuzz_6r_spherical_wrists_every_solver(case):
 @settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
 @given(three_parallel_cases())
 def test_fuzz_6r_three_parallel_every_solver(case):
-    """UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly), no joint limits."""
-    assert "paden_kahan" in _run_all_solvers(case)
+    """UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly), no joint limits.
+
+    ``near`` tilts axes 3 and 4 by near/scale rad: well inside the structure tolerance the arm must be
+    solved (idealized and refined if not exact); far outside it, it is no longer of the family, and every
+    solver must refuse it (``UnsupportedChain``, checked in :func:`check_case`).  Found by the long
+    profile: near = 1e-4 m on a 1.7 cm arm tilts the axes by 0.46°, and the test expected a solution.
+    """
+    solved = _run_all_solvers(case)
+    tilt = case.notes["near"] / case.scale
+    if tilt <= 0.1 * DEFAULT_STRUCTURE_TOLERANCE:
+        assert "paden_kahan" in solved
+    elif tilt >= 10.0 * DEFAULT_STRUCTURE_TOLERANCE:
+        assert solved == []
 
 
 def _scaled(chain, k):
