@@ -16,6 +16,7 @@ None and the caller takes the vectorized path, which handles them all.
 from __future__ import annotations
 
 import cmath
+import dataclasses
 import math
 
 import numpy as np
@@ -31,38 +32,46 @@ CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 
 
 
 
-def _rotate_point(k, r, th, x):
-    """Point x turned by th about the line through r with unit direction k (Rodrigues, seed 002)."""
-    vx, vy, vz = x[0] - r[0], x[1] - r[1], x[2] - r[2]
-    c, s = math.cos(th), math.sin(th)
-    kx, ky, kz = k
-    d = (kx * vx + ky * vy + kz * vz) * (1.0 - c)
-    return (r[0] + vx * c + (ky * vz - kz * vy) * s + kx * d,
-            r[1] + vy * c + (kz * vx - kx * vz) * s + ky * d,
-            r[2] + vz * c + (kx * vy - ky * vx) * s + kz * d)
-
-
 class SingleTarget:
     """Per-chain constants of the fast path (plain floats and tuples)."""
 
     def __init__(self, chain, model):
-        self.m = model
+        # the model's scalars as Python floats: arithmetic on numpy scalars costs several times more
+        self.m = dataclasses.replace(model, **{f.name: float(getattr(model, f.name)) for f in dataclasses.fields(model)
+                                               if isinstance(getattr(model, f.name), (float, np.floating))})
         self.B = [list(map(float, row)) for row in model.base_inv[:3, :3]]
         self.b = list(map(float, model.base_inv[:3, 3]))
         self.axes = [tuple(map(float, a)) for a in chain.axes]
         self.points = [tuple(map(float, p)) for p in chain.points]
         self.tool = tuple(map(float, chain.home[:3, 3]))
+        self.axes_rev, self.points_rev = self.axes[::-1], self.points[::-1]
         self.limits = LimitPlan(chain.limits)
         self.F1, self.F2, self.uz, self.F3, self.F4 = (tuple(map(float, v)) for v in (model.F1, model.F2, model.uz, model.F3, model.F4))
         self.off = tuple(map(float, model.theta_offset))
-        s2 = model.s_alpha1**2 if not model.parallel_12 else 1.0  # parallel_12 never takes this path
+        s2 = self.m.s_alpha1**2 if not self.m.parallel_12 else 1.0  # parallel_12 never takes this path
+        self.F3_sq = sum(v * v for v in self.F3)
+        if not self.m.parallel_12:  # the target-independent parts of the conic (see solve)
+            self.inv2a, self.inv_s = 1.0 / (2.0 * self.m.a1), 1.0 / self.m.s_alpha1
+            E0, E1 = -self.F3[0] * self.inv2a, -self.F3[1] * self.inv2a
+            Z0, Z1 = -self.F4[0] * self.inv_s, -self.F4[1] * self.inv_s
+            (a0, a1, a2), (b0, b1, b2) = self.F1, self.F2
+            self.EZ01 = (E0, E1, Z0, Z1)
+            self.conic_const = (E0 * E0 + Z0 * Z0 - a0 * a0 - b0 * b0, E0 * E1 + Z0 * Z1 - a0 * a1 - b0 * b1,
+                                E1 * E1 + Z1 * Z1 - a1 * a1 - b1 * b1)
+            self.F12_02, self.F12_12, self.F12_22 = a0 * a2 + b0 * b2, a1 * a2 + b1 * b2, a2 * a2 + b2 * b2
         self.mag_const = 4.0 * (sum(v * v for v in self.F1) + sum(v * v for v in self.F2)) + sum(v * v for v in self.F4) / s2
 
     def fk_point(self, q):
-        x = self.tool
-        for i in (2, 1, 0):
-            x = _rotate_point(self.axes[i], self.points[i], q[i], x)
-        return x
+        """The tool point at q by the POE chain (Rodrigues about each joint's line, last joint first; seed 002)."""
+        x0, x1, x2 = self.tool
+        for (k0, k1, k2), (r0, r1, r2), th in zip(self.axes_rev, self.points_rev, (q[2], q[1], q[0])):
+            v0, v1, v2 = x0 - r0, x1 - r1, x2 - r2
+            c, s = math.cos(th), math.sin(th)
+            d = (k0 * v0 + k1 * v1 + k2 * v2) * (1.0 - c)
+            x0 = r0 + v0 * c + (k1 * v2 - k2 * v1) * s + k0 * d
+            x1 = r1 + v1 * c + (k2 * v0 - k0 * v2) * s + k1 * d
+            x2 = r2 + v2 * c + (k0 * v1 - k1 * v0) * s + k2 * d
+        return x0, x1, x2
 
     def _double_root_split(self, R, z, magnitude, big):
         """How far a double root may split off the real axis here (the general path's tolerance, same formula)."""
@@ -81,16 +90,19 @@ class SingleTarget:
         y = B[1][0] * p[0] + B[1][1] * p[1] + B[1][2] * p[2] + b[1]
         z = B[2][0] * p[0] + B[2][1] * p[1] + B[2][2] * p[2] + b[2] - m.d1
         R = x * x + y * y + z * z
-        inv2a, inv_s = 1.0 / (2.0 * m.a1), 1.0 / m.s_alpha1
-        F3, F4 = self.F3, self.F4
-        E = (-F3[0] * inv2a, -F3[1] * inv2a, (R - F3[2]) * inv2a)
-        Z = (-F4[0] * inv_s, -F4[1] * inv_s, (z - F4[2]) * inv_s)
-        F1, F2 = self.F1, self.F2
-        Q = [[E[i] * E[j] + Z[i] * Z[j] - F1[i] * F1[j] - F2[i] * F2[j] for j in range(3)] for i in range(3)]
-        A, Bc, C, D, Ec, F = Q[0][0], Q[0][1], Q[1][1], Q[0][2], Q[1][2], Q[2][2]
+        inv2a, inv_s = self.inv2a, self.inv_s
+        F3, F1, F2 = self.F3, self.F1, self.F2
+        # the conic Q = E Eᵀ + Z Zᵀ - F1 F1ᵀ - F2 F2ᵀ (E, Z in the basis (c3, s3, 1)); only the constant
+        # terms E2 = (R - F3₂)/(2 a1), Z2 = (z - F4₂)/sin α1 depend on the target, so A, B, C are the chain's
+        E2, Z2 = (R - F3[2]) * inv2a, (z - self.F4[2]) * inv_s
+        A, Bc, C = self.conic_const
+        E0, E1, Z0, Z1 = self.EZ01
+        D = E0 * E2 + Z0 * Z2 - self.F12_02
+        Ec = E1 * E2 + Z1 * Z2 - self.F12_12
+        F = E2 * E2 + Z2 * Z2 - self.F12_22
         coeffs = (A - 2 * D + F, -4 * Bc + 4 * Ec, -2 * A + 4 * C + 2 * F, 4 * Bc + 4 * Ec, A + 2 * D + F)
-        big = max(abs(c) for c in coeffs)
-        magnitude = self.mag_const + (R * R + sum(v * v for v in F3)) * inv2a * inv2a * 4.0 + z * z * inv_s * inv_s
+        big = max(abs(coeffs[0]), abs(coeffs[1]), abs(coeffs[2]), abs(coeffs[3]), abs(coeffs[4]))
+        magnitude = self.mag_const + (R * R + self.F3_sq) * inv2a * inv2a * 4.0 + z * z * inv_s * inv_s
         if big <= 1e-13 * magnitude or abs(coeffs[0]) <= NEAR_PI_LEAD * big:
             return None  # closure ≡ 0 or a root at or near t = ∞ (θ3 ≈ π): the general path checks them
         roots = quartic_roots_scalar(*coeffs)
@@ -111,7 +123,7 @@ class SingleTarget:
         for t, t_imag in roots:
             size = 1.0 + t * t + t_imag * t_imag  # t = tan(θ/2): dθ = 2 dt/(1 + t²), as quartic_real_roots(half_angle=True)
             if abs(t_imag) > IMAG_TOL * size:
-                if abs(t_imag) <= self._double_root_split(R, z, magnitude, big) * size:
+                if abs(t_imag) <= CLEARLY_COMPLEX * size and abs(t_imag) <= self._double_root_split(R, z, magnitude, big) * size:
                     return None  # a tangent pair split by the coefficients' rounding: the general path keeps it
                 continue
             th3 = 2.0 * math.atan(t) if t_imag == 0.0 else 2.0 * cmath.atan(complex(t, t_imag)).real  # a near-real pair: Re θ
