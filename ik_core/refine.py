@@ -7,8 +7,12 @@ only iteration in the package, and it starts from an analytic answer, never
 from a guess.  The step uses the POE Jacobian in the base frame: column i is
 ``[ω_i × (p - r_i); ω_i]`` at the current configuration (position rows only
 for point targets), with the pose error ``[p_d - p; log(R_d Rᵀ)]``.
+A candidate still off by ``UNCONVERGED`` of the size after
+``REFINE_MAX_ITERATIONS`` steps is dropped: it has no counterpart on the true
+chain and is wandering (left in, it could stop near another branch, inside
+the FK tolerance but not close enough to merge — an inexact duplicate).
 Whatever the outcome, :func:`ik_core.branches.finalize` checks every branch
-by FK afterwards, so a branch that does not converge is dropped, not returned.
+by FK afterwards.
 """
 
 from __future__ import annotations
@@ -18,6 +22,15 @@ import numpy as np
 from .branches import rotation_angle
 
 REFINE_ITERATIONS = 15
+# candidates not converged after REFINE_ITERATIONS keep iterating, alone, up to this many: a candidate of the idealized
+# chain with no counterpart on the true one wanders off and may stop near another branch, inside the FK tolerance
+# but not within MERGE_TOL of it — a duplicate that is not exact (a 33 m UR-like arm: 2.7e-4 m off after 15 steps,
+# converged onto the other branch, and so merged with it, after 30)
+REFINE_MAX_ITERATIONS = 60
+# still this far off (relative to the size) after REFINE_MAX_ITERATIONS: no branch of the true chain here, dropped
+UNCONVERGED = 1e-10
+# candidates that start this far apart (rad, some joint) and end on one branch: one wandered there (_drop_wanderers)
+WANDER_START = 0.1
 
 
 def _rotation_log(R):
@@ -56,6 +69,14 @@ def jacobian_and_pose(chain, q):
     return J, pose
 
 
+def _pose_error(chain, x, tgt, pose_target):
+    """The Jacobian (position rows only for point targets) and the error ``[p_d - p; log(R_d Rᵀ)]`` at x (M, n)."""
+    J, pose = jacobian_and_pose(chain, x)
+    if pose_target:
+        return J, np.concatenate([tgt[:, :3, 3] - pose[:, :3, 3], _rotation_log(tgt[:, :3, :3] @ np.swapaxes(pose[:, :3, :3], 1, 2))], axis=1)
+    return J[:, :3], tgt - pose[:, :3, 3]
+
+
 def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
     """Gauss–Newton polish of candidates ``q`` (N, K, n) toward ``targets`` (N, 3) or (N, 4, 4)."""
     N, K, n = q.shape
@@ -66,15 +87,51 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
     tgt = np.repeat(targets, K, axis=0)[ok]
     x = flat[ok]
     pose_target = tgt.ndim == 3
-    for _ in range(iterations):
-        J, pose = jacobian_and_pose(chain, x)
-        if pose_target:
-            err = np.concatenate([tgt[:, :3, 3] - pose[:, :3, 3], _rotation_log(tgt[:, :3, :3] @ np.swapaxes(pose[:, :3, :3], 1, 2))], axis=1)
-        else:
-            J = J[:, :3]
-            err = tgt - pose[:, :3, 3]
-        if np.max(np.abs(err)) < 1e-15 * chain.scale:
+    active = np.arange(x.shape[0])  # the rows still iterating
+    for it in range(max(iterations, REFINE_MAX_ITERATIONS)):
+        J, err = _pose_error(chain, x[active], tgt[active], pose_target)
+        if it >= iterations:  # past the common budget: only the rows not converged
+            going = np.max(np.abs(err), axis=1) >= 1e-12 * chain.scale
+            active, J, err = active[going], J[going], err[going]
+            if active.size == 0:
+                break
+        elif np.max(np.abs(err)) < 1e-15 * chain.scale:
             break
-        x = x + np.einsum("mij,mj->mi", np.linalg.pinv(J, rcond=1e-10), err)
+        x[active] = x[active] + np.einsum("mij,mj->mi", np.linalg.pinv(J, rcond=1e-10), err)
+    else:  # the budget ran out: rows still not converged are dropped (NaN), not left for the FK tolerance to pass
+        _, err = _pose_error(chain, x[active], tgt[active], pose_target)
+        x[active[np.max(np.abs(err), axis=1) >= UNCONVERGED * chain.scale]] = np.nan
     flat[ok] = x
-    return flat.reshape(N, K, n)
+    out = flat.reshape(N, K, n)
+    _drop_wanderers(q, out)
+    return out
+
+
+def _drop_wanderers(start, end):
+    """NaN out refined candidates that converged onto another candidate's branch from a start far from it (in place).
+
+    Two candidates ending within ``MERGE_TOL`` would be merged by finalize and flagged ``double_root`` (a tangent);
+    when they started more than ``WANDER_START`` rad apart they are not a tangent pair but one candidate wandering
+    onto the other's branch: the one that moved more is dropped, and the branch keeps its own flags.
+    """
+    from .branches import MERGE_TOL
+
+    N, K, n = end.shape
+    if K < 2:
+        return
+    i, j = np.triu_indices(K, 1)
+
+    def wrapped_gap(a, b):
+        d = np.abs(a - b) % (2.0 * np.pi)
+        return np.max(np.minimum(d, 2.0 * np.pi - d), axis=-1)
+
+    with np.errstate(invalid="ignore"):
+        same_end = wrapped_gap(end[:, i], end[:, j]) < MERGE_TOL
+        far_start = wrapped_gap(start[:, i], start[:, j]) > WANDER_START
+        hit = same_end & far_start
+        if not np.any(hit):
+            return
+        moved = wrapped_gap(end, start)
+    t, p = np.nonzero(hit)
+    loser = np.where(moved[t, i[p]] >= moved[t, j[p]], i[p], j[p])
+    end[t, loser] = np.nan

@@ -398,3 +398,42 @@ def test_regression_tangent_pair_near_theta3_pi_judged_in_theta_not_in_t():
     for sol in (solve(chain, target, solver="pieper"), solve_batch(chain, target[None], solver="pieper")[0]):
         assert sol.count == 3, sol.q  # two simple branches and the merged tangent pair
         assert contains_config(sol.q, q_gen, 1e-6), sol.q
+
+
+def test_regression_refined_candidate_wandering_onto_another_branch_is_dropped():
+    """A UR-like arm (three_parallel_6r_chains seed 29767: 3.3 cm, random wrist, 1e-12 tilt: idealized and refined).
+
+    Found by IK_FUZZ_LONG=1 (units test).  One idealized candidate (the other θ1) has no counterpart on the true
+    chain: Gauss–Newton wandered from it for 15 steps and stopped 2.7e-4 m (8e-6 of the size) from another
+    branch — inside the FK tolerance but 1e-5 rad from that branch, too far to merge.  At 1000× the size it was
+    a fifth branch; at 1× it converged onto a branch and flagged it ``double_root`` (no tangent there).  Now rows
+    not converged keep iterating up to REFINE_MAX_ITERATIONS and are dropped if still off, and a candidate
+    that ends on another's branch from a start far from it is dropped, not merged.
+    """
+    from ik_core.geometry import homogeneous, rodrigues
+
+    from .fuzz_strategies import _unit
+
+    scale, rng = 0.033323566044276866, np.random.default_rng(29767)
+    h = _unit(rng)
+    h1, h5, h6 = _unit(rng), _unit(rng), _unit(rng)  # wrist "random"
+    tilt = [1e-12 / scale * _unit(rng) for _ in range(2)]
+    h3 = h * rng.choice([-1.0, 1.0]) + tilt[0]
+    h4 = h * rng.choice([-1.0, 1.0]) + tilt[1]
+    axes = [h1, h, h3 / np.linalg.norm(h3), h4 / np.linalg.norm(h4), h5, h6]
+    points = [scale * rng.normal(size=3) for _ in range(5)]
+    points.append(points[4] + scale * rng.normal() * h5 + 1e-12 * _unit(rng))
+    home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), points[5] + scale * rng.normal(size=3))
+    chain = Chain(np.array(axes), np.array(points), home)
+    big_home = home.copy()
+    big_home[:3, 3] *= 1000.0
+    big = Chain(chain.axes, chain.points * 1000.0, big_home)
+    q_gen = np.array([-1.8201522034798914, -1.9954704001853882, 1.1561061496392633, -2.386562385188882, 2.435709814344106, 2.424235750510339])
+    target = chain.fk(q_gen)
+    big_target = target.copy()
+    big_target[:3, 3] *= 1000.0
+    small, large = solve(chain, target), solve(big, big_target, position_tolerance=1e-3)
+    assert small.count == large.count == 4, (small.q, large.q)
+    assert np.allclose(small.q, large.q, atol=1e-9)
+    assert all(f == {"refined"} for f in small.flags + large.flags), (small.flags, large.flags)
+    assert contains_config(small.q, q_gen, 1e-9)
