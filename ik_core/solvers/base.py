@@ -78,12 +78,9 @@ def validate_target_fast(target):
             rows = target.tolist()
             (a, b, c, _), (d, e, f, _), (g, h, i, _), last = rows
             if math.isfinite(sum(map(sum, rows))) and last == [0.0, 0.0, 0.0, 1.0]:
-                cols = ((a, d, g), (b, e, h), (c, f, i))
-                worst = 0.0
-                for j in range(3):
-                    for k in range(j, 3):
-                        dot = cols[j][0] * cols[k][0] + cols[j][1] * cols[k][1] + cols[j][2] * cols[k][2]
-                        worst = max(worst, abs(dot - (1.0 if j == k else 0.0)))
+                # RᵀR = I: the columns' squared norms and mutual dot products
+                worst = max(abs(a * a + d * d + g * g - 1.0), abs(b * b + e * e + h * h - 1.0), abs(c * c + f * f + i * i - 1.0),
+                            abs(a * b + d * e + g * h), abs(a * c + d * f + g * i), abs(b * c + e * f + h * i))
                 det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
                 if worst <= 1e-6 and abs(det - 1.0) <= 1e-6:
                     return "pose", target[None]

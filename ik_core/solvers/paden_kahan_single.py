@@ -14,6 +14,7 @@ which handles them all.
 
 from __future__ import annotations
 
+import math
 
 from ..branches import LimitPlan, angles_distinct, single_pose_solution, single_solution
 from ..geometry import perpendicular_unit
@@ -35,6 +36,7 @@ class SingleTargetPK:
         self.axes = [_tup(a) for a in chain.axes]
         self.points = [_tup(p) for p in chain.points]
         self.home_p = _tup(chain.home[:3, 3])
+        self.axes_rev, self.points_rev = self.axes[::-1], self.points[::-1]
         self.home_R = [_tup(chain.home[:3, j]) for j in range(3)]  # columns
         self.limits = LimitPlan(chain.limits)
         self.c = _tup(family.point) if family.point is not None else None
@@ -71,33 +73,36 @@ class SingleTargetPK:
                 out += [(-t, t2, t3) for t2, t3 in pairs]
         return out
 
-    def fk(self, q):
-        """Tool point and rotation columns at q: ``exp(ξ1 q1) … exp(ξn qn) · home``."""
-        x, cols = self.home_p, self.home_R
-        for i in range(self.n - 1, -1, -1):
-            k, r = self.axes[i], self.points[i]
-            x = add(rotate(k, q[i], sub(x, r)), r)
-            cols = [rotate(k, q[i], col) for col in cols]
-        return x, cols
+    def fk_point(self, q):
+        """Tool point only at q: ``exp(ξ1 q1) … exp(ξn qn)`` applied to the home point (Rodrigues about each line)."""
+        x0, x1, x2 = self.home_p
+        for (k0, k1, k2), (r0, r1, r2), th in zip(self.axes_rev, self.points_rev, q[::-1]):
+            v0, v1, v2 = x0 - r0, x1 - r1, x2 - r2
+            c, s = math.cos(th), math.sin(th)
+            d = (k0 * v0 + k1 * v1 + k2 * v2) * (1.0 - c)
+            x0 = r0 + v0 * c + (k1 * v2 - k2 * v1) * s + k0 * d
+            x1 = r1 + v1 * c + (k2 * v0 - k0 * v2) * s + k1 * d
+            x2 = r2 + v2 * c + (k0 * v1 - k1 * v0) * s + k2 * d
+        return x0, x1, x2
 
     # ---------------------------------------------------------------- solve
     def solve(self, target, tolerance, respect_limits, names):
         if not self.supported:
             return None
         if self.n == 3:
-            pd = _tup(target)
+            pd = tuple(target.tolist())
             branches = self.position(self.home_p, pd)
             if not branches:
                 return None
             found = []
             for q in branches:
-                x, _ = self.fk(q)
-                res = norm(sub(x, pd))
+                res = norm(sub(self.fk_point(q), pd))
                 if res <= tolerance:
                     found.append((q, res))
             return single_solution(found, self.limits, respect_limits, "paden_kahan", names)
-        Rd = [_tup(target[:3, j]) for j in range(3)]
-        pd = _tup(target[:3, 3])
+        r0, r1, r2, _ = target.tolist()
+        Rd = [(r0[0], r1[0], r2[0]), (r0[1], r1[1], r2[1]), (r0[2], r1[2], r2[2])]  # columns
+        pd = (r0[3], r1[3], r2[3])
         pw = add(add(add(tuple(Rd[0][i] * self.minv_w[0] for i in range(3)), tuple(Rd[1][i] * self.minv_w[1] for i in range(3))),
                      tuple(Rd[2][i] * self.minv_w[2] for i in range(3))), pd)  # p_w = T_d M⁻¹ w
         position = self.position(self.w, pw)
