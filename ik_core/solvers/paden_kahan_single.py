@@ -3,9 +3,12 @@
 One target — a 3R point or a 6R pose — through :mod:`ik_core.subproblems.scalar`
 (the generic case of PK1/PK2/PK3) instead of the vectorized subproblems:
 3R with axes 1–2 or 2–3 intersecting, and 6R spherical wrists whose first
-three joints are of those kinds (the wrist by PK2 + PK1, as in
-:mod:`.spherical_wrist`).  Every branch is checked by scalar POE forward
-kinematics.  Anything outside the generic case — the parallel-elbow and
+three joints are of those kinds.  The wrist, R4 R5 R6 = R_w, is solved as
+:mod:`.spherical_wrist` does (PK2 for θ4, θ5 on axis 6, then PK1 for θ6)
+but with θ5 in closed form: w4 · R5 w6 = w4 · R_w w6 (R4 keeps w4, R6 keeps
+w6) is ``ρ cos(θ5 − φ) + C = d`` with ρ, φ, C per chain, so θ5 = φ ± acos κ,
+then θ4 by the oriented angle about w4.  Every branch is checked by POE
+forward kinematics.  Anything outside the generic case — the parallel-elbow and
 generic position families, a subproblem that is tangent, infeasible or
 degenerate (a free joint, a singular wrist), merging branches, no branch,
 multi-turn limits — returns None, and the caller takes the vectorized path,
@@ -19,7 +22,8 @@ import math
 from ..branches import LimitPlan, angles_distinct, single_pose_solution, single_solution
 from ..geometry import perpendicular_unit
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
-from ..subproblems.scalar import add, dot, norm, pk1, pk2, pk3, rotate, sub
+from ..subproblems._common import PK_TOL
+from ..subproblems.scalar import CLEARLY_INFEASIBLE, add, angle_about, cross, dot, norm, pk1, pk2, pk3, rotate, sub
 
 
 def _tup(v):
@@ -44,7 +48,15 @@ class SingleTargetPK:
             self.w = _tup(family.wrist_center)
             self.x6 = _tup(perpendicular_unit(chain.axes[5]))  # a unit vector ⟂ axis 6, as spherical_wrist's
             self.minv_w = tuple(dot(col, sub(self.w, self.home_p)) for col in self.home_R)  # M⁻¹ w
-        self.supported = family.position in (INTERSECTING_12, INTERSECTING_23) and (self.n == 3 or family.name == SPHERICAL_WRIST)
+        if self.n == 6:
+            # w4 · R(w5, θ) w6 = A cos θ + B sin θ + C (Rodrigues): C = (w4·w5)(w5·w6), A = w4·w6 - C, B = w4·(w5 × w6);
+            # as ρ cos(θ - φ) + C with ρ = |w4 ⟂ w5| |w6 ⟂ w5| (0 only for a degenerate wrist, which is unsupported)
+            w4, w5, w6 = self.axes[3:6]
+            C = dot(w4, w5) * dot(w5, w6)
+            A, B = dot(w4, w6) - C, dot(w4, cross(w5, w6))
+            self.wrist_C, self.wrist_rho, self.wrist_phi = C, math.hypot(A, B), math.atan2(B, A)
+        self.supported = family.position in (INTERSECTING_12, INTERSECTING_23) and (
+            self.n == 3 or (family.name == SPHERICAL_WRIST and self.wrist_rho > 1e-6))
 
     # ---------------------------------------------------------------- pieces
     def position(self, p0, pd):
@@ -117,18 +129,24 @@ class SingleTargetPK:
 
         u6, ux = Rd_RMt(w6), Rd_RMt(self.x6)
         candidates = []
-        # distinct position triples and, under each, distinct (θ4, θ5) pairs: no two branches merge
+        # distinct position triples and, under each, two θ5 = φ ± acos κ with 1 - κ² > PK_TOL: no two branches merge
         distinct = angles_distinct(position)
         for t1, t2, t3 in position:
             def undo123(v):  # R123ᵀ v
                 return rotate(a[2], -t3, rotate(a[1], -t2, rotate(a[0], -t1, v)))
 
-            pairs = pk2(w4, w5, w6, undo123(u6))
-            if pairs is None:
-                return None  # wrist singular or degenerate
+            v6 = undo123(u6)  # R_w w6, R_w = R123ᵀ R_d R_Mᵀ = R4 R5 R6
+            # θ5 from w4·(R5 w6) = w4·(R_w w6) (R4 keeps w4, R6 keeps w6): A cos θ5 + B sin θ5 + C = d
+            kappa = (w4[0] * v6[0] + w4[1] * v6[1] + w4[2] * v6[2] - self.wrist_C) / self.wrist_rho
+            if 1.0 - kappa * kappa <= PK_TOL:
+                if abs(kappa) > 1.0 + CLEARLY_INFEASIBLE:
+                    continue  # this elbow has no wrist answer; the other branches may
+                return None  # tangent: θ5 at its extremum, the wrist singular (axes 4, 6 aligned), or barely infeasible
+            spread = math.acos(kappa)
             vx = undo123(ux)
-            distinct = distinct and angles_distinct(pairs)
-            for t4, t5 in pairs:
+            for t5 in (self.wrist_phi + spread, self.wrist_phi - spread):
+                y = rotate(w5, t5, w6)  # R5 w6, turned onto R_w w6 by θ4 (its component along w4 matches by θ5)
+                t4 = angle_about(w4, y, v6)
                 t6 = pk1(w6, self.x6, rotate(w5, -t5, rotate(w4, -t4, vx)))
                 if t6 is None:
                     return None
