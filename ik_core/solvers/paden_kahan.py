@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branches import Candidates, joint_free_flag
+from ..branches import DOUBLE_ROOT, Candidates, joint_free_flag
 from ..geometry import rotate_about_axis
 from ..model.families import GENERIC_3R, INTERSECTING_12, INTERSECTING_23, PARALLEL_23, SPHERICAL_WRIST, THREE_PARALLEL, classify_chain
 from ..subproblems import pk1_rotate_onto, pk2_two_axes, pk3_circle_sphere, sp4_circle_plane
@@ -48,6 +48,11 @@ from .spherical_wrist import position_subchain, wrist_candidates, wrist_center_t
 def _rotate_rows(axis, theta, v):
     """R(axis, θ_n) v_n for a fixed axis, θ (N,), v (N, 3)."""
     return rotate_about_axis(axis, theta, v)
+
+
+def _merged(theta_pair, free):
+    """Rows where a subproblem returned one solution where there are generically two (a tangent or a boundary): ``double_root``."""
+    return np.where(np.isfinite(theta_pair[:, 0]) & ~np.isfinite(theta_pair[:, 1]) & ~free, DOUBLE_ROOT, 0)
 
 
 def _reasons(first_ok, second_ok, first_msg, second_msg):
@@ -77,6 +82,7 @@ def solve_intersecting_12(axes, points, p0, c, targets):
             theta[use, s] = np.stack([r2.theta1[use, m], r2.theta2[use, m], t3[use]], axis=1)
             flags[use, s] |= np.where(r2.free1[use, m], joint_free_flag(0), 0) | np.where(r2.free2[use, m], joint_free_flag(1), 0)
             flags[use, s] |= np.where(r3.free[use], joint_free_flag(2), 0)
+            flags[use, s] |= _merged(r3.theta, r3.free)[use] | _merged(r2.theta1, r2.free1[:, 0] | r2.free2[:, 0])[use]
     reasons = _reasons(exact, pk2_exact, lambda i: f"no θ3 puts the tool at distance {delta[i]:.6g} m from the intersection of axes 1 and 2 (PK3 infeasible)",
                        "joints 1 and 2 cannot turn the tool point onto the target (PK2 infeasible)")
     return theta, flags, reasons
@@ -102,6 +108,7 @@ def solve_intersecting_23(axes, points, p0, c, targets):
             theta[use, s] = np.stack([-t[use], r2.theta1[use, m], r2.theta2[use, m]], axis=1)
             flags[use, s] |= np.where(r1.free[use], joint_free_flag(0), 0)
             flags[use, s] |= np.where(r2.free1[use, m], joint_free_flag(1), 0) | np.where(r2.free2[use, m], joint_free_flag(2), 0)
+            flags[use, s] |= _merged(r1.theta, r1.free)[use] | _merged(r2.theta1, r2.free1[:, 0] | r2.free2[:, 0])[use]
     reasons = _reasons(r1.exact, pk2_exact,
                        lambda i: f"joint 1 cannot bring the target to distance {delta:.6g} m from the intersection of axes 2 and 3 (PK3 infeasible)",
                        "joints 2 and 3 cannot turn the tool point onto the target (PK2 infeasible)")
@@ -134,6 +141,7 @@ def solve_parallel_23(axes, points, p0, targets):
             theta[use, s] = np.stack([-t[use], r2.theta[use], t3[use]], axis=1)
             flags[use, s] |= np.where(r1.free[use], joint_free_flag(0), 0) | np.where(r2.free[use], joint_free_flag(1), 0)
             flags[use, s] |= np.where(r3.free[use], joint_free_flag(2), 0)
+            flags[use, s] |= _merged(r1.theta, r1.free)[use] | _merged(r3.theta, r3.free)[use]
     reasons = _reasons(r1.exact, ok3,
                        lambda i: f"joint 1 cannot bring the target to the height {height:.6g} m along the parallel axes 2 and 3 (circle-plane infeasible)",
                        "the elbow cannot reach the target's distance from axis 2 (PK3 infeasible)")

@@ -55,6 +55,8 @@ class SingleTargetPK:
             C = dot(w4, w5) * dot(w5, w6)
             A, B = dot(w4, w6) - C, dot(w4, cross(w5, w6))
             self.wrist_C, self.wrist_rho, self.wrist_phi = C, math.hypot(A, B), math.atan2(B, A)
+            self.wrist_b, self.wrist_e = dot(w4, w5), dot(w5, w6)
+            self.wrist_s2 = max(1.0 - self.wrist_b ** 2, 1e-300)
         self.supported = family.position in (INTERSECTING_12, INTERSECTING_23) and (
             self.n == 3 or (family.name == SPHERICAL_WRIST and self.wrist_rho > 1e-6))
 
@@ -137,11 +139,18 @@ class SingleTargetPK:
 
             v6 = undo123(u6)  # R_w w6, R_w = R123ᵀ R_d R_Mᵀ = R4 R5 R6
             # θ5 from w4·(R5 w6) = w4·(R_w w6) (R4 keeps w4, R6 keeps w6): A cos θ5 + B sin θ5 + C = d
-            kappa = (w4[0] * v6[0] + w4[1] * v6[1] + w4[2] * v6[2] - self.wrist_C) / self.wrist_rho
-            if 1.0 - kappa * kappa <= PK_TOL:
-                if abs(kappa) > 1.0 + CLEARLY_INFEASIBLE:
+            d = w4[0] * v6[0] + w4[1] * v6[1] + w4[2] * v6[2]
+            # PK2's γ² for (w4, w5, w6 → R_w w6), a quadratic in d: the same tests as the scalar and vectorized PK2
+            b, e, s2 = self.wrist_b, self.wrist_e, self.wrist_s2
+            alpha, beta = (d - b * e) / s2, (e - b * d) / s2
+            g2 = (1.0 - alpha * alpha - beta * beta - 2.0 * alpha * beta * b) / s2
+            if g2 <= PK_TOL:
+                if g2 < -CLEARLY_INFEASIBLE:
                     continue  # this elbow has no wrist answer; the other branches may
                 return None  # tangent: θ5 at its extremum, the wrist singular (axes 4, 6 aligned), or barely infeasible
+            kappa = (d - self.wrist_C) / self.wrist_rho
+            if abs(kappa) >= 1.0:
+                return None
             spread = math.acos(kappa)
             vx = undo123(ux)
             for t5 in (self.wrist_phi + spread, self.wrist_phi - spread):

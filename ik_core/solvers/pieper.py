@@ -71,8 +71,7 @@ from ..geometry import transform_inverse
 from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots
-from ..numerics.polynomial import IMAG_TOL
-from .pieper_single import DOUBLE_ROOT_SPLIT, NEAR_PI_LEAD, NO_REAL_THETA3
+from .pieper_single import DOUBLE_ROOT_SPLIT, NEAR_PI_LEAD, NEAR_REAL_PAIR, NO_REAL_THETA3
 from .spherical_wrist import position_subchain, wrist_center_targets, wrist_candidates
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
@@ -375,7 +374,7 @@ class PieperSolver:
         # the size the coefficients have before cancellation: |E|² + |z_m|² + |F1|² + |F2|² ~ L²
         magnitude = 4.0 * (np.sum(model.F1**2) + np.sum(model.F2**2) + (R**2 + np.sum(model.F3**2)) / (2 * model.a1) ** 2)
         magnitude = magnitude + (z**2 + np.sum(model.F4**2)) / model.s_alpha1**2
-        roots, degree = quartic_real_roots(b, zero_scale=magnitude, polish=False, half_angle=True)  # polished on the closure below
+        roots, degree = quartic_real_roots(b, imag_tol=NEAR_REAL_PAIR, zero_scale=magnitude, polish=False, half_angle=True)  # polished on the closure below
         # a double root splits into a complex pair of imaginary part ~ √(error of the coefficients / their size); where they
         # cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds the default near-real test
         # and a tangent branch would be dropped: keep such pairs as candidates (the FK check still judges them).  The
@@ -385,7 +384,7 @@ class PieperSolver:
         # with axes 2, 3 1e-11 rad from parallel split into t = ±2.3e-6 i and was lost); exact chains: ε alone
         coef_err = closure_rounding(model, R, z, magnitude) + model.model_miss * magnitude
         imag_tol = DOUBLE_ROOT_SPLIT * np.sqrt(coef_err / np.maximum(np.max(np.abs(b), axis=1), 1e-300))
-        for i in np.flatnonzero(imag_tol > IMAG_TOL).tolist():
+        for i in np.flatnonzero(imag_tol > NEAR_REAL_PAIR).tolist():
             r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False,
                                        half_angle=True)
             roots[i], degree[i] = r[0], dg[0]

@@ -26,6 +26,10 @@ from ..numerics.polynomial import AMBIGUOUS_IMAG, IMAG_TOL
 from ..numerics.quartic_closed_form import quartic_roots_scalar
 
 DOUBLE_ROOT_SPLIT = 4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach (pieper's too)
+# a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ) is below this is kept as a candidate (its real
+# part polished, FK judging it): a double root splits by √(target rounding / the fold's curvature), and a flat fold
+# (axes 2, 3 1e-4 rad from antiparallel) split exact tangents into ±1.3e-6 — the default 1e-6 had dropped them
+NEAR_REAL_PAIR = 1e-4
 NEAR_PI_LEAD = 1e-6  # below this relative t⁴ coefficient θ3 = π is also tried: the general path's business
 NO_REAL_THETA3 = "unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)"
 CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 1 + |t|²): no real root, nearly double or not
@@ -123,8 +127,9 @@ class SingleTarget:
         for t, t_imag in roots:
             size = 1.0 + t * t + t_imag * t_imag  # t = tan(θ/2): dθ = 2 dt/(1 + t²), as quartic_real_roots(half_angle=True)
             if abs(t_imag) > IMAG_TOL * size:
-                if abs(t_imag) <= CLEARLY_COMPLEX * size and abs(t_imag) <= self._double_root_split(R, z, magnitude, big) * size:
-                    return None  # a tangent pair split by the coefficients' rounding: the general path keeps it
+                if abs(t_imag) <= NEAR_REAL_PAIR * size or (
+                        abs(t_imag) <= CLEARLY_COMPLEX * size and abs(t_imag) <= self._double_root_split(R, z, magnitude, big) * size):
+                    return None  # a tangent pair split by rounding: the general path keeps it
                 continue
             th3 = 2.0 * math.atan(t) if t_imag == 0.0 else 2.0 * cmath.atan(complex(t, t_imag)).real  # a near-real pair: Re θ
             g = 0.0

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..branches import WRIST_SINGULAR, joint_free_flag
+from ..branches import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
 from ..geometry import perpendicular_unit, rodrigues, translation
 from ..model.chain import Chain
 from ..subproblems import pk1_rotate_onto, pk2_two_axes
@@ -71,4 +71,7 @@ def wrist_candidates(chain: Chain, q123, flags123, poses):
             out_q[rows, j, 5] = t6[has]
             singular = r2.free1[has, j]
             out_f[rows, j] |= np.where(singular, joint_free_flag(3) | WRIST_SINGULAR, 0)
+            if j == 0:  # PK2 tangent (one solution where two merge): the wrist is at a fold of θ5
+                merged = ~np.isfinite(r2.theta1[has, 1]) & ~singular
+                out_f[rows, 0] |= np.where(merged, DOUBLE_ROOT, 0)
     return out_q.reshape(N, 2 * K, 6), out_f.reshape(N, 2 * K)

@@ -13,8 +13,9 @@ is the seed's ``x± = ζ ω1 + η ω2 ± γ (ω1 × ω2)`` with ``η = ω2ᵀt``
 ``ζ = ω1ᵀq``, ``γ = √(|t|² - η² - ζ²)``.  Then PK1 twice:
 ``R(k2, θ2) p = x±`` and ``R(k1, θ1) x± = q``.
 
-Outcomes: two solutions (``γ² > 0``); one (tangent, ``γ² = 0`` within
-``PK_TOL``; the second slot is NaN); none exactly: for ``γ² < 0`` the
+Outcomes: two solutions (``γ² > 0``: above the rounding snap, even when
+inside ``PK_TOL``); one (tangent, ``γ² = 0`` to rounding, or ``γ² < 0``
+within ``PK_TOL``; the second slot is NaN); none exactly: for ``γ² < 0`` the
 closest answer with ``γ = 0``, for ``|p| ≠ |q|`` the direction-aligning
 angles — both with ``exact`` False.
 Degenerate inputs: parallel axes (both through the origin, so coincident)
@@ -62,8 +63,11 @@ def pk2_two_axes(k1, k2, p, q, tol=PK_TOL) -> PK2Result:
     beta = (dot(k2, pu) - b * dot(k1, qu)) / s2_safe
     gamma_sq = (1.0 - alpha**2 - beta**2 - 2 * alpha * beta * b) / s2_safe
     feasible = gamma_sq >= -tol
-    two = gamma_sq > tol
     gamma = sqrt_snapped(gamma_sq, 1.0)
+    # two solutions wherever γ survives the snap (γ² > SNAP_SQ), also within the tolerance: x± are then distinct
+    # solutions, however close (a wrist 1e-5 from singular had two 3e-4 rad apart; one tangent point in between
+    # reached neither) — finalize merges them if they are within MERGE_TOL and FK-checks both
+    two = gamma > 0.0
     base = alpha[:, None] * k1 + beta[:, None] * k2
     x = np.stack([base + gamma[:, None] * n12, base - gamma[:, None] * n12], axis=1) * np_[:, None, None]
     theta1 = np.full((N, 2), np.nan)

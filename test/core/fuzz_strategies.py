@@ -94,6 +94,12 @@ def dh_3r_chains(draw):
     alpha_kinds = [draw(st.sampled_from(ALPHA_KINDS)) for _ in range(2)]
     tiny = 10.0 ** -draw(st.integers(4, 12))
     convention = draw(st.sampled_from(("standard", "modified")))
+    chain = build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, convention)
+    return chain, scale, {"seed": seed, "a": a_kinds, "d": d_kinds, "alpha": alpha_kinds, "tiny": tiny, "convention": convention}
+
+
+def build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, convention):
+    """The chain :func:`dh_3r_chains` draws, from its notes (for regression tests)."""
     rng = np.random.default_rng(seed)
     a = [_length(k, rng, scale, tiny) for k in a_kinds]
     d = [_length(k, rng, scale, tiny) for k in d_kinds]
@@ -101,7 +107,7 @@ def dh_3r_chains(draw):
     offset = rng.uniform(-np.pi, np.pi, 3)
     tool = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), np.zeros(3))
     chain = Chain.from_dh(a=a, alpha=alpha, d=d, theta_offset=offset, convention=convention, tool=tool)
-    return chain, scale, {"seed": seed, "a": a_kinds, "d": d_kinds, "alpha": alpha_kinds, "tiny": tiny, "convention": convention}
+    return chain
 
 
 @st.composite
@@ -116,6 +122,12 @@ def wrist_6r_chains(draw):
     family = draw(st.sampled_from(("intersecting_12", "intersecting_23", "parallel_23", "generic")))
     near = draw(st.sampled_from((0.0, 0.0, 1e-12, 1e-9, 1e-6, 1e-4)))
     wrist = draw(st.sampled_from(("random", "aligned")))
+    chain = build_wrist_6r_chain(seed, scale, family, near, wrist)
+    return chain, scale, {"seed": seed, "family": family, "near": near, "wrist": wrist}
+
+
+def build_wrist_6r_chain(seed, scale, family, near, wrist):
+    """The chain :func:`wrist_6r_chains` draws, from its notes (for regression tests)."""
     rng = np.random.default_rng(seed)
     w = scale * rng.normal(size=3)
     axes = [_unit(rng) for _ in range(3)]
@@ -134,7 +146,7 @@ def wrist_6r_chains(draw):
     w6 = w4 * rng.choice([-1.0, 1.0]) if wrist == "aligned" else _unit(rng)
     home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), w + scale * rng.normal(size=3))
     chain = Chain(np.vstack([axes, [w4, w5, w6]]), np.vstack([points, [w, w, w]]), home)
-    return chain, scale, {"seed": seed, "family": family, "near": near, "wrist": wrist}
+    return chain
 
 
 @st.composite
@@ -151,6 +163,12 @@ def three_parallel_6r_chains(draw):
     variant = draw(st.sampled_from(("56_intersecting", "56_intersecting", "56_skew")))
     near = draw(st.sampled_from((0.0, 0.0, 1e-12, 1e-9, 1e-6, 1e-4)))
     wrist = draw(st.sampled_from(("ur_like", "random")))
+    chain = build_three_parallel_chain(seed, scale, variant, near, wrist)
+    return chain, scale, {"seed": seed, "family": "three_parallel", "variant": variant, "near": near, "wrist": wrist}
+
+
+def build_three_parallel_chain(seed, scale, variant, near, wrist):
+    """The chain :func:`three_parallel_6r_chains` draws, from its notes (for regression tests)."""
     rng = np.random.default_rng(seed)
     h = _unit(rng)
 
@@ -173,7 +191,7 @@ def three_parallel_6r_chains(draw):
         points.append(points[4] + scale * rng.uniform(0.2, 1.0) * perp(h5) + scale * rng.normal() * h5)
     home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), points[5] + scale * rng.normal(size=3))
     chain = Chain(np.array(axes), np.array(points), home)
-    return chain, scale, {"seed": seed, "family": "three_parallel", "variant": variant, "near": near, "wrist": wrist}
+    return chain
 
 
 @st.composite

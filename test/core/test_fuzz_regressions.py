@@ -437,3 +437,40 @@ def test_regression_refined_candidate_wandering_onto_another_branch_is_dropped()
     assert np.allclose(small.q, large.q, atol=1e-9)
     assert all(f == {"refined"} for f in small.flags + large.flags), (small.flags, large.flags)
     assert contains_config(small.q, q_gen, 1e-9)
+
+
+def test_regression_wrist_near_its_fold_keeps_both_pk2_solutions():
+    """A random (non-orthogonal) spherical wrist 1e-5 from singular (wrist_6r_chains seed 63748, intersecting_12).
+
+    Found by IK_FUZZ_LONG=1.  PK2's two wrist solutions lay 3e-4 rad apart with γ² below PK_TOL (1e-9), which the
+    vectorized PK2 took for a tangent: one point between them, 1.5e-4 rad from each, so solve_batch returned one
+    branch and lost the generating configuration, while the scalar fast path found both.  PK2 now returns both
+    wherever γ survives the rounding snap; a true tangent (one solution) is flagged ``double_root``.
+    """
+    from .fuzz_strategies import build_wrist_6r_chain
+
+    chain = build_wrist_6r_chain(63748, 1.0, "intersecting_12", 0.0, "random")
+    q_gen = np.array([-2.22833351, -1.53530687, 1.9662973, -1.45214474, 0.76819649, -0.55357485])
+    target = chain.fk(q_gen)
+    single, batch = solve(chain, target), solve_batch(chain, target[None])[0]
+    for sol in (single, batch):
+        assert contains_config(sol.q, q_gen, 1e-6), sol.q
+    assert single.count == batch.count == 2 and np.allclose(single.q, batch.q, atol=1e-9)
+
+
+def test_regression_flat_fold_tangent_pair_split_by_rounding_is_kept():
+    """A 1 m 3R arm with axes 2, 3 1e-4 rad from antiparallel (dh_3r_chains seed 117), at exact double roots.
+
+    Found by IK_FUZZ_LONG=1.  Its fold is flat, so the rounding of the target alone split each tangent pair of the
+    quartic into ±1.3e-6 i (in θ), above the 1e-6 near-real test: both solvers' paths lost the generating
+    configuration (12 of 200 double roots).  Pairs within NEAR_REAL_PAIR = 1e-4 are now candidates, judged by FK.
+    """
+    from .fuzz_strategies import build_dh_3r_chain, singular_configuration, wrist_point
+
+    chain = build_dh_3r_chain(117, 1.0, ["random"] * 3, ["random"] * 3, ["random", "pi_minus_tiny"], 1e-4, "standard")
+    for seed in (4, 54):
+        q_sing = singular_configuration(chain, np.random.default_rng(seed), wrist_point(chain))
+        target = chain.fk_position(q_sing)
+        for sol in (solve(chain, target), solve_batch(chain, target[None])[0]):
+            assert contains_config(sol.q, q_sing, 1e-3), (seed, sol.q)  # the tangent bound √(tol/size) of the fuzz
+            assert any("double_root" in f for f in sol.flags), sol.flags
