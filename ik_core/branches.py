@@ -299,7 +299,7 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
         np.bitwise_or.at(bits, (t_idx, i_idx), bits[t_idx, j_idx] | DOUBLE_ROOT)
     kept = valid & ~dup
     # 5. joint limits: one copy per branch at most (no joint turns more than once)
-    if respect_limits:
+    if respect_limits and not np.all((lo <= -np.pi) & (hi >= np.pi)):
         two_pi = 2.0 * np.pi
         k_lo = np.where(np.isfinite(lo), np.ceil((lo - 1e-9 - q) / two_pi), 0.0)
         k_hi = np.where(np.isfinite(hi), np.floor((hi + 1e-9 - q) / two_pi), 0.0)
@@ -311,22 +311,21 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
         inside = np.where(np.isnan(q), True, inside)
         limited = kept & np.all(inside, axis=-1)
         shifted = np.clip(shifted, lo, hi)
-    else:
+    else:  # no limits, or limits holding every wrapped angle (-π, π]: the wrapped branches as they are
         limited, shifted = kept, q
     # 6. order by the wrapped angles, kept branches first
-    keys = [np.round(q[:, :, j] * ORDER_RESOLUTION) for j in range(n - 1, -1, -1)] + [~limited]
-    order = np.lexsort([np.nan_to_num(k_, nan=np.inf).astype(float) for k_ in keys], axis=-1)
+    # rows not returned get +inf keys, so they sort after every returned one (their order among themselves is unused)
+    keys = np.where(limited[:, :, None], np.round(q * ORDER_RESOLUTION), np.inf)
+    order = np.lexsort([keys[:, :, j] for j in range(n - 1, -1, -1)], axis=-1)
     limited, shifted, res, bits = (np.take_along_axis(a, order.reshape(N, K, *([1] * (a.ndim - 2))), axis=1) for a in (limited, shifted, res, bits))
     count = limited.sum(axis=1)
     Kmax = int(count.max()) if N else 0
     q_out = np.where(limited[:, :Kmax, None], shifted[:, :Kmax], np.nan)
     r_out = np.where(limited[:, :Kmax], res[:, :Kmax], np.nan)
     b_out = np.where(limited[:, :Kmax], bits[:, :Kmax], 0)
-    reasons = list(cand.reasons)
-    for t in np.flatnonzero(count == 0):
+    reasons = ["" if c else r for r, c in zip(cand.reasons, (count > 0).tolist())]
+    for t in np.flatnonzero(count == 0).tolist():
         reasons[t] = _no_branch_reason(cand, res, valid, kept, t, tolerance)
-    for t in np.flatnonzero(count > 0):
-        reasons[t] = ""
     return BatchSolution(q_out, count, r_out, b_out, reasons, solver)
 
 
