@@ -95,11 +95,12 @@ def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_
             ev[bad] = np.linalg.eigvals(comp)
         size = 1.0 + np.abs(ev) ** 2 if half_angle else 1.0 + np.abs(ev)
         near_real = np.abs(ev.imag) <= imag_tol * size
+        r = np.where(near_real, ev.real, np.nan)
         if half_angle:  # the real angle of a near-real pair: Re θ = 2 Re atan(t) (a pair ±2e6 i lies at θ ≈ π, not at t = 0)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                r = np.where(near_real, np.where(ev.imag == 0.0, ev.real, np.tan(np.arctan(ev).real)), np.nan)
-        else:
-            r = np.where(near_real, ev.real, np.nan)
+            pair = near_real & (ev.imag != 0.0)
+            if np.any(pair):
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    r[pair] = np.tan(np.arctan(ev[pair]).real)
         roots[full] = polish_roots(cf, r) if polish else r
     for k in np.flatnonzero((degree >= 1) & (degree < 4)):
         roots[k, : degree[k]] = polynomial_real_roots(cs[k, 4 - degree[k] :], imag_tol)[: degree[k]]

@@ -84,8 +84,6 @@ _PROBE_Q = np.array([[0.0, 0.0, 0.0], [0.7, -1.9, 2.6], [-2.3, 1.1, -0.4], [2.9,
 # how far past |cos| = 1 the reduced problem (axes 1 ∥ 2) still takes the clamped θ2 as a candidate
 REDUCED_SLACK = 1e-6
 
-# t = tan(θ/2) maps [t², t, 1] to (1 + t²)·[c, s, 1]: w = M [t², t, 1]
-_HALF_ANGLE = np.array([[-1.0, 0.0, 1.0], [0.0, 2.0, 0.0], [1.0, 0.0, 1.0]])
 
 
 @dataclass(frozen=True)
@@ -193,8 +191,17 @@ def conic_coefficients(Q):
 
 def closure_quartic(Q):
     """Quartic in ``t = tan(θ3/2)`` (descending, (N, 5)) equal to ``(1+t²)² · conic``."""
-    P = np.einsum("ji,njk,kl->nil", _HALF_ANGLE, Q, _HALF_ANGLE)
-    return np.stack([P[:, 0, 0], 2 * P[:, 0, 1], 2 * P[:, 0, 2] + P[:, 1, 1], 2 * P[:, 1, 2], P[:, 2, 2]], axis=1)
+    # t = tan(θ/2) maps [t², t, 1] to (1 + t²)·[c, s, 1] = M [t², t, 1], M = [[-1, 0, 1], [0, 2, 0], [1, 0, 1]]:
+    # the coefficients of Mᵀ Q M, written out (A B C D E F = Q00 Q01 Q11 Q02 Q12 Q22)
+    A, B, C, D, E, F = Q[:, 0, 0], Q[:, 0, 1], Q[:, 1, 1], Q[:, 0, 2], Q[:, 1, 2], Q[:, 2, 2]
+    out = np.empty((Q.shape[0], 5))
+    AF = A + F
+    out[:, 0] = AF - 2.0 * D
+    out[:, 1] = 4.0 * (E - B)
+    out[:, 2] = 4.0 * C + 2.0 * (F - A)
+    out[:, 3] = 4.0 * (B + E)
+    out[:, 4] = AF + 2.0 * D
+    return out
 
 
 def scaled_quartic(b):
@@ -248,7 +255,7 @@ def polish_theta3(Q, th, iterations=4, converged=0.0):
     keeping whichever of the two ends lower.  Each step works on the
     candidates still unconverged only (a candidate whose step was refused
     would be refused again: it stops too), so a batch pays for its few hard
-    roots only.
+    roots only.  NaN entries (no candidate) are returned as they are.
     """
     Qc = np.stack([Q[:, 0, 0], Q[:, 0, 1], Q[:, 1, 1], Q[:, 0, 2], Q[:, 1, 2], Q[:, 2, 2]], axis=1)  # (N, 6): A B C D E F
     rows = np.broadcast_to(np.arange(th.shape[0])[:, None], th.shape)
@@ -282,8 +289,9 @@ def polish_theta3(Q, th, iterations=4, converged=0.0):
             num, den = num[keep], den[keep]
         return cur, g_abs
 
-    best, g_best = newton(th, False)
-    hard = np.flatnonzero(g_best.ravel() > conv.ravel())
+    finite = np.flatnonzero(np.isfinite(th.ravel()))  # NaN slots (no candidate) stay NaN, unpolished
+    best, g_best = newton(th, False, finite)
+    hard = finite[g_best.ravel()[finite] > conv.ravel()[finite]]
     if hard.size:
         alt, g_alt = newton(th, True, hard)
         take = g_alt < g_best
@@ -404,7 +412,7 @@ class PieperSolver:
             th[zero] = np.nan
             th[zero, 0] = model.theta_offset[2]  # q3 = 0
             flags[zero, 0] |= joint_free_flag(2)
-        th = np.where(np.isnan(th), th, polish_theta3(Q, np.nan_to_num(th), converged=1e-15 * magnitude))
+        th = polish_theta3(Q, th, converged=1e-15 * magnitude)
         reasons = ["" if ok else NO_REAL_THETA3 for ok in np.any(np.isfinite(th), axis=1).tolist()]
         return th, flags, reasons
 
