@@ -99,6 +99,13 @@ def _choose(chain, solver, structure_tolerance):
                 if SOLVERS[name].support(ideal) is None:
                     return SolverChoice(SOLVERS[name], why + f"; the chain deviates by {fam.deviation:.3g} from it: solved idealized, refined",
                                         ideal, refine=True, deviation=fam.deviation)
+            miss = SOLVERS[name].model_deviation(chain)
+            if miss > REFINE_DEVIATION:
+                # the solver's own model (pieper's D–H frames) misses the chain: between axes 1.8e-8 rad from parallel the
+                # common normal's foot is ill-defined, and a 1000 km arm's model missed by 2e-9 of its size (2 mm, above a
+                # 1 mm tolerance: no branch) — the model's branches are refined on the true chain
+                return SolverChoice(SOLVERS[name], why + f"; its model misses the chain by {miss:.3g} of its size: branches refined on the true chain",
+                                    chain, refine=True, deviation=miss)
             return SolverChoice(SOLVERS[name], why, chain)
         refusals.append(f"{name}: {reason}")
     fam, ideal = _idealized(chain, structure_tolerance)

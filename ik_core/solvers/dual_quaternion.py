@@ -209,6 +209,10 @@ class DualQuaternionSolver:
 
     name = "dual_quaternion"
 
+    def model_deviation(self, chain):
+        """0: the decomposition runs on the chain's own axes and points."""
+        return 0.0
+
     def target_kind(self, chain):
         return "pose" if chain.n == 6 else "point"
 

@@ -196,6 +196,15 @@ class PadenKahanSolver:
                 return f"the first three axes fit no subproblem decomposition ({fam.reason}) and Pieper's quartic does not apply: {reason}"
         return None
 
+    def model_deviation(self, chain):
+        """0 for the subproblem decompositions (they run on the chain itself); pieper's for a generic first three."""
+        fam = self.family(chain)
+        if chain.n == 6 and fam.name == SPHERICAL_WRIST and fam.position == GENERIC_3R:
+            from .pieper import PieperSolver
+
+            return PieperSolver().model_deviation(self._subchain(chain))
+        return 0.0
+
     def solve_single(self, chain, target, tolerance, respect_limits):
         """One target (3R point, 6R pose) by the scalar fast path, or None to take the general path."""
         cache = chain.solver_cache

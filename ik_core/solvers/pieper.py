@@ -347,6 +347,12 @@ class PieperSolver:
             return "axes 1 and 2 are parallel and the height of the tool never changes: the position workspace is planar"
         return None
 
+    def model_deviation(self, chain):
+        """How far the D–H model of the (position) chain misses it, relative to the size (0 at rounding level)."""
+        if chain.n == 6:
+            return self.model_deviation(self._wrist_subchain(chain, classify_chain(chain)))
+        return self._model(chain)[0].model_miss
+
     def solve_single(self, chain, point, tolerance, respect_limits):
         """One 3R point target by the scalar fast path, or None to take the general path."""
         if chain.n != 3:

@@ -474,3 +474,26 @@ def test_regression_flat_fold_tangent_pair_split_by_rounding_is_kept():
         for sol in (solve(chain, target), solve_batch(chain, target[None])[0]):
             assert contains_config(sol.q, q_sing, 1e-3), (seed, sol.q)  # the tangent bound √(tol/size) of the fuzz
             assert any("double_root" in f for f in sol.flags), sol.flags
+
+
+def test_regression_pieper_model_missing_the_chain_is_refined():
+    """A 3R arm with axes 2, 3 1.8e-8 rad from parallel (dh_3r_chains seed 3, 562 m), and the same ×1000.
+
+    Found by IK_FUZZ_LONG=1 (units test).  Pieper's D–H model missed the chain by 2e-9 of its size at 1000 km (the
+    common normal's foot between nearly parallel axes is ill-defined): both branches 2.1 mm off, above the 1 mm
+    tolerance, so the large arm had no branch while the small one had two.  A solver whose model misses the chain
+    by more than REFINE_DEVIATION now refines its branches on the true chain.
+    """
+    from .fuzz_strategies import build_dh_3r_chain
+
+    chain = build_dh_3r_chain(3, 562.341325190349, ["random"] * 3, ["random"] * 3, ["random", "tiny"], 1e-5, "standard")
+    home = chain.home.copy()
+    home[:3, 3] *= 1000.0
+    big = Chain(chain.axes, chain.points * 1000.0, home)
+    q_gen = np.array([0.86055566, -1.44647274, -2.88414841])
+    small = solve(chain, chain.fk_position(q_gen))
+    large = solve(big, big.fk_position(q_gen), position_tolerance=1e-3)
+    assert choose_solver(big).refine
+    assert small.count == large.count == 2 and np.allclose(small.q, large.q, atol=1e-9)
+    assert np.all(large.residual < 1e-12 * big.scale)
+    assert contains_config(large.q, q_gen, 1e-9)
