@@ -111,7 +111,7 @@ def test_random_6r_spherical_wrist_arms(family):
         T = chain.fk(q)
         sol = solve(chain, T, solver="paden_kahan")
         assert 2 <= sol.count <= 8, sol.reason
-        assert np.all(sol.residual < 1e-9), sol.residual
+        assert np.all(sol.residual < 1e-9 * max(1.0, chain.scale)), sol.residual  # relative: the arms reach 30 m
         assert contains_config(sol.q, q), (family, q, sol.q)
         if family != "3r_intersecting_12":  # pieper needs a1 != 0
             other = solve(chain, T, solver="pieper")
