@@ -26,7 +26,7 @@ exactly of it, for solving before refinement on the true chain.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -53,7 +53,8 @@ class Family:
     ``wrist_center``: w for 6R spherical wrists; ``position``: the family of
     the first three joints (6R spherical wrist), the variant (6R three
     parallel) or ``name`` itself (3R); ``deviation``: how far (m or rad) the chain is from the
-    exact family; ``reason``: a sentence of what was measured.
+    exact family (``relative_deviation``: with lengths relative to the chain's
+    size); ``reason``: a sentence of what was measured.
     """
 
     name: str
@@ -63,6 +64,7 @@ class Family:
     wrist_center: np.ndarray | None = None
     deviation: float = 0.0
     pairs: tuple = field(default=())  # the (i, j, "intersecting"|"parallel") relations the family relies on
+    relative_deviation: float = 0.0  # the same, lengths divided by the chain's size: the scale-free test of exactness
 
 
 def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):
@@ -106,6 +108,21 @@ def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist:
 
 def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
     """The chain's :class:`Family` (see the module table)."""
+    fam = _classify(chain, length_tol, angle_tol)
+    rel = [chain.axis_relation(i, j).distance / chain.scale if kind == "intersecting" else chain.axis_relation(i, j).angle
+           for i, j, kind in fam.pairs]
+    if fam.name == SPHERICAL_WRIST:
+        rel.append(_wrist_miss(chain) / chain.scale)
+    return replace(fam, relative_deviation=float(max(rel))) if rel else fam
+
+
+def _wrist_miss(chain):
+    """How far apart axis 4 meets axis 5 and axis 6 meets axis 5 (m)."""
+    r45, r56 = chain.axis_relation(3, 4), chain.axis_relation(4, 5)
+    return float(np.linalg.norm(0.5 * (r45.point_i + r45.point_j) - 0.5 * (r56.point_i + r56.point_j)))
+
+
+def _classify(chain: Chain, length_tol, angle_tol) -> Family:
     length_tol = 1e-9 * chain.scale if length_tol is None else length_tol
     if chain.n == 3:
         return _classify_3r(chain, (0, 1, 2), length_tol, angle_tol)

@@ -31,8 +31,10 @@ AUTO_ORDER = ("paden_kahan", "pieper", "dual_quaternion")
 
 # relative to the chain's size (lengths) and in radians (directions)
 DEFAULT_STRUCTURE_TOLERANCE = 1e-3
-# a chain of an exact family deviating from it by more than this (m or rad: a family's deviation is the larger of its
-# pairs' misses) is still solved on its idealized copy and refined; a URDF's rounding (1e-16 of its size) stays exact
+# a chain of an exact family deviating from it by more than this (relative to its size, or rad: the family's
+# relative_deviation, the larger of its pairs' misses) is still solved on its idealized copy and refined; a URDF's
+# rounding (1e-16 of its size) stays exact.  (It was compared in metres: axes 1e-12 m apart on a 1 cm arm, 1e-10 of
+# its size, were taken as exact, and the dual-quaternion trilateration missed tangent targets by that much.)
 REFINE_DEVIATION = 1e-12
 
 
@@ -91,7 +93,7 @@ def _choose(chain, solver, structure_tolerance):
             why = f"{'auto: ' if solver == 'auto' else 'requested: '}{name} supports this chain ({fam.reason})"
             if refusals:
                 why += "; not " + "; ".join(refusals)
-            if fam.pairs and fam.deviation > REFINE_DEVIATION:
+            if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
                 # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
                 # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50 poses lost) —
                 # so the idealized copy is solved and the branches refined on the true chain

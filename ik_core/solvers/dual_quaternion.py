@@ -73,6 +73,11 @@ from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..subproblems._common import sqrt_snapped
 
 TOL = 1e-9
+# eq. (9) and eq. (11) infeasible by less than this (relative, on the squared z and e3) still give their closest
+# point as a candidate, judged by the FK check: a target on the workspace boundary of a chain solved idealized
+# (axes 2, 3 1e-12 m apart on a 2 cm arm) lies outside the idealized workspace by the deviation, and the
+# trilateration near axis 1 magnifies that (z² = -2e-9 r1²): 27 of 300 tangent targets had no candidate
+NEAR_INFEASIBLE = 1e-6
 # the smallest sine of the angle between axes 2 and 3 (and wrist axes 4 and 5) that eq. (11) is used with
 CONDITION_SIN = 1e-3
 
@@ -122,7 +127,7 @@ def intermediate_vectors(w3, w2, u, v):
         e3_sq = (np.sum(u * u, axis=-1) - e1**2 - e2**2 + 2 * e1 * e2 * s) / nn
     e1, e2, e3_sq = (np.where(determined, x, 0.0) for x in (e1, e2, e3_sq))
     scale = np.maximum(np.sum(u * u, axis=-1), 1e-300)
-    feasible = (e3_sq >= -TOL * scale) & determined
+    feasible = (e3_sq >= -NEAR_INFEASIBLE * scale) & determined
     e3 = sqrt_snapped(e3_sq, scale)
     base = e1[..., None] * w3 + e2[..., None] * w2
     t = np.stack([base + e3[..., None] * n, base - e3[..., None] * n], axis=-2)
@@ -134,7 +139,8 @@ def trilaterate(c1, r1, c2, r2, c3, r3):
     """Points at distances r1, r2, r3 from c1, c2, c3 (eq. (9)'s two spheres and the workspace sphere).
 
     Returns ``(points (N, 2, 3), feasible (N,))``; the two points coincide when the
-    spheres touch; infeasible rows hold the closest point twice.
+    spheres touch; infeasible rows hold the closest point twice (``feasible`` also
+    when they miss by less than ``NEAR_INFEASIBLE``: the FK check judges them).
     """
     ex = (c2 - c1) / np.linalg.norm(c2 - c1, axis=-1, keepdims=True)
     d = np.linalg.norm(c2 - c1, axis=-1)
@@ -148,7 +154,7 @@ def trilaterate(c1, r1, c2, r2, c3, r3):
     y = (r1**2 - r3**2 + i**2 + j**2 - 2 * i * x) / (2 * j)
     z_sq = r1**2 - x**2 - y**2
     scale = np.maximum(r1**2, 1e-300)
-    feasible = z_sq >= -TOL * scale
+    feasible = z_sq >= -NEAR_INFEASIBLE * scale
     z = sqrt_snapped(z_sq, scale)
     base = c1 + x[..., None] * ex + y[..., None] * ey
     return np.stack([base + z[..., None] * ez, base - z[..., None] * ez], axis=-2), feasible

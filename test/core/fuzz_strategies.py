@@ -341,7 +341,18 @@ def branch_matches(q_branch, flags, q_gen, tol):
     if "wrist_singular" in flags:
         skip |= {3, 5}
     keep = [i for i in range(n) if i not in skip]
+    tol = np.broadcast_to(np.asarray(tol, dtype=float), (n,))[keep]  # one bound, or one per joint
     return bool(np.all(np.abs(wrapped_diff(np.asarray(q_branch)[keep], np.asarray(q_gen)[keep])) <= tol))
+
+
+def wrist_sigma(chain, q):
+    """Smallest singular value of the wrist's angular Jacobian (axes 4, 5, 6 as placed at q): 0 at a wrist singularity.
+
+    A position branch off by δ rad (a tangent of joints 1–3) turns R123 by ~δ, which moves the wrist angles by up to
+    δ / wrist_sigma.
+    """
+    J, _ = jacobian_and_pose(chain, np.asarray(q, dtype=float)[None])
+    return float(np.linalg.svd(J[0, 3:, 3:], compute_uv=False)[-1])
 
 
 def fk_error(chain, q, target):

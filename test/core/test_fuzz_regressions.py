@@ -497,3 +497,26 @@ def test_regression_pieper_model_missing_the_chain_is_refined():
     assert small.count == large.count == 2 and np.allclose(small.q, large.q, atol=1e-9)
     assert np.all(large.residual < 1e-12 * big.scale)
     assert contains_config(large.q, q_gen, 1e-9)
+
+
+def test_regression_dual_quaternion_keeps_tangent_targets_of_a_nearly_exact_chain():
+    """A 2.3 cm spherical-wrist arm whose axes 2, 3 miss by 1e-12 m (wrist_6r_chains seed 1592523), at double roots.
+
+    Found by IK_FUZZ_LONG=1.  The miss is 3e-11 of the size, but the exactness test compared it in metres with
+    1e-12, so the chain was taken as exact; at a tangent target the trilateration of eq. (9) (near axis 1, which
+    magnifies) came out z² = -2e-9 r1², beyond its 1e-9, and dual_quaternion answered "unreachable" (21 of 300).
+    The deviation is now relative (the chain is idealized and refined) and eq. (9)/(11) infeasible by less than
+    1e-6 give their closest point as a candidate for the FK check.
+    """
+    from .fuzz_strategies import build_wrist_6r_chain, singular_configuration, wrist_point
+
+    chain = build_wrist_6r_chain(1592523, 0.01, "intersecting_23", 1e-12, "random")
+    assert choose_solver(chain, "dual_quaternion").refine
+    for seed in (7, 25):
+        rng = np.random.default_rng(seed)
+        q = rng.uniform(-np.pi, np.pi, 6)
+        q[:3] = singular_configuration(chain, rng, wrist_point(chain))
+        for solver in ("dual_quaternion", "paden_kahan"):
+            sol = solve(chain, chain.fk(q), solver=solver)
+            assert sol.count > 0, (solver, sol.reason)
+            assert contains_config(sol.q[:, :3], q[:3], 7e-3), (solver, sol.q)  # √(tol/size), the fuzz's tangent bound

@@ -32,7 +32,9 @@ complex pair of imaginary part √ε) leave the merged branch up to
 the problem, so at (near-)double roots the test asserts ``TANGENT_BOUND`` =
 1e-4 rad, not 1e-6 — or √(position_tolerance / size) on robots smaller than
 0.1 m, where the FK tolerance itself admits a branch that far from the tangent
-(a 1 cm robot: 1e-2 rad; fuzzing met 1.7e-4 rad there).  Targets that do not determine their configuration are
+(a 1 cm robot: 1e-2 rad; fuzzing met 1.7e-4 rad there).  On a 6R arm the wrist turns an error δ of
+joints 1–3 into up to δ / σ of its own (the smallest singular value of the wrist axes' Jacobian), so
+joints 4–6 are held to that.  Targets that do not determine their configuration are
 not held to it: a joint flagged free (infinitely many solutions), a chain
 whose Jacobian is nearly rank-deficient everywhere (two axes almost
 coincident: σ₂ < 1e-4 · size), a singular set that is flat rather than a
@@ -63,6 +65,7 @@ from .fuzz_strategies import (
     math_isclose_sets,
     three_parallel_cases,
     wrist_6r_chains,
+    wrist_sigma,
 )
 
 TOL = 1e-6
@@ -126,8 +129,12 @@ def check_case(case, solver):
     # an aligned wrist at q5 = 0 fixes only q4 ± q6 (flagged wrist_singular where the solver sees it exactly)
     extra = {"wrist_singular"} if case.kind == "wrist_singular" and case.notes.get("wrist") == "aligned" else set()
     if bound is not None and not _has_free(sol):
+        per_joint = bound
+        if bound > TOL and chain.n == 6 and case.notes.get("family") != "three_parallel":
+            # a tangent of joints 1-3 leaves them `bound` off; the wrist turns that into bound / wrist_sigma
+            per_joint = np.array([bound] * 3 + [bound / min(max(wrist_sigma(chain, case.q_gen), 1e-12), 1.0)] * 3)
         for name, s in (("solve", sol), ("solve_batch", bat[0])):
-            assert any(branch_matches(q, f | extra, case.q_gen, bound) for q, f in zip(s.q, s.flags)), (name, solver, bound, s.q, s.reason)
+            assert any(branch_matches(q, f | extra, case.q_gen, per_joint) for q, f in zip(s.q, s.flags)), (name, solver, per_joint, s.q, s.reason)
         if bound == TOL:
             assert sol.count == bat.count[0] and math_isclose_sets(sol.q, bat[0].q, 1e-9), (sol.q, bat[0].q)
     return sol
