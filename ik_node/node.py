@@ -329,11 +329,12 @@ class IkNode(Node):
         if result.warning:
             self.warn_throttled("answer", result.warning)
         writer = self._writer
+        chosen = result.chosen_q
+        # the chosen branch first: it is what a controller waits for, and each publish costs ~0.1 ms in rclpy
+        self.pub_joint_states.publish(writer.fill(stamp, chosen))
+        self._last_output = (list(names), [float(v) for v in chosen])
         for q in result.q:
             self.pub_solutions.publish(writer.fill(stamp, q))
-        chosen = result.chosen_q
-        self._last_output = (list(names), [float(v) for v in chosen])
-        self.pub_joint_states.publish(writer.fill(stamp, chosen))
         self.markers.update(stamp, result)
 
     def warn_throttled(self, kind, text):

@@ -17,7 +17,8 @@ def node(ros_context):
 
 def test_an_internal_error_is_reported_and_the_node_keeps_answering(node, monkeypatch):
     published = []
-    monkeypatch.setattr(node.pub_joint_states, "publish", published.append)
+    # the node reuses one JointState (publish serializes it at once): keep what each publish was given
+    monkeypatch.setattr(node.pub_joint_states, "publish", lambda m: published.append(list(m.position)))
     monkeypatch.setattr(node.pub_solutions, "publish", lambda m: None)
     real = node.session.solve_point
 
@@ -33,5 +34,5 @@ def test_an_internal_error_is_reported_and_the_node_keeps_answering(node, monkey
     assert not published
     monkeypatch.setattr(node.session, "solve_point", real)
     node.on_target(msg)
-    assert len(published) == 1 and np.allclose(np.degrees(published[0].position), (-14.652, -6.606, -147.603), atol=2e-3)
+    assert len(published) == 1 and np.allclose(np.degrees(published[0]), (-14.652, -6.606, -147.603), atol=2e-3)
     assert rclpy.ok(context=node.context)
