@@ -288,8 +288,13 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
     q, res, valid, bits = wrap_angle(take(cand.q)), take(res), take(valid), take(cand.flags.astype(np.int64))
     # pairs i < j only; q is wrapped to (-π, π], so the wrap-aware distance is min(|d|, 2π - |d|)
     pi_, pj_ = np.triu_indices(K, 1)
-    d = np.abs(q[:, pi_] - q[:, pj_])
-    pair_close = np.all((d < MERGE_TOL) | (np.abs(d - 2.0 * np.pi) < MERGE_TOL), axis=-1) & valid[:, pi_] & valid[:, pj_]
+    # the last joint first (distinct branches nearly always differ there), the others only for the pairs it leaves
+    d_last = np.abs(q[:, pi_, -1] - q[:, pj_, -1])
+    pair_close = ((d_last < MERGE_TOL) | (np.abs(d_last - 2.0 * np.pi) < MERGE_TOL)) & valid[:, pi_] & valid[:, pj_]
+    t_pair, p_pair = np.nonzero(pair_close)
+    if t_pair.size and n > 1:
+        d = np.abs(q[t_pair, pi_[p_pair], :-1] - q[t_pair, pj_[p_pair], :-1])
+        pair_close[t_pair, p_pair] = np.all((d < MERGE_TOL) | (np.abs(d - 2.0 * np.pi) < MERGE_TOL), axis=-1)
     close = np.zeros((N, K, K), dtype=bool)
     close[:, pi_, pj_] = pair_close
     dup = np.any(close, axis=1)
