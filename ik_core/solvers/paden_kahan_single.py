@@ -23,7 +23,7 @@ from ..branches import LimitPlan, angles_distinct, single_pose_solution, single_
 from ..geometry import perpendicular_unit
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
 from ..subproblems._common import PK_TOL
-from ..subproblems.scalar import CLEARLY_INFEASIBLE, add, angle_about, cross, dot, norm, pk1, pk2, pk3, rotate, sub
+from ..subproblems.scalar import CLEARLY_INFEASIBLE, add, angle_about, cross, dot, norm, pk1, pk2, pk3, poe_point, rotate, sub
 
 
 def _tup(v):
@@ -88,16 +88,8 @@ class SingleTargetPK:
         return out
 
     def fk_point(self, q):
-        """Tool point only at q: ``exp(ξ1 q1) … exp(ξn qn)`` applied to the home point (Rodrigues about each line)."""
-        x0, x1, x2 = self.home_p
-        for (k0, k1, k2), (r0, r1, r2), th in zip(self.axes_rev, self.points_rev, q[::-1]):
-            v0, v1, v2 = x0 - r0, x1 - r1, x2 - r2
-            c, s = math.cos(th), math.sin(th)
-            d = (k0 * v0 + k1 * v1 + k2 * v2) * (1.0 - c)
-            x0 = r0 + v0 * c + (k1 * v2 - k2 * v1) * s + k0 * d
-            x1 = r1 + v1 * c + (k2 * v0 - k0 * v2) * s + k1 * d
-            x2 = r2 + v2 * c + (k0 * v1 - k1 * v0) * s + k2 * d
-        return x0, x1, x2
+        """Tool point only at q: ``exp(ξ1 q1) … exp(ξn qn)`` applied to the home point."""
+        return poe_point(self.axes_rev, self.points_rev, self.home_p, q[::-1])
 
     # ---------------------------------------------------------------- solve
     def solve(self, target, tolerance, respect_limits, names):

@@ -24,6 +24,7 @@ import numpy as np
 from ..branches import LimitPlan, Solution, angles_distinct, single_solution
 from ..numerics.polynomial import AMBIGUOUS_IMAG, IMAG_TOL
 from ..numerics.quartic_closed_form import quartic_roots_scalar
+from ..subproblems.scalar import poe_point
 
 DOUBLE_ROOT_SPLIT = 4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach (pieper's too)
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ) is below this is kept as a candidate (its real
@@ -66,16 +67,8 @@ class SingleTarget:
         self.mag_const = 4.0 * (sum(v * v for v in self.F1) + sum(v * v for v in self.F2)) + sum(v * v for v in self.F4) / s2
 
     def fk_point(self, q):
-        """The tool point at q by the POE chain (Rodrigues about each joint's line, last joint first; seed 002)."""
-        x0, x1, x2 = self.tool
-        for (k0, k1, k2), (r0, r1, r2), th in zip(self.axes_rev, self.points_rev, (q[2], q[1], q[0])):
-            v0, v1, v2 = x0 - r0, x1 - r1, x2 - r2
-            c, s = math.cos(th), math.sin(th)
-            d = (k0 * v0 + k1 * v1 + k2 * v2) * (1.0 - c)
-            x0 = r0 + v0 * c + (k1 * v2 - k2 * v1) * s + k0 * d
-            x1 = r1 + v1 * c + (k2 * v0 - k0 * v2) * s + k1 * d
-            x2 = r2 + v2 * c + (k0 * v1 - k1 * v0) * s + k2 * d
-        return x0, x1, x2
+        """The tool point at q by the POE chain (seed 002)."""
+        return poe_point(self.axes_rev, self.points_rev, self.tool, (q[2], q[1], q[0]))
 
     def _double_root_split(self, R, z, magnitude, big):
         """How far a double root may split off the real axis here (the general path's tolerance, same formula)."""

@@ -54,6 +54,23 @@ def rotate(k, th, v):
             vz * c + (kx * vy - ky * vx) * s + kz * d)
 
 
+def poe_point(axes_rev, points_rev, x, q_rev):
+    """A point carried by a POE chain: turned about each joint's line, the last joint first (Rodrigues, seed 002).
+
+    ``axes_rev``, ``points_rev``: the joints' unit axes and axis points, last joint first; ``x`` the point at
+    the zero configuration; ``q_rev`` the joint angles in the same order.  Written out: the fast paths' FK check.
+    """
+    x0, x1, x2 = x
+    for (k0, k1, k2), (r0, r1, r2), th in zip(axes_rev, points_rev, q_rev):
+        v0, v1, v2 = x0 - r0, x1 - r1, x2 - r2
+        c, s = math.cos(th), math.sin(th)
+        d = (k0 * v0 + k1 * v1 + k2 * v2) * (1.0 - c)
+        x0 = r0 + v0 * c + (k1 * v2 - k2 * v1) * s + k0 * d
+        x1 = r1 + v1 * c + (k2 * v0 - k0 * v2) * s + k1 * d
+        x2 = r2 + v2 * c + (k0 * v1 - k1 * v0) * s + k2 * d
+    return x0, x1, x2
+
+
 def pk1(k, p, q):
     """θ with R(k, θ) p = q, or None if p is on the axis or the problem is not exact.
 
