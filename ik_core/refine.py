@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .branches import rotation_angle
+from .branches import MERGE_TOL, rotation_angle
 
 REFINE_ITERATIONS = 15
 # candidates not converged after REFINE_ITERATIONS keep iterating, alone, up to this many: a candidate of the idealized
@@ -114,8 +114,6 @@ def _drop_wanderers(start, end):
     when they started more than ``WANDER_START`` rad apart they are not a tangent pair but one candidate wandering
     onto the other's branch: the one that moved more is dropped, and the branch keeps its own flags.
     """
-    from .branches import MERGE_TOL
-
     N, K, n = end.shape
     if K < 2:
         return

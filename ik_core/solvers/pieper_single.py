@@ -46,10 +46,10 @@ class SingleTarget:
                                                if isinstance(getattr(model, f.name), (float, np.floating))})
         self.B = [list(map(float, row)) for row in model.base_inv[:3, :3]]
         self.b = list(map(float, model.base_inv[:3, 3]))
-        self.axes = [tuple(map(float, a)) for a in chain.axes]
-        self.points = [tuple(map(float, p)) for p in chain.points]
         self.tool = tuple(map(float, chain.home[:3, 3]))
-        self.axes_rev, self.points_rev = self.axes[::-1], self.points[::-1]
+        # the joints' axes and axis points, last joint first (the FK check turns the tool point from the tip inwards)
+        self.axes_rev = [tuple(map(float, a)) for a in chain.axes[::-1]]
+        self.points_rev = [tuple(map(float, p)) for p in chain.points[::-1]]
         self.limits = LimitPlan(chain.limits)
         self.F1, self.F2, self.uz, self.F3, self.F4 = (tuple(map(float, v)) for v in (model.F1, model.F2, model.uz, model.F3, model.F4))
         self.off = tuple(map(float, model.theta_offset))

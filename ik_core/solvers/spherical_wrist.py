@@ -24,6 +24,7 @@ import numpy as np
 from ..branches import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
 from ..geometry import perpendicular_unit, translation
 from ..model.chain import Chain
+from ..subproblems._common import PK_TOL, sqrt_snapped
 
 
 def position_subchain(chain: Chain, w) -> Chain:
@@ -70,8 +71,6 @@ def wrist_candidates(chain: Chain, q123, flags123, poses):
     θ6 turns x6 ⟂ ω6 onto ``R5ᵀ R4ᵀ R_w x6``.  Two branches wherever γ
     survives the rounding snap; one (flagged ``double_root``) at a tangent.
     """
-    from ..subproblems._common import PK_TOL, sqrt_snapped
-
     N, K, _ = q123.shape
     w4, w5, w6 = chain.axes[3], chain.axes[4], chain.axes[5]
     cache = chain.solver_cache
