@@ -336,24 +336,9 @@ def test_regression_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_para
     the fuzz strategy's (wrist_6r_chains: seed 1000000, scale 0.2371…, parallel_23, near 1e-4, random
     wrist), rebuilt here.
     """
-    from ik_core.geometry import homogeneous, rodrigues
+    from .fuzz_strategies import build_wrist_6r_chain
 
-    def unit(rng):
-        v = rng.normal(size=3)
-        return v / np.linalg.norm(v)
-
-    scale, near = 0.23713737056616552, 1e-4
-    rng = np.random.default_rng(1000000)
-    w = scale * rng.normal(size=3)
-    axes = [unit(rng) for _ in range(3)]
-    points = [scale * rng.normal(size=3) for _ in range(3)]
-    axes[2] = axes[1] * rng.choice([-1.0, 1.0]) + near / scale * unit(rng)
-    axes[2] /= np.linalg.norm(axes[2])
-    w4, w5 = unit(rng), unit(rng)
-    w5 = (w5 - (w5 @ w4) * w4) / np.linalg.norm(w5 - (w5 @ w4) * w4)
-    w6 = unit(rng)
-    home = homogeneous(rodrigues(unit(rng), rng.uniform(-np.pi, np.pi)), w + scale * rng.normal(size=3))
-    chain = Chain(np.vstack([axes, [w4, w5, w6]]), np.vstack([points, [w, w, w]]), home)
+    chain = build_wrist_6r_chain(1000000, 0.23713737056616552, "parallel_23", 1e-4, "random")
     q_gen = np.array([0.67001234, 1.44196942, 0.79982026, -3.03774646, 1.96833496, 2.59341978])
     target = chain.fk(q_gen)
     for name in ("pieper", "paden_kahan", "auto"):  # dual_quaternion refuses it: axes 2, 3 skew
@@ -381,18 +366,9 @@ def test_regression_tangent_pair_near_theta3_pi_judged_in_theta_not_in_t():
     pieper returned 2 branches, the nearest 0.61 rad from the generating configuration.  The test is now
     relative to 1 + |t|² (dθ = 2 dt/(1 + t²)), in the vectorized and the scalar path.
     """
-    from ik_core.geometry import homogeneous, rodrigues
+    from .fuzz_strategies import build_dh_3r_chain
 
-    from .fuzz_strategies import _alpha, _length, _unit
-
-    scale, tiny = 0.001, 1e-4
-    rng = np.random.default_rng(4)
-    a = [_length(k, rng, scale, tiny) for k in ("tiny", "random", "random")]
-    d = [_length(k, rng, scale, tiny) for k in ("random", "random", "zero")]
-    alpha = [_alpha(k, rng, tiny / scale) for k in ("random", "tiny")] + [rng.uniform(-np.pi, np.pi)]
-    offset = rng.uniform(-np.pi, np.pi, 3)
-    tool = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), np.zeros(3))
-    chain = Chain.from_dh(a=a, alpha=alpha, d=d, theta_offset=offset, convention="standard", tool=tool)
+    chain = build_dh_3r_chain(4, 0.001, ["tiny", "random", "random"], ["random", "random", "zero"], ["random", "tiny"], 1e-4, "standard")
     q_gen = np.array([2.81894761, -1.18229786, 1.35316895])
     target = chain.fk_position(q_gen)
     for sol in (solve(chain, target, solver="pieper"), solve_batch(chain, target[None], solver="pieper")[0]):
@@ -410,22 +386,10 @@ def test_regression_refined_candidate_wandering_onto_another_branch_is_dropped()
     not converged keep iterating up to REFINE_MAX_ITERATIONS and are dropped if still off, and a candidate
     that ends on another's branch from a start far from it is dropped, not merged.
     """
-    from ik_core.geometry import homogeneous, rodrigues
+    from .fuzz_strategies import build_three_parallel_chain
 
-    from .fuzz_strategies import _unit
-
-    scale, rng = 0.033323566044276866, np.random.default_rng(29767)
-    h = _unit(rng)
-    h1, h5, h6 = _unit(rng), _unit(rng), _unit(rng)  # wrist "random"
-    tilt = [1e-12 / scale * _unit(rng) for _ in range(2)]
-    h3 = h * rng.choice([-1.0, 1.0]) + tilt[0]
-    h4 = h * rng.choice([-1.0, 1.0]) + tilt[1]
-    axes = [h1, h, h3 / np.linalg.norm(h3), h4 / np.linalg.norm(h4), h5, h6]
-    points = [scale * rng.normal(size=3) for _ in range(5)]
-    points.append(points[4] + scale * rng.normal() * h5 + 1e-12 * _unit(rng))
-    home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), points[5] + scale * rng.normal(size=3))
-    chain = Chain(np.array(axes), np.array(points), home)
-    big_home = home.copy()
+    chain = build_three_parallel_chain(29767, 0.033323566044276866, "56_intersecting", 1e-12, "random")
+    big_home = chain.home.copy()
     big_home[:3, 3] *= 1000.0
     big = Chain(chain.axes, chain.points * 1000.0, big_home)
     q_gen = np.array([-1.8201522034798914, -1.9954704001853882, 1.1561061496392633, -2.386562385188882, 2.435709814344106, 2.424235750510339])
