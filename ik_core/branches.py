@@ -280,12 +280,15 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
     if respect_limits and np.any(multi_turn):
         return _finalize_per_target(chain, targets, cand, solver, respect_limits, tolerance)
     N, K, n = cand.q.shape
-    res = target_residuals(chain, cand.q, targets)
+    # the wrapped angles are what is returned, so they are what FK checks: wrapping an angle of 4e17 rad (a Newton
+    # step on a closure that is flat) keeps none of its digits, and the unwrapped one had passed the check
+    q = wrap_angle(cand.q)
+    res = target_residuals(chain, q, targets)
     valid = np.isfinite(res) & (res <= tolerance)
-    # 3. wrap; 4. de-duplicate, the lowest residual first
+    # 3. wrap (done); 4. de-duplicate, the lowest residual first
     order = np.argsort(np.where(valid, res, np.inf), axis=1, kind="stable")
     take = lambda a: np.take_along_axis(a, order.reshape(N, K, *([1] * (a.ndim - 2))), axis=1)  # noqa: E731
-    q, res, valid, bits = wrap_angle(take(cand.q)), take(res), take(valid), take(cand.flags.astype(np.int64))
+    q, res, valid, bits = take(q), take(res), take(valid), take(cand.flags.astype(np.int64))
     # pairs i < j only; q is wrapped to (-π, π], so the wrap-aware distance is min(|d|, 2π - |d|)
     pi_, pj_ = np.triu_indices(K, 1)
     # the last joint first (distinct branches nearly always differ there), the others only for the pairs it leaves
@@ -347,13 +350,14 @@ def _no_branch_reason(cand, res, valid, kept, t, tolerance):
 def _finalize_per_target(chain, targets, cand: Candidates, solver: str, respect_limits=True, tolerance=1e-6) -> BatchSolution:
     """Steps 1–5 target by target: the general path, for joints whose limits allow more than one turn."""
     N, K, n = cand.q.shape
-    res = target_residuals(chain, cand.q, targets)
+    wrapped = wrap_angle(cand.q)  # checked as returned (see finalize)
+    res = target_residuals(chain, wrapped, targets)
     per_q, per_res, per_bits, reasons = [], [], [], []
     for t in range(N):
         good = np.flatnonzero(np.isfinite(res[t]) & (res[t] <= tolerance))
         kept_q, kept_r, kept_f = [], [], []
         for k in sorted(good, key=lambda k: res[t, k]):
-            qk = wrap_angle(cand.q[t, k])
+            qk = wrapped[t, k]
             dup = next((j for j, qj in enumerate(kept_q) if np.all(angle_distance(qj, qk) < MERGE_TOL)), None)
             if dup is not None:
                 kept_f[dup] |= DOUBLE_ROOT | int(cand.flags[t, k])

@@ -11,6 +11,10 @@ A candidate still off by ``UNCONVERGED`` of the size after
 ``REFINE_MAX_ITERATIONS`` steps is dropped: it has no counterpart on the true
 chain and is wandering (left in, it could stop near another branch, inside
 the FK tolerance but not close enough to merge — an inexact duplicate).
+Angles stay in [-π, π] at every step.  Candidates ending within
+``TANGENT_MERGE`` of each other are one branch: dropped if they came from
+far away (a wanderer), collapsed onto the better one if they came from
+nearby (a tangent pair, which converges only linearly).
 Whatever the outcome, :func:`ik_core.branches.finalize` checks every branch
 by FK afterwards.
 """
@@ -19,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .branches import MERGE_TOL, rotation_angle
+from .branches import rotation_angle
 
 REFINE_ITERATIONS = 15
 # candidates not converged after REFINE_ITERATIONS keep iterating, alone, up to this many: a candidate of the idealized
@@ -31,6 +35,8 @@ REFINE_MAX_ITERATIONS = 60
 UNCONVERGED = 1e-10
 # candidates that start this far apart (rad, some joint) and end on one branch: one wandered there (_drop_wanderers)
 WANDER_START = 0.1
+# candidates from nearby starts ending this close (rad, every joint): a tangent pair reached slowly (_collapse_tangent_pairs)
+TANGENT_MERGE = 1e-4
 
 
 def _rotation_log(R):
@@ -97,39 +103,74 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
                 break
         elif np.max(np.abs(err)) < 1e-15 * chain.scale:
             break
-        x[active] = x[active] + np.einsum("mij,mj->mi", np.linalg.pinv(J, rcond=1e-10), err)
+        step = x[active] + np.einsum("mij,mj->mi", np.linalg.pinv(J, rcond=1e-10), err)
+        x[active] = step - (2.0 * np.pi) * np.round(step / (2.0 * np.pi))  # angles stay in [-π, π]: no digits lost to turns
     else:  # the budget ran out: rows still not converged are dropped (NaN), not left for the FK tolerance to pass
         _, err = _pose_error(chain, x[active], tgt[active], pose_target)
         x[active[np.max(np.abs(err), axis=1) >= UNCONVERGED * chain.scale]] = np.nan
     flat[ok] = x
     out = flat.reshape(N, K, n)
     _drop_wanderers(q, out)
+    if K > 1:
+        _collapse_tangent_pairs(chain, q, out, targets)
     return out
+
+
+def _collapse_tangent_pairs(chain, start, end, targets):
+    """Two candidates from nearby starts that end within ``TANGENT_MERGE`` rad: one branch, slowly reached (in place).
+
+    At a tangent the Jacobian is singular and Gauss–Newton converges linearly: a tangent pair of the idealized
+    chain can end 2e-6 rad apart, both inside the FK tolerance, too far apart to merge (a fifth branch where there
+    are four).  The one with the larger error takes the other's angles, so finalize merges them and flags
+    ``double_root``, as at a tangent of an exact chain.
+    """
+    N, K, n = end.shape
+    i, j = np.triu_indices(K, 1)
+    with np.errstate(invalid="ignore"):
+        near_end = _wrapped_gap(end[:, i], end[:, j]) < TANGENT_MERGE
+        near_start = _wrapped_gap(start[:, i], start[:, j]) <= WANDER_START
+        hit = near_end & near_start
+    if not np.any(hit):
+        return
+    t, p = np.nonzero(hit)
+    err = np.full((N, K), np.inf)
+    rows = np.unique(t)
+    flat = end[rows].reshape(-1, n)
+    ok = np.all(np.isfinite(flat), axis=1)
+    tgt = np.repeat(targets[rows], K, axis=0)
+    e = np.full(flat.shape[0], np.inf)
+    e[ok] = np.max(np.abs(_pose_error(chain, flat[ok], tgt[ok], tgt.ndim == 3)[1]), axis=1)
+    err[rows] = e.reshape(rows.size, K)
+    for tt, a, b in zip(t.tolist(), i[p].tolist(), j[p].tolist()):
+        keep, drop = (a, b) if err[tt, a] <= err[tt, b] else (b, a)
+        end[tt, drop] = end[tt, keep]
+
+
+def _wrapped_gap(a, b):
+    """The largest wrap-aware joint difference of configurations a, b (…, n)."""
+    d = np.abs(a - b) % (2.0 * np.pi)
+    return np.max(np.minimum(d, 2.0 * np.pi - d), axis=-1)
 
 
 def _drop_wanderers(start, end):
     """NaN out refined candidates that converged onto another candidate's branch from a start far from it (in place).
 
-    Two candidates ending within ``MERGE_TOL`` would be merged by finalize and flagged ``double_root`` (a tangent);
-    when they started more than ``WANDER_START`` rad apart they are not a tangent pair but one candidate wandering
-    onto the other's branch: the one that moved more is dropped, and the branch keeps its own flags.
+    Two candidates ending within ``TANGENT_MERGE`` would be merged by finalize and flagged ``double_root`` (a
+    tangent), or, 2e-6 rad apart after a slow approach, returned twice; when they started more than
+    ``WANDER_START`` rad apart they are not a tangent pair but one candidate wandering onto the other's branch:
+    the one that moved more is dropped, and the branch keeps its own flags.
     """
     N, K, n = end.shape
     if K < 2:
         return
     i, j = np.triu_indices(K, 1)
-
-    def wrapped_gap(a, b):
-        d = np.abs(a - b) % (2.0 * np.pi)
-        return np.max(np.minimum(d, 2.0 * np.pi - d), axis=-1)
-
     with np.errstate(invalid="ignore"):
-        same_end = wrapped_gap(end[:, i], end[:, j]) < MERGE_TOL
-        far_start = wrapped_gap(start[:, i], start[:, j]) > WANDER_START
+        same_end = _wrapped_gap(end[:, i], end[:, j]) < TANGENT_MERGE  # reached exactly or slowly (a singular Jacobian there)
+        far_start = _wrapped_gap(start[:, i], start[:, j]) > WANDER_START
         hit = same_end & far_start
         if not np.any(hit):
             return
-        moved = wrapped_gap(end, start)
+        moved = _wrapped_gap(end, start)
     t, p = np.nonzero(hit)
     loser = np.where(moved[t, i[p]] >= moved[t, j[p]], i[p], j[p])
     end[t, loser] = np.nan

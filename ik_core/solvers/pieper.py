@@ -278,6 +278,7 @@ def polish_theta3(Q, th, iterations=4, converged=0.0):
             coef = tuple(Qc[rows.ravel()[active]].T)
             with np.errstate(divide="ignore", invalid="ignore"):
                 new = flat_cur[active] - np.where(den != 0.0, num / den, 0.0)
+            new = new - (2.0 * np.pi) * np.round(new / (2.0 * np.pi))  # an angle: a step on a flat closure can be huge
             g_n, dg_n, ddg_n = _conic_value(coef, new)
             better = np.abs(g_n) < flat_g[active]
             idx = active[better]

@@ -137,6 +137,7 @@ class SingleTarget:
                 th3 -= g / dg
             if abs(g) > conv:
                 return None  # near a double root: the general path polishes on g' too and merges
+            th3 = math.remainder(th3, 2.0 * math.pi)  # what is returned is what FK checks
             c3, s3 = math.cos(th3), math.sin(th3)
             f1 = F1[0] * c3 + F1[1] * s3 + F1[2]
             f2 = F2[0] * c3 + F2[1] * s3 + F2[2]

@@ -484,3 +484,25 @@ def test_regression_dual_quaternion_keeps_tangent_targets_of_a_nearly_exact_chai
             sol = solve(chain, chain.fk(q), solver=solver)
             assert sol.count > 0, (solver, sol.reason)
             assert contains_config(sol.q[:, :3], q[:3], 7e-3), (solver, sol.q)  # √(tol/size), the fuzz's tangent bound
+
+
+def test_regression_newton_on_a_flat_closure_gave_an_angle_of_4e17_rad_and_a_wrong_branch():
+    """A 1 m 3R arm whose axes 2, 3 coincide to 1e-12 m and 6e-11 deg (dh_3r_chains seed 165398), at double roots.
+
+    Found by IK_FUZZ_LONG=1: a WRONG answer.  The closure is flat there, a Newton step on it sent θ3 to ±4e17 rad;
+    FK checked that angle and passed it, then finalize wrapped it to (-π, π], which keeps none of its digits: the
+    branch returned missed the target by 0.52 m (74 of 400 double roots).  Newton steps (pieper's polish and the
+    refinement) now stay in [-π, π], the scalar path wraps before its FK check, and finalize checks the wrapped
+    angles, which are the ones it returns.
+    """
+    from .fuzz_strategies import build_dh_3r_chain, fk_error, singular_configuration, wrist_point
+
+    chain = build_dh_3r_chain(165398, 1.0, ["random", "tiny", "random"], ["random", "zero", "zero"], ["random", "tiny"], 1e-12, "standard")
+    for seed in (7, 11, 23):
+        q_sing = singular_configuration(chain, np.random.default_rng(seed), wrist_point(chain))
+        target = chain.fk_position(q_sing)
+        for sol in (solve(chain, target, solver="pieper"), solve_batch(chain, target[None], solver="pieper")[0]):
+            assert sol.count > 0
+            dp, _ = fk_error(chain, sol.q, target)
+            assert np.all(dp <= 1e-9), (seed, dp, sol.q)
+            assert np.all(np.abs(sol.q) <= np.pi)

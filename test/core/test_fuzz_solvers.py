@@ -135,7 +135,10 @@ def check_case(case, solver):
             per_joint = np.array([bound] * 3 + [bound / min(max(wrist_sigma(chain, case.q_gen), 1e-12), 1.0)] * 3)
         for name, s in (("solve", sol), ("solve_batch", bat[0])):
             assert any(branch_matches(q, f | extra, case.q_gen, per_joint) for q, f in zip(s.q, s.flags)), (name, solver, per_joint, s.q, s.reason)
-        if bound == TOL:
+        # the two paths agree branch for branch when the FK tolerance is small against the robot; on a robot of
+        # 2e-6 m (lengths of 1e-6 m drawn at scale 1) a 1e-6 m tolerance admits near-solutions that one path
+        # polishes into the tolerance and the other does not (found by the long profile)
+        if bound == TOL and TOL <= 1e-4 * chain.scale:
             assert sol.count == bat.count[0] and math_isclose_sets(sol.q, bat[0].q, 1e-9), (sol.q, bat[0].q)
     return sol
 
