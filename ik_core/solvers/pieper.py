@@ -71,7 +71,7 @@ from ..geometry import transform_inverse
 from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots
-from .pieper_single import DOUBLE_ROOT_SPLIT, NEAR_PI_LEAD, NEAR_REAL_PAIR, NO_REAL_THETA3
+from .pieper_single import DOUBLE_ROOT_SPLIT, FLAT_CLOSURE, NEAR_PI_LEAD, NEAR_REAL_PAIR, NO_REAL_THETA3
 from .spherical_wrist import position_subchain, wrist_center_targets, wrist_candidates
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
@@ -403,6 +403,12 @@ class PieperSolver:
             r, dg = quartic_real_roots(b[i : i + 1], imag_tol=float(imag_tol[i]), zero_scale=magnitude[i : i + 1], polish=False,
                                        half_angle=True)
             roots[i], degree[i] = r[0], dg[0]
+        # a closure within FLAT_CLOSURE times its own error of zero is zero: axes 2, 3 coinciding to 1e-12 (not exactly)
+        # leave coefficients of rounding size, whose roots are noise; as for exactly coincident axes, joint 3 is free
+        flat = np.max(np.abs(b), axis=1) <= FLAT_CLOSURE * coef_err
+        if np.any(flat):
+            degree = np.where(flat, -1, degree)
+            roots[flat] = np.nan
         th = 2.0 * np.arctan(roots)
         # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4).  When it nearly
         # vanishes, a root near θ3 = π is a huge t, and a double one there (a tangent at θ3 ≈ π) may split
@@ -415,11 +421,11 @@ class PieperSolver:
             slot = np.argmax(np.isnan(th), axis=1)
             th[at_pi, slot[at_pi]] = np.pi
         zero = degree < 0
-        if np.any(zero):
+        th = polish_theta3(Q, th, converged=1e-15 * magnitude)
+        if np.any(zero):  # after the polish: the representative is not moved along a (nearly) zero closure
             th[zero] = np.nan
             th[zero, 0] = model.theta_offset[2]  # q3 = 0
             flags[zero, 0] |= joint_free_flag(2)
-        th = polish_theta3(Q, th, converged=1e-15 * magnitude)
         reasons = ["" if ok else NO_REAL_THETA3 for ok in np.any(np.isfinite(th), axis=1).tolist()]
         return th, flags, reasons
 

@@ -31,6 +31,8 @@ DOUBLE_ROOT_SPLIT = 4.0  # how many times √(coefficient error / size) a double
 # part polished, FK judging it): a double root splits by √(target rounding / the fold's curvature), and a flat fold
 # (axes 2, 3 1e-4 rad from antiparallel) split exact tangents into ±1.3e-6 — the default 1e-6 had dropped them
 NEAR_REAL_PAIR = 1e-4
+# a closure whose coefficients are all below this many times their own error is taken as identically zero (joint 3 free)
+FLAT_CLOSURE = 100.0
 NEAR_PI_LEAD = 1e-6  # below this relative t⁴ coefficient θ3 = π is also tried: the general path's business
 NO_REAL_THETA3 = "unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)"
 CLEARLY_COMPLEX = 1e-2  # every root's |imaginary part| above this (relative to 1 + |t|²): no real root, nearly double or not
@@ -70,13 +72,17 @@ class SingleTarget:
         """The tool point at q by the POE chain (seed 002)."""
         return poe_point(self.axes_rev, self.points_rev, self.tool, (q[2], q[1], q[0]))
 
-    def _double_root_split(self, R, z, magnitude, big):
-        """How far a double root may split off the real axis here (the general path's tolerance, same formula)."""
+    def _coefficient_error(self, R, z, magnitude):
+        """The closure coefficients' error: pieper's ``closure_rounding`` plus the model's miss, for one target."""
         m = self.m
         eps = 2.220446049250313e-16
         err = eps * magnitude + 2.0 * math.sqrt(magnitude) * eps * (
             (abs(R) + m.F3_gross) / (2.0 * abs(m.a1)) + (abs(z) + m.uz_gross) / abs(m.s_alpha1))
-        return DOUBLE_ROOT_SPLIT * math.sqrt((err + m.model_miss * magnitude) / big)
+        return err + m.model_miss * magnitude
+
+    def _double_root_split(self, R, z, magnitude, big):
+        """How far a double root may split off the real axis here (the general path's tolerance, same formula)."""
+        return DOUBLE_ROOT_SPLIT * math.sqrt(self._coefficient_error(R, z, magnitude) / big)
 
     def solve(self, p, tolerance, respect_limits, names):
         m = self.m
@@ -100,8 +106,8 @@ class SingleTarget:
         coeffs = (A - 2 * D + F, -4 * Bc + 4 * Ec, -2 * A + 4 * C + 2 * F, 4 * Bc + 4 * Ec, A + 2 * D + F)
         big = max(abs(coeffs[0]), abs(coeffs[1]), abs(coeffs[2]), abs(coeffs[3]), abs(coeffs[4]))
         magnitude = self.mag_const + (R * R + self.F3_sq) * inv2a * inv2a * 4.0 + z * z * inv_s * inv_s
-        if big <= 1e-13 * magnitude or abs(coeffs[0]) <= NEAR_PI_LEAD * big:
-            return None  # closure ≡ 0 or a root at or near t = ∞ (θ3 ≈ π): the general path checks them
+        if big <= 1e-13 * magnitude or abs(coeffs[0]) <= NEAR_PI_LEAD * big or big <= FLAT_CLOSURE * self._coefficient_error(R, z, magnitude):
+            return None  # closure ≡ 0 (or within its error of 0) or a root at or near t = ∞ (θ3 ≈ π): the general path checks them
         roots = quartic_roots_scalar(*coeffs)
         if roots is None or any(0.0 < abs(ti) < AMBIGUOUS_IMAG * (1.0 + abs(tr)) for tr, ti in roots):
             # the closed form failed its check, or a pair is nearly real (a near-double root, where

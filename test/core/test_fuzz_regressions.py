@@ -506,3 +506,21 @@ def test_regression_newton_on_a_flat_closure_gave_an_angle_of_4e17_rad_and_a_wro
             dp, _ = fk_error(chain, sol.q, target)
             assert np.all(dp <= 1e-9), (seed, dp, sol.q)
             assert np.all(np.abs(sol.q) <= np.pi)
+
+
+def test_axes_2_3_coinciding_to_rounding_give_the_joint3_free_representative():
+    """The chain of the test above (axes 2, 3 coincide to 1e-12 m and 6e-11 deg) at random targets.
+
+    Its closure is zero to within its own error, so its roots were noise: 1 to 3 branches flagged double_root,
+    varying from target to target.  A closure within FLAT_CLOSURE times its error of zero is now taken as
+    identically zero, as for exactly coincident axes: q3 = 0 as the representative, flagged ``joint3_free``.
+    """
+    from .fuzz_strategies import build_dh_3r_chain, fk_error
+
+    chain = build_dh_3r_chain(165398, 1.0, ["random", "tiny", "random"], ["random", "zero", "zero"], ["random", "tiny"], 1e-12, "standard")
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(-np.pi, np.pi, (20, 3)):
+        target = chain.fk_position(q)
+        for sol in (solve(chain, target, solver="pieper"), solve_batch(chain, target[None], solver="pieper")[0]):
+            assert sol.count == 1 and "joint3_free" in sol.flags[0], (sol.q, sol.flags)
+            assert np.all(fk_error(chain, sol.q, target)[0] <= 1e-9)
