@@ -23,6 +23,7 @@ from ..branches import LimitPlan, angles_distinct, single_pose_solution, single_
 from ..geometry import perpendicular_unit
 from ..model.families import INTERSECTING_12, INTERSECTING_23, SPHERICAL_WRIST
 from ..subproblems._common import PK_TOL
+from ..subproblems.pk2_two_axes import pk2_plane_terms
 from ..subproblems.scalar import CLEARLY_INFEASIBLE, add, angle_about, cross, dot, norm, pk1, pk2, pk3, poe_point, rotate, sub
 
 
@@ -56,7 +57,7 @@ class SingleTargetPK:
             A, B = dot(w4, w6) - C, dot(w4, cross(w5, w6))
             self.wrist_C, self.wrist_rho, self.wrist_phi = C, math.hypot(A, B), math.atan2(B, A)
             self.wrist_b, self.wrist_e = dot(w4, w5), dot(w5, w6)
-            self.wrist_s2 = max(1.0 - self.wrist_b ** 2, 1e-300)
+            self.wrist_s2 = max(dot(cross(w4, w5), cross(w4, w5)), 1e-300)  # |w4 × w5|², as PK2
         self.supported = family.position in (INTERSECTING_12, INTERSECTING_23) and (
             self.n == 3 or (family.name == SPHERICAL_WRIST and self.wrist_rho > 1e-6))
 
@@ -133,9 +134,8 @@ class SingleTargetPK:
             # θ5 from w4·(R5 w6) = w4·(R_w w6) (R4 keeps w4, R6 keeps w6): A cos θ5 + B sin θ5 + C = d
             d = w4[0] * v6[0] + w4[1] * v6[1] + w4[2] * v6[2]
             # PK2's γ² for (w4, w5, w6 → R_w w6), a quadratic in d: the same tests as the scalar and vectorized PK2
-            b, e, s2 = self.wrist_b, self.wrist_e, self.wrist_s2
-            alpha, beta = (d - b * e) / s2, (e - b * d) / s2
-            g2 = (1.0 - alpha * alpha - beta * beta - 2.0 * alpha * beta * b) / s2
+            s2 = self.wrist_s2
+            g2 = (1.0 - pk2_plane_terms(d, self.wrist_e, self.wrist_b, s2)[2]) / s2
             if g2 <= PK_TOL:
                 if g2 < -CLEARLY_INFEASIBLE:
                     continue  # this elbow has no wrist answer; the other branches may

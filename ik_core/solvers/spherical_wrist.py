@@ -25,6 +25,7 @@ from ..branches import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
 from ..geometry import perpendicular_unit, translation
 from ..model.chain import Chain
 from ..subproblems._common import PK_TOL, sqrt_snapped
+from ..subproblems.pk2_two_axes import pk2_plane_terms
 
 
 def position_subchain(chain: Chain, w) -> Chain:
@@ -90,8 +91,8 @@ def wrist_candidates(chain: Chain, q123, flags123, poses):
         vx = Rw @ C.x6
         d, f, g = v6 @ w4, v6 @ w5, v6 @ C.n12
         b, e, s2 = C.b, C.e, C.s2
-        alpha, beta = (d - b * e) / s2, (e - b * d) / s2
-        gamma = sqrt_snapped((1.0 - alpha * alpha - beta * beta - 2.0 * alpha * beta * b) / s2, 1.0)
+        alpha, beta, m_sq = pk2_plane_terms(d, np.full_like(d, e), b, s2)
+        gamma = sqrt_snapped((1.0 - m_sq) / s2, 1.0)
         two = gamma > 0.0
         rq = np.sqrt(np.maximum(1.0 - d * d, 0.0))  # |v6 ⟂ ω4|
         idx = np.flatnonzero(ok)

@@ -31,6 +31,37 @@ from ._common import PK_TOL, as_batch, dot, norm, sqrt_snapped
 from .pk1_point_registration import pk1_rotate_onto
 
 
+def pk2_plane_terms(u, v, b, s2):
+    """PK2's in-plane coefficients ``(α, β, |α k1 + β k2|²)`` from ``u = k1ᵀq̂``, ``v = k2ᵀp̂``, ``b = k1ᵀk2``, ``s2 = |k1 × k2|²``.
+
+    ``α = (u − b v)/s²`` and ``β = (v − b u)/s²`` as in the module docstring, but
+    rearranged for nearly parallel axes: α and β grow like 1/s there, and
+    ``α² + β² + 2αβb`` cancelled them in their squares (an error of ε/s⁴ in γ²:
+    2e-4 at s = 1e-3, angles 1.4e-4 rad off); now ε/s³ in γ², ε/s in x.  With ``δ = u − v`` (b ≥ 0)::
+
+        α = δ/s² + v/(1+b),  β = −δ/s² + u/(1+b),  |m|² = δ²/s² + 2uv/(1+b)
+
+    and with ``σ = u + v`` for b < 0 (axes nearly opposite):
+    ``α = σ/s² − v/(1−b)``, ``β = σ/s² − u/(1−b)``, ``|m|² = σ²/s² − 2uv/(1−b)``.
+    Then ``γ² = (1 − |m|²)/s²``.  Arrays or floats.
+    """
+    if isinstance(b, float) and isinstance(u, float):
+        if b >= 0.0:
+            d, c = (u - v) / s2, 1.0 / (1.0 + b)
+            return d + v * c, -d + u * c, (u - v) * d + 2.0 * u * v * c
+        t, c = (u + v) / s2, 1.0 / (1.0 - b)
+        return t - v * c, t - u * c, (u + v) * t - 2.0 * u * v * c
+    pos = b >= 0.0
+    w = np.where(pos, u - v, u + v)  # δ or σ
+    c = 1.0 / np.where(pos, 1.0 + b, 1.0 - b)
+    ws = w / s2
+    sgn = np.where(pos, 1.0, -1.0)
+    alpha = ws + sgn * v * c
+    beta = np.where(pos, -ws + u * c, ws - u * c)
+    m_sq = w * ws + sgn * 2.0 * u * v * c
+    return alpha, beta, m_sq
+
+
 @dataclass
 class PK2Result:
     theta1: np.ndarray  # (N, 2), NaN where absent
@@ -59,9 +90,8 @@ def pk2_two_axes(k1, k2, p, q, tol=PK_TOL) -> PK2Result:
     b = dot(k1, k2)
     parallel = s2 <= tol * tol
     s2_safe = np.where(parallel, 1.0, s2)
-    alpha = (dot(k1, qu) - b * dot(k2, pu)) / s2_safe
-    beta = (dot(k2, pu) - b * dot(k1, qu)) / s2_safe
-    gamma_sq = (1.0 - alpha**2 - beta**2 - 2 * alpha * beta * b) / s2_safe
+    alpha, beta, m_sq = pk2_plane_terms(dot(k1, qu), dot(k2, pu), b, s2_safe)
+    gamma_sq = (1.0 - m_sq) / s2_safe
     feasible = gamma_sq >= -tol
     gamma = sqrt_snapped(gamma_sq, 1.0)
     # two solutions wherever γ survives the snap (γ² > SNAP_SQ), also within the tolerance: x± are then distinct

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 from ._common import PK_TOL
+from .pk2_two_axes import pk2_plane_terms
 
 # A problem infeasible by more than this (relative) has no answer that any FK check would pass:
 # the scalar forms answer "no solution" themselves; closer calls go to the vectorized forms.
@@ -118,10 +119,8 @@ def pk2(k1, k2, p, q):
         return None
     ip, iq = 1.0 / np_, 1.0 / nq
     b = dot(k1, k2)
-    k1q, k2p = dot(k1, q) * iq, dot(k2, p) * ip
-    alpha = (k1q - b * k2p) / s2
-    beta = (k2p - b * k1q) / s2
-    g2 = (1.0 - alpha * alpha - beta * beta - 2 * alpha * beta * b) / s2
+    alpha, beta, m_sq = pk2_plane_terms(dot(k1, q) * iq, dot(k2, p) * ip, b, s2)  # stable for nearly parallel axes
+    g2 = (1.0 - m_sq) / s2
     if g2 < -CLEARLY_INFEASIBLE:
         return []  # its closest answer misses by more than √1e-4 = 1 % of |p|: no FK check would pass it
     if g2 <= PK_TOL:  # tangent, or infeasible by a hair: the vectorized path's business
