@@ -71,6 +71,7 @@ from ..geometry import (
 )
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..subproblems._common import sqrt_snapped
+from ..subproblems.pk2_two_axes import pk2_plane_terms
 
 TOL = 1e-9
 # eq. (9) and eq. (11) infeasible by less than this (relative, on the squared z and e3) still give their closest
@@ -121,10 +122,16 @@ def intermediate_vectors(w3, w2, u, v):
     n = VR(w3, w2)
     nn = np.sum(n * n, axis=-1)
     determined = (denom != 0.0) & (nn > 0.0)
+    # eq. (11) as corrected: e1 = (s SR{ω2∘v} + SR{ω3∘u})/(s² − 1), e2 = (s SR{ω3∘u} + SR{ω2∘v})/(s² − 1),
+    # e3² = (|u|² − e1² − e2² + 2 e1 e2 s)/|VR{ω3∘ω2}|², s = SR{ω3∘ω2} = −ω3·ω2.  These are PK2's α, β, γ² (with
+    # ω3·u and ω2·v for k1ᵀq, k2ᵀp), so they are evaluated in PK2's stable arrangement (pk2_plane_terms): for axes
+    # 1.8e-3 rad from parallel the formula as written cancelled 1/sin² terms and left angles 2e-6 rad off
+    uu = np.sum(u * u, axis=-1)
+    r = np.sqrt(np.maximum(uu, 1e-300))
     with np.errstate(divide="ignore", invalid="ignore"):
-        e1 = (s * SR(w2, v) + SR(w3, u)) / denom
-        e2 = (s * SR(w3, u) + SR(w2, v)) / denom
-        e3_sq = (np.sum(u * u, axis=-1) - e1**2 - e2**2 + 2 * e1 * e2 * s) / nn
+        a_, b_, m_sq = pk2_plane_terms(-SR(w3, u) / r, -SR(w2, v) / r, -s, nn)
+        e1, e2 = r * a_, r * b_
+        e3_sq = uu * (1.0 - m_sq) / nn
     e1, e2, e3_sq = (np.where(determined, x, 0.0) for x in (e1, e2, e3_sq))
     scale = np.maximum(np.sum(u * u, axis=-1), 1e-300)
     feasible = (e3_sq >= -NEAR_INFEASIBLE * scale) & determined

@@ -526,21 +526,23 @@ def test_axes_2_3_coinciding_to_rounding_give_the_joint3_free_representative():
             assert np.all(fk_error(chain, sol.q, target)[0] <= 1e-9)
 
 
-@pytest.mark.parametrize("scale", [0.1, 0.01])
-def test_regression_pk2_with_nearly_parallel_axes_lost_its_digits(scale):
+@pytest.mark.parametrize("scale, tiny, solver", [(0.1, 1e-4, "paden_kahan"), (0.01, 1e-4, "paden_kahan"),
+                                                 (0.005623413251903491, 1e-5, "dual_quaternion")])
+def test_regression_pk2_with_nearly_parallel_axes_lost_its_digits(scale, tiny, solver):
     """Axes 2, 3 intersecting at 1e-3 rad (dh_3r_chains seed 0: a2 = 0, α2 = 1e-4 m / scale), solved by PK2.
 
     Found by IK_FUZZ_LONG=1.  PK2's α and β grow like 1/sin of the angle between the axes and cancelled in
     γ² = (1 − α² − β² − 2αβb)/s²: an error of ε/s⁴ (2e-4 at s = 1e-3).  The branches were 1.4e-4 rad from
     the generating configuration (inside the FK tolerance of a 0.1 m arm), and solve and solve_batch
-    differed by 1e-8.  ``pk2_plane_terms`` rearranges the terms (ε/s³ in γ²).
+    differed by 1e-8.  ``pk2_plane_terms`` rearranges the terms (ε/s³ in γ²).  The dual-quaternion eq. (11)
+    is the same computation (its e1, e2, e3² are PK2's α, β, γ²): 2e-6 rad off at 1.8e-3 rad, same fix.
     """
     from .fuzz_strategies import build_dh_3r_chain
 
-    chain = build_dh_3r_chain(0, scale, ["random", "zero", "tiny"], ["random"] * 3, ["random", "tiny"], 1e-4, "standard")
+    chain = build_dh_3r_chain(0, scale, ["random", "zero", "tiny"], ["random"] * 3, ["random", "tiny"], tiny, "standard")
     q_gen = np.array([0.86055566, -1.44647274, -2.88414841])
     target = chain.fk_position(q_gen)
-    single, batch = solve(chain, target, solver="paden_kahan"), solve_batch(chain, target[None], solver="paden_kahan")[0]
+    single, batch = solve(chain, target, solver=solver), solve_batch(chain, target[None], solver=solver)[0]
     for sol in (single, batch):
         assert contains_config(sol.q, q_gen, 1e-8), sol.q
         assert np.all(sol.residual < 1e-12 * chain.scale)
