@@ -15,6 +15,9 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <!-- the compiled kernels of ik_core; scipy provides the LAPACK that numba's np.linalg calls -->
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <!-- the PNG pictures (python -m ik_core plot ..., the make-run demo) -->
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- yourdfpy is on PyPI only: rosdep's pip key -->

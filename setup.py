@@ -23,7 +23,7 @@ setup(
         ("share/" + PACKAGE + "/launch", glob("launch/*.py")),
     ],
     python_requires=">=3.10",
-    install_requires=["numpy", "yourdfpy"],
+    install_requires=["numpy", "numba", "scipy", "yourdfpy"],
     extras_require={
         "ros": ["ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp"],
         "plot": ["matplotlib"],

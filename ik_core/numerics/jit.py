@@ -1,0 +1,94 @@
+"""The one place where ik_core's kernels are compiled: numba settings, the cache, threads.
+
+Every kernel is decorated with :func:`kernel` (one target, scalar arithmetic) or
+:func:`parallel_kernel` (a ``prange`` loop over a batch of targets).  Both are
+``numba.njit(cache=True)``: the machine code is written to a cache on first use and
+loaded from it by later processes (``python -m ik_core warmup`` fills it at install).
+
+The cache
+---------
+numba keys a cached kernel on its own source file only: a kernel that calls a kernel of
+another file keeps its stale machine code when that other file changes.  So the cache
+lives in a directory named after a hash of every ik_core source file and numba's
+version (:data:`CACHE_DIR`): any edit to the package starts a fresh cache, and processes
+of different checkouts never share one.  The base directory is ``$NUMBA_CACHE_DIR`` when
+set (a read-only install, for example a colcon install space, sets it to a writable
+place), else ``$XDG_CACHE_HOME/ik_core`` (default ``~/.cache/ik_core``).  numba writes
+cache files atomically (a temporary file, then a rename), so processes that start at
+once and compile the same kernel do not corrupt it.
+
+Debugging
+---------
+With ``NUMBA_DISABLE_JIT=1`` every kernel runs as ordinary Python (slowly), so a
+debugger or ``print`` works inside it.
+
+Threads
+-------
+Batch kernels use numba's thread pool; :func:`set_threads` sets how many of its
+threads they use (``IK_CORE_THREADS`` in the environment sets the default).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+import numba
+
+_PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def _source_hash() -> str:
+    h = hashlib.sha1(numba.__version__.encode())
+    for path in sorted(_PACKAGE.rglob('*.py')):
+        h.update(str(path.relative_to(_PACKAGE)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _cache_base() -> Path:
+    given = os.environ.get('NUMBA_CACHE_DIR')
+    if given:
+        return Path(given)
+    xdg = os.environ.get('XDG_CACHE_HOME') or os.path.join(os.path.expanduser('~'), '.cache')
+    return Path(xdg) / 'ik_core'
+
+
+CACHE_DIR = _cache_base() / ('kernels-' + _source_hash())
+# numba reads its cache directory when a cached function is first compiled or loaded, so setting it
+# here, before any kernel module is imported, places every ik_core kernel (and only numba's default
+# if the user set none) in CACHE_DIR
+numba.config.CACHE_DIR = str(CACHE_DIR)
+
+_OPTIONS = dict(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+
+
+def kernel(fn):
+    """Compile ``fn`` as a scalar kernel (``numba.njit``, cached, releases the GIL)."""
+    return numba.njit(**_OPTIONS)(fn)
+
+
+def parallel_kernel(fn):
+    """Compile ``fn`` as a batch kernel whose ``prange`` loops run on numba's threads."""
+    return numba.njit(parallel=True, **_OPTIONS)(fn)
+
+
+prange = numba.prange
+
+
+def set_threads(count: int) -> None:
+    """Use ``count`` threads (1 .. numba's pool size) in the batch kernels of this thread."""
+    limit = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= int(count) <= limit:
+        raise ValueError(f'threads must be between 1 and {limit} (numba\'s pool size), got {count}')
+    numba.set_num_threads(int(count))
+
+
+def threads() -> int:
+    """How many threads the batch kernels use."""
+    return numba.get_num_threads()
+
+
+if os.environ.get('IK_CORE_THREADS'):
+    set_threads(int(os.environ['IK_CORE_THREADS']))
