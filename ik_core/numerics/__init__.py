@@ -1,5 +1,5 @@
-"""Numerical building blocks below the geometry layer: polynomial real roots."""
+"""Layer 0 of ik_core: numerics (compiled root finding, the kernel settings)."""
 
-from .polynomial import polynomial_real_roots, quartic_real_roots
+from .polynomial import quartic_real_roots, quartic_real_roots_one
 
-__all__ = ["polynomial_real_roots", "quartic_real_roots"]
+__all__ = ['quartic_real_roots', 'quartic_real_roots_one']

@@ -1,4 +1,4 @@
-"""Real roots of low-degree polynomials, vectorized, with polishing.
+"""Real roots of low-degree polynomials, with polishing: a compiled kernel per polynomial.
 
 Coefficients are in **descending** order, ``c[0] tⁿ + ... + c[n]``.
 
@@ -6,121 +6,195 @@ The method: scale each polynomial by its largest coefficient, drop leading
 coefficients that vanish relative to it (a root has gone to infinity; the
 caller decides what infinity means, e.g. ``θ = π`` for ``t = tan(θ/2)``),
 take Ferrari's closed form where it passes its check
-(:mod:`.quartic_closed_form`), else the eigenvalues of the companion matrix
-(``numpy.linalg.eigvals`` over the rest of the batch at once), keep the roots whose imaginary part is small
-relative to ``1 + |t|`` — a double root splits into a complex pair with an
-imaginary part of order √ε, so near-real pairs are kept as candidates, not
-dropped — and polish each kept root with Newton steps on the polynomial
-(a step is accepted only where it lowers ``|p(t)|``).  Callers must still
-validate candidates (the IK solvers do so by forward kinematics).
+(:mod:`.quartic_closed_form`), else the eigenvalues of the companion matrix,
+keep the roots whose imaginary part is small relative to ``1 + |t|`` — a
+double root splits into a complex pair with an imaginary part of order √ε,
+so near-real pairs are kept as candidates, not dropped — and polish each kept
+root with Newton steps on the polynomial (a step is accepted only where it
+lowers ``|p(t)|``).  Callers must still validate candidates (the IK solvers
+do so by forward kinematics).
+
+:func:`quartic_real_roots_one` is the implementation (kernels call it);
+:func:`quartic_real_roots` runs it over a batch for Python callers.
 """
 
 from __future__ import annotations
 
-import numpy as np
+import cmath
+import math
 
-from .quartic_closed_form import quartic_roots_batch
+import numba
+import numpy as np
+from numba import types
+from numba.np.linalg import _LAPACK, _dummy_liveness_func, ensure_lapack
+
+from .jit import kernel, parallel_kernel, prange
+from .quartic_closed_form import quartic_roots
 
 LEADING_TOL = 1e-13
 IMAG_TOL = 1e-6
 AMBIGUOUS_IMAG = 1e-3  # closed-form roots this close to real are recomputed by eigenvalues
 
 
-def _horner(c, t):
-    """p(t) and p'(t) for coefficient rows ``c`` (N, m) at points ``t`` (N, k)."""
-    p = np.zeros_like(t)
-    dp = np.zeros_like(t)
-    for j in range(c.shape[1]):
-        dp = dp * t + p
-        p = p * t + c[:, j : j + 1]
-    return p, dp
-
-
-def polish_roots(c, t, iterations=3):
-    """Newton-polish real roots ``t`` (N, k) of polynomials ``c`` (N, m); NaNs pass through."""
+@kernel
+def _polish(c, t, iterations):
+    """Newton-polish the real root ``t`` of the polynomial ``c`` (descending); NaN passes through."""
+    m = c.shape[0]
     for _ in range(iterations):
-        p, dp = _horner(c, t)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(dp != 0.0, p / dp, 0.0)
-        t_new = t - step
-        p_new, _ = _horner(c, t_new)
-        better = np.abs(p_new) < np.abs(p)
-        t = np.where(better, t_new, t)
+        p, dp = 0.0, 0.0
+        for j in range(m):
+            dp = dp * t + p
+            p = p * t + c[j]
+        t_new = t - p / dp if dp != 0.0 else t
+        p_new = 0.0
+        for j in range(m):
+            p_new = p_new * t_new + c[j]
+        if abs(p_new) < abs(p):
+            t = t_new
     return t
 
 
-def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_scale=None, polish=True, half_angle=False):
-    """Real roots of a batch of quartics.
+@kernel
+def _sort_nan_last(r):
+    """Sort the small float array ``r`` in place, ascending, NaNs at the end."""
+    for i in range(1, r.shape[0]):
+        v = r[i]
+        j = i - 1
+        while j >= 0 and (r[j] != r[j] or (v == v and r[j] > v)):
+            r[j + 1] = r[j]
+            j -= 1
+        r[j + 1] = v
 
-    ``coeffs``: (N, 5) descending.  Returns ``(roots, degree)``: ``roots``
-    (N, 4) sorted ascending with NaN padding for missing roots; ``degree``
-    (N,) the effective degree after dropping vanishing leading coefficients
-    (``4 - degree`` roots are at infinity).  A polynomial that is
-    identically zero gets degree -1 and no roots (every t solves it; the
-    caller must handle that case).  "Zero" is judged against ``zero_scale``
-    (N,), the magnitude the coefficients would have without cancellation;
-    without it only exact zeros count.  ``polish=False`` skips the Newton
-    steps on the polynomial (for callers that polish on a better-conditioned
-    form of their own equation).  A root counts as real when its imaginary
-    part is at most ``imag_tol·(1 + |t|)``; with ``half_angle`` (a polynomial
-    in t = tan(θ/2)) at most ``imag_tol·(1 + |t|²)``: dθ = 2 dt/(1 + t²), so
-    that is the same split in θ wherever the root lies — a double root near
-    θ = π (|t| ≈ 74) splits in t by 5e3 times its split in θ, not 75 times;
-    and a kept pair's real root is then ``tan(Re atan t)``, the real part of
-    its angle (a pair ±2e6 i lies at θ ≈ π, not at t = 0).
+
+# numba's binding of LAPACK's real eigenvalue routine (dgeev, from scipy), the one its np.linalg.eigvals
+# calls: called directly because np.linalg.eigvals refuses a real matrix with complex eigenvalues in
+# compiled code, and the complex routine (zgeev) splits a real double root up to twice as far off the
+# real axis (past the near-real tests) as the real one, which keeps conjugate pairs exact
+ensure_lapack()
+_DGEEV = _LAPACK().numba_ez_rgeev(types.float64)
+_KIND_DOUBLE, _NO_VECTORS = ord('d'), ord('N')
+
+
+@kernel
+def _real_eigenvalues(a):
+    """The eigenvalues of the real square matrix ``a`` (Fortran order) by dgeev; NaN if it fails."""
+    n = a.shape[0]
+    wr, wi = np.empty(n), np.empty(n)
+    unused = np.empty(1)
+    info = _DGEEV(_KIND_DOUBLE, _NO_VECTORS, _NO_VECTORS, n, a.ctypes, n, wr.ctypes, wi.ctypes, unused.ctypes, 1,
+                  unused.ctypes, 1)
+    _dummy_liveness_func([a.size, wr.size, wi.size, unused.size])  # .ctypes does not keep them alive
+    ev = np.empty(n, dtype=np.complex128)
+    for k in range(n):
+        ev[k] = complex(wr[k], wi[k]) if info == 0 else complex(np.nan, np.nan)
+    return ev
+
+
+if numba.config.DISABLE_JIT:  # plain Python (debugging): numpy's eigvals is the same LAPACK routine
+    def _real_eigenvalues(a):  # noqa: F811
+        return np.linalg.eigvals(a).astype(np.complex128)
+
+
+@kernel
+def _companion_eigenvalues(c, degree):
+    """The roots of ``c`` (descending, ``c[0] ≠ 0``, degree ≥ 1): its companion matrix's eigenvalues."""
+    comp = np.zeros((degree, degree)).T  # Fortran order, as LAPACK takes it
+    for j in range(degree):
+        comp[0, j] = -c[j + 1] / c[0]
+    for j in range(1, degree):
+        comp[j, j - 1] = 1.0
+    return _real_eigenvalues(comp)
+
+
+@kernel
+def quartic_real_roots_one(coeffs, imag_tol, leading_tol, zero_scale, polish, half_angle, out):
+    """The real roots of one quartic ``coeffs`` (5,) into ``out`` (4,), ascending, NaN-padded; returns the degree.
+
+    The degree is the effective one after dropping vanishing leading coefficients
+    (``4 - degree`` roots are at infinity); -1 for a polynomial that is identically
+    zero (every t solves it: the caller's case).  "Zero" is judged against
+    ``zero_scale``, the magnitude the coefficients would have without cancellation
+    (0: only exact zeros count).  ``polish=False`` skips the Newton steps (for
+    callers that polish on a better-conditioned form of their own equation).  A root
+    counts as real when its imaginary part is at most ``imag_tol·(1 + |t|)``; with
+    ``half_angle`` (a polynomial in t = tan(θ/2)) at most ``imag_tol·(1 + |t|²)``:
+    dθ = 2 dt/(1 + t²), so that is the same split in θ wherever the root lies — a
+    double root near θ = π (|t| ≈ 74) splits in t by 5e3 times its split in θ, not
+    75 times; and a kept pair's real root is then ``tan(Re atan t)``, the real part
+    of its angle (a pair ±2e6 i lies at θ ≈ π, not at t = 0).
     """
-    c = np.atleast_2d(np.asarray(coeffs, dtype=float))
+    for k in range(4):
+        out[k] = np.nan
+    scale = 0.0
+    for k in range(5):
+        scale = max(scale, abs(coeffs[k]))
+    if scale <= leading_tol * zero_scale:
+        scale = 0.0
+    cs = np.zeros(5)
+    if scale > 0.0:
+        for k in range(5):
+            cs[k] = coeffs[k] / scale
+    degree = -1
+    for k in range(5):
+        if abs(cs[k]) > leading_tol:
+            degree = 4 - k
+            break
+    if degree == 4:
+        ev = np.empty(4, dtype=np.complex128)
+        ok = quartic_roots(cs, ev)
+        if ok:
+            # a near-real pair the closed form cannot resolve (a near-double root: Ferrari is less
+            # accurate there than the eigenvalues) goes to the eigenvalues too, so no root is lost
+            for k in range(4):
+                im = abs(ev[k].imag)
+                size = 1.0 + abs(ev[k]) ** 2 if half_angle else 1.0 + abs(ev[k])
+                if im > imag_tol * size and im < AMBIGUOUS_IMAG * (1.0 + abs(ev[k])):
+                    ok = False
+        if not ok:
+            ev = _companion_eigenvalues(cs, 4)
+        for k in range(4):
+            t = ev[k]
+            size = 1.0 + abs(t) ** 2 if half_angle else 1.0 + abs(t)
+            if abs(t.imag) <= imag_tol * size:
+                if half_angle and t.imag != 0.0:
+                    r = math.tan(cmath.atan(t).real)  # the real angle of a near-real pair
+                else:
+                    r = t.real
+                out[k] = _polish(cs, r, 3) if polish else r
+    elif degree >= 1:
+        c = cs[4 - degree:]
+        big = 0.0
+        for k in range(c.shape[0]):
+            big = max(big, abs(c[k]))
+        c = c / big
+        ev = _companion_eigenvalues(c, degree)
+        m = 0
+        for k in range(degree):
+            if abs(ev[k].imag) <= imag_tol * (1.0 + abs(ev[k])):
+                out[m] = _polish(c, ev[k].real, 3)
+                m += 1
+    _sort_nan_last(out)
+    return degree
+
+
+@parallel_kernel
+def _quartic_real_roots_rows(c, imag_tol, leading_tol, zero_scale, polish, half_angle, roots, degree):
+    for i in prange(c.shape[0]):
+        degree[i] = quartic_real_roots_one(c[i], imag_tol, leading_tol, zero_scale[i], polish, half_angle,
+                                           roots[i])
+
+
+def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_scale=None, polish=True,
+                       half_angle=False):
+    """:func:`quartic_real_roots_one` for a batch ``coeffs`` (N, 5): ``(roots (N, 4), degree (N,))``.
+
+    ``zero_scale`` (N,) or None (only exact zeros count as zero).
+    """
+    c = np.ascontiguousarray(np.atleast_2d(np.asarray(coeffs, dtype=float)))
     N = c.shape[0]
-    scale = np.max(np.abs(c), axis=1, keepdims=True)
-    if zero_scale is not None:
-        scale = np.where(scale <= leading_tol * np.asarray(zero_scale, dtype=float).reshape(N, 1), 0.0, scale)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cs = np.where(scale > 0, c / scale, 0.0)
-    roots = np.full((N, 4), np.nan)
-    nonzero = np.abs(cs) > leading_tol
-    degree = np.where(nonzero.any(axis=1), 4 - np.argmax(nonzero, axis=1), -1)
-    full = degree == 4
-    if np.any(full):
-        cf = cs[full]
-        ev, ok = quartic_roots_batch(cf)  # closed form, verified; the rest by eigenvalues
-        # a near-real pair the closed form cannot resolve (a near-double root: Ferrari is less
-        # accurate there than the eigenvalues) goes to the eigenvalues too, so no root is lost
-        size = 1.0 + np.abs(ev) ** 2 if half_angle else 1.0 + np.abs(ev)
-        ok &= ~np.any((np.abs(ev.imag) > imag_tol * size) & (np.abs(ev.imag) < AMBIGUOUS_IMAG * (1.0 + np.abs(ev))), axis=1)
-        if not np.all(ok):
-            bad = ~ok
-            comp = np.zeros((int(bad.sum()), 4, 4))
-            comp[:, 0, :] = -cf[bad, 1:] / cf[bad, :1]
-            comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
-            ev[bad] = np.linalg.eigvals(comp)
-        size = 1.0 + np.abs(ev) ** 2 if half_angle else 1.0 + np.abs(ev)
-        near_real = np.abs(ev.imag) <= imag_tol * size
-        r = np.where(near_real, ev.real, np.nan)
-        if half_angle:  # the real angle of a near-real pair: Re θ = 2 Re atan(t) (a pair ±2e6 i lies at θ ≈ π, not at t = 0)
-            pair = near_real & (ev.imag != 0.0)
-            if np.any(pair):
-                with np.errstate(invalid="ignore", divide="ignore"):
-                    r[pair] = np.tan(np.arctan(ev[pair]).real)
-        roots[full] = polish_roots(cf, r) if polish else r
-    for k in np.flatnonzero((degree >= 1) & (degree < 4)):
-        roots[k, : degree[k]] = polynomial_real_roots(cs[k, 4 - degree[k] :], imag_tol)[: degree[k]]
-    roots.sort(axis=1)
+    zs = np.zeros(N) if zero_scale is None else np.broadcast_to(np.asarray(zero_scale, dtype=float), (N,)).copy()
+    roots = np.empty((N, 4))
+    degree = np.empty(N, dtype=np.int64)
+    _quartic_real_roots_rows(c, float(imag_tol), float(leading_tol), zs, bool(polish), bool(half_angle), roots,
+                             degree)
     return roots, degree
-
-
-def polynomial_real_roots(coeffs, imag_tol=IMAG_TOL):
-    """Real (and near-real) roots of one polynomial, polished; NaN-padded to its degree.
-
-    Leading zeros are stripped first; a constant polynomial has no roots.
-    """
-    c = np.trim_zeros(np.asarray(coeffs, dtype=float), "f")
-    deg = c.size - 1
-    if deg < 1:
-        return np.full(max(deg, 0), np.nan)
-    c = c / np.max(np.abs(c))
-    ev = np.roots(c)
-    out = np.full(deg, np.nan)
-    keep = np.abs(ev.imag) <= imag_tol * (1.0 + np.abs(ev))
-    r = ev.real[keep]
-    out[: r.size] = polish_roots(c[None, :], r[None, :])[0]
-    return np.sort(out)

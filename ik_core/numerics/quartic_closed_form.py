@@ -1,8 +1,7 @@
-"""All four roots of quartics in closed form (Ferrari), verified, for one or many polynomials.
+"""All four roots of a quartic in closed form (Ferrari), verified: a compiled kernel.
 
 The companion-matrix eigenvalues (:mod:`.polynomial`) are backward stable
-but cost ~3 µs per polynomial in a batch and ~15 µs for one; Ferrari's
-formulas cost a few element-wise operations.  Closed forms can lose accuracy
+but cost a LAPACK call; Ferrari's formulas cost a few dozen operations.  Closed forms can lose accuracy
 (coefficients of very different sizes, clustered roots), so every result
 is *verified*: the four roots are Newton-polished on the polynomial and must
 satisfy Vieta's relations for the sum and the product of the roots.  A
@@ -28,19 +27,22 @@ import math
 
 import numpy as np
 
+from .jit import kernel, parallel_kernel, prange
+
 VIETA_TOL = 1e-9  # relative: sum and product of the polished roots against −a and d
 _S_TINY = 1e-7  # s below this (relative) → the biquadratic form
 
 
+@kernel
 def _largest_cubic_root(A, B, C):
-    """Largest real root of ``u³ + A u² + B u + C`` (float), by Cardano / the trigonometric form, Newton-polished."""
+    """Largest real root of ``u³ + A u² + B u + C``, by Cardano / the trigonometric form, Newton-polished."""
     P = B - A * A / 3.0
     Q = 2.0 * A * A * A / 27.0 - A * B / 3.0 + C
     disc = 0.25 * Q * Q + P * P * P / 27.0
     if disc > 0.0:
         sq = math.sqrt(disc)
         w = -0.5 * Q + (sq if Q <= 0 else -sq)  # the larger-magnitude term, no cancellation
-        w1 = math.copysign(abs(w) ** (1.0 / 3.0), w)
+        w1 = np.cbrt(w)
         z = w1 - P / (3.0 * w1) if w1 != 0.0 else 0.0
     elif P < 0.0:
         rho = math.sqrt(-P / 3.0)
@@ -58,112 +60,65 @@ def _largest_cubic_root(A, B, C):
     return u
 
 
-def _quadratic_roots(B, C):
-    """Roots of ``y² + B y + C`` as (re, im) pairs in real arithmetic (no cancellation)."""
-    disc = B * B - 4.0 * C
-    if disc >= 0.0:
-        sq = math.sqrt(disc)
-        y1 = -0.5 * (B + (sq if B >= 0 else -sq))
-        y2 = C / y1 if y1 != 0.0 else 0.0
-        return (y1, 0.0), (y2, 0.0)
-    im = 0.5 * math.sqrt(-disc)
-    return (-0.5 * B, im), (-0.5 * B, -im)
+@kernel
+def quartic_roots(c, out):
+    """The four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,); True if verified.
 
-
-def quartic_roots_scalar(c4, c3, c2, c1, c0):
-    """The four roots of ``c4 t⁴ + … + c0`` (c4 ≠ 0) as (re, im) pairs, or None if the closed form fails its check.
-
-    Real arithmetic only (one target's fast path: complex Python numbers
-    cost more than the eigenvalue call they replace).  The check is Vieta's
-    for the sum and the product of the roots.
+    False means the closed form failed its check (Vieta's relations for the sum and
+    the product of the Newton-polished roots, or a non-finite root) and the caller
+    must take the eigenvalues.
     """
-    a, b, c, d = c3 / c4, c2 / c4, c1 / c4, c0 / c4
-    a2 = a * a
-    p = b - 0.375 * a2
-    q = c - 0.5 * a * b + 0.125 * a2 * a
-    r = d - 0.25 * a * c + 0.0625 * a2 * b - 0.01171875 * a2 * a2
-    size = 1.0 + abs(p) + math.sqrt(abs(r))
-    u = _largest_cubic_root(-p, -4.0 * r, 4.0 * p * r - q * q)
-    s2 = u - p
-    if s2 > (_S_TINY * size) ** 2:
-        s = math.sqrt(s2)
-        m, h = 0.5 * u, 0.5 * q / s
-        ys = _quadratic_roots(-s, m + h) + _quadratic_roots(s, m - h)
-    else:  # biquadratic: y² = w, w² + p w + r = 0
-        ys = []
-        for w, wi in _quadratic_roots(p, r):
-            if wi == 0.0 and w >= 0.0:
-                sw = math.sqrt(w)
-                ys += [(sw, 0.0), (-sw, 0.0)]
-            else:  # √(w + i wi)
-                mod = math.hypot(w, wi)
-                re = math.sqrt(max(0.5 * (mod + w), 0.0))
-                im = math.copysign(math.sqrt(max(0.5 * (mod - w), 0.0)), wi) if wi != 0.0 else math.sqrt(max(-w, 0.0))
-                ys += [(re, im), (-re, -im)]
-    shift = -0.25 * a
-    roots = [(y + shift, yi) for y, yi in ys]
-    # Vieta: Σ t = −a, Π t = d (products of complex numbers as (re, im) pairs)
-    total = roots[0][0] + roots[1][0] + roots[2][0] + roots[3][0]
-    mags = [math.hypot(x, y) for x, y in roots]
-    pr, pi = 1.0, 0.0
-    for x, y in roots:
-        pr, pi = pr * x - pi * y, pr * y + pi * x
-    if abs(total + a) > VIETA_TOL * (sum(mags) + abs(a) + 1e-300) or \
-            abs(pr - d) + abs(pi) > VIETA_TOL * (mags[0] * mags[1] * mags[2] * mags[3] + abs(d) + 1e-300):
-        return None
-    return roots
-
-
-def quartic_roots_batch(coeffs):
-    """Complex roots (N, 4) of quartics ``coeffs`` (N, 5) descending with nonzero leading terms, and ``ok`` (N,).
-
-    Rows with ``ok`` False failed the Vieta check and must be solved another way.
-    """
-    c = np.asarray(coeffs, dtype=float)
-    inv = 1.0 / c[:, 0]
-    a, b, cc, d = c[:, 1] * inv, c[:, 2] * inv, c[:, 3] * inv, c[:, 4] * inv
+    inv = 1.0 / c[0]
+    a, b, cc, d = c[1] * inv, c[2] * inv, c[3] * inv, c[4] * inv
     a2 = a * a
     p = b - 0.375 * a2
     q = cc - 0.5 * a * b + 0.125 * a2 * a
     r = d - 0.25 * a * cc + 0.0625 * a2 * b - 0.01171875 * a2 * a2
-    # largest real root of the resolvent u³ + A u² + B u + C
-    A, B, C = -p, -4.0 * r, 4.0 * p * r - q * q
-    P = B - A * A / 3.0
-    Q = 2.0 * A * A * A / 27.0 - A * B / 3.0 + C
-    disc = 0.25 * Q * Q + P * P * P / 27.0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sq = np.sqrt(np.maximum(disc, 0.0))
-        w = -0.5 * Q + np.where(Q <= 0, sq, -sq)
-        w1 = np.cbrt(w)
-        z_one = np.where(w1 != 0.0, w1 - P / (3.0 * w1), 0.0)
-        rho = np.sqrt(np.maximum(-P / 3.0, 0.0))
-        cos_phi = np.clip(-0.5 * Q / (rho * rho * rho), -1.0, 1.0)
-        z_three = 2.0 * rho * np.cos(np.arccos(cos_phi) / 3.0)
-    z = np.where(disc > 0.0, z_one, np.where(P < 0.0, z_three, 0.0))
-    u = z - A / 3.0
-    for _ in range(2):
-        f = ((u + A) * u + B) * u + C
-        df = (3.0 * u + 2.0 * A) * u + B
-        u = np.where(df != 0.0, u - f / np.where(df != 0.0, df, 1.0), u)
+    u = _largest_cubic_root(-p, -4.0 * r, 4.0 * p * r - q * q)
     s2 = u - p
-    size = 1.0 + np.abs(p) + np.sqrt(np.abs(r))
-    general = s2 > (_S_TINY * size) ** 2
-    s = np.sqrt(np.where(general, s2, 1.0))
-    m, h = 0.5 * u, 0.5 * q / s
-    d1 = np.sqrt((s2 - 4.0 * (m + h)).astype(complex))
-    d2 = np.sqrt((s2 - 4.0 * (m - h)).astype(complex))
-    e = np.sqrt((p * p - 4.0 * r).astype(complex))
-    v1, v2 = np.sqrt(0.5 * (-p + e)), np.sqrt(0.5 * (-p - e))
-    y = np.where(general[:, None],
-                 np.stack([0.5 * (s + d1), 0.5 * (s - d1), 0.5 * (-s + d2), 0.5 * (-s - d2)], axis=1),
-                 np.stack([v1, -v1, v2, -v2], axis=1))
-    t = y - 0.25 * a[:, None]
-    A1, B1, C1, D1 = a[:, None], b[:, None], cc[:, None], d[:, None]
-    for _ in range(2):
-        f = (((t + A1) * t + B1) * t + C1) * t + D1
-        df = ((4.0 * t + 3.0 * A1) * t + 2.0 * B1) * t + C1
-        t = np.where(df != 0, t - f / np.where(df != 0, df, 1.0), t)
-    mags = np.abs(t)
-    ok = (np.abs(t.sum(axis=1) + a) <= VIETA_TOL * (mags.sum(axis=1) + np.abs(a) + 1e-300)) & \
-         (np.abs(t.prod(axis=1) - d) <= VIETA_TOL * (mags.prod(axis=1) + np.abs(d) + 1e-300))
-    return t, ok & np.all(np.isfinite(t), axis=1)
+    size = 1.0 + abs(p) + math.sqrt(abs(r))
+    if s2 > (_S_TINY * size) ** 2:
+        s = math.sqrt(s2)
+        m, h = 0.5 * u, 0.5 * q / s
+        d1 = np.sqrt(complex(s2 - 4.0 * (m + h)))
+        d2 = np.sqrt(complex(s2 - 4.0 * (m - h)))
+        out[0], out[1] = 0.5 * (s + d1), 0.5 * (s - d1)
+        out[2], out[3] = 0.5 * (-s + d2), 0.5 * (-s - d2)
+    else:  # biquadratic: y² = w, w² + p w + r = 0
+        e = np.sqrt(complex(p * p - 4.0 * r))
+        v1, v2 = np.sqrt(0.5 * (-p + e)), np.sqrt(0.5 * (-p - e))
+        out[0], out[1], out[2], out[3] = v1, -v1, v2, -v2
+    total = 0.0j
+    prod = 1.0 + 0.0j
+    mags, mag_prod = 0.0, 1.0
+    for k in range(4):
+        t = out[k] - 0.25 * a
+        for _ in range(2):
+            f = (((t + a) * t + b) * t + cc) * t + d
+            df = ((4.0 * t + 3.0 * a) * t + 2.0 * b) * t + cc
+            if df != 0:
+                t = t - f / df
+        out[k] = t
+        if not (math.isfinite(t.real) and math.isfinite(t.imag)):
+            return False
+        total += t
+        prod *= t
+        mags += abs(t)
+        mag_prod *= abs(t)
+    return (abs(total + a) <= VIETA_TOL * (mags + abs(a) + 1e-300)
+            and abs(prod - d) <= VIETA_TOL * (mag_prod + abs(d) + 1e-300))
+
+
+@parallel_kernel
+def _quartic_roots_rows(c, out, ok):
+    for i in prange(c.shape[0]):
+        ok[i] = quartic_roots(c[i], out[i])
+
+
+def quartic_roots_batch(coeffs):
+    """:func:`quartic_roots` for every row of ``coeffs`` (N, 5): complex roots (N, 4) and ``ok`` (N,)."""
+    c = np.ascontiguousarray(coeffs, dtype=float).reshape(-1, 5)
+    out = np.empty((c.shape[0], 4), dtype=complex)
+    ok = np.empty(c.shape[0], dtype=np.bool_)
+    _quartic_roots_rows(c, out, ok)
+    return out, ok

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..branches import LimitPlan, Solution, angles_distinct, single_solution
 from ..numerics.polynomial import AMBIGUOUS_IMAG, IMAG_TOL
-from ..numerics.quartic_closed_form import quartic_roots_scalar
+from ..numerics.quartic_closed_form import quartic_roots
 from ..subproblems.scalar import poe_point
 
 DOUBLE_ROOT_SPLIT = 4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach (pieper's too)
@@ -108,7 +108,8 @@ class SingleTarget:
         magnitude = self.mag_const + (R * R + self.F3_sq) * inv2a * inv2a * 4.0 + z * z * inv_s * inv_s
         if big <= 1e-13 * magnitude or abs(coeffs[0]) <= NEAR_PI_LEAD * big or big <= FLAT_CLOSURE * self._coefficient_error(R, z, magnitude):
             return None  # closure ≡ 0 (or within its error of 0) or a root at or near t = ∞ (θ3 ≈ π): the general path checks them
-        roots = quartic_roots_scalar(*coeffs)
+        ev = np.empty(4, dtype=complex)
+        roots = [(t.real, t.imag) for t in ev.tolist()] if quartic_roots(np.array(coeffs), ev) else None
         if roots is None or any(0.0 < abs(ti) < AMBIGUOUS_IMAG * (1.0 + abs(tr)) for tr, ti in roots):
             # the closed form failed its check, or a pair is nearly real (a near-double root, where
             # the eigenvalues are more accurate): eigenvalues of the companion matrix

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ik_core.numerics.polynomial import quartic_real_roots
-from ik_core.numerics.quartic_closed_form import quartic_roots_batch, quartic_roots_scalar
+from ik_core.numerics.quartic_closed_form import quartic_roots_batch
 
 
 def _max_matched_error(found, ref):
@@ -40,22 +40,6 @@ def test_batch_roots_are_right_or_flagged(kind):
         assert _max_matched_error(t[i], np.roots(C[i])) < tol
     if kind in ("random", "real", "biquadratic"):
         assert ok.mean() > 0.99  # well-conditioned quartics take the fast path
-
-
-@pytest.mark.parametrize("kind", ["random", "real", "spread", "near_double", "biquadratic"])
-def test_scalar_roots_are_right_or_none(kind):
-    rng = np.random.default_rng(4)
-    C = _quartics(kind, rng, 300)
-    done = 0
-    for c in C:
-        r = quartic_roots_scalar(*c)
-        if r is None:
-            continue
-        done += 1
-        tol = 1e-4 if kind == "near_double" else 1e-8
-        assert _max_matched_error([complex(x, y) for x, y in r], np.roots(c)) < tol
-    if kind in ("random", "real", "biquadratic"):
-        assert done >= 0.98 * len(C)
 
 
 def test_quartic_real_roots_keeps_every_real_root():
