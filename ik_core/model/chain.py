@@ -22,6 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
+import math
+
 import numpy as np
 
 from ..geometry import skew
@@ -29,6 +31,71 @@ from ..geometry import skew
 # from this many configurations on, FK runs on component arrays (ik_core.model.fk_components);
 # below it, stacked 4×4 products are cheaper (fewer numpy calls)
 COMPONENT_FK_MIN_BATCH = 48
+
+# rad: an angle this close outside a joint's limits counts as inside (and is clipped onto them);
+# limits wider than one turn by more than this let a joint take several turns of one angle
+LIMIT_TOLERANCE = 1e-9
+# how the branches of a chain are brought into its joint limits (ik_core.branches, step 4)
+LIMITS_NONE = 0  # no limits to apply: the wrapped branches as they are
+LIMITS_SHIFT = 1  # no joint turns more than once: at most one 2π copy of each branch
+LIMITS_COPIES = 2  # some joint may turn more than once: every 2π copy inside the limits
+
+
+@dataclass(frozen=True)
+class ChainArrays:
+    """A chain's data as the kernels take it, built once per chain (:attr:`Chain.arrays`).
+
+    ``axes`` (n, 3), ``points`` (n, 3), ``home`` (4, 4) and ``limits`` (n, 2): C-contiguous
+    float64 copies of the chain's, read-only.  ``multi_turn``: some joint's limits are finite
+    and wider than one turn (by more than :data:`LIMIT_TOLERANCE`).  ``wrapped_inside``: every
+    joint's limits hold every wrapped angle (-π, π].  ``max_copies``: the most 2π copies of
+    one branch that step 4 can return (the product over joints of the most copies of one
+    angle that fit in ``[lo - LIMIT_TOLERANCE, hi + LIMIT_TOLERANCE]``); 1 when no joint
+    turns more than once.
+    """
+
+    axes: np.ndarray
+    points: np.ndarray
+    home: np.ndarray
+    limits: np.ndarray
+    multi_turn: bool
+    wrapped_inside: bool
+    max_copies: int
+
+    @classmethod
+    def of(cls, axes, points, home, limits) -> 'ChainArrays':
+        """The arrays of a chain given by its POE data and limits."""
+        arrs = [np.array(a, dtype=np.float64, order='C') for a in (axes, points, home, limits)]
+        for a in arrs:
+            a.setflags(write=False)
+        lo, hi = arrs[3][:, 0], arrs[3][:, 1]
+        finite = np.isfinite(lo) & np.isfinite(hi)
+        multi_turn = bool(np.any(finite & (hi - lo > 2.0 * math.pi + LIMIT_TOLERANCE)))
+        wrapped_inside = bool(np.all((lo <= -math.pi) & (hi >= math.pi)))
+        max_copies = 1
+        if multi_turn:
+            for a, b in zip(lo[finite].tolist(), hi[finite].tolist()):
+                max_copies *= _most_copies(a, b)
+        return cls(*arrs, multi_turn, wrapped_inside, max_copies)
+
+    def limit_mode(self, respect_limits: bool) -> int:
+        """:data:`LIMITS_NONE`, :data:`LIMITS_SHIFT` or :data:`LIMITS_COPIES` for this chain."""
+        if not respect_limits:
+            return LIMITS_NONE
+        if self.multi_turn:
+            return LIMITS_COPIES
+        return LIMITS_NONE if self.wrapped_inside else LIMITS_SHIFT
+
+
+def _most_copies(lo, hi):
+    """The most angles ``v + 2πk`` of one v inside ``[lo - tol, hi + tol]`` (finite limits).
+
+    ``floor(w / 2π) + 1`` with ``w = hi - lo + 2 tol``, plus one when w / 2π lies within
+    rounding of the next integer (the kernels compute the copies' range with rounding).
+    """
+    turns = (hi - lo + 2.0 * LIMIT_TOLERANCE) / (2.0 * math.pi)
+    most = math.floor(turns) + 1
+    return most + 1 if math.floor(turns * (1.0 + 1e-12) + 1e-12) > math.floor(turns) else most
 
 
 @dataclass(frozen=True)
@@ -132,6 +199,11 @@ class Chain:
     def n(self) -> int:
         """Number of joints."""
         return self.axes.shape[0]
+
+    @cached_property
+    def arrays(self) -> ChainArrays:
+        """This chain's :class:`ChainArrays`: its POE data and limits as the kernels take them."""
+        return ChainArrays.of(self.axes, self.points, self.home, self.limits)
 
     @cached_property
     def scale(self) -> float:

@@ -1,0 +1,64 @@
+"""Compiled forward kinematics of one configuration: the POE formula of :mod:`ik_core.model.chain`.
+
+``T(q) = exp(ξ1 q1) … exp(ξn qn) · home`` on plain arrays, as the kernels take a chain
+(:class:`~ik_core.model.chain.ChainArrays`): ``axes`` (n, 3) unit axes, ``points`` (n, 3) a
+point on each axis, ``home`` (4, 4) the tool pose at q = 0, ``q`` (n,) radians.
+
+The product is applied from the right: the home frame is turned about the last joint's line,
+then the next to last, and so on, each turn by Rodrigues' formula
+(:func:`~ik_core.geometry.vec3.rotate_cs`) about a line through ``points[i]``:
+``x ↦ p_i + R(h_i, q_i)(x − p_i)`` for a point, ``v ↦ R(h_i, q_i) v`` for a direction.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..geometry.vec3 import add, rotate_cs, sub
+from ..numerics.jit import kernel
+
+
+@kernel
+def poe_frame(axes, points, home, q):
+    """The tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
+
+    ``x``, ``y``, ``z`` are the columns of the rotation R(q), ``p`` the position: ``T(q) =
+    [[x y z p], [0 0 0 1]]``.
+    """
+    x = (home[0, 0], home[1, 0], home[2, 0])
+    y = (home[0, 1], home[1, 1], home[2, 1])
+    z = (home[0, 2], home[1, 2], home[2, 2])
+    p = (home[0, 3], home[1, 3], home[2, 3])
+    for i in range(axes.shape[0] - 1, -1, -1):
+        h = (axes[i, 0], axes[i, 1], axes[i, 2])
+        o = (points[i, 0], points[i, 1], points[i, 2])
+        c, s = math.cos(q[i]), math.sin(q[i])
+        x = rotate_cs(h, c, s, x)
+        y = rotate_cs(h, c, s, y)
+        z = rotate_cs(h, c, s, z)
+        p = add(o, rotate_cs(h, c, s, sub(p, o)))
+    return x, y, z, p
+
+
+@kernel
+def poe_pose(axes, points, home, q, out):
+    """Write the tool pose T(q) into ``out`` (4, 4)."""
+    x, y, z, p = poe_frame(axes, points, home, q)
+    for r in range(3):
+        out[r, 0] = x[r]
+        out[r, 1] = y[r]
+        out[r, 2] = z[r]
+        out[r, 3] = p[r]
+        out[3, r] = 0.0
+    out[3, 3] = 1.0
+
+
+@kernel
+def poe_point(axes, points, home, q):
+    """The tool point of T(q) as a 3-tuple: the home point turned about each joint's line."""
+    p = (home[0, 3], home[1, 3], home[2, 3])
+    for i in range(axes.shape[0] - 1, -1, -1):
+        h = (axes[i, 0], axes[i, 1], axes[i, 2])
+        o = (points[i, 0], points[i, 1], points[i, 2])
+        p = add(o, rotate_cs(h, math.cos(q[i]), math.sin(q[i]), sub(p, o)))
+    return p
