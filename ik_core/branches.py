@@ -32,42 +32,17 @@ Per-branch flags (bit masks in the solvers, names in results):
 
 from __future__ import annotations
 
-import functools
 import itertools
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .flags import DOUBLE_ROOT, REFINED, WRIST_SINGULAR, flag_names, joint_free_flag  # noqa: F401 (re-exported)
 from .model.chain import COMPONENT_FK_MIN_BATCH
 
 MERGE_TOL = 1e-6
 ORDER_RESOLUTION = 1e9  # branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
-DOUBLE_ROOT = 1
-WRIST_SINGULAR = 2
-REFINED = 4
-_JOINT_FREE_SHIFT = 8
-
-
-def joint_free_flag(i: int) -> int:
-    """Bit for "joint i (0-based) is free at this branch"."""
-    return 1 << (_JOINT_FREE_SHIFT + i)
-
-
-@functools.lru_cache(maxsize=4096)
-def flag_names(bits: int, n: int) -> frozenset:
-    """The names of the flag bits set in ``bits`` for an n-joint chain (cached: a handful of distinct values)."""
-    names = set()
-    if bits & DOUBLE_ROOT:
-        names.add("double_root")
-    if bits & WRIST_SINGULAR:
-        names.add("wrist_singular")
-    if bits & REFINED:
-        names.add("refined")
-    for i in range(n):
-        if bits & joint_free_flag(i):
-            names.add(f"joint{i + 1}_free")
-    return frozenset(names)
 
 
 def wrap_angle(q):

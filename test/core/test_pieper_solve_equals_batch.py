@@ -1,4 +1,4 @@
-"""The scalar single-target path of pieper gives exactly what the vectorized path gives."""
+"""pieper's one kernel gives the same branches through solve (one target) and solve_batch."""
 
 import numpy as np
 
@@ -12,11 +12,11 @@ RNG = np.random.default_rng(77)
 
 def check_same(chain, p, respect_limits=True):
     if SOLVERS["pieper"].support(chain) is not None:
-        return False  # e.g. sin α1 below pieper's CONDITION_RATIO: solved on the idealized chain, never by the fast path
-    fast = SOLVERS["pieper"].solve_single(chain, np.asarray(p, dtype=float), 1e-6, respect_limits)
+        return False  # e.g. sin α1 below pieper's CONDITION_RATIO: solved on the idealized chain and refined
+    fast = solve(chain, np.asarray(p, dtype=float), solver="pieper", respect_limits=respect_limits)
     general = solve_batch(chain, np.asarray(p)[None], solver="pieper", respect_limits=respect_limits)[0]
-    if fast is None:
-        return False
+    if fast.count == 0 or any(fast.flags):
+        return False  # the generic case: free joints and double roots are the degenerate tests' business
     assert fast.count == general.count
     assert np.allclose(fast.q, general.q, atol=1e-9), (fast.q, general.q)  # the same branches, polished alike
     assert np.all(fast.residual <= 1e-10 * chain.scale) and np.all(general.residual <= 1e-10 * chain.scale)  # as the round trips
@@ -24,7 +24,7 @@ def check_same(chain, p, respect_limits=True):
     return True
 
 
-def test_fast_path_equals_general_path_on_random_chains():
+def test_solve_equals_solve_batch_on_random_chains():
     used = 0
     for _ in range(1500):
         chain, scale = random_standard_3r(RNG)
@@ -33,7 +33,7 @@ def test_fast_path_equals_general_path_on_random_chains():
     assert used > 1400  # the generic case is the common one
 
 
-def test_fast_path_with_limits_and_on_the_shipped_robots():
+def test_solve_equals_solve_batch_with_limits_and_on_the_shipped_robots():
     for suffix in ("", "_800", "_600", "_400"):
         chain = load_urdf(URDF_DIR / f"custom_3R_new{suffix}.urdf")
         for q in RNG.uniform(-np.pi, np.pi, (200, 3)):
@@ -44,16 +44,16 @@ def test_fast_path_with_limits_and_on_the_shipped_robots():
         check_same(narrow, narrow.fk_position(q))
 
 
-def test_solve_uses_the_fast_path_and_falls_back_when_it_should():
+def test_unreachable_and_multi_turn_targets_alike_through_solve_and_solve_batch():
     chain = load_urdf(URDF_DIR / "custom_3R_new.urdf")
-    assert SOLVERS["pieper"].solve_single(chain, np.array([1.7018, 0.0164, 1.8294]), 1e-6, True) is not None
-    # far out of reach: the quartic's roots are all clearly complex, and the fast path says so in the general path's words
-    fast = SOLVERS["pieper"].solve_single(chain, np.array([30.0, 0.0, 0.0]), 1e-6, True)
+    assert solve(chain, np.array([1.7018, 0.0164, 1.8294])).count == 4
+    # far out of reach: the quartic's roots are all clearly complex
+    fast = solve(chain, np.array([30.0, 0.0, 0.0]))
     general = solve_batch(chain, np.array([[30.0, 0.0, 0.0]]))[0]
     assert fast.count == general.count == 0 and fast.reason == general.reason and "unreachable" in fast.reason
     sol = solve(chain, [30.0, 0.0, 0.0])
     assert sol.count == 0 and "unreachable" in sol.reason
     wide = Chain(chain.axes, chain.points, chain.home, limits=[[-2 * np.pi, 2 * np.pi]] * 3)
-    fast = SOLVERS["pieper"].solve_single(wide, np.array([1.7018, 0.0164, 1.8294]), 1e-6, True)  # several turns: every copy
+    fast = solve(wide, np.array([1.7018, 0.0164, 1.8294]))  # several turns: every copy
     general = solve_batch(wide, np.array([[1.7018, 0.0164, 1.8294]]))[0]
     assert fast.count == general.count == 32 and np.allclose(fast.q, general.q, atol=1e-12)

@@ -1,0 +1,46 @@
+"""Per-branch flags: bit masks in the kernels, names in results.
+
+Below every layer that sets them (the solvers' kernels) or reads them (branches,
+the node), so that no layer imports one above it.
+
+* ``joint{i}_free`` — joint i does not affect the target here (infinitely
+  many solutions); the value returned is a documented representative.
+* ``double_root`` — two solution branches merged (a tangent, near-singular configuration).
+* ``wrist_singular`` — a 6R spherical wrist with axes 4 and 6 aligned: only
+  q4 + q6 is determined (q4 = 0 is returned, with ``joint4_free``).
+* ``refined`` — found on the idealized geometry of a near-degenerate chain
+  and polished on the true chain.
+"""
+
+from __future__ import annotations
+
+import functools
+
+from .numerics.jit import kernel
+
+DOUBLE_ROOT = 1
+WRIST_SINGULAR = 2
+REFINED = 4
+_JOINT_FREE_SHIFT = 8
+
+
+@kernel
+def joint_free_flag(i):
+    """Bit for "joint i (0-based) is free at this branch"."""
+    return 1 << (_JOINT_FREE_SHIFT + i)
+
+
+@functools.lru_cache(maxsize=4096)
+def flag_names(bits: int, n: int) -> frozenset:
+    """The names of the flag bits set in ``bits`` for an n-joint chain (cached: a handful of distinct values)."""
+    names = set()
+    if bits & DOUBLE_ROOT:
+        names.add('double_root')
+    if bits & WRIST_SINGULAR:
+        names.add('wrist_singular')
+    if bits & REFINED:
+        names.add('refined')
+    for i in range(n):
+        if bits & joint_free_flag(i):
+            names.add(f'joint{i + 1}_free')
+    return frozenset(names)
