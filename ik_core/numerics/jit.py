@@ -76,6 +76,31 @@ def parallel_kernel(fn):
 
 prange = numba.prange
 
+# below this many rows a batch kernel runs on the calling thread: waking numba's pool costs
+# ~10 µs on a quiet machine and milliseconds on a loaded one, far more than a few targets' work
+PARALLEL_MIN_ROWS = 32
+
+
+class BatchKernel:
+    """One batch loop compiled twice: serially (``prange`` as ``range``) and on numba's threads.
+
+    Calling it with the row count first picks the serial one below :data:`PARALLEL_MIN_ROWS`.
+    """
+
+    def __init__(self, fn):
+        self.serial = numba.njit(**_OPTIONS)(fn)
+        self.parallel = numba.njit(parallel=True, **_OPTIONS)(fn)
+        self.__doc__ = fn.__doc__
+        self.__name__ = fn.__name__
+
+    def __call__(self, rows, *args):
+        return (self.serial if rows < PARALLEL_MIN_ROWS else self.parallel)(*args)
+
+
+def batch_kernel(fn):
+    """Compile the batch loop ``fn`` (a ``prange`` over rows) as a :class:`BatchKernel`."""
+    return BatchKernel(fn)
+
 
 def set_threads(count: int) -> None:
     """Use ``count`` threads (1 .. numba's pool size) in the batch kernels of this thread."""

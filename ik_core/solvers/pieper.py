@@ -80,7 +80,7 @@ from ..geometry import transform_inverse
 from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots_one
-from ..numerics.jit import kernel, parallel_kernel, prange
+from ..numerics.jit import batch_kernel, kernel, prange
 from .spherical_wrist import position_subchain, wrist_candidates, wrist_center_targets
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
@@ -463,7 +463,7 @@ def pieper_candidates(c, p, out_q, out_flags):
     return reason, d0, d1
 
 
-@parallel_kernel
+@batch_kernel
 def pieper_batch(c, points, out_q, out_flags, reasons, details):
     """:func:`pieper_candidates` for every row of ``points`` (N, 3)."""
     for i in prange(points.shape[0]):
@@ -626,5 +626,5 @@ class PieperSolver:
         N = points.shape[0]
         q, flags = np.empty((N, 4, 3)), np.empty((N, 4), dtype=np.int64)
         reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
-        pieper_batch(model.packed, points, q, flags, reasons, details)
+        pieper_batch(N, model.packed, points, q, flags, reasons, details)
         return Candidates(q, flags, [reason_text(r, d0, d1) for r, (d0, d1) in zip(reasons.tolist(), details.tolist())])
