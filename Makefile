@@ -19,7 +19,7 @@ BENCH_VENV ?= .venv-bench
 BENCH_PY := $(BENCH_VENV)/bin/python
 BENCH_PEERS := eaik ik-geo ikpy roboticstoolbox-python pybullet
 
-.PHONY: run test install clean bench
+.PHONY: run test install clean bench warmup
 
 install: $(STAMP)
 
@@ -28,11 +28,15 @@ $(STAMP): setup.py setup.cfg package.xml
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[ros,plot,test]'
 	touch $(STAMP)
 
-run: $(STAMP)
+# the kernels' compile cache (python -m ik_core warmup): filled once per source state, loaded after that
+warmup: $(STAMP)
+	$(PY) -m ik_core warmup
+
+run: warmup
 	@echo "== ik_node on the default robot (urdf/custom_3R_new.urdf): the seed target, every branch, a solver switch, pictures in out/"
 	$(PY) -m ik_node.demo
 
-test: $(STAMP)
+test: warmup
 	$(PY) -m pytest -q test
 
 # Benchmarks in a venv of their own (the peers are large and never needed by the package)
@@ -41,7 +45,7 @@ $(BENCH_VENV)/.installed: setup.py setup.cfg
 	$(BENCH_PY) -m pip install --quiet --disable-pip-version-check -e . $(BENCH_PEERS)
 	touch $@
 
-bench: $(BENCH_VENV)/.installed $(STAMP)
+bench: $(BENCH_VENV)/.installed warmup
 	$(BENCH_PY) bench/compare.py
 	$(BENCH_PY) bench/bench_pieper.py
 	$(BENCH_PY) bench/dq_vs_poe.py

@@ -48,6 +48,7 @@ def _parser():
     e.add_argument("--out", default="out", help="directory for the PNG files (default out/)")
     e.add_argument("--steps", type=int, default=50, help="control steps per segment (default 50)")
     e.add_argument("--solver", default="dual_quaternion", choices=["auto", *SOLVERS])
+    sub.add_parser('warmup', help='compile every kernel into the cache (make does this at install)')
     from .plot import commands as plot_commands
 
     plot_commands.add_parsers(sub, SOLVERS)
@@ -71,6 +72,11 @@ def format_solution(chain, sol, why):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    if args.command == 'warmup':
+        from .warmup import warmup
+
+        warmup()
+        return 0
     if args.command == "experiment":
         from .experiments import dq_paper
 

@@ -41,3 +41,13 @@ def test_pose_target_on_a_6r_arm():
     r = run("solve", "--urdf", str(URDF_DIR / "puma560.urdf"), "--pose", "0.4", "0.2", "0.1", "0", "1.57", "0")
     assert r.returncode == 0, r.stderr
     assert "solver paden_kahan" in r.stdout and "8 branches" in r.stdout
+
+
+def test_warmup_compiles_every_family_with_every_solver_that_takes_it():
+    r = run("warmup")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    for family, solver in [("3r_generic", "pieper"), ("3r_intersecting_12", "paden_kahan"), ("6r_wrist_dq_paper", "dual_quaternion"),
+                           ("6r_three_parallel", "paden_kahan")]:
+        assert any(line.split() == [family, solver] for line in lines), r.stdout
+    assert "kernels compiled or loaded in" in lines[-1]

@@ -1,0 +1,64 @@
+"""``python -m ik_core warmup``: compile every kernel into the cache once, so later processes start compiled.
+
+``make`` runs it at install.  Kernels do not depend on a chain's numbers, only on the
+types of their arguments, so one chain of each family — built here from D–H rows, no
+file needed — and one call of each solver on it (one target: the serial kernels; a
+batch of :data:`~ik_core.numerics.jit.PARALLEL_MIN_ROWS` targets: the threaded ones;
+with and without joint limits, including limits wider than one turn) compile them all.
+The cache directory is :data:`ik_core.numerics.jit.CACHE_DIR`.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .api import solve, solve_batch
+from .errors import UnsupportedChain
+from .model.chain import Chain
+from .numerics.jit import CACHE_DIR, PARALLEL_MIN_ROWS
+from .solvers import SOLVERS
+
+_DEG = np.pi / 180.0
+
+
+def family_chains():
+    """One chain per family the solvers handle: ``{name: Chain}``."""
+    seed = dict(a=[1.0, 2.0, 1.5], alpha=[-90 * _DEG, 90 * _DEG, 0.0], d=[1.0, 1.25, 0.75])
+    return {
+        '3r_generic': Chain.from_dh(**seed),
+        '3r_intersecting_12': Chain.from_dh(**{**seed, 'a': [0.0, 2.0, 1.5]}),
+        '3r_parallel_23': Chain.from_dh(a=[0.5, 2.0, 1.5], alpha=[-90 * _DEG, 0.0, 0.0], d=[1.0, 0.2, 0.0]),
+        '6r_spherical_wrist': Chain.from_dh(a=[0, 0.4318, 0.0203, 0, 0, 0],
+                                            alpha=[-90 * _DEG, 0, -90 * _DEG, 90 * _DEG, -90 * _DEG, 0],
+                                            d=[0, 0, 0.15005, 0.4318, 0, 0],
+                                            joint_limits=[[-2 * np.pi, 2 * np.pi]] * 6),
+        # the dual-quaternion paper's arm: a1 ≠ 0 (pieper's wrist centre), axes 2 and 3 meet (dual_quaternion)
+        '6r_wrist_dq_paper': Chain.from_dh(a=[0.4, 0, 0, 0, 0, 0], alpha=[90 * _DEG] * 5 + [0.0],
+                                           d=[0.5, 0, 0.16, 0.45, 0, 0.15]),
+        '6r_three_parallel': Chain.from_dh(a=[0, -0.425, -0.3922, 0, 0, 0],
+                                           alpha=[90 * _DEG, 0, 0, 90 * _DEG, -90 * _DEG, 0],
+                                           d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996]),
+    }
+
+
+def warmup(echo=print):
+    """Solve on every family chain with every solver that supports it; returns the seconds it took."""
+    start = time.perf_counter()
+    rng = np.random.default_rng(0)
+    for family, chain in family_chains().items():
+        q = rng.uniform(-np.pi, np.pi, (PARALLEL_MIN_ROWS, chain.n))
+        T = chain.fk(q)
+        targets = T[:, :3, 3] if chain.n == 3 else T
+        for name in SOLVERS:
+            try:
+                for limits in (True, False):
+                    solve(chain, targets[0], solver=name, respect_limits=limits)
+                    solve_batch(chain, targets, solver=name, respect_limits=limits)
+            except UnsupportedChain:
+                continue
+            echo(f'  {family:20s} {name}')
+    took = time.perf_counter() - start
+    echo(f'kernels compiled or loaded in {took:.1f} s (cache: {CACHE_DIR})')
+    return took
