@@ -37,6 +37,12 @@ def scale(s, a):
 
 
 @kernel
+def div(a, s):
+    """Quotient a / s with a scalar s (each component divided, as numpy's ``a / s``)."""
+    return (a[0] / s, a[1] / s, a[2] / s)
+
+
+@kernel
 def axpy(s, a, b):
     """Scaled sum s a + b."""
     return (s * a[0] + b[0], s * a[1] + b[1], s * a[2] + b[2])

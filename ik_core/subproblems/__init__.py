@@ -10,8 +10,8 @@ All are vectorized over a batch; conventions in :mod:`._common`.
 """
 
 from ._common import PK_TOL
-from .pk1_point_registration import PK1Result, pk1_rotate_onto
-from .pk2_two_axes import PK2Result, pk2_two_axes
+from .pk1_point_registration import PK1Result, pk1_rotate_onto, pk1_rotate_onto_one
+from .pk2_two_axes import PK2Result, pk2_plane_terms_one, pk2_two_axes, pk2_two_axes_one
 from .pk3_circle_sphere import PK3Result, pk3_circle_sphere
 from .sp4_circle_plane import SP4Result, sp4_circle_plane
 from .sp6_two_circles import SP6Result, sp6_two_circles
@@ -24,7 +24,10 @@ __all__ = [
     "SP4Result",
     "SP6Result",
     "pk1_rotate_onto",
+    "pk1_rotate_onto_one",
+    "pk2_plane_terms_one",
     "pk2_two_axes",
+    "pk2_two_axes_one",
     "pk3_circle_sphere",
     "sp4_circle_plane",
     "sp6_two_circles",

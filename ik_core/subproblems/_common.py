@@ -2,7 +2,13 @@
 
 * Every axis passes through the origin: callers subtract a point of the axis
   from their points first (seed 000: "let ω be a unit axis through the origin").
-* Inputs broadcast over a leading batch dimension: vectors (N, 3) or (3,),
+* Each subproblem is one compiled scalar kernel, ``*_one``: vectors in as 3-tuples
+  of floats, a flat tuple out (its layout in the kernel's docstring).  That kernel
+  is the implementation; the public function of the same name without ``_one``
+  is a batch: it broadcasts its inputs (:func:`as_batch`) and runs the kernel on
+  every row in a ``prange`` loop (:func:`ik_core.numerics.jit.batch_kernel`: on
+  numba's threads for long batches, on the calling thread for short ones).
+* Batch inputs broadcast over a leading batch dimension: vectors (N, 3) or (3,),
   scalars (N,) or ().  Outputs have the batch dimension N (1 when nothing
   is batched).
 * Feasibility is tested with ``PK_TOL`` relative to the problem's length
@@ -11,10 +17,18 @@
   least-squares (closest) answer is returned and ``exact`` is False.
 * A degenerate input never yields NaN: an angle that does not affect the
   result (a point on the axis, coincident axes) is returned as 0 and
-  reported in ``free``.
+  reported in ``free``.  An absent solution is NaN.
+* Wrapped angles are in ``(-π, π]`` (:func:`ik_core.geometry.angles.wrap`).
 """
 
+from __future__ import annotations
+
+import math
+
+import numba
 import numpy as np
+
+from ..numerics.jit import kernel
 
 PK_TOL = 1e-9
 # a squared length this close to 0 (relative) is 0: rounding, not geometry.  Taking
@@ -23,9 +37,16 @@ PK_TOL = 1e-9
 SNAP_SQ = 64 * np.finfo(float).eps
 
 
-def sqrt_snapped(x_sq, scale_sq):
-    """√x for a squared length, 0 where ``|x| ≤ SNAP_SQ · scale_sq`` or x < 0."""
-    return np.where(np.abs(x_sq) <= SNAP_SQ * scale_sq, 0.0, np.sqrt(np.maximum(x_sq, 0.0)))
+def _sqrt_snapped(x_sq, scale_sq):
+    """√x for a squared length x; 0 where ``|x| ≤ SNAP_SQ · scale_sq`` or x < 0 (NaN stays NaN)."""
+    if abs(x_sq) <= SNAP_SQ * scale_sq or x_sq < 0.0:
+        return 0.0
+    return math.sqrt(x_sq)
+
+
+# one function twice: a scalar kernel for the kernels, a ufunc for numpy callers (any shape)
+sqrt_snapped_one = kernel(_sqrt_snapped)
+sqrt_snapped = numba.vectorize(['float64(float64, float64)'], cache=True)(_sqrt_snapped)
 
 
 def as_batch(*arrays, scalars=0):
@@ -33,25 +54,31 @@ def as_batch(*arrays, scalars=0):
 
     The last ``scalars`` arguments are scalars (shape () or (N,)), the others
     vectors (shape (3,) or (N, 3)) — said explicitly, because a batch of
-    three scalars has the shape of one vector.
+    three scalars has the shape of one vector.  The results are C-contiguous
+    writable float arrays (copies where a row was repeated), so that a batch
+    kernel sees one array type, and is compiled once, whatever the caller passed.
     """
     arrs = [np.asarray(a, dtype=float) for a in arrays]
-    is_scalar = [i >= len(arrs) - scalars for i in range(len(arrs))]
+    first_scalar = len(arrs) - scalars
     n = 1
-    for a, sc in zip(arrs, is_scalar):
-        if (a.ndim == 2 and not sc) or (a.ndim == 1 and sc):
+    for i, a in enumerate(arrs):
+        if a.ndim == (1 if i >= first_scalar else 2):
             n = max(n, a.shape[0])
     out = []
-    for a, sc in zip(arrs, is_scalar):
-        if sc:
-            out.append(np.full(n, float(a)) if a.ndim == 0 else np.broadcast_to(a, (n,)))
-        else:
-            out.append(np.broadcast_to(a.reshape(-1, 3), (n, 3)))
+    for i, a in enumerate(arrs):
+        b = a.reshape(-1) if i >= first_scalar else a.reshape(-1, 3)
+        if b.shape[0] != n:
+            if b.shape[0] != 1:
+                raise ValueError(f'cannot broadcast an input of shape {a.shape} to a batch of {n}')
+            b = np.repeat(b, n, axis=0)
+        elif not (b.flags.c_contiguous and b.flags.writeable):
+            b = b.copy()
+        out.append(b)
     return out
 
 
 def dot(a, b):
-    return np.einsum("ij,ij->i", a, b)
+    return np.einsum('ij,ij->i', a, b)
 
 
 def norm(a):
