@@ -12,8 +12,8 @@ All are vectorized over a batch; conventions in :mod:`._common`.
 from ._common import PK_TOL
 from .pk1_point_registration import PK1Result, pk1_rotate_onto, pk1_rotate_onto_one
 from .pk2_two_axes import PK2Result, pk2_plane_terms_one, pk2_two_axes, pk2_two_axes_one
-from .pk3_circle_sphere import PK3Result, pk3_circle_sphere
-from .sp4_circle_plane import SP4Result, sp4_circle_plane
+from .pk3_circle_sphere import PK3Result, pk3_circle_sphere, pk3_circle_sphere_one
+from .sp4_circle_plane import SP4Result, sp4_circle_plane, sp4_circle_plane_one
 from .sp6_two_circles import SP6Result, sp6_two_circles
 
 __all__ = [
@@ -29,6 +29,8 @@ __all__ = [
     "pk2_two_axes",
     "pk2_two_axes_one",
     "pk3_circle_sphere",
+    "pk3_circle_sphere_one",
     "sp4_circle_plane",
+    "sp4_circle_plane_one",
     "sp6_two_circles",
 ]

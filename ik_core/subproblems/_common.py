@@ -49,6 +49,18 @@ sqrt_snapped_one = kernel(_sqrt_snapped)
 sqrt_snapped = numba.vectorize(['float64(float64, float64)'], cache=True)(_sqrt_snapped)
 
 
+@kernel
+def angle_pair(base, phi):
+    """The solutions ``base ± φ`` of ``cos(θ − base) = cos φ``: ``(count, base + φ, base − φ)``.
+
+    Where φ is 0 or π (``|sin φ| < 1e-12``: a tangency, reached by clamping)
+    the two coincide: count 1 and the second NaN.
+    """
+    if abs(math.sin(phi)) >= 1e-12:
+        return 2, base + phi, base - phi
+    return 1, base + phi, math.nan
+
+
 def as_batch(*arrays, scalars=0):
     """Broadcast vectors (…, 3) and scalars to a common batch size N; returns 2-D / 1-D arrays.
 
@@ -83,16 +95,3 @@ def dot(a, b):
 
 def norm(a):
     return np.sqrt(dot(a, a))
-
-
-def angle_pair(base, phi, ok):
-    """The solutions ``base ± φ`` of ``cos(θ - base) = cos φ`` as an (N, 2) array.
-
-    Rows where ``ok`` is False stay NaN; where ``φ`` is 0 or π (the two
-    coincide: a tangency, reached by clamping) only the first slot is set.
-    """
-    theta = np.full((base.shape[0], 2), np.nan)
-    theta[ok, 0] = base[ok] + phi[ok]
-    two = ok & (np.abs(np.sin(phi)) >= 1e-12)
-    theta[two, 1] = base[two] - phi[two]
-    return theta

@@ -15,6 +15,10 @@ from ik_core.subproblems import (
     pk2_plane_terms_one,
     pk2_two_axes,
     pk2_two_axes_one,
+    pk3_circle_sphere,
+    pk3_circle_sphere_one,
+    sp4_circle_plane,
+    sp4_circle_plane_one,
 )
 from ik_core.subproblems import setups as S
 from ik_core.subproblems.pk2_two_axes import pk2_plane_terms
@@ -193,6 +197,118 @@ def test_pk2_batch_is_the_kernel_row_by_row():
         assert same(b.x[i], [r[10], r[11]])
     one = pk2_two_axes(k1[0], k2[0], p[0], q[0])
     assert one.theta1.shape == (1, 2) and one.x.shape == (1, 2, 3)
+
+
+# -- PK3
+def _pk3(prob, i):
+    return pk3_circle_sphere_one(
+        t(prob['k'][i]), t(prob['p'][i]), t(prob['q'][i]), float(prob['delta'][i])
+    )
+
+
+def test_pk3_kernel_recovers_the_generating_angle():
+    prob = S.pk3_setup(RNG, N)
+    for i in range(N):
+        count, ta, tb, exact, free = _pk3(prob, i)
+        assert exact and not free and count == 2 and in_range(ta) and in_range(tb)
+        assert min(wrapped(ta, prob['theta'][i]), wrapped(tb, prob['theta'][i])) < 1e-6
+
+
+def test_pk3_kernel_tangent_infeasible_and_free():
+    prob = S.pk3_setup_tangent(RNG, 200)
+    for i in range(200):
+        count, ta, tb, exact, free = _pk3(prob, i)
+        assert exact and not free
+        assert S.pk3_error({k: v[i : i + 1] for k, v in prob.items()}, np.array([ta]))[0] < 1e-7
+        assert count == 1 and math.isnan(tb) or wrapped(ta, tb) < 1e-6
+    prob = S.pk3_setup_ls(RNG, 200)
+    theta = []
+    for i in range(200):
+        count, ta, tb, exact, free = _pk3(prob, i)
+        assert count == 1 and math.isnan(tb) and not exact and not free
+        theta.append(ta)
+    assert np.all(S.is_at_local_min(lambda th: S.pk3_error(prob, th), np.array(theta)))
+    z = (0.0, 0.0, 1.0)
+    r = pk3_circle_sphere_one(
+        z, z, (1.0, 0.0, 1.0), 1.0
+    )  # p on the axis, at distance 1 from q whatever θ
+    assert r[0] == 1 and r[1] == 0.0 and math.isnan(r[2]) and r[3] and r[4]
+    r = pk3_circle_sphere_one(z, z, (1.0, 0.0, 1.0), 3.0)
+    assert r[0] == 1 and r[1] == 0.0 and not r[3] and r[4]
+
+
+def test_pk3_batch_is_the_kernel_row_by_row_and_broadcasts():
+    prob = S.pk3_setup(RNG, N)
+    for src in (S.pk3_setup_tangent(RNG, N // 8), S.pk3_setup_ls(RNG, N // 8)):
+        for key in ('k', 'p', 'q', 'delta'):
+            prob[key][: N // 8] = src[key]
+        prob = {key: np.roll(v, N // 8, axis=0) for key, v in prob.items()}
+    prob['p'][-10:] = prob['k'][-10:] * 0.3  # p on the axis
+    b = pk3_circle_sphere(prob['k'], prob['p'], prob['q'], prob['delta'])
+    for i in range(N):
+        r = _pk3(prob, i)
+        assert r[0] == np.isfinite(b.theta[i]).sum()
+        assert same([*b.theta[i], b.exact[i], b.free[i]], r[1:])
+    k, p, q = (t(prob[key][0]) for key in ('k', 'p', 'q'))
+    b = pk3_circle_sphere(k, p, q, prob['delta'])  # one circle, N distances
+    assert b.theta.shape == (N, 2)
+    for i in range(N):
+        r = pk3_circle_sphere_one(k, p, q, float(prob['delta'][i]))
+        assert same([*b.theta[i], b.exact[i], b.free[i]], r[1:])
+
+
+# -- SP4
+def _sp4(prob, i):
+    return sp4_circle_plane_one(
+        t(prob['h'][i]), t(prob['k'][i]), t(prob['p'][i]), float(prob['d'][i])
+    )
+
+
+def test_sp4_kernel_exact_tangent_infeasible_free():
+    prob = S.sp4_setup(RNG, N)
+    for i in range(N):
+        count, ta, tb, exact, free = _sp4(prob, i)
+        assert exact and not free and count == 2 and in_range(ta) and in_range(tb)
+        assert min(wrapped(ta, prob['theta'][i]), wrapped(tb, prob['theta'][i])) < 1e-6
+    # tangent: d at the top of the circle's heights, e = √(A² + B²): one exact solution
+    h = k = None
+    for i in range(50):
+        h, k, p = (t(v) for v in (prob['h'][i], prob['k'][i], prob['p'][i]))
+        kp = np.dot(k, p)
+        A, B = np.dot(h, np.subtract(p, kp * np.array(k))), np.dot(h, np.cross(k, p))
+        count, ta, tb, exact, free = sp4_circle_plane_one(
+            h, k, p, float(np.dot(h, k) * kp + math.hypot(A, B))
+        )
+        assert (
+            count == 1
+            and math.isnan(tb)
+            and exact
+            and not free
+            and wrapped(ta, math.atan2(B, A)) < 1e-7
+        )
+    ls = S.sp4_setup_ls(RNG, 200)
+    theta = []
+    for i in range(200):
+        count, ta, tb, exact, free = _sp4(ls, i)
+        assert count == 1 and not exact and not free
+        theta.append(ta)
+    assert np.all(S.is_at_local_min(lambda th: S.sp4_error(ls, th), np.array(theta)))
+    z = (0.0, 0.0, 1.0)
+    assert sp4_circle_plane_one(z, z, (1.0, 0.0, 0.5), 0.5)[3:] == (True, True)
+    assert sp4_circle_plane_one(z, z, (1.0, 0.0, 0.5), 0.7)[3:] == (False, True)
+
+
+def test_sp4_batch_is_the_kernel_row_by_row():
+    prob = S.sp4_setup(RNG, N)
+    ls = S.sp4_setup_ls(RNG, N // 8)
+    for key in ('h', 'k', 'p', 'd'):
+        prob[key][: N // 8] = ls[key]
+    prob['k'][-10:] = prob['h'][-10:]  # height independent of θ
+    b = sp4_circle_plane(prob['h'], prob['k'], prob['p'], prob['d'])
+    for i in range(N):
+        r = _sp4(prob, i)
+        assert r[0] == np.isfinite(b.theta[i]).sum()
+        assert same([*b.theta[i], b.exact[i], b.free[i]], r[1:])
 
 
 _PLAIN_PYTHON = textwrap.dedent("""
