@@ -6,7 +6,9 @@
 * :func:`sp4_circle_plane` — rotated point at a height along a direction (beyond the seed)
 * :func:`sp6_two_circles` — two angles in two circle–plane equations (beyond the seed)
 
-All are vectorized over a batch; conventions in :mod:`._common`.
+Each is a compiled scalar kernel for one problem (the same name with ``_one``:
+tuples in, a flat tuple out; kernels call these) and a batch function that runs
+that kernel over broadcast arrays in a ``prange`` loop.  Conventions in :mod:`._common`.
 """
 
 from ._common import PK_TOL
@@ -14,23 +16,24 @@ from .pk1_point_registration import PK1Result, pk1_rotate_onto, pk1_rotate_onto_
 from .pk2_two_axes import PK2Result, pk2_plane_terms_one, pk2_two_axes, pk2_two_axes_one
 from .pk3_circle_sphere import PK3Result, pk3_circle_sphere, pk3_circle_sphere_one
 from .sp4_circle_plane import SP4Result, sp4_circle_plane, sp4_circle_plane_one
-from .sp6_two_circles import SP6Result, sp6_two_circles
+from .sp6_two_circles import SP6Result, sp6_two_circles, sp6_two_circles_one
 
 __all__ = [
-    "PK_TOL",
-    "PK1Result",
-    "PK2Result",
-    "PK3Result",
-    "SP4Result",
-    "SP6Result",
-    "pk1_rotate_onto",
-    "pk1_rotate_onto_one",
-    "pk2_plane_terms_one",
-    "pk2_two_axes",
-    "pk2_two_axes_one",
-    "pk3_circle_sphere",
-    "pk3_circle_sphere_one",
-    "sp4_circle_plane",
-    "sp4_circle_plane_one",
-    "sp6_two_circles",
+    'PK_TOL',
+    'PK1Result',
+    'PK2Result',
+    'PK3Result',
+    'SP4Result',
+    'SP6Result',
+    'pk1_rotate_onto',
+    'pk1_rotate_onto_one',
+    'pk2_plane_terms_one',
+    'pk2_two_axes',
+    'pk2_two_axes_one',
+    'pk3_circle_sphere',
+    'pk3_circle_sphere_one',
+    'sp4_circle_plane',
+    'sp4_circle_plane_one',
+    'sp6_two_circles',
+    'sp6_two_circles_one',
 ]

@@ -87,11 +87,3 @@ def as_batch(*arrays, scalars=0):
             b = b.copy()
         out.append(b)
     return out
-
-
-def dot(a, b):
-    return np.einsum('ij,ij->i', a, b)
-
-
-def norm(a):
-    return np.sqrt(dot(a, a))

@@ -19,6 +19,8 @@ from ik_core.subproblems import (
     pk3_circle_sphere_one,
     sp4_circle_plane,
     sp4_circle_plane_one,
+    sp6_two_circles,
+    sp6_two_circles_one,
 )
 from ik_core.subproblems import setups as S
 from ik_core.subproblems.pk2_two_axes import pk2_plane_terms
@@ -309,6 +311,59 @@ def test_sp4_batch_is_the_kernel_row_by_row():
         r = _sp4(prob, i)
         assert r[0] == np.isfinite(b.theta[i]).sum()
         assert same([*b.theta[i], b.exact[i], b.free[i]], r[1:])
+
+
+# -- SP6
+def _sp6(prob, i):
+    args = [t(prob[k][i]) for k in SP6_KEYS[:10]] + [float(prob['d1'][i]), float(prob['d2'][i])]
+    return sp6_two_circles_one(*args)
+
+
+def test_sp6_kernel_recovers_the_generating_angles():
+    prob = S.sp6_setup(RNG, N)
+    for i in range(N):
+        r = _sp6(prob, i)
+        count, exact, degenerate = r[0], r[9], r[10]
+        pairs = [(r[1 + 2 * j], r[2 + 2 * j]) for j in range(4)]
+        found = [(t1, t2) for t1, t2 in pairs if not math.isnan(t1)]
+        assert exact and not degenerate and count == len(found) >= 1
+        sub = {k: v[i : i + 1] for k, v in prob.items()}
+        for t1, t2 in found:
+            assert in_range(t1) and in_range(t2)
+            assert S.sp6_error(sub, np.array([t1]), np.array([t2]))[0] < 1e-8
+        assert any(
+            wrapped(t1, prob['theta1'][i]) < 1e-6 and wrapped(t2, prob['theta2'][i]) < 1e-6
+            for t1, t2 in found
+        )
+
+
+def test_sp6_kernel_infeasible_and_degenerate():
+    ls = S.sp6_setup_ls(RNG, 50)
+    for i in range(50):
+        r = _sp6(ls, i)
+        assert r[0] == 0 and not r[9] and not r[10] and all(math.isnan(x) for x in r[1:9])
+    prob = S.sp6_setup(RNG, 5)
+    for key in ('p1', 'p2', 'p3', 'p4'):
+        prob[key] = (prob['k1'] if key in ('p1', 'p3') else prob['k2']) * 0.7
+    for i in range(5):
+        r = _sp6(prob, i)
+        assert r[0] == 0 and not r[9] and r[10]
+
+
+def test_sp6_batch_is_the_kernel_row_by_row():
+    n = 100
+    prob = S.sp6_setup(RNG, n)
+    ls = S.sp6_setup_ls(RNG, n // 8)
+    for key in SP6_KEYS:
+        prob[key][: n // 8] = ls[key]
+    for key in ('p1', 'p2', 'p3', 'p4'):  # degenerate: every p on its axis
+        prob[key][-5:] = (prob['k1'] if key in ('p1', 'p3') else prob['k2'])[-5:] * 0.7
+    b = sp6_two_circles(*(prob[key] for key in SP6_KEYS))
+    for i in range(n):
+        r = _sp6(prob, i)
+        assert r[0] == np.isfinite(b.theta1[i]).sum()
+        assert same(np.stack([b.theta1[i], b.theta2[i]], axis=1).ravel(), r[1:9])
+        assert same([b.exact[i], b.degenerate[i]], r[9:])
 
 
 _PLAIN_PYTHON = textwrap.dedent("""
