@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import types
 from pathlib import Path
 
 import numba
@@ -88,7 +89,13 @@ class BatchKernel:
     """
 
     def __init__(self, fn):
-        self.serial = numba.njit(**_OPTIONS)(fn)
+        # numba names a cache entry by the function's name and line, not by parallel=: compiled from
+        # one function object the two copies would share an entry, and the serial one load the
+        # threaded code; the serial copy is therefore compiled from a renamed twin of the function
+        code = fn.__code__.replace(co_name=fn.__name__ + '_serial', co_qualname=fn.__qualname__ + '_serial')
+        twin = types.FunctionType(code, fn.__globals__, code.co_name, fn.__defaults__, fn.__closure__)
+        twin.__module__ = fn.__module__
+        self.serial = numba.njit(**_OPTIONS)(twin)
         self.parallel = numba.njit(parallel=True, **_OPTIONS)(fn)
         self.__doc__ = fn.__doc__
         self.__name__ = fn.__name__
