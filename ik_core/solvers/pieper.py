@@ -60,7 +60,7 @@ Degenerate cases, each with its own path:
 * unreachable target: no real root → zero branches, with the reason.
 
 Implementation: :func:`pieper_candidates` is the kernel for one target (every case
-above); :func:`pieper_batch` runs it over a batch in a ``prange`` loop.  The chain's
+above); :mod:`ik_core.solvers.registry` runs it, over a batch in a ``prange`` loop.  The chain's
 constants are packed once into one float array (``PieperModel.packed``, layout in
 the ``_C_*`` indices).  The Python functions ``target_invariants``,
 ``closure_conic``, ``closure_quartic`` and ``back_substitute`` expose the
@@ -80,8 +80,8 @@ from ..geometry import transform_inverse
 from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots_one
-from ..numerics.jit import batch_kernel, kernel, prange
-from .spherical_wrist import position_subchain, wrist_candidates, wrist_center_targets
+from ..numerics.jit import kernel
+from .spherical_wrist import position_subchain, wrist_constants
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
 # (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see ik_core.solvers)
@@ -463,16 +463,6 @@ def pieper_candidates(c, p, out_q, out_flags):
     return reason, d0, d1
 
 
-@batch_kernel
-def pieper_batch(c, points, out_q, out_flags, reasons, details):
-    """:func:`pieper_candidates` for every row of ``points`` (N, 3)."""
-    for i in prange(points.shape[0]):
-        r, d0, d1 = pieper_candidates(c, points[i], out_q[i], out_flags[i])
-        reasons[i] = r
-        details[i, 0] = d0
-        details[i, 1] = d1
-
-
 def reason_text(code, d0, d1):
     """The words of a reason code of :func:`pieper_candidates` ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
@@ -615,16 +605,21 @@ class PieperSolver:
         return cache['pieper']
 
     def candidates(self, chain, targets):
-        if chain.n == 6:
-            fam = classify_chain(chain)
-            sub = self._wrist_subchain(chain, fam)
-            c3 = self.candidates(sub, wrist_center_targets(chain, fam.wrist_center, targets))
-            q, flags = wrist_candidates(chain, c3.q, c3.flags, targets)
-            return Candidates(q, flags, c3.reasons)
-        model, _ = self._model(chain)
-        points = np.ascontiguousarray(targets, dtype=float)
-        N = points.shape[0]
-        q, flags = np.empty((N, 4, 3)), np.empty((N, 4), dtype=np.int64)
-        reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
-        pieper_batch(N, model.packed, points, q, flags, reasons, details)
-        return Candidates(q, flags, [reason_text(r, d0, d1) for r, (d0, d1) in zip(reasons.tolist(), details.tolist())])
+        from .registry import run_candidates  # the registry runs every family kernel (it imports this module)
+
+        return Candidates(*run_candidates(self.kernel_plan(chain), targets))
+
+    def kernel_plan(self, chain):
+        """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        from .registry import PIEPER_3R, PIEPER_SPHERICAL_WRIST, KernelPlan
+
+        cache = chain.solver_cache
+        if 'pieper_plan' not in cache:
+            if chain.n == 6:
+                fam = classify_chain(chain)
+                sub = self._wrist_subchain(chain, fam)
+                consts = np.concatenate([wrist_constants(chain, fam.wrist_center), self._model(sub)[0].packed])
+                cache['pieper_plan'] = KernelPlan(PIEPER_SPHERICAL_WRIST, consts, 8, reason_text)
+            else:
+                cache['pieper_plan'] = KernelPlan(PIEPER_3R, self._model(chain)[0].packed, 4, reason_text)
+        return cache['pieper_plan']

@@ -15,17 +15,26 @@ where axes 4, 5, 6 meet; ``M`` the home tool pose; targets are tool poses
    6 line up; θ5 = 0 on the usual wrists) only θ4 + θ6 is determined; the
    branch returns q4 = 0 as the representative, θ5 and θ6 to match, flagged
    ``joint4_free`` and ``wrist_singular``.
+
+:func:`wrist_candidates_one` is the compiled wrist for one position branch; its
+per-chain constants are :func:`wrist_constants` (``WRIST_CONSTS`` floats, layout in
+the ``_W_*`` indices).  :func:`wrist_candidates` is the numpy form the solvers not
+yet compiled still call.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..branches import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
+import math
+
+from ..flags import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
 from ..geometry import perpendicular_unit, translation
+from ..geometry.vec3 import add, dot, mat_vec, rotate, rotate_cs
 from ..model.chain import Chain
-from ..subproblems._common import PK_TOL, sqrt_snapped
-from ..subproblems.pk2_two_axes import pk2_plane_terms
+from ..numerics.jit import kernel
+from ..subproblems._common import PK_TOL, sqrt_snapped, sqrt_snapped_one
+from ..subproblems.pk2_two_axes import pk2_plane_terms, pk2_plane_terms_one
 
 
 def position_subchain(chain: Chain, w) -> Chain:
@@ -113,3 +122,78 @@ def wrist_candidates(chain: Chain, q123, flags123, poses):
             if j == 0:  # one solution where two merge (a tangent: the wrist at a fold of θ5)
                 out_f[rows, 0] |= np.where(~two[has] & ~singular[has], DOUBLE_ROOT, 0)
     return out_q.reshape(N, 2 * K, 6), out_f.reshape(N, 2 * K)
+
+
+# layout of wrist_constants: axes 1–6, then b = ω4·ω5, e = ω5·ω6, ω4·ω6, s² = |ω4 × ω5|², ω4·(ω5 × ω6),
+# then ω4 × ω5, x6 ⟂ ω6, ω6 × x6, M_Rᵀ ω6, M_Rᵀ x6 and M⁻¹ w (the wrist centre in the home tool frame)
+_W_AXES, _W_B, _W_E, _W_46, _W_S2, _W_TRIPLE = 0, 18, 19, 20, 21, 22
+_W_N12, _W_X6, _W_W6X6, _W_MW6, _W_MX6, _W_MINV_W = 23, 26, 29, 32, 35, 38
+WRIST_CONSTS = 41
+
+
+def wrist_constants(chain: Chain, w) -> np.ndarray:
+    """The wrist's per-chain constants for :func:`wrist_candidates_one` (float array, ``WRIST_CONSTS``)."""
+    C = WristConstants(chain)
+    MR, m = chain.home[:3, :3], chain.home[:3, 3]
+    out = np.concatenate([chain.axes[:6].ravel(), [C.b, C.e, C.w46, C.s2, C.triple], C.n12, C.x6, C.w6_x6,
+                          MR.T @ chain.axes[5], MR.T @ C.x6, MR.T @ (np.asarray(w, dtype=float) - m)])
+    assert out.shape == (WRIST_CONSTS,)
+    return out
+
+
+@kernel
+def _axis(c, j):
+    return (c[_W_AXES + 3 * j], c[_W_AXES + 3 * j + 1], c[_W_AXES + 3 * j + 2])
+
+
+@kernel
+def _at(c, i):
+    return (c[i], c[i + 1], c[i + 2])
+
+
+@kernel
+def wrist_center_one(c, target):
+    """``p_w = T_d M⁻¹ w`` for one pose ``target`` (4, 4)."""
+    return add(mat_vec(target, _at(c, _W_MINV_W)), (target[0, 3], target[1, 3], target[2, 3]))
+
+
+@kernel
+def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
+    """The wrist for one position branch ``q123`` (3,): two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
+
+    Step 2 of the module docstring, PK2 and the PK1s written out for the fixed wrist (see
+    :func:`wrist_candidates`).  ``R_w = R123ᵀ R_d M_Rᵀ`` is only applied to two vectors, so
+    ``R_w ω6 = R123ᵀ R_d (M_Rᵀ ω6)`` and ``R_w x6`` are three turns each.  A NaN branch gives
+    NaN rows; the second row is NaN where PK2 has one solution (``double_root`` on the first).
+    """
+    for j in range(2):
+        out_flags[j] = flags123
+        for k in range(6):
+            out_q[j, k] = np.nan
+    if not (q123[0] == q123[0] and q123[1] == q123[1] and q123[2] == q123[2]):
+        return
+    v6 = mat_vec(target, _at(c, _W_MW6))
+    vx = mat_vec(target, _at(c, _W_MX6))
+    for j in range(3):  # R123ᵀ = R3ᵀ R2ᵀ R1ᵀ: joint 1's turn undone first
+        v6 = rotate(_axis(c, j), -q123[j], v6)
+        vx = rotate(_axis(c, j), -q123[j], vx)
+    w4, w5 = _axis(c, 3), _axis(c, 4)
+    b, e, s2, w46, triple = c[_W_B], c[_W_E], c[_W_S2], c[_W_46], c[_W_TRIPLE]
+    d, f, g = dot(v6, w4), dot(v6, w5), dot(v6, _at(c, _W_N12))
+    alpha, beta, m_sq = pk2_plane_terms_one(d, e, b, s2)
+    gamma = sqrt_snapped_one((1.0 - m_sq) / s2, 1.0)
+    two = gamma > 0.0
+    rq = math.sqrt(max(1.0 - d * d, 0.0))  # |v6 ⟂ ω4|
+    x6, w6_x6 = _at(c, _W_X6), _at(c, _W_W6X6)
+    for j in range(2 if two else 1):
+        G = gamma if j == 0 else -gamma
+        th5 = math.atan2(alpha * triple + G * (b * e - w46), alpha * w46 + beta * e + G * triple - e * (alpha * b + beta))
+        singular = math.sqrt(s2 * (beta * beta + G * G)) <= PK_TOL or rq <= PK_TOL  # x (or v6) on axis 4: θ4 free
+        th4 = 0.0 if singular else math.atan2(beta * g + G * (b * d - f), alpha * d + beta * f + G * g - (alpha + beta * b) * d)
+        t = rotate_cs(w5, math.cos(th5), -math.sin(th5), rotate_cs(w4, math.cos(th4), -math.sin(th4), vx))  # R5ᵀ R4ᵀ R_w x6
+        out_q[j, 0], out_q[j, 1], out_q[j, 2] = q123[0], q123[1], q123[2]
+        out_q[j, 3], out_q[j, 4], out_q[j, 5] = th4, th5, math.atan2(dot(t, w6_x6), dot(t, x6))
+        if singular:
+            out_flags[j] |= joint_free_flag(3) | WRIST_SINGULAR
+        elif not two:  # one solution where two merge (a tangent: the wrist at a fold of θ5)
+            out_flags[j] |= DOUBLE_ROOT

@@ -1,0 +1,106 @@
+"""The registry of compiled families: one code per family kernel, one switch that runs it.
+
+A solver that has a compiled kernel for a chain gives a :class:`KernelPlan` for it
+(:meth:`kernel_plan`): the family's code, the chain's constants packed for the kernel,
+how many candidate rows the kernel writes and how its reason codes read.
+:func:`family_candidates` is the single place where a code selects its kernel (EAIK's
+``KinematicClass`` switch, one short line per family); :mod:`ik_core.pipeline` runs it
+and the compiled finalize for one target or a batch.
+
+Every family kernel has the signature ``(consts, target (4, 4), out_q (rows, n),
+out_flags (rows,)) -> (reason, detail0, detail1)``: a point target is the translation
+column of ``target``; rows without a candidate are NaN; ``reason`` is 0 when there are
+candidates, else a code the plan's ``reason_text`` words with the two details.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..numerics.jit import batch_kernel, kernel, prange
+from .pieper import pieper_candidates
+from .spherical_wrist import WRIST_CONSTS, wrist_candidates_one, wrist_center_one
+
+PIEPER_3R = 1
+PIEPER_SPHERICAL_WRIST = 2
+FAMILY_NAMES = {PIEPER_3R: 'pieper: 3R position', PIEPER_SPHERICAL_WRIST: 'pieper: 6R, spherical wrist'}
+JOINTS = {PIEPER_3R: 3, PIEPER_SPHERICAL_WRIST: 6}
+# the most candidate rows any family kernel writes (the buffers' size)
+MAX_CANDIDATES = 16
+
+
+@dataclass(frozen=True)
+class KernelPlan:
+    """What the pipeline needs to run a compiled family on one chain."""
+
+    code: int
+    consts: np.ndarray
+    rows: int
+    reason_text: Callable[[int, float, float], str]
+
+
+@kernel
+def pieper_spherical_wrist(consts, target, out_q, out_flags):
+    """6R with a spherical wrist: pieper for the wrist centre, then the wrist for each of its branches.
+
+    ``consts``: the wrist's constants, then pieper's for the first three joints.  Up to 8 rows
+    (position branch k gives rows 2k, 2k + 1).
+    """
+    q3 = np.empty((4, 3))
+    f3 = np.empty(4, dtype=np.int64)
+    reason, d0, d1 = pieper_candidates(consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3)
+    for k in range(4):
+        wrist_candidates_one(consts, target, q3[k], f3[k], out_q[2 * k:2 * k + 2], out_flags[2 * k:2 * k + 2])
+    return reason, d0, d1
+
+
+@kernel
+def family_candidates(code, consts, target, out_q, out_flags):
+    """Run the family kernel of ``code``: ``(rows written, reason, detail0, detail1)``."""
+    if code == PIEPER_3R:
+        reason, d0, d1 = pieper_candidates(consts, (target[0, 3], target[1, 3], target[2, 3]), out_q, out_flags)
+        return 4, reason, d0, d1
+    if code == PIEPER_SPHERICAL_WRIST:
+        reason, d0, d1 = pieper_spherical_wrist(consts, target, out_q, out_flags)
+        return 8, reason, d0, d1
+    return 0, -1, 0.0, 0.0
+
+
+@batch_kernel
+def family_candidates_batch(code, consts, targets, out_q, out_flags, reasons, details):
+    """:func:`family_candidates` for every target (N, 4, 4) into (N, rows, n), (N, rows), (N,), (N, 2)."""
+    for i in prange(targets.shape[0]):
+        rows, r, d0, d1 = family_candidates(code, consts, targets[i], out_q[i], out_flags[i])
+        reasons[i] = r
+        details[i, 0] = d0
+        details[i, 1] = d1
+
+
+def run_candidates(plan: KernelPlan, targets):
+    """The raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4): ``(q, flags, reasons)``.
+
+    For the paths that handle candidates in Python (refinement of near-degenerate chains,
+    a solver that feeds another's position candidates to its wrist); ``q`` (N, rows, n).
+    """
+    targets = np.asarray(targets, dtype=np.float64)
+    N = targets.shape[0]
+    poses = as_poses(targets)
+    n = JOINTS[plan.code]
+    q = np.empty((N, plan.rows, n))
+    flags = np.empty((N, plan.rows), dtype=np.int64)
+    reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
+    family_candidates_batch(N, plan.code, plan.consts, poses, q, flags, reasons, details)
+    words = [plan.reason_text(r, d0, d1) for r, (d0, d1) in zip(reasons.tolist(), details.tolist())]
+    return q, flags, words
+
+
+def as_poses(targets):
+    """Validated targets (N, 3) or (N, 4, 4) as (N, 4, 4) float64: a point is a translation column."""
+    if targets.ndim == 3:
+        return np.ascontiguousarray(targets, dtype=np.float64)
+    poses = np.zeros((targets.shape[0], 4, 4))
+    poses[:, :3, 3] = targets
+    return poses
