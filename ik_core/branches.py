@@ -3,20 +3,35 @@
 Every solver produces *candidates* — joint vectors that the algebra says
 reach the target — and this module turns them into what users get:
 
-1. **FK validation**: each candidate's forward kinematics is compared with
-   the target; candidates off by more than the tolerance are dropped (the
-   algebra's word is never taken on trust).
-2. **Wrapping** to ``(-π, π]``.
-3. **De-duplication**: candidates closer than ``MERGE_TOL`` rad (wrap-aware,
-   per joint) are one branch; the survivor is flagged ``double_root``
-   (two branches merging: a tangent, near-singular configuration).
-4. **Joint limits**: with ``respect_limits`` each branch is replaced by every
-   ``q + 2πk`` that lies inside the limits (so a joint allowed to turn more
-   than once yields all its turns); branches with no such copy are dropped.
-5. **Order**: branches sorted lexicographically by their wrapped angles
-   (rounded to 1e-9 rad, so that rounding noise never swaps two branches that
-   share a joint value), so the same target always lists its branches in the
-   same order.
+1. **Wrapping** to ``(-π, π]`` (:func:`~ik_core.geometry.angles.wrap`); a candidate with
+   a NaN or infinite angle is absent.
+2. **FK validation** of the wrapped angles (they are what is returned: wrapping an angle
+   of 4e17 rad keeps none of its digits): the residual is ``|Δp|`` for a point target,
+   ``max(|Δp|, rotation angle of R_targetᵀ R)`` for a pose (:func:`fk_residual`);
+   candidates off by more than the tolerance are dropped (the algebra's word is never
+   taken on trust).
+3. **De-duplication**: the candidates, lowest residual first, each merge into the first
+   branch kept so far that is within ``MERGE_TOL`` rad of it in every joint (wrap-aware),
+   or are kept; a survivor of a merge is flagged ``double_root`` (two branches merging: a
+   tangent, near-singular configuration) and takes the merged one's flags.
+4. **Joint limits** (with ``respect_limits``; angles within ``LIMIT_TOLERANCE`` outside
+   a limit count as inside and are clipped onto it).  When some joint's limits are finite
+   and wider than one turn, each branch becomes every combination (first joint slowest)
+   of its joints' copies: every ``q + 2πk`` inside limits finite on both sides, for one
+   finite limit ``q`` moved by whole turns onto the allowed side only when outside, ``q``
+   for none.  Otherwise each branch has one copy at most: the lowest ``q + 2πk`` at or
+   above a finite lower limit, with one finite limit ``q`` moved only when outside; a
+   branch with a joint outside is dropped, and limits that hold every wrapped angle
+   leave the branches as they are.
+5. **Order**: branches sorted lexicographically by their wrapped angles (rounded to
+   1e-9 rad, so that rounding noise never swaps two branches that share a joint value;
+   ties in residual order), the copies of a branch together, so the same target always
+   lists its branches in the same order.
+
+All five steps are compiled (:func:`finalize_check`: steps 1–3, 5 and the count of step
+4; :func:`finalize_expand`: step 4 into output rows); :func:`finalize_one` runs both for
+one target inside other kernels, :func:`finalize_batch` for N targets, and
+:func:`finalize` is the Python entry that words the reasons.
 
 Per-branch flags (bit masks in the solvers, names in results):
 
@@ -39,17 +54,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .flags import DOUBLE_ROOT, REFINED, WRIST_SINGULAR, flag_names, joint_free_flag  # noqa: F401 (re-exported)
-from .model.chain import COMPONENT_FK_MIN_BATCH
+from .geometry.angles import TWO_PI, wrap, wrap_angle
+from .geometry.vec3 import dot, norm, sub
+from .model.chain import COMPONENT_FK_MIN_BATCH, LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
+from .model.poe_kernel import poe_frame, poe_point
+from .numerics.jit import batch_kernel, kernel, prange
 
 MERGE_TOL = 1e-6
 ORDER_RESOLUTION = 1e9  # branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
-
-
-def wrap_angle(q):
-    """Angles wrapped to ``(-π, π]``."""
-    q = np.asarray(q, dtype=float)
-    w = q - (2.0 * np.pi) * np.floor((q + np.pi) / (2.0 * np.pi))  # [-π, π); 10× faster than np.mod with NaNs
-    return np.where(w == -np.pi, np.pi, w)
 
 
 def angle_distance(q1, q2):
@@ -244,145 +256,383 @@ def single_pose_solution(chain, candidates, pose, tolerance, plan, respect_limit
     return single_solution(found, plan, respect_limits, solver, names, distinct)
 
 
-def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True, tolerance=1e-6) -> BatchSolution:
-    """Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5), vectorized over the batch.
+# status codes of the finalize kernels (the Python side words them: see finalize)
+FINALIZE_OK = 0  # some branch is returned
+FINALIZE_OUTSIDE_LIMITS = 1  # branches passed the FK check, and none has a copy inside the limits
+FINALIZE_NO_BRANCH = 2  # no candidate passed the FK check
+FINALIZE_OVERFLOW = 3  # finalize_one only: its output arrays have fewer rows than the branches
 
-    Joints whose limits span more than one turn (several copies of a branch)
-    take the per-target path :func:`_finalize_per_target`.
+
+@kernel
+def fk_residual(axes, points, home, q, target, is_pose):
+    """FK error of one configuration ``q`` (n,) against ``target`` (4, 4) (module doc, step 1).
+
+    ``is_pose``: ``max(|Δp|, rotation angle)``, the angle of ``R_targetᵀ R(q)`` by atan2 as
+    :func:`rotation_angle`; else ``|Δp|`` (a point target: only the translation column of
+    ``target`` is read).
     """
-    lo, hi = chain.limits[:, 0], chain.limits[:, 1]
-    multi_turn = np.isfinite(lo) & np.isfinite(hi) & (hi - lo > 2 * np.pi + 1e-9)
-    if respect_limits and np.any(multi_turn):
-        return _finalize_per_target(chain, targets, cand, solver, respect_limits, tolerance)
-    N, K, n = cand.q.shape
-    # the wrapped angles are what is returned, so they are what FK checks: wrapping an angle of 4e17 rad (a Newton
-    # step on a closure that is flat) keeps none of its digits, and the unwrapped one had passed the check
-    q = wrap_angle(cand.q)
-    res = target_residuals(chain, q, targets)
-    valid = np.isfinite(res) & (res <= tolerance)
-    # 3. wrap (done); 4. de-duplicate, the lowest residual first
-    order = np.argsort(np.where(valid, res, np.inf), axis=1, kind="stable")
-    take = lambda a: np.take_along_axis(a, order.reshape(N, K, *([1] * (a.ndim - 2))), axis=1)  # noqa: E731
-    q, res, valid, bits = take(q), take(res), take(valid), take(cand.flags.astype(np.int64))
-    # pairs i < j only; q is wrapped to (-π, π], so the wrap-aware distance is min(|d|, 2π - |d|)
-    pi_, pj_ = np.triu_indices(K, 1)
-    # the last joint first (distinct branches nearly always differ there), the others only for the pairs it leaves
-    d_last = np.abs(q[:, pi_, -1] - q[:, pj_, -1])
-    pair_close = ((d_last < MERGE_TOL) | (np.abs(d_last - 2.0 * np.pi) < MERGE_TOL)) & valid[:, pi_] & valid[:, pj_]
-    t_pair, p_pair = np.nonzero(pair_close)
-    if t_pair.size and n > 1:
-        d = np.abs(q[t_pair, pi_[p_pair], :-1] - q[t_pair, pj_[p_pair], :-1])
-        pair_close[t_pair, p_pair] = np.all((d < MERGE_TOL) | (np.abs(d - 2.0 * np.pi) < MERGE_TOL), axis=-1)
-    close = np.zeros((N, K, K), dtype=bool)
-    close[:, pi_, pj_] = pair_close
-    dup = np.any(close, axis=1)
-    if np.any(dup):
-        t_idx, j_idx = np.nonzero(dup)
-        i_idx = np.argmax(close[t_idx, :, j_idx], axis=1)
-        np.bitwise_or.at(bits, (t_idx, i_idx), bits[t_idx, j_idx] | DOUBLE_ROOT)
-    kept = valid & ~dup
-    # 5. joint limits: one copy per branch at most (no joint turns more than once)
-    if respect_limits and not np.all((lo <= -np.pi) & (hi >= np.pi)):
-        two_pi = 2.0 * np.pi
-        k_lo = np.where(np.isfinite(lo), np.ceil((lo - 1e-9 - q) / two_pi), 0.0)
-        k_hi = np.where(np.isfinite(hi), np.floor((hi + 1e-9 - q) / two_pi), 0.0)
-        # both finite: the one copy at or above lo; half-infinite: move only if outside (as expand_into_limits)
-        k = np.where(np.isfinite(lo) & np.isfinite(hi), k_lo,
-                     np.where(np.isfinite(lo), np.maximum(k_lo, 0.0), np.where(np.isfinite(hi), np.minimum(k_hi, 0.0), 0.0)))
-        shifted = q + two_pi * k
-        inside = (shifted >= lo - 1e-9) & (shifted <= hi + 1e-9)
-        inside = np.where(np.isnan(q), True, inside)
-        limited = kept & np.all(inside, axis=-1)
-        shifted = np.clip(shifted, lo, hi)
-    else:  # no limits, or limits holding every wrapped angle (-π, π]: the wrapped branches as they are
-        limited, shifted = kept, q
-    # 6. order by the wrapped angles, kept branches first
-    # rows not returned get +inf keys, so they sort after every returned one (their order among themselves is unused)
-    keys = np.where(limited[:, :, None], np.round(q * ORDER_RESOLUTION), np.inf)
-    order = np.lexsort([keys[:, :, j] for j in range(n - 1, -1, -1)], axis=-1)
-    limited, shifted, res, bits = (np.take_along_axis(a, order.reshape(N, K, *([1] * (a.ndim - 2))), axis=1) for a in (limited, shifted, res, bits))
-    count = limited.sum(axis=1)
-    Kmax = int(count.max()) if N else 0
-    q_out = np.where(limited[:, :Kmax, None], shifted[:, :Kmax], np.nan)
-    r_out = np.where(limited[:, :Kmax], res[:, :Kmax], np.nan)
-    b_out = np.where(limited[:, :Kmax], bits[:, :Kmax], 0)
-    reasons = ["" if c else r for r, c in zip(cand.reasons, (count > 0).tolist())]
+    t = (target[0, 3], target[1, 3], target[2, 3])
+    if not is_pose:
+        return norm(sub(poe_point(axes, points, home, q), t))
+    x, y, z, p = poe_frame(axes, points, home, q)
+    dp = norm(sub(p, t))
+    tx = (target[0, 0], target[1, 0], target[2, 0])
+    ty = (target[0, 1], target[1, 1], target[2, 1])
+    tz = (target[0, 2], target[1, 2], target[2, 2])
+    cos = (dot(tx, x) + dot(ty, y) + dot(tz, z) - 1.0) / 2.0
+    v = (dot(tz, y) - dot(ty, z), dot(tx, z) - dot(tz, x), dot(ty, x) - dot(tx, y))
+    angle = math.atan2(0.5 * norm(v), cos)
+    return dp if dp >= angle else angle
+
+
+@kernel
+def _merge(q, a, b):
+    """Step 3's test: wrapped rows ``a``, ``b`` of ``q`` within MERGE_TOL in every joint (wrap-aware)."""
+    # the last joint first: distinct branches nearly always differ there
+    for j in range(q.shape[1] - 1, -1, -1):
+        d = abs(q[a, j] - q[b, j])
+        if d >= MERGE_TOL and abs(d - TWO_PI) >= MERGE_TOL:
+            return False
+    return True
+
+
+@kernel
+def _order_before(q, a, b):
+    """Step 5's order: row ``a`` of ``q`` before row ``b`` (angles rounded to 1/ORDER_RESOLUTION)."""
+    for j in range(q.shape[1]):
+        ka = np.rint(q[a, j] * ORDER_RESOLUTION)
+        kb = np.rint(q[b, j] * ORDER_RESOLUTION)
+        if ka != kb:
+            return ka < kb
+    return False
+
+
+@kernel
+def _move_row(q, res, flags, src, dst):
+    """Move row ``src`` to ``dst`` ≤ src, rows dst … src − 1 one down (a stable insertion)."""
+    for j in range(q.shape[1]):
+        v = q[src, j]
+        for m in range(src, dst, -1):
+            q[m, j] = q[m - 1, j]
+        q[dst, j] = v
+    r, f = res[src], flags[src]
+    for m in range(src, dst, -1):
+        res[m] = res[m - 1]
+        flags[m] = flags[m - 1]
+    res[dst], flags[dst] = r, f
+
+
+@kernel
+def _shift(v, lo, hi):
+    """Step 4 with one copy at most (:data:`LIMITS_SHIFT`): ``(inside, value)`` of a wrapped angle.
+
+    Both limits finite: the lowest copy ``v + 2πk`` at or above ``lo`` (within
+    LIMIT_TOLERANCE); one limit finite: v moved only if outside; clipped onto the limits.
+    """
+    k = 0.0
+    if lo > -np.inf and hi < np.inf:
+        k = np.ceil((lo - LIMIT_TOLERANCE - v) / TWO_PI)
+    elif lo > -np.inf:
+        k = max(np.ceil((lo - LIMIT_TOLERANCE - v) / TWO_PI), 0.0)
+    elif hi < np.inf:
+        k = min(np.floor((hi + LIMIT_TOLERANCE - v) / TWO_PI), 0.0)
+    w = v + TWO_PI * k
+    inside = lo - LIMIT_TOLERANCE <= w <= hi + LIMIT_TOLERANCE
+    return inside, min(max(w, lo), hi)
+
+
+@kernel
+def _copy_range(v, lo, hi):
+    """Step 4 with every copy (:data:`LIMITS_COPIES`): ``(k0, count)``, copies ``v + 2π(k0 + i)``.
+
+    Both limits finite: every copy inside (count 0 when none is); one limit finite: the one
+    copy on the allowed side (v itself when inside); none: v.
+    """
+    if lo > -np.inf and hi < np.inf:
+        k_lo = np.ceil((lo - LIMIT_TOLERANCE - v) / TWO_PI)
+        k_hi = np.floor((hi + LIMIT_TOLERANCE - v) / TWO_PI)
+        return k_lo, max(int(k_hi - k_lo) + 1, 0)
+    if lo > -np.inf and v < lo - LIMIT_TOLERANCE:
+        return np.ceil((lo - LIMIT_TOLERANCE - v) / TWO_PI), 1
+    if hi < np.inf and v > hi + LIMIT_TOLERANCE:
+        return np.floor((hi + LIMIT_TOLERANCE - v) / TWO_PI), 1
+    return 0.0, 1
+
+
+@kernel
+def _copy_value(v, lo, hi, k):
+    """The copy ``v + 2πk`` of :func:`_copy_range`, clipped onto limits finite on both sides."""
+    w = v + TWO_PI * k
+    if lo > -np.inf and hi < np.inf:
+        return min(max(w, lo), hi)
+    return w
+
+
+@kernel
+def _branch_copies(limits, limit_mode, q, i):
+    """How many rows the wrapped branch ``q[i]`` gives in step 4 (0: outside the limits)."""
+    if limit_mode == LIMITS_SHIFT:
+        for j in range(q.shape[1]):
+            if not _shift(q[i, j], limits[j, 0], limits[j, 1])[0]:
+                return 0
+        return 1
+    if limit_mode == LIMITS_COPIES:
+        count = 1
+        for j in range(q.shape[1]):
+            count *= _copy_range(q[i, j], limits[j, 0], limits[j, 1])[1]
+        return count
+    return 1
+
+
+@kernel
+def finalize_check(axes, points, home, limits, limit_mode, target, is_pose, cand_q, cand_flags,
+                   tol, uq, ures, uflags):
+    """Stage 1 of finalize for one target: steps 1–3 and 5 of the module doc, and step 4's count.
+
+    Parameters
+    ----------
+    axes, points, home, limits : float64 arrays (n, 3), (n, 3), (4, 4), (n, 2)
+        The chain (:class:`~ik_core.model.chain.ChainArrays`).
+    limit_mode : int
+        ``ChainArrays.limit_mode(respect_limits)``.
+    target : float64 (4, 4)
+        The pose; for a point target its translation column (the rotation is not read).
+    is_pose : bool
+    cand_q : float64 (K, n)
+        The candidates, any angles; a row with a NaN or infinite entry is absent.
+    cand_flags : int64 (K,)
+    tol : float
+        The FK tolerance.
+    uq, ures, uflags : float64 (≥ K, n), float64 (≥ K,), int64 (≥ K,)
+        Written: rows ``0 … n_unique − 1`` are the distinct branches, wrapped, in step 5's
+        order, with their residuals and flags (a survivor of a merge has ``DOUBLE_ROOT`` and
+        the merged one's flags); the other rows are scratch.
+
+    Returns
+    -------
+    (n_unique, n_out, status, n_finite, best) : (int, int, int, int, float)
+        ``n_out`` the rows step 4 makes of them (every copy counted); ``status`` one of
+        ``FINALIZE_OK``, ``FINALIZE_OUTSIDE_LIMITS``, ``FINALIZE_NO_BRANCH``; ``n_finite`` the
+        candidates without NaN or infinite angles; ``best`` the lowest finite residual (NaN if
+        none), passed or not.
+    """
+    K, n = cand_q.shape
+    m = 0  # rows 0 … m − 1: the candidates that passed, by residual (stable)
+    n_finite = 0
+    best = np.nan
+    for k in range(K):
+        finite = True
+        for j in range(n):
+            if not math.isfinite(cand_q[k, j]):
+                finite = False
+        if not finite:
+            continue
+        n_finite += 1
+        for j in range(n):
+            uq[m, j] = wrap(cand_q[k, j])  # the wrapped angles are returned, so FK checks them
+        r = fk_residual(axes, points, home, uq[m], target, is_pose)
+        if math.isfinite(r) and not r >= best:
+            best = r
+        if not r <= tol:
+            continue
+        ures[m] = r
+        uflags[m] = cand_flags[k]
+        pos = m
+        while pos > 0 and ures[pos - 1] > r:
+            pos -= 1
+        _move_row(uq, ures, uflags, m, pos)
+        m += 1
+    # step 3: each passed candidate, lowest residual first, merges into the first kept branch it
+    # is close to, else is kept; kept rows are compacted to the front (row u ≤ i is free)
+    u = 0
+    for i in range(m):
+        dup = -1
+        for s in range(u):
+            if _merge(uq, s, i):
+                dup = s
+                break
+        if dup >= 0:
+            uflags[dup] |= DOUBLE_ROOT | uflags[i]
+            continue
+        if u != i:
+            for j in range(n):
+                uq[u, j] = uq[i, j]
+            ures[u] = ures[i]
+            uflags[u] = uflags[i]
+        u += 1
+    # step 5: stable insertion by the rounded wrapped angles (ties keep the residual order)
+    for i in range(1, u):
+        pos = i
+        while pos > 0 and _order_before(uq, i, pos - 1):
+            pos -= 1
+        _move_row(uq, ures, uflags, i, pos)
+    n_out = 0
+    for i in range(u):
+        n_out += _branch_copies(limits, limit_mode, uq, i)
+    status = FINALIZE_OK if n_out else (FINALIZE_OUTSIDE_LIMITS if u else FINALIZE_NO_BRANCH)
+    return u, n_out, status, n_finite, best
+
+
+@kernel
+def finalize_expand(limits, limit_mode, uq, ures, uflags, n_unique, out_q, out_res, out_flags):
+    """Stage 2 of finalize for one target: step 4, the branches of stage 1 into output rows.
+
+    ``uq``, ``ures``, ``uflags``: :func:`finalize_check`'s rows ``0 … n_unique − 1``.  Writes
+    rows ``0 … n_out − 1`` of ``out_q`` (≥ n_out, n), ``out_res``, ``out_flags`` and returns
+    n_out (as stage 1 counted it): each branch inside the limits in stage 1's order, with
+    :data:`LIMITS_COPIES` every copy of it, consecutive, in ``itertools.product`` order of the
+    joints' copies (the first joint's slowest), each with its branch's residual and flags.
+    The outputs may be the inputs themselves (then they need max(K, n_out) rows): survivors
+    move to lower rows first, then each survivor's copies, from the last survivor back, go to
+    rows at or after its own.
+    """
+    n = uq.shape[1]
+    s = 0  # survivors so far
+    n_out = 0
+    for i in range(n_unique):
+        c = _branch_copies(limits, limit_mode, uq, i)
+        if c == 0:
+            continue
+        n_out += c
+        for j in range(n):
+            v = uq[i, j]
+            if limit_mode == LIMITS_SHIFT:
+                v = _shift(v, limits[j, 0], limits[j, 1])[1]
+            out_q[s, j] = v
+        out_res[s] = ures[i]
+        out_flags[s] = uflags[i]
+        s += 1
+    if limit_mode != LIMITS_COPIES:
+        return n_out
+    end = n_out
+    for r in range(s - 1, -1, -1):  # row r's copies go to rows start … end − 1, start ≥ r
+        c = _branch_copies(limits, limit_mode, out_q, r)
+        start = end - c
+        res, flags = out_res[r], out_flags[r]
+        # column by column, the last joint first (column j of row r is read before it is written);
+        # stride: rows between one joint's successive values, the product of later joints' counts
+        stride = 1
+        for j in range(n - 1, -1, -1):
+            lo, hi = limits[j, 0], limits[j, 1]
+            v = out_q[r, j]
+            k0, count = _copy_range(v, lo, hi)
+            row = start
+            for _ in range(c // (stride * count)):
+                for i in range(count):
+                    w = _copy_value(v, lo, hi, k0 + i)
+                    for _ in range(stride):
+                        out_q[row, j] = w
+                        row += 1
+            stride *= count
+        for row in range(start, end):
+            out_res[row] = res
+            out_flags[row] = flags
+        end = start
+    return n_out
+
+
+@kernel
+def finalize_one(axes, points, home, limits, limit_mode, target, is_pose, cand_q, cand_flags, tol,
+                 out_q, out_res, out_flags):
+    """Finalize for one target, compiled: :func:`finalize_check` then :func:`finalize_expand`.
+
+    Arguments as :func:`finalize_check`'s; ``out_q`` float64 (R, n), ``out_res`` float64 (R,),
+    ``out_flags`` int64 (R,) with ``R ≥ K · max_copies`` rows (``ChainArrays.max_copies``;
+    ``K`` rows suffice when ``limit_mode`` is not :data:`LIMITS_COPIES`) hold stage 1's
+    rows, then the ``n_out`` returned branches.  Returns ``(n_unique, n_out, status, n_finite,
+    best)`` as :func:`finalize_check`; status ``FINALIZE_OVERFLOW`` (and the rows as stage 1
+    left them) when R < max(K, n_out).
+    """
+    if out_q.shape[0] < cand_q.shape[0]:
+        return 0, 0, FINALIZE_OVERFLOW, 0, np.nan
+    n_unique, n_out, status, n_finite, best = finalize_check(
+        axes, points, home, limits, limit_mode, target, is_pose, cand_q, cand_flags, tol,
+        out_q, out_res, out_flags)
+    if n_out > out_q.shape[0]:
+        return n_unique, n_out, FINALIZE_OVERFLOW, n_finite, best
+    finalize_expand(limits, limit_mode, out_q, out_res, out_flags, n_unique, out_q, out_res,
+                    out_flags)
+    return n_unique, n_out, status, n_finite, best
+
+
+@batch_kernel
+def finalize_batch(axes, points, home, limits, limit_mode, targets, is_pose, cand_q, cand_flags,
+                   tol):
+    """Finalize N targets: :func:`finalize_check` over them in prange, then :func:`finalize_expand`.
+
+    Called as ``finalize_batch(N, axes, …)`` (a :class:`~ik_core.numerics.jit.BatchKernel`:
+    a few targets run on the calling thread).  ``targets`` float64 (N, 4, 4), ``cand_q``
+    float64 (N, K, n), ``cand_flags`` int64 (N, K), the rest as :func:`finalize_check`.
+    Returns ``(q, residual, flags, count, status, n_unique, n_finite, best)``: ``q`` (N, Kmax,
+    n) NaN-padded, ``residual`` (N, Kmax) NaN-padded, ``flags`` (N, Kmax) 0-padded with Kmax
+    the most rows of a target, and per target (N,) what :func:`finalize_check` returns
+    (``count`` its n_out).
+    """
+    N, K, n = cand_q.shape
+    uq = np.empty((N, K, n))
+    ures = np.empty((N, K))
+    uflags = np.empty((N, K), dtype=np.int64)
+    n_unique = np.empty(N, dtype=np.int64)
+    count = np.empty(N, dtype=np.int64)
+    status = np.empty(N, dtype=np.int64)
+    n_finite = np.empty(N, dtype=np.int64)
+    best = np.empty(N)
+    for t in prange(N):
+        u, c, st, f, b = finalize_check(axes, points, home, limits, limit_mode, targets[t],
+                                        is_pose, cand_q[t], cand_flags[t], tol, uq[t], ures[t],
+                                        uflags[t])
+        n_unique[t] = u
+        count[t] = c
+        status[t] = st
+        n_finite[t] = f
+        best[t] = b
+    kmax = 0
+    for t in range(N):
+        kmax = max(kmax, count[t])
+    q = np.full((N, kmax, n), np.nan)
+    res = np.full((N, kmax), np.nan)
+    flags = np.zeros((N, kmax), dtype=np.int64)
+    for t in prange(N):
+        finalize_expand(limits, limit_mode, uq[t], ures[t], uflags[t], n_unique[t], q[t], res[t],
+                        flags[t])
+    return q, res, flags, count, status, n_unique, n_finite, best
+
+
+def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
+             tolerance=1e-6) -> BatchSolution:
+    """Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5) for N targets.
+
+    ``targets`` (N, 3) points or (N, 4, 4) poses; ``cand`` the solver's :class:`Candidates`.
+    The work is :func:`finalize_batch`'s (for one target as for many); the reasons of targets
+    without a branch are worded here from its status codes.
+    """
+    a = chain.arrays
+    q = np.ascontiguousarray(cand.q, dtype=np.float64)
+    bits = np.ascontiguousarray(cand.flags, dtype=np.int64)
+    N = q.shape[0]
+    targets = np.asarray(targets, dtype=np.float64)
+    is_pose = targets.ndim == 3
+    if is_pose:
+        poses = np.ascontiguousarray(targets)
+    else:
+        poses = np.zeros((N, 4, 4))
+        poses[:, :3, 3] = targets
+    q_out, r_out, b_out, count, status, n_unique, n_finite, best = finalize_batch(
+        N, a.axes, a.points, a.home, a.limits, a.limit_mode(respect_limits), poses, is_pose, q,
+        bits, tolerance)
+    reasons = [''] * N
     for t in np.flatnonzero(count == 0).tolist():
-        reasons[t] = _no_branch_reason(cand, res, valid, kept, t, tolerance)
-    return BatchSolution(q_out, count, r_out, b_out, reasons, solver)
-
-
-def _no_branch_reason(cand, res, valid, kept, t, tolerance):
-    if np.any(kept[t]):
-        return f"all {int(kept[t].sum())} branches lie outside the joint limits"
-    if cand.reasons[t]:
-        return cand.reasons[t]
-    n_cand = int(np.sum(np.all(np.isfinite(cand.q[t]), axis=1)))
-    best = np.nanmin(res[t]) if n_cand and np.any(np.isfinite(res[t])) else np.nan
-    return f"no candidate passed the FK check ({n_cand} candidates, best residual {best:.3g} > tolerance {tolerance:g})"
-
-
-def _finalize_per_target(chain, targets, cand: Candidates, solver: str, respect_limits=True, tolerance=1e-6) -> BatchSolution:
-    """Steps 1–5 target by target: the general path, for joints whose limits allow more than one turn."""
-    N, K, n = cand.q.shape
-    wrapped = wrap_angle(cand.q)  # checked as returned (see finalize)
-    res = target_residuals(chain, wrapped, targets)
-    per_q, per_res, per_bits, reasons = [], [], [], []
-    for t in range(N):
-        good = np.flatnonzero(np.isfinite(res[t]) & (res[t] <= tolerance))
-        kept_q, kept_r, kept_f = [], [], []
-        for k in sorted(good, key=lambda k: res[t, k]):
-            qk = wrapped[t, k]
-            dup = next((j for j, qj in enumerate(kept_q) if np.all(angle_distance(qj, qk) < MERGE_TOL)), None)
-            if dup is not None:
-                kept_f[dup] |= DOUBLE_ROOT | int(cand.flags[t, k])
-                continue
-            kept_q.append(qk)
-            kept_r.append(res[t, k])
-            kept_f.append(int(cand.flags[t, k]))
-        out_q, out_r, out_f = [], [], []
-        for qk, rk, fk in zip(kept_q, kept_r, kept_f):
-            copies = expand_into_limits(qk, chain.limits) if respect_limits else qk[None, :]
-            for c in copies:
-                out_q.append(c)
-                out_r.append(rk)
-                out_f.append(fk)
-        if out_q:
-            reason = ""
-        elif kept_q:
-            reason = f"all {len(kept_q)} branches lie outside the joint limits"
+        if status[t] == FINALIZE_OUTSIDE_LIMITS:
+            reasons[t] = f'all {int(n_unique[t])} branches lie outside the joint limits'
+        elif cand.reasons[t]:
+            reasons[t] = cand.reasons[t]
         else:
-            valid = np.isfinite(res) & (res <= tolerance)
-            reason = _no_branch_reason(cand, res, valid, valid, t, tolerance)
-        if out_q:
-            keys = np.round(wrap_angle(np.array(out_q)) * ORDER_RESOLUTION)
-            order = np.lexsort(keys.T[::-1]).tolist()  # lexicographic by the wrapped angles, joint 1 first
-        else:
-            order = []
-        per_q.append([out_q[i] for i in order])
-        per_res.append([out_r[i] for i in order])
-        per_bits.append([out_f[i] for i in order])
-        reasons.append(reason)
-    Kmax = max([len(x) for x in per_q] + [0])
-    q_out = np.full((N, Kmax, n), np.nan)
-    r_out = np.full((N, Kmax), np.nan)
-    b_out = np.zeros((N, Kmax), dtype=np.int64)
-    count = np.array([len(x) for x in per_q], dtype=int)
-    for t in range(N):
-        if count[t]:
-            q_out[t, : count[t]] = per_q[t]
-            r_out[t, : count[t]] = per_res[t]
-            b_out[t, : count[t]] = per_bits[t]
+            reasons[t] = (f'no candidate passed the FK check ({int(n_finite[t])} candidates, '
+                          f'best residual {float(best[t]):.3g} > tolerance {tolerance:g})')
     return BatchSolution(q_out, count, r_out, b_out, reasons, solver)
 
 
 _TWO_PI = 2.0 * math.pi
-
-
-def _wrap_scalar(a):
-    """:func:`wrap_angle` for one float."""
-    w = a - _TWO_PI * math.floor((a + math.pi) / _TWO_PI)
-    return math.pi if w == -math.pi else w
 
 
 class LimitPlan:
@@ -467,7 +717,7 @@ def single_solution(found, plan, respect_limits, solver, names, distinct=False):
     """
     if not found:
         return None
-    pi, wrap = math.pi, _wrap_scalar
+    pi = math.pi
     wrapped = [[v if -pi < v <= pi else wrap(v) for v in q] for q, _ in found]
     if not distinct and not angles_distinct(wrapped):
         return None
