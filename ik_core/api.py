@@ -13,6 +13,7 @@ import numpy as np
 
 from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
+from .pipeline import solve_planned
 from .refine import refine_branches
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
 from .solvers.base import FAR_FACTOR, beyond_reach, reach_bound, validate_target_fast, validate_targets
@@ -30,6 +31,10 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
         return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
                                                                          structure_tolerance, batch=True), batch)
+    if not batch and not choice.refine and getattr(s, "kernel_plan", None) is not None:
+        plan = s.kernel_plan(chain)
+        if plan is not None:  # one call into compiled code: the family kernel and finalize
+            return [solve_planned(chain, plan, arr[0], respect_limits, position_tolerance, s.name)]
     if not batch and not choice.refine and hasattr(s, "solve_single"):
         fast = s.solve_single(chain, arr[0], position_tolerance, respect_limits)
         if fast is not None:

@@ -622,14 +622,18 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
         bits, tolerance)
     reasons = [''] * N
     for t in np.flatnonzero(count == 0).tolist():
-        if status[t] == FINALIZE_OUTSIDE_LIMITS:
-            reasons[t] = f'all {int(n_unique[t])} branches lie outside the joint limits'
-        elif cand.reasons[t]:
-            reasons[t] = cand.reasons[t]
-        else:
-            reasons[t] = (f'no candidate passed the FK check ({int(n_finite[t])} candidates, '
-                          f'best residual {float(best[t]):.3g} > tolerance {tolerance:g})')
+        reasons[t] = no_branch_reason(status[t], n_unique[t], cand.reasons[t], n_finite[t], best[t], tolerance)
     return BatchSolution(q_out, count, r_out, b_out, reasons, solver)
+
+
+def no_branch_reason(status, n_unique, solver_reason, n_finite, best, tolerance):
+    """Why a target has no branch, from what the finalize kernels return and the solver's own reason."""
+    if status == FINALIZE_OUTSIDE_LIMITS:
+        return f'all {int(n_unique)} branches lie outside the joint limits'
+    if solver_reason:
+        return solver_reason
+    return (f'no candidate passed the FK check ({int(n_finite)} candidates, best residual {float(best):.3g} > '
+            f'tolerance {tolerance:g})')
 
 
 _TWO_PI = 2.0 * math.pi

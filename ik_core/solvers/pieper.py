@@ -611,10 +611,10 @@ class PieperSolver:
 
     def kernel_plan(self, chain):
         """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
-        from .registry import PIEPER_3R, PIEPER_SPHERICAL_WRIST, KernelPlan
-
         cache = chain.solver_cache
         if 'pieper_plan' not in cache:
+            from .registry import PIEPER_3R, PIEPER_SPHERICAL_WRIST, KernelPlan
+
             if chain.n == 6:
                 fam = classify_chain(chain)
                 sub = self._wrist_subchain(chain, fam)
