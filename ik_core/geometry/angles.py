@@ -1,14 +1,13 @@
 """Angle wrapping: the one convention of ik_core, ``(-π, π]``.
 
-:func:`wrap` is a scalar kernel (kernels call it); :func:`wrap_angle` is the same
-function compiled as a numpy ufunc, for arrays of any shape (NaN stays NaN).
+:func:`wrap` is a scalar kernel (kernels call it); :func:`wrap_angle` applies it to
+an array of any shape (NaN stays NaN).
 """
 
 from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from ..numerics.jit import kernel
@@ -25,4 +24,17 @@ def _wrap(a):
 
 
 wrap = kernel(_wrap)
-wrap_angle = numba.vectorize(['float64(float64)'], cache=True)(_wrap)
+
+
+@kernel
+def _wrap_all(flat, out):
+    for i in range(flat.shape[0]):
+        out[i] = wrap(flat[i])
+
+
+def wrap_angle(q):
+    """:func:`wrap` of every angle of ``q`` (any shape; NaN stays NaN): a float array of its shape."""
+    a = np.asarray(q, dtype=np.float64)
+    out = np.empty(a.shape)
+    _wrap_all(np.ascontiguousarray(a).reshape(-1), out.reshape(-1))
+    return out

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
 from ..numerics.jit import kernel
@@ -44,9 +43,21 @@ def _sqrt_snapped(x_sq, scale_sq):
     return math.sqrt(x_sq)
 
 
-# one function twice: a scalar kernel for the kernels, a ufunc for numpy callers (any shape)
 sqrt_snapped_one = kernel(_sqrt_snapped)
-sqrt_snapped = numba.vectorize(['float64(float64, float64)'], cache=True)(_sqrt_snapped)
+
+
+@kernel
+def _sqrt_snapped_all(x_sq, scale_sq, out):
+    for i in range(x_sq.shape[0]):
+        out[i] = sqrt_snapped_one(x_sq[i], scale_sq[i])
+
+
+def sqrt_snapped(x_sq, scale_sq):
+    """:func:`sqrt_snapped_one` elementwise for numpy callers (arrays broadcast; floats give a 0-d array)."""
+    x, s = np.broadcast_arrays(np.asarray(x_sq, dtype=np.float64), np.asarray(scale_sq, dtype=np.float64))
+    out = np.empty(x.shape)
+    _sqrt_snapped_all(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(s).reshape(-1), out.reshape(-1))
+    return out
 
 
 @kernel
