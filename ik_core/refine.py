@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from .branches import rotation_angle
+from .geometry.angles import wrap_angle
 
 REFINE_ITERATIONS = 15
 # candidates not converged after REFINE_ITERATIONS keep iterating, alone, up to this many: a candidate of the idealized
@@ -104,7 +105,7 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
         elif np.max(np.abs(err)) < 1e-15 * chain.scale:
             break
         step = x[active] + np.einsum("mij,mj->mi", np.linalg.pinv(J, rcond=1e-10), err)
-        x[active] = step - (2.0 * np.pi) * np.round(step / (2.0 * np.pi))  # angles stay in [-π, π]: no digits lost to turns
+        x[active] = wrap_angle(step)  # angles stay in (-π, π]: no digits lost to turns
     else:  # the budget ran out: rows still not converged are dropped (NaN), not left for the FK tolerance to pass
         _, err = _pose_error(chain, x[active], tgt[active], pose_target)
         x[active[np.max(np.abs(err), axis=1) >= UNCONVERGED * chain.scale]] = np.nan
@@ -148,8 +149,7 @@ def _collapse_tangent_pairs(chain, start, end, targets):
 
 def _wrapped_gap(a, b):
     """The largest wrap-aware joint difference of configurations a, b (…, n)."""
-    d = np.abs(a - b) % (2.0 * np.pi)
-    return np.max(np.minimum(d, 2.0 * np.pi - d), axis=-1)
+    return np.max(np.abs(wrap_angle(a - b)), axis=-1)
 
 
 def _drop_wanderers(start, end):

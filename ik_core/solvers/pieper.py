@@ -77,6 +77,7 @@ import numpy as np
 from ..branches import Candidates
 from ..flags import joint_free_flag
 from ..geometry import transform_inverse
+from ..geometry.angles import wrap
 from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots_one
@@ -269,7 +270,7 @@ def _newton_on_closure(A, B, C, D, E, F, th, conv, on_derivative):
     num, den = (dg, ddg) if on_derivative else (g, dg)
     for _ in range(POLISH_STEPS):
         new = th - (num / den if den != 0.0 else 0.0)
-        new = new - 2.0 * math.pi * np.round(new / (2.0 * math.pi))
+        new = wrap(new)
         g, dg, ddg = _conic_value(A, B, C, D, E, F, new)
         if not abs(g) < best:
             break
