@@ -4,14 +4,34 @@ A line is ``l̂ = (r, m)``: unit direction ``r`` and moment ``m = p × r`` for
 any point p of the line (eq. (16)); as a dual quaternion it is the pure
 ``[r, 0] + ε [m, 0]``.  ``r × m`` is the line's point closest to the origin.
 A unit dual quaternion moves it by ``l̂' = q̂ l̂ q̂*`` (eq. (6), the
-quaternion conjugate).  Arrays (…, 6) = ``[r, m]``.
+quaternion conjugate).  Arrays (…, 6) = ``[r, m]``; in kernels a 6-tuple.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .dual_quaternions import dq, dq_conjugate, dq_multiply, pure
+from ..numerics.jit import kernel
+from ._rows import broadcast_rows
+from .dual_quaternions import dq, dq_conj_one, dq_mul_one, pure
+
+
+@kernel
+def dq_transform_line_one(q, line):
+    """Eq. (6) for one line (6-tuple ``(r, m)``) and dual quaternion (8-tuple): ``q̂ l̂ q̂*``."""
+    as_dq = (line[0], line[1], line[2], 0.0, line[3], line[4], line[5], 0.0)
+    moved = dq_mul_one(dq_mul_one(q, as_dq), dq_conj_one(q))
+    return (moved[0], moved[1], moved[2], moved[4], moved[5], moved[6])
+
+
+@kernel
+def _dq_transform_line_rows(q, line, out):
+    for i in range(q.shape[0]):
+        qi = (q[i, 0], q[i, 1], q[i, 2], q[i, 3], q[i, 4], q[i, 5], q[i, 6], q[i, 7])
+        m = dq_transform_line_one(qi, (line[i, 0], line[i, 1], line[i, 2], line[i, 3], line[i, 4],
+                                       line[i, 5]))
+        for j in range(6):
+            out[i, j] = m[j]
 
 
 def plucker_line(point, direction):
@@ -28,9 +48,11 @@ def line_as_dq(line):
 
 
 def dq_transform_line(q, line):
-    """Eq. (6): ``l̂' = q̂ l̂ q̂*``; returns the moved line (…, 6)."""
-    moved = dq_multiply(dq_multiply(q, line_as_dq(line)), dq_conjugate(q))
-    return np.concatenate([moved[..., :3], moved[..., 4:7]], axis=-1)
+    """Eq. (6): ``l̂' = q̂ l̂ q̂*``; the moved line(s) (…, 6) (:func:`dq_transform_line_one`)."""
+    lead, (q, line) = broadcast_rows((q, (8,)), (line, (6,)))
+    out = np.empty((q.shape[0], 6))
+    _dq_transform_line_rows(q, line, out)
+    return out.reshape(lead + (6,))
 
 
 def line_point(line):

@@ -5,22 +5,57 @@ as in seed 002 and in ``geometry_msgs/Quaternion``.  ``q`` and ``-q`` are the
 same rotation.  Products follow Hamilton's rule ``i² = j² = k² = ijk = -1``,
 so ``quat_to_matrix(quat_multiply(p, q)) == quat_to_matrix(p) @ quat_to_matrix(q)``.
 All functions broadcast over leading dimensions.
+
+The product and the matrix-to-quaternion conversion are compiled kernels on one
+quaternion, a 4-tuple ``(x, y, z, w)`` (:func:`quat_mul_one`, :func:`quat_from_matrix_one`,
+for the solvers' kernels); :func:`quat_multiply` and :func:`quat_from_matrix` run them
+over arrays.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from ..numerics.jit import kernel
+from ._rows import broadcast_rows
+
+
+@kernel
+def pure_one(v):
+    """The pure quaternion ``(v, 0)`` of a 3-vector."""
+    return (v[0], v[1], v[2], 0.0)
+
+
+@kernel
+def quat_mul_one(p, q):
+    """Hamilton product ``p q`` of two 4-tuples (scalar last).
+
+    ``(p_w q_v + q_w p_v + p_v × q_v, p_w q_w − p_v·q_v)``.
+    """
+    px, py, pz, pw = p[0], p[1], p[2], p[3]
+    qx, qy, qz, qw = q[0], q[1], q[2], q[3]
+    return (pw * qx + qw * px + (py * qz - pz * qy),
+            pw * qy + qw * py + (pz * qx - px * qz),
+            pw * qz + qw * pz + (px * qy - py * qx),
+            pw * qw - (px * qx + py * qy + pz * qz))
+
+
+@kernel
+def _quat_mul_rows(p, q, out):
+    for i in range(p.shape[0]):
+        pi, qi = (p[i, 0], p[i, 1], p[i, 2], p[i, 3]), (q[i, 0], q[i, 1], q[i, 2], q[i, 3])
+        r = quat_mul_one(pi, qi)
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3] = r[0], r[1], r[2], r[3]
 
 
 def quat_multiply(p, q):
-    """Hamilton product ``p q`` (scalar-last storage)."""
-    p = np.asarray(p, dtype=float)
-    q = np.asarray(q, dtype=float)
-    pv, pw = p[..., :3], p[..., 3:]
-    qv, qw = q[..., :3], q[..., 3:]
-    vec = pw * qv + qw * pv + np.cross(pv, qv)
-    w = pw * qw - np.sum(pv * qv, axis=-1, keepdims=True)
-    return np.concatenate([vec, w], axis=-1)
+    """Hamilton product ``p q`` (scalar-last storage): :func:`quat_mul_one` on every row."""
+    lead, (p, q) = broadcast_rows((p, (4,)), (q, (4,)))
+    out = np.empty_like(p)
+    _quat_mul_rows(p, q, out)
+    return out.reshape(lead + (4,))
 
 
 def quat_conjugate(q):
@@ -53,39 +88,54 @@ def quat_to_matrix(q):
     return R
 
 
-def quat_from_matrix(R):
-    """Unit quaternion of a rotation matrix, with ``w >= 0``.
+@kernel
+def quat_from_matrix_one(R):
+    """Unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R`` (3×3 or 4×4).
 
-    Shepperd's method: of the four candidate formulas the one with the
-    largest pivot (``1 + tr R`` or ``1 + 2 r_ii - tr R``) is used, so the
+    Shepperd's method: of the four candidate formulas the one with the largest
+    pivot (``1 + tr R`` or ``1 + 2 r_ii - tr R``; the first on ties) is used, so the
     result is accurate for every rotation including 180° ones.
     """
-    R = np.asarray(R, dtype=float)
-    lead = R.shape[:-2]
-    Rf = R.reshape(-1, 3, 3)
-    q = np.empty((Rf.shape[0], 4))
-    tr = np.trace(Rf, axis1=1, axis2=2)
-    diag = np.stack([Rf[:, 0, 0], Rf[:, 1, 1], Rf[:, 2, 2]], axis=1)
-    pivots = np.concatenate([tr[:, None], diag], axis=1)
-    which = np.argmax(pivots, axis=1)
-    for n in range(Rf.shape[0]):
-        r = Rf[n]
-        k = which[n]
-        if k == 0:
-            s = 2.0 * np.sqrt(max(1.0 + tr[n], 0.0))
-            q[n] = [(r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, 0.25 * s]
+    tr = R[0, 0] + R[1, 1] + R[2, 2]
+    k, best = 0, tr
+    for i in range(3):
+        if R[i, i] > best:
+            k, best = i + 1, R[i, i]
+    if k == 0:
+        s = 2.0 * math.sqrt(max(1.0 + tr, 0.0))
+        x, y, z = (R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s
+        w = 0.25 * s
+    else:
+        i = k - 1
+        j, m = (i + 1) % 3, (i + 2) % 3
+        s = 2.0 * math.sqrt(max(1.0 + R[i, i] - R[j, j] - R[m, m], 0.0))
+        a, b, c = 0.25 * s, (R[j, i] + R[i, j]) / s, (R[m, i] + R[i, m]) / s  # components i, j, m
+        w = (R[m, j] - R[j, m]) / s
+        if i == 0:
+            x, y, z = a, b, c
+        elif i == 1:
+            x, y, z = c, a, b
         else:
-            i = k - 1
-            j, m = (i + 1) % 3, (i + 2) % 3
-            s = 2.0 * np.sqrt(max(1.0 + r[i, i] - r[j, j] - r[m, m], 0.0))
-            v = np.empty(3)
-            v[i] = 0.25 * s
-            v[j] = (r[j, i] + r[i, j]) / s
-            v[m] = (r[m, i] + r[i, m]) / s
-            q[n] = [v[0], v[1], v[2], (r[m, j] - r[j, m]) / s]
-    q /= np.linalg.norm(q, axis=1, keepdims=True)
-    q[q[:, 3] < 0] *= -1.0
-    return q.reshape(lead + (4,))
+            x, y, z = b, c, a
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if w < 0.0:
+        n = -n
+    return (x / n, y / n, z / n, w / n)
+
+
+@kernel
+def _quat_from_matrix_rows(R, out):
+    for i in range(R.shape[0]):
+        q = quat_from_matrix_one(R[i])
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3] = q[0], q[1], q[2], q[3]
+
+
+def quat_from_matrix(R):
+    """Unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3), by Shepperd's method."""
+    lead, (R,) = broadcast_rows((R, (3, 3)))
+    out = np.empty((R.shape[0], 4))
+    _quat_from_matrix_rows(R, out)
+    return out.reshape(lead + (4,))
 
 
 def quat_rotate(q, v):
