@@ -10,6 +10,7 @@ The cache directory is :data:`ik_core.numerics.jit.CACHE_DIR`.
 
 from __future__ import annotations
 
+import shutil
 import time
 
 import numpy as np
@@ -43,8 +44,32 @@ def family_chains():
     }
 
 
+# caches of other source states (an edit makes a new one) untouched this long are removed by warmup
+STALE_CACHE_DAYS = 7
+
+
+def prune_stale_caches(now=None):
+    """Remove the kernel caches of other source states that nothing wrote to for :data:`STALE_CACHE_DAYS`.
+
+    Another checkout may still use its own (its directory is written whenever it compiles), so
+    only old ones go.  Returns the removed directories.
+    """
+    now = time.time() if now is None else now
+    removed = []
+    for other in CACHE_DIR.parent.glob('kernels-*'):
+        if other == CACHE_DIR or not other.is_dir():
+            continue
+        newest = max([f.stat().st_mtime for f in other.iterdir()] + [other.stat().st_mtime])
+        if now - newest > STALE_CACHE_DAYS * 86400:
+            shutil.rmtree(other, ignore_errors=True)
+            removed.append(other)
+    return removed
+
+
 def warmup(echo=print):
     """Solve on every family chain with every solver that supports it; returns the seconds it took."""
+    for old in prune_stale_caches():
+        echo(f'  removed the stale kernel cache {old}')
     start = time.perf_counter()
     rng = np.random.default_rng(0)
     for family, chain in family_chains().items():

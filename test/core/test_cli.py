@@ -51,3 +51,22 @@ def test_warmup_compiles_every_family_with_every_solver_that_takes_it():
                            ("6r_three_parallel", "paden_kahan")]:
         assert any(line.split() == [family, solver] for line in lines), r.stdout
     assert "kernels compiled or loaded in" in lines[-1]
+
+
+def test_warmup_prunes_only_stale_caches_of_other_source_states(tmp_path, monkeypatch):
+    import os
+    import time
+
+    from ik_core import warmup
+
+    current = tmp_path / "kernels-current"
+    fresh, stale = tmp_path / "kernels-fresh", tmp_path / "kernels-stale"
+    for d in (current, fresh, stale):
+        d.mkdir()
+        (d / "k.nbi").write_text("x")
+    old = time.time() - 30 * 86400
+    for path in (stale / "k.nbi", stale, current / "k.nbi", current):
+        os.utime(path, (old, old))
+    monkeypatch.setattr(warmup, "CACHE_DIR", current)
+    assert warmup.prune_stale_caches() == [stale]
+    assert current.exists() and fresh.exists() and not stale.exists()
