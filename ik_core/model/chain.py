@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ..geometry import skew
+from .poe_kernel import poe_point_rows, poe_pose_rows
 
 # from this many configurations on, FK runs on component arrays (ik_core.model.fk_components);
 # below it, stacked 4×4 products are cheaper (fewer numpy calls)
@@ -267,18 +268,16 @@ class Chain:
         return ComponentFK(self)
 
     def fk(self, q):
-        """Tool pose(s) in the base frame: (4, 4) for q of shape (n,), (N, 4, 4) for (N, n)."""
-        q = self.check_q(q)
-        if q.ndim == 2 and q.shape[0] >= COMPONENT_FK_MIN_BATCH:
-            R, t = self.component_fk.poses(q)
-            T = np.zeros((q.shape[0], 4, 4))
-            for j in range(3):
-                for k in range(3):
-                    T[:, j, k] = R[j][k]
-                T[:, j, 3] = t[j]
-            T[:, 3, 3] = 1.0
-            return T
-        return self.fk_products(q)
+        """Tool pose(s) in the base frame: (4, 4) for q of shape (n,), (N, 4, 4) for (N, n).
+
+        The compiled POE product (:mod:`ik_core.model.poe_kernel`), row by row.
+        """
+        q = np.ascontiguousarray(self.check_q(q))
+        a = self.arrays
+        rows = q.reshape(-1, self.n)
+        out = np.empty((rows.shape[0], 4, 4))
+        poe_pose_rows(rows.shape[0], a.axes, a.points, a.home, rows, out)
+        return out[0] if q.ndim == 1 else out
 
     @cached_property
     def _affine_exponentials(self):
@@ -318,7 +317,12 @@ class Chain:
 
     def fk_position(self, q):
         """Tool point(s) only, shape (3,) or (N, 3)."""
-        return self.fk(q)[..., :3, 3]
+        q = np.ascontiguousarray(self.check_q(q))
+        a = self.arrays
+        rows = q.reshape(-1, self.n)
+        out = np.empty((rows.shape[0], 3))
+        poe_point_rows(rows.shape[0], a.axes, a.points, a.home, rows, out)
+        return out[0] if q.ndim == 1 else out
 
     def skeleton(self, q):
         """Joint positions and axes at ``q`` for drawing the arm; see :func:`ik_core.model.skeleton.skeleton`."""

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 
 from ..geometry.vec3 import add, rotate_cs, sub
-from ..numerics.jit import kernel
+from ..numerics.jit import batch_kernel, kernel, prange
 
 
 @kernel
@@ -62,3 +62,17 @@ def poe_point(axes, points, home, q):
         o = (points[i, 0], points[i, 1], points[i, 2])
         p = add(o, rotate_cs(h, math.cos(q[i]), math.sin(q[i]), sub(p, o)))
     return p
+
+
+@batch_kernel
+def poe_pose_rows(axes, points, home, q, out):
+    """:func:`poe_pose` for every row of ``q`` (N, n) into ``out`` (N, 4, 4)."""
+    for i in prange(q.shape[0]):
+        poe_pose(axes, points, home, q[i], out[i])
+
+
+@batch_kernel
+def poe_point_rows(axes, points, home, q, out):
+    """:func:`poe_point` for every row of ``q`` (N, n) into ``out`` (N, 3)."""
+    for i in prange(q.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = poe_point(axes, points, home, q[i])
