@@ -28,176 +28,324 @@ when none does), then PK2 + PK1 for the wrist: up to 8 branches.
 by subproblem 4 (axes 5, 6 intersecting) or 6 (not), θ6 by PK1, the planar
 elbow by PK3 + PK1: up to 8 branches.
 
-Subproblem answers that are only least-squares are kept as candidates (a
-target just on the workspace boundary is exact up to rounding) and are
-judged, like every candidate, by the FK check in :mod:`ik_core.branches`.
+Candidates and flags
+--------------------
+Position branch ``2j + m`` is the m-th solution of the second subproblem under
+the j-th of the first (NaN where absent).  A subproblem that returns one
+solution where there are generically two (a tangent or a boundary), without a
+free angle, flags the branches under it ``double_root``; a free angle (its
+representative 0) flags ``joint{i}_free``.  Subproblem answers that are only
+least-squares are kept as candidates (a target just on the workspace boundary
+is exact up to rounding) and are judged, like every candidate, by the FK check
+in :mod:`ik_core.branches`; the reason says which stage was not exact.
+
+Implementation
+--------------
+One compiled kernel per family (:func:`intersecting_12_one`,
+:func:`intersecting_23_one`, :func:`parallel_23_one` for a point; the
+``pk_wrist_*`` kernels put :mod:`.spherical_wrist`'s compiled wrist after
+them), each a short chain of subproblem kernels, registered in
+:mod:`.registry`.  The chain's constants are packed once
+(:func:`position_constants`, layout in the ``_P_*`` indices).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..branches import DOUBLE_ROOT, Candidates, joint_free_flag
-from ..geometry import rotate_about_axis
-from ..model.families import GENERIC_3R, INTERSECTING_12, INTERSECTING_23, PARALLEL_23, SPHERICAL_WRIST, THREE_PARALLEL, classify_chain
-from ..subproblems import pk1_rotate_onto, pk2_two_axes, pk3_circle_sphere, sp4_circle_plane
+from ..flags import DOUBLE_ROOT, joint_free_flag
+from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub
+from ..model.families import (GENERIC_3R, INTERSECTING_12, INTERSECTING_23, PARALLEL_23,
+                              SPHERICAL_WRIST, THREE_PARALLEL, classify_chain)
+from ..numerics.jit import kernel
+from ..subproblems import (PK_TOL, pk1_rotate_onto_one, pk2_two_axes_one, pk3_circle_sphere_one,
+                           sp4_circle_plane_one)
 from . import three_parallel
-from .spherical_wrist import position_subchain, wrist_candidates, wrist_center_targets
-
-
-def _rotate_rows(axis, theta, v):
-    """R(axis, θ_n) v_n for a fixed axis, θ (N,), v (N, 3)."""
-    return rotate_about_axis(axis, theta, v)
-
-
-def _merged(theta_pair, free):
-    """Rows where a subproblem returned one solution where there are generically two (a tangent or a boundary): ``double_root``."""
-    return np.where(np.isfinite(theta_pair[:, 0]) & ~np.isfinite(theta_pair[:, 1]) & ~free, DOUBLE_ROOT, 0)
-
-
-def _reasons(first_ok, second_ok, first_msg, second_msg):
-    """Per target: "" if both stages had an exact solution, else which stage failed (``first_msg(i)`` or ``second_msg``)."""
-    return ["" if a and b else "unreachable: " + (first_msg(i) if not a else second_msg)
-            for i, (a, b) in enumerate(zip(np.asarray(first_ok).tolist(), np.asarray(second_ok).tolist()))]
-
-
-def solve_intersecting_12(axes, points, p0, c, targets):
-    """Axes 1, 2 meet at c: PK3 (θ3) then PK2 (θ1, θ2).  Returns (θ (N,4,3), flags (N,4), reasons)."""
-    N = targets.shape[0]
-    theta = np.full((N, 4, 3), np.nan)
-    flags = np.zeros((N, 4), dtype=np.int64)
-    delta = np.linalg.norm(targets - c, axis=1)
-    r3 = pk3_circle_sphere(axes[2], p0 - points[2], c - points[2], delta)
-    exact = r3.exact.copy()
-    pk2_exact = np.zeros(N, dtype=bool)
-    for j in range(2):
-        t3 = r3.theta[:, j]
-        has = np.isfinite(t3)
-        t = _rotate_rows(axes[2], np.nan_to_num(t3), np.broadcast_to(p0 - points[2], (N, 3))) + points[2]
-        r2 = pk2_two_axes(axes[0], axes[1], t - c, targets - c)
-        pk2_exact |= has & r2.exact
-        for m in range(2):
-            s = 2 * j + m
-            use = has & np.isfinite(r2.theta1[:, m])
-            theta[use, s] = np.stack([r2.theta1[use, m], r2.theta2[use, m], t3[use]], axis=1)
-            flags[use, s] |= np.where(r2.free1[use, m], joint_free_flag(0), 0) | np.where(r2.free2[use, m], joint_free_flag(1), 0)
-            flags[use, s] |= np.where(r3.free[use], joint_free_flag(2), 0)
-            flags[use, s] |= _merged(r3.theta, r3.free)[use] | _merged(r2.theta1, r2.free1[:, 0] | r2.free2[:, 0])[use]
-    reasons = _reasons(exact, pk2_exact, lambda i: f"no θ3 puts the tool at distance {delta[i]:.6g} m from the intersection of axes 1 and 2 (PK3 infeasible)",
-                       "joints 1 and 2 cannot turn the tool point onto the target (PK2 infeasible)")
-    return theta, flags, reasons
-
-
-def solve_intersecting_23(axes, points, p0, c, targets):
-    """Axes 2, 3 meet at c: PK3 on the target about axis 1 (θ1), then PK2 (θ2, θ3)."""
-    N = targets.shape[0]
-    theta = np.full((N, 4, 3), np.nan)
-    flags = np.zeros((N, 4), dtype=np.int64)
-    delta = np.linalg.norm(p0 - c)
-    r1 = pk3_circle_sphere(axes[0], targets - points[0], c - points[0], delta)
-    pk2_exact = np.zeros(N, dtype=bool)
-    for j in range(2):
-        t = r1.theta[:, j]  # R(ω1, t) p_d = q1, i.e. θ1 = -t
-        has = np.isfinite(t)
-        q1 = _rotate_rows(axes[0], np.nan_to_num(t), targets - points[0]) + points[0]
-        r2 = pk2_two_axes(axes[1], axes[2], np.broadcast_to(p0 - c, (N, 3)), q1 - c)
-        pk2_exact |= has & r2.exact
-        for m in range(2):
-            s = 2 * j + m
-            use = has & np.isfinite(r2.theta1[:, m])
-            theta[use, s] = np.stack([-t[use], r2.theta1[use, m], r2.theta2[use, m]], axis=1)
-            flags[use, s] |= np.where(r1.free[use], joint_free_flag(0), 0)
-            flags[use, s] |= np.where(r2.free1[use, m], joint_free_flag(1), 0) | np.where(r2.free2[use, m], joint_free_flag(2), 0)
-            flags[use, s] |= _merged(r1.theta, r1.free)[use] | _merged(r2.theta1, r2.free1[:, 0] | r2.free2[:, 0])[use]
-    reasons = _reasons(r1.exact, pk2_exact,
-                       lambda i: f"joint 1 cannot bring the target to distance {delta:.6g} m from the intersection of axes 2 and 3 (PK3 infeasible)",
-                       "joints 2 and 3 cannot turn the tool point onto the target (PK2 infeasible)")
-    return theta, flags, reasons
-
-
-def solve_parallel_23(axes, points, p0, targets):
-    """Axes 2 ∥ 3: SP4 on the height (θ1), PK3 about axis 3 (θ3), PK1 about axis 2 (θ2)."""
-    N = targets.shape[0]
-    h = axes[1]
-    theta = np.full((N, 4, 3), np.nan)
-    flags = np.zeros((N, 4), dtype=np.int64)
-    height = float(h @ (p0 - points[0]))
-    r1 = sp4_circle_plane(h, axes[0], targets - points[0], height)
-    ok3 = np.zeros(N, dtype=bool)
-    for j in range(2):
-        t = r1.theta[:, j]
-        has = np.isfinite(t)
-        q1 = _rotate_rows(axes[0], np.nan_to_num(t), targets - points[0]) + points[0]
-        c2 = points[1] + ((q1 - points[1]) @ h)[:, None] * h
-        delta = np.linalg.norm(q1 - c2, axis=1)
-        r3 = pk3_circle_sphere(axes[2], p0 - points[2], c2 - points[2], delta)
-        ok3 |= has & r3.exact
-        for m in range(2):
-            s = 2 * j + m
-            t3 = r3.theta[:, m]
-            use = has & np.isfinite(t3)
-            x = _rotate_rows(axes[2], np.nan_to_num(t3), np.broadcast_to(p0 - points[2], (N, 3))) + points[2]
-            r2 = pk1_rotate_onto(axes[1], x - points[1], q1 - points[1])
-            theta[use, s] = np.stack([-t[use], r2.theta[use], t3[use]], axis=1)
-            flags[use, s] |= np.where(r1.free[use], joint_free_flag(0), 0) | np.where(r2.free[use], joint_free_flag(1), 0)
-            flags[use, s] |= np.where(r3.free[use], joint_free_flag(2), 0)
-            flags[use, s] |= _merged(r1.theta, r1.free)[use] | _merged(r3.theta, r3.free)[use]
-    reasons = _reasons(r1.exact, ok3,
-                       lambda i: f"joint 1 cannot bring the target to the height {height:.6g} m along the parallel axes 2 and 3 (circle-plane infeasible)",
-                       "the elbow cannot reach the target's distance from axis 2 (PK3 infeasible)")
-    return theta, flags, reasons
-
+from .spherical_wrist import (WRIST_CONSTS, position_subchain, wrist_candidates_one,
+                              wrist_center_one, wrist_constants)
 
 POSITION_FAMILIES = (INTERSECTING_12, INTERSECTING_23, PARALLEL_23)
 
+# layout of position_constants: axes 1–3, their points, the tool point p0, the intersection
+# point c (0 for parallel axes 2, 3), then the family's scalar: δ = |p0 - c| (axes 2, 3
+# meeting), the height hᵀ(p0 - r1) along the parallel axes 2, 3, else 0
+_P_AXES, _P_POINTS, _P_TOOL, _P_C, _P_SCALAR = 0, 9, 18, 21, 24
+POSITION_CONSTS = 25
 
-def solve_position_3r(family, axes, points, p0, targets):
-    """Dispatch a 3R position problem to its decomposition."""
-    if family.position == INTERSECTING_12:
-        return solve_intersecting_12(axes, points, p0, family.point, targets)
-    if family.position == INTERSECTING_23:
-        return solve_intersecting_23(axes, points, p0, family.point, targets)
-    return solve_parallel_23(axes, points, p0, targets)
+# reason codes of the position kernels (the words, with the detail, are reason_text's)
+_PK3_12, _PK2_12, _PK3_23, _PK2_23, _SP4_PAR, _PK3_PAR = 1, 2, 3, 4, 5, 6
+REASONS = {
+    _PK3_12: 'unreachable: no θ3 puts the tool at distance {0:.6g} m from the intersection of '
+             'axes 1 and 2 (PK3 infeasible)',
+    _PK2_12: 'unreachable: joints 1 and 2 cannot turn the tool point onto the target (PK2 '
+             'infeasible)',
+    _PK3_23: 'unreachable: joint 1 cannot bring the target to distance {0:.6g} m from the '
+             'intersection of axes 2 and 3 (PK3 infeasible)',
+    _PK2_23: 'unreachable: joints 2 and 3 cannot turn the tool point onto the target (PK2 '
+             'infeasible)',
+    _SP4_PAR: 'unreachable: joint 1 cannot bring the target to the height {0:.6g} m along the '
+              'parallel axes 2 and 3 (circle-plane infeasible)',
+    _PK3_PAR: 'unreachable: the elbow cannot reach the target\'s distance from axis 2 (PK3 '
+              'infeasible)',
+}
+
+
+def reason_text(code, d0, d1):
+    """The words of a reason code of the position kernels ('' for 0)."""
+    return REASONS[code].format(d0, d1) if code else ''
+
+
+def position_constants(axes, points, p0, family, c=None):
+    """The packed constants of a 3R decomposition (``POSITION_CONSTS`` floats, ``_P_*`` layout).
+
+    ``axes``, ``points`` (3, 3) of the first three joints, ``p0`` the tool point (the wrist
+    centre for a 6R arm), ``family`` one of :data:`POSITION_FAMILIES`, ``c`` its intersection
+    point (the intersecting families).
+    """
+    axes, points, p0 = (np.asarray(a, dtype=float) for a in (axes, points, p0))
+    c = np.zeros(3) if c is None else np.asarray(c, dtype=float)
+    if family == INTERSECTING_23:
+        scalar = float(np.linalg.norm(p0 - c))
+    elif family == PARALLEL_23:
+        scalar = float(axes[1] @ (p0 - points[0]))
+    else:
+        scalar = 0.0
+    out = np.concatenate([axes[:3].ravel(), points[:3].ravel(), p0, c, [scalar]])
+    assert out.shape == (POSITION_CONSTS,)
+    return out
+
+
+@kernel
+def _at(c, i):
+    return (c[i], c[i + 1], c[i + 2])
+
+
+@kernel
+def _merged(theta_a, theta_b, free):
+    """One solution where there are generically two (a tangent or a boundary), no free angle."""
+    return theta_a == theta_a and theta_b != theta_b and not free
+
+
+@kernel
+def _clear(out_q, out_flags):
+    for k in range(out_q.shape[0]):
+        out_flags[k] = 0
+        for j in range(out_q.shape[1]):
+            out_q[k, j] = np.nan
+
+
+@kernel
+def _put(out_q, out_flags, row, t1, t2, t3, flags):
+    out_q[row, 0], out_q[row, 1], out_q[row, 2] = t1, t2, t3
+    out_flags[row] = flags
+
+
+@kernel
+def intersecting_12_one(c, p, out_q, out_flags):
+    """Axes 1, 2 meet at c: PK3 about axis 3 (θ3), then PK2 about axes 1, 2 (θ1, θ2).
+
+    Up to 4 rows of ``out_q`` (4, 3), ``out_flags`` (4,) for the point ``p``; returns
+    ``(reason, detail0, detail1)``.
+    """
+    _clear(out_q, out_flags)
+    k1, k2, k3 = _at(c, _P_AXES), _at(c, _P_AXES + 3), _at(c, _P_AXES + 6)
+    r3, p0, cc = _at(c, _P_POINTS + 6), _at(c, _P_TOOL), _at(c, _P_C)
+    delta = norm(sub(p, cc))
+    _, t3a, t3b, exact3, free3 = pk3_circle_sphere_one(k3, sub(p0, r3), sub(cc, r3), delta, PK_TOL)
+    base = joint_free_flag(2) if free3 else 0
+    merged3 = _merged(t3a, t3b, free3)
+    exact2 = False
+    for j in range(2):
+        t3 = t3a if j == 0 else t3b
+        if t3 != t3:
+            continue
+        t = add(rotate(k3, t3, sub(p0, r3)), r3)
+        r = pk2_two_axes_one(k1, k2, sub(t, cc), sub(p, cc), PK_TOL)
+        exact2 = exact2 or r[5]
+        flags = base | (DOUBLE_ROOT if merged3 or _merged(r[1], r[3], r[6] or r[7]) else 0)
+        for m in range(2):
+            t1, t2, f1, f2 = (r[1], r[2], r[6], r[7]) if m == 0 else (r[3], r[4], r[8], r[9])
+            if t1 == t1:
+                _put(out_q, out_flags, 2 * j + m, t1, t2, t3, flags
+                     | (joint_free_flag(0) if f1 else 0) | (joint_free_flag(1) if f2 else 0))
+    if not exact3:
+        return _PK3_12, delta, 0.0
+    return (0 if exact2 else _PK2_12), 0.0, 0.0
+
+
+@kernel
+def intersecting_23_one(c, p, out_q, out_flags):
+    """Axes 2, 3 meet at c: PK3 about axis 1 on the target (θ1), then PK2 about axes 2, 3 (θ2, θ3).
+
+    As :func:`intersecting_12_one`.  PK3 gives the turn t with ``R(ω1, t) p_d = q1``: θ1 = -t.
+    """
+    _clear(out_q, out_flags)
+    k1, k2, k3 = _at(c, _P_AXES), _at(c, _P_AXES + 3), _at(c, _P_AXES + 6)
+    r1, p0, cc, delta = _at(c, _P_POINTS), _at(c, _P_TOOL), _at(c, _P_C), c[_P_SCALAR]
+    _, ta, tb, exact1, free1 = pk3_circle_sphere_one(k1, sub(p, r1), sub(cc, r1), delta, PK_TOL)
+    base = joint_free_flag(0) if free1 else 0
+    merged1 = _merged(ta, tb, free1)
+    exact2 = False
+    for j in range(2):
+        t = ta if j == 0 else tb
+        if t != t:
+            continue
+        q1 = add(rotate(k1, t, sub(p, r1)), r1)
+        r = pk2_two_axes_one(k2, k3, sub(p0, cc), sub(q1, cc), PK_TOL)
+        exact2 = exact2 or r[5]
+        flags = base | (DOUBLE_ROOT if merged1 or _merged(r[1], r[3], r[6] or r[7]) else 0)
+        for m in range(2):
+            t2, t3, f2, f3 = (r[1], r[2], r[6], r[7]) if m == 0 else (r[3], r[4], r[8], r[9])
+            if t2 == t2:
+                _put(out_q, out_flags, 2 * j + m, -t, t2, t3, flags
+                     | (joint_free_flag(1) if f2 else 0) | (joint_free_flag(2) if f3 else 0))
+    if not exact1:
+        return _PK3_23, delta, 0.0
+    return (0 if exact2 else _PK2_23), 0.0, 0.0
+
+
+@kernel
+def parallel_23_one(c, p, out_q, out_flags):
+    """Axes 2 ∥ 3: SP4 on the height (θ1), PK3 about axis 3 (θ3), PK1 about axis 2 (θ2).
+
+    As :func:`intersecting_12_one`.  SP4 gives the turn t with ``R(ω1, t) p_d = q1``: θ1 = -t.
+    """
+    _clear(out_q, out_flags)
+    k1, h, k3 = _at(c, _P_AXES), _at(c, _P_AXES + 3), _at(c, _P_AXES + 6)
+    r1, r2, r3 = _at(c, _P_POINTS), _at(c, _P_POINTS + 3), _at(c, _P_POINTS + 6)
+    p0, height = _at(c, _P_TOOL), c[_P_SCALAR]
+    _, ta, tb, exact1, free1 = sp4_circle_plane_one(h, k1, sub(p, r1), height, PK_TOL)
+    base = joint_free_flag(0) if free1 else 0
+    merged1 = _merged(ta, tb, free1)
+    exact3 = False
+    for j in range(2):
+        t = ta if j == 0 else tb
+        if t != t:
+            continue
+        q1 = add(rotate(k1, t, sub(p, r1)), r1)
+        c2 = axpy(dot(sub(q1, r2), h), h, r2)  # the foot of q1 on axis 2
+        _, t3a, t3b, ex3, free3 = pk3_circle_sphere_one(k3, sub(p0, r3), sub(c2, r3),
+                                                        norm(sub(q1, c2)), PK_TOL)
+        exact3 = exact3 or ex3
+        flags = base | (joint_free_flag(2) if free3 else 0)
+        flags |= DOUBLE_ROOT if merged1 or _merged(t3a, t3b, free3) else 0
+        for m in range(2):
+            t3 = t3a if m == 0 else t3b
+            if t3 == t3:
+                x = add(rotate(k3, t3, sub(p0, r3)), r3)
+                t2, _, free2 = pk1_rotate_onto_one(h, sub(x, r2), sub(q1, r2), PK_TOL)
+                _put(out_q, out_flags, 2 * j + m, -t, t2, t3,
+                     flags | (joint_free_flag(1) if free2 else 0))
+    if not exact1:
+        return _SP4_PAR, height, 0.0
+    return (0 if exact3 else _PK3_PAR), 0.0, 0.0
+
+
+# ------------------------------------------------------------ the registry's family kernels
+@kernel
+def pk_3r_intersecting_12(consts, target, out_q, out_flags):
+    """Family kernel (registry signature): 3R, axes 1 and 2 meeting; the target's translation."""
+    p = (target[0, 3], target[1, 3], target[2, 3])
+    return intersecting_12_one(consts, p, out_q, out_flags)
+
+
+@kernel
+def pk_3r_intersecting_23(consts, target, out_q, out_flags):
+    """Family kernel: 3R, axes 2 and 3 meeting."""
+    p = (target[0, 3], target[1, 3], target[2, 3])
+    return intersecting_23_one(consts, p, out_q, out_flags)
+
+
+@kernel
+def pk_3r_parallel_23(consts, target, out_q, out_flags):
+    """Family kernel: 3R, axes 2 ∥ 3."""
+    p = (target[0, 3], target[1, 3], target[2, 3])
+    return parallel_23_one(consts, p, out_q, out_flags)
+
+
+@kernel
+def _wrist_rows(consts, target, q3, f3, out_q, out_flags):
+    """The wrist under each position branch k: rows 2k, 2k + 1 of ``out_q`` (8, 6)."""
+    for k in range(4):
+        wrist_candidates_one(consts, target, q3[k], f3[k], out_q[2 * k:2 * k + 2],
+                             out_flags[2 * k:2 * k + 2])
+
+
+@kernel
+def pk_wrist_intersecting_12(consts, target, out_q, out_flags):
+    """Family kernel: 6R spherical wrist, axes 1 and 2 meeting.
+
+    ``consts``: the wrist's constants, then :func:`position_constants` with the wrist centre as
+    the tool point.  Up to 8 rows.
+    """
+    q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
+    reason, d0, d1 = intersecting_12_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
+                                         q3, f3)
+    _wrist_rows(consts, target, q3, f3, out_q, out_flags)
+    return reason, d0, d1
+
+
+@kernel
+def pk_wrist_intersecting_23(consts, target, out_q, out_flags):
+    """Family kernel: 6R spherical wrist, axes 2 and 3 meeting (as the 1-2 one)."""
+    q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
+    reason, d0, d1 = intersecting_23_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
+                                         q3, f3)
+    _wrist_rows(consts, target, q3, f3, out_q, out_flags)
+    return reason, d0, d1
+
+
+@kernel
+def pk_wrist_parallel_23(consts, target, out_q, out_flags):
+    """Family kernel: 6R spherical wrist, axes 2 ∥ 3 (as :func:`pk_wrist_intersecting_12`)."""
+    q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
+    reason, d0, d1 = parallel_23_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
+                                     q3, f3)
+    _wrist_rows(consts, target, q3, f3, out_q, out_flags)
+    return reason, d0, d1
 
 
 class PadenKahanSolver:
-    """Paden–Kahan decompositions for 3R position IK and 6R pose IK (spherical wrist, three parallel axes)."""
+    """Paden–Kahan decompositions: 3R position IK; 6R pose IK (spherical wrist, three parallel)."""
 
-    name = "paden_kahan"
+    name = 'paden_kahan'
 
     def target_kind(self, chain):
-        return "pose" if chain.n == 6 else "point"
+        return 'pose' if chain.n == 6 else 'point'
 
     def family(self, chain):
         cache = chain.solver_cache
-        if "family" not in cache:
-            cache["family"] = classify_chain(chain)
-        return cache["family"]
+        if 'family' not in cache:
+            cache['family'] = classify_chain(chain)
+        return cache['family']
 
     def support(self, chain):
         fam = self.family(chain)
         if chain.n == 3:
             if fam.name in POSITION_FAMILIES:
-                if fam.name == PARALLEL_23 and np.linalg.norm(np.cross(chain.axes[0], chain.axes[1])) < 1e-9:
-                    return "all three axes are parallel: the position workspace is planar"
+                planar = np.linalg.norm(np.cross(chain.axes[0], chain.axes[1])) < 1e-9
+                if fam.name == PARALLEL_23 and planar:
+                    return 'all three axes are parallel: the position workspace is planar'
                 return None
-            return f"{fam.reason}; paden_kahan needs axes 1 and 2 or axes 2 and 3 to intersect, or axes 2 and 3 to be parallel"
+            return (f'{fam.reason}; paden_kahan needs axes 1 and 2 or axes 2 and 3 to intersect, '
+                    'or axes 2 and 3 to be parallel')
         if fam.name == THREE_PARALLEL:
             return three_parallel.support(chain, fam)
         if fam.name != SPHERICAL_WRIST:
             return fam.reason
         if any(np.linalg.norm(np.cross(chain.axes[i], chain.axes[i + 1])) < 1e-9 for i in (3, 4)):
-            return "two adjacent wrist axes coincide: the wrist is degenerate"
+            return 'two adjacent wrist axes coincide: the wrist is degenerate'
         if fam.position == GENERIC_3R:
             from .pieper import PieperSolver
 
             reason = PieperSolver().support(self._subchain(chain))
             if reason is not None:
-                return f"the first three axes fit no subproblem decomposition ({fam.reason}) and Pieper's quartic does not apply: {reason}"
+                return (f'the first three axes fit no subproblem decomposition ({fam.reason}) and '
+                        f'Pieper\'s quartic does not apply: {reason}')
         return None
 
     def model_deviation(self, chain):
-        """0 for the subproblem decompositions (they run on the chain itself); pieper's for a generic first three."""
+        """0 for the decompositions (they run on the chain itself); pieper's for a generic 3R."""
         fam = self.family(chain)
         if chain.n == 6 and fam.name == SPHERICAL_WRIST and fam.position == GENERIC_3R:
             from .pieper import PieperSolver
@@ -205,46 +353,46 @@ class PadenKahanSolver:
             return PieperSolver().model_deviation(self._subchain(chain))
         return 0.0
 
-    def solve_single(self, chain, target, tolerance, respect_limits):
-        """One target (3R point, 6R pose) by the scalar fast path, or None to take the general path."""
-        cache = chain.solver_cache
-        if self.family(chain).name == THREE_PARALLEL:
-            if "tp_single" not in cache:
-                from .three_parallel_single import SingleTargetThreeParallel
-
-                if "three_parallel" not in cache:
-                    cache["three_parallel"] = three_parallel.geometry(chain, self.family(chain))
-                cache["tp_single"] = SingleTargetThreeParallel(chain, cache["three_parallel"])
-            return cache["tp_single"].solve(target, tolerance, respect_limits, chain.joint_names)
-        if "pk_single" not in cache:
-            from .paden_kahan_single import SingleTargetPK
-
-            cache["pk_single"] = SingleTargetPK(chain, self.family(chain))
-        return cache["pk_single"].solve(target, tolerance, respect_limits, chain.joint_names)
-
     def _subchain(self, chain):
         cache = chain.solver_cache
-        if "wrist_subchain" not in cache:
-            cache["wrist_subchain"] = position_subchain(chain, self.family(chain).wrist_center)
-        return cache["wrist_subchain"]
+        if 'wrist_subchain' not in cache:
+            cache['wrist_subchain'] = position_subchain(chain, self.family(chain).wrist_center)
+        return cache['wrist_subchain']
 
     def candidates(self, chain, targets):
+        from ..branches import Candidates
+        from .registry import run_candidates  # the registry imports this module
+
+        return Candidates(*run_candidates(self.kernel_plan(chain), targets))
+
+    def kernel_plan(self, chain):
+        """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        cache = chain.solver_cache
+        if 'paden_kahan_plan' not in cache:
+            cache['paden_kahan_plan'] = self._plan(chain)
+        return cache['paden_kahan_plan']
+
+    def _plan(self, chain):
+        from . import registry as reg
+        from .pieper import PieperSolver
+
         fam = self.family(chain)
         if chain.n == 3:
-            theta, flags, reasons = solve_position_3r(fam, chain.axes, chain.points, chain.home[:3, 3], targets)
-            return Candidates(theta, flags, reasons)
+            code = {INTERSECTING_12: reg.PK_3R_INTERSECTING_12,
+                    INTERSECTING_23: reg.PK_3R_INTERSECTING_23,
+                    PARALLEL_23: reg.PK_3R_PARALLEL_23}[fam.position]
+            consts = position_constants(chain.axes, chain.points, chain.home[:3, 3], fam.position,
+                                        fam.point)
+            return reg.KernelPlan(code, consts, 4, reason_text)
         if fam.name == THREE_PARALLEL:
-            if "three_parallel" not in chain.solver_cache:
-                chain.solver_cache["three_parallel"] = three_parallel.geometry(chain, fam)
-            return three_parallel.candidates(chain, chain.solver_cache["three_parallel"], targets)
-        pw = wrist_center_targets(chain, fam.wrist_center, targets)
-        sub = self._subchain(chain)
+            return three_parallel.kernel_plan(chain, fam)
         if fam.position == GENERIC_3R:
-            from .pieper import PieperSolver
-
-            c3 = PieperSolver().candidates(sub, pw)
-            q123, f123, reasons = c3.q, c3.flags, c3.reasons
-        else:
-            q123, f123, reasons = solve_position_3r(fam, sub.axes, sub.points, sub.home[:3, 3], pw)
-        q, flags = wrist_candidates(chain, q123, f123, targets)
-        return Candidates(q, flags, reasons)
+            return PieperSolver().kernel_plan(chain)  # pieper's wrist centre, then the same wrist
+        code = {INTERSECTING_12: reg.PK_WRIST_INTERSECTING_12,
+                INTERSECTING_23: reg.PK_WRIST_INTERSECTING_23,
+                PARALLEL_23: reg.PK_WRIST_PARALLEL_23}[fam.position]
+        sub = self._subchain(chain)
+        position = position_constants(sub.axes, sub.points, sub.home[:3, 3], fam.position,
+                                      fam.point)
+        consts = np.concatenate([wrist_constants(chain, fam.wrist_center), position])
+        return reg.KernelPlan(code, consts, 8, reason_text)

@@ -21,13 +21,34 @@ from typing import Callable
 import numpy as np
 
 from ..numerics.jit import batch_kernel, kernel, prange
+from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
+                          pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
 from .pieper import pieper_candidates
 from .spherical_wrist import WRIST_CONSTS, wrist_candidates_one, wrist_center_one
+from .three_parallel import tp_56_intersecting, tp_56_skew
 
 PIEPER_3R = 1
 PIEPER_SPHERICAL_WRIST = 2
 FAMILY_NAMES = {PIEPER_3R: 'pieper: 3R position', PIEPER_SPHERICAL_WRIST: 'pieper: 6R, spherical wrist'}
 JOINTS = {PIEPER_3R: 3, PIEPER_SPHERICAL_WRIST: 6}
+# paden_kahan: the 3R decompositions, each also before a spherical wrist (its generic first three
+# are PIEPER_SPHERICAL_WRIST), and the two three-parallel variants
+PK_3R_INTERSECTING_12, PK_3R_INTERSECTING_23, PK_3R_PARALLEL_23 = 3, 4, 5
+PK_WRIST_INTERSECTING_12, PK_WRIST_INTERSECTING_23, PK_WRIST_PARALLEL_23 = 6, 7, 8
+PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW = 9, 10
+FAMILY_NAMES.update({
+    PK_3R_INTERSECTING_12: 'paden_kahan: 3R, axes 1 and 2 intersecting',
+    PK_3R_INTERSECTING_23: 'paden_kahan: 3R, axes 2 and 3 intersecting',
+    PK_3R_PARALLEL_23: 'paden_kahan: 3R, axes 2 and 3 parallel',
+    PK_WRIST_INTERSECTING_12: 'paden_kahan: 6R, spherical wrist, axes 1 and 2 intersecting',
+    PK_WRIST_INTERSECTING_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 intersecting',
+    PK_WRIST_PARALLEL_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 parallel',
+    PK_THREE_PARALLEL_56_INTERSECTING: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 intersecting',
+    PK_THREE_PARALLEL_56_SKEW: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 skew',
+})
+JOINTS.update({PK_3R_INTERSECTING_12: 3, PK_3R_INTERSECTING_23: 3, PK_3R_PARALLEL_23: 3,
+               PK_WRIST_INTERSECTING_12: 6, PK_WRIST_INTERSECTING_23: 6, PK_WRIST_PARALLEL_23: 6,
+               PK_THREE_PARALLEL_56_INTERSECTING: 6, PK_THREE_PARALLEL_56_SKEW: 6})
 # the most candidate rows any family kernel writes (the buffers' size)
 MAX_CANDIDATES = 16
 
@@ -66,6 +87,22 @@ def family_candidates(code, consts, target, out_q, out_flags):
     if code == PIEPER_SPHERICAL_WRIST:
         reason, d0, d1 = pieper_spherical_wrist(consts, target, out_q, out_flags)
         return 8, reason, d0, d1
+    if code == PK_3R_INTERSECTING_12:
+        return (4,) + pk_3r_intersecting_12(consts, target, out_q, out_flags)
+    if code == PK_3R_INTERSECTING_23:
+        return (4,) + pk_3r_intersecting_23(consts, target, out_q, out_flags)
+    if code == PK_3R_PARALLEL_23:
+        return (4,) + pk_3r_parallel_23(consts, target, out_q, out_flags)
+    if code == PK_WRIST_INTERSECTING_12:
+        return (8,) + pk_wrist_intersecting_12(consts, target, out_q, out_flags)
+    if code == PK_WRIST_INTERSECTING_23:
+        return (8,) + pk_wrist_intersecting_23(consts, target, out_q, out_flags)
+    if code == PK_WRIST_PARALLEL_23:
+        return (8,) + pk_wrist_parallel_23(consts, target, out_q, out_flags)
+    if code == PK_THREE_PARALLEL_56_INTERSECTING:
+        return (16,) + tp_56_intersecting(consts, target, out_q, out_flags)
+    if code == PK_THREE_PARALLEL_56_SKEW:
+        return (16,) + tp_56_skew(consts, target, out_q, out_flags)
     return 0, -1, 0.0, 0.0
 
 

@@ -76,201 +76,296 @@ Singular cases (flagged, never dropped)
 
 Least-squares subproblem answers are kept as candidates and judged by FK,
 as in :mod:`.paden_kahan`.
+
+Implementation
+--------------
+One compiled kernel per variant, :func:`tp_56_intersecting` and :func:`tp_56_skew`
+(registered in :mod:`.registry`): step 3 by its subproblem, then
+:func:`_branches` for steps 4–6, the rotations applied to vectors (``R_d R_Mᵀ``
+as three rows, the others by Rodrigues).  Per (θ1, θ5): two elbow branches with θ6
+from step 4 (unless step 4 is degenerate), and, where the wrist is within
+``WRIST_SINGULAR_TOL`` of singular, two more with the representative of the
+singular case — so a branch is not lost to a θ6 that rounding noise has made
+arbitrary.  The candidates are written in that order, (θ1, θ5) slot first, without
+gaps (up to 16 rows; the rest NaN).  The chain's constants are packed once
+(:func:`three_parallel_constants`, layout in the ``_T_*`` indices).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
 
 import numpy as np
 
-from ..branches import DOUBLE_ROOT, WRIST_SINGULAR, Candidates, joint_free_flag
-from ..geometry import perpendicular_unit, rodrigues, rotate_about_axis
+from ..flags import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
+from ..geometry import perpendicular_unit
+from ..geometry.vec3 import add, axpy, cross, dot, norm, rotate, scale, sub
 from ..model.families import AXES_56_INTERSECTING
-from ..subproblems import pk1_rotate_onto, pk3_circle_sphere, sp4_circle_plane, sp6_two_circles
+from ..numerics.jit import kernel
+from ..subproblems import (PK_TOL, pk1_rotate_onto_one, pk3_circle_sphere_one,
+                           sp4_circle_plane_one, sp6_two_circles_one)
+
+# |R_wᵀh × h6| (the sine of axis 6's angle to axes 2-4) below which the singular representative
+# is added
+WRIST_SINGULAR_TOL = 1e-7
+CANDIDATE_ROWS = 16  # 4 (θ1, θ5) × (2 regular + 2 singular-wrist elbow branches)
+
+# layout of three_parallel_constants: h1..h6, r1..r6 (r5 = r6 = c for 56_intersecting), h (axes
+# 2-4), the offset hᵀ(r5 - r1), R_M (row-major), t, u4 ⟂ h4, u6 ⟂ h6, the elbow's middle
+# max(L23, L34)
+_T_AXES, _T_POINTS, _T_H, _T_OFFSET, _T_MR, _T_MT = 0, 18, 36, 39, 40, 49
+_T_U4, _T_U6, _T_MID = 52, 55, 58
+TP_CONSTS = 59
+
+# reason codes (the words are reason_text's)
+_NO_THETA1, _NO_THETA5, _NO_SP6, _NO_ELBOW = 1, 2, 3, 4
+REASONS = {
+    _NO_THETA1: 'unreachable: joint 1 cannot bring the point w to the offset {0:.6g} m along axes '
+                '2-4 (circle-plane infeasible)',
+    _NO_THETA5: 'unreachable: no θ5 gives axis 6 its direction along axes 2-4 (circle-plane '
+                'infeasible)',
+    _NO_SP6: 'unreachable: no (θ1, θ5) gives both the offset along axes 2-4 and axis 6\'s '
+             'direction along them (subproblem 6 has no real root)',
+    _NO_ELBOW: 'unreachable: the planar elbow (axes 2, 3) cannot reach the point q4 its wrist '
+               'needs (PK3 infeasible)',
+}
 
 
-@dataclass(frozen=True)
-class ThreeParallelGeometry:
-    """The per-chain constants of the decomposition (module docstring's symbols)."""
-
-    axes: np.ndarray  # (6, 3) h1..h6
-    points: np.ndarray  # (6, 3) r1..r6 (r5 = r6 = c for 56_intersecting)
-    h: np.ndarray  # common direction of axes 2-4
-    intersecting: bool
-    offset: float  # hᵀ(r5 - r1): the right side of (1) without the θ5 term
-    home_R: np.ndarray
-    home_t: np.ndarray
-    u4: np.ndarray  # a unit vector ⟂ h4, to read θ4 off
-    u6: np.ndarray  # a unit vector ⟂ h6, to read θ6 off at the wrist singularity
-    elbow_mid: float  # max(L23, L34): the middle of the elbow's reach (distance of the axis-4 point from axis 2)
-
-
-WRIST_SINGULAR_TOL = 1e-7  # |R_wᵀh × h6| (the sine of axis 6's angle to axes 2-4) below which the singular representative is added
-
-
-def geometry(chain, family) -> ThreeParallelGeometry:
-    """The decomposition's constants for a chain of the three-parallel family."""
-    points = chain.points.copy()
-    intersecting = family.position == AXES_56_INTERSECTING
-    if intersecting:
-        points[4] = points[5] = family.point
-    h = chain.axes[1]
-    perp = lambda v: float(np.linalg.norm(v - (v @ h) * h))  # noqa: E731
-    return ThreeParallelGeometry(chain.axes, points, h, intersecting, float(h @ (points[4] - points[0])), chain.home[:3, :3], chain.home[:3, 3],
-                                 perpendicular_unit(chain.axes[3]), perpendicular_unit(chain.axes[5]),
-                                 max(perp(points[2] - points[1]), perp(points[3] - points[2])))
+def reason_text(code, d0, d1):
+    """The words of a reason code of the three-parallel kernels ('' for 0)."""
+    return REASONS[code].format(d0, d1) if code else ''
 
 
 def support(chain, family):
     """None if the decomposition applies to this three-parallel chain, else why not."""
     a = chain.axes
     if np.linalg.norm(np.cross(a[0], a[1])) < 1e-9:
-        return "axes 1 to 4 are parallel: joint 1 cannot change the offset along them (a planar arm)"
+        return ('axes 1 to 4 are parallel: joint 1 cannot change the offset along them (a planar '
+                'arm)')
     if np.linalg.norm(np.cross(a[4], a[1])) < 1e-9:
-        return "axes 2 to 5 are parallel: the orientation about them is fixed by one sum of angles (degenerate)"
+        return ('axes 2 to 5 are parallel: the orientation about them is fixed by one sum of '
+                'angles (degenerate)')
     if np.linalg.norm(np.cross(a[4], a[5])) < 1e-9:
-        return "axes 5 and 6 are parallel: the wrist is degenerate"
+        return 'axes 5 and 6 are parallel: the wrist is degenerate'
     return None
 
 
-def _rot_rows(axis, theta, v):
-    return rotate_about_axis(axis, theta, v)
+def three_parallel_constants(chain, family) -> np.ndarray:
+    """The decomposition's constants for a three-parallel chain (``TP_CONSTS`` floats)."""
+    points = chain.points.copy()
+    if family.position == AXES_56_INTERSECTING:
+        points[4] = points[5] = family.point
+    h = chain.axes[1]
+
+    def perp(v):
+        return float(np.linalg.norm(v - (v @ h) * h))
+
+    offset = float(h @ (points[4] - points[0]))
+    out = np.concatenate([chain.axes.ravel(), points.ravel(), h, [offset],
+                          chain.home[:3, :3].ravel(), chain.home[:3, 3],
+                          perpendicular_unit(chain.axes[3]), perpendicular_unit(chain.axes[5]),
+                          [max(perp(points[2] - points[1]), perp(points[3] - points[2]))]])
+    assert out.shape == (TP_CONSTS,)
+    return out
 
 
-def _tangent(theta2slots, exact, free):
+def kernel_plan(chain, family):
+    """The :class:`~ik_core.solvers.registry.KernelPlan` of a three-parallel chain."""
+    from .registry import PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW, KernelPlan
+
+    code = (PK_THREE_PARALLEL_56_INTERSECTING if family.position == AXES_56_INTERSECTING
+            else PK_THREE_PARALLEL_56_SKEW)
+    return KernelPlan(code, three_parallel_constants(chain, family), CANDIDATE_ROWS, reason_text)
+
+
+@kernel
+def _at(c, i):
+    return (c[i], c[i + 1], c[i + 2])
+
+
+@kernel
+def _axis(c, j):
+    return _at(c, _T_AXES + 3 * j)
+
+
+@kernel
+def _point(c, j):
+    return _at(c, _T_POINTS + 3 * j)
+
+
+@kernel
+def _target_rotation(c, target):
+    """The rows of ``R_d R_Mᵀ`` (three vectors)."""
+    m0, m1, m2 = _at(c, _T_MR), _at(c, _T_MR + 3), _at(c, _T_MR + 6)
+    d0 = (target[0, 0], target[0, 1], target[0, 2])
+    d1 = (target[1, 0], target[1, 1], target[1, 2])
+    d2 = (target[2, 0], target[2, 1], target[2, 2])
+    return ((dot(d0, m0), dot(d0, m1), dot(d0, m2)), (dot(d1, m0), dot(d1, m1), dot(d1, m2)),
+            (dot(d2, m0), dot(d2, m1), dot(d2, m2)))
+
+
+@kernel
+def _apply(a0, a1, a2, x):
+    """A x for a matrix given by its rows."""
+    return (dot(a0, x), dot(a1, x), dot(a2, x))
+
+
+@kernel
+def _apply_t(a0, a1, a2, x):
+    """Aᵀ x for a matrix given by its rows."""
+    return axpy(x[2], a2, axpy(x[1], a1, scale(x[0], a0)))
+
+
+@kernel
+def _tangent(theta_a, theta_b, exact, free):
     """A subproblem with two slots gave one exact, non-free solution: two branches merged."""
-    return np.isfinite(theta2slots[:, 0]) & np.isnan(theta2slots[:, 1]) & exact & ~free
+    return theta_a == theta_a and theta_b != theta_b and exact and not free
 
 
-def theta1_theta5(g: ThreeParallelGeometry, w, v):
-    """Step 3: up to four (θ1, θ5) per target: (N, 4) each, flags (N, 4) and stage reasons."""
-    N = w.shape[0]
-    h, h1, h5, h6 = g.h, g.axes[0], g.axes[4], g.axes[5]
-    r1 = g.points[0]
-    t1 = np.full((N, 4), np.nan)
-    t5 = np.full((N, 4), np.nan)
-    flags = np.zeros((N, 4), dtype=np.int64)
-    if g.intersecting:
-        s1 = sp4_circle_plane(h, h1, w - r1, g.offset)  # R(h1, τ) with τ = -θ1
-        tan1 = _tangent(s1.theta, s1.exact, s1.free)
-        ok5 = np.zeros(N, dtype=bool)
-        for j in range(2):
-            tau = s1.theta[:, j]
-            has = np.isfinite(tau)
-            f = _rot_rows(h1, np.nan_to_num(tau), v) @ h
-            s5 = sp4_circle_plane(h, h5, h6, f)
-            ok5 |= has & s5.exact
-            tan5 = _tangent(s5.theta, s5.exact, s5.free)
-            for m in range(2):
-                k = 2 * j + m
-                use = has & np.isfinite(s5.theta[:, m])
-                t1[use, k] = -tau[use]
-                t5[use, k] = s5.theta[use, m]
-                flags[use, k] |= np.where(s1.free[use], joint_free_flag(0), 0) | np.where(tan1[use] | tan5[use], DOUBLE_ROOT, 0)
-        no1 = f"joint 1 cannot bring the point w to the offset {g.offset:.6g} m along axes 2-4 (circle-plane infeasible)"
-        no5 = "no θ5 gives axis 6 its direction along axes 2-4 (circle-plane infeasible)"
-        reasons = ["" if a and b else (no1 if not a else no5) for a, b in zip(s1.exact.tolist(), ok5.tolist())]
-        return t1, t5, flags, reasons
-    r5, r6 = g.points[4], g.points[5]
-    s = sp6_two_circles(h, h, h, h, h1, h5, w - r1, -(r6 - r5), v, -h6, g.offset, 0.0)
-    t1[:] = -s.theta1
-    t5[:] = s.theta2
-    reasons = ["" if ok else "no (θ1, θ5) gives both the offset along axes 2-4 and axis 6's direction along them (subproblem 6 has no real root)"
-               for ok in s.exact.tolist()]
-    return t1, t5, flags, reasons
+@kernel
+def _theta1_theta5_intersecting(c, w, v, t1, t5, f15):
+    """Step 3 for ``56_intersecting``: SP4 about axis 1 (θ1 = -τ), then axis 5; a reason code."""
+    h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
+    _, ta, tb, exact1, free1 = sp4_circle_plane_one(h, h1, sub(w, _point(c, 0)), c[_T_OFFSET],
+                                                    PK_TOL)
+    tan1 = _tangent(ta, tb, exact1, free1)
+    ok5 = False
+    for j in range(2):
+        tau = ta if j == 0 else tb
+        if tau != tau:
+            continue
+        f = dot(rotate(h1, tau, v), h)  # hᵀ R1ᵀ v
+        _, a5, b5, exact5, free5 = sp4_circle_plane_one(h, h5, h6, f, PK_TOL)
+        ok5 = ok5 or exact5
+        flags = (joint_free_flag(0) if free1 else 0)
+        flags |= DOUBLE_ROOT if tan1 or _tangent(a5, b5, exact5, free5) else 0
+        for m in range(2):
+            th5 = a5 if m == 0 else b5
+            if th5 == th5:
+                t1[2 * j + m], t5[2 * j + m], f15[2 * j + m] = -tau, th5, flags
+    if not exact1:
+        return _NO_THETA1
+    return 0 if ok5 else _NO_THETA5
 
 
-def singular_wrist_rotation(g: ThreeParallelGeometry, q1w, R5, Rw):
-    """The representative ``(R234, θ6)`` at a singular wrist (module docstring): φ by PK3 about h, θ6 by PK1."""
-    h, r2, r4 = g.h, g.points[1], g.points[3]
-    u = np.einsum("nij,j->ni", R5, g.points[5] - g.points[4]) + g.points[4] - r4  # e5(r6) - r4
-    c2 = r2 + ((q1w - r2) @ h)[:, None] * h
-    hu = u @ h
-    L4 = np.linalg.norm(u - hu[:, None] * h, axis=1)
-    D = np.linalg.norm(q1w - c2, axis=1)
-    rho = np.clip(g.elbow_mid, np.abs(D - L4), D + L4)
-    phi = pk3_circle_sphere(h, u, q1w - c2, np.sqrt(rho**2 + hu**2)).theta[:, 0]  # |R(h, φ) u - (q1w - c2)| = δ
-    R234 = rodrigues(h, phi)
-    R6 = np.einsum("nji,nkj->nik", R5, R234) @ Rw  # R5ᵀ R234ᵀ R_w
-    return R234, pk1_rotate_onto(g.axes[5], g.u6, R6 @ g.u6).theta
+@kernel
+def _theta1_theta5_skew(c, w, v, t1, t5, f15):
+    """Step 3 for ``56_skew``: SP6 in (-θ1, θ5), equations (1) and (2) together; a reason code."""
+    h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
+    r = sp6_two_circles_one(h, h, h, h, h1, h5, sub(w, _point(c, 0)),
+                            scale(-1.0, sub(_point(c, 5), _point(c, 4))), v, scale(-1.0, h6),
+                            c[_T_OFFSET], 0.0, PK_TOL)
+    t1[0], t5[0], t1[1], t5[1] = -r[1], r[2], -r[3], r[4]
+    t1[2], t5[2], t1[3], t5[3] = -r[5], r[6], -r[7], r[8]
+    return 0 if r[9] else _NO_SP6
 
 
-def _elbow(g: ThreeParallelGeometry, th1, th5, th6, R1, R5, R234, pd):
-    """Steps 5–6 for rows with known θ1, θ5, θ6 and R234: (q (n, 2, 6), flags (n, 2), exact (n,))."""
-    h1, h2, h3, h4, h5, h6 = g.axes
-    r1, r2, r3, r4, r5, r6 = g.points
-    n = th1.shape[0]
-    R6 = rodrigues(h6, th6)
-    y = np.einsum("nij,nj->ni", R5, np.einsum("nij,j->ni", R6, g.home_t - r6) + r6 - r5) + r5  # e5 e6 (t)
-    q1 = np.einsum("nji,nj->ni", R1, pd - r1) + r1  # e1⁻¹(p_d)
-    q4 = q1 - np.einsum("nij,nj->ni", R234, y - r4)
-    c2 = r2 + ((q4 - r2) @ h2)[:, None] * h2
-    s3 = pk3_circle_sphere(h3, r4 - r3, c2 - r3, np.linalg.norm(q4 - c2, axis=1))
-    tan3 = _tangent(s3.theta, s3.exact, s3.free)
-    th3 = s3.theta.T.ravel()  # both elbow slots as one batch of 2n rows: slot m of row i at m·n + i
-    use = np.isfinite(th3)
-    th3z = np.nan_to_num(th3)
-    q4_2, R234_2 = np.tile(q4, (2, 1)), np.tile(R234, (2, 1, 1))
-    x = _rot_rows(h3, th3z, r4 - r3) + r3
-    s2 = pk1_rotate_onto(h2, x - r2, q4_2 - r2)
-    R4 = np.swapaxes(rodrigues(h2, s2.theta) @ rodrigues(h3, th3z), 1, 2) @ R234_2  # R3ᵀ R2ᵀ R234
-    th4 = pk1_rotate_onto(h4, g.u4, R4 @ g.u4).theta
-    q = np.stack([np.tile(th1, 2), s2.theta, th3, th4, np.tile(th5, 2), np.tile(th6, 2)], axis=1)
-    q[~use] = np.nan
-    flags = np.where(use, np.tile(np.where(s3.free, joint_free_flag(2), 0) | np.where(tan3, DOUBLE_ROOT, 0), 2)
-                     | np.where(s2.free, joint_free_flag(1), 0), 0)
-    return q.reshape(2, n, 6).transpose(1, 0, 2), flags.reshape(2, n).T, s3.exact
+@kernel
+def _elbow(c, pd, th1, th5, th6, a, b, flags, out_q, out_flags, row):
+    """Steps 5–6 for one (θ1, θ5, θ6), given ``a = R234 (y - r4)`` and ``b = R234 u4``.
 
-
-def candidates(chain, g: ThreeParallelGeometry, targets) -> Candidates:
-    """Raw candidates (N, K ≤ 16, 6) for pose targets (N, 4, 4): steps 1–6 of the module docstring.
-
-    Per (θ1, θ5): two elbow branches with θ6 from step 4 (unless step 4 is
-    degenerate), and, where the wrist is within ``WRIST_SINGULAR_TOL`` of
-    singular, two more with the representative of the singular case — so a
-    branch is not lost to a θ6 that rounding noise has made arbitrary.
-    All (target, θ1, θ5) rows are solved as one batch.
+    Writes the elbow's branches (0–2) from ``row`` on; returns ``(next row, PK3 exact)``.
     """
-    N = targets.shape[0]
-    h1, h5, h6 = g.axes[0], g.axes[4], g.axes[5]
-    r1 = g.points[0]
-    Rd, pd = targets[:, :3, :3], targets[:, :3, 3]
-    RdM = Rd @ g.home_R.T
-    w = np.einsum("nij,j->ni", RdM, g.points[5] - g.home_t) + pd
-    v = np.einsum("nij,j->ni", RdM, h6)
-    t1, t5, f15, reasons = theta1_theta5(g, w, v)
-    q = np.full((N * 4, 4, 6), np.nan)
-    flags = np.zeros((N * 4, 4), dtype=np.int64)
-    elbow_ok = np.zeros(N * 4, dtype=bool)
-    idx = np.flatnonzero(np.isfinite(t1.ravel()) & np.isfinite(t5.ravel()))  # rows (target, slot) = target·4 + slot
-    tgt = idx // 4
-    if idx.size:
-        th1, th5 = t1.ravel()[idx], t5.ravel()[idx]
-        R1, R5 = rodrigues(h1, th1), rodrigues(h5, th5)
-        Rw = np.einsum("nji,njk->nik", R1, RdM[tgt])  # R1ᵀ R_d R_Mᵀ
-        p6 = np.einsum("nji,j->ni", Rw, g.h)  # R_wᵀ h
-        s6 = pk1_rotate_onto(h6, p6, np.einsum("nji,j->ni", R5, g.h))  # step 4: R6 (R_wᵀ h) = R5ᵀ h
-        generic = ~s6.free
-        near = np.linalg.norm(np.cross(p6, h6), axis=1) <= WRIST_SINGULAR_TOL
-        for rows, slot, extra in ((generic, 0, 0), (near, 2, joint_free_flag(5) | WRIST_SINGULAR)):
-            if not np.any(rows):
-                continue
-            sel = idx[rows]
-            if slot == 0:
-                th6 = s6.theta[rows]
-                R234 = Rw[rows] @ np.swapaxes(rodrigues(h6, th6), 1, 2) @ np.swapaxes(R5[rows], 1, 2)
-            else:
-                q1w = np.einsum("nji,nj->ni", R1[rows], w[tgt[rows]] - r1) + r1  # e1⁻¹(w)
-                R234, th6 = singular_wrist_rotation(g, q1w, R5[rows], Rw[rows])
-            qe, fe, ok = _elbow(g, th1[rows], th5[rows], th6, R1[rows], R5[rows], R234, pd[tgt[rows]])
-            q[sel, slot:slot + 2] = qe
-            flags[sel, slot:slot + 2] = fe | (f15.ravel()[sel] | extra)[:, None]
-            elbow_ok[sel] |= ok
-    elbow_ok = elbow_ok.reshape(N, 4).any(axis=1)
-    for i in np.flatnonzero(~elbow_ok):
-        if not reasons[i]:
-            reasons[i] = "the planar elbow (axes 2, 3) cannot reach the point q4 its wrist needs (PK3 infeasible)"
-    q, flags = q.reshape(N, 16, 6), flags.reshape(N, 16)
-    used = np.any(np.isfinite(q[:, :, 0]), axis=0)  # the singular slots are mostly empty: do not make finalize pay for them
-    return Candidates(q[:, used], flags[:, used], ["unreachable: " + r if r else "" for r in reasons])
+    h1, h2, h3, h4 = _axis(c, 0), _axis(c, 1), _axis(c, 2), _axis(c, 3)
+    r1, r2, r3, r4 = _point(c, 0), _point(c, 1), _point(c, 2), _point(c, 3)
+    q4 = sub(add(rotate(h1, -th1, sub(pd, r1)), r1), a)  # e1⁻¹(p_d) - R234 (y - r4)
+    c2 = axpy(dot(sub(q4, r2), h2), h2, r2)  # the foot of q4 on axis 2
+    _, t3a, t3b, exact3, free3 = pk3_circle_sphere_one(h3, sub(r4, r3), sub(c2, r3),
+                                                       norm(sub(q4, c2)), PK_TOL)
+    flags |= joint_free_flag(2) if free3 else 0
+    flags |= DOUBLE_ROOT if _tangent(t3a, t3b, exact3, free3) else 0
+    u4 = _at(c, _T_U4)
+    for m in range(2):
+        th3 = t3a if m == 0 else t3b
+        if th3 != th3:
+            continue
+        x = add(rotate(h3, th3, sub(r4, r3)), r3)
+        th2, _, free2 = pk1_rotate_onto_one(h2, sub(x, r2), sub(q4, r2), PK_TOL)
+        r4u4 = rotate(h3, -th3, rotate(h2, -th2, b))  # R4 u4, R4 = R3ᵀ R2ᵀ R234
+        th4 = pk1_rotate_onto_one(h4, u4, r4u4, PK_TOL)[0]
+        out_q[row, 0], out_q[row, 1], out_q[row, 2] = th1, th2, th3
+        out_q[row, 3], out_q[row, 4], out_q[row, 5] = th4, th5, th6
+        out_flags[row] = flags | (joint_free_flag(1) if free2 else 0)
+        row += 1
+    return row, exact3
+
+
+@kernel
+def _branches(c, target, w, t1, t5, f15, out_q, out_flags):
+    """Steps 4–6 for every (θ1, θ5) slot: the candidate rows; whether some elbow PK3 was exact."""
+    h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
+    r1, r2, r4, r5, r6 = _point(c, 0), _point(c, 1), _point(c, 3), _point(c, 4), _point(c, 5)
+    t_home, u4, u6 = _at(c, _T_MT), _at(c, _T_U4), _at(c, _T_U6)
+    a0, a1, a2 = _target_rotation(c, target)
+    pd = (target[0, 3], target[1, 3], target[2, 3])
+    row = 0
+    elbow_ok = False
+    for k in range(4):
+        th1, th5 = t1[k], t5[k]
+        if th1 != th1 or th5 != th5:
+            continue
+        p6 = _apply_t(a0, a1, a2, rotate(h1, th1, h))  # R_wᵀ h, R_w = R1ᵀ R_d R_Mᵀ
+        # step 4: R6 (R_wᵀ h) = R5ᵀ h
+        th6, _, free6 = pk1_rotate_onto_one(h6, p6, rotate(h5, -th5, h), PK_TOL)
+        if not free6:
+            # y = e5 e6 (t), and R234 = R_w R6ᵀ R5ᵀ on y - r4 and u4
+            y = add(rotate(h5, th5, add(rotate(h6, th6, sub(t_home, r6)), sub(r6, r5))), r5)
+            a = rotate(h5, -th5, sub(y, r4))
+            a = rotate(h1, -th1, _apply(a0, a1, a2, rotate(h6, -th6, a)))
+            b = rotate(h1, -th1, _apply(a0, a1, a2, rotate(h6, -th6, rotate(h5, -th5, u4))))
+            row, ok = _elbow(c, pd, th1, th5, th6, a, b, f15[k], out_q, out_flags, row)
+            elbow_ok = elbow_ok or ok
+        if norm(cross(p6, h6)) <= WRIST_SINGULAR_TOL:
+            # the representative: φ (R234 = R(h, φ)) puts the axis-4 point at ρ* from axis 2
+            q1w = add(rotate(h1, -th1, sub(w, r1)), r1)  # e1⁻¹(w)
+            u = sub(add(rotate(h5, th5, sub(r6, r5)), r5), r4)  # e5(r6) - r4
+            c2 = axpy(dot(sub(q1w, r2), h), h, r2)
+            hu = dot(u, h)
+            L4, D = norm(axpy(-hu, h, u)), norm(sub(q1w, c2))
+            rho = min(max(c[_T_MID], abs(D - L4)), D + L4)
+            delta = math.sqrt(rho * rho + hu * hu)
+            phi = pk3_circle_sphere_one(h, u, sub(q1w, c2), delta, PK_TOL)[1]
+            turned = rotate(h5, -th5, rotate(h, -phi, rotate(h1, -th1, _apply(a0, a1, a2, u6))))
+            th6s = pk1_rotate_onto_one(h6, u6, turned, PK_TOL)[0]  # R6 = R5ᵀ R234ᵀ R_w on u6
+            y = add(rotate(h5, th5, add(rotate(h6, th6s, sub(t_home, r6)), sub(r6, r5))), r5)
+            row, ok = _elbow(c, pd, th1, th5, th6s, rotate(h, phi, sub(y, r4)), rotate(h, phi, u4),
+                             f15[k] | joint_free_flag(5) | WRIST_SINGULAR, out_q, out_flags, row)
+            elbow_ok = elbow_ok or ok
+    for k in range(row, out_q.shape[0]):
+        out_flags[k] = 0
+        for j in range(6):
+            out_q[k, j] = np.nan
+    return elbow_ok
+
+
+@kernel
+def _start(c, target):
+    """``w = T_d M⁻¹ r6`` (step 1) and ``v = R_d R_Mᵀ h6`` (step 2), and empty (θ1, θ5) slots."""
+    a0, a1, a2 = _target_rotation(c, target)
+    pd = (target[0, 3], target[1, 3], target[2, 3])
+    w = add(_apply(a0, a1, a2, sub(_point(c, 5), _at(c, _T_MT))), pd)
+    v = _apply(a0, a1, a2, _axis(c, 5))
+    return w, v, np.full(4, np.nan), np.full(4, np.nan), np.zeros(4, dtype=np.int64)
+
+
+@kernel
+def _finish(c, reason, elbow_ok):
+    if reason == 0 and not elbow_ok:
+        reason = _NO_ELBOW
+    return reason, (c[_T_OFFSET] if reason == _NO_THETA1 else 0.0), 0.0
+
+
+@kernel
+def tp_56_intersecting(consts, target, out_q, out_flags):
+    """Family kernel (registry signature): axes 2-4 parallel, axes 5 and 6 meeting; 16 rows."""
+    w, v, t1, t5, f15 = _start(consts, target)
+    reason = _theta1_theta5_intersecting(consts, w, v, t1, t5, f15)
+    return _finish(consts, reason, _branches(consts, target, w, t1, t5, f15, out_q, out_flags))
+
+
+@kernel
+def tp_56_skew(consts, target, out_q, out_flags):
+    """Family kernel: axes 2-4 parallel, axes 5 and 6 skew (subproblem 6); 16 rows."""
+    w, v, t1, t5, f15 = _start(consts, target)
+    reason = _theta1_theta5_skew(consts, w, v, t1, t5, f15)
+    return _finish(consts, reason, _branches(consts, target, w, t1, t5, f15, out_q, out_flags))

@@ -175,25 +175,3 @@ def test_chained_pk3_then_pk2_solves_a_position_problem():
             hit = (wrapped(r.theta[ok, j], t[ok, 2]) < 1e-6) & (wrapped(r2.theta1[:, m], t[ok, 0]) < 1e-6) & (wrapped(r2.theta2[:, m], t[ok, 1]) < 1e-6)
             found[np.flatnonzero(ok)[hit]] = True
     assert found.mean() == 1.0
-
-
-def test_scalar_sp4_equals_the_vectorized_form():
-    """The fast paths' SP4: the same two angles as sp4_circle_plane in the generic case, [] when clearly infeasible."""
-    from ik_core.subproblems import sp4_circle_plane
-    from ik_core.subproblems.scalar import sp4
-
-    rng = np.random.default_rng(44)
-    for _ in range(500):
-        h, k = (v / np.linalg.norm(v) for v in rng.normal(size=(2, 3)))
-        p = rng.normal(size=3)
-        theta = rng.uniform(-np.pi, np.pi)
-        R = np.cos(theta) * np.eye(3) + np.sin(theta) * np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]]) \
-            + (1 - np.cos(theta)) * np.outer(k, k)
-        d = float(h @ R @ p)
-        fast = sp4(tuple(h), tuple(k), tuple(p), d)
-        vec = sp4_circle_plane(h, k, p, d)
-        if fast is None:
-            continue
-        assert np.allclose(sorted(fast), np.sort(vec.theta[0]), atol=1e-12)
-        assert min(abs(np.angle(np.exp(1j * (t - theta)))) for t in fast) < 1e-9
-    assert sp4((0.0, 0.0, 1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 2.0) == []  # the circle's heights are [-1, 1]
