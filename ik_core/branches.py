@@ -47,7 +47,6 @@ Per-branch flags (bit masks in the solvers, names in results):
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -225,35 +224,6 @@ def target_residuals(chain, q, targets):
         dp = np.linalg.norm(T[:, :3, 3] - tgt[:, :3, 3], axis=1)
         res[ok] = np.maximum(dp, rotation_angle(np.einsum("nji,njk->nik", tgt[:, :3, :3], T[:, :3, :3])))
     return res.reshape(N, K)
-
-
-def pose_residuals_small(chain, q, pose):
-    """FK error of a few candidates ``q`` (k, n), all finite, against one pose (4, 4): a list of k floats.
-
-    The residual of :func:`target_residuals` (``max(|Δp|, rotation angle)``,
-    the angle from ``‖R − R_d‖_F² = 8 sin²(θ/2)``) with the fewest numpy
-    calls, for the single-target fast paths.
-    """
-    D = chain.fk_products(q)[:, :3, :] - pose[:3, :]
-    out = []
-    sqrt, asin = math.sqrt, math.asin
-    for c0, c1, c2, c3 in np.einsum("kij,kij->kj", D, D).tolist():  # squared column errors: rotation 0–2, translation 3
-        out.append(max(sqrt(c3), 2.0 * asin(min(sqrt(0.125 * (c0 + c1 + c2)), 1.0))))
-    return out
-
-
-def single_pose_solution(chain, candidates, pose, tolerance, plan, respect_limits, solver, names, distinct=False):
-    """A 6R fast path's :class:`Solution` from its raw candidates (list of 6-tuples), or None.
-
-    Every candidate is FK-checked against ``pose`` at once (one numpy call
-    beats eight scalar 6-joint products), then :func:`single_solution`
-    (``distinct`` as there).
-    """
-    if not candidates:
-        return None
-    res = pose_residuals_small(chain, np.array(candidates), pose)
-    found = [(q, r) for q, r in zip(candidates, res) if r <= tolerance]
-    return single_solution(found, plan, respect_limits, solver, names, distinct)
 
 
 # status codes of the finalize kernels (the Python side words them: see finalize)
@@ -634,121 +604,3 @@ def no_branch_reason(status, n_unique, solver_reason, n_finite, best, tolerance)
         return solver_reason
     return (f'no candidate passed the FK check ({int(n_finite)} candidates, best residual {float(best):.3g} > '
             f'tolerance {tolerance:g})')
-
-
-_TWO_PI = 2.0 * math.pi
-
-
-class LimitPlan:
-    """A chain's joint limits as plain floats, for the scalar fast paths (built once per chain).
-
-    ``multi_turn``: some joint may turn more than once; then ``copies(v, j)``
-    gives every 2π copy of a wrapped angle inside joint j's limits (as
-    :func:`expand_into_limits`).  Otherwise ``shift(v, j)`` is step 4 of the
-    module doc for one wrapped angle: the copy of ``v`` inside joint j's
-    limits, or None.
-    """
-
-    def __init__(self, limits):
-        self.lo = [float(v) for v in limits[:, 0]]
-        self.hi = [float(v) for v in limits[:, 1]]
-        self.multi_turn = any(math.isfinite(a) and math.isfinite(b) and b - a > _TWO_PI + 1e-9 for a, b in zip(self.lo, self.hi))
-        self.unlimited = all(not math.isfinite(a) and not math.isfinite(b) for a, b in zip(self.lo, self.hi))
-        # every wrapped angle (-π, π] lies inside every joint's limits: step 4 leaves wrapped branches as they are
-        self.wrapped_inside = not self.multi_turn and all(a <= -math.pi and b >= math.pi for a, b in zip(self.lo, self.hi))
-
-    def copies(self, v, j):
-        """Every ``v + 2πk`` inside joint j's limits (both finite), else ``[shift(v, j)]``: :func:`expand_into_limits` for one joint."""
-        a, b = self.lo[j], self.hi[j]
-        if a > -math.inf and b < math.inf:
-            k_lo, k_hi = math.ceil((a - 1e-9 - v) / _TWO_PI), math.floor((b + 1e-9 - v) / _TWO_PI)
-            return [min(max(v + _TWO_PI * k, a), b) for k in range(k_lo, k_hi + 1)]
-        w = self.shift(v, j)
-        return [] if w is None else [w]
-
-    def shift(self, v, j):
-        a, b = self.lo[j], self.hi[j]
-        if a <= v <= b:
-            return v  # inside already: the copy every branch of the rule below picks
-        fa, fb = a > -math.inf, b < math.inf
-        if fa and fb:
-            k = math.ceil((a - 1e-9 - v) / _TWO_PI)
-        elif fa:
-            k = max(math.ceil((a - 1e-9 - v) / _TWO_PI), 0)
-        elif fb:
-            k = min(math.floor((b + 1e-9 - v) / _TWO_PI), 0)
-        else:
-            return v
-        w = v + _TWO_PI * k if k else v
-        if w < a - 1e-9 or w > b + 1e-9:
-            return None
-        return a if w < a else (b if w > b else w)
-
-
-def angles_distinct(vectors):
-    """True when no two of ``vectors`` (tuples of angles, radians) are within ``MERGE_TOL`` in every coordinate (wrap-aware).
-
-    The merge test of step 3 for a few vectors.  A fast path that proves its
-    branches distinct on the subproblems' outputs (fewer, shorter vectors:
-    the position triples, then each wrist pair) passes ``distinct=True`` to
-    :func:`single_solution` and skips the test on the full branches.
-    """
-    two_pi = 2.0 * math.pi
-    for i in range(1, len(vectors)):
-        qi = vectors[i]
-        for j in range(i):
-            for a, b in zip(qi, vectors[j]):
-                d = abs(a - b) % two_pi
-                if MERGE_TOL <= d <= two_pi - MERGE_TOL:
-                    break
-            else:
-                return False
-    return True
-
-
-def single_solution(found, plan, respect_limits, solver, names, distinct=False):
-    """The :class:`Solution` of a scalar fast path from its FK-checked branches, or None.
-
-    ``found``: ``[(q tuple, residual), ...]``; ``plan`` the chain's
-    :class:`LimitPlan`.  Steps 2–5 of the module doc for one target; None
-    (take the vectorized path) when there is no branch, when two branches
-    merge (they get the ``double_root`` flag there) or when every branch is
-    outside the limits (the reason is worded there).  ``distinct``: the caller
-    has proved that no two candidates merge (:func:`angles_distinct` on its
-    subproblems' outputs), so step 3 is skipped.  A joint whose limits span
-    more than one turn gives every 2π copy of each branch, in the order of
-    :func:`_finalize_per_target`.
-    """
-    if not found:
-        return None
-    pi = math.pi
-    wrapped = [[v if -pi < v <= pi else wrap(v) for v in q] for q, _ in found]
-    if not distinct and not angles_distinct(wrapped):
-        return None
-    keyed = []
-    limited = respect_limits and not plan.unlimited and not plan.wrapped_inside
-    n = len(plan.lo)
-    lo, hi, R = plan.lo, plan.hi, ORDER_RESOLUTION
-    for q, (_, res) in zip(wrapped, found):
-        key = [round(v * R) for v in q]
-        if limited and plan.multi_turn:  # every 2π copy inside the limits, as expand_into_limits
-            for copy in itertools.product(*[plan.copies(q[j], j) for j in range(n)]):
-                keyed.append((key, copy, res))
-            continue
-        shifted = q
-        if limited:
-            shifted = [v if lo[j] <= v <= hi[j] else plan.shift(v, j) for j, v in enumerate(q)]
-            if None in shifted:
-                continue
-        keyed.append((key, shifted, res))
-    if not keyed:
-        return None
-    keyed.sort(key=_first)
-    return Solution(np.array([o[1] for o in keyed]), np.array([o[2] for o in keyed]), [_NO_FLAGS] * len(keyed), "", solver, list(names))
-
-
-def _first(item):
-    return item[0]
-
-
-_NO_FLAGS = frozenset()

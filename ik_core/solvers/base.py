@@ -10,9 +10,9 @@ A solver is an object with
   :func:`ik_core.branches.finalize` then checks by FK;
 * ``target_kind(chain) -> "point" | "pose"`` — what it takes for this chain
   (3-joint chains points, 6-joint chains poses);
-* optionally ``solve_single(chain, target, tolerance, respect_limits)`` — a
-  scalar fast path for one target returning a ``Solution``, or None to let
-  the vectorized path run.
+* optionally ``kernel_plan(chain)`` — the chain's compiled family
+  (:class:`~ik_core.solvers.registry.KernelPlan`), which :mod:`ik_core.pipeline`
+  runs with the compiled finalize for one target.
 """
 
 from __future__ import annotations

@@ -18,8 +18,7 @@ where axes 4, 5, 6 meet; ``M`` the home tool pose; targets are tool poses
 
 :func:`wrist_candidates_one` is the compiled wrist for one position branch; its
 per-chain constants are :func:`wrist_constants` (``WRIST_CONSTS`` floats, layout in
-the ``_W_*`` indices).  :func:`wrist_candidates` is the numpy form the solvers not
-yet compiled still call.
+the ``_W_*`` indices).
 """
 
 from __future__ import annotations
@@ -33,8 +32,8 @@ from ..geometry import perpendicular_unit, translation
 from ..geometry.vec3 import add, dot, mat_vec, rotate, rotate_cs
 from ..model.chain import Chain
 from ..numerics.jit import kernel
-from ..subproblems._common import PK_TOL, sqrt_snapped, sqrt_snapped_one
-from ..subproblems.pk2_two_axes import pk2_plane_terms, pk2_plane_terms_one
+from ..subproblems._common import PK_TOL, sqrt_snapped_one
+from ..subproblems.pk2_two_axes import pk2_plane_terms_one
 
 
 def position_subchain(chain: Chain, w) -> Chain:
@@ -49,7 +48,7 @@ def wrist_center_targets(chain: Chain, w, poses):
 
 
 class WristConstants:
-    """Per-chain constants of the wrist's closed forms (see :func:`wrist_candidates`)."""
+    """Per-chain constants of the wrist's closed forms (see :func:`wrist_candidates_one`)."""
 
     def __init__(self, chain: Chain):
         w4, w5, w6 = chain.axes[3], chain.axes[4], chain.axes[5]
@@ -59,69 +58,6 @@ class WristConstants:
         self.triple = float(w4 @ np.cross(w5, w6))  # w4·(w5 × w6) = w6·(w4 × w5) = (w5 × w6)·w4
         self.x6 = perpendicular_unit(w6)
         self.w6_x6 = np.cross(w6, self.x6)
-
-
-def _turn_rows(k, c, s, v):
-    """R(k, θ) v row-wise for a fixed unit axis k, cos/sin (M,), v (M, 3) (Rodrigues, seed 002)."""
-    kv = v @ k
-    return v * c[:, None] + np.cross(k, v) * s[:, None] + np.outer(kv * (1.0 - c), k)
-
-
-def wrist_candidates(chain: Chain, q123, flags123, poses):
-    """Append the wrist: (N, K, 3) position branches → (N, 2K, 6) candidates and flags.
-
-    NaN rows in ``q123`` stay NaN.  Step 2 of the module docstring, with PK2
-    and the PK1s written out for this fixed geometry: with ``v6 = R_w ω6``,
-    ``d, f, g = ω4·v6, ω5·v6, (ω4 × ω5)·v6`` and ``b = ω4·ω5``, PK2's
-    intermediate point is ``x = α ω4 + β ω5 ± γ (ω4 × ω5)`` with
-    ``α = (d − b e)/s², β = (e − b d)/s²`` (``e = ω5·ω6``, ``s² = 1 − b²``)
-    and γ² as in :func:`~ik_core.subproblems.pk2_two_axes`; θ5 turns ω6 onto
-    x about ω5 and θ4 turns x onto v6 about ω4, each ``atan2`` of a triple
-    and a dot product that are linear in (α, β, γ) with per-chain constants;
-    θ6 turns x6 ⟂ ω6 onto ``R5ᵀ R4ᵀ R_w x6``.  Two branches wherever γ
-    survives the rounding snap; one (flagged ``double_root``) at a tangent.
-    """
-    N, K, _ = q123.shape
-    w4, w5, w6 = chain.axes[3], chain.axes[4], chain.axes[5]
-    cache = chain.solver_cache
-    if "wrist_constants" not in cache:
-        cache["wrist_constants"] = WristConstants(chain)
-    C = cache["wrist_constants"]
-    flat = q123.reshape(N * K, 3)
-    ok = np.all(np.isfinite(flat), axis=1)
-    out_q = np.full((N * K, 2, 6), np.nan)
-    out_f = np.zeros((N * K, 2), dtype=np.int64)
-    out_f[:] = flags123.reshape(N * K, 1)
-    if np.any(ok):
-        R123 = chain.component_fk.rotation_prefix(flat[ok], 3)
-        Rd = np.repeat(poses[:, :3, :3], K, axis=0)[ok]
-        Rw = np.einsum("nji,njk->nik", R123, Rd) @ chain.home[:3, :3].T
-        v6 = Rw @ w6
-        vx = Rw @ C.x6
-        d, f, g = v6 @ w4, v6 @ w5, v6 @ C.n12
-        b, e, s2 = C.b, C.e, C.s2
-        alpha, beta, m_sq = pk2_plane_terms(d, np.full_like(d, e), b, s2)
-        gamma = sqrt_snapped((1.0 - m_sq) / s2, 1.0)
-        two = gamma > 0.0
-        rq = np.sqrt(np.maximum(1.0 - d * d, 0.0))  # |v6 ⟂ ω4|
-        idx = np.flatnonzero(ok)
-        for j, sign in ((0, 1.0), (1, -1.0)):
-            G = sign * gamma
-            th5 = np.arctan2(alpha * C.triple + G * (b * e - C.w46), alpha * C.w46 + beta * e + G * C.triple - e * (alpha * b + beta))
-            singular = (np.sqrt(s2 * (beta * beta + G * G)) <= PK_TOL) | (rq <= PK_TOL)  # x (or v6) on axis 4: θ4 free
-            th4 = np.where(singular, 0.0, np.arctan2(beta * g + G * (b * d - f), alpha * d + beta * f + G * g - (alpha + beta * b) * d))
-            t = _turn_rows(w5, np.cos(th5), -np.sin(th5), _turn_rows(w4, np.cos(th4), -np.sin(th4), vx))  # R5ᵀ R4ᵀ R_w x6
-            th6 = np.arctan2(t @ C.w6_x6, t @ C.x6)
-            has = two | (j == 0)
-            rows = idx[has]
-            out_q[rows, j, :3] = flat[rows]
-            out_q[rows, j, 3] = th4[has]
-            out_q[rows, j, 4] = th5[has]
-            out_q[rows, j, 5] = th6[has]
-            out_f[rows, j] |= np.where(singular[has], joint_free_flag(3) | WRIST_SINGULAR, 0)
-            if j == 0:  # one solution where two merge (a tangent: the wrist at a fold of θ5)
-                out_f[rows, 0] |= np.where(~two[has] & ~singular[has], DOUBLE_ROOT, 0)
-    return out_q.reshape(N, 2 * K, 6), out_f.reshape(N, 2 * K)
 
 
 # layout of wrist_constants: axes 1–6, then b = ω4·ω5, e = ω5·ω6, ω4·ω6, s² = |ω4 × ω5|², ω4·(ω5 × ω6),
@@ -161,10 +97,17 @@ def wrist_center_one(c, target):
 def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
     """The wrist for one position branch ``q123`` (3,): two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
 
-    Step 2 of the module docstring, PK2 and the PK1s written out for the fixed wrist (see
-    :func:`wrist_candidates`).  ``R_w = R123ᵀ R_d M_Rᵀ`` is only applied to two vectors, so
-    ``R_w ω6 = R123ᵀ R_d (M_Rᵀ ω6)`` and ``R_w x6`` are three turns each.  A NaN branch gives
-    NaN rows; the second row is NaN where PK2 has one solution (``double_root`` on the first).
+    Step 2 of the module docstring, with PK2 and the PK1s written out for the fixed wrist: with
+    ``v6 = R_w ω6``, ``d, f, g = ω4·v6, ω5·v6, (ω4 × ω5)·v6`` and ``b = ω4·ω5``, PK2's
+    intermediate point is ``x = α ω4 + β ω5 ± γ (ω4 × ω5)`` with ``α = (d − b e)/s²``,
+    ``β = (e − b d)/s²`` (``e = ω5·ω6``, ``s² = 1 − b²``; in the stable arrangement of
+    :func:`~ik_core.subproblems.pk2_plane_terms_one`) and γ² as in
+    :func:`~ik_core.subproblems.pk2_two_axes_one`; θ5 turns ω6 onto x about ω5 and θ4 turns x
+    onto v6 about ω4, each ``atan2`` of a triple and a dot product that are linear in (α, β, γ)
+    with per-chain constants; θ6 turns x6 ⟂ ω6 onto ``R5ᵀ R4ᵀ R_w x6``.  ``R_w = R123ᵀ R_d M_Rᵀ``
+    is only applied to two vectors, so ``R_w ω6 = R123ᵀ R_d (M_Rᵀ ω6)`` and ``R_w x6`` are three
+    turns each.  A NaN branch gives NaN rows; two rows wherever γ survives the rounding snap, the
+    second NaN where PK2 has one solution (a tangent: ``double_root`` on the first).
     """
     for j in range(2):
         out_flags[j] = flags123
