@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 
 from ..numerics.jit import batch_kernel, kernel, prange
+from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
 from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
                           pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
 from .pieper import pieper_candidates
@@ -49,6 +50,13 @@ FAMILY_NAMES.update({
 JOINTS.update({PK_3R_INTERSECTING_12: 3, PK_3R_INTERSECTING_23: 3, PK_3R_PARALLEL_23: 3,
                PK_WRIST_INTERSECTING_12: 6, PK_WRIST_INTERSECTING_23: 6, PK_WRIST_PARALLEL_23: 6,
                PK_THREE_PARALLEL_56_INTERSECTING: 6, PK_THREE_PARALLEL_56_SKEW: 6})
+# dual_quaternion: the paper's new 3R sub-problem, alone and before its spherical wrist
+DQ_3R, DQ_SPHERICAL_WRIST = 11, 12
+FAMILY_NAMES.update({
+    DQ_3R: 'dual_quaternion: 3R, axes 2 and 3 intersecting',
+    DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
+})
+JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
 # the most candidate rows any family kernel writes (the buffers' size)
 MAX_CANDIDATES = 16
 
@@ -103,6 +111,10 @@ def family_candidates(code, consts, target, out_q, out_flags):
         return (16,) + tp_56_intersecting(consts, target, out_q, out_flags)
     if code == PK_THREE_PARALLEL_56_SKEW:
         return (16,) + tp_56_skew(consts, target, out_q, out_flags)
+    if code == DQ_3R:
+        return (4,) + dq_3r_candidates(consts, target, out_q, out_flags)
+    if code == DQ_SPHERICAL_WRIST:
+        return (8,) + dq_spherical_wrist_candidates(consts, target, out_q, out_flags)
     return 0, -1, 0.0, 0.0
 
 

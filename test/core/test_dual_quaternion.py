@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from ik_core import Chain, UnsupportedChain, load_urdf, solve
+from ik_core import Chain, UnsupportedChain, load_urdf, solve, solve_batch
 from ik_core.experiments import dq_paper
 from ik_core.geometry import (
     dq_combined_conjugate,
@@ -176,6 +176,46 @@ def test_dual_quaternion_wrist_singularity_is_flagged():
     sol = solve(chain, chain.fk(q), solver="dual_quaternion")
     assert np.all(sol.residual < 1e-9)
     assert any("wrist_singular" in f and "joint4_free" in f for f in sol.flags)
+
+
+def _assert_solve_equals_batch(chain, targets):
+    bat = solve_batch(chain, targets, solver='dual_quaternion')
+    for i, target in enumerate(targets):
+        one = solve(chain, target, solver='dual_quaternion')
+        k = int(bat.count[i])
+        assert one.count == k, i
+        assert np.allclose(one.q, bat.q[i, :k], atol=1e-12, rtol=0.0), i
+        assert one.flags == bat[i].flags, i
+        assert one.reason == bat.reasons[i], i
+    return bat
+
+
+def test_dual_quaternion_solve_equals_solve_batch_on_dq_6r():
+    """One kernel: solve (one compiled call) and solve_batch (the batch loop) agree branch for branch."""
+    chain = load_urdf(URDF_DIR / 'dq_6r.urdf')
+    rng = np.random.default_rng(15)
+    q = rng.uniform(-np.pi, np.pi, (400, 6))
+    q[:10, 4] = 0.0  # wrist singular
+    T = chain.fk(q)
+    T[200:, :3, 3] = rng.uniform(-1.3, 1.3, (200, 3))  # many unreachable, for both reasons
+    bat = _assert_solve_equals_batch(chain, T)
+    assert np.all(bat.count[10:200] == 8)
+    assert any('wrist_singular' in f for i in range(10) for f in bat[i].flags)
+    reasons = set(r.split(':')[1] for r in bat.reasons[200:] if r)
+    assert reasons == {' the circle C_y of the target about axis 1 (eq. (9)) misses the sphere |x - D| = |u| of the 2-DOF workspace',
+                       ' the points of C_y at distance |u| from D lie outside the 2-DOF workspace U (e3² < 0 in eq. (11))'}, reasons
+
+
+def test_dual_quaternion_solve_equals_solve_batch_on_random_3r_chains():
+    rng = np.random.default_rng(16)
+    for _ in range(20):
+        chain, _ = random_3r_chain(rng, '3r_intersecting_23')
+        P = chain.fk_position(rng.uniform(-np.pi, np.pi, (30, 3)))
+        P[::7] = chain.points[0] + 3.0 * (P[::7] - chain.points[0])
+        P[3::7] = chain.points[0] + 1e-3 * (P[3::7] - chain.points[0])
+        bat = _assert_solve_equals_batch(chain, P)
+        kept = ~np.isin(np.arange(30) % 7, (0, 3))  # the targets as FK gave them
+        assert np.all(bat.count[kept] >= 1)
 
 
 @pytest.mark.parametrize("urdf,pattern", [("custom_3R_new.urdf", "axes 2 and 3 are"), ("custom_3R_new_0.urdf", "axes 2 and 3 are"),
