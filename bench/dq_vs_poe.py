@@ -45,6 +45,7 @@ def main():
     print("\nIK time (µs per target), 200 single calls and one batch of 1000 poses")
     print(f"{'solver':>16}{'median single':>15}{'batch/target':>14}{'branches':>10}")
     for solver in ("dual_quaternion", "paden_kahan", "pieper"):
+        solve_batch(chain, T[:64], solver=solver)  # compiled (or loaded from the cache) before timing
         us = []
         for Ti in T[:200]:
             t0 = time.perf_counter()
@@ -54,10 +55,11 @@ def main():
         bat = solve_batch(chain, T, solver=solver)
         per = (time.perf_counter() - t0) * 1e6 / len(T)
         print(f"{solver:>16}{np.median(us):15.0f}{per:14.1f}{np.mean(bat.count):10.2f}")
-    print("\nWhy: in numpy, cost is set by the number of array operations, not flops. A DQ screw product is"
-          "\ntwo quaternion products per joint plus the line sandwich and intersection (eqs. 17-18); POE is one"
-          "\nRodrigues matrix and one 4x4 product per joint. Both are vectorized over a batch, so the batch"
-          "\ncolumns show the arithmetic, and the single columns mostly show the Python overhead per call.")
+    print("\nWhy: Chain.fk is one compiled POE kernel per configuration; dq_fk composes the compiled"
+          "\ndual-quaternion kernels from Python (a screw and a product per joint, two line motions and"
+          "\nthe intersection, eqs. 17-18), one array call each, so its single column is mostly the"
+          "\nPython overhead of those calls and its batch column their row loops. IK: every solver is"
+          "\ncompiled, so the single column is one call into compiled code plus building the Solution.")
 
 
 if __name__ == "__main__":
