@@ -1,7 +1,8 @@
 """solve_batch equals solve target by target, on 10⁴ random targets per robot (issue 7).
 
-``solve`` of one target mostly takes the scalar fast paths; ``solve_batch``
-the vectorized pipeline: this is also the test that the two agree.
+``solve`` of one target runs the compiled pipeline (the family kernel, then
+``finalize_one``); ``solve_batch`` the same kernels over the batch (then
+``finalize_batch``): this is also the test that the two agree, reasons included.
 """
 
 import numpy as np
@@ -35,9 +36,7 @@ def test_batch_equals_single_on_1e4_targets(robot, count, respect_limits):
         assert one.count == k, i
         assert np.allclose(one.q, bat.q[i, :k], atol=1e-9), i
         assert one.flags == bat[i].flags, i
-        assert (one.reason == "") == (bat.reasons[i] == ""), i
-        if robot == "custom_3R_new":  # pieper's fast path words "unreachable" itself: the same words
-            assert one.reason == bat.reasons[i], i
+        assert one.reason == bat.reasons[i], i
 
 
 def test_a_batch_of_three_targets_is_not_mistaken_for_one_vector():

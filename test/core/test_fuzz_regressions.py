@@ -346,7 +346,7 @@ def test_regression_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_para
                     solve_batch(chain, target[None], solver=name, respect_limits=False)[0]):
             assert contains_config(sol.q, q_gen, 1.5e-3), (name, sol.q)  # the fuzz's tangent bound for this arm
             assert sol.count == 6, (name, sol.q)  # 2 simple wrist centres + the merged tangent one, × 2 wrist flips
-    # the 3R position problem of the same arm, through pieper's scalar fast path (which must hand this root on)
+    # the 3R position problem of the same arm, through pieper's 3R kernel (which must hand this root on)
     from ik_core.model.families import classify_chain
     from ik_core.solvers.spherical_wrist import position_subchain, wrist_center_targets
 

@@ -10,7 +10,7 @@ without joint limits, so no branch is expanded over a ±2π range).
 
 Invariants on every example and every solver that accepts the chain
 (``auto``, ``pieper``, ``paden_kahan``, ``dual_quaternion``), through both
-``solve`` (the scalar fast paths) and ``solve_batch`` (the vectorized one):
+``solve`` (the compiled single-target pipeline) and ``solve_batch`` (the batch kernels):
 
 * no exception except ``UnsupportedChain`` (and then for both entry points);
 * no NaN in any result; every branch reproduces the target within
