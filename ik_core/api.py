@@ -1,10 +1,11 @@
 """The public entry points ``solve`` and ``solve_batch``.
 
-Both validate the target(s), choose the solver (``"auto"`` by structure),
-ask it for candidates — on an idealized copy of a near-degenerate chain,
-refined afterwards on the true chain — and hand them to
-:func:`ik_core.branches.finalize` for FK validation, de-duplication, joint
-limits and ordering.
+Both validate the target(s) and choose the solver (``"auto"`` by structure).
+One target is one call into compiled code (:func:`ik_core.pipeline.solve_planned`:
+the solver's family kernel, then FK validation, de-duplication, joint limits and
+ordering).  A batch runs the family kernel over the targets, then
+:func:`ik_core.branches.finalize`; a near-degenerate chain is solved on its
+idealized copy and its candidates refined on the true chain before finalize.
 """
 
 from __future__ import annotations
@@ -31,14 +32,8 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
         return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
                                                                          structure_tolerance, batch=True), batch)
-    if not batch and not choice.refine and getattr(s, "kernel_plan", None) is not None:
-        plan = s.kernel_plan(chain)
-        if plan is not None:  # one call into compiled code: the family kernel and finalize
-            return [solve_planned(chain, plan, arr[0], respect_limits, position_tolerance, s.name)]
-    if not batch and not choice.refine and hasattr(s, "solve_single"):
-        fast = s.solve_single(chain, arr[0], position_tolerance, respect_limits)
-        if fast is not None:
-            return [fast]
+    if not batch and not choice.refine:  # one call into compiled code: the family kernel and finalize
+        return [solve_planned(chain, s.kernel_plan(chain), arr[0], respect_limits, position_tolerance, s.name)]
     cand = s.candidates(choice.chain, arr)
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)

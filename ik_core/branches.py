@@ -55,7 +55,7 @@ import numpy as np
 from .flags import DOUBLE_ROOT, REFINED, WRIST_SINGULAR, flag_names, joint_free_flag  # noqa: F401 (re-exported)
 from .geometry.angles import TWO_PI, wrap, wrap_angle
 from .geometry.vec3 import dot, norm, sub
-from .model.chain import COMPONENT_FK_MIN_BATCH, LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
+from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
 from .model.poe_kernel import poe_frame, poe_point
 from .numerics.jit import batch_kernel, kernel, prange
 
@@ -66,33 +66,6 @@ ORDER_RESOLUTION = 1e9  # branches are ordered by their angles rounded to 1e-9 r
 def angle_distance(q1, q2):
     """Wrap-aware per-joint distance ``|wrap(q1 - q2)|`` in [0, π]."""
     return np.abs(wrap_angle(np.asarray(q1) - np.asarray(q2)))
-
-
-def expand_into_limits(q, limits, eps=1e-9):
-    """Every copy ``q + 2πk`` (per joint) inside ``limits``; shape (m, n), m ≥ 0.
-
-    ``q`` is wrapped first.  A joint with infinite limits keeps its wrapped
-    value only (a continuous joint: one representative per turn class).
-    """
-    q = wrap_angle(q)
-    options = []
-    for qi, (lo, hi) in zip(q, limits):
-        if not (np.isfinite(lo) and np.isfinite(hi)):
-            if (np.isfinite(lo) and qi < lo - eps) or (np.isfinite(hi) and qi > hi + eps):
-                # half-infinite limits: shift into the allowed side
-                k = np.ceil((lo - eps - qi) / (2 * np.pi)) if np.isfinite(lo) else np.floor((hi + eps - qi) / (2 * np.pi))
-                options.append([qi + 2 * np.pi * k])
-            else:
-                options.append([qi])
-            continue
-        k_lo = np.ceil((lo - eps - qi) / (2.0 * np.pi))
-        k_hi = np.floor((hi + eps - qi) / (2.0 * np.pi))
-        vals = [min(max(qi + 2.0 * np.pi * k, lo), hi) for k in np.arange(k_lo, k_hi + 1)]
-        if not vals:
-            return np.empty((0, q.size))
-        options.append(vals)
-    grids = np.meshgrid(*options, indexing="ij")
-    return np.stack([g.ravel() for g in grids], axis=1)
 
 
 def joint_difference(a, b, limits):
@@ -199,31 +172,6 @@ def rotation_angle(R):
     cos = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
     v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], axis=-1)
     return np.arctan2(0.5 * np.linalg.norm(v, axis=-1), cos)
-
-
-def target_residuals(chain, q, targets):
-    """FK error of candidates ``q`` (N, K, n) against ``targets`` (N, 3) or (N, 4, 4).
-
-    NaN rows give NaN residuals.  Poses: ``max(|Δp|, rotation angle)``.
-    """
-    N, K, n = q.shape
-    flat = q.reshape(N * K, n)
-    ok = np.all(np.isfinite(flat), axis=1)
-    res = np.full(N * K, np.nan)
-    if not np.any(ok):
-        return res.reshape(N, K)
-    tgt = np.repeat(targets, K, axis=0)[ok]
-    if ok.sum() >= COMPONENT_FK_MIN_BATCH:
-        fkc = chain.component_fk
-        res[ok] = fkc.point_errors(flat[ok], tgt) if tgt.ndim == 2 else fkc.pose_errors(flat[ok], tgt)
-        return res.reshape(N, K)
-    T = chain.fk(flat[ok])
-    if tgt.ndim == 2:
-        res[ok] = np.linalg.norm(T[:, :3, 3] - tgt, axis=1)
-    else:
-        dp = np.linalg.norm(T[:, :3, 3] - tgt[:, :3, 3], axis=1)
-        res[ok] = np.maximum(dp, rotation_angle(np.einsum("nji,njk->nik", tgt[:, :3, :3], T[:, :3, :3])))
-    return res.reshape(N, K)
 
 
 # status codes of the finalize kernels (the Python side words them: see finalize)

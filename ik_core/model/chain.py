@@ -29,9 +29,6 @@ import numpy as np
 from ..geometry import skew
 from .poe_kernel import poe_point_rows, poe_pose_rows
 
-# from this many configurations on, FK runs on component arrays (ik_core.model.fk_components);
-# below it, stacked 4×4 products are cheaper (fewer numpy calls)
-COMPONENT_FK_MIN_BATCH = 48
 
 # rad: an angle this close outside a joint's limits counts as inside (and is clipped onto them);
 # limits wider than one turn by more than this let a joint take several turns of one angle
@@ -260,13 +257,6 @@ class Chain:
         E[..., 3, 3] = 1.0
         return E
 
-    @cached_property
-    def component_fk(self):
-        """This chain's :class:`~ik_core.model.fk_components.ComponentFK` (FK of large batches)."""
-        from .fk_components import ComponentFK
-
-        return ComponentFK(self)
-
     def fk(self, q):
         """Tool pose(s) in the base frame: (4, 4) for q of shape (n,), (N, 4, 4) for (N, n).
 
@@ -278,42 +268,6 @@ class Chain:
         out = np.empty((rows.shape[0], 4, 4))
         poe_pose_rows(rows.shape[0], a.axes, a.points, a.home, rows, out)
         return out[0] if q.ndim == 1 else out
-
-    @cached_property
-    def _affine_exponentials(self):
-        """``exp(ξ_i q) = B_i0 + sin q B_i1 + (1 - cos q) B_i2`` as (n, 3, 16); the last joint's times ``home``.
-
-        Rodrigues (seed 002) on homogeneous matrices: ``B_i0 = I``,
-        ``B_i1 = [[K, -K p], [0, 0]]``, ``B_i2 = [[K², -K² p], [0, 0]]``.
-        """
-        K, K2, Kp, K2p = self._screw_constants
-        B = np.zeros((self.n, 3, 4, 4))
-        B[:, 0] = np.eye(4)
-        B[:, 1, :3, :3], B[:, 1, :3, 3] = K, -Kp
-        B[:, 2, :3, :3], B[:, 2, :3, 3] = K2, -K2p
-        B[-1] = B[-1] @ self.home
-        return B.reshape(self.n, 3, 16)
-
-    def fk_products(self, q):
-        """:meth:`fk` of checked joint vectors by stacked 4×4 products (no input check: callers pass finite (…, n) arrays).
-
-        All joint exponentials in one matrix product (:attr:`_affine_exponentials`), then
-        adjacent pairs in one stacked product (6R: 3 products instead of 6; few numpy calls:
-        this is the FK of small batches, where the calls cost more than the arithmetic).
-        """
-        q = np.asarray(q, dtype=float)
-        S = np.empty(q.shape + (3,))
-        S[..., 0] = 1.0
-        np.sin(q, out=S[..., 1])
-        np.cos(q, out=S[..., 2])
-        np.subtract(1.0, S[..., 2], out=S[..., 2])
-        E = (S[..., None, :] @ self._affine_exponentials).reshape(q.shape + (4, 4))
-        if self.n % 2 == 0 and self.n > 2:
-            E = E[..., 0::2, :, :] @ E[..., 1::2, :, :]  # (e1 e2), (e3 e4), … in one product
-        T = E[..., 0, :, :]
-        for i in range(1, E.shape[-3]):
-            T = T @ E[..., i, :, :]
-        return T
 
     def fk_position(self, q):
         """Tool point(s) only, shape (3,) or (N, 3)."""

@@ -36,28 +36,12 @@ PK_TOL = 1e-9
 SNAP_SQ = 64 * np.finfo(float).eps
 
 
-def _sqrt_snapped(x_sq, scale_sq):
+@kernel
+def sqrt_snapped_one(x_sq, scale_sq):
     """√x for a squared length x; 0 where ``|x| ≤ SNAP_SQ · scale_sq`` or x < 0 (NaN stays NaN)."""
     if abs(x_sq) <= SNAP_SQ * scale_sq or x_sq < 0.0:
         return 0.0
     return math.sqrt(x_sq)
-
-
-sqrt_snapped_one = kernel(_sqrt_snapped)
-
-
-@kernel
-def _sqrt_snapped_all(x_sq, scale_sq, out):
-    for i in range(x_sq.shape[0]):
-        out[i] = sqrt_snapped_one(x_sq[i], scale_sq[i])
-
-
-def sqrt_snapped(x_sq, scale_sq):
-    """:func:`sqrt_snapped_one` elementwise for numpy callers (arrays broadcast; floats give a 0-d array)."""
-    x, s = np.broadcast_arrays(np.asarray(x_sq, dtype=np.float64), np.asarray(scale_sq, dtype=np.float64))
-    out = np.empty(x.shape)
-    _sqrt_snapped_all(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(s).reshape(-1), out.reshape(-1))
-    return out
 
 
 @kernel

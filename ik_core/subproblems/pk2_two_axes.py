@@ -70,25 +70,6 @@ def pk2_plane_terms_one(u, v, b, s2):
     return t - v * c, t - u * c, (u + v) * t - 2.0 * u * v * c
 
 
-@batch_kernel
-def _plane_terms_rows(u, v, b, s2):
-    n = u.shape[0]
-    alpha, beta, m_sq = np.empty(n), np.empty(n), np.empty(n)
-    for i in prange(n):
-        alpha[i], beta[i], m_sq[i] = pk2_plane_terms_one(u[i], v[i], b[i], s2[i])
-    return alpha, beta, m_sq
-
-
-def pk2_plane_terms(u, v, b, s2):
-    """:func:`pk2_plane_terms_one` for numpy callers: floats give floats, arrays give arrays."""
-    if all(isinstance(x, float) for x in (u, v, b, s2)):
-        return pk2_plane_terms_one(u, v, b, s2)
-    arrays = [np.asarray(x, dtype=float) for x in (u, v, b, s2)]
-    shape = np.broadcast_shapes(*(a.shape for a in arrays))
-    flat = [np.require(np.broadcast_to(a, shape), float, ['C', 'W']).reshape(-1) for a in arrays]
-    return tuple(x.reshape(shape) for x in _plane_terms_rows(flat[0].shape[0], *flat))
-
-
 @kernel
 def pk2_two_axes_one(k1, k2, p, q, tol=PK_TOL):
     """Every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q``, one problem (see the module docstring).

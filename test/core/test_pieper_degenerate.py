@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from ik_core import Chain, UnsupportedChain, load_urdf, solve
+from ik_core.geometry.angles import wrap_angle
 from ik_core.numerics import quartic_real_roots
 from ik_core.solvers.pieper import closure_conic, closure_quartic, pieper_model, target_invariants
 
@@ -11,6 +12,33 @@ from .kinematics_data import URDF_DIR, contains_config, custom_3r_dh, wrapped_cl
 
 RNG = np.random.default_rng(5)
 DEG = np.radians
+
+
+def expand_into_limits(q, limits, eps=1e-9):
+    """Every copy ``q + 2πk`` (per joint) inside ``limits``; shape (m, n), m ≥ 0.
+
+    ``q`` is wrapped first.  A joint with infinite limits keeps its wrapped
+    value only (a continuous joint: one representative per turn class).
+    """
+    q = wrap_angle(q)
+    options = []
+    for qi, (lo, hi) in zip(q, limits):
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            if (np.isfinite(lo) and qi < lo - eps) or (np.isfinite(hi) and qi > hi + eps):
+                # half-infinite limits: shift into the allowed side
+                k = np.ceil((lo - eps - qi) / (2 * np.pi)) if np.isfinite(lo) else np.floor((hi + eps - qi) / (2 * np.pi))
+                options.append([qi + 2 * np.pi * k])
+            else:
+                options.append([qi])
+            continue
+        k_lo = np.ceil((lo - eps - qi) / (2.0 * np.pi))
+        k_hi = np.floor((hi + eps - qi) / (2.0 * np.pi))
+        vals = [min(max(qi + 2.0 * np.pi * k, lo), hi) for k in np.arange(k_lo, k_hi + 1)]
+        if not vals:
+            return np.empty((0, q.size))
+        options.append(vals)
+    grids = np.meshgrid(*options, indexing="ij")
+    return np.stack([g.ravel() for g in grids], axis=1)
 
 
 def assert_all_reach(chain, sol, p, tol=1e-9):
@@ -218,7 +246,6 @@ def test_joint_limits_drop_and_expand_branches():
 
 def test_vectorized_and_per_target_limits_agree():
     """Half-infinite and one-turn limits take the vectorized path; it must match expand_into_limits."""
-    from ik_core.branches import expand_into_limits
 
     base = custom_3r_dh(1.0)
     limits = [[-0.5, np.inf], [-np.inf, 0.3], [-np.pi, np.pi]]

@@ -23,7 +23,6 @@ from ik_core.subproblems import (
     sp6_two_circles_one,
 )
 from ik_core.subproblems import setups as S
-from ik_core.subproblems.pk2_two_axes import pk2_plane_terms
 
 RNG = np.random.default_rng(15)
 N = 400
@@ -156,26 +155,14 @@ def test_pk2_kernel_tangent_coincident_axes_and_points_on_axes():
     assert r[0] == 2 and not r[5]
 
 
-def test_pk2_plane_terms_kernel_is_the_numpy_callers_function():
-    u, v, b, s2 = RNG.uniform(-1, 1, (4, 200))
-    s2 = np.abs(s2) + 1e-6
+def test_pk2_plane_terms_equal_the_docstring_formulas_where_those_are_well_conditioned():
+    u, v, b = RNG.uniform(-1, 1, (3, 200))
+    s2 = 1.0 - b * b  # |k1 × k2|² for unit axes
     rows = np.array([pk2_plane_terms_one(*map(float, args)) for args in zip(u, v, b, s2)])
-    assert np.array_equal(np.stack(pk2_plane_terms(u, v, b, s2), axis=1), rows)
-    assert pk2_plane_terms(float(u[0]), float(v[0]), float(b[0]), float(s2[0])) == tuple(rows[0])
-    alpha, beta, m_sq = pk2_plane_terms(u.reshape(20, 10), v[0], b.reshape(20, 10), s2[0])
-    assert alpha.shape == (20, 10)
-    # the stable arrangement equals the module docstring's formulas where those are well
-    # conditioned (s² = 1 − b²)
-    s2 = 1.0 - b * b
     ok = s2 > 0.1
     a_ref, b_ref = (u - b * v) / s2, (v - b * u) / s2
     m_ref = a_ref**2 + b_ref**2 + 2 * a_ref * b_ref * b
-    assert np.allclose(
-        np.stack(pk2_plane_terms(u, v, b, s2), axis=1)[ok],
-        np.stack([a_ref, b_ref, m_ref], axis=1)[ok],
-        rtol=1e-12,
-        atol=1e-12,
-    )
+    assert np.allclose(rows[ok], np.stack([a_ref, b_ref, m_ref], axis=1)[ok], rtol=1e-12, atol=1e-12)
 
 
 def test_pk2_batch_is_the_kernel_row_by_row():
@@ -272,7 +259,8 @@ def test_sp4_kernel_exact_tangent_infeasible_free():
         count, ta, tb, exact, free = _sp4(prob, i)
         assert exact and not free and count == 2 and in_range(ta) and in_range(tb)
         assert min(wrapped(ta, prob['theta'][i]), wrapped(tb, prob['theta'][i])) < 1e-6
-    # tangent: d at the top of the circle's heights, e = √(A² + B²): one exact solution
+    # tangent: d at the top of the circle's heights, e = √(A² + B²): one exact solution, or, where the
+    # rounding of d leaves the tangent a hair inside, two within √ε of it (finalize merges them)
     h = k = None
     for i in range(50):
         h, k, p = (t(v) for v in (prob['h'][i], prob['k'][i], prob['p'][i]))
@@ -281,13 +269,8 @@ def test_sp4_kernel_exact_tangent_infeasible_free():
         count, ta, tb, exact, free = sp4_circle_plane_one(
             h, k, p, float(np.dot(h, k) * kp + math.hypot(A, B))
         )
-        assert (
-            count == 1
-            and math.isnan(tb)
-            and exact
-            and not free
-            and wrapped(ta, math.atan2(B, A)) < 1e-7
-        )
+        assert exact and not free and wrapped(ta, math.atan2(B, A)) < 1e-7
+        assert (count == 1 and math.isnan(tb)) or (count == 2 and wrapped(tb, math.atan2(B, A)) < 1e-7)
     ls = S.sp4_setup_ls(RNG, 200)
     theta = []
     for i in range(200):
