@@ -5,9 +5,11 @@ from .quaternions import (
     quat_from_axis_angle,
     quat_from_matrix,
     quat_multiply,
+    quat_normalize,
     quat_rotate,
     quat_slerp,
     quat_to_matrix,
+    quat_unit,
 )
 from .rotations import (
     is_rotation_matrix,
@@ -32,9 +34,11 @@ __all__ = [
     "quat_from_axis_angle",
     "quat_from_matrix",
     "quat_multiply",
+    "quat_normalize",
     "quat_rotate",
     "quat_slerp",
     "quat_to_matrix",
+    "quat_unit",
     "rodrigues",
     "rot_x",
     "rot_y",

@@ -88,6 +88,55 @@ def quat_from_matrix(R):
     return q.reshape(lead + (4,))
 
 
+ZERO_QUATERNION = 'zero quaternion (x, y, z, w all 0): it names no rotation'
+
+
+def quat_unit(q):
+    """Unit quaternions of ``q`` (..., 4), and why any of them has none.
+
+    Each quaternion is divided by its largest absolute component before its
+    norm is taken, so that no square overflows (norm 1e200) or underflows
+    (norm 1e-200, or subnormal components): any finite quaternion other
+    than zero has a unit quaternion.
+
+    Returns
+    -------
+    unit : ndarray (..., 4)
+        The unit quaternions; NaN where there is none.
+    reasons : list of str
+        One per quaternion (in C order of the leading axes): ``''``, or
+        ``'not finite: [...]'``, or :data:`ZERO_QUATERNION`.
+
+    """
+    q = np.asarray(q, dtype=float)
+    flat = q.reshape(-1, 4)
+    finite = np.all(np.isfinite(flat), axis=1)
+    with np.errstate(invalid='ignore'):
+        scale = np.max(np.abs(flat), axis=1)
+    ok = finite & (scale > 0.0)
+    u = np.full(flat.shape, np.nan)
+    scaled = flat[ok] / scale[ok, None]
+    u[ok] = scaled / np.linalg.norm(scaled, axis=1)[:, None]
+    reasons = [''] * flat.shape[0]
+    for i in np.flatnonzero(~ok).tolist():
+        reasons[i] = (ZERO_QUATERNION if finite[i]
+                      else f'quaternion not finite: {flat[i].tolist()}')
+    return u.reshape(q.shape), reasons
+
+
+def quat_normalize(q):
+    """Unit quaternion(s) of ``q`` (..., 4), without overflow or underflow (see :func:`quat_unit`).
+
+    Raises ``ValueError`` naming the first quaternion (``#i`` in a stack)
+    that is zero or not finite.
+    """
+    u, reasons = quat_unit(q)
+    bad = next((i for i, r in enumerate(reasons) if r), None)
+    if bad is not None:
+        raise ValueError(f'quaternion #{bad}: {reasons[bad]}' if np.ndim(q) > 1 else reasons[bad])
+    return u
+
+
 def quat_rotate(q, v):
     """Rotate vector(s) ``v`` by unit quaternion ``q``: ``q [v, 0] q*`` (seed 002)."""
     q = np.asarray(q, dtype=float)

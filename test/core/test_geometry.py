@@ -208,3 +208,42 @@ def test_perpendicular_unit_is_unit_and_perpendicular():
         v = v / np.linalg.norm(v)
         x = perpendicular_unit(v)
         assert abs(np.linalg.norm(x) - 1.0) < 1e-15 and abs(x @ v) < 1e-15
+
+
+def test_quaternions_of_any_finite_size_normalise_without_overflow_or_underflow():
+    from ik_core.geometry import quat_normalize
+
+    half = np.array([0.5, -0.5, 0.5, 0.5])
+    for scale in (1e200, 1e300, 1.7e308, 1e-200, 1e-310, 5e-324 / 0.5):
+        u = quat_normalize(half * scale)
+        assert np.allclose(u, half, atol=1e-15), scale
+    # norm 2e308: a plain norm overflows
+    assert np.allclose(quat_normalize([1e308, 1e308, 1e308, 1e308]), [0.5] * 4)
+    stack = quat_normalize([[0, 0, 0, 3.0], [0, 4.0, 0, 0]])
+    assert np.allclose(stack, [[0, 0, 0, 1], [0, 1, 0, 0]])
+
+
+def test_zero_and_non_finite_quaternions_are_refused_in_their_own_words():
+    from ik_core.geometry import quat_normalize, quat_unit
+
+    with pytest.raises(ValueError, match='^zero quaternion'):
+        quat_normalize([0.0, 0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match='^quaternion not finite: \\[nan'):
+        quat_normalize([np.nan, 0.0, 0.0, 1.0])
+    with pytest.raises(ValueError, match='^quaternion #2: zero quaternion'):
+        quat_normalize([[0, 0, 0, 1.0], [1.0, 0, 0, 0], [0, 0, 0, 0]])
+    u, reasons = quat_unit([[0, 0, 0, 1.0], [np.inf, 0, 0, 1.0], [0.0, 0, 0, -0.0]])
+    assert reasons[0] == '' and 'not finite' in reasons[1]
+    assert reasons[2].startswith('zero quaternion')
+    assert np.all(np.isnan(u[1:])) and np.allclose(u[0], [0, 0, 0, 1])
+
+
+def test_outside_text_is_shortened_and_made_printable():
+    from ik_core.text import TEXT_LIMIT, shorten, shorten_all
+
+    assert shorten('base_link') == 'base_link'
+    long = 'x' * 1_000_000
+    assert shorten(long) == 'x' * TEXT_LIMIT + '…(1000000 chars)'
+    assert shorten('a\n[ERROR] forged') == 'a\\n[ERROR] forged'
+    assert shorten_all(['j'] * 100).endswith('…(100 in all)]')
+    assert len(shorten_all([long] * 100)) < 1000
