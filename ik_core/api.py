@@ -15,7 +15,8 @@ from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
 from .refine import refine_branches
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
-from .solvers.base import FAR_FACTOR, beyond_reach, reach_bound, validate_target_fast, validate_targets
+from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound, validate_target_fast,
+                           validate_target_rows, validate_targets, validate_tolerances)
 
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
@@ -74,13 +75,52 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     points, 6-joint chains poses.  ``structure_tolerance`` (relative to the
     robot's size, and in radians) is how far a chain may miss a solvable
     family and still be solved on its idealized geometry plus refinement.
+    A tolerance that is NaN, infinite or negative (``position_tolerance``
+    also 0) raises ``ValueError``.
     """
+    validate_tolerances(position_tolerance, structure_tolerance)
     out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
 
 
 def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE) -> BatchSolution:
-    """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,)."""
+                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False) -> BatchSolution:
+    """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
+
+    A row that cannot be solved (NaN or infinite values, a pose that is not
+    rigid) gets zero branches and its reason in ``reasons``, like an
+    unreachable one, and the other rows are solved; with ``strict=True``
+    it raises ``ValueError`` instead, as :func:`solve` does.  An empty
+    batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).  A wrong
+    shape of the whole batch, or a bad tolerance, raises ``ValueError``.
+    """
+    validate_tolerances(position_tolerance, structure_tolerance)
+    if not strict:
+        kind, arr, bad = validate_target_rows(targets)
+        if bad or arr.shape[0] == 0:
+            def run_good(sub):
+                return _run(chain, sub, solver, respect_limits, position_tolerance,
+                            structure_tolerance, batch=True)
+
+            return _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good)
     return _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch=True)
+
+
+def _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good):
+    """Rows ``bad`` ({row: reason}) with zero branches and their reason; the rest by ``run_good``.
+
+    The merge is :func:`_with_far_rows`'s, with these rows' own reasons.  The
+    solver choice and the target kind are checked first, so that an empty or
+    all-bad batch is refused where a good one would be.
+    """
+    s = choose_solver(chain, solver, structure_tolerance).solver
+    if kind != s.target_kind(chain):
+        raise UnsupportedChain(
+            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}')
+    mask = np.zeros(arr.shape[0], dtype=bool)
+    mask[list(bad)] = True
+    out = _with_far_rows(chain, arr, (mask, np.zeros(arr.shape[0])), s.name, run_good, batch=True)
+    for i, reason in bad.items():
+        out.reasons[i] = reason
+    return out

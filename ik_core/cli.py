@@ -5,7 +5,8 @@
 
 prints every branch in degrees with its FK residual and flags.  Exit status:
 0 with at least one branch, 1 when the target is unreachable (the reason is
-printed), 2 on a bad input or an unsupported chain.
+printed), 2 on a bad input or an unsupported chain: one line on stderr,
+no traceback (a usage error too; ``--help`` shows the usage).
 
 ``python -m ik_core plot branches|path ...`` writes pictures (see
 :mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces seed 001.
@@ -19,7 +20,6 @@ import sys
 import numpy as np
 
 from . import load_urdf, solve
-from .errors import UnsupportedChain
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import SOLVERS, choose_solver
 
@@ -33,9 +33,22 @@ def add_target_arguments(parser):
                      help="pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)")
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose usage errors are one line (``prog: error: ...``) and exit 2.
+
+    The usage text stays available with ``--help``; a user who mistyped an
+    option gets the reason alone, as for every other bad input.
+    """
+
+    def error(self, message):
+        """Print ``prog: error: message`` to stderr and exit 2."""
+        self.exit(2, f'{self.prog}: error: {message}\n')
+
+
 def _parser():
-    p = argparse.ArgumentParser(prog="python -m ik_core", description="Analytic IK: every branch, no initial guess.")
-    sub = p.add_subparsers(dest="command", required=True)
+    p = OneLineParser(prog='python -m ik_core',
+                      description='Analytic IK: every branch, no initial guess.')
+    sub = p.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     s = sub.add_parser("solve", help="solve a point target and print every branch")
     add_target_arguments(s)
     s.add_argument("--solver", default="auto", choices=["auto", *SOLVERS], help="solver (default auto)")
@@ -88,11 +101,8 @@ def main(argv=None):
         else:
             target = homogeneous(xyz_fixed_to_matrix(*args.pose[3:]), args.pose[:3])
         sol = solve(chain, target, solver=args.solver, respect_limits=not args.no_limits, position_tolerance=args.tolerance)
-    except UnsupportedChain as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except ValueError as e:
-        print(f"error: {e}", file=sys.stderr)
+    except ValueError as e:  # a bad input, or an unsupported chain (an UnsupportedChain)
+        print(f'error: {e}', file=sys.stderr)
         return 2
     print(format_solution(chain, sol, why))
     return 0 if sol.count else 1

@@ -36,10 +36,15 @@ def _read_urdf_text(path_or_xml) -> tuple[bytes, str]:
         return path_or_xml, "<xml string>"
     if isinstance(path_or_xml, Path) or (isinstance(path_or_xml, str) and not path_or_xml.lstrip().startswith("<")):
         path = os.fspath(path_or_xml)
+        if os.path.isdir(path):
+            raise ValueError(f'URDF file {path!r} is a directory, not a file')
         if not os.path.isfile(path):
             raise ValueError(f"URDF file {path!r} does not exist (and the argument is not URDF XML text)")
-        with open(path, "rb") as f:
-            return f.read(), path
+        try:
+            with open(path, "rb") as f:
+                return f.read(), path
+        except OSError as e:  # unreadable (permissions, I/O)
+            raise ValueError(f'URDF file {path!r} cannot be read: {e.strerror or e}') from None
     if isinstance(path_or_xml, str):
         return path_or_xml.encode("utf-8"), "<xml string>"
     raise ValueError(f"load_urdf takes a path or URDF XML text, got {type(path_or_xml).__name__}")

@@ -87,6 +87,58 @@ def validate_target_fast(target):
     return validate_targets(target, batch=False)
 
 
+def validate_tolerances(position_tolerance, structure_tolerance):
+    """Raise ``ValueError`` unless both tolerances are finite numbers in their ranges.
+
+    ``position_tolerance`` (m; rad for orientations) must be > 0: at 0 no
+    branch passes the FK check.  ``structure_tolerance`` (relative to the
+    robot's size, and rad) must be >= 0: 0 means exact families only.
+    """
+    for name, value, low in (('position_tolerance', position_tolerance, 'a number > 0'),
+                             ('structure_tolerance', structure_tolerance, 'a number >= 0')):
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f'{name} must be {low}, got {value!r}') from None
+        if not (math.isfinite(v) and (v > 0.0 if name == 'position_tolerance' else v >= 0.0)):
+            raise ValueError(f'{name} must be a finite {low[2:]}, got {value!r}')
+
+
+def _kind_of(arr, batch):
+    """``'point'`` or ``'pose'`` from the shape; a ``ValueError`` for any other shape."""
+    if batch:
+        if arr.ndim == 2 and arr.shape[1] == 3:
+            return 'point'
+        if arr.ndim == 3 and arr.shape[1:] == (4, 4):
+            return 'pose'
+        raise ValueError(f'targets must have shape (N, 3) or (N, 4, 4), got {arr.shape}')
+    if arr.shape == (3,):
+        return 'point'
+    if arr.shape == (4, 4):
+        return 'pose'
+    raise ValueError('target must be a point of shape (3,) or a pose of shape (4, 4), '
+                     f'got shape {arr.shape}')
+
+
+def _bad_rows(arr, kind):
+    """``{row: (what, why)}`` of the targets ``arr`` (N, ...) that cannot be solved.
+
+    NaN or infinite values, and poses that are not rigid transforms.
+    """
+    finite = np.all(np.isfinite(arr.reshape(arr.shape[0], int(np.prod(arr.shape[1:])))), axis=1)
+    bad = {i: ('target', f'contains NaN or infinite values: {arr[i].tolist()}')
+           for i in np.flatnonzero(~finite).tolist()}
+    if kind == 'pose' and arr.shape[0]:
+        R = np.where(finite[:, None, None], arr[:, :3, :3], 0.0)
+        orth = np.abs(np.einsum('nji,njk->nik', R, R) - np.eye(3)).max(axis=(1, 2))
+        det = np.linalg.det(R)
+        row = np.abs(arr[:, 3] - [0, 0, 0, 1]).max(axis=1)
+        rigid = (orth <= 1e-6) & (np.abs(det - 1.0) <= 1e-6) & (row <= 1e-12)
+        for i in np.flatnonzero(finite & ~rigid).tolist():
+            bad[i] = ('target pose', f'is not a rigid transform: {arr[i].tolist()}')
+    return bad
+
+
 def validate_targets(targets, batch: bool):
     """Check and classify targets: returns ``(kind, array)``.
 
@@ -96,32 +148,23 @@ def validate_targets(targets, batch: bool):
     pose must have an orthonormal rotation block and a ``[0, 0, 0, 1]`` row.
     """
     arr = np.asarray(targets, dtype=float)
-    if batch:
-        if arr.ndim == 2 and arr.shape[1] == 3:
-            kind = "point"
-        elif arr.ndim == 3 and arr.shape[1:] == (4, 4):
-            kind = "pose"
-        else:
-            raise ValueError(f"targets must have shape (N, 3) or (N, 4, 4), got {arr.shape}")
-    else:
-        if arr.shape == (3,):
-            kind = "point"
-        elif arr.shape == (4, 4):
-            kind = "pose"
-        else:
-            raise ValueError(f"target must be a point of shape (3,) or a pose of shape (4, 4), got shape {arr.shape}")
+    kind = _kind_of(arr, batch)
+    if not batch:
         arr = arr[None]
-    finite = np.all(np.isfinite(arr.reshape(arr.shape[0], -1)), axis=1)
-    if not np.all(finite):
-        bad = int(np.argmin(finite))
-        raise ValueError(f"target {'#' + str(bad) + ' ' if batch else ''}contains NaN or infinite values: {arr[bad].tolist()}")
-    if kind == "pose":
-        R = arr[:, :3, :3]
-        orth = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
-        det = np.linalg.det(R)
-        row = np.abs(arr[:, 3] - [0, 0, 0, 1]).max(axis=1)
-        bad = np.flatnonzero((orth > 1e-6) | (np.abs(det - 1.0) > 1e-6) | (row > 1e-12))
-        if bad.size:
-            raise ValueError(f"target pose {'#' + str(bad[0]) + ' ' if batch else ''}is not a rigid transform: {arr[bad[0]].tolist()}")
+    bad = _bad_rows(arr, kind)
+    if bad:
+        i = min(bad)
+        what, why = bad[i]
+        raise ValueError(f"{what} {'#' + str(i) + ' ' if batch else ''}{why}")
     return kind, arr
 
+
+def validate_target_rows(targets):
+    """A batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved, and why.
+
+    A wrong shape of the whole batch is a ``ValueError``; a bad row is not
+    (``solve_batch`` answers it with zero branches and its reason).
+    """
+    arr = np.asarray(targets, dtype=float)
+    kind = _kind_of(arr, True)
+    return kind, arr, {i: f'{what} {why}' for i, (what, why) in _bad_rows(arr, kind).items()}

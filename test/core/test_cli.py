@@ -41,3 +41,22 @@ def test_pose_target_on_a_6r_arm():
     r = run("solve", "--urdf", str(URDF_DIR / "puma560.urdf"), "--pose", "0.4", "0.2", "0.1", "0", "1.57", "0")
     assert r.returncode == 0, r.stderr
     assert "solver paden_kahan" in r.stdout and "8 branches" in r.stdout
+
+
+def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path):
+    urdf = str(URDF_DIR / 'custom_3R_new.urdf')
+    cases = [
+        (('--urdf', urdf, '--point', '1', '0', '1', '--tolerance', 'nan'), 'position_tolerance'),
+        (('--urdf', urdf, '--point', '1', '0', '1', '--tolerance', '-1'), 'position_tolerance'),
+        (('--urdf', urdf, '--point', '1', '0', '1', '--tolerance', '0'), 'position_tolerance'),
+        (('--urdf', str(tmp_path), '--point', '1', '0', '1'), 'is a directory'),
+        (('--urdf', urdf, '--point', '1', '0'), 'expected 3 arguments'),
+        (('--urdf', urdf, '--point', '1', '0', 'x'), "invalid float value: 'x'"),
+        (('--point', '1', '0', '1'), 'the following arguments are required: --urdf'),
+        (('--urdf', urdf, '--point', '1', '0', '1', '--solver', 'newton'), 'invalid choice'),
+    ]
+    for args, words in cases:
+        r = run('solve', *args)
+        assert r.returncode == 2, (args, r.stdout, r.stderr)
+        assert r.stderr.count('\n') == 1 and words in r.stderr, (args, r.stderr)
+        assert 'Traceback' not in r.stderr and r.stdout == '', (args, r.stdout)
