@@ -90,6 +90,47 @@ def sample_polyline_poses(waypoints, steps=50, per_segment=True):
     return out
 
 
+MIN_STAMP_STEP_S = 1e-4  # s from pose stamp to pose stamp: no controller runs faster than 10 kHz
+MAX_PATH_DURATION_S = 86400.0  # s from a path's first pose stamp to its last: a day
+
+
+def times_from_stamps(stamps_ns):
+    """A path's times (s from its first pose) from its pose stamps (M,) in integer nanoseconds.
+
+    Returns None when every stamp is the same (usually all zero: the poses
+    carry no times, and the caller's rate decides).  Otherwise the stamps
+    must increase strictly, by at least :data:`MIN_STAMP_STEP_S` from pose
+    to pose, over at most :data:`MAX_PATH_DURATION_S`; else ``ValueError``
+    names the first pose that breaks the rule.  Stamps out of order are
+    refused, not replaced by the rate: they are the sender's timing, and
+    guessing another one would execute a different motion (a 1.9 s path
+    in 0.38 s).
+    """
+    ns = np.asarray(stamps_ns, dtype=np.int64)
+    if ns.size < 2 or np.all(ns == ns[0]):
+        return None
+    step = np.diff(ns)
+    bad = np.flatnonzero(step < int(MIN_STAMP_STEP_S * 1e9))
+    if bad.size:
+        i = int(bad[0]) + 1
+        d = int(step[i - 1]) * 1e-9
+        how = 'is not after' if d <= 0 else f'is only {d:.3g} s after'
+        raise ValueError(f'pose stamps must increase by at least {MIN_STAMP_STEP_S:g} s (10 kHz) '
+                         f"from pose to pose: pose {i}'s stamp ({_seconds(ns[i])}) {how} "
+                         f"pose {i - 1}'s ({_seconds(ns[i - 1])})")
+    total = (ns[-1] - ns[0]) * 1e-9
+    if total > MAX_PATH_DURATION_S:
+        raise ValueError(f'pose stamps span {total:.6g} s, '
+                         f'more than {MAX_PATH_DURATION_S:g} s (a day)')
+    return (ns - ns[0]) * 1e-9
+
+
+def _seconds(ns):
+    """Integer nanoseconds as exact seconds text: ``'12.000000250 s'``."""
+    sec, nsec = divmod(int(ns), 1_000_000_000)
+    return f'{sec}.{nsec:09d} s'
+
+
 def timestamps(count, rate_hz):
     """``count`` times (s) at ``rate_hz``: 0, 1/rate, 2/rate and so on."""
     if not (rate_hz > 0 and np.isfinite(rate_hz)):

@@ -21,26 +21,49 @@ the error.  Rules:
   "reject"`` (the default) — a singular target, one where some branch has a
   free joint (infinitely many solutions; ``"representative"`` publishes the
   documented representatives instead, with a warning).
+* **Joint states** (:meth:`IkSession.take_reference`): names and positions
+  of the same length, no name twice, every chain joint named, its position
+  finite and within ±``MAX_JOINT_POSITION`` rad; anything else is refused
+  with a reason and counted (``joint_states rejected: <reason>``, or
+  ``joint_states ignored: <reason>`` for legal messages that carry nothing
+  for this chain).
+* **Threads**: a path may be solved on one thread while targets are solved
+  on another.  The session's state (reference, last answer, counters,
+  settings) changes under one lock; a path's arithmetic runs outside it, in
+  chunks of ``PATH_CHUNK`` targets, so that a long path never holds the
+  interpreter for long (a target waits at most one chunk).
+* **Outside text** (frame ids) is shortened where it is repeated
+  (:func:`ik_core.text.shorten`).
 """
 
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
-from .branches import closest_branch, continuous_joints
+from .branches import BatchSolution, closest_branch, continuous_joints
 from .paths import PathReport, continuous_trajectory, finite_difference_velocities, follow_branches, timestamps
 from .errors import UnsupportedChain
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS, choose_solver
+from .solvers.base import validate_tolerances
+from .text import shorten, shorten_all
 
 _TWO_PI = 2.0 * math.pi
 
 SINGULAR_POLICIES = ("reject", "representative")
+# rad: a joint state beyond this is refused (a double keeps 1e-10 rad below it; 1e300 would
+# choose a branch at random)
+MAX_JOINT_POSITION = 1e6
+PATH_CHUNK = 256  # path targets per solve_batch call: the interpreter is free between calls
+# why a joint state is not taken: refused (malformed) or ignored (legal, nothing for this chain)
+REFERENCE_REFUSED = ('length mismatch', 'duplicate names', 'not finite', 'out of range')
+REFERENCE_IGNORED = ('no positions', 'other joints', 'own output')
 
 
 @dataclass
@@ -87,11 +110,32 @@ class SessionStats:
     extra: dict = field(default_factory=dict)
 
 
+def _solve_in_chunks(chain, targets, settings):
+    """:func:`~ik_core.api.solve_batch` of ``targets``, ``PATH_CHUNK`` at a time, as one batch."""
+    parts = [solve_batch(chain, targets[i:i + PATH_CHUNK], **settings)
+             for i in range(0, targets.shape[0], PATH_CHUNK)]
+    if len(parts) == 1:
+        return parts[0]
+    K = max(p.q.shape[1] for p in parts)
+    M, n = targets.shape[0], chain.n
+    q, residual = np.full((M, K, n), np.nan), np.full((M, K), np.nan)
+    bits = np.zeros((M, K), dtype=np.int64)
+    i = 0
+    for p in parts:
+        m, k = p.q.shape[:2]
+        q[i:i + m, :k], residual[i:i + m, :k], bits[i:i + m, :k] = p.q, p.residual, p.flag_bits
+        i += m
+    return BatchSolution(q, np.concatenate([p.count for p in parts]), residual, bits,
+                         [r for p in parts for r in p.reasons], parts[0].solver)
+
+
 class IkSession:
     """A chain, its solver choice and settings, and the state that carries from target to target."""
 
     def __init__(self, chain, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
                  tool_rpy=None, structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, singular_policy="reject"):
+        self.lock = threading.RLock()  # every change of state and settings; see the module doc
+        validate_tolerances(position_tolerance, structure_tolerance)
         self.chain = chain
         self.structure_tolerance = structure_tolerance
         self.choice = choose_solver(chain, solver, structure_tolerance)  # raises if nothing fits: the caller must not run
@@ -124,8 +168,9 @@ class IkSession:
         reason = self.check_solver(name)
         if reason is not None:
             raise ValueError(reason)
-        self.choice = choose_solver(self.chain, name, self.structure_tolerance)
-        self.solver = name
+        with self.lock:
+            self.choice = choose_solver(self.chain, name, self.structure_tolerance)
+            self.solver = name
 
     @staticmethod
     def check_tool_rpy(rpy):
@@ -140,7 +185,9 @@ class IkSession:
         reason = self.check_tool_rpy(rpy)
         if reason is not None:
             raise ValueError(reason)
-        self.tool_R = None if rpy is None or len(rpy) == 0 else xyz_fixed_to_matrix(*[float(v) for v in rpy])
+        R = None if rpy is None or len(rpy) == 0 else xyz_fixed_to_matrix(*[float(v) for v in rpy])
+        with self.lock:
+            self.tool_R = R
 
     def set_singular_policy(self, policy):
         if policy not in SINGULAR_POLICIES:
@@ -148,17 +195,76 @@ class IkSession:
         self.singular_policy = policy
 
     def set_reference(self, names, positions):
-        """Take an external joint state; False (ignored) if it does not name every chain joint."""
-        index = {n: i for i, n in enumerate(names)}
-        if len(positions) != len(names) or any(n not in index for n in self.chain.joint_names):
-            return False
+        """Take an external joint state: True, or False when :meth:`take_reference` does not."""
+        return not self.take_reference(names, positions)[0]
+
+    def take_reference(self, names, positions, echo=None):
+        """Take an external joint state as the reference: ``('', '')``, or ``(label, why)`` if not.
+
+        ``label`` is one of :data:`REFERENCE_REFUSED` (a malformed message) or
+        :data:`REFERENCE_IGNORED` (no positions, none of the chain's joints, or
+        equal to ``echo``: the caller's own last output coming back), and is
+        counted in the diagnostics; extra joints are ignored.
+        """
+        label, why, q = self._reference_of(list(names), list(positions), echo)
+        with self.lock:
+            if label:
+                self.refuse_reference(label, why)
+                return label, why
+            self.count('joint_states_used')
+            self.reference = q
+            self._events += 1
+            self._reference_event = self._events
+            return '', ''
+
+    def _reference_of(self, names, positions, echo):
+        """``(label, why, q)``: the chain's joint positions in a joint state, or why not."""
+        if not positions and names:
+            why = f'{len(names)} names, no positions (velocities or efforts only)'
+            return 'no positions', why, None
+        if len(positions) != len(names):
+            return 'length mismatch', f'{len(names)} names but {len(positions)} positions', None
+        index = {}
+        for i, name in enumerate(names):
+            if name in index:
+                why = f'joint {shorten(name)!r} is named twice (positions {index[name]} and {i})'
+                return 'duplicate names', why, None
+            index[name] = i
+        missing = [n for n in self.chain.joint_names if n not in index]
+        if missing:
+            why = f'no position for {shorten_all(missing)} (the names: {shorten_all(names)})'
+            return 'other joints', why, None
         q = np.array([positions[index[n]] for n in self.chain.joint_names], dtype=float)
-        if not np.all(np.isfinite(q)):
-            return False
-        self.reference = q
-        self._events += 1
-        self._reference_event = self._events
-        return True
+        bad = np.flatnonzero(~np.isfinite(q))
+        if bad.size:
+            i = bad[0]
+            why = f'position of {shorten(self.chain.joint_names[i])!r} is {q[i]}'
+            return 'not finite', why, None
+        far = np.flatnonzero(np.abs(q) > MAX_JOINT_POSITION)
+        if far.size:
+            i = far[0]
+            why = (f'position of {shorten(self.chain.joint_names[i])!r} is {q[i]:.6g} rad, '
+                   f'beyond ±{MAX_JOINT_POSITION:g} rad')
+            return 'out of range', why, None
+        if echo is not None and np.allclose(q, echo):
+            return 'own output', 'equal to our own last output', None
+        return '', '', q
+
+    def refuse_reference(self, label, why):
+        """Count a joint state not taken (by :meth:`take_reference`, or by the caller's checks)."""
+        with self.lock:
+            extra = self.stats.extra
+            kind = 'rejected' if label in REFERENCE_REFUSED else 'ignored'
+            if label != 'own output':
+                key = f'joint_states {kind}: {label}'
+                extra[key] = str(int(extra.get(key, 0)) + 1)
+            if kind == 'rejected':
+                extra['joint_states_last_rejected'] = why
+
+    def count(self, key):
+        """Add one to the diagnostics counter ``key``."""
+        with self.lock:
+            self.stats.extra[key] = str(int(self.stats.extra.get(key, 0)) + 1)
 
     def current_reference(self):
         """``(q, source)``: the newer of the external joint state and the last answer, else zero."""
@@ -202,9 +308,17 @@ class IkSession:
             return None
         T = self.chain.fixed_frames.get(frame_id)
         if T is None:
-            known = sorted(self.chain.fixed_frames)
-            raise ValueError(f"frame_id '{frame_id}' is not the base '{self.chain.base_link}' or a frame fixed to it {known} (no tf2 here)")
+            known = shorten_all(sorted(self.chain.fixed_frames))
+            raise ValueError(f"frame_id '{shorten(frame_id)}' is not the base "
+                             f"'{shorten(self.chain.base_link)}' or a frame fixed to it {known} "
+                             '(no tf2 here)')
         return T
+
+    def reject(self, error):
+        """A target refused before it reached the session (a malformed message), counted as any."""
+        with self.lock:
+            self.stats.received += 1
+            return self._fail(error)
 
     def _fail(self, error, target=None, solve_us=0.0):
         self.stats.errors += 1
@@ -214,6 +328,10 @@ class IkSession:
 
     def solve_point(self, point, frame_id=""):
         """A PointStamped's content → :class:`TargetResult`."""
+        with self.lock:
+            return self._solve_point(point, frame_id)
+
+    def _solve_point(self, point, frame_id):
         self.stats.received += 1
         try:
             p = np.asarray(point, dtype=float)
@@ -232,6 +350,10 @@ class IkSession:
 
     def solve_pose(self, T, frame_id=""):
         """A PoseStamped's content (as a 4×4) → :class:`TargetResult`."""
+        with self.lock:
+            return self._solve_pose(T, frame_id)
+
+    def _solve_pose(self, T, frame_id):
         self.stats.received += 1
         try:
             T = np.asarray(T, dtype=float)
@@ -292,59 +414,97 @@ class IkSession:
         ``frame_id`` per target (default the base); ``times`` (M,) s, else
         ``i / rate_hz``.  The first step follows the reference (external joint
         state, else the last answer, else zero).  The report goes to the
-        diagnostics; the path is ``ok`` only if every step is solved.
+        diagnostics; the path is ``ok`` only if every step is solved.  The
+        solving runs outside the session's lock (see the module doc).
         """
         targets = np.asarray(targets, dtype=float)
         M = targets.shape[0]
         n = self.chain.n
         empty = PathResult(False, None, np.full((M, n), np.nan), np.zeros(M), np.zeros((M, n)))
-        self.stats.received += 1
+        with self.lock:
+            self.stats.received += 1
+            ref, _ = self.current_reference()
+            settings = dict(solver=self.solver, respect_limits=self.respect_limits,
+                            position_tolerance=self.position_tolerance,
+                            structure_tolerance=self.structure_tolerance)
+            pose_kind = self.choice.solver.target_kind(self.chain) == 'pose'
+            tool_R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
+            jump_threshold = self.jump_threshold
         try:
             if M == 0:
-                raise ValueError("the path has no poses")
-            frames = [""] * M if frames is None else list(frames)
-            base = np.stack([np.eye(4) if T is None else T for T in (self._to_base(f) for f in frames)])
-            if targets.ndim == 2:
-                pts = np.einsum("mij,mj->mi", base[:, :3, :3], targets) + base[:, :3, 3]
-                if self.choice.solver.target_kind(self.chain) == "pose":
-                    R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
-                    tgt = np.tile(np.eye(4), (M, 1, 1))
-                    tgt[:, :3, :3], tgt[:, :3, 3] = R, pts
-                else:
-                    tgt = pts
-            else:
-                tgt = base @ targets
-                if self.choice.solver.target_kind(self.chain) != "pose":
-                    tgt = tgt[:, :3, 3]  # a 3R arm follows the positions of the poses
+                raise ValueError('the path has no poses')
+            tgt = self._path_targets(targets, frames, pose_kind, tool_R)
             t0 = time.perf_counter()
-            batch = solve_batch(self.chain, tgt, solver=self.solver, respect_limits=self.respect_limits,
-                                position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance)
-            self.stats.last_solve_us = (time.perf_counter() - t0) * 1e6
+            batch = _solve_in_chunks(self.chain, tgt, settings)
+            solve_us = (time.perf_counter() - t0) * 1e6
             times = timestamps(M, rate_hz) if times is None else np.asarray(times, dtype=float)
         except ValueError as e:
             empty.error = str(e)
-            self._fail(str(e))
+            with self.lock:
+                self._fail(str(e))
             return empty
-        ref, _ = self.current_reference()
-        report = follow_branches(self.chain, batch, start_q=ref, jump_threshold=self.jump_threshold)
-        self.stats.extra.update(report.as_dict())
-        self.stats.last_target = f"path of {M} steps"
-        self.stats.last_count = int(np.min(batch.count))
+        report = follow_branches(self.chain, batch, start_q=ref, jump_threshold=jump_threshold)
         if report.unreachable:
             first, why = report.unreachable[0]
-            msg = f"path not followable: {len(report.unreachable)} of {M} steps unreachable ({report.as_dict()['path_unreachable_steps']}); step {first}: {why}"
-            self._fail(msg)
-            return PathResult(False, report, report.q, times, np.zeros((M, n)), msg)
-        self._chose(report.q[-1])
-        self.stats.answered += 1
-        self.stats.last_ok = True
-        self.stats.last_warning = ("path joint jumps at steps " + report.as_dict()["path_jumps"]) if report.jumps else ""
-        q = continuous_trajectory(report.q, self.chain.limits)
-        return PathResult(True, report, q, times, finite_difference_velocities(q, times))
+            msg = (f"path not followable: {len(report.unreachable)} of {M} steps unreachable "
+                   f"({report.as_dict()['path_unreachable_steps']}); step {first}: {why}")
+            result = PathResult(False, report, report.q, times, np.zeros((M, n)), msg)
+        else:
+            q = continuous_trajectory(report.q, self.chain.limits)
+            result = PathResult(True, report, q, times, finite_difference_velocities(q, times))
+        with self.lock:
+            self.stats.last_solve_us = solve_us
+            self.stats.extra.update(report.as_dict())
+            self.stats.last_target = f'path of {M} steps'
+            self.stats.last_count = int(np.min(batch.count))
+            if not result.ok:
+                self._fail(result.error)
+                return result
+            self._chose(report.q[-1])
+            self.stats.answered += 1
+            self.stats.last_ok = True
+            jumps = report.as_dict()['path_jumps']
+            self.stats.last_warning = f'path joint jumps at steps {jumps}' if report.jumps else ''
+        return result
+
+    def _path_targets(self, targets, frames, pose_kind, tool_R):
+        """The path's targets in the base frame, as the solver takes them (points or poses)."""
+        M = targets.shape[0]
+        frames = [''] * M if frames is None else list(frames)
+        if len(frames) != M:
+            raise ValueError(f'{len(frames)} frame ids for {M} path targets')
+        base = None
+        known = {}
+        for i, f in enumerate(frames):  # a path in the base frame (usual) makes no transforms
+            if f not in known:
+                try:
+                    known[f] = self._to_base(f)
+                except ValueError as e:
+                    raise ValueError(f'pose {i} of {M}: {e}') from None
+            T = known[f]
+            if T is not None:
+                if base is None:
+                    base = np.tile(np.eye(4), (M, 1, 1))
+                base[i] = T
+        if targets.ndim == 2:
+            pts = targets
+            if base is not None:
+                pts = np.einsum('mij,mj->mi', base[:, :3, :3], targets) + base[:, :3, 3]
+            if not pose_kind:
+                return pts
+            tgt = np.tile(np.eye(4), (M, 1, 1))
+            tgt[:, :3, :3], tgt[:, :3, 3] = tool_R, pts
+            return tgt
+        tgt = targets if base is None else base @ targets
+        return tgt if pose_kind else tgt[:, :3, 3]  # a 3R arm follows the positions of the poses
 
     # ------------------------------------------------------------ report
     def diagnostics(self):
         """``(level, message, {key: value})`` for /diagnostics; level 0 OK, 1 WARN, 2 ERROR."""
+        with self.lock:
+            return self._diagnostics()
+
+    def _diagnostics(self):
         s = self.stats
         if not s.last_ok:
             level, message = 2, f"error: {s.last_error}"
@@ -353,8 +513,8 @@ class IkSession:
         else:
             level, message = 0, "ok" if s.received else "waiting for targets"
         values = {
-            "robot": self.chain.name,
-            "joints": ", ".join(self.chain.joint_names),
+            "robot": shorten(self.chain.name),
+            "joints": ", ".join(shorten(n) for n in self.chain.joint_names),
             "solver": self.choice.name,
             "solver_requested": self.solver,
             "solver_reason": self.choice.why,

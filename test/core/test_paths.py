@@ -107,3 +107,17 @@ def test_presets_exist():
         assert preset(name, 10).points.shape[1] == 3
     with pytest.raises(ValueError):
         preset("nope")
+
+
+def test_times_from_stamps_take_a_timing_or_refuse_it():
+    from ik_core.paths import times_from_stamps
+
+    assert times_from_stamps([0, 0, 0]) is None and times_from_stamps([5]) is None  # the rate's
+    times = times_from_stamps([10 ** 9, 10 ** 9 + 2 * 10 ** 8, 2 * 10 ** 9])
+    assert np.allclose(times, [0.0, 0.2, 1.0])
+    for stamps, words in (([0, 2 * 10 ** 8, 10 ** 8], "pose 2's stamp (0.100000000 s) is not"),
+                          ([0, 0, 10 ** 8], "pose 1's stamp (0.000000000 s) is not after"),
+                          ([0, 1, 2], 'is only 1e-09 s after'),
+                          ([0, 10 ** 14], 'more than 86400 s')):
+        with pytest.raises(ValueError, match=words.replace('(', r'\(').replace(')', r'\)')):
+            times_from_stamps(stamps)

@@ -102,3 +102,68 @@ def test_solver_checks(session):
         session.set_solver("paden_kahan")
     session.set_solver("pieper")
     assert session.choice.name == "pieper"
+
+
+def test_joint_states_are_taken_or_refused_with_their_reason(session):
+    names = ['joint1', 'joint2', 'joint3']
+    cases = [
+        ((names, [0.1, 0.2]), 'length mismatch', '3 names but 2 positions'),
+        ((names + ['joint1'], [0.1, 0.2, 0.3, 0.4]), 'duplicate names', "'joint1' is named twice"),
+        ((names, [0.1, np.nan, 0.3]), 'not finite', "'joint2' is nan"),
+        ((names, [0.1, 0.2, 1e300]), 'out of range', "'joint3' is 1e+300 rad"),
+        ((names, []), 'no positions', 'no positions'),
+        ((['gripper'], [0.0]), 'other joints', "'joint1'"),
+    ]
+    for (n, p), label, words in cases:
+        got, why = session.take_reference(n, p)
+        assert got == label and words in why, (label, why)
+    extra = session.stats.extra
+    assert extra['joint_states rejected: duplicate names'] == '1'
+    assert extra['joint_states ignored: no positions'] == '1'
+    assert 'joint3' in extra['joint_states_last_rejected'] and session.reference is None
+    assert session.take_reference(names, [0.1, 0.2, 0.3]) == ('', '')
+    assert extra['joint_states_used'] == '1'
+    assert session.take_reference(names, [0.1, 0.2, 0.3], echo=[0.1, 0.2, 0.3])[0] == 'own output'
+    assert 'joint_states ignored: own output' not in extra  # our own output is not counted
+
+
+def test_a_long_path_is_solved_in_chunks_as_one_batch(session):
+    from ik_core import solve_batch
+    from ik_core.paths import follow_branches, sample_line
+    from ik_core.session import PATH_CHUNK
+
+    pts = sample_line(SEED, [1.8, 0.0, 1.9], 2 * PATH_CHUNK + 10)
+    r = session.solve_path(pts)
+    whole = follow_branches(session.chain, solve_batch(session.chain, pts), start_q=np.zeros(3),
+                            jump_threshold=session.jump_threshold)
+    assert r.ok and np.allclose(r.q, whole.q) and r.report.count_changes == whole.count_changes
+
+
+def test_a_path_on_another_thread_leaves_the_counters_whole(session):
+    import threading
+
+    from ik_core.paths import sample_line
+
+    pts = sample_line(SEED, [1.8, 0.0, 1.9], 3000)
+    paths = threading.Thread(target=lambda: [session.solve_path(pts) for _ in range(3)])
+    paths.start()
+    n = 0
+    while paths.is_alive() or n < 50:
+        assert session.solve_point(SEED).ok
+        n += 1
+    paths.join()
+    s = session.stats
+    assert s.received == n + 3 and s.answered == n + 3 and s.errors == 0
+
+
+def test_bad_tolerances_stop_a_session_at_once():
+    chain = load_urdf(URDF_DIR / 'custom_3R_new.urdf')
+    with pytest.raises(ValueError, match='position_tolerance'):
+        IkSession(chain, position_tolerance=float('nan'))
+
+
+def test_path_errors_name_the_pose(session):
+    r = session.solve_path(np.array([SEED, SEED]), frames=['', 'map'])
+    assert not r.ok and r.error.startswith("pose 1 of 2: frame_id 'map'")
+    r = session.solve_path(np.array([SEED, SEED]), frames=['x' * 10_000, ''])
+    assert '…(10000 chars)' in r.error and len(r.error) < 400
