@@ -33,13 +33,15 @@ import time
 
 import numpy as np
 from geometry_msgs.msg import Point
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from ik_core.plot.colors import GHOST_COLOR, TARGET_COLOR, branch_color
+
+from .parameters import constraints
 
 BRANCH_ALPHA = 0.45
 CHOSEN_ALPHA = 0.9
@@ -114,9 +116,10 @@ class BranchMarkers:
         self.frame_id = chain.base_link
         node.declare_parameter("markers.enabled", True, ParameterDescriptor(
             description="publish ~/markers (every branch as an arm, for RViz)", type=ParameterType.PARAMETER_BOOL))
-        node.declare_parameter("markers.max_rate_hz", 10.0, ParameterDescriptor(
-            description="at most this many ~/markers messages per second (0: one per target)", type=ParameterType.PARAMETER_DOUBLE,
-            additional_constraints=">= 0"))
+        node.declare_parameter('markers.max_rate_hz', 10.0, ParameterDescriptor(
+            description='at most this many ~/markers messages per second (0: one per target)',
+            type=ParameterType.PARAMETER_DOUBLE,
+            additional_constraints=constraints('markers.max_rate_hz')))
         self.enabled = bool(node.get_parameter("markers.enabled").value)
         self.publisher = node.create_publisher(MarkerArray, "~/markers", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
                                                event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))  # see IkNode: no per-wake-up cost
@@ -124,8 +127,7 @@ class BranchMarkers:
         self._last = -np.inf  # time.monotonic() of the last publish
         self._timer = None
         self._set_rate(float(node.get_parameter("markers.max_rate_hz").value))
-        node.add_on_set_parameters_callback(self._validate)
-        node.add_post_set_parameters_callback(self._apply)
+        node.add_post_set_parameters_callback(self._apply)  # the node's callback checks the range
 
     def _set_rate(self, rate):
         if self._timer is not None:
@@ -133,15 +135,13 @@ class BranchMarkers:
             self._timer = None
         self.period = 1.0 / rate if rate > 0 else 0.0
         if self.period:
-            self._timer = self.node.create_timer(self.period, self._flush)
-
-    def _validate(self, params):
-        for p in params:
-            if p.name == "markers.max_rate_hz" and not (isinstance(p.value, float) and p.value >= 0 and np.isfinite(p.value)):
-                return SetParametersResult(successful=False, reason="markers.max_rate_hz must be a number >= 0 (0: every target)")
-        return SetParametersResult(successful=True)
+            self._timer = self.node.create_timer(
+                self.period, lambda: self.node.guarded('the markers timer', self._flush))
 
     def _apply(self, params):
+        self.node.guarded('set_parameters', lambda: self._apply_markers(params))
+
+    def _apply_markers(self, params):
         for p in params:
             if p.name == "markers.enabled":
                 self.enabled = bool(p.value)

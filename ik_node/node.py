@@ -7,7 +7,9 @@ Topics (relative to the node; remap as usual):
   pose solved, one continuous branch followed), ``joint_states``
   (sensor_msgs/JointState from other nodes: seeds the branch choice; a
   message equal to our own last output is ignored, so remapping our output
-  onto it does not feed back);
+  onto it does not feed back).  Every message is checked by
+  :mod:`ik_node.validation` first; one that fails is logged (throttled),
+  counted and reported on ``/diagnostics``, and the node goes on;
 * out ``~/solutions`` (one JointState per branch, the target's header
   stamp), ``~/joint_states`` (the chosen branch; after a path, the path's
   joint states streamed at ``trajectory.rate_hz``), ``~/trajectory``
@@ -18,27 +20,42 @@ Topics (relative to the node; remap as usual):
   (visualization_msgs/MarkerArray: every branch as an arm, see
   :mod:`ik_node.markers`).
 
-QoS: reliable, depth ``qos.depth`` (1000), for subscriptions and publishers; with
-``qos.sensor_data`` the target subscriptions use the sensor-data profile
-(best effort), which matches both reliable and best-effort publishers of
-high-rate streams.  Publishers stay reliable (they match either kind of
-subscriber).  Parameters: see ``config/ik_node.yaml`` and README.
+QoS: reliable, depth ``qos.depth`` (1000), for subscriptions and publishers
+(``~/path``: ``PATH_QOS_DEPTH``); with ``qos.sensor_data`` the target
+subscriptions use the sensor-data profile (best effort), which matches both
+reliable and best-effort publishers of high-rate streams.  Publishers stay
+reliable (they match either kind of subscriber).  Parameters: see
+``config/ik_node.yaml``, README, and :mod:`ik_node.parameters` for the
+ranges of the numeric ones.
+
+Threads: every callback runs on the executor's one thread, except the
+solving of a path.  ``~/path`` is taken as bytes; its callback checks the
+length and hands the bytes to the path thread (:class:`PathWorker`), which
+reads them into arrays (:mod:`ik_node.cdr`), solves them (the session works
+in chunks, outside its lock) and serializes the trajectory, then wakes the
+executor through a guard condition to publish it.  So a long path never
+delays point targets, and no conversion of thousands of poses holds the
+interpreter.  Memory is bounded: a path of at most ``trajectory.max_poses``
+poses (~2 KB each while it is solved), and at most ``PATH_QUEUE`` paths
+waiting behind it (a further one is refused with that reason).
 """
 
 from __future__ import annotations
 
+import queue
 import sys
+import threading
 import time
 import traceback
 from pathlib import Path
 
-import numpy as np
 import rclpy
 from geometry_msgs.msg import PointStamped, PoseStamped
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
-from rclpy.exceptions import ParameterUninitializedException
-from rclpy.executors import ExternalShutdownException
+from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
+                              ParameterUninitializedException)
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -48,11 +65,15 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory
 
 from ik_core import UnsupportedChain, load_urdf
-from ik_core.session import SINGULAR_POLICIES, IkSession
+from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
+from ik_core.text import shorten, shorten_all
 
+from . import cdr
 from . import conversions as conv
+from . import validation as val
 from .markers import BranchMarkers
+from .parameters import RANGES, constraints, range_reason
 
 NODE_NAME = "ik_node"
 QOS_DEPTH = 1000  # history depth: at 1 kHz, a 1 s stall of a loaded machine is queued, not lost (newest-only streams: qos.sensor_data)
@@ -63,16 +84,69 @@ DIAGNOSTICS_PERIOD_S = 1.0
 # whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz soak (measured);
 # a batch costs one.  Bounded, so timers and services wait at most a batch (~10 ms).
 TAKE_BATCH = 50
-# /diagnostics counts unanswered targets by reason, "rejected: <reason>": the first of these that occurs in
-# the session's error message (ik_core.session words them), else "other"
-REJECTION_REASONS = (("not finite", ("must be three finite numbers", "must be finite")), ("unknown frame", ("frame_id",)),
-                     ("unreachable", ("unreachable",)), ("singular", ("singular target",)),
-                     ("outside joint limits", ("outside the joint limits",)), ("FK check failed", ("passed the FK check",)),
-                     ("pose on a short arm", ("pose targets need",)))
+# /diagnostics counts unanswered targets by reason, "rejected: <reason>", and refused paths, "paths
+# rejected: <reason>": the first of these that occurs in the error message (ik_core.session and
+# ik_node.validation word them), else "other"
+REJECTION_REASONS = (
+    ('zero quaternion', ('zero quaternion',)),
+    ('not finite', ('must be three finite numbers', 'must be finite', 'not finite')),
+    ('unknown frame', ('frame_id',)),
+    ('too long', ('more than trajectory.max_poses',)),
+    ('empty', ('has no poses',)),
+    ('bad stamps', ('pose stamps', 'stamp nanosec')),
+    ('malformed', ('is malformed',)),
+    ('unreachable', ('unreachable',)),
+    ('singular', ('singular target',)),
+    ('outside joint limits', ('outside the joint limits',)),
+    ('FK check failed', ('passed the FK check',)),
+    ('pose on a short arm', ('pose targets need',)),
+)
+PATH_QOS_DEPTH = 4  # history of ~/path: paths not taken yet (each of trajectory.max_poses at most)
+PATH_QUEUE = 4  # paths taken and waiting for the path thread; one more is refused
+SWITCH_INTERVAL_S = 0.001  # main(): how soon a thread waiting for the interpreter gets it (5 ms)
+
+
+def rejection_reason(error):
+    """The ``rejected: <reason>`` key word of an error message (see REJECTION_REASONS)."""
+    return next((r for r, words in REJECTION_REASONS if any(w in error for w in words)), 'other')
 
 
 class StartupError(RuntimeError):
     """The node cannot serve: the robot does not load, or no solver fits it."""
+
+
+class PathWorker:
+    """One daemon thread that runs ``work(job)`` for each submitted job, in order.
+
+    At most ``PATH_QUEUE`` jobs wait; :meth:`submit` raises ``queue.Full``
+    beyond that.  ``work`` must not raise (the node passes a guarded one).
+    """
+
+    def __init__(self, work):
+        self._jobs = queue.Queue(maxsize=PATH_QUEUE)
+        self._work = work
+        self._thread = threading.Thread(target=self._run, name='ik_node paths', daemon=True)
+        self._thread.start()
+
+    def submit(self, job):
+        self._jobs.put_nowait(job)
+
+    def _run(self):
+        while True:
+            job = self._jobs.get()
+            if job is None:
+                return
+            self._work(job)
+
+    def stop(self, timeout=1.0):
+        """Ask the thread to end after its current job; wait at most ``timeout`` s for it."""
+        try:
+            while True:  # jobs not started are dropped
+                self._jobs.get_nowait()
+        except queue.Empty:
+            pass
+        self._jobs.put(None)
+        self._thread.join(timeout)
 
 
 def default_urdf_path():
@@ -92,11 +166,24 @@ def _descriptor(description, type_, read_only=False, constraints=""):
     return ParameterDescriptor(description=description, type=type_, read_only=read_only, additional_constraints=constraints)
 
 
+def _ranged(name, description, type_, read_only=False):
+    """A descriptor whose constraints state the range of :data:`ik_node.parameters.RANGES`."""
+    return _descriptor(description, type_, read_only, constraints(name))
+
+
 class IkNode(Node):
     """Point and pose targets in, every IK branch and the chosen one out."""
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
+        try:
+            self._declare_parameters()
+            self.check_ranges()
+            self._setup()
+        except (InvalidParameterTypeException, InvalidParameterValueException) as e:
+            raise StartupError(f'a parameter cannot be used: {e}') from None
+
+    def _declare_parameters(self):
         P = ParameterType
         solvers = ["auto", *SOLVERS]
         self.declare_parameter("urdf_path", "", _descriptor("robot file; empty: the package's urdf/custom_3R_new.urdf", P.PARAMETER_STRING, True))
@@ -108,25 +195,37 @@ class IkNode(Node):
             "URDF rpy (rad, X-Y-Z fixed angles) of the tool for point targets on 6-DOF arms; unset: the home orientation",
             P.PARAMETER_DOUBLE_ARRAY, False, "3 finite numbers"))
         self.declare_parameter("respect_joint_limits", True, _descriptor("drop branches outside the URDF limits", P.PARAMETER_BOOL))
-        self.declare_parameter("position_tolerance", 1e-6, _descriptor("m (and rad for poses): FK check of every branch", P.PARAMETER_DOUBLE, False, "> 0"))
-        self.declare_parameter("structure_tolerance", DEFAULT_STRUCTURE_TOLERANCE, _descriptor(
-            "relative to the robot's size: how far axes may miss a solvable structure (then refined)", P.PARAMETER_DOUBLE, True, ">= 0"))
+        self.declare_parameter('position_tolerance', 1e-6, _ranged(
+            'position_tolerance', 'm (and rad for poses): FK check of every branch',
+            P.PARAMETER_DOUBLE))
+        self.declare_parameter('structure_tolerance', DEFAULT_STRUCTURE_TOLERANCE, _ranged(
+            'structure_tolerance', "relative to the robot's size: how far axes may miss a "
+            'solvable structure (then refined)', P.PARAMETER_DOUBLE, True))
         self.declare_parameter("singular_policy", "reject", _descriptor(
             "targets with infinitely many solutions: reject (publish nothing) or representative", P.PARAMETER_STRING, False, "one of: reject, representative"))
-        self.declare_parameter("trajectory.steps", 50, _descriptor("path sampling steps per segment", P.PARAMETER_INTEGER, False, ">= 1"))
-        self.declare_parameter("trajectory.rate_hz", 50.0, _descriptor(
-            "rate of the joint-state stream of a solved path, and its time_from_start when the Path carries no times", P.PARAMETER_DOUBLE, False, "> 0"))
-        self.declare_parameter("trajectory.jump_threshold", 0.17453292519943295, _descriptor(
-            "rad: a larger joint step between consecutive answers or path steps is reported", P.PARAMETER_DOUBLE, False, "> 0"))
+        self.declare_parameter('trajectory.steps', 50, _ranged(
+            'trajectory.steps', 'path sampling steps per segment', P.PARAMETER_INTEGER))
+        self.declare_parameter('trajectory.rate_hz', 50.0, _ranged(
+            'trajectory.rate_hz', 'rate of the joint-state stream of a solved path, and its '
+            'time_from_start when the Path carries no times', P.PARAMETER_DOUBLE))
+        self.declare_parameter('trajectory.jump_threshold', 0.17453292519943295, _ranged(
+            'trajectory.jump_threshold', 'rad: a larger joint step between consecutive answers or '
+            'path steps is reported', P.PARAMETER_DOUBLE))
+        self.declare_parameter('trajectory.max_poses', 20_000, _ranged(
+            'trajectory.max_poses', 'longest Path solved (~2 KB of memory per pose while it is '
+            'solved); a longer one is refused', P.PARAMETER_INTEGER))
         self.declare_parameter("qos.sensor_data", False, _descriptor("best-effort target subscriptions for high-rate streams", P.PARAMETER_BOOL, True))
-        self.declare_parameter("qos.depth", QOS_DEPTH, _descriptor(
-            "history depth of every subscription and publisher: a 1 kHz stream survives a stall of depth ms", P.PARAMETER_INTEGER, True, ">= 1"))
+        self.declare_parameter('qos.depth', QOS_DEPTH, _ranged(
+            'qos.depth', 'history depth of every subscription and publisher: a 1 kHz stream '
+            'survives a stall of depth ms', P.PARAMETER_INTEGER, True))
 
+    def _setup(self):
         self.session = self._load_session()
         self.session.jump_threshold = float(self.get_parameter("trajectory.jump_threshold").value)
-        self._last_output = None
+        self._last_output = None  # the joint positions we published last (chain order)
         self._stream = None  # (timer, joint path, next index) of the joint-state stream of the last path
-        depth = max(1, int(self.get_parameter("qos.depth").value))
+        self._diag_lock = threading.Lock()  # the path thread reports too
+        depth = int(self.get_parameter("qos.depth").value)
         reliable = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
         sensor = QoSProfile(depth=depth, reliability=qos_profile_sensor_data.reliability, durability=qos_profile_sensor_data.durability)
         targets_qos = sensor if self.get_parameter("qos.sensor_data").value else reliable
@@ -141,7 +240,8 @@ class IkNode(Node):
         self.sub_target = self.create_subscription(PointStamped, "~/target", self.on_target, targets_qos)
         self.sub_target_pose = self.create_subscription(PoseStamped, "~/target_pose", self.on_target_pose, targets_qos)
         quiet_sub = {"event_callbacks": SubscriptionEventCallbacks(use_default_callbacks=False)}
-        self.create_subscription(PathMsg, "~/path", self.on_path, reliable, **quiet_sub)
+        paths_qos = QoSProfile(depth=PATH_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(PathMsg, '~/path', self.on_path, paths_qos, raw=True, **quiet_sub)
         self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable, **quiet_sub)
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
@@ -150,12 +250,27 @@ class IkNode(Node):
         self._shutdown_noted = False
         self._diag_at = 0.0  # monotonic time of the last /diagnostics message
         self._diag_pending = False
-        self.create_timer(DIAGNOSTICS_MIN_PERIOD_S, self._diagnostics_tick)
+        self.create_timer(DIAGNOSTICS_MIN_PERIOD_S,
+                          lambda: self.guarded('the diagnostics timer', self._diagnostics_tick))
         self.markers = BranchMarkers(self, self.session.chain)  # ~/markers for RViz; its markers.* parameters are declared there
+        self._solved_paths = queue.SimpleQueue()  # the path thread's results, published here
+        self._path_done = self.create_guard_condition(
+            lambda: self.guarded('~/path', self._publish_paths))
+        self.paths = PathWorker(lambda job: self.guarded('~/path', lambda: self._solve_path(job)))
         c = self.session.chain
-        self.get_logger().info(f"robot '{c.name}': {c.n} joints {c.joint_names} ({c.base_link} -> {c.tip_link}); solver {self.session.choice.why}")
+        self.get_logger().info(
+            f"robot '{shorten(c.name)}': {c.n} joints {shorten_all(c.joint_names)} "
+            f'({shorten(c.base_link)} -> {shorten(c.tip_link)}); solver {self.session.choice.why}')
 
     # ------------------------------------------------------------ start-up
+    def check_ranges(self):
+        """Raise :class:`StartupError` if a declared numeric parameter is outside its range."""
+        for name in RANGES:
+            if self.has_parameter(name):
+                reason = range_reason(name, self.get_parameter(name).value)
+                if reason is not None:
+                    raise StartupError(f'parameter refused: {reason}')
+
     def _load_session(self):
         gp = lambda name: self.get_parameter(name).value  # noqa: E731
         source = gp("robot_description") or gp("urdf_path") or default_urdf_path()
@@ -185,27 +300,36 @@ class IkNode(Node):
     # ------------------------------------------------------------ parameters
     def validate_parameters(self, params):
         """Refuse invalid values with the reason; no side effects here."""
+        try:
+            return self._validate_parameters(params)
+        except Exception as e:  # a bug must not break the parameter service
+            name = type(e).__name__
+            self.get_logger().error(
+                f'internal error validating parameters: {name}: {shorten(e, 400)}')
+            return SetParametersResult(successful=False, reason=f'internal error: {name}')
+
+    def _validate_parameters(self, params):
         for p in params:
             reason = None
             if p.name == "solver":
                 reason = self.session.check_solver(p.value) if isinstance(p.value, str) else "solver must be a string"
-            elif p.name == "position_tolerance":
-                reason = None if isinstance(p.value, float) and np.isfinite(p.value) and p.value > 0 else "position_tolerance must be > 0"
+            elif p.name in RANGES:
+                reason = range_reason(p.name, p.value)
             elif p.name == "tool_orientation_rpy":
                 value = [] if p.value is None else list(p.value)
                 reason = IkSession.check_tool_rpy(value) if len(value) in (0, 3) else f"tool_orientation_rpy needs 3 numbers, got {value}"
             elif p.name == "singular_policy":
                 reason = None if p.value in SINGULAR_POLICIES else f"singular_policy must be one of {list(SINGULAR_POLICIES)}"
-            elif p.name == "trajectory.steps":
-                reason = None if p.value >= 1 else "trajectory.steps must be >= 1"
-            elif p.name in ("trajectory.rate_hz", "trajectory.jump_threshold"):
-                reason = None if p.value > 0 else f"{p.name} must be > 0"
             if reason is not None:
-                self.get_logger().warn(f"refused {p.name} = {p.value!r}: {reason}")
+                self.get_logger().warn(
+                    f'refused {shorten(p.name)} = {shorten(repr(p.value))}: {reason}')
                 return SetParametersResult(successful=False, reason=reason)
         return SetParametersResult(successful=True)
 
     def apply_parameters(self, params):
+        self.guarded('set_parameters', lambda: self._apply_parameters(params))
+
+    def _apply_parameters(self, params):
         for p in params:
             if p.name == "solver":
                 self.session.set_solver(p.value)
@@ -223,7 +347,7 @@ class IkNode(Node):
         self.publish_diagnostics()
 
     # ------------------------------------------------------------ callbacks
-    def _guarded(self, what, fn):
+    def guarded(self, what, fn):
         """Run a callback's work; an unexpected exception is logged and reported, and the node goes on.
 
         Once SIGINT/SIGTERM has shut the context down, a callback still running fails
@@ -239,10 +363,12 @@ class IkNode(Node):
                     rclpy.logging.get_logger(f"{self.get_name()}.shutdown").info(f"a message on {what} was not answered ({type(e).__name__})")
                 return
             # a bug must not take the node down: report it, keep serving
-            self.session.stats.errors += 1
-            self.session.stats.last_ok = False
-            self.session.stats.last_error = f"internal error in {what}: {type(e).__name__}: {e}"
-            self.get_logger().error(self.session.stats.last_error + "\n" + traceback.format_exc())
+            error = f'internal error in {what}: {type(e).__name__}: {shorten(e, 400)}'
+            with self.session.lock:
+                self.session.stats.errors += 1
+                self.session.stats.last_ok = False
+                self.session.stats.last_error = error
+            self.get_logger().error(error + '\n' + shorten(traceback.format_exc(), 4000))
             self.report()
 
     def _queued(self, sub, msg):
@@ -262,48 +388,95 @@ class IkNode(Node):
 
     def on_target(self, msg):
         for m in self._queued(self.sub_target, msg):
-            self._guarded("~/target", lambda m=m: self._point(m))
+            self.guarded("~/target", lambda m=m: self._point(m))
 
     def on_target_pose(self, msg):
         for m in self._queued(self.sub_target_pose, msg):
-            self._guarded("~/target_pose", lambda m=m: self._pose(m))
+            self.guarded("~/target_pose", lambda m=m: self._pose(m))
 
     def _point(self, msg):
-        frame, p = conv.point_of(msg)
+        try:
+            frame, p = val.point_target(msg)
+        except val.MessageError as e:
+            return self.answer(msg.header.stamp, self.session.reject(str(e)))
         self.answer(msg.header.stamp, self.session.solve_point(p, frame))
 
     def _pose(self, msg):
-        frame, T = conv.pose_of(msg)
+        try:
+            frame, T = val.pose_target(msg)
+        except val.MessageError as e:
+            return self.answer(msg.header.stamp, self.session.reject(str(e)))
         self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
 
-    def on_path(self, msg):
-        """A nav_msgs/Path → one JointTrajectory point per pose (not resampled) and a joint-state stream."""
-        self._guarded("~/path", lambda: self._path(msg))
+    def on_path(self, raw):
+        """A serialized nav_msgs/Path: refused at once if too long, else to the path thread."""
+        self.guarded('~/path', lambda: self._take_path(raw))
 
-    def _path(self, msg):
-        rate = float(self.get_parameter("trajectory.rate_hz").value)
-        frames, targets, times = conv.path_content(msg, self.session.chain.n == 6)
-        result = self.session.solve_path(targets, frames, times, rate)
-        if not result.ok:
-            self.warn_throttled("path", result.error)
-            self.report()
-            return
-        if result.report.jumps:
-            self.get_logger().warn(self.session.stats.last_warning)
-        names = self.session.chain.joint_names
-        self.pub_trajectory.publish(conv.joint_trajectory(msg.header.stamp, names, result.q, result.velocities, result.times))
-        self._start_stream(result.q, rate)
-        self.publish_diagnostics()
+    def _take_path(self, raw):
+        max_poses = int(self.get_parameter('trajectory.max_poses').value)
+        try:
+            val.path_arrays(raw, max_poses, header_only=True)
+            rate = float(self.get_parameter('trajectory.rate_hz').value)
+            self.paths.submit((raw, max_poses, rate))
+        except val.MessageError as e:
+            self._path_refused(str(e), by_session=False)
+        except queue.Full:
+            busy = f'{PATH_QUEUE} paths already wait to be solved; send it again later'
+            self._path_refused(busy, by_session=False)
+
+    def _solve_path(self, job):
+        """On the path thread: bytes → arrays → solved → bytes (see :meth:`_publish_paths`)."""
+        raw, max_poses, rate = job
+        try:
+            path = val.path_arrays(raw, max_poses)
+            frames, targets, times = val.path_targets(path, self.session.chain.n == 6, max_poses)
+        except val.MessageError as e:
+            self._solved_paths.put((None, str(e), None, rate))
+        else:
+            result = self.session.solve_path(targets, frames, times, rate)
+            data = None
+            if result.ok:
+                data = cdr.write_joint_trajectory(path.stamp, '', self.session.chain.joint_names,
+                                                  result.q, result.velocities, result.times)
+            self._solved_paths.put((result, result.error, data, rate))
+        self._path_done.trigger()
+
+    def _publish_paths(self):
+        """On the executor's thread: publish what the path thread solved (or report why not)."""
+        while True:
+            try:
+                result, error, data, rate = self._solved_paths.get_nowait()
+            except queue.Empty:
+                return
+            if result is None or not result.ok:
+                self._path_refused(error, by_session=result is not None)
+            else:
+                if result.report.jumps:
+                    jumps = result.report.as_dict()['path_jumps']
+                    self.get_logger().warn(f'path joint jumps at steps {jumps}')
+                self.pub_trajectory.publish(data)
+                self._start_stream(result.q, rate)
+                self.report()
+
+    def _path_refused(self, error, by_session):
+        """Count, log and report an unsolved path (``by_session``: the session counted it)."""
+        if not by_session:
+            self.session.reject(f'path refused: {error}')
+        self.session.count(f'paths rejected: {rejection_reason(error)}')
+        self.warn_throttled('path', f'path not solved: {error}')
+        self.report()
 
     def _start_stream(self, q, rate):
         if self._stream is not None:
             self.destroy_timer(self._stream[0])
-        self._stream = [self.create_timer(1.0 / rate, self._stream_step), q, 0]
+        timer = self.create_timer(1.0 / rate,
+                                  lambda: self.guarded('the path stream', self._stream_step))
+        self._stream = [timer, q, 0]
 
     def _stream_step(self):
         timer, q, i = self._stream
         names = self.session.chain.joint_names
-        self._last_output = (list(names), [float(v) for v in q[i]])
+        self._last_output = q[i].tolist()
         self.pub_joint_states.publish(conv.joint_state(self.get_clock().now().to_msg(), names, q[i]))
         self._stream[2] = i + 1
         if i + 1 >= len(q):
@@ -311,17 +484,22 @@ class IkNode(Node):
             self._stream = None
 
     def on_joint_states(self, msg):
-        names, positions = conv.joint_state_content(msg)
-        if self._last_output is not None and names == self._last_output[0] and np.allclose(positions, self._last_output[1]):
-            return  # our own chosen branch coming back through a remap
-        self.session.set_reference(names, positions)
+        self.guarded('joint_states', lambda: self._joint_state(msg))
+
+    def _joint_state(self, msg):
+        try:
+            names, positions = val.joint_state(msg)
+            label, why = self.session.take_reference(names, positions, echo=self._last_output)
+        except val.MessageError as e:
+            label, why = e.label, str(e)
+            self.session.refuse_reference(label, why)
+        if label in REFERENCE_REFUSED:
+            self.warn_throttled('joint_states', f'joint_states refused ({label}): {why}')
+            self.report()
 
     def answer(self, stamp, result):
-        names = self.session.chain.joint_names
         if not result.ok:
-            reason = next((r for r, words in REJECTION_REASONS if any(w in result.error for w in words)), "other")
-            key = f"rejected: {reason}"
-            self.session.stats.extra[key] = str(int(self.session.stats.extra.get(key, 0)) + 1)
+            self.session.count(f'rejected: {rejection_reason(result.error)}')
             self.warn_throttled("target", f"target not answered: {result.error}")
             self.report()
             self.markers.update(stamp, result)
@@ -332,7 +510,7 @@ class IkNode(Node):
         chosen = result.chosen_q
         # the chosen branch first: it is what a controller waits for, and each publish costs ~0.1 ms in rclpy
         self.pub_joint_states.publish(writer.fill(stamp, chosen))
-        self._last_output = (list(names), [float(v) for v in chosen])
+        self._last_output = [float(v) for v in chosen]
         for q in result.q:
             self.pub_solutions.publish(writer.fill(stamp, q))
         self.markers.update(stamp, result)
@@ -350,40 +528,61 @@ class IkNode(Node):
 
     def report(self):
         """Report an error on /diagnostics now, or within 0.1 s if one was just published (bursts are coalesced)."""
-        if time.monotonic() - self._diag_at >= DIAGNOSTICS_MIN_PERIOD_S:
-            self.publish_diagnostics()
-        else:
-            self._diag_pending = True
+        with self._diag_lock:
+            if time.monotonic() - self._diag_at < DIAGNOSTICS_MIN_PERIOD_S:
+                self._diag_pending = True
+                return
+        self.publish_diagnostics()
 
     def _diagnostics_tick(self):
         if self._diag_pending or time.monotonic() - self._diag_at >= DIAGNOSTICS_PERIOD_S - 1e-3:
             self.publish_diagnostics()
 
+    def destroy_node(self):
+        """Stop the path thread (paths still waiting are dropped), then the node."""
+        if hasattr(self, 'paths'):
+            self.paths.stop()
+        super().destroy_node()
+
     def publish_diagnostics(self):
-        self._diag_at = time.monotonic()
-        self._diag_pending = False
+        with self._diag_lock:
+            self._diag_at = time.monotonic()
+            self._diag_pending = False
         level, message, values = self.session.diagnostics()
-        self.pub_diagnostics.publish(conv.diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: IK", self.session.chain.name,
-                                                           level, message, values))
+        self.pub_diagnostics.publish(conv.diagnostic_array(
+            self.get_clock().now().to_msg(), f'{self.get_name()}: IK',
+            shorten(self.session.chain.name), level, message, values))
 
 
 def main(args=None):
-    """Console script ``ik_node``: run until SIGINT/SIGTERM (exit 0); exit 1 if the robot cannot be served."""
+    """Console script ``ik_node``: run until SIGINT/SIGTERM (exit 0); exit 1 if it cannot serve.
+
+    The interpreter's switch interval is set to ``SWITCH_INTERVAL_S``, so
+    that the executor's thread waits at most that long for the interpreter
+    while the path thread solves a path.
+    """
     rclpy.init(args=args)
+    # made first: a signal during the node's start-up (loading the robot) shuts the context down,
+    # and an executor could no longer be made
+    executor = SingleThreadedExecutor()
     try:
         node = IkNode()
     except StartupError as e:
         rclpy.logging.get_logger(NODE_NAME).error(str(e))
+        executor.shutdown()
         rclpy.try_shutdown()
         return 1
+    sys.setswitchinterval(SWITCH_INTERVAL_S)
     try:
-        rclpy.spin(node)
+        executor.add_node(node)
+        executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:  # a signal that shuts the context down while spin builds its wait set
         if rclpy.ok():
             raise
     finally:
+        executor.shutdown(timeout_sec=1.0)
         node.destroy_node()
         rclpy.try_shutdown()
     return 0

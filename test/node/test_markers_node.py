@@ -106,7 +106,10 @@ def test_a_fast_stream_is_capped_and_ends_at_its_last_target(markers_node):
 
 
 def test_markers_parameters_switch_off_and_refuse_bad_rates(markers_node):
-    assert markers_node.set_param("markers.max_rate_hz", -1.0) == (False, "markers.max_rate_hz must be a number >= 0 (0: every target)")
+    for bad in (-1.0, 1e-300, 0.05, float('inf'), float('nan'), 1e300):
+        ok, reason = markers_node.set_param('markers.max_rate_hz', bad)
+        assert not ok and reason.startswith(
+            'markers.max_rate_hz must be 0 (every target) or from 0.1 to 1000 Hz, got ')
     assert markers_node.set_param("markers.enabled", False)[0]
     stamp = markers_node.send_point(SEED)
     assert markers_node.answer(stamp) is not None

@@ -68,7 +68,7 @@ def test_run_time_solver_switch_on_custom_3r(node_3r):
     ok, reason = node_3r.set_param("solver", "newton_raphson")
     assert not ok and "unknown solver" in reason
     ok, reason = node_3r.set_param("position_tolerance", -1.0)
-    assert not ok and "> 0" in reason
+    assert not ok and "from 1e-12 to 0.01" in reason
     ok, reason = node_3r.set_param("urdf_path", "/tmp/other.urdf")
     assert not ok  # read-only
     stamp = node_3r.send_point(SEED_TARGET)  # still answering after every refusal

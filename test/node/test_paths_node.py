@@ -110,3 +110,63 @@ def test_sensor_data_qos_takes_best_effort_streams(ros_context):
         client.destroy()
         code, _, out = proc.stop()
         assert code == 0, out
+
+
+def test_points_sent_during_a_20000_pose_path_are_answered_before_its_trajectory(ros_context):
+    """A path is solved off the thread that answers points; one over max_poses is refused."""
+    import time
+
+    from ik_core.paths import sample_line
+
+    from .ros_helpers import Client, NodeProcess
+
+    chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
+    proc = NodeProcess('ik_longpath')
+    client = Client(ros_context, 'ik_longpath')
+    try:
+        assert client.wait_connected(), proc.stop()[2]
+        points = sample_line((1.7018, 0.0164, 1.8294), (1.8, 0.0, 1.9), 19_999)
+        path_stamp = client.send_path(points)
+        sent = {}
+        arrived = {}
+        traj_at = []
+        while not traj_at and len(sent) < 2000:
+            s = client.send_point(points[len(sent) * 7 % len(points)])
+            sent[s] = time.monotonic()
+            deadline = time.monotonic() + 0.02
+            while time.monotonic() < deadline:
+                client.executor.spin_once(timeout_sec=0.005)
+                for m in client.chosen:
+                    arrived.setdefault(m.header.stamp.sec, time.monotonic())
+                if not traj_at and any(t.header.stamp.sec == path_stamp
+                                       for t in client.trajectories):
+                    traj_at.append(time.monotonic())
+        assert traj_at, 'no trajectory'
+        assert spin_until(client.executor,
+                          lambda: set(sent) <= {m.header.stamp.sec for m in client.chosen}, 10.0)
+        for m in client.chosen:
+            arrived.setdefault(m.header.stamp.sec, time.monotonic())
+        first = min(sent)
+        assert arrived[first] < traj_at[0], 'the first point waited for the path'
+        during = [s for s in sent if sent[s] < traj_at[0] - 0.1]
+        assert len(during) >= 3  # the path took a while, and points were answered all along
+        assert all(arrived[s] < traj_at[0] for s in during)
+        worst = max(arrived[s] - sent[s] for s in during)
+        assert worst < 5.0  # a generous bound; bench/path_and_points.py measures the figure
+        print(f'\n{len(during)} points sent during the path, the slowest answered in '
+              f'{worst * 1e3:.1f} ms')
+        traj = client.trajectory(path_stamp)
+        Q = np.array([p.positions for p in traj.points])
+        assert Q.shape == (20_000, 3)
+        assert np.max(np.linalg.norm(chain.fk_position(Q[::997]) - points[::997], axis=1)) < 1e-6
+        n0 = len(client.diagnostics)
+        client.send_path(np.vstack([points, points[-1:]]))  # 20001 poses
+        too_long = 'more than trajectory.max_poses (20000)'
+        assert spin_until(client.executor, lambda: any(
+            too_long in st.message for st in client.diagnostics[n0:]), 15.0)
+        assert client.answer(client.send_point(points[0])) is not None
+    finally:
+        client.destroy()
+        code, _, out = proc.stop()
+    assert code == 0, out
+    assert 'Traceback' not in out and 'internal error' not in out, out
