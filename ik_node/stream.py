@@ -9,14 +9,17 @@ Points stream to ``/<node>/target`` at ``--rate`` Hz; each step's answer is
 matched by its header stamp.  Per step it prints which of the step's branches
 was chosen ("branch 2/4", in the node's order), its angles (degrees) and flags (``JUMP`` above ``--jump-deg``,
 ``UNREACHABLE`` when nothing came back); then a summary.  Exit 0 when every
-step was answered without a jump, 1 otherwise, 2 when no node answers.
+step was answered without a jump, 1 otherwise (a step unanswered, or a
+jump), 2 when no node answers or on a user error: a missing or impossible
+argument (``--steps`` outside 1 to 10000, ``--rate`` outside the node's
+0.1 to 1000 Hz, a NaN coordinate, three points that make no arc), told in
+one line without a traceback.
 For a preset with a tool orientation (6-DOF arms) the client first sets the
 node's ``tool_orientation_rpy`` so that streamed points carry it.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
 import random
 import sys
@@ -24,9 +27,10 @@ import time
 
 
 def _parser():
+    from ik_core.cli import OneLineParser
     from ik_core.presets import PRESETS
 
-    p = argparse.ArgumentParser(prog="ik_stream", description="Stream a Cartesian line or arc to ik_node.")
+    p = OneLineParser(prog='ik_stream', description='Stream a Cartesian line or arc to ik_node.')
     p.add_argument("shape", nargs="?", choices=["line", "arc"], help="what to sample (or use --preset)")
     p.add_argument("--from", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"))
     p.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"))
@@ -58,21 +62,48 @@ def build_points(args):
         return pr.points, pr.orientation, f"preset {pr.name} (for {pr.robot})"
     if args.shape == "line":
         if args.start is None or args.end is None:
-            raise SystemExit("ik_stream line needs --from and --to")
+            raise ValueError('ik_stream line needs --from and --to')
         return sample_polyline(np.array([args.start, *args.via, args.end]), args.steps), None, "line"
     if args.shape == "arc":
         if args.start is None or args.end is None or len(args.via) != 1:
-            raise SystemExit("ik_stream arc needs --start, one --via and --end")
+            raise ValueError('ik_stream arc needs --start, one --via and --end')
         return sample_arc(args.start, args.via[0], args.end, args.steps), None, "arc"
-    raise SystemExit("give a shape (line, arc) or --preset")
+    raise ValueError('give a shape (line, arc) or --preset')
+
+
+# what each numeric option may be: (low, high, unit); beyond it the stream cannot be sent
+OPTION_RANGES = {'steps': (1, 10_000, 'parts per segment'), 'rate': (0.1, 1000.0, 'Hz'),
+                 'jump_deg': (1e-6, 360.0, 'degrees'), 'timeout': (0.01, 3600.0, 's')}
+
+
+def check_arguments(args):
+    """Raise ``ValueError`` naming the first impossible option value (ranges, finite points)."""
+    import math
+
+    for name, (low, high, unit) in OPTION_RANGES.items():
+        v = getattr(args, name)
+        if not (math.isfinite(v) and low <= v <= high):
+            flag = '--' + name.replace('_', '-')
+            raise ValueError(f'{flag} must be from {low:g} to {high:g} {unit}, got {v:g}')
+    for flag, value in (('--from/--start', args.start), ('--to/--end', args.end)):
+        if value is not None and not all(math.isfinite(v) for v in value):
+            raise ValueError(f'{flag} must be three finite numbers, got {value}')
+    for value in args.via:
+        if not all(math.isfinite(v) for v in value):
+            raise ValueError(f'--via must be three finite numbers, got {value}')
 
 
 def main(argv=None):
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
+    try:
+        check_arguments(args)
+        points, orientation, label = build_points(args)
+    except ValueError as e:  # a user error: one line, exit 2 (exit 1 means unanswered steps)
+        parser.error(str(e))
     os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "SHM")
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))
-    points, orientation, label = build_points(args)
     return StreamClient(args).run(points, orientation, label)
 
 

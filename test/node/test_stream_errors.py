@@ -1,0 +1,43 @@
+"""``ik_stream`` refuses user errors before it touches ROS: exit 2, one line, no traceback.
+
+Exit 1 stays what it means: steps that were not answered (or a jump).
+"""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+IK_STREAM = str(Path(sys.executable).parent / 'ik_stream')
+LINE = ['line', '--from', '1.7', '0.0', '1.8', '--to', '1.8', '0.0', '1.9']
+
+CASES = [
+    (LINE + ['--steps', '-5'], '--steps must be from 1 to 10000'),
+    (LINE + ['--steps', '0'], '--steps must be from 1 to 10000'),
+    (LINE + ['--rate', '0'], '--rate must be from 0.1 to 1000 Hz, got 0'),
+    (LINE + ['--rate', 'nan'], '--rate must be from 0.1 to 1000 Hz, got nan'),
+    (LINE + ['--rate', '-10'], '--rate must be from 0.1 to 1000 Hz, got -10'),
+    (LINE + ['--rate', 'inf'], '--rate must be from 0.1 to 1000 Hz, got inf'),
+    (LINE + ['--rate', '1e300'], '--rate must be from 0.1 to 1000 Hz'),
+    (LINE + ['--timeout', 'nan'], '--timeout must be'),
+    (LINE + ['--jump-deg', '-1'], '--jump-deg must be'),
+    (['line', '--from', 'nan', '0', '1', '--to', '1', '0', '1'], '--from/--start must be'),
+    (['line', '--from', '0', '0', '1', '--via', '0', 'inf', '1', '--to', '1', '0', '1'], '--via'),
+    (['arc', '--start', '0', '0', '0', '--via', '1', '1', '1', '--end', '2', '2', '2'],
+     'collinear'),
+    (['line', '--from', '0', '0', '1'], 'ik_stream line needs --from and --to'),
+    (['arc', '--start', '0', '0', '0', '--end', '1', '1', '1'], 'needs --start, one --via and'),
+    ([], 'give a shape (line, arc) or --preset'),
+    (['circle'], "invalid choice: 'circle'"),
+    (LINE + ['--steps', '5.5'], "invalid int value: '5.5'"),
+    (['line', '--from', '0', '0'], 'expected 3 arguments'),
+]
+
+
+@pytest.mark.parametrize('args,words', CASES)
+def test_user_errors_exit_2_in_one_line(args, words):
+    r = subprocess.run([IK_STREAM, *args], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2, (args, r.returncode, r.stdout, r.stderr)
+    assert r.stderr.startswith('ik_stream: error: ') and r.stderr.count('\n') == 1, r.stderr
+    assert words in r.stderr and 'Traceback' not in r.stderr and r.stdout == '', r.stderr
