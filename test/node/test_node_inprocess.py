@@ -36,3 +36,87 @@ def test_an_internal_error_is_reported_and_the_node_keeps_answering(node, monkey
     node.on_target(msg)
     assert len(published) == 1 and np.allclose(np.degrees(published[0]), (-14.652, -6.606, -147.603), atol=2e-3)
     assert rclpy.ok(context=node.context)
+
+
+def _answered_once(node, monkeypatch):
+    monkeypatch.setattr(node.pub_joint_states, 'publish', lambda m: None)
+    monkeypatch.setattr(node.pub_solutions, 'publish', lambda m: None)
+    msg = PointStamped()
+    msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
+    node.on_target(msg)
+    assert node._last_output is not None
+
+
+def test_joint_states_of_another_length_than_their_names_after_an_answer_are_refused_not_fatal(
+        node, monkeypatch):
+    from sensor_msgs.msg import JointState
+
+    _answered_once(node, monkeypatch)
+    names = ['joint1', 'joint2', 'joint3']
+    for positions in ([0.1, 0.2], [0.1, 0.2, 0.3, 0.4]):
+        node.on_joint_states(JointState(name=names, position=positions))  # np.allclose raised here
+    node.on_joint_states(JointState(name=names, effort=[1.0, 2.0, 3.0]))  # legal, and unused
+    extra = node.session.stats.extra
+    assert extra['joint_states rejected: length mismatch'] == '2'
+    assert extra['joint_states ignored: no positions'] == '1'
+    assert node.session.reference is None and node.session.stats.last_ok
+
+
+def test_duplicated_joint_names_are_refused_not_resolved_to_the_last(node):
+    from sensor_msgs.msg import JointState
+
+    names = ['joint1', 'joint2', 'joint3', 'joint3']
+    node.on_joint_states(JointState(name=names, position=[0.1, 0.2, 0.3, 2.0]))
+    assert node.session.reference is None
+    assert node.session.stats.extra['joint_states rejected: duplicate names'] == '1'
+
+
+def _path_outcome(node, msg):
+    """A Path through the path thread's code, here: (trajectories published, last error)."""
+    from rclpy.serialization import serialize_message
+
+    published = []
+    node.pub_trajectory.publish = published.append
+    max_poses = node.get_parameter('trajectory.max_poses').value
+    node._solve_path((serialize_message(msg), max_poses, 50.0))
+    node._publish_paths()
+    return published, node.session.stats.last_error
+
+
+def test_one_zero_quaternion_refuses_the_path_instead_of_dropping_every_orientation(node):
+    from .hostile_messages import path
+
+    from ik_core.presets import preset
+
+    points = preset('custom_3r_arc', 10).points
+    msg = path(points)
+    published, _ = _path_outcome(node, msg)
+    assert len(published) == 1  # the good path
+    o = msg.poses[4].pose.orientation
+    o.x = o.y = o.z = o.w = 0.0
+    published, error = _path_outcome(node, msg)
+    assert not published and 'pose 4 of 11: orientation: zero quaternion' in error
+    assert node.session.stats.extra['paths rejected: zero quaternion'] == '1'
+
+
+def test_pose_stamps_out_of_order_refuse_the_path_instead_of_taking_the_rate(node):
+    from .hostile_messages import path
+
+    from ik_core.presets import preset
+
+    points = preset('custom_3r_arc', 10).points
+    stamps = [i * 10 ** 8 for i in range(11)]
+    stamps[5], stamps[6] = stamps[6], stamps[5]
+    published, error = _path_outcome(node, path(points, stamps=stamps))
+    assert not published and "pose 6's stamp (0.500000000 s) is not after pose 5's" in error
+    assert node.session.stats.extra['paths rejected: bad stamps'] == '1'
+
+
+@pytest.mark.parametrize('value', [float('inf'), 1e300, 1e-9, 1e-300, float('nan'), -50.0, 0.0])
+def test_impossible_trajectory_rates_are_refused_with_the_range(node, value):
+    from rclpy.parameter import Parameter
+
+    result = node.set_parameters([Parameter('trajectory.rate_hz', value=value)])[0]
+    assert not result.successful
+    assert 'trajectory.rate_hz must be from 0.1 to 1000 Hz' in result.reason
+    assert node.get_parameter('trajectory.rate_hz').value == 50.0
