@@ -7,6 +7,12 @@ header stamp (``sec``), so each answer on ``~/joint_states`` and
 ``~/solutions`` is matched to the target that caused it.  Optionally the
 ``solver`` parameter is switched between ``auto`` and ``pieper`` during the
 stream (both solve this robot).
+
+With ``side_traffic``, the stream is interleaved with joint states on
+``/joint_states`` (100 Hz: valid, and malformed in every way the node
+refuses or ignores — :data:`JOINT_STATE_KINDS`) and paths on ``~/path`` (5 Hz:
+valid, and refused for each reason — :data:`PATH_KINDS`); the result counts
+what was sent of each, and the trajectories that came back.
 """
 
 from __future__ import annotations
@@ -29,6 +35,72 @@ from .ros_helpers import REPO
 KINDS = ("valid", "nan", "inf", "huge", "unreachable", "wrong_frame")
 WEIGHTS = (0.6, 0.08, 0.08, 0.08, 0.08, 0.08)
 STAMP0 = 1_000_000
+# side traffic: kind -> the node's counter that must count it
+JOINT_STATE_KINDS = {
+    'valid': 'joint_states_used',
+    'short': 'joint_states rejected: length mismatch',
+    'velocity mismatch': 'joint_states rejected: length mismatch',
+    'duplicate': 'joint_states rejected: duplicate names',
+    'nan': 'joint_states rejected: not finite',
+    'huge': 'joint_states rejected: out of range',
+    'effort only': 'joint_states ignored: no positions',
+    'other robot': 'joint_states ignored: other joints',
+}
+PATH_KINDS = {
+    'valid': None,  # a trajectory comes back
+    'zero quaternion': 'paths rejected: zero quaternion',
+    'nan': 'paths rejected: not finite',
+    'stamps out of order': 'paths rejected: bad stamps',
+    'too long': 'paths rejected: too long',
+    'empty': 'paths rejected: empty',
+}
+PATH_STAMP0 = 5_000_000
+SOAK_MAX_POSES = 300  # the node's trajectory.max_poses when side traffic runs
+
+
+def side_messages(rng, chain):
+    """``(joint state maker, path maker)``: each returns ``(kind, message)`` for a draw."""
+    from nav_msgs.msg import Path
+
+    from ik_core.presets import preset
+
+    from .hostile_messages import joint_state, path
+
+    names = list(chain.joint_names)
+    arc = preset('custom_3r_arc', 20).points
+
+    def state():
+        kind = list(JOINT_STATE_KINDS)[rng.integers(len(JOINT_STATE_KINDS))]
+        q = rng.uniform(-3.0, 3.0, len(names))
+        m = {'valid': lambda: joint_state(names, q),
+             'short': lambda: joint_state(names, q[:-1]),
+             'velocity mismatch': lambda: JointState(name=names, position=list(q), velocity=[0.0]),
+             'duplicate': lambda: joint_state(names + names[:1], list(q) + [0.0]),
+             'nan': lambda: joint_state(names, [q[0], float('nan'), q[2]]),
+             'huge': lambda: joint_state(names, [1e300, q[1], q[2]]),
+             'effort only': lambda: JointState(name=names, effort=list(q)),
+             'other robot': lambda: joint_state(['gripper'], [0.01])}[kind]()
+        return kind, m
+
+    def a_path(j):
+        kind = list(PATH_KINDS)[rng.integers(len(PATH_KINDS))]
+        if kind == 'empty':
+            m = Path()
+        elif kind == 'too long':
+            m = path(np.repeat(arc[:1], SOAK_MAX_POSES + 1, axis=0))
+        elif kind == 'stamps out of order':
+            m = path(arc, stamps=[(len(arc) - i) * 10 ** 8 for i in range(len(arc))])
+        else:
+            m = path(arc)
+            o, p = m.poses[3].pose.orientation, m.poses[3].pose.position
+            if kind == 'zero quaternion':
+                o.x = o.y = o.z = o.w = 0.0
+            elif kind == 'nan':
+                p.y = float('nan')
+        m.header.stamp.sec = PATH_STAMP0 + j
+        return kind, m
+
+    return state, a_path
 
 
 def rss_mb(pid):
@@ -70,6 +142,10 @@ class SoakResult:
     node_cpu: float = 0.0  # CPU seconds the node used while the stream was sent and drained
     client_cpu: float = 0.0
     node_values: dict = field(default_factory=dict)  # the node's last /diagnostics key/values
+    joint_states_sent: dict = field(default_factory=dict)  # side traffic: kind -> count
+    paths_sent: dict = field(default_factory=dict)
+    trajectories: set = field(default_factory=set)  # stamps (sec) of the trajectories back
+    valid_path_stamps: set = field(default_factory=set)
 
     @property
     def valid_missing(self):
@@ -81,12 +157,14 @@ class SoakResult:
         return {k.split(": ", 1)[1]: int(v) for k, v in self.node_values.items() if k.startswith("rejected: ")}
 
 
-def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False, seed=9, drain=3.0, depth=1000, hooks=None):
+def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False, seed=9,
+             drain=3.0, depth=1000, hooks=None, side_traffic=False):
     """Drive the node; returns a :class:`SoakResult` (no assertion here).
 
     ``depth``: the history of the client's publisher and subscriptions.  ``hooks``:
     ``{i: fn}``, ``fn()`` called right after target ``i`` is published (a fault
-    injected mid-stream).
+    injected mid-stream).  ``side_traffic``: joint states and paths too (see the
+    module doc; the node must run with ``trajectory.max_poses`` = ``SOAK_MAX_POSES``).
     """
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
@@ -106,20 +184,36 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
 
     node.create_subscription(JointState, f"/{node_name}/joint_states", on_chosen, qos)
     node.create_subscription(JointState, f"/{node_name}/solutions", lambda m: solutions.append(m.header.stamp.sec), qos)
-    diag, n_diag = {}, [0]
+    diag, diag_stamp = {}, [0.0]
 
     def on_diag(msg):
         for st in msg.status:
             if st.name.startswith(f"{node_name}:"):
                 diag.clear()
                 diag.update((kv.key, kv.value) for kv in st.values)
-                n_diag[0] += 1
+                diag_stamp[0] = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, qos)
     pub = node.create_publisher(PointStamped, f"/{node_name}/target", qos)
     params = node.create_client(SetParameters, f"/{node_name}/set_parameters")
+    side = []
+    if side_traffic:
+        from nav_msgs.msg import Path
+        from trajectory_msgs.msg import JointTrajectory
+
+        pub_state = node.create_publisher(JointState, "/joint_states", qos)
+        pub_path = node.create_publisher(
+            Path, f'/{node_name}/path', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        got_traj = set()
+        node.create_subscription(JointTrajectory, f'/{node_name}/trajectory',
+                                 lambda m: got_traj.add(m.header.stamp.sec), qos)
+        side = [pub_state, pub_path]
     deadline = time.monotonic() + 20.0
-    while time.monotonic() < deadline and not (pub.get_subscription_count() and node.count_publishers(f"/{node_name}/joint_states")):
+    def matched():
+        return (pub.get_subscription_count() and node.count_publishers(f'/{node_name}/joint_states')
+                and all(p.get_subscription_count() for p in side))
+
+    while time.monotonic() < deadline and not matched():
         ex.spin_once(timeout_sec=0.05)
     # probe handshake: offer a reachable target until it is answered, so no answer is lost to matching
     probe = chain.fk_position(np.array([0.3, -0.4, 1.0]))
@@ -136,6 +230,9 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
             break
         stamp += 1
     res = SoakResult(rate=rate, seconds=seconds, probes=stamp)
+    if side_traffic:
+        make_state, make_path = side_messages(np.random.default_rng(seed + 1), chain)
+        every_state, every_path = max(1, int(rate / 100)), max(1, int(rate / 5))
     res.rss_before = rss_mb(pid)
     cpu0, ccpu0 = cpu_s(pid), time.process_time()
     n = int(seconds * rate)
@@ -160,6 +257,16 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         targets[STAMP0 + i], kind_of[STAMP0 + i] = np.asarray(p, dtype=float), kind
         res.sent[kind] = res.sent.get(kind, 0) + 1
         pub.publish(msg)
+        if side_traffic and i % every_state == every_state // 2:
+            kind, m = make_state()
+            res.joint_states_sent[kind] = res.joint_states_sent.get(kind, 0) + 1
+            pub_state.publish(m)
+        if side_traffic and i % every_path == every_path // 3:
+            kind, m = make_path(sum(res.paths_sent.values()))
+            res.paths_sent[kind] = res.paths_sent.get(kind, 0) + 1
+            if kind == 'valid':
+                res.valid_path_stamps.add(m.header.stamp.sec)
+            pub_path.publish(m)
         if hooks and i in hooks:
             hooks[i]()
         if switch_solver and i % int(rate) == int(rate) // 2 and params.service_is_ready():
@@ -172,17 +279,24 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     res.send_seconds = time.perf_counter() - t0
     valid = [s for s, k in kind_of.items() if k == "valid"]
     t_end = time.monotonic() + drain
-    while time.monotonic() < t_end and not (STAMP0 + n - 1 in chosen and all(s in chosen for s in valid)):
+    def drained():
+        return (STAMP0 + n - 1 in chosen and all(s in chosen for s in valid)
+                and (not side_traffic or res.valid_path_stamps <= got_traj))
+
+    while time.monotonic() < t_end and not drained():
         ex.spin_once(timeout_sec=0.01)
     res.drain_seconds = time.perf_counter() - t0 - res.send_seconds
     res.lag_seconds = max(0.0, last_arrival[0] - t0 - res.send_seconds)
     res.node_cpu, res.client_cpu = cpu_s(pid) - cpu0, time.process_time() - ccpu0
-    # the second /diagnostics (1 Hz) received from now on was published after the drain: the node's final counts
-    t_end, first = time.monotonic() + 3.0, n_diag[0]
-    while time.monotonic() < t_end and n_diag[0] < first + 2:
+    # the node's final counts: a /diagnostics (1 Hz at the latest) stamped after the drain (one
+    # received after it may have been queued before, behind the others of a busy stream)
+    t_end, drained_at = time.monotonic() + 5.0, time.time()
+    while time.monotonic() < t_end and diag_stamp[0] <= drained_at:
         ex.spin_once(timeout_sec=0.05)
     res.node_values = dict(diag)
     res.rss_after = rss_mb(pid)
+    if side_traffic:
+        res.trajectories = set(got_traj)
     for s, pos in chosen.items():
         if s not in kind_of:
             continue  # the probe
