@@ -46,6 +46,7 @@ bench: $(BENCH_VENV)/.installed $(STAMP)
 	$(BENCH_PY) bench/bench_pieper.py
 	$(BENCH_PY) bench/dq_vs_poe.py
 	$(PY) bench/node_latency.py --seconds 30
+	$(PY) bench/path_and_points.py
 	$(PY) bench/robustness.py  # ROS: in .venv; its section of bench/RESULTS.md survives compare.py
 
 clean:
