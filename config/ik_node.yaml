@@ -9,15 +9,18 @@ ik_node:
     solver: auto             # auto | pieper | paden_kahan | dual_quaternion (changeable at run time)
     # tool_orientation_rpy: [0.0, 0.0, 0.0]   # 6-DOF arms fed points; unset: the home orientation
     respect_joint_limits: true
-    position_tolerance: 1.0e-6
-    structure_tolerance: 1.0e-3   # relative to the robot's size; read-only
+    # numeric parameters outside their range are refused (at start-up the node exits 1)
+    position_tolerance: 1.0e-6    # m (rad for orientations); 1e-12 to 0.01
+    structure_tolerance: 1.0e-3   # relative to the robot's size; 0 to 0.1; read-only
     singular_policy: reject       # reject | representative
     qos:
       sensor_data: false          # best-effort target subscriptions; read-only
-      depth: 1000                 # history depth of subscriptions and publishers; read-only
+      depth: 1000                 # history depth of subscriptions and publishers; 1 to 100000; read-only
     trajectory:
-      steps: 50
-      rate_hz: 50.0
+      steps: 50                   # 1 to 10000
+      rate_hz: 50.0               # Hz; 0.1 to 1000
+      jump_threshold: 0.17453292519943295  # rad (10 deg); 1e-6 to 2 pi
+      max_poses: 20000            # longest Path solved (~2 KB per pose while solved); 1 to 1000000
     markers:
       enabled: true               # publish ~/markers (every branch as an arm, for RViz)
-      max_rate_hz: 10.0           # at most this many MarkerArrays a second; 0: one per target
+      max_rate_hz: 10.0           # at most this many MarkerArrays a second; 0: one per target; else 0.1 to 1000

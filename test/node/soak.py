@@ -202,15 +202,16 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         from trajectory_msgs.msg import JointTrajectory
 
         pub_state = node.create_publisher(JointState, "/joint_states", qos)
-        pub_path = node.create_publisher(
-            Path, f'/{node_name}/path', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        paths_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        pub_path = node.create_publisher(Path, f'/{node_name}/path', paths_qos)
         got_traj = set()
         node.create_subscription(JointTrajectory, f'/{node_name}/trajectory',
                                  lambda m: got_traj.add(m.header.stamp.sec), qos)
         side = [pub_state, pub_path]
     deadline = time.monotonic() + 20.0
     def matched():
-        return (pub.get_subscription_count() and node.count_publishers(f'/{node_name}/joint_states')
+        return (pub.get_subscription_count()
+                and node.count_publishers(f'/{node_name}/joint_states')
                 and all(p.get_subscription_count() for p in side))
 
     while time.monotonic() < deadline and not matched():

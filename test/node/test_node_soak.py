@@ -68,4 +68,5 @@ def test_soak_mixed_traffic_at_1khz_with_solver_switches(ros_context):
             assert int(values.get(key, 0)) == want, (key, want, values)
     assert res.trajectories == res.valid_path_stamps
     expected = {v for v in PATH_KINDS.values() if v}
-    assert not [k for k in values if k.startswith('paths rejected: ') and k not in expected], values
+    unexpected = [k for k in values if k.startswith('paths rejected: ') and k not in expected]
+    assert not unexpected, values
