@@ -228,3 +228,18 @@ def test_robot_description_and_a_frame_fixed_to_the_base(tmp_path, ros_context):
         client.destroy()
         code, _, out = proc.stop()
         assert code == 0, out
+
+
+@pytest.mark.parametrize('param,value,words', [
+    ('trajectory.rate_hz', 'inf', 'trajectory.rate_hz must be from 0.1 to 1000 Hz, got inf'),
+    ('trajectory.rate_hz', '1e-300', 'trajectory.rate_hz must be from 0.1 to 1000 Hz, got 1e-300'),
+    ('position_tolerance', '.nan', 'position_tolerance must be from 1e-12 to 0.01'),
+    ('trajectory.max_poses', '0', 'trajectory.max_poses must be from 1 to 1000000 poses, got 0'),
+    ('markers.max_rate_hz', '0.001', 'markers.max_rate_hz must be 0 (every target) or from 0.1'),
+    ('trajectory.rate_hz', '50', "expecting type 'DOUBLE'"),
+])
+def test_start_up_refuses_a_parameter_outside_its_range(param, value, words):
+    args = [IK_NODE, '--ros-args', '-r', '__node:=ik_badparam', '-p', f'{param}:={value}']
+    r = subprocess.run(args, capture_output=True, text=True, timeout=30)
+    log = r.stdout + r.stderr
+    assert r.returncode == 1 and words in log and 'Traceback' not in log, log
