@@ -5,7 +5,8 @@
 
 prints every branch in degrees with its FK residual and flags.  Exit status:
 0 with at least one branch, 1 when the target is unreachable (the reason is
-printed), 2 on a bad input or an unsupported chain.
+printed), 2 on a bad input or an unsupported chain: one line on stderr,
+no traceback (a usage error too; ``--help`` shows the usage).
 
 ``python -m ik_core plot branches|path ...`` writes pictures (see
 :mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces seed 001.
@@ -18,8 +19,7 @@ import sys
 
 import numpy as np
 
-from . import load_urdf, solve
-from .errors import UnsupportedChain
+from . import DEFAULT_POSITION_TOLERANCE, load_urdf, solve
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import SOLVERS, choose_solver
 
@@ -33,16 +33,30 @@ def add_target_arguments(parser):
                      help="pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)")
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ``ArgumentParser`` whose usage errors are one line (``prog: error: ...``) and exit 2.
+
+    The usage text stays available with ``--help``; a user who mistyped an
+    option gets the reason alone, as for every other bad input.
+    """
+
+    def error(self, message):
+        """Print ``prog: error: message`` to stderr and exit 2."""
+        self.exit(2, f'{self.prog}: error: {message}\n')
+
+
 def _parser():
-    p = argparse.ArgumentParser(prog="python -m ik_core", description="Analytic IK: every branch, no initial guess.")
-    sub = p.add_subparsers(dest="command", required=True)
+    p = OneLineParser(prog='python -m ik_core',
+                      description='Analytic IK: every branch, no initial guess.')
+    sub = p.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     s = sub.add_parser("solve", help="solve a point target and print every branch")
     add_target_arguments(s)
     s.add_argument("--solver", default="auto", choices=["auto", *SOLVERS], help="solver (default auto)")
     s.add_argument("--base-link", default=None)
     s.add_argument("--tip-link", default=None)
     s.add_argument("--no-limits", action="store_true", help="ignore joint limits (angles wrapped to (-180, 180])")
-    s.add_argument("--tolerance", type=float, default=1e-6, help="FK check of every branch, m (default 1e-6)")
+    s.add_argument("--tolerance", type=float, default=DEFAULT_POSITION_TOLERANCE,
+                   help=f"FK check of every branch, m (default {DEFAULT_POSITION_TOLERANCE:g})")
     e = sub.add_parser("experiment", help="reproduce a seed's experiment and write its plots")
     e.add_argument("name", choices=["dq_paper"], help="dq_paper: seed 001 section 5 (line and arc on the paper's arm)")
     e.add_argument("--out", default="out", help="directory for the PNG files (default out/)")
@@ -94,11 +108,8 @@ def main(argv=None):
         else:
             target = homogeneous(xyz_fixed_to_matrix(*args.pose[3:]), args.pose[:3])
         sol = solve(chain, target, solver=args.solver, respect_limits=not args.no_limits, position_tolerance=args.tolerance)
-    except UnsupportedChain as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except ValueError as e:
-        print(f"error: {e}", file=sys.stderr)
+    except ValueError as e:  # a bad input, or an unsupported chain (an UnsupportedChain)
+        print(f'error: {e}', file=sys.stderr)
         return 2
     print(format_solution(chain, sol, why))
     return 0 if sol.count else 1

@@ -70,3 +70,34 @@ def test_warmup_prunes_only_stale_caches_of_other_source_states(tmp_path, monkey
     monkeypatch.setattr(warmup, "CACHE_DIR", current)
     assert warmup.prune_stale_caches() == [stale]
     assert current.exists() and fresh.exists() and not stale.exists()
+
+
+def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path):
+    urdf = str(URDF_DIR / 'custom_3R_new.urdf')
+    cases = [
+        (('--urdf', urdf, '--point', '1', '0', '1', '--tolerance', 'nan'), 'position_tolerance'),
+        (('--urdf', urdf, '--point', '1', '0', '1', '--tolerance', '-1'), 'position_tolerance'),
+        (('--urdf', urdf, '--point', '1', '0', '1', '--tolerance', '0'), 'position_tolerance'),
+        (('--urdf', str(tmp_path), '--point', '1', '0', '1'), 'is a directory'),
+        (('--urdf', urdf, '--point', '1', '0'), 'expected 3 arguments'),
+        (('--urdf', urdf, '--point', '1', '0', 'x'), "invalid float value: 'x'"),
+        (('--point', '1', '0', '1'), 'the following arguments are required: --urdf'),
+        (('--urdf', urdf, '--point', '1', '0', '1', '--solver', 'newton'), 'invalid choice'),
+    ]
+    for args, words in cases:
+        r = run('solve', *args)
+        assert r.returncode == 2, (args, r.stdout, r.stderr)
+        assert r.stderr.count('\n') == 1 and words in r.stderr, (args, r.stderr)
+        assert 'Traceback' not in r.stderr and r.stdout == '', (args, r.stdout)
+
+
+def test_the_parameter_file_holds_the_defaults_of_ik_core():
+    """config/ik_node.yaml repeats the tolerances (a YAML file cannot import them): they must be ik_core's."""
+    import yaml
+
+    from ik_core import DEFAULT_POSITION_TOLERANCE
+    from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE
+
+    params = yaml.safe_load((URDF_DIR.parent / "config" / "ik_node.yaml").read_text())["ik_node"]["ros__parameters"]
+    assert params["position_tolerance"] == DEFAULT_POSITION_TOLERANCE
+    assert params["structure_tolerance"] == DEFAULT_STRUCTURE_TOLERANCE
