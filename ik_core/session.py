@@ -152,6 +152,19 @@ class IkSession:
         self.jump_threshold = np.radians(10.0)  # rad: a larger step between consecutive answers is reported
         self.stats = SessionStats()
         self._continuous = continuous_joints(chain.limits).tolist()
+        self.warm_up()
+
+    def warm_up(self):
+        """Solve the chain's home target once, off the record, so that the solver's kernels are loaded now.
+
+        Loading compiled kernels from the cache takes a few hundred ms in a fresh process; a
+        server pays it here, at start-up or when its solver is switched, instead of stalling
+        the first targets it is sent (the first 20 of a 100 Hz stream waited 57 ms).
+        """
+        home = self.chain.home
+        target = home[:3, 3] if self.choice.solver.target_kind(self.chain) == "point" else home
+        solve(self.chain, target, solver=self.solver, respect_limits=self.respect_limits,
+              position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance)
 
     # ------------------------------------------------------------ settings
     def check_solver(self, name):
@@ -171,6 +184,7 @@ class IkSession:
         with self.lock:
             self.choice = choose_solver(self.chain, name, self.structure_tolerance)
             self.solver = name
+            self.warm_up()
 
     @staticmethod
     def check_tool_rpy(rpy):
