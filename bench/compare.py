@@ -231,42 +231,113 @@ def rtb_python_rows(chain, targets, q_true, calls, true, rng):
     return rows
 
 
-def target_lines(results):
-    """Issue 7's targets as pass / falls-short lines, from the rows of this run (ours and the peers, same process)."""
+def target_lines(results, extras):
+    """Issue 15's targets as pass / falls-short lines, from the rows of this run (ours and the peers, same process)."""
     def row(robot, name):
         return next((r for r in results.get(robot, []) if r.solver == name), None)
 
     def line(ok, text):
         return f"- {'PASS' if ok else 'FALLS SHORT'}: {text}"
 
-    out = ["## Targets (issue 7), from this run", ""]
-    r = row("custom_3R_new", "ik_node pieper")
-    if r:
-        out.append(line(r.median_us <= 20.0, f"`pieper` 3R, one target: median {r.median_us:.1f} µs (target ≤ 20 µs)"))
-    for robot in ("puma560", "dq_6r", "ur5e"):
-        r = row(robot, "ik_node auto")
-        if r:
-            out.append(line(r.median_us <= 40.0, f"`auto` 6R {robot}, one pose, every branch: median {r.median_us:.1f} µs (target ≤ 40 µs)"))
-    for robot in ("custom_3R_new", "custom_3R_new_0"):
-        r = row(robot, "ik_node auto")
-        if r:
-            out.append(line(r.batch_us <= 1.0, f"`solve_batch` 3R {robot}, N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 1.0 µs)"))
+    out = ["## Targets (issue 15), from this run", ""]
     for robot in ("puma560", "dq_6r", "ur5e"):
         r, e = row(robot, "ik_node auto"), row(robot, "EAIK")
+        if r and e and np.isfinite(e.median_us):
+            out.append(line(r.median_us <= e.median_us, f"6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs "
+                                                        f"vs EAIK {e.median_us:.1f} µs (target: no slower)"))
         if r and e and np.isfinite(e.batch_us):
-            out.append(line(r.batch_us <= e.batch_us, f"`solve_batch` 6R {robot}, N = 10⁴: {r.batch_us:.2f} µs/pose vs EAIK IK_batched (2 threads) "
-                                                      f"{e.batch_us:.2f} µs/pose (target: no slower)"))
+            out.append(line(r.batch_us <= 0.5 * e.batch_us, f"6R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/pose vs EAIK IK_batched "
+                                                             f"(2 threads) {e.batch_us:.2f} µs/pose (target ≤ 0.5×)"))
+    e = row("dq_6r", "EAIK")
+    for robot in ("custom_3R_new", "custom_3R_new_0"):
+        r = row(robot, "ik_node auto")
+        if r and e:
+            out.append(line(r.median_us <= 0.5 * e.median_us, f"3R {robot}, one point through solve(): {r.median_us:.1f} µs vs 0.5 × EAIK's "
+                                                               f"dq_6r call {0.5 * e.median_us:.1f} µs"))
+        if r:
+            out.append(line(r.batch_us <= 0.3, f"3R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 0.3 µs)"))
+    for robot, rows in results.items():
+        mine = [r for r in rows if r.solver.startswith("ik_node ") and r.solver != "ik_node auto"]
+        if len(mine) > 1:
+            fastest = min(r.median_us for r in mine)
+            worst = max(mine, key=lambda r: r.median_us)
+            out.append(line(worst.median_us <= 3 * fastest, f"{robot}: every solver within 3× of the fastest per call (slowest "
+                                                            f"{worst.solver.split()[1]} {worst.median_us:.1f} µs, fastest {fastest:.1f} µs)"))
+    for robot, (reach_us, far_us) in extras.get("unreachable", {}).items():
+        out.append(line(far_us <= 2 * reach_us, f"{robot}: an unreachable target {far_us:.1f} µs vs a reachable one {reach_us:.1f} µs "
+                                                f"(target ≤ 2×)"))
     for robot in results:
         r = row(robot, "ik_node auto")
         complete = r is not None and r.success == 1.0 and r.branches >= r.true_count
-        for peer in ("ikpy (zero guess)", "RTB ikine_LM (zero guess)"):
+        for peer, factor in (("ikpy (zero guess)", 100), ("RTB ikine_LM (zero guess)", 100), ("RTB ik_LM (zero guess)", 10),
+                             ("PyBullet (zero guess)", 10)):
             p = row(robot, peer)
             if r and p and np.isfinite(p.median_us):
                 ratio = p.median_us / r.median_us
-                out.append(line(ratio >= 100.0 and complete, f"{robot}: {ratio:.0f}× faster per call than {peer.split(' (')[0]} "
-                                                             f"({p.median_us:.0f} vs {r.median_us:.1f} µs), ours {r.success:.1%} success, every branch: "
-                                                             f"{'yes' if complete else 'no'} (target ≥ 100×, 100 %, every branch)"))
+                out.append(line(ratio >= factor and complete, f"{robot}: {ratio:.0f}× faster per call than {peer.split(' (')[0]} "
+                                                              f"({p.median_us:.0f} vs {r.median_us:.1f} µs), every branch: "
+                                                              f"{'yes' if complete else 'no'} (target ≥ {factor}×)"))
+    out += ["", "Where one call's time goes (median µs; `auto`; entry = validation, solver choice and reach test; kernel = the",
+            "compiled family kernel and finalize, called directly; Solution = the arrays and the result object around it):", "",
+            "| robot | solve() | entry | kernel | Solution and the call into compiled code |", "|---|---|---|---|---|"]
+    for robot, (total, entry, kern) in extras.get("breakdown", {}).items():
+        out.append(f"| {robot} | {total:.1f} | {entry:.1f} | {kern:.1f} | {total - entry - kern:.1f} |")
     return "\n".join(out) + "\n"
+
+
+def breakdown(chain, targets, calls=2000):
+    """(solve(), entry, kernel) median µs over ``calls`` single calls of ``auto``."""
+    from ik_core.model.chain import LIMITS_COPIES
+    from ik_core.pipeline import solve_one
+    from ik_core.solvers import choose_solver
+    from ik_core.solvers.base import beyond_reach, validate_target_fast
+
+    def med_over(inputs, fn):
+        fn(inputs[0])
+        us = []
+        for t in inputs[:calls]:
+            t0 = time.perf_counter()
+            fn(t)
+            us.append((time.perf_counter() - t0) * 1e6)
+        return float(np.median(us))
+
+    def med(fn):
+        return med_over(targets, fn)
+
+    total = med(lambda t: solve(chain, t))
+    entry = med(lambda t: (beyond_reach(chain, validate_target_fast(t)[1], 1e-6), choose_solver(chain)))
+    s = choose_solver(chain).solver
+    plan, a = s.kernel_plan(chain), chain.arrays
+    mode = a.limit_mode(True)
+    rows = plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
+    n = chain.n
+    bufs = (np.empty((plan.rows, n)), np.empty(plan.rows, dtype=np.int64), np.empty((rows, n)), np.empty(rows),
+            np.empty(rows, dtype=np.int64))
+    poses = np.zeros((len(targets), 4, 4))
+    if targets.ndim == 3:
+        poses[:] = targets
+    else:
+        poses[:, :3, 3] = targets
+    kern = med_over(poses, lambda T: solve_one(plan.code, plan.consts, a.axes, a.points, a.home, a.limits, mode, T,
+                                               targets.ndim == 3, 1e-6, *bufs))
+    return total, entry, kern
+
+
+def unreachable_times(chain, targets, calls=500):
+    """(reachable, unreachable) median µs of solve(): the targets, and the same moved 1.5 reach bounds out."""
+    from ik_core.solvers.base import reach_bound
+
+    far = targets[:calls].copy()
+    shift = 1.5 * reach_bound(chain)
+    if far.ndim == 3:
+        far[:, 0, 3] += shift
+    else:
+        far[:, 0] += shift
+    out = []
+    for batch in (targets[:calls], far):
+        _, us = timed_calls(lambda t: solve(chain, t).q, batch)
+        out.append(float(np.median(us)))
+    return tuple(out)
 
 
 # peers run only for some robots (slow to set up, or only meaningful there)
@@ -385,7 +456,7 @@ def main():
     sections = [f"# Benchmark results\n\n{time.strftime('%Y-%m-%d')} on {machine()}.\n",
                 f"{args.n} targets per robot by FK of random configurations (seed 0); single calls timed on the first "
                 f"{args.calls} ({args.slow_calls} for ikpy and PyBullet); success = a solution within {TOL:g} m / rad by our FK.\n"]
-    results = {}
+    results, extras = {}, {}
     for robot in args.robots:
         urdf = REPO / "urdf" / f"{robot}.urdf"
         chain = load_urdf(urdf)
@@ -408,7 +479,9 @@ def main():
         print(table + "\n", flush=True)
         sections.append(table + "\n")
         results[robot] = rows
-    targets_md = target_lines(results)
+        extras.setdefault("breakdown", {})[robot] = breakdown(chain, targets)
+        extras.setdefault("unreachable", {})[robot] = unreachable_times(chain, targets)
+    targets_md = target_lines(results, extras)
     print(targets_md)
     sections.insert(2, targets_md)
     out = Path(args.out)
