@@ -67,6 +67,7 @@ from trajectory_msgs.msg import JointTrajectory
 from ik_core import DEFAULT_POSITION_TOLERANCE, UnsupportedChain, load_urdf
 from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
+from ik_core.numerics.jit import set_threads
 from ik_core.text import shorten, shorten_all
 
 from . import cdr
@@ -132,6 +133,9 @@ class PathWorker:
         self._jobs.put_nowait(job)
 
     def _run(self):
+        # this thread's batch kernels run on it alone (numba's thread count is per calling thread):
+        # on numba's pool, a 20000-pose path took every core and points sent meanwhile waited 0.6 s
+        set_threads(1)
         while True:
             job = self._jobs.get()
             if job is None:
