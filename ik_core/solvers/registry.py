@@ -57,8 +57,6 @@ FAMILY_NAMES.update({
     DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
 })
 JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
-# the most candidate rows any family kernel writes (the buffers' size)
-MAX_CANDIDATES = 16
 
 
 @dataclass(frozen=True)
