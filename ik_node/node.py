@@ -67,7 +67,7 @@ from trajectory_msgs.msg import JointTrajectory
 from ik_core import DEFAULT_POSITION_TOLERANCE, UnsupportedChain, load_urdf
 from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
-from ik_core.numerics.jit import set_threads
+from ik_core.numerics.jit import set_threads, threads
 from ik_core.text import shorten, shorten_all
 
 from . import cdr
@@ -124,6 +124,9 @@ class PathWorker:
     """
 
     def __init__(self, work):
+        # numba's thread pool starts here, on the main thread: started from this daemon thread (by
+        # its set_threads below) it crashed the process at exit now and then (SIGSEGV, 1 in 12)
+        set_threads(threads())
         self._jobs = queue.Queue(maxsize=PATH_QUEUE)
         self._work = work
         self._thread = threading.Thread(target=self._run, name='ik_node paths', daemon=True)
