@@ -61,8 +61,8 @@ from ..numerics.jit import kernel
 from ..subproblems import (PK_TOL, pk1_rotate_onto_one, pk2_two_axes_one, pk3_circle_sphere_one,
                            sp4_circle_plane_one)
 from . import three_parallel
-from .spherical_wrist import (WRIST_CONSTS, position_subchain, wrist_candidates_one,
-                              wrist_center_one, wrist_constants)
+from .spherical_wrist import (WRIST_CONSTS, position_subchain, wrist_center_one, wrist_constants,
+                              wrist_rows)
 
 POSITION_FAMILIES = (INTERSECTING_12, INTERSECTING_23, PARALLEL_23)
 
@@ -264,14 +264,6 @@ def pk_3r_parallel_23(consts, target, out_q, out_flags):
 
 
 @kernel
-def _wrist_rows(consts, target, q3, f3, out_q, out_flags):
-    """The wrist under each position branch k: rows 2k, 2k + 1 of ``out_q`` (8, 6)."""
-    for k in range(4):
-        wrist_candidates_one(consts, target, q3[k], f3[k], out_q[2 * k:2 * k + 2],
-                             out_flags[2 * k:2 * k + 2])
-
-
-@kernel
 def pk_wrist_intersecting_12(consts, target, out_q, out_flags):
     """Family kernel: 6R spherical wrist, axes 1 and 2 meeting.
 
@@ -281,7 +273,7 @@ def pk_wrist_intersecting_12(consts, target, out_q, out_flags):
     q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
     reason, d0, d1 = intersecting_12_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
                                          q3, f3)
-    _wrist_rows(consts, target, q3, f3, out_q, out_flags)
+    wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
 
@@ -291,7 +283,7 @@ def pk_wrist_intersecting_23(consts, target, out_q, out_flags):
     q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
     reason, d0, d1 = intersecting_23_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
                                          q3, f3)
-    _wrist_rows(consts, target, q3, f3, out_q, out_flags)
+    wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
 
@@ -301,7 +293,7 @@ def pk_wrist_parallel_23(consts, target, out_q, out_flags):
     q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
     reason, d0, d1 = parallel_23_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
                                      q3, f3)
-    _wrist_rows(consts, target, q3, f3, out_q, out_flags)
+    wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
 

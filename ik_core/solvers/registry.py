@@ -25,7 +25,7 @@ from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
 from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
                           pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
 from .pieper import pieper_candidates
-from .spherical_wrist import WRIST_CONSTS, wrist_candidates_one, wrist_center_one
+from .spherical_wrist import WRIST_CONSTS, wrist_center_one, wrist_rows
 from .three_parallel import tp_56_intersecting, tp_56_skew
 
 PIEPER_3R = 1
@@ -79,8 +79,7 @@ def pieper_spherical_wrist(consts, target, out_q, out_flags):
     q3 = np.empty((4, 3))
     f3 = np.empty(4, dtype=np.int64)
     reason, d0, d1 = pieper_candidates(consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3)
-    for k in range(4):
-        wrist_candidates_one(consts, target, q3[k], f3[k], out_q[2 * k:2 * k + 2], out_flags[2 * k:2 * k + 2])
+    wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
 

@@ -140,3 +140,14 @@ def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
             out_flags[j] |= joint_free_flag(3) | WRIST_SINGULAR
         elif not two:  # one solution where two merge (a tangent: the wrist at a fold of θ5)
             out_flags[j] |= DOUBLE_ROOT
+
+
+@kernel
+def wrist_rows(c, target, q3, f3, out_q, out_flags):
+    """:func:`wrist_candidates_one` under each of 4 position branches ``q3`` (4, 3).
+
+    Position branch k gives rows 2k and 2k + 1 of ``out_q`` (8, 6) and ``out_flags`` (8,).
+    """
+    for k in range(4):
+        wrist_candidates_one(c, target, q3[k], f3[k], out_q[2 * k:2 * k + 2],
+                             out_flags[2 * k:2 * k + 2])
