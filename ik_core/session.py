@@ -159,7 +159,7 @@ class IkSession:
 
         Loading compiled kernels from the cache takes a few hundred ms in a fresh process; a
         server pays it here, at start-up or when its solver is switched, instead of stalling
-        the first targets it is sent (the first 20 of a 100 Hz stream waited 57 ms).
+        the first targets it is sent.
         """
         home = self.chain.home
         target = home[:3, 3] if self.choice.solver.target_kind(self.chain) == "point" else home

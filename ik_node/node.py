@@ -124,8 +124,8 @@ class PathWorker:
     """
 
     def __init__(self, work):
-        # numba's thread pool starts here, on the main thread: started from this daemon thread (by
-        # its set_threads below) it crashed the process at exit now and then (SIGSEGV, 1 in 12)
+        # numba's thread pool starts here, on the main thread: a pool started from the daemon
+        # thread below can crash the process at exit
         set_threads(threads())
         self._jobs = queue.Queue(maxsize=PATH_QUEUE)
         self._work = work
@@ -136,8 +136,8 @@ class PathWorker:
         self._jobs.put_nowait(job)
 
     def _run(self):
-        # this thread's batch kernels run on it alone (numba's thread count is per calling thread):
-        # on numba's pool, a 20000-pose path took every core and points sent meanwhile waited 0.6 s
+        # this thread's batch kernels run on it alone (numba's thread count is per calling thread),
+        # so a long path leaves the other cores to the point targets
         set_threads(1)
         while True:
             job = self._jobs.get()
