@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .numerics.jit import PARALLEL_MIN_ROWS
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
 from .branches import BatchSolution, closest_branch, continuous_joints
 from .paths import PathReport, continuous_trajectory, finite_difference_velocities, follow_branches, timestamps
@@ -60,7 +61,10 @@ SINGULAR_POLICIES = ("reject", "representative")
 # rad: a joint state beyond this is refused (a double keeps 1e-10 rad below it; 1e300 would
 # choose a branch at random)
 MAX_JOINT_POSITION = 1e6
-PATH_CHUNK = 256  # path targets per solve_batch call: the interpreter is free between calls
+# path targets per solve_batch call: the interpreter is free between calls, and a chunk below
+# PARALLEL_MIN_ROWS runs on the calling thread, so a long path (on its own thread in a server)
+# leaves numba's pool and the other cores to the point targets
+PATH_CHUNK = PARALLEL_MIN_ROWS - 1
 # why a joint state is not taken: refused (malformed) or ignored (legal, nothing for this chain)
 REFERENCE_REFUSED = ('length mismatch', 'duplicate names', 'not finite', 'out of range')
 REFERENCE_IGNORED = ('no positions', 'other joints', 'own output')

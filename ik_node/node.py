@@ -67,7 +67,6 @@ from trajectory_msgs.msg import JointTrajectory
 from ik_core import DEFAULT_POSITION_TOLERANCE, UnsupportedChain, load_urdf
 from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
-from ik_core.numerics.jit import set_threads, threads
 from ik_core.text import shorten, shorten_all
 
 from . import cdr
@@ -124,9 +123,6 @@ class PathWorker:
     """
 
     def __init__(self, work):
-        # numba's thread pool starts here, on the main thread: a pool started from the daemon
-        # thread below can crash the process at exit
-        set_threads(threads())
         self._jobs = queue.Queue(maxsize=PATH_QUEUE)
         self._work = work
         self._thread = threading.Thread(target=self._run, name='ik_node paths', daemon=True)
@@ -136,9 +132,6 @@ class PathWorker:
         self._jobs.put_nowait(job)
 
     def _run(self):
-        # this thread's batch kernels run on it alone (numba's thread count is per calling thread),
-        # so a long path leaves the other cores to the point targets
-        set_threads(1)
         while True:
             job = self._jobs.get()
             if job is None:
