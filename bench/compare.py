@@ -277,20 +277,24 @@ def target_lines(results, extras):
                 out.append(line(ratio >= factor and complete, f"{robot}: {ratio:.0f}× faster per call than {peer.split(' (')[0]} "
                                                               f"({p.median_us:.0f} vs {r.median_us:.1f} µs), every branch: "
                                                               f"{'yes' if complete else 'no'} (target ≥ {factor}×)"))
-    out += ["", "Where one call's time goes (median µs; `auto`; entry = validation, solver choice and reach test; kernel = the",
-            "compiled family kernel and finalize, called directly; Solution = the arrays and the result object around it):", "",
-            "| robot | solve() | entry | kernel | Solution and the call into compiled code |", "|---|---|---|---|---|"]
-    for robot, (total, entry, kern) in extras.get("breakdown", {}).items():
-        out.append(f"| {robot} | {total:.1f} | {entry:.1f} | {kern:.1f} | {total - entry - kern:.1f} |")
+    out += ["", "Where one call's time goes (median µs; `auto`; Python entry = the options' plan lookup and the target's type",
+            "checks; compiled call = the plan's kernel called directly: numba's dispatch, the target's checks, the family",
+            "kernel and finalize; compiled work = the same inside compiled code, without the dispatch; Solution = the",
+            "output array and the result object):", "",
+            "| robot | solve() | Python entry | compiled call | of it compiled work | Solution |", "|---|---|---|---|---|---|"]
+    for robot, (total, entry, call, work) in extras.get("breakdown", {}).items():
+        out.append(f"| {robot} | {total:.1f} | {entry:.1f} | {call:.1f} | {work:.1f} | {total - entry - call:.1f} |")
     return "\n".join(out) + "\n"
 
 
 def breakdown(chain, targets, calls=2000):
-    """(solve(), entry, kernel) median µs over ``calls`` single calls of ``auto``."""
-    from ik_core.model.chain import LIMITS_COPIES
-    from ik_core.pipeline import solve_one
-    from ik_core.solvers import choose_solver
-    from ik_core.solvers.base import beyond_reach, validate_target_fast
+    """(solve(), Python entry, compiled call, compiled work) median µs over ``calls`` single calls of ``auto``.
+
+    The compiled call is :class:`~ik_core.pipeline.SinglePlan`'s kernel called directly (numba's
+    dispatch of its three arguments included); the compiled work is the same kernel's time inside
+    compiled code (a compiled loop over the targets, divided by their number).
+    """
+    from ik_core.api import _single_plan
 
     def med_over(inputs, fn):
         fn(inputs[0])
@@ -301,26 +305,35 @@ def breakdown(chain, targets, calls=2000):
             us.append((time.perf_counter() - t0) * 1e6)
         return float(np.median(us))
 
-    def med(fn):
-        return med_over(targets, fn)
+    targets = np.ascontiguousarray(targets)
+    total = med_over(targets, lambda t: solve(chain, t))
+    plan = _single_plan(chain, "auto", True, 1e-6, 1e-3)
+    whole = med_over(targets, plan.solve)
+    out = np.empty(plan.out_size)
+    call = med_over(targets, lambda t: plan.run(plan.blob, t, out))
+    work = compiled_work(plan, targets[:calls])
+    return total, total - whole, call, work
 
-    total = med(lambda t: solve(chain, t))
-    entry = med(lambda t: (beyond_reach(chain, validate_target_fast(t)[1], 1e-6), choose_solver(chain)))
-    s = choose_solver(chain).solver
-    plan, a = s.kernel_plan(chain), chain.arrays
-    mode = a.limit_mode(True)
-    rows = plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
-    n = chain.n
-    bufs = (np.empty((plan.rows, n)), np.empty(plan.rows, dtype=np.int64), np.empty((rows, n)), np.empty(rows),
-            np.empty(rows, dtype=np.int64))
-    poses = np.zeros((len(targets), 4, 4))
-    if targets.ndim == 3:
-        poses[:] = targets
-    else:
-        poses[:, :3, 3] = targets
-    kern = med_over(poses, lambda T: solve_one(plan.code, plan.consts, a.axes, a.points, a.home, a.limits, mode, T,
-                                               targets.ndim == 3, 1e-6, *bufs))
-    return total, entry, kern
+
+def compiled_work(plan, targets, repeats=5):
+    """Median over ``repeats`` of µs per target of ``plan``'s kernel run in a compiled loop."""
+    import numba
+
+    @numba.njit
+    def loop(run, blob, targets, out):
+        total = 0
+        for i in range(targets.shape[0]):
+            total += run(blob, targets[i], out)
+        return total
+
+    out = np.empty(plan.out_size)
+    loop(plan.run, plan.blob, targets, out)
+    us = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        loop(plan.run, plan.blob, targets, out)
+        us.append((time.perf_counter() - t0) * 1e6 / len(targets))
+    return float(np.median(us))
 
 
 def unreachable_times(chain, targets, calls=500):

@@ -1,9 +1,9 @@
 """The public entry points ``solve`` and ``solve_batch``.
 
 Both validate the target(s) and choose the solver (``"auto"`` by structure).
-One target is one call into compiled code (:func:`ik_core.pipeline.solve_planned`:
-the solver's family kernel, then FK validation, de-duplication, joint limits and
-ordering).  A batch runs the family kernel over the targets, then
+One target is one call into compiled code (:class:`ik_core.pipeline.SinglePlan`: the
+target's checks, the solver's family kernel, then FK validation, de-duplication, joint
+limits and ordering), with a plan made once per chain and option set.  A batch runs the family kernel over the targets, then
 :func:`ik_core.branches.finalize`; a near-degenerate chain is solved on its
 idealized copy and its candidates refined on the true chain before finalize.
 """
@@ -14,17 +14,17 @@ import numpy as np
 
 from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
-from .pipeline import solve_planned
+from .pipeline import SinglePlan
 from .refine import refine_branches
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
-from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound, validate_target_fast,
+from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound,
                            validate_target_rows, validate_targets, validate_tolerances)
 
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
 
 def _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch):
-    kind, arr = validate_targets(targets, batch=True) if batch else validate_target_fast(targets)
+    kind, arr = validate_targets(targets, batch=batch)
     choice = choose_solver(chain, solver, structure_tolerance)
     s = choice.solver
     if kind != s.target_kind(chain):
@@ -34,7 +34,10 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
         return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
                                                                          structure_tolerance, batch=True), batch)
     if not batch and not choice.refine:  # one call into compiled code: the family kernel and finalize
-        return [solve_planned(chain, s.kernel_plan(chain), arr[0], respect_limits, position_tolerance, s.name)]
+        plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
+        out = plan.solve(np.ascontiguousarray(arr[0]))
+        if out is not None:  # None: a pose at the edge of the rigidity test, which the batch path takes
+            return [out]
     cand = s.candidates(choice.chain, arr)
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
@@ -78,10 +81,44 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     A tolerance that is NaN, infinite or negative (``position_tolerance``
     also 0) raises ``ValueError``.
     """
+    plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
+    if (plan is not None and type(target) is np.ndarray and target.dtype == np.float64
+            and target.ndim == (2 if plan.is_pose else 1) and target.flags.c_contiguous
+            and target.shape == ((4, 4) if plan.is_pose else (3,))):
+        out = plan.solve(target)
+        if out is not None:
+            return out
     validate_tolerances(position_tolerance, structure_tolerance)
     out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
+
+
+def _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):
+    """The chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
+
+    None where :func:`solve` takes the Python path for every target: a solver choice that
+    refines its branches, or options that raise (the Python path raises them, after the
+    target's own checks, in the documented order).
+    """
+    plans = chain.single_plans
+    key = (solver, respect_limits, position_tolerance, structure_tolerance)
+    try:
+        return plans[key]
+    except KeyError:
+        pass
+    except TypeError:  # an unhashable option: the Python path words the error
+        return None
+    try:
+        validate_tolerances(position_tolerance, structure_tolerance)
+        choice = choose_solver(chain, solver, structure_tolerance)
+    except (ValueError, UnsupportedChain):
+        return None
+    s = choice.solver
+    plan = None if choice.refine else SinglePlan(chain, s.kernel_plan(chain), s.target_kind(chain) == 'pose',
+                                                 bool(respect_limits), float(position_tolerance), s.name)
+    plans[key] = plan
+    return plan
 
 
 def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,

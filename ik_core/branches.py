@@ -48,7 +48,7 @@ Per-branch flags (bit masks in the solvers, names in results):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -111,23 +111,40 @@ class Candidates:
     reasons: list
 
 
-@dataclass
 class Solution:
     """Every branch for one target.
 
     ``q`` (k, n) radians; ``residual`` (k,) FK error (m for points; for
     poses the larger of the position error in m and the rotation error in
-    rad); ``flags`` one frozenset of names per branch (see module doc);
-    ``reason`` why there are no branches ("" otherwise); ``solver`` the
-    solver that produced them.
+    rad); ``flag_bits`` (k,) the per-branch flags as bit masks and ``flags``
+    the same as one frozenset of names per branch (see module doc; built on
+    first use); ``reason`` why there are no branches ("" otherwise);
+    ``solver`` the solver that produced them; ``joint_names`` the chain's.
     """
 
-    q: np.ndarray
-    residual: np.ndarray
-    flags: list
-    reason: str
-    solver: str
-    joint_names: list = field(default_factory=list)
+    __slots__ = ('q', 'residual', '_bits', '_flags', 'reason', 'solver', 'joint_names')
+
+    def __init__(self, q, residual, flag_bits, reason, solver, joint_names=None):
+        self.q = q
+        self.residual = residual
+        self._bits = flag_bits
+        self._flags = None
+        self.reason = reason
+        self.solver = solver
+        self.joint_names = [] if joint_names is None else joint_names
+
+    @property
+    def flag_bits(self) -> np.ndarray:
+        """The flags of each branch as int64 bit masks (k,)."""
+        return np.asarray(self._bits, dtype=np.int64)
+
+    @property
+    def flags(self) -> list:
+        """One frozenset of flag names per branch."""
+        if self._flags is None:
+            n = self.q.shape[1]
+            self._flags = [flag_names(int(b), n) for b in self._bits]
+        return self._flags
 
     @property
     def count(self) -> int:
@@ -135,6 +152,10 @@ class Solution:
 
     def __len__(self):
         return self.count
+
+    def __repr__(self):
+        return (f'Solution({self.count} branches, solver={self.solver!r}, reason={self.reason!r}, '
+                f'q={self.q!r})')
 
 
 @dataclass
@@ -159,8 +180,7 @@ class BatchSolution:
 
     def __getitem__(self, i) -> Solution:
         k = int(self.count[i])
-        n = self.q.shape[2]
-        return Solution(self.q[i, :k].copy(), self.residual[i, :k].copy(), [flag_names(int(b), n) for b in self.flag_bits[i, :k]],
+        return Solution(self.q[i, :k].copy(), self.residual[i, :k].copy(), self.flag_bits[i, :k].copy(),
                         self.reasons[i], self.solver)
 
     def __len__(self):

@@ -1,57 +1,173 @@
 """One target through the compiled pipeline: the family kernel, then the compiled finalize, in one call.
 
 Layer 5 of ik_core, above the solvers' registry (:mod:`ik_core.solvers.registry`) and
-the finalize kernels (:mod:`ik_core.branches`).  :func:`solve_one` is the kernel;
-:func:`solve_planned` is what :func:`ik_core.solve` calls for a chain whose solver
-has a :class:`~ik_core.solvers.registry.KernelPlan` (every step compiled, one Python
-call into compiled code).  Batches take the same two stages row by row
-(``family_candidates_batch`` then ``finalize_batch``).
+the finalize kernels (:mod:`ik_core.branches`).
+
+:class:`SinglePlan` is what :func:`ik_core.solve` runs for one target: everything that
+depends only on the chain and the call's options (the solver choice, the family's
+constants, the chain's arrays, the limit mode, the FK tolerance, the reach bound) is
+packed once into one float64 array, so that a call is one compiled call with three
+arguments (numba's dispatch costs about 0.15 µs per argument).  The kernel
+(:func:`solve_point_into`, :func:`solve_pose_into`) checks the target as
+:func:`~ik_core.solvers.base.validate_targets` and
+:func:`~ik_core.solvers.base.beyond_reach` do; a target that fails any of these checks
+is handed back (``-1``) to the Python path, which words the error or the reason.
+Batches take the same two stages row by row (``family_candidates_batch`` then
+``finalize_batch``).
+
+The packed array (``blob``), float64::
+
+    [0] family code   [1] n      [2] candidate rows   [3] output rows R   [4] limit mode
+    [5] FK tolerance  [6] the far limit (FAR_FACTOR × reach bound + tolerance)
+    [7:10] r1 (joint 1's axis point)   [10] the number of constants m
+    [11:11+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
+    limits (n, 2), each C-ordered
+
+The output array (``out``), float64, :data:`HEADER` entries then R·n joint values, R
+residuals and R flag masks (exact in float64)::
+
+    [0] reason  [1] detail0  [2] detail1  [3] n_unique  [4] status  [5] n_finite  [6] best
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .branches import Solution, finalize_one, flag_names, no_branch_reason
+from .branches import Solution, finalize_one, no_branch_reason
 from .model.chain import LIMITS_COPIES
 from .numerics.jit import kernel
+from .solvers.base import FAR_FACTOR, reach_bound
 from .solvers.registry import JOINTS, family_candidates
+
+HEADER = 7
+_FIXED = 11  # blob entries before the constants
+RIGID_TOLERANCE = 1e-6  # |RᵀR − I| and |det R − 1| of a pose target, as validate_targets
+ROW_TOLERANCE = 1e-12  # |last row − (0, 0, 0, 1)|, as validate_targets
 
 
 @kernel
-def solve_one(code, consts, axes, points, home, limits, limit_mode, target, is_pose, tol, cand_q, cand_flags,
-              out_q, out_res, out_flags):
-    """Candidates of family ``code`` for ``target`` (4, 4), then finalize them into ``out_*``.
+def _solve_into(blob, pose, is_pose, out):
+    """The family kernel and finalize for a checked target ``pose`` (4, 4); returns the count."""
+    code, n, rows, R, mode = int(blob[0]), int(blob[1]), int(blob[2]), int(blob[3]), int(blob[4])
+    tol = blob[5]
+    m = int(blob[10])
+    o = _FIXED
+    consts = blob[o:o + m]
+    o += m
+    axes = blob[o:o + 3 * n].reshape((n, 3))
+    o += 3 * n
+    points = blob[o:o + 3 * n].reshape((n, 3))
+    o += 3 * n
+    home = blob[o:o + 16].reshape((4, 4))
+    o += 16
+    limits = blob[o:o + 2 * n].reshape((n, 2))
+    cand_q = np.empty((rows, n))
+    cand_flags = np.empty(rows, dtype=np.int64)
+    out_q = out[HEADER:HEADER + R * n].reshape((R, n))
+    out_res = out[HEADER + R * n:HEADER + R * n + R]
+    out_flags = np.empty(R, dtype=np.int64)
+    written, reason, d0, d1 = family_candidates(code, consts, pose, cand_q, cand_flags)
+    u, c, st, f, b = finalize_one(axes, points, home, limits, mode, pose, is_pose,
+                                  cand_q[:written], cand_flags[:written], tol, out_q, out_res,
+                                  out_flags)
+    base = HEADER + R * n + R
+    for k in range(c):
+        out[base + k] = out_flags[k]
+    out[0], out[1], out[2], out[3], out[4], out[5], out[6] = reason, d0, d1, u, st, f, b
+    return c
 
-    ``cand_q`` (≥ rows, n), ``cand_flags`` (≥ rows,) are scratch; ``out_q`` (R, n),
-    ``out_res`` (R,), ``out_flags`` (R,) with R as :func:`~ik_core.branches.finalize_one`
-    needs.  Returns ``(reason, detail0, detail1, n_unique, n_out, status, n_finite, best)``.
-    """
-    rows, reason, d0, d1 = family_candidates(code, consts, target, cand_q, cand_flags)
-    u, c, st, f, b = finalize_one(axes, points, home, limits, limit_mode, target, is_pose, cand_q[:rows],
-                                  cand_flags[:rows], tol, out_q, out_res, out_flags)
-    return reason, d0, d1, u, c, st, f, b
+
+@kernel
+def _near(blob, x, y, z):
+    """Within the far limit of r1 (largest coordinate difference, as beyond_reach)."""
+    dx, dy, dz = abs(x - blob[7]), abs(y - blob[8]), abs(z - blob[9])
+    return max(dx, max(dy, dz)) <= blob[6]
 
 
-def solve_planned(chain, plan, target, respect_limits, tolerance, solver_name) -> Solution:
-    """Every branch for one validated target, (3,) point or (4, 4) pose, by ``plan``'s kernel."""
-    a = chain.arrays
-    n = JOINTS[plan.code]
-    if target.shape == (3,):
-        pose = np.zeros((4, 4))
-        pose[:3, 3] = target
-        is_pose = False
-    else:
-        pose, is_pose = np.ascontiguousarray(target, dtype=np.float64), True
-    mode = a.limit_mode(respect_limits)
-    rows = plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
-    cand_q, cand_flags = np.empty((plan.rows, n)), np.empty(plan.rows, dtype=np.int64)
-    out_q, out_res, out_flags = np.empty((rows, n)), np.empty(rows), np.empty(rows, dtype=np.int64)
-    reason, d0, d1, n_unique, count, status, n_finite, best = solve_one(
-        plan.code, plan.consts, a.axes, a.points, a.home, a.limits, mode, pose, is_pose, tolerance, cand_q,
-        cand_flags, out_q, out_res, out_flags)
-    if count:
-        return Solution(out_q[:count].copy(), out_res[:count].copy(),
-                        [flag_names(b, n) for b in out_flags[:count].tolist()], '', solver_name)
-    why = no_branch_reason(status, n_unique, plan.reason_text(reason, d0, d1), n_finite, best, tolerance)
-    return Solution(np.empty((0, n)), np.empty(0), [], why, solver_name)
+@kernel
+def solve_point_into(blob, point, out):
+    """One point target (3,): the branch count into ``out``, or -1 for the Python path."""
+    x, y, z = point[0], point[1], point[2]
+    if not math.isfinite(x + y + z) or not _near(blob, x, y, z):
+        return -1
+    pose = np.zeros((4, 4))
+    pose[0, 3], pose[1, 3], pose[2, 3] = x, y, z
+    return _solve_into(blob, pose, False, out)
+
+
+@kernel
+def solve_pose_into(blob, pose, out):
+    """One pose target (4, 4): the branch count into ``out``, or -1 for the Python path."""
+    total = 0.0
+    for i in range(4):
+        for j in range(4):
+            total += pose[i, j]
+    if not math.isfinite(total):
+        return -1
+    row = max(max(abs(pose[3, 0]), abs(pose[3, 1])), max(abs(pose[3, 2]), abs(pose[3, 3] - 1.0)))
+    if row > ROW_TOLERANCE:
+        return -1
+    worst = 0.0
+    for i in range(3):
+        for j in range(i, 3):
+            d = pose[0, i] * pose[0, j] + pose[1, i] * pose[1, j] + pose[2, i] * pose[2, j]
+            worst = max(worst, abs(d - (1.0 if i == j else 0.0)))
+    det = (pose[0, 0] * (pose[1, 1] * pose[2, 2] - pose[1, 2] * pose[2, 1])
+           - pose[0, 1] * (pose[1, 0] * pose[2, 2] - pose[1, 2] * pose[2, 0])
+           + pose[0, 2] * (pose[1, 0] * pose[2, 1] - pose[1, 1] * pose[2, 0]))
+    if worst > RIGID_TOLERANCE or abs(det - 1.0) > RIGID_TOLERANCE:
+        return -1
+    if not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
+        return -1
+    return _solve_into(blob, pose, True, out)
+
+
+class SinglePlan:
+    """One chain, solver and option set, packed for :func:`solve_point_into` / :func:`solve_pose_into`."""
+
+    __slots__ = ('blob', 'n', 'rows_out', 'out_size', 'is_pose', 'run', 'solver', 'reason_text',
+                 'tolerance', 'joint_names')
+
+    def __init__(self, chain, kernel_plan, is_pose, respect_limits, tolerance, solver_name):
+        a = chain.arrays
+        n = JOINTS[kernel_plan.code]
+        mode = a.limit_mode(respect_limits)
+        rows_out = kernel_plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
+        far = FAR_FACTOR * reach_bound(chain) + tolerance
+        consts = np.asarray(kernel_plan.consts, dtype=np.float64).ravel()
+        head = [kernel_plan.code, n, kernel_plan.rows, rows_out, mode, tolerance, far,
+                *chain.points[0], consts.size]
+        self.blob = np.concatenate([np.asarray(head, dtype=np.float64), consts, a.axes.ravel(),
+                                    a.points.ravel(), a.home.ravel(), a.limits.ravel()])
+        self.blob.setflags(write=False)
+        self.n = n
+        self.rows_out = rows_out
+        self.out_size = HEADER + rows_out * (n + 2)
+        self.is_pose = is_pose
+        self.run = solve_pose_into if is_pose else solve_point_into
+        self.solver = solver_name
+        self.reason_text = kernel_plan.reason_text
+        self.tolerance = tolerance
+        self.joint_names = list(chain.joint_names)
+
+    def solve(self, target):
+        """The :class:`Solution` for a C-contiguous float64 target of this plan's kind, or None.
+
+        None: the target needs the Python path (not finite, not rigid, or beyond reach).
+        """
+        out = np.empty(self.out_size)
+        count = self.run(self.blob, target, out)
+        if count < 0:
+            return None
+        n, R = self.n, self.rows_out
+        if count:
+            return Solution(out[HEADER:HEADER + count * n].reshape(count, n),
+                            out[HEADER + R * n:HEADER + R * n + count],
+                            out[HEADER + R * (n + 1):HEADER + R * (n + 1) + count], '',
+                            self.solver, list(self.joint_names))
+        why = no_branch_reason(out[4], out[3], self.reason_text(int(out[0]), out[1], out[2]),
+                               out[5], out[6], self.tolerance)
+        return Solution(np.empty((0, n)), np.empty(0), np.empty(0), why, self.solver,
+                        list(self.joint_names))

@@ -33,6 +33,8 @@ from .poe_kernel import poe_point_rows, poe_pose_rows
 # rad: an angle this close outside a joint's limits counts as inside (and is clipped onto them);
 # limits wider than one turn by more than this let a joint take several turns of one angle
 LIMIT_TOLERANCE = 1e-9
+# |RᵀR − I|, |det R − 1| and |last row − (0, 0, 0, 1)| of a chain's home pose
+HOME_RIGID_TOLERANCE = 1e-9
 # how the branches of a chain are brought into its joint limits (ik_core.branches, step 4)
 LIMITS_NONE = 0  # no limits to apply: the wrapped branches as they are
 LIMITS_SHIFT = 1  # no joint turns more than once: at most one 2π copy of each branch
@@ -166,6 +168,13 @@ class Chain:
         for name_, arr in (("axes", axes), ("points", points), ("home", home)):
             if not np.all(np.isfinite(arr)):
                 raise ValueError(f"chain {name_} contain NaN or infinite values: {arr.tolist()}")
+        rot = home[:3, :3]
+        if (np.abs(rot.T @ rot - np.eye(3)).max() > HOME_RIGID_TOLERANCE
+                or abs(np.linalg.det(rot) - 1.0) > HOME_RIGID_TOLERANCE
+                or np.abs(home[3] - [0.0, 0.0, 0.0, 1.0]).max() > HOME_RIGID_TOLERANCE):
+            # FK turns two columns of the home rotation and takes the third as their cross product
+            raise ValueError(f"home pose must be a rigid transform (orthonormal, right-handed rotation; last row "
+                             f"0 0 0 1), got {home.tolist()}")
         norms = np.linalg.norm(axes, axis=1)
         if np.any(norms < 1e-12):
             bad = int(np.argmin(norms))
@@ -187,6 +196,9 @@ class Chain:
         self.name = name
         # per-chain precomputations of solvers (structure is fixed at load time)
         self.solver_cache = {}
+        # ik_core.solve's compiled plans ({(solver, respect_limits, position_tolerance,
+        # structure_tolerance): SinglePlan or None}), made on first use
+        self.single_plans = {}
         # frames rigidly attached to the base ({name: pose in the base frame}); URDF fills it
         self.fixed_frames = {base_link: np.eye(4)}
         for arr in (self.axes, self.points, self.home, self.limits):

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 
-from ..geometry.vec3 import add, rotate_cs, sub
+from ..geometry.vec3 import add, cross, rotate_cs, sub
 from ..numerics.jit import batch_kernel, kernel, prange
 
 
@@ -23,11 +23,11 @@ def poe_frame(axes, points, home, q):
     """The tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
 
     ``x``, ``y``, ``z`` are the columns of the rotation R(q), ``p`` the position: ``T(q) =
-    [[x y z p], [0 0 0 1]]``.
+    [[x y z p], [0 0 0 1]]``.  ``x``, ``y`` and ``p`` are turned joint by joint; ``z = x × y``
+    (the home rotation is orthonormal and right-handed, so its columns stay so).
     """
     x = (home[0, 0], home[1, 0], home[2, 0])
     y = (home[0, 1], home[1, 1], home[2, 1])
-    z = (home[0, 2], home[1, 2], home[2, 2])
     p = (home[0, 3], home[1, 3], home[2, 3])
     for i in range(axes.shape[0] - 1, -1, -1):
         h = (axes[i, 0], axes[i, 1], axes[i, 2])
@@ -35,9 +35,8 @@ def poe_frame(axes, points, home, q):
         c, s = math.cos(q[i]), math.sin(q[i])
         x = rotate_cs(h, c, s, x)
         y = rotate_cs(h, c, s, y)
-        z = rotate_cs(h, c, s, z)
         p = add(o, rotate_cs(h, c, s, sub(p, o)))
-    return x, y, z, p
+    return x, y, cross(x, y), p
 
 
 @kernel

@@ -63,30 +63,6 @@ def beyond_reach(chain, targets, tolerance):
     return (far, dist) if np.any(far) else None
 
 
-def validate_target_fast(target):
-    """:func:`validate_targets` for one target, in scalar arithmetic: ``(kind, array (1, …))``.
-
-    The same checks and messages (it defers to :func:`validate_targets`
-    whenever anything is off); one target's check costs ~2 µs instead of ~20.
-    """
-    if isinstance(target, np.ndarray) and target.dtype == np.float64:
-        if target.shape == (3,):
-            x, y, z = target.tolist()
-            if math.isfinite(x + y + z):
-                return "point", target[None]
-        elif target.shape == (4, 4):
-            rows = target.tolist()
-            (a, b, c, _), (d, e, f, _), (g, h, i, _), last = rows
-            if math.isfinite(sum(map(sum, rows))) and last == [0.0, 0.0, 0.0, 1.0]:
-                # RᵀR = I: the columns' squared norms and mutual dot products
-                worst = max(abs(a * a + d * d + g * g - 1.0), abs(b * b + e * e + h * h - 1.0), abs(c * c + f * f + i * i - 1.0),
-                            abs(a * b + d * e + g * h), abs(a * c + d * f + g * i), abs(b * c + e * f + h * i))
-                det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-                if worst <= 1e-6 and abs(det - 1.0) <= 1e-6:
-                    return "pose", target[None]
-    return validate_targets(target, batch=False)
-
-
 def validate_tolerances(position_tolerance, structure_tolerance):
     """Raise ``ValueError`` unless both tolerances are finite numbers in their ranges.
 

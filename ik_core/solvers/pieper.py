@@ -75,7 +75,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..branches import Candidates
-from ..flags import joint_free_flag
+from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry import transform_inverse
 from ..geometry.angles import wrap
 from ..model.dh import standard_dh_from_chain
@@ -362,6 +362,14 @@ def _theta3_general(c, R, z, th, flags):
             if th[k] != th[k]:
                 th[k] = math.pi
                 break
+    # a double root may also split into two real roots (the target's rounding on a flat fold: 1e-5 rad apart)
+    # rather than a complex pair: real roots as close as a split pair's imaginary parts are one tangent,
+    # flagged as such (each stays a candidate; FK and the merge judge them)
+    for k in range(4):
+        for m in range(k + 1, 4):
+            if abs(th[k] - th[m]) <= 4.0 * imag_tol:
+                flags[k] |= DOUBLE_ROOT
+                flags[m] |= DOUBLE_ROOT
     conv = 1e-15 * magnitude
     any_real = False
     for k in range(4):

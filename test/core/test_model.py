@@ -87,6 +87,15 @@ def test_chain_rejects_zero_axis_and_nan():
         Chain([[0, 0, 1]], [[0, np.nan, 0]], np.eye(4))
 
 
+@pytest.mark.parametrize('home', [np.diag([1.0, 1.0, 1.0, 2.0]), np.diag([1.0, 1.0, -1.0, 1.0]),
+                                  np.diag([1.0, 1.001, 1.0, 1.0])],
+                         ids=['last_row', 'left_handed', 'scaled'])
+def test_chain_rejects_a_home_pose_that_is_not_rigid(home):
+    """FK takes the home rotation's third column as the cross product of the first two."""
+    with pytest.raises(ValueError, match='rigid transform'):
+        Chain([[0, 0, 1]], [[0, 0, 0]], home)
+
+
 def random_poe_chain(n, kind):
     """Random POE chains with deliberately special axis pairs."""
     axes, points = [], []

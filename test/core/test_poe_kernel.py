@@ -17,9 +17,8 @@ RNG = np.random.default_rng(20)
 def random_chain(n):
     axes = RNG.normal(size=(n, 3))
     points = RNG.uniform(-2.0, 2.0, (n, 3))
-    home = homogeneous(
-        rodrigues(RNG.normal(size=3) / 3.0, RNG.uniform(-3, 3)), RNG.uniform(-2, 2, 3)
-    )
+    axis = RNG.normal(size=3)
+    home = homogeneous(rodrigues(axis / np.linalg.norm(axis), RNG.uniform(-3, 3)), RNG.uniform(-2, 2, 3))
     return Chain(axes, points, home)
 
 
