@@ -23,8 +23,9 @@ from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound,
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
 
-def _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch):
-    kind, arr = validate_targets(targets, batch=batch)
+def _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch, kind=None):
+    """Solve ``targets``; ``kind`` given: they are already checked, (N, 3) or (N, 4, 4) float64 of that kind."""
+    kind, arr = validate_targets(targets, batch=batch) if kind is None else (kind, targets)
     choice = choose_solver(chain, solver, structure_tolerance)
     s = choice.solver
     if kind != s.target_kind(chain):
@@ -32,7 +33,7 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     far = beyond_reach(chain, arr, position_tolerance)
     if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
         return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
-                                                                         structure_tolerance, batch=True), batch)
+                                                                         structure_tolerance, True, kind), batch)
     if not batch and not choice.refine:  # one call into compiled code: the family kernel and finalize
         plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
         out = plan.solve(np.ascontiguousarray(arr[0]))
@@ -138,9 +139,10 @@ def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tol
         if bad or arr.shape[0] == 0:
             def run_good(sub):
                 return _run(chain, sub, solver, respect_limits, position_tolerance,
-                            structure_tolerance, batch=True)
+                            structure_tolerance, True, kind)
 
             return _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good)
+        return _run(chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind)
     return _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch=True)
 
 

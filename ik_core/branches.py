@@ -102,13 +102,13 @@ class Candidates:
     """What a solver returns for a batch of N targets before validation.
 
     ``q``: (N, K, n) joint vectors, NaN rows for absent candidates.
-    ``flags``: (N, K) int bit masks.  ``reasons``: one string per target,
-    saying why it has no candidate ("" when it has some).
+    ``flags``: (N, K) int bit masks.  ``reasons``: indexable by target (a list, or the
+    registry's words read on demand), saying why it has no candidate ("" when it has some).
     """
 
     q: np.ndarray
     flags: np.ndarray
-    reasons: list
+    reasons: object
 
 
 class Solution:

@@ -8,10 +8,10 @@ depends only on the chain and the call's options (the solver choice, the family'
 constants, the chain's arrays, the limit mode, the FK tolerance, the reach bound) is
 packed once into one float64 array, so that a call is one compiled call with three
 arguments (numba's dispatch costs about 0.15 µs per argument).  The kernel
-(:func:`solve_point_into`, :func:`solve_pose_into`) checks the target as
-:func:`~ik_core.solvers.base.validate_targets` and
-:func:`~ik_core.solvers.base.beyond_reach` do; a target that fails any of these checks
-is handed back (``-1``) to the Python path, which words the error or the reason.
+(:func:`solve_point_into`, :func:`solve_pose_into`) checks the target with the kernels
+of :func:`~ik_core.solvers.base.validate_targets` and as
+:func:`~ik_core.solvers.base.beyond_reach` does; a target that fails a check is handed
+back (``-1``) to the Python path, which words the error or the reason.
 Batches take the same two stages row by row (``family_candidates_batch`` then
 ``finalize_batch``).
 
@@ -31,20 +31,17 @@ residuals and R flag masks (exact in float64)::
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from .branches import Solution, finalize_one, no_branch_reason
 from .model.chain import LIMITS_COPIES
 from .numerics.jit import kernel
-from .solvers.base import FAR_FACTOR, reach_bound
+from .solvers.base import FAR_FACTOR, TARGET_OK, point_check, pose_check, reach_bound
 from .solvers.registry import JOINTS, family_candidates
 
 HEADER = 7
 _FIXED = 11  # blob entries before the constants
-RIGID_TOLERANCE = 1e-6  # |RᵀR − I| and |det R − 1| of a pose target, as validate_targets
-ROW_TOLERANCE = 1e-12  # |last row − (0, 0, 0, 1)|, as validate_targets
 
 
 @kernel
@@ -89,37 +86,17 @@ def _near(blob, x, y, z):
 @kernel
 def solve_point_into(blob, point, out):
     """One point target (3,): the branch count into ``out``, or -1 for the Python path."""
-    x, y, z = point[0], point[1], point[2]
-    if not math.isfinite(x + y + z) or not _near(blob, x, y, z):
+    if point_check(point) != TARGET_OK or not _near(blob, point[0], point[1], point[2]):
         return -1
     pose = np.zeros((4, 4))
-    pose[0, 3], pose[1, 3], pose[2, 3] = x, y, z
+    pose[0, 3], pose[1, 3], pose[2, 3] = point[0], point[1], point[2]
     return _solve_into(blob, pose, False, out)
 
 
 @kernel
 def solve_pose_into(blob, pose, out):
     """One pose target (4, 4): the branch count into ``out``, or -1 for the Python path."""
-    total = 0.0
-    for i in range(4):
-        for j in range(4):
-            total += pose[i, j]
-    if not math.isfinite(total):
-        return -1
-    row = max(max(abs(pose[3, 0]), abs(pose[3, 1])), max(abs(pose[3, 2]), abs(pose[3, 3] - 1.0)))
-    if row > ROW_TOLERANCE:
-        return -1
-    worst = 0.0
-    for i in range(3):
-        for j in range(i, 3):
-            d = pose[0, i] * pose[0, j] + pose[1, i] * pose[1, j] + pose[2, i] * pose[2, j]
-            worst = max(worst, abs(d - (1.0 if i == j else 0.0)))
-    det = (pose[0, 0] * (pose[1, 1] * pose[2, 2] - pose[1, 2] * pose[2, 1])
-           - pose[0, 1] * (pose[1, 0] * pose[2, 2] - pose[1, 2] * pose[2, 0])
-           + pose[0, 2] * (pose[1, 0] * pose[2, 1] - pose[1, 1] * pose[2, 0]))
-    if worst > RIGID_TOLERANCE or abs(det - 1.0) > RIGID_TOLERANCE:
-        return -1
-    if not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
+    if pose_check(pose) != TARGET_OK or not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
         return -1
     return _solve_into(blob, pose, True, out)
 

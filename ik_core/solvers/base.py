@@ -21,6 +21,8 @@ import math
 
 import numpy as np
 
+from ..numerics.jit import kernel
+
 
 def reach_bound(chain):
     """An upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
@@ -96,21 +98,72 @@ def _kind_of(arr, batch):
                      f'got shape {arr.shape}')
 
 
+TARGET_OK, TARGET_NOT_FINITE, TARGET_NOT_RIGID = 0, 1, 2
+RIGID_TOLERANCE = 1e-6  # |RᵀR − I| and |det R − 1| of a pose target
+ROW_TOLERANCE = 1e-12  # |last row − (0, 0, 0, 1)| of a pose target
+
+
+@kernel
+def point_check(point):
+    """``TARGET_OK`` or ``TARGET_NOT_FINITE`` for a point target (3,)."""
+    for k in range(3):
+        if not math.isfinite(point[k]):
+            return TARGET_NOT_FINITE
+    return TARGET_OK
+
+
+@kernel
+def pose_check(pose):
+    """``TARGET_OK``, ``TARGET_NOT_FINITE`` or ``TARGET_NOT_RIGID`` for a pose target (4, 4).
+
+    Rigid: ``|RᵀR − I| ≤ RIGID_TOLERANCE`` entrywise, ``|det R − 1| ≤ RIGID_TOLERANCE`` and the
+    last row within ``ROW_TOLERANCE`` of ``(0, 0, 0, 1)``.
+    """
+    for i in range(4):
+        for j in range(4):
+            if not math.isfinite(pose[i, j]):
+                return TARGET_NOT_FINITE
+    row = max(max(abs(pose[3, 0]), abs(pose[3, 1])), max(abs(pose[3, 2]), abs(pose[3, 3] - 1.0)))
+    worst = 0.0
+    for i in range(3):
+        for j in range(i, 3):
+            d = pose[0, i] * pose[0, j] + pose[1, i] * pose[1, j] + pose[2, i] * pose[2, j]
+            worst = max(worst, abs(d - (1.0 if i == j else 0.0)))
+    det = (pose[0, 0] * (pose[1, 1] * pose[2, 2] - pose[1, 2] * pose[2, 1])
+           - pose[0, 1] * (pose[1, 0] * pose[2, 2] - pose[1, 2] * pose[2, 0])
+           + pose[0, 2] * (pose[1, 0] * pose[2, 1] - pose[1, 1] * pose[2, 0]))
+    if row > ROW_TOLERANCE or worst > RIGID_TOLERANCE or abs(det - 1.0) > RIGID_TOLERANCE:
+        return TARGET_NOT_RIGID
+    return TARGET_OK
+
+
+@kernel
+def _check_pose_rows(arr, out):
+    """:func:`pose_check` of every pose (N, 4, 4) into ``out`` (N,)."""
+    for i in range(arr.shape[0]):
+        out[i] = pose_check(arr[i])
+
+
+@kernel
+def _check_point_rows(arr, out):
+    """:func:`point_check` of every point (N, 3) into ``out`` (N,)."""
+    for i in range(arr.shape[0]):
+        out[i] = point_check(arr[i])
+
+
 def _bad_rows(arr, kind):
     """``{row: (what, why)}`` of the targets ``arr`` (N, ...) that cannot be solved.
 
-    NaN or infinite values, and poses that are not rigid transforms.
+    NaN or infinite values, and poses that are not rigid transforms (:func:`pose_check`).
     """
-    finite = np.all(np.isfinite(arr.reshape(arr.shape[0], int(np.prod(arr.shape[1:])))), axis=1)
-    bad = {i: ('target', f'contains NaN or infinite values: {arr[i].tolist()}')
-           for i in np.flatnonzero(~finite).tolist()}
-    if kind == 'pose' and arr.shape[0]:
-        R = np.where(finite[:, None, None], arr[:, :3, :3], 0.0)
-        orth = np.abs(np.einsum('nji,njk->nik', R, R) - np.eye(3)).max(axis=(1, 2))
-        det = np.linalg.det(R)
-        row = np.abs(arr[:, 3] - [0, 0, 0, 1]).max(axis=1)
-        rigid = (orth <= 1e-6) & (np.abs(det - 1.0) <= 1e-6) & (row <= 1e-12)
-        for i in np.flatnonzero(finite & ~rigid).tolist():
+    codes = np.empty(arr.shape[0], dtype=np.int64)
+    check = _check_pose_rows if kind == 'pose' else _check_point_rows
+    check(np.ascontiguousarray(arr, dtype=np.float64), codes)
+    bad = {}
+    for i in np.flatnonzero(codes).tolist():
+        if codes[i] == TARGET_NOT_FINITE:
+            bad[i] = ('target', f'contains NaN or infinite values: {arr[i].tolist()}')
+        else:
             bad[i] = ('target pose', f'is not a rigid transform: {arr[i].tolist()}')
     return bad
 

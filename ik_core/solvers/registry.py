@@ -129,7 +129,8 @@ def run_candidates(plan: KernelPlan, targets):
     """The raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4): ``(q, flags, reasons)``.
 
     For the paths that handle candidates in Python (refinement of near-degenerate chains,
-    a solver that feeds another's position candidates to its wrist); ``q`` (N, rows, n).
+    a solver that feeds another's position candidates to its wrist); ``q`` (N, rows, n);
+    ``reasons`` a :class:`ReasonWords`.
     """
     targets = np.asarray(targets, dtype=np.float64)
     N = targets.shape[0]
@@ -139,8 +140,30 @@ def run_candidates(plan: KernelPlan, targets):
     flags = np.empty((N, plan.rows), dtype=np.int64)
     reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
     family_candidates_batch(N, plan.code, plan.consts, poses, q, flags, reasons, details)
-    words = [plan.reason_text(r, d0, d1) for r, (d0, d1) in zip(reasons.tolist(), details.tolist())]
-    return q, flags, words
+    return q, flags, ReasonWords(plan.reason_text, reasons, details)
+
+
+class ReasonWords:
+    """The reasons of a batch's rows as words, worded when read (most rows are never read).
+
+    ``words[i]`` is ``reason_text(codes[i], *details[i])``: "" for a row with candidates.
+    """
+
+    __slots__ = ('reason_text', 'codes', 'details')
+
+    def __init__(self, reason_text, codes, details):
+        self.reason_text = reason_text
+        self.codes = codes
+        self.details = details
+
+    def __len__(self):
+        return self.codes.shape[0]
+
+    def __getitem__(self, i):
+        return self.reason_text(int(self.codes[i]), float(self.details[i, 0]), float(self.details[i, 1]))
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))
 
 
 def as_poses(targets):
