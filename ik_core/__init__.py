@@ -14,9 +14,11 @@ from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
 from .model import Chain
 from .model.urdf import load_urdf
+from .short_arms import ArmTarget
 from .solvers import SOLVERS, choose_solver
 
 __all__ = [
+    "ArmTarget",
     "DEFAULT_POSITION_TOLERANCE",
     "SOLVERS",
     "BatchSolution",

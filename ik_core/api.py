@@ -16,6 +16,8 @@ from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
 from .pipeline import solve_planned
 from .refine import refine_branches
+from .short_arms import (DEFAULT_PARTIAL_POSE, apply_partial_pose, apply_partial_pose_batch,
+                         check_partial_pose, convert, short_arm_family)
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
 from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound, validate_target_fast,
                            validate_target_rows, validate_targets, validate_tolerances)
@@ -39,7 +41,9 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
-    return finalize(chain, arr, cand, s.name, respect_limits=respect_limits, tolerance=position_tolerance)
+    check = s.kernel_plan(choice.chain).check if hasattr(s, 'kernel_plan') else -1
+    return finalize(chain, arr, cand, s.name, respect_limits=respect_limits,
+                    tolerance=position_tolerance, check=check)
 
 
 def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
@@ -65,8 +69,18 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
     return out if batch else [out[0]]
 
 
+def _short_arm(chain, solver, structure_tolerance, partial_pose):
+    """The chain's family if the chosen solver runs it as an arm with < 6 joints, else None."""
+    check_partial_pose(partial_pose)
+    family = short_arm_family(chain)
+    if family is None or choose_solver(chain, solver, structure_tolerance).name != "paden_kahan":
+        return None
+    return family
+
+
 def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE) -> Solution:
+          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+          partial_pose=DEFAULT_PARTIAL_POSE) -> Solution:
     """Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
 
     Returns a :class:`~ik_core.branches.Solution`.  An unreachable target gives
@@ -76,16 +90,31 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     robot's size, and in radians) is how far a chain may miss a solvable
     family and still be solved on its idealized geometry plus refinement.
     A tolerance that is NaN, infinite or negative (``position_tolerance``
-    also 0) raises ``ValueError``.
+    also 0) raises ``ValueError``.  Arms with fewer than six joints take the
+    components they control (:mod:`ik_core.short_arms`): an
+    :class:`~ik_core.short_arms.ArmTarget`, or a pose (a point for the 2R arm)
+    of which those components are used; each branch's ``offset`` says how far
+    it is from the given pose, and ``partial_pose='reject'`` keeps only the
+    branches that reproduce it.
     """
     validate_tolerances(position_tolerance, structure_tolerance)
+    family = _short_arm(chain, solver, structure_tolerance, partial_pose)
+    if family is not None:
+        canonical, given = convert(chain, family, target, batch=False)
+        out = _run(chain, canonical, solver, respect_limits, position_tolerance,
+                   structure_tolerance, batch=False)[0]
+        if given is not None:
+            apply_partial_pose(chain, family, out, *given, partial_pose, position_tolerance)
+        out.joint_names = list(chain.joint_names)
+        return out
     out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
 
 
 def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False) -> BatchSolution:
+                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False,
+                partial_pose=DEFAULT_PARTIAL_POSE) -> BatchSolution:
     """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
 
     A row that cannot be solved (NaN or infinite values, a pose that is not
@@ -94,8 +123,23 @@ def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tol
     it raises ``ValueError`` instead, as :func:`solve` does.  An empty
     batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).  A wrong
     shape of the whole batch, or a bad tolerance, raises ``ValueError``.
+    Arms with fewer than six joints: as :func:`solve` (``offset`` (N, K, 2)).
     """
     validate_tolerances(position_tolerance, structure_tolerance)
+    family = _short_arm(chain, solver, structure_tolerance, partial_pose)
+    if family is not None:
+        canonical, (kind, given) = convert(chain, family, targets, batch=True)
+        out = _solve_batch(chain, canonical, solver, respect_limits, position_tolerance,
+                           structure_tolerance, strict)
+        return apply_partial_pose_batch(chain, family, out, kind, given, partial_pose,
+                                        position_tolerance)
+    return _solve_batch(chain, targets, solver, respect_limits, position_tolerance,
+                        structure_tolerance, strict)
+
+
+def _solve_batch(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance,
+                 strict):
+    """:func:`solve_batch` of checked tolerances, its targets as the solver's kernel takes them."""
     if not strict:
         kind, arr, bad = validate_target_rows(targets)
         if bad or arr.shape[0] == 0:

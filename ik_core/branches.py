@@ -52,9 +52,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE  # noqa: F401 (re-exported)
 from .flags import DOUBLE_ROOT, REFINED, WRIST_SINGULAR, flag_names, joint_free_flag  # noqa: F401 (re-exported)
 from .geometry.angles import TWO_PI, wrap, wrap_angle
-from .geometry.vec3 import dot, norm, sub
+from .geometry.vec3 import cross, dot, norm, sub
 from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
 from .model.poe_kernel import poe_frame, poe_point
 from .numerics.jit import batch_kernel, kernel, prange
@@ -128,6 +129,7 @@ class Solution:
     reason: str
     solver: str
     joint_names: list = field(default_factory=list)
+    offset: np.ndarray | None = None  # (k, 2) arms with < 6 joints: see ik_core.short_arms
 
     @property
     def count(self) -> int:
@@ -151,6 +153,7 @@ class BatchSolution:
     flag_bits: np.ndarray
     reasons: list
     solver: str
+    offset: np.ndarray | None = None  # (N, K, 2) arms with < 6 joints: see ik_core.short_arms
 
     @property
     def flags(self):
@@ -161,7 +164,8 @@ class BatchSolution:
         k = int(self.count[i])
         n = self.q.shape[2]
         return Solution(self.q[i, :k].copy(), self.residual[i, :k].copy(), [flag_names(int(b), n) for b in self.flag_bits[i, :k]],
-                        self.reasons[i], self.solver)
+                        self.reasons[i], self.solver,
+                        offset=None if self.offset is None else self.offset[i, :k].copy())
 
     def __len__(self):
         return self.count.shape[0]
@@ -187,13 +191,23 @@ def fk_residual(axes, points, home, q, target, is_pose):
 
     ``is_pose``: ``max(|Δp|, rotation angle)``, the angle of ``R_targetᵀ R(q)`` by atan2 as
     :func:`rotation_angle`; else ``|Δp|`` (a point target: only the translation column of
-    ``target`` is read).
+    ``target`` is read).  ``is_pose == CHECK_ATTITUDE`` (the arms with a base yaw and fewer
+    than six joints, :mod:`ik_core.solvers.yaw_pitch`): ``max(|Δp|, angle between Rᵀ k1 and
+    R_targetᵀ k1)``, ``k1`` joint 1's axis — the tool's attitude, whatever its yaw.
     """
     t = (target[0, 3], target[1, 3], target[2, 3])
     if not is_pose:
         return norm(sub(poe_point(axes, points, home, q), t))
     x, y, z, p = poe_frame(axes, points, home, q)
     dp = norm(sub(p, t))
+    if is_pose == CHECK_ATTITUDE:
+        k = (axes[0, 0], axes[0, 1], axes[0, 2])
+        a = (dot(x, k), dot(y, k), dot(z, k))  # the base axis seen from the tool: Rᵀ k1
+        b = (target[0, 0] * k[0] + target[1, 0] * k[1] + target[2, 0] * k[2],
+             target[0, 1] * k[0] + target[1, 1] * k[1] + target[2, 1] * k[2],
+             target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2])
+        angle = math.atan2(norm(cross(a, b)), dot(a, b))
+        return dp if dp >= angle else angle
     tx = (target[0, 0], target[1, 0], target[2, 0])
     ty = (target[0, 1], target[1, 1], target[2, 1])
     tz = (target[0, 2], target[1, 2], target[2, 2])
@@ -517,12 +531,13 @@ def finalize_batch(axes, points, home, limits, limit_mode, targets, is_pose, can
 
 
 def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
-             tolerance=1e-6) -> BatchSolution:
+             tolerance=1e-6, check=-1) -> BatchSolution:
     """Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5) for N targets.
 
     ``targets`` (N, 3) points or (N, 4, 4) poses; ``cand`` the solver's :class:`Candidates`.
     The work is :func:`finalize_batch`'s (for one target as for many); the reasons of targets
-    without a branch are worded here from its status codes.
+    without a branch are worded here from its status codes.  ``check`` (≥ 0) overrides the FK
+    check's mode for pose targets (``CHECK_*``; a plan's ``check``).
     """
     a = chain.arrays
     q = np.ascontiguousarray(cand.q, dtype=np.float64)
@@ -530,7 +545,9 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
     N = q.shape[0]
     targets = np.asarray(targets, dtype=np.float64)
     is_pose = targets.ndim == 3
-    if is_pose:
+    if is_pose and check >= 0:
+        is_pose = check  # the FK check's mode (CHECK_*) of the family's plan
+    if targets.ndim == 3:
         poses = np.ascontiguousarray(targets)
     else:
         poses = np.zeros((N, 4, 4))

@@ -18,6 +18,11 @@ import functools
 
 from .numerics.jit import kernel
 
+# the FK check's modes (branches.fk_residual's ``is_pose``): the tool point, the whole pose, or
+# the tool point and the tool's attitude (the base axis seen from the tool: the arms with a base
+# yaw and fewer than six joints); a family's plan names its mode, the finalize kernels read it
+CHECK_POINT, CHECK_POSE, CHECK_ATTITUDE = 0, 1, 2
+
 DOUBLE_ROOT = 1
 WRIST_SINGULAR = 2
 REFINED = 4

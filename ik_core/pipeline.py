@@ -43,6 +43,8 @@ def solve_planned(chain, plan, target, respect_limits, tolerance, solver_name) -
         is_pose = False
     else:
         pose, is_pose = np.ascontiguousarray(target, dtype=np.float64), True
+        if plan.check >= 0:
+            is_pose = plan.check  # the family's FK check mode (branches.CHECK_*)
     mode = a.limit_mode(respect_limits)
     rows = plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
     cand_q, cand_flags = np.empty((plan.rows, n)), np.empty(plan.rows, dtype=np.int64)

@@ -13,8 +13,20 @@ Families (adjacent-axis relations, see :meth:`Chain.axis_relation`):
                         family); ``position`` is the variant: ``56_intersecting``
                         (axes 5 and 6 meet at ``point``, as on the UR arms) or
                         ``56_skew``
+``2r_planar``           2 joints, axes 1 ∥ 2 (distinct lines): a point in the plane
+``3r_planar``           3 joints, axes 1 ∥ 2 ∥ 3: a point in the plane and the
+                        tool angle about the common direction
+``4r_yaw_pitch``        4 joints, axes 2 ∥ 3 ∥ 4 (the pitch axes), axis 1 (the
+                        base yaw) perpendicular to them: a point and the
+                        approach pitch
+``5r_yaw_pitch_roll``   5 joints, the 4-joint family followed by a wrist roll
+                        axis 5 perpendicular to the pitch axes: a point, pitch
+                        and roll
 ``unsupported``         anything else (the reason says what was measured)
 ======================  ===================================================
+
+The arms with fewer than six joints (the last four rows, :data:`SHORT_ARMS`) carry no
+``pairs``: their solvers take them as they are, and the FK check judges every branch.
 
 The first matching row wins (1–2 before 2–3 before parallel; a spherical
 wrist before three parallel axes).  Lengths are
@@ -41,6 +53,11 @@ SPHERICAL_WRIST = "6r_spherical_wrist"
 THREE_PARALLEL = "6r_three_parallel"
 AXES_56_INTERSECTING = "56_intersecting"
 AXES_56_SKEW = "56_skew"
+PLANAR_2R = '2r_planar'
+PLANAR_3R = '3r_planar'
+YAW_PITCH_4 = '4r_yaw_pitch'
+YAW_PITCH_5 = '5r_yaw_pitch_roll'
+SHORT_ARMS = (PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5)
 UNSUPPORTED = "unsupported"
 
 
@@ -122,9 +139,50 @@ def _wrist_miss(chain):
     return float(np.linalg.norm(0.5 * (r45.point_i + r45.point_j) - 0.5 * (r56.point_i + r56.point_j)))
 
 
+def _parallel_run(chain, first, last, length_tol, angle_tol):
+    """'' if axes ``first`` … ``last`` (0-based) are parallel lines, else what was measured."""
+    for i in range(first, last):
+        r = chain.axis_relation(i, i + 1, tol=length_tol, angle_tol=angle_tol)
+        if r.kind != 'parallel':
+            return (f'axes {i + 1} and {i + 2} are {r.kind} ({np.degrees(r.angle):.3g} deg, '
+                    f'{r.distance:.4g} m apart)')
+    return ''
+
+
+def _classify_short(chain: Chain, length_tol, angle_tol) -> Family:
+    """The arms with 2, 4 or 5 joints, and the planar 3R arm (module table)."""
+    n = chain.n
+    if n in (2, 3):
+        why = _parallel_run(chain, 0, n - 1, length_tol, angle_tol)
+        if why:
+            return Family(UNSUPPORTED, None, f'{n} joints but not planar: {why}')
+        name = PLANAR_2R if n == 2 else PLANAR_3R
+        return Family(name, name, f'axes 1 to {n} are parallel: a planar {n}R arm')
+    why = _parallel_run(chain, 1, 3, length_tol, angle_tol)
+    yaw_dot = abs(float(chain.axes[0] @ chain.axes[1]))
+    if not why and yaw_dot > np.sin(angle_tol):
+        why = (f'axis 1 is not perpendicular to the pitch axes 2, 3, 4 (angle '
+               f'{np.degrees(np.arccos(min(yaw_dot, 1.0))):.6g} deg)')
+    if not why and n == 5:
+        roll_dot = abs(float(chain.axes[4] @ chain.axes[1]))
+        if roll_dot > np.sin(angle_tol):
+            why = (f'axis 5 is not perpendicular to the pitch axes (angle '
+                   f'{np.degrees(np.arccos(min(roll_dot, 1.0))):.6g} deg)')
+    if why:
+        return Family(UNSUPPORTED, None, f'{n} joints but not a base yaw with parallel pitch axes '
+                      f'2, 3, 4{" and a wrist roll" if n == 5 else ""}: {why}')
+    name = YAW_PITCH_4 if n == 4 else YAW_PITCH_5
+    what = 'a base yaw and three parallel pitch axes' + (', then a wrist roll' if n == 5 else '')
+    return Family(name, name, f'axis 1 is perpendicular to the parallel axes 2, 3, 4: {what}')
+
+
 def _classify(chain: Chain, length_tol, angle_tol) -> Family:
     length_tol = 1e-9 * chain.scale if length_tol is None else length_tol
+    if chain.n in (2, 4, 5):
+        return _classify_short(chain, length_tol, angle_tol)
     if chain.n == 3:
+        if not _parallel_run(chain, 0, 2, length_tol, angle_tol):
+            return _classify_short(chain, length_tol, angle_tol)
         return _classify_3r(chain, (0, 1, 2), length_tol, angle_tol)
     if chain.n == 6:
         r45 = chain.axis_relation(3, 4, tol=length_tol, angle_tol=angle_tol)
@@ -144,7 +202,9 @@ def _classify(chain: Chain, length_tol, angle_tol) -> Family:
         dev = max(r45.distance, r56.distance, miss, pos.deviation)
         return Family(SPHERICAL_WRIST, pos.name, f"axes 4, 5, 6 meet at w = {np.round(w, 6).tolist()} (spherical wrist); first three: {pos.reason}",
                       point=pos.point, wrist_center=w, deviation=dev, pairs=pos.pairs + ((3, 4, "intersecting"), (4, 5, "intersecting")))
-    return Family(UNSUPPORTED, None, f"{chain.n} joints: the analytic families are 3R position and 6R with a spherical wrist")
+    return Family(UNSUPPORTED, None, f'{chain.n} joints: the analytic families are 2R and 3R '
+                  'planar, 3R position, the 4- and 5-joint yaw-pitch arms and 6R with a spherical '
+                  'wrist or three parallel axes')
 
 
 def idealize(chain: Chain, family: Family) -> Chain:

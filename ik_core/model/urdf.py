@@ -147,7 +147,10 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
         if j.type == "fixed":
             continue
         if j.type in REJECTED_MOVING:
-            raise ValueError(f"{label}: joint '{j.name}' is {j.type}; only revolute and continuous joints are supported in the chain")
+            why = (" (SCARA arms and other arms with a prismatic joint are out of scope: "
+                   "ik_core's families are all-revolute)" if j.type == "prismatic" else "")
+            raise ValueError(f"{label}: joint '{j.name}' is {j.type}; only revolute and "
+                             f"continuous joints are supported in the chain{why}")
         if j.type not in SUPPORTED_MOVING:
             raise ValueError(f"{label}: joint '{j.name}' has unknown type '{j.type}'")
         if j.mimic is not None:

@@ -24,6 +24,11 @@ another constraint.  ``r_i`` is a point of axis i, ``ω_i`` its direction,
 3R decomposition above that fits the first three axes (Pieper's quartic
 when none does), then PK2 + PK1 for the wrist: up to 8 branches.
 
+Arms with fewer than six joints: :mod:`.planar` (2R and 3R planar: PK3 + PK1) and
+:mod:`.yaw_pitch` (a base yaw, three pitch axes and a wrist roll: PK1 or PK2 for the
+attitude, subproblem 4 for the yaw, PK3 + PK1 for the elbow); their targets are the
+components the arm controls (:mod:`ik_core.short_arms`).
+
 6R with axes 2 ∥ 3 ∥ 4 (the UR family): :mod:`.three_parallel` — θ1 and θ5
 by subproblem 4 (axes 5, 6 intersecting) or 6 (not), θ6 by PK1, the planar
 elbow by PK3 + PK1: up to 8 branches.
@@ -55,12 +60,14 @@ import numpy as np
 
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub
+from ..flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE
 from ..model.families import (GENERIC_3R, INTERSECTING_12, INTERSECTING_23, PARALLEL_23,
-                              SPHERICAL_WRIST, THREE_PARALLEL, classify_chain)
+                              PLANAR_2R, PLANAR_3R, SHORT_ARMS, SPHERICAL_WRIST, THREE_PARALLEL,
+                              YAW_PITCH_4, classify_chain)
 from ..numerics.jit import kernel
 from ..subproblems import (PK_TOL, pk1_rotate_onto_one, pk2_two_axes_one, pk3_circle_sphere_one,
                            sp4_circle_plane_one)
-from . import three_parallel
+from . import planar, three_parallel, yaw_pitch
 from .spherical_wrist import (WRIST_CONSTS, position_subchain, wrist_center_one, wrist_constants,
                               wrist_rows)
 
@@ -303,6 +310,8 @@ class PadenKahanSolver:
     name = 'paden_kahan'
 
     def target_kind(self, chain):
+        if chain.n in (4, 5) or (chain.n == 3 and self.family(chain).name == PLANAR_3R):
+            return 'pose'  # the controlled components are read from a pose (ik_core.short_arms)
         return 'pose' if chain.n == 6 else 'point'
 
     def family(self, chain):
@@ -313,6 +322,8 @@ class PadenKahanSolver:
 
     def support(self, chain):
         fam = self.family(chain)
+        if fam.name in SHORT_ARMS:
+            return None
         if chain.n == 3:
             if fam.name in POSITION_FAMILIES:
                 planar = np.linalg.norm(np.cross(chain.axes[0], chain.axes[1])) < 1e-9
@@ -369,6 +380,16 @@ class PadenKahanSolver:
         from .pieper import PieperSolver
 
         fam = self.family(chain)
+        if fam.name in (PLANAR_2R, PLANAR_3R):
+            two = fam.name == PLANAR_2R
+            return reg.KernelPlan(reg.PLANAR_2R if two else reg.PLANAR_3R,
+                                  planar.planar_constants(chain), 2, planar.reason_text,
+                                  CHECK_POINT if two else CHECK_POSE)
+        if fam.name in SHORT_ARMS:  # the yaw-pitch arms
+            four = fam.name == YAW_PITCH_4
+            return reg.KernelPlan(reg.YAW_PITCH_4 if four else reg.YAW_PITCH_5,
+                                  yaw_pitch.yaw_pitch_constants(chain), 4 if four else 8,
+                                  yaw_pitch.reason_text, CHECK_ATTITUDE)
         if chain.n == 3:
             code = {INTERSECTING_12: reg.PK_3R_INTERSECTING_12,
                     INTERSECTING_23: reg.PK_3R_INTERSECTING_23,

@@ -25,8 +25,10 @@ from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
 from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
                           pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
 from .pieper import pieper_candidates
+from .planar import planar_2r, planar_3r
 from .spherical_wrist import WRIST_CONSTS, wrist_center_one, wrist_rows
 from .three_parallel import tp_56_intersecting, tp_56_skew
+from .yaw_pitch import yaw_pitch_4, yaw_pitch_5
 
 PIEPER_3R = 1
 PIEPER_SPHERICAL_WRIST = 2
@@ -57,6 +59,16 @@ FAMILY_NAMES.update({
     DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
 })
 JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
+# paden_kahan: arms with fewer than six joints (issue 20: codes 30-39)
+PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5 = 30, 31, 32, 33
+FAMILY_NAMES.update({
+    PLANAR_2R: 'paden_kahan: 2R planar, a point in the plane',
+    PLANAR_3R: 'paden_kahan: 3R planar, a point and the tool angle',
+    YAW_PITCH_4: 'paden_kahan: 4 joints, base yaw and three pitch axes: a point and the pitch',
+    YAW_PITCH_5: 'paden_kahan: 5 joints, base yaw, three pitch axes, wrist roll: a point, pitch '
+                 'and roll',
+})
+JOINTS.update({PLANAR_2R: 2, PLANAR_3R: 3, YAW_PITCH_4: 4, YAW_PITCH_5: 5})
 
 
 @dataclass(frozen=True)
@@ -67,6 +79,7 @@ class KernelPlan:
     consts: np.ndarray
     rows: int
     reason_text: Callable[[int, float, float], str]
+    check: int = -1  # the FK check's mode (branches.CHECK_*); -1: by the target's shape
 
 
 @kernel
@@ -112,6 +125,14 @@ def family_candidates(code, consts, target, out_q, out_flags):
         return (4,) + dq_3r_candidates(consts, target, out_q, out_flags)
     if code == DQ_SPHERICAL_WRIST:
         return (8,) + dq_spherical_wrist_candidates(consts, target, out_q, out_flags)
+    if code == PLANAR_2R:
+        return (2,) + planar_2r(consts, target, out_q, out_flags)
+    if code == PLANAR_3R:
+        return (2,) + planar_3r(consts, target, out_q, out_flags)
+    if code == YAW_PITCH_4:
+        return (4,) + yaw_pitch_4(consts, target, out_q, out_flags)
+    if code == YAW_PITCH_5:
+        return (8,) + yaw_pitch_5(consts, target, out_q, out_flags)
     return 0, -1, 0.0, 0.0
 
 

@@ -1,0 +1,273 @@
+"""Targets of arms with fewer than six joints: the components they control, and the rest.
+
+A 2R planar arm controls a point in its plane; a 3R planar arm that point and the tool angle;
+a 4-joint arm with a base yaw and three pitch axes a point and the pitch; the 5-joint arm of
+that kind (a wrist roll after the pitch axes) a point, the pitch and the roll (families in
+:mod:`ik_core.model.families`, kernels in :mod:`ik_core.solvers.planar` and
+:mod:`ik_core.solvers.yaw_pitch`).  A target may be
+
+* an :class:`ArmTarget` naming those components (nothing else is asked);
+* a pose (4, 4) — the node's PoseStamped — of which the controlled components are used;
+* a point (3,) for the 2R arm (the other arms need their angles: a pose or an ArmTarget).
+
+Conventions (base frame, radians).  ``n`` is the direction of the parallel axes (joint 1's
+for the planar arms, joint 2's for the yaw-pitch arms), ``R0`` the home tool orientation,
+``R(k, θ)`` a right-handed rotation about k.
+
+* ``tool_angle`` (3R): the tool's rotation about n from home, ``R = R(n, tool_angle) R0``.
+* ``pitch`` (4 and 5 joints): the tool's rotation about the pitch axes from home, the sum of
+  the pitch joints' angles (axes oriented as joint 2's), ``R = R(k1, yaw) R(n, pitch) R0``.
+* ``roll`` (5 joints): the rotation about joint 5's axis (at home) after the pitch,
+  ``R = R(k1, yaw) R(n, pitch) R(k5, roll) R0``.
+
+The yaw is what the point leaves: the arm controls the tool's *attitude* (the base axis seen
+from the tool, ``Rᵀ k1``, as an aircraft's pitch and roll are the gravity direction in its
+body frame), so a branch that reaches back over the base with the same attitude is a branch
+too.  Of a pose, the planar arms take the point projected onto their plane and (3R) the
+rotation about n closest to the pose's; the 4-joint arm the pitch of the pose's attitude
+projected onto the plane the arm can turn it in; the 5-joint arm the whole attitude.
+
+**partial_pose.**  A pose's uncontrolled components (the yaw, the 4-joint arm's roll, a planar
+arm's height above its plane and tilt) may not be ones the arm can take.  Each branch's
+``offset`` (position error in m, rotation angle in rad, of its FK against the given pose; the
+rotation 0 for a point) says how far.  ``'closest'`` (the default) answers every branch that
+reaches the controlled components, with those offsets: the pose comes most often from tools
+made for six joints (a planner, a teleoperation device, the node's PoseStamped with a fixed
+orientation), and the closest pose the arm can take, with the distance reported, is what such
+a user needs; ``'reject'`` keeps only the branches that reproduce the whole given pose within
+the FK tolerance, and answers a pose the arm cannot take with zero branches and that distance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model.families import (PLANAR_2R, PLANAR_3R, SHORT_ARMS, YAW_PITCH_4, YAW_PITCH_5,
+                             classify_chain)
+from .solvers.base import validate_target_rows, validate_targets
+
+PARTIAL_POSE_MODES = ('closest', 'reject')
+DEFAULT_PARTIAL_POSE = 'closest'
+
+CONTROLLED = {
+    PLANAR_2R: 'the point in its plane',
+    PLANAR_3R: 'the point in its plane and the tool angle',
+    YAW_PITCH_4: 'the point and the pitch',
+    YAW_PITCH_5: 'the point, the pitch and the roll',
+}
+_ANGLES = {PLANAR_2R: (), PLANAR_3R: ('tool_angle',), YAW_PITCH_4: ('pitch',),
+           YAW_PITCH_5: ('pitch', 'roll')}
+
+
+@dataclass(frozen=True)
+class ArmTarget:
+    """The components an arm with fewer than six joints controls (module doc, conventions).
+
+    ``position`` (3,) m in the base frame; ``tool_angle`` for the 3R planar arm, ``pitch`` for
+    the 4-joint arm, ``pitch`` and ``roll`` for the 5-joint arm (rad); the others None.
+    """
+
+    position: tuple
+    pitch: float | None = None
+    roll: float | None = None
+    tool_angle: float | None = None
+
+
+def check_partial_pose(mode):
+    """Raise ``ValueError`` unless ``mode`` is one of :data:`PARTIAL_POSE_MODES`."""
+    if mode not in PARTIAL_POSE_MODES:
+        raise ValueError(f'partial_pose must be one of {list(PARTIAL_POSE_MODES)}, got {mode!r}')
+
+
+def short_arm_family(chain):
+    """The chain's family name if it is an arm with fewer than six joints, else None."""
+    cache = chain.solver_cache
+    if 'short_arm_family' not in cache:
+        name = classify_chain(chain).name
+        cache['short_arm_family'] = name if name in SHORT_ARMS else None
+    return cache['short_arm_family']
+
+
+def _rotations(k, theta):
+    """R(k, θ) for a unit k and angles θ (N,): (N, 3, 3), Rodrigues."""
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    s, c = np.sin(theta)[:, None, None], np.cos(theta)[:, None, None]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def _vee(M):
+    """(M32 - M23, M13 - M31, M21 - M12) of matrices (N, 3, 3): twice the sine's axis."""
+    return np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]], 1)
+
+
+def _pitch_axis(chain, family):
+    return chain.axes[0] if family in (PLANAR_2R, PLANAR_3R) else chain.axes[1]
+
+
+def _poses(R, p):
+    out = np.zeros((p.shape[0], 4, 4))
+    out[:, :3, :3], out[:, :3, 3], out[:, 3, 3] = R, p, 1.0
+    return out
+
+
+def canonical_targets(chain, family, kind, arr):
+    """The targets the family's kernel and FK check take, from validated ``arr`` of ``kind``.
+
+    ``arr`` (N, 3) points or (N, 4, 4) poses.  Returns (N, 3) points (2R) or (N, 4, 4) poses
+    whose controlled components are the given ones and whose others the arm can take (module
+    doc).  A row whose pitch is undefined (4 joints: the pose's base axis along the tool's pitch
+    axis) is NaN.  A point for an arm that needs angles is a ``ValueError``.
+    """
+    n = _pitch_axis(chain, family)
+    R0, p0 = chain.home[:3, :3], chain.home[:3, 3]
+    if kind == 'point' and family != PLANAR_2R:
+        raise ValueError(f'a {chain.n}-joint {family} arm controls {CONTROLLED[family]}: give a '
+                         f'pose (4, 4) or an ArmTarget with {" and ".join(_ANGLES[family])}, '
+                         'not a point')
+    p = arr if kind == 'point' else arr[:, :3, 3]
+    if family in (PLANAR_2R, PLANAR_3R):
+        p = p - np.outer((p - p0) @ n, n)  # onto the plane the tool point moves in
+        if family == PLANAR_2R:
+            return p
+        M = arr[:, :3, :3] @ R0.T
+        nMn = np.einsum('i,nij,j->n', n, M, n)
+        v = _vee(M)
+        phi = np.arctan2(v @ n, np.trace(M, axis1=1, axis2=2) - nMn)
+        return _poses(_rotations(n, phi) @ R0, p)
+    if family == YAW_PITCH_5:
+        return np.array(arr, dtype=float)
+    k1 = chain.axes[0]
+    v = np.einsum('ij,nkj,k->ni', R0, arr[:, :3, :3], k1)  # R0 Rᵀ k1: the attitude at home
+    v = v - np.outer(v @ n, n)  # the part the pitch axes can turn
+    r = np.linalg.norm(v, axis=1)
+    with np.errstate(invalid='ignore'):
+        phi = np.where(r > 1e-9, np.arctan2(np.cross(v, k1) @ n, v @ k1), np.nan)
+    return _poses(_rotations(n, phi) @ R0, p)
+
+
+def from_arm_target(chain, family, target: ArmTarget):
+    """The kernel's target, (3,) or (4, 4), of an :class:`ArmTarget`; a misfit: ``ValueError``."""
+    p = np.asarray(target.position, dtype=float)
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        raise ValueError('ArmTarget.position must be three finite numbers, got '
+                         f'{target.position!r}')
+    wanted = _ANGLES[family]
+    given = {a: getattr(target, a) for a in ('pitch', 'roll', 'tool_angle')}
+    for name, value in given.items():
+        if (value is None) == (name in wanted):
+            need = ' and '.join(wanted) if wanted else 'no angle'
+            raise ValueError(f'a {chain.n}-joint {family} arm controls {CONTROLLED[family]}: its '
+                             f'ArmTarget takes {need}, got {name}={value!r}')
+        if value is not None and not np.isfinite(float(value)):
+            raise ValueError(f'ArmTarget.{name} must be finite, got {value!r}')
+    n, R0 = _pitch_axis(chain, family), chain.home[:3, :3]
+    if family == PLANAR_2R:
+        return canonical_targets(chain, family, 'point', p[None])[0]
+    if family == PLANAR_3R:
+        R = _rotations(n, np.array([float(target.tool_angle)]))[0] @ R0
+        return canonical_targets(chain, family, 'pose', _poses(R[None], p[None]))[0]
+    R = _rotations(n, np.array([float(target.pitch)]))[0]
+    if family == YAW_PITCH_5:
+        R = R @ _rotations(chain.axes[4], np.array([float(target.roll)]))[0]
+    return _poses((R @ R0)[None], p[None])[0]
+
+
+def convert(chain, family, target, batch):
+    """``(canonical, given)``: the kernel's targets, the validated given ones (an ArmTarget: None).
+
+    ``canonical`` keeps the given shape (one target or a batch); a single target whose pitch is
+    undefined is a ``ValueError``.
+    """
+    if isinstance(target, ArmTarget):
+        if batch:
+            raise ValueError('solve_batch takes (N, 3) points or (N, 4, 4) poses; ArmTarget '
+                             'is for solve')
+        return from_arm_target(chain, family, target), None
+    if batch:
+        kind, arr, bad = validate_target_rows(target)
+        if kind == 'point' and family != PLANAR_2R:
+            canonical_targets(chain, family, kind, arr[:0])  # raises: this arm needs angles
+        rows = sorted(bad)
+        good = np.array(arr, dtype=float)
+        if kind == 'pose':
+            good[rows] = np.eye(4)  # solved below as any pose, then given back for their reasons
+        out = canonical_targets(chain, family, kind, good)
+        if rows:
+            out[rows] = arr[rows] if out.shape[1:] == arr.shape[1:] else np.nan
+        return out, (kind, arr)
+    kind, arr = validate_targets(target, batch=False)
+    out = canonical_targets(chain, family, kind, arr)
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f'the pose\'s attitude has no pitch for this arm: its base axis is along '
+                         f'the tool\'s pitch axis (target {np.asarray(target).tolist()})')
+    return out[0], (kind, arr)
+
+
+def offsets(chain, kind, given, q):
+    """(M, 2): each branch's FK against its given target, position error (m) and rotation (rad).
+
+    ``q`` (M, n) branches, ``given`` (M, 3) points or (M, 4, 4) poses (the target of each row);
+    the rotation is 0 for a point.
+    """
+    out = np.zeros((q.shape[0], 2))
+    if q.shape[0] == 0:
+        return out
+    T = chain.fk(q)
+    p = given if kind == 'point' else given[:, :3, 3]
+    out[:, 0] = np.linalg.norm(T[:, :3, 3] - p, axis=1)
+    if kind == 'pose':
+        M = np.einsum('nji,njk->nik', given[:, :3, :3], T[:, :3, :3])
+        cos = (np.trace(M, axis1=1, axis2=2) - 1.0) / 2.0
+        v = _vee(M)
+        out[:, 1] = np.arctan2(0.5 * np.linalg.norm(v, axis=1), cos)
+    return out
+
+
+def _refusal(family, count, off):
+    best = int(np.argmin(np.max(off, axis=1)))
+    return (f"partial_pose is 'reject' and the arm cannot take the given pose: it controls "
+            f"{CONTROLLED[family]}; the closest of its {count} branches is {off[best, 0]:.4g} m "
+            f"and {off[best, 1]:.4g} rad from it")
+
+
+def apply_partial_pose(chain, family, sol, kind, given, mode, tolerance):
+    """Attach each branch's ``offset`` to ``sol``; ``'reject'`` keeps those within ``tolerance``.
+
+    ``given`` the validated target with its batch axis, (1, 3) or (1, 4, 4).
+    """
+    off = offsets(chain, kind, np.repeat(given, sol.count, axis=0), sol.q)
+    sol.offset = off
+    if mode != 'reject' or sol.count == 0:
+        return sol
+    keep = np.max(off, axis=1) <= tolerance
+    if not np.any(keep):
+        sol.reason = _refusal(family, sol.count, off)
+    sol.q, sol.residual, sol.offset = sol.q[keep], sol.residual[keep], off[keep]
+    sol.flags = [f for f, k in zip(sol.flags, keep.tolist()) if k]
+    return sol
+
+
+def apply_partial_pose_batch(chain, family, bat, kind, given, mode, tolerance):
+    """:func:`apply_partial_pose` for a batch: ``bat.offset`` (N, K, 2), NaN-padded."""
+    N, K, n = bat.q.shape
+    off = np.full((N, K, 2), np.nan)
+    rows, cols = np.nonzero(np.arange(K)[None, :] < bat.count[:, None])
+    off[rows, cols] = offsets(chain, kind, given[rows], bat.q[rows, cols])
+    bat.offset = off
+    if mode != 'reject' or K == 0:
+        return bat
+    keep = np.max(np.nan_to_num(off, nan=np.inf), axis=2) <= tolerance
+    order = np.argsort(~keep, axis=1, kind='stable')  # kept branches first, in their order
+    take = np.take_along_axis
+    count = keep.sum(axis=1)
+    for i in np.flatnonzero((count == 0) & (bat.count > 0)).tolist():
+        bat.reasons[i] = _refusal(family, int(bat.count[i]), off[i, :bat.count[i]])
+    pad = np.arange(K)[None, :] >= count[:, None]
+    bat.q = np.where(pad[..., None], np.nan, take(bat.q, order[..., None], axis=1))
+    bat.residual = np.where(pad, np.nan, take(bat.residual, order, axis=1))
+    bat.flag_bits = np.where(pad, 0, take(bat.flag_bits, order, axis=1))
+    bat.offset = np.where(pad[..., None], np.nan, take(off, order[..., None], axis=1))
+    bat.count = count
+    return bat
