@@ -44,6 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import UnsupportedChain
 from .model.families import (PLANAR_2R, PLANAR_3R, SHORT_ARMS, YAW_PITCH_4, YAW_PITCH_5,
                              classify_chain)
 from .solvers.base import validate_target_rows, validate_targets
@@ -118,14 +119,15 @@ def canonical_targets(chain, family, kind, arr):
     ``arr`` (N, 3) points or (N, 4, 4) poses.  Returns (N, 3) points (2R) or (N, 4, 4) poses
     whose controlled components are the given ones and whose others the arm can take (module
     doc).  A row whose pitch is undefined (4 joints: the pose's base axis along the tool's pitch
-    axis) is NaN.  A point for an arm that needs angles is a ``ValueError``.
+    axis) is NaN.  A point for an arm that needs angles is ``UnsupportedChain`` (as a point for a
+    6-joint arm is).
     """
     n = _pitch_axis(chain, family)
     R0, p0 = chain.home[:3, :3], chain.home[:3, 3]
     if kind == 'point' and family != PLANAR_2R:
-        raise ValueError(f'a {chain.n}-joint {family} arm controls {CONTROLLED[family]}: give a '
-                         f'pose (4, 4) or an ArmTarget with {" and ".join(_ANGLES[family])}, '
-                         'not a point')
+        raise UnsupportedChain('paden_kahan', f'a {chain.n}-joint {family} arm takes pose targets '
+                               f'(it controls {CONTROLLED[family]}): give a pose (4, 4) or an '
+                               f'ArmTarget with {" and ".join(_ANGLES[family])}, not a point')
     p = arr if kind == 'point' else arr[:, :3, 3]
     if family in (PLANAR_2R, PLANAR_3R):
         p = p - np.outer((p - p0) @ n, n)  # onto the plane the tool point moves in

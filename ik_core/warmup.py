@@ -38,6 +38,13 @@ def family_chains():
         # the dual-quaternion paper's arm: a1 ≠ 0 (pieper's wrist centre), axes 2 and 3 meet (dual_quaternion)
         '6r_wrist_dq_paper': Chain.from_dh(a=[0.4, 0, 0, 0, 0, 0], alpha=[90 * _DEG] * 5 + [0.0],
                                            d=[0.5, 0, 0.16, 0.45, 0, 0.15]),
+        '2r_planar': Chain.from_dh(a=[0.4, 0.3], alpha=[0.0, 0.0], d=[0.0, 0.0]),
+        '3r_planar': Chain.from_dh(a=[0.4, 0.3, 0.2], alpha=[0.0] * 3, d=[0.0] * 3),
+        '4r_yaw_pitch': Chain.from_dh(a=[0.0, 0.1, 0.1, 0.1], alpha=[90 * _DEG, 0, 0, 0],
+                                      d=[0.1, 0, 0, 0]),
+        '5r_yaw_pitch_roll': Chain.from_dh(a=[0.0, 0.1, 0.1, 0, 0],
+                                           alpha=[90 * _DEG, 0, 0, 90 * _DEG, 0],
+                                           d=[0.1, 0, 0, 0, 0.05]),
         '6r_three_parallel': Chain.from_dh(a=[0, -0.425, -0.3922, 0, 0, 0],
                                            alpha=[90 * _DEG, 0, 0, 90 * _DEG, -90 * _DEG, 0],
                                            d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996]),
@@ -75,7 +82,7 @@ def warmup(echo=print):
     for family, chain in family_chains().items():
         q = rng.uniform(-np.pi, np.pi, (PARALLEL_MIN_ROWS, chain.n))
         T = chain.fk(q)
-        targets = T[:, :3, 3] if chain.n == 3 else T
+        targets = T[:, :3, 3] if chain.n in (2, 3) and family != '3r_planar' else T
         for name in SOLVERS:
             try:
                 for limits in (True, False):

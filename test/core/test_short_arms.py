@@ -214,7 +214,7 @@ def test_arm_target_names_the_controlled_components():
         solve(chain, ArmTarget(position=T[:3, 3], pitch=pitch))
     with pytest.raises(ValueError, match='tool_angle'):
         solve(chain, ArmTarget(position=T[:3, 3], pitch=pitch, roll=0.0, tool_angle=0.1))
-    with pytest.raises(ValueError, match='not a point'):
+    with pytest.raises(UnsupportedChain, match='not a point'):
         solve(chain, T[:3, 3])
     with pytest.raises(ValueError, match='position'):
         solve(chain, ArmTarget(position=(np.nan, 0, 0), pitch=0.0, roll=0.0))
