@@ -48,6 +48,7 @@ import numpy as np
 from .numerics.jit import PARALLEL_MIN_ROWS
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
 from .branches import BatchSolution, closest_branch, continuous_joints
+from .short_arms import DEFAULT_PARTIAL_POSE, check_partial_pose, short_arm_family
 from .paths import PathReport, continuous_trajectory, finite_difference_velocities, follow_branches, timestamps
 from .errors import UnsupportedChain
 from .geometry import homogeneous, xyz_fixed_to_matrix
@@ -137,7 +138,8 @@ class IkSession:
     """A chain, its solver choice and settings, and the state that carries from target to target."""
 
     def __init__(self, chain, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                 tool_rpy=None, structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, singular_policy="reject"):
+                 tool_rpy=None, structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, singular_policy="reject",
+                 partial_pose=DEFAULT_PARTIAL_POSE):
         self.lock = threading.RLock()  # every change of state and settings; see the module doc
         validate_tolerances(position_tolerance, structure_tolerance)
         self.chain = chain
@@ -149,6 +151,7 @@ class IkSession:
         self.tool_R = None
         self.set_tool_rpy(tool_rpy)
         self.set_singular_policy(singular_policy)
+        self.set_partial_pose(partial_pose)
         self.reference = None  # latest external joint state (n,)
         self.last_chosen = None
         self._events = 0  # orders external states and answers: the newer one is the reference
@@ -206,6 +209,11 @@ class IkSession:
         R = None if rpy is None or len(rpy) == 0 else xyz_fixed_to_matrix(*[float(v) for v in rpy])
         with self.lock:
             self.tool_R = R
+
+    def set_partial_pose(self, mode):
+        """``'closest'`` or ``'reject'``: poses an arm with < 6 joints cannot take (short_arms)."""
+        check_partial_pose(mode)
+        self.partial_pose = mode
 
     def set_singular_policy(self, policy):
         if policy not in SINGULAR_POLICIES:
@@ -380,7 +388,8 @@ class IkSession:
             T_base = self._to_base(frame_id)
             if T_base is not None:
                 T = T_base @ T
-            if self.choice.solver.target_kind(self.chain) != "pose":
+            kind = self.choice.solver.target_kind(self.chain)
+            if kind != "pose" and short_arm_family(self.chain) is None:
                 raise ValueError(f"pose targets need a 6-joint arm; this chain has {self.chain.n} joints (send a PointStamped to ~/target)")
         except ValueError as e:
             return self._fail(str(e))
@@ -391,7 +400,9 @@ class IkSession:
         t0 = time.perf_counter()
         try:
             sol = solve(self.chain, target, solver=self.solver, respect_limits=self.respect_limits,
-                        position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance)
+                        position_tolerance=self.position_tolerance,
+                        structure_tolerance=self.structure_tolerance,
+                        partial_pose=self.partial_pose)
         except ValueError as e:  # NaN/inf, malformed pose, unsupported chain
             return self._fail(str(e), target, (time.perf_counter() - t0) * 1e6)
         us = (time.perf_counter() - t0) * 1e6
@@ -444,7 +455,8 @@ class IkSession:
             ref, _ = self.current_reference()
             settings = dict(solver=self.solver, respect_limits=self.respect_limits,
                             position_tolerance=self.position_tolerance,
-                            structure_tolerance=self.structure_tolerance)
+                            structure_tolerance=self.structure_tolerance,
+                            partial_pose=self.partial_pose)
             pose_kind = self.choice.solver.target_kind(self.chain) == 'pose'
             tool_R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
             jump_threshold = self.jump_threshold

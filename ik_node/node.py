@@ -66,6 +66,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from ik_core import DEFAULT_POSITION_TOLERANCE, UnsupportedChain, load_urdf
 from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession
+from ik_core.short_arms import DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from ik_core.text import shorten, shorten_all
 
@@ -203,6 +204,11 @@ class IkNode(Node):
             'solvable structure (then refined)', P.PARAMETER_DOUBLE, True))
         self.declare_parameter("singular_policy", "reject", _descriptor(
             "targets with infinitely many solutions: reject (publish nothing) or representative", P.PARAMETER_STRING, False, "one of: reject, representative"))
+        self.declare_parameter('partial_pose', DEFAULT_PARTIAL_POSE, _descriptor(
+            'arms with fewer than six joints, poses they cannot take: closest (every branch of '
+            'the controlled components, each with its offset from the pose) or reject (only '
+            'branches that reproduce the whole pose)', P.PARAMETER_STRING, False,
+            'one of: ' + ', '.join(PARTIAL_POSE_MODES)))
         self.declare_parameter('trajectory.steps', 50, _ranged(
             'trajectory.steps', 'path sampling steps per segment', P.PARAMETER_INTEGER))
         self.declare_parameter('trajectory.rate_hz', 50.0, _ranged(
@@ -281,7 +287,8 @@ class IkNode(Node):
             raise StartupError(f"cannot load the robot ({label}): {e}") from None
         try:
             session = IkSession(chain, gp("solver"), gp("respect_joint_limits"), gp("position_tolerance"), None,
-                                gp("structure_tolerance"), gp("singular_policy"))
+                                gp("structure_tolerance"), gp("singular_policy"),
+                                gp('partial_pose'))
         except (UnsupportedChain, ValueError) as e:
             raise StartupError(f"no solver for the robot ({label}): {e}") from None
         self._apply_tool_orientation(session)
@@ -320,6 +327,9 @@ class IkNode(Node):
                 reason = IkSession.check_tool_rpy(value) if len(value) in (0, 3) else f"tool_orientation_rpy needs 3 numbers, got {value}"
             elif p.name == "singular_policy":
                 reason = None if p.value in SINGULAR_POLICIES else f"singular_policy must be one of {list(SINGULAR_POLICIES)}"
+            elif p.name == 'partial_pose':
+                reason = (None if p.value in PARTIAL_POSE_MODES
+                          else f'partial_pose must be one of {list(PARTIAL_POSE_MODES)}')
             if reason is not None:
                 self.get_logger().warn(
                     f'refused {shorten(p.name)} = {shorten(repr(p.value))}: {reason}')
@@ -342,6 +352,8 @@ class IkNode(Node):
                 self.session.set_singular_policy(p.value)
             elif p.name == "tool_orientation_rpy":
                 self.session.set_tool_rpy(None if p.value is None else list(p.value))
+            elif p.name == 'partial_pose':
+                self.session.set_partial_pose(p.value)
             elif p.name == "trajectory.jump_threshold":
                 self.session.jump_threshold = float(p.value)
         self.publish_diagnostics()
