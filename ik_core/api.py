@@ -16,6 +16,8 @@ from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
 from .pipeline import SinglePlan
 from .refine import refine_branches
+from .short_arms import (DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES, apply_partial_pose,
+                         apply_partial_pose_batch, check_partial_pose, convert, short_arm_family)
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
 from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound,
                            validate_target_rows, validate_targets, validate_tolerances)
@@ -36,14 +38,16 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
                                                                          structure_tolerance, True, kind), batch)
     if not batch and not choice.refine:  # one call into compiled code: the family kernel and finalize
         plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-        out = plan.solve(np.ascontiguousarray(arr[0]))
+        out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
         if out is not None:  # None: a pose at the edge of the rigidity test, which the batch path takes
             return [out]
     cand = s.candidates(choice.chain, arr)
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
-    return finalize(chain, arr, cand, s.name, respect_limits=respect_limits, tolerance=position_tolerance)
+    check = s.kernel_plan(choice.chain).check if hasattr(s, 'kernel_plan') else -1
+    return finalize(chain, arr, cand, s.name, respect_limits=respect_limits,
+                    tolerance=position_tolerance, check=check)
 
 
 def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
@@ -69,8 +73,18 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
     return out if batch else [out[0]]
 
 
+def _short_arm(chain, solver, structure_tolerance, partial_pose):
+    """The chain's family if the chosen solver runs it as an arm with < 6 joints, else None."""
+    check_partial_pose(partial_pose)
+    family = short_arm_family(chain)
+    if family is None or choose_solver(chain, solver, structure_tolerance).name != "paden_kahan":
+        return None
+    return family
+
+
 def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE) -> Solution:
+          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+          partial_pose=DEFAULT_PARTIAL_POSE) -> Solution:
     """Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
 
     Returns a :class:`~ik_core.branches.Solution`.  An unreachable target gives
@@ -80,16 +94,31 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     robot's size, and in radians) is how far a chain may miss a solvable
     family and still be solved on its idealized geometry plus refinement.
     A tolerance that is NaN, infinite or negative (``position_tolerance``
-    also 0) raises ``ValueError``.
+    also 0) raises ``ValueError``.  Arms with fewer than six joints take the
+    components they control (:mod:`ik_core.short_arms`): an
+    :class:`~ik_core.short_arms.ArmTarget`, or a pose (a point for the 2R arm)
+    of which those components are used; each branch's ``offset`` says how far
+    it is from the given pose, and ``partial_pose='reject'`` keeps only the
+    branches that reproduce it.
     """
     plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-    if (plan is not None and type(target) is np.ndarray and target.dtype == np.float64
+    if (plan is not None and plan.direct and partial_pose in PARTIAL_POSE_MODES
+            and type(target) is np.ndarray and target.dtype == np.float64
             and target.ndim == (2 if plan.is_pose else 1) and target.flags.c_contiguous
             and target.shape == ((4, 4) if plan.is_pose else (3,))):
         out = plan.solve(target)
         if out is not None:
             return out
     validate_tolerances(position_tolerance, structure_tolerance)
+    family = _short_arm(chain, solver, structure_tolerance, partial_pose)
+    if family is not None:
+        canonical, given = convert(chain, family, target, batch=False)
+        out = _run(chain, canonical, solver, respect_limits, position_tolerance,
+                   structure_tolerance, batch=False)[0]
+        if given is not None:
+            apply_partial_pose(chain, family, out, *given, partial_pose, position_tolerance)
+        out.joint_names = list(chain.joint_names)
+        return out
     out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
@@ -100,7 +129,8 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
 
     None where :func:`solve` takes the Python path for every target: a solver choice that
     refines its branches, or options that raise (the Python path raises them, after the
-    target's own checks, in the documented order).
+    target's own checks, in the documented order).  An arm with fewer than six joints has a
+    plan for its canonical targets (``direct`` False: :func:`solve` converts its target first).
     """
     plans = chain.single_plans
     key = (solver, respect_limits, position_tolerance, structure_tolerance)
@@ -116,14 +146,16 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
     except (ValueError, UnsupportedChain):
         return None
     s = choice.solver
+    direct = short_arm_family(chain) is None or s.name != 'paden_kahan'
     plan = None if choice.refine else SinglePlan(chain, s.kernel_plan(chain), s.target_kind(chain) == 'pose',
-                                                 bool(respect_limits), float(position_tolerance), s.name)
+                                                 bool(respect_limits), float(position_tolerance), s.name, direct)
     plans[key] = plan
     return plan
 
 
 def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False) -> BatchSolution:
+                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False,
+                partial_pose=DEFAULT_PARTIAL_POSE) -> BatchSolution:
     """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
 
     A row that cannot be solved (NaN or infinite values, a pose that is not
@@ -132,8 +164,23 @@ def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tol
     it raises ``ValueError`` instead, as :func:`solve` does.  An empty
     batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).  A wrong
     shape of the whole batch, or a bad tolerance, raises ``ValueError``.
+    Arms with fewer than six joints: as :func:`solve` (``offset`` (N, K, 2)).
     """
     validate_tolerances(position_tolerance, structure_tolerance)
+    family = _short_arm(chain, solver, structure_tolerance, partial_pose)
+    if family is not None:
+        canonical, (kind, given) = convert(chain, family, targets, batch=True)
+        out = _solve_batch(chain, canonical, solver, respect_limits, position_tolerance,
+                           structure_tolerance, strict)
+        return apply_partial_pose_batch(chain, family, out, kind, given, partial_pose,
+                                        position_tolerance)
+    return _solve_batch(chain, targets, solver, respect_limits, position_tolerance,
+                        structure_tolerance, strict)
+
+
+def _solve_batch(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance,
+                 strict):
+    """:func:`solve_batch` of checked tolerances, its targets as the solver's kernel takes them."""
     if not strict:
         kind, arr, bad = validate_target_rows(targets)
         if bad or arr.shape[0] == 0:

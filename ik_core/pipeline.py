@@ -20,7 +20,8 @@ The packed array (``blob``), float64::
     [0] family code   [1] n      [2] candidate rows   [3] output rows R   [4] limit mode
     [5] FK tolerance  [6] the far limit (FAR_FACTOR × reach bound + tolerance)
     [7:10] r1 (joint 1's axis point)   [10] the number of constants m
-    [11:11+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
+    [11] the FK check of a pose target (``CHECK_POSE``, or the family's ``KernelPlan.check``)
+    [12:12+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
     limits (n, 2), each C-ordered
 
 The output array (``out``), float64, :data:`HEADER` entries then R·n joint values, R
@@ -35,18 +36,22 @@ from __future__ import annotations
 import numpy as np
 
 from .branches import Solution, finalize_one, no_branch_reason
+from .flags import CHECK_POINT, CHECK_POSE
 from .model.chain import LIMITS_COPIES
 from .numerics.jit import kernel
 from .solvers.base import FAR_FACTOR, TARGET_OK, point_check, pose_check, reach_bound
 from .solvers.registry import JOINTS, family_candidates
 
 HEADER = 7
-_FIXED = 11  # blob entries before the constants
+_FIXED = 12  # blob entries before the constants
 
 
 @kernel
-def _solve_into(blob, pose, is_pose, out):
-    """The family kernel and finalize for a checked target ``pose`` (4, 4); returns the count."""
+def _solve_into(blob, pose, check, out):
+    """The family kernel and finalize for a checked target ``pose`` (4, 4); returns the count.
+
+    ``check``: the FK check's mode (``CHECK_POINT``, ``CHECK_POSE``, ``CHECK_ATTITUDE``).
+    """
     code, n, rows, R, mode = int(blob[0]), int(blob[1]), int(blob[2]), int(blob[3]), int(blob[4])
     tol = blob[5]
     m = int(blob[10])
@@ -66,7 +71,7 @@ def _solve_into(blob, pose, is_pose, out):
     out_res = out[HEADER + R * n:HEADER + R * n + R]
     out_flags = np.empty(R, dtype=np.int64)
     written, reason, d0, d1 = family_candidates(code, consts, pose, cand_q, cand_flags)
-    u, c, st, f, b = finalize_one(axes, points, home, limits, mode, pose, is_pose,
+    u, c, st, f, b = finalize_one(axes, points, home, limits, mode, pose, check,
                                   cand_q[:written], cand_flags[:written], tol, out_q, out_res,
                                   out_flags)
     base = HEADER + R * n + R
@@ -90,7 +95,7 @@ def solve_point_into(blob, point, out):
         return -1
     pose = np.zeros((4, 4))
     pose[0, 3], pose[1, 3], pose[2, 3] = point[0], point[1], point[2]
-    return _solve_into(blob, pose, False, out)
+    return _solve_into(blob, pose, CHECK_POINT, out)
 
 
 @kernel
@@ -98,24 +103,26 @@ def solve_pose_into(blob, pose, out):
     """One pose target (4, 4): the branch count into ``out``, or -1 for the Python path."""
     if pose_check(pose) != TARGET_OK or not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
         return -1
-    return _solve_into(blob, pose, True, out)
+    return _solve_into(blob, pose, int(blob[11]), out)
 
 
 class SinglePlan:
     """One chain, solver and option set, packed for :func:`solve_point_into` / :func:`solve_pose_into`."""
 
     __slots__ = ('blob', 'n', 'rows_out', 'out_size', 'is_pose', 'run', 'solver', 'reason_text',
-                 'tolerance', 'joint_names')
+                 'tolerance', 'joint_names', 'direct')
 
-    def __init__(self, chain, kernel_plan, is_pose, respect_limits, tolerance, solver_name):
+    def __init__(self, chain, kernel_plan, is_pose, respect_limits, tolerance, solver_name,
+                 direct=True):
         a = chain.arrays
         n = JOINTS[kernel_plan.code]
         mode = a.limit_mode(respect_limits)
         rows_out = kernel_plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
         far = FAR_FACTOR * reach_bound(chain) + tolerance
         consts = np.asarray(kernel_plan.consts, dtype=np.float64).ravel()
+        check = CHECK_POSE if kernel_plan.check < 0 else kernel_plan.check
         head = [kernel_plan.code, n, kernel_plan.rows, rows_out, mode, tolerance, far,
-                *chain.points[0], consts.size]
+                *chain.points[0], consts.size, check]
         self.blob = np.concatenate([np.asarray(head, dtype=np.float64), consts, a.axes.ravel(),
                                     a.points.ravel(), a.home.ravel(), a.limits.ravel()])
         self.blob.setflags(write=False)
@@ -128,6 +135,7 @@ class SinglePlan:
         self.reason_text = kernel_plan.reason_text
         self.tolerance = tolerance
         self.joint_names = list(chain.joint_names)
+        self.direct = direct  # the user's target is the kernel's (False: an arm with < 6 joints)
 
     def solve(self, target):
         """The :class:`Solution` for a C-contiguous float64 target of this plan's kind, or None.

@@ -7,8 +7,9 @@ import sys
 from .kinematics_data import URDF_DIR
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "ik_core", *args], capture_output=True, text=True, timeout=60)
+def run(*args, timeout=60):
+    return subprocess.run([sys.executable, "-m", "ik_core", *args], capture_output=True, text=True,
+                          timeout=timeout)
 
 
 def test_solve_prints_the_four_seed_branches_in_degrees():
@@ -44,7 +45,7 @@ def test_pose_target_on_a_6r_arm():
 
 
 def test_warmup_compiles_every_family_with_every_solver_that_takes_it():
-    r = run("warmup")
+    r = run("warmup", timeout=900)  # a cold cache compiles every kernel (minutes on a loaded 2-core machine)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     for family, solver in [("3r_generic", "pieper"), ("3r_intersecting_12", "paden_kahan"), ("6r_wrist_dq_paper", "dual_quaternion"),
