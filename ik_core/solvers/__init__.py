@@ -18,11 +18,12 @@ from dataclasses import dataclass
 from ..errors import UnsupportedChain
 from ..model.chain import Chain
 from ..model.families import UNSUPPORTED, classify_chain, idealize
+from .cga import CgaSolver
 from .dual_quaternion import DualQuaternionSolver
 from .paden_kahan import PadenKahanSolver
 from .pieper import PieperSolver
 
-SOLVERS = {s.name: s for s in (PieperSolver(), PadenKahanSolver(), DualQuaternionSolver())}
+SOLVERS = {s.name: s for s in (PieperSolver(), PadenKahanSolver(), DualQuaternionSolver(), CgaSolver())}
 
 # Preference of "auto": the geometric decomposition (shorter, exploits the
 # structure), then the generic elimination, then the dual-quaternion method

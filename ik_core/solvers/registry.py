@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 
 from ..numerics.jit import batch_kernel, kernel, prange
+from .cga import cga_candidates, cga_spherical_wrist
 from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
 from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
                           pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
@@ -57,6 +58,13 @@ FAMILY_NAMES.update({
     DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
 })
 JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
+# cga: the circle–circle meet for 3R position, alone and before a spherical wrist
+CGA_3R, CGA_SPHERICAL_WRIST = 20, 21
+FAMILY_NAMES.update({
+    CGA_3R: 'cga: 3R position, circle–circle meet',
+    CGA_SPHERICAL_WRIST: 'cga: 6R, spherical wrist, circle–circle meet for the wrist centre',
+})
+JOINTS.update({CGA_3R: 3, CGA_SPHERICAL_WRIST: 6})
 
 
 @dataclass(frozen=True)
@@ -112,6 +120,10 @@ def family_candidates(code, consts, target, out_q, out_flags):
         return (4,) + dq_3r_candidates(consts, target, out_q, out_flags)
     if code == DQ_SPHERICAL_WRIST:
         return (8,) + dq_spherical_wrist_candidates(consts, target, out_q, out_flags)
+    if code == CGA_3R:
+        return (8,) + cga_candidates(consts, (target[0, 3], target[1, 3], target[2, 3]), out_q, out_flags)
+    if code == CGA_SPHERICAL_WRIST:
+        return (16,) + cga_spherical_wrist(consts, target, out_q, out_flags)
     return 0, -1, 0.0, 0.0
 
 

@@ -144,10 +144,10 @@ def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
 
 @kernel
 def wrist_rows(c, target, q3, f3, out_q, out_flags):
-    """:func:`wrist_candidates_one` under each of 4 position branches ``q3`` (4, 3).
+    """:func:`wrist_candidates_one` under each of the K position branches ``q3`` (K, 3).
 
-    Position branch k gives rows 2k and 2k + 1 of ``out_q`` (8, 6) and ``out_flags`` (8,).
+    Position branch k gives rows 2k and 2k + 1 of ``out_q`` (2K, 6) and ``out_flags`` (2K,).
     """
-    for k in range(4):
+    for k in range(q3.shape[0]):
         wrist_candidates_one(c, target, q3[k], f3[k], out_q[2 * k:2 * k + 2],
                              out_flags[2 * k:2 * k + 2])
