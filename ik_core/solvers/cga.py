@@ -123,8 +123,12 @@ from .spherical_wrist import position_subchain, wrist_center_one, wrist_constant
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a candidate
 # (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a pair
 NEAR_REAL_PAIR = 1e-4
-# |N_3| below this fraction of |N| at a root: the circles are cospherical there, the meet is a point pair
-COSPHERICAL = 1e-9
+# |N| at a root below this fraction of its coefficients' size: the circles are cospherical there (X = 0) and
+# the meet is a point pair.  N vanishes linearly at a cospherical root, which the quartic has double, so
+# it is polished only to ~√ε in θ2 and N to ~1e-8 of its size: the cut sits above that
+COSPHERICAL = 1e-6
+# a restriction ℓ below this fraction of its size (L² for ℓ_S, L for ℓ_P; L the robot's size) is zero
+FLAT_RESTRICTION = 1e-6
 # a conic whose coefficients are all below this many ε of its magnitude is identically zero (joint 2 free)
 FLAT_CONIC = 1e3
 ROWS = 8  # two per root of the quartic (a cospherical meet is a point pair)
@@ -277,22 +281,24 @@ def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
 
 
 @kernel
-def _point_pair(L, row0, c2, s2):
+def _point_pair(L, row0, c2, s2, size):
     """The φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2): ``(n, φa, φb)``.
 
-    n = 2 (real pair), 1 (one point: tangent), 0 (imaginary), -1 (ℓ = 0: every φ).
+    n = 2 (real pair), 1 (one point: tangent), 0 (imaginary), -1 (ℓ below ``FLAT_RESTRICTION``
+    of ``size``: every φ).
     """
     l1, l2, l3 = _affine_at(L, row0, c2, s2), _affine_at(L, row0 + 1, c2, s2), _affine_at(L, row0 + 2, c2, s2)
     h = math.hypot(l1, l2)
-    size = h + abs(l3)
-    if size == 0.0 or h <= COSPHERICAL * size:
-        return (-1 if abs(l3) <= COSPHERICAL * max(size, 1e-300) else 0), 0.0, 0.0
+    if h + abs(l3) <= FLAT_RESTRICTION * size:
+        return -1, 0.0, 0.0
+    if h == 0.0:
+        return 0, 0.0, 0.0
     ratio = -l3 / h
     psi = math.atan2(l2, l1)
-    if abs(abs(ratio) - 1.0) <= 1e-9:
-        return 1, psi + math.acos(min(max(ratio, -1.0), 1.0)), 0.0
-    if abs(ratio) > 1.0:
+    if abs(ratio) > 1.0 + FLAT_RESTRICTION:
         return 0, 0.0, 0.0
+    if abs(abs(ratio) - 1.0) <= 1e-9 or abs(ratio) > 1.0:  # one point, clamped (θ2 polished to ~√ε)
+        return 1, psi + math.acos(min(max(ratio, -1.0), 1.0)), 0.0
     da = math.acos(ratio)
     return 2, psi + da, psi - da
 
@@ -372,7 +378,7 @@ def cga_candidates(c, p, out_q, out_flags):
         c2, s2 = math.cos(th2), math.sin(th2)
         n1, n2, n3 = M[0, 0] * c2 + M[0, 1] * s2 + M[0, 2], M[1, 0] * c2 + M[1, 1] * s2 + M[1, 2], \
             M[2, 0] * c2 + M[2, 1] * s2 + M[2, 2]
-        if abs(n3) > COSPHERICAL * math.sqrt(magnitude) and abs(n3) > 0.0:
+        if math.sqrt(n1 * n1 + n2 * n2 + n3 * n3) > COSPHERICAL * math.sqrt(magnitude) and n3 != 0.0:
             # X = N^k w_k: the common point, cos φ = N1/N3, sin φ = N2/N3
             sg = 1.0 if n3 > 0.0 else -1.0
             _joint_angles(c, p, b, rho, e1, e2, math.atan2(sg * n2, sg * n1), th2, out_q, 2 * k)
@@ -380,9 +386,10 @@ def cga_candidates(c, p, out_q, out_flags):
             found = True
             continue
         # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0)
-        count, pa, pb = _point_pair(L, 0, c2, s2)
+        size = c[_K_SCALE]
+        count, pa, pb = _point_pair(L, 0, c2, s2, size * size)
         if count == -1:
-            count, pa, pb = _point_pair(L, 3, c2, s2)
+            count, pa, pb = _point_pair(L, 3, c2, s2, size)
         if count == -1:  # the circles coincide: φ = 0 represents every common point
             _joint_angles(c, p, b, rho, e1, e2, 0.0, th2, out_q, 2 * k)
             out_flags[2 * k] = flags2 | joint_free_flag(0)
