@@ -43,7 +43,7 @@ LENGTH_KINDS = ("random", "random", "zero", "tiny")
 ALPHA_KINDS = ("random", "random", "zero", "pi", "tiny", "pi_minus_tiny", "half_pi")
 TARGET_KINDS_3R = ("random", "double_root", "near_double_root", "outside", "on_axis1", "home", "far")
 TARGET_KINDS_6R = ("random", "double_root", "near_double_root", "wrist_singular", "home", "far")
-SOLVER_NAMES = ("auto", "pieper", "paden_kahan", "dual_quaternion")
+SOLVER_NAMES = ("auto", "pieper", "paden_kahan", "dual_quaternion", "cga")
 
 
 @dataclass

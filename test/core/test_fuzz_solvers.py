@@ -9,7 +9,7 @@ UR family (``6r_three_parallel``: axes 2 ∥ 3 ∥ 4, axes 5 and 6 intersecting 
 without joint limits, so no branch is expanded over a ±2π range).
 
 Invariants on every example and every solver that accepts the chain
-(``auto``, ``pieper``, ``paden_kahan``, ``dual_quaternion``), through both
+(``auto``, ``pieper``, ``paden_kahan``, ``dual_quaternion``, ``cga``), through both
 ``solve`` (the compiled single-target pipeline) and ``solve_batch`` (the batch kernels):
 
 * no exception except ``UnsupportedChain`` (and then for both entry points);
