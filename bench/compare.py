@@ -263,6 +263,12 @@ def target_lines(results, extras):
             worst = max(mine, key=lambda r: r.median_us)
             out.append(line(worst.median_us <= 3 * fastest, f"{robot}: every solver within 3× of the fastest per call (slowest "
                                                             f"{worst.solver.split()[1]} {worst.median_us:.1f} µs, fastest {fastest:.1f} µs)"))
+    for robot in results:  # issue 17: the CGA solver against the elimination it reformulates
+        c, p = row(robot, "ik_node cga"), row(robot, "ik_node pieper")
+        if c and p:
+            out.append(line(c.median_us <= 3 * p.median_us and c.batch_us <= 3 * p.batch_us,
+                            f"{robot}: cga within 3× of pieper (per call {c.median_us:.1f} vs {p.median_us:.1f} µs, batch "
+                            f"{c.batch_us:.2f} vs {p.batch_us:.2f} µs/target)"))
     for robot, (reach_us, far_us) in extras.get("unreachable", {}).items():
         out.append(line(far_us <= 2 * reach_us, f"{robot}: an unreachable target {far_us:.1f} µs vs a reachable one {reach_us:.1f} µs "
                                                 f"(target ≤ 2×)"))

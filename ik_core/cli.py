@@ -8,7 +8,7 @@ prints every branch in degrees with its FK residual and flags.  Exit status:
 printed), 2 on a bad input or an unsupported chain: one line on stderr,
 no traceback (a usage error too; ``--help`` shows the usage).
 
-``python -m ik_core plot branches|path ...`` writes pictures (see
+``python -m ik_core plot branches|path|cga ...`` writes pictures (see
 :mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces seed 001.
 """
 

@@ -6,6 +6,8 @@
 * :mod:`.path_figure` — a Cartesian path and its FK-verified path in 3D, and
   the joint trajectories with jumps, near-singular and unreachable steps
   marked (the style of seed 001's Figs. 5–8);
+* :mod:`.cga_figure` — the cga solver's meet of the target circle with the carried home circle,
+  the torus it sweeps and the crossing points (seed 000's "global solution picture");
 * :mod:`.colors` — the branch palette, shared with the node's RViz markers.
 
 matplotlib is imported only inside the figure functions (see

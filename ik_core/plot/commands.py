@@ -1,10 +1,11 @@
-"""``python -m ik_core plot branches|path``: the pictures from the command line.
+"""``python -m ik_core plot branches|path|cga``: the pictures from the command line.
 
     python -m ik_core plot branches --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294 --out out/branches.png
     python -m ik_core plot branches --urdf urdf/dq_6r.urdf --pose 0.6 0.5 0.7 0 0 0 --out out/branches_6r.png
     python -m ik_core plot path --preset dq_paper_line --out out/path.png
     python -m ik_core plot path --urdf urdf/custom_3R_new.urdf --line 1.7018 0.0164 1.8294 1.8 0.0 1.9 --out out/line.png
     python -m ik_core plot path --urdf urdf/custom_3R_new.urdf --arc 1.7018 0.0164 1.8294 1.533 -0.384 1.196 1.311 0.498 1.591
+    python -m ik_core plot cga --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 2.8294 --out docs/cga_raised_target.png
 
 Exit status: 0 when the picture is written and every target (every path
 step) has a branch, 1 when it is written but a target or some steps are
@@ -45,6 +46,12 @@ def add_parsers(sub, solvers):
     p.add_argument("--jump-deg", type=float, default=10.0, help="a larger joint step is marked as a jump (default 10)")
     p.add_argument("--unit", choices=["m", "mm"], default="m", help="length unit of the 3D panel (default m)")
     p.add_argument("--out", default=None, help="PNG file (default out/path_<preset>.png, out/path_line.png or out/path_arc.png)")
+    c = kinds.add_parser("cga", help="the CGA picture of a 3R position target: C_B, C_A at home and at each branch's θ2, the torus, the meets")
+    c.add_argument("--urdf", required=True, help="robot file (a 3-joint chain)")
+    c.add_argument("--point", nargs=3, type=float, required=True, metavar=("X", "Y", "Z"), help="target point, m")
+    c.add_argument("--out", default="out/cga.png", help="PNG file (default out/cga.png)")
+    c.add_argument("--base-link", default=None)
+    c.add_argument("--tip-link", default=None)
     for parser in (b, p):
         parser.add_argument("--solver", default="auto", choices=["auto", *solvers], help="solver (default auto)")
         parser.add_argument("--base-link", default=None)
@@ -56,7 +63,7 @@ def run(args):
     from ..errors import UnsupportedChain
 
     try:
-        return _branches(args) if args.picture == "branches" else _path(args)
+        return {"branches": _branches, "path": _path, "cga": _cga}[args.picture](args)
     except (UnsupportedChain, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -75,6 +82,22 @@ def _branches(args):
     sol = solve(chain, target, solver=args.solver)
     print(format_solution(chain, sol, why))
     out = write_branches_figure(args.out, chain, target, sol.q, reason=sol.reason)
+    print(f"wrote {out}")
+    return 0 if sol.count else 1
+
+
+def _cga(args):
+    from .. import load_urdf, solve
+    from ..cli import format_solution
+    from ..solvers import choose_solver
+    from .cga_figure import write_cga_figure
+
+    chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
+    why = choose_solver(chain, "cga").why
+    target = np.array(args.point, dtype=float)
+    sol = solve(chain, target, solver="cga")
+    print(format_solution(chain, sol, why))
+    out = write_cga_figure(args.out, chain, target, sol.q, reason=sol.reason)
     print(f"wrote {out}")
     return 0 if sol.count else 1
 
