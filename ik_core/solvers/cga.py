@@ -85,7 +85,10 @@ Degenerate cases
 * cospherical circles (N(θ2) = 0 at a root, X = 0): the meet is the point pair of C_B with the
   sphere (or the plane, whichever restriction is non-zero) of C_A(θ2): ``ℓ·(cos φ, sin φ, 1) = 0``,
   ``φ = atan2(ℓ_2, ℓ_1) ± acos(-ℓ_3 / |ℓ_12|)``: two points (real pair), one (``double_root``), or
-  none (imaginary pair).
+  none (imaginary pair).  F vanishes doubly there (it is quadratic in N), so θ2 is refined where N
+  itself vanishes (Newton on N·N').  On arms whose axes 1 and 3 stay coplanar (the dual-quaternion
+  paper's: axis 3 meets axis 2 and both are ⟂ ω2 as axis 1 is) the circles are mirror images in that
+  plane and every real meet is of this kind.
 * coinciding circles (ℓ_S = ℓ_P = 0 at a root): every point of C_B is common, θ1 and θ3 turn
   together; ``φ = 0`` (θ1 = 0) is the representative, flagged ``joint1_free``.
 * target on axis 1 (ρB = 0, C_B a point): F ≡ 0; the point b must lie on C_A(θ2): on its sphere
@@ -112,6 +115,7 @@ import numpy as np
 
 from ..branches import Candidates
 from ..flags import DOUBLE_ROOT, joint_free_flag
+from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, rotate, sub
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots_one
@@ -132,6 +136,7 @@ FLAT_RESTRICTION = 1e-6
 # a conic whose coefficients are all below this many ε of its magnitude is identically zero (joint 2 free)
 FLAT_CONIC = 1e3
 ROWS = 8  # two per root of the quartic (a cospherical meet is a point pair)
+POLISH_STEPS = 6  # Newton steps refining a cospherical root
 
 REASONS = {
     1: 'unreachable: C_A(θ2) never meets C_B — the meet X(θ2) = C_A(θ2) ∨ C_B has X·X ≠ 0 for every θ2',
@@ -304,6 +309,31 @@ def _point_pair(L, row0, c2, s2, size):
 
 
 @kernel
+def _cospherical_root(M, th):
+    """θ2 refined to the zero of N (a cospherical meet): Newton on ``h = N·N'``, the derivative of ½|N|².
+
+    F = N J N vanishes doubly where N does, so the quartic's root carries ~√ε; the minimum of |N|²
+    is a simple root of h and is found to rounding (both roots of the double pair land on it).
+    """
+    for _ in range(POLISH_STEPS):
+        c2, s2 = math.cos(th), math.sin(th)
+        h, dh = 0.0, 0.0
+        for k in range(3):
+            n = M[k, 0] * c2 + M[k, 1] * s2 + M[k, 2]
+            dn = -M[k, 0] * s2 + M[k, 1] * c2
+            ddn = -M[k, 0] * c2 - M[k, 1] * s2
+            h += n * dn
+            dh += dn * dn + n * ddn
+        if dh == 0.0:
+            break
+        step = h / dh
+        th -= step
+        if abs(step) <= 1e-15:
+            break
+    return th
+
+
+@kernel
 def _on_axis1(c, p, b, e1, e2, L, out_q, out_flags):
     """ρB = 0: θ2 from ``ℓ_S3(θ2) = 0`` (b on the sphere of C_A(θ2)); θ1 free.  Returns the reason."""
     al, be, ga = L[2, 0], L[2, 1], L[2, 2]
@@ -385,7 +415,17 @@ def cga_candidates(c, p, out_q, out_flags):
             out_flags[2 * k] = flags2
             found = True
             continue
-        # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0)
+        # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0), at the θ2
+        # where N vanishes; the double root's twin lands there too and is skipped
+        th2 = _cospherical_root(M, th2)
+        c2, s2 = math.cos(th2), math.sin(th2)
+        twin = False
+        for j in range(k):
+            if out_q[2 * j, 1] == out_q[2 * j, 1] and abs(wrap(out_q[2 * j, 1] - th2)) <= 1e-12:
+                twin = True
+        if twin:
+            found = True
+            continue
         size = c[_K_SCALE]
         count, pa, pb = _point_pair(L, 0, c2, s2, size * size)
         if count == -1:

@@ -219,6 +219,19 @@ def test_same_branch_set_as_paden_kahan_where_pieper_does_not_apply():
         assert same_branch_sets(a.q, b.q, 1e-6)
 
 
+def test_arm_whose_axes_1_and_3_stay_coplanar_every_meet_a_point_pair():
+    """dq_6r's first three joints: the circles are mirror images in the plane of axes 1 and 3, so every real
+    meet is a cospherical point pair at a double root of F; the branches are pieper's, to rounding, unflagged."""
+    chain = load_urdf(URDF_DIR / "dq_6r.urdf")
+    sub = Chain(chain.axes[:3], chain.points[:3], translation(chain.points[3]))
+    for q in RNG.uniform(-np.pi, np.pi, (200, 3)):
+        p = sub.fk_position(q)
+        a = solve(sub, p, solver="cga", respect_limits=False)
+        b = solve(sub, p, solver="pieper", respect_limits=False)
+        assert same_branch_sets(a.q, b.q, 1e-9), (a.q, b.q)
+        assert not any(a.flags) and np.all(a.residual <= 1e-12)
+
+
 def test_solve_equals_solve_batch():
     for _ in range(40):
         chain, _ = random_standard_3r(RNG)
