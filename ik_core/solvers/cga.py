@@ -480,11 +480,11 @@ class MeetTerms:
     quartic: np.ndarray  # (5,) in t = tan(θ2/2), descending
 
     def N(self, theta2):
-        """N(θ2), (3,)."""
+        """The meet's coordinates N at θ2, (3,)."""
         return self.meet @ [math.cos(theta2), math.sin(theta2), 1.0]
 
     def F(self, theta2):
-        """F(θ2) = N_1² + N_2² - N_3² (∝ X·X)."""
+        """The meet's square N_1² + N_2² - N_3² at θ2 (∝ X·X)."""
         n = self.N(theta2)
         return float(n[0] ** 2 + n[1] ** 2 - n[2] ** 2)
 
