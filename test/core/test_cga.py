@@ -1,5 +1,11 @@
 """Solver cga (the CGA preview of seed 000): every step against clifford's G(4,1), the slides' numbers,
-the same branches as pieper, and the degenerate cases of its module docstring."""
+the same branches as pieper, and the degenerate cases of its module docstring.
+
+The oracle is clifford (``clifford.g3c``), not kingdon: its g3c module is the conformal model itself
+(``up``, ``down``, ``einf`` with e∞·e0 = -1, the convention of the solver's docstring), its multivectors
+are plain numpy arrays to compare, and it installs with h5py and sparse beside the numba and scipy the
+package already has, where kingdon brings ipython and notebook widgets along.
+"""
 
 import math
 
@@ -127,6 +133,7 @@ def test_meet_and_its_square_match_the_oracle():
             assert mag(X ^ Y) <= 1e-9 * mag(X) * mag(Y)
             kappas.append(float(X | X) / t.F(th))
         kappas = np.array(kappas)
+        assert kappas[0] > 0.0
         assert np.all(np.abs(kappas / kappas[0] - 1.0) < 1e-7), kappas
 
 
