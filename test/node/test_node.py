@@ -63,6 +63,11 @@ def test_run_time_solver_switch_on_custom_3r(node_3r):
     stamp = node_3r.send_point(SEED_TARGET)
     pieper, _ = node_3r.answer(stamp)
     assert same_sets(auto, pieper)
+    ok, reason = node_3r.set_param("solver", "cga")
+    assert ok, reason
+    stamp = node_3r.send_point(SEED_TARGET)
+    cga, _ = node_3r.answer(stamp)
+    assert same_sets(auto, cga)
     ok, reason = node_3r.set_param("solver", "paden_kahan")
     assert not ok and "axes 1 and 2 are 1 m apart" in reason
     ok, reason = node_3r.set_param("solver", "newton_raphson")
@@ -127,7 +132,7 @@ def test_dq_6r_pose_targets_give_eight_branches_with_every_solver(node_dq):
     chain = load_urdf(REPO / "urdf" / "dq_6r.urdf")
     T = chain.fk(np.array([0.4, -0.3, 0.8, 0.5, 1.1, -0.7]))
     results = {}
-    for solver in ("auto", "pieper", "paden_kahan", "dual_quaternion"):
+    for solver in ("auto", "pieper", "paden_kahan", "dual_quaternion", "cga"):
         ok, reason = node_dq.set_param("solver", solver)
         assert ok, reason
         stamp = node_dq.send_pose(T)
@@ -135,7 +140,7 @@ def test_dq_6r_pose_targets_give_eight_branches_with_every_solver(node_dq):
         assert ans is not None, solver
         results[solver] = ans[0]
         assert len(ans[0]) == 8
-    for solver in ("pieper", "paden_kahan", "dual_quaternion"):
+    for solver in ("pieper", "paden_kahan", "dual_quaternion", "cga"):
         assert same_sets(results["auto"], results[solver])
     assert node_dq.set_param("solver", "auto")[0]
 
