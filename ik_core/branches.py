@@ -152,6 +152,15 @@ class Solution:
     def count(self) -> int:
         return self.q.shape[0]
 
+    def keep(self, mask) -> None:
+        """Keep only the branches where ``mask`` (k,) is true (q, residual, flags, offset)."""
+        mask = np.asarray(mask, dtype=bool)
+        self.q, self.residual = self.q[mask], self.residual[mask]
+        self._bits = np.asarray(self._bits)[mask]
+        self._flags = None
+        if self.offset is not None:
+            self.offset = self.offset[mask]
+
     def __len__(self):
         return self.count
 

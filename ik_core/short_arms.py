@@ -246,8 +246,7 @@ def apply_partial_pose(chain, family, sol, kind, given, mode, tolerance):
     keep = np.max(off, axis=1) <= tolerance
     if not np.any(keep):
         sol.reason = _refusal(family, sol.count, off)
-    sol.q, sol.residual, sol.offset = sol.q[keep], sol.residual[keep], off[keep]
-    sol.flags = [f for f, k in zip(sol.flags, keep.tolist()) if k]
+    sol.keep(keep)
     return sol
 
 
