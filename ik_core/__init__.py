@@ -14,6 +14,7 @@ from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
 from .model import Chain
 from .model.urdf import load_urdf
+from .self_motion import SelfMotion, self_motion
 from .solvers import SOLVERS, choose_solver
 
 __all__ = [
@@ -21,10 +22,12 @@ __all__ = [
     "SOLVERS",
     "BatchSolution",
     "Chain",
+    "SelfMotion",
     "Solution",
     "UnsupportedChain",
     "choose_solver",
     "load_urdf",
+    "self_motion",
     "solve",
     "solve_batch",
 ]

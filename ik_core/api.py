@@ -14,9 +14,11 @@ import numpy as np
 
 from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
+from .held_joints import full_batch, full_solution, hold
 from .pipeline import solve_planned
 from .refine import refine_branches
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
+from .solvers.reversal import reversed_candidates
 from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound, validate_target_fast,
                            validate_target_rows, validate_targets, validate_tolerances)
 
@@ -33,9 +35,9 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
         return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
                                                                          structure_tolerance, batch=True), batch)
-    if not batch and not choice.refine:  # one call into compiled code: the family kernel and finalize
+    if not batch and not choice.refine and not choice.reversed:  # one call into compiled code: the family kernel and finalize
         return [solve_planned(chain, s.kernel_plan(chain), arr[0], respect_limits, position_tolerance, s.name)]
-    cand = s.candidates(choice.chain, arr)
+    cand = reversed_candidates(s, choice.chain, arr) if choice.reversed else s.candidates(choice.chain, arr)
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
@@ -66,7 +68,7 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
 
 
 def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE) -> Solution:
+          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, fixed_joints=None) -> Solution:
     """Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
 
     Returns a :class:`~ik_core.branches.Solution`.  An unreachable target gives
@@ -77,15 +79,25 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     family and still be solved on its idealized geometry plus refinement.
     A tolerance that is NaN, infinite or negative (``position_tolerance``
     also 0) raises ``ValueError``.
+
+    ``fixed_joints`` ({joint name or 0-based index: radians}) holds those joints and solves
+    the joints that remain (a 7-joint arm: hold one, six remain and take poses); the
+    branches are full vectors with the held joints at their values
+    (:mod:`ik_core.held_joints`).  A 7-joint chain without it raises ``UnsupportedChain``
+    naming the joints that may be held.
     """
     validate_tolerances(position_tolerance, structure_tolerance)
+    if fixed_joints:
+        held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+        return full_solution(chain, held, solve(sub, target, solver, respect_limits, position_tolerance,
+                                                structure_tolerance))
     out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
 
 
 def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False) -> BatchSolution:
+                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False, fixed_joints=None) -> BatchSolution:
     """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
 
     A row that cannot be solved (NaN or infinite values, a pose that is not
@@ -94,8 +106,13 @@ def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tol
     it raises ``ValueError`` instead, as :func:`solve` does.  An empty
     batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).  A wrong
     shape of the whole batch, or a bad tolerance, raises ``ValueError``.
+    ``fixed_joints`` as in :func:`solve` (the same held values for every target).
     """
     validate_tolerances(position_tolerance, structure_tolerance)
+    if fixed_joints:
+        held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+        return full_batch(chain, held, solve_batch(sub, targets, solver, respect_limits, position_tolerance,
+                                                   structure_tolerance, strict))
     if not strict:
         kind, arr, bad = validate_target_rows(targets)
         if bad or arr.shape[0] == 0:

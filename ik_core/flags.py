@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
+
 from .numerics.jit import kernel
 
 DOUBLE_ROOT = 1
@@ -44,3 +46,35 @@ def flag_names(bits: int, n: int) -> frozenset:
         if bits & joint_free_flag(i):
             names.add(f'joint{i + 1}_free')
     return frozenset(names)
+
+
+def remap_joint_flags(bits, joints):
+    """Flag bits (int64 array) of a chain derived from another, in the other's joint numbers.
+
+    ``joints[r]`` is the 0-based joint of the other chain that joint r is (a reversed chain:
+    ``n - 1 - r``; a chain with held joints: the free joints' indices).  The ``joint{r}_free``
+    bits move to ``joints[r]``; the other bits stay.
+    """
+    bits = np.asarray(bits, dtype=np.int64)
+    mask = 0
+    out = np.zeros_like(bits)
+    for r, j in enumerate(joints):
+        b = 1 << (_JOINT_FREE_SHIFT + r)
+        mask |= b
+        out |= np.where(bits & b, np.int64(1 << (_JOINT_FREE_SHIFT + int(j))), np.int64(0))
+    return out | (bits & ~np.int64(mask))
+
+
+def flag_bits_of(names) -> int:
+    """The bit mask of flag names (the inverse of :func:`flag_names`)."""
+    bits = 0
+    for f in names:
+        if f == 'double_root':
+            bits |= DOUBLE_ROOT
+        elif f == 'wrist_singular':
+            bits |= WRIST_SINGULAR
+        elif f == 'refined':
+            bits |= REFINED
+        elif f.startswith('joint') and f.endswith('_free'):
+            bits |= 1 << (_JOINT_FREE_SHIFT + int(f[5:-5]) - 1)
+    return bits

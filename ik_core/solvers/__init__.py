@@ -9,6 +9,15 @@ chain is within ``structure_tolerance`` of a supported family (a calibrated
 URDF whose axes miss intersecting by 1e-4 m), the choice carries an
 *idealized* copy of the chain to solve on, and ``refine=True``: every branch
 is then polished on the true chain (:mod:`ik_core.refine`) and checked by FK.
+
+Reversed chains: a 6R chain that no solver supports as given, but whose reversed chain
+(:func:`ik_core.model.reversal.reversed_chain`: tool to base) one does, is solved that way
+(``reversed=True``, ``chain`` the reversed chain): the target inverted, the branches'
+columns reversed back into the chain's joint order and their flags renamed to its joint
+numbers, then checked by FK on the chain itself (:func:`reversed_candidates`).
+
+Chains of more than six joints are refused, naming the joints that may be held
+(:mod:`ik_core.solvers.redundancy`; ``fixed_joints`` of :func:`ik_core.solve`).
 """
 
 from __future__ import annotations
@@ -18,6 +27,7 @@ from dataclasses import dataclass
 from ..errors import UnsupportedChain
 from ..model.chain import Chain
 from ..model.families import UNSUPPORTED, classify_chain, idealize
+from ..model.reversal import reversed_chain
 from .dual_quaternion import DualQuaternionSolver
 from .paden_kahan import PadenKahanSolver
 from .pieper import PieperSolver
@@ -47,6 +57,7 @@ class SolverChoice:
     chain: Chain
     refine: bool = False
     deviation: float = 0.0
+    reversed: bool = False  # ``chain`` is the reversed chain (tool to base): solved for the inverse target
 
     @property
     def name(self):
@@ -84,42 +95,70 @@ def choose_solver(chain, solver="auto", structure_tolerance=DEFAULT_STRUCTURE_TO
 def _choose(chain, solver, structure_tolerance):
     if solver != "auto" and solver not in SOLVERS:
         raise ValueError(f"unknown solver {solver!r}; choose one of {['auto', *SOLVERS]}")
+    if chain.n > 6:
+        from .redundancy import redundant_refusal  # it chooses solvers for the chains that remain
+
+        raise UnsupportedChain(solver, redundant_refusal(chain, solver, structure_tolerance))
     names = AUTO_ORDER if solver == "auto" else (solver,)
+    asked = 'auto: ' if solver == 'auto' else 'requested: '
+    # a pose target's chain is also tried from tool to base (the inverse target); each solver
+    # on the chain as given first, then reversed, so a structured family reversed still comes
+    # before a solver later in the order
+    rev = reversed_chain(chain) if chain.n == 6 else None
     refusals = []
     for name in names:
         reason = SOLVERS[name].support(chain)
         if reason is None:
-            fam = classify_chain(chain)
-            why = f"{'auto: ' if solver == 'auto' else 'requested: '}{name} supports this chain ({fam.reason})"
-            if refusals:
-                why += "; not " + "; ".join(refusals)
-            if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
-                # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
-                # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50 poses lost) —
-                # so the idealized copy is solved and the branches refined on the true chain
-                ideal = idealize(chain, fam)
-                if SOLVERS[name].support(ideal) is None:
-                    return SolverChoice(SOLVERS[name], why + f"; the chain deviates by {fam.deviation:.3g} from it: solved idealized, refined",
-                                        ideal, refine=True, deviation=fam.deviation)
-            miss = SOLVERS[name].model_deviation(chain)
-            if miss > REFINE_DEVIATION:
-                # the solver's own model (pieper's D–H frames) misses the chain: between axes 1.8e-8 rad from parallel the
-                # common normal's foot is ill-defined, and a 1000 km arm's model missed by 2e-9 of its size (2 mm, above a
-                # 1 mm tolerance: no branch) — the model's branches are refined on the true chain
-                return SolverChoice(SOLVERS[name], why + f"; its model misses the chain by {miss:.3g} of its size: branches refined on the true chain",
-                                    chain, refine=True, deviation=miss)
-            return SolverChoice(SOLVERS[name], why, chain)
+            return _exact_choice(chain, SOLVERS[name], f"{asked}{name} supports this chain", refusals, False)
+        if rev is not None:
+            rev_reason = SOLVERS[name].support(rev)
+            if rev_reason is None:
+                return _exact_choice(rev, SOLVERS[name], f"{asked}{name} supports this chain reversed ({REVERSED_WORDS})",
+                                     refusals + [f"{name}: {reason}"], True)
+            reason += f"; reversed: {rev_reason}"
         refusals.append(f"{name}: {reason}")
-    fam, ideal = _idealized(chain, structure_tolerance)
-    if ideal is not None:
-        for name in names:
-            if SOLVERS[name].support(ideal) is None:
-                why = (f"{'auto: ' if solver == 'auto' else 'requested: '}{name} on the idealized chain ({fam.reason}; the true chain deviates by "
-                       f"{fam.deviation:.3g}), branches refined on the true chain")
-                return SolverChoice(SOLVERS[name], why, ideal, refine=True, deviation=fam.deviation)
+    for c, reverse in ((chain, False), (rev, True)):
+        if c is None:
+            continue
+        fam, ideal = _idealized(c, structure_tolerance)
+        if ideal is not None:
+            for name in names:
+                if SOLVERS[name].support(ideal) is None:
+                    how = f" reversed ({REVERSED_WORDS})" if reverse else ""
+                    why = (f"{asked}{name} on the idealized chain{how} ({fam.reason}; the true chain deviates by "
+                           f"{fam.deviation:.3g}), branches refined on the true chain")
+                    return SolverChoice(SOLVERS[name], why, ideal, refine=True, deviation=fam.deviation, reversed=reverse)
     if solver != "auto":
         raise UnsupportedChain(solver, refusals[0].split(": ", 1)[1])
     raise UnsupportedChain("auto", "no solver supports this chain — " + "; ".join(refusals))
+
+
+# how a reversed choice reads: what is solved, and how its joints are numbered
+REVERSED_WORDS = 'from tool to base for the inverse target; its joint k is joint 7 - k'
+
+
+def _exact_choice(chain, s, why, refusals, reverse):
+    """The choice of solver ``s``, which supports ``chain`` (the chain or its reversed chain)."""
+    fam = classify_chain(chain)
+    why += f" ({fam.reason})"
+    if refusals:
+        why += "; not " + "; ".join(refusals)
+    if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
+        # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
+        # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50 poses lost) —
+        # so the idealized copy is solved and the branches refined on the true chain
+        ideal = idealize(chain, fam)
+        if s.support(ideal) is None:
+            return SolverChoice(s, why + f"; the chain deviates by {fam.deviation:.3g} from it: solved idealized, refined",
+                                ideal, refine=True, deviation=fam.deviation, reversed=reverse)
+    miss = s.model_deviation(chain)
+    if miss > REFINE_DEVIATION:
+        # the solver's own model (pieper's D–H frames) misses the chain: between axes 1.8e-8 rad from parallel the
+        # common normal's foot is ill-defined, and a 1000 km arm's model missed by 2e-9 of its size (2 mm, above a
+        # 1 mm tolerance: no branch) — the model's branches are refined on the true chain
+        return SolverChoice(s, why + f"; its model misses the chain by {miss:.3g} of its size: branches refined on the true chain",
+                            chain, refine=True, deviation=miss, reversed=reverse)
+    return SolverChoice(s, why, chain, reversed=reverse)
 
 
 __all__ = ["AUTO_ORDER", "DEFAULT_STRUCTURE_TOLERANCE", "SOLVERS", "SolverChoice", "choose_solver"]

@@ -113,3 +113,43 @@ def random_spherical_wrist_6r(rng, position_family, scale=None):
 def same_branch_sets(qa, qb, tol=1e-6):
     """Each branch of one set is in the other (wrap-aware)."""
     return len(qa) == len(qb) and all(contains_config(qb, q, tol) for q in qa) and all(contains_config(qa, q, tol) for q in qb)
+
+
+# The new robots' D–H tables as their makers publish them (tools/generate_arm_urdfs.py cites them)
+def panda_dh():
+    """Franka Emika Panda, Craig's modified D–H (Franka's FCI documentation), the flange 0.107 m on z7."""
+    tool = np.eye(4)
+    tool[2, 3] = 0.107
+    return Chain.from_dh(a=[0, 0, 0, 0.0825, -0.0825, 0, 0.088], alpha=np.radians([0, -90, 90, 90, -90, 90, 90]),
+                         d=[0.333, 0, 0.316, 0, 0.384, 0, 0], convention="modified", tool=tool)
+
+
+def iiwa14_dh():
+    """KUKA LBR iiwa 14 R820, standard D–H: d = (0.36, 0, 0.42, 0, 0.4, 0, 0.126), a = 0."""
+    return Chain.from_dh(a=[0] * 7, alpha=np.radians([-90, 90, 90, -90, -90, 90, 0]), d=[0.36, 0, 0.42, 0, 0.4, 0, 0.126])
+
+
+def gen3_dh():
+    """Kinova Gen3 7-DOF, the classic D–H table of Kinova's user guide (base Rx(π), θ offsets π on joints 2–7)."""
+    base = np.diag([1.0, -1.0, -1.0, 1.0])
+    d = [-(0.1564 + 0.1284), -(0.0054 + 0.0064), -(0.2104 + 0.2104), -(0.0064 + 0.0064), -(0.2084 + 0.1059), 0.0, -(0.1059 + 0.0615)]
+    return Chain.from_dh(a=[0] * 7, alpha=np.radians([90, 90, 90, 90, 90, 90, 180]), d=d, theta_offset=np.radians([0] + [180] * 6),
+                         base=base)
+
+
+def irb6640_dh():
+    """ABB IRB 6640-180/2.55, standard D–H of ABB's dimensions (0.78, 0.32, 1.075, 0.2, 1.1425, 0.2 m)."""
+    return Chain.from_dh(a=[0.32, 1.075, 0.2, 0, 0, 0], alpha=np.radians([-90, 0, -90, 90, -90, 0]), d=[0.78, 0, 0, 1.1425, 0, 0.2],
+                         theta_offset=np.radians([0, -90, 0, 0, 0, 0]))
+
+
+def irb6640_poe():
+    """The IRB 6640-180/2.55 as IK-Geo's test robot: axes h = (z, y, y, x, y, x), offsets p01 … p6T.
+
+    ``(axes (6, 3), points (6, 3), tool point (3,))``: joint i's point is p01 + … + p(i-1)i, with
+    p = (0.78z, 0.32x, 1.075z, 0.2z, 1.1425x, 0.2x, 0).
+    """
+    x, y, z = np.eye(3)
+    offsets = np.array([0.78 * z, 0.32 * x, 1.075 * z, 0.2 * z, 1.1425 * x, 0.2 * x])
+    points = np.cumsum(offsets, axis=0)
+    return np.array([z, y, y, x, y, x]), points, points[-1]

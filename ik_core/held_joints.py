@@ -1,0 +1,72 @@
+"""``fixed_joints`` of :func:`ik_core.solve`: hold joints, solve the chain that remains, give full vectors back.
+
+The chain of the free joints is :func:`ik_core.model.held.held_chain`'s (the held joints'
+transforms moved past the later joints); it is solved by whichever solver supports it,
+reversed included.  Its branches come back as full vectors of the chain, the held joints at
+their values, and its flags in the chain's joint numbers.  With ``respect_limits`` a held
+value outside its joint's limits is a ``ValueError``.  A hold that leaves a chain no solver
+supports raises ``UnsupportedChain`` with the reason, and the joints that may be held
+instead on a 7-joint arm (:mod:`ik_core.solvers.redundancy`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .branches import BatchSolution, Solution
+from .errors import UnsupportedChain
+from .flags import flag_bits_of, flag_names, remap_joint_flags
+from .model.chain import LIMIT_TOLERANCE
+from .model.held import free_indices, held_chain, held_indices
+from .solvers import choose_solver
+from .solvers.redundancy import holdable_words
+
+
+def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+    """``(held {index: value}, the remaining chain)``, validated and with a solver for it."""
+    held = held_indices(chain, fixed_joints)
+    if respect_limits:
+        for i, v in held.items():
+            lo, hi = chain.limits[i].tolist()
+            if not lo - LIMIT_TOLERANCE <= v <= hi + LIMIT_TOLERANCE:
+                raise ValueError(f'fixed_joints: {chain.joint_names[i]!r} = {v!r} rad is outside its '
+                                 f'limits [{lo:g}, {hi:g}] rad (respect_limits is on)')
+    sub = held_chain(chain, held)
+    try:
+        choose_solver(sub, solver, structure_tolerance)
+    except UnsupportedChain as e:
+        names = ', '.join(f'{chain.joint_names[i]} = {v:g} rad' for i, v in held.items())
+        why = f'with {names} held, the {sub.n} joints that remain: {e.reason}'
+        if chain.n == 7:
+            why += f'; joints that may be held instead: {holdable_words(chain, solver, structure_tolerance)}'
+        raise UnsupportedChain(e.solver, why) from None
+    return held, sub
+
+
+def full_solution(chain, held, sol: Solution) -> Solution:
+    """A solution of the remaining chain as one of ``chain``: full vectors, flags renamed."""
+    free = free_indices(chain, held)
+    q = np.empty((sol.count, chain.n))
+    q[:, free] = sol.q
+    for i, v in held.items():
+        q[:, i] = v
+    flags = [_renamed(f, free, chain.n) for f in sol.flags]
+    return Solution(q, sol.residual, flags, sol.reason, sol.solver, list(chain.joint_names))
+
+
+def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
+    """:func:`full_solution` for a batch (NaN padding kept)."""
+    free = free_indices(chain, held)
+    N, K = bat.q.shape[:2]
+    q = np.full((N, K, chain.n), np.nan)
+    q[:, :, free] = bat.q
+    rows = np.arange(K)[None, :] < bat.count[:, None]
+    for i, v in held.items():
+        q[:, :, i] = np.where(rows, v, np.nan)
+    return BatchSolution(q, bat.count, bat.residual, remap_joint_flags(bat.flag_bits, free), bat.reasons,
+                         bat.solver)
+
+
+def _renamed(names, free, n):
+    """Flag names of the remaining chain in the full chain's joint numbers."""
+    return flag_names(int(remap_joint_flags(np.array([flag_bits_of(names)]), free)[0]), n)
