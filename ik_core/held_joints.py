@@ -5,8 +5,9 @@ transforms moved past the later joints); it is solved by whichever solver suppor
 reversed included.  Its branches come back as full vectors of the chain, the held joints at
 their values, and its flags in the chain's joint numbers.  With ``respect_limits`` a held
 value outside its joint's limits is a ``ValueError``.  A hold that leaves a chain no solver
-supports raises ``UnsupportedChain`` with the reason, and the joints that may be held
-instead on a 7-joint arm (:mod:`ik_core.solvers.redundancy`).
+supports, or a degenerate one (:func:`~ik_core.solvers.redundancy.degenerate_6r`), raises
+``UnsupportedChain`` with the reason, and the joints that may be held instead on a 7-joint
+arm (:mod:`ik_core.solvers.redundancy`).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from .flags import flag_bits_of, flag_names, remap_joint_flags
 from .model.chain import LIMIT_TOLERANCE
 from .model.held import free_indices, held_chain, held_indices
 from .solvers import choose_solver
-from .solvers.redundancy import holdable_words
+from .solvers.redundancy import degenerate_6r, holdable_words
 
 
 def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
@@ -34,12 +35,15 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
     sub = held_chain(chain, held)
     try:
         choose_solver(sub, solver, structure_tolerance)
+        reason, name = degenerate_6r(sub), solver
     except UnsupportedChain as e:
+        reason, name = e.reason, e.solver
+    if reason:
         names = ', '.join(f'{chain.joint_names[i]} = {v:g} rad' for i, v in held.items())
-        why = f'with {names} held, the {sub.n} joints that remain: {e.reason}'
+        why = f'with {names} held, the {sub.n} joints that remain: {reason}'
         if chain.n == 7:
             why += f'; joints that may be held instead: {holdable_words(chain, solver, structure_tolerance)}'
-        raise UnsupportedChain(e.solver, why) from None
+        raise UnsupportedChain(name, why)
     return held, sub
 
 

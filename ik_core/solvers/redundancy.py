@@ -7,13 +7,17 @@ holding joint 7 leaves joints 1–6, whose first three axes meet (a spherical sh
 solved reversed); holding joint 3 of a KUKA iiwa leaves axes 1 and 2 meeting before a
 spherical wrist.  A joint counts as holdable when the chain that remains is supported at
 both of :data:`PROBE_VALUES` (generic angles: a family that holds only at special values of
-the held joint is not offered).
+the held joint is not offered) and is not degenerate: a 6R whose first three axes meet in one
+point and whose last three do (holding joint 4 of an iiwa) keeps the distance between the
+two points fixed, so a pose is reached by a one-parameter family or not at all.
 """
 
 from __future__ import annotations
 
 from ..errors import UnsupportedChain
+from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..model.held import held_chain
+from ..model.reversal import reversed_chain
 
 PROBE_VALUES = (0.4137, -1.2931)  # rad, generic angles of the held joint
 
@@ -23,11 +27,26 @@ def hold_refusal(chain, index, solver, structure_tolerance):
     from . import choose_solver  # this module is imported by solvers/__init__ on demand
 
     for v in PROBE_VALUES:
+        sub = held_chain(chain, {index: v})
         try:
-            choose_solver(held_chain(chain, {index: v}), solver, structure_tolerance)
+            choose_solver(sub, solver, structure_tolerance)
         except UnsupportedChain as e:
             return f'at {chain.joint_names[index]} = {v:g} rad: {e.reason}'
+        why = degenerate_6r(sub)
+        if why:
+            return f'at {chain.joint_names[index]} = {v:g} rad: {why}'
     return None
+
+
+def degenerate_6r(chain):
+    """Why a 6R chain that a solver supports still has no finite set of branches, or ``''``."""
+    if chain.n != 6 or classify_chain(chain).name != SPHERICAL_WRIST:
+        return ''
+    if classify_chain(reversed_chain(chain)).name != SPHERICAL_WRIST:
+        return ''
+    return ('its first three axes meet in one point and so do its last three: the distance between '
+            'the two points never changes, so a pose is reached by a one-parameter family of '
+            'configurations (a free joint) or not at all')
 
 
 def holdable_joints(chain, solver='auto', structure_tolerance=1e-3):
