@@ -13,6 +13,9 @@ ik_node:
     position_tolerance: 1.0e-6    # m (rad for orientations); 1e-12 to 0.01
     structure_tolerance: 1.0e-3   # relative to the robot's size; 0 to 0.1; read-only
     singular_policy: reject       # reject | representative
+    redundancy:
+      joint: ""                   # 7-DOF arms: the joint held while six are solved; empty: none
+      value: current              # "current" (its latest joint_states position) or radians
     qos:
       sensor_data: false          # best-effort target subscriptions; read-only
       depth: 1000                 # history depth of subscriptions and publishers; 1 to 100000; read-only

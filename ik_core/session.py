@@ -34,6 +34,11 @@ the error.  Rules:
   interpreter for long (a target waits at most one chunk).
 * **Outside text** (frame ids) is shortened where it is repeated
   (:func:`ik_core.text.shorten`).
+* **Redundant arms** (7 joints): one joint is held (:meth:`IkSession.set_redundancy`), at a
+  value in radians or ``"current"``: the held joint's position in the latest external joint
+  state, before any the last answer's, else 0 clipped into its limits.  Every target and path
+  is solved with that joint at that value (``fixed_joints`` of :func:`ik_core.solve`) and the
+  branches are full vectors.
 """
 
 from __future__ import annotations
@@ -51,8 +56,10 @@ from .branches import BatchSolution, closest_branch, continuous_joints
 from .paths import PathReport, continuous_trajectory, finite_difference_velocities, follow_branches, timestamps
 from .errors import UnsupportedChain
 from .geometry import homogeneous, xyz_fixed_to_matrix
+from .model.held import held_chain
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS, choose_solver
 from .solvers.base import validate_tolerances
+from .solvers.redundancy import PROBE_VALUES, hold_refusal, holdable_words
 from .text import shorten, shorten_all
 
 _TWO_PI = 2.0 * math.pi
@@ -114,6 +121,24 @@ class SessionStats:
     extra: dict = field(default_factory=dict)
 
 
+def value_reason(value):
+    """None if ``value`` is ``"current"`` or a finite number of radians (or its text), else why."""
+    if isinstance(value, str) and value.strip() == "current":
+        return None
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if isinstance(value, bool) or not math.isfinite(v):
+        return f'redundancy.value must be "current" or a finite number of radians, got {shorten(repr(value))}'
+    return None
+
+
+def _held_value(value):
+    """``"current"`` or the value in radians (validated by :func:`value_reason`)."""
+    return "current" if isinstance(value, str) and value.strip() == "current" else float(value)
+
+
 def _solve_in_chunks(chain, targets, settings):
     """:func:`~ik_core.api.solve_batch` of ``targets``, ``PATH_CHUNK`` at a time, as one batch."""
     parts = [solve_batch(chain, targets[i:i + PATH_CHUNK], **settings)
@@ -137,12 +162,20 @@ class IkSession:
     """A chain, its solver choice and settings, and the state that carries from target to target."""
 
     def __init__(self, chain, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                 tool_rpy=None, structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, singular_policy="reject"):
+                 tool_rpy=None, structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, singular_policy="reject",
+                 redundancy_joint="", redundancy_value="current"):
         self.lock = threading.RLock()  # every change of state and settings; see the module doc
         validate_tolerances(position_tolerance, structure_tolerance)
         self.chain = chain
         self.structure_tolerance = structure_tolerance
-        self.choice = choose_solver(chain, solver, structure_tolerance)  # raises if nothing fits: the caller must not run
+        self.held_joint, self.held_value = None, "current"  # redundancy: see the module doc
+        if redundancy_joint:
+            reason = self.check_redundancy(redundancy_joint, redundancy_value, solver)
+            if reason is not None:
+                raise UnsupportedChain(solver, reason)
+            self.held_joint = chain.joint_names.index(redundancy_joint)
+            self.held_value = _held_value(redundancy_value)
+        self.choice = choose_solver(self._choice_chain(), solver, structure_tolerance)  # raises if nothing fits: the caller must not run
         self.solver = solver
         self.respect_limits = bool(respect_limits)
         self.position_tolerance = float(position_tolerance)
@@ -166,9 +199,72 @@ class IkSession:
         the first targets it is sent.
         """
         home = self.chain.home
-        target = home[:3, 3] if self.choice.solver.target_kind(self.chain) == "point" else home
+        target = home[:3, 3] if self.target_kind() == "point" else home
         solve(self.chain, target, solver=self.solver, respect_limits=self.respect_limits,
-              position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance)
+              position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance,
+              fixed_joints=self._held())
+
+    # ------------------------------------------------------------ redundancy
+    def _choice_chain(self, joint=None):
+        """The chain the solver is chosen for: the chain, or with the held joint at a generic value."""
+        j = self.held_joint if joint is None else joint
+        return self.chain if j is None else held_chain(self.chain, {j: PROBE_VALUES[0]})
+
+    def target_kind(self):
+        """``"point"`` or ``"pose"``: what the chain's solver takes (a 7-joint arm with a held joint: poses)."""
+        return self.choice.solver.target_kind(self._choice_chain())
+
+    def check_redundancy(self, joint, value, solver=None):
+        """None if joint ``joint`` (a name; "" = none) may be held at ``value`` ("current" or radians), else why."""
+        if value_reason(value):
+            return value_reason(value)
+        if not joint:
+            if self.chain.n == 7:
+                return ('a 7-joint arm needs a held joint (redundancy.joint): one of '
+                        f'{holdable_words(self.chain, solver or self.solver, self.structure_tolerance)}')
+            return None
+        if joint not in self.chain.joint_names:
+            return f'redundancy.joint {shorten(joint)!r} is not a joint of the chain {shorten_all(self.chain.joint_names)}'
+        j = self.chain.joint_names.index(joint)
+        reason = hold_refusal(self.chain, j, solver or getattr(self, 'solver', 'auto'), self.structure_tolerance)
+        if reason is not None:
+            return (f'holding {shorten(joint)!r} leaves no solvable chain ({reason}); joints that may be held: '
+                    f'{holdable_words(self.chain, solver or getattr(self, "solver", "auto"), self.structure_tolerance)}')
+        return None
+
+    def set_redundancy(self, joint, value):
+        """Hold joint ``joint`` (a name; "" = none) at ``value`` ("current" or radians); ``ValueError`` if it cannot be."""
+        reason = self.check_redundancy(joint, value)
+        if reason is not None:
+            raise ValueError(reason)
+        with self.lock:
+            self.held_joint = self.chain.joint_names.index(joint) if joint else None
+            self.held_value = _held_value(value)
+            self.choice = choose_solver(self._choice_chain(), self.solver, self.structure_tolerance)
+            self.warm_up()
+
+    def _held(self):
+        """``fixed_joints`` for the next solve ({index: rad}), or None when no joint is held."""
+        j = self.held_joint
+        if j is None:
+            return None
+        if self.held_value != "current":
+            return {j: self.held_value}
+        if self.reference is not None:
+            return {j: float(self.reference[j])}
+        if self.last_chosen is not None:
+            return {j: float(self.last_chosen[j])}
+        lo, hi = self.chain.limits[j].tolist()
+        return {j: min(max(0.0, lo), hi)}
+
+    def redundancy_text(self):
+        """What is held, for the diagnostics: ``"joint3 at 0.52 rad (current)"``, or ``""``."""
+        held = self._held()
+        if held is None:
+            return ""
+        (j, v), = held.items()
+        how = "current" if self.held_value == "current" else "set"
+        return f"{shorten(self.chain.joint_names[j])} at {v:.6g} rad ({how})"
 
     # ------------------------------------------------------------ settings
     def check_solver(self, name):
@@ -176,7 +272,7 @@ class IkSession:
         if name != "auto" and name not in SOLVERS:
             return f"unknown solver {name!r}; choose one of {['auto', *SOLVERS]}"
         try:
-            choose_solver(self.chain, name, self.structure_tolerance)
+            choose_solver(self._choice_chain(), name, self.structure_tolerance)
         except UnsupportedChain as e:
             return str(e)
         return None
@@ -186,7 +282,7 @@ class IkSession:
         if reason is not None:
             raise ValueError(reason)
         with self.lock:
-            self.choice = choose_solver(self.chain, name, self.structure_tolerance)
+            self.choice = choose_solver(self._choice_chain(), name, self.structure_tolerance)
             self.solver = name
             self.warm_up()
 
@@ -361,7 +457,7 @@ class IkSession:
         if T_base is not None:
             p = T_base[:3, :3] @ p + T_base[:3, 3]
         self.stats.last_target = "point [{:.6f}, {:.6f}, {:.6f}] m".format(*p.tolist())
-        if self.choice.solver.target_kind(self.chain) == "pose":
+        if self.target_kind() == "pose":
             R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
             return self._solve(homogeneous(R, p))
         return self._solve(p)
@@ -380,7 +476,7 @@ class IkSession:
             T_base = self._to_base(frame_id)
             if T_base is not None:
                 T = T_base @ T
-            if self.choice.solver.target_kind(self.chain) != "pose":
+            if self.target_kind() != "pose":
                 raise ValueError(f"pose targets need a 6-joint arm; this chain has {self.chain.n} joints (send a PointStamped to ~/target)")
         except ValueError as e:
             return self._fail(str(e))
@@ -391,7 +487,8 @@ class IkSession:
         t0 = time.perf_counter()
         try:
             sol = solve(self.chain, target, solver=self.solver, respect_limits=self.respect_limits,
-                        position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance)
+                        position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance,
+                        fixed_joints=self._held())
         except ValueError as e:  # NaN/inf, malformed pose, unsupported chain
             return self._fail(str(e), target, (time.perf_counter() - t0) * 1e6)
         us = (time.perf_counter() - t0) * 1e6
@@ -444,8 +541,8 @@ class IkSession:
             ref, _ = self.current_reference()
             settings = dict(solver=self.solver, respect_limits=self.respect_limits,
                             position_tolerance=self.position_tolerance,
-                            structure_tolerance=self.structure_tolerance)
-            pose_kind = self.choice.solver.target_kind(self.chain) == 'pose'
+                            structure_tolerance=self.structure_tolerance, fixed_joints=self._held())
+            pose_kind = self.target_kind() == 'pose'
             tool_R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
             jump_threshold = self.jump_threshold
         try:
@@ -544,6 +641,7 @@ class IkSession:
             "targets_answered": str(s.answered),
             "errors": str(s.errors),
             "reference": self.current_reference()[1],
+            "redundancy": self.redundancy_text(),
         }
         values.update(s.extra)
         return level, message, values

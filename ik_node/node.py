@@ -214,6 +214,12 @@ class IkNode(Node):
         self.declare_parameter('trajectory.max_poses', 20_000, _ranged(
             'trajectory.max_poses', 'longest Path solved (~2 KB of memory per pose while it is '
             'solved); a longer one is refused', P.PARAMETER_INTEGER))
+        self.declare_parameter('redundancy.joint', '', _descriptor(
+            '7-DOF arms: the joint held while the other six are solved (a joint name; empty: none)',
+            P.PARAMETER_STRING))
+        self.declare_parameter('redundancy.value', 'current', ParameterDescriptor(
+            description='the held joint\'s value: "current" (its latest joint_states position) or radians',
+            dynamic_typing=True, additional_constraints='"current" or a finite number of radians'))
         self.declare_parameter("qos.sensor_data", False, _descriptor("best-effort target subscriptions for high-rate streams", P.PARAMETER_BOOL, True))
         self.declare_parameter('qos.depth', QOS_DEPTH, _ranged(
             'qos.depth', 'history depth of every subscription and publisher: a 1 kHz stream '
@@ -281,9 +287,11 @@ class IkNode(Node):
             raise StartupError(f"cannot load the robot ({label}): {e}") from None
         try:
             session = IkSession(chain, gp("solver"), gp("respect_joint_limits"), gp("position_tolerance"), None,
-                                gp("structure_tolerance"), gp("singular_policy"))
+                                gp("structure_tolerance"), gp("singular_policy"), gp('redundancy.joint'),
+                                gp('redundancy.value'))
         except (UnsupportedChain, ValueError) as e:
-            raise StartupError(f"no solver for the robot ({label}): {e}") from None
+            hint = '; set the parameter redundancy.joint' if chain.n == 7 and not gp('redundancy.joint') else ''
+            raise StartupError(f"no solver for the robot ({label}): {e}{hint}") from None
         self._apply_tool_orientation(session)
         return session
 
@@ -320,6 +328,10 @@ class IkNode(Node):
                 reason = IkSession.check_tool_rpy(value) if len(value) in (0, 3) else f"tool_orientation_rpy needs 3 numbers, got {value}"
             elif p.name == "singular_policy":
                 reason = None if p.value in SINGULAR_POLICIES else f"singular_policy must be one of {list(SINGULAR_POLICIES)}"
+            elif p.name in ('redundancy.joint', 'redundancy.value'):
+                joint, value = self._redundancy_after(params)
+                reason = (self.session.check_redundancy(joint, value) if isinstance(joint, str)
+                          else 'redundancy.joint must be a string')
             if reason is not None:
                 self.get_logger().warn(
                     f'refused {shorten(p.name)} = {shorten(repr(p.value))}: {reason}')
@@ -344,7 +356,18 @@ class IkNode(Node):
                 self.session.set_tool_rpy(None if p.value is None else list(p.value))
             elif p.name == "trajectory.jump_threshold":
                 self.session.jump_threshold = float(p.value)
+        if any(p.name.startswith('redundancy.') for p in params):
+            self.session.set_redundancy(*self._redundancy_after(params))
+            self.get_logger().info(f'redundancy: {self.session.redundancy_text() or "none"}; '
+                                   f'solver {self.session.choice.why}')
         self.publish_diagnostics()
+
+    def _redundancy_after(self, params):
+        """``(redundancy.joint, redundancy.value)`` as they are with ``params`` applied."""
+        values = {p.name: p.value for p in params}
+        joint = values.get('redundancy.joint', self.get_parameter('redundancy.joint').value)
+        value = values.get('redundancy.value', self.get_parameter('redundancy.value').value)
+        return joint, value
 
     # ------------------------------------------------------------ callbacks
     def guarded(self, what, fn):
@@ -429,7 +452,7 @@ class IkNode(Node):
         raw, max_poses, rate = job
         try:
             path = val.path_arrays(raw, max_poses)
-            frames, targets, times = val.path_targets(path, self.session.chain.n == 6, max_poses)
+            frames, targets, times = val.path_targets(path, self.session.target_kind() == 'pose', max_poses)
         except val.MessageError as e:
             self._solved_paths.put((None, str(e), None, rate))
         else:
