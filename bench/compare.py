@@ -32,7 +32,10 @@ from ik_core.model.dh import standard_dh_from_chain
 from ik_core.model.families import THREE_PARALLEL, classify_chain
 
 REPO = Path(__file__).resolve().parents[1]
-ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r", "ur5e"]
+ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r", "ur5e", "irb6640", "panda", "iiwa14", "gen3"]
+# 7-DOF arms: the joint held (0-based) and its value (rad, inside its limits) for every target; the
+# targets come from configurations with that joint at that value, so the generating one is findable
+HOLDS = {"panda": (6, 0.5), "iiwa14": (2, 0.5), "gen3": (2, 0.5)}
 TOL = 1e-6
 
 
@@ -103,17 +106,33 @@ def best_of(repeats, fn):
 
 
 # ------------------------------------------------------------------ ours
-def ours(chain, targets, q_true, calls):
+def ours(chain, targets, q_true, calls, fixed=None):
+    """Our solvers' rows; ``fixed`` ({joint: rad}) holds a joint of a 7-DOF arm for every target."""
+    from ik_core.model.held import held_chain
+    from ik_core.solvers import choose_solver
+
     rows, true = [], None
-    names = ["auto"] + [s for s in SOLVERS if SOLVERS[s].support(chain) is None]
+    solved = chain if fixed is None else held_chain(chain, fixed)
+    names = ["auto"] + [s for s in SOLVERS if _chooses(choose_solver, solved, s)]
     for name in names:
-        bat, batch_us = best_of(BATCH_REPEATS, lambda: solve_batch(chain, targets, solver=name, respect_limits=False))
+        bat, batch_us = best_of(BATCH_REPEATS, lambda: solve_batch(chain, targets, solver=name, respect_limits=False,
+                                                                   fixed_joints=fixed))
         batch_us /= len(targets)
-        per, us = timed_calls(lambda t: solve(chain, t, solver=name, respect_limits=False).q, targets[:calls])
+        per, us = timed_calls(lambda t: solve(chain, t, solver=name, respect_limits=False, fixed_joints=fixed).q,
+                              targets[:calls])
         counts = bat.count
         true = counts if true is None else np.maximum(true, counts)
         rows.append((name, per, us, batch_us, counts))
     return rows, true
+
+
+def _chooses(choose_solver, chain, name):
+    """True when solver ``name`` takes ``chain`` (as it is or reversed)."""
+    try:
+        choose_solver(chain, name)
+    except ValueError:
+        return False
+    return True
 
 
 # ------------------------------------------------------------------ peers
@@ -123,17 +142,30 @@ def hp_of(chain):
     return chain.axes.copy(), P
 
 
-def eaik_rows(chain, targets, q_true, calls, true):
+def eaik_rows(chain, targets, q_true, calls, true, fixed=None):
     from eaik.IK_HP import HPRobot
 
-    if chain.n != 6:
+    if chain.n == 3:
         return [Row("EAIK", note="not run: EAIK takes 4x4 poses of 6-DOF (and some 1-5 DOF) arms; a 3R position target has no orientation")]
     H, P = hp_of(chain)
-    robot = HPRobot(H, P)
+    robot = HPRobot(H, P) if fixed is None else HPRobot(H, P, fixed_axes=list(fixed.items()))
     RM = chain.home[:3, :3]
     conv = targets.copy()
     conv[:, :3, :3] = targets[:, :3, :3] @ RM.T  # EAIK's tool frame has the last joint's orientation
-    per, us = timed_calls(lambda T: robot.IK(T).Q, conv[:calls])
+
+    def full(Q):
+        """EAIK's branches as full vectors (with fixed axes it returns the free joints' angles)."""
+        Q = np.asarray(Q, dtype=float).reshape(-1, np.asarray(Q).shape[-1] if np.size(Q) else chain.n)
+        if fixed is None or Q.shape[1] == chain.n:
+            return Q
+        out = np.empty((Q.shape[0], chain.n))
+        free = [j for j in range(chain.n) if j not in fixed]
+        out[:, free] = Q
+        for j, v in fixed.items():
+            out[:, j] = v
+        return out
+
+    per, us = timed_calls(lambda T: full(robot.IK(T).Q), conv[:calls])
     _, batch_us = best_of(BATCH_REPEATS, lambda: robot.IK_batched(conv, 2))
     batch_us /= len(conv)
     fam = robot.getKinematicFamily()
@@ -145,17 +177,34 @@ IKGEO_CONSTRUCTORS = {THREE_PARALLEL: ("three_parallel_two_intersecting", "three
                       None: ("spherical_two_parallel", "spherical_two_intersecting", "spherical", "gen_six_dof")}
 
 
-def ikgeo_rows(chain, targets, q_true, calls, true):
+IKGEO_HARDCODED = {"irb6640": ("irb6640",)}  # by the URDF's robot name
+
+
+def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
     import ik_geo
 
+    if fixed is not None:  # the ik-geo package has no 7-DOF constructor: it solves the 6R that the hold leaves
+        from ik_core.model.held import free_indices, held_chain
+
+        free = free_indices(chain, fixed)
+        rows = ikgeo_rows(held_chain(chain, fixed), targets, q_true[:, free], calls, true)
+        return [Row(r.solver, r.median_us, r.p99_us, r.batch_us, r.success, r.branches, r.true_count, r.generating, r.worst,
+                    r.note + f"; on the 6R left by holding joint {list(fixed)[0] + 1}") for r in rows]
     if chain.n != 6:
         return [Row("IK-Geo", note="not run: the ik-geo package solves 6- and 7-DOF arms only")]
     H, P = hp_of(chain)
     RM = chain.home[:3, :3]
     cols = lambda T: (T[:3, :3] @ RM.T).T.tolist()  # noqa: E731  ik_geo passes rotations as lists of columns
     probe = targets[0]
-    for ctor in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None]):
-        robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
+    # a robot ik_geo has hard-coded (its own kinematics, no H, P) is tried first
+    attempts = [(c, True) for c in IKGEO_HARDCODED.get(chain.name, ())]
+    attempts += [(c, False) for c in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None])]
+    for ctor, hardcoded in attempts:
+        robot = getattr(ik_geo.Robot, ctor)() if hardcoded else getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
+        if hardcoded:  # its tool frame is the flange: the rotation as rows, by its own FK at our generating configuration
+            R0 = np.array(robot.forward_kinematics(q_true[0].tolist())[0])
+            F = probe[:3, :3].T @ R0
+            cols = lambda T, F=F: (T[:3, :3] @ F).tolist()  # noqa: E731
         sols = robot.get_ik(cols(probe), probe[:3, 3].tolist())
         if any(not ls and np.all(np.isfinite(q)) and residuals(chain, [q], probe)[0] < TOL for q, ls in sols):
             break
@@ -451,6 +500,7 @@ def main():
     ap.add_argument("--calls", type=int, default=1000, help="single calls timed for fast solvers")
     ap.add_argument("--slow-calls", type=int, default=100, help="single calls timed for ikpy and PyBullet")
     ap.add_argument("--robots", nargs="*", default=ROBOTS)
+    ap.add_argument("--analytic-only", action="store_true", help="ours, EAIK and IK-Geo only (no numerical peers)")
     ap.add_argument("--out", default=str(REPO / "bench" / "RESULTS.md"))
     args = ap.parse_args()
     sections = [f"# Benchmark results\n\n{time.strftime('%Y-%m-%d')} on {machine()}.\n",
@@ -462,13 +512,25 @@ def main():
         chain = load_urdf(urdf)
         rng = np.random.default_rng(0)
         q_true = rng.uniform(-np.pi, np.pi, (args.n, chain.n))
+        fixed = None
+        if robot in HOLDS:
+            j, v = HOLDS[robot]
+            q_true[:, j] = v
+            fixed = {j: v}
         T = chain.fk(q_true)
         targets = T[:, :3, 3].copy() if chain.n == 3 else T
-        our_rows, true = ours(chain, targets, q_true, args.calls)
-        rows = [score(f"ik_node {name}", chain, targets[: args.calls], q_true, per, us, true, batch_us, "every branch")
+        our_rows, true = ours(chain, targets, q_true, args.calls, fixed)
+        held = "" if fixed is None else f"; joint {j + 1} held at {v:g} rad"
+        rows = [score(f"ik_node {name}", chain, targets[: args.calls], q_true, per, us, true, batch_us, "every branch" + held)
                 for name, per, us, batch_us, _ in our_rows]
-        rows += run_peer(eaik_rows, chain, targets, q_true, args.calls, true)
-        rows += run_peer(ikgeo_rows, chain, targets, q_true, args.calls, true)
+        rows += run_peer(eaik_rows, chain, targets, q_true, args.calls, true, fixed)
+        rows += run_peer(ikgeo_rows, chain, targets, q_true, args.calls, true, fixed)
+        if args.analytic_only or fixed is not None:  # numerical peers do not hold a joint of a 7-DOF arm
+            table = fmt(rows, robot)
+            print(table + "\n", flush=True)
+            sections.append(table + "\n")
+            results[robot] = rows
+            continue
         rows += run_peer(rtb_rows, chain, targets, q_true, args.calls, true, rng)
         for extra in EXTRA_PEERS.get(robot, ()):
             rows += run_peer(extra, chain, targets, q_true, args.calls, true)

@@ -56,6 +56,8 @@ def remap_joint_flags(bits, joints):
     bits move to ``joints[r]``; the other bits stay.
     """
     bits = np.asarray(bits, dtype=np.int64)
+    if not np.any(bits >> _JOINT_FREE_SHIFT):  # no joint flag (the usual case): nothing to move
+        return bits
     mask = 0
     out = np.zeros_like(bits)
     for r, j in enumerate(joints):
@@ -63,6 +65,17 @@ def remap_joint_flags(bits, joints):
         mask |= b
         out |= np.where(bits & b, np.int64(1 << (_JOINT_FREE_SHIFT + int(j))), np.int64(0))
     return out | (bits & ~np.int64(mask))
+
+
+def remap_joint_bits(bits: int, joints) -> int:
+    """:func:`remap_joint_flags` for one bit mask (a Python int)."""
+    out = bits
+    for r in range(len(joints)):
+        out &= ~(1 << (_JOINT_FREE_SHIFT + r))
+    for r, j in enumerate(joints):
+        if bits & (1 << (_JOINT_FREE_SHIFT + r)):
+            out |= 1 << (_JOINT_FREE_SHIFT + int(j))
+    return out
 
 
 def flag_bits_of(names) -> int:

@@ -16,7 +16,7 @@ import numpy as np
 
 from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
-from .flags import flag_bits_of, flag_names, remap_joint_flags
+from .flags import flag_bits_of, flag_names, remap_joint_bits, remap_joint_flags
 from .model.chain import LIMIT_TOLERANCE
 from .model.held import free_indices, held_chain, held_indices
 from .solvers import choose_solver
@@ -73,4 +73,6 @@ def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
 
 def _renamed(names, free, n):
     """Flag names of the remaining chain in the full chain's joint numbers."""
-    return flag_names(int(remap_joint_flags(np.array([flag_bits_of(names)]), free)[0]), n)
+    if not names:
+        return names
+    return flag_names(remap_joint_bits(flag_bits_of(names), free), n)

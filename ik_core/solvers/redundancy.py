@@ -39,7 +39,14 @@ def hold_refusal(chain, index, solver, structure_tolerance):
 
 
 def degenerate_6r(chain):
-    """Why a 6R chain that a solver supports still has no finite set of branches, or ``''``."""
+    """Why a 6R chain that a solver supports still has no finite set of branches, or ``''`` (cached per chain)."""
+    cache = chain.solver_cache
+    if 'degenerate_6r' not in cache:
+        cache['degenerate_6r'] = _degenerate_6r(chain)
+    return cache['degenerate_6r']
+
+
+def _degenerate_6r(chain):
     if chain.n != 6 or classify_chain(chain).name != SPHERICAL_WRIST:
         return ''
     if classify_chain(reversed_chain(chain)).name != SPHERICAL_WRIST:
