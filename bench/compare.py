@@ -177,9 +177,6 @@ IKGEO_CONSTRUCTORS = {THREE_PARALLEL: ("three_parallel_two_intersecting", "three
                       None: ("spherical_two_parallel", "spherical_two_intersecting", "spherical", "gen_six_dof")}
 
 
-IKGEO_HARDCODED = {"irb6640": ("irb6640",)}  # by the URDF's robot name
-
-
 def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
     import ik_geo
 
@@ -196,15 +193,8 @@ def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
     RM = chain.home[:3, :3]
     cols = lambda T: (T[:3, :3] @ RM.T).T.tolist()  # noqa: E731  ik_geo passes rotations as lists of columns
     probe = targets[0]
-    # a robot ik_geo has hard-coded (its own kinematics, no H, P) is tried first
-    attempts = [(c, True) for c in IKGEO_HARDCODED.get(chain.name, ())]
-    attempts += [(c, False) for c in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None])]
-    for ctor, hardcoded in attempts:
-        robot = getattr(ik_geo.Robot, ctor)() if hardcoded else getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
-        if hardcoded:  # its tool frame is the flange: the rotation as rows, by its own FK at our generating configuration
-            R0 = np.array(robot.forward_kinematics(q_true[0].tolist())[0])
-            F = probe[:3, :3].T @ R0
-            cols = lambda T, F=F: (T[:3, :3] @ F).tolist()  # noqa: E731
+    for ctor in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None]):
+        robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
         sols = robot.get_ik(cols(probe), probe[:3, 3].tolist())
         if any(not ls and np.all(np.isfinite(q)) and residuals(chain, [q], probe)[0] < TOL for q, ls in sols):
             break
