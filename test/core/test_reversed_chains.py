@@ -10,6 +10,8 @@ from .kinematics_data import contains_config, puma560_modified, random_spherical
 from .test_three_parallel import random_three_parallel
 
 RNG = np.random.default_rng(1616)
+# the structured solvers (a general 6R solver would take these chains as they are, not reversed)
+STRUCTURED = ('pieper', 'paden_kahan', 'dual_quaternion')
 
 
 def described_backwards(chain, limits=None):
@@ -68,8 +70,8 @@ def test_every_solver_that_supports_the_forward_chain_solves_it_reversed():
         for _ in range(5):
             fwd, _ = random_spherical_wrist_6r(RNG, family, scale=1.0)
             chain = described_backwards(fwd)
-            for name, s in SOLVERS.items():
-                if s.support(fwd) is not None:
+            for name in STRUCTURED:
+                if SOLVERS[name].support(fwd) is not None:
                     with pytest.raises(UnsupportedChain):
                         choose_solver(chain, name)
                     continue
@@ -120,6 +122,6 @@ def test_the_chain_joint_limits_apply():
 
 def test_a_chain_of_no_family_either_way_is_refused_with_both_reasons():
     chain = Chain(RNG.normal(size=(6, 3)), RNG.normal(size=(6, 3)), np.eye(4))
-    for name in SOLVERS:
+    for name in STRUCTURED:
         with pytest.raises(UnsupportedChain, match='reversed: '):
             choose_solver(chain, name)
