@@ -15,6 +15,7 @@ from .errors import UnsupportedChain
 from .model import Chain
 from .model.urdf import load_urdf
 from .short_arms import ArmTarget
+from .self_motion import SelfMotion, self_motion
 from .solvers import SOLVERS, choose_solver
 
 __all__ = [
@@ -23,10 +24,12 @@ __all__ = [
     "SOLVERS",
     "BatchSolution",
     "Chain",
+    "SelfMotion",
     "Solution",
     "UnsupportedChain",
     "choose_solver",
     "load_urdf",
+    "self_motion",
     "solve",
     "solve_batch",
 ]

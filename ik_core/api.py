@@ -14,11 +14,13 @@ import numpy as np
 
 from .branches import REFINED, BatchSolution, Solution, finalize
 from .errors import UnsupportedChain
+from .held_joints import full_batch, full_solution, hold
 from .pipeline import SinglePlan
 from .refine import refine_branches
 from .short_arms import (DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES, apply_partial_pose,
                          apply_partial_pose_batch, check_partial_pose, convert, short_arm_family)
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
+from .solvers.reversal import reversed_candidates
 from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound,
                            validate_target_rows, validate_targets, validate_tolerances)
 
@@ -36,12 +38,12 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
         return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
                                                                          structure_tolerance, True, kind), batch)
-    if not batch and not choice.refine:  # one call into compiled code: the family kernel and finalize
+    if not batch and not choice.refine and not choice.reversed:  # one compiled call: family kernel and finalize
         plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
         out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
         if out is not None:  # None: a pose at the edge of the rigidity test, which the batch path takes
             return [out]
-    cand = s.candidates(choice.chain, arr)
+    cand = reversed_candidates(s, choice.chain, arr) if choice.reversed else s.candidates(choice.chain, arr)
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
@@ -84,7 +86,7 @@ def _short_arm(chain, solver, structure_tolerance, partial_pose):
 
 def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
           structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
-          partial_pose=DEFAULT_PARTIAL_POSE) -> Solution:
+          partial_pose=DEFAULT_PARTIAL_POSE, fixed_joints=None) -> Solution:
     """Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
 
     Returns a :class:`~ik_core.branches.Solution`.  An unreachable target gives
@@ -100,7 +102,18 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     of which those components are used; each branch's ``offset`` says how far
     it is from the given pose, and ``partial_pose='reject'`` keeps only the
     branches that reproduce it.
+
+    ``fixed_joints`` ({joint name or 0-based index: radians}) holds those joints and solves
+    the joints that remain (a 7-joint arm: hold one, six remain and take poses); the
+    branches are full vectors with the held joints at their values
+    (:mod:`ik_core.held_joints`).  A 7-joint chain without it raises ``UnsupportedChain``
+    naming the joints that may be held.
     """
+    if fixed_joints:
+        validate_tolerances(position_tolerance, structure_tolerance)
+        held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+        return full_solution(chain, held, solve(sub, target, solver, respect_limits, position_tolerance,
+                                                structure_tolerance, partial_pose))
     plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
     if (plan is not None and plan.direct and partial_pose in PARTIAL_POSE_MODES
             and type(target) is np.ndarray and target.dtype == np.float64
@@ -147,7 +160,7 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
         return None
     s = choice.solver
     direct = short_arm_family(chain) is None or s.name != 'paden_kahan'
-    plan = None if choice.refine else SinglePlan(chain, s.kernel_plan(chain), s.target_kind(chain) == 'pose',
+    plan = None if choice.refine or choice.reversed else SinglePlan(chain, s.kernel_plan(chain), s.target_kind(chain) == 'pose',
                                                  bool(respect_limits), float(position_tolerance), s.name, direct)
     plans[key] = plan
     return plan
@@ -155,7 +168,7 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
 
 def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
                 structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False,
-                partial_pose=DEFAULT_PARTIAL_POSE) -> BatchSolution:
+                partial_pose=DEFAULT_PARTIAL_POSE, fixed_joints=None) -> BatchSolution:
     """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
 
     A row that cannot be solved (NaN or infinite values, a pose that is not
@@ -165,8 +178,13 @@ def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tol
     batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).  A wrong
     shape of the whole batch, or a bad tolerance, raises ``ValueError``.
     Arms with fewer than six joints: as :func:`solve` (``offset`` (N, K, 2)).
+    ``fixed_joints`` as in :func:`solve` (the same held values for every target).
     """
     validate_tolerances(position_tolerance, structure_tolerance)
+    if fixed_joints:
+        held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+        return full_batch(chain, held, solve_batch(sub, targets, solver, respect_limits, position_tolerance,
+                                                   structure_tolerance, strict, partial_pose))
     family = _short_arm(chain, solver, structure_tolerance, partial_pose)
     if family is not None:
         canonical, (kind, given) = convert(chain, family, targets, batch=True)
