@@ -38,7 +38,7 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
     if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
         return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
                                                                          structure_tolerance, True, kind), batch)
-    if not batch and not choice.refine and not choice.reversed:  # one compiled call: family kernel and finalize
+    if not batch and not choice.refine:  # one compiled call: the family kernel and finalize
         plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
         out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
         if out is not None:  # None: a pose at the edge of the rigidity test, which the batch path takes
@@ -160,8 +160,9 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
         return None
     s = choice.solver
     direct = short_arm_family(chain) is None or s.name != 'paden_kahan'
-    plan = None if choice.refine or choice.reversed else SinglePlan(chain, s.kernel_plan(chain), s.target_kind(chain) == 'pose',
-                                                 bool(respect_limits), float(position_tolerance), s.name, direct)
+    plan = None if choice.refine else SinglePlan(chain, s.kernel_plan(choice.chain), s.target_kind(choice.chain) == 'pose',
+                                                 bool(respect_limits), float(position_tolerance), s.name, direct,
+                                                 choice.reversed)
     plans[key] = plan
     return plan
 

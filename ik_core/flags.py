@@ -70,29 +70,3 @@ def remap_joint_flags(bits, joints):
         mask |= b
         out |= np.where(bits & b, np.int64(1 << (_JOINT_FREE_SHIFT + int(j))), np.int64(0))
     return out | (bits & ~np.int64(mask))
-
-
-def remap_joint_bits(bits: int, joints) -> int:
-    """:func:`remap_joint_flags` for one bit mask (a Python int)."""
-    out = bits
-    for r in range(len(joints)):
-        out &= ~(1 << (_JOINT_FREE_SHIFT + r))
-    for r, j in enumerate(joints):
-        if bits & (1 << (_JOINT_FREE_SHIFT + r)):
-            out |= 1 << (_JOINT_FREE_SHIFT + int(j))
-    return out
-
-
-def flag_bits_of(names) -> int:
-    """The bit mask of flag names (the inverse of :func:`flag_names`)."""
-    bits = 0
-    for f in names:
-        if f == 'double_root':
-            bits |= DOUBLE_ROOT
-        elif f == 'wrist_singular':
-            bits |= WRIST_SINGULAR
-        elif f == 'refined':
-            bits |= REFINED
-        elif f.startswith('joint') and f.endswith('_free'):
-            bits |= 1 << (_JOINT_FREE_SHIFT + int(f[5:-5]) - 1)
-    return bits

@@ -16,7 +16,7 @@ import numpy as np
 
 from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
-from .flags import flag_bits_of, flag_names, remap_joint_bits, remap_joint_flags
+from .flags import remap_joint_flags
 from .model.chain import LIMIT_TOLERANCE
 from .model.held import free_indices, held_chain, held_indices
 from .solvers import choose_solver
@@ -54,8 +54,8 @@ def full_solution(chain, held, sol: Solution) -> Solution:
     q[:, free] = sol.q
     for i, v in held.items():
         q[:, i] = v
-    flags = [_renamed(f, free, chain.n) for f in sol.flags]
-    return Solution(q, sol.residual, flags, sol.reason, sol.solver, list(chain.joint_names))
+    return Solution(q, sol.residual, remap_joint_flags(sol.flag_bits, free), sol.reason, sol.solver,
+                    list(chain.joint_names), sol.offset)
 
 
 def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
@@ -69,10 +69,3 @@ def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
         q[:, :, i] = np.where(rows, v, np.nan)
     return BatchSolution(q, bat.count, bat.residual, remap_joint_flags(bat.flag_bits, free), bat.reasons,
                          bat.solver)
-
-
-def _renamed(names, free, n):
-    """Flag names of the remaining chain in the full chain's joint numbers."""
-    if not names:
-        return names
-    return flag_names(remap_joint_bits(flag_bits_of(names), free), n)

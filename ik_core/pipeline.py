@@ -21,7 +21,8 @@ The packed array (``blob``), float64::
     [5] FK tolerance  [6] the far limit (FAR_FACTOR × reach bound + tolerance)
     [7:10] r1 (joint 1's axis point)   [10] the number of constants m
     [11] the FK check of a pose target (``CHECK_POSE``, or the family's ``KernelPlan.check``)
-    [12:12+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
+    [12] 1: the family solves the reversed chain (tool to base) for the inverse target, else 0
+    [13:13+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
     limits (n, 2), each C-ordered
 
 The output array (``out``), float64, :data:`HEADER` entries then R·n joint values, R
@@ -41,9 +42,10 @@ from .model.chain import LIMITS_COPIES
 from .numerics.jit import kernel
 from .solvers.base import FAR_FACTOR, TARGET_OK, point_check, pose_check, reach_bound
 from .solvers.registry import JOINTS, family_candidates
+from .solvers.reversal import inverse_pose_one, unreverse_candidates_one
 
 HEADER = 7
-_FIXED = 12  # blob entries before the constants
+_FIXED = 13  # blob entries before the constants
 
 
 @kernel
@@ -70,7 +72,12 @@ def _solve_into(blob, pose, check, out):
     out_q = out[HEADER:HEADER + R * n].reshape((R, n))
     out_res = out[HEADER + R * n:HEADER + R * n + R]
     out_flags = np.empty(R, dtype=np.int64)
-    written, reason, d0, d1 = family_candidates(code, consts, pose, cand_q, cand_flags)
+    if blob[12] != 0.0:  # the reversed chain's family, for the inverse target, then the chain's joint order
+        written, reason, d0, d1 = family_candidates(code, consts, inverse_pose_one(pose), cand_q,
+                                                    cand_flags)
+        unreverse_candidates_one(cand_q, cand_flags, written)
+    else:
+        written, reason, d0, d1 = family_candidates(code, consts, pose, cand_q, cand_flags)
     u, c, st, f, b = finalize_one(axes, points, home, limits, mode, pose, check,
                                   cand_q[:written], cand_flags[:written], tol, out_q, out_res,
                                   out_flags)
@@ -113,7 +120,7 @@ class SinglePlan:
                  'tolerance', 'joint_names', 'direct')
 
     def __init__(self, chain, kernel_plan, is_pose, respect_limits, tolerance, solver_name,
-                 direct=True):
+                 direct=True, reverse=False):
         a = chain.arrays
         n = JOINTS[kernel_plan.code]
         mode = a.limit_mode(respect_limits)
@@ -122,7 +129,7 @@ class SinglePlan:
         consts = np.asarray(kernel_plan.consts, dtype=np.float64).ravel()
         check = CHECK_POSE if kernel_plan.check < 0 else kernel_plan.check
         head = [kernel_plan.code, n, kernel_plan.rows, rows_out, mode, tolerance, far,
-                *chain.points[0], consts.size, check]
+                *chain.points[0], consts.size, check, 1.0 if reverse else 0.0]
         self.blob = np.concatenate([np.asarray(head, dtype=np.float64), consts, a.axes.ravel(),
                                     a.points.ravel(), a.home.ravel(), a.limits.ravel()])
         self.blob.setflags(write=False)
