@@ -10,6 +10,8 @@ the node), so that no layer imports one above it.
   q4 + q6 is determined (q4 = 0 is returned, with ``joint4_free``).
 * ``refined`` — found on the idealized geometry of a near-degenerate chain
   and polished on the true chain.
+* ``polished`` — the general 6R elimination's branch needed Newton steps on the
+  FK equations larger than rounding cleanup (an ill-conditioned root).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from .numerics.jit import kernel
 DOUBLE_ROOT = 1
 WRIST_SINGULAR = 2
 REFINED = 4
+POLISHED = 64
 _JOINT_FREE_SHIFT = 8
 
 
@@ -40,6 +43,8 @@ def flag_names(bits: int, n: int) -> frozenset:
         names.add('wrist_singular')
     if bits & REFINED:
         names.add('refined')
+    if bits & POLISHED:
+        names.add('polished')
     for i in range(n):
         if bits & joint_free_flag(i):
             names.add(f'joint{i + 1}_free')

@@ -19,15 +19,19 @@ from ..errors import UnsupportedChain
 from ..model.chain import Chain
 from ..model.families import UNSUPPORTED, classify_chain, idealize
 from .dual_quaternion import DualQuaternionSolver
+from .general import GeneralSolver
 from .paden_kahan import PadenKahanSolver
 from .pieper import PieperSolver
 
-SOLVERS = {s.name: s for s in (PieperSolver(), PadenKahanSolver(), DualQuaternionSolver())}
+SOLVERS = {s.name: s for s in (PieperSolver(), PadenKahanSolver(), DualQuaternionSolver(), GeneralSolver())}
 
 # Preference of "auto": the geometric decomposition (shorter, exploits the
 # structure), then the generic elimination, then the dual-quaternion method
-# (it solves a subset of paden_kahan's families, with more arithmetic).
-AUTO_ORDER = ("paden_kahan", "pieper", "dual_quaternion")
+# (it solves a subset of paden_kahan's families, with more arithmetic); the general 6R
+# elimination last, after the structured families and their idealized copies (it solves every
+# 6R arm, with the most arithmetic).
+AUTO_ORDER = ("paden_kahan", "pieper", "dual_quaternion", "general")
+STRUCTURED = AUTO_ORDER[:-1]
 
 # relative to the chain's size (lengths) and in radians (directions)
 DEFAULT_STRUCTURE_TOLERANCE = 1e-3
@@ -84,7 +88,7 @@ def choose_solver(chain, solver="auto", structure_tolerance=DEFAULT_STRUCTURE_TO
 def _choose(chain, solver, structure_tolerance):
     if solver != "auto" and solver not in SOLVERS:
         raise ValueError(f"unknown solver {solver!r}; choose one of {['auto', *SOLVERS]}")
-    names = AUTO_ORDER if solver == "auto" else (solver,)
+    names = STRUCTURED if solver == "auto" else (solver,)
     refusals = []
     for name in names:
         reason = SOLVERS[name].support(chain)
@@ -93,6 +97,8 @@ def _choose(chain, solver, structure_tolerance):
             why = f"{'auto: ' if solver == 'auto' else 'requested: '}{name} supports this chain ({fam.reason})"
             if refusals:
                 why += "; not " + "; ".join(refusals)
+            if name == "general":  # the elimination runs on the chain's own lines, exact or not
+                return SolverChoice(SOLVERS[name], why, chain)
             if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
                 # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
                 # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50 poses lost) —
@@ -119,6 +125,11 @@ def _choose(chain, solver, structure_tolerance):
                 return SolverChoice(SOLVERS[name], why, ideal, refine=True, deviation=fam.deviation)
     if solver != "auto":
         raise UnsupportedChain(solver, refusals[0].split(": ", 1)[1])
+    reason = SOLVERS["general"].support(chain)
+    if reason is None:
+        fam = classify_chain(chain)
+        return SolverChoice(SOLVERS["general"], f"auto: general supports this chain ({fam.reason}); not " + "; ".join(refusals), chain)
+    refusals.append(f"general: {reason}")
     raise UnsupportedChain("auto", "no solver supports this chain — " + "; ".join(refusals))
 
 

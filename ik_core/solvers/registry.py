@@ -22,6 +22,7 @@ import numpy as np
 
 from ..numerics.jit import batch_kernel, kernel, prange
 from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
+from .general import CANDIDATE_ROWS as GENERAL_ROWS, general_candidates
 from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
                           pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
 from .pieper import pieper_candidates
@@ -57,6 +58,10 @@ FAMILY_NAMES.update({
     DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
 })
 JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
+# general: the Raghavan–Roth / Manocha–Canny elimination for any 6R arm
+GENERAL_6R = 50
+FAMILY_NAMES[GENERAL_6R] = 'general: 6R, Raghavan–Roth elimination'
+JOINTS[GENERAL_6R] = 6
 
 
 @dataclass(frozen=True)
@@ -112,6 +117,8 @@ def family_candidates(code, consts, target, out_q, out_flags):
         return (4,) + dq_3r_candidates(consts, target, out_q, out_flags)
     if code == DQ_SPHERICAL_WRIST:
         return (8,) + dq_spherical_wrist_candidates(consts, target, out_q, out_flags)
+    if code == GENERAL_6R:
+        return (GENERAL_ROWS,) + general_candidates(consts, target, out_q, out_flags)
     return 0, -1, 0.0, 0.0
 
 
