@@ -115,6 +115,12 @@ LEAST_LEADING = 1e-13
 NEAR_REAL = 1e-3
 # the second-to-last pivot ratio of M(x3) below which its null space counts as two-dimensional
 TWO_DIM_NULL = 1e-7
+# the six equations' relative residual at a null vector's (θ4, θ5) above which it is not trusted
+EQUATION_TOL = 1e-6
+# θ3 closer than this (sine of half the difference) to one already expanded by the fallback is the same
+SAME_THETA3 = 1e-7
+# E(θ4)'s singular values relative to its largest below which they count as zero
+FALLBACK_NULL = 1e-4
 POLISH_ITERATIONS = 4
 POLISH_FLAG = 1e-6
 
@@ -333,8 +339,21 @@ def _e_theta4(K, theta3, c4, s4, out):
 
 
 @kernel
+def _equations_residual(K, theta3, theta4, theta5, e):
+    """The six equations at (θ3, θ4, θ5), largest magnitude, relative to K's largest entry."""
+    _e_theta4(K, theta3, math.cos(theta4), math.sin(theta4), e)
+    c5, s5 = math.cos(theta5), math.sin(theta5)
+    worst, big = 0.0, 0.0
+    for r in range(6):
+        worst = max(worst, abs(e[r, 0] + e[r, 1] * c5 + e[r, 2] * s5))
+        for t in range(27):
+            big = max(big, abs(K[r, t]))
+    return worst / big if big > 0.0 else 0.0
+
+
+@kernel
 def _theta45_fallback(K, theta3, out45):
-    """θ4, θ5 at a θ3 shared by two branches (module doc): up to 6 pairs into ``out45`` (6, 2); the count."""
+    """θ4, θ5 at a θ3 shared by two branches (module doc): up to 12 pairs into ``out45`` (12, 2); the count."""
     # det(S E(θ4)) for S the fixed 3 × 6 combination, a trig polynomial of degree 3 in θ4: sampled at
     # 7 angles and interpolated as a polynomial of degree 6 in x4 times (1 + x4²)³
     e = np.empty((6, 3))
@@ -382,10 +401,25 @@ def _theta45_fallback(K, theta3, out45):
     for j in range(n_roots):
         t4 = roots[j]
         _e_theta4(K, theta3, math.cos(t4), math.sin(t4), e)
-        # (1, c5, s5) spans E's null space: the right singular vector of the smallest singular value
+        # (1, c5, s5) is in E's null space: its smallest right singular vector, or, when two
+        # branches share θ4 too (a two-dimensional null space), where the circle (1, c5, s5) meets
+        # the plane ⟂ the largest one
         _, sv, vt = np.linalg.svd(e)
+        top = max(sv[0], 1e-300)
+        if sv[1] <= FALLBACK_NULL * top:
+            n0, n1, n2 = vt[0, 0], vt[0, 1], vt[0, 2]
+            rho = math.hypot(n1, n2)
+            if rho < abs(n0) * (1.0 - 1e-9) or rho == 0.0:
+                continue
+            base, half = math.atan2(n2, n1), math.acos(min(1.0, max(-1.0, -n0 / rho)))
+            for sign in (1.0, -1.0):
+                if found < out45.shape[0]:
+                    out45[found, 0] = t4
+                    out45[found, 1] = base + sign * half
+                    found += 1
+            continue
         z0, z1, z2 = vt[2, 0], vt[2, 1], vt[2, 2]
-        if sv[2] > 1e-6 * max(sv[0], 1e-300) or abs(z0) < 1e-12:
+        if sv[2] > FALLBACK_NULL * top or abs(z0) < 1e-12 or found >= out45.shape[0]:
             continue
         out45[found, 0] = t4
         out45[found, 1] = math.atan2(z2 / z0, z1 / z0)
@@ -591,7 +625,8 @@ def general_candidates(consts, target, out_q, out_flags):
     ev = _real_eigenvalues(comp)
     mx = np.empty((12, 12))
     v = np.empty(12)
-    pairs = np.empty((6, 2))
+    pairs = np.empty((12, 2))
+    e6 = np.empty((6, 3))
     thetas = np.empty(24)
     n_theta = 0
     row = 0
@@ -604,24 +639,28 @@ def general_candidates(consts, target, out_q, out_flags):
         phi = 2.0 * cmath.atan(z).real if z.imag != 0.0 else 2.0 * math.atan(z.real)
         flags = DOUBLE_ROOT if z.imag != 0.0 else 0
         theta3 = phi + best_delta
-        _m_at(m, math.tan(0.5 * phi), mx)
-        gap, _ = null_vector_complete(mx, v)
-        if gap > TWO_DIM_NULL:
-            t4 = _half_angle_pair(v, 0, 3, 4, 1, 3)
-            t5 = _half_angle_pair(v, 0, 1, 3, 3, 4)
-            if row < out_q.shape[0]:
-                row = _branch(consts, target, hh, rr, g, W, right, theta3, t4, t5, flags, out_q, out_flags, row)
-            continue
-        # a θ3 of two branches: once, by the fallback
+        if z.imag == 0.0:
+            _m_at(m, math.tan(0.5 * phi), mx)
+            gap, _ = null_vector_complete(mx, v)
+            if gap > TWO_DIM_NULL:
+                t4 = _half_angle_pair(v, 0, 3, 4, 1, 3)
+                t5 = _half_angle_pair(v, 0, 1, 3, 3, 4)
+                if _equations_residual(K, theta3, t4, t5, e6) <= EQUATION_TOL:
+                    if row < out_q.shape[0]:
+                        row = _branch(consts, target, hh, rr, g, W, right, theta3, t4, t5, flags,
+                                      out_q, out_flags, row)
+                    continue
+        # a split double root, a θ3 of two branches, or a null vector that misses the equations:
+        # every (θ4, θ5) at this θ3 from the six equations themselves, once per θ3
         seen = False
         for j in range(n_theta):
-            if abs(math.sin(0.5 * (thetas[j] - theta3))) < 1e-9:
+            if abs(math.sin(0.5 * (thetas[j] - theta3))) < SAME_THETA3:
                 seen = True
         if seen:
             continue
         thetas[n_theta] = theta3
         n_theta += 1
-        found = _theta45_fallback(K, phi + best_delta, pairs)
+        found = _theta45_fallback(K, theta3, pairs)
         for j in range(found):
             if row < out_q.shape[0]:
                 row = _branch(consts, target, hh, rr, g, W, right, theta3, pairs[j, 0], pairs[j, 1],
@@ -646,6 +685,47 @@ def _pair_generality(chain, k):
 # adjacent axes nearer than this (relative distance, or sine of the angle) to meeting or parallel
 # make the elimination degenerate when they open the sequence
 PAIR_TOL = 1e-6
+# the probes of an arrangement: random configurations (a fixed seed: the choice is reproducible)
+PROBES = 4
+PROBE_SEED = 16
+
+
+def probe_arrangement(chain, shift, probes=PROBES):
+    """How many of ``probes`` random configurations' poses give back their configuration with ``shift``."""
+    from ..branches import fk_residual
+
+    consts = general_constants(chain, shift)
+    rng = np.random.default_rng(PROBE_SEED)
+    out_q = np.empty((CANDIDATE_ROWS, 6))
+    out_flags = np.empty(CANDIDATE_ROWS, dtype=np.int64)
+    a = chain.arrays
+    found = 0
+    for q in rng.uniform(-math.pi, math.pi, (probes, 6)):
+        target = chain.fk(q)
+        general_candidates(consts, target, out_q, out_flags)
+        for row in out_q:
+            if row[0] == row[0] and np.max(np.abs(np.angle(np.exp(1j * (row - q))))) < 1e-6 \
+                    and fk_residual(a.axes, a.points, a.home, row, target, True) < 1e-9 * chain.scale:
+                found += 1
+                break
+    return found
+
+
+def choose_arrangement(chain):
+    """The shift (module doc) whose probes all come back, or None: shifts opening at the most skew pair first.
+
+    The shifts 0-4 open at the fixed adjacent pair (s + 1, s + 2); shift 5 at the pair (6, 1'),
+    whose geometry depends on the target (last: a target may happen to make it degenerate).
+    Which arrangements degenerate is not only a matter of the opening pair (a spherical wrist
+    makes ``det M ≡ 0`` in some of them), so each is tried on random poses before it is used.
+    """
+    order = sorted(range(5), key=lambda k: -_pair_generality(chain, k)) + [5]
+    for shift in order:
+        if shift < 5 and _pair_generality(chain, shift) <= PAIR_TOL:
+            continue
+        if probe_arrangement(chain, shift) == PROBES:
+            return shift
+    return None
 
 
 class GeneralSolver:
@@ -660,8 +740,8 @@ class GeneralSolver:
         if chain.n != 6:
             return f'the general elimination solves 6-joint chains; this one has {chain.n}'
         if self.arrangement(chain) is None:
-            return ('every pair of adjacent axes meets or is parallel: the elimination has no '
-                    'skew pair to open the loop at')
+            return ('the elimination is degenerate in every arrangement of the loop: no cyclic '
+                    'shift of the joints gave back its random probe configurations')
         return None
 
     def model_deviation(self, chain):
@@ -669,12 +749,10 @@ class GeneralSolver:
         return 0.0
 
     def arrangement(self, chain):
-        """The shift s (module doc): the most skew pair of adjacent axes (k + 1, k + 2) first; None if none is."""
+        """The shift s (module doc) of :func:`choose_arrangement`, once per chain."""
         cache = chain.solver_cache
         if 'general_shift' not in cache:
-            scores = [_pair_generality(chain, k) for k in range(5)]
-            best = int(np.argmax(scores))
-            cache['general_shift'] = best if scores[best] > PAIR_TOL else None
+            cache['general_shift'] = choose_arrangement(chain)
         return cache['general_shift']
 
     def candidates(self, chain, targets):
