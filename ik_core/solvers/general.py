@@ -52,7 +52,7 @@ up to rounding, for any chain given by its lines (no D–H frames needed).
 
 Elimination (Raghavan–Roth, eqs. 15–18)
 --------------------------------------
-The left null space ``N`` (6 × 14) of B (from B's SVD) removes θ1, θ2: ``N A(θ3) m45 = 0``, six
+The left null space ``N`` (6 × 14) of B (the last columns of its Householder QR) removes θ1, θ2: ``N A(θ3) m45 = 0``, six
 equations.  With half angles, multiplied by ``(1 + x3²)(1 + x4²)(1 + x5²)``
 (``1 → 1 + x², c → 1 - x², s → 2x``) they are polynomials of degree 2 in each of x3, x4, x5; with
 the six multiplied by x4 as well they read::
@@ -73,7 +73,7 @@ For each real eigenvalue (and each near-real conjugate pair, taken at its real a
 ``double_root``: a double root splits into such a pair) ``θ3``: the null vector of ``M(x3)``
 (complete pivoting; the vector's entries are ``x4^j x5^k``) gives ``θ4 = 2 atan2(v_{j+1,k}, v_{j,k})``
 and ``θ5 = 2 atan2(v_{j,k+1}, v_{j,k})`` from the largest pair of entries; ``m12`` from the 14
-equations by B's pseudo-inverse gives ``θ1 = atan2(s1, c1)``, ``θ2 = atan2(s2, c2)``; θ6 by
+equations by least squares (B's QR) gives ``θ1 = atan2(s1, c1)``, ``θ2 = atan2(s2, c2)``; θ6 by
 subproblem 1 from ``R6 = (R1 … R5)ᵀ R_G``.  When the null space is (nearly) two-dimensional (two
 branches share θ3; the eigenvector is any mix of theirs) the vector's ratios mean nothing: then
 θ4 comes from ``E(θ4) (1, c5, s5)ᵀ = 0`` (the six equations at that θ3, 6 × 3): a 3 × 3 random
@@ -95,6 +95,7 @@ import numpy as np
 
 from ..flags import DOUBLE_ROOT, POLISHED
 from ..numerics.complete_pivoting import lu_complete, lu_solve_complete, null_vector_complete
+from ..numerics.householder import householder_qr, qr_least_squares
 from ..numerics.jit import kernel
 from ..numerics.polynomial import _real_eigenvalues
 from ..geometry.vec3 import add, cross, dot, norm, rotate_cs, scale, sub
@@ -106,7 +107,7 @@ _C_AXES, _C_POINTS, _C_MR, _C_MT, _C_SHIFT, _C_DELTAS, _C_SCALE = 0, 18, 36, 45,
 GENERAL_CONSTS = 53
 DELTAS = (0.61803398875, 2.2360679775, -1.41421356237)  # θ3 origins tried (rad), fixed, irrational-looking
 
-# B's smallest to largest singular value below which θ1, θ2 cannot be eliminated linearly
+# B's smallest to largest diagonal entry of R (QR) below which θ1, θ2 cannot be eliminated linearly
 RANK_TOL = 1e-10
 # M2's pivot ratio that is good enough to stop trying δ, and the least one that is used at all
 GOOD_LEADING = 1e-4
@@ -128,7 +129,7 @@ _NO_REAL_ROOT, _DEGENERATE_B, _SINGULAR_LEADING = 1, 2, 3
 REASONS = {
     _NO_REAL_ROOT: 'unreachable: the 24 × 24 eigenproblem of the elimination has no real root',
     _DEGENERATE_B: 'the elimination of θ1, θ2 is degenerate for this target (B has rank < 8: '
-                   'singular-value ratio {0:.3g})',
+                   'R\'s diagonal ratio {0:.3g})',
     _SINGULAR_LEADING: 'the elimination is degenerate for this target: M(x3) is singular at every '
                        'θ3 tried (pivot ratio {0:.3g})',
 }
@@ -157,15 +158,15 @@ def _row_vec(a, i):
 
 
 @kernel
-def _quantities(p, l, out, row):
-    """The 14 quantities of (p, l) (module doc) into ``out[row, :14]``."""
-    pp, pl = dot(p, p), dot(p, l)
-    pxl = cross(p, l)
+def _quantities(p, u, out, row):
+    """The 14 quantities of (p, l) (module doc; ``u`` is l) into ``out[row, :14]``."""
+    pp, pl = dot(p, p), dot(p, u)
+    pxl = cross(p, u)
     for k in range(3):
         out[row, k] = p[k]
-        out[row, 3 + k] = l[k]
+        out[row, 3 + k] = u[k]
         out[row, 8 + k] = pxl[k]
-        out[row, 11 + k] = pp * l[k] - 2.0 * pl * p[k]
+        out[row, 11 + k] = pp * u[k] - 2.0 * pl * p[k]
     out[row, 6] = pp
     out[row, 7] = pl
 
@@ -224,8 +225,8 @@ def _left_line(hh, rr, c3, s3, c4, s4, c5, s5):
     r3, r4, r5, r6 = _row_vec(rr, 2), _row_vec(rr, 3), _row_vec(rr, 4), _row_vec(rr, 5)
     v = add(rotate_cs(h5, c5, s5, sub(r6, r5)), sub(r5, r4))
     v = add(rotate_cs(h4, c4, s4, v), sub(r4, r3))
-    l = rotate_cs(h3, c3, s3, rotate_cs(h4, c4, s4, rotate_cs(h5, c5, s5, h6)))
-    return rotate_cs(h3, c3, s3, v), l
+    u = rotate_cs(h3, c3, s3, rotate_cs(h4, c4, s4, rotate_cs(h5, c5, s5, h6)))
+    return rotate_cs(h3, c3, s3, v), u
 
 
 @kernel
@@ -248,8 +249,8 @@ def _coefficients(hh, rr, g, tg, left, right):
             p = add(rotate_cs(h2, cb, -sb, p1), sub(r2, r3))
             _quantities(p, rotate_cs(h2, cb, -sb, l1), right, 3 * a + b)
             for k in range(3):
-                p, l = _left_line(hh, rr, ca, sa, cb, sb, _SAMPLE_C[k], _SAMPLE_S[k])
-                _quantities(p, l, left, 9 * a + 3 * b + k)
+                p, u = _left_line(hh, rr, ca, sa, cb, sb, _SAMPLE_C[k], _SAMPLE_S[k])
+                _quantities(p, u, left, 9 * a + 3 * b + k)
     _interpolate(right, 3, 9)
     _interpolate(right, 1, 9)
     for stride in (9, 3, 1):
@@ -519,19 +520,18 @@ def _polish(c, target, q):
 
 
 @kernel
-def _branch(c, target, hh, rr, g, W, right, theta3, theta4, theta5, flags, out_q, out_flags, row):
+def _branch(c, target, hh, rr, g, B, Q, right, theta3, theta4, theta5, flags, out_q, out_flags, row):
     """θ1, θ2, θ6 for one (θ3, θ4, θ5) of the sequence, mapped back and polished, into ``out_q[row]``."""
     c3, s3, c4, s4 = math.cos(theta3), math.sin(theta3), math.cos(theta4), math.sin(theta4)
     c5, s5 = math.cos(theta5), math.sin(theta5)
-    p, l = _left_line(hh, rr, c3, s3, c4, s4, c5, s5)
+    p, u = _left_line(hh, rr, c3, s3, c4, s4, c5, s5)
     q14 = np.empty((1, 14))
-    _quantities(p, l, q14, 0)
-    m12 = np.zeros(8)
-    for m in range(8):
-        v = 0.0
-        for k in range(14):
-            v += W[m, k] * (q14[0, k] - right[0, k])
-        m12[m] = v
+    _quantities(p, u, q14, 0)
+    rhs = np.empty(14)
+    for k in range(14):
+        rhs[k] = q14[0, k] - right[0, k]
+    m12 = np.empty(8)
+    qr_least_squares(B, Q, rhs, m12)  # B holds its R
     phi = np.empty(6)
     phi[0] = math.atan2(m12[5], m12[2])
     phi[1] = math.atan2(m12[1], m12[0])
@@ -573,22 +573,16 @@ def general_candidates(consts, target, out_q, out_flags):
     for qi in range(14):
         for m in range(8):
             B[qi, m] = right[1 + m, qi]
-    U, sv, Vt = np.linalg.svd(B)
-    if not sv[7] > RANK_TOL * sv[0]:
-        return _DEGENERATE_B, sv[7] / sv[0] if sv[0] > 0.0 else 0.0, 0.0
-    W = np.empty((8, 14))  # B's pseudo-inverse
-    for m in range(8):
-        for qi in range(14):
-            v = 0.0
-            for j in range(8):
-                v += Vt[j, m] * U[qi, j] / sv[j]
-            W[m, qi] = v
+    Q = np.empty((14, 14))
+    ratio = householder_qr(B, Q)  # B's R in its upper triangle; Q's last six columns: N
+    if not ratio > RANK_TOL:
+        return _DEGENERATE_B, ratio, 0.0
     K = np.zeros((6, 27))  # N A: the six equations' coefficients
     for e in range(6):
         for t in range(27):
             v = 0.0
             for qi in range(14):
-                v += U[qi, 8 + e] * (left[t, qi] - (right[0, qi] if t == 0 else 0.0))
+                v += Q[qi, 8 + e] * (left[t, qi] - (right[0, qi] if t == 0 else 0.0))
             K[e, t] = v
     m = np.empty((3, 12, 12))
     lead = np.empty((12, 12))
@@ -647,7 +641,7 @@ def general_candidates(consts, target, out_q, out_flags):
                 t5 = _half_angle_pair(v, 0, 1, 3, 3, 4)
                 if _equations_residual(K, theta3, t4, t5, e6) <= EQUATION_TOL:
                     if row < out_q.shape[0]:
-                        row = _branch(consts, target, hh, rr, g, W, right, theta3, t4, t5, flags,
+                        row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, t4, t5, flags,
                                       out_q, out_flags, row)
                     continue
         # a split double root, a θ3 of two branches, or a null vector that misses the equations:
@@ -663,7 +657,7 @@ def general_candidates(consts, target, out_q, out_flags):
         found = _theta45_fallback(K, theta3, pairs)
         for j in range(found):
             if row < out_q.shape[0]:
-                row = _branch(consts, target, hh, rr, g, W, right, theta3, pairs[j, 0], pairs[j, 1],
+                row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, pairs[j, 0], pairs[j, 1],
                               flags | DOUBLE_ROOT, out_q, out_flags, row)
     return (0 if row else _NO_REAL_ROOT), 0.0, 0.0
 
