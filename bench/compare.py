@@ -2,7 +2,8 @@
 would pick instead (EAIK, IK-Geo, Robotics Toolbox ik_LM / ikine_LM / analytic_ik, ikpy, PyBullet). Prints a table per robot and writes
 bench/RESULTS.md. Run by ``make bench`` in its own venv (.venv-bench) with the peers from PyPI.
 
-Per robot, 10^4 targets are made by FK of random configurations (seed 0). For every solver:
+Per robot, 10^4 targets are made by FK of random configurations (seed 0); random general 6R arms
+(``--random-arms``, standard D–H from seeds 1, 2, 3) get ``--random-n`` targets each. For every solver:
 per-call median and p99 µs (over the first ``--calls`` targets; ``--slow-calls`` for the Python numerical peers), batched µs per target at the full N
 where the solver has a batch form (the best of 3 runs), the success rate (some returned solution reproduces the target
 within 1e-6 m and 1e-6 rad, by *our* FK), mean branches found against the true count (the most
@@ -26,13 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ik_core import SOLVERS, load_urdf, solve, solve_batch
+from ik_core import SOLVERS, Chain, load_urdf, solve, solve_batch
 from ik_core.branches import rotation_angle
 from ik_core.model.dh import standard_dh_from_chain
 from ik_core.model.families import THREE_PARALLEL, classify_chain
 
 REPO = Path(__file__).resolve().parents[1]
-ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r", "ur5e"]
+ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r", "ur5e", "general_6r"]
+# random general 6R arms (standard D–H, seeds 1, 2, …): the general elimination next to the peers' search solvers
+RANDOM_ARM_SEEDS = (1, 2, 3)
 TOL = 1e-6
 
 
@@ -256,6 +259,18 @@ def target_lines(results, extras):
                                                                f"dq_6r call {0.5 * e.median_us:.1f} µs"))
         if r:
             out.append(line(r.batch_us <= 0.3, f"3R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 0.3 µs)"))
+    for robot in [r for r in results if r.startswith("random_general_6r") or r == "general_6r"]:
+        r = row(robot, "ik_node auto")
+        if r is None:
+            continue
+        out.append(line(r.median_us <= 100.0 and r.generating == 1.0,
+                        f"general 6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs, generating "
+                        f"configuration found {r.generating:.1%} (target ≤ 100 µs, 100%)"))
+        for peer in ("EAIK", "IK-Geo"):
+            p = row(robot, peer)
+            if p and np.isfinite(p.median_us):
+                out.append(line(r.median_us <= p.median_us, f"general 6R {robot}: {r.median_us:.1f} µs vs {peer} {p.median_us:.1f} µs "
+                                                            f"({p.note}; branches {r.branches:.2f} vs {p.branches:.2f}; target: faster)"))
     for robot, rows in results.items():
         mine = [r for r in rows if r.solver.startswith("ik_node ") and r.solver != "ik_node auto"]
         if len(mine) > 1:
@@ -445,26 +460,39 @@ def machine():
     return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}; " + ", ".join(versions)
 
 
+def random_general_arm(seed):
+    """A random 6R arm in standard D–H with no special structure (every a_i, α_i away from 0), about 1 m."""
+    rng = np.random.default_rng(seed)
+    a = rng.uniform(0.05, 0.5, 6) * rng.choice([-1, 1], 6)
+    alpha = rng.uniform(0.3, np.pi - 0.3, 6) * rng.choice([-1, 1], 6)
+    return Chain.from_dh(a=a, alpha=alpha, d=rng.uniform(-0.5, 0.5, 6))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=10_000, help="targets per robot (default 10^4)")
     ap.add_argument("--calls", type=int, default=1000, help="single calls timed for fast solvers")
     ap.add_argument("--slow-calls", type=int, default=100, help="single calls timed for ikpy and PyBullet")
     ap.add_argument("--robots", nargs="*", default=ROBOTS)
+    ap.add_argument("--random-arms", nargs="*", type=int, default=list(RANDOM_ARM_SEEDS),
+                    help="seeds of the random general 6R arms (none: skip them)")
+    ap.add_argument("--random-n", type=int, default=2000, help="targets per random general arm")
     ap.add_argument("--out", default=str(REPO / "bench" / "RESULTS.md"))
     args = ap.parse_args()
     sections = [f"# Benchmark results\n\n{time.strftime('%Y-%m-%d')} on {machine()}.\n",
                 f"{args.n} targets per robot by FK of random configurations (seed 0); single calls timed on the first "
                 f"{args.calls} ({args.slow_calls} for ikpy and PyBullet); success = a solution within {TOL:g} m / rad by our FK.\n"]
     results, extras = {}, {}
-    for robot in args.robots:
-        urdf = REPO / "urdf" / f"{robot}.urdf"
-        chain = load_urdf(urdf)
+    arms = [(robot, REPO / "urdf" / f"{robot}.urdf") for robot in args.robots]
+    arms += [(f"random_general_6r_{seed}", seed) for seed in args.random_arms]
+    for robot, source in arms:
+        chain = random_general_arm(source) if isinstance(source, int) else load_urdf(source)
+        n = args.n if not isinstance(source, int) else min(args.n, args.random_n)
         rng = np.random.default_rng(0)
-        q_true = rng.uniform(-np.pi, np.pi, (args.n, chain.n))
+        q_true = rng.uniform(-np.pi, np.pi, (n, chain.n))
         T = chain.fk(q_true)
         targets = T[:, :3, 3].copy() if chain.n == 3 else T
-        our_rows, true = ours(chain, targets, q_true, args.calls)
+        our_rows, true = ours(chain, targets, q_true, min(args.calls, n))
         rows = [score(f"ik_node {name}", chain, targets[: args.calls], q_true, per, us, true, batch_us, "every branch")
                 for name, per, us, batch_us, _ in our_rows]
         rows += run_peer(eaik_rows, chain, targets, q_true, args.calls, true)
@@ -473,8 +501,9 @@ def main():
         for extra in EXTRA_PEERS.get(robot, ()):
             rows += run_peer(extra, chain, targets, q_true, args.calls, true)
         rows += run_peer(rtb_python_rows, chain, targets, q_true, args.slow_calls, true, rng)
-        rows += run_peer(ikpy_rows, chain, urdf, targets, q_true, args.slow_calls, true, rng)
-        rows += run_peer(pybullet_rows, chain, urdf, targets, q_true, args.slow_calls, true, rng)
+        if not isinstance(source, int):  # ikpy and PyBullet read URDF files
+            rows += run_peer(ikpy_rows, chain, source, targets, q_true, args.slow_calls, true, rng)
+            rows += run_peer(pybullet_rows, chain, source, targets, q_true, args.slow_calls, true, rng)
         table = fmt(rows, robot)
         print(table + "\n", flush=True)
         sections.append(table + "\n")
