@@ -108,3 +108,25 @@ def null_vector_complete(a, out):
     if top == 0.0:
         return 0.0, 0.0
     return abs(a[n - 2, n - 2]) / top, abs(a[n - 1, n - 1]) / top
+
+
+@kernel
+def null_space_complete(lu, col_perm, rank, out):
+    """A basis of the null space of a rank-``rank`` matrix from :func:`lu_complete`'s factors.
+
+    ``out`` (n, n - rank): column j solves ``U y = 0`` with the free unknowns ``y[rank:]`` the
+    j-th unit vector (real or complex, as ``lu``).
+    """
+    n = lu.shape[0]
+    y = np.zeros_like(lu[0])
+    for j in range(n - rank):
+        for i in range(rank, n):
+            y[i] = 0.0
+        y[rank + j] = 1.0
+        for i in range(rank - 1, -1, -1):
+            s = y[i] * 0.0
+            for k in range(i + 1, n):
+                s -= lu[i, k] * y[k]
+            y[i] = s / lu[i, i]
+        for i in range(n):
+            out[col_perm[i], j] = y[i]

@@ -60,12 +60,14 @@ the six multiplied by x4 as well they read::
     M(x3) v = 0,   M(x3) = M2 x3² + M1 x3 + M0  (12 × 12),   v = (x4^j x5^k), j ≤ 3, k ≤ 2
 
 ``det M(x3)`` has degree 24: the (up to) 16 solutions, and 8 roots at ``x3 = ±i`` from the
-factor ``(1 + x3²)`` (Manocha–Canny, sec. 4).  x3 is the half angle of ``θ3 - δ``: rotating θ3's
+factor ``(1 + x3²)`` (Manocha–Canny, sec. 4); those eight are deflated before the eigenvalues
+are computed (``M(i)`` has a four-dimensional null space: its invariant subspace is known).  x3 is the half angle of ``θ3 - δ``: rotating θ3's
 origin by δ is the Möbius change ``x ↦ (x + τ)/(1 - τ x)`` of Manocha–Canny (sec. 5), which keeps
 real roots real and ``±i`` at ``±i``; the leading matrix ``M2`` is then ``M`` at ``θ3 = δ + π``,
 singular only when that is a solution.  Per pose the δ of three fixed ones whose ``M2`` is best
 conditioned (complete-pivoting LU) is taken, and the 24 × 24 companion
-``[[0, I], [-M2⁻¹ M0, -M2⁻¹ M1]]`` (Manocha–Canny, eq. 12) is solved by LAPACK's dgeev.
+``[[0, I], [-M2⁻¹ M0, -M2⁻¹ M1]]`` (Manocha–Canny, eq. 12), less the eight roots at ±i, is
+solved by LAPACK's dgeev (16 × 16).
 
 Back substitution
 -----------------
@@ -94,7 +96,8 @@ import math
 import numpy as np
 
 from ..flags import DOUBLE_ROOT, POLISHED
-from ..numerics.complete_pivoting import lu_complete, lu_solve_complete, null_vector_complete
+from ..numerics.complete_pivoting import (lu_complete, lu_solve_complete, null_space_complete,
+                                          null_vector_complete)
 from ..numerics.householder import householder_qr, qr_least_squares
 from ..numerics.jit import kernel
 from ..numerics.polynomial import _real_eigenvalues
@@ -122,6 +125,9 @@ EQUATION_TOL = 1e-6
 SAME_THETA3 = 1e-7
 # E(θ4)'s singular values relative to its largest below which they count as zero
 FALLBACK_NULL = 1e-4
+# M(i)'s pivot ratios: the eighth above this and the ninth below the other for deflating x3 = ±i
+SPURIOUS_RANK = 1e-8
+SPURIOUS_NULL = 1e-10
 POLISH_ITERATIONS = 4
 POLISH_FLAG = 1e-6
 
@@ -298,6 +304,53 @@ def _matrix_polynomial(K, delta, m):
                 for q in range(12):
                     m[i, r, q] /= big
     return big
+
+
+@kernel
+def _deflated_eigenvalues(m, comp):
+    """The companion's eigenvalues without the eight at ``x3 = ±i`` (module doc): 16, or all 24.
+
+    ``M(i)`` has a four-dimensional null space V (the factor ``(1 + x3²)``); the companion's
+    eigenvectors there are ``[v; i v]``, whose real and imaginary parts span a real invariant
+    subspace of dimension 8.  With an orthonormal basis Q = [Q1 Q2] whose Q1 spans it,
+    ``Qᵀ C Q`` is block upper triangular and ``Q2ᵀ C Q2`` (16 × 16) has the other eigenvalues
+    (Golub and Van Loan, sec. 7.2.3, deflation by an invariant subspace).  When ``M(i)``'s
+    pivots do not show rank 8 (a chain where the structure differs) all 24 are computed.
+    """
+    mi = np.empty((12, 12), dtype=np.complex128)
+    for r in range(12):
+        for q in range(12):
+            mi[r, q] = complex(m[0, r, q] - m[2, r, q], m[1, r, q])
+    rp, cp = np.empty(12, dtype=np.int64), np.empty(12, dtype=np.int64)
+    lu_complete(mi, rp, cp)
+    top = abs(mi[0, 0])
+    if not (top > 0.0 and abs(mi[7, 7]) > SPURIOUS_RANK * top and abs(mi[8, 8]) <= SPURIOUS_NULL * top):
+        return _real_eigenvalues(comp)
+    vc = np.empty((12, 4), dtype=np.complex128)
+    null_space_complete(mi, cp, 8, vc)
+    z = np.empty((24, 8))
+    for j in range(4):
+        for r in range(12):
+            a, b = vc[r, j].real, vc[r, j].imag
+            z[r, 2 * j], z[12 + r, 2 * j] = a, -b
+            z[r, 2 * j + 1], z[12 + r, 2 * j + 1] = b, a
+    qd = np.empty((24, 24))
+    if householder_qr(z, qd) < SPURIOUS_RANK:
+        return _real_eigenvalues(comp)
+    cq = np.zeros((24, 16))
+    for r in range(24):
+        for k in range(24):
+            ck = comp[r, k]
+            if ck != 0.0:
+                for j in range(16):
+                    cq[r, j] += ck * qd[k, 8 + j]
+    a22 = np.zeros((16, 16)).T  # Fortran order
+    for i in range(16):
+        for r in range(24):
+            qi = qd[r, 8 + i]
+            for j in range(16):
+                a22[i, j] += qi * cq[r, j]
+    return _real_eigenvalues(a22)
 
 
 @kernel
@@ -616,7 +669,7 @@ def general_candidates(consts, target, out_q, out_flags):
         comp[r, 12 + r] = 1.0
         for q in range(24):
             comp[12 + r, q] = -x[r, q]
-    ev = _real_eigenvalues(comp)
+    ev = _deflated_eigenvalues(m, comp)
     mx = np.empty((12, 12))
     v = np.empty(12)
     pairs = np.empty((12, 2))
@@ -624,7 +677,7 @@ def general_candidates(consts, target, out_q, out_flags):
     thetas = np.empty(24)
     n_theta = 0
     row = 0
-    for k in range(24):
+    for k in range(ev.shape[0]):
         z = ev[k]
         if not (z.imag >= 0.0 and math.isfinite(z.real)):
             continue
