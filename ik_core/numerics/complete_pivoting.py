@@ -20,7 +20,7 @@ from .jit import kernel
 
 @kernel
 def lu_complete(a, row_perm, col_perm):
-    """Factor ``a`` (n, n) in place as ``P a Q = L U`` (unit L below the diagonal, U on and above it).
+    """Factor ``a`` (n, n) in place as ``P a Q = L U`` (unit L below the diagonal, U on and above).
 
     ``row_perm``, ``col_perm`` (n,) int64 receive the permutations: row k of ``P a Q`` is row
     ``row_perm[k]`` of ``a``, its column k is column ``col_perm[k]``.  Returns the pivots'
@@ -61,7 +61,7 @@ def lu_complete(a, row_perm, col_perm):
 
 @kernel
 def lu_solve_complete(lu, row_perm, col_perm, b, out):
-    """Solve ``A X = b`` (b (n, m)) with :func:`lu_complete`'s factors of A, into ``out`` (n, m)."""
+    """Solve ``A X = b`` (b (n, m)) with :func:`lu_complete`'s factors of A into ``out`` (n, m)."""
     n, m = b.shape
     y = np.empty(n)
     for c in range(m):

@@ -1,4 +1,4 @@
-"""Householder QR of a small tall matrix: the full orthogonal factor, for null spaces and least squares.
+"""Householder QR of a small tall matrix: its full orthogonal factor, null spaces, least squares.
 
 ``A = Q R`` with Q (m, m) orthogonal and R (m, n) upper triangular (Golub and Van Loan, *Matrix
 Computations*, 4th ed., algorithm 5.2.1).  For A of full column rank the last ``m - n`` columns of
@@ -68,7 +68,7 @@ def householder_qr(a, q):
 
 @kernel
 def qr_least_squares(r, q, b, out):
-    """``out`` (n,) = R₁⁻¹ Q₁ᵀ ``b`` (m,) from :func:`householder_qr`'s ``r`` (m, n), ``q`` (m, m)."""
+    """``out`` (n,) = R₁⁻¹ Q₁ᵀ ``b`` (m,) from :func:`householder_qr`'s ``r`` (m, n), ``q``."""
     m, n = r.shape
     for k in range(n):
         s = 0.0

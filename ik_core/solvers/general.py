@@ -1,4 +1,4 @@
-"""Every branch of a general 6R arm, exact: the Raghavan–Roth elimination, as Manocha–Canny solve it.
+"""Every branch of a general 6R arm, exact: Raghavan–Roth's elimination, as Manocha–Canny solve it.
 
 Sources: M. Raghavan and B. Roth, *Inverse kinematics of the general 6R manipulator and related
 linkages*, ASME J. Mechanical Design 115 (1993) 502–508 (the 14 equations, their elimination to
@@ -38,7 +38,7 @@ right side; with the origin at ``r_3`` (a point of line 3)::
 5, and on the right in each of ``(c_1, s_1), (c_2, s_2)`` (the vector identities of Raghavan–Roth,
 sec. 3: a rotation commutes with dot and cross products).  So::
 
-    A (θ3) m45 = B m12,   m45 = (1, c4, s4) ⊗ (1, c5, s5),   m12 = (1, c1, s1) ⊗ (1, c2, s2) minus 1
+    A (θ3) m45 = B m12,   m45 = (1, c4, s4) ⊗ (1, c5, s5),   m12 = (1, c1, s1) ⊗ (1, c2, s2) - 1
 
 A 14 × 9 (the right side's constant column moved to the left), B 14 × 8.
 
@@ -52,35 +52,37 @@ up to rounding, for any chain given by its lines (no D–H frames needed).
 
 Elimination (Raghavan–Roth, eqs. 15–18)
 --------------------------------------
-The left null space ``N`` (6 × 14) of B (the last columns of its Householder QR) removes θ1, θ2: ``N A(θ3) m45 = 0``, six
-equations.  With half angles, multiplied by ``(1 + x3²)(1 + x4²)(1 + x5²)``
-(``1 → 1 + x², c → 1 - x², s → 2x``) they are polynomials of degree 2 in each of x3, x4, x5; with
-the six multiplied by x4 as well they read::
+The left null space ``N`` (6 × 14) of B (the last columns of B's Householder QR) removes θ1,
+θ2: ``N A(θ3) m45 = 0``, six equations.  With half angles, multiplied by
+``(1 + x3²)(1 + x4²)(1 + x5²)`` (``1 → 1 + x², c → 1 - x², s → 2x``) they are polynomials of
+degree 2 in each of x3, x4, x5; with the six multiplied by x4 as well they read::
 
     M(x3) v = 0,   M(x3) = M2 x3² + M1 x3 + M0  (12 × 12),   v = (x4^j x5^k), j ≤ 3, k ≤ 2
 
 ``det M(x3)`` has degree 24: the (up to) 16 solutions, and 8 roots at ``x3 = ±i`` from the
-factor ``(1 + x3²)`` (Manocha–Canny, sec. 4); those eight are deflated before the eigenvalues
-are computed (``M(i)`` has a four-dimensional null space: its invariant subspace is known).  x3 is the half angle of ``θ3 - δ``: rotating θ3's
-origin by δ is the Möbius change ``x ↦ (x + τ)/(1 - τ x)`` of Manocha–Canny (sec. 5), which keeps
-real roots real and ``±i`` at ``±i``; the leading matrix ``M2`` is then ``M`` at ``θ3 = δ + π``,
-singular only when that is a solution.  Per pose the δ of three fixed ones whose ``M2`` is best
-conditioned (complete-pivoting LU) is taken, and the 24 × 24 companion
-``[[0, I], [-M2⁻¹ M0, -M2⁻¹ M1]]`` (Manocha–Canny, eq. 12), less the eight roots at ±i, is
-solved by LAPACK's dgeev (16 × 16).
+factor ``(1 + x3²)`` (Manocha–Canny, sec. 4).  x3 is the half angle of ``θ3 - δ``: rotating
+θ3's origin by δ is the Möbius change ``x ↦ (x + τ)/(1 - τ x)`` of Manocha–Canny (sec. 5),
+which keeps real roots real and ``±i`` at ``±i``; the leading matrix ``M2`` is then ``M`` at
+``θ3 = δ + π``, singular only when that is a solution.  Per pose the δ of three fixed ones whose
+``M2`` is best conditioned (complete-pivoting LU) is taken.  The 24 × 24 companion
+``[[0, I], [-M2⁻¹ M0, -M2⁻¹ M1]]`` (Manocha–Canny, eq. 12) has the eigenvectors ``[v; x v]``;
+``M(i)`` has a four-dimensional null space, so the eight eigenvalues at ``±i`` are deflated by
+their known invariant subspace and the other 16 computed by LAPACK's dgeev (16 × 16).
 
 Back substitution
 -----------------
 For each real eigenvalue (and each near-real conjugate pair, taken at its real angle and flagged
 ``double_root``: a double root splits into such a pair) ``θ3``: the null vector of ``M(x3)``
-(complete pivoting; the vector's entries are ``x4^j x5^k``) gives ``θ4 = 2 atan2(v_{j+1,k}, v_{j,k})``
-and ``θ5 = 2 atan2(v_{j,k+1}, v_{j,k})`` from the largest pair of entries; ``m12`` from the 14
-equations by least squares (B's QR) gives ``θ1 = atan2(s1, c1)``, ``θ2 = atan2(s2, c2)``; θ6 by
-subproblem 1 from ``R6 = (R1 … R5)ᵀ R_G``.  When the null space is (nearly) two-dimensional (two
-branches share θ3; the eigenvector is any mix of theirs) the vector's ratios mean nothing: then
-θ4 comes from ``E(θ4) (1, c5, s5)ᵀ = 0`` (the six equations at that θ3, 6 × 3): a 3 × 3 random
-combination of its rows has ``det = 0`` as a polynomial of degree 6 in x4 (up to six roots, each
-checked), θ5 from the null vector of ``E``; those branches are flagged ``double_root``.
+(complete pivoting; the vector's entries are ``x4^j x5^k``) gives
+``θ4 = 2 atan2(v_{j+1,k}, v_{j,k})`` and ``θ5 = 2 atan2(v_{j,k+1}, v_{j,k})`` from the largest
+pair of entries; ``m12`` from the 14 equations by least squares (B's QR) gives
+``θ1 = atan2(s1, c1)``, ``θ2 = atan2(s2, c2)``; θ6 by subproblem 1 from
+``R6 = (R1 … R5)ᵀ R_G``.  When the null space is (nearly) two-dimensional (two branches share
+θ3; the eigenvector is any mix of theirs), or the vector's angles miss the six equations, θ4
+comes from ``E(θ4) (1, c5, s5)ᵀ = 0`` (the six equations at that θ3, 6 × 3): a fixed 3 × 3
+combination of its rows has ``det = 0`` as a polynomial of degree 6 in x4 (up to six roots,
+each checked), θ5 from the null space of ``E`` (two θ5 when it is two-dimensional: a wrist flip
+that shares θ4 too); those branches are flagged ``double_root``.
 
 Every candidate is polished by up to four Newton steps on the FK equations of the true chain
 (the spatial Jacobian; a step is kept only if it lowers the error) — rounding cleanup of the
@@ -108,7 +110,7 @@ CANDIDATE_ROWS = 32
 # layout of general_constants: h1..h6, r1..r6, R_M (row-major), t_M, the shift s, three δ, scale
 _C_AXES, _C_POINTS, _C_MR, _C_MT, _C_SHIFT, _C_DELTAS, _C_SCALE = 0, 18, 36, 45, 48, 49, 52
 GENERAL_CONSTS = 53
-DELTAS = (0.61803398875, 2.2360679775, -1.41421356237)  # θ3 origins tried (rad), fixed, irrational-looking
+DELTAS = (0.61803398875, 2.2360679775, -1.41421356237)  # θ3 origins tried (rad), fixed
 
 # B's smallest to largest diagonal entry of R (QR) below which θ1, θ2 cannot be eliminated linearly
 RANK_TOL = 1e-10
@@ -121,7 +123,7 @@ NEAR_REAL = 1e-3
 TWO_DIM_NULL = 1e-7
 # the six equations' relative residual at a null vector's (θ4, θ5) above which it is not trusted
 EQUATION_TOL = 1e-6
-# θ3 closer than this (sine of half the difference) to one already expanded by the fallback is the same
+# θ3 this close (sine of half the difference) to one the fallback expanded is the same θ3
 SAME_THETA3 = 1e-7
 # E(θ4)'s singular values relative to its largest below which they count as zero
 FALLBACK_NULL = 1e-4
@@ -179,7 +181,7 @@ def _quantities(p, u, out, row):
 
 @kernel
 def _interpolate(y, stride, count):
-    """In place, along one index of stride ``stride``: values at 0, 2π/3, 4π/3 → coefficients of (1, c, s).
+    """In place, along one index of stride ``stride``: values at 0, 2π/3, 4π/3 → (1, c, s).
 
     ``y`` (rows, 14): rows ``base + stride·k`` (k = 0, 1, 2) for every base not touched by the
     index, ``count`` rows in all.
@@ -197,7 +199,7 @@ def _interpolate(y, stride, count):
 
 @kernel
 def _sequence(c, target, hh, rr):
-    """The arrangement's six lines (rows of ``hh``, ``rr``) and ``G = T M⁻¹`` as (R_G rows, t_G)."""
+    """The arrangement's six lines (rows of ``hh``, ``rr``) and ``G = T M⁻¹``: (R_G, t_G)."""
     g = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
@@ -265,7 +267,7 @@ def _coefficients(hh, rr, g, tg, left, right):
 
 @kernel
 def _matrix_polynomial(K, delta, m):
-    """``M0, M1, M2`` (``m`` (3, 12, 12)) from ``K`` (6, 27) with θ3's origin moved by ``delta``; its scale."""
+    """``M0, M1, M2`` into ``m`` (3, 12, 12) from ``K`` (6, 27), θ3's origin moved by ``delta``."""
     cd, sd = math.cos(delta), math.sin(delta)
     for i in range(3):
         for r in range(12):
@@ -324,7 +326,8 @@ def _deflated_eigenvalues(m, comp):
     rp, cp = np.empty(12, dtype=np.int64), np.empty(12, dtype=np.int64)
     lu_complete(mi, rp, cp)
     top = abs(mi[0, 0])
-    if not (top > 0.0 and abs(mi[7, 7]) > SPURIOUS_RANK * top and abs(mi[8, 8]) <= SPURIOUS_NULL * top):
+    if not (top > 0.0 and abs(mi[7, 7]) > SPURIOUS_RANK * top
+            and abs(mi[8, 8]) <= SPURIOUS_NULL * top):
         return _real_eigenvalues(comp)
     vc = np.empty((12, 4), dtype=np.complex128)
     null_space_complete(mi, cp, 8, vc)
@@ -355,7 +358,7 @@ def _deflated_eigenvalues(m, comp):
 
 @kernel
 def _half_angle_pair(v, first, step, count, other_step, other_count):
-    """``2 atan2(v[i + step], v[i])`` over the index pairs with the largest ``v[i]² + v[i+step]²``."""
+    """``2 atan2(v[i + step], v[i])`` of the index pair with the largest ``v[i]² + v[i+step]²``."""
     best, angle = -1.0, 0.0
     for o in range(other_count):
         for j in range(count - 1):
@@ -368,7 +371,7 @@ def _half_angle_pair(v, first, step, count, other_step, other_count):
 
 @kernel
 def _m_at(m, x, out):
-    """``M(x)`` into ``out`` (12, 12), divided by ``max(1, x²)`` (the same null vectors, no overflow)."""
+    """``M(x)`` into ``out`` (12, 12), over ``max(1, x²)`` (same null vectors)."""
     if abs(x) <= 1.0:
         a2, a1, a0 = x * x, x, 1.0
     else:
@@ -407,9 +410,9 @@ def _equations_residual(K, theta3, theta4, theta5, e):
 
 @kernel
 def _theta45_fallback(K, theta3, out45):
-    """θ4, θ5 at a θ3 shared by two branches (module doc): up to 12 pairs into ``out45`` (12, 2); the count."""
-    # det(S E(θ4)) for S the fixed 3 × 6 combination, a trig polynomial of degree 3 in θ4: sampled at
-    # 7 angles and interpolated as a polynomial of degree 6 in x4 times (1 + x4²)³
+    """θ4, θ5 at a θ3 shared by two branches (module doc): pairs into ``out45``; how many."""
+    # det(S E(θ4)) for S the fixed 3 × 6 combination, a trig polynomial of degree 3 in θ4: sampled
+    # at 7 angles and interpolated as a polynomial of degree 6 in x4 times (1 + x4²)³
     e = np.empty((6, 3))
     samples = np.empty(7)
     xs = np.empty(7)
@@ -483,7 +486,7 @@ def _theta45_fallback(K, theta3, out45):
 
 @kernel
 def _pose_error(c, q, target, jac, err):
-    """FK of the true chain at ``q``: the error ``err`` (6,) (position, rotation vector) and the spatial Jacobian."""
+    """FK of the true chain at ``q``: the error ``err`` (6,) and the Jacobian ``jac``."""
     # running product T_acc = e1 … e_i as rows of R and t
     r0, r1, r2 = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
     t = (0.0, 0.0, 0.0)
@@ -538,7 +541,7 @@ def _error_size(c, err):
 
 @kernel
 def _polish(c, target, q):
-    """Newton steps on the true chain's FK (module doc) on ``q`` (6,) in place; the total step (rad)."""
+    """Newton steps on the true chain's FK (module doc) on ``q`` (6,) in place; the total step."""
     jac = np.empty((6, 6))
     err = np.empty(6)
     rhs = np.empty((6, 1))
@@ -573,8 +576,9 @@ def _polish(c, target, q):
 
 
 @kernel
-def _branch(c, target, hh, rr, g, B, Q, right, theta3, theta4, theta5, flags, out_q, out_flags, row):
-    """θ1, θ2, θ6 for one (θ3, θ4, θ5) of the sequence, mapped back and polished, into ``out_q[row]``."""
+def _branch(c, target, hh, rr, g, B, Q, right, theta3, theta4, theta5, flags, out_q, out_flags,
+            row):
+    """θ1, θ2, θ6 for one (θ3, θ4, θ5) mapped back and polished, into ``out_q[row]``."""
     c3, s3, c4, s4 = math.cos(theta3), math.sin(theta3), math.cos(theta4), math.sin(theta4)
     c5, s5 = math.cos(theta5), math.sin(theta5)
     p, u = _left_line(hh, rr, c3, s3, c4, s4, c5, s5)
@@ -613,7 +617,7 @@ def _branch(c, target, hh, rr, g, B, Q, right, theta3, theta4, theta5, flags, ou
 
 @kernel
 def general_candidates(consts, target, out_q, out_flags):
-    """Family kernel (registry signature): every branch of a general 6R arm; ``CANDIDATE_ROWS`` rows."""
+    """Family kernel (registry signature): every branch of a general 6R arm."""
     for r in range(out_q.shape[0]):
         out_flags[r] = 0
         for k in range(6):
@@ -694,8 +698,8 @@ def general_candidates(consts, target, out_q, out_flags):
                 t5 = _half_angle_pair(v, 0, 1, 3, 3, 4)
                 if _equations_residual(K, theta3, t4, t5, e6) <= EQUATION_TOL:
                     if row < out_q.shape[0]:
-                        row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, t4, t5, flags,
-                                      out_q, out_flags, row)
+                        row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, t4, t5,
+                                      flags, out_q, out_flags, row)
                     continue
         # a split double root, a θ3 of two branches, or a null vector that misses the equations:
         # every (θ4, θ5) at this θ3 from the six equations themselves, once per θ3
@@ -710,13 +714,13 @@ def general_candidates(consts, target, out_q, out_flags):
         found = _theta45_fallback(K, theta3, pairs)
         for j in range(found):
             if row < out_q.shape[0]:
-                row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, pairs[j, 0], pairs[j, 1],
-                              flags | DOUBLE_ROOT, out_q, out_flags, row)
+                row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, pairs[j, 0],
+                              pairs[j, 1], flags | DOUBLE_ROOT, out_q, out_flags, row)
     return (0 if row else _NO_REAL_ROOT), 0.0, 0.0
 
 
 def general_constants(chain, shift) -> np.ndarray:
-    """The kernel's constants for a 6R chain and arrangement ``shift`` (``GENERAL_CONSTS`` floats)."""
+    """The kernel's constants for a 6R chain and arrangement ``shift`` (GENERAL_CONSTS floats)."""
     out = np.concatenate([chain.axes.ravel(), chain.points.ravel(), chain.home[:3, :3].ravel(),
                           chain.home[:3, 3], [float(shift)], DELTAS, [chain.scale]])
     assert out.shape == (GENERAL_CONSTS,)
@@ -724,7 +728,7 @@ def general_constants(chain, shift) -> np.ndarray:
 
 
 def _pair_generality(chain, k):
-    """How far adjacent axes k, k + 1 are from meeting or being parallel: min(distance / size, sin angle)."""
+    """How far adjacent axes k, k + 1 are from meeting or parallel (relative distance, sine)."""
     rel = chain.axis_relation(k, k + 1)
     return min(rel.distance / chain.scale, math.sin(rel.angle))
 
@@ -738,7 +742,7 @@ PROBE_SEED = 16
 
 
 def probe_arrangement(chain, shift, probes=PROBES):
-    """How many of ``probes`` random configurations' poses give back their configuration with ``shift``."""
+    """How many of ``probes`` random poses give their configuration back by ``shift``."""
     from ..branches import fk_residual
 
     consts = general_constants(chain, shift)
@@ -752,14 +756,15 @@ def probe_arrangement(chain, shift, probes=PROBES):
         general_candidates(consts, target, out_q, out_flags)
         for row in out_q:
             if row[0] == row[0] and np.max(np.abs(np.angle(np.exp(1j * (row - q))))) < 1e-6 \
-                    and fk_residual(a.axes, a.points, a.home, row, target, True) < 1e-9 * chain.scale:
+                    and fk_residual(a.axes, a.points, a.home, row, target, True) \
+                    < 1e-9 * chain.scale:
                 found += 1
                 break
     return found
 
 
 def choose_arrangement(chain):
-    """The shift (module doc) whose probes all come back, or None: shifts opening at the most skew pair first.
+    """The shift (module doc) whose probes all come back, or None.
 
     The shifts 0-4 open at the fixed adjacent pair (s + 1, s + 2); shift 5 at the pair (6, 1'),
     whose geometry depends on the target (last: a target may happen to make it degenerate).

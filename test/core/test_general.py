@@ -22,7 +22,7 @@ from .kinematics_data import URDF_DIR, contains_config, wrapped_close
 
 
 def random_arm(rng, kind='generic', scale=1.0):
-    """A random standard-D–H 6R arm of ``kind`` (which special structure it has), lengths × scale."""
+    """A random standard-D–H 6R arm of ``kind`` (its special structure), lengths × scale."""
     a = scale * rng.uniform(0.1, 1.0, 6) * rng.choice([-1, 1], 6)
     alpha = rng.uniform(0.2, np.pi - 0.2, 6) * rng.choice([-1, 1], 6)
     d = scale * rng.uniform(-1.0, 1.0, 6)
@@ -88,7 +88,7 @@ def test_solve_equals_solve_batch_branch_for_branch():
 
 
 def _multistart_solutions(chain, target, starts, rng):
-    """Every distinct configuration scipy's least squares reaches from ``starts`` random guesses."""
+    """Every distinct configuration scipy's least squares reaches from ``starts`` random starts."""
     def err(q):
         T = chain.fk(q)
         return np.concatenate([T[:3, 3] - target[:3, 3], (T[:3, :3] - target[:3, :3]).ravel()])
@@ -96,7 +96,8 @@ def _multistart_solutions(chain, target, starts, rng):
     found = []
     for q0 in rng.uniform(-np.pi, np.pi, (starts, 6)):
         r = least_squares(err, q0, xtol=1e-15, ftol=1e-15, gtol=1e-15)
-        if np.max(np.abs(err(r.x))) < 1e-10 and not any(wrapped_close(f, r.x, 1e-6) for f in found):
+        new = not any(wrapped_close(f, r.x, 1e-6) for f in found)
+        if np.max(np.abs(err(r.x))) < 1e-10 and new:
             found.append(r.x)
     return found
 
@@ -118,7 +119,7 @@ def test_complete_against_a_multistart_numerical_search():
 
 @pytest.mark.parametrize('urdf', ['ur5e', 'puma560', 'dq_6r'])
 def test_structured_arms_same_branches_as_their_family(urdf):
-    """Every arrangement of a UR, PUMA or spherical-wrist arm degenerates but some: the probes find it."""
+    """A UR, PUMA or spherical-wrist arm degenerates in most arrangements: the probes find one."""
     chain = load_urdf(str(URDF_DIR / f'{urdf}.urdf'))
     assert SOLVERS['general'].arrangement(chain) is not None
     rng = np.random.default_rng(31)
@@ -132,10 +133,10 @@ def test_structured_arms_same_branches_as_their_family(urdf):
 
 
 def test_degenerate_theta3_shared_by_two_branches_by_the_fallback():
-    """dq_6r opens its loop after joint 5: θ3 of the sequence is joint 2, shared by the wrist flips.
+    """dq_6r opens its loop after joint 5: θ3 of the sequence is joint 2, shared by wrist flips.
 
-    Each such θ3 is a double eigenvalue whose null space is two-dimensional (or split into a near-real
-    pair): both branches come from the six equations at that θ3, flagged ``double_root``.
+    Each such θ3 is a double eigenvalue whose null space is two-dimensional (or split into a
+    near-real pair): both branches come from the six equations at that θ3, flagged double_root.
     """
     chain = load_urdf(str(URDF_DIR / 'dq_6r.urdf'))
     assert SOLVERS['general'].arrangement(chain) == 5
@@ -153,7 +154,7 @@ def _kernel(chain, consts, target):
 
 
 def test_degenerate_singular_leading_matrix_switches_the_variable():
-    """A branch with θ3 = δ + π makes M2 singular (x3 = ∞ is a root): the next Möbius change is used."""
+    """A branch at θ3 = δ + π makes M2 singular (x3 = ∞ a root): the next δ is used."""
     rng = np.random.default_rng(41)
     chain = random_arm(rng)
     shift = SOLVERS['general'].arrangement(chain)
@@ -171,7 +172,7 @@ def test_degenerate_singular_leading_matrix_switches_the_variable():
 
 
 def test_degenerate_near_double_root_at_a_singular_configuration():
-    """A configuration where the Jacobian is singular is a double root: still found, to rounding."""
+    """A configuration where the Jacobian is singular is a double root: still found."""
     rng = np.random.default_rng(51)
     chain = random_arm(rng)
     grid = np.linspace(-np.pi, np.pi, 73)
@@ -204,7 +205,8 @@ def test_unreachable_pose_has_no_branch_and_a_reason():
 
 def test_unsupported_chains_are_refused_with_the_reason():
     with pytest.raises(UnsupportedChain, match='6-joint chains'):
-        solve(Chain.from_dh(a=[1, 1, 1], alpha=[0.5, 0.5, 0.5], d=[0, 0, 0]), np.zeros(3), solver='general')
+        three = Chain.from_dh(a=[1, 1, 1], alpha=[0.5, 0.5, 0.5], d=[0, 0, 0])
+        solve(three, np.zeros(3), solver='general')
     planar = Chain.from_dh(a=[1.0, 0.8, 0.6, 0.5, 0.4, 0.3], alpha=[0.0] * 6, d=[0.1] * 6)
     with pytest.raises(UnsupportedChain, match='degenerate in every arrangement'):
         solve(planar, planar.fk(np.full(6, 0.2)), solver='general')

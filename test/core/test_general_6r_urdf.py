@@ -1,4 +1,4 @@
-"""urdf/general_6r.urdf: generated from its D–H table, FK equal to it, solved by ``auto`` through ``general``."""
+"""urdf/general_6r.urdf: generated from its D–H table, FK as the table, auto solves it by general."""
 
 import importlib.util
 
