@@ -6,7 +6,7 @@ ik_node:
     robot_description: ""    # URDF text; overrides urdf_path when set
     base_link: ""            # empty: the URDF's root link
     tip_link: ""             # empty: the single leaf below base_link
-    solver: auto             # auto | pieper | paden_kahan | dual_quaternion (changeable at run time)
+    solver: auto             # auto | pieper | paden_kahan | dual_quaternion | general (run time)
     # tool_orientation_rpy: [0.0, 0.0, 0.0]   # 6-DOF arms fed points; unset: the home orientation
     respect_joint_limits: true
     # numeric parameters outside their range are refused (at start-up the node exits 1)

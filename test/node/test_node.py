@@ -127,7 +127,7 @@ def test_dq_6r_pose_targets_give_eight_branches_with_every_solver(node_dq):
     chain = load_urdf(REPO / "urdf" / "dq_6r.urdf")
     T = chain.fk(np.array([0.4, -0.3, 0.8, 0.5, 1.1, -0.7]))
     results = {}
-    for solver in ("auto", "pieper", "paden_kahan", "dual_quaternion"):
+    for solver in ("auto", "pieper", "paden_kahan", "dual_quaternion", "general"):
         ok, reason = node_dq.set_param("solver", solver)
         assert ok, reason
         stamp = node_dq.send_pose(T)
@@ -135,7 +135,7 @@ def test_dq_6r_pose_targets_give_eight_branches_with_every_solver(node_dq):
         assert ans is not None, solver
         results[solver] = ans[0]
         assert len(ans[0]) == 8
-    for solver in ("pieper", "paden_kahan", "dual_quaternion"):
+    for solver in ("pieper", "paden_kahan", "dual_quaternion", "general"):
         assert same_sets(results["auto"], results[solver])
     assert node_dq.set_param("solver", "auto")[0]
 
