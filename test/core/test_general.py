@@ -210,3 +210,19 @@ def test_unsupported_chains_are_refused_with_the_reason():
     planar = Chain.from_dh(a=[1.0, 0.8, 0.6, 0.5, 0.4, 0.3], alpha=[0.0] * 6, d=[0.1] * 6)
     with pytest.raises(UnsupportedChain, match='degenerate in every arrangement'):
         solve(planar, planar.fk(np.full(6, 0.2)), solver='general')
+
+
+def test_degenerate_arrangement_with_det_m_identically_zero_is_not_used():
+    """A spherical wrist opened at joint 1 makes M(x3) singular for every x3: refused, another shift used.
+
+    The kernel names it (reason 3, not a silent empty answer); the probes skip that arrangement.
+    """
+    rng = np.random.default_rng(71)
+    chain = random_arm(rng, 'spherical_wrist')
+    target = chain.fk(rng.uniform(-np.pi, np.pi, 6))
+    (code, ratio, _), cands = _kernel(chain, general_constants(chain, 0), target)
+    assert code == 3 and len(cands) == 0
+    shift = SOLVERS['general'].arrangement(chain)
+    assert shift not in (None, 0)
+    (code, _, _), cands = _kernel(chain, general_constants(chain, shift), target)
+    assert code == 0 and len(cands) >= 2

@@ -228,13 +228,17 @@ def test_near_degenerate_3r_with_paden_kahan_requested():
 
 
 def test_deviation_beyond_the_structure_tolerance_is_unsupported():
+    """Beyond the structure tolerance paden_kahan refuses; auto then solves it exactly by general."""
     true = perturb_axis(load_urdf(URDF_DIR / "puma560.urdf"), 4, 0.05)
     with pytest.raises(UnsupportedChain, match="do not meet in one point"):
-        solve(true, true.fk(np.zeros(6)))
+        solve(true, true.fk(np.zeros(6)), solver="paden_kahan")
+    q = np.array([0.3, -0.5, 0.7, 0.2, 0.9, -0.4])  # q = 0 has axes 4 and 6 in line: a continuum
+    sol = solve(true, true.fk(q), respect_limits=False)
+    assert sol.solver == "general" and contains_config(sol.q, q)
     # a tighter structure tolerance refuses the 1e-4 m miss as well
     near = perturb_axis(load_urdf(URDF_DIR / "puma560.urdf"), 4, 1e-4)
     with pytest.raises(UnsupportedChain):
-        solve(near, near.fk(np.zeros(6)), structure_tolerance=1e-6)
+        solve(near, near.fk(np.zeros(6)), solver="paden_kahan", structure_tolerance=1e-6)
 
 
 def test_structure_classification_of_shipped_robots():
