@@ -160,7 +160,9 @@ def ikgeo_rows(chain, targets, q_true, calls, true):
     for ctor in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None]):
         robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
         sols = robot.get_ik(cols(probe), probe[:3, 3].tolist())
-        if any(not ls and np.all(np.isfinite(q)) and residuals(chain, [q], probe)[0] < TOL for q, ls in sols):
+        # a search solver (gen_six_dof) flags its answers least-squares: judged by the residual alone
+        if any((not ls or ctor == "gen_six_dof") and np.all(np.isfinite(q)) and residuals(chain, [q], probe)[0] < TOL
+               for q, ls in sols):
             break
     else:
         return [Row("IK-Geo", note="no ik_geo robot constructor reproduced a probe pose")]
