@@ -30,15 +30,20 @@ from ..model.families import UNSUPPORTED, classify_chain, idealize
 from ..model.reversal import reversed_chain
 from .cga import CgaSolver
 from .dual_quaternion import DualQuaternionSolver
+from .general import GeneralSolver
 from .paden_kahan import PadenKahanSolver
 from .pieper import PieperSolver
 
-SOLVERS = {s.name: s for s in (PieperSolver(), PadenKahanSolver(), DualQuaternionSolver(), CgaSolver())}
+SOLVERS = {s.name: s for s in (PieperSolver(), PadenKahanSolver(), DualQuaternionSolver(), CgaSolver(),
+                               GeneralSolver())}
 
 # Preference of "auto": the geometric decomposition (shorter, exploits the
 # structure), then the generic elimination, then the dual-quaternion method
-# (it solves a subset of paden_kahan's families, with more arithmetic).
-AUTO_ORDER = ("paden_kahan", "pieper", "dual_quaternion")
+# (it solves a subset of paden_kahan's families, with more arithmetic); the general 6R
+# elimination last, after the structured families, reversed and idealized (it solves every
+# 6R arm, with the most arithmetic).  cga is chosen only when asked for.
+AUTO_ORDER = ("paden_kahan", "pieper", "dual_quaternion", "general")
+STRUCTURED = AUTO_ORDER[:-1]
 
 # relative to the chain's size (lengths) and in radians (directions)
 DEFAULT_STRUCTURE_TOLERANCE = 1e-3
@@ -100,7 +105,7 @@ def _choose(chain, solver, structure_tolerance):
         from .redundancy import redundant_refusal  # it chooses solvers for the chains that remain
 
         raise UnsupportedChain(solver, redundant_refusal(chain, solver, structure_tolerance))
-    names = AUTO_ORDER if solver == "auto" else (solver,)
+    names = STRUCTURED if solver == "auto" else (solver,)
     asked = 'auto: ' if solver == 'auto' else 'requested: '
     # a pose target's chain is also tried from tool to base (the inverse target); each solver
     # on the chain as given first, then reversed, so a structured family reversed still comes
@@ -131,6 +136,12 @@ def _choose(chain, solver, structure_tolerance):
                     return SolverChoice(SOLVERS[name], why, ideal, refine=True, deviation=fam.deviation, reversed=reverse)
     if solver != "auto":
         raise UnsupportedChain(solver, refusals[0].split(": ", 1)[1])
+    reason = SOLVERS["general"].support(chain)
+    if reason is None:
+        fam = classify_chain(chain)
+        return SolverChoice(SOLVERS["general"], f"auto: general supports this chain ({fam.reason}); not "
+                            + "; ".join(refusals), chain)
+    refusals.append(f"general: {reason}")
     raise UnsupportedChain("auto", "no solver supports this chain — " + "; ".join(refusals))
 
 
@@ -144,6 +155,8 @@ def _exact_choice(chain, s, why, refusals, reverse):
     why += f" ({fam.reason})"
     if refusals:
         why += "; not " + "; ".join(refusals)
+    if s.name == "general":  # the elimination runs on the chain's own lines, exact or not
+        return SolverChoice(s, why, chain, reversed=reverse)
     if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
         # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
         # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50 poses lost) —

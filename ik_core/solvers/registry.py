@@ -23,6 +23,7 @@ import numpy as np
 from ..numerics.jit import batch_kernel, kernel, prange
 from .cga import cga_candidates, cga_spherical_wrist
 from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
+from .general import CANDIDATE_ROWS as GENERAL_ROWS, general_candidates
 from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
                           pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
 from .pieper import pieper_candidates
@@ -77,6 +78,10 @@ FAMILY_NAMES.update({
     CGA_SPHERICAL_WRIST: 'cga: 6R, spherical wrist, circle–circle meet for the wrist centre',
 })
 JOINTS.update({CGA_3R: 3, CGA_SPHERICAL_WRIST: 6})
+# general: the Raghavan–Roth / Manocha–Canny elimination for any 6R arm
+GENERAL_6R = 50
+FAMILY_NAMES[GENERAL_6R] = 'general: 6R, Raghavan–Roth elimination'
+JOINTS[GENERAL_6R] = 6
 
 
 @dataclass(frozen=True)
@@ -145,6 +150,8 @@ def family_candidates(code, consts, target, out_q, out_flags):
         return (8,) + cga_candidates(consts, (target[0, 3], target[1, 3], target[2, 3]), out_q, out_flags)
     if code == CGA_SPHERICAL_WRIST:
         return (16,) + cga_spherical_wrist(consts, target, out_q, out_flags)
+    if code == GENERAL_6R:
+        return (GENERAL_ROWS,) + general_candidates(consts, target, out_q, out_flags)
     return 0, -1, 0.0, 0.0
 
 
