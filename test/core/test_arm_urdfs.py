@@ -26,9 +26,11 @@ LIMITS = {
                 (-120 * DEG, 120 * DEG), (-360 * DEG, 360 * DEG)],
 }
 # the joints whose hold leaves a solvable 6R, with the 6R's structure: (joint, solved reversed)
-HOLDS = {'panda': [(3, True), (4, True), (5, True), (6, True)],
+# (joint held, solved reversed): the Panda's joints 1-3 and the Gen3's 5-7 leave a 6R that only
+# `general` takes (not reversed); iiwa joint 4 leaves a degenerate 6R and is not offered
+HOLDS = {'panda': [(0, False), (1, False), (2, False), (3, True), (4, True), (5, True), (6, True)],
          'iiwa14': [(0, False), (1, False), (2, False), (4, True), (5, True), (6, True)],
-         'gen3': [(0, False), (1, False), (2, False), (3, False)]}
+         'gen3': [(0, False), (1, False), (2, False), (3, False), (4, False), (5, False), (6, False)]}
 
 
 def _generator():

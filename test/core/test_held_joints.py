@@ -100,19 +100,20 @@ def test_flags_of_the_remaining_chain_are_in_the_arm_joint_numbers():
 
 
 def test_a_7_joint_arm_without_fixed_joints_names_the_joints_to_hold():
-    with pytest.raises(UnsupportedChain, match=r"joints that leave a solvable 6R: 'joint4', 'joint5', 'joint6', 'joint7'"):
+    every = "'joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6', 'joint7'"  # 1-3 by general
+    with pytest.raises(UnsupportedChain, match=f"joints that leave a solvable 6R: {every}"):
         solve(panda_dh(), panda_dh().fk(np.zeros(7)))
     with pytest.raises(UnsupportedChain, match='fixed_joints'):
         solve_batch(iiwa14_dh(), iiwa14_dh().fk(np.zeros((2, 7))))
 
 
 def test_a_hold_that_leaves_no_solvable_6r_says_why_and_what_to_hold_instead():
-    chain = panda_dh()
+    chain = panda_dh()  # without general (auto takes it), holding joint 1 or 2 leaves no family
     with pytest.raises(UnsupportedChain, match=r"with joint1 = 0.2 rad held, the 6 joints that remain: .*"
                                                r"joints that may be held instead: 'joint4', 'joint5', 'joint6', 'joint7'"):
-        solve(chain, chain.fk(np.full(7, 0.2)), fixed_joints={'joint1': 0.2})
+        solve(chain, chain.fk(np.full(7, 0.2)), solver='paden_kahan', fixed_joints={'joint1': 0.2})
     with pytest.raises(UnsupportedChain, match="holding 'joint2'"):
-        self_motion(chain, chain.fk(np.full(7, 0.2)), 'joint2')
+        self_motion(chain, chain.fk(np.full(7, 0.2)), 'joint2', solver='paden_kahan')
 
 
 @pytest.mark.parametrize('bad, match', [

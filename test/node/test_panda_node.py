@@ -20,7 +20,7 @@ def test_a_7_joint_arm_without_a_held_joint_does_not_start_and_says_what_to_hold
     proc = NodeProcess('ik_panda_unheld', [('urdf_path', str(URDF))])
     proc.proc.wait(timeout=120.0)
     code, _, out = proc.stop()
-    assert code == 1 and 'redundancy.joint' in out and "'joint4', 'joint5', 'joint6', 'joint7'" in out
+    assert code == 1 and 'redundancy.joint' in out and "'joint1', 'joint2', 'joint3', 'joint4', 'joint5'" in out
 
 
 @pytest.fixture(scope='module')
@@ -75,8 +75,8 @@ def test_current_takes_the_held_joint_from_joint_states(node_panda):
 
 
 def test_a_joint_that_cannot_be_held_is_refused_with_the_reason(node_panda):
-    ok, reason = node_panda.set_param('redundancy.joint', 'joint1')
-    assert not ok and "joints that may be held: 'joint4', 'joint5', 'joint6', 'joint7'" in reason
+    ok, reason = node_panda.set_param('redundancy.joint', 'joint9')
+    assert not ok and "is not a joint of the chain" in reason
     ok, reason = node_panda.set_param('redundancy.value', 'high')
     assert not ok and 'must be "current" or a finite number' in reason
     assert node_panda.set_param('redundancy.joint', 'joint5') == (True, '')
