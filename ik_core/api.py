@@ -117,7 +117,7 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
     if (plan is not None and plan.direct and partial_pose in PARTIAL_POSE_MODES
             and type(target) is np.ndarray and target.dtype == np.float64
-            and target.ndim == (2 if plan.is_pose else 1) and target.flags.c_contiguous
+            and target.ndim == (2 if plan.is_pose else 1) and _kernel_layout(target.flags)
             and target.shape == ((4, 4) if plan.is_pose else (3,))):
         out = plan.solve(target)
         if out is not None:
@@ -135,6 +135,11 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
+
+
+def _kernel_layout(flags):
+    """C-contiguous and writeable: the array type the single-target kernels are compiled for."""
+    return flags.c_contiguous and flags.writeable
 
 
 def _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):

@@ -201,10 +201,14 @@ class IkSession:
         the first targets it is sent.
         """
         home = self.chain.home
-        target = home[:3, 3] if self.target_kind() == "point" else home
-        solve(self.chain, target, solver=self.solver, respect_limits=self.respect_limits,
-              position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance,
-              fixed_joints=self._held())
+        target = np.array(home[:3, 3] if self.target_kind() == "point" else home)  # a writeable copy
+        settings = dict(solver=self.solver, respect_limits=self.respect_limits,
+                        position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance,
+                        fixed_joints=self._held())
+        solve(self.chain, target, **settings)
+        # and a path's chunks: their batch kernels (~25 MB of machine code with every family) were
+        # loaded by the first path, which waited for them
+        solve_batch(self.chain, np.repeat(target[None], PATH_CHUNK, axis=0), **settings)
 
     # ------------------------------------------------------------ redundancy
     def _choice_chain(self, joint=None):

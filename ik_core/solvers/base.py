@@ -168,6 +168,15 @@ def _bad_rows(arr, kind):
     return bad
 
 
+def _writeable(arr):
+    """``arr``, or a copy of it if it is read-only: the kernels are compiled for writeable arrays.
+
+    A read-only array (``chain.home``, a buffer from a message) is another numba type: it would
+    compile every kernel again on first use.
+    """
+    return arr if arr.flags.writeable else arr.copy()
+
+
 def validate_targets(targets, batch: bool):
     """Check and classify targets: returns ``(kind, array)``.
 
@@ -176,7 +185,7 @@ def validate_targets(targets, batch: bool):
     infinity or any other shape is a ``ValueError`` naming the value.  A
     pose must have an orthonormal rotation block and a ``[0, 0, 0, 1]`` row.
     """
-    arr = np.asarray(targets, dtype=float)
+    arr = _writeable(np.asarray(targets, dtype=float))
     kind = _kind_of(arr, batch)
     if not batch:
         arr = arr[None]
@@ -194,6 +203,6 @@ def validate_target_rows(targets):
     A wrong shape of the whole batch is a ``ValueError``; a bad row is not
     (``solve_batch`` answers it with zero branches and its reason).
     """
-    arr = np.asarray(targets, dtype=float)
+    arr = _writeable(np.asarray(targets, dtype=float))
     kind = _kind_of(arr, True)
     return kind, arr, {i: f'{what} {why}' for i, (what, why) in _bad_rows(arr, kind).items()}

@@ -85,3 +85,22 @@ def test_structure_tolerance_zero_means_exact_families_only(chain3):
 def test_single_targets_still_raise(chain3):
     with pytest.raises(ValueError, match='NaN'):
         solve(chain3, [np.nan, 0.0, 0.0])
+
+
+def test_read_only_targets_are_solved_as_writeable_ones():
+    """A read-only target (chain.home, a message's buffer) is another numba type: it is copied, not compiled for.
+
+    Found when the node's warm-up passed ``chain.home`` itself and the compile of the read-only
+    variant failed in a kernel that assigns a block of the pose.
+    """
+    chain = load_urdf(URDF_DIR / 'dq_6r.urdf')
+    T = chain.fk(np.array([0.3, -0.2, 0.5, 0.1, 0.4, -0.6]))
+    frozen = T.copy()
+    frozen.setflags(write=False)
+    one, ref = solve(chain, frozen), solve(chain, T)
+    assert one.count == ref.count > 0 and np.array_equal(one.q, ref.q)
+    rows = np.repeat(T[None], 3, axis=0)
+    rows_frozen = rows.copy()
+    rows_frozen.setflags(write=False)
+    assert np.array_equal(solve_batch(chain, rows_frozen).q, solve_batch(chain, rows).q)
+    assert solve(chain, chain.home).count >= 1  # the home pose itself, read-only by construction

@@ -174,7 +174,8 @@ def test_fuzz_6r_three_parallel_every_solver(case):
     if tilt <= 0.1 * DEFAULT_STRUCTURE_TOLERANCE:
         assert "paden_kahan" in solved
     elif tilt >= 10.0 * DEFAULT_STRUCTURE_TOLERANCE:
-        assert solved == []
+        # no longer of the family: every structured solver refuses it; auto may take it by general
+        assert [s for s in solved if s not in ('auto', 'general')] == [], solved
 
 
 def _scaled(chain, k):
