@@ -1,6 +1,7 @@
 """ik_node under faults: signals during a busy stream, a restart while clients keep publishing, a publisher
 killed mid-stream, subscribers that come and go, bad robot files."""
 
+import re
 import signal
 import subprocess
 import sys
@@ -21,6 +22,17 @@ from .target_publisher import target_of
 BAD = REPO / "test" / "data" / "bad_urdf"
 
 
+# rclpy's own noise at interpreter exit: a Task whose __init__ the signal interrupted is collected
+# and its Future.__del__ reads an attribute never set (rclpy/task.py; seen once in CI, 1 of 2 signals)
+_RCLPY_TASK_GC = re.compile(r"Exception ignored in: <function Future.__del__ at 0x[0-9a-f]+>\n"
+                            r"Traceback \(most recent call last\):\n(?:  .*\n)+?"
+                            r"AttributeError: 'Task' object has no attribute '_exception'\n?")
+
+
+def _without_rclpy_task_gc_noise(out):
+    return _RCLPY_TASK_GC.sub('', out)
+
+
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_signal_during_a_busy_stream_exits_cleanly(ros_context, sig):
     """The signal arrives half-way through a 1 kHz mixed stream, most likely while a callback is solving."""
@@ -32,6 +44,7 @@ def test_signal_during_a_busy_stream_exits_cleanly(ros_context, sig):
     finally:
         code, secs, out = proc.stop(sig)
     assert code == 0, out
+    out = _without_rclpy_task_gc_noise(out)
     # a callback still running when the signal shuts the context down cannot publish: one calm line, no error
     assert "Traceback" not in out and "internal error" not in out and "[ERROR]" not in out and "Failed to publish" not in out, out
 
