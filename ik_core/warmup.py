@@ -2,9 +2,11 @@
 
 ``make`` runs it at install.  Kernels do not depend on a chain's numbers, only on the
 types of their arguments, so one chain of each family — built here from D–H rows, no
-file needed — and one call of each solver on it (one target: the serial kernels; a
-batch of :data:`~ik_core.numerics.jit.PARALLEL_MIN_ROWS` targets: the threaded ones;
-with and without joint limits, including limits wider than one turn) compile them all.
+file needed — and calls of each solver on it compile them all: one target (the
+single-target kernels), a batch of one row fewer than
+:data:`~ik_core.numerics.jit.PARALLEL_MIN_ROWS` (the batch kernels' serial copies, which
+a path's chunks use) and a batch of that many (their threaded copies), each with and
+without joint limits, including limits wider than one turn.
 The cache directory is :data:`ik_core.numerics.jit.CACHE_DIR`.
 """
 
@@ -87,6 +89,7 @@ def warmup(echo=print):
             try:
                 for limits in (True, False):
                     solve(chain, targets[0], solver=name, respect_limits=limits)
+                    solve_batch(chain, targets[1:], solver=name, respect_limits=limits)
                     solve_batch(chain, targets, solver=name, respect_limits=limits)
             except UnsupportedChain:
                 continue

@@ -9,9 +9,11 @@ The cache
 ---------
 numba keys a cached kernel on its own source file only: a kernel that calls a kernel of
 another file keeps its stale machine code when that other file changes.  So the cache
-lives in a directory named after a hash of every ik_core source file and numba's
-version (:data:`CACHE_DIR`): any edit to the package starts a fresh cache, and processes
-of different checkouts never share one.  The base directory is ``$NUMBA_CACHE_DIR`` when
+lives in a directory named after a hash of numba's version and of every source file that
+compiled code can depend on (:data:`CACHE_DIR`): the files that define kernels and every
+ik_core module they import, transitively (:func:`kernel_sources`).  An edit to one of those
+starts a fresh cache; an edit to a module no kernel imports (the API, the session, the
+command line, the plots) keeps it.  Processes of different checkouts never share one.  The base directory is ``$NUMBA_CACHE_DIR`` when
 set (a read-only install, for example a colcon install space, sets it to a writable
 place), else ``$XDG_CACHE_HOME/ik_core`` (default ``~/.cache/ik_core``).  numba writes
 cache files atomically (a temporary file, then a rename), so processes that start at
@@ -32,6 +34,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import types
 from pathlib import Path
 
@@ -40,9 +43,68 @@ import numba
 _PACKAGE = Path(__file__).resolve().parents[1]
 
 
+# a module defines compiled code when it decorates or wraps a function with one of this module's
+# compilers, or uses numba itself
+_DEFINES_KERNELS = re.compile(
+    r'^[ \t]*@(kernel|parallel_kernel|batch_kernel)\b'
+    r'|[=(][ \t]*(kernel|parallel_kernel|batch_kernel)\('
+    r'|^[ \t]*(import numba|from numba)', re.M)
+# ``from .a.b import c, d`` (parenthesised lists may span lines); ik_core imports its own modules
+# relatively
+_FROM_IMPORT = re.compile(r'^[ \t]*from[ \t]+(\.+)([\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n]*)',
+                          re.M)
+
+
+def _module_file(parts):
+    """The file of the ik_core module or package whose dotted path (below ik_core) is ``parts``."""
+    path = _PACKAGE.joinpath(*parts)
+    for candidate in (path / '__init__.py', path.with_suffix('.py')):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _imported_files(path, text):
+    """The ik_core files that ``path`` imports from (``from .x import y``: x, and y if a module)."""
+    rel = path.relative_to(_PACKAGE).with_suffix('').parts
+    package = list(rel[:-1])
+    found = set()
+    for dots, module, names in _FROM_IMPORT.findall(text):
+        up = len(dots) - 1
+        if up > len(package):
+            continue
+        base = package[:len(package) - up] + [m for m in module.split('.') if m]
+        for name in [None] + [n.split(' as ')[0].strip() for n in names.strip('()').split(',')]:
+            if name == '':
+                continue
+            target = _module_file(base + ([name] if name else []))
+            if target is not None:
+                found.add(target)
+    return found
+
+
+def kernel_sources():
+    """The ik_core source files compiled code can depend on, sorted.
+
+    These are the files that define kernels and, transitively, every ik_core module
+    they import: a kernel compiles in the functions it calls and the constants it reads
+    from those.
+    """
+    texts = {path: path.read_text(encoding='utf-8') for path in _PACKAGE.rglob('*.py')}
+    todo = [path for path, text in texts.items() if _DEFINES_KERNELS.search(text)]
+    seen = set(todo)
+    while todo:
+        path = todo.pop()
+        for other in _imported_files(path, texts[path]):
+            if other not in seen and other in texts:
+                seen.add(other)
+                todo.append(other)
+    return sorted(seen)
+
+
 def _source_hash() -> str:
     h = hashlib.sha1(numba.__version__.encode())
-    for path in sorted(_PACKAGE.rglob('*.py')):
+    for path in kernel_sources():
         h.update(str(path.relative_to(_PACKAGE)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]

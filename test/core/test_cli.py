@@ -1,8 +1,13 @@
-"""``python -m ik_core solve`` as a user runs it (a subprocess)."""
+"""``python -m ik_core``: once as a user runs it (a subprocess), the other cases through ``main`` here."""
 
 import re
 import subprocess
 import sys
+from types import SimpleNamespace
+
+import pytest
+
+from ik_core import cli
 
 from .kinematics_data import URDF_DIR
 
@@ -10,6 +15,19 @@ from .kinematics_data import URDF_DIR
 def run(*args, timeout=60):
     return subprocess.run([sys.executable, "-m", "ik_core", *args], capture_output=True, text=True,
                           timeout=timeout)
+
+
+@pytest.fixture
+def run_here(capsys):
+    """``main(args)`` in this process, like :func:`run`: returncode, stdout and stderr (argparse exits too)."""
+    def call(*args):
+        try:
+            code = cli.main(list(args))
+        except SystemExit as e:
+            code = e.code
+        out, err = capsys.readouterr()
+        return SimpleNamespace(returncode=code, stdout=out, stderr=err)
+    return call
 
 
 def test_solve_prints_the_four_seed_branches_in_degrees():
@@ -24,22 +42,22 @@ def test_solve_prints_the_four_seed_branches_in_degrees():
     assert all(res < 1e-9 for res in residuals)
 
 
-def test_unreachable_exits_1_with_reason():
-    r = run("solve", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", "30", "0", "0")
+def test_unreachable_exits_1_with_reason(run_here):
+    r = run_here("solve", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", "30", "0", "0")
     assert r.returncode == 1 and "0 branches: unreachable" in r.stdout
 
 
-def test_unsupported_chain_and_bad_input_exit_2():
-    r = run("solve", "--urdf", str(URDF_DIR / "custom_3R_new_0.urdf"), "--point", "1", "0", "1", "--solver", "pieper")
+def test_unsupported_chain_and_bad_input_exit_2(run_here):
+    r = run_here("solve", "--urdf", str(URDF_DIR / "custom_3R_new_0.urdf"), "--point", "1", "0", "1", "--solver", "pieper")
     assert r.returncode == 2 and "axes 1 and 2 intersect" in r.stderr
-    r = run("solve", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", "nan", "0", "1")
+    r = run_here("solve", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", "nan", "0", "1")
     assert r.returncode == 2 and "NaN" in r.stderr
-    r = run("solve", "--urdf", "/no/such.urdf", "--point", "1", "0", "1")
+    r = run_here("solve", "--urdf", "/no/such.urdf", "--point", "1", "0", "1")
     assert r.returncode == 2 and "does not exist" in r.stderr
 
 
-def test_pose_target_on_a_6r_arm():
-    r = run("solve", "--urdf", str(URDF_DIR / "puma560.urdf"), "--pose", "0.4", "0.2", "0.1", "0", "1.57", "0")
+def test_pose_target_on_a_6r_arm(run_here):
+    r = run_here("solve", "--urdf", str(URDF_DIR / "puma560.urdf"), "--pose", "0.4", "0.2", "0.1", "0", "1.57", "0")
     assert r.returncode == 0, r.stderr
     assert "solver paden_kahan" in r.stdout and "8 branches" in r.stdout
 
@@ -73,7 +91,7 @@ def test_warmup_prunes_only_stale_caches_of_other_source_states(tmp_path, monkey
     assert current.exists() and fresh.exists() and not stale.exists()
 
 
-def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path):
+def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path, run_here):
     urdf = str(URDF_DIR / 'custom_3R_new.urdf')
     cases = [
         (('--urdf', urdf, '--point', '1', '0', '1', '--tolerance', 'nan'), 'position_tolerance'),
@@ -86,7 +104,7 @@ def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path):
         (('--urdf', urdf, '--point', '1', '0', '1', '--solver', 'newton'), 'invalid choice'),
     ]
     for args, words in cases:
-        r = run('solve', *args)
+        r = run_here('solve', *args)
         assert r.returncode == 2, (args, r.stdout, r.stderr)
         assert r.stderr.count('\n') == 1 and words in r.stderr, (args, r.stderr)
         assert 'Traceback' not in r.stderr and r.stdout == '', (args, r.stdout)

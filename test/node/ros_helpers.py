@@ -96,17 +96,22 @@ class Client:
 
         Matching is not atomic: our reader may know the node's writer before the
         writer knows our reader, and an answer sent in between is lost.  So after
-        the graph looks connected, a reachable ``probe`` point is offered (every
-        0.2 s) until its answer arrives on both ~/solutions and ~/joint_states.
+        the graph looks connected, a reachable ``probe`` point is offered (after 0.2 s,
+        then 0.4 s, ... at most 1 s apart) until the answer to one of them arrives on both
+        ~/solutions and ~/joint_states.  Any probe's answer counts: a loaded node may take
+        longer than 0.2 s to answer (a UR5e with two-turn limits sends 512 branches).
         """
         if not self._matched(timeout):
             return False
         deadline = time.monotonic() + timeout
+        sent = set()
+        wait = 0.2
         while time.monotonic() < deadline:
-            stamp = self.send_point(probe)
-            if spin_until(self.executor, lambda: any(m.header.stamp.sec == stamp for m in self.chosen)
-                          and any(m.header.stamp.sec == stamp for m in self.solutions), 0.2):
+            sent.add(self.send_point(probe))
+            if spin_until(self.executor, lambda: any(m.header.stamp.sec in sent for m in self.chosen)
+                          and any(m.header.stamp.sec in sent for m in self.solutions), wait):
                 return True
+            wait = min(2 * wait, 1.0)
         return False
 
     def _matched(self, timeout):

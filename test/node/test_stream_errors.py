@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from ik_node import stream
+
 IK_STREAM = str(Path(sys.executable).parent / 'ik_stream')
 LINE = ['line', '--from', '1.7', '0.0', '1.8', '--to', '1.8', '0.0', '1.9']
 
@@ -36,7 +38,19 @@ CASES = [
 
 
 @pytest.mark.parametrize('args,words', CASES)
-def test_user_errors_exit_2_in_one_line(args, words):
+def test_user_errors_exit_2_in_one_line(args, words, capsys):
+    """Each case through ``main`` in this process: argparse's exit, its one line on stderr."""
+    with pytest.raises(SystemExit) as exit_info:
+        stream.main(args)
+    out, err = capsys.readouterr()
+    assert exit_info.value.code == 2, (args, exit_info.value.code, out, err)
+    assert err.startswith('ik_stream: error: ') and err.count('\n') == 1, err
+    assert words in err and 'Traceback' not in err and out == '', err
+
+
+def test_the_installed_script_exits_2_in_one_line():
+    """The console script itself, once: the exit code and the line a shell sees."""
+    args, words = CASES[2]
     r = subprocess.run([IK_STREAM, *args], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2, (args, r.returncode, r.stdout, r.stderr)
     assert r.stderr.startswith('ik_stream: error: ') and r.stderr.count('\n') == 1, r.stderr
