@@ -7,6 +7,7 @@ subprocesses.
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -212,3 +213,22 @@ class Client:
     def destroy(self):
         self.executor.remove_node(self.node)
         self.node.destroy_node()
+
+
+def start_ups(cases, timeout=120):
+    """Start ``ik_node`` with each argument list of ``cases`` in one process (startup_driver.py).
+
+    Returns one ``(exit code, log)`` pair per case; the log is what that start-up wrote
+    on stdout and stderr.  For start-ups that end by themselves (refusals): a node that
+    starts serving would block the rest.
+    """
+    r = subprocess.run([sys.executable, '-m', 'test.node.startup_driver', json.dumps(cases)],
+                       capture_output=True, text=True, timeout=timeout, cwd=REPO)
+    results = []
+    for block in r.stderr.split('=== case ')[1:]:
+        body, _, tail = block.partition('=== exit ')
+        code = tail.split('\n', 1)[0].strip()
+        log = body.split('\n', 1)[1] if '\n' in body else ''
+        results.append((int(code) if code.lstrip('-').isdigit() else None, log))
+    assert len(results) == len(cases), r.stdout + r.stderr
+    return results

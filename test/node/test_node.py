@@ -2,7 +2,6 @@
 
 import selectors
 import signal
-import subprocess
 import sys
 import time
 
@@ -12,7 +11,7 @@ import pytest
 from ik_core import load_urdf, solve
 from ik_core.geometry import homogeneous, xyz_fixed_to_matrix
 
-from .ros_helpers import IK_NODE, REPO, NodeProcess, spin_until
+from .ros_helpers import REPO, NodeProcess, spin_until, start_ups
 
 SEED_TARGET = (1.7018, 0.0164, 1.8294)
 SEED_BRANCHES_DEG = [(-69.098, -61.975, 166.677), (-35.004, -10.002, -170.005), (-14.652, -6.606, -147.603), (178.403, -147.533, -61.149)]
@@ -168,12 +167,32 @@ def test_pose_target_on_a_3r_arm_is_an_error(node_3r):
     assert message and "6-joint" in message and not answered
 
 
-@pytest.mark.parametrize("urdf,expect", [("test/data/bad_urdf/not_xml.urdf", "not well-formed XML"),
-                                         ("test/data/bad_urdf/seven_dof.urdf", "no solver for the robot")])
-def test_start_up_fails_loudly_on_a_bad_robot(urdf, expect):
-    r = subprocess.run([IK_NODE, "--ros-args", "-r", "__node:=ik_bad", "-p", f"urdf_path:={REPO / urdf}"], capture_output=True, text=True, timeout=30)
-    assert r.returncode != 0
-    assert expect in r.stdout + r.stderr
+BAD_ROBOTS = [("test/data/bad_urdf/not_xml.urdf", "not well-formed XML"),
+              ("test/data/bad_urdf/seven_dof.urdf", "no solver for the robot")]
+BAD_PARAMETERS = [
+    ('trajectory.rate_hz', 'inf', 'trajectory.rate_hz must be from 0.1 to 1000 Hz, got inf'),
+    ('trajectory.rate_hz', '1e-300', 'trajectory.rate_hz must be from 0.1 to 1000 Hz, got 1e-300'),
+    ('position_tolerance', '.nan', 'position_tolerance must be from 1e-12 to 0.01'),
+    ('trajectory.max_poses', '0', 'trajectory.max_poses must be from 1 to 1000000 poses, got 0'),
+    ('markers.max_rate_hz', '0.001', 'markers.max_rate_hz must be 0 (every target) or from 0.1'),
+    ('trajectory.rate_hz', '50', "expecting type 'DOUBLE'"),
+]
+
+
+@pytest.fixture(scope='module')
+def refusals():
+    """The start-ups of BAD_ROBOTS, then BAD_PARAMETERS, in one process: (exit code, log) each."""
+    cases = [['--ros-args', '-r', '__node:=ik_bad', '-p', f'urdf_path:={REPO / urdf}'] for urdf, _ in BAD_ROBOTS]
+    cases += [['--ros-args', '-r', '__node:=ik_badparam', '-p', f'{param}:={value}']
+              for param, value, _ in BAD_PARAMETERS]
+    return start_ups(cases)
+
+
+@pytest.mark.parametrize("index", range(len(BAD_ROBOTS)))
+def test_start_up_fails_loudly_on_a_bad_robot(index, refusals):
+    code, log = refusals[index]
+    assert code == 1, log
+    assert BAD_ROBOTS[index][1] in log, log
 
 
 def test_params_file_and_python_dash_m():
@@ -235,16 +254,8 @@ def test_robot_description_and_a_frame_fixed_to_the_base(tmp_path, ros_context):
         assert code == 0, out
 
 
-@pytest.mark.parametrize('param,value,words', [
-    ('trajectory.rate_hz', 'inf', 'trajectory.rate_hz must be from 0.1 to 1000 Hz, got inf'),
-    ('trajectory.rate_hz', '1e-300', 'trajectory.rate_hz must be from 0.1 to 1000 Hz, got 1e-300'),
-    ('position_tolerance', '.nan', 'position_tolerance must be from 1e-12 to 0.01'),
-    ('trajectory.max_poses', '0', 'trajectory.max_poses must be from 1 to 1000000 poses, got 0'),
-    ('markers.max_rate_hz', '0.001', 'markers.max_rate_hz must be 0 (every target) or from 0.1'),
-    ('trajectory.rate_hz', '50', "expecting type 'DOUBLE'"),
-])
-def test_start_up_refuses_a_parameter_outside_its_range(param, value, words):
-    args = [IK_NODE, '--ros-args', '-r', '__node:=ik_badparam', '-p', f'{param}:={value}']
-    r = subprocess.run(args, capture_output=True, text=True, timeout=30)
-    log = r.stdout + r.stderr
-    assert r.returncode == 1 and words in log and 'Traceback' not in log, log
+@pytest.mark.parametrize('index', range(len(BAD_PARAMETERS)))
+def test_start_up_refuses_a_parameter_outside_its_range(index, refusals):
+    code, log = refusals[len(BAD_ROBOTS) + index]
+    words = BAD_PARAMETERS[index][2]
+    assert code == 1 and words in log and 'Traceback' not in log, log

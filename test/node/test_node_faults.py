@@ -15,7 +15,7 @@ from sensor_msgs.msg import JointState
 
 from ik_core import load_urdf
 
-from .ros_helpers import IK_NODE, REPO, Client, NodeProcess, spin_until
+from .ros_helpers import IK_NODE, REPO, Client, NodeProcess, spin_until, start_ups
 from .soak import run_soak
 from .target_publisher import target_of
 
@@ -189,13 +189,30 @@ def test_the_corpus_covers_every_bad_file():
     assert sorted(name for name, _ in CORPUS) == sorted(p.name for p in BAD.glob("*.urdf"))
 
 
-@pytest.mark.parametrize("name,expect", CORPUS)
-def test_bad_robot_file_stops_the_node_at_start_up_with_a_readable_reason(name, expect):
-    r = subprocess.run([IK_NODE, "--ros-args", "-r", "__node:=ik_badfile", "-p", f"urdf_path:={BAD / name}"],
-                       capture_output=True, text=True, timeout=30)
-    log = r.stdout + r.stderr
-    assert r.returncode == 1, log
+@pytest.fixture(scope='module')
+def corpus_start_ups():
+    """Every corpus file's start-up, in one process: ``{name: (exit code, log)}``."""
+    cases = [['--ros-args', '-r', '__node:=ik_badfile', '-p', f'urdf_path:={BAD / name}']
+             for name, _ in CORPUS]
+    return dict(zip((name for name, _ in CORPUS), start_ups(cases)))
+
+
+def _refused_with(code, log, name, expect):
+    assert code == 1, log
     line = next((ln for ln in log.splitlines() if expect in ln), None)
     assert line is not None and "[ERROR]" in line and name in line, log
     assert "Traceback" not in log, log
+
+
+@pytest.mark.parametrize("name,expect", CORPUS)
+def test_bad_robot_file_stops_the_node_at_start_up_with_a_readable_reason(name, expect, corpus_start_ups):
     assert Path(BAD / name).is_file()
+    _refused_with(*corpus_start_ups[name], name, expect)
+
+
+def test_the_installed_node_exits_1_on_a_bad_robot_file():
+    """The console script itself, once: its exit code and its log (the others run in one process)."""
+    name, expect = CORPUS[0]
+    r = subprocess.run([IK_NODE, "--ros-args", "-r", "__node:=ik_badfile", "-p", f"urdf_path:={BAD / name}"],
+                       capture_output=True, text=True, timeout=30)
+    _refused_with(r.returncode, r.stdout + r.stderr, name, expect)
