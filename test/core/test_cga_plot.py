@@ -8,6 +8,7 @@ import pytest
 
 from ik_core import load_urdf, solve
 
+from .cli_in_process import run_in_process
 from .kinematics_data import URDF_DIR
 
 pytest.importorskip("matplotlib")
@@ -54,5 +55,5 @@ def test_plot_cga_command_writes_the_png(tmp_path):
     run = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
     assert out.stat().st_size > 10_000 and "-46.888" in run.stdout
-    far = subprocess.run(cmd[:-6] + ["--point", "9", "0", "0", "--out", str(tmp_path / "far.png")], capture_output=True, text=True, timeout=600)
+    far = run_in_process(*cmd[3:-6], "--point", "9", "0", "0", "--out", tmp_path / "far.png")
     assert far.returncode == 1 and "never meets" in far.stdout

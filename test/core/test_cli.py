@@ -3,12 +3,10 @@
 import re
 import subprocess
 import sys
-from types import SimpleNamespace
 
 import pytest
 
-from ik_core import cli
-
+from .cli_in_process import run_in_process
 from .kinematics_data import URDF_DIR
 
 
@@ -18,16 +16,8 @@ def run(*args, timeout=60):
 
 
 @pytest.fixture
-def run_here(capsys):
-    """``main(args)`` in this process, like :func:`run`: returncode, stdout and stderr (argparse exits too)."""
-    def call(*args):
-        try:
-            code = cli.main(list(args))
-        except SystemExit as e:
-            code = e.code
-        out, err = capsys.readouterr()
-        return SimpleNamespace(returncode=code, stdout=out, stderr=err)
-    return call
+def run_here():
+    return run_in_process
 
 
 def test_solve_prints_the_four_seed_branches_in_degrees():

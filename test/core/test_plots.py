@@ -11,14 +11,18 @@ from ik_core.experiments.dq_paper import run_path
 from ik_core.geometry import homogeneous
 from ik_core.presets import preset
 
+from .cli_in_process import run_in_process
 from .kinematics_data import URDF_DIR
 
 pytest.importorskip("matplotlib")
 SEED = np.array([1.7018, 0.0164, 1.8294])
 
 
-def run(*args):
+def run_subprocess(*args):
     return subprocess.run([sys.executable, "-m", "ik_core", *args], capture_output=True, text=True, timeout=120)
+
+
+run = run_in_process  # every case but the first: see cli_in_process
 
 
 def png_size(path):
@@ -107,7 +111,7 @@ def test_path_figure_breaks_the_joint_lines_at_jumps():
 
 def test_plot_branches_command_writes_pngs_for_3r_and_6r(tmp_path):
     out = tmp_path / "b3.png"
-    r = run("plot", "branches", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", *map(str, SEED), "--out", str(out))
+    r = run_subprocess("plot", "branches", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", *map(str, SEED), "--out", str(out))
     assert r.returncode == 0, r.stderr
     assert f"wrote {out}" in r.stdout and "4 branches" in r.stdout
     assert out.stat().st_size > 20_000 and png_size(out)[0] == "PNG"
