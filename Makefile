@@ -36,8 +36,9 @@ run: warmup
 	@echo "== ik_node on the default robot (urdf/custom_3R_new.urdf): the seed target, every branch, a solver switch, pictures in out/"
 	$(PY) -m ik_node.demo
 
+# two workers: the ROS tests in order on one, the core tests shared out (see test/conftest.py)
 test: warmup
-	$(PY) -m pytest -q test
+	$(PY) -m pytest -q -n 2 --dist loadgroup test
 
 # Benchmarks in a venv of their own (the peers are large and never needed by the package)
 $(BENCH_VENV)/.installed: setup.py setup.cfg

@@ -24,6 +24,7 @@
   <exec_depend>python3-yourdfpy-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-xdist</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 
   <export>

@@ -28,7 +28,7 @@ setup(
         "ros": ["ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp"],
         "plot": ["matplotlib"],
         # clifford: the G(4,1) oracle of every step of the cga solver's tests
-        "test": ["pytest", "hypothesis", "ruff", "matplotlib", "pyyaml", "clifford"],
+        "test": ["pytest", "pytest-xdist", "hypothesis", "ruff", "matplotlib", "pyyaml", "clifford"],
     },
     zip_safe=True,
     maintainer="ik_node developers",
