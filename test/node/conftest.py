@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import rclpy
 
-from .ros_helpers import REPO, Client, NodeProcess
+from .ros_helpers import EXIT_BOUND_S, REPO, Client, NodeProcess
 
 
 @pytest.fixture(scope="session")
@@ -31,7 +31,7 @@ def node_3r(ros_context):
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < 2.0, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
+    assert code == 0 and secs < EXIT_BOUND_S, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
 
 
 @pytest.fixture(scope="session")
@@ -41,7 +41,7 @@ def node_dq(ros_context):
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < 2.0, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
+    assert code == 0 and secs < EXIT_BOUND_S, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
 
 
 @pytest.fixture

@@ -53,8 +53,13 @@ class NodeProcess:
             args += ["-p", f"{k}:={v}"]
         self.proc = subprocess.Popen(list(args) + list(extra_args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=os.environ.copy())
 
-    def stop(self, sig=signal.SIGINT, timeout=5.0):
-        """Signal the process; returns (exit code, seconds it took, output)."""
+    def stop(self, sig=signal.SIGINT, timeout=None):
+        """Signal the process; returns (exit code, seconds it took, output).
+
+        A process still running ``timeout`` s (default :data:`EXIT_BOUND_S`) after the
+        signal is killed (exit code -9).
+        """
+        timeout = EXIT_BOUND_S if timeout is None else timeout
         t0 = time.monotonic()
         if self.proc.poll() is None:
             self.proc.send_signal(sig)
@@ -64,6 +69,12 @@ class NodeProcess:
             self.proc.kill()
             out, _ = self.proc.communicate()
         return self.proc.returncode, time.monotonic() - t0, out
+
+
+# how long a node may take to exit after SIGINT or SIGTERM before a test calls it hung: about
+# 0.3 s on an idle machine, 2.5 s seen on a loaded 2-core one; the bound catches a hang, it
+# does not time the exit (speed is the benchmarks' business)
+EXIT_BOUND_S = 10.0
 
 
 class Client:

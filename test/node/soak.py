@@ -290,9 +290,19 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     res.lag_seconds = max(0.0, last_arrival[0] - t0 - res.send_seconds)
     res.node_cpu, res.client_cpu = cpu_s(pid) - cpu0, time.process_time() - ccpu0
     # the node's final counts: a /diagnostics (1 Hz at the latest) stamped after the drain (one
-    # received after it may have been queued before, behind the others of a busy stream)
-    t_end, drained_at = time.monotonic() + 5.0, time.time()
-    while time.monotonic() < t_end and diag_stamp[0] <= drained_at:
+    # received after it may have been queued before, behind the others of a busy stream), and,
+    # with side traffic, one that counts every malformed path: the path thread refuses them in
+    # turn, and a loaded node's thread may still hold the last ones when the targets are drained
+    refused_paths = sum(n for kind, n in res.paths_sent.items() if PATH_KINDS[kind])
+
+    def counted():
+        if diag_stamp[0] <= drained_at:
+            return False
+        return not side_traffic or sum(
+            int(v) for k, v in diag.items() if k.startswith('paths rejected: ')) >= refused_paths
+
+    t_end, drained_at = time.monotonic() + max(5.0, drain / 4), time.time()
+    while time.monotonic() < t_end and not counted():
         ex.spin_once(timeout_sec=0.05)
     res.node_values = dict(diag)
     res.rss_after = rss_mb(pid)

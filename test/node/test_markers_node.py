@@ -9,7 +9,7 @@ from ik_core import load_urdf
 from ik_core.presets import preset
 
 from .conftest import _node_and_client
-from .ros_helpers import REPO, spin_until
+from .ros_helpers import EXIT_BOUND_S, REPO, spin_until
 
 SEED = (1.7018, 0.0164, 1.8294)
 NODE = "ik_markers"
@@ -32,7 +32,7 @@ def markers_node(ros_context):
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < 2.0, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
+    assert code == 0 and secs < EXIT_BOUND_S, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
 
 
 def _stamp(array):

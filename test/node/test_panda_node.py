@@ -6,7 +6,7 @@ import pytest
 from ik_core import load_urdf, solve
 
 from .conftest import _node_and_client
-from .ros_helpers import REPO, NodeProcess, spin_until
+from .ros_helpers import EXIT_BOUND_S, REPO, NodeProcess, spin_until
 
 URDF = REPO / 'urdf' / 'panda.urdf'
 Q = np.array([0.3, -0.5, 0.2, -2.0, 0.4, 1.8, 0.6])  # inside the Panda's limits
@@ -34,7 +34,7 @@ def node_panda(ros_context):
     client.destroy()
     code, secs, out = proc.stop()
     # the exit's speed is test_node's business (2 s); a 7-joint node's exit is only checked to be clean
-    assert code == 0 and secs < 5.0, f'SIGINT: exit {code} after {secs:.2f} s\n{out}'
+    assert code == 0 and secs < EXIT_BOUND_S, f'SIGINT: exit {code} after {secs:.2f} s\n{out}'
 
 
 def _rpy(R):

@@ -11,7 +11,7 @@ import pytest
 from ik_core import load_urdf, solve
 
 from .conftest import _node_and_client
-from .ros_helpers import REPO
+from .ros_helpers import EXIT_BOUND_S, REPO
 
 URDF = REPO / 'urdf' / 'so101.urdf'
 
@@ -25,7 +25,7 @@ def node_so101(ros_context):
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < 2.0, f'SIGINT: exit {code} after {secs:.2f} s\n{out}'
+    assert code == 0 and secs < EXIT_BOUND_S, f'SIGINT: exit {code} after {secs:.2f} s\n{out}'
 
 
 def _yawed(T, angle):

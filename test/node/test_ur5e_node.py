@@ -10,7 +10,7 @@ from ik_core import load_urdf, solve
 from ik_core.geometry import matrix_to_xyz_fixed, xyz_fixed_to_matrix
 
 from .conftest import _node_and_client
-from .ros_helpers import REPO, spin_until
+from .ros_helpers import EXIT_BOUND_S, REPO, spin_until
 
 URDF = REPO / "urdf" / "ur5e.urdf"
 
@@ -41,7 +41,7 @@ def node_ur5e(ros_context):
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < 2.0, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
+    assert code == 0 and secs < EXIT_BOUND_S, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def node_ur5e_wrapped(ros_context):
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < 2.0, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
+    assert code == 0 and secs < EXIT_BOUND_S, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
 
 
 def _branches(client, stamp, expected, timeout=15.0):
