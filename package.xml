@@ -14,6 +14,7 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- the compiled kernels of ik_core; scipy provides the LAPACK that numba's np.linalg calls -->
   <exec_depend>python3-numba</exec_depend>

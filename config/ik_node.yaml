@@ -4,6 +4,7 @@ ik_node:
   ros__parameters:
     urdf_path: ""            # empty: the package's urdf/custom_3R_new.urdf
     robot_description: ""    # URDF text; overrides urdf_path when set
+    robot_description_topic: ""  # std_msgs/String of URDF text: the robot, reloaded; "": off
     base_link: ""            # empty: the URDF's root link
     tip_link: ""             # empty: the single leaf below base_link
     solver: auto             # auto | pieper | paden_kahan | dual_quaternion | cga | general (run time)

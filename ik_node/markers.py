@@ -112,8 +112,8 @@ class BranchMarkers:
     """The ``~/markers`` publisher of a node, its two parameters and its rate cap."""
 
     def __init__(self, node, chain):
-        self.node, self.chain = node, chain
-        self.frame_id = chain.base_link
+        self.node = node
+        self.set_chain(chain)
         node.declare_parameter("markers.enabled", True, ParameterDescriptor(
             description="publish ~/markers (every branch as an arm, for RViz)", type=ParameterType.PARAMETER_BOOL))
         node.declare_parameter('markers.max_rate_hz', 10.0, ParameterDescriptor(
@@ -128,6 +128,12 @@ class BranchMarkers:
         self._timer = None
         self._set_rate(float(node.get_parameter("markers.max_rate_hz").value))
         node.add_post_set_parameters_callback(self._apply)  # the node's callback checks the range
+
+    def set_chain(self, chain):
+        """Draw ``chain`` (None: no robot yet, nothing is drawn) from now on, in its base frame."""
+        self.chain = chain
+        self.frame_id = '' if chain is None else chain.base_link
+        self._pending = None
 
     def _set_rate(self, rate):
         if self._timer is not None:
@@ -151,7 +157,7 @@ class BranchMarkers:
 
     def update(self, stamp, result):
         """Show a target's :class:`ik_core.session.TargetResult`: now, or held for the timer when the rate cap says so."""
-        if not self.enabled:
+        if not self.enabled or self.chain is None:
             return
         self._pending = (stamp, result)
         if time.monotonic() - self._last >= self.period:

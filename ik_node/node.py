@@ -20,6 +20,10 @@ Topics (relative to the node; remap as usual):
   (visualization_msgs/MarkerArray: every branch as an arm, see
   :mod:`ik_node.markers`).
 
+The robot: from ``urdf_path`` or ``robot_description`` at start-up, or, with
+``robot_description_topic`` set, from that topic (std_msgs/String, transient
+local) and reloaded on every new description: see :mod:`ik_node.description`.
+
 QoS: reliable, depth ``qos.depth`` (1000), for subscriptions and publishers
 (``~/path``: ``PATH_QOS_DEPTH``); with ``qos.sensor_data`` the target
 subscriptions use the sensor-data profile (best effort), which matches both
@@ -35,7 +39,9 @@ reads them into arrays (:mod:`ik_node.cdr`), solves them (the session works
 in chunks, outside its lock) and serializes the trajectory, then wakes the
 executor through a guard condition to publish it.  So a long path never
 delays point targets, and no conversion of thousands of poses holds the
-interpreter.  Memory is bounded: a path of at most ``trajectory.max_poses``
+interpreter.  A new robot replaces the session on the executor's thread; the path thread
+takes the session once per path, and a path solved for a robot that was replaced meanwhile
+is refused, not published.  Memory is bounded: a path of at most ``trajectory.max_poses``
 poses (~2 KB each while it is solved), and at most ``PATH_QUEUE`` paths
 waiting behind it (a further one is refused with that reason).
 """
@@ -58,14 +64,15 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Path as PathMsg
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory
 
 from ik_core import DEFAULT_POSITION_TOLERANCE, UnsupportedChain, load_urdf
-from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession
+from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession, value_reason
 from ik_core.short_arms import DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from ik_core.text import shorten, shorten_all
@@ -73,6 +80,7 @@ from ik_core.text import shorten, shorten_all
 from . import cdr
 from . import conversions as conv
 from . import validation as val
+from .description import DescriptionStatus
 from .markers import BranchMarkers
 from .parameters import RANGES, constraints, range_reason
 
@@ -101,6 +109,8 @@ REJECTION_REASONS = (
     ('outside joint limits', ('outside the joint limits',)),
     ('FK check failed', ('passed the FK check',)),
     ('pose on a short arm', ('pose targets need',)),
+    ('no robot', ('no robot loaded yet',)),
+    ('robot changed', ('the robot changed',)),
 )
 PATH_QOS_DEPTH = 4  # history of ~/path: paths not taken yet (each of trajectory.max_poses at most)
 PATH_QUEUE = 4  # paths taken and waiting for the path thread; one more is refused
@@ -189,6 +199,10 @@ class IkNode(Node):
         solvers = ["auto", *SOLVERS]
         self.declare_parameter("urdf_path", "", _descriptor("robot file; empty: the package's urdf/custom_3R_new.urdf", P.PARAMETER_STRING, True))
         self.declare_parameter("robot_description", "", _descriptor("URDF text; overrides urdf_path when set", P.PARAMETER_STRING, True))
+        self.declare_parameter('robot_description_topic', '', _descriptor(
+            'std_msgs/String topic of URDF text (reliable, transient local): the robot is loaded '
+            'from its first message and reloaded on every new one, targets are refused until '
+            'then; empty: the robot of urdf_path or robot_description', P.PARAMETER_STRING, True))
         self.declare_parameter("base_link", "", _descriptor("first link of the chain; empty: the URDF root", P.PARAMETER_STRING, True))
         self.declare_parameter("tip_link", "", _descriptor("last link of the chain; empty: the single leaf", P.PARAMETER_STRING, True))
         self.declare_parameter("solver", "auto", _descriptor("IK solver, changeable at run time", P.PARAMETER_STRING, False, "one of: " + ", ".join(solvers)))
@@ -232,8 +246,11 @@ class IkNode(Node):
             'survives a stall of depth ms', P.PARAMETER_INTEGER, True))
 
     def _setup(self):
-        self.session = self._load_session()
-        self.session.jump_threshold = float(self.get_parameter("trajectory.jump_threshold").value)
+        topic = self.get_parameter('robot_description_topic').value
+        # the topic's descriptions, when there is one (before any callback: parameters report)
+        self.description = DescriptionStatus(self._resolved(topic)) if topic else None
+        # None until a robot description arrives on the topic (see ik_node.description)
+        self.session = None if topic else self._load_session()
         self._last_output = None  # the joint positions we published last (chain order)
         self._stream = None  # (timer, joint path, next index) of the joint-state stream of the last path
         self._diag_lock = threading.Lock()  # the path thread reports too
@@ -257,22 +274,34 @@ class IkNode(Node):
         self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable, **quiet_sub)
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
-        self._writer = conv.JointStateWriter(self.session.chain.joint_names)
+        self._writer = (None if self.session is None
+                        else conv.JointStateWriter(self.session.chain.joint_names))
         self._warned_at = {}  # kind of warning -> monotonic time it was last logged
         self._shutdown_noted = False
         self._diag_at = 0.0  # monotonic time of the last /diagnostics message
         self._diag_pending = False
         self.create_timer(DIAGNOSTICS_MIN_PERIOD_S,
                           lambda: self.guarded('the diagnostics timer', self._diagnostics_tick))
-        self.markers = BranchMarkers(self, self.session.chain)  # ~/markers for RViz; its markers.* parameters are declared there
+        # ~/markers for RViz; its markers.* parameters are declared there
+        self.markers = BranchMarkers(self, None if self.session is None else self.session.chain)
         self._solved_paths = queue.SimpleQueue()  # the path thread's results, published here
         self._path_done = self.create_guard_condition(
             lambda: self.guarded('~/path', self._publish_paths))
         self.paths = PathWorker(lambda job: self.guarded('~/path', lambda: self._solve_path(job)))
-        c = self.session.chain
-        self.get_logger().info(
-            f"robot '{shorten(c.name)}': {c.n} joints {shorten_all(c.joint_names)} "
-            f'({shorten(c.base_link)} -> {shorten(c.tip_link)}); solver {self.session.choice.why}')
+        if topic:
+            self._subscribe_description(topic)
+        else:
+            self.get_logger().info(f'robot {self._robot_text(self.session)}')
+
+    @staticmethod
+    def _robot_text(session):
+        c = session.chain
+        return (f"'{shorten(c.name)}': {c.n} joints {shorten_all(c.joint_names)} "
+                f'({shorten(c.base_link)} -> {shorten(c.tip_link)}); solver {session.choice.why}')
+
+    def _books(self):
+        """Where targets are counted: the session, or the description's books before a robot."""
+        return self.description if self.session is None else self.session
 
     # ------------------------------------------------------------ start-up
     def check_ranges(self):
@@ -287,6 +316,15 @@ class IkNode(Node):
         gp = lambda name: self.get_parameter(name).value  # noqa: E731
         source = gp("robot_description") or gp("urdf_path") or default_urdf_path()
         label = "robot_description" if gp("robot_description") else source
+        return self._session_for(source, label)
+
+    def _session_for(self, source, label):
+        """An IkSession of the robot in ``source`` (a path, or URDF bytes), the parameters as they are.
+
+        Raises :class:`StartupError` naming ``label`` when the robot does not load or no
+        solver serves it.
+        """
+        gp = lambda name: self.get_parameter(name).value  # noqa: E731
         try:
             chain = load_urdf(source, base_link=gp("base_link") or None, tip_link=gp("tip_link") or None)
         except ValueError as e:
@@ -299,6 +337,7 @@ class IkNode(Node):
             hint = '; set the parameter redundancy.joint' if chain.n == 7 and not gp('redundancy.joint') else ''
             raise StartupError(f"no solver for the robot ({label}): {e}{hint}") from None
         self._apply_tool_orientation(session)
+        session.jump_threshold = float(gp('trajectory.jump_threshold'))
         return session
 
     def _apply_tool_orientation(self, session):
@@ -310,6 +349,88 @@ class IkNode(Node):
             session.set_tool_rpy(None if rpy is None else list(rpy))
         except ValueError as e:
             raise StartupError(str(e)) from None
+
+    # ------------------------------------------------------------ robot description topic
+    def _resolved(self, topic):
+        """The full name of ``topic``; :class:`StartupError` if it is not a topic name."""
+        try:
+            return self.resolve_topic_name(topic)
+        except RuntimeError as e:  # rcl's words, without the C source location
+            why = str(e).split(', at ')[0].removeprefix('failed to resolve name: ')
+            raise StartupError(f'robot_description_topic {shorten(repr(topic))} cannot be '
+                               f'used: {why}') from None
+
+    def _subscribe_description(self, topic):
+        """Take the robot from ``topic`` (see :mod:`ik_node.description`)."""
+        # as robot_state_publisher publishes it: the latest description reaches late subscribers
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.sub_description = self.create_subscription(
+            String, topic, self.on_robot_description, latched)
+        unused = [n for n in ('urdf_path', 'robot_description') if self.get_parameter(n).value]
+        if unused:
+            self.get_logger().warn(f'{" and ".join(unused)} not used: the robot comes from '
+                                   f'{self.description.topic}')
+        self.get_logger().info(
+            f'{self.description.waiting_reason}; targets are refused until then')
+
+    def on_robot_description(self, msg):
+        self.guarded('robot_description', lambda: self._robot_description(msg))
+
+    def _robot_description(self, msg):
+        where = f'robot description on {self.description.topic}'
+        try:
+            text = val.robot_description(msg)
+            if text == self.description.text:
+                self.get_logger().info(f'{where}: the loaded one again, nothing to reload')
+                return
+            session = self._session_for(text, 'URDF text')
+        except (val.MessageError, StartupError) as e:
+            return self._description_refused(f'{where} refused: {e}')
+        self._take_session(session, text)
+
+    def _take_session(self, session, text):
+        """Serve ``session``'s robot from now on; what depends on the chain is rebuilt first."""
+        old = self.session
+        if self._stream is not None:  # the joint states of the old robot's last path stop
+            self.destroy_timer(self._stream[0])
+            self._stream = None
+        self._writer = conv.JointStateWriter(session.chain.joint_names)
+        self.markers.set_chain(session.chain)
+        self._last_output = None
+        self.description.took(text)
+        # one assignment: the path thread reads self.session once per path (see the module doc)
+        self.session = session
+        if old is None:
+            self.get_logger().info(
+                f'robot from {self.description.topic}: {self._robot_text(session)}')
+        else:
+            self.get_logger().info(
+                f"robot reloaded from {self.description.topic}, '{shorten(old.chain.name)}' "
+                f'replaced by {self._robot_text(session)}')
+        self.publish_diagnostics()
+
+    def _description_refused(self, error):
+        """Log, count and report a refused description; the robot, if any, stays."""
+        self.description.refuse(error)
+        session = self.session
+        if session is None:
+            self.get_logger().error(f'{error}; still no robot')
+        else:
+            with session.lock:
+                session.stats.errors += 1
+                session.stats.last_ok = False
+                session.stats.last_error = error
+            self.get_logger().error(f"{error}; the robot stays '{shorten(session.chain.name)}'")
+        self.report()
+
+    def _no_robot(self, what):
+        """Refuse a target (or a path: ``what``) that came before any robot."""
+        reason = self.description.waiting_reason
+        self.description.reject(f'{what} refused: {reason}')
+        self.description.count(f'{"paths " if what == "path" else ""}rejected: no robot')
+        self.warn_throttled('no robot', f'{what} not answered: {reason}')
+        self.report()
 
     # ------------------------------------------------------------ parameters
     def validate_parameters(self, params):
@@ -325,8 +446,9 @@ class IkNode(Node):
     def _validate_parameters(self, params):
         for p in params:
             reason = None
-            if p.name == "solver":
-                reason = self.session.check_solver(p.value) if isinstance(p.value, str) else "solver must be a string"
+            if p.name == 'solver':
+                reason = ('solver must be a string' if not isinstance(p.value, str)
+                          else self._solver_reason(p.value))
             elif p.name in RANGES:
                 reason = range_reason(p.name, p.value)
             elif p.name == "tool_orientation_rpy":
@@ -339,18 +461,30 @@ class IkNode(Node):
                           else f'partial_pose must be one of {list(PARTIAL_POSE_MODES)}')
             elif p.name in ('redundancy.joint', 'redundancy.value'):
                 joint, value = self._redundancy_after(params)
-                reason = (self.session.check_redundancy(joint, value) if isinstance(joint, str)
-                          else 'redundancy.joint must be a string')
+                reason = ('redundancy.joint must be a string' if not isinstance(joint, str)
+                          else value_reason(value) if self.session is None
+                          else self.session.check_redundancy(joint, value))
             if reason is not None:
                 self.get_logger().warn(
                     f'refused {shorten(p.name)} = {shorten(repr(p.value))}: {reason}')
                 return SetParametersResult(successful=False, reason=reason)
         return SetParametersResult(successful=True)
 
+    def _solver_reason(self, name):
+        """None if solver ``name`` may be set (before a robot: if it exists), else why not."""
+        if self.session is not None:
+            return self.session.check_solver(name)
+        if name != 'auto' and name not in SOLVERS:
+            return f"unknown solver {name!r}; choose one of {['auto', *SOLVERS]}"
+        return None
+
     def apply_parameters(self, params):
         self.guarded('set_parameters', lambda: self._apply_parameters(params))
 
     def _apply_parameters(self, params):
+        if self.session is None:  # the robot to come is loaded with the parameters as they are then
+            self.publish_diagnostics()
+            return
         for p in params:
             if p.name == "solver":
                 self.session.set_solver(p.value)
@@ -398,10 +532,11 @@ class IkNode(Node):
                 return
             # a bug must not take the node down: report it, keep serving
             error = f'internal error in {what}: {type(e).__name__}: {shorten(e, 400)}'
-            with self.session.lock:
-                self.session.stats.errors += 1
-                self.session.stats.last_ok = False
-                self.session.stats.last_error = error
+            books = self._books()
+            with books.lock:
+                books.stats.errors += 1
+                books.stats.last_ok = False
+                books.stats.last_error = error
             self.get_logger().error(error + '\n' + shorten(traceback.format_exc(), 4000))
             self.report()
 
@@ -429,6 +564,8 @@ class IkNode(Node):
             self.guarded("~/target_pose", lambda m=m: self._pose(m))
 
     def _point(self, msg):
+        if self.session is None:
+            return self._no_robot('target')
         try:
             frame, p = val.point_target(msg)
         except val.MessageError as e:
@@ -436,6 +573,8 @@ class IkNode(Node):
         self.answer(msg.header.stamp, self.session.solve_point(p, frame))
 
     def _pose(self, msg):
+        if self.session is None:
+            return self._no_robot('pose target')
         try:
             frame, T = val.pose_target(msg)
         except val.MessageError as e:
@@ -447,6 +586,8 @@ class IkNode(Node):
         self.guarded('~/path', lambda: self._take_path(raw))
 
     def _take_path(self, raw):
+        if self.session is None:
+            return self._no_robot('path')
         max_poses = int(self.get_parameter('trajectory.max_poses').value)
         try:
             val.path_arrays(raw, max_poses, header_only=True)
@@ -461,28 +602,33 @@ class IkNode(Node):
     def _solve_path(self, job):
         """On the path thread: bytes → arrays → solved → bytes (see :meth:`_publish_paths`)."""
         raw, max_poses, rate = job
+        session = self.session  # once: a new robot may replace it meanwhile
         try:
             path = val.path_arrays(raw, max_poses)
-            frames, targets, times = val.path_targets(path, self.session.target_kind() == 'pose', max_poses)
+            want_poses = session.target_kind() == 'pose'
+            frames, targets, times = val.path_targets(path, want_poses, max_poses)
         except val.MessageError as e:
-            self._solved_paths.put((None, str(e), None, rate))
+            self._solved_paths.put((None, str(e), None, rate, session))
         else:
-            result = self.session.solve_path(targets, frames, times, rate)
+            result = session.solve_path(targets, frames, times, rate)
             data = None
             if result.ok:
-                data = cdr.write_joint_trajectory(path.stamp, '', self.session.chain.joint_names,
+                data = cdr.write_joint_trajectory(path.stamp, '', session.chain.joint_names,
                                                   result.q, result.velocities, result.times)
-            self._solved_paths.put((result, result.error, data, rate))
+            self._solved_paths.put((result, result.error, data, rate, session))
         self._path_done.trigger()
 
     def _publish_paths(self):
         """On the executor's thread: publish what the path thread solved (or report why not)."""
         while True:
             try:
-                result, error, data, rate = self._solved_paths.get_nowait()
+                result, error, data, rate, session = self._solved_paths.get_nowait()
             except queue.Empty:
                 return
-            if result is None or not result.ok:
+            if session is not self.session:
+                changed = 'the robot changed while the path was solved; send it again'
+                self._path_refused(changed, by_session=False)
+            elif result is None or not result.ok:
                 self._path_refused(error, by_session=result is not None)
             else:
                 if result.report.jumps:
@@ -494,9 +640,10 @@ class IkNode(Node):
 
     def _path_refused(self, error, by_session):
         """Count, log and report an unsolved path (``by_session``: the session counted it)."""
+        books = self._books()
         if not by_session:
-            self.session.reject(f'path refused: {error}')
-        self.session.count(f'paths rejected: {rejection_reason(error)}')
+            books.reject(f'path refused: {error}')
+        books.count(f'paths rejected: {rejection_reason(error)}')
         self.warn_throttled('path', f'path not solved: {error}')
         self.report()
 
@@ -521,6 +668,9 @@ class IkNode(Node):
         self.guarded('joint_states', lambda: self._joint_state(msg))
 
     def _joint_state(self, msg):
+        if self.session is None:
+            self.description.count('joint_states ignored: no robot')
+            return
         try:
             names, positions = val.joint_state(msg)
             label, why = self.session.take_reference(names, positions, echo=self._last_output)
@@ -582,10 +732,16 @@ class IkNode(Node):
         with self._diag_lock:
             self._diag_at = time.monotonic()
             self._diag_pending = False
-        level, message, values = self.session.diagnostics()
+        session = self.session
+        if session is None:
+            level, message, values = self.description.diagnostics()
+        else:
+            level, message, values = session.diagnostics()
+            if self.description is not None:
+                values.update(self.description.values())
         self.pub_diagnostics.publish(conv.diagnostic_array(
             self.get_clock().now().to_msg(), f'{self.get_name()}: IK',
-            shorten(self.session.chain.name), level, message, values))
+            '' if session is None else shorten(session.chain.name), level, message, values))
 
 
 def main(args=None):

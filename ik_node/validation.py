@@ -24,6 +24,9 @@ of a path) and with which value.  The rules:
 * **Joint states** follow sensor_msgs/JointState's own rule here (velocity
   and effort empty or as long as the names); what the positions must be is
   :meth:`ik_core.session.IkSession.take_reference`'s.
+* **A robot description** (std_msgs/String on ``robot_description_topic``) is URDF text, not
+  empty and at most ``MAX_DESCRIPTION_BYTES``; it is handed on as bytes, so it is always parsed
+  as XML and never read as a file path.  Whether it makes a robot is the loader's question.
 * Frame ids are checked, and shortened where an error repeats them, by the session.
 """
 
@@ -37,6 +40,9 @@ from ik_core.paths import times_from_stamps
 from . import cdr
 
 NANOSEC_PER_SEC = 1_000_000_000
+# the largest robot_description taken: URDF text of a large robot is ~1 MB (meshes are files it
+# names, not its content); 16 MB refuses a runaway publisher before the XML parser sees it
+MAX_DESCRIPTION_BYTES = 16 * 1024 * 1024
 
 
 class MessageError(ValueError):
@@ -177,3 +183,14 @@ def joint_state(msg):
                 'length mismatch',
             )
     return list(msg.name), list(msg.position)
+
+
+def robot_description(msg):
+    """The URDF text of a std_msgs/String robot description, as UTF-8 bytes."""
+    text = msg.data.encode('utf-8')
+    if not text.strip():
+        raise MessageError('the robot description is empty', 'empty')
+    if len(text) > MAX_DESCRIPTION_BYTES:
+        raise MessageError(f'the robot description has {len(text)} bytes, more than '
+                           f'{MAX_DESCRIPTION_BYTES}', 'too long')
+    return text
