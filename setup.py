@@ -28,7 +28,9 @@ setup(
         "ros": ["ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp"],
         "plot": ["matplotlib"],
         # clifford: the G(4,1) oracle of every step of the cga solver's tests
-        "test": ["pytest", "hypothesis", "ruff", "matplotlib", "pyyaml", "clifford"],
+        # colcon-common-extensions: the test that builds the package with colcon build
+        "test": ["pytest", "hypothesis", "ruff", "matplotlib", "pyyaml", "clifford",
+                 "colcon-common-extensions"],
     },
     zip_safe=True,
     maintainer="ik_node developers",

@@ -45,12 +45,13 @@ def spin_until(executor, predicate, timeout=10.0):
 class NodeProcess:
     """An ik_node subprocess (console script), discoverable before use, ended by its pid."""
 
-    def __init__(self, name, params=(), extra_args=(), command=(IK_NODE,)):
+    def __init__(self, name, params=(), extra_args=(), command=(IK_NODE,), env=None):
         self.name = name
         args = [*command, "--ros-args", "-r", f"__node:={name}"]
         for k, v in params:
             args += ["-p", f"{k}:={v}"]
-        self.proc = subprocess.Popen(list(args) + list(extra_args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=os.environ.copy())
+        self.proc = subprocess.Popen(list(args) + list(extra_args), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     text=True, env=os.environ.copy() if env is None else env)
 
     def stop(self, sig=signal.SIGINT, timeout=5.0):
         """Signal the process; returns (exit code, seconds it took, output)."""
