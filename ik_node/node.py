@@ -29,7 +29,7 @@ QoS: reliable, depth ``qos.depth`` (1000), for subscriptions and publishers
 subscriptions use the sensor-data profile (best effort), which matches both
 reliable and best-effort publishers of high-rate streams.  Publishers stay
 reliable (they match either kind of subscriber).  Parameters: see
-``config/ik_node.yaml``, README, and :mod:`ik_node.parameters` for the
+``config/ik_node.yaml``, docs/node.md, and :mod:`ik_node.parameters` for the
 ranges of the numeric ones.
 
 Threads: every callback runs on the executor's one thread, except the

@@ -40,7 +40,7 @@ whose Jacobian is nearly rank-deficient everywhere (two axes almost
 coincident: σ₂ < 1e-4 · size), a singular set that is flat rather than a
 simple fold, and — on idealized (near-degenerate) chains — configurations
 near a singularity, where refinement may converge to the neighbouring branch
-(documented in the README).
+(documented in docs/solvers.md).
 """
 
 import os
