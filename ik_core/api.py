@@ -20,6 +20,7 @@ from .refine import refine_branches
 from .short_arms import (DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES, apply_partial_pose,
                          apply_partial_pose_batch, check_partial_pose, convert, short_arm_family)
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
+from .solvers.registry import candidates
 from .solvers.reversal import reversed_candidates
 from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound,
                            validate_target_rows, validate_targets, validate_tolerances)
@@ -43,7 +44,7 @@ def _run(chain, targets, solver, respect_limits, position_tolerance, structure_t
         out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
         if out is not None:  # None: a pose at the edge of the rigidity test, which the batch path takes
             return [out]
-    cand = reversed_candidates(s, choice.chain, arr) if choice.reversed else s.candidates(choice.chain, arr)
+    cand = reversed_candidates(s, choice.chain, arr) if choice.reversed else candidates(s, choice.chain, arr)
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
@@ -150,7 +151,7 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
     target's own checks, in the documented order).  An arm with fewer than six joints has a
     plan for its canonical targets (``direct`` False: :func:`solve` converts its target first).
     """
-    plans = chain.single_plans
+    plans = chain.cache.single_plans
     key = (solver, respect_limits, position_tolerance, structure_tolerance)
     try:
         return plans[key]

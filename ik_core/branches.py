@@ -55,10 +55,10 @@ import numpy as np
 from .flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE  # noqa: F401 (re-exported)
 from .flags import DOUBLE_ROOT, REFINED, WRIST_SINGULAR, flag_names, joint_free_flag  # noqa: F401 (re-exported)
 from .geometry.angles import TWO_PI, wrap, wrap_angle
-from .geometry.vec3 import cross, dot, norm, sub
 from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
-from .model.poe_kernel import poe_frame, poe_point
+from .model.poe_kernel import fk_residual, poe_frame, poe_point  # noqa: F401 (fk_residual re-exported)
 from .numerics.jit import batch_kernel, kernel, prange
+from .solvers.base import Candidates  # noqa: F401 (re-exported)
 
 MERGE_TOL = 1e-6
 ORDER_RESOLUTION = 1e9  # branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
@@ -96,20 +96,6 @@ def closest_branch(branches, reference, limits):
     if len(branches) == 0:
         return None
     return int(np.argmin(joint_distance(branches, reference, limits)))
-
-
-@dataclass
-class Candidates:
-    """What a solver returns for a batch of N targets before validation.
-
-    ``q``: (N, K, n) joint vectors, NaN rows for absent candidates.
-    ``flags``: (N, K) int bit masks.  ``reasons``: indexable by target (a list, or the
-    registry's words read on demand), saying why it has no candidate ("" when it has some).
-    """
-
-    q: np.ndarray
-    flags: np.ndarray
-    reasons: object
 
 
 class Solution:
@@ -212,38 +198,6 @@ FINALIZE_OK = 0  # some branch is returned
 FINALIZE_OUTSIDE_LIMITS = 1  # branches passed the FK check, and none has a copy inside the limits
 FINALIZE_NO_BRANCH = 2  # no candidate passed the FK check
 FINALIZE_OVERFLOW = 3  # finalize_one only: its output arrays have fewer rows than the branches
-
-
-@kernel
-def fk_residual(axes, points, home, q, target, is_pose):
-    """FK error of one configuration ``q`` (n,) against ``target`` (4, 4) (module doc, step 1).
-
-    ``is_pose``: ``max(|Δp|, rotation angle)``, the angle of ``R_targetᵀ R(q)`` by atan2 as
-    :func:`rotation_angle`; else ``|Δp|`` (a point target: only the translation column of
-    ``target`` is read).  ``is_pose == CHECK_ATTITUDE`` (the arms with a base yaw and fewer
-    than six joints, :mod:`ik_core.solvers.yaw_pitch`): ``max(|Δp|, angle between Rᵀ k1 and
-    R_targetᵀ k1)``, ``k1`` joint 1's axis — the tool's attitude, whatever its yaw.
-    """
-    t = (target[0, 3], target[1, 3], target[2, 3])
-    if not is_pose:
-        return norm(sub(poe_point(axes, points, home, q), t))
-    x, y, z, p = poe_frame(axes, points, home, q)
-    dp = norm(sub(p, t))
-    if is_pose == CHECK_ATTITUDE:
-        k = (axes[0, 0], axes[0, 1], axes[0, 2])
-        a = (dot(x, k), dot(y, k), dot(z, k))  # the base axis seen from the tool: Rᵀ k1
-        b = (target[0, 0] * k[0] + target[1, 0] * k[1] + target[2, 0] * k[2],
-             target[0, 1] * k[0] + target[1, 1] * k[1] + target[2, 1] * k[2],
-             target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2])
-        angle = math.atan2(norm(cross(a, b)), dot(a, b))
-        return dp if dp >= angle else angle
-    tx = (target[0, 0], target[1, 0], target[2, 0])
-    ty = (target[0, 1], target[1, 1], target[2, 1])
-    tz = (target[0, 2], target[1, 2], target[2, 2])
-    cos = (dot(tx, x) + dot(ty, y) + dot(tz, z) - 1.0) / 2.0
-    v = (dot(tz, y) - dot(ty, z), dot(tx, z) - dot(tz, x), dot(ty, x) - dot(tx, y))
-    angle = math.atan2(0.5 * norm(v), cos)
-    return dp if dp >= angle else angle
 
 
 @kernel

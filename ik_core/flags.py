@@ -22,7 +22,7 @@ import numpy as np
 
 from .numerics.jit import kernel
 
-# the FK check's modes (branches.fk_residual's ``is_pose``): the tool point, the whole pose, or
+# the FK check's modes (model.poe_kernel.fk_residual's ``is_pose``): the tool point, the whole pose, or
 # the tool point and the tool's attitude (the base axis seen from the tool: the arms with a base
 # yaw and fewer than six joints); a family's plan names its mode, the finalize kernels read it
 CHECK_POINT, CHECK_POSE, CHECK_ATTITUDE = 0, 1, 2

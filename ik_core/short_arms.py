@@ -84,11 +84,11 @@ def check_partial_pose(mode):
 
 def short_arm_family(chain):
     """The chain's family name if it is an arm with fewer than six joints, else None."""
-    cache = chain.solver_cache
-    if 'short_arm_family' not in cache:
+    def family():
         name = classify_chain(chain).name
-        cache['short_arm_family'] = name if name in SHORT_ARMS else None
-    return cache['short_arm_family']
+        return name if name in SHORT_ARMS else None
+
+    return chain.cache.once('short_arm_family', family)
 
 
 def _rotations(k, theta):

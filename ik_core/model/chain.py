@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ..geometry import skew
+from .chain_cache import ChainCache
 from .poe_kernel import poe_point_rows, poe_pose_rows
 
 
@@ -194,11 +195,8 @@ class Chain:
         self.base_link = base_link
         self.tip_link = tip_link
         self.name = name
-        # per-chain precomputations of solvers (structure is fixed at load time)
-        self.solver_cache = {}
-        # ik_core.solve's compiled plans ({(solver, respect_limits, position_tolerance,
-        # structure_tolerance): SinglePlan or None}), made on first use
-        self.single_plans = {}
+        # what is derived from the structure (fixed at load time), made on first use
+        self.cache = ChainCache()
         # frames rigidly attached to the base ({name: pose in the base frame}); URDF fills it
         self.fixed_frames = {base_link: np.eye(4)}
         for arr in (self.axes, self.points, self.home, self.limits):

@@ -124,7 +124,13 @@ def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist:
 
 
 def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
-    """The chain's :class:`Family` (see the module table)."""
+    """The chain's :class:`Family` (see the module table); at the default tolerances, once per chain."""
+    if length_tol is None and angle_tol == 1e-9:
+        return chain.cache.once('family', lambda: _classified(chain, None, 1e-9))
+    return _classified(chain, length_tol, angle_tol)
+
+
+def _classified(chain: Chain, length_tol, angle_tol) -> Family:
     fam = _classify(chain, length_tol, angle_tol)
     rel = [chain.axis_relation(i, j).distance / chain.scale if kind == "intersecting" else chain.axis_relation(i, j).angle
            for i, j, kind in fam.pairs]

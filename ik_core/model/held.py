@@ -17,7 +17,6 @@ axes meet or are parallel) may depend on the held values.
 from __future__ import annotations
 
 import math
-from collections import OrderedDict
 
 import numpy as np
 
@@ -66,9 +65,9 @@ def held_indices(chain: Chain, fixed_joints) -> dict:
 def held_chain(chain: Chain, held: dict) -> Chain:
     """The chain of the free joints with ``held`` ({index: value}) fixed (module doc), cached.
 
-    The last :data:`HELD_CACHE_SIZE` distinct holds are kept in ``chain.solver_cache``.
+    The last :data:`HELD_CACHE_SIZE` distinct holds are kept in ``chain.cache.held``.
     """
-    cache = chain.solver_cache.setdefault('held_chains', OrderedDict())
+    cache = chain.cache.held
     key = tuple(held.items())
     if key in cache:
         cache.move_to_end(key)

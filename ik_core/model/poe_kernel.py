@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import math
 
-from ..geometry.vec3 import add, cross, rotate_cs, sub
+from ..flags import CHECK_ATTITUDE
+from ..geometry.vec3 import add, cross, dot, norm, rotate_cs, sub
 from ..numerics.jit import batch_kernel, kernel, prange
 
 
@@ -75,3 +76,35 @@ def poe_point_rows(axes, points, home, q, out):
     """:func:`poe_point` for every row of ``q`` (N, n) into ``out`` (N, 3)."""
     for i in prange(q.shape[0]):
         out[i, 0], out[i, 1], out[i, 2] = poe_point(axes, points, home, q[i])
+
+
+@kernel
+def fk_residual(axes, points, home, q, target, is_pose):
+    """FK error of one configuration ``q`` (n,) against ``target`` (4, 4) (the FK check of :mod:`ik_core.branches`, step 1).
+
+    ``is_pose``: ``max(|Δp|, rotation angle)``, the angle of ``R_targetᵀ R(q)`` by atan2 as
+    :func:`ik_core.branches.rotation_angle`; else ``|Δp|`` (a point target: only the translation column of
+    ``target`` is read).  ``is_pose == CHECK_ATTITUDE`` (the arms with a base yaw and fewer
+    than six joints, :mod:`ik_core.solvers.yaw_pitch`): ``max(|Δp|, angle between Rᵀ k1 and
+    R_targetᵀ k1)``, ``k1`` joint 1's axis — the tool's attitude, whatever its yaw.
+    """
+    t = (target[0, 3], target[1, 3], target[2, 3])
+    if not is_pose:
+        return norm(sub(poe_point(axes, points, home, q), t))
+    x, y, z, p = poe_frame(axes, points, home, q)
+    dp = norm(sub(p, t))
+    if is_pose == CHECK_ATTITUDE:
+        k = (axes[0, 0], axes[0, 1], axes[0, 2])
+        a = (dot(x, k), dot(y, k), dot(z, k))  # the base axis seen from the tool: Rᵀ k1
+        b = (target[0, 0] * k[0] + target[1, 0] * k[1] + target[2, 0] * k[2],
+             target[0, 1] * k[0] + target[1, 1] * k[1] + target[2, 1] * k[2],
+             target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2])
+        angle = math.atan2(norm(cross(a, b)), dot(a, b))
+        return dp if dp >= angle else angle
+    tx = (target[0, 0], target[1, 0], target[2, 0])
+    ty = (target[0, 1], target[1, 1], target[2, 1])
+    tz = (target[0, 2], target[1, 2], target[2, 2])
+    cos = (dot(tx, x) + dot(ty, y) + dot(tz, z) - 1.0) / 2.0
+    v = (dot(tz, y) - dot(ty, z), dot(tx, z) - dot(tz, x), dot(ty, x) - dot(tx, y))
+    angle = math.atan2(0.5 * norm(v), cos)
+    return dp if dp >= angle else angle

@@ -23,19 +23,20 @@ from .chain import Chain
 
 
 def reversed_chain(chain: Chain) -> Chain:
-    """The chain from tool to base (module doc), built once and kept in ``chain.solver_cache``."""
-    cache = chain.solver_cache
-    if 'reversed_chain' not in cache:
-        R, t = chain.home[:3, :3], chain.home[:3, 3]
-        home = np.eye(4)
-        home[:3, :3] = R.T
-        home[:3, 3] = -R.T @ t
-        axes = -(chain.axes[::-1] @ R)  # rows Rᵀ(-h)
-        points = (chain.points[::-1] - t) @ R  # rows Rᵀ(p - t)
-        cache['reversed_chain'] = Chain(axes, points, home, joint_names=chain.joint_names[::-1],
-                                        limits=chain.limits[::-1], base_link=chain.tip_link,
-                                        tip_link=chain.base_link, name=chain.name)
-    return cache['reversed_chain']
+    """The chain from tool to base (module doc), built once and kept in ``chain.cache``."""
+    return chain.cache.once('reversed', lambda: _reverse(chain))
+
+
+def _reverse(chain: Chain) -> Chain:
+    R, t = chain.home[:3, :3], chain.home[:3, 3]
+    home = np.eye(4)
+    home[:3, :3] = R.T
+    home[:3, 3] = -R.T @ t
+    axes = -(chain.axes[::-1] @ R)  # rows Rᵀ(-h)
+    points = (chain.points[::-1] - t) @ R  # rows Rᵀ(p - t)
+    return Chain(axes, points, home, joint_names=chain.joint_names[::-1],
+                 limits=chain.limits[::-1], base_link=chain.tip_link,
+                 tip_link=chain.base_link, name=chain.name)
 
 
 def inverse_poses(poses):

@@ -71,12 +71,11 @@ class SolverChoice:
 
 
 def _idealized(chain, tol):
-    key = ("idealized", tol)
-    cache = chain.solver_cache
-    if key not in cache:
+    def build():
         fam = classify_chain(chain, length_tol=tol * chain.scale, angle_tol=tol)
-        cache[key] = (fam, None if fam.name == UNSUPPORTED else idealize(chain, fam))
-    return cache[key]
+        return fam, None if fam.name == UNSUPPORTED else idealize(chain, fam)
+
+    return chain.cache.get('idealized', tol, build)
 
 
 def choose_solver(chain, solver="auto", structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE) -> SolverChoice:
@@ -86,16 +85,16 @@ def choose_solver(chain, solver="auto", structure_tolerance=DEFAULT_STRUCTURE_TO
     ``ValueError`` for an unknown name.  The choice depends only on the
     chain's structure, so it is made once per chain and remembered.
     """
-    key = ("choice", solver, structure_tolerance)
-    cache = chain.solver_cache
-    if key not in cache:
+    def build():
         try:
-            cache[key] = _choose(chain, solver, structure_tolerance)
+            return _choose(chain, solver, structure_tolerance)
         except (UnsupportedChain, ValueError) as e:
-            cache[key] = e
-    if isinstance(cache[key], Exception):
-        raise cache[key]
-    return cache[key]
+            return e
+
+    choice = chain.cache.get('choices', (solver, structure_tolerance), build)
+    if isinstance(choice, Exception):
+        raise choice
+    return choice
 
 
 def _choose(chain, solver, structure_tolerance):

@@ -5,23 +5,38 @@ A solver is an object with
 * ``name`` — its key in :data:`ik_core.SOLVERS`;
 * ``support(chain) -> str | None`` — ``None`` if it can solve the chain,
   else the structural reason it cannot (the text of ``UnsupportedChain``);
-* ``candidates(chain, targets) -> Candidates`` — raw candidates for a batch
-  of validated targets (see :mod:`ik_core.branches`), which
-  :func:`ik_core.branches.finalize` then checks by FK;
 * ``target_kind(chain) -> "point" | "pose"`` — what it takes for this chain
   (3-joint chains points, 6-joint chains poses);
-* optionally ``kernel_plan(chain)`` — the chain's compiled family
-  (:class:`~ik_core.solvers.registry.KernelPlan`), which :mod:`ik_core.pipeline`
-  runs with the compiled finalize for one target.
+* ``kernel_plan(chain)`` — the chain's compiled family
+  (:class:`~ik_core.solvers.registry.KernelPlan`, kept in ``chain.cache.plans``),
+  which :func:`ik_core.solvers.registry.candidates` runs for a batch of validated
+  targets (raw :class:`Candidates`, then checked by FK in
+  :func:`ik_core.branches.finalize`) and :mod:`ik_core.pipeline` with the compiled
+  finalize for one target.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..numerics.jit import kernel
+
+
+@dataclass
+class Candidates:
+    """What a solver returns for a batch of N targets before validation.
+
+    ``q``: (N, K, n) joint vectors, NaN rows for absent candidates.
+    ``flags``: (N, K) int bit masks.  ``reasons``: indexable by target (a list, or the
+    registry's words read on demand), saying why it has no candidate ("" when it has some).
+    """
+
+    q: np.ndarray
+    flags: np.ndarray
+    reasons: object
 
 
 def reach_bound(chain):
@@ -31,11 +46,11 @@ def reach_bound(chain):
     line through ``r_i``, which keeps the distance to ``r_i`` of everything after it (``r_{i+1}``, …,
     the tool point ride rigidly along), so the triangle inequality adds the links up.  Cached per chain.
     """
-    cache = chain.solver_cache
-    if "reach_bound" not in cache:
+    def bound():
         pts = np.vstack([chain.points, chain.home[:3, 3]])
-        cache["reach_bound"] = float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
-    return cache["reach_bound"]
+        return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+
+    return chain.cache.once('reach_bound', bound)
 
 
 # how many reach bounds away a target is answered "unreachable" before any solver runs (nearer ones, reachable or not,

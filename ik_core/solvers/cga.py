@@ -113,7 +113,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..branches import Candidates
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, rotate, sub
@@ -122,7 +121,7 @@ from ..numerics import quartic_real_roots_one
 from ..numerics.jit import kernel
 from ..subproblems.pk1_point_registration import pk1_rotate_onto_one
 from .pieper import polish_one, quartic_one
-from .spherical_wrist import position_subchain, wrist_center_one, wrist_constants, wrist_rows, WRIST_CONSTS
+from .spherical_wrist import WRIST_CONSTS, wrist_center_one, wrist_constants, wrist_rows, wrist_subchain
 
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a candidate
 # (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a pair
@@ -525,7 +524,7 @@ class CgaSolver:
             fam = classify_chain(chain)
             if fam.name != SPHERICAL_WRIST:
                 return f'cga solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
-            reason = self.support(self._wrist_subchain(chain, fam))
+            reason = self.support(wrist_subchain(chain))
             return None if reason is None else f'spherical wrist, but for the first three joints: {reason}'
         if chain.n != 3:
             return f'cga solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints'
@@ -546,34 +545,18 @@ class CgaSolver:
         """0: the construction works on the POE chain itself (no model of it to miss)."""
         return 0.0
 
-    def _wrist_subchain(self, chain, fam):
-        cache = chain.solver_cache
-        if 'cga_wrist_subchain' not in cache:
-            cache['cga_wrist_subchain'] = position_subchain(chain, fam.wrist_center)
-        return cache['cga_wrist_subchain']
-
     def _model(self, chain):
-        cache = chain.solver_cache
-        if 'cga' not in cache:
-            cache['cga'] = cga_model(chain)
-        return cache['cga']
-
-    def candidates(self, chain, targets):
-        from .registry import run_candidates  # the registry runs every family kernel (it imports this module)
-
-        return Candidates(*run_candidates(self.kernel_plan(chain), targets))
+        return chain.cache.get('models', self.name, lambda: cga_model(chain))
 
     def kernel_plan(self, chain):
         """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
-        cache = chain.solver_cache
-        if 'cga_plan' not in cache:
-            from .registry import CGA_3R, CGA_SPHERICAL_WRIST, KernelPlan
+        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
-            if chain.n == 6:
-                fam = classify_chain(chain)
-                sub_chain = self._wrist_subchain(chain, fam)
-                consts = np.concatenate([wrist_constants(chain, fam.wrist_center), self._model(sub_chain).packed])
-                cache['cga_plan'] = KernelPlan(CGA_SPHERICAL_WRIST, consts, 2 * ROWS, reason_text)
-            else:
-                cache['cga_plan'] = KernelPlan(CGA_3R, self._model(chain).packed, ROWS, reason_text)
-        return cache['cga_plan']
+    def _plan(self, chain):
+        from .registry import CGA_3R, CGA_SPHERICAL_WRIST, KernelPlan
+
+        if chain.n == 6:
+            consts = np.concatenate([wrist_constants(chain, classify_chain(chain).wrist_center),
+                                     self._model(wrist_subchain(chain)).packed])
+            return KernelPlan(CGA_SPHERICAL_WRIST, consts, 2 * ROWS, reason_text)
+        return KernelPlan(CGA_3R, self._model(chain).packed, ROWS, reason_text)

@@ -71,7 +71,6 @@ import math
 
 import numpy as np
 
-from ..branches import Candidates
 from ..errors import UnsupportedChain
 from ..flags import WRIST_SINGULAR, joint_free_flag
 from ..geometry import dq_conjugate, dq_from_transform, plucker_line, pure, quat_multiply
@@ -436,10 +435,7 @@ class DualQuaternionSolver:
         return "pose" if chain.n == 6 else "point"
 
     def _structure(self, chain):
-        cache = chain.solver_cache
-        if "dq_structure" not in cache:
-            cache["dq_structure"] = self._analyse(chain)
-        return cache["dq_structure"]
+        return chain.cache.get('models', self.name, lambda: self._analyse(chain))
 
     def _analyse(self, chain):
         """(reason or None, D, A) for the chain."""
@@ -479,24 +475,18 @@ class DualQuaternionSolver:
     def support(self, chain):
         return self._structure(chain)[0]
 
-    def candidates(self, chain, targets):
-        from .registry import run_candidates  # the registry imports this module's kernels
-
-        return Candidates(*run_candidates(self.kernel_plan(chain), targets))
-
     def kernel_plan(self, chain):
         """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
+
+    def _plan(self, chain):
         from .registry import DQ_3R, DQ_SPHERICAL_WRIST, KernelPlan
 
-        cache = chain.solver_cache
-        if 'dq_plan' not in cache:
-            reason, D, A = self._structure(chain)
-            if reason is not None:
-                raise UnsupportedChain(self.name, reason)
-            consts = dq_constants(chain, D, A)
-            words = functools.partial(reason_text, float(np.linalg.norm(A - D)))
-            if chain.n == 3:
-                cache['dq_plan'] = KernelPlan(DQ_3R, consts, 4, words)
-            else:
-                cache['dq_plan'] = KernelPlan(DQ_SPHERICAL_WRIST, consts, 8, words)
-        return cache['dq_plan']
+        reason, D, A = self._structure(chain)
+        if reason is not None:
+            raise UnsupportedChain(self.name, reason)
+        consts = dq_constants(chain, D, A)
+        words = functools.partial(reason_text, float(np.linalg.norm(A - D)))
+        if chain.n == 3:
+            return KernelPlan(DQ_3R, consts, 4, words)
+        return KernelPlan(DQ_SPHERICAL_WRIST, consts, 8, words)

@@ -743,7 +743,7 @@ PROBE_SEED = 16
 
 def probe_arrangement(chain, shift, probes=PROBES):
     """How many of ``probes`` random poses give their configuration back by ``shift``."""
-    from ..branches import fk_residual
+    from ..model.poe_kernel import fk_residual
 
     consts = general_constants(chain, shift)
     rng = np.random.default_rng(PROBE_SEED)
@@ -802,23 +802,12 @@ class GeneralSolver:
 
     def arrangement(self, chain):
         """The shift s (module doc) of :func:`choose_arrangement`, once per chain."""
-        cache = chain.solver_cache
-        if 'general_shift' not in cache:
-            cache['general_shift'] = choose_arrangement(chain)
-        return cache['general_shift']
-
-    def candidates(self, chain, targets):
-        from ..branches import Candidates
-        from .registry import run_candidates  # the registry imports this module
-
-        return Candidates(*run_candidates(self.kernel_plan(chain), targets))
+        return chain.cache.get('models', self.name, lambda: choose_arrangement(chain))
 
     def kernel_plan(self, chain):
         """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
         from .registry import GENERAL_6R, KernelPlan
 
-        cache = chain.solver_cache
-        if 'general_plan' not in cache:
-            consts = general_constants(chain, self.arrangement(chain))
-            cache['general_plan'] = KernelPlan(GENERAL_6R, consts, CANDIDATE_ROWS, reason_text)
-        return cache['general_plan']
+        return chain.cache.get('plans', self.name, lambda: KernelPlan(
+            GENERAL_6R, general_constants(chain, self.arrangement(chain)), CANDIDATE_ROWS,
+            reason_text))

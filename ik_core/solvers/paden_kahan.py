@@ -68,7 +68,7 @@ from ..numerics.jit import kernel
 from ..subproblems import (PK_TOL, pk1_rotate_onto_one, pk2_two_axes_one, pk3_circle_sphere_one,
                            sp4_circle_plane_one)
 from . import planar, three_parallel, yaw_pitch
-from .spherical_wrist import (WRIST_CONSTS, position_subchain, wrist_center_one, wrist_constants,
+from .spherical_wrist import (WRIST_CONSTS, wrist_center_one, wrist_constants, wrist_subchain,
                               wrist_rows)
 
 POSITION_FAMILIES = (INTERSECTING_12, INTERSECTING_23, PARALLEL_23)
@@ -315,10 +315,7 @@ class PadenKahanSolver:
         return 'pose' if chain.n == 6 else 'point'
 
     def family(self, chain):
-        cache = chain.solver_cache
-        if 'family' not in cache:
-            cache['family'] = classify_chain(chain)
-        return cache['family']
+        return classify_chain(chain)
 
     def support(self, chain):
         fam = self.family(chain)
@@ -341,7 +338,7 @@ class PadenKahanSolver:
         if fam.position == GENERIC_3R:
             from .pieper import PieperSolver
 
-            reason = PieperSolver().support(self._subchain(chain))
+            reason = PieperSolver().support(wrist_subchain(chain))
             if reason is not None:
                 return (f'the first three axes fit no subproblem decomposition ({fam.reason}) and '
                         f'Pieper\'s quartic does not apply: {reason}')
@@ -353,27 +350,12 @@ class PadenKahanSolver:
         if chain.n == 6 and fam.name == SPHERICAL_WRIST and fam.position == GENERIC_3R:
             from .pieper import PieperSolver
 
-            return PieperSolver().model_deviation(self._subchain(chain))
+            return PieperSolver().model_deviation(wrist_subchain(chain))
         return 0.0
-
-    def _subchain(self, chain):
-        cache = chain.solver_cache
-        if 'wrist_subchain' not in cache:
-            cache['wrist_subchain'] = position_subchain(chain, self.family(chain).wrist_center)
-        return cache['wrist_subchain']
-
-    def candidates(self, chain, targets):
-        from ..branches import Candidates
-        from .registry import run_candidates  # the registry imports this module
-
-        return Candidates(*run_candidates(self.kernel_plan(chain), targets))
 
     def kernel_plan(self, chain):
         """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
-        cache = chain.solver_cache
-        if 'paden_kahan_plan' not in cache:
-            cache['paden_kahan_plan'] = self._plan(chain)
-        return cache['paden_kahan_plan']
+        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):
         from . import registry as reg
@@ -404,7 +386,7 @@ class PadenKahanSolver:
         code = {INTERSECTING_12: reg.PK_WRIST_INTERSECTING_12,
                 INTERSECTING_23: reg.PK_WRIST_INTERSECTING_23,
                 PARALLEL_23: reg.PK_WRIST_PARALLEL_23}[fam.position]
-        sub = self._subchain(chain)
+        sub = wrist_subchain(chain)
         position = position_constants(sub.axes, sub.points, sub.home[:3, 3], fam.position,
                                       fam.point)
         consts = np.concatenate([wrist_constants(chain, fam.wrist_center), position])

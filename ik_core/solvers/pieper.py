@@ -74,7 +74,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..branches import Candidates
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry import transform_inverse
 from ..geometry.angles import wrap
@@ -82,7 +81,7 @@ from ..model.dh import standard_dh_from_chain
 from ..model.families import SPHERICAL_WRIST, classify_chain
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import kernel
-from .spherical_wrist import position_subchain, wrist_constants
+from .spherical_wrist import wrist_constants, wrist_subchain
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
 # (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see ik_core.solvers)
@@ -560,7 +559,7 @@ class PieperSolver:
             fam = classify_chain(chain)
             if fam.name != SPHERICAL_WRIST:
                 return f'pieper solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
-            reason = self.support(self._wrist_subchain(chain, fam))
+            reason = self.support(wrist_subchain(chain))
             return None if reason is None else f'spherical wrist, but for the first three joints: {reason}'
         if chain.n != 3:
             return f'pieper solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints'
@@ -598,37 +597,21 @@ class PieperSolver:
     def model_deviation(self, chain):
         """How far the D–H model of the (position) chain misses it, relative to the size (0 at rounding level)."""
         if chain.n == 6:
-            return self.model_deviation(self._wrist_subchain(chain, classify_chain(chain)))
+            return self.model_deviation(wrist_subchain(chain))
         return self._model(chain)[0].model_miss
 
-    def _wrist_subchain(self, chain, fam):
-        cache = chain.solver_cache
-        if 'pieper_wrist_subchain' not in cache:
-            cache['pieper_wrist_subchain'] = position_subchain(chain, fam.wrist_center)
-        return cache['pieper_wrist_subchain']
-
     def _model(self, chain):
-        cache = chain.solver_cache
-        if 'pieper' not in cache:
-            cache['pieper'] = pieper_model(chain)
-        return cache['pieper']
-
-    def candidates(self, chain, targets):
-        from .registry import run_candidates  # the registry runs every family kernel (it imports this module)
-
-        return Candidates(*run_candidates(self.kernel_plan(chain), targets))
+        return chain.cache.get('models', self.name, lambda: pieper_model(chain))
 
     def kernel_plan(self, chain):
         """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
-        cache = chain.solver_cache
-        if 'pieper_plan' not in cache:
-            from .registry import PIEPER_3R, PIEPER_SPHERICAL_WRIST, KernelPlan
+        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
-            if chain.n == 6:
-                fam = classify_chain(chain)
-                sub = self._wrist_subchain(chain, fam)
-                consts = np.concatenate([wrist_constants(chain, fam.wrist_center), self._model(sub)[0].packed])
-                cache['pieper_plan'] = KernelPlan(PIEPER_SPHERICAL_WRIST, consts, 8, reason_text)
-            else:
-                cache['pieper_plan'] = KernelPlan(PIEPER_3R, self._model(chain)[0].packed, 4, reason_text)
-        return cache['pieper_plan']
+    def _plan(self, chain):
+        from .registry import PIEPER_3R, PIEPER_SPHERICAL_WRIST, KernelPlan
+
+        if chain.n == 6:
+            consts = np.concatenate([wrist_constants(chain, classify_chain(chain).wrist_center),
+                                     self._model(wrist_subchain(chain))[0].packed])
+            return KernelPlan(PIEPER_SPHERICAL_WRIST, consts, 8, reason_text)
+        return KernelPlan(PIEPER_3R, self._model(chain)[0].packed, 4, reason_text)

@@ -40,10 +40,7 @@ def hold_refusal(chain, index, solver, structure_tolerance):
 
 def degenerate_6r(chain):
     """Why a 6R chain that a solver supports still has no finite set of branches, or ``''`` (cached per chain)."""
-    cache = chain.solver_cache
-    if 'degenerate_6r' not in cache:
-        cache['degenerate_6r'] = _degenerate_6r(chain)
-    return cache['degenerate_6r']
+    return chain.cache.once('degenerate_6r', lambda: _degenerate_6r(chain))
 
 
 def _degenerate_6r(chain):
@@ -58,12 +55,8 @@ def _degenerate_6r(chain):
 
 def holdable_joints(chain, solver='auto', structure_tolerance=1e-3):
     """The 0-based indices of the joints of a 7-joint ``chain`` that may be held (module doc); cached."""
-    key = ('holdable', solver, structure_tolerance)
-    cache = chain.solver_cache
-    if key not in cache:
-        cache[key] = [i for i in range(chain.n)
-                      if hold_refusal(chain, i, solver, structure_tolerance) is None]
-    return cache[key]
+    return chain.cache.get('holdable', (solver, structure_tolerance), lambda: [
+        i for i in range(chain.n) if hold_refusal(chain, i, solver, structure_tolerance) is None])
 
 
 def holdable_words(chain, solver='auto', structure_tolerance=1e-3):

@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 
 from ..numerics.jit import batch_kernel, kernel, prange
+from .base import Candidates
 from .cga import cga_candidates, cga_spherical_wrist
 from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
 from .general import CANDIDATE_ROWS as GENERAL_ROWS, general_candidates
@@ -181,6 +182,15 @@ def run_candidates(plan: KernelPlan, targets):
     reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
     family_candidates_batch(N, plan.code, plan.consts, poses, q, flags, reasons, details)
     return q, flags, ReasonWords(plan.reason_text, reasons, details)
+
+
+def candidates(solver, chain, targets) -> Candidates:
+    """``solver``'s raw :class:`~ik_core.solvers.base.Candidates` on ``chain`` for validated targets.
+
+    Every solver is its compiled family (``solver.kernel_plan(chain)``) run by
+    :func:`run_candidates`; :func:`ik_core.branches.finalize` checks them by FK.
+    """
+    return Candidates(*run_candidates(solver.kernel_plan(chain), targets))
 
 
 class ReasonWords:

@@ -14,11 +14,12 @@ import numpy as np
 from ..flags import joint_free_flag, remap_joint_flags
 from ..model.reversal import inverse_poses
 from ..numerics.jit import kernel
+from .registry import candidates
 
 
 def reversed_candidates(solver, rev, poses):
     """``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4), in the chain's joint order."""
-    cand = solver.candidates(rev, inverse_poses(np.asarray(poses, dtype=np.float64)))
+    cand = candidates(solver, rev, inverse_poses(np.asarray(poses, dtype=np.float64)))
     cand.q = np.ascontiguousarray(cand.q[..., ::-1])
     cand.flags = remap_joint_flags(cand.flags, range(rev.n - 1, -1, -1))
     return cand

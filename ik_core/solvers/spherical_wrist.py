@@ -31,6 +31,7 @@ from ..flags import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
 from ..geometry import perpendicular_unit, translation
 from ..geometry.vec3 import add, dot, mat_vec, rotate, rotate_cs
 from ..model.chain import Chain
+from ..model.families import classify_chain
 from ..numerics.jit import kernel
 from ..subproblems._common import PK_TOL, sqrt_snapped_one
 from ..subproblems.pk2_two_axes import pk2_plane_terms_one
@@ -39,6 +40,16 @@ from ..subproblems.pk2_two_axes import pk2_plane_terms_one
 def position_subchain(chain: Chain, w) -> Chain:
     """The first three joints with the wrist centre ``w`` as their tool point."""
     return Chain(chain.axes[:3], chain.points[:3], translation(w), joint_names=chain.joint_names[:3], limits=chain.limits[:3])
+
+
+def wrist_subchain(chain: Chain) -> Chain:
+    """:func:`position_subchain` at the wrist centre of the chain's family, once per chain.
+
+    The one subchain of a 6R with a spherical wrist that pieper, cga and paden_kahan solve
+    its position on (``chain.cache.wrist_subchain``).
+    """
+    return chain.cache.once('wrist_subchain',
+                            lambda: position_subchain(chain, classify_chain(chain).wrist_center))
 
 
 def wrist_center_targets(chain: Chain, w, poses):
