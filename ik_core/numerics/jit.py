@@ -13,7 +13,9 @@ lives in a directory named after a hash of numba's version and of every source f
 compiled code can depend on (:data:`CACHE_DIR`): the files that define kernels and every
 ik_core module they import, transitively (:func:`kernel_sources`).  An edit to one of those
 starts a fresh cache; an edit to a module no kernel imports (the API, the session, the
-command line, the plots) keeps it.  Processes of different checkouts never share one.  The base directory is ``$NUMBA_CACHE_DIR`` when
+command line, the plots) keeps it.  The package's own directory is part of the hash: numba
+marks each cached kernel with its source file's time stamp, so two checkouts of the same
+sources sharing one cache would each find the other's kernels stale and compile them again.  The base directory is ``$NUMBA_CACHE_DIR`` when
 set (a read-only install, for example a colcon install space, sets it to a writable
 place), else ``$XDG_CACHE_HOME/ik_core`` (default ``~/.cache/ik_core``).  numba writes
 cache files atomically (a temporary file, then a rename), so processes that start at
@@ -104,6 +106,7 @@ def kernel_sources():
 
 def _source_hash() -> str:
     h = hashlib.sha1(numba.__version__.encode())
+    h.update(str(_PACKAGE).encode())
     for path in kernel_sources():
         h.update(str(path.relative_to(_PACKAGE)).encode())
         h.update(path.read_bytes())
