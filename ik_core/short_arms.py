@@ -48,6 +48,8 @@ from .errors import UnsupportedChain
 from .model.families import (PLANAR_2R, PLANAR_3R, SHORT_ARMS, YAW_PITCH_4, YAW_PITCH_5,
                              classify_chain)
 from .solvers.base import validate_target_rows, validate_targets
+from .solvers.short_arm_targets import (PLANAR_2R_CODE, PLANAR_3R_CODE, YAW_PITCH_4_CODE,
+                                        YAW_PITCH_5_CODE, canonical_target_rows, offset_rows)
 
 PARTIAL_POSE_MODES = ('closest', 'reject')
 DEFAULT_PARTIAL_POSE = 'closest'
@@ -58,6 +60,8 @@ CONTROLLED = {
     YAW_PITCH_4: 'the point and the pitch',
     YAW_PITCH_5: 'the point, the pitch and the roll',
 }
+FAMILY_CODES = {PLANAR_2R: PLANAR_2R_CODE, PLANAR_3R: PLANAR_3R_CODE,
+                YAW_PITCH_4: YAW_PITCH_4_CODE, YAW_PITCH_5: YAW_PITCH_5_CODE}
 _ANGLES = {PLANAR_2R: (), PLANAR_3R: ('tool_angle',), YAW_PITCH_4: ('pitch',),
            YAW_PITCH_5: ('pitch', 'roll')}
 
@@ -98,11 +102,6 @@ def _rotations(k, theta):
     return np.eye(3) + s * K + (1.0 - c) * (K @ K)
 
 
-def _vee(M):
-    """(M32 - M23, M13 - M31, M21 - M12) of matrices (N, 3, 3): twice the sine's axis."""
-    return np.stack([M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]], 1)
-
-
 def _pitch_axis(chain, family):
     return chain.axes[0] if family in (PLANAR_2R, PLANAR_3R) else chain.axes[1]
 
@@ -122,31 +121,24 @@ def canonical_targets(chain, family, kind, arr):
     axis) is NaN.  A point for an arm that needs angles is ``UnsupportedChain`` (as a point for a
     6-joint arm is).
     """
-    n = _pitch_axis(chain, family)
-    R0, p0 = chain.home[:3, :3], chain.home[:3, 3]
     if kind == 'point' and family != PLANAR_2R:
         raise UnsupportedChain('paden_kahan', f'a {chain.n}-joint {family} arm takes pose targets '
                                f'(it controls {CONTROLLED[family]}): give a pose (4, 4) or an '
                                f'ArmTarget with {" and ".join(_ANGLES[family])}, not a point')
-    p = arr if kind == 'point' else arr[:, :3, 3]
-    if family in (PLANAR_2R, PLANAR_3R):
-        p = p - np.outer((p - p0) @ n, n)  # onto the plane the tool point moves in
-        if family == PLANAR_2R:
-            return p
-        M = arr[:, :3, :3] @ R0.T
-        nMn = np.einsum('i,nij,j->n', n, M, n)
-        v = _vee(M)
-        phi = np.arctan2(v @ n, np.trace(M, axis1=1, axis2=2) - nMn)
-        return _poses(_rotations(n, phi) @ R0, p)
-    if family == YAW_PITCH_5:
-        return np.array(arr, dtype=float)
-    k1 = chain.axes[0]
-    v = np.einsum('ij,nkj,k->ni', R0, arr[:, :3, :3], k1)  # R0 Rᵀ k1: the attitude at home
-    v = v - np.outer(v @ n, n)  # the part the pitch axes can turn
-    r = np.linalg.norm(v, axis=1)
-    with np.errstate(invalid='ignore'):
-        phi = np.where(r > 1e-9, np.arctan2(np.cross(v, k1) @ n, v @ k1), np.nan)
-    return _poses(_rotations(n, phi) @ R0, p)
+    arr = np.asarray(arr, dtype=np.float64)
+    N = arr.shape[0]
+    if kind == 'point':
+        positions, rotations = np.ascontiguousarray(arr), np.zeros((N, 3, 3))
+    else:
+        positions = np.ascontiguousarray(arr[:, :3, 3])
+        rotations = np.ascontiguousarray(arr[:, :3, :3])
+    out = np.empty((N, 4, 4))
+    ok = np.empty(N, dtype=np.bool_)
+    home = chain.home
+    canonical_target_rows(N, FAMILY_CODES[family], np.ascontiguousarray(_pitch_axis(chain, family)),
+                          np.ascontiguousarray(home[:3, :3]), np.ascontiguousarray(home[:3, 3]),
+                          np.ascontiguousarray(chain.axes[0]), positions, rotations, out, ok)
+    return out[:, :3, 3].copy() if family == PLANAR_2R else out
 
 
 def from_arm_target(chain, family, target: ArmTarget):
@@ -213,17 +205,18 @@ def offsets(chain, kind, given, q):
     ``q`` (M, n) branches, ``given`` (M, 3) points or (M, 4, 4) poses (the target of each row);
     the rotation is 0 for a point.
     """
-    out = np.zeros((q.shape[0], 2))
-    if q.shape[0] == 0:
+    M = q.shape[0]
+    out = np.zeros((M, 2))
+    if M == 0:
         return out
-    T = chain.fk(q)
-    p = given if kind == 'point' else given[:, :3, 3]
-    out[:, 0] = np.linalg.norm(T[:, :3, 3] - p, axis=1)
-    if kind == 'pose':
-        M = np.einsum('nji,njk->nik', given[:, :3, :3], T[:, :3, :3])
-        cos = (np.trace(M, axis1=1, axis2=2) - 1.0) / 2.0
-        v = _vee(M)
-        out[:, 1] = np.arctan2(0.5 * np.linalg.norm(v, axis=1), cos)
+    targets = np.zeros((M, 4, 4))
+    if kind == 'point':
+        targets[:, :3, 3] = given
+    else:
+        targets[:] = given
+    a = chain.arrays
+    offset_rows(M, a.axes, a.points, a.home, np.ascontiguousarray(q, dtype=np.float64), targets,
+                kind == 'pose', out)
     return out
 
 

@@ -101,10 +101,20 @@ def fk_residual(axes, points, home, q, target, is_pose):
              target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2])
         angle = math.atan2(norm(cross(a, b)), dot(a, b))
         return dp if dp >= angle else angle
+    angle = rotation_error(x, y, z, target)
+    return dp if dp >= angle else angle
+
+
+@kernel
+def rotation_error(x, y, z, target):
+    """The angle (rad) of ``R_targetᵀ R`` for R = [x y z] (3-tuples) and ``target`` (4, 4).
+
+    By atan2 of the rotation's sine and cosine (accurate near 0, as
+    :func:`ik_core.branches.rotation_angle`).
+    """
     tx = (target[0, 0], target[1, 0], target[2, 0])
     ty = (target[0, 1], target[1, 1], target[2, 1])
     tz = (target[0, 2], target[1, 2], target[2, 2])
     cos = (dot(tx, x) + dot(ty, y) + dot(tz, z) - 1.0) / 2.0
     v = (dot(tz, y) - dot(ty, z), dot(tx, z) - dot(tz, x), dot(ty, x) - dot(tx, y))
-    angle = math.atan2(0.5 * norm(v), cos)
-    return dp if dp >= angle else angle
+    return math.atan2(0.5 * norm(v), cos)
