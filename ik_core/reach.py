@@ -380,7 +380,8 @@ def _run_on_cluster(client, chain, chunks, rotations, fixed_joints, solver, prog
     """Every chunk as one task on ``client``'s workers; the results in chunk order."""
     from distributed import as_completed
 
-    chain_f, rot_f = client.scatter([chain, rotations], broadcast=True)
+    # hash=False: a second map of the same chain must not reuse keys the first one releases
+    chain_f, rot_f = client.scatter([chain, rotations], broadcast=True, hash=False)
     futures = [client.submit(map_chunk, chain_f, chunk, rot_f, fixed_joints, solver, 1, pure=False)
                for chunk in chunks]
     for done, fut in enumerate(as_completed(futures), 1):
