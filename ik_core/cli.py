@@ -9,7 +9,8 @@ printed), 2 on a bad input or an unsupported chain: one line on stderr,
 no traceback (a usage error too; ``--help`` shows the usage).
 
 ``python -m ik_core plot branches|path|cga ...`` writes pictures (see
-:mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces seed 001.
+:mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces seed 001;
+``reach`` writes a reachability or capability map (:mod:`ik_core.reach_command`).
 """
 
 from __future__ import annotations
@@ -66,6 +67,9 @@ def _parser():
     from .plot import commands as plot_commands
 
     plot_commands.add_parsers(sub, SOLVERS)
+    from . import reach_command
+
+    reach_command.add_parser(sub, SOLVERS)
     return p
 
 
@@ -96,6 +100,10 @@ def main(argv=None):
 
         dq_paper.main(args.out, steps=args.steps, solver=args.solver)
         return 0
+    if args.command == 'reach':
+        from . import reach_command
+
+        return reach_command.run(args)
     if args.command == "plot":
         from .plot import commands as plot_commands
 

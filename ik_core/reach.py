@@ -107,7 +107,7 @@ def voxel_grid(box, step, max_voxels=MAX_VOXELS):
     total = int(np.prod(counts.astype(float)))
     if total > max_voxels:
         raise ValueError(f'step {step:g} m makes {counts[0]} x {counts[1]} x {counts[2]} = {total} voxels, more than '
-                         f'the limit of {max_voxels} (take a larger step, or raise the limit)')
+                         f'the limit of {max_voxels} (take a larger step, or raise the limit: max_voxels, --max-voxels)')
     axes = [lo[k] + (np.arange(counts[k]) + 0.5) * step for k in range(3)]
     grid = np.stack(np.meshgrid(*axes, indexing='ij'), axis=-1).reshape(-1, 3)
     return grid, tuple(int(c) for c in counts)

@@ -1,0 +1,117 @@
+"""``python -m ik_core reach``: a reachability or capability map from the command line.
+
+    python -m ik_core reach --urdf urdf/custom_3R_new.urdf --box -3 -3 -1 3 3 4 --step 0.1 --out 3r.npz
+    python -m ik_core reach --urdf urdf/ur5e.urdf --box -1 -1 -0.5 1 1 1.2 --step 0.05
+                            --orientations 16 --out ur5e.npz --png ur5e.png
+
+Writes the map (:class:`ik_core.reach.ReachMap`, ``.npz``) and, with ``--png``, its picture.
+The chunks run on a Dask ``LocalCluster`` of ``--workers`` processes (default: this
+machine's cores; 0: in this process, no Dask), or on the existing cluster at
+``--scheduler tcp://HOST:PORT``; a progress bar on stderr.  Exit status 0 when the map is
+written, 2 on a bad input (one line on stderr, nothing written).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+from .reach import MAX_VOXELS
+
+
+def add_parser(sub, solvers):
+    """Add the ``reach`` command to the subparsers ``sub``."""
+    r = sub.add_parser('reach', help='reachability (points) or capability (poses) map over a box')
+    r.add_argument('--urdf', required=True, help='robot file')
+    r.add_argument('--box', nargs=6, type=float, required=True,
+                   metavar=('XMIN', 'YMIN', 'ZMIN', 'XMAX', 'YMAX', 'ZMAX'), help='m, base frame')
+    r.add_argument('--step', type=float, required=True, help='voxel edge, m')
+    ori = r.add_mutually_exclusive_group()
+    ori.add_argument('--rpy', nargs=3, type=float, metavar=('R', 'P', 'Y'),
+                     help='one tool orientation, URDF rpy in rad (arms of 4 joints or more; '
+                          'default: the home orientation)')
+    ori.add_argument('--orientations', type=int, metavar='N',
+                     help='N orientations spread evenly over SO(3) (super-Fibonacci spiral)')
+    r.add_argument('--hold', action='append', default=[], metavar='NAME=VALUE',
+                   help='hold a joint at VALUE rad (7-joint arms; default: see docs/reachability.md)')
+    r.add_argument('--workers', type=int, default=None,
+                   help="local Dask worker processes (default: this machine's cores; 0: no Dask)")
+    r.add_argument('--scheduler', default=None, metavar='ADDRESS',
+                   help='tcp://HOST:PORT of an existing Dask scheduler instead of a local cluster')
+    r.add_argument('--timeout', type=float, default=10.0,
+                   help='seconds to wait for --scheduler before giving up (default 10)')
+    r.add_argument('--max-voxels', type=int, default=MAX_VOXELS,
+                   help=f'refuse a grid of more voxels (default {MAX_VOXELS})')
+    r.add_argument('--solver', default='auto', choices=['auto', *solvers])
+    r.add_argument('--base-link', default=None)
+    r.add_argument('--tip-link', default=None)
+    r.add_argument('--out', required=True, help='the map, .npz')
+    r.add_argument('--png', default=None, help='also draw the map into this PNG file')
+
+
+def _holds(items):
+    out = {}
+    for item in items:
+        name, sep, value = item.partition('=')
+        try:
+            v = float(value)
+        except ValueError:
+            v = math.nan
+        if not sep or not name or not math.isfinite(v):
+            raise ValueError(f'--hold takes NAME=VALUE (radians, finite), got {item!r}')
+        out[name] = v
+    return out
+
+
+def run(args):
+    """Run ``reach``; the exit status."""
+    from . import load_urdf
+    from .errors import UnsupportedChain
+    from .geometry import xyz_fixed_to_matrix
+    from .reach import connect, reachability_map, text_progress
+
+    try:
+        if args.workers is not None and args.scheduler is not None:
+            raise ValueError('give --workers or --scheduler, not both')
+        if args.workers is not None and args.workers < 0:
+            raise ValueError(f'--workers must be 0 (no Dask) or more, got {args.workers}')
+        if not (math.isfinite(args.timeout) and args.timeout > 0):
+            raise ValueError(f'--timeout must be a finite number of seconds above 0, got {args.timeout}')
+        if args.max_voxels < 1:
+            raise ValueError(f'--max-voxels must be 1 or more, got {args.max_voxels}')
+        if args.rpy is not None and not all(math.isfinite(v) for v in args.rpy):
+            raise ValueError(f'--rpy must be finite, got {args.rpy}')
+        chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
+        orientations = (args.orientations if args.orientations is not None
+                        else xyz_fixed_to_matrix(*args.rpy) if args.rpy is not None else None)
+        holds = _holds(args.hold) if args.hold else None
+        client = None
+        if args.workers != 0:
+            client = connect(args.scheduler, args.workers or None, args.timeout)
+        try:
+            m = reachability_map(chain, args.box, args.step, orientations, client, holds, args.solver,
+                                 args.max_voxels, progress=text_progress(), urdf=args.urdf)
+        finally:
+            if client is not None:
+                cluster = client.cluster if args.scheduler is None else None
+                client.close()
+                if cluster is not None:
+                    cluster.close()
+        m.save(args.out)
+        if args.png:
+            from .plot.reach_figure import write_reach_figure
+
+            write_reach_figure(args.png, m, chain)
+    except (ValueError, UnsupportedChain, OSError) as e:
+        print(f'error: {e}', file=sys.stderr)
+        return 2
+    reached = float((m.reachable > 0).mean()) * 100.0
+    kind = (f'{len(m.reachable)} voxels' if m.rotations.shape[0] == 0
+            else f'{len(m.reachable)} voxels x {m.rotations.shape[0]} orientations')
+    held = ', '.join(f'{k} = {v:g} rad' for k, v in m.fixed_joints.items())
+    print(f'wrote {args.out}: {kind} = {m.samples} samples in {m.seconds:.1f} s '
+          f'({m.samples / max(m.seconds, 1e-9):.0f} samples/s); {reached:.1f} % of the voxels '
+          f'reached' + (f'; held {held}' if held else ''))
+    if args.png:
+        print(f'wrote {args.png}')
+    return 0
