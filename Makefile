@@ -25,7 +25,7 @@ install: $(STAMP)
 
 $(STAMP): setup.py setup.cfg package.xml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[ros,plot,test]'
+	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[ros,plot,maps,test]'
 	touch $(STAMP)
 
 # the kernels' compile cache (python -m ik_core warmup): filled once per source state, loaded after that
@@ -42,7 +42,7 @@ test: warmup
 # Benchmarks in a venv of their own (the peers are large and never needed by the package)
 $(BENCH_VENV)/.installed: setup.py setup.cfg
 	test -x $(BENCH_PY) || $(PYTHON) -m venv $(BENCH_VENV)
-	$(BENCH_PY) -m pip install --quiet --disable-pip-version-check -e . $(BENCH_PEERS)
+	$(BENCH_PY) -m pip install --quiet --disable-pip-version-check -e '.[maps]' $(BENCH_PEERS)
 	touch $@
 
 bench: $(BENCH_VENV)/.installed warmup
@@ -51,6 +51,7 @@ bench: $(BENCH_VENV)/.installed warmup
 	$(BENCH_PY) bench/dq_vs_poe.py
 	$(PY) bench/node_latency.py --seconds 30
 	$(PY) bench/path_and_points.py
+	$(BENCH_PY) bench/reach_map.py
 	$(PY) bench/robustness.py  # ROS: in .venv; its section of bench/RESULTS.md survives compare.py
 
 clean:

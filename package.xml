@@ -20,6 +20,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <!-- the PNG pictures (python -m ik_core plot ..., the make-run demo) -->
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- reachability maps (python -m ik_core reach): dask.distributed -->
+  <exec_depend>python3-distributed</exec_depend>
   <!-- yourdfpy is on PyPI only: rosdep's pip key -->
   <exec_depend>python3-yourdfpy-pip</exec_depend>
 

@@ -27,8 +27,10 @@ setup(
     extras_require={
         "ros": ["ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp"],
         "plot": ["matplotlib"],
+        # reachability maps on a Dask cluster (python -m ik_core reach; make installs it)
+        "maps": ["dask[distributed]"],
         # clifford: the G(4,1) oracle of every step of the cga solver's tests
-        "test": ["pytest", "hypothesis", "ruff", "matplotlib", "pyyaml", "clifford"],
+        "test": ["pytest", "hypothesis", "ruff", "matplotlib", "pyyaml", "clifford", "dask[distributed]"],
     },
     zip_safe=True,
     maintainer="ik_node developers",

@@ -416,7 +416,7 @@ def connect(scheduler=None, workers=None, timeout=10.0):
 
     workers = _positive_int(workers, 'workers') if workers is not None else (os.cpu_count() or 1)
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None)
+                           dashboard_address=':0')  # any free port: several maps at once
     return Client(cluster)
 
 

@@ -68,7 +68,7 @@ def run(args):
     from . import load_urdf
     from .errors import UnsupportedChain
     from .geometry import xyz_fixed_to_matrix
-    from .reach import connect, reachability_map, text_progress
+    from .reach import connect, reachability_map, rotations_of, text_progress, voxel_grid
 
     try:
         if args.workers is not None and args.scheduler is not None:
@@ -85,6 +85,8 @@ def run(args):
         orientations = (args.orientations if args.orientations is not None
                         else xyz_fixed_to_matrix(*args.rpy) if args.rpy is not None else None)
         holds = _holds(args.hold) if args.hold else None
+        voxel_grid(args.box, args.step, args.max_voxels)  # refused here, before a cluster starts
+        rotations_of(chain, orientations)
         client = None
         if args.workers != 0:
             client = connect(args.scheduler, args.workers or None, args.timeout)

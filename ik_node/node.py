@@ -226,6 +226,9 @@ class IkNode(Node):
         self.declare_parameter('redundancy.value', 'current', ParameterDescriptor(
             description='the held joint\'s value: "current" (its latest joint_states position) or radians',
             dynamic_typing=True, additional_constraints='"current" or a finite number of radians'))
+        self.declare_parameter('reachability.map', '', _descriptor(
+            'a map file of python -m ik_core reach (.npz), published as a PointCloud2 on '
+            '~/reachability (transient local); empty: none', P.PARAMETER_STRING, True))
         self.declare_parameter("qos.sensor_data", False, _descriptor("best-effort target subscriptions for high-rate streams", P.PARAMETER_BOOL, True))
         self.declare_parameter('qos.depth', QOS_DEPTH, _ranged(
             'qos.depth', 'history depth of every subscription and publisher: a 1 kHz stream '
@@ -265,6 +268,7 @@ class IkNode(Node):
         self.create_timer(DIAGNOSTICS_MIN_PERIOD_S,
                           lambda: self.guarded('the diagnostics timer', self._diagnostics_tick))
         self.markers = BranchMarkers(self, self.session.chain)  # ~/markers for RViz; its markers.* parameters are declared there
+        self._publish_reachability()
         self._solved_paths = queue.SimpleQueue()  # the path thread's results, published here
         self._path_done = self.create_guard_condition(
             lambda: self.guarded('~/path', self._publish_paths))
@@ -275,6 +279,32 @@ class IkNode(Node):
             f'({shorten(c.base_link)} -> {shorten(c.tip_link)}); solver {self.session.choice.why}')
 
     # ------------------------------------------------------------ start-up
+    def _publish_reachability(self):
+        """``~/reachability`` once from the file of ``reachability.map``; a bad file is logged and reported."""
+        path = self.get_parameter('reachability.map').value
+        if not path:
+            return
+        from ik_core.reach import ReachMap
+        from sensor_msgs.msg import PointCloud2
+
+        from . import reachability
+
+        self.pub_reachability = self.create_publisher(PointCloud2, '~/reachability', reachability.QOS)
+        try:
+            m = ReachMap.load(path)
+        except ValueError as e:  # the node serves without the map
+            self.session.stats.extra['reachability'] = f'error: {shorten(e, 200)}'
+            self.get_logger().error(f'reachability.map: {shorten(e, 400)}; ~/reachability not published')
+            return
+        msg = reachability.map_cloud(m, self.get_clock().now().to_msg())
+        self.pub_reachability.publish(msg)
+        what = f'{msg.width} of {len(m.reachable)} voxels reached, frame {shorten(msg.header.frame_id)!r}'
+        if m.joint_names and m.joint_names != list(self.session.chain.joint_names):
+            what += f'; the map is of another robot ({shorten(m.robot)!r})'
+            self.get_logger().warn(f'reachability.map {shorten(path)}: {what}')
+        self.session.stats.extra['reachability'] = what
+        self.get_logger().info(f'~/reachability: {what} ({shorten(path)})')
+
     def check_ranges(self):
         """Raise :class:`StartupError` if a declared numeric parameter is outside its range."""
         for name in RANGES:

@@ -1,0 +1,85 @@
+"""``reachability.map``: the node publishes the map as a PointCloud2 on ~/reachability (transient local).
+
+Cost: two node start-ups (~3-5 s each) and a 3R map of 512 voxels.
+"""
+
+import numpy as np
+import pytest
+from sensor_msgs.msg import PointCloud2, PointField
+
+from ik_core import load_urdf
+from ik_core.reach import ReachMap, reachability_map
+from ik_node.reachability import FIELDS, QOS, cloud_array
+
+from .ros_helpers import REPO, Client, NodeProcess, spin_until
+
+
+@pytest.fixture(scope='module')
+def map_file(tmp_path_factory):
+    chain = load_urdf(str(REPO / 'urdf' / 'custom_3R_new.urdf'))
+    m = reachability_map(chain, (-4.0, -4.0, -3.0, 4.0, 4.0, 5.0), 1.0)
+    path = tmp_path_factory.mktemp('maps') / 'custom_3r.npz'
+    m.save(path)
+    return path, ReachMap.load(path)
+
+
+def _late_subscriber(ros_context, node_name, topic, msg_type, qos, timeout=20.0):
+    """Messages on ``topic``, subscribed after the node has published (transient local delivers them)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    node = rclpy.create_node(f'test_reach_{node_name}', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    got = []
+    node.create_subscription(msg_type, topic, got.append, qos)
+    spin_until(executor, lambda: bool(got), timeout)
+    return node, executor, got
+
+
+def test_the_map_is_published_as_a_pointcloud2_with_its_fields(ros_context, map_file):
+    path, m = map_file
+    proc = NodeProcess('ik_reach', [('reachability.map', str(path))])
+    client = Client(ros_context, 'ik_reach')
+    try:
+        assert client.wait_connected(), proc.stop()[2]  # serving: started, then subscribed late
+        node, executor, got = _late_subscriber(ros_context, 'ok', '/ik_reach/reachability', PointCloud2, QOS)
+        assert got, f'no PointCloud2 on /ik_reach/reachability:\n{proc.stop()[2]}'
+        msg = got[0]
+        assert [f.name for f in msg.fields] == list(FIELDS)
+        assert all(f.datatype == PointField.FLOAT32 and f.count == 1 for f in msg.fields)
+        assert msg.header.frame_id == m.base_link and msg.point_step == 24 and msg.height == 1
+        keep = m.reachable > 0
+        assert 0 < keep.sum() < len(keep) and msg.width == keep.sum()
+        pts = cloud_array(msg)
+        np.testing.assert_array_equal(pts[:, :3], m.centers[keep].astype(np.float32))
+        np.testing.assert_array_equal(pts[:, 3], m.reachable[keep].astype(np.float32))
+        np.testing.assert_array_equal(pts[:, 4], m.branches[keep].astype(np.float32))
+        np.testing.assert_array_equal(pts[:, 5], m.sigma_min[keep].astype(np.float32))
+        assert np.all(np.isfinite(pts))
+        node.destroy_node()
+        executor.shutdown()
+    finally:
+        client.destroy()
+        code, _, out = proc.stop()
+    assert code == 0, out
+
+
+def test_a_bad_map_file_is_reported_and_the_node_keeps_serving(ros_context, tmp_path):
+    bad = tmp_path / 'not_a_map.npz'
+    np.savez(bad, centers=np.zeros((2, 3)))
+    proc = NodeProcess('ik_reach_bad', [('reachability.map', str(bad))])
+    client = Client(ros_context, 'ik_reach_bad')
+    try:
+        assert client.wait_connected(), proc.stop()[2]  # it serves targets without the map
+
+        def reported():
+            return any(kv.key == 'reachability' and 'not a reachability map' in kv.value
+                       for st in client.diagnostics for kv in st.values)
+
+        assert spin_until(client.executor, reported, 20.0), proc.stop()[2]
+        assert proc.proc.poll() is None  # still running
+    finally:
+        client.destroy()
+        code, _, out = proc.stop()
+    assert code == 0 and 'reachability.map' in out, out
