@@ -40,7 +40,7 @@ def timed_map(chain, step, orientations, client):
 
 
 def rtb_baseline(chain, m, samples, seed=5):
-    """``(seconds per call, misses, reached by the map, n)`` of ik_LM on samples of the map ``m``."""
+    """``(s per call, misses, reached by the map, n, successes the map does not reach)`` of ik_LM."""
     import roboticstoolbox as rtb
 
     robot = rtb.Robot.URDF(str(ROOT / 'urdf' / 'ur5e.urdf'))
@@ -58,9 +58,9 @@ def rtb_baseline(chain, m, samples, seed=5):
     t0 = time.perf_counter()
     for k in range(len(pick)):
         sol = robot.ik_LM(T[k], q0=q0, joint_limits=True)
-        ok[k] = bool(sol[1])
+        ok[k] = bool(sol.success if hasattr(sol, 'success') else sol[1])
     per = (time.perf_counter() - t0) / len(pick)
-    return per, int(np.sum(reached & ~ok)), int(np.sum(reached)), len(pick)
+    return per, int(np.sum(reached & ~ok)), int(np.sum(reached)), len(pick), int(np.sum(ok & ~reached))
 
 
 def main():
@@ -94,10 +94,11 @@ def main():
                f'- reached: {100 * np.mean(big.reachable > 0):.1f} % of the voxels, mean reachable fraction '
                f'{np.mean(big.reachable):.3f}']
     try:
-        per, missed, reached, n = rtb_baseline(chain, big, args.rtb_samples)
+        per, missed, reached, n, extra = rtb_baseline(chain, big, args.rtb_samples)
         verdict.append(f'- baseline RTB ik_LM (one call per sample, joint limits, q0 = 0) on {n} samples of the '
                        f'same grid: {per * 1e6:.0f} us per call, {per * big.samples:.0f} s for the whole map; '
-                       f'it misses {missed} of the {reached} samples the map reaches ({100 * missed / max(reached, 1):.1f} %)')
+                       f'it misses {missed} of the {reached} samples the map reaches ({100 * missed / max(reached, 1):.1f} %), '
+                       f'and succeeds on {extra} the map does not reach (a check of the frames)')
     except ImportError:
         verdict.append('- baseline RTB ik_LM: skipped (roboticstoolbox not installed: run in .venv-bench)')
     load = os.getloadavg()[0]
