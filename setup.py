@@ -27,10 +27,12 @@ setup(
     extras_require={
         "ros": ["ros-jazzy-rclpy", "ros-jazzy-common-interfaces", "ros-jazzy-rmw-fastrtps-cpp"],
         "plot": ["matplotlib"],
+        # reachability maps on a Dask cluster (python -m ik_core reach; make installs it)
+        "maps": ["dask[distributed]"],
         # clifford: the G(4,1) oracle of every step of the cga solver's tests
         # colcon-common-extensions: the test that builds the package with colcon build
         "test": ["pytest", "pytest-xdist", "hypothesis", "ruff", "matplotlib", "pyyaml", "clifford",
-                 "colcon-common-extensions"],
+                 "colcon-common-extensions", "dask[distributed]"],
     },
     zip_safe=True,
     maintainer="ik_node developers",

@@ -240,6 +240,9 @@ class IkNode(Node):
         self.declare_parameter('redundancy.value', 'current', ParameterDescriptor(
             description='the held joint\'s value: "current" (its latest joint_states position) or radians',
             dynamic_typing=True, additional_constraints='"current" or a finite number of radians'))
+        self.declare_parameter('reachability.map', '', _descriptor(
+            'a map file of python -m ik_core reach (.npz), published as a PointCloud2 on '
+            '~/reachability (transient local); empty: none', P.PARAMETER_STRING, True))
         self.declare_parameter("qos.sensor_data", False, _descriptor("best-effort target subscriptions for high-rate streams", P.PARAMETER_BOOL, True))
         self.declare_parameter('qos.depth', QOS_DEPTH, _ranged(
             'qos.depth', 'history depth of every subscription and publisher: a 1 kHz stream '
@@ -284,6 +287,8 @@ class IkNode(Node):
                           lambda: self.guarded('the diagnostics timer', self._diagnostics_tick))
         # ~/markers for RViz; its markers.* parameters are declared there
         self.markers = BranchMarkers(self, None if self.session is None else self.session.chain)
+        self._reachability_note = None  # what ~/reachability published, for /diagnostics
+        self._publish_reachability()
         self._solved_paths = queue.SimpleQueue()  # the path thread's results, published here
         self._path_done = self.create_guard_condition(
             lambda: self.guarded('~/path', self._publish_paths))
@@ -304,6 +309,39 @@ class IkNode(Node):
         return self.description if self.session is None else self.session
 
     # ------------------------------------------------------------ start-up
+    def _publish_reachability(self):
+        """``~/reachability`` once from the file of ``reachability.map``; a bad file is logged and reported."""
+        path = self.get_parameter('reachability.map').value
+        if not path:
+            return
+        from ik_core.reach import ReachMap
+        from sensor_msgs.msg import PointCloud2
+
+        from . import reachability
+
+        self.pub_reachability = self.create_publisher(PointCloud2, '~/reachability', reachability.QOS)
+        try:
+            m = ReachMap.load(path)
+        except ValueError as e:  # the node serves without the map
+            self._note_reachability(f'error: {shorten(e, 200)}')
+            self.get_logger().error(f'reachability.map: {shorten(e, 400)}; ~/reachability not published')
+            return
+        msg = reachability.map_cloud(m, self.get_clock().now().to_msg())
+        self.pub_reachability.publish(msg)
+        what = f'{msg.width} of {len(m.reachable)} voxels reached, frame {shorten(msg.header.frame_id)!r}'
+        # before a robot description arrives (robot_description_topic) there is no robot to compare
+        if (self.session is not None and m.joint_names
+                and m.joint_names != list(self.session.chain.joint_names)):
+            what += f'; the map is of another robot ({shorten(m.robot)!r})'
+            self.get_logger().warn(f'reachability.map {shorten(path)}: {what}')
+        self._note_reachability(what)
+        self.get_logger().info(f'~/reachability: {what} ({shorten(path)})')
+
+    def _note_reachability(self, what):
+        """Keep ``what`` for /diagnostics (key ``reachability``), also across robot reloads."""
+        self._reachability_note = what
+        self._books().stats.extra['reachability'] = what
+
     def check_ranges(self):
         """Raise :class:`StartupError` if a declared numeric parameter is outside its range."""
         for name in RANGES:
@@ -399,6 +437,8 @@ class IkNode(Node):
         self.markers.set_chain(session.chain)
         self._last_output = None
         self.description.took(text)
+        if self._reachability_note is not None:  # a new robot's counters start empty
+            session.stats.extra['reachability'] = self._reachability_note
         # one assignment: the path thread reads self.session once per path (see the module doc)
         self.session = session
         if old is None:

@@ -12,9 +12,6 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS = [REPO / 'README.md', *sorted((REPO / 'docs').glob('*.md'))]
-# another branch adds this page with the README's pointer line to it; until both are merged, the
-# pointer may point at nothing (any other missing target fails)
-PENDING = {REPO / 'docs' / 'reachability.md'}
 README_LINES = 60  # one screen
 
 LINK = re.compile(r'!?\[(?:[^\]\\]|\\.)*\]\(\s*<?([^)\s>]+)>?(?:\s+"[^"]*")?\s*\)')
@@ -60,8 +57,7 @@ def test_every_relative_link_reaches_a_file_and_every_anchor_a_heading(doc):
     bad = []
     for target, anchor in links(doc):
         if not target.exists():
-            if target not in PENDING:
-                bad.append(f'{target.relative_to(REPO)} does not exist')
+            bad.append(f'{target.relative_to(REPO)} does not exist')
             continue
         if anchor and (target.suffix != '.md' or anchor not in anchors(target)):
             bad.append(f'{target.relative_to(REPO)} has no heading #{anchor}')
