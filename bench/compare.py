@@ -1,4 +1,5 @@
-"""One benchmark, every solver in the same process on the same targets: ours and the peers a user
+"""
+One benchmark, every solver in the same process on the same targets: ours and the peers a user
 would pick instead (EAIK, IK-Geo, Robotics Toolbox ik_LM / ikine_LM / analytic_ik, ikpy, PyBullet). Prints a table per robot and writes
 bench/RESULTS.md. Run by ``make bench`` in its own venv (.venv-bench) with the peers from PyPI.
 
@@ -17,27 +18,36 @@ lines from the same run (never asserted: these machines are noisy).
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass
 import importlib.metadata as md
+from pathlib import Path
 import platform
 import re
 import subprocess
 import time
-from dataclasses import dataclass
-from pathlib import Path
 
-import numpy as np
-
-from ik_core import SOLVERS, Chain, load_urdf, solve, solve_batch
+from ik_core import Chain, load_urdf, solve, solve_batch, SOLVERS
 from ik_core.branches import rotation_angle
 from ik_core.model.dh import standard_dh_from_chain
-from ik_core.model.families import THREE_PARALLEL, classify_chain
+from ik_core.model.families import classify_chain, THREE_PARALLEL
+import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r", "ur5e", "irb6640", "panda", "iiwa14", "gen3",
-          "general_6r"]
+ROBOTS = [
+    'custom_3R_new',
+    'custom_3R_new_0',
+    'puma560',
+    'dq_6r',
+    'ur5e',
+    'irb6640',
+    'panda',
+    'iiwa14',
+    'gen3',
+    'general_6r',
+]
 # 7-DOF arms: the joint held (0-based) and its value (rad, inside its limits) for every target; the
 # targets come from configurations with that joint at that value, so the generating one is findable
-HOLDS = {"panda": (6, 0.5), "iiwa14": (2, 0.5), "gen3": (2, 0.5)}
+HOLDS = {'panda': (6, 0.5), 'iiwa14': (2, 0.5), 'gen3': (2, 0.5)}
 # random general 6R arms (standard D–H, seeds 1, 2, …): the general elimination next to the peers' search solvers
 RANDOM_ARM_SEEDS = (1, 2, 3)
 TOL = 1e-6
@@ -54,7 +64,7 @@ class Row:
     true_count: float = np.nan
     generating: float = np.nan
     worst: float = np.nan
-    note: str = ""
+    note: str = ''
 
 
 def residuals(chain, Q, target):
@@ -65,10 +75,10 @@ def residuals(chain, Q, target):
     if np.ndim(target) == 1:
         return np.linalg.norm(T[:, :3, 3] - target, axis=1)
     dp = np.linalg.norm(T[:, :3, 3] - target[:3, 3], axis=1)
-    return np.maximum(dp, rotation_angle(np.einsum("ji,njk->nik", target[:3, :3], T[:, :3, :3])))
+    return np.maximum(dp, rotation_angle(np.einsum('ji,njk->nik', target[:3, :3], T[:, :3, :3])))
 
 
-def score(name, chain, targets, q_true, per_target, times, true_counts, batch_us=np.nan, note=""):
+def score(name, chain, targets, q_true, per_target, times, true_counts, batch_us=np.nan, note=''):
     """A Row from the solutions each call returned (list of (k, n) arrays)."""
     ok = gen = 0
     found, worst = [], 0.0
@@ -81,10 +91,25 @@ def score(name, chain, targets, q_true, per_target, times, true_counts, batch_us
         found.append(len(good))
         if len(r):
             worst = max(worst, float(np.max(r)))
-        d = np.abs(np.mod(good - qt + np.pi, 2 * np.pi) - np.pi) if len(good) else np.zeros((0, chain.n))
+        d = (
+            np.abs(np.mod(good - qt + np.pi, 2 * np.pi) - np.pi)
+            if len(good)
+            else np.zeros((0, chain.n))
+        )
         gen += bool(len(good)) and bool(np.any(np.all(d < 1e-6, axis=1)))
     n = len(per_target)
-    return Row(name, np.median(times), np.percentile(times, 99), batch_us, ok / n, np.mean(found), np.mean(true_counts[:n]), gen / n, worst, note)
+    return Row(
+        name,
+        np.median(times),
+        np.percentile(times, 99),
+        batch_us,
+        ok / n,
+        np.mean(found),
+        np.mean(true_counts[:n]),
+        gen / n,
+        worst,
+        note,
+    )
 
 
 def timed_calls(fn, targets):
@@ -117,13 +142,19 @@ def ours(chain, targets, q_true, calls, fixed=None):
 
     rows, true = [], None
     solved = chain if fixed is None else held_chain(chain, fixed)
-    names = ["auto"] + [s for s in SOLVERS if _chooses(choose_solver, solved, s)]
+    names = ['auto'] + [s for s in SOLVERS if _chooses(choose_solver, solved, s)]
     for name in names:
-        bat, batch_us = best_of(BATCH_REPEATS, lambda: solve_batch(chain, targets, solver=name, respect_limits=False,
-                                                                   fixed_joints=fixed))
+        bat, batch_us = best_of(
+            BATCH_REPEATS,
+            lambda: solve_batch(
+                chain, targets, solver=name, respect_limits=False, fixed_joints=fixed
+            ),
+        )
         batch_us /= len(targets)
-        per, us = timed_calls(lambda t: solve(chain, t, solver=name, respect_limits=False, fixed_joints=fixed).q,
-                              targets[:calls])
+        per, us = timed_calls(
+            lambda t: solve(chain, t, solver=name, respect_limits=False, fixed_joints=fixed).q,
+            targets[:calls],
+        )
         counts = bat.count
         true = counts if true is None else np.maximum(true, counts)
         rows.append((name, per, us, batch_us, counts))
@@ -142,7 +173,9 @@ def _chooses(choose_solver, chain, name):
 # ------------------------------------------------------------------ peers
 def hp_of(chain):
     """IK-Geo's H (n, 3) and P (n+1, 3) of a POE chain, and the tool rotation it assumes (identity)."""
-    P = np.vstack([chain.points[0], np.diff(chain.points, axis=0), chain.home[:3, 3] - chain.points[-1]])
+    P = np.vstack(
+        [chain.points[0], np.diff(chain.points, axis=0), chain.home[:3, 3] - chain.points[-1]]
+    )
     return chain.axes.copy(), P
 
 
@@ -150,16 +183,25 @@ def eaik_rows(chain, targets, q_true, calls, true, fixed=None):
     from eaik.IK_HP import HPRobot
 
     if chain.n == 3:
-        return [Row("EAIK", note="not run: EAIK takes 4x4 poses of 6-DOF (and some 1-5 DOF) arms; a 3R position target has no orientation")]
+        return [
+            Row(
+                'EAIK',
+                note='not run: EAIK takes 4x4 poses of 6-DOF (and some 1-5 DOF) arms; a 3R position target has no orientation',
+            )
+        ]
     H, P = hp_of(chain)
     robot = HPRobot(H, P) if fixed is None else HPRobot(H, P, fixed_axes=list(fixed.items()))
     RM = chain.home[:3, :3]
     conv = targets.copy()
-    conv[:, :3, :3] = targets[:, :3, :3] @ RM.T  # EAIK's tool frame has the last joint's orientation
+    conv[:, :3, :3] = (
+        targets[:, :3, :3] @ RM.T
+    )  # EAIK's tool frame has the last joint's orientation
 
     def full(Q):
         """EAIK's branches as full vectors (with fixed axes it returns the free joints' angles)."""
-        Q = np.asarray(Q, dtype=float).reshape(-1, np.asarray(Q).shape[-1] if np.size(Q) else chain.n)
+        Q = np.asarray(Q, dtype=float).reshape(
+            -1, np.asarray(Q).shape[-1] if np.size(Q) else chain.n
+        )
         if fixed is None or Q.shape[1] == chain.n:
             return Q
         out = np.empty((Q.shape[0], chain.n))
@@ -173,26 +215,55 @@ def eaik_rows(chain, targets, q_true, calls, true, fixed=None):
     _, batch_us = best_of(BATCH_REPEATS, lambda: robot.IK_batched(conv, 2))
     batch_us /= len(conv)
     fam = robot.getKinematicFamily()
-    return [score("EAIK", chain, targets[:calls], q_true, per, us, true, batch_us, f"{fam}; batch = IK_batched, 2 threads")]
+    return [
+        score(
+            'EAIK',
+            chain,
+            targets[:calls],
+            q_true,
+            per,
+            us,
+            true,
+            batch_us,
+            f'{fam}; batch = IK_batched, 2 threads',
+        )
+    ]
 
 
 # the ik_geo constructors tried, per family of ours (None: every other 6R arm)
-IKGEO_CONSTRUCTORS = {THREE_PARALLEL: ("three_parallel_two_intersecting", "three_parallel"),
-                      None: ("spherical_two_parallel", "spherical_two_intersecting", "spherical", "gen_six_dof")}
+IKGEO_CONSTRUCTORS = {
+    THREE_PARALLEL: ('three_parallel_two_intersecting', 'three_parallel'),
+    None: ('spherical_two_parallel', 'spherical_two_intersecting', 'spherical', 'gen_six_dof'),
+}
 
 
 def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
     import ik_geo
 
-    if fixed is not None:  # the ik-geo package has no 7-DOF constructor: it solves the 6R that the hold leaves
+    if (
+        fixed is not None
+    ):  # the ik-geo package has no 7-DOF constructor: it solves the 6R that the hold leaves
         from ik_core.model.held import free_indices, held_chain
 
         free = free_indices(chain, fixed)
         rows = ikgeo_rows(held_chain(chain, fixed), targets, q_true[:, free], calls, true)
-        return [Row(r.solver, r.median_us, r.p99_us, r.batch_us, r.success, r.branches, r.true_count, r.generating, r.worst,
-                    r.note + f"; on the 6R left by holding joint {list(fixed)[0] + 1}") for r in rows]
+        return [
+            Row(
+                r.solver,
+                r.median_us,
+                r.p99_us,
+                r.batch_us,
+                r.success,
+                r.branches,
+                r.true_count,
+                r.generating,
+                r.worst,
+                r.note + f'; on the 6R left by holding joint {list(fixed)[0] + 1}',
+            )
+            for r in rows
+        ]
     if chain.n != 6:
-        return [Row("IK-Geo", note="not run: the ik-geo package solves 6- and 7-DOF arms only")]
+        return [Row('IK-Geo', note='not run: the ik-geo package solves 6- and 7-DOF arms only')]
     H, P = hp_of(chain)
     RM = chain.home[:3, :3]
     cols = lambda T: (T[:3, :3] @ RM.T).T.tolist()  # noqa: E731  ik_geo passes rotations as lists of columns
@@ -201,13 +272,30 @@ def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
         robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
         sols = robot.get_ik(cols(probe), probe[:3, 3].tolist())
         # a search solver (gen_six_dof) flags its answers least-squares: judged by the residual alone
-        if any((not ls or ctor == "gen_six_dof") and np.all(np.isfinite(q)) and residuals(chain, [q], probe)[0] < TOL
-               for q, ls in sols):
+        if any(
+            (not ls or ctor == 'gen_six_dof')
+            and np.all(np.isfinite(q))
+            and residuals(chain, [q], probe)[0] < TOL
+            for q, ls in sols
+        ):
             break
     else:
-        return [Row("IK-Geo", note="no ik_geo robot constructor reproduced a probe pose")]
-    per, us = timed_calls(lambda T: [q for q, ls in robot.get_ik(cols(T), T[:3, 3].tolist())], targets[:calls])
-    return [score("IK-Geo", chain, targets[:calls], q_true, per, us, true, note=f"ik_geo.Robot.{ctor} (Rust); no batch form")]
+        return [Row('IK-Geo', note='no ik_geo robot constructor reproduced a probe pose')]
+    per, us = timed_calls(
+        lambda T: [q for q, ls in robot.get_ik(cols(T), T[:3, 3].tolist())], targets[:calls]
+    )
+    return [
+        score(
+            'IK-Geo',
+            chain,
+            targets[:calls],
+            q_true,
+            per,
+            us,
+            true,
+            note=f'ik_geo.Robot.{ctor} (Rust); no batch form',
+        )
+    ]
 
 
 def rtb_rows(chain, targets, q_true, calls, true, rng):
@@ -215,22 +303,48 @@ def rtb_rows(chain, targets, q_true, calls, true, rng):
     from spatialmath import SE3
 
     dh = standard_dh_from_chain(chain)
-    links = [rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o) for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)]
-    robot = rtb.DHRobot(links, base=SE3(dh.base, check=False))  # ik_LM ignores a DHRobot's tool: targets are moved to the flange
+    links = [
+        rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o)
+        for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)
+    ]
+    robot = rtb.DHRobot(
+        links, base=SE3(dh.base, check=False)
+    )  # ik_LM ignores a DHRobot's tool: targets are moved to the flange
     tool_inv = np.linalg.inv(dh.tool)
     rows = []
     mask = [1, 1, 1, 0, 0, 0] if chain.n == 3 else [1] * 6
-    for guess in ("zero", "random"):
-        q0s = np.zeros((calls, chain.n)) if guess == "zero" else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+    for guess in ('zero', 'random'):
+        q0s = (
+            np.zeros((calls, chain.n))
+            if guess == 'zero'
+            else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+        )
         it = iter(q0s)
 
         def call(t):
-            T = t @ tool_inv if np.ndim(t) == 2 else np.block([[np.eye(3), t[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
-            sol = robot.ik_LM(T, q0=next(it), mask=mask, tol=1e-13, ilimit=100, slimit=1, joint_limits=False)
+            T = (
+                t @ tool_inv
+                if np.ndim(t) == 2
+                else np.block([[np.eye(3), t[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
+            )
+            sol = robot.ik_LM(
+                T, q0=next(it), mask=mask, tol=1e-13, ilimit=100, slimit=1, joint_limits=False
+            )
             return np.asarray(sol.q)[None] if sol.success else np.zeros((0, chain.n))
 
         per, us = timed_calls(call, targets[:calls])
-        rows.append(score(f"RTB ik_LM ({guess} guess)", chain, targets[:calls], q_true, per, us, true, note="C++ Levenberg-Marquardt, one solution, tol=1e-13"))
+        rows.append(
+            score(
+                f'RTB ik_LM ({guess} guess)',
+                chain,
+                targets[:calls],
+                q_true,
+                per,
+                us,
+                true,
+                note='C++ Levenberg-Marquardt, one solution, tol=1e-13',
+            )
+        )
     return rows
 
 
@@ -240,15 +354,33 @@ def rtb_analytic_rows(chain, targets, q_true, calls, true):
     from spatialmath import SE3
 
     dh = standard_dh_from_chain(chain)
-    links = [rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o) for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)]
+    links = [
+        rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o)
+        for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)
+    ]
     robot = rtb.DHRobot(links, base=SE3(dh.base, check=False))
     t0 = time.perf_counter()
     solver = robot.analytic_ik()
     derive_s = time.perf_counter() - t0
     tool_inv = np.linalg.inv(dh.tool)
-    per, us = timed_calls(lambda t: np.asarray(solver.solve(t @ tool_inv, joint_limits=False).q).reshape(-1, chain.n), targets[:calls])
-    return [score("RTB analytic_ik", chain, targets[:calls], q_true, per, us, true,
-                  note=f"{type(solver).__name__}, every solution; symbolic derivation {derive_s:.1f} s once")]
+    per, us = timed_calls(
+        lambda t: np.asarray(solver.solve(t @ tool_inv, joint_limits=False).q).reshape(
+            -1, chain.n
+        ),
+        targets[:calls],
+    )
+    return [
+        score(
+            'RTB analytic_ik',
+            chain,
+            targets[:calls],
+            q_true,
+            per,
+            us,
+            true,
+            note=f'{type(solver).__name__}, every solution; symbolic derivation {derive_s:.1f} s once',
+        )
+    ]
 
 
 def rtb_python_rows(chain, targets, q_true, calls, true, rng):
@@ -257,101 +389,192 @@ def rtb_python_rows(chain, targets, q_true, calls, true, rng):
     from spatialmath import SE3
 
     dh = standard_dh_from_chain(chain)
-    links = [rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o) for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)]
+    links = [
+        rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o)
+        for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)
+    ]
     robot = rtb.DHRobot(links, base=SE3(dh.base, check=False))
     tool_inv = np.linalg.inv(dh.tool)
     mask = [1, 1, 1, 0, 0, 0] if chain.n == 3 else [1] * 6
     rows = []
-    for guess in ("zero", "random"):
-        q0s = np.zeros((calls, chain.n)) if guess == "zero" else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+    for guess in ('zero', 'random'):
+        q0s = (
+            np.zeros((calls, chain.n))
+            if guess == 'zero'
+            else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+        )
         it = iter(q0s)
 
         def call(t):
-            T = t @ tool_inv if np.ndim(t) == 2 else np.block([[np.eye(3), t[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
-            sol = robot.ikine_LM(SE3(T, check=False), q0=next(it), mask=mask, tol=1e-13, ilimit=100, slimit=1, joint_limits=False)
+            T = (
+                t @ tool_inv
+                if np.ndim(t) == 2
+                else np.block([[np.eye(3), t[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])
+            )
+            sol = robot.ikine_LM(
+                SE3(T, check=False),
+                q0=next(it),
+                mask=mask,
+                tol=1e-13,
+                ilimit=100,
+                slimit=1,
+                joint_limits=False,
+            )
             return np.asarray(sol.q)[None] if sol.success else np.zeros((0, chain.n))
 
         per, us = timed_calls(call, targets[:calls])
-        rows.append(score(f"RTB ikine_LM ({guess} guess)", chain, targets[:calls], q_true, per, us, true, note="Python Levenberg-Marquardt, one solution"))
+        rows.append(
+            score(
+                f'RTB ikine_LM ({guess} guess)',
+                chain,
+                targets[:calls],
+                q_true,
+                per,
+                us,
+                true,
+                note='Python Levenberg-Marquardt, one solution',
+            )
+        )
     return rows
 
 
 def target_lines(results, extras):
     """Issue 15's targets as pass / falls-short lines, from the rows of this run (ours and the peers, same process)."""
+
     def row(robot, name):
         return next((r for r in results.get(robot, []) if r.solver == name), None)
 
     def line(ok, text):
-        return f"- {'PASS' if ok else 'FALLS SHORT'}: {text}"
+        return f'- {"PASS" if ok else "FALLS SHORT"}: {text}'
 
-    out = ["## Targets (issue 15), from this run", ""]
-    for robot in ("puma560", "dq_6r", "ur5e"):
-        r, e = row(robot, "ik_node auto"), row(robot, "EAIK")
+    out = ['## Targets (issue 15), from this run', '']
+    for robot in ('puma560', 'dq_6r', 'ur5e'):
+        r, e = row(robot, 'ik_node auto'), row(robot, 'EAIK')
         if r and e and np.isfinite(e.median_us):
-            out.append(line(r.median_us <= e.median_us, f"6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs "
-                                                        f"vs EAIK {e.median_us:.1f} µs (target: no slower)"))
+            out.append(
+                line(
+                    r.median_us <= e.median_us,
+                    f'6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs '
+                    f'vs EAIK {e.median_us:.1f} µs (target: no slower)',
+                )
+            )
         if r and e and np.isfinite(e.batch_us):
-            out.append(line(r.batch_us <= 0.5 * e.batch_us, f"6R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/pose vs EAIK IK_batched "
-                                                             f"(2 threads) {e.batch_us:.2f} µs/pose (target ≤ 0.5×)"))
-    e = row("dq_6r", "EAIK")
-    for robot in ("custom_3R_new", "custom_3R_new_0"):
-        r = row(robot, "ik_node auto")
+            out.append(
+                line(
+                    r.batch_us <= 0.5 * e.batch_us,
+                    f'6R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/pose vs EAIK IK_batched '
+                    f'(2 threads) {e.batch_us:.2f} µs/pose (target ≤ 0.5×)',
+                )
+            )
+    e = row('dq_6r', 'EAIK')
+    for robot in ('custom_3R_new', 'custom_3R_new_0'):
+        r = row(robot, 'ik_node auto')
         if r and e:
-            out.append(line(r.median_us <= 0.5 * e.median_us, f"3R {robot}, one point through solve(): {r.median_us:.1f} µs vs 0.5 × EAIK's "
-                                                               f"dq_6r call {0.5 * e.median_us:.1f} µs"))
+            out.append(
+                line(
+                    r.median_us <= 0.5 * e.median_us,
+                    f"3R {robot}, one point through solve(): {r.median_us:.1f} µs vs 0.5 × EAIK's "
+                    f'dq_6r call {0.5 * e.median_us:.1f} µs',
+                )
+            )
         if r:
-            out.append(line(r.batch_us <= 0.3, f"3R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 0.3 µs)"))
-    for robot in [r for r in results if r.startswith("random_general_6r") or r == "general_6r"]:
-        r = row(robot, "ik_node auto")
+            out.append(
+                line(
+                    r.batch_us <= 0.3,
+                    f'3R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 0.3 µs)',
+                )
+            )
+    for robot in [r for r in results if r.startswith('random_general_6r') or r == 'general_6r']:
+        r = row(robot, 'ik_node auto')
         if r is None:
             continue
-        out.append(line(r.median_us <= 100.0 and r.generating == 1.0,
-                        f"general 6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs, generating "
-                        f"configuration found {r.generating:.1%} (target ≤ 100 µs, 100%)"))
-        for peer in ("EAIK", "IK-Geo"):
+        out.append(
+            line(
+                r.median_us <= 100.0 and r.generating == 1.0,
+                f'general 6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs, generating '
+                f'configuration found {r.generating:.1%} (target ≤ 100 µs, 100%)',
+            )
+        )
+        for peer in ('EAIK', 'IK-Geo'):
             p = row(robot, peer)
             if p and np.isfinite(p.median_us):
-                out.append(line(r.median_us <= p.median_us, f"general 6R {robot}: {r.median_us:.1f} µs vs {peer} {p.median_us:.1f} µs "
-                                                            f"({p.note}; branches {r.branches:.2f} vs {p.branches:.2f}; target: faster)"))
+                out.append(
+                    line(
+                        r.median_us <= p.median_us,
+                        f'general 6R {robot}: {r.median_us:.1f} µs vs {peer} {p.median_us:.1f} µs '
+                        f'({p.note}; branches {r.branches:.2f} vs {p.branches:.2f}; target: faster)',
+                    )
+                )
     for robot, rows in results.items():
-        mine = [r for r in rows if r.solver.startswith("ik_node ") and r.solver != "ik_node auto"]
+        mine = [r for r in rows if r.solver.startswith('ik_node ') and r.solver != 'ik_node auto']
         if len(mine) > 1:
             fastest = min(r.median_us for r in mine)
             worst = max(mine, key=lambda r: r.median_us)
-            out.append(line(worst.median_us <= 3 * fastest, f"{robot}: every solver within 3× of the fastest per call (slowest "
-                                                            f"{worst.solver.split()[1]} {worst.median_us:.1f} µs, fastest {fastest:.1f} µs)"))
+            out.append(
+                line(
+                    worst.median_us <= 3 * fastest,
+                    f'{robot}: every solver within 3× of the fastest per call (slowest '
+                    f'{worst.solver.split()[1]} {worst.median_us:.1f} µs, fastest {fastest:.1f} µs)',
+                )
+            )
     for robot in results:  # issue 17: the CGA solver against the elimination it reformulates
-        c, p = row(robot, "ik_node cga"), row(robot, "ik_node pieper")
+        c, p = row(robot, 'ik_node cga'), row(robot, 'ik_node pieper')
         if c and p:
-            out.append(line(c.median_us <= 3 * p.median_us and c.batch_us <= 3 * p.batch_us,
-                            f"{robot}: cga within 3× of pieper (per call {c.median_us:.1f} vs {p.median_us:.1f} µs, batch "
-                            f"{c.batch_us:.2f} vs {p.batch_us:.2f} µs/target)"))
-    for robot, (reach_us, far_us) in extras.get("unreachable", {}).items():
-        out.append(line(far_us <= 2 * reach_us, f"{robot}: an unreachable target {far_us:.1f} µs vs a reachable one {reach_us:.1f} µs "
-                                                f"(target ≤ 2×)"))
+            out.append(
+                line(
+                    c.median_us <= 3 * p.median_us and c.batch_us <= 3 * p.batch_us,
+                    f'{robot}: cga within 3× of pieper (per call {c.median_us:.1f} vs {p.median_us:.1f} µs, batch '
+                    f'{c.batch_us:.2f} vs {p.batch_us:.2f} µs/target)',
+                )
+            )
+    for robot, (reach_us, far_us) in extras.get('unreachable', {}).items():
+        out.append(
+            line(
+                far_us <= 2 * reach_us,
+                f'{robot}: an unreachable target {far_us:.1f} µs vs a reachable one {reach_us:.1f} µs '
+                f'(target ≤ 2×)',
+            )
+        )
     for robot in results:
-        r = row(robot, "ik_node auto")
+        r = row(robot, 'ik_node auto')
         complete = r is not None and r.success == 1.0 and r.branches >= r.true_count
-        for peer, factor in (("ikpy (zero guess)", 100), ("RTB ikine_LM (zero guess)", 100), ("RTB ik_LM (zero guess)", 10),
-                             ("PyBullet (zero guess)", 10)):
+        for peer, factor in (
+            ('ikpy (zero guess)', 100),
+            ('RTB ikine_LM (zero guess)', 100),
+            ('RTB ik_LM (zero guess)', 10),
+            ('PyBullet (zero guess)', 10),
+        ):
             p = row(robot, peer)
             if r and p and np.isfinite(p.median_us):
                 ratio = p.median_us / r.median_us
-                out.append(line(ratio >= factor and complete, f"{robot}: {ratio:.0f}× faster per call than {peer.split(' (')[0]} "
-                                                              f"({p.median_us:.0f} vs {r.median_us:.1f} µs), every branch: "
-                                                              f"{'yes' if complete else 'no'} (target ≥ {factor}×)"))
-    out += ["", "Where one call's time goes (median µs; `auto`; Python entry = the options' plan lookup and the target's type",
-            "checks; compiled call = the plan's kernel called directly: numba's dispatch, the target's checks, the family",
-            "kernel and finalize; compiled work = the same inside compiled code, without the dispatch; Solution = the",
-            "output array and the result object):", "",
-            "| robot | solve() | Python entry | compiled call | of it compiled work | Solution |", "|---|---|---|---|---|---|"]
-    for robot, (total, entry, call, work) in extras.get("breakdown", {}).items():
-        out.append(f"| {robot} | {total:.1f} | {entry:.1f} | {call:.1f} | {work:.1f} | {total - entry - call:.1f} |")
-    return "\n".join(out) + "\n"
+                out.append(
+                    line(
+                        ratio >= factor and complete,
+                        f'{robot}: {ratio:.0f}× faster per call than {peer.split(" (")[0]} '
+                        f'({p.median_us:.0f} vs {r.median_us:.1f} µs), every branch: '
+                        f'{"yes" if complete else "no"} (target ≥ {factor}×)',
+                    )
+                )
+    out += [
+        '',
+        "Where one call's time goes (median µs; `auto`; Python entry = the options' plan lookup and the target's type",
+        "checks; compiled call = the plan's kernel called directly: numba's dispatch, the target's checks, the family",
+        'kernel and finalize; compiled work = the same inside compiled code, without the dispatch; Solution = the',
+        'output array and the result object):',
+        '',
+        '| robot | solve() | Python entry | compiled call | of it compiled work | Solution |',
+        '|---|---|---|---|---|---|',
+    ]
+    for robot, (total, entry, call, work) in extras.get('breakdown', {}).items():
+        out.append(
+            f'| {robot} | {total:.1f} | {entry:.1f} | {call:.1f} | {work:.1f} | {total - entry - call:.1f} |'
+        )
+    return '\n'.join(out) + '\n'
 
 
 def breakdown(chain, targets, calls=2000):
-    """(solve(), Python entry, compiled call, compiled work) median µs over ``calls`` single calls of ``auto``.
+    """
+    (solve(), Python entry, compiled call, compiled work) median µs over ``calls`` single calls of ``auto``.
 
     The compiled call is :class:`~ik_core.pipeline.SinglePlan`'s kernel called directly (numba's
     dispatch of its three arguments included); the compiled work is the same kernel's time inside
@@ -370,7 +593,7 @@ def breakdown(chain, targets, calls=2000):
 
     targets = np.ascontiguousarray(targets)
     total = med_over(targets, lambda t: solve(chain, t))
-    plan = _single_plan(chain, "auto", True, 1e-6, 1e-3)
+    plan = _single_plan(chain, 'auto', True, 1e-6, 1e-3)
     whole = med_over(targets, plan.solve)
     out = np.empty(plan.out_size)
     call = med_over(targets, lambda t: plan.run(plan.blob, t, out))
@@ -417,23 +640,27 @@ def unreachable_times(chain, targets, calls=500):
 
 
 # peers run only for some robots (slow to set up, or only meaningful there)
-EXTRA_PEERS = {"ur5e": (rtb_analytic_rows,)}
+EXTRA_PEERS = {'ur5e': (rtb_analytic_rows,)}
 
 
 def ikpy_rows(chain, urdf, targets, q_true, calls, true, rng):
-    import ikpy.chain
-
     import warnings
 
+    import ikpy.chain
+
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
+        warnings.simplefilter('ignore')
         full = ikpy.chain.Chain.from_urdf_file(str(urdf), base_elements=[chain.base_link])
-        mask = [lk.joint_type != "fixed" for lk in full.links]
+        mask = [lk.joint_type != 'fixed' for lk in full.links]
         full = ikpy.chain.Chain(full.links, active_links_mask=mask)
     active = np.flatnonzero(mask)
     rows = []
-    for guess in ("zero", "random"):
-        q0s = np.zeros((calls, chain.n)) if guess == "zero" else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+    for guess in ('zero', 'random'):
+        q0s = (
+            np.zeros((calls, chain.n))
+            if guess == 'zero'
+            else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+        )
         it = iter(q0s)
 
         def call(t):
@@ -442,11 +669,24 @@ def ikpy_rows(chain, urdf, targets, q_true, calls, true, rng):
             if np.ndim(t) == 1:
                 sol = full.inverse_kinematics(t, initial_position=init)
             else:
-                sol = full.inverse_kinematics(t[:3, 3], t[:3, :3], orientation_mode="all", initial_position=init)
+                sol = full.inverse_kinematics(
+                    t[:3, 3], t[:3, :3], orientation_mode='all', initial_position=init
+                )
             return np.asarray(sol)[active][None]
 
         per, us = timed_calls(call, targets[:calls])
-        rows.append(score(f"ikpy ({guess} guess)", chain, targets[:calls], q_true, per, us, true, note="scipy optimizer, one solution"))
+        rows.append(
+            score(
+                f'ikpy ({guess} guess)',
+                chain,
+                targets[:calls],
+                q_true,
+                per,
+                us,
+                true,
+                note='scipy optimizer, one solution',
+            )
+        )
     return rows
 
 
@@ -463,62 +703,101 @@ def pybullet_rows(chain, urdf, targets, q_true, calls, true, rng):
         if info[12].decode() == chain.tip_link:
             tip = j
     rows = []
-    for guess in ("zero", "random"):
-        q0s = np.zeros((calls, chain.n)) if guess == "zero" else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+    for guess in ('zero', 'random'):
+        q0s = (
+            np.zeros((calls, chain.n))
+            if guess == 'zero'
+            else rng.uniform(-np.pi, np.pi, (calls, chain.n))
+        )
         it = iter(q0s)
 
         def call(t):
             for j, v in zip(joints, next(it)):
                 p.resetJointState(body, j, v, physicsClientId=cid)
             if np.ndim(t) == 1:
-                sol = p.calculateInverseKinematics(body, tip, t.tolist(), maxNumIterations=200, residualThreshold=1e-10, physicsClientId=cid)
+                sol = p.calculateInverseKinematics(
+                    body,
+                    tip,
+                    t.tolist(),
+                    maxNumIterations=200,
+                    residualThreshold=1e-10,
+                    physicsClientId=cid,
+                )
             else:
                 from ik_core.geometry import quat_from_matrix
 
-                sol = p.calculateInverseKinematics(body, tip, t[:3, 3].tolist(), quat_from_matrix(t[:3, :3]).tolist(), maxNumIterations=200,
-                                                   residualThreshold=1e-10, physicsClientId=cid)
+                sol = p.calculateInverseKinematics(
+                    body,
+                    tip,
+                    t[:3, 3].tolist(),
+                    quat_from_matrix(t[:3, :3]).tolist(),
+                    maxNumIterations=200,
+                    residualThreshold=1e-10,
+                    physicsClientId=cid,
+                )
             return np.asarray(sol)[None]
 
         per, us = timed_calls(call, targets[:calls])
-        rows.append(score(f"PyBullet ({guess} guess)", chain, targets[:calls], q_true, per, us, true,
-                          note="damped least squares, 200 iterations, one solution"))
+        rows.append(
+            score(
+                f'PyBullet ({guess} guess)',
+                chain,
+                targets[:calls],
+                q_true,
+                per,
+                us,
+                true,
+                note='damped least squares, 200 iterations, one solution',
+            )
+        )
     p.disconnect(cid)
     return rows
 
 
 def run_peer(fn, *args):
-    name = fn.__name__.replace("_rows", "")
+    name = fn.__name__.replace('_rows', '')
     try:
         return fn(*args)
     except Exception as e:  # a peer that cannot handle a robot gets a row that says so
-        return [Row(name, note=f"failed: {type(e).__name__}: {str(e)[:120]}")]
+        return [Row(name, note=f'failed: {type(e).__name__}: {str(e)[:120]}')]
 
 
 def fmt(rows, robot):
-    head = f"| {robot} | median µs/call | p99 µs/call | batch µs/target | success | branches / true | generating found | worst residual | note |"
-    lines = [head, "|" + "---|" * 9]
+    head = f'| {robot} | median µs/call | p99 µs/call | batch µs/target | success | branches / true | generating found | worst residual | note |'
+    lines = [head, '|' + '---|' * 9]
     for r in rows:
-        f = lambda v, spec: "–" if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, spec)  # noqa: E731
-        lines.append(f"| {r.solver} | {f(r.median_us, '.1f')} | {f(r.p99_us, '.1f')} | {f(r.batch_us, '.2f')} | {f(r.success, '.1%')} | "
-                     f"{f(r.branches, '.2f')} / {f(r.true_count, '.2f')} | {f(r.generating, '.1%')} | {f(r.worst, '.1e')} | {r.note} |")
-    return "\n".join(lines)
+        f = lambda v, spec: (
+            '–' if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, spec)
+        )  # noqa: E731
+        lines.append(
+            f'| {r.solver} | {f(r.median_us, ".1f")} | {f(r.p99_us, ".1f")} | {f(r.batch_us, ".2f")} | {f(r.success, ".1%")} | '
+            f'{f(r.branches, ".2f")} / {f(r.true_count, ".2f")} | {f(r.generating, ".1%")} | {f(r.worst, ".1e")} | {r.note} |'
+        )
+    return '\n'.join(lines)
 
 
 def machine():
     try:
-        cpu = next(line.split(":", 1)[1].strip() for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines()
-                   if line.startswith("Model name"))
+        cpu = next(
+            line.split(':', 1)[1].strip()
+            for line in subprocess.run(
+                ['lscpu'], capture_output=True, text=True
+            ).stdout.splitlines()
+            if line.startswith('Model name')
+        )
     except Exception:
-        cpu = platform.processor() or "unknown CPU"
+        cpu = platform.processor() or 'unknown CPU'
     import os
 
     versions = []
-    for pkg in ("numpy", "eaik", "ik-geo", "roboticstoolbox-python", "ikpy", "pybullet"):
+    for pkg in ('numpy', 'eaik', 'ik-geo', 'roboticstoolbox-python', 'ikpy', 'pybullet'):
         try:
-            versions.append(f"{pkg} {md.version(pkg)}")
+            versions.append(f'{pkg} {md.version(pkg)}')
         except md.PackageNotFoundError:
-            versions.append(f"{pkg} not installed")
-    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}; " + ", ".join(versions)
+            versions.append(f'{pkg} not installed')
+    return f'{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}; ' + ', '.join(
+        versions
+    )
 
 
 def random_general_arm(seed):
@@ -531,22 +810,35 @@ def random_general_arm(seed):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--n", type=int, default=10_000, help="targets per robot (default 10^4)")
-    ap.add_argument("--calls", type=int, default=1000, help="single calls timed for fast solvers")
-    ap.add_argument("--slow-calls", type=int, default=100, help="single calls timed for ikpy and PyBullet")
-    ap.add_argument("--robots", nargs="*", default=ROBOTS)
-    ap.add_argument("--analytic-only", action="store_true", help="ours, EAIK and IK-Geo only (no numerical peers)")
-    ap.add_argument("--random-arms", nargs="*", type=int, default=list(RANDOM_ARM_SEEDS),
-                    help="seeds of the random general 6R arms (none: skip them)")
-    ap.add_argument("--random-n", type=int, default=2000, help="targets per random general arm")
-    ap.add_argument("--out", default=str(REPO / "bench" / "RESULTS.md"))
+    ap.add_argument('--n', type=int, default=10_000, help='targets per robot (default 10^4)')
+    ap.add_argument('--calls', type=int, default=1000, help='single calls timed for fast solvers')
+    ap.add_argument(
+        '--slow-calls', type=int, default=100, help='single calls timed for ikpy and PyBullet'
+    )
+    ap.add_argument('--robots', nargs='*', default=ROBOTS)
+    ap.add_argument(
+        '--analytic-only',
+        action='store_true',
+        help='ours, EAIK and IK-Geo only (no numerical peers)',
+    )
+    ap.add_argument(
+        '--random-arms',
+        nargs='*',
+        type=int,
+        default=list(RANDOM_ARM_SEEDS),
+        help='seeds of the random general 6R arms (none: skip them)',
+    )
+    ap.add_argument('--random-n', type=int, default=2000, help='targets per random general arm')
+    ap.add_argument('--out', default=str(REPO / 'bench' / 'RESULTS.md'))
     args = ap.parse_args()
-    sections = [f"# Benchmark results\n\n{time.strftime('%Y-%m-%d')} on {machine()}.\n",
-                f"{args.n} targets per robot by FK of random configurations (seed 0); single calls timed on the first "
-                f"{args.calls} ({args.slow_calls} for ikpy and PyBullet); success = a solution within {TOL:g} m / rad by our FK.\n"]
+    sections = [
+        f'# Benchmark results\n\n{time.strftime("%Y-%m-%d")} on {machine()}.\n',
+        f'{args.n} targets per robot by FK of random configurations (seed 0); single calls timed on the first '
+        f'{args.calls} ({args.slow_calls} for ikpy and PyBullet); success = a solution within {TOL:g} m / rad by our FK.\n',
+    ]
     results, extras = {}, {}
-    arms = [(robot, REPO / "urdf" / f"{robot}.urdf") for robot in args.robots]
-    arms += [(f"random_general_6r_{seed}", seed) for seed in args.random_arms]
+    arms = [(robot, REPO / 'urdf' / f'{robot}.urdf') for robot in args.robots]
+    arms += [(f'random_general_6r_{seed}', seed) for seed in args.random_arms]
     for robot, source in arms:
         chain = random_general_arm(source) if isinstance(source, int) else load_urdf(source)
         n = args.n if not isinstance(source, int) else min(args.n, args.random_n)
@@ -560,15 +852,29 @@ def main():
         T = chain.fk(q_true)
         targets = T[:, :3, 3].copy() if chain.n == 3 else T
         our_rows, true = ours(chain, targets, q_true, min(args.calls, n), fixed)
-        held = "" if fixed is None else f"; joint {j + 1} held at {v:g} rad"
-        rows = [score(f"ik_node {name}", chain, targets[: args.calls], q_true, per, us, true, batch_us, "every branch" + held)
-                for name, per, us, batch_us, _ in our_rows]
+        held = '' if fixed is None else f'; joint {j + 1} held at {v:g} rad'
+        rows = [
+            score(
+                f'ik_node {name}',
+                chain,
+                targets[: args.calls],
+                q_true,
+                per,
+                us,
+                true,
+                batch_us,
+                'every branch' + held,
+            )
+            for name, per, us, batch_us, _ in our_rows
+        ]
         rows += run_peer(eaik_rows, chain, targets, q_true, args.calls, true, fixed)
         rows += run_peer(ikgeo_rows, chain, targets, q_true, args.calls, true, fixed)
-        if args.analytic_only or fixed is not None:  # numerical peers do not hold a joint of a 7-DOF arm
+        if (
+            args.analytic_only or fixed is not None
+        ):  # numerical peers do not hold a joint of a 7-DOF arm
             table = fmt(rows, robot)
-            print(table + "\n", flush=True)
-            sections.append(table + "\n")
+            print(table + '\n', flush=True)
+            sections.append(table + '\n')
             results[robot] = rows
             continue
         rows += run_peer(rtb_rows, chain, targets, q_true, args.calls, true, rng)
@@ -577,22 +883,28 @@ def main():
         rows += run_peer(rtb_python_rows, chain, targets, q_true, args.slow_calls, true, rng)
         if not isinstance(source, int):  # ikpy and PyBullet read URDF files
             rows += run_peer(ikpy_rows, chain, source, targets, q_true, args.slow_calls, true, rng)
-            rows += run_peer(pybullet_rows, chain, source, targets, q_true, args.slow_calls, true, rng)
+            rows += run_peer(
+                pybullet_rows, chain, source, targets, q_true, args.slow_calls, true, rng
+            )
         table = fmt(rows, robot)
-        print(table + "\n", flush=True)
-        sections.append(table + "\n")
+        print(table + '\n', flush=True)
+        sections.append(table + '\n')
         results[robot] = rows
-        extras.setdefault("breakdown", {})[robot] = breakdown(chain, targets)
-        extras.setdefault("unreachable", {})[robot] = unreachable_times(chain, targets)
+        extras.setdefault('breakdown', {})[robot] = breakdown(chain, targets)
+        extras.setdefault('unreachable', {})[robot] = unreachable_times(chain, targets)
     targets_md = target_lines(results, extras)
     print(targets_md)
     sections.insert(2, targets_md)
     out = Path(args.out)
     # sections other scripts write between marker comments (bench/robustness.py: <!-- robustness:begin/end -->) are kept
-    kept = re.finditer(r"<!-- (\w+):begin -->.*?<!-- \1:end -->\n?", out.read_text() if out.is_file() else "", re.S)
-    out.write_text("\n".join(sections + [m.group(0) for m in kept]))
-    print(f"wrote {args.out}")
+    kept = re.finditer(
+        r'<!-- (\w+):begin -->.*?<!-- \1:end -->\n?',
+        out.read_text() if out.is_file() else '',
+        re.S,
+    )
+    out.write_text('\n'.join(sections + [m.group(0) for m in kept]))
+    print(f'wrote {args.out}')
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     main()

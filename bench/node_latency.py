@@ -1,4 +1,5 @@
-"""ik_node latency and throughput over SHM: PointStamped → ~/joint_states.
+"""
+ik_node latency and throughput over SHM: PointStamped → ~/joint_states.
 
 Starts the node (console script) on custom_3R_new, offers targets at 100 Hz and
 1000 Hz for ``--seconds`` each, and prints per rate: answers received,
@@ -15,65 +16,82 @@ from __future__ import annotations
 
 import argparse
 import os
+from pathlib import Path
 import random
 import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
-os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "SHM")
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))
+os.environ.setdefault('FASTDDS_BUILTIN_TRANSPORTS', 'SHM')
+os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(1, 101)))
 
+from geometry_msgs.msg import PointStamped  # noqa: E402
+from ik_core import load_urdf  # noqa: E402
+from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
-from geometry_msgs.msg import PointStamped  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
-from ik_core import load_urdf  # noqa: E402
-from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
-
 REPO = Path(__file__).resolve().parents[1]
-BEGIN, END = markers("node_latency")
+BEGIN, END = markers('node_latency')
 
 
 def proc_stats(pid):
     """(cpu seconds, resident MB) of a process from /proc."""
-    with open(f"/proc/{pid}/stat") as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    ticks = os.sysconf("SC_CLK_TCK")
+    with open(f'/proc/{pid}/stat') as f:
+        fields = f.read().rsplit(')', 1)[1].split()
+    ticks = os.sysconf('SC_CLK_TCK')
     cpu = (int(fields[11]) + int(fields[12])) / ticks
-    with open(f"/proc/{pid}/status") as f:
-        rss = next(int(line.split()[1]) for line in f if line.startswith("VmRSS:")) / 1024.0
+    with open(f'/proc/{pid}/status') as f:
+        rss = next(int(line.split()[1]) for line in f if line.startswith('VmRSS:')) / 1024.0
     return cpu, rss
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--seconds", type=float, default=30.0)
-    ap.add_argument("--rates", type=float, nargs="*", default=[100.0, 1000.0])
-    ap.add_argument("--out", default=str(REPO / "bench" / "RESULTS.md"), help="markdown file to put the section in ('' for none)")
+    ap.add_argument('--seconds', type=float, default=30.0)
+    ap.add_argument('--rates', type=float, nargs='*', default=[100.0, 1000.0])
+    ap.add_argument(
+        '--out',
+        default=str(REPO / 'bench' / 'RESULTS.md'),
+        help="markdown file to put the section in ('' for none)",
+    )
     args = ap.parse_args()
-    exe = str(Path(sys.executable).parent / "ik_node")
-    node_proc = subprocess.Popen([exe, "--ros-args", "-r", "__node:=ik_latency"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    exe = str(Path(sys.executable).parent / 'ik_node')
+    node_proc = subprocess.Popen(
+        [exe, '--ros-args', '-r', '__node:=ik_latency'],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     rclpy.init()
-    client = rclpy.create_node("ik_latency_client")
+    client = rclpy.create_node('ik_latency_client')
     ex = SingleThreadedExecutor()
     ex.add_node(client)
     sent, received = {}, {}
     qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-    sub = client.create_subscription(JointState, "/ik_latency/joint_states",
-                                     lambda m: received.setdefault(m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec, time.perf_counter()), qos)
-    pub = client.create_publisher(PointStamped, "/ik_latency/target", qos)
+    sub = client.create_subscription(
+        JointState,
+        '/ik_latency/joint_states',
+        lambda m: received.setdefault(
+            m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec, time.perf_counter()
+        ),
+        qos,
+    )
+    pub = client.create_publisher(PointStamped, '/ik_latency/target', qos)
     end = time.monotonic() + 30
-    while time.monotonic() < end and not (pub.get_subscription_count() and sub.get_publisher_count()):
+    while time.monotonic() < end and not (
+        pub.get_subscription_count() and sub.get_publisher_count()
+    ):
         ex.spin_once(timeout_sec=0.05)
-    chain = load_urdf(REPO / "urdf" / "custom_3R_new.urdf")
+    chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
     rng = np.random.default_rng(0)
-    table = [f"{'rate Hz':>8}{'sent':>8}{'answered':>10}{'dropped':>9}{'median ms':>11}{'p99 ms':>9}{'node CPU %':>12}{'RSS start MB':>14}{'RSS end MB':>12}"]
+    table = [
+        f'{"rate Hz":>8}{"sent":>8}{"answered":>10}{"dropped":>9}{"median ms":>11}{"p99 ms":>9}{"node CPU %":>12}{"RSS start MB":>14}{"RSS end MB":>12}'
+    ]
     print(table[0])
     key = 0
     verdicts = []
@@ -96,35 +114,57 @@ def main():
             while time.perf_counter() < deadline:
                 ex.spin_once(timeout_sec=max(0.0, deadline - time.perf_counter()))
         drain = time.monotonic() + 2.0
-        while time.monotonic() < drain and not all(k in received for k in range(first + 1, key + 1)):
+        while time.monotonic() < drain and not all(
+            k in received for k in range(first + 1, key + 1)
+        ):
             ex.spin_once(timeout_sec=0.01)
         wall = time.perf_counter() - t_start
         cpu1, rss1 = proc_stats(node_proc.pid)
-        lat = np.array([(received[k] - sent[k]) * 1e3 for k in range(first + 1, key + 1) if k in received])
+        lat = np.array(
+            [(received[k] - sent[k]) * 1e3 for k in range(first + 1, key + 1) if k in received]
+        )
         got = lat.size
         med, p99 = (np.median(lat), np.percentile(lat, 99)) if got else (np.nan, np.nan)
-        table.append(f"{rate:8.0f}{n:8d}{got:10d}{n - got:9d}{med:11.3f}{p99:9.3f}{100 * (cpu1 - cpu0) / wall:12.1f}{rss0:14.1f}{rss1:12.1f}")
+        table.append(
+            f'{rate:8.0f}{n:8d}{got:10d}{n - got:9d}{med:11.3f}{p99:9.3f}{100 * (cpu1 - cpu0) / wall:12.1f}{rss0:14.1f}{rss1:12.1f}'
+        )
         print(table[-1], flush=True)
         verdicts.append((rate, n - got, med, p99, rss1 - rss_first))
-    lines = ["Targets (issue 7): median ≤ 1 ms, p99 ≤ 5 ms, no drops at 1000 Hz, memory growth ≤ 5 MB"]
+    lines = [
+        'Targets (issue 7): median ≤ 1 ms, p99 ≤ 5 ms, no drops at 1000 Hz, memory growth ≤ 5 MB'
+    ]
     for rate, dropped, med, p99, growth in verdicts:
-        checks = [("median", med <= 1.0, f"{med:.3f} ms"), ("p99", p99 <= 5.0, f"{p99:.3f} ms"),
-                  ("drops", dropped == 0, str(dropped)), ("memory growth", growth <= 5.0, f"{growth:+.1f} MB")]
-        lines.append(f"- {rate:.0f} Hz: " + "; ".join(f"{'PASS' if ok else 'FALLS SHORT'} {name} {value}" for name, ok, value in checks))
-    print("\n" + "\n".join(lines))
+        checks = [
+            ('median', med <= 1.0, f'{med:.3f} ms'),
+            ('p99', p99 <= 5.0, f'{p99:.3f} ms'),
+            ('drops', dropped == 0, str(dropped)),
+            ('memory growth', growth <= 5.0, f'{growth:+.1f} MB'),
+        ]
+        lines.append(
+            f'- {rate:.0f} Hz: '
+            + '; '.join(
+                f'{"PASS" if ok else "FALLS SHORT"} {name} {value}' for name, ok, value in checks
+            )
+        )
+    print('\n' + '\n'.join(lines))
     if args.out:
-        body = (f"{BEGIN}\n## The node's latency (bench/node_latency.py)\n\n{time.strftime('%Y-%m-%d')}: PointStamped → ~/joint_states over SHM, "
-                f"custom_3R_new, {args.seconds:g} s per rate, send and receive on one clock.\n\n```\n" + "\n".join(table) + "\n```\n\n"
-                + "\n".join(lines) + f"\n{END}\n")
-        write_section(Path(args.out), "node_latency", body)
-        print(f"wrote {args.out}")
+        body = (
+            f"{BEGIN}\n## The node's latency (bench/node_latency.py)\n\n{time.strftime('%Y-%m-%d')}: PointStamped → ~/joint_states over SHM, "
+            f'custom_3R_new, {args.seconds:g} s per rate, send and receive on one clock.\n\n```\n'
+            + '\n'.join(table)
+            + '\n```\n\n'
+            + '\n'.join(lines)
+            + f'\n{END}\n'
+        )
+        write_section(Path(args.out), 'node_latency', body)
+        print(f'wrote {args.out}')
     ex.remove_node(client)
     client.destroy_node()
     rclpy.shutdown()
     node_proc.send_signal(signal.SIGINT)
     node_proc.wait(timeout=5)
-    print(f"node exit code {node_proc.returncode}")
+    print(f'node exit code {node_proc.returncode}')
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     main()

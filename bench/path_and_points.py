@@ -1,4 +1,5 @@
-"""Point targets while ik_node solves a long Path: how long a point waits, what a path costs.
+"""
+Point targets while ik_node solves a long Path: how long a point waits, what a path costs.
 
 Starts the node (console script) on custom_3R_new and, per path length (default 20000 poses;
 issue 21's target: a point sent during the path is answered within 50 ms), ``--runs`` times:
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from pathlib import Path
 import random
 import signal
 import struct
@@ -25,23 +27,21 @@ import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 os.environ.setdefault('FASTDDS_BUILTIN_TRANSPORTS', 'SHM')
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(1, 101)))
 
+from geometry_msgs.msg import PointStamped, PoseStamped  # noqa: E402
+from ik_core.paths import sample_line  # noqa: E402
+from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
+from nav_msgs.msg import Path as PathMsg  # noqa: E402
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
-from geometry_msgs.msg import PointStamped, PoseStamped  # noqa: E402
-from nav_msgs.msg import Path as PathMsg  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory  # noqa: E402
-
-from ik_core.paths import sample_line  # noqa: E402
-from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
 
 REPO = Path(__file__).resolve().parents[1]
 BEGIN, END = markers('path_and_points')

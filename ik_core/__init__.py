@@ -1,4 +1,5 @@
-"""ik_core: analytic inverse kinematics of serial revolute arms, every branch.
+"""
+ik_core: analytic inverse kinematics of serial revolute arms, every branch.
 
 Pure Python + numpy; never imports ROS.  Layers, bottom to top:
 ``geometry`` → ``model`` → (``numerics``) → ``solvers`` → ``branches``.
@@ -14,22 +15,22 @@ from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
 from .model import Chain
 from .model.urdf import load_urdf
+from .self_motion import self_motion, SelfMotion
 from .short_arms import ArmTarget
-from .self_motion import SelfMotion, self_motion
-from .solvers import SOLVERS, choose_solver
+from .solvers import choose_solver, SOLVERS
 
 __all__ = [
-    "ArmTarget",
-    "DEFAULT_POSITION_TOLERANCE",
-    "SOLVERS",
-    "BatchSolution",
-    "Chain",
-    "SelfMotion",
-    "Solution",
-    "UnsupportedChain",
-    "choose_solver",
-    "load_urdf",
-    "self_motion",
-    "solve",
-    "solve_batch",
+    'ArmTarget',
+    'DEFAULT_POSITION_TOLERANCE',
+    'SOLVERS',
+    'BatchSolution',
+    'Chain',
+    'SelfMotion',
+    'Solution',
+    'UnsupportedChain',
+    'choose_solver',
+    'load_urdf',
+    'self_motion',
+    'solve',
+    'solve_batch',
 ]

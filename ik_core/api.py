@@ -1,4 +1,5 @@
-"""The public entry points ``solve`` and ``solve_batch``.
+"""
+The public entry points ``solve`` and ``solve_batch``.
 
 Both validate the target(s) and choose the solver (``"auto"`` by structure).
 One target is one call into compiled code (:class:`ik_core.pipeline.SinglePlan`: the
@@ -12,57 +13,119 @@ from __future__ import annotations
 
 import numpy as np
 
-from .branches import REFINED, BatchSolution, Solution, finalize
+from .branches import BatchSolution, finalize, REFINED, Solution
 from .errors import UnsupportedChain
 from .held_joints import full_batch, full_solution, hold
 from .pipeline import SinglePlan
 from .refine import refine_branches
-from .short_arms import (DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES, apply_partial_pose,
-                         apply_partial_pose_batch, check_partial_pose, convert, short_arm_family)
-from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
+from .short_arms import (
+    apply_partial_pose,
+    apply_partial_pose_batch,
+    check_partial_pose,
+    convert,
+    DEFAULT_PARTIAL_POSE,
+    PARTIAL_POSE_MODES,
+    short_arm_family,
+)
+from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE
+from .solvers.base import (
+    beyond_reach,
+    FAR_FACTOR,
+    reach_bound,
+    validate_target_rows,
+    validate_targets,
+    validate_tolerances,
+)
 from .solvers.registry import candidates
 from .solvers.reversal import reversed_candidates
-from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound,
-                           validate_target_rows, validate_targets, validate_tolerances)
 
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
 
-def _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch, kind=None):
+def _run(
+    chain,
+    targets,
+    solver,
+    respect_limits,
+    position_tolerance,
+    structure_tolerance,
+    batch,
+    kind=None,
+):
     """Solve ``targets``; ``kind`` given: they are already checked, (N, 3) or (N, 4, 4) float64 of that kind."""
     kind, arr = validate_targets(targets, batch=batch) if kind is None else (kind, targets)
     choice = choose_solver(chain, solver, structure_tolerance)
     s = choice.solver
     if kind != s.target_kind(chain):
-        raise UnsupportedChain(s.name, f"a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}")
+        raise UnsupportedChain(
+            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
+        )
     far = beyond_reach(chain, arr, position_tolerance)
-    if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
-        return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
-                                                                         structure_tolerance, True, kind), batch)
+    if (
+        far is not None
+    ):  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
+        return _with_far_rows(
+            chain,
+            arr,
+            far,
+            s.name,
+            lambda sub: _run(
+                chain,
+                sub,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                True,
+                kind,
+            ),
+            batch,
+        )
     if not batch and not choice.refine:  # one compiled call: the family kernel and finalize
         plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
         out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
-        if out is not None:  # None: a pose at the edge of the rigidity test, which the batch path takes
+        if (
+            out is not None
+        ):  # None: a pose at the edge of the rigidity test, which the batch path takes
             return [out]
-    cand = reversed_candidates(s, choice.chain, arr) if choice.reversed else candidates(s, choice.chain, arr)
+    cand = (
+        reversed_candidates(s, choice.chain, arr)
+        if choice.reversed
+        else candidates(s, choice.chain, arr)
+    )
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
     check = s.kernel_plan(choice.chain).check if hasattr(s, 'kernel_plan') else -1
-    return finalize(chain, arr, cand, s.name, respect_limits=respect_limits,
-                    tolerance=position_tolerance, check=check)
+    return finalize(
+        chain,
+        arr,
+        cand,
+        s.name,
+        respect_limits=respect_limits,
+        tolerance=position_tolerance,
+        check=check,
+    )
 
 
 def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
     """Zero branches and the reason for targets beyond :func:`~ik_core.solvers.base.reach_bound`; the others by ``run_near``."""
     mask, dist = far
     N, n = arr.shape[0], chain.n
-    out = BatchSolution(np.full((N, 0, n), np.nan), np.zeros(N, dtype=np.int64), np.full((N, 0), np.nan), np.zeros((N, 0), dtype=np.int64),
-                        [""] * N, solver_name)
+    out = BatchSolution(
+        np.full((N, 0, n), np.nan),
+        np.zeros(N, dtype=np.int64),
+        np.full((N, 0), np.nan),
+        np.zeros((N, 0), dtype=np.int64),
+        [''] * N,
+        solver_name,
+    )
     bound = reach_bound(chain)
     for i in np.flatnonzero(mask).tolist():
-        out.reasons[i] = (f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, beyond the arm's reach "
-                          f"(at most {bound:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times")
+        out.reasons[i] = (
+            f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, beyond the arm's reach "
+            f'(at most {bound:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times'
+        )
     if not np.all(mask):
         near = run_near(arr[~mask])
         K = near.q.shape[1]
@@ -70,7 +133,12 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
         out.residual = np.full((N, K), np.nan)
         out.flag_bits = np.zeros((N, K), dtype=np.int64)
         idx = np.flatnonzero(~mask)
-        out.q[idx], out.residual[idx], out.flag_bits[idx], out.count[idx] = near.q, near.residual, near.flag_bits, near.count
+        out.q[idx], out.residual[idx], out.flag_bits[idx], out.count[idx] = (
+            near.q,
+            near.residual,
+            near.flag_bits,
+            near.count,
+        )
         for j, i in enumerate(idx.tolist()):
             out.reasons[i] = near.reasons[j]
     return out if batch else [out[0]]
@@ -80,15 +148,23 @@ def _short_arm(chain, solver, structure_tolerance, partial_pose):
     """The chain's family if the chosen solver runs it as an arm with < 6 joints, else None."""
     check_partial_pose(partial_pose)
     family = short_arm_family(chain)
-    if family is None or choose_solver(chain, solver, structure_tolerance).name != "paden_kahan":
+    if family is None or choose_solver(chain, solver, structure_tolerance).name != 'paden_kahan':
         return None
     return family
 
 
-def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
-          partial_pose=DEFAULT_PARTIAL_POSE, fixed_joints=None) -> Solution:
-    """Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
+def solve(
+    chain,
+    target,
+    solver='auto',
+    respect_limits=True,
+    position_tolerance=DEFAULT_POSITION_TOLERANCE,
+    structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+    partial_pose=DEFAULT_PARTIAL_POSE,
+    fixed_joints=None,
+) -> Solution:
+    """
+    Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
 
     Returns a :class:`~ik_core.branches.Solution`.  An unreachable target gives
     zero branches and ``reason``; a bad target raises ``ValueError``; a chain
@@ -113,13 +189,30 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     if fixed_joints:
         validate_tolerances(position_tolerance, structure_tolerance)
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
-        return full_solution(chain, held, solve(sub, target, solver, respect_limits, position_tolerance,
-                                                structure_tolerance, partial_pose))
+        return full_solution(
+            chain,
+            held,
+            solve(
+                sub,
+                target,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                partial_pose,
+            ),
+        )
     plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-    if (plan is not None and plan.direct and partial_pose in PARTIAL_POSE_MODES
-            and type(target) is np.ndarray and target.dtype == np.float64
-            and target.ndim == (2 if plan.is_pose else 1) and _kernel_layout(target.flags)
-            and target.shape == ((4, 4) if plan.is_pose else (3,))):
+    if (
+        plan is not None
+        and plan.direct
+        and partial_pose in PARTIAL_POSE_MODES
+        and type(target) is np.ndarray
+        and target.dtype == np.float64
+        and target.ndim == (2 if plan.is_pose else 1)
+        and _kernel_layout(target.flags)
+        and target.shape == ((4, 4) if plan.is_pose else (3,))
+    ):
         out = plan.solve(target)
         if out is not None:
             return out
@@ -127,13 +220,22 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     family = _short_arm(chain, solver, structure_tolerance, partial_pose)
     if family is not None:
         canonical, given = convert(chain, family, target, batch=False)
-        out = _run(chain, canonical, solver, respect_limits, position_tolerance,
-                   structure_tolerance, batch=False)[0]
+        out = _run(
+            chain,
+            canonical,
+            solver,
+            respect_limits,
+            position_tolerance,
+            structure_tolerance,
+            batch=False,
+        )[0]
         if given is not None:
             apply_partial_pose(chain, family, out, *given, partial_pose, position_tolerance)
         out.joint_names = list(chain.joint_names)
         return out
-    out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
+    out = _run(
+        chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False
+    )[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
 
@@ -144,7 +246,8 @@ def _kernel_layout(flags):
 
 
 def _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):
-    """The chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
+    """
+    The chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
 
     None where :func:`solve` takes the Python path for every target: a solver choice that
     refines its branches, or options that raise (the Python path raises them, after the
@@ -166,17 +269,37 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
         return None
     s = choice.solver
     direct = short_arm_family(chain) is None or s.name != 'paden_kahan'
-    plan = None if choice.refine else SinglePlan(chain, s.kernel_plan(choice.chain), s.target_kind(choice.chain) == 'pose',
-                                                 bool(respect_limits), float(position_tolerance), s.name, direct,
-                                                 choice.reversed)
+    plan = (
+        None
+        if choice.refine
+        else SinglePlan(
+            chain,
+            s.kernel_plan(choice.chain),
+            s.target_kind(choice.chain) == 'pose',
+            bool(respect_limits),
+            float(position_tolerance),
+            s.name,
+            direct,
+            choice.reversed,
+        )
+    )
     plans[key] = plan
     return plan
 
 
-def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False,
-                partial_pose=DEFAULT_PARTIAL_POSE, fixed_joints=None) -> BatchSolution:
-    """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
+def solve_batch(
+    chain,
+    targets,
+    solver='auto',
+    respect_limits=True,
+    position_tolerance=DEFAULT_POSITION_TOLERANCE,
+    structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+    strict=False,
+    partial_pose=DEFAULT_PARTIAL_POSE,
+    fixed_joints=None,
+) -> BatchSolution:
+    """
+    Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
 
     A row that cannot be solved (NaN or infinite values, a pose that is not
     rigid) gets zero branches and its reason in ``reasons``, like an
@@ -190,36 +313,72 @@ def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tol
     validate_tolerances(position_tolerance, structure_tolerance)
     if fixed_joints:
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
-        return full_batch(chain, held, solve_batch(sub, targets, solver, respect_limits, position_tolerance,
-                                                   structure_tolerance, strict, partial_pose))
+        return full_batch(
+            chain,
+            held,
+            solve_batch(
+                sub,
+                targets,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                strict,
+                partial_pose,
+            ),
+        )
     family = _short_arm(chain, solver, structure_tolerance, partial_pose)
     if family is not None:
         canonical, (kind, given) = convert(chain, family, targets, batch=True)
-        out = _solve_batch(chain, canonical, solver, respect_limits, position_tolerance,
-                           structure_tolerance, strict)
-        return apply_partial_pose_batch(chain, family, out, kind, given, partial_pose,
-                                        position_tolerance)
-    return _solve_batch(chain, targets, solver, respect_limits, position_tolerance,
-                        structure_tolerance, strict)
+        out = _solve_batch(
+            chain,
+            canonical,
+            solver,
+            respect_limits,
+            position_tolerance,
+            structure_tolerance,
+            strict,
+        )
+        return apply_partial_pose_batch(
+            chain, family, out, kind, given, partial_pose, position_tolerance
+        )
+    return _solve_batch(
+        chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
+    )
 
 
-def _solve_batch(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance,
-                 strict):
+def _solve_batch(
+    chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
+):
     """:func:`solve_batch` of checked tolerances, its targets as the solver's kernel takes them."""
     if not strict:
         kind, arr, bad = validate_target_rows(targets)
         if bad or arr.shape[0] == 0:
+
             def run_good(sub):
-                return _run(chain, sub, solver, respect_limits, position_tolerance,
-                            structure_tolerance, True, kind)
+                return _run(
+                    chain,
+                    sub,
+                    solver,
+                    respect_limits,
+                    position_tolerance,
+                    structure_tolerance,
+                    True,
+                    kind,
+                )
 
             return _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good)
-        return _run(chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind)
-    return _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch=True)
+        return _run(
+            chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind
+        )
+    return _run(
+        chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch=True
+    )
 
 
 def _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good):
-    """Rows ``bad`` ({row: reason}) with zero branches and their reason; the rest by ``run_good``.
+    """
+    Rows ``bad`` ({row: reason}) with zero branches and their reason; the rest by ``run_good``.
 
     The merge is :func:`_with_far_rows`'s, with these rows' own reasons.  The
     solver choice and the target kind are checked first, so that an empty or
@@ -228,7 +387,8 @@ def _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_g
     s = choose_solver(chain, solver, structure_tolerance).solver
     if kind != s.target_kind(chain):
         raise UnsupportedChain(
-            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}')
+            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
+        )
     mask = np.zeros(arr.shape[0], dtype=bool)
     mask[list(bad)] = True
     out = _with_far_rows(chain, arr, (mask, np.zeros(arr.shape[0])), s.name, run_good, batch=True)

@@ -1,4 +1,5 @@
-"""Layer 5 of ik_core: from raw solver candidates to the returned branches.
+"""
+Layer 5 of ik_core: from raw solver candidates to the returned branches.
 
 Every solver produces *candidates* — joint vectors that the algebra says
 reach the target — and this module turns them into what users get:
@@ -47,13 +48,21 @@ Per-branch flags (bit masks in the solvers, names in results):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
-from .flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE  # noqa: F401 (re-exported)
-from .flags import DOUBLE_ROOT, REFINED, WRIST_SINGULAR, flag_names, joint_free_flag  # noqa: F401 (re-exported)
+from .flags import (  # noqa: F401 (re-exported)  # noqa: F401 (re-exported)
+    CHECK_ATTITUDE,
+    CHECK_POINT,
+    CHECK_POSE,
+    DOUBLE_ROOT,
+    flag_names,
+    joint_free_flag,
+    REFINED,
+    WRIST_SINGULAR,
+)
 from .geometry.angles import TWO_PI, wrap, wrap_angle
 from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
 from .model.poe_kernel import fk_residual, poe_frame, poe_point  # noqa: F401 (fk_residual re-exported)
@@ -70,7 +79,8 @@ def angle_distance(q1, q2):
 
 
 def joint_difference(a, b, limits):
-    """Per-joint ``a - b`` as the robot moves.
+    """
+    Per-joint ``a - b`` as the robot moves.
 
     Wrapped to (-π, π] for a joint without finite limits (a continuous joint:
     its turns are equivalent), plain for a joint with finite limits (its
@@ -99,7 +109,8 @@ def closest_branch(branches, reference, limits):
 
 
 class Solution:
-    """Every branch for one target.
+    """
+    Every branch for one target.
 
     ``q`` (k, n) radians; ``residual`` (k,) FK error (m for points; for
     poses the larger of the position error in m and the rotation error in
@@ -151,13 +162,16 @@ class Solution:
         return self.count
 
     def __repr__(self):
-        return (f'Solution({self.count} branches, solver={self.solver!r}, reason={self.reason!r}, '
-                f'q={self.q!r})')
+        return (
+            f'Solution({self.count} branches, solver={self.solver!r}, reason={self.reason!r}, '
+            f'q={self.q!r})'
+        )
 
 
 @dataclass
 class BatchSolution:
-    """Branches for N targets: ``q`` (N, K, n) NaN-padded, ``count`` (N,), ``residual`` (N, K).
+    """
+    Branches for N targets: ``q`` (N, K, n) NaN-padded, ``count`` (N,), ``residual`` (N, K).
 
     ``flag_bits`` (N, K) holds the per-branch flags as bit masks; ``flags``
     gives them as names (built on demand: a large batch need not pay for it).
@@ -174,13 +188,21 @@ class BatchSolution:
     @property
     def flags(self):
         n = self.q.shape[2]
-        return [[flag_names(int(b), n) for b in self.flag_bits[t, : self.count[t]]] for t in range(len(self.count))]
+        return [
+            [flag_names(int(b), n) for b in self.flag_bits[t, : self.count[t]]]
+            for t in range(len(self.count))
+        ]
 
     def __getitem__(self, i) -> Solution:
         k = int(self.count[i])
-        return Solution(self.q[i, :k].copy(), self.residual[i, :k].copy(), self.flag_bits[i, :k].copy(),
-                        self.reasons[i], self.solver,
-                        offset=None if self.offset is None else self.offset[i, :k].copy())
+        return Solution(
+            self.q[i, :k].copy(),
+            self.residual[i, :k].copy(),
+            self.flag_bits[i, :k].copy(),
+            self.reasons[i],
+            self.solver,
+            offset=None if self.offset is None else self.offset[i, :k].copy(),
+        )
 
     def __len__(self):
         return self.count.shape[0]
@@ -189,7 +211,10 @@ class BatchSolution:
 def rotation_angle(R):
     """Angle of rotation matrices (M, 3, 3), accurate near 0 (atan2, not arccos of the trace)."""
     cos = (np.trace(R, axis1=-2, axis2=-1) - 1.0) / 2.0
-    v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], axis=-1)
+    v = np.stack(
+        [R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]],
+        axis=-1,
+    )
     return np.arctan2(0.5 * np.linalg.norm(v, axis=-1), cos)
 
 
@@ -239,7 +264,8 @@ def _move_row(q, res, flags, src, dst):
 
 @kernel
 def _shift(v, lo, hi):
-    """Step 4 with one copy at most (:data:`LIMITS_SHIFT`): ``(inside, value)`` of a wrapped angle.
+    """
+    Step 4 with one copy at most (:data:`LIMITS_SHIFT`): ``(inside, value)`` of a wrapped angle.
 
     Both limits finite: the lowest copy ``v + 2πk`` at or above ``lo`` (within
     LIMIT_TOLERANCE); one limit finite: v moved only if outside; clipped onto the limits.
@@ -258,7 +284,8 @@ def _shift(v, lo, hi):
 
 @kernel
 def _copy_range(v, lo, hi):
-    """Step 4 with every copy (:data:`LIMITS_COPIES`): ``(k0, count)``, copies ``v + 2π(k0 + i)``.
+    """
+    Step 4 with every copy (:data:`LIMITS_COPIES`): ``(k0, count)``, copies ``v + 2π(k0 + i)``.
 
     Both limits finite: every copy inside (count 0 when none is); one limit finite: the one
     copy on the allowed side (v itself when inside); none: v.
@@ -300,9 +327,23 @@ def _branch_copies(limits, limit_mode, q, i):
 
 
 @kernel
-def finalize_check(axes, points, home, limits, limit_mode, target, is_pose, cand_q, cand_flags,
-                   tol, uq, ures, uflags):
-    """Stage 1 of finalize for one target: steps 1–3 and 5 of the module doc, and step 4's count.
+def finalize_check(
+    axes,
+    points,
+    home,
+    limits,
+    limit_mode,
+    target,
+    is_pose,
+    cand_q,
+    cand_flags,
+    tol,
+    uq,
+    ures,
+    uflags,
+):
+    """
+    Stage 1 of finalize for one target: steps 1–3 and 5 of the module doc, and step 4's count.
 
     Parameters
     ----------
@@ -330,6 +371,7 @@ def finalize_check(axes, points, home, limits, limit_mode, target, is_pose, cand
         ``FINALIZE_OK``, ``FINALIZE_OUTSIDE_LIMITS``, ``FINALIZE_NO_BRANCH``; ``n_finite`` the
         candidates without NaN or infinite angles; ``best`` the lowest finite residual (NaN if
         none), passed or not.
+
     """
     K, n = cand_q.shape
     m = 0  # rows 0 … m − 1: the candidates that passed, by residual (stable)
@@ -390,7 +432,8 @@ def finalize_check(axes, points, home, limits, limit_mode, target, is_pose, cand
 
 @kernel
 def finalize_expand(limits, limit_mode, uq, ures, uflags, n_unique, out_q, out_res, out_flags):
-    """Stage 2 of finalize for one target: step 4, the branches of stage 1 into output rows.
+    """
+    Stage 2 of finalize for one target: step 4, the branches of stage 1 into output rows.
 
     ``uq``, ``ures``, ``uflags``: :func:`finalize_check`'s rows ``0 … n_unique − 1``.  Writes
     rows ``0 … n_out − 1`` of ``out_q`` (≥ n_out, n), ``out_res``, ``out_flags`` and returns
@@ -447,9 +490,23 @@ def finalize_expand(limits, limit_mode, uq, ures, uflags, n_unique, out_q, out_r
 
 
 @kernel
-def finalize_one(axes, points, home, limits, limit_mode, target, is_pose, cand_q, cand_flags, tol,
-                 out_q, out_res, out_flags):
-    """Finalize for one target, compiled: :func:`finalize_check` then :func:`finalize_expand`.
+def finalize_one(
+    axes,
+    points,
+    home,
+    limits,
+    limit_mode,
+    target,
+    is_pose,
+    cand_q,
+    cand_flags,
+    tol,
+    out_q,
+    out_res,
+    out_flags,
+):
+    """
+    Finalize for one target, compiled: :func:`finalize_check` then :func:`finalize_expand`.
 
     Arguments as :func:`finalize_check`'s; ``out_q`` float64 (R, n), ``out_res`` float64 (R,),
     ``out_flags`` int64 (R,) with ``R ≥ K · max_copies`` rows (``ChainArrays.max_copies``;
@@ -461,19 +518,34 @@ def finalize_one(axes, points, home, limits, limit_mode, target, is_pose, cand_q
     if out_q.shape[0] < cand_q.shape[0]:
         return 0, 0, FINALIZE_OVERFLOW, 0, np.nan
     n_unique, n_out, status, n_finite, best = finalize_check(
-        axes, points, home, limits, limit_mode, target, is_pose, cand_q, cand_flags, tol,
-        out_q, out_res, out_flags)
+        axes,
+        points,
+        home,
+        limits,
+        limit_mode,
+        target,
+        is_pose,
+        cand_q,
+        cand_flags,
+        tol,
+        out_q,
+        out_res,
+        out_flags,
+    )
     if n_out > out_q.shape[0]:
         return n_unique, n_out, FINALIZE_OVERFLOW, n_finite, best
-    finalize_expand(limits, limit_mode, out_q, out_res, out_flags, n_unique, out_q, out_res,
-                    out_flags)
+    finalize_expand(
+        limits, limit_mode, out_q, out_res, out_flags, n_unique, out_q, out_res, out_flags
+    )
     return n_unique, n_out, status, n_finite, best
 
 
 @batch_kernel
-def finalize_batch(axes, points, home, limits, limit_mode, targets, is_pose, cand_q, cand_flags,
-                   tol):
-    """Finalize N targets: :func:`finalize_check` over them in prange, then :func:`finalize_expand`.
+def finalize_batch(
+    axes, points, home, limits, limit_mode, targets, is_pose, cand_q, cand_flags, tol
+):
+    """
+    Finalize N targets: :func:`finalize_check` over them in prange, then :func:`finalize_expand`.
 
     Called as ``finalize_batch(N, axes, …)`` (a :class:`~ik_core.numerics.jit.BatchKernel`:
     a few targets run on the calling thread).  ``targets`` float64 (N, 4, 4), ``cand_q``
@@ -493,9 +565,21 @@ def finalize_batch(axes, points, home, limits, limit_mode, targets, is_pose, can
     n_finite = np.empty(N, dtype=np.int64)
     best = np.empty(N)
     for t in prange(N):
-        u, c, st, f, b = finalize_check(axes, points, home, limits, limit_mode, targets[t],
-                                        is_pose, cand_q[t], cand_flags[t], tol, uq[t], ures[t],
-                                        uflags[t])
+        u, c, st, f, b = finalize_check(
+            axes,
+            points,
+            home,
+            limits,
+            limit_mode,
+            targets[t],
+            is_pose,
+            cand_q[t],
+            cand_flags[t],
+            tol,
+            uq[t],
+            ures[t],
+            uflags[t],
+        )
         n_unique[t] = u
         count[t] = c
         status[t] = st
@@ -508,14 +592,17 @@ def finalize_batch(axes, points, home, limits, limit_mode, targets, is_pose, can
     res = np.full((N, kmax), np.nan)
     flags = np.zeros((N, kmax), dtype=np.int64)
     for t in prange(N):
-        finalize_expand(limits, limit_mode, uq[t], ures[t], uflags[t], n_unique[t], q[t], res[t],
-                        flags[t])
+        finalize_expand(
+            limits, limit_mode, uq[t], ures[t], uflags[t], n_unique[t], q[t], res[t], flags[t]
+        )
     return q, res, flags, count, status, n_unique, n_finite, best
 
 
-def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
-             tolerance=1e-6, check=-1) -> BatchSolution:
-    """Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5) for N targets.
+def finalize(
+    chain, targets, cand: Candidates, solver: str, respect_limits=True, tolerance=1e-6, check=-1
+) -> BatchSolution:
+    """
+    Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5) for N targets.
 
     ``targets`` (N, 3) points or (N, 4, 4) poses; ``cand`` the solver's :class:`Candidates`.
     The work is :func:`finalize_batch`'s (for one target as for many); the reasons of targets
@@ -536,11 +623,23 @@ def finalize(chain, targets, cand: Candidates, solver: str, respect_limits=True,
         poses = np.zeros((N, 4, 4))
         poses[:, :3, 3] = targets
     q_out, r_out, b_out, count, status, n_unique, n_finite, best = finalize_batch(
-        N, a.axes, a.points, a.home, a.limits, a.limit_mode(respect_limits), poses, is_pose, q,
-        bits, tolerance)
+        N,
+        a.axes,
+        a.points,
+        a.home,
+        a.limits,
+        a.limit_mode(respect_limits),
+        poses,
+        is_pose,
+        q,
+        bits,
+        tolerance,
+    )
     reasons = [''] * N
     for t in np.flatnonzero(count == 0).tolist():
-        reasons[t] = no_branch_reason(status[t], n_unique[t], cand.reasons[t], n_finite[t], best[t], tolerance)
+        reasons[t] = no_branch_reason(
+            status[t], n_unique[t], cand.reasons[t], n_finite[t], best[t], tolerance
+        )
     return BatchSolution(q_out, count, r_out, b_out, reasons, solver)
 
 
@@ -550,5 +649,7 @@ def no_branch_reason(status, n_unique, solver_reason, n_finite, best, tolerance)
         return f'all {int(n_unique)} branches lie outside the joint limits'
     if solver_reason:
         return solver_reason
-    return (f'no candidate passed the FK check ({int(n_finite)} candidates, best residual {float(best):.3g} > '
-            f'tolerance {tolerance:g})')
+    return (
+        f'no candidate passed the FK check ({int(n_finite)} candidates, best residual {float(best):.3g} > '
+        f'tolerance {tolerance:g})'
+    )

@@ -1,4 +1,5 @@
-"""Command line for people without ROS: ``python -m ik_core solve ...``.
+"""
+Command line for people without ROS: ``python -m ik_core solve ...``.
 
     python -m ik_core solve --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294
     python -m ik_core solve --urdf urdf/puma560.urdf --pose 0.4 0.2 0.1 0 1.57 0
@@ -21,20 +22,32 @@ import numpy as np
 
 from . import DEFAULT_POSITION_TOLERANCE, load_urdf, solve
 from .geometry import homogeneous, xyz_fixed_to_matrix
-from .solvers import SOLVERS, choose_solver
+from .solvers import choose_solver, SOLVERS
 
 
 def add_target_arguments(parser):
     """``--urdf`` and one of ``--point X Y Z`` / ``--pose X Y Z R P Yaw``: the target options of ``solve`` and ``plot branches``."""
-    parser.add_argument("--urdf", required=True, help="robot file")
+    parser.add_argument('--urdf', required=True, help='robot file')
     tgt = parser.add_mutually_exclusive_group(required=True)
-    tgt.add_argument("--point", nargs=3, type=float, metavar=("X", "Y", "Z"), help="position target in the base frame, m (3-joint arms)")
-    tgt.add_argument("--pose", nargs=6, type=float, metavar=("X", "Y", "Z", "R", "P", "Yaw"),
-                     help="pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)")
+    tgt.add_argument(
+        '--point',
+        nargs=3,
+        type=float,
+        metavar=('X', 'Y', 'Z'),
+        help='position target in the base frame, m (3-joint arms)',
+    )
+    tgt.add_argument(
+        '--pose',
+        nargs=6,
+        type=float,
+        metavar=('X', 'Y', 'Z', 'R', 'P', 'Yaw'),
+        help='pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)',
+    )
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """An ``ArgumentParser`` whose usage errors are one line (``prog: error: ...``) and exit 2.
+    """
+    An ``ArgumentParser`` whose usage errors are one line (``prog: error: ...``) and exit 2.
 
     The usage text stays available with ``--help``; a user who mistyped an
     option gets the reason alone, as for every other bad input.
@@ -46,23 +59,40 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def _parser():
-    p = OneLineParser(prog='python -m ik_core',
-                      description='Analytic IK: every branch, no initial guess.')
-    sub = p.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
-    s = sub.add_parser("solve", help="solve a point target and print every branch")
+    p = OneLineParser(
+        prog='python -m ik_core', description='Analytic IK: every branch, no initial guess.'
+    )
+    sub = p.add_subparsers(dest='command', required=True, parser_class=OneLineParser)
+    s = sub.add_parser('solve', help='solve a point target and print every branch')
     add_target_arguments(s)
-    s.add_argument("--solver", default="auto", choices=["auto", *SOLVERS], help="solver (default auto)")
-    s.add_argument("--base-link", default=None)
-    s.add_argument("--tip-link", default=None)
-    s.add_argument("--no-limits", action="store_true", help="ignore joint limits (angles wrapped to (-180, 180])")
-    s.add_argument("--tolerance", type=float, default=DEFAULT_POSITION_TOLERANCE,
-                   help=f"FK check of every branch, m (default {DEFAULT_POSITION_TOLERANCE:g})")
-    e = sub.add_parser("experiment", help="reproduce a seed's experiment and write its plots")
-    e.add_argument("name", choices=["dq_paper"], help="dq_paper: seed 001 section 5 (line and arc on the paper's arm)")
-    e.add_argument("--out", default="out", help="directory for the PNG files (default out/)")
-    e.add_argument("--steps", type=int, default=50, help="control steps per segment (default 50)")
-    e.add_argument("--solver", default="dual_quaternion", choices=["auto", *SOLVERS])
-    sub.add_parser('warmup', help='compile every kernel into the cache (make does this at install)')
+    s.add_argument(
+        '--solver', default='auto', choices=['auto', *SOLVERS], help='solver (default auto)'
+    )
+    s.add_argument('--base-link', default=None)
+    s.add_argument('--tip-link', default=None)
+    s.add_argument(
+        '--no-limits',
+        action='store_true',
+        help='ignore joint limits (angles wrapped to (-180, 180])',
+    )
+    s.add_argument(
+        '--tolerance',
+        type=float,
+        default=DEFAULT_POSITION_TOLERANCE,
+        help=f'FK check of every branch, m (default {DEFAULT_POSITION_TOLERANCE:g})',
+    )
+    e = sub.add_parser('experiment', help="reproduce a seed's experiment and write its plots")
+    e.add_argument(
+        'name',
+        choices=['dq_paper'],
+        help="dq_paper: seed 001 section 5 (line and arc on the paper's arm)",
+    )
+    e.add_argument('--out', default='out', help='directory for the PNG files (default out/)')
+    e.add_argument('--steps', type=int, default=50, help='control steps per segment (default 50)')
+    e.add_argument('--solver', default='dual_quaternion', choices=['auto', *SOLVERS])
+    sub.add_parser(
+        'warmup', help='compile every kernel into the cache (make does this at install)'
+    )
     from .plot import commands as plot_commands
 
     plot_commands.add_parsers(sub, SOLVERS)
@@ -70,18 +100,25 @@ def _parser():
 
 
 def format_solution(chain, sol, why):
-    lines = [f"robot {chain.name or '?'}: {chain.n} joints {chain.joint_names}, {chain.base_link} -> {chain.tip_link}", f"solver {sol.solver} ({why})"]
+    lines = [
+        f'robot {chain.name or "?"}: {chain.n} joints {chain.joint_names}, {chain.base_link} -> {chain.tip_link}',
+        f'solver {sol.solver} ({why})',
+    ]
     if sol.count == 0:
-        lines.append(f"0 branches: {sol.reason}")
-        return "\n".join(lines)
-    lines.append(f"{sol.count} branches (degrees; residual in m, for poses the larger of m and rad):")
-    head = "  #  " + "".join(f"{name:>12}" for name in chain.joint_names) + "    residual      flags"
+        lines.append(f'0 branches: {sol.reason}')
+        return '\n'.join(lines)
+    lines.append(
+        f'{sol.count} branches (degrees; residual in m, for poses the larger of m and rad):'
+    )
+    head = (
+        '  #  ' + ''.join(f'{name:>12}' for name in chain.joint_names) + '    residual      flags'
+    )
     lines.append(head)
     for k in range(sol.count):
-        angles = "".join(f"{v:12.3f}" for v in np.degrees(sol.q[k]))
-        flags = ",".join(sorted(sol.flags[k])) or "-"
-        lines.append(f"  {k + 1:<3}{angles}    {sol.residual[k]:12.3e}  {flags}")
-    return "\n".join(lines)
+        angles = ''.join(f'{v:12.3f}' for v in np.degrees(sol.q[k]))
+        flags = ','.join(sorted(sol.flags[k])) or '-'
+        lines.append(f'  {k + 1:<3}{angles}    {sol.residual[k]:12.3e}  {flags}')
+    return '\n'.join(lines)
 
 
 def main(argv=None):
@@ -91,12 +128,12 @@ def main(argv=None):
 
         warmup()
         return 0
-    if args.command == "experiment":
+    if args.command == 'experiment':
         from .experiments import dq_paper
 
         dq_paper.main(args.out, steps=args.steps, solver=args.solver)
         return 0
-    if args.command == "plot":
+    if args.command == 'plot':
         from .plot import commands as plot_commands
 
         return plot_commands.run(args)
@@ -107,7 +144,13 @@ def main(argv=None):
             target = np.array(args.point)
         else:
             target = homogeneous(xyz_fixed_to_matrix(*args.pose[3:]), args.pose[:3])
-        sol = solve(chain, target, solver=args.solver, respect_limits=not args.no_limits, position_tolerance=args.tolerance)
+        sol = solve(
+            chain,
+            target,
+            solver=args.solver,
+            respect_limits=not args.no_limits,
+            position_tolerance=args.tolerance,
+        )
     except ValueError as e:  # a bad input, or an unsupported chain (an UnsupportedChain)
         print(f'error: {e}', file=sys.stderr)
         return 2
@@ -115,5 +158,5 @@ def main(argv=None):
     return 0 if sol.count else 1
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

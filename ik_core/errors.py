@@ -1,4 +1,5 @@
-"""Exceptions of ik_core.
+"""
+Exceptions of ik_core.
 
 * ``ValueError``: a bad input (NaN/inf, wrong shape, malformed robot file).
 * :class:`UnsupportedChain`: a solver was asked for a chain whose structure it
@@ -8,7 +9,8 @@ An unreachable target is *not* an exception: it gives zero branches and a reason
 
 
 class UnsupportedChain(ValueError):
-    """The requested solver cannot solve this chain; ``str(e)`` says why.
+    """
+    The requested solver cannot solve this chain; ``str(e)`` says why.
 
     Subclasses ``ValueError`` so that callers catching bad-input errors also
     catch it, while callers that care can tell it apart.

@@ -1,4 +1,5 @@
-"""Per-branch flags: bit masks in the kernels, names in results.
+"""
+Per-branch flags: bit masks in the kernels, names in results.
 
 Below every layer that sets them (the solvers' kernels) or reads them (branches,
 the node), so that no layer imports one above it.
@@ -59,7 +60,8 @@ def flag_names(bits: int, n: int) -> frozenset:
 
 
 def remap_joint_flags(bits, joints):
-    """Flag bits (int64 array) of a chain derived from another, in the other's joint numbers.
+    """
+    Flag bits (int64 array) of a chain derived from another, in the other's joint numbers.
 
     ``joints[r]`` is the 0-based joint of the other chain that joint r is (a reversed chain:
     ``n - 1 - r``; a chain with held joints: the free joints' indices).  The ``joint{r}_free``

@@ -1,4 +1,5 @@
-"""``fixed_joints`` of :func:`ik_core.solve`: hold joints, solve the chain that remains, give full vectors back.
+"""
+``fixed_joints`` of :func:`ik_core.solve`: hold joints, solve the chain that remains, give full vectors back.
 
 The chain of the free joints is :func:`ik_core.model.held.held_chain`'s (the held joints'
 transforms moved past the later joints); it is solved by whichever solver supports it,
@@ -30,8 +31,10 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
         for i, v in held.items():
             lo, hi = chain.limits[i].tolist()
             if not lo - LIMIT_TOLERANCE <= v <= hi + LIMIT_TOLERANCE:
-                raise ValueError(f'fixed_joints: {chain.joint_names[i]!r} = {v!r} rad is outside its '
-                                 f'limits [{lo:g}, {hi:g}] rad (respect_limits is on)')
+                raise ValueError(
+                    f'fixed_joints: {chain.joint_names[i]!r} = {v!r} rad is outside its '
+                    f'limits [{lo:g}, {hi:g}] rad (respect_limits is on)'
+                )
     sub = held_chain(chain, held)
     try:
         choose_solver(sub, solver, structure_tolerance)
@@ -54,8 +57,15 @@ def full_solution(chain, held, sol: Solution) -> Solution:
     q[:, free] = sol.q
     for i, v in held.items():
         q[:, i] = v
-    return Solution(q, sol.residual, remap_joint_flags(sol.flag_bits, free), sol.reason, sol.solver,
-                    list(chain.joint_names), sol.offset)
+    return Solution(
+        q,
+        sol.residual,
+        remap_joint_flags(sol.flag_bits, free),
+        sol.reason,
+        sol.solver,
+        list(chain.joint_names),
+        sol.offset,
+    )
 
 
 def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
@@ -67,5 +77,6 @@ def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
     rows = np.arange(K)[None, :] < bat.count[:, None]
     for i, v in held.items():
         q[:, :, i] = np.where(rows, v, np.nan)
-    return BatchSolution(q, bat.count, bat.residual, remap_joint_flags(bat.flag_bits, free), bat.reasons,
-                         bat.solver)
+    return BatchSolution(
+        q, bat.count, bat.residual, remap_joint_flags(bat.flag_bits, free), bat.reasons, bat.solver
+    )

@@ -1,4 +1,5 @@
-"""Layer 5 of ik_core: Cartesian paths and branch continuity along them.
+"""
+Layer 5 of ik_core: Cartesian paths and branch continuity along them.
 
 Sampling (metres, base frame):
 
@@ -40,26 +41,29 @@ def sample_line(start, end, steps=50):
 
 
 def polyline_parameters(points, steps=50, per_segment=True):
-    """Where the samples of a polyline fall: ``(segment index (M,), fraction along it (M,))``.
+    """
+    Where the samples of a polyline fall: ``(segment index (M,), fraction along it (M,))``.
 
     ``per_segment``: ``steps`` equal parts on every segment (seed 001); else
     ``steps`` equal parts of the whole length (equal arc length throughout).
     """
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or points.shape[0] < 2 or points.shape[1] != 3:
-        raise ValueError(f"a polyline needs at least two 3-D points, got shape {points.shape}")
+        raise ValueError(f'a polyline needs at least two 3-D points, got shape {points.shape}')
     if not np.all(np.isfinite(points)):
-        raise ValueError(f"polyline points must be finite, got {points.tolist()}")
+        raise ValueError(f'polyline points must be finite, got {points.tolist()}')
     nseg = points.shape[0] - 1
     if per_segment:
         seg = np.concatenate([np.zeros(1, dtype=int)] + [np.full(steps, i) for i in range(nseg)])
-        frac = np.concatenate([np.zeros(1)] + [np.linspace(0, 1, steps + 1)[1:] for _ in range(nseg)])
+        frac = np.concatenate(
+            [np.zeros(1)] + [np.linspace(0, 1, steps + 1)[1:] for _ in range(nseg)]
+        )
         return seg, frac
     lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
     cum = np.concatenate([[0.0], np.cumsum(lengths)])
     s = np.linspace(0.0, cum[-1], steps + 1)
-    seg = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, nseg - 1)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    seg = np.clip(np.searchsorted(cum, s, side='right') - 1, 0, nseg - 1)
+    with np.errstate(invalid='ignore', divide='ignore'):
         frac = np.where(lengths[seg] > 0, (s - cum[seg]) / lengths[seg], 0.0)
     return seg, np.clip(frac, 0.0, 1.0)
 
@@ -72,7 +76,8 @@ def sample_polyline(points, steps=50, per_segment=True):
 
 
 def sample_polyline_poses(waypoints, steps=50, per_segment=True):
-    """Poses along a polyline of waypoint poses (K, 4, 4).
+    """
+    Poses along a polyline of waypoint poses (K, 4, 4).
 
     Positions are interpolated linearly and orientations by SLERP between the
     waypoints' (seed 002: ``T_μ = {R_slerp, t_lerp}``); equal waypoint
@@ -84,7 +89,9 @@ def sample_polyline_poses(waypoints, steps=50, per_segment=True):
     seg, frac = polyline_parameters(waypoints[:, :3, 3], steps, per_segment)
     quats = quat_from_matrix(waypoints[:, :3, :3])
     out = np.tile(np.eye(4), (seg.size, 1, 1))
-    out[:, :3, 3] = waypoints[seg, :3, 3] + frac[:, None] * (waypoints[seg + 1, :3, 3] - waypoints[seg, :3, 3])
+    out[:, :3, 3] = waypoints[seg, :3, 3] + frac[:, None] * (
+        waypoints[seg + 1, :3, 3] - waypoints[seg, :3, 3]
+    )
     for i, (k, mu) in enumerate(zip(seg, frac)):
         out[i, :3, :3] = quat_to_matrix(quat_slerp(quats[k], quats[k + 1], mu))
     return out
@@ -95,7 +102,8 @@ MAX_PATH_DURATION_S = 86400.0  # s from a path's first pose stamp to its last: a
 
 
 def times_from_stamps(stamps_ns):
-    """A path's times (s from its first pose) from its pose stamps (M,) in integer nanoseconds.
+    """
+    A path's times (s from its first pose) from its pose stamps (M,) in integer nanoseconds.
 
     Returns None when every stamp is the same (usually all zero: the poses
     carry no times, and the caller's rate decides).  Otherwise the stamps
@@ -115,13 +123,16 @@ def times_from_stamps(stamps_ns):
         i = int(bad[0]) + 1
         d = int(step[i - 1]) * 1e-9
         how = 'is not after' if d <= 0 else f'is only {d:.3g} s after'
-        raise ValueError(f'pose stamps must increase by at least {MIN_STAMP_STEP_S:g} s (10 kHz) '
-                         f"from pose to pose: pose {i}'s stamp ({_seconds(ns[i])}) {how} "
-                         f"pose {i - 1}'s ({_seconds(ns[i - 1])})")
+        raise ValueError(
+            f'pose stamps must increase by at least {MIN_STAMP_STEP_S:g} s (10 kHz) '
+            f"from pose to pose: pose {i}'s stamp ({_seconds(ns[i])}) {how} "
+            f"pose {i - 1}'s ({_seconds(ns[i - 1])})"
+        )
     total = (ns[-1] - ns[0]) * 1e-9
     if total > MAX_PATH_DURATION_S:
-        raise ValueError(f'pose stamps span {total:.6g} s, '
-                         f'more than {MAX_PATH_DURATION_S:g} s (a day)')
+        raise ValueError(
+            f'pose stamps span {total:.6g} s, more than {MAX_PATH_DURATION_S:g} s (a day)'
+        )
     return (ns - ns[0]) * 1e-9
 
 
@@ -134,7 +145,7 @@ def _seconds(ns):
 def timestamps(count, rate_hz):
     """``count`` times (s) at ``rate_hz``: 0, 1/rate, 2/rate and so on."""
     if not (rate_hz > 0 and np.isfinite(rate_hz)):
-        raise ValueError(f"rate must be a positive number of Hz, got {rate_hz}")
+        raise ValueError(f'rate must be a positive number of Hz, got {rate_hz}')
     return np.arange(count) / float(rate_hz)
 
 
@@ -160,9 +171,14 @@ def sample_arc_center(center, axis, start, angle, steps=50):
     from .geometry import rotate_about_axis, unit_vector
 
     center = np.asarray(center, dtype=float)
-    k = unit_vector(axis, "arc axis")
+    k = unit_vector(axis, 'arc axis')
     thetas = np.linspace(0.0, angle, steps + 1)
-    return rotate_about_axis(k, thetas, np.broadcast_to(np.asarray(start, dtype=float) - center, (steps + 1, 3))) + center
+    return (
+        rotate_about_axis(
+            k, thetas, np.broadcast_to(np.asarray(start, dtype=float) - center, (steps + 1, 3))
+        )
+        + center
+    )
 
 
 def arc_through(start, via, end):
@@ -172,7 +188,9 @@ def arc_through(start, via, end):
     n = np.cross(ab, ac)
     nn = float(n @ n)
     if nn < 1e-24 * max(ab @ ab, ac @ ac, 1e-300) ** 2:
-        raise ValueError(f"arc points {a.tolist()}, {b.tolist()}, {c.tolist()} are collinear: no circle through them")
+        raise ValueError(
+            f'arc points {a.tolist()}, {b.tolist()}, {c.tolist()} are collinear: no circle through them'
+        )
     center = a + (np.cross(n, ab) * (ac @ ac) + np.cross(ac, n) * (ab @ ab)) / (2.0 * nn)
     axis = n / np.sqrt(nn)
 
@@ -200,7 +218,8 @@ def poses_with_orientation(points, R):
 
 @dataclass
 class PathReport:
-    """What happened along a path; angles in radians.
+    """
+    What happened along a path; angles in radians.
 
     ``q`` (M, n): the chosen branch per step, NaN rows where unreachable;
     ``counts`` (M,); ``unreachable`` [(step, reason)]; ``count_changes``
@@ -217,7 +236,9 @@ class PathReport:
     jumps: list = field(default_factory=list)
     singular: list = field(default_factory=list)
     sigma_min: np.ndarray | None = None
-    start_offset: float = float("nan")  # rad: largest joint change from ``start_q`` to the first step (not a path jump)
+    start_offset: float = float(
+        'nan'
+    )  # rad: largest joint change from ``start_q`` to the first step (not a path jump)
 
     @property
     def largest_step(self):
@@ -236,31 +257,42 @@ class PathReport:
         i, s = self.largest_step
         un = [k for k, _ in self.unreachable]
         return {
-            "path_steps": str(len(self.counts)),
-            "path_steps_solved": str(int(np.sum(self.counts > 0))),
-            "path_unreachable_steps": _ranges(un),
-            "path_unreachable_reason": self.unreachable[0][1] if self.unreachable else "",
-            "path_largest_joint_step_deg": f"{np.degrees(s):.4f}" + (f" at step {i}" if i is not None else ""),
-            "path_jumps": ", ".join(f"{k} ({np.degrees(r):.2f} deg)" for k, r in self.jumps),
-            "path_count_changes": ", ".join(f"{k}: {a}->{b}" for k, a, b in self.count_changes),
-            "path_singular_steps": _ranges([k for k, _ in self.singular]),
-            "path_start_offset_deg": "" if np.isnan(self.start_offset) else f"{np.degrees(self.start_offset):.4f}",
+            'path_steps': str(len(self.counts)),
+            'path_steps_solved': str(int(np.sum(self.counts > 0))),
+            'path_unreachable_steps': _ranges(un),
+            'path_unreachable_reason': self.unreachable[0][1] if self.unreachable else '',
+            'path_largest_joint_step_deg': f'{np.degrees(s):.4f}'
+            + (f' at step {i}' if i is not None else ''),
+            'path_jumps': ', '.join(f'{k} ({np.degrees(r):.2f} deg)' for k, r in self.jumps),
+            'path_count_changes': ', '.join(f'{k}: {a}->{b}' for k, a, b in self.count_changes),
+            'path_singular_steps': _ranges([k for k, _ in self.singular]),
+            'path_start_offset_deg': ''
+            if np.isnan(self.start_offset)
+            else f'{np.degrees(self.start_offset):.4f}',
         }
 
     def summary(self):
         i, s = self.largest_step
-        lines = [f"{len(self.counts)} steps, {int(np.sum(self.counts > 0))} solved, branch counts {sorted(set(self.counts.tolist()))}"]
-        lines.append(f"largest joint step {np.degrees(s):.3f} deg (at step {i})" if i is not None else "no two consecutive steps solved")
+        lines = [
+            f'{len(self.counts)} steps, {int(np.sum(self.counts > 0))} solved, branch counts {sorted(set(self.counts.tolist()))}'
+        ]
+        lines.append(
+            f'largest joint step {np.degrees(s):.3f} deg (at step {i})'
+            if i is not None
+            else 'no two consecutive steps solved'
+        )
         if self.unreachable:
             first, last = self.unreachable[0][0], self.unreachable[-1][0]
-            lines.append(f"unreachable: {len(self.unreachable)} steps ({first}..{last}); first reason: {self.unreachable[0][1]}")
+            lines.append(
+                f'unreachable: {len(self.unreachable)} steps ({first}..{last}); first reason: {self.unreachable[0][1]}'
+            )
         for step, a, b in self.count_changes:
-            lines.append(f"branch count changes at step {step}: {a} -> {b}")
+            lines.append(f'branch count changes at step {step}: {a} -> {b}')
         for step, rad in self.jumps:
-            lines.append(f"joint jump at step {step}: {np.degrees(rad):.3f} deg")
+            lines.append(f'joint jump at step {step}: {np.degrees(rad):.3f} deg')
         for step, sv in self.singular:
-            lines.append(f"near-singular at step {step}: smallest singular value {sv:.3g}")
-        return "\n".join(lines)
+            lines.append(f'near-singular at step {step}: smallest singular value {sv:.3g}')
+        return '\n'.join(lines)
 
 
 def _ranges(indices):
@@ -272,12 +304,14 @@ def _ranges(indices):
         elif k is not None and k == prev + 1:
             prev = k
         else:
-            out.append(f"{start}" if start == prev else f"{start}-{prev}")
+            out.append(f'{start}' if start == prev else f'{start}-{prev}')
             start = prev = k
-    return ", ".join(x for x in out if x != "None")
+    return ', '.join(x for x in out if x != 'None')
 
 
-def follow_branches(chain, batch, start_q=None, jump_threshold=np.radians(10.0), singular_threshold=1e-3):
+def follow_branches(
+    chain, batch, start_q=None, jump_threshold=np.radians(10.0), singular_threshold=1e-3
+):
     """Choose a continuous branch sequence through a solved path (a :class:`BatchSolution`)."""
     from .refine import jacobian_and_pose
 
@@ -301,7 +335,9 @@ def follow_branches(chain, batch, start_q=None, jump_threshold=np.radians(10.0),
             continue
         branches = batch.q[i, :k]
         diff = np.abs(joint_difference(branches, prev, chain.limits))
-        j = int(np.argmin(np.linalg.norm(diff, axis=1)))  # the metric of single targets (joint_distance)
+        j = int(
+            np.argmin(np.linalg.norm(diff, axis=1))
+        )  # the metric of single targets (joint_distance)
         q[i] = branches[j]
         report.chosen[i] = j
         if first:
@@ -321,5 +357,8 @@ def follow_branches(chain, batch, start_q=None, jump_threshold=np.radians(10.0),
             J = J[:, :3]
         sig[ok] = np.linalg.svd(J, compute_uv=False)[:, -1]
     report.sigma_min = sig
-    report.singular = [(int(i), float(sig[i])) for i in np.flatnonzero(ok & (sig < singular_threshold * max(chain.scale, 1e-300)))]
+    report.singular = [
+        (int(i), float(sig[i]))
+        for i in np.flatnonzero(ok & (sig < singular_threshold * max(chain.scale, 1e-300)))
+    ]
     return report

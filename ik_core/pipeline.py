@@ -1,4 +1,5 @@
-"""One target through the compiled pipeline: the family kernel, then the compiled finalize, in one call.
+"""
+One target through the compiled pipeline: the family kernel, then the compiled finalize, in one call.
 
 Layer 5 of ik_core, above the solvers' registry (:mod:`ik_core.solvers.registry`) and
 the finalize kernels (:mod:`ik_core.branches`).
@@ -33,15 +34,14 @@ residuals and R flag masks (exact in float64)::
 
 from __future__ import annotations
 
-
 import numpy as np
 
-from .branches import Solution, finalize_one, no_branch_reason
+from .branches import finalize_one, no_branch_reason, Solution
 from .flags import CHECK_POINT, CHECK_POSE
 from .model.chain import LIMITS_COPIES
 from .numerics.jit import kernel
-from .solvers.base import FAR_FACTOR, TARGET_OK, point_check, pose_check, reach_bound
-from .solvers.registry import JOINTS, family_candidates
+from .solvers.base import FAR_FACTOR, point_check, pose_check, reach_bound, TARGET_OK
+from .solvers.registry import family_candidates, JOINTS
 from .solvers.reversal import inverse_pose_one, unreverse_candidates_one
 
 HEADER = 7
@@ -50,7 +50,8 @@ _FIXED = 13  # blob entries before the constants
 
 @kernel
 def _solve_into(blob, pose, check, out):
-    """The family kernel and finalize for a checked target ``pose`` (4, 4); returns the count.
+    """
+    The family kernel and finalize for a checked target ``pose`` (4, 4); returns the count.
 
     ``check``: the FK check's mode (``CHECK_POINT``, ``CHECK_POSE``, ``CHECK_ATTITUDE``).
     """
@@ -72,15 +73,30 @@ def _solve_into(blob, pose, check, out):
     out_q = out[HEADER:HEADER + R * n].reshape((R, n))
     out_res = out[HEADER + R * n:HEADER + R * n + R]
     out_flags = np.empty(R, dtype=np.int64)
-    if blob[12] != 0.0:  # the reversed chain's family, for the inverse target, then the chain's joint order
-        written, reason, d0, d1 = family_candidates(code, consts, inverse_pose_one(pose), cand_q,
-                                                    cand_flags)
+    if (
+        blob[12] != 0.0
+    ):  # the reversed chain's family, for the inverse target, then the chain's joint order
+        written, reason, d0, d1 = family_candidates(
+            code, consts, inverse_pose_one(pose), cand_q, cand_flags
+        )
         unreverse_candidates_one(cand_q, cand_flags, written)
     else:
         written, reason, d0, d1 = family_candidates(code, consts, pose, cand_q, cand_flags)
-    u, c, st, f, b = finalize_one(axes, points, home, limits, mode, pose, check,
-                                  cand_q[:written], cand_flags[:written], tol, out_q, out_res,
-                                  out_flags)
+    u, c, st, f, b = finalize_one(
+        axes,
+        points,
+        home,
+        limits,
+        mode,
+        pose,
+        check,
+        cand_q[:written],
+        cand_flags[:written],
+        tol,
+        out_q,
+        out_res,
+        out_flags,
+    )
     base = HEADER + R * n + R
     for k in range(c):
         out[base + k] = out_flags[k]
@@ -116,11 +132,31 @@ def solve_pose_into(blob, pose, out):
 class SinglePlan:
     """One chain, solver and option set, packed for :func:`solve_point_into` / :func:`solve_pose_into`."""
 
-    __slots__ = ('blob', 'n', 'rows_out', 'out_size', 'is_pose', 'run', 'solver', 'reason_text',
-                 'tolerance', 'joint_names', 'direct')
+    __slots__ = (
+        'blob',
+        'n',
+        'rows_out',
+        'out_size',
+        'is_pose',
+        'run',
+        'solver',
+        'reason_text',
+        'tolerance',
+        'joint_names',
+        'direct',
+    )
 
-    def __init__(self, chain, kernel_plan, is_pose, respect_limits, tolerance, solver_name,
-                 direct=True, reverse=False):
+    def __init__(
+        self,
+        chain,
+        kernel_plan,
+        is_pose,
+        respect_limits,
+        tolerance,
+        solver_name,
+        direct=True,
+        reverse=False,
+    ):
         a = chain.arrays
         n = JOINTS[kernel_plan.code]
         mode = a.limit_mode(respect_limits)
@@ -128,10 +164,29 @@ class SinglePlan:
         far = FAR_FACTOR * reach_bound(chain) + tolerance
         consts = np.asarray(kernel_plan.consts, dtype=np.float64).ravel()
         check = CHECK_POSE if kernel_plan.check < 0 else kernel_plan.check
-        head = [kernel_plan.code, n, kernel_plan.rows, rows_out, mode, tolerance, far,
-                *chain.points[0], consts.size, check, 1.0 if reverse else 0.0]
-        self.blob = np.concatenate([np.asarray(head, dtype=np.float64), consts, a.axes.ravel(),
-                                    a.points.ravel(), a.home.ravel(), a.limits.ravel()])
+        head = [
+            kernel_plan.code,
+            n,
+            kernel_plan.rows,
+            rows_out,
+            mode,
+            tolerance,
+            far,
+            *chain.points[0],
+            consts.size,
+            check,
+            1.0 if reverse else 0.0,
+        ]
+        self.blob = np.concatenate(
+            [
+                np.asarray(head, dtype=np.float64),
+                consts,
+                a.axes.ravel(),
+                a.points.ravel(),
+                a.home.ravel(),
+                a.limits.ravel(),
+            ]
+        )
         self.blob.setflags(write=False)
         self.n = n
         self.rows_out = rows_out
@@ -145,7 +200,8 @@ class SinglePlan:
         self.direct = direct  # the user's target is the kernel's (False: an arm with < 6 joints)
 
     def solve(self, target):
-        """The :class:`Solution` for a C-contiguous float64 target of this plan's kind, or None.
+        """
+        The :class:`Solution` for a C-contiguous float64 target of this plan's kind, or None.
 
         None: the target needs the Python path (not finite, not rigid, or beyond reach).
         """
@@ -155,11 +211,22 @@ class SinglePlan:
             return None
         n, R = self.n, self.rows_out
         if count:
-            return Solution(out[HEADER:HEADER + count * n].reshape(count, n),
-                            out[HEADER + R * n:HEADER + R * n + count],
-                            out[HEADER + R * (n + 1):HEADER + R * (n + 1) + count], '',
-                            self.solver, list(self.joint_names))
-        why = no_branch_reason(out[4], out[3], self.reason_text(int(out[0]), out[1], out[2]),
-                               out[5], out[6], self.tolerance)
-        return Solution(np.empty((0, n)), np.empty(0), np.empty(0), why, self.solver,
-                        list(self.joint_names))
+            return Solution(
+                out[HEADER:HEADER + count * n].reshape(count, n),
+                out[HEADER + R * n:HEADER + R * n + count],
+                out[HEADER + R * (n + 1):HEADER + R * (n + 1) + count],
+                '',
+                self.solver,
+                list(self.joint_names),
+            )
+        why = no_branch_reason(
+            out[4],
+            out[3],
+            self.reason_text(int(out[0]), out[1], out[2]),
+            out[5],
+            out[6],
+            self.tolerance,
+        )
+        return Solution(
+            np.empty((0, n)), np.empty(0), np.empty(0), why, self.solver, list(self.joint_names)
+        )

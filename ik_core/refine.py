@@ -1,4 +1,5 @@
-"""Newton refinement of analytic branches on the true chain (near-degenerate robots).
+"""
+Newton refinement of analytic branches on the true chain (near-degenerate robots).
 
 A calibrated URDF whose axes miss intersecting by 1e-4 m is solved on its
 *idealized* geometry (:func:`ik_core.model.families.idealize`); each branch
@@ -43,9 +44,11 @@ TANGENT_MERGE = 1e-4
 def _rotation_log(R):
     """Axis-angle vectors of rotation matrices (M, 3, 3) → (M, 3)."""
     angle = rotation_angle(R)
-    v = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=1)
+    v = np.stack(
+        [R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=1
+    )
     s = np.sin(angle)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid='ignore', divide='ignore'):
         out = np.where((s > 1e-9)[:, None], v * (angle / (2.0 * s))[:, None], 0.5 * v)
     near_pi = angle > np.pi - 1e-6
     if np.any(near_pi):  # axis from the symmetric part
@@ -80,7 +83,13 @@ def _pose_error(chain, x, tgt, pose_target):
     """The Jacobian (position rows only for point targets) and the error ``[p_d - p; log(R_d Rᵀ)]`` at x (M, n)."""
     J, pose = jacobian_and_pose(chain, x)
     if pose_target:
-        return J, np.concatenate([tgt[:, :3, 3] - pose[:, :3, 3], _rotation_log(tgt[:, :3, :3] @ np.swapaxes(pose[:, :3, :3], 1, 2))], axis=1)
+        return J, np.concatenate(
+            [
+                tgt[:, :3, 3] - pose[:, :3, 3],
+                _rotation_log(tgt[:, :3, :3] @ np.swapaxes(pose[:, :3, :3], 1, 2)),
+            ],
+            axis=1,
+        )
     return J[:, :3], tgt - pose[:, :3, 3]
 
 
@@ -104,7 +113,7 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
                 break
         elif np.max(np.abs(err)) < 1e-15 * chain.scale:
             break
-        step = x[active] + np.einsum("mij,mj->mi", np.linalg.pinv(J, rcond=1e-10), err)
+        step = x[active] + np.einsum('mij,mj->mi', np.linalg.pinv(J, rcond=1e-10), err)
         x[active] = wrap_angle(step)  # angles stay in (-π, π]: no digits lost to turns
     else:  # the budget ran out: rows still not converged are dropped (NaN), not left for the FK tolerance to pass
         _, err = _pose_error(chain, x[active], tgt[active], pose_target)
@@ -118,7 +127,8 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
 
 
 def _collapse_tangent_pairs(chain, start, end, targets):
-    """Two candidates from nearby starts that end within ``TANGENT_MERGE`` rad: one branch, slowly reached (in place).
+    """
+    Two candidates from nearby starts that end within ``TANGENT_MERGE`` rad: one branch, slowly reached (in place).
 
     At a tangent the Jacobian is singular and Gauss–Newton converges linearly: a tangent pair of the idealized
     chain can end 2e-6 rad apart, both inside the FK tolerance, too far apart to merge (a fifth branch where there
@@ -127,7 +137,7 @@ def _collapse_tangent_pairs(chain, start, end, targets):
     """
     N, K, n = end.shape
     i, j = np.triu_indices(K, 1)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid='ignore'):
         near_end = _wrapped_gap(end[:, i], end[:, j]) < TANGENT_MERGE
         near_start = _wrapped_gap(start[:, i], start[:, j]) <= WANDER_START
         hit = near_end & near_start
@@ -153,7 +163,8 @@ def _wrapped_gap(a, b):
 
 
 def _drop_wanderers(start, end):
-    """NaN out refined candidates that converged onto another candidate's branch from a start far from it (in place).
+    """
+    NaN out refined candidates that converged onto another candidate's branch from a start far from it (in place).
 
     Two candidates ending within ``TANGENT_MERGE`` would be merged by finalize and flagged ``double_root`` (a
     tangent), or, 2e-6 rad apart after a slow approach, returned twice; when they started more than
@@ -164,8 +175,10 @@ def _drop_wanderers(start, end):
     if K < 2:
         return
     i, j = np.triu_indices(K, 1)
-    with np.errstate(invalid="ignore"):
-        same_end = _wrapped_gap(end[:, i], end[:, j]) < TANGENT_MERGE  # reached exactly or slowly (a singular Jacobian there)
+    with np.errstate(invalid='ignore'):
+        same_end = (
+            _wrapped_gap(end[:, i], end[:, j]) < TANGENT_MERGE
+        )  # reached exactly or slowly (a singular Jacobian there)
         far_start = _wrapped_gap(start[:, i], start[:, j]) > WANDER_START
         hit = same_end & far_start
         if not np.any(hit):

@@ -1,4 +1,5 @@
-"""The self-motion of a redundant arm: every branch for one pose as one joint sweeps its range.
+"""
+The self-motion of a redundant arm: every branch for one pose as one joint sweeps its range.
 
 Layer 5 of ik_core, beside :mod:`ik_core.paths`.  A 7R arm reaches a pose along curves in
 joint space (its self-motion manifold: Burdick, *On the inverse kinematics of redundant
@@ -16,8 +17,8 @@ the other joints' limits); each sample keeps its reason.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -31,7 +32,8 @@ from .solvers.redundancy import hold_refusal, holdable_words
 
 @dataclass
 class SelfMotion:
-    """The branches along a held joint's range.
+    """
+    The branches along a held joint's range.
 
     ``joint`` (0-based) and ``joint_name``: the swept joint; ``values`` (S,) its samples, rad;
     ``q`` (S, T, n): track t's full joint vector at sample s, NaN where the track has no
@@ -85,10 +87,19 @@ def sweep_values(chain, joint, samples):
     return np.linspace(-math.pi, math.pi, samples, endpoint=False)
 
 
-def self_motion(chain, target, joint, samples=181, solver='auto', respect_limits=True,
-                position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, jump_threshold=math.radians(20.0)):
-    """Every branch for ``target`` as ``joint`` (a name or 0-based index) sweeps its range (module doc).
+def self_motion(
+    chain,
+    target,
+    joint,
+    samples=181,
+    solver='auto',
+    respect_limits=True,
+    position_tolerance=DEFAULT_POSITION_TOLERANCE,
+    structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+    jump_threshold=math.radians(20.0),
+):
+    """
+    Every branch for ``target`` as ``joint`` (a name or 0-based index) sweeps its range (module doc).
 
     Returns a :class:`SelfMotion`.  ``samples`` ≥ 2.  A joint whose hold leaves no solvable
     chain (at generic values: :func:`ik_core.solvers.redundancy.hold_refusal`) raises
@@ -110,8 +121,15 @@ def self_motion(chain, target, joint, samples=181, solver='auto', respect_limits
     per_sample, count, reasons, name = [], np.zeros(S, dtype=np.int64), [''] * S, ''
     for s, v in enumerate(values.tolist()):
         try:
-            sol = solve(chain, target, solver, respect_limits, position_tolerance, structure_tolerance,
-                        fixed_joints={j: v})
+            sol = solve(
+                chain,
+                target,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                fixed_joints={j: v},
+            )
         except UnsupportedChain as e:
             per_sample.append((np.empty((0, n)), np.empty(0)))
             reasons[s] = f'at this value: {e.reason}'

@@ -1,4 +1,5 @@
-"""What a long-running IK server does per target, without ROS (the node adapts this class).
+"""
+What a long-running IK server does per target, without ROS (the node adapts this class).
 
 :class:`IkSession` holds one chain and the server's settings (solver,
 limits, tolerances, the orientation for point targets on 6-DOF arms) and
@@ -43,29 +44,35 @@ the error.  Rules:
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 import math
 import threading
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from .numerics.jit import PARALLEL_MIN_ROWS
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
 from .branches import BatchSolution, closest_branch, continuous_joints
-from .short_arms import DEFAULT_PARTIAL_POSE, check_partial_pose, short_arm_family
-from .paths import PathReport, continuous_trajectory, finite_difference_velocities, follow_branches, timestamps
 from .errors import UnsupportedChain
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .model.held import held_chain
-from .solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS, choose_solver
+from .numerics.jit import PARALLEL_MIN_ROWS
+from .paths import (
+    continuous_trajectory,
+    finite_difference_velocities,
+    follow_branches,
+    PathReport,
+    timestamps,
+)
+from .short_arms import check_partial_pose, DEFAULT_PARTIAL_POSE, short_arm_family
+from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from .solvers.base import validate_tolerances
-from .solvers.redundancy import PROBE_VALUES, hold_refusal, holdable_words
+from .solvers.redundancy import hold_refusal, holdable_words, PROBE_VALUES
 from .text import shorten, shorten_all
 
 _TWO_PI = 2.0 * math.pi
 
-SINGULAR_POLICIES = ("reject", "representative")
+SINGULAR_POLICIES = ('reject', 'representative')
 # rad: a joint state beyond this is refused (a double keeps 1e-10 rad below it; 1e300 would
 # choose a branch at random)
 MAX_JOINT_POSITION = 1e6
@@ -86,8 +93,8 @@ class TargetResult:
     q: np.ndarray  # (k, n) every branch
     chosen: int | None
     flags: list
-    error: str = ""
-    warning: str = ""
+    error: str = ''
+    warning: str = ''
     solve_us: float = 0.0
     target: np.ndarray | None = None  # in the base frame
 
@@ -105,7 +112,7 @@ class PathResult:
     q: np.ndarray  # (M, n) the followed branches, NaN rows where unreachable
     times: np.ndarray  # (M,) s from the start
     velocities: np.ndarray  # (M, n) rad/s by finite differences
-    error: str = ""
+    error: str = ''
 
 
 @dataclass
@@ -113,18 +120,18 @@ class SessionStats:
     received: int = 0
     answered: int = 0
     errors: int = 0
-    last_error: str = ""
-    last_target: str = ""
+    last_error: str = ''
+    last_target: str = ''
     last_count: int = 0
     last_solve_us: float = 0.0
     last_ok: bool = True
-    last_warning: str = ""
+    last_warning: str = ''
     extra: dict = field(default_factory=dict)
 
 
 def value_reason(value):
     """None if ``value`` is ``"current"`` or a finite number of radians (or its text), else why."""
-    if isinstance(value, str) and value.strip() == "current":
+    if isinstance(value, str) and value.strip() == 'current':
         return None
     try:
         v = float(value)
@@ -137,13 +144,15 @@ def value_reason(value):
 
 def _held_value(value):
     """``"current"`` or the value in radians (validated by :func:`value_reason`)."""
-    return "current" if isinstance(value, str) and value.strip() == "current" else float(value)
+    return 'current' if isinstance(value, str) and value.strip() == 'current' else float(value)
 
 
 def _solve_in_chunks(chain, targets, settings):
     """:func:`~ik_core.api.solve_batch` of ``targets``, ``PATH_CHUNK`` at a time, as one batch."""
-    parts = [solve_batch(chain, targets[i:i + PATH_CHUNK], **settings)
-             for i in range(0, targets.shape[0], PATH_CHUNK)]
+    parts = [
+        solve_batch(chain, targets[i:i + PATH_CHUNK], **settings)
+        for i in range(0, targets.shape[0], PATH_CHUNK)
+    ]
     if len(parts) == 1:
         return parts[0]
     K = max(p.q.shape[1] for p in parts)
@@ -153,30 +162,52 @@ def _solve_in_chunks(chain, targets, settings):
     i = 0
     for p in parts:
         m, k = p.q.shape[:2]
-        q[i:i + m, :k], residual[i:i + m, :k], bits[i:i + m, :k] = p.q, p.residual, p.flag_bits
+        q[i:i + m, :k], residual[i:i + m, :k], bits[i:i + m, :k] = (
+            p.q,
+            p.residual,
+            p.flag_bits,
+        )
         i += m
-    return BatchSolution(q, np.concatenate([p.count for p in parts]), residual, bits,
-                         [r for p in parts for r in p.reasons], parts[0].solver)
+    return BatchSolution(
+        q,
+        np.concatenate([p.count for p in parts]),
+        residual,
+        bits,
+        [r for p in parts for r in p.reasons],
+        parts[0].solver,
+    )
 
 
 class IkSession:
     """A chain, its solver choice and settings, and the state that carries from target to target."""
 
-    def __init__(self, chain, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                 tool_rpy=None, structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, singular_policy="reject",
-                 partial_pose=DEFAULT_PARTIAL_POSE, redundancy_joint="", redundancy_value="current"):
+    def __init__(
+        self,
+        chain,
+        solver='auto',
+        respect_limits=True,
+        position_tolerance=DEFAULT_POSITION_TOLERANCE,
+        tool_rpy=None,
+        structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+        singular_policy='reject',
+        partial_pose=DEFAULT_PARTIAL_POSE,
+        redundancy_joint='',
+        redundancy_value='current',
+    ):
         self.lock = threading.RLock()  # every change of state and settings; see the module doc
         validate_tolerances(position_tolerance, structure_tolerance)
         self.chain = chain
         self.structure_tolerance = structure_tolerance
-        self.held_joint, self.held_value = None, "current"  # redundancy: see the module doc
+        self.held_joint, self.held_value = None, 'current'  # redundancy: see the module doc
         if redundancy_joint:
             reason = self.check_redundancy(redundancy_joint, redundancy_value, solver)
             if reason is not None:
                 raise UnsupportedChain(solver, reason)
             self.held_joint = chain.joint_names.index(redundancy_joint)
             self.held_value = _held_value(redundancy_value)
-        self.choice = choose_solver(self._choice_chain(), solver, structure_tolerance)  # raises if nothing fits: the caller must not run
+        self.choice = choose_solver(
+            self._choice_chain(), solver, structure_tolerance
+        )  # raises if nothing fits: the caller must not run
         self.solver = solver
         self.respect_limits = bool(respect_limits)
         self.position_tolerance = float(position_tolerance)
@@ -188,23 +219,32 @@ class IkSession:
         self.last_chosen = None
         self._events = 0  # orders external states and answers: the newer one is the reference
         self._reference_event = self._chosen_event = -1
-        self.jump_threshold = np.radians(10.0)  # rad: a larger step between consecutive answers is reported
+        self.jump_threshold = np.radians(
+            10.0
+        )  # rad: a larger step between consecutive answers is reported
         self.stats = SessionStats()
         self._continuous = continuous_joints(chain.limits).tolist()
         self.warm_up()
 
     def warm_up(self):
-        """Solve the chain's home target once, off the record, so that the solver's kernels are loaded now.
+        """
+        Solve the chain's home target once, off the record, so that the solver's kernels are loaded now.
 
         Loading compiled kernels from the cache takes a few hundred ms in a fresh process; a
         server pays it here, at start-up or when its solver is switched, instead of stalling
         the first targets it is sent.
         """
         home = self.chain.home
-        target = np.array(home[:3, 3] if self.target_kind() == "point" else home)  # a writeable copy
-        settings = dict(solver=self.solver, respect_limits=self.respect_limits,
-                        position_tolerance=self.position_tolerance, structure_tolerance=self.structure_tolerance,
-                        fixed_joints=self._held())
+        target = np.array(
+            home[:3, 3] if self.target_kind() == 'point' else home
+        )  # a writeable copy
+        settings = dict(
+            solver=self.solver,
+            respect_limits=self.respect_limits,
+            position_tolerance=self.position_tolerance,
+            structure_tolerance=self.structure_tolerance,
+            fixed_joints=self._held(),
+        )
         solve(self.chain, target, **settings)
         # and a path's chunks: their batch kernels (~25 MB of machine code with every family) were
         # loaded by the first path, which waited for them
@@ -226,16 +266,22 @@ class IkSession:
             return value_reason(value)
         if not joint:
             if self.chain.n == 7:
-                return ('a 7-joint arm needs a held joint (redundancy.joint): one of '
-                        f'{holdable_words(self.chain, solver or self.solver, self.structure_tolerance)}')
+                return (
+                    'a 7-joint arm needs a held joint (redundancy.joint): one of '
+                    f'{holdable_words(self.chain, solver or self.solver, self.structure_tolerance)}'
+                )
             return None
         if joint not in self.chain.joint_names:
             return f'redundancy.joint {shorten(joint)!r} is not a joint of the chain {shorten_all(self.chain.joint_names)}'
         j = self.chain.joint_names.index(joint)
-        reason = hold_refusal(self.chain, j, solver or getattr(self, 'solver', 'auto'), self.structure_tolerance)
+        reason = hold_refusal(
+            self.chain, j, solver or getattr(self, 'solver', 'auto'), self.structure_tolerance
+        )
         if reason is not None:
-            return (f'holding {shorten(joint)!r} leaves no solvable chain ({reason}); joints that may be held: '
-                    f'{holdable_words(self.chain, solver or getattr(self, "solver", "auto"), self.structure_tolerance)}')
+            return (
+                f'holding {shorten(joint)!r} leaves no solvable chain ({reason}); joints that may be held: '
+                f'{holdable_words(self.chain, solver or getattr(self, "solver", "auto"), self.structure_tolerance)}'
+            )
         return None
 
     def set_redundancy(self, joint, value):
@@ -246,7 +292,9 @@ class IkSession:
         with self.lock:
             self.held_joint = self.chain.joint_names.index(joint) if joint else None
             self.held_value = _held_value(value)
-            self.choice = choose_solver(self._choice_chain(), self.solver, self.structure_tolerance)
+            self.choice = choose_solver(
+                self._choice_chain(), self.solver, self.structure_tolerance
+            )
             self.warm_up()
 
     def _held(self):
@@ -254,7 +302,7 @@ class IkSession:
         j = self.held_joint
         if j is None:
             return None
-        if self.held_value != "current":
+        if self.held_value != 'current':
             return {j: self.held_value}
         if self.reference is not None:
             return {j: float(self.reference[j])}
@@ -267,16 +315,16 @@ class IkSession:
         """What is held, for the diagnostics: ``"joint3 at 0.52 rad (current)"``, or ``""``."""
         held = self._held()
         if held is None:
-            return ""
-        (j, v), = held.items()
-        how = "current" if self.held_value == "current" else "set"
-        return f"{shorten(self.chain.joint_names[j])} at {v:.6g} rad ({how})"
+            return ''
+        ((j, v),) = held.items()
+        how = 'current' if self.held_value == 'current' else 'set'
+        return f'{shorten(self.chain.joint_names[j])} at {v:.6g} rad ({how})'
 
     # ------------------------------------------------------------ settings
     def check_solver(self, name):
         """None if ``name`` can serve this chain, else the reason it cannot."""
-        if name != "auto" and name not in SOLVERS:
-            return f"unknown solver {name!r}; choose one of {['auto', *SOLVERS]}"
+        if name != 'auto' and name not in SOLVERS:
+            return f'unknown solver {name!r}; choose one of {["auto", *SOLVERS]}'
         try:
             choose_solver(self._choice_chain(), name, self.structure_tolerance)
         except UnsupportedChain as e:
@@ -298,7 +346,7 @@ class IkSession:
         if rpy is None or len(rpy) == 0:
             return None
         if len(rpy) != 3 or not np.all(np.isfinite(np.asarray(rpy, dtype=float))):
-            return f"tool_orientation_rpy must be empty or three finite numbers (roll, pitch, yaw in rad), got {list(rpy)}"
+            return f'tool_orientation_rpy must be empty or three finite numbers (roll, pitch, yaw in rad), got {list(rpy)}'
         return None
 
     def set_tool_rpy(self, rpy):
@@ -316,7 +364,9 @@ class IkSession:
 
     def set_singular_policy(self, policy):
         if policy not in SINGULAR_POLICIES:
-            raise ValueError(f"singular_policy must be one of {list(SINGULAR_POLICIES)}, got {policy!r}")
+            raise ValueError(
+                f'singular_policy must be one of {list(SINGULAR_POLICIES)}, got {policy!r}'
+            )
         self.singular_policy = policy
 
     def set_reference(self, names, positions):
@@ -324,7 +374,8 @@ class IkSession:
         return not self.take_reference(names, positions)[0]
 
     def take_reference(self, names, positions, echo=None):
-        """Take an external joint state as the reference: ``('', '')``, or ``(label, why)`` if not.
+        """
+        Take an external joint state as the reference: ``('', '')``, or ``(label, why)`` if not.
 
         ``label`` is one of :data:`REFERENCE_REFUSED` (a malformed message) or
         :data:`REFERENCE_IGNORED` (no positions, none of the chain's joints, or
@@ -368,8 +419,10 @@ class IkSession:
         far = np.flatnonzero(np.abs(q) > MAX_JOINT_POSITION)
         if far.size:
             i = far[0]
-            why = (f'position of {shorten(self.chain.joint_names[i])!r} is {q[i]:.6g} rad, '
-                   f'beyond ±{MAX_JOINT_POSITION:g} rad')
+            why = (
+                f'position of {shorten(self.chain.joint_names[i])!r} is {q[i]:.6g} rad, '
+                f'beyond ±{MAX_JOINT_POSITION:g} rad'
+            )
             return 'out of range', why, None
         if echo is not None and np.allclose(q, echo):
             return 'own output', 'equal to our own last output', None
@@ -394,10 +447,10 @@ class IkSession:
     def current_reference(self):
         """``(q, source)``: the newer of the external joint state and the last answer, else zero."""
         if self.reference is not None and self._reference_event > self._chosen_event:
-            return self.reference, "external joint_states"
+            return self.reference, 'external joint_states'
         if self.last_chosen is not None:
-            return np.array(self.last_chosen), "last answer"
-        return np.zeros(self.chain.n), "zero configuration"
+            return np.array(self.last_chosen), 'last answer'
+        return np.zeros(self.chain.n), 'zero configuration'
 
     def _reference_list(self):
         """:meth:`current_reference`'s q as a list of floats (the per-target path, without array round trips)."""
@@ -429,14 +482,16 @@ class IkSession:
     # ------------------------------------------------------------ targets
     def _to_base(self, frame_id):
         """The transform from ``frame_id`` to the base; None for the base itself (nothing to do)."""
-        if frame_id in ("", self.chain.base_link):
+        if frame_id in ('', self.chain.base_link):
             return None
         T = self.chain.fixed_frames.get(frame_id)
         if T is None:
             known = shorten_all(sorted(self.chain.fixed_frames))
-            raise ValueError(f"frame_id '{shorten(frame_id)}' is not the base "
-                             f"'{shorten(self.chain.base_link)}' or a frame fixed to it {known} "
-                             '(no tf2 here)')
+            raise ValueError(
+                f"frame_id '{shorten(frame_id)}' is not the base "
+                f"'{shorten(self.chain.base_link)}' or a frame fixed to it {known} "
+                '(no tf2 here)'
+            )
         return T
 
     def reject(self, error):
@@ -449,9 +504,17 @@ class IkSession:
         self.stats.errors += 1
         self.stats.last_error = error
         self.stats.last_ok = False
-        return TargetResult(False, np.empty((0, self.chain.n)), None, [], error=error, solve_us=solve_us, target=target)
+        return TargetResult(
+            False,
+            np.empty((0, self.chain.n)),
+            None,
+            [],
+            error=error,
+            solve_us=solve_us,
+            target=target,
+        )
 
-    def solve_point(self, point, frame_id=""):
+    def solve_point(self, point, frame_id=''):
         """A PointStamped's content → :class:`TargetResult`."""
         with self.lock:
             return self._solve_point(point, frame_id)
@@ -461,19 +524,21 @@ class IkSession:
         try:
             p = np.asarray(point, dtype=float)
             if p.shape != (3,) or not np.all(np.isfinite(p)):
-                raise ValueError(f"target point must be three finite numbers, got {np.asarray(point).tolist()}")
+                raise ValueError(
+                    f'target point must be three finite numbers, got {np.asarray(point).tolist()}'
+                )
             T_base = self._to_base(frame_id)
         except ValueError as e:
             return self._fail(str(e))
         if T_base is not None:
             p = T_base[:3, :3] @ p + T_base[:3, 3]
-        self.stats.last_target = "point [{:.6f}, {:.6f}, {:.6f}] m".format(*p.tolist())
-        if self.target_kind() == "pose":
+        self.stats.last_target = 'point [{:.6f}, {:.6f}, {:.6f}] m'.format(*p.tolist())
+        if self.target_kind() == 'pose':
             R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
             return self._solve(homogeneous(R, p))
         return self._solve(p)
 
-    def solve_pose(self, T, frame_id=""):
+    def solve_pose(self, T, frame_id=''):
         """A PoseStamped's content (as a 4×4) → :class:`TargetResult`."""
         with self.lock:
             return self._solve_pose(T, frame_id)
@@ -483,24 +548,32 @@ class IkSession:
         try:
             T = np.asarray(T, dtype=float)
             if T.shape != (4, 4) or not np.all(np.isfinite(T)):
-                raise ValueError(f"target pose must be finite, got {T.tolist()}")
+                raise ValueError(f'target pose must be finite, got {T.tolist()}')
             T_base = self._to_base(frame_id)
             if T_base is not None:
                 T = T_base @ T
-            if self.target_kind() != "pose" and short_arm_family(self.chain) is None:
-                raise ValueError(f"pose targets need a 6-joint arm; this chain has {self.chain.n} joints (send a PointStamped to ~/target)")
+            if self.target_kind() != 'pose' and short_arm_family(self.chain) is None:
+                raise ValueError(
+                    f'pose targets need a 6-joint arm; this chain has {self.chain.n} joints (send a PointStamped to ~/target)'
+                )
         except ValueError as e:
             return self._fail(str(e))
-        self.stats.last_target = "pose p=[{:.6f}, {:.6f}, {:.6f}] m".format(*T[:3, 3].tolist())
+        self.stats.last_target = 'pose p=[{:.6f}, {:.6f}, {:.6f}] m'.format(*T[:3, 3].tolist())
         return self._solve(T)
 
     def _solve(self, target):
         t0 = time.perf_counter()
         try:
-            sol = solve(self.chain, target, solver=self.solver, respect_limits=self.respect_limits,
-                        position_tolerance=self.position_tolerance,
-                        structure_tolerance=self.structure_tolerance,
-                        partial_pose=self.partial_pose, fixed_joints=self._held())
+            sol = solve(
+                self.chain,
+                target,
+                solver=self.solver,
+                respect_limits=self.respect_limits,
+                position_tolerance=self.position_tolerance,
+                structure_tolerance=self.structure_tolerance,
+                partial_pose=self.partial_pose,
+                fixed_joints=self._held(),
+            )
         except ValueError as e:  # NaN/inf, malformed pose, unsupported chain
             return self._fail(str(e), target, (time.perf_counter() - t0) * 1e6)
         us = (time.perf_counter() - t0) * 1e6
@@ -508,15 +581,24 @@ class IkSession:
         self.stats.last_count = sol.count
         if sol.count == 0:
             return self._fail(sol.reason, target, us)
-        warning = ""
-        free = sorted({f for flags in sol.flags for f in flags if f.endswith("_free") or f == "wrist_singular"})
+        warning = ''
+        free = sorted(
+            {
+                f
+                for flags in sol.flags
+                for f in flags
+                if f.endswith('_free') or f == 'wrist_singular'
+            }
+        )
         if free:
-            msg = f"singular target: {', '.join(free)} (infinitely many solutions)"
-            if self.singular_policy == "reject":
+            msg = f'singular target: {", ".join(free)} (infinitely many solutions)'
+            if self.singular_policy == 'reject':
                 return self._fail(msg + "; singular_policy is 'reject'", target, us)
-            warning = msg + "; publishing the documented representatives"
+            warning = msg + '; publishing the documented representatives'
         ref = self._reference_list()
-        if sol.count > 32:  # many branches (joints that turn more than once): one vectorized distance
+        if (
+            sol.count > 32
+        ):  # many branches (joints that turn more than once): one vectorized distance
             k = closest_branch(sol.q, np.asarray(ref), self.chain.limits)
             branches = {k: sol.q[k].tolist()}
         else:  # a few: plain floats beat numpy's per-call cost
@@ -525,7 +607,9 @@ class IkSession:
         if self.last_chosen is not None:
             step = max(abs(d) for d in self._difference(branches[k], self.last_chosen))
             if step > self.jump_threshold:
-                warning = (warning + "; " if warning else "") + f"joint jump of {np.degrees(step):.2f} deg from the previous answer"
+                warning = (
+                    warning + '; ' if warning else ''
+                ) + f'joint jump of {np.degrees(step):.2f} deg from the previous answer'
         self._chose(sol.q[k])
         self.stats.answered += 1
         self.stats.last_ok = True
@@ -534,7 +618,8 @@ class IkSession:
 
     # ------------------------------------------------------------ paths
     def solve_path(self, targets, frames=None, times=None, rate_hz=50.0):
-        """Solve a whole path and follow one continuous branch through it.
+        """
+        Solve a whole path and follow one continuous branch through it.
 
         ``targets``: (M, 3) points or (M, 4, 4) poses (for a 6-DOF arm, points
         take the tool orientation as :meth:`solve_point` does); ``frames``: one
@@ -551,10 +636,14 @@ class IkSession:
         with self.lock:
             self.stats.received += 1
             ref, _ = self.current_reference()
-            settings = dict(solver=self.solver, respect_limits=self.respect_limits,
-                            position_tolerance=self.position_tolerance,
-                            structure_tolerance=self.structure_tolerance,
-                            partial_pose=self.partial_pose, fixed_joints=self._held())
+            settings = dict(
+                solver=self.solver,
+                respect_limits=self.respect_limits,
+                position_tolerance=self.position_tolerance,
+                structure_tolerance=self.structure_tolerance,
+                partial_pose=self.partial_pose,
+                fixed_joints=self._held(),
+            )
             pose_kind = self.target_kind() == 'pose'
             tool_R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
             jump_threshold = self.jump_threshold
@@ -574,8 +663,10 @@ class IkSession:
         report = follow_branches(self.chain, batch, start_q=ref, jump_threshold=jump_threshold)
         if report.unreachable:
             first, why = report.unreachable[0]
-            msg = (f"path not followable: {len(report.unreachable)} of {M} steps unreachable "
-                   f"({report.as_dict()['path_unreachable_steps']}); step {first}: {why}")
+            msg = (
+                f'path not followable: {len(report.unreachable)} of {M} steps unreachable '
+                f'({report.as_dict()["path_unreachable_steps"]}); step {first}: {why}'
+            )
             result = PathResult(False, report, report.q, times, np.zeros((M, n)), msg)
         else:
             q = continuous_trajectory(report.q, self.chain.limits)
@@ -635,26 +726,26 @@ class IkSession:
     def _diagnostics(self):
         s = self.stats
         if not s.last_ok:
-            level, message = 2, f"error: {s.last_error}"
+            level, message = 2, f'error: {s.last_error}'
         elif s.last_warning:
             level, message = 1, s.last_warning
         else:
-            level, message = 0, "ok" if s.received else "waiting for targets"
+            level, message = 0, 'ok' if s.received else 'waiting for targets'
         values = {
-            "robot": shorten(self.chain.name),
-            "joints": ", ".join(shorten(n) for n in self.chain.joint_names),
-            "solver": self.choice.name,
-            "solver_requested": self.solver,
-            "solver_reason": self.choice.why,
-            "last_target": s.last_target,
-            "branches": str(s.last_count),
-            "solve_time_us": f"{s.last_solve_us:.1f}",
-            "last_error": s.last_error,
-            "targets_received": str(s.received),
-            "targets_answered": str(s.answered),
-            "errors": str(s.errors),
-            "reference": self.current_reference()[1],
-            "redundancy": self.redundancy_text(),
+            'robot': shorten(self.chain.name),
+            'joints': ', '.join(shorten(n) for n in self.chain.joint_names),
+            'solver': self.choice.name,
+            'solver_requested': self.solver,
+            'solver_reason': self.choice.why,
+            'last_target': s.last_target,
+            'branches': str(s.last_count),
+            'solve_time_us': f'{s.last_solve_us:.1f}',
+            'last_error': s.last_error,
+            'targets_received': str(s.received),
+            'targets_answered': str(s.answered),
+            'errors': str(s.errors),
+            'reference': self.current_reference()[1],
+            'redundancy': self.redundancy_text(),
         }
         values.update(s.extra)
         return level, message, values

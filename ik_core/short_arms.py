@@ -1,4 +1,5 @@
-"""Targets of arms with fewer than six joints: the components they control, and the rest.
+"""
+Targets of arms with fewer than six joints: the components they control, and the rest.
 
 A 2R planar arm controls a point in its plane; a 3R planar arm that point and the tool angle;
 a 4-joint arm with a base yaw and three pitch axes a point and the pitch; the 5-joint arm of
@@ -45,8 +46,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import UnsupportedChain
-from .model.families import (PLANAR_2R, PLANAR_3R, SHORT_ARMS, YAW_PITCH_4, YAW_PITCH_5,
-                             classify_chain)
+from .model.families import (
+    classify_chain,
+    PLANAR_2R,
+    PLANAR_3R,
+    SHORT_ARMS,
+    YAW_PITCH_4,
+    YAW_PITCH_5,
+)
 from .solvers.base import validate_target_rows, validate_targets
 
 PARTIAL_POSE_MODES = ('closest', 'reject')
@@ -58,13 +65,18 @@ CONTROLLED = {
     YAW_PITCH_4: 'the point and the pitch',
     YAW_PITCH_5: 'the point, the pitch and the roll',
 }
-_ANGLES = {PLANAR_2R: (), PLANAR_3R: ('tool_angle',), YAW_PITCH_4: ('pitch',),
-           YAW_PITCH_5: ('pitch', 'roll')}
+_ANGLES = {
+    PLANAR_2R: (),
+    PLANAR_3R: ('tool_angle',),
+    YAW_PITCH_4: ('pitch',),
+    YAW_PITCH_5: ('pitch', 'roll'),
+}
 
 
 @dataclass(frozen=True)
 class ArmTarget:
-    """The components an arm with fewer than six joints controls (module doc, conventions).
+    """
+    The components an arm with fewer than six joints controls (module doc, conventions).
 
     ``position`` (3,) m in the base frame; ``tool_angle`` for the 3R planar arm, ``pitch`` for
     the 4-joint arm, ``pitch`` and ``roll`` for the 5-joint arm (rad); the others None.
@@ -84,6 +96,7 @@ def check_partial_pose(mode):
 
 def short_arm_family(chain):
     """The chain's family name if it is an arm with fewer than six joints, else None."""
+
     def family():
         name = classify_chain(chain).name
         return name if name in SHORT_ARMS else None
@@ -114,7 +127,8 @@ def _poses(R, p):
 
 
 def canonical_targets(chain, family, kind, arr):
-    """The targets the family's kernel and FK check take, from validated ``arr`` of ``kind``.
+    """
+    The targets the family's kernel and FK check take, from validated ``arr`` of ``kind``.
 
     ``arr`` (N, 3) points or (N, 4, 4) poses.  Returns (N, 3) points (2R) or (N, 4, 4) poses
     whose controlled components are the given ones and whose others the arm can take (module
@@ -125,9 +139,12 @@ def canonical_targets(chain, family, kind, arr):
     n = _pitch_axis(chain, family)
     R0, p0 = chain.home[:3, :3], chain.home[:3, 3]
     if kind == 'point' and family != PLANAR_2R:
-        raise UnsupportedChain('paden_kahan', f'a {chain.n}-joint {family} arm takes pose targets '
-                               f'(it controls {CONTROLLED[family]}): give a pose (4, 4) or an '
-                               f'ArmTarget with {" and ".join(_ANGLES[family])}, not a point')
+        raise UnsupportedChain(
+            'paden_kahan',
+            f'a {chain.n}-joint {family} arm takes pose targets '
+            f'(it controls {CONTROLLED[family]}): give a pose (4, 4) or an '
+            f'ArmTarget with {" and ".join(_ANGLES[family])}, not a point',
+        )
     p = arr if kind == 'point' else arr[:, :3, 3]
     if family in (PLANAR_2R, PLANAR_3R):
         p = p - np.outer((p - p0) @ n, n)  # onto the plane the tool point moves in
@@ -153,15 +170,18 @@ def from_arm_target(chain, family, target: ArmTarget):
     """The kernel's target, (3,) or (4, 4), of an :class:`ArmTarget`; a misfit: ``ValueError``."""
     p = np.asarray(target.position, dtype=float)
     if p.shape != (3,) or not np.all(np.isfinite(p)):
-        raise ValueError('ArmTarget.position must be three finite numbers, got '
-                         f'{target.position!r}')
+        raise ValueError(
+            f'ArmTarget.position must be three finite numbers, got {target.position!r}'
+        )
     wanted = _ANGLES[family]
     given = {a: getattr(target, a) for a in ('pitch', 'roll', 'tool_angle')}
     for name, value in given.items():
         if (value is None) == (name in wanted):
             need = ' and '.join(wanted) if wanted else 'no angle'
-            raise ValueError(f'a {chain.n}-joint {family} arm controls {CONTROLLED[family]}: its '
-                             f'ArmTarget takes {need}, got {name}={value!r}')
+            raise ValueError(
+                f'a {chain.n}-joint {family} arm controls {CONTROLLED[family]}: its '
+                f'ArmTarget takes {need}, got {name}={value!r}'
+            )
         if value is not None and not np.isfinite(float(value)):
             raise ValueError(f'ArmTarget.{name} must be finite, got {value!r}')
     n, R0 = _pitch_axis(chain, family), chain.home[:3, :3]
@@ -177,15 +197,17 @@ def from_arm_target(chain, family, target: ArmTarget):
 
 
 def convert(chain, family, target, batch):
-    """``(canonical, given)``: the kernel's targets, the validated given ones (an ArmTarget: None).
+    """
+    ``(canonical, given)``: the kernel's targets, the validated given ones (an ArmTarget: None).
 
     ``canonical`` keeps the given shape (one target or a batch); a single target whose pitch is
     undefined is a ``ValueError``.
     """
     if isinstance(target, ArmTarget):
         if batch:
-            raise ValueError('solve_batch takes (N, 3) points or (N, 4, 4) poses; ArmTarget '
-                             'is for solve')
+            raise ValueError(
+                'solve_batch takes (N, 3) points or (N, 4, 4) poses; ArmTarget is for solve'
+            )
         return from_arm_target(chain, family, target), None
     if batch:
         kind, arr, bad = validate_target_rows(target)
@@ -202,13 +224,16 @@ def convert(chain, family, target, batch):
     kind, arr = validate_targets(target, batch=False)
     out = canonical_targets(chain, family, kind, arr)
     if not np.all(np.isfinite(out)):
-        raise ValueError(f'the pose\'s attitude has no pitch for this arm: its base axis is along '
-                         f'the tool\'s pitch axis (target {np.asarray(target).tolist()})')
+        raise ValueError(
+            f"the pose's attitude has no pitch for this arm: its base axis is along "
+            f"the tool's pitch axis (target {np.asarray(target).tolist()})"
+        )
     return out[0], (kind, arr)
 
 
 def offsets(chain, kind, given, q):
-    """(M, 2): each branch's FK against its given target, position error (m) and rotation (rad).
+    """
+    (M, 2): each branch's FK against its given target, position error (m) and rotation (rad).
 
     ``q`` (M, n) branches, ``given`` (M, 3) points or (M, 4, 4) poses (the target of each row);
     the rotation is 0 for a point.
@@ -229,13 +254,16 @@ def offsets(chain, kind, given, q):
 
 def _refusal(family, count, off):
     best = int(np.argmin(np.max(off, axis=1)))
-    return (f"partial_pose is 'reject' and the arm cannot take the given pose: it controls "
-            f"{CONTROLLED[family]}; the closest of its {count} branches is {off[best, 0]:.4g} m "
-            f"and {off[best, 1]:.4g} rad from it")
+    return (
+        f"partial_pose is 'reject' and the arm cannot take the given pose: it controls "
+        f'{CONTROLLED[family]}; the closest of its {count} branches is {off[best, 0]:.4g} m '
+        f'and {off[best, 1]:.4g} rad from it'
+    )
 
 
 def apply_partial_pose(chain, family, sol, kind, given, mode, tolerance):
-    """Attach each branch's ``offset`` to ``sol``; ``'reject'`` keeps those within ``tolerance``.
+    """
+    Attach each branch's ``offset`` to ``sol``; ``'reject'`` keeps those within ``tolerance``.
 
     ``given`` the validated target with its batch axis, (1, 3) or (1, 4, 4).
     """
@@ -264,7 +292,7 @@ def apply_partial_pose_batch(chain, family, bat, kind, given, mode, tolerance):
     take = np.take_along_axis
     count = keep.sum(axis=1)
     for i in np.flatnonzero((count == 0) & (bat.count > 0)).tolist():
-        bat.reasons[i] = _refusal(family, int(bat.count[i]), off[i, :bat.count[i]])
+        bat.reasons[i] = _refusal(family, int(bat.count[i]), off[i, : bat.count[i]])
     pad = np.arange(K)[None, :] >= count[:, None]
     bat.q = np.where(pad[..., None], np.nan, take(bat.q, order[..., None], axis=1))
     bat.residual = np.where(pad, np.nan, take(bat.residual, order, axis=1))

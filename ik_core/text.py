@@ -1,4 +1,5 @@
-"""Outside text (frame ids, joint names) repeated in errors, logs and diagnostics.
+"""
+Outside text (frame ids, joint names) repeated in errors, logs and diagnostics.
 
 A sender controls such text: a 1 MB ``frame_id`` would be copied into every
 message that names it.  :func:`shorten` keeps the first :data:`TEXT_LIMIT`

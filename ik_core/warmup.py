@@ -1,4 +1,5 @@
-"""``python -m ik_core warmup``: compile every kernel into the cache once, so later processes start compiled.
+"""
+``python -m ik_core warmup``: compile every kernel into the cache once, so later processes start compiled.
 
 ``make`` runs it at install.  Kernels do not depend on a chain's numbers, only on the
 types of their arguments, so one chain of each family — built here from D–H rows, no
@@ -32,24 +33,32 @@ def family_chains():
     return {
         '3r_generic': Chain.from_dh(**seed),
         '3r_intersecting_12': Chain.from_dh(**{**seed, 'a': [0.0, 2.0, 1.5]}),
-        '3r_parallel_23': Chain.from_dh(a=[0.5, 2.0, 1.5], alpha=[-90 * _DEG, 0.0, 0.0], d=[1.0, 0.2, 0.0]),
-        '6r_spherical_wrist': Chain.from_dh(a=[0, 0.4318, 0.0203, 0, 0, 0],
-                                            alpha=[-90 * _DEG, 0, -90 * _DEG, 90 * _DEG, -90 * _DEG, 0],
-                                            d=[0, 0, 0.15005, 0.4318, 0, 0],
-                                            joint_limits=[[-2 * np.pi, 2 * np.pi]] * 6),
+        '3r_parallel_23': Chain.from_dh(
+            a=[0.5, 2.0, 1.5], alpha=[-90 * _DEG, 0.0, 0.0], d=[1.0, 0.2, 0.0]
+        ),
+        '6r_spherical_wrist': Chain.from_dh(
+            a=[0, 0.4318, 0.0203, 0, 0, 0],
+            alpha=[-90 * _DEG, 0, -90 * _DEG, 90 * _DEG, -90 * _DEG, 0],
+            d=[0, 0, 0.15005, 0.4318, 0, 0],
+            joint_limits=[[-2 * np.pi, 2 * np.pi]] * 6,
+        ),
         # the dual-quaternion paper's arm: a1 ≠ 0 (pieper's wrist centre), axes 2 and 3 meet (dual_quaternion)
-        '6r_wrist_dq_paper': Chain.from_dh(a=[0.4, 0, 0, 0, 0, 0], alpha=[90 * _DEG] * 5 + [0.0],
-                                           d=[0.5, 0, 0.16, 0.45, 0, 0.15]),
+        '6r_wrist_dq_paper': Chain.from_dh(
+            a=[0.4, 0, 0, 0, 0, 0], alpha=[90 * _DEG] * 5 + [0.0], d=[0.5, 0, 0.16, 0.45, 0, 0.15]
+        ),
         '2r_planar': Chain.from_dh(a=[0.4, 0.3], alpha=[0.0, 0.0], d=[0.0, 0.0]),
         '3r_planar': Chain.from_dh(a=[0.4, 0.3, 0.2], alpha=[0.0] * 3, d=[0.0] * 3),
-        '4r_yaw_pitch': Chain.from_dh(a=[0.0, 0.1, 0.1, 0.1], alpha=[90 * _DEG, 0, 0, 0],
-                                      d=[0.1, 0, 0, 0]),
-        '5r_yaw_pitch_roll': Chain.from_dh(a=[0.0, 0.1, 0.1, 0, 0],
-                                           alpha=[90 * _DEG, 0, 0, 90 * _DEG, 0],
-                                           d=[0.1, 0, 0, 0, 0.05]),
-        '6r_three_parallel': Chain.from_dh(a=[0, -0.425, -0.3922, 0, 0, 0],
-                                           alpha=[90 * _DEG, 0, 0, 90 * _DEG, -90 * _DEG, 0],
-                                           d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996]),
+        '4r_yaw_pitch': Chain.from_dh(
+            a=[0.0, 0.1, 0.1, 0.1], alpha=[90 * _DEG, 0, 0, 0], d=[0.1, 0, 0, 0]
+        ),
+        '5r_yaw_pitch_roll': Chain.from_dh(
+            a=[0.0, 0.1, 0.1, 0, 0], alpha=[90 * _DEG, 0, 0, 90 * _DEG, 0], d=[0.1, 0, 0, 0, 0.05]
+        ),
+        '6r_three_parallel': Chain.from_dh(
+            a=[0, -0.425, -0.3922, 0, 0, 0],
+            alpha=[90 * _DEG, 0, 0, 90 * _DEG, -90 * _DEG, 0],
+            d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996],
+        ),
     }
 
 
@@ -58,7 +67,8 @@ STALE_CACHE_DAYS = 7
 
 
 def prune_stale_caches(now=None):
-    """Remove the kernel caches of other source states that nothing wrote to for :data:`STALE_CACHE_DAYS`.
+    """
+    Remove the kernel caches of other source states that nothing wrote to for :data:`STALE_CACHE_DAYS`.
 
     Another checkout may still use its own (its directory is written whenever it compiles), so
     only old ones go.  Returns the removed directories.

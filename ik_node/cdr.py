@@ -1,4 +1,5 @@
-"""The node's two large messages as bytes ↔ numpy, without a Python object per pose or point.
+"""
+The node's two large messages as bytes ↔ numpy, without a Python object per pose or point.
 
 A ``nav_msgs/Path`` of 20000 poses takes 0.55 s to become Python objects in
 rclpy, and a JointTrajectory of 20000 points 0.2 s to be built and
@@ -20,8 +21,8 @@ that do not parse are a :class:`MalformedMessage`.
 
 from __future__ import annotations
 
-import struct
 from dataclasses import dataclass
+import struct
 
 import numpy as np
 
@@ -77,7 +78,7 @@ class _Reader:
             raise MalformedMessage(
                 f'a string of length {length} at byte {self.pos} does not fit or end'
             )
-        text = bytes(self.body[self.pos : end - 1]).decode('utf-8', 'replace')
+        text = bytes(self.body[self.pos:end - 1]).decode('utf-8', 'replace')
         self.pos = end
         return text
 
@@ -103,7 +104,8 @@ def _pose_dtype(endian, frame_len):
 
 
 def path_length(raw):
-    """How many poses a serialized Path holds, read from its header alone (nothing is decoded).
+    """
+    How many poses a serialized Path holds, read from its header alone (nothing is decoded).
 
     Raises :class:`OtherEncoding` for encodings other than plain CDR.
     """
@@ -124,7 +126,8 @@ def _endian(raw):
 
 
 def read_path(raw):
-    """A serialized nav_msgs/Path as :class:`PathArrays`.
+    """
+    A serialized nav_msgs/Path as :class:`PathArrays`.
 
     Poses after the first start 8-aligned; when they all carry frame ids of
     one length (usually all empty) they are one numpy view, else they are
@@ -232,7 +235,8 @@ class _Writer:
 
 
 def write_joint_trajectory(stamp, frame_id, names, q, velocities, times):
-    """A serialized trajectory_msgs/JointTrajectory, one point per row of ``q`` (M, n), n >= 1.
+    """
+    A serialized trajectory_msgs/JointTrajectory, one point per row of ``q`` (M, n), n >= 1.
 
     ``velocities`` (M, n) rad/s, ``times`` (M,) s from the start (as
     ``time_from_start``, nanoseconds rounded); accelerations and efforts empty.

@@ -1,4 +1,5 @@
-"""Messages ↔ numpy at the edge: the messages the node builds.
+"""
+Messages ↔ numpy at the edge: the messages the node builds.
 
 What the node reads is checked and converted by :mod:`ik_node.validation`;
 the two large messages (nav_msgs/Path in, trajectory_msgs/JointTrajectory
@@ -10,8 +11,8 @@ every number published comes from ik_core.
 
 from __future__ import annotations
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+import numpy as np
 from sensor_msgs.msg import JointState
 
 
@@ -25,7 +26,8 @@ def joint_state(stamp, names, q):
 
 
 class JointStateWriter:
-    """Builds JointStates for one fixed list of joint names, reusing one message.
+    """
+    Builds JointStates for one fixed list of joint names, reusing one message.
 
     ``publish`` serializes a message at once, so the same object can be
     filled and published again: the names (validated element by element by

@@ -1,4 +1,5 @@
-"""The robot from a ``robot_description`` topic: what the node knows and reports about it.
+"""
+The robot from a ``robot_description`` topic: what the node knows and reports about it.
 
 With the parameter ``robot_description_topic`` set, the node starts without a
 robot and takes it from that topic (std_msgs/String of URDF text, subscribed

@@ -1,4 +1,5 @@
-"""``~/markers``: every branch of the latest target as a translucent arm in RViz (visualization_msgs/MarkerArray).
+"""
+``~/markers``: every branch of the latest target as a translucent arm in RViz (visualization_msgs/MarkerArray).
 
 One MarkerArray per answered target, in the chain's base frame, with the
 target's header stamp:
@@ -31,15 +32,14 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
 from geometry_msgs.msg import Point
+from ik_core.plot.colors import branch_color, GHOST_COLOR, TARGET_COLOR
+import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
-
-from ik_core.plot.colors import GHOST_COLOR, TARGET_COLOR, branch_color
 
 from .parameters import constraints
 
@@ -66,7 +66,7 @@ def _marker(frame_id, stamp, ns, id_, type_):
     return m
 
 
-def branch_markers(chain, frame_id, stamp, target, q, chosen=None, error=""):
+def branch_markers(chain, frame_id, stamp, target, q, chosen=None, error=''):
     """The MarkerArray of one target: ``target`` a (3,) point or (4, 4) pose (base frame, m) or None; ``q`` (k, n) rad."""
     size = chain.scale
     out = MarkerArray()
@@ -78,17 +78,19 @@ def branch_markers(chain, frame_id, stamp, target, q, chosen=None, error=""):
         target = np.asarray(target, dtype=float)
         p = target[:3, 3] if target.shape == (4, 4) else target.reshape(3)
         if np.all(np.isfinite(p)):
-            m = _marker(frame_id, stamp, "target", 0, Marker.SPHERE)
+            m = _marker(frame_id, stamp, 'target', 0, Marker.SPHERE)
             m.pose.position = Point(x=float(p[0]), y=float(p[1]), z=float(p[2]))
             m.scale.x = m.scale.y = m.scale.z = TARGET_DIAMETER * size
             m.color = _color(GHOST_COLOR if error else TARGET_COLOR, 1.0)
             out.markers.append(m)
             if error:
-                t = _marker(frame_id, stamp, "status", 0, Marker.TEXT_VIEW_FACING)
-                t.pose.position = Point(x=float(p[0]), y=float(p[1]), z=float(p[2] + 2 * TARGET_DIAMETER * size))
+                t = _marker(frame_id, stamp, 'status', 0, Marker.TEXT_VIEW_FACING)
+                t.pose.position = Point(
+                    x=float(p[0]), y=float(p[1]), z=float(p[2] + 2 * TARGET_DIAMETER * size)
+                )
                 t.scale.z = TARGET_DIAMETER * size
                 t.color = _color(GHOST_COLOR, 1.0)
-                t.text = error if len(error) <= 80 else error[:77] + "..."
+                t.text = error if len(error) <= 80 else error[:77] + '...'
                 out.markers.append(t)
     q = np.asarray(q, dtype=float).reshape(-1, chain.n)
     if q.shape[0] == 0:
@@ -96,11 +98,11 @@ def branch_markers(chain, frame_id, stamp, target, q, chosen=None, error=""):
     sk = chain.skeleton(q)
     for k in range(q.shape[0]):
         color = _color(branch_color(k), CHOSEN_ALPHA if k == chosen else BRANCH_ALPHA)
-        links = _marker(frame_id, stamp, "links", k, Marker.LINE_STRIP)
+        links = _marker(frame_id, stamp, 'links', k, Marker.LINE_STRIP)
         links.points = _points(sk.polyline[k])
         links.scale.x = LINK_WIDTH * size
         links.color = color
-        joints = _marker(frame_id, stamp, "joints", k, Marker.SPHERE_LIST)
+        joints = _marker(frame_id, stamp, 'joints', k, Marker.SPHERE_LIST)
         joints.points = _points(sk.joints[k])
         joints.scale.x = joints.scale.y = joints.scale.z = JOINT_DIAMETER * size
         joints.color = color
@@ -114,19 +116,34 @@ class BranchMarkers:
     def __init__(self, node, chain):
         self.node = node
         self.set_chain(chain)
-        node.declare_parameter("markers.enabled", True, ParameterDescriptor(
-            description="publish ~/markers (every branch as an arm, for RViz)", type=ParameterType.PARAMETER_BOOL))
-        node.declare_parameter('markers.max_rate_hz', 10.0, ParameterDescriptor(
-            description='at most this many ~/markers messages per second (0: one per target)',
-            type=ParameterType.PARAMETER_DOUBLE,
-            additional_constraints=constraints('markers.max_rate_hz')))
-        self.enabled = bool(node.get_parameter("markers.enabled").value)
-        self.publisher = node.create_publisher(MarkerArray, "~/markers", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
-                                               event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))  # see IkNode: no per-wake-up cost
+        node.declare_parameter(
+            'markers.enabled',
+            True,
+            ParameterDescriptor(
+                description='publish ~/markers (every branch as an arm, for RViz)',
+                type=ParameterType.PARAMETER_BOOL,
+            ),
+        )
+        node.declare_parameter(
+            'markers.max_rate_hz',
+            10.0,
+            ParameterDescriptor(
+                description='at most this many ~/markers messages per second (0: one per target)',
+                type=ParameterType.PARAMETER_DOUBLE,
+                additional_constraints=constraints('markers.max_rate_hz'),
+            ),
+        )
+        self.enabled = bool(node.get_parameter('markers.enabled').value)
+        self.publisher = node.create_publisher(
+            MarkerArray,
+            '~/markers',
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
+            event_callbacks=PublisherEventCallbacks(use_default_callbacks=False),
+        )  # see IkNode: no per-wake-up cost
         self._pending = None  # (stamp, result) held by the rate cap
         self._last = -np.inf  # time.monotonic() of the last publish
         self._timer = None
-        self._set_rate(float(node.get_parameter("markers.max_rate_hz").value))
+        self._set_rate(float(node.get_parameter('markers.max_rate_hz').value))
         node.add_post_set_parameters_callback(self._apply)  # the node's callback checks the range
 
     def set_chain(self, chain):
@@ -142,17 +159,18 @@ class BranchMarkers:
         self.period = 1.0 / rate if rate > 0 else 0.0
         if self.period:
             self._timer = self.node.create_timer(
-                self.period, lambda: self.node.guarded('the markers timer', self._flush))
+                self.period, lambda: self.node.guarded('the markers timer', self._flush)
+            )
 
     def _apply(self, params):
         self.node.guarded('set_parameters', lambda: self._apply_markers(params))
 
     def _apply_markers(self, params):
         for p in params:
-            if p.name == "markers.enabled":
+            if p.name == 'markers.enabled':
                 self.enabled = bool(p.value)
                 self._pending = None
-            elif p.name == "markers.max_rate_hz":
+            elif p.name == 'markers.max_rate_hz':
                 self._set_rate(float(p.value))
 
     def update(self, stamp, result):
@@ -169,4 +187,8 @@ class BranchMarkers:
         stamp, r = self._pending
         self._pending = None
         self._last = time.monotonic()
-        self.publisher.publish(branch_markers(self.chain, self.frame_id, stamp, r.target, r.q, r.chosen, "" if r.ok else r.error))
+        self.publisher.publish(
+            branch_markers(
+                self.chain, self.frame_id, stamp, r.target, r.q, r.chosen, '' if r.ok else r.error
+            )
+        )

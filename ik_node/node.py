@@ -1,4 +1,5 @@
-"""The ik_node ROS 2 node: a thin rclpy adapter over :class:`ik_core.session.IkSession`.
+"""
+The ik_node ROS 2 node: a thin rclpy adapter over :class:`ik_core.session.IkSession`.
 
 Topics (relative to the node; remap as usual):
 
@@ -48,43 +49,45 @@ waiting behind it (a further one is refused with that reason).
 
 from __future__ import annotations
 
+from pathlib import Path
 import queue
 import sys
 import threading
 import time
 import traceback
-from pathlib import Path
 
-import rclpy
-from geometry_msgs.msg import PointStamped, PoseStamped
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
-from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
-from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
-                              ParameterUninitializedException)
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-from rclpy.node import Node
-from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from diagnostic_msgs.msg import DiagnosticArray
-from nav_msgs.msg import Path as PathMsg
-from sensor_msgs.msg import JointState
-from std_msgs.msg import String
-from trajectory_msgs.msg import JointTrajectory
-
-from ik_core import DEFAULT_POSITION_TOLERANCE, UnsupportedChain, load_urdf
-from ik_core.session import REFERENCE_REFUSED, SINGULAR_POLICIES, IkSession, value_reason
+from geometry_msgs.msg import PointStamped, PoseStamped
+from ik_core import DEFAULT_POSITION_TOLERANCE, load_urdf, UnsupportedChain
+from ik_core.session import IkSession, REFERENCE_REFUSED, SINGULAR_POLICIES, value_reason
 from ik_core.short_arms import DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from ik_core.text import shorten, shorten_all
+from nav_msgs.msg import Path as PathMsg
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
+import rclpy
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
+from rclpy.exceptions import (
+    InvalidParameterTypeException,
+    InvalidParameterValueException,
+    ParameterUninitializedException,
+)
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory
 
 from . import cdr
 from . import conversions as conv
 from . import validation as val
 from .description import DescriptionStatus
 from .markers import BranchMarkers
-from .parameters import RANGES, constraints, range_reason
+from .parameters import constraints, range_reason, RANGES
 
-NODE_NAME = "ik_node"
+NODE_NAME = 'ik_node'
 QOS_DEPTH = 1000  # history depth: at 1 kHz, a 1 s stall of a loaded machine is queued, not lost (newest-only streams: qos.sensor_data)
 WARN_PERIOD_S = 1.0  # a repeated warning is logged at most once per second (per kind)
 DIAGNOSTICS_MIN_PERIOD_S = 0.1  # an error is reported at once, a burst of them coalesced to 10 Hz
@@ -127,7 +130,8 @@ class StartupError(RuntimeError):
 
 
 class PathWorker:
-    """One daemon thread that runs ``work(job)`` for each submitted job, in order.
+    """
+    One daemon thread that runs ``work(job)`` for each submitted job, in order.
 
     At most ``PATH_QUEUE`` jobs wait; :meth:`submit` raises ``queue.Full``
     beyond that.  ``work`` must not raise (the node passes a guarded one).
@@ -165,16 +169,21 @@ def default_urdf_path():
     try:
         from ament_index_python.packages import get_package_share_directory
 
-        p = Path(get_package_share_directory("ik_node")) / "urdf" / "custom_3R_new.urdf"
+        p = Path(get_package_share_directory('ik_node')) / 'urdf' / 'custom_3R_new.urdf'
         if p.is_file():
             return str(p)
     except Exception:  # not installed through colcon/ament: use the source tree
         pass
-    return str(Path(__file__).resolve().parents[1] / "urdf" / "custom_3R_new.urdf")
+    return str(Path(__file__).resolve().parents[1] / 'urdf' / 'custom_3R_new.urdf')
 
 
-def _descriptor(description, type_, read_only=False, constraints=""):
-    return ParameterDescriptor(description=description, type=type_, read_only=read_only, additional_constraints=constraints)
+def _descriptor(description, type_, read_only=False, constraints=''):
+    return ParameterDescriptor(
+        description=description,
+        type=type_,
+        read_only=read_only,
+        additional_constraints=constraints,
+    )
 
 
 def _ranged(name, description, type_, read_only=False):
@@ -196,54 +205,180 @@ class IkNode(Node):
 
     def _declare_parameters(self):
         P = ParameterType
-        solvers = ["auto", *SOLVERS]
-        self.declare_parameter("urdf_path", "", _descriptor("robot file; empty: the package's urdf/custom_3R_new.urdf", P.PARAMETER_STRING, True))
-        self.declare_parameter("robot_description", "", _descriptor("URDF text; overrides urdf_path when set", P.PARAMETER_STRING, True))
-        self.declare_parameter('robot_description_topic', '', _descriptor(
-            'std_msgs/String topic of URDF text (reliable, transient local): the robot is loaded '
-            'from its first message and reloaded on every new one, targets are refused until '
-            'then; empty: the robot of urdf_path or robot_description', P.PARAMETER_STRING, True))
-        self.declare_parameter("base_link", "", _descriptor("first link of the chain; empty: the URDF root", P.PARAMETER_STRING, True))
-        self.declare_parameter("tip_link", "", _descriptor("last link of the chain; empty: the single leaf", P.PARAMETER_STRING, True))
-        self.declare_parameter("solver", "auto", _descriptor("IK solver, changeable at run time", P.PARAMETER_STRING, False, "one of: " + ", ".join(solvers)))
-        self.declare_parameter("tool_orientation_rpy", Parameter.Type.DOUBLE_ARRAY, _descriptor(
-            "URDF rpy (rad, X-Y-Z fixed angles) of the tool for point targets on 6-DOF arms; unset: the home orientation",
-            P.PARAMETER_DOUBLE_ARRAY, False, "3 finite numbers"))
-        self.declare_parameter("respect_joint_limits", True, _descriptor("drop branches outside the URDF limits", P.PARAMETER_BOOL))
-        self.declare_parameter('position_tolerance', DEFAULT_POSITION_TOLERANCE, _ranged(
-            'position_tolerance', 'm (and rad for poses): FK check of every branch',
-            P.PARAMETER_DOUBLE))
-        self.declare_parameter('structure_tolerance', DEFAULT_STRUCTURE_TOLERANCE, _ranged(
-            'structure_tolerance', "relative to the robot's size: how far axes may miss a "
-            'solvable structure (then refined)', P.PARAMETER_DOUBLE, True))
-        self.declare_parameter("singular_policy", "reject", _descriptor(
-            "targets with infinitely many solutions: reject (publish nothing) or representative", P.PARAMETER_STRING, False, "one of: reject, representative"))
-        self.declare_parameter('partial_pose', DEFAULT_PARTIAL_POSE, _descriptor(
-            'arms with fewer than six joints, poses they cannot take: closest (every branch of '
-            'the controlled components, each with its offset from the pose) or reject (only '
-            'branches that reproduce the whole pose)', P.PARAMETER_STRING, False,
-            'one of: ' + ', '.join(PARTIAL_POSE_MODES)))
-        self.declare_parameter('trajectory.steps', 50, _ranged(
-            'trajectory.steps', 'path sampling steps per segment', P.PARAMETER_INTEGER))
-        self.declare_parameter('trajectory.rate_hz', 50.0, _ranged(
-            'trajectory.rate_hz', 'rate of the joint-state stream of a solved path, and its '
-            'time_from_start when the Path carries no times', P.PARAMETER_DOUBLE))
-        self.declare_parameter('trajectory.jump_threshold', 0.17453292519943295, _ranged(
-            'trajectory.jump_threshold', 'rad: a larger joint step between consecutive answers or '
-            'path steps is reported', P.PARAMETER_DOUBLE))
-        self.declare_parameter('trajectory.max_poses', 20_000, _ranged(
-            'trajectory.max_poses', 'longest Path solved (~2 KB of memory per pose while it is '
-            'solved); a longer one is refused', P.PARAMETER_INTEGER))
-        self.declare_parameter('redundancy.joint', '', _descriptor(
-            '7-DOF arms: the joint held while the other six are solved (a joint name; empty: none)',
-            P.PARAMETER_STRING))
-        self.declare_parameter('redundancy.value', 'current', ParameterDescriptor(
-            description='the held joint\'s value: "current" (its latest joint_states position) or radians',
-            dynamic_typing=True, additional_constraints='"current" or a finite number of radians'))
-        self.declare_parameter("qos.sensor_data", False, _descriptor("best-effort target subscriptions for high-rate streams", P.PARAMETER_BOOL, True))
-        self.declare_parameter('qos.depth', QOS_DEPTH, _ranged(
-            'qos.depth', 'history depth of every subscription and publisher: a 1 kHz stream '
-            'survives a stall of depth ms', P.PARAMETER_INTEGER, True))
+        solvers = ['auto', *SOLVERS]
+        self.declare_parameter(
+            'urdf_path',
+            '',
+            _descriptor(
+                "robot file; empty: the package's urdf/custom_3R_new.urdf",
+                P.PARAMETER_STRING,
+                True,
+            ),
+        )
+        self.declare_parameter(
+            'robot_description',
+            '',
+            _descriptor('URDF text; overrides urdf_path when set', P.PARAMETER_STRING, True),
+        )
+        self.declare_parameter(
+            'robot_description_topic',
+            '',
+            _descriptor(
+                'std_msgs/String topic of URDF text (reliable, transient local): the robot is loaded '
+                'from its first message and reloaded on every new one, targets are refused until '
+                'then; empty: the robot of urdf_path or robot_description',
+                P.PARAMETER_STRING,
+                True,
+            ),
+        )
+        self.declare_parameter(
+            'base_link',
+            '',
+            _descriptor('first link of the chain; empty: the URDF root', P.PARAMETER_STRING, True),
+        )
+        self.declare_parameter(
+            'tip_link',
+            '',
+            _descriptor(
+                'last link of the chain; empty: the single leaf', P.PARAMETER_STRING, True
+            ),
+        )
+        self.declare_parameter(
+            'solver',
+            'auto',
+            _descriptor(
+                'IK solver, changeable at run time',
+                P.PARAMETER_STRING,
+                False,
+                'one of: ' + ', '.join(solvers),
+            ),
+        )
+        self.declare_parameter(
+            'tool_orientation_rpy',
+            Parameter.Type.DOUBLE_ARRAY,
+            _descriptor(
+                'URDF rpy (rad, X-Y-Z fixed angles) of the tool for point targets on 6-DOF arms; unset: the home orientation',
+                P.PARAMETER_DOUBLE_ARRAY,
+                False,
+                '3 finite numbers',
+            ),
+        )
+        self.declare_parameter(
+            'respect_joint_limits',
+            True,
+            _descriptor('drop branches outside the URDF limits', P.PARAMETER_BOOL),
+        )
+        self.declare_parameter(
+            'position_tolerance',
+            DEFAULT_POSITION_TOLERANCE,
+            _ranged(
+                'position_tolerance',
+                'm (and rad for poses): FK check of every branch',
+                P.PARAMETER_DOUBLE,
+            ),
+        )
+        self.declare_parameter(
+            'structure_tolerance',
+            DEFAULT_STRUCTURE_TOLERANCE,
+            _ranged(
+                'structure_tolerance',
+                "relative to the robot's size: how far axes may miss a "
+                'solvable structure (then refined)',
+                P.PARAMETER_DOUBLE,
+                True,
+            ),
+        )
+        self.declare_parameter(
+            'singular_policy',
+            'reject',
+            _descriptor(
+                'targets with infinitely many solutions: reject (publish nothing) or representative',
+                P.PARAMETER_STRING,
+                False,
+                'one of: reject, representative',
+            ),
+        )
+        self.declare_parameter(
+            'partial_pose',
+            DEFAULT_PARTIAL_POSE,
+            _descriptor(
+                'arms with fewer than six joints, poses they cannot take: closest (every branch of '
+                'the controlled components, each with its offset from the pose) or reject (only '
+                'branches that reproduce the whole pose)',
+                P.PARAMETER_STRING,
+                False,
+                'one of: ' + ', '.join(PARTIAL_POSE_MODES),
+            ),
+        )
+        self.declare_parameter(
+            'trajectory.steps',
+            50,
+            _ranged('trajectory.steps', 'path sampling steps per segment', P.PARAMETER_INTEGER),
+        )
+        self.declare_parameter(
+            'trajectory.rate_hz',
+            50.0,
+            _ranged(
+                'trajectory.rate_hz',
+                'rate of the joint-state stream of a solved path, and its '
+                'time_from_start when the Path carries no times',
+                P.PARAMETER_DOUBLE,
+            ),
+        )
+        self.declare_parameter(
+            'trajectory.jump_threshold',
+            0.17453292519943295,
+            _ranged(
+                'trajectory.jump_threshold',
+                'rad: a larger joint step between consecutive answers or path steps is reported',
+                P.PARAMETER_DOUBLE,
+            ),
+        )
+        self.declare_parameter(
+            'trajectory.max_poses',
+            20_000,
+            _ranged(
+                'trajectory.max_poses',
+                'longest Path solved (~2 KB of memory per pose while it is '
+                'solved); a longer one is refused',
+                P.PARAMETER_INTEGER,
+            ),
+        )
+        self.declare_parameter(
+            'redundancy.joint',
+            '',
+            _descriptor(
+                '7-DOF arms: the joint held while the other six are solved (a joint name; empty: none)',
+                P.PARAMETER_STRING,
+            ),
+        )
+        self.declare_parameter(
+            'redundancy.value',
+            'current',
+            ParameterDescriptor(
+                description='the held joint\'s value: "current" (its latest joint_states position) or radians',
+                dynamic_typing=True,
+                additional_constraints='"current" or a finite number of radians',
+            ),
+        )
+        self.declare_parameter(
+            'qos.sensor_data',
+            False,
+            _descriptor(
+                'best-effort target subscriptions for high-rate streams', P.PARAMETER_BOOL, True
+            ),
+        )
+        self.declare_parameter(
+            'qos.depth',
+            QOS_DEPTH,
+            _ranged(
+                'qos.depth',
+                'history depth of every subscription and publisher: a 1 kHz stream '
+                'survives a stall of depth ms',
+                P.PARAMETER_INTEGER,
+                True,
+            ),
+        )
 
     def _setup(self):
         topic = self.get_parameter('robot_description_topic').value
@@ -252,41 +387,63 @@ class IkNode(Node):
         # None until a robot description arrives on the topic (see ik_node.description)
         self.session = None if topic else self._load_session()
         self._last_output = None  # the joint positions we published last (chain order)
-        self._stream = None  # (timer, joint path, next index) of the joint-state stream of the last path
+        self._stream = (
+            None  # (timer, joint path, next index) of the joint-state stream of the last path
+        )
         self._diag_lock = threading.Lock()  # the path thread reports too
-        depth = int(self.get_parameter("qos.depth").value)
+        depth = int(self.get_parameter('qos.depth').value)
         reliable = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
-        sensor = QoSProfile(depth=depth, reliability=qos_profile_sensor_data.reliability, durability=qos_profile_sensor_data.durability)
-        targets_qos = sensor if self.get_parameter("qos.sensor_data").value else reliable
+        sensor = QoSProfile(
+            depth=depth,
+            reliability=qos_profile_sensor_data.reliability,
+            durability=qos_profile_sensor_data.durability,
+        )
+        targets_qos = sensor if self.get_parameter('qos.sensor_data').value else reliable
         # QoS event handlers are waitables that rclpy's executor adds to its wait set on every wake-up
         # (~20 µs each here); only the target subscriptions keep the default incompatible-QoS/type
         # warnings, where a mismatch is a user's usual mistake
-        quiet = {"event_callbacks": PublisherEventCallbacks(use_default_callbacks=False)}
-        self.pub_solutions = self.create_publisher(JointState, "~/solutions", reliable, **quiet)
-        self.pub_joint_states = self.create_publisher(JointState, "~/joint_states", reliable, **quiet)
-        self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", reliable, **quiet)
-        self.pub_trajectory = self.create_publisher(JointTrajectory, "~/trajectory", reliable, **quiet)
-        self.sub_target = self.create_subscription(PointStamped, "~/target", self.on_target, targets_qos)
-        self.sub_target_pose = self.create_subscription(PoseStamped, "~/target_pose", self.on_target_pose, targets_qos)
-        quiet_sub = {"event_callbacks": SubscriptionEventCallbacks(use_default_callbacks=False)}
+        quiet = {'event_callbacks': PublisherEventCallbacks(use_default_callbacks=False)}
+        self.pub_solutions = self.create_publisher(JointState, '~/solutions', reliable, **quiet)
+        self.pub_joint_states = self.create_publisher(
+            JointState, '~/joint_states', reliable, **quiet
+        )
+        self.pub_diagnostics = self.create_publisher(
+            DiagnosticArray, '/diagnostics', reliable, **quiet
+        )
+        self.pub_trajectory = self.create_publisher(
+            JointTrajectory, '~/trajectory', reliable, **quiet
+        )
+        self.sub_target = self.create_subscription(
+            PointStamped, '~/target', self.on_target, targets_qos
+        )
+        self.sub_target_pose = self.create_subscription(
+            PoseStamped, '~/target_pose', self.on_target_pose, targets_qos
+        )
+        quiet_sub = {'event_callbacks': SubscriptionEventCallbacks(use_default_callbacks=False)}
         paths_qos = QoSProfile(depth=PATH_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
         self.create_subscription(PathMsg, '~/path', self.on_path, paths_qos, raw=True, **quiet_sub)
-        self.create_subscription(JointState, "joint_states", self.on_joint_states, reliable, **quiet_sub)
+        self.create_subscription(
+            JointState, 'joint_states', self.on_joint_states, reliable, **quiet_sub
+        )
         self.add_on_set_parameters_callback(self.validate_parameters)
         self.add_post_set_parameters_callback(self.apply_parameters)
-        self._writer = (None if self.session is None
-                        else conv.JointStateWriter(self.session.chain.joint_names))
+        self._writer = (
+            None if self.session is None else conv.JointStateWriter(self.session.chain.joint_names)
+        )
         self._warned_at = {}  # kind of warning -> monotonic time it was last logged
         self._shutdown_noted = False
         self._diag_at = 0.0  # monotonic time of the last /diagnostics message
         self._diag_pending = False
-        self.create_timer(DIAGNOSTICS_MIN_PERIOD_S,
-                          lambda: self.guarded('the diagnostics timer', self._diagnostics_tick))
+        self.create_timer(
+            DIAGNOSTICS_MIN_PERIOD_S,
+            lambda: self.guarded('the diagnostics timer', self._diagnostics_tick),
+        )
         # ~/markers for RViz; its markers.* parameters are declared there
         self.markers = BranchMarkers(self, None if self.session is None else self.session.chain)
         self._solved_paths = queue.SimpleQueue()  # the path thread's results, published here
         self._path_done = self.create_guard_condition(
-            lambda: self.guarded('~/path', self._publish_paths))
+            lambda: self.guarded('~/path', self._publish_paths)
+        )
         self.paths = PathWorker(lambda job: self.guarded('~/path', lambda: self._solve_path(job)))
         if topic:
             self._subscribe_description(topic)
@@ -296,8 +453,10 @@ class IkNode(Node):
     @staticmethod
     def _robot_text(session):
         c = session.chain
-        return (f"'{shorten(c.name)}': {c.n} joints {shorten_all(c.joint_names)} "
-                f'({shorten(c.base_link)} -> {shorten(c.tip_link)}); solver {session.choice.why}')
+        return (
+            f"'{shorten(c.name)}': {c.n} joints {shorten_all(c.joint_names)} "
+            f'({shorten(c.base_link)} -> {shorten(c.tip_link)}); solver {session.choice.why}'
+        )
 
     def _books(self):
         """Where targets are counted: the session, or the description's books before a robot."""
@@ -314,35 +473,51 @@ class IkNode(Node):
 
     def _load_session(self):
         gp = lambda name: self.get_parameter(name).value  # noqa: E731
-        source = gp("robot_description") or gp("urdf_path") or default_urdf_path()
-        label = "robot_description" if gp("robot_description") else source
+        source = gp('robot_description') or gp('urdf_path') or default_urdf_path()
+        label = 'robot_description' if gp('robot_description') else source
         return self._session_for(source, label)
 
     def _session_for(self, source, label):
-        """An IkSession of the robot in ``source`` (a path, or URDF bytes), the parameters as they are.
+        """
+        An IkSession of the robot in ``source`` (a path, or URDF bytes), the parameters as they are.
 
         Raises :class:`StartupError` naming ``label`` when the robot does not load or no
         solver serves it.
         """
         gp = lambda name: self.get_parameter(name).value  # noqa: E731
         try:
-            chain = load_urdf(source, base_link=gp("base_link") or None, tip_link=gp("tip_link") or None)
+            chain = load_urdf(
+                source, base_link=gp('base_link') or None, tip_link=gp('tip_link') or None
+            )
         except ValueError as e:
-            raise StartupError(f"cannot load the robot ({label}): {e}") from None
+            raise StartupError(f'cannot load the robot ({label}): {e}') from None
         try:
-            session = IkSession(chain, gp("solver"), gp("respect_joint_limits"), gp("position_tolerance"), None,
-                                gp("structure_tolerance"), gp("singular_policy"),
-                                gp('partial_pose'), gp('redundancy.joint'), gp('redundancy.value'))
+            session = IkSession(
+                chain,
+                gp('solver'),
+                gp('respect_joint_limits'),
+                gp('position_tolerance'),
+                None,
+                gp('structure_tolerance'),
+                gp('singular_policy'),
+                gp('partial_pose'),
+                gp('redundancy.joint'),
+                gp('redundancy.value'),
+            )
         except (UnsupportedChain, ValueError) as e:
-            hint = '; set the parameter redundancy.joint' if chain.n == 7 and not gp('redundancy.joint') else ''
-            raise StartupError(f"no solver for the robot ({label}): {e}{hint}") from None
+            hint = (
+                '; set the parameter redundancy.joint'
+                if chain.n == 7 and not gp('redundancy.joint')
+                else ''
+            )
+            raise StartupError(f'no solver for the robot ({label}): {e}{hint}') from None
         self._apply_tool_orientation(session)
         session.jump_threshold = float(gp('trajectory.jump_threshold'))
         return session
 
     def _apply_tool_orientation(self, session):
         try:
-            rpy = self.get_parameter("tool_orientation_rpy").value
+            rpy = self.get_parameter('tool_orientation_rpy').value
         except ParameterUninitializedException:
             rpy = None  # unset: the home orientation
         try:
@@ -357,22 +532,29 @@ class IkNode(Node):
             return self.resolve_topic_name(topic)
         except RuntimeError as e:  # rcl's words, without the C source location
             why = str(e).split(', at ')[0].removeprefix('failed to resolve name: ')
-            raise StartupError(f'robot_description_topic {shorten(repr(topic))} cannot be '
-                               f'used: {why}') from None
+            raise StartupError(
+                f'robot_description_topic {shorten(repr(topic))} cannot be used: {why}'
+            ) from None
 
     def _subscribe_description(self, topic):
         """Take the robot from ``topic`` (see :mod:`ik_node.description`)."""
         # as robot_state_publisher publishes it: the latest description reaches late subscribers
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        latched = QoSProfile(
+            depth=1,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
         self.sub_description = self.create_subscription(
-            String, topic, self.on_robot_description, latched)
+            String, topic, self.on_robot_description, latched
+        )
         unused = [n for n in ('urdf_path', 'robot_description') if self.get_parameter(n).value]
         if unused:
-            self.get_logger().warn(f'{" and ".join(unused)} not used: the robot comes from '
-                                   f'{self.description.topic}')
+            self.get_logger().warn(
+                f'{" and ".join(unused)} not used: the robot comes from {self.description.topic}'
+            )
         self.get_logger().info(
-            f'{self.description.waiting_reason}; targets are refused until then')
+            f'{self.description.waiting_reason}; targets are refused until then'
+        )
 
     def on_robot_description(self, msg):
         self.guarded('robot_description', lambda: self._robot_description(msg))
@@ -403,11 +585,13 @@ class IkNode(Node):
         self.session = session
         if old is None:
             self.get_logger().info(
-                f'robot from {self.description.topic}: {self._robot_text(session)}')
+                f'robot from {self.description.topic}: {self._robot_text(session)}'
+            )
         else:
             self.get_logger().info(
                 f"robot reloaded from {self.description.topic}, '{shorten(old.chain.name)}' "
-                f'replaced by {self._robot_text(session)}')
+                f'replaced by {self._robot_text(session)}'
+            )
         self.publish_diagnostics()
 
     def _description_refused(self, error):
@@ -440,33 +624,53 @@ class IkNode(Node):
         except Exception as e:  # a bug must not break the parameter service
             name = type(e).__name__
             self.get_logger().error(
-                f'internal error validating parameters: {name}: {shorten(e, 400)}')
+                f'internal error validating parameters: {name}: {shorten(e, 400)}'
+            )
             return SetParametersResult(successful=False, reason=f'internal error: {name}')
 
     def _validate_parameters(self, params):
         for p in params:
             reason = None
             if p.name == 'solver':
-                reason = ('solver must be a string' if not isinstance(p.value, str)
-                          else self._solver_reason(p.value))
+                reason = (
+                    'solver must be a string'
+                    if not isinstance(p.value, str)
+                    else self._solver_reason(p.value)
+                )
             elif p.name in RANGES:
                 reason = range_reason(p.name, p.value)
-            elif p.name == "tool_orientation_rpy":
+            elif p.name == 'tool_orientation_rpy':
                 value = [] if p.value is None else list(p.value)
-                reason = IkSession.check_tool_rpy(value) if len(value) in (0, 3) else f"tool_orientation_rpy needs 3 numbers, got {value}"
-            elif p.name == "singular_policy":
-                reason = None if p.value in SINGULAR_POLICIES else f"singular_policy must be one of {list(SINGULAR_POLICIES)}"
+                reason = (
+                    IkSession.check_tool_rpy(value)
+                    if len(value) in (0, 3)
+                    else f'tool_orientation_rpy needs 3 numbers, got {value}'
+                )
+            elif p.name == 'singular_policy':
+                reason = (
+                    None
+                    if p.value in SINGULAR_POLICIES
+                    else f'singular_policy must be one of {list(SINGULAR_POLICIES)}'
+                )
             elif p.name == 'partial_pose':
-                reason = (None if p.value in PARTIAL_POSE_MODES
-                          else f'partial_pose must be one of {list(PARTIAL_POSE_MODES)}')
+                reason = (
+                    None
+                    if p.value in PARTIAL_POSE_MODES
+                    else f'partial_pose must be one of {list(PARTIAL_POSE_MODES)}'
+                )
             elif p.name in ('redundancy.joint', 'redundancy.value'):
                 joint, value = self._redundancy_after(params)
-                reason = ('redundancy.joint must be a string' if not isinstance(joint, str)
-                          else value_reason(value) if self.session is None
-                          else self.session.check_redundancy(joint, value))
+                reason = (
+                    'redundancy.joint must be a string'
+                    if not isinstance(joint, str)
+                    else value_reason(value)
+                    if self.session is None
+                    else self.session.check_redundancy(joint, value)
+                )
             if reason is not None:
                 self.get_logger().warn(
-                    f'refused {shorten(p.name)} = {shorten(repr(p.value))}: {reason}')
+                    f'refused {shorten(p.name)} = {shorten(repr(p.value))}: {reason}'
+                )
                 return SetParametersResult(successful=False, reason=reason)
         return SetParametersResult(successful=True)
 
@@ -475,36 +679,40 @@ class IkNode(Node):
         if self.session is not None:
             return self.session.check_solver(name)
         if name != 'auto' and name not in SOLVERS:
-            return f"unknown solver {name!r}; choose one of {['auto', *SOLVERS]}"
+            return f'unknown solver {name!r}; choose one of {["auto", *SOLVERS]}'
         return None
 
     def apply_parameters(self, params):
         self.guarded('set_parameters', lambda: self._apply_parameters(params))
 
     def _apply_parameters(self, params):
-        if self.session is None:  # the robot to come is loaded with the parameters as they are then
+        if (
+            self.session is None
+        ):  # the robot to come is loaded with the parameters as they are then
             self.publish_diagnostics()
             return
         for p in params:
-            if p.name == "solver":
+            if p.name == 'solver':
                 self.session.set_solver(p.value)
-                self.get_logger().info(f"solver set to {p.value}: {self.session.choice.why}")
-            elif p.name == "position_tolerance":
+                self.get_logger().info(f'solver set to {p.value}: {self.session.choice.why}')
+            elif p.name == 'position_tolerance':
                 self.session.position_tolerance = float(p.value)
-            elif p.name == "respect_joint_limits":
+            elif p.name == 'respect_joint_limits':
                 self.session.respect_limits = bool(p.value)
-            elif p.name == "singular_policy":
+            elif p.name == 'singular_policy':
                 self.session.set_singular_policy(p.value)
-            elif p.name == "tool_orientation_rpy":
+            elif p.name == 'tool_orientation_rpy':
                 self.session.set_tool_rpy(None if p.value is None else list(p.value))
             elif p.name == 'partial_pose':
                 self.session.set_partial_pose(p.value)
-            elif p.name == "trajectory.jump_threshold":
+            elif p.name == 'trajectory.jump_threshold':
                 self.session.jump_threshold = float(p.value)
         if any(p.name.startswith('redundancy.') for p in params):
             self.session.set_redundancy(*self._redundancy_after(params))
-            self.get_logger().info(f'redundancy: {self.session.redundancy_text() or "none"}; '
-                                   f'solver {self.session.choice.why}')
+            self.get_logger().info(
+                f'redundancy: {self.session.redundancy_text() or "none"}; '
+                f'solver {self.session.choice.why}'
+            )
         self.publish_diagnostics()
 
     def _redundancy_after(self, params):
@@ -516,7 +724,8 @@ class IkNode(Node):
 
     # ------------------------------------------------------------ callbacks
     def guarded(self, what, fn):
-        """Run a callback's work; an unexpected exception is logged and reported, and the node goes on.
+        """
+        Run a callback's work; an unexpected exception is logged and reported, and the node goes on.
 
         Once SIGINT/SIGTERM has shut the context down, a callback still running fails
         to publish: that is the end of the node, not a bug, and one line says so.
@@ -528,7 +737,9 @@ class IkNode(Node):
                 if not self._shutdown_noted:
                     self._shutdown_noted = True
                     # not the node's logger: that one would also try /rosout and print why it cannot
-                    rclpy.logging.get_logger(f"{self.get_name()}.shutdown").info(f"a message on {what} was not answered ({type(e).__name__})")
+                    rclpy.logging.get_logger(f'{self.get_name()}.shutdown').info(
+                        f'a message on {what} was not answered ({type(e).__name__})'
+                    )
                 return
             # a bug must not take the node down: report it, keep serving
             error = f'internal error in {what}: {type(e).__name__}: {shorten(e, 400)}'
@@ -549,7 +760,9 @@ class IkNode(Node):
             try:
                 with sub.handle:
                     taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            except Exception:  # destroyed, or the context is shutting down: the executor takes it from here
+            except (
+                Exception
+            ):  # destroyed, or the context is shutting down: the executor takes it from here
                 return
             if taken is None:
                 return
@@ -557,11 +770,11 @@ class IkNode(Node):
 
     def on_target(self, msg):
         for m in self._queued(self.sub_target, msg):
-            self.guarded("~/target", lambda m=m: self._point(m))
+            self.guarded('~/target', lambda m=m: self._point(m))
 
     def on_target_pose(self, msg):
         for m in self._queued(self.sub_target_pose, msg):
-            self.guarded("~/target_pose", lambda m=m: self._pose(m))
+            self.guarded('~/target_pose', lambda m=m: self._pose(m))
 
     def _point(self, msg):
         if self.session is None:
@@ -613,8 +826,14 @@ class IkNode(Node):
             result = session.solve_path(targets, frames, times, rate)
             data = None
             if result.ok:
-                data = cdr.write_joint_trajectory(path.stamp, '', session.chain.joint_names,
-                                                  result.q, result.velocities, result.times)
+                data = cdr.write_joint_trajectory(
+                    path.stamp,
+                    '',
+                    session.chain.joint_names,
+                    result.q,
+                    result.velocities,
+                    result.times,
+                )
             self._solved_paths.put((result, result.error, data, rate, session))
         self._path_done.trigger()
 
@@ -650,15 +869,18 @@ class IkNode(Node):
     def _start_stream(self, q, rate):
         if self._stream is not None:
             self.destroy_timer(self._stream[0])
-        timer = self.create_timer(1.0 / rate,
-                                  lambda: self.guarded('the path stream', self._stream_step))
+        timer = self.create_timer(
+            1.0 / rate, lambda: self.guarded('the path stream', self._stream_step)
+        )
         self._stream = [timer, q, 0]
 
     def _stream_step(self):
         timer, q, i = self._stream
         names = self.session.chain.joint_names
         self._last_output = q[i].tolist()
-        self.pub_joint_states.publish(conv.joint_state(self.get_clock().now().to_msg(), names, q[i]))
+        self.pub_joint_states.publish(
+            conv.joint_state(self.get_clock().now().to_msg(), names, q[i])
+        )
         self._stream[2] = i + 1
         if i + 1 >= len(q):
             self.destroy_timer(timer)
@@ -684,12 +906,12 @@ class IkNode(Node):
     def answer(self, stamp, result):
         if not result.ok:
             self.session.count(f'rejected: {rejection_reason(result.error)}')
-            self.warn_throttled("target", f"target not answered: {result.error}")
+            self.warn_throttled('target', f'target not answered: {result.error}')
             self.report()
             self.markers.update(stamp, result)
             return
         if result.warning:
-            self.warn_throttled("answer", result.warning)
+            self.warn_throttled('answer', result.warning)
         writer = self._writer
         chosen = result.chosen_q
         # the chosen branch first: it is what a controller waits for, and each publish costs ~0.1 ms in rclpy
@@ -700,7 +922,8 @@ class IkNode(Node):
         self.markers.update(stamp, result)
 
     def warn_throttled(self, kind, text):
-        """Log a warning at most once per ``WARN_PERIOD_S`` per kind.
+        """
+        Log a warning at most once per ``WARN_PERIOD_S`` per kind.
 
         (rclpy's own ``throttle_duration_sec`` inspects the caller's frame on
         every call, ~0.3 ms, even when it then logs nothing.)
@@ -739,13 +962,21 @@ class IkNode(Node):
             level, message, values = session.diagnostics()
             if self.description is not None:
                 values.update(self.description.values())
-        self.pub_diagnostics.publish(conv.diagnostic_array(
-            self.get_clock().now().to_msg(), f'{self.get_name()}: IK',
-            '' if session is None else shorten(session.chain.name), level, message, values))
+        self.pub_diagnostics.publish(
+            conv.diagnostic_array(
+                self.get_clock().now().to_msg(),
+                f'{self.get_name()}: IK',
+                '' if session is None else shorten(session.chain.name),
+                level,
+                message,
+                values,
+            )
+        )
 
 
 def main(args=None):
-    """Console script ``ik_node``: run until SIGINT/SIGTERM (exit 0); exit 1 if it cannot serve.
+    """
+    Console script ``ik_node``: run until SIGINT/SIGTERM (exit 0); exit 1 if it cannot serve.
 
     The interpreter's switch interval is set to ``SWITCH_INTERVAL_S``, so
     that the executor's thread waits at most that long for the interpreter
@@ -778,5 +1009,5 @@ def main(args=None):
     return 0
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

@@ -1,4 +1,5 @@
-"""The ranges of the node's numeric parameters, checked at start-up and on ``set_parameters``.
+"""
+The ranges of the node's numeric parameters, checked at start-up and on ``set_parameters``.
 
 Each range is what makes sense physically, with a margin: a tolerance
 below 1e-12 m is under a double's resolution for a metre-sized arm and one
@@ -15,8 +16,8 @@ own words; ``ros2 param describe`` shows each range in
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 
 @dataclass(frozen=True)

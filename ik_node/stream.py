@@ -1,4 +1,5 @@
-"""``ik_stream``: publish a sampled line or arc to a running ik_node and print what comes back.
+"""
+``ik_stream``: publish a sampled line or arc to a running ik_node and print what comes back.
 
     ik_stream line --from X Y Z --to X Y Z [--via X Y Z ...] --steps 50 --rate 50
     ik_stream arc --start X Y Z --via X Y Z --end X Y Z
@@ -31,49 +32,78 @@ def _parser():
     from ik_core.presets import PRESETS
 
     p = OneLineParser(prog='ik_stream', description='Stream a Cartesian line or arc to ik_node.')
-    p.add_argument("shape", nargs="?", choices=["line", "arc"], help="what to sample (or use --preset)")
-    p.add_argument("--from", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"))
-    p.add_argument("--to", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"))
-    p.add_argument("--start", dest="start", nargs=3, type=float, metavar=("X", "Y", "Z"))
-    p.add_argument("--end", dest="end", nargs=3, type=float, metavar=("X", "Y", "Z"))
-    p.add_argument("--via", nargs=3, type=float, action="append", default=[], metavar=("X", "Y", "Z"),
-                   help="line: corners (repeatable); arc: the point it passes through")
-    p.add_argument("--preset", choices=PRESETS)
-    p.add_argument("--steps", type=int, default=50, help="equal parts per segment (default 50)")
-    p.add_argument("--rate", type=float, default=50.0, help="Hz (default 50)")
-    p.add_argument("--as-path", action="store_true", help="send one nav_msgs/Path and print the JointTrajectory")
-    p.add_argument("--node", default="ik_node", help="the ik_node's name (default ik_node)")
-    p.add_argument("--frame", default="", help="frame_id of the points (default: the robot's base)")
-    p.add_argument("--jump-deg", type=float, default=10.0, help="flag steps whose largest joint change exceeds this")
-    p.add_argument("--timeout", type=float, default=10.0, help="s to wait for the node and for answers")
-    p.add_argument("--quiet", action="store_true", help="summary only")
+    p.add_argument(
+        'shape', nargs='?', choices=['line', 'arc'], help='what to sample (or use --preset)'
+    )
+    p.add_argument('--from', dest='start', nargs=3, type=float, metavar=('X', 'Y', 'Z'))
+    p.add_argument('--to', dest='end', nargs=3, type=float, metavar=('X', 'Y', 'Z'))
+    p.add_argument('--start', dest='start', nargs=3, type=float, metavar=('X', 'Y', 'Z'))
+    p.add_argument('--end', dest='end', nargs=3, type=float, metavar=('X', 'Y', 'Z'))
+    p.add_argument(
+        '--via',
+        nargs=3,
+        type=float,
+        action='append',
+        default=[],
+        metavar=('X', 'Y', 'Z'),
+        help='line: corners (repeatable); arc: the point it passes through',
+    )
+    p.add_argument('--preset', choices=PRESETS)
+    p.add_argument('--steps', type=int, default=50, help='equal parts per segment (default 50)')
+    p.add_argument('--rate', type=float, default=50.0, help='Hz (default 50)')
+    p.add_argument(
+        '--as-path',
+        action='store_true',
+        help='send one nav_msgs/Path and print the JointTrajectory',
+    )
+    p.add_argument('--node', default='ik_node', help="the ik_node's name (default ik_node)")
+    p.add_argument(
+        '--frame', default='', help="frame_id of the points (default: the robot's base)"
+    )
+    p.add_argument(
+        '--jump-deg',
+        type=float,
+        default=10.0,
+        help='flag steps whose largest joint change exceeds this',
+    )
+    p.add_argument(
+        '--timeout', type=float, default=10.0, help='s to wait for the node and for answers'
+    )
+    p.add_argument('--quiet', action='store_true', help='summary only')
     return p
 
 
 def build_points(args):
     """``(points (M, 3), orientation or None, label)`` from the arguments."""
-    import numpy as np
-
     from ik_core.paths import sample_arc, sample_polyline
     from ik_core.presets import preset
+    import numpy as np
 
     if args.preset:
         pr = preset(args.preset, args.steps)
-        return pr.points, pr.orientation, f"preset {pr.name} (for {pr.robot})"
-    if args.shape == "line":
+        return pr.points, pr.orientation, f'preset {pr.name} (for {pr.robot})'
+    if args.shape == 'line':
         if args.start is None or args.end is None:
             raise ValueError('ik_stream line needs --from and --to')
-        return sample_polyline(np.array([args.start, *args.via, args.end]), args.steps), None, "line"
-    if args.shape == "arc":
+        return (
+            sample_polyline(np.array([args.start, *args.via, args.end]), args.steps),
+            None,
+            'line',
+        )
+    if args.shape == 'arc':
         if args.start is None or args.end is None or len(args.via) != 1:
             raise ValueError('ik_stream arc needs --start, one --via and --end')
-        return sample_arc(args.start, args.via[0], args.end, args.steps), None, "arc"
+        return sample_arc(args.start, args.via[0], args.end, args.steps), None, 'arc'
     raise ValueError('give a shape (line, arc) or --preset')
 
 
 # what each numeric option may be: (low, high, unit); beyond it the stream cannot be sent
-OPTION_RANGES = {'steps': (1, 10_000, 'parts per segment'), 'rate': (0.1, 1000.0, 'Hz'),
-                 'jump_deg': (1e-6, 360.0, 'degrees'), 'timeout': (0.01, 3600.0, 's')}
+OPTION_RANGES = {
+    'steps': (1, 10_000, 'parts per segment'),
+    'rate': (0.1, 1000.0, 'Hz'),
+    'jump_deg': (1e-6, 360.0, 'degrees'),
+    'timeout': (0.01, 3600.0, 's'),
+}
 
 
 def check_arguments(args):
@@ -101,9 +131,9 @@ def main(argv=None):
         points, orientation, label = build_points(args)
     except ValueError as e:  # a user error: one line, exit 2 (exit 1 means unanswered steps)
         parser.error(str(e))
-    os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "SHM")
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 101)))
+    os.environ.setdefault('FASTDDS_BUILTIN_TRANSPORTS', 'SHM')
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(1, 101)))
     return StreamClient(args).run(points, orientation, label)
 
 
@@ -111,11 +141,11 @@ class StreamClient:
     """The rclpy side of ik_stream."""
 
     def __init__(self, args):
-        import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PointStamped
         from nav_msgs.msg import Path
         from rcl_interfaces.srv import SetParameters
+        import rclpy
         from rclpy.executors import SingleThreadedExecutor
         from sensor_msgs.msg import JointState
         from trajectory_msgs.msg import JointTrajectory
@@ -123,24 +153,32 @@ class StreamClient:
         self.args = args
         rclpy.init()
         self.rclpy = rclpy
-        self.node = rclpy.create_node("ik_stream")
+        self.node = rclpy.create_node('ik_stream')
         self.ex = SingleThreadedExecutor()
         self.ex.add_node(self.node)
-        ns = f"/{args.node}"
+        ns = f'/{args.node}'
         self.solutions, self.chosen, self.trajectories, self.diagnostics = [], [], [], []
         self.subs = [
-            self.node.create_subscription(JointState, f"{ns}/solutions", self.solutions.append, 1000),
-            self.node.create_subscription(JointState, f"{ns}/joint_states", self.chosen.append, 1000),
-            self.node.create_subscription(JointTrajectory, f"{ns}/trajectory", self.trajectories.append, 10),
+            self.node.create_subscription(
+                JointState, f'{ns}/solutions', self.solutions.append, 1000
+            ),
+            self.node.create_subscription(
+                JointState, f'{ns}/joint_states', self.chosen.append, 1000
+            ),
+            self.node.create_subscription(
+                JointTrajectory, f'{ns}/trajectory', self.trajectories.append, 10
+            ),
         ]
-        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._diag, 100)
-        self.pub_point = self.node.create_publisher(PointStamped, f"{ns}/target", 1000)
-        self.pub_path = self.node.create_publisher(Path, f"{ns}/path", 10)
-        self.params = self.node.create_client(SetParameters, f"{ns}/set_parameters")
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 100)
+        self.pub_point = self.node.create_publisher(PointStamped, f'{ns}/target', 1000)
+        self.pub_path = self.node.create_publisher(Path, f'{ns}/path', 10)
+        self.params = self.node.create_client(SetParameters, f'{ns}/set_parameters')
         self.msgs = dict(PointStamped=PointStamped, Path=Path)
 
     def _diag(self, msg):
-        self.diagnostics.extend(st for st in msg.status if st.name.startswith(f"{self.args.node}:"))
+        self.diagnostics.extend(
+            st for st in msg.status if st.name.startswith(f'{self.args.node}:')
+        )
 
     def spin_until(self, pred, timeout):
         end = time.monotonic() + timeout
@@ -149,30 +187,51 @@ class StreamClient:
         return pred()
 
     def set_orientation(self, R):
+        from ik_core.geometry import matrix_to_xyz_fixed
         from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
         from rcl_interfaces.srv import SetParameters
 
-        from ik_core.geometry import matrix_to_xyz_fixed
-
         rpy = list(matrix_to_xyz_fixed(R))
-        req = SetParameters.Request(parameters=[Parameter(name="tool_orientation_rpy", value=ParameterValue(
-            type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=rpy))])
+        req = SetParameters.Request(
+            parameters=[
+                Parameter(
+                    name='tool_orientation_rpy',
+                    value=ParameterValue(
+                        type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=rpy
+                    ),
+                )
+            ]
+        )
         fut = self.params.call_async(req)
         self.spin_until(fut.done, self.args.timeout)
         ok = fut.done() and fut.result().results[0].successful
-        print(f"set {self.args.node} tool_orientation_rpy = {[round(v, 6) for v in rpy]}: {'ok' if ok else 'refused'}")
+        print(
+            f'set {self.args.node} tool_orientation_rpy = {[round(v, 6) for v in rpy]}: {"ok" if ok else "refused"}'
+        )
 
     def run(self, points, orientation, label):
         a = self.args
         # both directions matched: the node hears us, and we hear each of its outputs (not just someone)
-        connected = self.spin_until(lambda: self.pub_point.get_subscription_count() > 0 and self.pub_path.get_subscription_count() > 0
-                                    and all(s.get_publisher_count() > 0 for s in self.subs), a.timeout)
+        connected = self.spin_until(
+            lambda: (
+                self.pub_point.get_subscription_count() > 0
+                and self.pub_path.get_subscription_count() > 0
+                and all(s.get_publisher_count() > 0 for s in self.subs)
+            ),
+            a.timeout,
+        )
         if connected:
             connected = self._handshake(points[0], a.timeout)
         if not connected:
-            print(f"no ik_node named '{a.node}' answers on this ROS domain ({os.environ.get('ROS_DOMAIN_ID')})", file=sys.stderr)
+            print(
+                f"no ik_node named '{a.node}' answers on this ROS domain ({os.environ.get('ROS_DOMAIN_ID')})",
+                file=sys.stderr,
+            )
             return 2
-        print(f"{label}: {len(points)} points -> /{a.node}/{'path' if a.as_path else 'target'}" + ("" if a.as_path else f" at {a.rate:g} Hz"))
+        print(
+            f'{label}: {len(points)} points -> /{a.node}/{"path" if a.as_path else "target"}'
+            + ('' if a.as_path else f' at {a.rate:g} Hz')
+        )
         try:
             if a.as_path:
                 return self._run_path(points, orientation)
@@ -184,7 +243,8 @@ class StreamClient:
             self.rclpy.try_shutdown()
 
     def _handshake(self, point, timeout):
-        """Offer the first point (stamp 0) until the node answers it, or reports an error for it.
+        """
+        Offer the first point (stamp 0) until the node answers it, or reports an error for it.
 
         Graph matching is not atomic (our reader can know the node's writer before
         the writer knows our reader), so the first answers of a stream could be
@@ -193,12 +253,20 @@ class StreamClient:
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             n_diag = len(self.diagnostics)
-            msg = self.msgs["PointStamped"]()
+            msg = self.msgs['PointStamped']()
             msg.header.frame_id = self.args.frame
             msg.point.x, msg.point.y, msg.point.z = (float(v) for v in point)
             self.pub_point.publish(msg)
-            if self.spin_until(lambda: any(m.header.stamp.sec == 0 and m.header.stamp.nanosec == 0 for m in self.chosen)
-                               or any(st.level == b"\x02" for st in self.diagnostics[n_diag:]), 0.2):
+            if self.spin_until(
+                lambda: (
+                    any(
+                        m.header.stamp.sec == 0 and m.header.stamp.nanosec == 0
+                        for m in self.chosen
+                    )
+                    or any(st.level == b'\x02' for st in self.diagnostics[n_diag:])
+                ),
+                0.2,
+            ):
                 return True
         return False
 
@@ -210,17 +278,23 @@ class StreamClient:
         period = 1.0 / a.rate
         t_next = time.monotonic()
         for i, p in enumerate(points):
-            msg = self.msgs["PointStamped"]()
+            msg = self.msgs['PointStamped']()
             msg.header.frame_id = a.frame
             msg.header.stamp.sec = base + i
             msg.point.x, msg.point.y, msg.point.z = (float(v) for v in p)
             self.pub_point.publish(msg)
             t_next += period
-            self.spin_until(lambda: time.monotonic() >= t_next, max(0.0, t_next - time.monotonic()) + 0.001)
+            self.spin_until(
+                lambda: time.monotonic() >= t_next, max(0.0, t_next - time.monotonic()) + 0.001
+            )
         last = base + len(points) - 1
         self.spin_until(lambda: any(m.header.stamp.sec == last for m in self.chosen), a.timeout)
         self.spin_until(lambda: False, 0.2)  # late answers and error diagnostics
-        chosen = {m.header.stamp.sec - base: np.array(m.position) for m in self.chosen if 0 <= m.header.stamp.sec - base < len(points)}
+        chosen = {
+            m.header.stamp.sec - base: np.array(m.position)
+            for m in self.chosen
+            if 0 <= m.header.stamp.sec - base < len(points)
+        }
         branches = {}
         for m in self.solutions:
             branches.setdefault(m.header.stamp.sec - base, []).append(np.array(m.position))
@@ -230,7 +304,7 @@ class StreamClient:
             flags = []
             if q is None:
                 missing.append(i)
-                flags.append("UNREACHABLE")
+                flags.append('UNREACHABLE')
                 prev = None
             else:
                 if prev is not None:
@@ -238,42 +312,57 @@ class StreamClient:
                     largest = max(largest, step)
                     if step > np.radians(a.jump_deg):
                         jumps.append(i)
-                        flags.append(f"JUMP {np.degrees(step):.1f} deg")
+                        flags.append(f'JUMP {np.degrees(step):.1f} deg')
                 prev = q
             if not a.quiet:
                 mine = branches.get(i, [])
-                which = next((k + 1 for k, b in enumerate(mine) if q is not None and np.allclose(b, q)), 0)
-                angles = "  ".join(f"{v:8.3f}" for v in np.degrees(q)) if q is not None else "-"
-                print(f"  step {i:3d}  branch {which}/{len(mine)}  [{angles}] deg  {' '.join(flags)}")
-        errors = [st.message for st in self.diagnostics if st.level == b"\x02"]
-        print(f"summary: {len(points) - len(missing)}/{len(points)} steps answered, largest joint step {np.degrees(largest):.3f} deg, "
-              f"jumps at {jumps or 'none'}, unanswered {missing or 'none'}")
+                which = next(
+                    (k + 1 for k, b in enumerate(mine) if q is not None and np.allclose(b, q)), 0
+                )
+                angles = '  '.join(f'{v:8.3f}' for v in np.degrees(q)) if q is not None else '-'
+                print(
+                    f'  step {i:3d}  branch {which}/{len(mine)}  [{angles}] deg  {" ".join(flags)}'
+                )
+        errors = [st.message for st in self.diagnostics if st.level == b'\x02']
+        print(
+            f'summary: {len(points) - len(missing)}/{len(points)} steps answered, largest joint step {np.degrees(largest):.3f} deg, '
+            f'jumps at {jumps or "none"}, unanswered {missing or "none"}'
+        )
         if missing and errors:
-            print(f"  node says: {errors[-1]}")
+            print(f'  node says: {errors[-1]}')
         return 0 if not missing and not jumps else 1
 
     def _run_path(self, points, orientation):
-        import numpy as np
         from geometry_msgs.msg import PoseStamped
-
         from ik_core.geometry import quat_from_matrix
+        import numpy as np
 
         a = self.args
-        msg = self.msgs["Path"]()
+        msg = self.msgs['Path']()
         msg.header.frame_id = a.frame
         msg.header.stamp.sec = int(time.time())
         q = quat_from_matrix(orientation) if orientation is not None else np.zeros(4)
         for p in points:
             ps = PoseStamped()
             ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = (float(v) for v in p)
-            ps.pose.orientation.x, ps.pose.orientation.y, ps.pose.orientation.z, ps.pose.orientation.w = (float(v) for v in q)
+            (
+                ps.pose.orientation.x,
+                ps.pose.orientation.y,
+                ps.pose.orientation.z,
+                ps.pose.orientation.w,
+            ) = (float(v) for v in q)
             msg.poses.append(ps)
         n_diag = len(self.diagnostics)
         self.pub_path.publish(msg)
-        got = self.spin_until(lambda: self.trajectories or any(st.level == b"\x02" for st in self.diagnostics[n_diag:]), a.timeout)
+        got = self.spin_until(
+            lambda: (
+                self.trajectories or any(st.level == b'\x02' for st in self.diagnostics[n_diag:])
+            ),
+            a.timeout,
+        )
         if not got or not self.trajectories:
-            errors = [st.message for st in self.diagnostics[n_diag:] if st.level == b"\x02"]
-            print(f"no trajectory: {errors[-1] if errors else 'no answer'}")
+            errors = [st.message for st in self.diagnostics[n_diag:] if st.level == b'\x02']
+            print(f'no trajectory: {errors[-1] if errors else "no answer"}')
             return 1
         traj = self.trajectories[-1]
         Q = np.array([pt.positions for pt in traj.points])
@@ -281,12 +370,16 @@ class StreamClient:
         if not a.quiet:
             for i, pt in enumerate(traj.points):
                 t = pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec
-                print(f"  point {i:3d}  t={t:7.3f} s  [{'  '.join(f'{v:8.3f}' for v in np.degrees(pt.positions))}]")
+                print(
+                    f'  point {i:3d}  t={t:7.3f} s  [{"  ".join(f"{v:8.3f}" for v in np.degrees(pt.positions))}]'
+                )
         jumps = [int(i) + 1 for i in np.flatnonzero(steps > np.radians(a.jump_deg))]
-        print(f"summary: trajectory of {len(traj.points)} points for {traj.joint_names}, largest joint step "
-              f"{np.degrees(steps.max() if steps.size else 0):.3f} deg, jumps at {jumps or 'none'}")
+        print(
+            f'summary: trajectory of {len(traj.points)} points for {traj.joint_names}, largest joint step '
+            f'{np.degrees(steps.max() if steps.size else 0):.3f} deg, jumps at {jumps or "none"}'
+        )
         return 0 if not jumps else 1
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     sys.exit(main())

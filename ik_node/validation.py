@@ -1,4 +1,5 @@
-"""One validation per message kind, at the edge: what each subscribed message must hold.
+"""
+One validation per message kind, at the edge: what each subscribed message must hold.
 
 Each function takes a message (or, for a Path, its :class:`~ik_node.cdr.PathArrays`)
 and returns what :class:`ik_core.session.IkSession` takes, or raises
@@ -32,10 +33,9 @@ of a path) and with which value.  The rules:
 
 from __future__ import annotations
 
-import numpy as np
-
 from ik_core.geometry import homogeneous, quat_to_matrix, quat_unit
 from ik_core.paths import times_from_stamps
+import numpy as np
 
 from . import cdr
 
@@ -80,7 +80,8 @@ def pose_target(msg):
 
 
 def poses(positions, quaternions):
-    """``(T (M, 4, 4), problems)``: poses of positions (M, 3) and quaternions (M, 4), x y z w.
+    """
+    ``(T (M, 4, 4), problems)``: poses of positions (M, 3) and quaternions (M, 4), x y z w.
 
     ``problems`` has one string per pose, ``''`` for a good one.
     """
@@ -95,7 +96,8 @@ def poses(positions, quaternions):
 
 
 def path_arrays(raw, max_poses, header_only=False):
-    """:class:`~ik_node.cdr.PathArrays` of a serialized nav_msgs/Path of at most ``max_poses``.
+    """
+    :class:`~ik_node.cdr.PathArrays` of a serialized nav_msgs/Path of at most ``max_poses``.
 
     The length is read from the header before anything else, so a longer
     path costs no memory beyond its bytes.  ``header_only``: check the
@@ -131,7 +133,8 @@ def _check_length(M, max_poses):
 
 
 def path_targets(path, want_poses, max_poses):
-    """``(frames, targets, times)`` of a path's :class:`~ik_node.cdr.PathArrays`.
+    """
+    ``(frames, targets, times)`` of a path's :class:`~ik_node.cdr.PathArrays`.
 
     ``targets`` are (M, 4, 4) poses when ``want_poses`` (6-DOF arms) and
     the poses have orientations, else (M, 3) positions; a pose's empty
@@ -191,6 +194,8 @@ def robot_description(msg):
     if not text.strip():
         raise MessageError('the robot description is empty', 'empty')
     if len(text) > MAX_DESCRIPTION_BYTES:
-        raise MessageError(f'the robot description has {len(text)} bytes, more than '
-                           f'{MAX_DESCRIPTION_BYTES}', 'too long')
+        raise MessageError(
+            f'the robot description has {len(text)} bytes, more than {MAX_DESCRIPTION_BYTES}',
+            'too long',
+        )
     return text

@@ -1,12 +1,13 @@
-"""The README and ``docs/*.md``: every relative link reaches a file, every ``#anchor`` a heading.
+"""
+The README and ``docs/*.md``: every relative link reaches a file, every ``#anchor`` a heading.
 
 Anchors are GitHub's: the heading's text in lower case, without punctuation other than ``-``
 and ``_``, spaces as ``-``, and ``-1``, ``-2`` ... after repeats.  Links inside code (fenced
 blocks and backticks) are text, not links.  A few milliseconds.
 """
 
-import re
 from pathlib import Path
+import re
 
 import pytest
 
@@ -70,14 +71,25 @@ def test_every_relative_link_reaches_a_file_and_every_anchor_a_heading(doc):
 
 def test_the_link_checker_finds_links_and_anchors_as_github_makes_them(tmp_path):
     page = tmp_path / 'page.md'
-    page.write_text('# Robots shipped (`urdf/`)\n\n## Reversed chains and 7-DOF arms\n'
-                    "## The paper's experiment\n## Speed\n## Speed\n\n"
-                    '[a](other.md#x) ![p](pic.png) [web](https://example.com) `[no](code.md)`\n'
-                    '```\n[no](block.md)\n```\n[in page](#speed-1)\n', encoding='utf-8')
-    assert anchors(page) == {'robots-shipped-urdf', 'reversed-chains-and-7-dof-arms',
-                             'the-papers-experiment', 'speed', 'speed-1'}
-    assert links(page) == [(tmp_path / 'other.md', 'x'), (tmp_path / 'pic.png', ''),
-                           (page, 'speed-1')]
+    page.write_text(
+        '# Robots shipped (`urdf/`)\n\n## Reversed chains and 7-DOF arms\n'
+        "## The paper's experiment\n## Speed\n## Speed\n\n"
+        '[a](other.md#x) ![p](pic.png) [web](https://example.com) `[no](code.md)`\n'
+        '```\n[no](block.md)\n```\n[in page](#speed-1)\n',
+        encoding='utf-8',
+    )
+    assert anchors(page) == {
+        'robots-shipped-urdf',
+        'reversed-chains-and-7-dof-arms',
+        'the-papers-experiment',
+        'speed',
+        'speed-1',
+    }
+    assert links(page) == [
+        (tmp_path / 'other.md', 'x'),
+        (tmp_path / 'pic.png', ''),
+        (page, 'speed-1'),
+    ]
 
 
 def test_the_readme_is_one_screen():

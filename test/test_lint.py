@@ -1,36 +1,50 @@
 """Static checks: ik_core never imports ROS; ruff (pyflakes, pycodestyle, pep257 docstrings, ruff.toml) is clean."""
 
 import ast
+from pathlib import Path
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 ROS_MODULES = (
-    "rclpy", "geometry_msgs", "sensor_msgs", "trajectory_msgs", "nav_msgs",
-    "std_msgs", "diagnostic_msgs", "visualization_msgs", "builtin_interfaces",
+    'rclpy',
+    'geometry_msgs',
+    'sensor_msgs',
+    'trajectory_msgs',
+    'nav_msgs',
+    'std_msgs',
+    'diagnostic_msgs',
+    'visualization_msgs',
+    'builtin_interfaces',
 )
 
 
 def test_ik_core_never_imports_ros():
     offenders = []
-    for path in (REPO / "ik_core").rglob("*.py"):
+    for path in (REPO / 'ik_core').rglob('*.py'):
         for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
             names = []
             if isinstance(node, ast.Import):
                 names = [a.name for a in node.names]
             elif isinstance(node, ast.ImportFrom) and node.module:
                 names = [node.module]
-            offenders += [f"{path.relative_to(REPO)}: {n}" for n in names if n.split(".")[0] in ROS_MODULES]
+            offenders += [
+                f'{path.relative_to(REPO)}: {n}' for n in names if n.split('.')[0] in ROS_MODULES
+            ]
     assert not offenders, offenders
 
 
 def test_ruff_clean():
-    ruff = shutil.which("ruff") or str(Path(sys.executable).parent / "ruff")
+    ruff = shutil.which('ruff') or str(Path(sys.executable).parent / 'ruff')
     if not Path(ruff).exists():
-        pytest.skip("ruff is not installed (it is in the test extra)")
-    r = subprocess.run([ruff, "check", "ik_core", "ik_node", "test", "bench"], cwd=REPO, capture_output=True, text=True)
+        pytest.skip('ruff is not installed (it is in the test extra)')
+    r = subprocess.run(
+        [ruff, 'check', 'ik_core', 'ik_node', 'test', 'bench'],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stdout + r.stderr

@@ -1,4 +1,5 @@
-"""Section 5 of seed 001 reproduced: the line and arc experiment on the paper's 6-DOF arm.
+"""
+Section 5 of seed 001 reproduced: the line and arc experiment on the paper's 6-DOF arm.
 
 * **Line path**: (863.42, 152.24, 420.74) → (688.51, 441.72, 791.31) →
   (483.21, 727.63, 444.00) mm, 50 control steps per segment, tool frame held
@@ -27,15 +28,31 @@ from pathlib import Path
 import numpy as np
 
 from .. import load_urdf, solve_batch
-from ..paths import PathReport, follow_branches, poses_with_orientation, sample_arc, sample_arc_center, sample_polyline
+from ..paths import (
+    follow_branches,
+    PathReport,
+    poses_with_orientation,
+    sample_arc,
+    sample_arc_center,
+    sample_polyline,
+)
 
 MM = 1e-3
-LINE_WAYPOINTS = np.array([[863.42, 152.24, 420.74], [688.51, 441.72, 791.31], [483.21, 727.63, 444.00]]) * MM
+LINE_WAYPOINTS = (
+    np.array([[863.42, 152.24, 420.74], [688.51, 441.72, 791.31], [483.21, 727.63, 444.00]]) * MM
+)
 ARC_START = np.array([835.16, -231.52, 660.95]) * MM
 ARC_END = np.array([298.85, 49.85, 1161.31]) * MM
-ARC_TOOL_R = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # Rz(-90°) · home (home = I)
-DEMO_ARC = dict(center=np.array([0.5, 0.4, 0.7]), axis=np.array([0.0, 0.0, 1.0]), start=np.array([0.7, 0.4, 0.7]), angle=np.pi)
-URDF = Path(__file__).resolve().parents[2] / "urdf" / "dq_6r.urdf"
+ARC_TOOL_R = np.array(
+    [[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
+)  # Rz(-90°) · home (home = I)
+DEMO_ARC = dict(
+    center=np.array([0.5, 0.4, 0.7]),
+    axis=np.array([0.0, 0.0, 1.0]),
+    start=np.array([0.7, 0.4, 0.7]),
+    angle=np.pi,
+)
+URDF = Path(__file__).resolve().parents[2] / 'urdf' / 'dq_6r.urdf'
 
 
 def paper_arc_points(steps=50):
@@ -49,7 +66,9 @@ def paper_arc_points(steps=50):
 
 
 def demo_arc_points(steps=50):
-    return sample_arc_center(DEMO_ARC["center"], DEMO_ARC["axis"], DEMO_ARC["start"], DEMO_ARC["angle"], steps)
+    return sample_arc_center(
+        DEMO_ARC['center'], DEMO_ARC['axis'], DEMO_ARC['start'], DEMO_ARC['angle'], steps
+    )
 
 
 @dataclass
@@ -63,17 +82,28 @@ class PathRun:
     @property
     def verified_error(self):
         ok = np.all(np.isfinite(self.verified), axis=1)
-        return float(np.max(np.linalg.norm(self.verified[ok] - self.points[ok], axis=1))) if np.any(ok) else np.nan
+        return (
+            float(np.max(np.linalg.norm(self.verified[ok] - self.points[ok], axis=1)))
+            if np.any(ok)
+            else np.nan
+        )
 
 
-def run_path(chain, name, points, solver="dual_quaternion", R=None, jump_threshold=np.radians(10.0)):
-    """Solve ``points`` (M, 3) m as one batch and follow the closest branch from the zero configuration.
+def run_path(
+    chain, name, points, solver='dual_quaternion', R=None, jump_threshold=np.radians(10.0)
+):
+    """
+    Solve ``points`` (M, 3) m as one batch and follow the closest branch from the zero configuration.
 
     A 6-joint arm gets poses with the tool orientation ``R`` (default its
     home orientation); a 3-joint arm gets the points.  A joint step above
     ``jump_threshold`` (rad) is reported as a jump.
     """
-    targets = poses_with_orientation(points, chain.home[:3, :3] if R is None else R) if chain.n == 6 else points
+    targets = (
+        poses_with_orientation(points, chain.home[:3, :3] if R is None else R)
+        if chain.n == 6
+        else points
+    )
     batch = solve_batch(chain, targets, solver=solver)
     report = follow_branches(chain, batch, jump_threshold=jump_threshold)
     verified = np.full_like(points, np.nan)
@@ -83,17 +113,18 @@ def run_path(chain, name, points, solver="dual_quaternion", R=None, jump_thresho
     return PathRun(name, points, report, verified, solver)
 
 
-def run_experiment(steps=50, solver="dual_quaternion", urdf=URDF):
+def run_experiment(steps=50, solver='dual_quaternion', urdf=URDF):
     chain = load_urdf(urdf)
     return chain, [
-        run_path(chain, "line", sample_polyline(LINE_WAYPOINTS, steps), solver),
-        run_path(chain, "paper_arc", paper_arc_points(steps), solver, ARC_TOOL_R),
-        run_path(chain, "demo_arc", demo_arc_points(steps), solver),
+        run_path(chain, 'line', sample_polyline(LINE_WAYPOINTS, steps), solver),
+        run_path(chain, 'paper_arc', paper_arc_points(steps), solver, ARC_TOOL_R),
+        run_path(chain, 'demo_arc', demo_arc_points(steps), solver),
     ]
 
 
 def orientation_free_reach(chain, points):
-    """For the paper's arm: say whether each point is out of reach whatever the tool orientation.
+    """
+    For the paper's arm: say whether each point is out of reach whatever the tool orientation.
 
     The tool point is ``|tool - w|`` (l3) from the wrist centre w, which is ``|w - D|``
     from the shoulder point D (axes 2 and 3 meet there), and D turns on a
@@ -123,37 +154,51 @@ def plot_run(run, out_dir):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     fig = plt.figure(figsize=(6.4, 5.2))
-    ax = fig.add_subplot(projection="3d")
-    draw_path_3d(ax, run.points, run.verified, run.report, unit="mm", title=f"{run.name}: end-effector path ({run.solver})")
-    f1 = out_dir / f"{run.name}_path.png"
+    ax = fig.add_subplot(projection='3d')
+    draw_path_3d(
+        ax,
+        run.points,
+        run.verified,
+        run.report,
+        unit='mm',
+        title=f'{run.name}: end-effector path ({run.solver})',
+    )
+    f1 = out_dir / f'{run.name}_path.png'
     fig.tight_layout()
     save_png(fig, f1, dpi=110)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     draw_joint_trajectories(ax, run.report)
-    ax.set_xlabel("control step", fontsize=8)
-    ax.set_title(f"{run.name}: joint trajectories" + (" (red: unreachable)" if run.report.unreachable else ""), fontsize=10)
-    f2 = out_dir / f"{run.name}_joints.png"
+    ax.set_xlabel('control step', fontsize=8)
+    ax.set_title(
+        f'{run.name}: joint trajectories'
+        + (' (red: unreachable)' if run.report.unreachable else ''),
+        fontsize=10,
+    )
+    f2 = out_dir / f'{run.name}_joints.png'
     fig.tight_layout()
     save_png(fig, f2, dpi=110)
     plt.close(fig)
     return [f1, f2]
 
 
-def main(out_dir, steps=50, solver="dual_quaternion"):
+def main(out_dir, steps=50, solver='dual_quaternion'):
     chain, runs = run_experiment(steps, solver)
     files = []
     for run in runs:
         r = run.report
-        print(f"== {run.name} ({len(run.points)} points, solver {run.solver})")
-        print("   " + r.summary().replace("\n", "\n   "))
+        print(f'== {run.name} ({len(run.points)} points, solver {run.solver})')
+        print('   ' + r.summary().replace('\n', '\n   '))
         if np.isfinite(run.verified_error):
-            print(f"   verified path: largest |FK(q) - path| = {run.verified_error:.2e} m")
+            print(f'   verified path: largest |FK(q) - path| = {run.verified_error:.2e} m')
         if run.report.unreachable:
             d, reach = orientation_free_reach(chain, run.points)
             out = np.flatnonzero(d > reach)
-            print(f"   with any tool orientation: {out.size} of {len(d)} steps out of reach (nearest distance from the shoulder circle up to "
-                  f"{d.max() * 1e3:.1f} mm > reach {reach * 1e3:.1f} mm" + (f", steps {out[0]}..{out[-1]})" if out.size else ")"))
+            print(
+                f'   with any tool orientation: {out.size} of {len(d)} steps out of reach (nearest distance from the shoulder circle up to '
+                f'{d.max() * 1e3:.1f} mm > reach {reach * 1e3:.1f} mm'
+                + (f', steps {out[0]}..{out[-1]})' if out.size else ')')
+            )
         files += plot_run(run, out_dir)
-    print("wrote " + ", ".join(str(f) for f in files))
+    print('wrote ' + ', '.join(str(f) for f in files))
     return runs

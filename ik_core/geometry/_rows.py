@@ -1,4 +1,5 @@
-"""Broadcasting for the numpy faces of the geometry kernels.
+"""
+Broadcasting for the numpy faces of the geometry kernels.
 
 A kernel works on one quaternion, dual quaternion or line; its numpy face takes
 arrays with any leading dimensions, broadcasts them, runs a row loop over the
@@ -11,7 +12,8 @@ import numpy as np
 
 
 def broadcast_rows(*items):
-    """Broadcast ``(array, trailing shape)`` pairs over their leading dimensions.
+    """
+    Broadcast ``(array, trailing shape)`` pairs over their leading dimensions.
 
     The trailing shape is what one row is: ``(4,)`` for a quaternion, ``(4, 4)`` for
     a transform, ``()`` for a scalar.  Returns ``(lead shape, arrays)``, each array
@@ -24,7 +26,7 @@ def broadcast_rows(*items):
         k = len(trailing)
         if a.ndim < k or a.shape[a.ndim - k:] != tuple(trailing):
             raise ValueError(f'expected rows of shape {tuple(trailing)}, got shape {a.shape}')
-        leads.append(a.shape[:a.ndim - k])
+        leads.append(a.shape[: a.ndim - k])
     lead = np.broadcast_shapes(*leads)
     rows = int(np.prod(lead, dtype=np.int64))
     out = []

@@ -1,4 +1,5 @@
-"""Angle wrapping: the one convention of ik_core, ``(-π, π]``.
+"""
+Angle wrapping: the one convention of ik_core, ``(-π, π]``.
 
 :func:`wrap` is a scalar kernel (kernels call it); :func:`wrap_angle` applies it to
 an array of any shape (NaN stays NaN).
@@ -19,7 +20,9 @@ def _wrap(a):
     """The angle a wrapped to (-π, π]: a − 2πk for the integer k that puts it there."""
     if a != a:
         return a  # NaN (an absent candidate) stays NaN, without a floating-point warning
-    w = a - TWO_PI * np.floor((a + math.pi) / TWO_PI)  # [-π, π); np.floor stays a float (math.floor is an int)
+    w = a - TWO_PI * np.floor(
+        (a + math.pi) / TWO_PI
+    )  # [-π, π); np.floor stays a float (math.floor is an int)
     return math.pi if w == -math.pi else w
 
 

@@ -1,4 +1,5 @@
-"""Unit dual quaternions for rigid motions (seed 001, Section 2).
+"""
+Unit dual quaternions for rigid motions (seed 001, Section 2).
 
 Storage: an array (..., 8) = ``[real, dual]``, each half a quaternion stored
 **scalar last** ``[x, y, z, w]`` like :mod:`.quaternions` (the paper writes
@@ -29,7 +30,6 @@ import math
 
 import numpy as np
 
-from ..numerics.jit import kernel
 from ._rows import broadcast_rows
 from .quaternions import (
     pure_one,
@@ -39,6 +39,7 @@ from .quaternions import (
     quat_multiply,
     quat_to_matrix,
 )
+from ..numerics.jit import kernel
 
 
 @kernel
@@ -87,8 +88,16 @@ def dq_from_screw_one(r, p, theta, pitch):
     k = pitch * theta
     c, s = math.cos(theta / 2.0), math.sin(theta / 2.0)
     h = (k / 2.0) * c
-    return (s * r[0], s * r[1], s * r[2], c,
-            s * m[0] + h * r[0], s * m[1] + h * r[1], s * m[2] + h * r[2], -(k / 2.0) * s)
+    return (
+        s * r[0],
+        s * r[1],
+        s * r[2],
+        c,
+        s * m[0] + h * r[0],
+        s * m[1] + h * r[1],
+        s * m[2] + h * r[2],
+        -(k / 2.0) * s,
+    )
 
 
 @kernel
@@ -120,8 +129,9 @@ def _dq_mul_rows(a, b, out):
 @kernel
 def _dq_from_screw_rows(r, p, theta, pitch, out):
     for i in range(r.shape[0]):
-        q = dq_from_screw_one((r[i, 0], r[i, 1], r[i, 2]), (p[i, 0], p[i, 1], p[i, 2]), theta[i],
-                              pitch[i])
+        q = dq_from_screw_one(
+            (r[i, 0], r[i, 1], r[i, 2]), (p[i, 0], p[i, 1], p[i, 2]), theta[i], pitch[i]
+        )
         for j in range(8):
             out[i, j] = q[j]
 
@@ -192,13 +202,15 @@ def dq_norm(q):
 
 
 def dq_from_screw(direction, point, theta, pitch=0.0):
-    """Eq. (4): rotation θ about the line (unit ``direction`` through ``point``), translation ``pitch·θ`` along it.
+    """
+    Eq. (4): rotation θ about the line (unit ``direction`` through ``point``), translation ``pitch·θ`` along it.
 
     ``theta`` may be an array; the result has its shape plus (8,) (:func:`dq_from_screw_one`
     on every row; direction, point and pitch broadcast with it).
     """
-    lead, (r, p, theta, pitch) = broadcast_rows((direction, (3,)), (point, (3,)), (theta, ()),
-                                                (pitch, ()))
+    lead, (r, p, theta, pitch) = broadcast_rows(
+        (direction, (3,)), (point, (3,)), (theta, ()), (pitch, ())
+    )
     out = np.empty((r.shape[0], 8))
     _dq_from_screw_rows(r, p, theta, pitch, out)
     return out.reshape(lead + (8,))

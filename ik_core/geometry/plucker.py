@@ -1,4 +1,5 @@
-"""Plücker lines and their motion by dual quaternions (seed 001, eqs. (5), (6), (16)).
+"""
+Plücker lines and their motion by dual quaternions (seed 001, eqs. (5), (6), (16)).
 
 A line is ``l̂ = (r, m)``: unit direction ``r`` and moment ``m = p × r`` for
 any point p of the line (eq. (16)); as a dual quaternion it is the pure
@@ -11,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..numerics.jit import kernel
 from ._rows import broadcast_rows
 from .dual_quaternions import dq, dq_conj_one, dq_mul_one, pure
+from ..numerics.jit import kernel
 
 
 @kernel
@@ -28,8 +29,9 @@ def dq_transform_line_one(q, line):
 def _dq_transform_line_rows(q, line, out):
     for i in range(q.shape[0]):
         qi = (q[i, 0], q[i, 1], q[i, 2], q[i, 3], q[i, 4], q[i, 5], q[i, 6], q[i, 7])
-        m = dq_transform_line_one(qi, (line[i, 0], line[i, 1], line[i, 2], line[i, 3], line[i, 4],
-                                       line[i, 5]))
+        m = dq_transform_line_one(
+            qi, (line[i, 0], line[i, 1], line[i, 2], line[i, 3], line[i, 4], line[i, 5])
+        )
         for j in range(6):
             out[i, j] = m[j]
 
@@ -68,7 +70,7 @@ def line_distance(l1, l2):
     cross = np.linalg.norm(np.cross(r1, r2), axis=-1)
     reciprocal = np.abs(np.sum(r1 * m2, axis=-1) + np.sum(r2 * m1, axis=-1))
     parallel = cross < 1e-12
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid='ignore', divide='ignore'):
         skew = reciprocal / cross
     # parallel (same orientation up to sign): compare moments of equally oriented copies
     sign = np.sign(np.sum(r1 * r2, axis=-1))[..., None]
@@ -77,7 +79,8 @@ def line_distance(l1, l2):
 
 
 def line_intersection(l1, l2, tol=1e-9):
-    """The intersection point of two lines and whether they meet: ``(P, meets)``.
+    """
+    The intersection point of two lines and whether they meet: ``(P, meets)``.
 
     Eq. (5) of the paper, ``P = r1 × m1 + ((r2 × m2)·r1) r1``, holds for
     *perpendicular* lines (the X and Z axes of a frame, its use there).  For
@@ -92,7 +95,7 @@ def line_intersection(l1, l2, tol=1e-9):
     b = np.sum(r1 * r2, axis=-1)
     denom = 1.0 - b * b
     parallel = denom < 1e-18
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid='ignore', divide='ignore'):
         s = (np.sum(p2 * r1, axis=-1) + b * np.sum(p1 * r2, axis=-1)) / denom
     P = p1 + s[..., None] * r1
     P = np.where(parallel[..., None], np.nan, P)

@@ -1,4 +1,5 @@
-"""Unit quaternions for rotations, and SLERP (seed 002, "Quaternions").
+"""
+Unit quaternions for rotations, and SLERP (seed 002, "Quaternions").
 
 Storage order is **scalar last**, ``q = [x, y, z, w] = [k sin(θ/2), cos(θ/2)]``
 as in seed 002 and in ``geometry_msgs/Quaternion``.  ``q`` and ``-q`` are the
@@ -18,8 +19,8 @@ import math
 
 import numpy as np
 
-from ..numerics.jit import kernel
 from ._rows import broadcast_rows
+from ..numerics.jit import kernel
 
 
 @kernel
@@ -30,16 +31,19 @@ def pure_one(v):
 
 @kernel
 def quat_mul_one(p, q):
-    """Hamilton product ``p q`` of two 4-tuples (scalar last).
+    """
+    Hamilton product ``p q`` of two 4-tuples (scalar last).
 
     ``(p_w q_v + q_w p_v + p_v × q_v, p_w q_w − p_v·q_v)``.
     """
     px, py, pz, pw = p[0], p[1], p[2], p[3]
     qx, qy, qz, qw = q[0], q[1], q[2], q[3]
-    return (pw * qx + qw * px + (py * qz - pz * qy),
-            pw * qy + qw * py + (pz * qx - px * qz),
-            pw * qz + qw * pz + (px * qy - py * qx),
-            pw * qw - (px * qx + py * qy + pz * qz))
+    return (
+        pw * qx + qw * px + (py * qz - pz * qy),
+        pw * qy + qw * py + (pz * qx - px * qz),
+        pw * qz + qw * pz + (px * qy - py * qx),
+        pw * qw - (px * qx + py * qy + pz * qz),
+    )
 
 
 @kernel
@@ -90,7 +94,8 @@ def quat_to_matrix(q):
 
 @kernel
 def quat_from_matrix_one(R):
-    """Unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R`` (3×3 or 4×4).
+    """
+    Unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R`` (3×3 or 4×4).
 
     Shepperd's method: of the four candidate formulas the one with the largest
     pivot (``1 + tr R`` or ``1 + 2 r_ii - tr R``; the first on ties) is used, so the
@@ -142,7 +147,8 @@ ZERO_QUATERNION = 'zero quaternion (x, y, z, w all 0): it names no rotation'
 
 
 def quat_unit(q):
-    """Unit quaternions of ``q`` (..., 4), and why any of them has none.
+    """
+    Unit quaternions of ``q`` (..., 4), and why any of them has none.
 
     Each quaternion is divided by its largest absolute component before its
     norm is taken, so that no square overflows (norm 1e200) or underflows
@@ -169,13 +175,13 @@ def quat_unit(q):
     u[ok] = scaled / np.linalg.norm(scaled, axis=1)[:, None]
     reasons = [''] * flat.shape[0]
     for i in np.flatnonzero(~ok).tolist():
-        reasons[i] = (ZERO_QUATERNION if finite[i]
-                      else f'quaternion not finite: {flat[i].tolist()}')
+        reasons[i] = ZERO_QUATERNION if finite[i] else f'quaternion not finite: {flat[i].tolist()}'
     return u.reshape(q.shape), reasons
 
 
 def quat_normalize(q):
-    """Unit quaternion(s) of ``q`` (..., 4), without overflow or underflow (see :func:`quat_unit`).
+    """
+    Unit quaternion(s) of ``q`` (..., 4), without overflow or underflow (see :func:`quat_unit`).
 
     Raises ``ValueError`` naming the first quaternion (``#i`` in a stack)
     that is zero or not finite.
@@ -197,7 +203,8 @@ def quat_rotate(q, v):
 
 
 def quat_slerp(q1, q2, mu, parallel_tol=1e-9):
-    """Spherical linear interpolation (seed 002).
+    """
+    Spherical linear interpolation (seed 002).
 
     ::
 

@@ -1,4 +1,5 @@
-"""Rotation matrices: elementary rotations, Rodrigues, X-Y-Z fixed angles.
+"""
+Rotation matrices: elementary rotations, Rodrigues, X-Y-Z fixed angles.
 
 Conventions (seed 002, "Spatial Transformation"):
 
@@ -57,7 +58,8 @@ def skew(v):
 
 
 def rodrigues(axis, theta):
-    """Rotation by ``theta`` about the unit ``axis`` (seed 002, Rodrigues).
+    """
+    Rotation by ``theta`` about the unit ``axis`` (seed 002, Rodrigues).
 
     ``axis`` has shape (3,); ``theta`` is a scalar or an array, the result
     (..., 3, 3).  The axis must be a unit vector: it is not normalised here,
@@ -72,7 +74,8 @@ def rodrigues(axis, theta):
 
 
 def rotate_about_axis(axis, theta, v):
-    """Rotate vector(s) ``v`` about the unit ``axis`` by ``theta``.
+    """
+    Rotate vector(s) ``v`` about the unit ``axis`` by ``theta``.
 
     Rodrigues' vector form (seed 002):
     ``v cθ + (1 - cθ)(k·v) k + (k × v) sθ``.  Broadcasts over ``theta`` and
@@ -85,17 +88,18 @@ def rotate_about_axis(axis, theta, v):
     return v * c + (1.0 - c) * (v @ k)[..., None] * k + np.cross(k, v) * s
 
 
-def unit_vector(v, what="vector"):
+def unit_vector(v, what='vector'):
     """``v / |v|``; a zero, NaN or infinite vector is a ``ValueError``."""
     v = np.asarray(v, dtype=float)
     n = np.linalg.norm(v)
     if not np.isfinite(n) or n == 0.0:
-        raise ValueError(f"{what} {v.tolist()} cannot be normalised (norm {n})")
+        raise ValueError(f'{what} {v.tolist()} cannot be normalised (norm {n})')
     return v / n
 
 
 def perpendicular_unit(v):
-    """A unit vector ⟂ the unit vector ``v``: x (or y when v is near x) with its v component removed.
+    """
+    A unit vector ⟂ the unit vector ``v``: x (or y when v is near x) with its v component removed.
 
     The same for a given ``v`` everywhere it is used (the wrist's reference
     vector ⟂ axis 6, the frame on a joint axis), so fast and general paths agree.
@@ -107,7 +111,8 @@ def perpendicular_unit(v):
 
 
 def xyz_fixed_to_matrix(gamma, beta, alpha):
-    """X-Y-Z fixed angles to a matrix: ``Rz(α) Ry(β) Rx(γ)`` (seed 002).
+    """
+    X-Y-Z fixed angles to a matrix: ``Rz(α) Ry(β) Rx(γ)`` (seed 002).
 
     Identical to URDF ``rpy = (γ, β, α)``.
     """
@@ -115,7 +120,8 @@ def xyz_fixed_to_matrix(gamma, beta, alpha):
 
 
 def matrix_to_xyz_fixed(R, eps=1e-12):
-    """Inverse of :func:`xyz_fixed_to_matrix`: returns ``(γ, β, α)``.
+    """
+    Inverse of :func:`xyz_fixed_to_matrix`: returns ``(γ, β, α)``.
 
     The general solution of seed 002::
 

@@ -1,4 +1,5 @@
-"""Homogeneous transforms (seed 002, "Homogeneous representation").
+"""
+Homogeneous transforms (seed 002, "Homogeneous representation").
 
 ``T = [[R, p], [0, 1]]`` maps coordinates in frame B to frame A:
 ``P_A = T_AB @ [P_B, 1]``.  Compound transforms multiply left to right,
@@ -34,12 +35,11 @@ def transform_inverse(T):
     T = np.asarray(T, dtype=float)
     R = T[..., :3, :3]
     Rt = np.swapaxes(R, -1, -2)
-    return homogeneous(Rt, -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3]))
+    return homogeneous(Rt, -np.einsum('...ij,...j->...i', Rt, T[..., :3, 3]))
 
 
 def transform_point(T, p):
     """Apply ``T`` to point(s) ``p`` of shape (..., 3)."""
     T = np.asarray(T, dtype=float)
     p = np.asarray(p, dtype=float)
-    return np.einsum("...ij,...j->...i", T[..., :3, :3], p) + T[..., :3, 3]
-
+    return np.einsum('...ij,...j->...i', T[..., :3, :3], p) + T[..., :3, 3]

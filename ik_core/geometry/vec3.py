@@ -1,4 +1,5 @@
-"""Small compiled vector helpers on 3-tuples of floats, for the kernels.
+"""
+Small compiled vector helpers on 3-tuples of floats, for the kernels.
 
 A vector is a tuple ``(x, y, z)`` (numba keeps it in registers); a 3×3 matrix is a
 float array ``(3, 3)``.  Every kernel of ik_core uses these instead of writing the
@@ -68,14 +69,17 @@ def norm(a):
 
 @kernel
 def rotate_cs(k, c, s, v):
-    """R(k, θ) v by Rodrigues' formula (the cheat sheet's), given c = cos θ and s = sin θ.
+    """
+    R(k, θ) v by Rodrigues' formula (the cheat sheet's), given c = cos θ and s = sin θ.
 
     ``k`` a unit axis through the origin.
     """
     d = (k[0] * v[0] + k[1] * v[1] + k[2] * v[2]) * (1.0 - c)
-    return (v[0] * c + (k[1] * v[2] - k[2] * v[1]) * s + k[0] * d,
-            v[1] * c + (k[2] * v[0] - k[0] * v[2]) * s + k[1] * d,
-            v[2] * c + (k[0] * v[1] - k[1] * v[0]) * s + k[2] * d)
+    return (
+        v[0] * c + (k[1] * v[2] - k[2] * v[1]) * s + k[0] * d,
+        v[1] * c + (k[2] * v[0] - k[0] * v[2]) * s + k[1] * d,
+        v[2] * c + (k[0] * v[1] - k[1] * v[0]) * s + k[2] * d,
+    )
 
 
 @kernel
@@ -87,15 +91,18 @@ def rotate(k, theta, v):
 @kernel
 def mat_vec(m, v):
     """M v for a (3, 3) (or larger: its upper-left block) float array M."""
-    return (m[0, 0] * v[0] + m[0, 1] * v[1] + m[0, 2] * v[2],
-            m[1, 0] * v[0] + m[1, 1] * v[1] + m[1, 2] * v[2],
-            m[2, 0] * v[0] + m[2, 1] * v[1] + m[2, 2] * v[2])
+    return (
+        m[0, 0] * v[0] + m[0, 1] * v[1] + m[0, 2] * v[2],
+        m[1, 0] * v[0] + m[1, 1] * v[1] + m[1, 2] * v[2],
+        m[2, 0] * v[0] + m[2, 1] * v[1] + m[2, 2] * v[2],
+    )
 
 
 @kernel
 def mat_t_vec(m, v):
     """Mᵀ v for a (3, 3) (or larger: its upper-left block) float array M."""
-    return (m[0, 0] * v[0] + m[1, 0] * v[1] + m[2, 0] * v[2],
-            m[0, 1] * v[0] + m[1, 1] * v[1] + m[2, 1] * v[2],
-            m[0, 2] * v[0] + m[1, 2] * v[1] + m[2, 2] * v[2])
-
+    return (
+        m[0, 0] * v[0] + m[1, 0] * v[1] + m[2, 0] * v[2],
+        m[0, 1] * v[0] + m[1, 1] * v[1] + m[2, 1] * v[2],
+        m[0, 2] * v[0] + m[1, 2] * v[1] + m[2, 2] * v[2],
+    )

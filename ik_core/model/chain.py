@@ -1,4 +1,5 @@
-"""The kinematic chain in product-of-exponentials (POE) form.
+"""
+The kinematic chain in product-of-exponentials (POE) form.
 
 Conventions
 -----------
@@ -21,15 +22,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-
 import math
 
 import numpy as np
 
-from ..geometry import skew
 from .chain_cache import ChainCache
 from .poe_kernel import poe_point_rows, poe_pose_rows
-
+from ..geometry import skew
 
 # rad: an angle this close outside a joint's limits counts as inside (and is clipped onto them);
 # limits wider than one turn by more than this let a joint take several turns of one angle
@@ -44,7 +43,8 @@ LIMITS_COPIES = 2  # some joint may turn more than once: every 2π copy inside t
 
 @dataclass(frozen=True)
 class ChainArrays:
-    """A chain's data as the kernels take it, built once per chain (:attr:`Chain.arrays`).
+    """
+    A chain's data as the kernels take it, built once per chain (:attr:`Chain.arrays`).
 
     ``axes`` (n, 3), ``points`` (n, 3), ``home`` (4, 4) and ``limits`` (n, 2): C-contiguous
     float64 copies of the chain's, read-only.  ``multi_turn``: some joint's limits are finite
@@ -89,7 +89,8 @@ class ChainArrays:
 
 
 def _most_copies(lo, hi):
-    """The most angles ``v + 2πk`` of one v inside ``[lo - tol, hi + tol]`` (finite limits).
+    """
+    The most angles ``v + 2πk`` of one v inside ``[lo - tol, hi + tol]`` (finite limits).
 
     ``floor(w / 2π) + 1`` with ``w = hi - lo + 2 tol``, plus one when w / 2π lies within
     rounding of the next integer (the kernels compute the copies' range with rounding).
@@ -101,7 +102,8 @@ def _most_copies(lo, hi):
 
 @dataclass(frozen=True)
 class AxisRelation:
-    """How two joint axes lie relative to each other at the zero configuration.
+    """
+    How two joint axes lie relative to each other at the zero configuration.
 
     ``kind`` is one of ``"coincident"``, ``"parallel"``, ``"intersecting"``,
     ``"skew"``.  ``distance`` is the length of the common normal;
@@ -120,7 +122,8 @@ class AxisRelation:
 
 
 def closest_points_of_lines(p1, h1, p2, h2, parallel_tol=1e-12):
-    """Feet of the common normal of lines ``p1 + s h1`` and ``p2 + t h2``.
+    """
+    Feet of the common normal of lines ``p1 + s h1`` and ``p2 + t h2``.
 
     Unit directions.  With ``n = h1 × h2`` (accurate even for nearly parallel
     lines, unlike ``1 - (h1·h2)²``)::
@@ -152,45 +155,51 @@ class Chain:
         home,
         joint_names=None,
         limits=None,
-        base_link="base_link",
-        tip_link="tool0",
-        name="",
+        base_link='base_link',
+        tip_link='tool0',
+        name='',
     ):
         axes = np.array(axes, dtype=float).reshape(-1, 3)
         points = np.array(points, dtype=float).reshape(-1, 3)
         home = np.array(home, dtype=float)
         n = axes.shape[0]
         if n == 0:
-            raise ValueError("a chain needs at least one revolute joint")
+            raise ValueError('a chain needs at least one revolute joint')
         if points.shape != (n, 3):
-            raise ValueError(f"{n} axes but {points.shape[0]} axis points")
+            raise ValueError(f'{n} axes but {points.shape[0]} axis points')
         if home.shape != (4, 4):
-            raise ValueError(f"home pose must be 4x4, got shape {home.shape}")
-        for name_, arr in (("axes", axes), ("points", points), ("home", home)):
+            raise ValueError(f'home pose must be 4x4, got shape {home.shape}')
+        for name_, arr in (('axes', axes), ('points', points), ('home', home)):
             if not np.all(np.isfinite(arr)):
-                raise ValueError(f"chain {name_} contain NaN or infinite values: {arr.tolist()}")
+                raise ValueError(f'chain {name_} contain NaN or infinite values: {arr.tolist()}')
         rot = home[:3, :3]
-        if (np.abs(rot.T @ rot - np.eye(3)).max() > HOME_RIGID_TOLERANCE
-                or abs(np.linalg.det(rot) - 1.0) > HOME_RIGID_TOLERANCE
-                or np.abs(home[3] - [0.0, 0.0, 0.0, 1.0]).max() > HOME_RIGID_TOLERANCE):
+        if (
+            np.abs(rot.T @ rot - np.eye(3)).max() > HOME_RIGID_TOLERANCE
+            or abs(np.linalg.det(rot) - 1.0) > HOME_RIGID_TOLERANCE
+            or np.abs(home[3] - [0.0, 0.0, 0.0, 1.0]).max() > HOME_RIGID_TOLERANCE
+        ):
             # FK turns two columns of the home rotation and takes the third as their cross product
-            raise ValueError(f"home pose must be a rigid transform (orthonormal, right-handed rotation; last row "
-                             f"0 0 0 1), got {home.tolist()}")
+            raise ValueError(
+                f'home pose must be a rigid transform (orthonormal, right-handed rotation; last row '
+                f'0 0 0 1), got {home.tolist()}'
+            )
         norms = np.linalg.norm(axes, axis=1)
         if np.any(norms < 1e-12):
             bad = int(np.argmin(norms))
-            raise ValueError(f"joint {bad + 1} has a zero axis {axes[bad].tolist()}")
+            raise ValueError(f'joint {bad + 1} has a zero axis {axes[bad].tolist()}')
         self.axes = axes / norms[:, None]
         self.points = points
         self.home = home
-        self.joint_names = list(joint_names) if joint_names is not None else [f"joint{i + 1}" for i in range(n)]
+        self.joint_names = (
+            list(joint_names) if joint_names is not None else [f'joint{i + 1}' for i in range(n)]
+        )
         if len(self.joint_names) != n:
-            raise ValueError(f"{n} joints but {len(self.joint_names)} joint names")
+            raise ValueError(f'{n} joints but {len(self.joint_names)} joint names')
         if limits is None:
             limits = np.tile([-np.inf, np.inf], (n, 1))
         limits = np.array(limits, dtype=float).reshape(n, 2)
         if np.any(np.isnan(limits)) or np.any(limits[:, 0] > limits[:, 1]):
-            raise ValueError(f"joint limits must be (lower <= upper) pairs, got {limits.tolist()}")
+            raise ValueError(f'joint limits must be (lower <= upper) pairs, got {limits.tolist()}')
         self.limits = limits
         self.base_link = base_link
         self.tip_link = tip_link
@@ -215,7 +224,8 @@ class Chain:
 
     @cached_property
     def scale(self) -> float:
-        """A characteristic length of the robot (m), for relative tolerances.
+        """
+        A characteristic length of the robot (m), for relative tolerances.
 
         The largest distance from the base origin to an axis point or the home
         tool point; 1.0 for a robot of zero size.
@@ -225,10 +235,21 @@ class Chain:
         return s if s > 0.0 else 1.0
 
     def __repr__(self):
-        return f"Chain(name={self.name!r}, n={self.n}, joints={self.joint_names}, base={self.base_link!r}, tip={self.tip_link!r})"
+        return f'Chain(name={self.name!r}, n={self.n}, joints={self.joint_names}, base={self.base_link!r}, tip={self.tip_link!r})'
 
     @classmethod
-    def from_dh(cls, a, alpha, d, theta_offset=None, convention="standard", joint_limits=None, base=None, tool=None, **kw):
+    def from_dh(
+        cls,
+        a,
+        alpha,
+        d,
+        theta_offset=None,
+        convention='standard',
+        joint_limits=None,
+        base=None,
+        tool=None,
+        **kw,
+    ):
         """Build a chain from D–H parameters; see :func:`ik_core.model.dh.chain_from_dh`."""
         from .dh import chain_from_dh
 
@@ -239,9 +260,11 @@ class Chain:
         """``q`` as a float array of shape (n,) or (N, n); ``ValueError`` otherwise."""
         q = np.asarray(q, dtype=float)
         if q.shape[-1:] != (self.n,) or q.ndim > 2:
-            raise ValueError(f"joint vector must have shape ({self.n},) or (N, {self.n}), got {q.shape}")
+            raise ValueError(
+                f'joint vector must have shape ({self.n},) or (N, {self.n}), got {q.shape}'
+            )
         if not np.all(np.isfinite(q)):
-            raise ValueError(f"joint vector contains NaN or infinite values: {q.tolist()}")
+            raise ValueError(f'joint vector contains NaN or infinite values: {q.tolist()}')
         return q
 
     @cached_property
@@ -249,10 +272,16 @@ class Chain:
         """Per joint ``K = [h]×``, ``K²``, ``K p`` and ``K² p``: Rodrigues as ``R = I + sθ K + (1 - cθ) K²``."""
         K = skew(self.axes)
         K2 = K @ K
-        return K, K2, np.einsum("nij,nj->ni", K, self.points), np.einsum("nij,nj->ni", K2, self.points)
+        return (
+            K,
+            K2,
+            np.einsum('nij,nj->ni', K, self.points),
+            np.einsum('nij,nj->ni', K2, self.points),
+        )
 
     def joint_exponentials(self, q):
-        """``exp(ξ_i q_i)`` for every joint: shape (..., n, 4, 4).
+        """
+        ``exp(ξ_i q_i)`` for every joint: shape (..., n, 4, 4).
 
         ``R = I + sin q K + (1 - cos q) K²`` (Rodrigues, seed 002) and
         ``t = (I - R) p = -(sin q K p + (1 - cos q) K² p)``, with the K terms
@@ -268,7 +297,8 @@ class Chain:
         return E
 
     def fk(self, q):
-        """Tool pose(s) in the base frame: (4, 4) for q of shape (n,), (N, 4, 4) for (N, n).
+        """
+        Tool pose(s) in the base frame: (4, 4) for q of shape (n,), (N, 4, 4) for (N, n).
 
         The compiled POE product (:mod:`ik_core.model.poe_kernel`), row by row.
         """
@@ -296,7 +326,8 @@ class Chain:
 
     # ------------------------------------------------------------------ structure
     def axis_relation(self, i, j, tol=None, angle_tol=1e-9) -> AxisRelation:
-        """Relation of joint axes ``i`` and ``j`` (0-based) at the zero configuration.
+        """
+        Relation of joint axes ``i`` and ``j`` (0-based) at the zero configuration.
 
         Lengths are compared with ``tol`` (default ``1e-9 · scale``), directions
         with ``angle_tol`` (radians).  For adjacent axes (``j = i + 1``) the
@@ -313,11 +344,13 @@ class Chain:
         ci, cj, parallel = closest_points_of_lines(pi, hi, pj, hj, parallel_tol=angle_tol**2)
         dist = float(np.linalg.norm(cj - ci))
         if parallel:
-            kind = "coincident" if dist < tol else "parallel"
+            kind = 'coincident' if dist < tol else 'parallel'
         else:
-            kind = "intersecting" if dist < tol else "skew"
+            kind = 'intersecting' if dist < tol else 'skew'
         return AxisRelation(i, j, kind, dist, ci, cj, angle)
 
     def structure(self):
         """Every pair of axes: a dict ``{(i, j): AxisRelation}`` for i < j."""
-        return {(i, j): self.axis_relation(i, j) for i in range(self.n) for j in range(i + 1, self.n)}
+        return {
+            (i, j): self.axis_relation(i, j) for i in range(self.n) for j in range(i + 1, self.n)
+        }

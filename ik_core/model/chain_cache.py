@@ -1,4 +1,5 @@
-"""What is derived from a chain's structure: computed on first use, kept with the chain.
+"""
+What is derived from a chain's structure: computed on first use, kept with the chain.
 
 A :class:`~ik_core.model.chain.Chain`'s numbers never change after it is built (its
 arrays are read-only), so whatever depends on them alone — its family, the wrist-centre
@@ -17,7 +18,8 @@ UNSET = object()
 
 
 class ChainCache:
-    """The derived data of one chain (module doc); ``chain.cache``.
+    """
+    The derived data of one chain (module doc); ``chain.cache``.
 
     Single entries (:meth:`once`): ``family`` (``classify_chain`` at its default
     tolerances), ``wrist_subchain`` (the first three joints with the tool point at the
@@ -40,9 +42,21 @@ class ChainCache:
       first (:func:`ik_core.model.held.held_chain` keeps the last few).
     """
 
-    __slots__ = ('family', 'wrist_subchain', 'reversed', 'reach_bound', 'short_arm_family',
-                 'degenerate_6r', 'models', 'plans', 'choices', 'idealized', 'holdable',
-                 'single_plans', 'held')
+    __slots__ = (
+        'family',
+        'wrist_subchain',
+        'reversed',
+        'reach_bound',
+        'short_arm_family',
+        'degenerate_6r',
+        'models',
+        'plans',
+        'choices',
+        'idealized',
+        'holdable',
+        'single_plans',
+        'held',
+    )
 
     def __init__(self):
         for name in self.__slots__:

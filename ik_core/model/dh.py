@@ -1,4 +1,5 @@
-"""Denavit–Hartenberg parameters: both conventions, to and from the POE chain.
+"""
+Denavit–Hartenberg parameters: both conventions, to and from the POE chain.
 
 Conventions
 -----------
@@ -24,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry import homogeneous, rot_x, rot_z, transform_inverse, unit_vector
 from .chain import Chain, closest_points_of_lines
+from ..geometry import homogeneous, rot_x, rot_z, transform_inverse, unit_vector
 
 
 def dh_standard_transform(theta, d, a, alpha):
@@ -53,7 +54,8 @@ def dh_modified_transform(alpha_prev, a_prev, theta, d):
 
 @dataclass(frozen=True)
 class StandardDH:
-    """Standard D–H description of a chain, with its fixed base and tool transforms.
+    """
+    Standard D–H description of a chain, with its fixed base and tool transforms.
 
     ``fk(q) = base · Π Rz(qᵢ + theta_offset[i]) Tz(d[i]) Tx(a[i]) Rx(alpha[i]) · tool``
     equals the POE chain's FK.  ``base`` is frame 0 in the chain's base
@@ -73,7 +75,9 @@ class StandardDH:
         out = np.empty((n + 1, 4, 4))
         out[0] = self.base
         for i in range(n):
-            out[i + 1] = out[i] @ dh_standard_transform(q[i] + self.theta_offset[i], self.d[i], self.a[i], self.alpha[i])
+            out[i + 1] = out[i] @ dh_standard_transform(
+                q[i] + self.theta_offset[i], self.d[i], self.a[i], self.alpha[i]
+            )
         return out
 
     def fk(self, q):
@@ -86,17 +90,32 @@ def _row_lists(a, alpha, d, theta_offset):
     alpha = np.asarray(alpha, dtype=float).ravel()
     d = np.asarray(d, dtype=float).ravel()
     n = a.size
-    theta_offset = np.zeros(n) if theta_offset is None else np.asarray(theta_offset, dtype=float).ravel()
+    theta_offset = (
+        np.zeros(n) if theta_offset is None else np.asarray(theta_offset, dtype=float).ravel()
+    )
     if not (alpha.size == d.size == theta_offset.size == n):
-        raise ValueError(f"D-H lists differ in length: a {a.size}, alpha {alpha.size}, d {d.size}, theta_offset {theta_offset.size}")
-    for name, v in (("a", a), ("alpha", alpha), ("d", d), ("theta_offset", theta_offset)):
+        raise ValueError(
+            f'D-H lists differ in length: a {a.size}, alpha {alpha.size}, d {d.size}, theta_offset {theta_offset.size}'
+        )
+    for name, v in (('a', a), ('alpha', alpha), ('d', d), ('theta_offset', theta_offset)):
         if not np.all(np.isfinite(v)):
-            raise ValueError(f"D-H parameter {name} contains NaN or infinite values: {v.tolist()}")
+            raise ValueError(f'D-H parameter {name} contains NaN or infinite values: {v.tolist()}')
     return a, alpha, d, theta_offset
 
 
-def chain_from_dh(a, alpha, d, theta_offset=None, convention="standard", joint_limits=None, base=None, tool=None, **chain_kw):
-    """A :class:`Chain` from D–H rows (angles in radians, lengths in metres).
+def chain_from_dh(
+    a,
+    alpha,
+    d,
+    theta_offset=None,
+    convention='standard',
+    joint_limits=None,
+    base=None,
+    tool=None,
+    **chain_kw,
+):
+    """
+    A :class:`Chain` from D–H rows (angles in radians, lengths in metres).
 
     ``convention="standard"`` uses ``Rz(θ)Tz(d)Tx(a)Rx(α)`` per row;
     ``"modified"`` uses Craig's ``Rx(α_{i-1})Tx(a_{i-1})Rz(θ)Tz(d)`` (see the
@@ -109,11 +128,11 @@ def chain_from_dh(a, alpha, d, theta_offset=None, convention="standard", joint_l
     tool = np.eye(4) if tool is None else np.asarray(tool, dtype=float)
     axes = np.empty((n, 3))
     points = np.empty((n, 3))
-    if convention == "standard":
+    if convention == 'standard':
         for i in range(n):
             axes[i], points[i] = T[:3, 2], T[:3, 3]  # joint i turns about z_{i-1}
             T = T @ dh_standard_transform(theta_offset[i], d[i], a[i], alpha[i])
-    elif convention == "modified":
+    elif convention == 'modified':
         for i in range(n):
             T = T @ dh_modified_transform(alpha[i], a[i], theta_offset[i], d[i])
             axes[i], points[i] = T[:3, 2], T[:3, 3]  # joint i turns about z_i
@@ -134,11 +153,12 @@ def _perpendicular(v, hint):
         nw = np.linalg.norm(w)
         if nw > 1e-6:
             return w / nw
-    raise AssertionError("unreachable: some basis vector is not parallel to v")
+    raise AssertionError('unreachable: some basis vector is not parallel to v')
 
 
 def standard_dh_from_chain(chain: Chain) -> StandardDH:
-    """Place standard D–H frames on a POE chain's axes.
+    """
+    Place standard D–H frames on a POE chain's axes.
 
     * ``z_{i-1}`` is joint i's axis, with its direction as given (so
       ``θᵢ = qᵢ + theta_offset[i]`` with no sign flips).
@@ -167,7 +187,9 @@ def standard_dh_from_chain(chain: Chain) -> StandardDH:
         zp, xp, op = z[i], x[i], o[i]
         if i + 1 < n:
             zi = chain.axes[i + 1]
-            c_prev, c_next, parallel = closest_points_of_lines(op, zp, chain.points[i + 1], zi, parallel_tol=1e-18)
+            c_prev, c_next, parallel = closest_points_of_lines(
+                op, zp, chain.points[i + 1], zi, parallel_tol=1e-18
+            )
             if parallel:
                 c_prev = op
                 c_next = chain.points[i + 1] + float((op - chain.points[i + 1]) @ zi) * zi

@@ -1,4 +1,5 @@
-"""Forward kinematics with dual quaternions and Plücker lines (seed 001, eqs. (6), (17), (18)).
+"""
+Forward kinematics with dual quaternions and Plücker lines (seed 001, eqs. (6), (17), (18)).
 
 For a POE :class:`Chain` each joint is the screw ``q̂_i = dq_from_screw(h_i,
 p_i, q_i)`` (eq. (4), zero pitch) and ``q̂_1n = q̂_1 ∘ … ∘ q̂_n``.  The tool
@@ -13,8 +14,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry import dq_from_screw, dq_multiply, dq_transform_line, line_intersection, plucker_line
 from .chain import Chain
+from ..geometry import (
+    dq_from_screw,
+    dq_multiply,
+    dq_transform_line,
+    line_intersection,
+    plucker_line,
+)
 
 
 def dq_chain_product(chain: Chain, q):

@@ -1,4 +1,5 @@
-"""Robot families from the chain's axes: what decides which solver applies.
+"""
+Robot families from the chain's axes: what decides which solver applies.
 
 Families (adjacent-axis relations, see :meth:`Chain.axis_relation`):
 
@@ -42,28 +43,29 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..geometry import translation
 from .chain import Chain, closest_points_of_lines
+from ..geometry import translation
 
-INTERSECTING_12 = "3r_intersecting_12"
-INTERSECTING_23 = "3r_intersecting_23"
-PARALLEL_23 = "3r_parallel_23"
-GENERIC_3R = "3r_generic"
-SPHERICAL_WRIST = "6r_spherical_wrist"
-THREE_PARALLEL = "6r_three_parallel"
-AXES_56_INTERSECTING = "56_intersecting"
-AXES_56_SKEW = "56_skew"
+INTERSECTING_12 = '3r_intersecting_12'
+INTERSECTING_23 = '3r_intersecting_23'
+PARALLEL_23 = '3r_parallel_23'
+GENERIC_3R = '3r_generic'
+SPHERICAL_WRIST = '6r_spherical_wrist'
+THREE_PARALLEL = '6r_three_parallel'
+AXES_56_INTERSECTING = '56_intersecting'
+AXES_56_SKEW = '56_skew'
 PLANAR_2R = '2r_planar'
 PLANAR_3R = '3r_planar'
 YAW_PITCH_4 = '4r_yaw_pitch'
 YAW_PITCH_5 = '5r_yaw_pitch_roll'
 SHORT_ARMS = (PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5)
-UNSUPPORTED = "unsupported"
+UNSUPPORTED = 'unsupported'
 
 
 @dataclass(frozen=True)
 class Family:
-    """A chain's family and the geometry that defines it.
+    """
+    A chain's family and the geometry that defines it.
 
     ``point``: the intersection point c of the defining pair (3R families
     that have one; axes 5 and 6 of a ``56_intersecting`` three-parallel arm);
@@ -80,47 +82,89 @@ class Family:
     point: np.ndarray | None = None
     wrist_center: np.ndarray | None = None
     deviation: float = 0.0
-    pairs: tuple = field(default=())  # the (i, j, "intersecting"|"parallel") relations the family relies on
-    relative_deviation: float = 0.0  # the same, lengths divided by the chain's size: the scale-free test of exactness
+    pairs: tuple = field(
+        default=()
+    )  # the (i, j, "intersecting"|"parallel") relations the family relies on
+    relative_deviation: float = (
+        0.0  # the same, lengths divided by the chain's size: the scale-free test of exactness
+    )
 
 
 def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):
     i, j, k = axes_idx
     r12 = chain.axis_relation(i, j, tol=length_tol, angle_tol=angle_tol)
     r23 = chain.axis_relation(j, k, tol=length_tol, angle_tol=angle_tol)
-    if r12.kind == "intersecting":
+    if r12.kind == 'intersecting':
         c = 0.5 * (r12.point_i + r12.point_j)
-        return Family(INTERSECTING_12, INTERSECTING_12, f"axes {i + 1} and {j + 1} intersect at {np.round(c, 6).tolist()}", point=c,
-                      deviation=r12.distance, pairs=((i, j, "intersecting"),))
-    if r23.kind == "intersecting":
+        return Family(
+            INTERSECTING_12,
+            INTERSECTING_12,
+            f'axes {i + 1} and {j + 1} intersect at {np.round(c, 6).tolist()}',
+            point=c,
+            deviation=r12.distance,
+            pairs=((i, j, 'intersecting'),),
+        )
+    if r23.kind == 'intersecting':
         c = 0.5 * (r23.point_i + r23.point_j)
-        return Family(INTERSECTING_23, INTERSECTING_23, f"axes {j + 1} and {k + 1} intersect at {np.round(c, 6).tolist()}", point=c,
-                      deviation=r23.distance, pairs=((j, k, "intersecting"),))
-    if r23.kind == "parallel":
-        return Family(PARALLEL_23, PARALLEL_23, f"axes {j + 1} and {k + 1} are parallel ({r23.distance:.4g} m apart)",
-                      deviation=r23.angle, pairs=((j, k, "parallel"),))
+        return Family(
+            INTERSECTING_23,
+            INTERSECTING_23,
+            f'axes {j + 1} and {k + 1} intersect at {np.round(c, 6).tolist()}',
+            point=c,
+            deviation=r23.distance,
+            pairs=((j, k, 'intersecting'),),
+        )
+    if r23.kind == 'parallel':
+        return Family(
+            PARALLEL_23,
+            PARALLEL_23,
+            f'axes {j + 1} and {k + 1} are parallel ({r23.distance:.4g} m apart)',
+            deviation=r23.angle,
+            pairs=((j, k, 'parallel'),),
+        )
     # axes 1 ∥ 2 stays generic (Pieper's reduced problem solves it); recorded so that a nearly parallel pair is idealized
-    pairs = ((i, j, "parallel"),) if r12.kind == "parallel" else ()
-    return Family(GENERIC_3R, GENERIC_3R,
-                  f"axes {i + 1} and {j + 1} are {r12.distance:.4g} m apart ({r12.kind}), axes {j + 1} and {k + 1} are {r23.kind} "
-                  f"({r23.distance:.4g} m, {np.degrees(r23.angle):.3g} deg)", deviation=r12.angle if pairs else 0.0, pairs=pairs)
+    pairs = ((i, j, 'parallel'),) if r12.kind == 'parallel' else ()
+    return Family(
+        GENERIC_3R,
+        GENERIC_3R,
+        f'axes {i + 1} and {j + 1} are {r12.distance:.4g} m apart ({r12.kind}), axes {j + 1} and {k + 1} are {r23.kind} '
+        f'({r23.distance:.4g} m, {np.degrees(r23.angle):.3g} deg)',
+        deviation=r12.angle if pairs else 0.0,
+        pairs=pairs,
+    )
 
 
 def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist: str) -> Family:
     """6R without a spherical wrist (``no_wrist`` says why): the three-parallel family, or unsupported."""
     r23 = chain.axis_relation(1, 2, tol=length_tol, angle_tol=angle_tol)
     r34 = chain.axis_relation(2, 3, tol=length_tol, angle_tol=angle_tol)
-    if r23.kind != "parallel" or r34.kind != "parallel":
-        return Family(UNSUPPORTED, None, f"6 joints but {no_wrist}, and axes 2, 3, 4 are not parallel with distinct lines (axes 2-3 {r23.kind}, "
-                      f"{np.degrees(r23.angle):.3g} deg; axes 3-4 {r34.kind}, {np.degrees(r34.angle):.3g} deg)")
-    parallel = f"axes 2, 3, 4 are parallel ({r23.distance:.4g} m and {r34.distance:.4g} m apart; no spherical wrist)"
-    pairs = ((1, 2, "parallel"), (2, 3, "parallel"))
+    if r23.kind != 'parallel' or r34.kind != 'parallel':
+        return Family(
+            UNSUPPORTED,
+            None,
+            f'6 joints but {no_wrist}, and axes 2, 3, 4 are not parallel with distinct lines (axes 2-3 {r23.kind}, '
+            f'{np.degrees(r23.angle):.3g} deg; axes 3-4 {r34.kind}, {np.degrees(r34.angle):.3g} deg)',
+        )
+    parallel = f'axes 2, 3, 4 are parallel ({r23.distance:.4g} m and {r34.distance:.4g} m apart; no spherical wrist)'
+    pairs = ((1, 2, 'parallel'), (2, 3, 'parallel'))
     dev = max(r23.angle, r34.angle)
-    if r56.kind == "intersecting":
+    if r56.kind == 'intersecting':
         c = 0.5 * (r56.point_i + r56.point_j)
-        return Family(THREE_PARALLEL, AXES_56_INTERSECTING, f"{parallel}; axes 5 and 6 intersect at {np.round(c, 6).tolist()}", point=c,
-                      deviation=max(dev, r56.distance), pairs=pairs + ((4, 5, "intersecting"),))
-    return Family(THREE_PARALLEL, AXES_56_SKEW, f"{parallel}; axes 5 and 6 are {r56.kind} ({r56.distance:.4g} m apart)", deviation=dev, pairs=pairs)
+        return Family(
+            THREE_PARALLEL,
+            AXES_56_INTERSECTING,
+            f'{parallel}; axes 5 and 6 intersect at {np.round(c, 6).tolist()}',
+            point=c,
+            deviation=max(dev, r56.distance),
+            pairs=pairs + ((4, 5, 'intersecting'),),
+        )
+    return Family(
+        THREE_PARALLEL,
+        AXES_56_SKEW,
+        f'{parallel}; axes 5 and 6 are {r56.kind} ({r56.distance:.4g} m apart)',
+        deviation=dev,
+        pairs=pairs,
+    )
 
 
 def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
@@ -132,8 +176,12 @@ def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
 
 def _classified(chain: Chain, length_tol, angle_tol) -> Family:
     fam = _classify(chain, length_tol, angle_tol)
-    rel = [chain.axis_relation(i, j).distance / chain.scale if kind == "intersecting" else chain.axis_relation(i, j).angle
-           for i, j, kind in fam.pairs]
+    rel = [
+        chain.axis_relation(i, j).distance / chain.scale
+        if kind == 'intersecting'
+        else chain.axis_relation(i, j).angle
+        for i, j, kind in fam.pairs
+    ]
     if fam.name == SPHERICAL_WRIST:
         rel.append(_wrist_miss(chain) / chain.scale)
     return replace(fam, relative_deviation=float(max(rel))) if rel else fam
@@ -142,7 +190,9 @@ def _classified(chain: Chain, length_tol, angle_tol) -> Family:
 def _wrist_miss(chain):
     """How far apart axis 4 meets axis 5 and axis 6 meets axis 5 (m)."""
     r45, r56 = chain.axis_relation(3, 4), chain.axis_relation(4, 5)
-    return float(np.linalg.norm(0.5 * (r45.point_i + r45.point_j) - 0.5 * (r56.point_i + r56.point_j)))
+    return float(
+        np.linalg.norm(0.5 * (r45.point_i + r45.point_j) - 0.5 * (r56.point_i + r56.point_j))
+    )
 
 
 def _parallel_run(chain, first, last, length_tol, angle_tol):
@@ -150,8 +200,10 @@ def _parallel_run(chain, first, last, length_tol, angle_tol):
     for i in range(first, last):
         r = chain.axis_relation(i, i + 1, tol=length_tol, angle_tol=angle_tol)
         if r.kind != 'parallel':
-            return (f'axes {i + 1} and {i + 2} are {r.kind} ({np.degrees(r.angle):.3g} deg, '
-                    f'{r.distance:.4g} m apart)')
+            return (
+                f'axes {i + 1} and {i + 2} are {r.kind} ({np.degrees(r.angle):.3g} deg, '
+                f'{r.distance:.4g} m apart)'
+            )
     return ''
 
 
@@ -167,16 +219,24 @@ def _classify_short(chain: Chain, length_tol, angle_tol) -> Family:
     why = _parallel_run(chain, 1, 3, length_tol, angle_tol)
     yaw_dot = abs(float(chain.axes[0] @ chain.axes[1]))
     if not why and yaw_dot > np.sin(angle_tol):
-        why = (f'axis 1 is not perpendicular to the pitch axes 2, 3, 4 (angle '
-               f'{np.degrees(np.arccos(min(yaw_dot, 1.0))):.6g} deg)')
+        why = (
+            f'axis 1 is not perpendicular to the pitch axes 2, 3, 4 (angle '
+            f'{np.degrees(np.arccos(min(yaw_dot, 1.0))):.6g} deg)'
+        )
     if not why and n == 5:
         roll_dot = abs(float(chain.axes[4] @ chain.axes[1]))
         if roll_dot > np.sin(angle_tol):
-            why = (f'axis 5 is not perpendicular to the pitch axes (angle '
-                   f'{np.degrees(np.arccos(min(roll_dot, 1.0))):.6g} deg)')
+            why = (
+                f'axis 5 is not perpendicular to the pitch axes (angle '
+                f'{np.degrees(np.arccos(min(roll_dot, 1.0))):.6g} deg)'
+            )
     if why:
-        return Family(UNSUPPORTED, None, f'{n} joints but not a base yaw with parallel pitch axes '
-                      f'2, 3, 4{" and a wrist roll" if n == 5 else ""}: {why}')
+        return Family(
+            UNSUPPORTED,
+            None,
+            f'{n} joints but not a base yaw with parallel pitch axes '
+            f'2, 3, 4{" and a wrist roll" if n == 5 else ""}: {why}',
+        )
     name = YAW_PITCH_4 if n == 4 else YAW_PITCH_5
     what = 'a base yaw and three parallel pitch axes' + (', then a wrist roll' if n == 5 else '')
     return Family(name, name, f'axis 1 is perpendicular to the parallel axes 2, 3, 4: {what}')
@@ -193,28 +253,42 @@ def _classify(chain: Chain, length_tol, angle_tol) -> Family:
     if chain.n == 6:
         r45 = chain.axis_relation(3, 4, tol=length_tol, angle_tol=angle_tol)
         r56 = chain.axis_relation(4, 5, tol=length_tol, angle_tol=angle_tol)
-        if r45.kind != "intersecting" or r56.kind != "intersecting":
-            why = (f"axes 4, 5, 6 do not meet in one point (axes 4-5 {r45.kind}, {r45.distance:.4g} m apart; "
-                   f"axes 5-6 {r56.kind}, {r56.distance:.4g} m apart)")
+        if r45.kind != 'intersecting' or r56.kind != 'intersecting':
+            why = (
+                f'axes 4, 5, 6 do not meet in one point (axes 4-5 {r45.kind}, {r45.distance:.4g} m apart; '
+                f'axes 5-6 {r56.kind}, {r56.distance:.4g} m apart)'
+            )
             return _classify_three_parallel(chain, r56, length_tol, angle_tol, why)
         w45, w56 = 0.5 * (r45.point_i + r45.point_j), 0.5 * (r56.point_i + r56.point_j)
         miss = float(np.linalg.norm(w45 - w56))
         if miss > length_tol:
-            why = f"axes 4, 5, 6 do not meet in one point (axis 4 meets 5 and 6 meets 5 {miss:.4g} m apart)"
+            why = f'axes 4, 5, 6 do not meet in one point (axis 4 meets 5 and 6 meets 5 {miss:.4g} m apart)'
             return _classify_three_parallel(chain, r56, length_tol, angle_tol, why)
         w = 0.5 * (w45 + w56)
         sub = Chain(chain.axes[:3], chain.points[:3], translation(w))
         pos = _classify_3r(sub, (0, 1, 2), length_tol, angle_tol)
         dev = max(r45.distance, r56.distance, miss, pos.deviation)
-        return Family(SPHERICAL_WRIST, pos.name, f"axes 4, 5, 6 meet at w = {np.round(w, 6).tolist()} (spherical wrist); first three: {pos.reason}",
-                      point=pos.point, wrist_center=w, deviation=dev, pairs=pos.pairs + ((3, 4, "intersecting"), (4, 5, "intersecting")))
-    return Family(UNSUPPORTED, None, f'{chain.n} joints: the analytic families are 2R and 3R '
-                  'planar, 3R position, the 4- and 5-joint yaw-pitch arms and 6R with a spherical '
-                  'wrist or three parallel axes')
+        return Family(
+            SPHERICAL_WRIST,
+            pos.name,
+            f'axes 4, 5, 6 meet at w = {np.round(w, 6).tolist()} (spherical wrist); first three: {pos.reason}',
+            point=pos.point,
+            wrist_center=w,
+            deviation=dev,
+            pairs=pos.pairs + ((3, 4, 'intersecting'), (4, 5, 'intersecting')),
+        )
+    return Family(
+        UNSUPPORTED,
+        None,
+        f'{chain.n} joints: the analytic families are 2R and 3R '
+        'planar, 3R position, the 4- and 5-joint yaw-pitch arms and 6R with a spherical '
+        'wrist or three parallel axes',
+    )
 
 
 def idealize(chain: Chain, family: Family) -> Chain:
-    """A copy of ``chain`` made exactly of ``family`` (found with a loose tolerance).
+    """
+    A copy of ``chain`` made exactly of ``family`` (found with a loose tolerance).
 
     Intersecting pairs: the second axis is moved along the common normal onto
     the first (for a spherical wrist, axes 4–6 are moved to pass through w;
@@ -227,12 +301,20 @@ def idealize(chain: Chain, family: Family) -> Chain:
     for i, j, kind in family.pairs:
         if i >= 3 and family.wrist_center is not None:
             continue  # spherical-wrist axes: below
-        if kind == "parallel":
+        if kind == 'parallel':
             axes[j] = axes[i] * np.sign(axes[i] @ axes[j])
         else:
             ci, cj, _ = closest_points_of_lines(points[i], axes[i], points[j], axes[j])
             points[j] = points[j] + (ci - cj)
     if family.wrist_center is not None:
         points[3:6] = family.wrist_center
-    return Chain(axes, points, chain.home, joint_names=chain.joint_names, limits=chain.limits, base_link=chain.base_link,
-                 tip_link=chain.tip_link, name=chain.name)
+    return Chain(
+        axes,
+        points,
+        chain.home,
+        joint_names=chain.joint_names,
+        limits=chain.limits,
+        base_link=chain.base_link,
+        tip_link=chain.tip_link,
+        name=chain.name,
+    )

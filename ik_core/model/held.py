@@ -1,4 +1,5 @@
-"""Holding joints of a chain at fixed values: the chain of the joints that remain.
+"""
+Holding joints of a chain at fixed values: the chain of the joints that remain.
 
 Product of exponentials (Murray, Li, Sastry, *A Mathematical Introduction to Robotic
 Manipulation*, eq. 3.3; Prop. 2.21 for the adjoint): with joint k held at v its factor
@@ -22,36 +23,45 @@ import numpy as np
 
 from .chain import Chain
 
-HELD_CACHE_SIZE = 256  # remaining chains kept per chain (a sweep's samples, a node's current values)
+HELD_CACHE_SIZE = (
+    256  # remaining chains kept per chain (a sweep's samples, a node's current values)
+)
 
 
 def held_indices(chain: Chain, fixed_joints) -> dict:
-    """``fixed_joints`` ({joint name or 0-based index: radians}) as ``{index: value}``, validated.
+    """
+    ``fixed_joints`` ({joint name or 0-based index: radians}) as ``{index: value}``, validated.
 
     ``ValueError`` naming the key or value for an unknown name, an index out of range, a
     joint given twice, a value that is not a finite number, or no joint left free.
     """
     if not hasattr(fixed_joints, 'items'):
-        raise ValueError(f'fixed_joints must be a mapping {{joint name or index: radians}}, '
-                         f'got {fixed_joints!r}')
+        raise ValueError(
+            f'fixed_joints must be a mapping {{joint name or index: radians}}, '
+            f'got {fixed_joints!r}'
+        )
     out = {}
     for key, value in fixed_joints.items():
         if isinstance(key, str):
             if key not in chain.joint_names:
-                raise ValueError(f'fixed_joints: no joint named {key!r} (the joints: '
-                                 f'{chain.joint_names})')
+                raise ValueError(
+                    f'fixed_joints: no joint named {key!r} (the joints: {chain.joint_names})'
+                )
             i = chain.joint_names.index(key)
         elif isinstance(key, (int, np.integer)) and not isinstance(key, bool):
             i = int(key)
             if not 0 <= i < chain.n:
                 raise ValueError(f'fixed_joints: joint index {i} is outside 0 … {chain.n - 1}')
         else:
-            raise ValueError(f'fixed_joints: a key is a joint name or a 0-based index, got {key!r}')
+            raise ValueError(
+                f'fixed_joints: a key is a joint name or a 0-based index, got {key!r}'
+            )
         try:
             v = float(value)
         except (TypeError, ValueError):
-            raise ValueError(f'fixed_joints: the value of {key!r} must be a number of radians, '
-                             f'got {value!r}') from None
+            raise ValueError(
+                f'fixed_joints: the value of {key!r} must be a number of radians, got {value!r}'
+            ) from None
         if not math.isfinite(v):
             raise ValueError(f'fixed_joints: the value of {key!r} must be finite, got {value!r}')
         if i in out:
@@ -63,7 +73,8 @@ def held_indices(chain: Chain, fixed_joints) -> dict:
 
 
 def held_chain(chain: Chain, held: dict) -> Chain:
-    """The chain of the free joints with ``held`` ({index: value}) fixed (module doc), cached.
+    """
+    The chain of the free joints with ``held`` ({index: value}) fixed (module doc), cached.
 
     The last :data:`HELD_CACHE_SIZE` distinct holds are kept in ``chain.cache.held``.
     """
@@ -85,9 +96,16 @@ def held_chain(chain: Chain, held: dict) -> Chain:
         axes.append(G[:3, :3] @ chain.axes[j])
         points.append(G[:3, :3] @ chain.points[j] + G[:3, 3])
         free.append(j)
-    sub = Chain(axes, points, G @ chain.home, joint_names=[chain.joint_names[j] for j in free],
-                limits=chain.limits[free], base_link=chain.base_link, tip_link=chain.tip_link,
-                name=chain.name)
+    sub = Chain(
+        axes,
+        points,
+        G @ chain.home,
+        joint_names=[chain.joint_names[j] for j in free],
+        limits=chain.limits[free],
+        base_link=chain.base_link,
+        tip_link=chain.tip_link,
+        name=chain.name,
+    )
     cache[key] = sub
     if len(cache) > HELD_CACHE_SIZE:
         cache.popitem(last=False)

@@ -1,4 +1,5 @@
-"""Compiled forward kinematics of one configuration: the POE formula of :mod:`ik_core.model.chain`.
+"""
+Compiled forward kinematics of one configuration: the POE formula of :mod:`ik_core.model.chain`.
 
 ``T(q) = exp(ξ1 q1) … exp(ξn qn) · home`` on plain arrays, as the kernels take a chain
 (:class:`~ik_core.model.chain.ChainArrays`): ``axes`` (n, 3) unit axes, ``points`` (n, 3) a
@@ -21,7 +22,8 @@ from ..numerics.jit import batch_kernel, kernel, prange
 
 @kernel
 def poe_frame(axes, points, home, q):
-    """The tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
+    """
+    The tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
 
     ``x``, ``y``, ``z`` are the columns of the rotation R(q), ``p`` the position: ``T(q) =
     [[x y z p], [0 0 0 1]]``.  ``x``, ``y`` and ``p`` are turned joint by joint; ``z = x × y``
@@ -80,7 +82,8 @@ def poe_point_rows(axes, points, home, q, out):
 
 @kernel
 def fk_residual(axes, points, home, q, target, is_pose):
-    """FK error of one configuration ``q`` (n,) against ``target`` (4, 4) (the FK check of :mod:`ik_core.branches`, step 1).
+    """
+    FK error of one configuration ``q`` (n,) against ``target`` (4, 4) (the FK check of :mod:`ik_core.branches`, step 1).
 
     ``is_pose``: ``max(|Δp|, rotation angle)``, the angle of ``R_targetᵀ R(q)`` by atan2 as
     :func:`ik_core.branches.rotation_angle`; else ``|Δp|`` (a point target: only the translation column of
@@ -96,9 +99,11 @@ def fk_residual(axes, points, home, q, target, is_pose):
     if is_pose == CHECK_ATTITUDE:
         k = (axes[0, 0], axes[0, 1], axes[0, 2])
         a = (dot(x, k), dot(y, k), dot(z, k))  # the base axis seen from the tool: Rᵀ k1
-        b = (target[0, 0] * k[0] + target[1, 0] * k[1] + target[2, 0] * k[2],
-             target[0, 1] * k[0] + target[1, 1] * k[1] + target[2, 1] * k[2],
-             target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2])
+        b = (
+            target[0, 0] * k[0] + target[1, 0] * k[1] + target[2, 0] * k[2],
+            target[0, 1] * k[0] + target[1, 1] * k[1] + target[2, 1] * k[2],
+            target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2],
+        )
         angle = math.atan2(norm(cross(a, b)), dot(a, b))
         return dp if dp >= angle else angle
     tx = (target[0, 0], target[1, 0], target[2, 0])

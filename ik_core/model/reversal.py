@@ -1,4 +1,5 @@
-"""The reversed chain: the same arm described from the tool to the base.
+"""
+The reversed chain: the same arm described from the tool to the base.
 
 Product of exponentials (Murray, Li, Sastry, *A Mathematical Introduction to Robotic
 Manipulation*, eq. 3.3 and Prop. 2.21 for the adjoint)::
@@ -34,9 +35,16 @@ def _reverse(chain: Chain) -> Chain:
     home[:3, 3] = -R.T @ t
     axes = -(chain.axes[::-1] @ R)  # rows Rᵀ(-h)
     points = (chain.points[::-1] - t) @ R  # rows Rᵀ(p - t)
-    return Chain(axes, points, home, joint_names=chain.joint_names[::-1],
-                 limits=chain.limits[::-1], base_link=chain.tip_link,
-                 tip_link=chain.base_link, name=chain.name)
+    return Chain(
+        axes,
+        points,
+        home,
+        joint_names=chain.joint_names[::-1],
+        limits=chain.limits[::-1],
+        base_link=chain.tip_link,
+        tip_link=chain.base_link,
+        name=chain.name,
+    )
 
 
 def inverse_poses(poses):

@@ -1,4 +1,5 @@
-"""The arm as a stick figure: where every joint axis is in a given configuration.
+"""
+The arm as a stick figure: where every joint axis is in a given configuration.
 
 Shared by the branch pictures (:mod:`ik_core.plot`) and the node's RViz
 markers, so both draw the same arm.
@@ -28,7 +29,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Skeleton:
-    """Joint positions and axes of one or many configurations, base frame.
+    """
+    Joint positions and axes of one or many configurations, base frame.
 
     ``joints`` (..., n, 3) m; ``axes`` (..., n, 3) unit vectors; ``tool``
     (..., 3) m, the tool frame's origin (equal to ``chain.fk_position(q)``).

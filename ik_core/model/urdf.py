@@ -1,4 +1,5 @@
-"""Load a revolute chain from URDF (through yourdfpy) into POE form.
+"""
+Load a revolute chain from URDF (through yourdfpy) into POE form.
 
 Conventions
 -----------
@@ -23,31 +24,35 @@ from pathlib import Path
 
 import numpy as np
 
-from ..geometry import transform_inverse
 from .chain import Chain
+from ..geometry import transform_inverse
 
-SUPPORTED_MOVING = ("revolute", "continuous")
-REJECTED_MOVING = ("prismatic", "planar", "floating")
+SUPPORTED_MOVING = ('revolute', 'continuous')
+REJECTED_MOVING = ('prismatic', 'planar', 'floating')
 
 
 def _read_urdf_text(path_or_xml) -> tuple[bytes, str]:
     """The URDF as bytes and a label for messages (the path, or '<xml string>')."""
     if isinstance(path_or_xml, bytes):
-        return path_or_xml, "<xml string>"
-    if isinstance(path_or_xml, Path) or (isinstance(path_or_xml, str) and not path_or_xml.lstrip().startswith("<")):
+        return path_or_xml, '<xml string>'
+    if isinstance(path_or_xml, Path) or (
+        isinstance(path_or_xml, str) and not path_or_xml.lstrip().startswith('<')
+    ):
         path = os.fspath(path_or_xml)
         if os.path.isdir(path):
             raise ValueError(f'URDF file {path!r} is a directory, not a file')
         if not os.path.isfile(path):
-            raise ValueError(f"URDF file {path!r} does not exist (and the argument is not URDF XML text)")
+            raise ValueError(
+                f'URDF file {path!r} does not exist (and the argument is not URDF XML text)'
+            )
         try:
-            with open(path, "rb") as f:
+            with open(path, 'rb') as f:
                 return f.read(), path
         except OSError as e:  # unreadable (permissions, I/O)
             raise ValueError(f'URDF file {path!r} cannot be read: {e.strerror or e}') from None
     if isinstance(path_or_xml, str):
-        return path_or_xml.encode("utf-8"), "<xml string>"
-    raise ValueError(f"load_urdf takes a path or URDF XML text, got {type(path_or_xml).__name__}")
+        return path_or_xml.encode('utf-8'), '<xml string>'
+    raise ValueError(f'load_urdf takes a path or URDF XML text, got {type(path_or_xml).__name__}')
 
 
 def _parse(text: bytes, label: str):
@@ -57,13 +62,15 @@ def _parse(text: bytes, label: str):
     try:
         root = etree.fromstring(text, parser=etree.XMLParser(remove_blank_text=True))
     except etree.XMLSyntaxError as e:
-        raise ValueError(f"{label}: URDF is not well-formed XML: {e}") from None
-    if root.tag != "robot":
-        raise ValueError(f"{label}: URDF root element must be <robot>, got <{root.tag}>")
+        raise ValueError(f'{label}: URDF is not well-formed XML: {e}') from None
+    if root.tag != 'robot':
+        raise ValueError(f'{label}: URDF root element must be <robot>, got <{root.tag}>')
     try:
         return yourdfpy.URDF.load(io.BytesIO(text), build_scene_graph=False, load_meshes=False)
     except Exception as e:  # yourdfpy raises assorted types on bad attribute values
-        raise ValueError(f"{label}: yourdfpy could not read the URDF: {type(e).__name__}: {e}") from None
+        raise ValueError(
+            f'{label}: yourdfpy could not read the URDF: {type(e).__name__}: {e}'
+        ) from None
 
 
 def _chain_joints(robot, base_link, tip_link, label):
@@ -72,17 +79,19 @@ def _chain_joints(robot, base_link, tip_link, label):
     link_set = set(links)
     parent_joint = {}
     for j in robot.robot.joints:
-        for role, lk in (("parent", j.parent), ("child", j.child)):
+        for role, lk in (('parent', j.parent), ('child', j.child)):
             if lk not in link_set:
-                raise ValueError(f"{label}: joint '{j.name}' names {role} link '{lk}', which does not exist")
+                raise ValueError(
+                    f"{label}: joint '{j.name}' names {role} link '{lk}', which does not exist"
+                )
         if j.child in parent_joint:
             raise ValueError(
                 f"{label}: link '{j.child}' has two parent joints ('{parent_joint[j.child].name}' and '{j.name}'): "
-                "a URDF must be a tree (closed loops are not allowed)"
+                'a URDF must be a tree (closed loops are not allowed)'
             )
         parent_joint[j.child] = j
     if not robot.robot.joints:
-        raise ValueError(f"{label}: the URDF has no joints")
+        raise ValueError(f'{label}: the URDF has no joints')
     # Cycle check: walking up from any link must end at a root.
     for lk in links:
         seen = set()
@@ -95,10 +104,14 @@ def _chain_joints(robot, base_link, tip_link, label):
     roots = [lk for lk in links if lk not in parent_joint]
     if base_link is None:
         if len(roots) != 1:
-            raise ValueError(f"{label}: the URDF has {len(roots)} root links {roots}; set base_link")
+            raise ValueError(
+                f'{label}: the URDF has {len(roots)} root links {roots}; set base_link'
+            )
         base_link = roots[0]
     elif base_link not in link_set:
-        raise ValueError(f"{label}: base_link '{base_link}' is not a link of the URDF (links: {links})")
+        raise ValueError(
+            f"{label}: base_link '{base_link}' is not a link of the URDF (links: {links})"
+        )
     children = {}
     for j in robot.robot.joints:
         children.setdefault(j.parent, []).append(j.child)
@@ -111,15 +124,21 @@ def _chain_joints(robot, base_link, tip_link, label):
                 leaves.append(lk)
             stack.extend(kids)
         if len(leaves) != 1:
-            raise ValueError(f"{label}: {len(leaves)} leaf links below '{base_link}' {sorted(leaves)}: the tip is ambiguous; set tip_link")
+            raise ValueError(
+                f"{label}: {len(leaves)} leaf links below '{base_link}' {sorted(leaves)}: the tip is ambiguous; set tip_link"
+            )
         tip_link = leaves[0]
     elif tip_link not in link_set:
-        raise ValueError(f"{label}: tip_link '{tip_link}' is not a link of the URDF (links: {links})")
+        raise ValueError(
+            f"{label}: tip_link '{tip_link}' is not a link of the URDF (links: {links})"
+        )
     path = []
     cur = tip_link
     while cur != base_link:
         if cur not in parent_joint:
-            raise ValueError(f"{label}: tip_link '{tip_link}' is not below base_link '{base_link}'")
+            raise ValueError(
+                f"{label}: tip_link '{tip_link}' is not below base_link '{base_link}'"
+            )
         j = parent_joint[cur]
         path.append(j)
         cur = j.parent
@@ -127,7 +146,8 @@ def _chain_joints(robot, base_link, tip_link, label):
 
 
 def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
-    """A :class:`Chain` from a URDF file path or URDF XML text.
+    """
+    A :class:`Chain` from a URDF file path or URDF XML text.
 
     Every problem is a ``ValueError`` that names the file and the joint or
     link at fault: not XML, no joints, a loop, a missing link, an ambiguous
@@ -144,17 +164,25 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
         if not np.all(np.isfinite(origin)):
             raise ValueError(f"{label}: joint '{j.name}' has a non-finite <origin>")
         T = T @ origin
-        if j.type == "fixed":
+        if j.type == 'fixed':
             continue
         if j.type in REJECTED_MOVING:
-            why = (" (SCARA arms and other arms with a prismatic joint are out of scope: "
-                   "ik_core's families are all-revolute)" if j.type == "prismatic" else "")
-            raise ValueError(f"{label}: joint '{j.name}' is {j.type}; only revolute and "
-                             f"continuous joints are supported in the chain{why}")
+            why = (
+                ' (SCARA arms and other arms with a prismatic joint are out of scope: '
+                "ik_core's families are all-revolute)"
+                if j.type == 'prismatic'
+                else ''
+            )
+            raise ValueError(
+                f"{label}: joint '{j.name}' is {j.type}; only revolute and "
+                f'continuous joints are supported in the chain{why}'
+            )
         if j.type not in SUPPORTED_MOVING:
             raise ValueError(f"{label}: joint '{j.name}' has unknown type '{j.type}'")
         if j.mimic is not None:
-            raise ValueError(f"{label}: joint '{j.name}' mimics joint '{j.mimic.joint}'; mimic joints inside the chain are not supported")
+            raise ValueError(
+                f"{label}: joint '{j.name}' mimics joint '{j.mimic.joint}'; mimic joints inside the chain are not supported"
+            )
         axis = np.asarray(j.axis if j.axis is not None else [1.0, 0.0, 0.0], dtype=float)
         if axis.shape != (3,) or not np.all(np.isfinite(axis)):
             raise ValueError(f"{label}: joint '{j.name}' has an invalid axis {axis.tolist()}")
@@ -164,29 +192,41 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
         axes.append(T[:3, :3] @ (axis / norm))
         points.append(T[:3, 3].copy())
         names.append(j.name)
-        if j.type == "continuous":
+        if j.type == 'continuous':
             limits.append((-np.inf, np.inf))
         else:
             lo = j.limit.lower if j.limit is not None and j.limit.lower is not None else -np.inf
             hi = j.limit.upper if j.limit is not None and j.limit.upper is not None else np.inf
             if np.isnan(lo) or np.isnan(hi) or lo > hi:
-                raise ValueError(f"{label}: joint '{j.name}' has invalid limits lower={lo} upper={hi}")
+                raise ValueError(
+                    f"{label}: joint '{j.name}' has invalid limits lower={lo} upper={hi}"
+                )
             limits.append((lo, hi))
     if not axes:
         raise ValueError(f"{label}: no revolute joint between '{base_link}' and '{tip_link}'")
-    name = robot.robot.name or ""
-    chain = Chain(axes, points, T, joint_names=names, limits=limits, base_link=base_link, tip_link=tip_link, name=name)
+    name = robot.robot.name or ''
+    chain = Chain(
+        axes,
+        points,
+        T,
+        joint_names=names,
+        limits=limits,
+        base_link=base_link,
+        tip_link=tip_link,
+        name=name,
+    )
     chain.fixed_frames = _fixed_frames(robot, base_link)
     return chain
 
 
 def _fixed_frames(robot, base_link):
-    """Links joined to ``base_link`` by fixed joints only: ``{link: pose of the link in base_link}``.
+    """
+    Links joined to ``base_link`` by fixed joints only: ``{link: pose of the link in base_link}``.
 
     Targets given in such a frame can be moved into the base frame without tf2.
     """
     out = {base_link: np.eye(4)}
-    fixed = [j for j in robot.robot.joints if j.type == "fixed"]
+    fixed = [j for j in robot.robot.joints if j.type == 'fixed']
     changed = True
     while changed:
         changed = False
@@ -199,4 +239,3 @@ def _fixed_frames(robot, base_link):
                 out[j.parent] = out[j.child] @ transform_inverse(origin)
                 changed = True
     return out
-

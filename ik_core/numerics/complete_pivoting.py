@@ -1,4 +1,5 @@
-"""Gaussian elimination with complete pivoting on small dense matrices: solves and null vectors.
+"""
+Gaussian elimination with complete pivoting on small dense matrices: solves and null vectors.
 
 Complete pivoting (Golub and Van Loan, *Matrix Computations*, 4th ed., algorithm 3.4.3) reorders
 both rows and columns so that every pivot is the largest entry left.  The pivots then reveal the
@@ -20,7 +21,8 @@ from .jit import kernel
 
 @kernel
 def lu_complete(a, row_perm, col_perm):
-    """Factor ``a`` (n, n) in place as ``P a Q = L U`` (unit L below the diagonal, U on and above).
+    """
+    Factor ``a`` (n, n) in place as ``P a Q = L U`` (unit L below the diagonal, U on and above).
 
     ``row_perm``, ``col_perm`` (n,) int64 receive the permutations: row k of ``P a Q`` is row
     ``row_perm[k]`` of ``a``, its column k is column ``col_perm[k]``.  Returns the pivots'
@@ -81,7 +83,8 @@ def lu_solve_complete(lu, row_perm, col_perm, b, out):
 
 @kernel
 def null_vector_complete(a, out):
-    """A null vector of ``a`` (n, n; overwritten) into ``out`` (n,), largest entry ±1.
+    """
+    A null vector of ``a`` (n, n; overwritten) into ``out`` (n,), largest entry ±1.
 
     Factors with complete pivoting, sets the last unknown of ``U y = 0`` to 1 and
     back-substitutes the other n - 1 (the exact null vector when ``a`` has rank n - 1).
@@ -112,7 +115,8 @@ def null_vector_complete(a, out):
 
 @kernel
 def null_space_complete(lu, col_perm, rank, out):
-    """A basis of the null space of a rank-``rank`` matrix from :func:`lu_complete`'s factors.
+    """
+    A basis of the null space of a rank-``rank`` matrix from :func:`lu_complete`'s factors.
 
     ``out`` (n, n - rank): column j solves ``U y = 0`` with the free unknowns ``y[rank:]`` the
     j-th unit vector (real or complex, as ``lu``).

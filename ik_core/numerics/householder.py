@@ -1,4 +1,5 @@
-"""Householder QR of a small tall matrix: its full orthogonal factor, null spaces, least squares.
+"""
+Householder QR of a small tall matrix: its full orthogonal factor, null spaces, least squares.
 
 ``A = Q R`` with Q (m, m) orthogonal and R (m, n) upper triangular (Golub and Van Loan, *Matrix
 Computations*, 4th ed., algorithm 5.2.1).  For A of full column rank the last ``m - n`` columns of
@@ -18,7 +19,8 @@ from .jit import kernel
 
 @kernel
 def householder_qr(a, q):
-    """Factor ``a`` (m, n), m ≥ n, in place into R (upper triangle of ``a``) and ``q`` (m, m).
+    """
+    Factor ``a`` (m, n), m ≥ n, in place into R (upper triangle of ``a``) and ``q`` (m, m).
 
     Returns ``min |R[k, k]| / max |R[k, k]|``, a rank indicator (0 for a rank-deficient ``a``).
     """

@@ -1,4 +1,5 @@
-"""The one place where ik_core's kernels are compiled: numba settings, the cache, threads.
+"""
+The one place where ik_core's kernels are compiled: numba settings, the cache, threads.
 
 Every kernel is decorated with :func:`kernel` (one target, scalar arithmetic) or
 :func:`parallel_kernel` (a ``prange`` loop over a batch of targets).  Both are
@@ -34,9 +35,9 @@ from __future__ import annotations
 
 import hashlib
 import os
+from pathlib import Path
 import re
 import types
-from pathlib import Path
 
 import numba
 
@@ -48,11 +49,14 @@ _PACKAGE = Path(__file__).resolve().parents[1]
 _DEFINES_KERNELS = re.compile(
     r'^[ \t]*@(kernel|parallel_kernel|batch_kernel)\b'
     r'|[=(][ \t]*(kernel|parallel_kernel|batch_kernel)\('
-    r'|^[ \t]*(import numba|from numba)', re.M)
+    r'|^[ \t]*(import numba|from numba)',
+    re.M,
+)
 # ``from .a.b import c, d`` (parenthesised lists may span lines); ik_core imports its own modules
 # relatively
-_FROM_IMPORT = re.compile(r'^[ \t]*from[ \t]+(\.+)([\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n]*)',
-                          re.M)
+_FROM_IMPORT = re.compile(
+    r'^[ \t]*from[ \t]+(\.+)([\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n]*)', re.M
+)
 
 
 def _module_file(parts):
@@ -73,7 +77,7 @@ def _imported_files(path, text):
         up = len(dots) - 1
         if up > len(package):
             continue
-        base = package[:len(package) - up] + [m for m in module.split('.') if m]
+        base = package[: len(package) - up] + [m for m in module.split('.') if m]
         for name in [None] + [n.split(' as ')[0].strip() for n in names.strip('()').split(',')]:
             if name == '':
                 continue
@@ -84,7 +88,8 @@ def _imported_files(path, text):
 
 
 def kernel_sources():
-    """The ik_core source files compiled code can depend on, sorted.
+    """
+    The ik_core source files compiled code can depend on, sorted.
 
     These are the files that define kernels and, transitively, every ik_core module
     they import: a kernel compiles in the functions it calls and the constants it reads
@@ -145,7 +150,8 @@ PARALLEL_MIN_ROWS = 32
 
 
 class BatchKernel:
-    """One batch loop compiled twice: serially (``prange`` as ``range``) and on numba's threads.
+    """
+    One batch loop compiled twice: serially (``prange`` as ``range``) and on numba's threads.
 
     Calling it with the row count first picks the serial one below :data:`PARALLEL_MIN_ROWS`.
     """
@@ -154,8 +160,12 @@ class BatchKernel:
         # numba names a cache entry by the function's name and line, not by parallel=: compiled from
         # one function object the two copies would share an entry, and the serial one load the
         # threaded code; the serial copy is therefore compiled from a renamed twin of the function
-        code = fn.__code__.replace(co_name=fn.__name__ + '_serial', co_qualname=fn.__qualname__ + '_serial')
-        twin = types.FunctionType(code, fn.__globals__, code.co_name, fn.__defaults__, fn.__closure__)
+        code = fn.__code__.replace(
+            co_name=fn.__name__ + '_serial', co_qualname=fn.__qualname__ + '_serial'
+        )
+        twin = types.FunctionType(
+            code, fn.__globals__, code.co_name, fn.__defaults__, fn.__closure__
+        )
         twin.__module__ = fn.__module__
         self.serial = numba.njit(**_OPTIONS)(twin)
         self.parallel = numba.njit(parallel=True, **_OPTIONS)(fn)
@@ -175,7 +185,7 @@ def set_threads(count: int) -> None:
     """Use ``count`` threads (1 .. numba's pool size) in the batch kernels of this thread."""
     limit = numba.config.NUMBA_NUM_THREADS
     if not 1 <= int(count) <= limit:
-        raise ValueError(f'threads must be between 1 and {limit} (numba\'s pool size), got {count}')
+        raise ValueError(f"threads must be between 1 and {limit} (numba's pool size), got {count}")
     numba.set_num_threads(int(count))
 
 

@@ -1,4 +1,5 @@
-"""Real roots of low-degree polynomials, with polishing: a compiled kernel per polynomial.
+"""
+Real roots of low-degree polynomials, with polishing: a compiled kernel per polynomial.
 
 Coefficients are in **descending** order, ``c[0] tⁿ + ... + c[n]``.
 
@@ -24,9 +25,9 @@ import cmath
 import math
 
 import numba
-import numpy as np
 from numba import types
-from numba.np.linalg import _LAPACK, _dummy_liveness_func, ensure_lapack
+from numba.np.linalg import _dummy_liveness_func, _LAPACK, ensure_lapack
+import numpy as np
 
 from .jit import kernel, parallel_kernel, prange
 from .quartic_closed_form import quartic_roots
@@ -81,16 +82,33 @@ def _real_eigenvalues(a):
     n = a.shape[0]
     wr, wi = np.empty(n), np.empty(n)
     unused = np.empty(1)
-    info = _DGEEV(_KIND_DOUBLE, _NO_VECTORS, _NO_VECTORS, n, a.ctypes, n, wr.ctypes, wi.ctypes, unused.ctypes, 1,
-                  unused.ctypes, 1)
-    _dummy_liveness_func([a.size, wr.size, wi.size, unused.size])  # .ctypes does not keep them alive
+    info = _DGEEV(
+        _KIND_DOUBLE,
+        _NO_VECTORS,
+        _NO_VECTORS,
+        n,
+        a.ctypes,
+        n,
+        wr.ctypes,
+        wi.ctypes,
+        unused.ctypes,
+        1,
+        unused.ctypes,
+        1,
+    )
+    _dummy_liveness_func(
+        [a.size, wr.size, wi.size, unused.size]
+    )  # .ctypes does not keep them alive
     ev = np.empty(n, dtype=np.complex128)
     for k in range(n):
         ev[k] = complex(wr[k], wi[k]) if info == 0 else complex(np.nan, np.nan)
     return ev
 
 
-if numba.config.DISABLE_JIT:  # plain Python (debugging): numpy's eigvals is the same LAPACK routine
+if (
+    numba.config.DISABLE_JIT
+):  # plain Python (debugging): numpy's eigvals is the same LAPACK routine
+
     def _real_eigenvalues(a):  # noqa: F811
         return np.linalg.eigvals(a).astype(np.complex128)
 
@@ -108,7 +126,8 @@ def _companion_eigenvalues(c, degree):
 
 @kernel
 def quartic_real_roots_one(coeffs, imag_tol, leading_tol, zero_scale, polish, half_angle, out):
-    """The real roots of one quartic ``coeffs`` (5,) into ``out`` (4,), ascending, NaN-padded; returns the degree.
+    """
+    The real roots of one quartic ``coeffs`` (5,) into ``out`` (4,), ascending, NaN-padded; returns the degree.
 
     The degree is the effective one after dropping vanishing leading coefficients
     (``4 - degree`` roots are at infinity); -1 for a polynomial that is identically
@@ -178,23 +197,38 @@ def quartic_real_roots_one(coeffs, imag_tol, leading_tol, zero_scale, polish, ha
 
 
 @parallel_kernel
-def _quartic_real_roots_rows(c, imag_tol, leading_tol, zero_scale, polish, half_angle, roots, degree):
+def _quartic_real_roots_rows(
+    c, imag_tol, leading_tol, zero_scale, polish, half_angle, roots, degree
+):
     for i in prange(c.shape[0]):
-        degree[i] = quartic_real_roots_one(c[i], imag_tol, leading_tol, zero_scale[i], polish, half_angle,
-                                           roots[i])
+        degree[i] = quartic_real_roots_one(
+            c[i], imag_tol, leading_tol, zero_scale[i], polish, half_angle, roots[i]
+        )
 
 
-def quartic_real_roots(coeffs, imag_tol=IMAG_TOL, leading_tol=LEADING_TOL, zero_scale=None, polish=True,
-                       half_angle=False):
-    """:func:`quartic_real_roots_one` for a batch ``coeffs`` (N, 5): ``(roots (N, 4), degree (N,))``.
+def quartic_real_roots(
+    coeffs,
+    imag_tol=IMAG_TOL,
+    leading_tol=LEADING_TOL,
+    zero_scale=None,
+    polish=True,
+    half_angle=False,
+):
+    """
+    :func:`quartic_real_roots_one` for a batch ``coeffs`` (N, 5): ``(roots (N, 4), degree (N,))``.
 
     ``zero_scale`` (N,) or None (only exact zeros count as zero).
     """
     c = np.ascontiguousarray(np.atleast_2d(np.asarray(coeffs, dtype=float)))
     N = c.shape[0]
-    zs = np.zeros(N) if zero_scale is None else np.broadcast_to(np.asarray(zero_scale, dtype=float), (N,)).copy()
+    zs = (
+        np.zeros(N)
+        if zero_scale is None
+        else np.broadcast_to(np.asarray(zero_scale, dtype=float), (N,)).copy()
+    )
     roots = np.empty((N, 4))
     degree = np.empty(N, dtype=np.int64)
-    _quartic_real_roots_rows(c, float(imag_tol), float(leading_tol), zs, bool(polish), bool(half_angle), roots,
-                             degree)
+    _quartic_real_roots_rows(
+        c, float(imag_tol), float(leading_tol), zs, bool(polish), bool(half_angle), roots, degree
+    )
     return roots, degree

@@ -1,4 +1,5 @@
-"""All four roots of a quartic in closed form (Ferrari), verified: a compiled kernel.
+"""
+All four roots of a quartic in closed form (Ferrari), verified: a compiled kernel.
 
 The companion-matrix eigenvalues (:mod:`.polynomial`) are backward stable
 but cost a LAPACK call; Ferrari's formulas cost a few dozen operations.  Closed forms can lose accuracy
@@ -62,7 +63,8 @@ def _largest_cubic_root(A, B, C):
 
 @kernel
 def quartic_roots(c, out):
-    """The four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,); True if verified.
+    """
+    The four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,); True if verified.
 
     False means the closed form failed its check (Vieta's relations for the sum and
     the product of the Newton-polished roots, or a non-finite root) and the caller
@@ -105,8 +107,9 @@ def quartic_roots(c, out):
         prod *= t
         mags += abs(t)
         mag_prod *= abs(t)
-    return (abs(total + a) <= VIETA_TOL * (mags + abs(a) + 1e-300)
-            and abs(prod - d) <= VIETA_TOL * (mag_prod + abs(d) + 1e-300))
+    return abs(total + a) <= VIETA_TOL * (mags + abs(a) + 1e-300) and abs(
+        prod - d
+    ) <= VIETA_TOL * (mag_prod + abs(d) + 1e-300)
 
 
 @parallel_kernel

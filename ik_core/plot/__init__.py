@@ -1,4 +1,5 @@
-"""Pictures of branches and paths (PNG files through matplotlib's Agg backend, no display needed).
+"""
+Pictures of branches and paths (PNG files through matplotlib's Agg backend, no display needed).
 
 * :mod:`.branches_figure` — the arm as a stick figure once per IK branch, all
   branches overlaid in one panel and each in its own, the target marked

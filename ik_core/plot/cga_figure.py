@@ -1,4 +1,5 @@
-"""The CGA "global solution picture" of one 3R position target (seed 000, slides "CGA view").
+"""
+The CGA "global solution picture" of one 3R position target (seed 000, slides "CGA view").
 
 Drawn in the base frame, metres: the target circle ``C_B = Orb_ω1(p_d)`` (red), the home circle
 ``C_A = Orb_ω3(p)`` (grey, dashed), the torus it sweeps as joint 2 turns (faint surface), and for
@@ -14,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..geometry import rodrigues
 from .backend import pyplot, save_png
 from .branches_figure import _cube
-from .colors import GHOST_COLOR, TARGET_COLOR, branch_color
+from .colors import branch_color, GHOST_COLOR, TARGET_COLOR
+from ..geometry import rodrigues
 
 CIRCLE_SAMPLES = 181
 TORUS_SAMPLES = 73
@@ -36,7 +37,9 @@ def circle_points(centre, normal, radius, samples=CIRCLE_SAMPLES):
 def crossing_points(chain, target, q):
     """The meet point ``x = R1(-θ1) p_d`` of each branch q (k, 3): (k, 3)."""
     w1, r1 = chain.axes[0], chain.points[0]
-    return np.array([r1 + rodrigues(w1, -qi[0]) @ (np.asarray(target) - r1) for qi in np.reshape(q, (-1, 3))]).reshape(-1, 3)
+    return np.array(
+        [r1 + rodrigues(w1, -qi[0]) @ (np.asarray(target) - r1) for qi in np.reshape(q, (-1, 3))]
+    ).reshape(-1, 3)
 
 
 def torus_surface(chain, model, samples=TORUS_SAMPLES):
@@ -45,21 +48,25 @@ def torus_surface(chain, model, samples=TORUS_SAMPLES):
 
     home = circle_points(*circle_at(model, chain, 0.0), samples=CIRCLE_SAMPLES // 4)
     w2, r2 = chain.axes[1], chain.points[1]
-    grid = np.array([r2 + (home - r2) @ rodrigues(w2, t).T for t in np.linspace(-np.pi, np.pi, samples)])
+    grid = np.array(
+        [r2 + (home - r2) @ rodrigues(w2, t).T for t in np.linspace(-np.pi, np.pi, samples)]
+    )
     return grid[..., 0], grid[..., 1], grid[..., 2]
 
 
 def _angles(q):
-    return "(" + ", ".join(f"{v:.3f}" for v in np.degrees(q)) + ")°"
+    return '(' + ', '.join(f'{v:.3f}' for v in np.degrees(q)) + ')°'
 
 
-def cga_figure(chain, target, q, reason=""):
+def cga_figure(chain, target, q, reason=''):
     """The matplotlib Figure of the meet C_B ∩ C_A(θ2) for the 3R ``chain``, ``target`` (3,), branches ``q`` (k, 3)."""
     from ..solvers import SOLVERS
     from ..solvers.cga import cga_model, circle_at, meet_terms
 
     if chain.n != 3:
-        raise ValueError(f'plot cga draws 3-joint position chains; this chain has {chain.n} joints')
+        raise ValueError(
+            f'plot cga draws 3-joint position chains; this chain has {chain.n} joints'
+        )
     reason_unsupported = SOLVERS['cga'].support(chain)
     if reason_unsupported is not None:
         from ..errors import UnsupportedChain
@@ -75,10 +82,14 @@ def cga_figure(chain, target, q, reason=""):
     xs = crossing_points(chain, target, q)
     carried = [circle_points(*circle_at(model, chain, qi[1])) for qi in q]
     torus = torus_surface(chain, model)
-    lo, hi = _cube(np.vstack([c_b, c_a, target[None], np.column_stack([t.ravel() for t in torus])] + carried))
+    lo, hi = _cube(
+        np.vstack([c_b, c_a, target[None], np.column_stack([t.ravel() for t in torus])] + carried)
+    )
     fig = plt.figure(figsize=(8.0, 7.0))
     ax = fig.add_axes((0.0, 0.12, 1.0, 0.8), projection='3d')
-    ax.plot_surface(*torus, color=GHOST_COLOR, alpha=0.12, linewidth=0.3, edgecolor=(0.5, 0.5, 0.5, 0.15))
+    ax.plot_surface(
+        *torus, color=GHOST_COLOR, alpha=0.12, linewidth=0.3, edgecolor=(0.5, 0.5, 0.5, 0.15)
+    )
     ax.plot(*c_b.T, '-', color=TARGET_COLOR, lw=2.2, label='C_B = Orb_ω1(p_d), the target circle')
     ax.plot(*c_a.T, '--', color='0.35', lw=1.5, label='C_A = Orb_ω3(p), the home circle')
     size = chain.scale
@@ -89,11 +100,21 @@ def cga_figure(chain, target, q, reason=""):
         ax.text(*(r + 0.62 * size * w), f'axis {j + 1}', fontsize=7, color='0.2')
     for k, (qk, circ, x) in enumerate(zip(q, carried, xs)):
         col = branch_color(k)
-        ax.plot(*circ.T, '-', color=col, lw=1.8, label=f'C_A(θ2), branch {k + 1}: θ = {_angles(qk)}')
+        ax.plot(
+            *circ.T, '-', color=col, lw=1.8, label=f'C_A(θ2), branch {k + 1}: θ = {_angles(qk)}'
+        )
         ax.plot(*x, 'o', color=col, ms=9, mec='k', mew=0.6, zorder=10)
         ax.text(*x, f'  x{k + 1}: θ2 = {np.degrees(qk[1]):.3f}°', fontsize=8, color=col, zorder=11)
-    ax.plot(*target, '*', color=TARGET_COLOR, ms=15, mec='k', mew=0.5, zorder=12,
-            label=f'p_d = ({target[0]:.4g}, {target[1]:.4g}, {target[2]:.4g}) m')
+    ax.plot(
+        *target,
+        '*',
+        color=TARGET_COLOR,
+        ms=15,
+        mec='k',
+        mew=0.5,
+        zorder=12,
+        label=f'p_d = ({target[0]:.4g}, {target[1]:.4g}, {target[2]:.4g}) m',
+    )
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
@@ -104,12 +125,25 @@ def cga_figure(chain, target, q, reason=""):
     ax.set_ylabel('y [m]', fontsize=8)
     ax.set_zlabel('z [m]', fontsize=8)
     k = q.shape[0]
-    head = (f"{chain.name or 'robot'}: C_B ∩ C_A(θ2) — {k} real meet{'s' if k != 1 else ''} "
-            '(X(θ2) = C_A(θ2) ∨ C_B with X·X = 0), the torus swept by C_A')
-    fig.suptitle(head + (f'\n{reason}' if reason and not k else ''), x=0.02, ha='left', fontsize=10)
+    head = (
+        f'{chain.name or "robot"}: C_B ∩ C_A(θ2) — {k} real meet{"s" if k != 1 else ""} '
+        '(X(θ2) = C_A(θ2) ∨ C_B with X·X = 0), the torus swept by C_A'
+    )
+    fig.suptitle(
+        head + (f'\n{reason}' if reason and not k else ''), x=0.02, ha='left', fontsize=10
+    )
     handles, labels = ax.get_legend_handles_labels()
-    fig.legend(handles, labels, loc='lower left', bbox_to_anchor=(0.01, 0.0), fontsize=7.5, frameon=False,
-               title=f"branch angles ({', '.join(chain.joint_names)}), degrees", title_fontsize=7.5, alignment='left')
+    fig.legend(
+        handles,
+        labels,
+        loc='lower left',
+        bbox_to_anchor=(0.01, 0.0),
+        fontsize=7.5,
+        frameon=False,
+        title=f'branch angles ({", ".join(chain.joint_names)}), degrees',
+        title_fontsize=7.5,
+        alignment='left',
+    )
     return fig
 
 

@@ -1,4 +1,5 @@
-"""The colour of branch k, the same in the PNG pictures and in the node's RViz markers.
+"""
+The colour of branch k, the same in the PNG pictures and in the node's RViz markers.
 
 Plain RGB triples in [0, 1] (matplotlib's ``tab10`` without its red, which
 marks targets and unreachable steps); no matplotlib import.

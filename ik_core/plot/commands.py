@@ -1,4 +1,5 @@
-"""``python -m ik_core plot branches|path|cga``: the pictures from the command line.
+"""
+``python -m ik_core plot branches|path|cga``: the pictures from the command line.
 
     python -m ik_core plot branches --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294 --out out/branches.png
     python -m ik_core plot branches --urdf urdf/dq_6r.urdf --pose 0.6 0.5 0.7 0 0 0 --out out/branches_6r.png
@@ -14,48 +15,97 @@ unreachable, 2 on a bad input or an unsupported chain (nothing written).
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
+import sys
 
 import numpy as np
 
-URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
+URDF_DIR = Path(__file__).resolve().parents[2] / 'urdf'
 
 
 def add_parsers(sub, solvers):
     """Add the ``plot`` command and its ``branches`` and ``path`` subcommands to the subparsers ``sub``."""
-    plot = sub.add_parser("plot", help="write a PNG picture of every branch of a target, or of a path followed by IK")
-    kinds = plot.add_subparsers(dest="picture", required=True)
-    b = kinds.add_parser("branches", help="the arm drawn once per IK branch of one target")
+    plot = sub.add_parser(
+        'plot', help='write a PNG picture of every branch of a target, or of a path followed by IK'
+    )
+    kinds = plot.add_subparsers(dest='picture', required=True)
+    b = kinds.add_parser('branches', help='the arm drawn once per IK branch of one target')
     from ..cli import add_target_arguments
 
     add_target_arguments(b)
-    b.add_argument("--out", default="out/branches.png", help="PNG file (default out/branches.png)")
-    p = kinds.add_parser("path", help="a Cartesian path and its FK-verified path in 3D, the joint trajectories, jumps and singular steps")
+    b.add_argument('--out', default='out/branches.png', help='PNG file (default out/branches.png)')
+    p = kinds.add_parser(
+        'path',
+        help='a Cartesian path and its FK-verified path in 3D, the joint trajectories, jumps and singular steps',
+    )
     src = p.add_mutually_exclusive_group(required=True)
     from ..presets import PRESETS
 
-    src.add_argument("--preset", choices=PRESETS, help="a named path (its robot unless --urdf is given)")
-    src.add_argument("--line", nargs="+", type=float, metavar="XYZ", help="polyline through these points, 3 numbers each, m (2 points or more)")
-    src.add_argument("--arc", nargs=9, type=float, metavar="XYZ", help="the arc from start through via to end: 9 numbers, m")
-    p.add_argument("--urdf", help="robot file (needed with --line and --arc)")
-    p.add_argument("--steps", type=int, default=50, help="control steps per segment (default 50)")
-    p.add_argument("--rpy", nargs=3, type=float, metavar=("R", "P", "Yaw"),
-                   help="held tool orientation for 6-joint arms, URDF rpy in rad (default: the preset's, else home)")
-    p.add_argument("--rate", type=float, default=50.0, help="control rate, Hz, for the time axis (default 50)")
-    p.add_argument("--jump-deg", type=float, default=10.0, help="a larger joint step is marked as a jump (default 10)")
-    p.add_argument("--unit", choices=["m", "mm"], default="m", help="length unit of the 3D panel (default m)")
-    p.add_argument("--out", default=None, help="PNG file (default out/path_<preset>.png, out/path_line.png or out/path_arc.png)")
-    c = kinds.add_parser("cga", help="the CGA picture of a 3R position target: C_B, C_A at home and at each branch's θ2, the torus, the meets")
-    c.add_argument("--urdf", required=True, help="robot file (a 3-joint chain)")
-    c.add_argument("--point", nargs=3, type=float, required=True, metavar=("X", "Y", "Z"), help="target point, m")
-    c.add_argument("--out", default="out/cga.png", help="PNG file (default out/cga.png)")
-    c.add_argument("--base-link", default=None)
-    c.add_argument("--tip-link", default=None)
+    src.add_argument(
+        '--preset', choices=PRESETS, help='a named path (its robot unless --urdf is given)'
+    )
+    src.add_argument(
+        '--line',
+        nargs='+',
+        type=float,
+        metavar='XYZ',
+        help='polyline through these points, 3 numbers each, m (2 points or more)',
+    )
+    src.add_argument(
+        '--arc',
+        nargs=9,
+        type=float,
+        metavar='XYZ',
+        help='the arc from start through via to end: 9 numbers, m',
+    )
+    p.add_argument('--urdf', help='robot file (needed with --line and --arc)')
+    p.add_argument('--steps', type=int, default=50, help='control steps per segment (default 50)')
+    p.add_argument(
+        '--rpy',
+        nargs=3,
+        type=float,
+        metavar=('R', 'P', 'Yaw'),
+        help="held tool orientation for 6-joint arms, URDF rpy in rad (default: the preset's, else home)",
+    )
+    p.add_argument(
+        '--rate', type=float, default=50.0, help='control rate, Hz, for the time axis (default 50)'
+    )
+    p.add_argument(
+        '--jump-deg',
+        type=float,
+        default=10.0,
+        help='a larger joint step is marked as a jump (default 10)',
+    )
+    p.add_argument(
+        '--unit', choices=['m', 'mm'], default='m', help='length unit of the 3D panel (default m)'
+    )
+    p.add_argument(
+        '--out',
+        default=None,
+        help='PNG file (default out/path_<preset>.png, out/path_line.png or out/path_arc.png)',
+    )
+    c = kinds.add_parser(
+        'cga',
+        help="the CGA picture of a 3R position target: C_B, C_A at home and at each branch's θ2, the torus, the meets",
+    )
+    c.add_argument('--urdf', required=True, help='robot file (a 3-joint chain)')
+    c.add_argument(
+        '--point',
+        nargs=3,
+        type=float,
+        required=True,
+        metavar=('X', 'Y', 'Z'),
+        help='target point, m',
+    )
+    c.add_argument('--out', default='out/cga.png', help='PNG file (default out/cga.png)')
+    c.add_argument('--base-link', default=None)
+    c.add_argument('--tip-link', default=None)
     for parser in (b, p):
-        parser.add_argument("--solver", default="auto", choices=["auto", *solvers], help="solver (default auto)")
-        parser.add_argument("--base-link", default=None)
-        parser.add_argument("--tip-link", default=None)
+        parser.add_argument(
+            '--solver', default='auto', choices=['auto', *solvers], help='solver (default auto)'
+        )
+        parser.add_argument('--base-link', default=None)
+        parser.add_argument('--tip-link', default=None)
 
 
 def run(args):
@@ -63,75 +113,95 @@ def run(args):
     from ..errors import UnsupportedChain
 
     try:
-        return {"branches": _branches, "path": _path, "cga": _cga}[args.picture](args)
+        return {'branches': _branches, 'path': _path, 'cga': _cga}[args.picture](args)
     except (UnsupportedChain, ValueError) as e:
-        print(f"error: {e}", file=sys.stderr)
+        print(f'error: {e}', file=sys.stderr)
         return 2
 
 
 def _branches(args):
+    from .branches_figure import write_branches_figure
     from .. import load_urdf, solve
     from ..cli import format_solution
     from ..geometry import homogeneous, xyz_fixed_to_matrix
     from ..solvers import choose_solver
-    from .branches_figure import write_branches_figure
 
     chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
     why = choose_solver(chain, args.solver).why
-    target = np.array(args.point) if args.point is not None else homogeneous(xyz_fixed_to_matrix(*args.pose[3:]), args.pose[:3])
+    target = (
+        np.array(args.point)
+        if args.point is not None
+        else homogeneous(xyz_fixed_to_matrix(*args.pose[3:]), args.pose[:3])
+    )
     sol = solve(chain, target, solver=args.solver)
     print(format_solution(chain, sol, why))
     out = write_branches_figure(args.out, chain, target, sol.q, reason=sol.reason)
-    print(f"wrote {out}")
+    print(f'wrote {out}')
     return 0 if sol.count else 1
 
 
 def _cga(args):
+    from .cga_figure import write_cga_figure
     from .. import load_urdf, solve
     from ..cli import format_solution
     from ..solvers import choose_solver
-    from .cga_figure import write_cga_figure
 
     chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
-    why = choose_solver(chain, "cga").why
+    why = choose_solver(chain, 'cga').why
     target = np.array(args.point, dtype=float)
-    sol = solve(chain, target, solver="cga")
+    sol = solve(chain, target, solver='cga')
     print(format_solution(chain, sol, why))
     out = write_cga_figure(args.out, chain, target, sol.q, reason=sol.reason)
-    print(f"wrote {out}")
+    print(f'wrote {out}')
     return 0 if sol.count else 1
 
 
 def _path(args):
+    from .path_figure import write_path_figure
     from .. import load_urdf
     from ..experiments.dq_paper import run_path
     from ..geometry import xyz_fixed_to_matrix
     from ..paths import sample_arc, sample_polyline
     from ..presets import preset
-    from .path_figure import write_path_figure
 
     R = None
     if args.preset:
         pre = preset(args.preset, args.steps)
-        urdf, points, R, name = args.urdf or URDF_DIR / pre.robot, pre.points, pre.orientation, args.preset
+        urdf, points, R, name = (
+            args.urdf or URDF_DIR / pre.robot,
+            pre.points,
+            pre.orientation,
+            args.preset,
+        )
     else:
         if not args.urdf:
-            raise ValueError("--line and --arc need --urdf")
+            raise ValueError('--line and --arc need --urdf')
         if args.line is not None:
             if len(args.line) < 6 or len(args.line) % 3:
-                raise ValueError(f"--line needs 3 numbers per point and at least two points, got {len(args.line)} numbers")
-            points, name = sample_polyline(np.reshape(args.line, (-1, 3)), args.steps), "line"
+                raise ValueError(
+                    f'--line needs 3 numbers per point and at least two points, got {len(args.line)} numbers'
+                )
+            points, name = sample_polyline(np.reshape(args.line, (-1, 3)), args.steps), 'line'
         else:
-            points, name = sample_arc(*np.reshape(args.arc, (3, 3)), args.steps), "arc"
+            points, name = sample_arc(*np.reshape(args.arc, (3, 3)), args.steps), 'arc'
         urdf = args.urdf
     if args.rpy is not None:
         R = xyz_fixed_to_matrix(*args.rpy)
     chain = load_urdf(urdf, base_link=args.base_link, tip_link=args.tip_link)
     run_ = run_path(chain, name, points, args.solver, R, np.radians(args.jump_deg))
     report = run_.report
-    print(f"{name} on {chain.name or urdf} ({len(points)} points, solver {args.solver})")
-    print("  " + report.summary().replace("\n", "\n  "))
-    out = args.out or f"out/path_{args.preset or name}.png"
-    write_path_figure(out, chain, points, report, run_.verified, unit=args.unit, title=f"{name} on {chain.name or 'robot'}", rate_hz=args.rate)
-    print(f"wrote {out}")
+    print(f'{name} on {chain.name or urdf} ({len(points)} points, solver {args.solver})')
+    print('  ' + report.summary().replace('\n', '\n  '))
+    out = args.out or f'out/path_{args.preset or name}.png'
+    write_path_figure(
+        out,
+        chain,
+        points,
+        report,
+        run_.verified,
+        unit=args.unit,
+        title=f'{name} on {chain.name or "robot"}',
+        rate_hz=args.rate,
+    )
+    print(f'wrote {out}')
     return 1 if report.unreachable else 0

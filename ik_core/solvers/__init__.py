@@ -1,4 +1,5 @@
-"""Layer 4 of ik_core: the solvers, each a composition of the layers below.
+"""
+Layer 4 of ik_core: the solvers, each a composition of the layers below.
 
 :data:`SOLVERS` maps a solver's name to its instance.  ``"auto"`` is not a
 solver of its own: :func:`choose_solver` picks, from the chain's structure,
@@ -24,25 +25,33 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..errors import UnsupportedChain
-from ..model.chain import Chain
-from ..model.families import UNSUPPORTED, classify_chain, idealize
-from ..model.reversal import reversed_chain
 from .cga import CgaSolver
 from .dual_quaternion import DualQuaternionSolver
 from .general import GeneralSolver
 from .paden_kahan import PadenKahanSolver
 from .pieper import PieperSolver
+from ..errors import UnsupportedChain
+from ..model.chain import Chain
+from ..model.families import classify_chain, idealize, UNSUPPORTED
+from ..model.reversal import reversed_chain
 
-SOLVERS = {s.name: s for s in (PieperSolver(), PadenKahanSolver(), DualQuaternionSolver(), CgaSolver(),
-                               GeneralSolver())}
+SOLVERS = {
+    s.name: s
+    for s in (
+        PieperSolver(),
+        PadenKahanSolver(),
+        DualQuaternionSolver(),
+        CgaSolver(),
+        GeneralSolver(),
+    )
+}
 
 # Preference of "auto": the geometric decomposition (shorter, exploits the
 # structure), then the generic elimination, then the dual-quaternion method
 # (it solves a subset of paden_kahan's families, with more arithmetic); the general 6R
 # elimination last, after the structured families, reversed and idealized (it solves every
 # 6R arm, with the most arithmetic).  cga is chosen only when asked for.
-AUTO_ORDER = ("paden_kahan", "pieper", "dual_quaternion", "general")
+AUTO_ORDER = ('paden_kahan', 'pieper', 'dual_quaternion', 'general')
 STRUCTURED = AUTO_ORDER[:-1]
 
 # relative to the chain's size (lengths) and in radians (directions)
@@ -63,7 +72,9 @@ class SolverChoice:
     chain: Chain
     refine: bool = False
     deviation: float = 0.0
-    reversed: bool = False  # ``chain`` is the reversed chain (tool to base): solved for the inverse target
+    reversed: bool = (
+        False  # ``chain`` is the reversed chain (tool to base): solved for the inverse target
+    )
 
     @property
     def name(self):
@@ -78,13 +89,17 @@ def _idealized(chain, tol):
     return chain.cache.get('idealized', tol, build)
 
 
-def choose_solver(chain, solver="auto", structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE) -> SolverChoice:
-    """The :class:`SolverChoice` for ``solver`` (a name in :data:`SOLVERS` or ``"auto"``) on ``chain``.
+def choose_solver(
+    chain, solver='auto', structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE
+) -> SolverChoice:
+    """
+    The :class:`SolverChoice` for ``solver`` (a name in :data:`SOLVERS` or ``"auto"``) on ``chain``.
 
     Raises ``UnsupportedChain`` (with every solver's measured reason) and
     ``ValueError`` for an unknown name.  The choice depends only on the
     chain's structure, so it is made once per chain and remembered.
     """
+
     def build():
         try:
             return _choose(chain, solver, structure_tolerance)
@@ -98,13 +113,13 @@ def choose_solver(chain, solver="auto", structure_tolerance=DEFAULT_STRUCTURE_TO
 
 
 def _choose(chain, solver, structure_tolerance):
-    if solver != "auto" and solver not in SOLVERS:
-        raise ValueError(f"unknown solver {solver!r}; choose one of {['auto', *SOLVERS]}")
+    if solver != 'auto' and solver not in SOLVERS:
+        raise ValueError(f'unknown solver {solver!r}; choose one of {["auto", *SOLVERS]}')
     if chain.n > 6:
         from .redundancy import redundant_refusal  # it chooses solvers for the chains that remain
 
         raise UnsupportedChain(solver, redundant_refusal(chain, solver, structure_tolerance))
-    names = STRUCTURED if solver == "auto" else (solver,)
+    names = STRUCTURED if solver == 'auto' else (solver,)
     asked = 'auto: ' if solver == 'auto' else 'requested: '
     # a pose target's chain is also tried from tool to base (the inverse target); each solver
     # on the chain as given first, then reversed, so a structured family reversed still comes
@@ -114,14 +129,21 @@ def _choose(chain, solver, structure_tolerance):
     for name in names:
         reason = SOLVERS[name].support(chain)
         if reason is None:
-            return _exact_choice(chain, SOLVERS[name], f"{asked}{name} supports this chain", refusals, False)
+            return _exact_choice(
+                chain, SOLVERS[name], f'{asked}{name} supports this chain', refusals, False
+            )
         if rev is not None:
             rev_reason = SOLVERS[name].support(rev)
             if rev_reason is None:
-                return _exact_choice(rev, SOLVERS[name], f"{asked}{name} supports this chain reversed ({REVERSED_WORDS})",
-                                     refusals + [f"{name}: {reason}"], True)
-            reason += f"; reversed: {rev_reason}"
-        refusals.append(f"{name}: {reason}")
+                return _exact_choice(
+                    rev,
+                    SOLVERS[name],
+                    f'{asked}{name} supports this chain reversed ({REVERSED_WORDS})',
+                    refusals + [f'{name}: {reason}'],
+                    True,
+                )
+            reason += f'; reversed: {rev_reason}'
+        refusals.append(f'{name}: {reason}')
     for c, reverse in ((chain, False), (rev, True)):
         if c is None:
             continue
@@ -129,19 +151,31 @@ def _choose(chain, solver, structure_tolerance):
         if ideal is not None:
             for name in names:
                 if SOLVERS[name].support(ideal) is None:
-                    how = f" reversed ({REVERSED_WORDS})" if reverse else ""
-                    why = (f"{asked}{name} on the idealized chain{how} ({fam.reason}; the true chain deviates by "
-                           f"{fam.deviation:.3g}), branches refined on the true chain")
-                    return SolverChoice(SOLVERS[name], why, ideal, refine=True, deviation=fam.deviation, reversed=reverse)
-    if solver != "auto":
-        raise UnsupportedChain(solver, refusals[0].split(": ", 1)[1])
-    reason = SOLVERS["general"].support(chain)
+                    how = f' reversed ({REVERSED_WORDS})' if reverse else ''
+                    why = (
+                        f'{asked}{name} on the idealized chain{how} ({fam.reason}; the true chain deviates by '
+                        f'{fam.deviation:.3g}), branches refined on the true chain'
+                    )
+                    return SolverChoice(
+                        SOLVERS[name],
+                        why,
+                        ideal,
+                        refine=True,
+                        deviation=fam.deviation,
+                        reversed=reverse,
+                    )
+    if solver != 'auto':
+        raise UnsupportedChain(solver, refusals[0].split(': ', 1)[1])
+    reason = SOLVERS['general'].support(chain)
     if reason is None:
         fam = classify_chain(chain)
-        return SolverChoice(SOLVERS["general"], f"auto: general supports this chain ({fam.reason}); not "
-                            + "; ".join(refusals), chain)
-    refusals.append(f"general: {reason}")
-    raise UnsupportedChain("auto", "no solver supports this chain — " + "; ".join(refusals))
+        return SolverChoice(
+            SOLVERS['general'],
+            f'auto: general supports this chain ({fam.reason}); not ' + '; '.join(refusals),
+            chain,
+        )
+    refusals.append(f'general: {reason}')
+    raise UnsupportedChain('auto', 'no solver supports this chain — ' + '; '.join(refusals))
 
 
 # how a reversed choice reads: what is solved, and how its joints are numbered
@@ -151,10 +185,10 @@ REVERSED_WORDS = 'from tool to base for the inverse target; its joint k is joint
 def _exact_choice(chain, s, why, refusals, reverse):
     """The choice of solver ``s``, which supports ``chain`` (the chain or its reversed chain)."""
     fam = classify_chain(chain)
-    why += f" ({fam.reason})"
+    why += f' ({fam.reason})'
     if refusals:
-        why += "; not " + "; ".join(refusals)
-    if s.name == "general":  # the elimination runs on the chain's own lines, exact or not
+        why += '; not ' + '; '.join(refusals)
+    if s.name == 'general':  # the elimination runs on the chain's own lines, exact or not
         return SolverChoice(s, why, chain, reversed=reverse)
     if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
         # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
@@ -162,16 +196,30 @@ def _exact_choice(chain, s, why, refusals, reverse):
         # so the idealized copy is solved and the branches refined on the true chain
         ideal = idealize(chain, fam)
         if s.support(ideal) is None:
-            return SolverChoice(s, why + f"; the chain deviates by {fam.deviation:.3g} from it: solved idealized, refined",
-                                ideal, refine=True, deviation=fam.deviation, reversed=reverse)
+            return SolverChoice(
+                s,
+                why
+                + f'; the chain deviates by {fam.deviation:.3g} from it: solved idealized, refined',
+                ideal,
+                refine=True,
+                deviation=fam.deviation,
+                reversed=reverse,
+            )
     miss = s.model_deviation(chain)
     if miss > REFINE_DEVIATION:
         # the solver's own model (pieper's D–H frames) misses the chain: between axes 1.8e-8 rad from parallel the
         # common normal's foot is ill-defined, and a 1000 km arm's model missed by 2e-9 of its size (2 mm, above a
         # 1 mm tolerance: no branch) — the model's branches are refined on the true chain
-        return SolverChoice(s, why + f"; its model misses the chain by {miss:.3g} of its size: branches refined on the true chain",
-                            chain, refine=True, deviation=miss, reversed=reverse)
+        return SolverChoice(
+            s,
+            why
+            + f'; its model misses the chain by {miss:.3g} of its size: branches refined on the true chain',
+            chain,
+            refine=True,
+            deviation=miss,
+            reversed=reverse,
+        )
     return SolverChoice(s, why, chain, reversed=reverse)
 
 
-__all__ = ["AUTO_ORDER", "DEFAULT_STRUCTURE_TOLERANCE", "SOLVERS", "SolverChoice", "choose_solver"]
+__all__ = ['AUTO_ORDER', 'DEFAULT_STRUCTURE_TOLERANCE', 'SOLVERS', 'SolverChoice', 'choose_solver']

@@ -1,4 +1,5 @@
-"""What every solver shares: target validation and the solver interface.
+"""
+What every solver shares: target validation and the solver interface.
 
 A solver is an object with
 
@@ -17,8 +18,8 @@ A solver is an object with
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -27,7 +28,8 @@ from ..numerics.jit import kernel
 
 @dataclass
 class Candidates:
-    """What a solver returns for a batch of N targets before validation.
+    """
+    What a solver returns for a batch of N targets before validation.
 
     ``q``: (N, K, n) joint vectors, NaN rows for absent candidates.
     ``flags``: (N, K) int bit masks.  ``reasons``: indexable by target (a list, or the
@@ -40,12 +42,14 @@ class Candidates:
 
 
 def reach_bound(chain):
-    """An upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
+    """
+    An upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
 
     ``|p0 - r_n| + Σ_{i<n} |r_{i+1} - r_i|`` (POE: ``p0`` the home tool point): joint i turns about a
     line through ``r_i``, which keeps the distance to ``r_i`` of everything after it (``r_{i+1}``, …,
     the tool point ride rigidly along), so the triangle inequality adds the links up.  Cached per chain.
     """
+
     def bound():
         pts = np.vstack([chain.points, chain.home[:3, 3]])
         return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
@@ -60,7 +64,8 @@ FAR_FACTOR = 1e6
 
 
 def beyond_reach(chain, targets, tolerance):
-    """Which validated targets (N, 3) or (N, 4, 4) lie farther from ``r1`` than ``FAR_FACTOR`` × :func:`reach_bound` (+ ``tolerance``).
+    """
+    Which validated targets (N, 3) or (N, 4, 4) lie farther from ``r1`` than ``FAR_FACTOR`` × :func:`reach_bound` (+ ``tolerance``).
 
     The distance is measured by the largest coordinate difference (a lower bound of it).  Returns
     ``None`` when none is beyond (the common case; one scalar test for a single target), else
@@ -81,14 +86,17 @@ def beyond_reach(chain, targets, tolerance):
 
 
 def validate_tolerances(position_tolerance, structure_tolerance):
-    """Raise ``ValueError`` unless both tolerances are finite numbers in their ranges.
+    """
+    Raise ``ValueError`` unless both tolerances are finite numbers in their ranges.
 
     ``position_tolerance`` (m; rad for orientations) must be > 0: at 0 no
     branch passes the FK check.  ``structure_tolerance`` (relative to the
     robot's size, and rad) must be >= 0: 0 means exact families only.
     """
-    for name, value, low in (('position_tolerance', position_tolerance, 'a number > 0'),
-                             ('structure_tolerance', structure_tolerance, 'a number >= 0')):
+    for name, value, low in (
+        ('position_tolerance', position_tolerance, 'a number > 0'),
+        ('structure_tolerance', structure_tolerance, 'a number >= 0'),
+    ):
         try:
             v = float(value)
         except (TypeError, ValueError):
@@ -109,8 +117,9 @@ def _kind_of(arr, batch):
         return 'point'
     if arr.shape == (4, 4):
         return 'pose'
-    raise ValueError('target must be a point of shape (3,) or a pose of shape (4, 4), '
-                     f'got shape {arr.shape}')
+    raise ValueError(
+        f'target must be a point of shape (3,) or a pose of shape (4, 4), got shape {arr.shape}'
+    )
 
 
 TARGET_OK, TARGET_NOT_FINITE, TARGET_NOT_RIGID = 0, 1, 2
@@ -129,7 +138,8 @@ def point_check(point):
 
 @kernel
 def pose_check(pose):
-    """``TARGET_OK``, ``TARGET_NOT_FINITE`` or ``TARGET_NOT_RIGID`` for a pose target (4, 4).
+    """
+    ``TARGET_OK``, ``TARGET_NOT_FINITE`` or ``TARGET_NOT_RIGID`` for a pose target (4, 4).
 
     Rigid: ``|RᵀR − I| ≤ RIGID_TOLERANCE`` entrywise, ``|det R − 1| ≤ RIGID_TOLERANCE`` and the
     last row within ``ROW_TOLERANCE`` of ``(0, 0, 0, 1)``.
@@ -144,9 +154,11 @@ def pose_check(pose):
         for j in range(i, 3):
             d = pose[0, i] * pose[0, j] + pose[1, i] * pose[1, j] + pose[2, i] * pose[2, j]
             worst = max(worst, abs(d - (1.0 if i == j else 0.0)))
-    det = (pose[0, 0] * (pose[1, 1] * pose[2, 2] - pose[1, 2] * pose[2, 1])
-           - pose[0, 1] * (pose[1, 0] * pose[2, 2] - pose[1, 2] * pose[2, 0])
-           + pose[0, 2] * (pose[1, 0] * pose[2, 1] - pose[1, 1] * pose[2, 0]))
+    det = (
+        pose[0, 0] * (pose[1, 1] * pose[2, 2] - pose[1, 2] * pose[2, 1])
+        - pose[0, 1] * (pose[1, 0] * pose[2, 2] - pose[1, 2] * pose[2, 0])
+        + pose[0, 2] * (pose[1, 0] * pose[2, 1] - pose[1, 1] * pose[2, 0])
+    )
     if row > ROW_TOLERANCE or worst > RIGID_TOLERANCE or abs(det - 1.0) > RIGID_TOLERANCE:
         return TARGET_NOT_RIGID
     return TARGET_OK
@@ -167,7 +179,8 @@ def _check_point_rows(arr, out):
 
 
 def _bad_rows(arr, kind):
-    """``{row: (what, why)}`` of the targets ``arr`` (N, ...) that cannot be solved.
+    """
+    ``{row: (what, why)}`` of the targets ``arr`` (N, ...) that cannot be solved.
 
     NaN or infinite values, and poses that are not rigid transforms (:func:`pose_check`).
     """
@@ -184,7 +197,8 @@ def _bad_rows(arr, kind):
 
 
 def _writeable(arr):
-    """``arr``, or a copy of it if it is read-only: the kernels are compiled for writeable arrays.
+    """
+    ``arr``, or a copy of it if it is read-only: the kernels are compiled for writeable arrays.
 
     A read-only array (``chain.home``, a buffer from a message) is another numba type: it would
     compile every kernel again on first use.
@@ -193,7 +207,8 @@ def _writeable(arr):
 
 
 def validate_targets(targets, batch: bool):
-    """Check and classify targets: returns ``(kind, array)``.
+    """
+    Check and classify targets: returns ``(kind, array)``.
 
     ``kind`` is ``"point"`` for shape (3,) / (N, 3) or ``"pose"`` for
     (4, 4) / (N, 4, 4); the array always has a leading batch axis.  NaN,
@@ -208,12 +223,13 @@ def validate_targets(targets, batch: bool):
     if bad:
         i = min(bad)
         what, why = bad[i]
-        raise ValueError(f"{what} {'#' + str(i) + ' ' if batch else ''}{why}")
+        raise ValueError(f'{what} {"#" + str(i) + " " if batch else ""}{why}')
     return kind, arr
 
 
 def validate_target_rows(targets):
-    """A batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved, and why.
+    """
+    A batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved, and why.
 
     A wrong shape of the whole batch is a ``ValueError``; a bad row is not
     (``solve_batch`` answers it with zero branches and its reason).

@@ -1,4 +1,5 @@
-"""Solver ``cga``: 3R position IK as the meet of two circles in conformal geometric algebra.
+"""
+Solver ``cga``: 3R position IK as the meet of two circles in conformal geometric algebra.
 
 After the lecture's "Advanced formulation · geometric preview" and "CGA view" slides (seed 000),
 adapted there from Nayak & Salunkhe, *Inverse kinematic solution for generic 3R positional robots
@@ -108,20 +109,26 @@ its intermediate quantities for the tests and the pictures (:mod:`ik_core.plot.c
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
+from .pieper import polish_one, quartic_one
+from .spherical_wrist import (
+    wrist_center_one,
+    wrist_constants,
+    WRIST_CONSTS,
+    wrist_rows,
+    wrist_subchain,
+)
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, rotate, sub
-from ..model.families import SPHERICAL_WRIST, classify_chain
+from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import kernel
 from ..subproblems.pk1_point_registration import pk1_rotate_onto_one
-from .pieper import polish_one, quartic_one
-from .spherical_wrist import WRIST_CONSTS, wrist_center_one, wrist_constants, wrist_rows, wrist_subchain
 
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a candidate
 # (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a pair
@@ -140,7 +147,7 @@ POLISH_STEPS = 6  # Newton steps refining a cospherical root
 REASONS = {
     1: 'unreachable: C_A(θ2) never meets C_B — the meet X(θ2) = C_A(θ2) ∨ C_B has X·X ≠ 0 for every θ2',
     2: 'unreachable: the target is on axis 1 and no θ2 puts it on C_A(θ2) (|b - a(θ2)|² = ρA² needs '
-       'cos = {0:.6g})',
+    'cos = {0:.6g})',
     3: 'unreachable: at every θ2 where the circles meet they are cospherical with an imaginary point pair',
 }
 _NO_MEET, _AXIS1_MISS, _IMAGINARY_PAIR = 1, 2, 3
@@ -178,8 +185,24 @@ def cga_model(chain) -> CgaModel:
     rho_a = float(np.linalg.norm(p - a0))
     ac, as_, a1 = _rotation_parts(w[1], r[1], a0, True)
     nc, ns, n1 = _rotation_parts(w[1], r[1], w[2], False)
-    packed = np.concatenate([w[0], r[0], w[1], r[1], w[2], r[2], p, ac, as_, a1, nc, ns, n1,
-                             [w[2] @ (a0 - r[1]), rho_a ** 2, 1e-9 * chain.scale, chain.scale]])
+    packed = np.concatenate(
+        [
+            w[0],
+            r[0],
+            w[1],
+            r[1],
+            w[2],
+            r[2],
+            p,
+            ac,
+            as_,
+            a1,
+            nc,
+            ns,
+            n1,
+            [w[2] @ (a0 - r[1]), rho_a**2, 1e-9 * chain.scale, chain.scale],
+        ]
+    )
     assert packed.shape == (_K_SIZE,)
     return CgaModel(a0=a0, rho_a=rho_a, packed=packed)
 
@@ -203,8 +226,11 @@ def target_circle_one(c, p):
         e1 = (u[0] / rho, u[1] / rho, u[2] / rho)
     else:  # any unit vector ⟂ ω1: the circle is the point b
         k = 0 if abs(w1[0]) < 0.9 else 1
-        t = (1.0 - w1[0] * w1[0], -w1[1] * w1[0], -w1[2] * w1[0]) if k == 0 else \
-            (-w1[0] * w1[1], 1.0 - w1[1] * w1[1], -w1[2] * w1[1])
+        t = (
+            (1.0 - w1[0] * w1[0], -w1[1] * w1[0], -w1[2] * w1[0])
+            if k == 0
+            else (-w1[0] * w1[1], 1.0 - w1[1] * w1[1], -w1[2] * w1[1])
+        )
         nt = norm(t)
         e1 = (t[0] / nt, t[1] / nt, t[2] / nt)
     return b, rho, e1, cross(w1, e1)
@@ -212,7 +238,8 @@ def target_circle_one(c, p):
 
 @kernel
 def restrictions_one(c, b, rho, e1, e2, out):
-    """ℓ_S, ℓ_P (rows of ``out`` (6, 3): components, columns the affine form [c2, s2, 1]).
+    """
+    ℓ_S, ℓ_P (rows of ``out`` (6, 3): components, columns the affine form [c2, s2, 1]).
 
     Row k < 3 is component k of ``ℓ(Σ_A(θ2))``, row 3 + k of ``ℓ(Π_A(θ2))`` (module docstring).
     """
@@ -273,8 +300,11 @@ def _affine_at(L, row, c2, s2):
 def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
     """θ1 = -φ (x = x(φ) on C_B) and θ3 from ``R3(θ3) p = R2(-θ2) x`` (PK1) into ``out_q[row]``."""
     cp, sp = math.cos(phi), math.sin(phi)
-    x = (b[0] + rho * (cp * e1[0] + sp * e2[0]), b[1] + rho * (cp * e1[1] + sp * e2[1]),
-         b[2] + rho * (cp * e1[2] + sp * e2[2]))
+    x = (
+        b[0] + rho * (cp * e1[0] + sp * e2[0]),
+        b[1] + rho * (cp * e1[1] + sp * e2[1]),
+        b[2] + rho * (cp * e1[2] + sp * e2[2]),
+    )
     r2, r3 = _v(c, _K_R2), _v(c, _K_R3)
     y = rotate(_v(c, _K_W2), -th2, sub(x, r2))
     y = (y[0] + r2[0] - r3[0], y[1] + r2[1] - r3[1], y[2] + r2[2] - r3[2])
@@ -286,12 +316,17 @@ def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
 
 @kernel
 def _point_pair(L, row0, c2, s2, size):
-    """The φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2): ``(n, φa, φb)``.
+    """
+    The φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2): ``(n, φa, φb)``.
 
     n = 2 (real pair), 1 (one point: tangent), 0 (imaginary), -1 (ℓ below ``FLAT_RESTRICTION``
     of ``size``: every φ).
     """
-    l1, l2, l3 = _affine_at(L, row0, c2, s2), _affine_at(L, row0 + 1, c2, s2), _affine_at(L, row0 + 2, c2, s2)
+    l1, l2, l3 = (
+        _affine_at(L, row0, c2, s2),
+        _affine_at(L, row0 + 1, c2, s2),
+        _affine_at(L, row0 + 2, c2, s2),
+    )
     h = math.hypot(l1, l2)
     if h + abs(l3) <= FLAT_RESTRICTION * size:
         return -1, 0.0, 0.0
@@ -301,7 +336,9 @@ def _point_pair(L, row0, c2, s2, size):
     psi = math.atan2(l2, l1)
     if abs(ratio) > 1.0 + FLAT_RESTRICTION:
         return 0, 0.0, 0.0
-    if abs(abs(ratio) - 1.0) <= 1e-9 or abs(ratio) > 1.0:  # one point, clamped (θ2 polished to ~√ε)
+    if (
+        abs(abs(ratio) - 1.0) <= 1e-9 or abs(ratio) > 1.0
+    ):  # one point, clamped (θ2 polished to ~√ε)
         return 1, psi + math.acos(min(max(ratio, -1.0), 1.0)), 0.0
     da = math.acos(ratio)
     return 2, psi + da, psi - da
@@ -309,7 +346,8 @@ def _point_pair(L, row0, c2, s2, size):
 
 @kernel
 def _cospherical_root(M, th):
-    """θ2 refined to the zero of N (a cospherical meet): Newton on ``h = N·N'``, the derivative of ½|N|².
+    """
+    θ2 refined to the zero of N (a cospherical meet): Newton on ``h = N·N'``, the derivative of ½|N|².
 
     F = N J N vanishes doubly where N does, so the quartic's root carries ~√ε; the minimum of |N|²
     is a simple root of h and is found to rounding (both roots of the double pair land on it).
@@ -350,7 +388,8 @@ def _on_axis1(c, p, b, e1, e2, L, out_q, out_flags):
 
 @kernel
 def cga_candidates(c, p, out_q, out_flags):
-    """Every candidate (up to ``ROWS``, into ``out_q`` (8, 3) NaN-padded, ``out_flags`` (8,)) for the point ``p``.
+    """
+    Every candidate (up to ``ROWS``, into ``out_q`` (8, 3) NaN-padded, ``out_flags`` (8,)) for the point ``p``.
 
     Returns ``(reason, detail0, detail1)``: 0 when there are candidates, else a key of :data:`REASONS`.
     Root k of the quartic writes rows 2k (its meet point, or the first of a point pair) and 2k + 1.
@@ -386,7 +425,9 @@ def cga_candidates(c, p, out_q, out_flags):
         flags2 = joint_free_flag(1)
     else:
         roots = np.empty(4)
-        degree = quartic_real_roots_one(quartic, NEAR_REAL_PAIR, 1e-13, magnitude, False, True, roots)
+        degree = quartic_real_roots_one(
+            quartic, NEAR_REAL_PAIR, 1e-13, magnitude, False, True, roots
+        )
         for k in range(4):
             th[k] = 2.0 * math.atan(roots[k])
         if degree < 4:  # t = ∞ is a root: θ2 = π
@@ -405,9 +446,15 @@ def cga_candidates(c, p, out_q, out_flags):
             continue
         any_root = True
         c2, s2 = math.cos(th2), math.sin(th2)
-        n1, n2, n3 = M[0, 0] * c2 + M[0, 1] * s2 + M[0, 2], M[1, 0] * c2 + M[1, 1] * s2 + M[1, 2], \
-            M[2, 0] * c2 + M[2, 1] * s2 + M[2, 2]
-        if math.sqrt(n1 * n1 + n2 * n2 + n3 * n3) > COSPHERICAL * math.sqrt(magnitude) and n3 != 0.0:
+        n1, n2, n3 = (
+            M[0, 0] * c2 + M[0, 1] * s2 + M[0, 2],
+            M[1, 0] * c2 + M[1, 1] * s2 + M[1, 2],
+            M[2, 0] * c2 + M[2, 1] * s2 + M[2, 2],
+        )
+        if (
+            math.sqrt(n1 * n1 + n2 * n2 + n3 * n3) > COSPHERICAL * math.sqrt(magnitude)
+            and n3 != 0.0
+        ):
             # X = N^k w_k: the common point, cos φ = N1/N3, sin φ = N2/N3
             sg = 1.0 if n3 > 0.0 else -1.0
             _joint_angles(c, p, b, rho, e1, e2, math.atan2(sg * n2, sg * n1), th2, out_q, 2 * k)
@@ -447,14 +494,17 @@ def cga_candidates(c, p, out_q, out_flags):
 
 @kernel
 def cga_spherical_wrist(consts, target, out_q, out_flags):
-    """6R with a spherical wrist: cga for the wrist centre, the wrist under each of its rows.
+    """
+    6R with a spherical wrist: cga for the wrist centre, the wrist under each of its rows.
 
     ``consts``: the wrist's constants, then cga's for the first three joints.  Up to 16 rows
     (position row k gives rows 2k, 2k + 1).
     """
     q3 = np.empty((ROWS, 3))
     f3 = np.empty(ROWS, dtype=np.int64)
-    reason, d0, d1 = cga_candidates(consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3)
+    reason, d0, d1 = cga_candidates(
+        consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3
+    )
     wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
@@ -506,8 +556,12 @@ def circle_at(model: CgaModel, chain, theta2):
     """C_A(θ2): ``(centre, normal, radius)`` (the home circle carried by joint 2)."""
     c = model.packed
     m = np.array([math.cos(theta2), math.sin(theta2), 1.0])
-    centre = np.column_stack([c[_K_AC:_K_AC + 3], c[_K_AS:_K_AS + 3], c[_K_A1:_K_A1 + 3]]) @ m
-    normal = np.column_stack([c[_K_NC:_K_NC + 3], c[_K_NS:_K_NS + 3], c[_K_N1:_K_N1 + 3]]) @ m
+    centre = (
+        np.column_stack([c[_K_AC:_K_AC + 3], c[_K_AS:_K_AS + 3], c[_K_A1:_K_A1 + 3]]) @ m
+    )
+    normal = (
+        np.column_stack([c[_K_NC:_K_NC + 3], c[_K_NS:_K_NS + 3], c[_K_N1:_K_N1 + 3]]) @ m
+    )
     return centre, normal, model.rho_a
 
 
@@ -523,9 +577,15 @@ class CgaSolver:
         if chain.n == 6:
             fam = classify_chain(chain)
             if fam.name != SPHERICAL_WRIST:
-                return f'cga solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
+                return (
+                    f'cga solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
+                )
             reason = self.support(wrist_subchain(chain))
-            return None if reason is None else f'spherical wrist, but for the first three joints: {reason}'
+            return (
+                None
+                if reason is None
+                else f'spherical wrist, but for the first three joints: {reason}'
+            )
         if chain.n != 3:
             return f'cga solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints'
         tol = 1e-9 * chain.scale
@@ -537,8 +597,10 @@ class CgaSolver:
                 return f'axes {i + 1} and {i + 2} coincide: the chain is degenerate (the meet is the same for every θ2)'
         model = self._model(chain)
         if model.rho_a < tol:
-            return ('the tool point lies on axis 3: the home circle C_A has zero radius, joint 3 does not move the '
-                    'tool, so 3R position IK is underdetermined')
+            return (
+                'the tool point lies on axis 3: the home circle C_A has zero radius, joint 3 does not move the '
+                'tool, so 3R position IK is underdetermined'
+            )
         return None
 
     def model_deviation(self, chain):
@@ -556,7 +618,11 @@ class CgaSolver:
         from .registry import CGA_3R, CGA_SPHERICAL_WRIST, KernelPlan
 
         if chain.n == 6:
-            consts = np.concatenate([wrist_constants(chain, classify_chain(chain).wrist_center),
-                                     self._model(wrist_subchain(chain)).packed])
+            consts = np.concatenate(
+                [
+                    wrist_constants(chain, classify_chain(chain).wrist_center),
+                    self._model(wrist_subchain(chain)).packed,
+                ]
+            )
             return KernelPlan(CGA_SPHERICAL_WRIST, consts, 2 * ROWS, reason_text)
         return KernelPlan(CGA_3R, self._model(chain).packed, ROWS, reason_text)

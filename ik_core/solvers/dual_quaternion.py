@@ -1,4 +1,5 @@
-"""Solver ``dual_quaternion``: the decomposition of Chen, Zielinska, Wang and Ge (seed 001).
+"""
+Solver ``dual_quaternion``: the decomposition of Chen, Zielinska, Wang and Ge (seed 001).
 
 Conventions: the POE chain (joint screws ``q̂_i`` by eq. (4), zero pitch);
 dual quaternions as in :mod:`ik_core.geometry.dual_quaternions`; for pure
@@ -72,7 +73,7 @@ import math
 import numpy as np
 
 from ..errors import UnsupportedChain
-from ..flags import WRIST_SINGULAR, joint_free_flag
+from ..flags import joint_free_flag, WRIST_SINGULAR
 from ..geometry import dq_conjugate, dq_from_transform, plucker_line, pure, quat_multiply
 from ..geometry.dual_quaternions import (
     dq_conj_one,
@@ -84,7 +85,7 @@ from ..geometry.dual_quaternions import (
 from ..geometry.plucker import dq_transform_line_one
 from ..geometry.quaternions import pure_one, quat_mul_one
 from ..geometry.vec3 import add, cross, div, dot, norm, scale, sub
-from ..model.families import SPHERICAL_WRIST, classify_chain
+from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics.jit import kernel
 from ..subproblems._common import as_batch, sqrt_snapped_one
 from ..subproblems.pk2_two_axes import pk2_plane_terms_one
@@ -103,11 +104,15 @@ CONDITION_SIN = 1e-3
 # reasons (codes the kernels return; the words are reason_text's)
 _C_Y_MISSES, _OUTSIDE_U = 1, 2
 REASONS = {
-    _C_Y_MISSES: ('unreachable: the circle C_y of the target about axis 1 (eq. (9)) misses the '
-                  'sphere |x - D| = |u| of the 2-DOF workspace: the target is {0:.4g}..{1:.4g} m '
-                  'from the points D can take, |u| = {2:.4g} m'),
-    _OUTSIDE_U: ('unreachable: the points of C_y at distance |u| from D lie outside the 2-DOF '
-                 'workspace U (e3² < 0 in eq. (11))'),
+    _C_Y_MISSES: (
+        'unreachable: the circle C_y of the target about axis 1 (eq. (9)) misses the '
+        'sphere |x - D| = |u| of the 2-DOF workspace: the target is {0:.4g}..{1:.4g} m '
+        'from the points D can take, |u| = {2:.4g} m'
+    ),
+    _OUTSIDE_U: (
+        'unreachable: the points of C_y at distance |u| from D lie outside the 2-DOF '
+        'workspace U (e3² < 0 in eq. (11))'
+    ),
 }
 
 # layout of dq_constants: the position step (3R; the first block of the 6R layout too) — axes 1–3,
@@ -118,7 +123,17 @@ _C_SIZE = 22
 # q̂_M⁻¹ (8), the home k6 line and the home tool line (X or Y) (6 each), and which target
 # column (0: X, 1: Y) that tool line is turned onto
 _S_P2, _S_P3, _S_W4, _S_W5, _S_W6, _S_A, _S_QM_INV, _S_K6, _S_TOOL, _S_PICK = (
-    22, 25, 28, 31, 34, 37, 40, 48, 54, 60)
+    22,
+    25,
+    28,
+    31,
+    34,
+    37,
+    40,
+    48,
+    54,
+    60,
+)
 _S_SIZE = 61
 
 
@@ -157,7 +172,8 @@ def _c3(c, i):
 
 @kernel
 def rotation_onto_one(omega, a, b):
-    """Corrected eq. (12): the angle about unit ω turning a onto b (PK1 in quaternion form).
+    """
+    Corrected eq. (12): the angle about unit ω turning a onto b (PK1 in quaternion form).
 
     3-tuples in; returns ``(θ, free)``, ``free`` where a lies on the axis (θ = 0 then).
     """
@@ -171,7 +187,8 @@ def rotation_onto_one(omega, a, b):
 
 @kernel
 def intermediate_vectors_one(w3, w2, u, v):
-    """Corrected eq. (11): the two ``t`` with ``R(ω3,·) u = t = R(ω2,·)⁻¹ v`` for one problem.
+    """
+    Corrected eq. (11): the two ``t`` with ``R(ω3,·) u = t = R(ω2,·)⁻¹ v`` for one problem.
 
     3-tuples in; returns ``(t_a, t_b, feasible, tangent)`` (``t_a = t_b`` where e3 snaps to 0).
     Both denominators, ``SR{ω3∘ω2}² - 1`` and ``|VR{ω3∘ω2}|²``, are ``-sin²`` and ``sin²`` of the
@@ -202,13 +219,13 @@ def intermediate_vectors_one(w3, w2, u, v):
     feasible = determined and e3_sq >= -NEAR_INFEASIBLE * size
     e3 = sqrt_snapped_one(e3_sq, size)
     base = add(scale(e1, w3), scale(e2, w2))
-    return (add(base, scale(e3, n)), sub(base, scale(e3, n)), feasible,
-            abs(e3_sq) <= TOL * size)
+    return (add(base, scale(e3, n)), sub(base, scale(e3, n)), feasible, abs(e3_sq) <= TOL * size)
 
 
 @kernel
 def trilaterate_one(c1, r1, c2, r2, c3, r3):
-    """The points at distances r1, r2, r3 from c1, c2, c3 (eq. (9)'s spheres, the workspace's).
+    """
+    The points at distances r1, r2, r3 from c1, c2, c3 (eq. (9)'s spheres, the workspace's).
 
     Returns ``(x_a, x_b, feasible)``; the two points coincide when the spheres touch; an
     infeasible problem gives the closest point twice (``feasible`` also when the spheres miss
@@ -233,7 +250,8 @@ def trilaterate_one(c1, r1, c2, r2, c3, r3):
 
 @kernel
 def new_subproblem_3r_one(c, B, out_q, out_flags):
-    """Step 2 (the paper's new 3R sub-problem) for one target point B: rows of ``out_q`` (4, 3).
+    """
+    Step 2 (the paper's new 3R sub-problem) for one target point B: rows of ``out_q`` (4, 3).
 
     ``c``: the position block of :func:`dq_constants`.  Row ``2 jc + m`` is the m-th ``t`` of
     eq. (11) under the jc-th point C of the trilateration (NaN where absent; ``out_flags`` (4,)
@@ -263,8 +281,11 @@ def new_subproblem_3r_one(c, B, out_q, out_flags):
             th2, f2 = rotation_onto_one(w2, t, v)
             s = 2 * jc + m
             out_q[s, 0], out_q[s, 1], out_q[s, 2] = th1, th2, th3
-            out_flags[s] = ((joint_free_flag(0) if f1 else 0) | (joint_free_flag(1) if f2 else 0)
-                            | (joint_free_flag(2) if f3 else 0))
+            out_flags[s] = (
+                (joint_free_flag(0) if f1 else 0)
+                | (joint_free_flag(1) if f2 else 0)
+                | (joint_free_flag(2) if f3 else 0)
+            )
     if any_t:
         return 0, 0.0, 0.0
     if ok_c:
@@ -290,7 +311,8 @@ def _line(c, i):
 
 @kernel
 def wrist_one(c, target, q_dm, q123, flags123, out_q, out_flags):
-    """Step 3 for one position branch ``q123`` (3,): rows of ``out_q`` (2, 6), ``out_flags`` (2,).
+    """
+    Step 3 for one position branch ``q123`` (3,): rows of ``out_q`` (2, 6), ``out_flags`` (2,).
 
     ``q_dm = q̂_d q̂_M⁻¹`` (8-tuple).  A NaN branch, or an infeasible eq. (11) about (ω5, ω4),
     gives NaN rows.  θ4 free (the moved k6 on axis 4) flags ``joint4_free`` and ``wrist_singular``.
@@ -303,9 +325,13 @@ def wrist_one(c, target, q_dm, q123, flags123, out_q, out_flags):
         return
     w4, w5, w6, A = _c3(c, _S_W4), _c3(c, _S_W5), _c3(c, _S_W6), _c3(c, _S_A)
     k6_home = _line(c, _S_K6)
-    q_123 = dq_mul_one(dq_mul_one(dq_from_screw_one(_c3(c, _C_W1), _c3(c, _C_PB1), q123[0], 0.0),
-                                  dq_from_screw_one(_c3(c, _C_W2), _c3(c, _S_P2), q123[1], 0.0)),
-                       dq_from_screw_one(_c3(c, _C_W3), _c3(c, _S_P3), q123[2], 0.0))
+    q_123 = dq_mul_one(
+        dq_mul_one(
+            dq_from_screw_one(_c3(c, _C_W1), _c3(c, _C_PB1), q123[0], 0.0),
+            dq_from_screw_one(_c3(c, _C_W2), _c3(c, _S_P2), q123[1], 0.0),
+        ),
+        dq_from_screw_one(_c3(c, _C_W3), _c3(c, _S_P3), q123[2], 0.0),
+    )
     # the target's axis-6 line moved back by q̂_123 (eq. (6)); only its direction is used: a point
     # difference B6 - A would carry the position step's residual (w reached to 1e-6 m on a 1000 m
     # arm) into the wrist angles
@@ -320,12 +346,15 @@ def wrist_one(c, target, q_dm, q123, flags123, out_q, out_flags):
         t = t_a if m == 0 else t_b
         th5, _ = rotation_onto_one(w5, w6, t)
         th4, f4 = rotation_onto_one(w4, t, v6)
-        q_15 = dq_mul_one(dq_mul_one(q_123, dq_from_screw_one(w4, A, th4, 0.0)),
-                          dq_from_screw_one(w5, A, th5, 0.0))
+        q_15 = dq_mul_one(
+            dq_mul_one(q_123, dq_from_screw_one(w4, A, th4, 0.0)),
+            dq_from_screw_one(w5, A, th5, 0.0),
+        )
         moved = dq_transform_line_one(q_15, _line(c, _S_TOOL))
         k6 = dq_transform_line_one(q_15, k6_home)
-        th6, _ = rotation_onto_one((k6[0], k6[1], k6[2]), (moved[0], moved[1], moved[2]),
-                                   target_dir)
+        th6, _ = rotation_onto_one(
+            (k6[0], k6[1], k6[2]), (moved[0], moved[1], moved[2]), target_dir
+        )
         out_q[m, 0], out_q[m, 1], out_q[m, 2] = q123[0], q123[1], q123[2]
         out_q[m, 3], out_q[m, 4], out_q[m, 5] = th4, th5, th6
         out_flags[m] = flags123 | (joint_free_flag(3) | WRIST_SINGULAR if f4 else 0)
@@ -333,22 +362,39 @@ def wrist_one(c, target, q_dm, q123, flags123, out_q, out_flags):
 
 @kernel
 def dq_spherical_wrist_candidates(consts, target, out_q, out_flags):
-    """Family kernel, 6R with a spherical wrist: Steps 1–3 for the pose ``target``; up to 8 rows.
+    """
+    Family kernel, 6R with a spherical wrist: Steps 1–3 for the pose ``target``; up to 8 rows.
 
     Position branch k of Step 2 gives rows 2k, 2k + 1 (its two wrists).
     """
     # Step 1: the wrist centre P_w = q̂_d q̂_M⁻¹ (w)
     i = _S_QM_INV
-    qm_inv = (consts[i], consts[i + 1], consts[i + 2], consts[i + 3], consts[i + 4], consts[i + 5],
-              consts[i + 6], consts[i + 7])
+    qm_inv = (
+        consts[i],
+        consts[i + 1],
+        consts[i + 2],
+        consts[i + 3],
+        consts[i + 4],
+        consts[i + 5],
+        consts[i + 6],
+        consts[i + 7],
+    )
     q_dm = dq_mul_one(dq_from_transform_one(target), qm_inv)
     q3 = np.empty((4, 3))
     f3 = np.empty(4, dtype=np.int64)
-    reason, d0, d1 = new_subproblem_3r_one(consts, dq_transform_point_one(q_dm, _c3(consts, _S_A)),
-                                           q3, f3)
+    reason, d0, d1 = new_subproblem_3r_one(
+        consts, dq_transform_point_one(q_dm, _c3(consts, _S_A)), q3, f3
+    )
     for k in range(4):
-        wrist_one(consts, target, q_dm, q3[k], f3[k], out_q[2 * k:2 * k + 2],
-                  out_flags[2 * k:2 * k + 2])
+        wrist_one(
+            consts,
+            target,
+            q_dm,
+            q3[k],
+            f3[k],
+            out_q[2 * k:2 * k + 2],
+            out_flags[2 * k:2 * k + 2],
+        )
     return reason, d0, d1
 
 
@@ -366,8 +412,9 @@ def _rotation_onto_rows(omega, a, b, theta, free):
 @kernel
 def _intermediate_rows(w3, w2, u, v, t, feasible, tangent):
     for i in range(w3.shape[0]):
-        t_a, t_b, feasible[i], tangent[i] = intermediate_vectors_one(_row(w3, i), _row(w2, i),
-                                                                     _row(u, i), _row(v, i))
+        t_a, t_b, feasible[i], tangent[i] = intermediate_vectors_one(
+            _row(w3, i), _row(w2, i), _row(u, i), _row(v, i)
+        )
         for k in range(3):
             t[i, 0, k] = t_a[k]
             t[i, 1, k] = t_b[k]
@@ -382,7 +429,8 @@ def rotation_onto(omega, a, b):
 
 
 def intermediate_vectors(w3, w2, u, v):
-    """:func:`intermediate_vectors_one` on every row of vectors (N, 3) or (3,).
+    """
+    :func:`intermediate_vectors_one` on every row of vectors (N, 3) or (3,).
 
     Returns ``t`` (N, 2, 3), ``feasible`` (N,) and ``tangent`` (N,).
     """
@@ -399,14 +447,16 @@ def reason_text(reach, code, d0, d1):
 
 
 def dq_constants(chain, D, A):
-    """The chain's constants for the kernels: a float array, layout in the ``_C_*``, ``_S_*``.
+    """
+    The chain's constants for the kernels: a float array, layout in the ``_C_*``, ``_S_*``.
 
     ``D``: where axes 2 and 3 meet; ``A``: the home tool point (3R) or the wrist centre (6R).
     """
     u = A - D
     p_b2 = chain.points[0] + chain.scale * chain.axes[0]
-    position = np.concatenate([chain.axes[:3].ravel(), chain.points[0], p_b2, D, u,
-                               [np.linalg.norm(u)]])
+    position = np.concatenate(
+        [chain.axes[:3].ravel(), chain.points[0], p_b2, D, u, [np.linalg.norm(u)]]
+    )
     assert position.shape == (_C_SIZE,)
     if chain.n == 3:
         return position
@@ -416,8 +466,19 @@ def dq_constants(chain, D, A):
     pick = int(np.argmin(np.abs(home_axes.T @ w6)[:2]))
     q_m_inv = dq_conjugate(dq_from_transform(chain.home))  # a unit dual quaternion's inverse: q̂*
     tool_line = plucker_line(chain.home[:3, 3], home_axes[:, pick])
-    out = np.concatenate([position, chain.points[1], chain.points[2], chain.axes[3:6].ravel(), A,
-                          q_m_inv, plucker_line(A, w6), tool_line, [pick]])
+    out = np.concatenate(
+        [
+            position,
+            chain.points[1],
+            chain.points[2],
+            chain.axes[3:6].ravel(),
+            A,
+            q_m_inv,
+            plucker_line(A, w6),
+            tool_line,
+            [pick],
+        ]
+    )
     assert out.shape == (_S_SIZE,)
     return out
 
@@ -425,14 +486,14 @@ def dq_constants(chain, D, A):
 class DualQuaternionSolver:
     """The paper's dual-quaternion decomposition (seed 001)."""
 
-    name = "dual_quaternion"
+    name = 'dual_quaternion'
 
     def model_deviation(self, chain):
         """0: the decomposition runs on the chain's own axes and points."""
         return 0.0
 
     def target_kind(self, chain):
-        return "pose" if chain.n == 6 else "point"
+        return 'pose' if chain.n == 6 else 'point'
 
     def _structure(self, chain):
         return chain.cache.get('models', self.name, lambda: self._analyse(chain))
@@ -442,34 +503,64 @@ class DualQuaternionSolver:
         if chain.n == 6:
             fam = classify_chain(chain)
             if fam.name != SPHERICAL_WRIST:
-                return (f"dual_quaternion solves 3R arms whose axes 2 and 3 meet, and 6R arms with a spherical wrist; {fam.reason}", None, None)
+                return (
+                    f'dual_quaternion solves 3R arms whose axes 2 and 3 meet, and 6R arms with a spherical wrist; {fam.reason}',
+                    None,
+                    None,
+                )
             A = fam.wrist_center
         elif chain.n == 3:
             A = chain.home[:3, 3]
         else:
-            return (f"dual_quaternion solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints", None, None)
+            return (
+                f'dual_quaternion solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints',
+                None,
+                None,
+            )
         tol = 1e-9 * chain.scale
         r23 = chain.axis_relation(1, 2)
-        if r23.kind != "intersecting":
-            return (f"axes 2 and 3 are {r23.distance:.4g} m apart ({r23.kind}); the new sub-problem needs them to intersect", None, None)
+        if r23.kind != 'intersecting':
+            return (
+                f'axes 2 and 3 are {r23.distance:.4g} m apart ({r23.kind}); the new sub-problem needs them to intersect',
+                None,
+                None,
+            )
         D = 0.5 * (r23.point_i + r23.point_j)
         off = D - chain.points[0]
         if np.linalg.norm(off - (off @ chain.axes[0]) * chain.axes[0]) < tol:
-            return ("axes 1, 2 and 3 meet in one point: the spheres of eq. (9) and about D are coaxial (use paden_kahan)", None, None)
+            return (
+                'axes 1, 2 and 3 meet in one point: the spheres of eq. (9) and about D are coaxial (use paden_kahan)',
+                None,
+                None,
+            )
         # eq. (11) divides by 1 - SR{ω3∘ω2}² = sin² and |VR{ω3∘ω2}|² = sin² of the angle between axes 2 and 3: the
         # branches' FK error grows like ε·size/sin (measured: 1e-15 of the size at sin = 0.1, 1e-12 at 1e-3, 3e-10 at
         # 1e-5, where a fifth of the generating configurations are lost); below CONDITION_SIN the chain is refused
         sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
         if sin23 < CONDITION_SIN:
-            return (f"axes 2 and 3 meet at {np.degrees(np.arcsin(min(sin23, 1.0))):.3g} deg (sin {sin23:.3g}, below {CONDITION_SIN:g}): eq. (11) "
-                    "divides by sin² of that angle and is ill-conditioned (use paden_kahan)", None, None)
+            return (
+                f'axes 2 and 3 meet at {np.degrees(np.arcsin(min(sin23, 1.0))):.3g} deg (sin {sin23:.3g}, below {CONDITION_SIN:g}): eq. (11) '
+                'divides by sin² of that angle and is ill-conditioned (use paden_kahan)',
+                None,
+                None,
+            )
         if np.linalg.norm(A - D) < tol:
-            return ("the tool point is the intersection of axes 2 and 3: joints 2 and 3 do not move it", None, None)
-        if chain.n == 6 and any(np.linalg.norm(np.cross(chain.axes[i], chain.axes[i + 1])) < 1e-9 for i in (3, 4)):
-            return ("two adjacent wrist axes coincide: the wrist is degenerate", None, None)
+            return (
+                'the tool point is the intersection of axes 2 and 3: joints 2 and 3 do not move it',
+                None,
+                None,
+            )
+        if chain.n == 6 and any(
+            np.linalg.norm(np.cross(chain.axes[i], chain.axes[i + 1])) < 1e-9 for i in (3, 4)
+        ):
+            return ('two adjacent wrist axes coincide: the wrist is degenerate', None, None)
         if chain.n == 6 and np.linalg.norm(np.cross(chain.axes[3], chain.axes[4])) < CONDITION_SIN:
-            return (f"wrist axes 4 and 5 are nearly parallel (sin below {CONDITION_SIN:g}): eq. (11) for the wrist is ill-conditioned "
-                    "(use paden_kahan)", None, None)
+            return (
+                f'wrist axes 4 and 5 are nearly parallel (sin below {CONDITION_SIN:g}): eq. (11) for the wrist is ill-conditioned '
+                '(use paden_kahan)',
+                None,
+                None,
+            )
         return (None, D, A)
 
     def support(self, chain):

@@ -1,4 +1,5 @@
-"""Every branch of a general 6R arm, exact: Raghavan–Roth's elimination, as Manocha–Canny solve it.
+"""
+Every branch of a general 6R arm, exact: Raghavan–Roth's elimination, as Manocha–Canny solve it.
 
 Sources: M. Raghavan and B. Roth, *Inverse kinematics of the general 6R manipulator and related
 linkages*, ASME J. Mechanical Design 115 (1993) 502–508 (the 14 equations, their elimination to
@@ -98,12 +99,16 @@ import math
 import numpy as np
 
 from ..flags import DOUBLE_ROOT, POLISHED
-from ..numerics.complete_pivoting import (lu_complete, lu_solve_complete, null_space_complete,
-                                          null_vector_complete)
+from ..geometry.vec3 import add, cross, dot, norm, rotate_cs, scale, sub
+from ..numerics.complete_pivoting import (
+    lu_complete,
+    lu_solve_complete,
+    null_space_complete,
+    null_vector_complete,
+)
 from ..numerics.householder import householder_qr, qr_least_squares
 from ..numerics.jit import kernel
 from ..numerics.polynomial import _real_eigenvalues
-from ..geometry.vec3 import add, cross, dot, norm, rotate_cs, scale, sub
 from ..subproblems import pk1_rotate_onto_one
 
 CANDIDATE_ROWS = 32
@@ -137,17 +142,21 @@ _NO_REAL_ROOT, _DEGENERATE_B, _SINGULAR_LEADING = 1, 2, 3
 REASONS = {
     _NO_REAL_ROOT: 'unreachable: the 24 × 24 eigenproblem of the elimination has no real root',
     _DEGENERATE_B: 'the elimination of θ1, θ2 is degenerate for this target (B has rank < 8: '
-                   'R\'s diagonal ratio {0:.3g})',
+    "R's diagonal ratio {0:.3g})",
     _SINGULAR_LEADING: 'the elimination is degenerate for this target: M(x3) is singular at every '
-                       'θ3 tried (pivot ratio {0:.3g})',
+    'θ3 tried (pivot ratio {0:.3g})',
 }
 _SQRT3 = math.sqrt(3.0)
 _SAMPLE_C = np.array([1.0, -0.5, -0.5])
 _SAMPLE_S = np.array([0.0, 0.5 * _SQRT3, -0.5 * _SQRT3])
 # a fixed 3 × 6 combination of E(θ4)'s six rows for the two-dimensional null space fallback
-_COMBINATION = np.array([[0.71, -0.33, 0.52, 0.18, -0.61, 0.27],
-                         [-0.24, 0.66, 0.13, -0.58, 0.35, 0.47],
-                         [0.39, 0.21, -0.69, 0.44, 0.16, -0.53]])
+_COMBINATION = np.array(
+    [
+        [0.71, -0.33, 0.52, 0.18, -0.61, 0.27],
+        [-0.24, 0.66, 0.13, -0.58, 0.35, 0.47],
+        [0.39, 0.21, -0.69, 0.44, 0.16, -0.53],
+    ]
+)
 
 
 def reason_text(code, d0, d1):
@@ -181,7 +190,8 @@ def _quantities(p, u, out, row):
 
 @kernel
 def _interpolate(y, stride, count):
-    """In place, along one index of stride ``stride``: values at 0, 2π/3, 4π/3 → (1, c, s).
+    """
+    In place, along one index of stride ``stride``: values at 0, 2π/3, 4π/3 → (1, c, s).
 
     ``y`` (rows, 14): rows ``base + stride·k`` (k = 0, 1, 2) for every base not touched by the
     index, ``count`` rows in all.
@@ -203,23 +213,33 @@ def _sequence(c, target, hh, rr):
     g = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
-            g[i, j] = (target[i, 0] * c[_C_MR + 3 * j] + target[i, 1] * c[_C_MR + 3 * j + 1]
-                       + target[i, 2] * c[_C_MR + 3 * j + 2])
+            g[i, j] = (
+                target[i, 0] * c[_C_MR + 3 * j]
+                + target[i, 1] * c[_C_MR + 3 * j + 1]
+                + target[i, 2] * c[_C_MR + 3 * j + 2]
+            )
     tm = _vec(c, _C_MT)
-    tg = (target[0, 3] - dot(_row_vec(g, 0), tm), target[1, 3] - dot(_row_vec(g, 1), tm),
-          target[2, 3] - dot(_row_vec(g, 2), tm))
+    tg = (
+        target[0, 3] - dot(_row_vec(g, 0), tm),
+        target[1, 3] - dot(_row_vec(g, 1), tm),
+        target[2, 3] - dot(_row_vec(g, 2), tm),
+    )
     s = int(c[_C_SHIFT])
     for i in range(6):
         k = (s + i) % 6
         h, r = _vec(c, _C_AXES + 3 * k), _vec(c, _C_POINTS + 3 * k)
         if k < s:  # the line G⁻¹(line k): R_Gᵀ h, R_Gᵀ (r - t_G)
             d = sub(r, tg)
-            h = (g[0, 0] * h[0] + g[1, 0] * h[1] + g[2, 0] * h[2],
-                 g[0, 1] * h[0] + g[1, 1] * h[1] + g[2, 1] * h[2],
-                 g[0, 2] * h[0] + g[1, 2] * h[1] + g[2, 2] * h[2])
-            r = (g[0, 0] * d[0] + g[1, 0] * d[1] + g[2, 0] * d[2],
-                 g[0, 1] * d[0] + g[1, 1] * d[1] + g[2, 1] * d[2],
-                 g[0, 2] * d[0] + g[1, 2] * d[1] + g[2, 2] * d[2])
+            h = (
+                g[0, 0] * h[0] + g[1, 0] * h[1] + g[2, 0] * h[2],
+                g[0, 1] * h[0] + g[1, 1] * h[1] + g[2, 1] * h[2],
+                g[0, 2] * h[0] + g[1, 2] * h[1] + g[2, 2] * h[2],
+            )
+            r = (
+                g[0, 0] * d[0] + g[1, 0] * d[1] + g[2, 0] * d[2],
+                g[0, 1] * d[0] + g[1, 1] * d[1] + g[2, 1] * d[2],
+                g[0, 2] * d[0] + g[1, 2] * d[1] + g[2, 2] * d[2],
+            )
         for j in range(3):
             hh[i, j] = h[j]
             rr[i, j] = r[j]
@@ -239,7 +259,8 @@ def _left_line(hh, rr, c3, s3, c4, s4, c5, s5):
 
 @kernel
 def _coefficients(hh, rr, g, tg, left, right):
-    """Both sides of the 14 equations as coefficients: ``left`` (27, 14), ``right`` (9, 14).
+    """
+    Both sides of the 14 equations as coefficients: ``left`` (27, 14), ``right`` (9, 14).
 
     Row ``9a + 3b + c`` of ``left`` multiplies ``(1, c3, s3)[a] (1, c4, s4)[b] (1, c5, s5)[c]``;
     row ``3a + b`` of ``right`` multiplies ``(1, c1, s1)[a] (1, c2, s2)[b]``.
@@ -284,13 +305,19 @@ def _matrix_polynomial(K, delta, m):
                 for i in range(3):
                     # the (θ4, θ5) factors: b, cc → the x4, x5 powers they feed
                     for j in range(3):
-                        w4 = (1.0, 0.0, 1.0)[j] if b == 0 else ((1.0, 0.0, -1.0)[j] if b == 1
-                                                               else (0.0, 2.0, 0.0)[j])
+                        w4 = (
+                            (1.0, 0.0, 1.0)[j]
+                            if b == 0
+                            else ((1.0, 0.0, -1.0)[j] if b == 1 else (0.0, 2.0, 0.0)[j])
+                        )
                         if w4 == 0.0:
                             continue
                         for k in range(3):
-                            w5 = (1.0, 0.0, 1.0)[k] if cc == 0 else ((1.0, 0.0, -1.0)[k] if cc == 1
-                                                                    else (0.0, 2.0, 0.0)[k])
+                            w5 = (
+                                (1.0, 0.0, 1.0)[k]
+                                if cc == 0
+                                else ((1.0, 0.0, -1.0)[k] if cc == 1 else (0.0, 2.0, 0.0)[k])
+                            )
                             if w5 == 0.0:
                                 continue
                             v = px[i] * w4 * w5
@@ -310,7 +337,8 @@ def _matrix_polynomial(K, delta, m):
 
 @kernel
 def _deflated_eigenvalues(m, comp):
-    """The companion's eigenvalues without the eight at ``x3 = ±i`` (module doc): 16, or all 24.
+    """
+    The companion's eigenvalues without the eight at ``x3 = ±i`` (module doc): 16, or all 24.
 
     ``M(i)`` has a four-dimensional null space V (the factor ``(1 + x3²)``); the companion's
     eigenvectors there are ``[v; i v]``, whose real and imaginary parts span a real invariant
@@ -326,8 +354,9 @@ def _deflated_eigenvalues(m, comp):
     rp, cp = np.empty(12, dtype=np.int64), np.empty(12, dtype=np.int64)
     lu_complete(mi, rp, cp)
     top = abs(mi[0, 0])
-    if not (top > 0.0 and abs(mi[7, 7]) > SPURIOUS_RANK * top
-            and abs(mi[8, 8]) <= SPURIOUS_NULL * top):
+    if not (
+        top > 0.0 and abs(mi[7, 7]) > SPURIOUS_RANK * top and abs(mi[8, 8]) <= SPURIOUS_NULL * top
+    ):
         return _real_eigenvalues(comp)
     vc = np.empty((12, 4), dtype=np.complex128)
     null_space_complete(mi, cp, 8, vc)
@@ -421,9 +450,11 @@ def _theta45_fallback(K, theta3, out45):
         xs[k] = math.tan(0.5 * t)
         _e_theta4(K, theta3, math.cos(t), math.sin(t), e)
         s3 = _COMBINATION @ e
-        det = (s3[0, 0] * (s3[1, 1] * s3[2, 2] - s3[1, 2] * s3[2, 1])
-               - s3[0, 1] * (s3[1, 0] * s3[2, 2] - s3[1, 2] * s3[2, 0])
-               + s3[0, 2] * (s3[1, 0] * s3[2, 1] - s3[1, 1] * s3[2, 0]))
+        det = (
+            s3[0, 0] * (s3[1, 1] * s3[2, 2] - s3[1, 2] * s3[2, 1])
+            - s3[0, 1] * (s3[1, 0] * s3[2, 2] - s3[1, 2] * s3[2, 0])
+            + s3[0, 2] * (s3[1, 0] * s3[2, 1] - s3[1, 1] * s3[2, 0])
+        )
         samples[k] = det * (1.0 + xs[k] * xs[k]) ** 3
     vander = np.empty((7, 7))
     for k in range(7):
@@ -517,8 +548,12 @@ def _pose_error(c, q, target, jac, err):
     # rotation error ω with R_T ≈ exp(ω) R: ω = ½ Σ_j R_j × T_j over the columns
     om = (0.0, 0.0, 0.0)
     for j in range(3):
-        om = add(om, cross((cols[j, 0], cols[j, 1], cols[j, 2]),
-                           (target[0, j], target[1, j], target[2, j])))
+        om = add(
+            om,
+            cross(
+                (cols[j, 0], cols[j, 1], cols[j, 2]), (target[0, j], target[1, j], target[2, j])
+            ),
+        )
     om = scale(0.5, om)
     for k in range(3):
         err[k] = err_p[k]
@@ -535,8 +570,9 @@ def _pose_error(c, q, target, jac, err):
 def _error_size(c, err):
     """One number for a pose error: ``|Δp|`` and ``scale · |ω|`` combined."""
     s = c[_C_SCALE]
-    return math.sqrt(err[0] ** 2 + err[1] ** 2 + err[2] ** 2
-                     + s * s * (err[3] ** 2 + err[4] ** 2 + err[5] ** 2))
+    return math.sqrt(
+        err[0] ** 2 + err[1] ** 2 + err[2] ** 2 + s * s * (err[3] ** 2 + err[4] ** 2 + err[5] ** 2)
+    )
 
 
 @kernel
@@ -576,8 +612,9 @@ def _polish(c, target, q):
 
 
 @kernel
-def _branch(c, target, hh, rr, g, B, Q, right, theta3, theta4, theta5, flags, out_q, out_flags,
-            row):
+def _branch(
+    c, target, hh, rr, g, B, Q, right, theta3, theta4, theta5, flags, out_q, out_flags, row
+):
     """θ1, θ2, θ6 for one (θ3, θ4, θ5) mapped back and polished, into ``out_q[row]``."""
     c3, s3, c4, s4 = math.cos(theta3), math.sin(theta3), math.cos(theta4), math.sin(theta4)
     c5, s5 = math.cos(theta5), math.sin(theta5)
@@ -698,8 +735,23 @@ def general_candidates(consts, target, out_q, out_flags):
                 t5 = _half_angle_pair(v, 0, 1, 3, 3, 4)
                 if _equations_residual(K, theta3, t4, t5, e6) <= EQUATION_TOL:
                     if row < out_q.shape[0]:
-                        row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, t4, t5,
-                                      flags, out_q, out_flags, row)
+                        row = _branch(
+                            consts,
+                            target,
+                            hh,
+                            rr,
+                            g,
+                            B,
+                            Q,
+                            right,
+                            theta3,
+                            t4,
+                            t5,
+                            flags,
+                            out_q,
+                            out_flags,
+                            row,
+                        )
                     continue
         # a split double root, a θ3 of two branches, or a null vector that misses the equations:
         # every (θ4, θ5) at this θ3 from the six equations themselves, once per θ3
@@ -714,15 +766,39 @@ def general_candidates(consts, target, out_q, out_flags):
         found = _theta45_fallback(K, theta3, pairs)
         for j in range(found):
             if row < out_q.shape[0]:
-                row = _branch(consts, target, hh, rr, g, B, Q, right, theta3, pairs[j, 0],
-                              pairs[j, 1], flags | DOUBLE_ROOT, out_q, out_flags, row)
+                row = _branch(
+                    consts,
+                    target,
+                    hh,
+                    rr,
+                    g,
+                    B,
+                    Q,
+                    right,
+                    theta3,
+                    pairs[j, 0],
+                    pairs[j, 1],
+                    flags | DOUBLE_ROOT,
+                    out_q,
+                    out_flags,
+                    row,
+                )
     return (0 if row else _NO_REAL_ROOT), 0.0, 0.0
 
 
 def general_constants(chain, shift) -> np.ndarray:
     """The kernel's constants for a 6R chain and arrangement ``shift`` (GENERAL_CONSTS floats)."""
-    out = np.concatenate([chain.axes.ravel(), chain.points.ravel(), chain.home[:3, :3].ravel(),
-                          chain.home[:3, 3], [float(shift)], DELTAS, [chain.scale]])
+    out = np.concatenate(
+        [
+            chain.axes.ravel(),
+            chain.points.ravel(),
+            chain.home[:3, :3].ravel(),
+            chain.home[:3, 3],
+            [float(shift)],
+            DELTAS,
+            [chain.scale],
+        ]
+    )
     assert out.shape == (GENERAL_CONSTS,)
     return out
 
@@ -755,16 +831,19 @@ def probe_arrangement(chain, shift, probes=PROBES):
         target = chain.fk(q)
         general_candidates(consts, target, out_q, out_flags)
         for row in out_q:
-            if row[0] == row[0] and np.max(np.abs(np.angle(np.exp(1j * (row - q))))) < 1e-6 \
-                    and fk_residual(a.axes, a.points, a.home, row, target, True) \
-                    < 1e-9 * chain.scale:
+            if (
+                row[0] == row[0]
+                and np.max(np.abs(np.angle(np.exp(1j * (row - q))))) < 1e-6
+                and fk_residual(a.axes, a.points, a.home, row, target, True) < 1e-9 * chain.scale
+            ):
                 found += 1
                 break
     return found
 
 
 def choose_arrangement(chain):
-    """The shift (module doc) whose probes all come back, or None.
+    """
+    The shift (module doc) whose probes all come back, or None.
 
     The shifts 0-4 open at the fixed adjacent pair (s + 1, s + 2); shift 5 at the pair (6, 1'),
     whose geometry depends on the target (last: a target may happen to make it degenerate).
@@ -792,8 +871,10 @@ class GeneralSolver:
         if chain.n != 6:
             return f'the general elimination solves 6-joint chains; this one has {chain.n}'
         if self.arrangement(chain) is None:
-            return ('the elimination is degenerate in every arrangement of the loop: no cyclic '
-                    'shift of the joints gave back its random probe configurations')
+            return (
+                'the elimination is degenerate in every arrangement of the loop: no cyclic '
+                'shift of the joints gave back its random probe configurations'
+            )
         return None
 
     def model_deviation(self, chain):
@@ -808,6 +889,13 @@ class GeneralSolver:
         """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
         from .registry import GENERAL_6R, KernelPlan
 
-        return chain.cache.get('plans', self.name, lambda: KernelPlan(
-            GENERAL_6R, general_constants(chain, self.arrangement(chain)), CANDIDATE_ROWS,
-            reason_text))
+        return chain.cache.get(
+            'plans',
+            self.name,
+            lambda: KernelPlan(
+                GENERAL_6R,
+                general_constants(chain, self.arrangement(chain)),
+                CANDIDATE_ROWS,
+                reason_text,
+            ),
+        )

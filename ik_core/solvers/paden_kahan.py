@@ -1,4 +1,5 @@
-"""Solver ``paden_kahan``: geometric decompositions into subproblems (seed 000, Method 2).
+"""
+Solver ``paden_kahan``: geometric decompositions into subproblems (seed 000, Method 2).
 
 Convention: the POE chain (no D–H); angles are the joint angles themselves.
 A revolute joint moves a point on a circle; IK asks where that circle meets
@@ -58,18 +59,37 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..flags import DOUBLE_ROOT, joint_free_flag
-from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub
-from ..flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE
-from ..model.families import (GENERIC_3R, INTERSECTING_12, INTERSECTING_23, PARALLEL_23,
-                              PLANAR_2R, PLANAR_3R, SHORT_ARMS, SPHERICAL_WRIST, THREE_PARALLEL,
-                              YAW_PITCH_4, classify_chain)
-from ..numerics.jit import kernel
-from ..subproblems import (PK_TOL, pk1_rotate_onto_one, pk2_two_axes_one, pk3_circle_sphere_one,
-                           sp4_circle_plane_one)
 from . import planar, three_parallel, yaw_pitch
-from .spherical_wrist import (WRIST_CONSTS, wrist_center_one, wrist_constants, wrist_subchain,
-                              wrist_rows)
+from .spherical_wrist import (
+    wrist_center_one,
+    wrist_constants,
+    WRIST_CONSTS,
+    wrist_rows,
+    wrist_subchain,
+)
+from ..flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE, DOUBLE_ROOT, joint_free_flag
+from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub
+from ..model.families import (
+    classify_chain,
+    GENERIC_3R,
+    INTERSECTING_12,
+    INTERSECTING_23,
+    PARALLEL_23,
+    PLANAR_2R,
+    PLANAR_3R,
+    SHORT_ARMS,
+    SPHERICAL_WRIST,
+    THREE_PARALLEL,
+    YAW_PITCH_4,
+)
+from ..numerics.jit import kernel
+from ..subproblems import (
+    pk1_rotate_onto_one,
+    pk2_two_axes_one,
+    pk3_circle_sphere_one,
+    PK_TOL,
+    sp4_circle_plane_one,
+)
 
 POSITION_FAMILIES = (INTERSECTING_12, INTERSECTING_23, PARALLEL_23)
 
@@ -83,17 +103,17 @@ POSITION_CONSTS = 25
 _PK3_12, _PK2_12, _PK3_23, _PK2_23, _SP4_PAR, _PK3_PAR = 1, 2, 3, 4, 5, 6
 REASONS = {
     _PK3_12: 'unreachable: no θ3 puts the tool at distance {0:.6g} m from the intersection of '
-             'axes 1 and 2 (PK3 infeasible)',
+    'axes 1 and 2 (PK3 infeasible)',
     _PK2_12: 'unreachable: joints 1 and 2 cannot turn the tool point onto the target (PK2 '
-             'infeasible)',
+    'infeasible)',
     _PK3_23: 'unreachable: joint 1 cannot bring the target to distance {0:.6g} m from the '
-             'intersection of axes 2 and 3 (PK3 infeasible)',
+    'intersection of axes 2 and 3 (PK3 infeasible)',
     _PK2_23: 'unreachable: joints 2 and 3 cannot turn the tool point onto the target (PK2 '
-             'infeasible)',
+    'infeasible)',
     _SP4_PAR: 'unreachable: joint 1 cannot bring the target to the height {0:.6g} m along the '
-              'parallel axes 2 and 3 (circle-plane infeasible)',
-    _PK3_PAR: 'unreachable: the elbow cannot reach the target\'s distance from axis 2 (PK3 '
-              'infeasible)',
+    'parallel axes 2 and 3 (circle-plane infeasible)',
+    _PK3_PAR: "unreachable: the elbow cannot reach the target's distance from axis 2 (PK3 "
+    'infeasible)',
 }
 
 
@@ -103,7 +123,8 @@ def reason_text(code, d0, d1):
 
 
 def position_constants(axes, points, p0, family, c=None):
-    """The packed constants of a 3R decomposition (``POSITION_CONSTS`` floats, ``_P_*`` layout).
+    """
+    The packed constants of a 3R decomposition (``POSITION_CONSTS`` floats, ``_P_*`` layout).
 
     ``axes``, ``points`` (3, 3) of the first three joints, ``p0`` the tool point (the wrist
     centre for a 6R arm), ``family`` one of :data:`POSITION_FAMILIES`, ``c`` its intersection
@@ -149,7 +170,8 @@ def _put(out_q, out_flags, row, t1, t2, t3, flags):
 
 @kernel
 def intersecting_12_one(c, p, out_q, out_flags):
-    """Axes 1, 2 meet at c: PK3 about axis 3 (θ3), then PK2 about axes 1, 2 (θ1, θ2).
+    """
+    Axes 1, 2 meet at c: PK3 about axis 3 (θ3), then PK2 about axes 1, 2 (θ1, θ2).
 
     Up to 4 rows of ``out_q`` (4, 3), ``out_flags`` (4,) for the point ``p``; returns
     ``(reason, detail0, detail1)``.
@@ -173,8 +195,15 @@ def intersecting_12_one(c, p, out_q, out_flags):
         for m in range(2):
             t1, t2, f1, f2 = (r[1], r[2], r[6], r[7]) if m == 0 else (r[3], r[4], r[8], r[9])
             if t1 == t1:
-                _put(out_q, out_flags, 2 * j + m, t1, t2, t3, flags
-                     | (joint_free_flag(0) if f1 else 0) | (joint_free_flag(1) if f2 else 0))
+                _put(
+                    out_q,
+                    out_flags,
+                    2 * j + m,
+                    t1,
+                    t2,
+                    t3,
+                    flags | (joint_free_flag(0) if f1 else 0) | (joint_free_flag(1) if f2 else 0),
+                )
     if not exact3:
         return _PK3_12, delta, 0.0
     return (0 if exact2 else _PK2_12), 0.0, 0.0
@@ -182,7 +211,8 @@ def intersecting_12_one(c, p, out_q, out_flags):
 
 @kernel
 def intersecting_23_one(c, p, out_q, out_flags):
-    """Axes 2, 3 meet at c: PK3 about axis 1 on the target (θ1), then PK2 about axes 2, 3 (θ2, θ3).
+    """
+    Axes 2, 3 meet at c: PK3 about axis 1 on the target (θ1), then PK2 about axes 2, 3 (θ2, θ3).
 
     As :func:`intersecting_12_one`.  PK3 gives the turn t with ``R(ω1, t) p_d = q1``: θ1 = -t.
     """
@@ -204,8 +234,15 @@ def intersecting_23_one(c, p, out_q, out_flags):
         for m in range(2):
             t2, t3, f2, f3 = (r[1], r[2], r[6], r[7]) if m == 0 else (r[3], r[4], r[8], r[9])
             if t2 == t2:
-                _put(out_q, out_flags, 2 * j + m, -t, t2, t3, flags
-                     | (joint_free_flag(1) if f2 else 0) | (joint_free_flag(2) if f3 else 0))
+                _put(
+                    out_q,
+                    out_flags,
+                    2 * j + m,
+                    -t,
+                    t2,
+                    t3,
+                    flags | (joint_free_flag(1) if f2 else 0) | (joint_free_flag(2) if f3 else 0),
+                )
     if not exact1:
         return _PK3_23, delta, 0.0
     return (0 if exact2 else _PK2_23), 0.0, 0.0
@@ -213,7 +250,8 @@ def intersecting_23_one(c, p, out_q, out_flags):
 
 @kernel
 def parallel_23_one(c, p, out_q, out_flags):
-    """Axes 2 ∥ 3: SP4 on the height (θ1), PK3 about axis 3 (θ3), PK1 about axis 2 (θ2).
+    """
+    Axes 2 ∥ 3: SP4 on the height (θ1), PK3 about axis 3 (θ3), PK1 about axis 2 (θ2).
 
     As :func:`intersecting_12_one`.  SP4 gives the turn t with ``R(ω1, t) p_d = q1``: θ1 = -t.
     """
@@ -231,8 +269,9 @@ def parallel_23_one(c, p, out_q, out_flags):
             continue
         q1 = add(rotate(k1, t, sub(p, r1)), r1)
         c2 = axpy(dot(sub(q1, r2), h), h, r2)  # the foot of q1 on axis 2
-        _, t3a, t3b, ex3, free3 = pk3_circle_sphere_one(k3, sub(p0, r3), sub(c2, r3),
-                                                        norm(sub(q1, c2)), PK_TOL)
+        _, t3a, t3b, ex3, free3 = pk3_circle_sphere_one(
+            k3, sub(p0, r3), sub(c2, r3), norm(sub(q1, c2)), PK_TOL
+        )
         exact3 = exact3 or ex3
         flags = base | (joint_free_flag(2) if free3 else 0)
         flags |= DOUBLE_ROOT if merged1 or _merged(t3a, t3b, free3) else 0
@@ -241,8 +280,15 @@ def parallel_23_one(c, p, out_q, out_flags):
             if t3 == t3:
                 x = add(rotate(k3, t3, sub(p0, r3)), r3)
                 t2, _, free2 = pk1_rotate_onto_one(h, sub(x, r2), sub(q1, r2), PK_TOL)
-                _put(out_q, out_flags, 2 * j + m, -t, t2, t3,
-                     flags | (joint_free_flag(1) if free2 else 0))
+                _put(
+                    out_q,
+                    out_flags,
+                    2 * j + m,
+                    -t,
+                    t2,
+                    t3,
+                    flags | (joint_free_flag(1) if free2 else 0),
+                )
     if not exact1:
         return _SP4_PAR, height, 0.0
     return (0 if exact3 else _PK3_PAR), 0.0, 0.0
@@ -272,14 +318,16 @@ def pk_3r_parallel_23(consts, target, out_q, out_flags):
 
 @kernel
 def pk_wrist_intersecting_12(consts, target, out_q, out_flags):
-    """Family kernel: 6R spherical wrist, axes 1 and 2 meeting.
+    """
+    Family kernel: 6R spherical wrist, axes 1 and 2 meeting.
 
     ``consts``: the wrist's constants, then :func:`position_constants` with the wrist centre as
     the tool point.  Up to 8 rows.
     """
     q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
-    reason, d0, d1 = intersecting_12_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
-                                         q3, f3)
+    reason, d0, d1 = intersecting_12_one(
+        consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3
+    )
     wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
@@ -288,8 +336,9 @@ def pk_wrist_intersecting_12(consts, target, out_q, out_flags):
 def pk_wrist_intersecting_23(consts, target, out_q, out_flags):
     """Family kernel: 6R spherical wrist, axes 2 and 3 meeting (as the 1-2 one)."""
     q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
-    reason, d0, d1 = intersecting_23_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
-                                         q3, f3)
+    reason, d0, d1 = intersecting_23_one(
+        consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3
+    )
     wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
@@ -298,8 +347,9 @@ def pk_wrist_intersecting_23(consts, target, out_q, out_flags):
 def pk_wrist_parallel_23(consts, target, out_q, out_flags):
     """Family kernel: 6R spherical wrist, axes 2 ∥ 3 (as :func:`pk_wrist_intersecting_12`)."""
     q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
-    reason, d0, d1 = parallel_23_one(consts[WRIST_CONSTS:], wrist_center_one(consts, target),
-                                     q3, f3)
+    reason, d0, d1 = parallel_23_one(
+        consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3
+    )
     wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
@@ -327,8 +377,10 @@ class PadenKahanSolver:
                 if fam.name == PARALLEL_23 and planar:
                     return 'all three axes are parallel: the position workspace is planar'
                 return None
-            return (f'{fam.reason}; paden_kahan needs axes 1 and 2 or axes 2 and 3 to intersect, '
-                    'or axes 2 and 3 to be parallel')
+            return (
+                f'{fam.reason}; paden_kahan needs axes 1 and 2 or axes 2 and 3 to intersect, '
+                'or axes 2 and 3 to be parallel'
+            )
         if fam.name == THREE_PARALLEL:
             return three_parallel.support(chain, fam)
         if fam.name != SPHERICAL_WRIST:
@@ -340,8 +392,10 @@ class PadenKahanSolver:
 
             reason = PieperSolver().support(wrist_subchain(chain))
             if reason is not None:
-                return (f'the first three axes fit no subproblem decomposition ({fam.reason}) and '
-                        f'Pieper\'s quartic does not apply: {reason}')
+                return (
+                    f'the first three axes fit no subproblem decomposition ({fam.reason}) and '
+                    f"Pieper's quartic does not apply: {reason}"
+                )
         return None
 
     def model_deviation(self, chain):
@@ -364,30 +418,44 @@ class PadenKahanSolver:
         fam = self.family(chain)
         if fam.name in (PLANAR_2R, PLANAR_3R):
             two = fam.name == PLANAR_2R
-            return reg.KernelPlan(reg.PLANAR_2R if two else reg.PLANAR_3R,
-                                  planar.planar_constants(chain), 2, planar.reason_text,
-                                  CHECK_POINT if two else CHECK_POSE)
+            return reg.KernelPlan(
+                reg.PLANAR_2R if two else reg.PLANAR_3R,
+                planar.planar_constants(chain),
+                2,
+                planar.reason_text,
+                CHECK_POINT if two else CHECK_POSE,
+            )
         if fam.name in SHORT_ARMS:  # the yaw-pitch arms
             four = fam.name == YAW_PITCH_4
-            return reg.KernelPlan(reg.YAW_PITCH_4 if four else reg.YAW_PITCH_5,
-                                  yaw_pitch.yaw_pitch_constants(chain), 4 if four else 8,
-                                  yaw_pitch.reason_text, CHECK_ATTITUDE)
+            return reg.KernelPlan(
+                reg.YAW_PITCH_4 if four else reg.YAW_PITCH_5,
+                yaw_pitch.yaw_pitch_constants(chain),
+                4 if four else 8,
+                yaw_pitch.reason_text,
+                CHECK_ATTITUDE,
+            )
         if chain.n == 3:
-            code = {INTERSECTING_12: reg.PK_3R_INTERSECTING_12,
-                    INTERSECTING_23: reg.PK_3R_INTERSECTING_23,
-                    PARALLEL_23: reg.PK_3R_PARALLEL_23}[fam.position]
-            consts = position_constants(chain.axes, chain.points, chain.home[:3, 3], fam.position,
-                                        fam.point)
+            code = {
+                INTERSECTING_12: reg.PK_3R_INTERSECTING_12,
+                INTERSECTING_23: reg.PK_3R_INTERSECTING_23,
+                PARALLEL_23: reg.PK_3R_PARALLEL_23,
+            }[fam.position]
+            consts = position_constants(
+                chain.axes, chain.points, chain.home[:3, 3], fam.position, fam.point
+            )
             return reg.KernelPlan(code, consts, 4, reason_text)
         if fam.name == THREE_PARALLEL:
             return three_parallel.kernel_plan(chain, fam)
         if fam.position == GENERIC_3R:
             return PieperSolver().kernel_plan(chain)  # pieper's wrist centre, then the same wrist
-        code = {INTERSECTING_12: reg.PK_WRIST_INTERSECTING_12,
-                INTERSECTING_23: reg.PK_WRIST_INTERSECTING_23,
-                PARALLEL_23: reg.PK_WRIST_PARALLEL_23}[fam.position]
+        code = {
+            INTERSECTING_12: reg.PK_WRIST_INTERSECTING_12,
+            INTERSECTING_23: reg.PK_WRIST_INTERSECTING_23,
+            PARALLEL_23: reg.PK_WRIST_PARALLEL_23,
+        }[fam.position]
         sub = wrist_subchain(chain)
-        position = position_constants(sub.axes, sub.points, sub.home[:3, 3], fam.position,
-                                      fam.point)
+        position = position_constants(
+            sub.axes, sub.points, sub.home[:3, 3], fam.position, fam.point
+        )
         consts = np.concatenate([wrist_constants(chain, fam.wrist_center), position])
         return reg.KernelPlan(code, consts, 8, reason_text)

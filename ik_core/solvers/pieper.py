@@ -1,4 +1,5 @@
-"""Solver ``pieper``: Pieper's ordered elimination (seed 000) for 3R position IK, as a compiled kernel.
+"""
+Solver ``pieper``: Pieper's ordered elimination (seed 000) for 3R position IK, as a compiled kernel.
 
 6R arms with a spherical wrist are solved by seed 002's decoupling (the wrist
 centre by this quartic, the wrist by :mod:`.spherical_wrist`).
@@ -69,19 +70,19 @@ kernels' intermediate quantities for tests and pictures.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
+from .spherical_wrist import wrist_constants, wrist_subchain
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry import transform_inverse
 from ..geometry.angles import wrap
 from ..model.dh import standard_dh_from_chain
-from ..model.families import SPHERICAL_WRIST, classify_chain
+from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import kernel
-from .spherical_wrist import wrist_constants, wrist_subchain
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
 # (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see ik_core.solvers)
@@ -92,7 +93,9 @@ MODEL_MISS_ROUNDING = 1e-13
 _PROBE_Q = np.array([[0.0, 0.0, 0.0], [0.7, -1.9, 2.6], [-2.3, 1.1, -0.4], [2.9, 2.2, 1.3]])
 # how far past |cos| = 1 the reduced problem (axes 1 ∥ 2) still takes the clamped θ2 as a candidate
 REDUCED_SLACK = 1e-6
-DOUBLE_ROOT_SPLIT = 4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach
+DOUBLE_ROOT_SPLIT = (
+    4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach
+)
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ) is below this is kept as a candidate (its real
 # part polished, FK judging it): a double root splits by √(target rounding / the fold's curvature), and a flat fold
 # (axes 2, 3 1e-4 rad from antiparallel) split exact tangents into ±1.3e-6 — the default 1e-6 had dropped them
@@ -100,7 +103,9 @@ NEAR_REAL_PAIR = 1e-4
 # a closure whose coefficients are all below this many times their own error is taken as identically zero (joint 3 free)
 FLAT_CLOSURE = 100.0
 NEAR_PI_LEAD = 1e-6  # below this relative t⁴ coefficient θ3 = π is also tried (a tangent near θ3 = π may split far)
-POLISH_STEPS = 4  # Newton steps on the closure per candidate (and as many on its derivative for double roots)
+POLISH_STEPS = (
+    4  # Newton steps on the closure per candidate (and as many on its derivative for double roots)
+)
 
 # reasons (codes the kernel returns; the words are the Python side's)
 NO_REAL_THETA3 = 'unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)'
@@ -122,7 +127,8 @@ _C_SIZE = 39
 
 @dataclass(frozen=True)
 class PieperModel:
-    """Per-chain constants of the elimination, computed once per chain.
+    """
+    Per-chain constants of the elimination, computed once per chain.
 
     Affine functions of ``(c3, s3)`` are stored as coefficient vectors
     ``[k_c, k_s, k_1]``; ``packed`` holds all of them as one float array for
@@ -159,7 +165,10 @@ def pieper_model(chain):
     sa2, ca2 = np.sin(dh.alpha[1]), np.cos(dh.alpha[1])
     # the model is the chain only to rounding when the chain is exact; within the structure tests (axes 1e-9 rad from
     # parallel are taken as parallel, twists below 1e-12 snapped to 0) it may miss by more, measured here once
-    miss = max(float(np.linalg.norm(dh.fk(q)[:3, 3] - chain.fk_position(q))) for q in _PROBE_Q) / chain.scale
+    miss = (
+        max(float(np.linalg.norm(dh.fk(q)[:3, 3] - chain.fk_position(q))) for q in _PROBE_Q)
+        / chain.scale
+    )
     snapped = sum(abs(v) for v in (sa1, ca1, sa2, ca2) if abs(v) < 1e-12)
     # exact zeros for exactly degenerate twists (sin(pi) is 1.2e-16, not 0)
     sa1 = 0.0 if abs(sa1) < 1e-12 else float(sa1)
@@ -169,21 +178,52 @@ def pieper_model(chain):
     F1 = np.array([a3, 0.0, a2])
     F2 = np.array([0.0, -ca2 * a3, sa2 * d3])
     uz = np.array([0.0, sa2 * a3, d2 + ca2 * d3])
-    u_sq = np.array([2 * a2 * a3, 2 * d2 * sa2 * a3, a2**2 + d2**2 + a3**2 + d3**2 + 2 * d2 * ca2 * d3])
+    u_sq = np.array(
+        [2 * a2 * a3, 2 * d2 * sa2 * a3, a2**2 + d2**2 + a3**2 + d3**2 + 2 * d2 * ca2 * d3]
+    )
     F3 = u_sq + np.array([0.0, 0.0, a1**2])
     F4 = ca1 * uz
     base_inv = transform_inverse(dh.base)
     m = PieperModel(
-        a1=float(a1), s_alpha1=sa1, c_alpha1=ca1, d1=float(d1), F1=F1, F2=F2, uz=uz, F3=F3, F4=F4,
-        base_inv=base_inv, theta_offset=dh.theta_offset.copy(), parallel_12=abs(sa1) < 1e-12,
+        a1=float(a1),
+        s_alpha1=sa1,
+        c_alpha1=ca1,
+        d1=float(d1),
+        F1=F1,
+        F2=F2,
+        uz=uz,
+        F3=F3,
+        F4=F4,
+        base_inv=base_inv,
+        theta_offset=dh.theta_offset.copy(),
+        parallel_12=abs(sa1) < 1e-12,
         length_tol=1e-9 * chain.scale,
         model_miss=miss + snapped if miss + snapped > MODEL_MISS_ROUNDING else 0.0,
         F3_gross=float(a2**2 + d2**2 + a3**2 + d3**2 + 2 * abs(d2 * ca2 * d3) + a1**2),
         uz_gross=float(abs(d2) + abs(ca2 * d3)),
     )
-    packed = np.concatenate([
-        [m.a1, m.s_alpha1, m.c_alpha1, m.d1, float(m.parallel_12), m.length_tol, m.model_miss, m.F3_gross,
-         m.uz_gross], F1, F2, uz, F3, F4, base_inv[:3, :4].ravel(), m.theta_offset])
+    packed = np.concatenate(
+        [
+            [
+                m.a1,
+                m.s_alpha1,
+                m.c_alpha1,
+                m.d1,
+                float(m.parallel_12),
+                m.length_tol,
+                m.model_miss,
+                m.F3_gross,
+                m.uz_gross,
+            ],
+            F1,
+            F2,
+            uz,
+            F3,
+            F4,
+            base_inv[:3, :4].ravel(),
+            m.theta_offset,
+        ]
+    )
     assert packed.shape == (_C_SIZE,)
     object.__setattr__(m, 'packed', packed)
     return m, dh
@@ -208,7 +248,8 @@ def invariants_one(c, p):
 
 @kernel
 def conic_one(c, R, z):
-    """The closure ``E² + z_m² - F1² - F2²`` as its form ``(A, B, C, D, E, F) = (Q00, Q01, Q11, Q02, Q12, Q22)``.
+    """
+    The closure ``E² + z_m² - F1² - F2²`` as its form ``(A, B, C, D, E, F) = (Q00, Q01, Q11, Q02, Q12, Q22)``.
 
     ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin α1`` are affine in ``[c3, s3, 1]``; the
     form is ``E Eᵀ + Z Zᵀ - F1 F1ᵀ - F2 F2ᵀ`` (seed 000's conic
@@ -220,14 +261,20 @@ def conic_one(c, R, z):
     z0, z1, z2 = -c[_C_F4] * inv_s, -c[_C_F4 + 1] * inv_s, (z - c[_C_F4 + 2]) * inv_s
     f10, f11, f12 = c[_C_F1], c[_C_F1 + 1], c[_C_F1 + 2]
     f20, f21, f22 = c[_C_F2], c[_C_F2 + 1], c[_C_F2 + 2]
-    return (e0 * e0 + z0 * z0 - f10 * f10 - f20 * f20, e0 * e1 + z0 * z1 - f10 * f11 - f20 * f21,
-            e1 * e1 + z1 * z1 - f11 * f11 - f21 * f21, e0 * e2 + z0 * z2 - f10 * f12 - f20 * f22,
-            e1 * e2 + z1 * z2 - f11 * f12 - f21 * f22, e2 * e2 + z2 * z2 - f12 * f12 - f22 * f22)
+    return (
+        e0 * e0 + z0 * z0 - f10 * f10 - f20 * f20,
+        e0 * e1 + z0 * z1 - f10 * f11 - f20 * f21,
+        e1 * e1 + z1 * z1 - f11 * f11 - f21 * f21,
+        e0 * e2 + z0 * z2 - f10 * f12 - f20 * f22,
+        e1 * e2 + z1 * z2 - f11 * f12 - f21 * f22,
+        e2 * e2 + z2 * z2 - f12 * f12 - f22 * f22,
+    )
 
 
 @kernel
 def quartic_one(A, B, C, D, E, F, out):
-    """The quartic in ``t = tan(θ3/2)`` (descending, into ``out`` (5,)) equal to ``(1+t²)² · conic``.
+    """
+    The quartic in ``t = tan(θ3/2)`` (descending, into ``out`` (5,)) equal to ``(1+t²)² · conic``.
 
     t = tan(θ/2) maps [t², t, 1] to (1 + t²)·[c, s, 1] = M [t², t, 1] with
     M = [[-1, 0, 1], [0, 2, 0], [1, 0, 1]]: these are the coefficients of Mᵀ Q M.
@@ -242,7 +289,8 @@ def quartic_one(A, B, C, D, E, F, out):
 
 @kernel
 def _conic_value(A, B, C, D, E, F, th):
-    """g(θ), g'(θ), g''(θ) of the closure along the unit circle.
+    """
+    g(θ), g'(θ), g''(θ) of the closure along the unit circle.
 
     g = A c² + 2B cs + C s² + 2D c + 2E s + F, g' = 2[(C - A) cs + B (c² - s²) - D s + E c],
     g'' = 2[(C - A)(c² - s²) - 4B cs - D c - E s].
@@ -257,7 +305,8 @@ def _conic_value(A, B, C, D, E, F, th):
 
 @kernel
 def _newton_on_closure(A, B, C, D, E, F, th, conv, on_derivative):
-    """Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish): ``(θ, |g(θ)|)``.
+    """
+    Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish): ``(θ, |g(θ)|)``.
 
     Each step is kept only where it lowers |g|, until |g| ≤ conv; θ is an angle, so each
     step is wrapped (a step on a flat closure can be huge).
@@ -293,7 +342,8 @@ def polish_one(A, B, C, D, E, F, th, conv):
 
 @kernel
 def _closure_rounding(c, R, z, magnitude):
-    """Absolute rounding error of the closure's coefficients, from the sizes before cancellation.
+    """
+    Absolute rounding error of the closure's coefficients, from the sizes before cancellation.
 
     The conic is ``E² + z_m² - F1² - F2²`` with ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin α1``
     (seed 000); ``magnitude`` bounds its terms' squares, so their products round by ``ε·magnitude``.  E and
@@ -380,7 +430,8 @@ def _theta3_general(c, R, z, th, flags):
 
 @kernel
 def back_substitution_one(c, x, y, z, R, th3, column):
-    """θ1, θ2 for one θ3 candidate (seed 000, "Backpropagation") and the intermediate quantities.
+    """
+    θ1, θ2 for one θ3 candidate (seed 000, "Backpropagation") and the intermediate quantities.
 
     Returns ``(F1, F2, F3, E, z_m, C, angle_target2, angle_coeff2, θ2, angle_target1, angle_coeff1, θ1,
     flags)``: ``θ2 = atan2(z_m, E) - atan2(-F2, F1)``, ``θ1 = atan2(y, x) - atan2(C, a1 + E)`` (D–H angles;
@@ -404,7 +455,11 @@ def back_substitution_one(c, x, y, z, R, th3, column):
         # starts from it when the idealized problem is barely infeasible)
         reach = abs(ratio) <= 1.0 + REDUCED_SLACK
         sign = 1.0 if column < 2 else -1.0
-        th2 = math.atan2(F2, F1) + sign * math.acos(min(max(ratio, -1.0), 1.0)) if ratio == ratio else np.nan
+        th2 = (
+            math.atan2(F2, F1) + sign * math.acos(min(max(ratio, -1.0), 1.0))
+            if ratio == ratio
+            else np.nan
+        )
         if th2_free:
             th2 = c[_C_OFF + 1]
         elif not reach:
@@ -424,12 +479,27 @@ def back_substitution_one(c, x, y, z, R, th3, column):
         flags |= joint_free_flag(0)
     else:
         th1 = angle_target1 - angle_coeff1
-    return F1, F2, F3, E, zm, Cy, angle_target2, angle_coeff2, th2, angle_target1, angle_coeff1, th1, flags
+    return (
+        F1,
+        F2,
+        F3,
+        E,
+        zm,
+        Cy,
+        angle_target2,
+        angle_coeff2,
+        th2,
+        angle_target1,
+        angle_coeff1,
+        th1,
+        flags,
+    )
 
 
 @kernel
 def pieper_candidates(c, p, out_q, out_flags):
-    """Every candidate (up to 4, into ``out_q`` (4, 3) NaN-padded, ``out_flags`` (4,)) for the point ``p``.
+    """
+    Every candidate (up to 4, into ``out_q`` (4, 3) NaN-padded, ``out_flags`` (4,)) for the point ``p``.
 
     Returns ``(reason, detail0, detail1)``: ``reason`` 0 when there are candidates, else a key of
     :data:`REASONS` whose text ``detail0``, ``detail1`` fill in.
@@ -494,7 +564,10 @@ def closure_conic(model: PieperModel, R, z):
 
 def conic_coefficients(Q):
     """Seed 000's conic ``(A, 2A_xy, A_yy, 2B_x, 2B_y, C0)`` from the form ``Q``."""
-    return np.stack([Q[:, 0, 0], 2 * Q[:, 0, 1], Q[:, 1, 1], 2 * Q[:, 0, 2], 2 * Q[:, 1, 2], Q[:, 2, 2]], axis=1)
+    return np.stack(
+        [Q[:, 0, 0], 2 * Q[:, 0, 1], Q[:, 1, 1], 2 * Q[:, 0, 2], 2 * Q[:, 1, 2], Q[:, 2, 2]],
+        axis=1,
+    )
 
 
 def closure_quartic(Q):
@@ -511,8 +584,21 @@ def scaled_quartic(b):
     return b * np.where(b[:, :1] < 0, -1.0, 1.0)
 
 
-_TERMS = ('F1', 'F2', 'F3', 'E', 'z_m', 'C', 'angle_target2', 'angle_coeff2', 'theta2', 'angle_target1',
-          'angle_coeff1', 'theta1', 'flags')
+_TERMS = (
+    'F1',
+    'F2',
+    'F3',
+    'E',
+    'z_m',
+    'C',
+    'angle_target2',
+    'angle_coeff2',
+    'theta2',
+    'angle_target1',
+    'angle_coeff1',
+    'theta1',
+    'flags',
+)
 
 
 @dataclass
@@ -539,8 +625,9 @@ def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
     th3 = np.asarray(th3, dtype=float)
     out = np.empty(th3.shape + (len(_TERMS),))
     for i, k in np.ndindex(th3.shape):
-        out[i, k] = back_substitution_one(model.packed, float(x[i]), float(y[i]), float(z[i]), float(R[i]),
-                                          float(th3[i, k]), k)
+        out[i, k] = back_substitution_one(
+            model.packed, float(x[i]), float(y[i]), float(z[i]), float(R[i]), float(th3[i, k]), k
+        )
     parts = {name: out[..., j] for j, name in enumerate(_TERMS)}
     parts['flags'] = parts['flags'].astype(np.int64)
     return BackSubstitution(**parts)
@@ -560,7 +647,11 @@ class PieperSolver:
             if fam.name != SPHERICAL_WRIST:
                 return f'pieper solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
             reason = self.support(wrist_subchain(chain))
-            return None if reason is None else f'spherical wrist, but for the first three joints: {reason}'
+            return (
+                None
+                if reason is None
+                else f'spherical wrist, but for the first three joints: {reason}'
+            )
         if chain.n != 3:
             return f'pieper solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints'
         model, dh = self._model(chain)
@@ -573,11 +664,15 @@ class PieperSolver:
         # 1/sin²α1 times the rounding error (E² and z_m² cancel down to the conic); below CONDITION_RATIO the
         # branches would fail the FK check, so the chain goes to its idealized family instead (then refined)
         if abs(model.a1) < CONDITION_RATIO * chain.scale:
-            return (f'axes 1 and 2 nearly intersect (a1 = {model.a1:.3g} m, {abs(model.a1) / chain.scale:.2g} of the robot\'s size, below '
-                    f'{CONDITION_RATIO:g}): E = (R - F3)/(2 a1) is ill-conditioned; paden_kahan applies to the idealized chain')
+            return (
+                f"axes 1 and 2 nearly intersect (a1 = {model.a1:.3g} m, {abs(model.a1) / chain.scale:.2g} of the robot's size, below "
+                f'{CONDITION_RATIO:g}): E = (R - F3)/(2 a1) is ill-conditioned; paden_kahan applies to the idealized chain'
+            )
         if not model.parallel_12 and abs(model.s_alpha1) < CONDITION_RATIO:
-            return (f'axes 1 and 2 are nearly parallel (sin α1 = {model.s_alpha1:.3g}, below {CONDITION_RATIO:g}): z_m = (z - F4)/sin α1 is '
-                    'ill-conditioned; the idealized chain (axes 1 and 2 parallel) is solved instead')
+            return (
+                f'axes 1 and 2 are nearly parallel (sin α1 = {model.s_alpha1:.3g}, below {CONDITION_RATIO:g}): z_m = (z - F4)/sin α1 is '
+                'ill-conditioned; the idealized chain (axes 1 and 2 parallel) is solved instead'
+            )
         # the D–H frames sit on the common normals; between nearly parallel axes (sin α2 ≪ 1) its feet lie ~size/sin α2
         # out along the axes: d2, d3 ~ 1e6 m on a 1 m arm at sin α2 = 8e-7, and F3 = |u|² + a1² (terms d², cancelling
         # down to size²) keeps only ε·(d/size)² of the precision (branches 2e-4 m off); below size/CONDITION_RATIO the
@@ -585,9 +680,11 @@ class PieperSolver:
         lever = float(max(np.max(np.abs(dh.d[:3])), np.max(np.abs(dh.a[:3]))))
         if lever > chain.scale / CONDITION_RATIO:
             sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
-            return (f'the D–H frames lie {lever:.3g} m out along the axes ({lever / chain.scale:.3g} times the robot\'s size, above '
-                    f'1/{CONDITION_RATIO:g}; axes 2 and 3 at sin α2 = {sin23:.3g}): the elimination would cancel that squared of the precision; '
-                    'the idealized chain is solved instead')
+            return (
+                f"the D–H frames lie {lever:.3g} m out along the axes ({lever / chain.scale:.3g} times the robot's size, above "
+                f'1/{CONDITION_RATIO:g}; axes 2 and 3 at sin α2 = {sin23:.3g}): the elimination would cancel that squared of the precision; '
+                'the idealized chain is solved instead'
+            )
         if abs(dh.a[2]) < tol:
             return 'the tool point lies on axis 3: joint 3 does not move it, so 3R position IK is underdetermined'
         if model.parallel_12 and abs(model.uz[1]) < tol:
@@ -608,10 +705,14 @@ class PieperSolver:
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):
-        from .registry import PIEPER_3R, PIEPER_SPHERICAL_WRIST, KernelPlan
+        from .registry import KernelPlan, PIEPER_3R, PIEPER_SPHERICAL_WRIST
 
         if chain.n == 6:
-            consts = np.concatenate([wrist_constants(chain, classify_chain(chain).wrist_center),
-                                     self._model(wrist_subchain(chain))[0].packed])
+            consts = np.concatenate(
+                [
+                    wrist_constants(chain, classify_chain(chain).wrist_center),
+                    self._model(wrist_subchain(chain))[0].packed,
+                ]
+            )
             return KernelPlan(PIEPER_SPHERICAL_WRIST, consts, 8, reason_text)
         return KernelPlan(PIEPER_3R, self._model(chain)[0].packed, 4, reason_text)

@@ -1,4 +1,5 @@
-"""Planar arms: 2R (a point in the plane) and 3R (a point and the tool angle), by PK3 and PK1.
+"""
+Planar arms: 2R (a point in the plane) and 3R (a point and the tool angle), by PK3 and PK1.
 
 Convention: the POE chain (no D–H), angles are the joint angles; ``r_i`` a point of axis i,
 ``k_i`` its unit direction, ``n = k_1`` the common direction of the parallel axes, ``s_i =
@@ -32,7 +33,7 @@ import numpy as np
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub
 from ..numerics.jit import kernel
-from ..subproblems import PK_TOL, pk1_rotate_onto_one, pk3_circle_sphere_one
+from ..subproblems import pk1_rotate_onto_one, pk3_circle_sphere_one, PK_TOL
 
 # constants of the planar kernels: axes 1-3 (axis 3 = axis 2 for 2R), their points, the tool
 # point p0, the wrist point w0 (3R: on axis 3 in the tool's plane), the home orientation R0
@@ -43,7 +44,7 @@ PLANAR_CONSTS = 33
 PLANAR_PK3 = 1
 REASONS = {
     PLANAR_PK3: 'unreachable: the point is {0:.6g} m from axis {1:.0f}, outside the annulus the '
-                'two links sweep (PK3 infeasible)',
+    'two links sweep (PK3 infeasible)',
 }
 
 
@@ -72,7 +73,8 @@ def _at(c, i):
 
 @kernel
 def parallel_pair(ka, ra, kb, rb, x0, x, ja, jb):
-    """Joints a, b (parallel axes, 0-based indices ``ja``, ``jb``) taking x0 to x: PK3, then PK1.
+    """
+    Joints a, b (parallel axes, 0-based indices ``ja``, ``jb``) taking x0 to x: PK3, then PK1.
 
     Returns ``(ta0, tb0, flags0, ta1, tb1, flags1, exact, distance)``: two (θa, θb) with their
     flag bits (the second NaN when PK3 has one answer), whether PK3 was exact, and the
@@ -80,8 +82,7 @@ def parallel_pair(ka, ra, kb, rb, x0, x, ja, jb):
     """
     ca = axpy(dot(sub(x, ra), ka), ka, ra)  # the foot of x on axis a
     dist = norm(sub(x, ca))
-    _, tba, tbb, exact, free_b = pk3_circle_sphere_one(kb, sub(x0, rb), sub(ca, rb), dist,
-                                                       PK_TOL)
+    _, tba, tbb, exact, free_b = pk3_circle_sphere_one(kb, sub(x0, rb), sub(ca, rb), dist, PK_TOL)
     base = joint_free_flag(jb) if free_b else 0
     if tba == tba and tbb != tbb and not free_b:
         base |= DOUBLE_ROOT  # one elbow angle where there are generically two: stretched or folded
@@ -117,8 +118,9 @@ def planar_2r(consts, target, out_q, out_flags):
     k1, k2 = _at(consts, _C_AXES), _at(consts, _C_AXES + 3)
     r1, r2 = _at(consts, _C_POINTS), _at(consts, _C_POINTS + 3)
     p = (target[0, 3], target[1, 3], target[2, 3])
-    t1a, t2a, fa, t1b, t2b, fb, exact, dist = parallel_pair(k1, r1, k2, r2,
-                                                            _at(consts, _C_TOOL), p, 0, 1)
+    t1a, t2a, fa, t1b, t2b, fb, exact, dist = parallel_pair(
+        k1, r1, k2, r2, _at(consts, _C_TOOL), p, 0, 1
+    )
     out_q[0, 0], out_q[0, 1], out_flags[0] = t1a, t2a, fa
     out_q[1, 0], out_q[1, 1], out_flags[1] = t1b, t2b, fb
     return (0 if exact else PLANAR_PK3), dist, 1.0
@@ -126,7 +128,8 @@ def planar_2r(consts, target, out_q, out_flags):
 
 @kernel
 def tool_angle(consts, target):
-    """Φ: the rotation about n = k1 closest to ``R_target R0ᵀ`` (atan2 of its sine and cosine).
+    """
+    Φ: the rotation about n = k1 closest to ``R_target R0ᵀ`` (atan2 of its sine and cosine).
 
     For ``M = R_target R0ᵀ``, ``trace(R(n, Φ)ᵀ M) = cos Φ (tr M - nᵀMn) + sin Φ nᵀv + nᵀMn``
     with ``v = (M32 - M23, M13 - M31, M21 - M12)``: largest at ``Φ = atan2(nᵀv, tr M - nᵀMn)``.

@@ -1,4 +1,5 @@
-"""Redundant arms (more than six joints): which joints may be held so that a solvable 6R remains.
+"""
+Redundant arms (more than six joints): which joints may be held so that a solvable 6R remains.
 
 A 7R arm has a one-parameter family of solutions for a pose (its self-motion); holding one
 joint at a value leaves a 6R chain (:func:`ik_core.model.held.held_chain`) that one of the
@@ -15,7 +16,7 @@ two points fixed, so a pose is reached by a one-parameter family or not at all.
 from __future__ import annotations
 
 from ..errors import UnsupportedChain
-from ..model.families import SPHERICAL_WRIST, classify_chain
+from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..model.held import held_chain
 from ..model.reversal import reversed_chain
 
@@ -48,15 +49,24 @@ def _degenerate_6r(chain):
         return ''
     if classify_chain(reversed_chain(chain)).name != SPHERICAL_WRIST:
         return ''
-    return ('its first three axes meet in one point and so do its last three: the distance between '
-            'the two points never changes, so a pose is reached by a one-parameter family of '
-            'configurations (a free joint) or not at all')
+    return (
+        'its first three axes meet in one point and so do its last three: the distance between '
+        'the two points never changes, so a pose is reached by a one-parameter family of '
+        'configurations (a free joint) or not at all'
+    )
 
 
 def holdable_joints(chain, solver='auto', structure_tolerance=1e-3):
     """The 0-based indices of the joints of a 7-joint ``chain`` that may be held (module doc); cached."""
-    return chain.cache.get('holdable', (solver, structure_tolerance), lambda: [
-        i for i in range(chain.n) if hold_refusal(chain, i, solver, structure_tolerance) is None])
+    return chain.cache.get(
+        'holdable',
+        (solver, structure_tolerance),
+        lambda: [
+            i
+            for i in range(chain.n)
+            if hold_refusal(chain, i, solver, structure_tolerance) is None
+        ],
+    )
 
 
 def holdable_words(chain, solver='auto', structure_tolerance=1e-3):
@@ -68,8 +78,12 @@ def holdable_words(chain, solver='auto', structure_tolerance=1e-3):
 def redundant_refusal(chain, solver, structure_tolerance):
     """Why a chain of more than six joints is not solved as it is, and what to hold instead."""
     if chain.n != 7:
-        return (f'{chain.n} joints: hold {chain.n - 6} of them with fixed_joints={{name: radians}} '
-                'so that six remain')
-    return (f'7 joints are redundant (a pose leaves a one-parameter self-motion): hold one with '
-            f'fixed_joints={{name: radians}} (or sweep it with self_motion); joints that leave a '
-            f'solvable 6R: {holdable_words(chain, solver, structure_tolerance)}')
+        return (
+            f'{chain.n} joints: hold {chain.n - 6} of them with fixed_joints={{name: radians}} '
+            'so that six remain'
+        )
+    return (
+        f'7 joints are redundant (a pose leaves a one-parameter self-motion): hold one with '
+        f'fixed_joints={{name: radians}} (or sweep it with self_motion); joints that leave a '
+        f'solvable 6R: {holdable_words(chain, solver, structure_tolerance)}'
+    )

@@ -1,4 +1,5 @@
-"""The registry of compiled families: one code per family kernel, one switch that runs it.
+"""
+The registry of compiled families: one code per family kernel, one switch that runs it.
 
 A solver that has a compiled kernel for a chain gives a :class:`KernelPlan` for it
 (:meth:`kernel_plan`): the family's code, the chain's constants packed for the kernel,
@@ -20,64 +21,91 @@ from typing import Callable
 
 import numpy as np
 
-from ..numerics.jit import batch_kernel, kernel, prange
 from .base import Candidates
 from .cga import cga_candidates, cga_spherical_wrist
 from .dual_quaternion import dq_3r_candidates, dq_spherical_wrist_candidates
-from .general import CANDIDATE_ROWS as GENERAL_ROWS, general_candidates
-from .paden_kahan import (pk_3r_intersecting_12, pk_3r_intersecting_23, pk_3r_parallel_23,
-                          pk_wrist_intersecting_12, pk_wrist_intersecting_23, pk_wrist_parallel_23)
+from .general import CANDIDATE_ROWS as GENERAL_ROWS
+from .general import general_candidates
+from .paden_kahan import (
+    pk_3r_intersecting_12,
+    pk_3r_intersecting_23,
+    pk_3r_parallel_23,
+    pk_wrist_intersecting_12,
+    pk_wrist_intersecting_23,
+    pk_wrist_parallel_23,
+)
 from .pieper import pieper_candidates
 from .planar import planar_2r, planar_3r
-from .spherical_wrist import WRIST_CONSTS, wrist_center_one, wrist_rows
+from .spherical_wrist import wrist_center_one, WRIST_CONSTS, wrist_rows
 from .three_parallel import tp_56_intersecting, tp_56_skew
 from .yaw_pitch import yaw_pitch_4, yaw_pitch_5
+from ..numerics.jit import batch_kernel, kernel, prange
 
 PIEPER_3R = 1
 PIEPER_SPHERICAL_WRIST = 2
-FAMILY_NAMES = {PIEPER_3R: 'pieper: 3R position', PIEPER_SPHERICAL_WRIST: 'pieper: 6R, spherical wrist'}
+FAMILY_NAMES = {
+    PIEPER_3R: 'pieper: 3R position',
+    PIEPER_SPHERICAL_WRIST: 'pieper: 6R, spherical wrist',
+}
 JOINTS = {PIEPER_3R: 3, PIEPER_SPHERICAL_WRIST: 6}
 # paden_kahan: the 3R decompositions, each also before a spherical wrist (its generic first three
 # are PIEPER_SPHERICAL_WRIST), and the two three-parallel variants
 PK_3R_INTERSECTING_12, PK_3R_INTERSECTING_23, PK_3R_PARALLEL_23 = 3, 4, 5
 PK_WRIST_INTERSECTING_12, PK_WRIST_INTERSECTING_23, PK_WRIST_PARALLEL_23 = 6, 7, 8
 PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW = 9, 10
-FAMILY_NAMES.update({
-    PK_3R_INTERSECTING_12: 'paden_kahan: 3R, axes 1 and 2 intersecting',
-    PK_3R_INTERSECTING_23: 'paden_kahan: 3R, axes 2 and 3 intersecting',
-    PK_3R_PARALLEL_23: 'paden_kahan: 3R, axes 2 and 3 parallel',
-    PK_WRIST_INTERSECTING_12: 'paden_kahan: 6R, spherical wrist, axes 1 and 2 intersecting',
-    PK_WRIST_INTERSECTING_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 intersecting',
-    PK_WRIST_PARALLEL_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 parallel',
-    PK_THREE_PARALLEL_56_INTERSECTING: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 intersecting',
-    PK_THREE_PARALLEL_56_SKEW: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 skew',
-})
-JOINTS.update({PK_3R_INTERSECTING_12: 3, PK_3R_INTERSECTING_23: 3, PK_3R_PARALLEL_23: 3,
-               PK_WRIST_INTERSECTING_12: 6, PK_WRIST_INTERSECTING_23: 6, PK_WRIST_PARALLEL_23: 6,
-               PK_THREE_PARALLEL_56_INTERSECTING: 6, PK_THREE_PARALLEL_56_SKEW: 6})
+FAMILY_NAMES.update(
+    {
+        PK_3R_INTERSECTING_12: 'paden_kahan: 3R, axes 1 and 2 intersecting',
+        PK_3R_INTERSECTING_23: 'paden_kahan: 3R, axes 2 and 3 intersecting',
+        PK_3R_PARALLEL_23: 'paden_kahan: 3R, axes 2 and 3 parallel',
+        PK_WRIST_INTERSECTING_12: 'paden_kahan: 6R, spherical wrist, axes 1 and 2 intersecting',
+        PK_WRIST_INTERSECTING_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 intersecting',
+        PK_WRIST_PARALLEL_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 parallel',
+        PK_THREE_PARALLEL_56_INTERSECTING: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 intersecting',
+        PK_THREE_PARALLEL_56_SKEW: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 skew',
+    }
+)
+JOINTS.update(
+    {
+        PK_3R_INTERSECTING_12: 3,
+        PK_3R_INTERSECTING_23: 3,
+        PK_3R_PARALLEL_23: 3,
+        PK_WRIST_INTERSECTING_12: 6,
+        PK_WRIST_INTERSECTING_23: 6,
+        PK_WRIST_PARALLEL_23: 6,
+        PK_THREE_PARALLEL_56_INTERSECTING: 6,
+        PK_THREE_PARALLEL_56_SKEW: 6,
+    }
+)
 # dual_quaternion: the paper's new 3R sub-problem, alone and before its spherical wrist
 DQ_3R, DQ_SPHERICAL_WRIST = 11, 12
-FAMILY_NAMES.update({
-    DQ_3R: 'dual_quaternion: 3R, axes 2 and 3 intersecting',
-    DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
-})
+FAMILY_NAMES.update(
+    {
+        DQ_3R: 'dual_quaternion: 3R, axes 2 and 3 intersecting',
+        DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
+    }
+)
 JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
 # paden_kahan: arms with fewer than six joints (issue 20: codes 30-39)
 PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5 = 30, 31, 32, 33
-FAMILY_NAMES.update({
-    PLANAR_2R: 'paden_kahan: 2R planar, a point in the plane',
-    PLANAR_3R: 'paden_kahan: 3R planar, a point and the tool angle',
-    YAW_PITCH_4: 'paden_kahan: 4 joints, base yaw and three pitch axes: a point and the pitch',
-    YAW_PITCH_5: 'paden_kahan: 5 joints, base yaw, three pitch axes, wrist roll: a point, pitch '
-                 'and roll',
-})
+FAMILY_NAMES.update(
+    {
+        PLANAR_2R: 'paden_kahan: 2R planar, a point in the plane',
+        PLANAR_3R: 'paden_kahan: 3R planar, a point and the tool angle',
+        YAW_PITCH_4: 'paden_kahan: 4 joints, base yaw and three pitch axes: a point and the pitch',
+        YAW_PITCH_5: 'paden_kahan: 5 joints, base yaw, three pitch axes, wrist roll: a point, pitch '
+        'and roll',
+    }
+)
 JOINTS.update({PLANAR_2R: 2, PLANAR_3R: 3, YAW_PITCH_4: 4, YAW_PITCH_5: 5})
 # cga: the circle–circle meet for 3R position, alone and before a spherical wrist
 CGA_3R, CGA_SPHERICAL_WRIST = 20, 21
-FAMILY_NAMES.update({
-    CGA_3R: 'cga: 3R position, circle–circle meet',
-    CGA_SPHERICAL_WRIST: 'cga: 6R, spherical wrist, circle–circle meet for the wrist centre',
-})
+FAMILY_NAMES.update(
+    {
+        CGA_3R: 'cga: 3R position, circle–circle meet',
+        CGA_SPHERICAL_WRIST: 'cga: 6R, spherical wrist, circle–circle meet for the wrist centre',
+    }
+)
 JOINTS.update({CGA_3R: 3, CGA_SPHERICAL_WRIST: 6})
 # general: the Raghavan–Roth / Manocha–Canny elimination for any 6R arm
 GENERAL_6R = 50
@@ -98,14 +126,17 @@ class KernelPlan:
 
 @kernel
 def pieper_spherical_wrist(consts, target, out_q, out_flags):
-    """6R with a spherical wrist: pieper for the wrist centre, then the wrist for each of its branches.
+    """
+    6R with a spherical wrist: pieper for the wrist centre, then the wrist for each of its branches.
 
     ``consts``: the wrist's constants, then pieper's for the first three joints.  Up to 8 rows
     (position branch k gives rows 2k, 2k + 1).
     """
     q3 = np.empty((4, 3))
     f3 = np.empty(4, dtype=np.int64)
-    reason, d0, d1 = pieper_candidates(consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3)
+    reason, d0, d1 = pieper_candidates(
+        consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3
+    )
     wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
@@ -114,7 +145,9 @@ def pieper_spherical_wrist(consts, target, out_q, out_flags):
 def family_candidates(code, consts, target, out_q, out_flags):
     """Run the family kernel of ``code``: ``(rows written, reason, detail0, detail1)``."""
     if code == PIEPER_3R:
-        reason, d0, d1 = pieper_candidates(consts, (target[0, 3], target[1, 3], target[2, 3]), out_q, out_flags)
+        reason, d0, d1 = pieper_candidates(
+            consts, (target[0, 3], target[1, 3], target[2, 3]), out_q, out_flags
+        )
         return 4, reason, d0, d1
     if code == PIEPER_SPHERICAL_WRIST:
         reason, d0, d1 = pieper_spherical_wrist(consts, target, out_q, out_flags)
@@ -148,7 +181,9 @@ def family_candidates(code, consts, target, out_q, out_flags):
     if code == YAW_PITCH_5:
         return (8,) + yaw_pitch_5(consts, target, out_q, out_flags)
     if code == CGA_3R:
-        return (8,) + cga_candidates(consts, (target[0, 3], target[1, 3], target[2, 3]), out_q, out_flags)
+        return (8,) + cga_candidates(
+            consts, (target[0, 3], target[1, 3], target[2, 3]), out_q, out_flags
+        )
     if code == CGA_SPHERICAL_WRIST:
         return (16,) + cga_spherical_wrist(consts, target, out_q, out_flags)
     if code == GENERAL_6R:
@@ -167,7 +202,8 @@ def family_candidates_batch(code, consts, targets, out_q, out_flags, reasons, de
 
 
 def run_candidates(plan: KernelPlan, targets):
-    """The raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4): ``(q, flags, reasons)``.
+    """
+    The raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4): ``(q, flags, reasons)``.
 
     For the paths that handle candidates in Python (refinement of near-degenerate chains,
     a solver that feeds another's position candidates to its wrist); ``q`` (N, rows, n);
@@ -185,7 +221,8 @@ def run_candidates(plan: KernelPlan, targets):
 
 
 def candidates(solver, chain, targets) -> Candidates:
-    """``solver``'s raw :class:`~ik_core.solvers.base.Candidates` on ``chain`` for validated targets.
+    """
+    ``solver``'s raw :class:`~ik_core.solvers.base.Candidates` on ``chain`` for validated targets.
 
     Every solver is its compiled family (``solver.kernel_plan(chain)``) run by
     :func:`run_candidates`; :func:`ik_core.branches.finalize` checks them by FK.
@@ -194,7 +231,8 @@ def candidates(solver, chain, targets) -> Candidates:
 
 
 class ReasonWords:
-    """The reasons of a batch's rows as words, worded when read (most rows are never read).
+    """
+    The reasons of a batch's rows as words, worded when read (most rows are never read).
 
     ``words[i]`` is ``reason_text(codes[i], *details[i])``: "" for a row with candidates.
     """
@@ -210,7 +248,9 @@ class ReasonWords:
         return self.codes.shape[0]
 
     def __getitem__(self, i):
-        return self.reason_text(int(self.codes[i]), float(self.details[i, 0]), float(self.details[i, 1]))
+        return self.reason_text(
+            int(self.codes[i]), float(self.details[i, 0]), float(self.details[i, 1])
+        )
 
     def __iter__(self):
         return (self[i] for i in range(len(self)))

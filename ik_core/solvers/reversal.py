@@ -1,4 +1,5 @@
-"""Solving a chain by its reversed chain (tool to base): candidates in the chain's own terms.
+"""
+Solving a chain by its reversed chain (tool to base): candidates in the chain's own terms.
 
 The reversed chain and the inverse target are :mod:`ik_core.model.reversal`'s; a solver that
 supports the reversed chain gives candidates in its joint order (joint k is joint n + 1 - k
@@ -11,10 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .registry import candidates
 from ..flags import joint_free_flag, remap_joint_flags
 from ..model.reversal import inverse_poses
 from ..numerics.jit import kernel
-from .registry import candidates
 
 
 def reversed_candidates(solver, rev, poses):
@@ -39,7 +40,8 @@ def inverse_pose_one(pose):
 
 @kernel
 def unreverse_candidates_one(q, flags, rows):
-    """Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order, in place.
+    """
+    Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order, in place.
 
     The columns reversed, and each ``joint{r}_free`` bit moved to joint ``n − 1 − r``
     (as :func:`reversed_candidates` does for a batch).

@@ -1,4 +1,5 @@
-"""Decoupling of 6R arms with a spherical wrist (seed 002, "Pieper robot: axes 4, 5, 6 intersect").
+"""
+Decoupling of 6R arms with a spherical wrist (seed 002, "Pieper robot: axes 4, 5, 6 intersect").
 
 Conventions: POE chain (see :mod:`ik_core.model.chain`); ``w`` is the point
 where axes 4, 5, 6 meet; ``M`` the home tool pose; targets are tool poses
@@ -23,11 +24,11 @@ the ``_W_*`` indices).
 
 from __future__ import annotations
 
-import numpy as np
-
 import math
 
-from ..flags import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
+import numpy as np
+
+from ..flags import DOUBLE_ROOT, joint_free_flag, WRIST_SINGULAR
 from ..geometry import perpendicular_unit, translation
 from ..geometry.vec3 import add, dot, mat_vec, rotate, rotate_cs
 from ..model.chain import Chain
@@ -39,23 +40,31 @@ from ..subproblems.pk2_two_axes import pk2_plane_terms_one
 
 def position_subchain(chain: Chain, w) -> Chain:
     """The first three joints with the wrist centre ``w`` as their tool point."""
-    return Chain(chain.axes[:3], chain.points[:3], translation(w), joint_names=chain.joint_names[:3], limits=chain.limits[:3])
+    return Chain(
+        chain.axes[:3],
+        chain.points[:3],
+        translation(w),
+        joint_names=chain.joint_names[:3],
+        limits=chain.limits[:3],
+    )
 
 
 def wrist_subchain(chain: Chain) -> Chain:
-    """:func:`position_subchain` at the wrist centre of the chain's family, once per chain.
+    """
+    :func:`position_subchain` at the wrist centre of the chain's family, once per chain.
 
     The one subchain of a 6R with a spherical wrist that pieper, cga and paden_kahan solve
     its position on (``chain.cache.wrist_subchain``).
     """
-    return chain.cache.once('wrist_subchain',
-                            lambda: position_subchain(chain, classify_chain(chain).wrist_center))
+    return chain.cache.once(
+        'wrist_subchain', lambda: position_subchain(chain, classify_chain(chain).wrist_center)
+    )
 
 
 def wrist_center_targets(chain: Chain, w, poses):
     """``p_w = T_d M⁻¹ w`` for every pose (N, 4, 4) → (N, 3)."""
     Minv_w = chain.home[:3, :3].T @ (np.asarray(w) - chain.home[:3, 3])
-    return np.einsum("nij,j->ni", poses[:, :3, :3], Minv_w) + poses[:, :3, 3]
+    return np.einsum('nij,j->ni', poses[:, :3, :3], Minv_w) + poses[:, :3, 3]
 
 
 class WristConstants:
@@ -82,8 +91,18 @@ def wrist_constants(chain: Chain, w) -> np.ndarray:
     """The wrist's per-chain constants for :func:`wrist_candidates_one` (float array, ``WRIST_CONSTS``)."""
     C = WristConstants(chain)
     MR, m = chain.home[:3, :3], chain.home[:3, 3]
-    out = np.concatenate([chain.axes[:6].ravel(), [C.b, C.e, C.w46, C.s2, C.triple], C.n12, C.x6, C.w6_x6,
-                          MR.T @ chain.axes[5], MR.T @ C.x6, MR.T @ (np.asarray(w, dtype=float) - m)])
+    out = np.concatenate(
+        [
+            chain.axes[:6].ravel(),
+            [C.b, C.e, C.w46, C.s2, C.triple],
+            C.n12,
+            C.x6,
+            C.w6_x6,
+            MR.T @ chain.axes[5],
+            MR.T @ C.x6,
+            MR.T @ (np.asarray(w, dtype=float) - m),
+        ]
+    )
     assert out.shape == (WRIST_CONSTS,)
     return out
 
@@ -106,7 +125,8 @@ def wrist_center_one(c, target):
 
 @kernel
 def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
-    """The wrist for one position branch ``q123`` (3,): two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
+    """
+    The wrist for one position branch ``q123`` (3,): two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
 
     Step 2 of the module docstring, with PK2 and the PK1s written out for the fixed wrist: with
     ``v6 = R_w ω6``, ``d, f, g = ω4·v6, ω5·v6, (ω4 × ω5)·v6`` and ``b = ω4·ω5``, PK2's
@@ -141,10 +161,23 @@ def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
     x6, w6_x6 = _at(c, _W_X6), _at(c, _W_W6X6)
     for j in range(2 if two else 1):
         G = gamma if j == 0 else -gamma
-        th5 = math.atan2(alpha * triple + G * (b * e - w46), alpha * w46 + beta * e + G * triple - e * (alpha * b + beta))
-        singular = math.sqrt(s2 * (beta * beta + G * G)) <= PK_TOL or rq <= PK_TOL  # x (or v6) on axis 4: θ4 free
-        th4 = 0.0 if singular else math.atan2(beta * g + G * (b * d - f), alpha * d + beta * f + G * g - (alpha + beta * b) * d)
-        t = rotate_cs(w5, math.cos(th5), -math.sin(th5), rotate_cs(w4, math.cos(th4), -math.sin(th4), vx))  # R5ᵀ R4ᵀ R_w x6
+        th5 = math.atan2(
+            alpha * triple + G * (b * e - w46),
+            alpha * w46 + beta * e + G * triple - e * (alpha * b + beta),
+        )
+        singular = (
+            math.sqrt(s2 * (beta * beta + G * G)) <= PK_TOL or rq <= PK_TOL
+        )  # x (or v6) on axis 4: θ4 free
+        th4 = (
+            0.0
+            if singular
+            else math.atan2(
+                beta * g + G * (b * d - f), alpha * d + beta * f + G * g - (alpha + beta * b) * d
+            )
+        )
+        t = rotate_cs(
+            w5, math.cos(th5), -math.sin(th5), rotate_cs(w4, math.cos(th4), -math.sin(th4), vx)
+        )  # R5ᵀ R4ᵀ R_w x6
         out_q[j, 0], out_q[j, 1], out_q[j, 2] = q123[0], q123[1], q123[2]
         out_q[j, 3], out_q[j, 4], out_q[j, 5] = th4, th5, math.atan2(dot(t, w6_x6), dot(t, x6))
         if singular:
@@ -155,10 +188,12 @@ def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
 
 @kernel
 def wrist_rows(c, target, q3, f3, out_q, out_flags):
-    """:func:`wrist_candidates_one` under each of the K position branches ``q3`` (K, 3).
+    """
+    :func:`wrist_candidates_one` under each of the K position branches ``q3`` (K, 3).
 
     Position branch k gives rows 2k and 2k + 1 of ``out_q`` (2K, 6) and ``out_flags`` (2K,).
     """
     for k in range(q3.shape[0]):
-        wrist_candidates_one(c, target, q3[k], f3[k], out_q[2 * k:2 * k + 2],
-                             out_flags[2 * k:2 * k + 2])
+        wrist_candidates_one(
+            c, target, q3[k], f3[k], out_q[2 * k:2 * k + 2], out_flags[2 * k:2 * k + 2]
+        )

@@ -1,4 +1,5 @@
-"""6R arms with three parallel axes 2 ∥ 3 ∥ 4 (the UR family), by subproblems: every branch.
+"""
+6R arms with three parallel axes 2 ∥ 3 ∥ 4 (the UR family), by subproblems: every branch.
 
 Conventions: the POE chain (:mod:`ik_core.model.chain`), joint angles
 themselves, no D–H; ``h_i``, ``r_i`` axis i's unit direction and a point on
@@ -97,13 +98,18 @@ import math
 
 import numpy as np
 
-from ..flags import DOUBLE_ROOT, WRIST_SINGULAR, joint_free_flag
+from ..flags import DOUBLE_ROOT, joint_free_flag, WRIST_SINGULAR
 from ..geometry import perpendicular_unit
 from ..geometry.vec3 import add, axpy, cross, dot, norm, rotate, scale, sub
 from ..model.families import AXES_56_INTERSECTING
 from ..numerics.jit import kernel
-from ..subproblems import (PK_TOL, pk1_rotate_onto_one, pk3_circle_sphere_one,
-                           sp4_circle_plane_one, sp6_two_circles_one)
+from ..subproblems import (
+    pk1_rotate_onto_one,
+    pk3_circle_sphere_one,
+    PK_TOL,
+    sp4_circle_plane_one,
+    sp6_two_circles_one,
+)
 
 # |R_wᵀh × h6| (the sine of axis 6's angle to axes 2-4) below which the singular representative
 # is added
@@ -121,13 +127,13 @@ TP_CONSTS = 59
 _NO_THETA1, _NO_THETA5, _NO_SP6, _NO_ELBOW = 1, 2, 3, 4
 REASONS = {
     _NO_THETA1: 'unreachable: joint 1 cannot bring the point w to the offset {0:.6g} m along axes '
-                '2-4 (circle-plane infeasible)',
+    '2-4 (circle-plane infeasible)',
     _NO_THETA5: 'unreachable: no θ5 gives axis 6 its direction along axes 2-4 (circle-plane '
-                'infeasible)',
-    _NO_SP6: 'unreachable: no (θ1, θ5) gives both the offset along axes 2-4 and axis 6\'s '
-             'direction along them (subproblem 6 has no real root)',
+    'infeasible)',
+    _NO_SP6: "unreachable: no (θ1, θ5) gives both the offset along axes 2-4 and axis 6's "
+    'direction along them (subproblem 6 has no real root)',
     _NO_ELBOW: 'unreachable: the planar elbow (axes 2, 3) cannot reach the point q4 its wrist '
-               'needs (PK3 infeasible)',
+    'needs (PK3 infeasible)',
 }
 
 
@@ -140,11 +146,14 @@ def support(chain, family):
     """None if the decomposition applies to this three-parallel chain, else why not."""
     a = chain.axes
     if np.linalg.norm(np.cross(a[0], a[1])) < 1e-9:
-        return ('axes 1 to 4 are parallel: joint 1 cannot change the offset along them (a planar '
-                'arm)')
+        return (
+            'axes 1 to 4 are parallel: joint 1 cannot change the offset along them (a planar arm)'
+        )
     if np.linalg.norm(np.cross(a[4], a[1])) < 1e-9:
-        return ('axes 2 to 5 are parallel: the orientation about them is fixed by one sum of '
-                'angles (degenerate)')
+        return (
+            'axes 2 to 5 are parallel: the orientation about them is fixed by one sum of '
+            'angles (degenerate)'
+        )
     if np.linalg.norm(np.cross(a[4], a[5])) < 1e-9:
         return 'axes 5 and 6 are parallel: the wrist is degenerate'
     return None
@@ -161,20 +170,32 @@ def three_parallel_constants(chain, family) -> np.ndarray:
         return float(np.linalg.norm(v - (v @ h) * h))
 
     offset = float(h @ (points[4] - points[0]))
-    out = np.concatenate([chain.axes.ravel(), points.ravel(), h, [offset],
-                          chain.home[:3, :3].ravel(), chain.home[:3, 3],
-                          perpendicular_unit(chain.axes[3]), perpendicular_unit(chain.axes[5]),
-                          [max(perp(points[2] - points[1]), perp(points[3] - points[2]))]])
+    out = np.concatenate(
+        [
+            chain.axes.ravel(),
+            points.ravel(),
+            h,
+            [offset],
+            chain.home[:3, :3].ravel(),
+            chain.home[:3, 3],
+            perpendicular_unit(chain.axes[3]),
+            perpendicular_unit(chain.axes[5]),
+            [max(perp(points[2] - points[1]), perp(points[3] - points[2]))],
+        ]
+    )
     assert out.shape == (TP_CONSTS,)
     return out
 
 
 def kernel_plan(chain, family):
     """The :class:`~ik_core.solvers.registry.KernelPlan` of a three-parallel chain."""
-    from .registry import PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW, KernelPlan
+    from .registry import KernelPlan, PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW
 
-    code = (PK_THREE_PARALLEL_56_INTERSECTING if family.position == AXES_56_INTERSECTING
-            else PK_THREE_PARALLEL_56_SKEW)
+    code = (
+        PK_THREE_PARALLEL_56_INTERSECTING
+        if family.position == AXES_56_INTERSECTING
+        else PK_THREE_PARALLEL_56_SKEW
+    )
     return KernelPlan(code, three_parallel_constants(chain, family), CANDIDATE_ROWS, reason_text)
 
 
@@ -200,8 +221,11 @@ def _target_rotation(c, target):
     d0 = (target[0, 0], target[0, 1], target[0, 2])
     d1 = (target[1, 0], target[1, 1], target[1, 2])
     d2 = (target[2, 0], target[2, 1], target[2, 2])
-    return ((dot(d0, m0), dot(d0, m1), dot(d0, m2)), (dot(d1, m0), dot(d1, m1), dot(d1, m2)),
-            (dot(d2, m0), dot(d2, m1), dot(d2, m2)))
+    return (
+        (dot(d0, m0), dot(d0, m1), dot(d0, m2)),
+        (dot(d1, m0), dot(d1, m1), dot(d1, m2)),
+        (dot(d2, m0), dot(d2, m1), dot(d2, m2)),
+    )
 
 
 @kernel
@@ -226,8 +250,9 @@ def _tangent(theta_a, theta_b, exact, free):
 def _theta1_theta5_intersecting(c, w, v, t1, t5, f15):
     """Step 3 for ``56_intersecting``: SP4 about axis 1 (θ1 = -τ), then axis 5; a reason code."""
     h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
-    _, ta, tb, exact1, free1 = sp4_circle_plane_one(h, h1, sub(w, _point(c, 0)), c[_T_OFFSET],
-                                                    PK_TOL)
+    _, ta, tb, exact1, free1 = sp4_circle_plane_one(
+        h, h1, sub(w, _point(c, 0)), c[_T_OFFSET], PK_TOL
+    )
     tan1 = _tangent(ta, tb, exact1, free1)
     ok5 = False
     for j in range(2):
@@ -237,7 +262,7 @@ def _theta1_theta5_intersecting(c, w, v, t1, t5, f15):
         f = dot(rotate(h1, tau, v), h)  # hᵀ R1ᵀ v
         _, a5, b5, exact5, free5 = sp4_circle_plane_one(h, h5, h6, f, PK_TOL)
         ok5 = ok5 or exact5
-        flags = (joint_free_flag(0) if free1 else 0)
+        flags = joint_free_flag(0) if free1 else 0
         flags |= DOUBLE_ROOT if tan1 or _tangent(a5, b5, exact5, free5) else 0
         for m in range(2):
             th5 = a5 if m == 0 else b5
@@ -252,9 +277,21 @@ def _theta1_theta5_intersecting(c, w, v, t1, t5, f15):
 def _theta1_theta5_skew(c, w, v, t1, t5, f15):
     """Step 3 for ``56_skew``: SP6 in (-θ1, θ5), equations (1) and (2) together; a reason code."""
     h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
-    r = sp6_two_circles_one(h, h, h, h, h1, h5, sub(w, _point(c, 0)),
-                            scale(-1.0, sub(_point(c, 5), _point(c, 4))), v, scale(-1.0, h6),
-                            c[_T_OFFSET], 0.0, PK_TOL)
+    r = sp6_two_circles_one(
+        h,
+        h,
+        h,
+        h,
+        h1,
+        h5,
+        sub(w, _point(c, 0)),
+        scale(-1.0, sub(_point(c, 5), _point(c, 4))),
+        v,
+        scale(-1.0, h6),
+        c[_T_OFFSET],
+        0.0,
+        PK_TOL,
+    )
     t1[0], t5[0], t1[1], t5[1] = -r[1], r[2], -r[3], r[4]
     t1[2], t5[2], t1[3], t5[3] = -r[5], r[6], -r[7], r[8]
     return 0 if r[9] else _NO_SP6
@@ -262,7 +299,8 @@ def _theta1_theta5_skew(c, w, v, t1, t5, f15):
 
 @kernel
 def _elbow(c, pd, th1, th5, th6, a, b, flags, out_q, out_flags, row):
-    """Steps 5–6 for one (θ1, θ5, θ6), given ``a = R234 (y - r4)`` and ``b = R234 u4``.
+    """
+    Steps 5–6 for one (θ1, θ5, θ6), given ``a = R234 (y - r4)`` and ``b = R234 u4``.
 
     Writes the elbow's branches (0–2) from ``row`` on; returns ``(next row, PK3 exact)``.
     """
@@ -270,8 +308,9 @@ def _elbow(c, pd, th1, th5, th6, a, b, flags, out_q, out_flags, row):
     r1, r2, r3, r4 = _point(c, 0), _point(c, 1), _point(c, 2), _point(c, 3)
     q4 = sub(add(rotate(h1, -th1, sub(pd, r1)), r1), a)  # e1⁻¹(p_d) - R234 (y - r4)
     c2 = axpy(dot(sub(q4, r2), h2), h2, r2)  # the foot of q4 on axis 2
-    _, t3a, t3b, exact3, free3 = pk3_circle_sphere_one(h3, sub(r4, r3), sub(c2, r3),
-                                                       norm(sub(q4, c2)), PK_TOL)
+    _, t3a, t3b, exact3, free3 = pk3_circle_sphere_one(
+        h3, sub(r4, r3), sub(c2, r3), norm(sub(q4, c2)), PK_TOL
+    )
     flags |= joint_free_flag(2) if free3 else 0
     flags |= DOUBLE_ROOT if _tangent(t3a, t3b, exact3, free3) else 0
     u4 = _at(c, _T_U4)
@@ -328,8 +367,19 @@ def _branches(c, target, w, t1, t5, f15, out_q, out_flags):
             turned = rotate(h5, -th5, rotate(h, -phi, rotate(h1, -th1, _apply(a0, a1, a2, u6))))
             th6s = pk1_rotate_onto_one(h6, u6, turned, PK_TOL)[0]  # R6 = R5ᵀ R234ᵀ R_w on u6
             y = add(rotate(h5, th5, add(rotate(h6, th6s, sub(t_home, r6)), sub(r6, r5))), r5)
-            row, ok = _elbow(c, pd, th1, th5, th6s, rotate(h, phi, sub(y, r4)), rotate(h, phi, u4),
-                             f15[k] | joint_free_flag(5) | WRIST_SINGULAR, out_q, out_flags, row)
+            row, ok = _elbow(
+                c,
+                pd,
+                th1,
+                th5,
+                th6s,
+                rotate(h, phi, sub(y, r4)),
+                rotate(h, phi, u4),
+                f15[k] | joint_free_flag(5) | WRIST_SINGULAR,
+                out_q,
+                out_flags,
+                row,
+            )
             elbow_ok = elbow_ok or ok
     for k in range(row, out_q.shape[0]):
         out_flags[k] = 0

@@ -1,4 +1,5 @@
-"""4- and 5-joint arms: a base yaw, three parallel pitch axes and (5 joints) a wrist roll.
+"""
+4- and 5-joint arms: a base yaw, three parallel pitch axes and (5 joints) a wrist roll.
 
 Convention: the POE chain (no D–H), angles are the joint angles; ``k_i``, ``r_i`` axis i's unit
 direction and a point on it, ``n = k_2`` the direction of the pitch axes (``s_i = k_iᵀ n =
@@ -36,11 +37,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from .planar import clear_rows, parallel_pair
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.vec3 import add, dot, rotate, sub
 from ..numerics.jit import kernel
-from ..subproblems import PK_TOL, pk1_rotate_onto_one, pk2_two_axes_one, sp4_circle_plane_one
-from .planar import clear_rows, parallel_pair
+from ..subproblems import pk1_rotate_onto_one, pk2_two_axes_one, PK_TOL, sp4_circle_plane_one
 
 # constants: axes 1-5 (axis 5 = axis 4 for 4 joints), their points, p0, R0 (row-major)
 _Y_AXES, _Y_POINTS, _Y_TOOL, _Y_R0 = 0, 15, 30, 33
@@ -49,12 +50,12 @@ YAW_PITCH_CONSTS = 42
 YP_ATTITUDE, YP_BASE, YP_ELBOW = 1, 2, 3
 REASONS = {
     YP_ATTITUDE: 'unreachable: the arm cannot take the tool attitude asked (its pitch axes '
-                 'cannot turn the base axis onto it: PK{0:.0f} infeasible)',
-    YP_BASE: 'unreachable: no base yaw puts the target in the arm\'s plane (the target is '
-             'nearer the base axis than the arm\'s {0:.6g} m offset along the pitch axes: '
-             'subproblem 4 infeasible)',
+    'cannot turn the base axis onto it: PK{0:.0f} infeasible)',
+    YP_BASE: "unreachable: no base yaw puts the target in the arm's plane (the target is "
+    "nearer the base axis than the arm's {0:.6g} m offset along the pitch axes: "
+    'subproblem 4 infeasible)',
     YP_ELBOW: 'unreachable: the elbow cannot reach the wrist point for this pitch ({0:.6g} m '
-              'from axis 2, outside the annulus links 2 and 3 sweep: PK3 infeasible)',
+    'from axis 2, outside the annulus links 2 and 3 sweep: PK3 infeasible)',
 }
 
 
@@ -67,8 +68,9 @@ def yaw_pitch_constants(chain):
     """The packed constants (``YAW_PITCH_CONSTS`` floats) of a 4- or 5-joint yaw-pitch chain."""
     axes = np.vstack([chain.axes, chain.axes[-1:]])[:5]
     points = np.vstack([chain.points, chain.points[-1:]])[:5]
-    out = np.concatenate([axes.ravel(), points.ravel(), chain.home[:3, 3],
-                          chain.home[:3, :3].ravel()])
+    out = np.concatenate(
+        [axes.ravel(), points.ravel(), chain.home[:3, 3], chain.home[:3, :3].ravel()]
+    )
     assert out.shape == (YAW_PITCH_CONSTS,)
     return out
 
@@ -82,18 +84,23 @@ def _at(c, i):
 def _home_attitude(consts, target):
     """``R0 a``, ``a = R_targetᵀ k1``: the attitude asked, turned back to the home tool frame."""
     k1 = _at(consts, _Y_AXES)
-    a = (target[0, 0] * k1[0] + target[1, 0] * k1[1] + target[2, 0] * k1[2],
-         target[0, 1] * k1[0] + target[1, 1] * k1[1] + target[2, 1] * k1[2],
-         target[0, 2] * k1[0] + target[1, 2] * k1[1] + target[2, 2] * k1[2])
+    a = (
+        target[0, 0] * k1[0] + target[1, 0] * k1[1] + target[2, 0] * k1[2],
+        target[0, 1] * k1[0] + target[1, 1] * k1[1] + target[2, 1] * k1[2],
+        target[0, 2] * k1[0] + target[1, 2] * k1[1] + target[2, 2] * k1[2],
+    )
     r = _Y_R0
-    return (consts[r] * a[0] + consts[r + 1] * a[1] + consts[r + 2] * a[2],
-            consts[r + 3] * a[0] + consts[r + 4] * a[1] + consts[r + 5] * a[2],
-            consts[r + 6] * a[0] + consts[r + 7] * a[1] + consts[r + 8] * a[2])
+    return (
+        consts[r] * a[0] + consts[r + 1] * a[1] + consts[r + 2] * a[2],
+        consts[r + 3] * a[0] + consts[r + 4] * a[1] + consts[r + 5] * a[2],
+        consts[r + 6] * a[0] + consts[r + 7] * a[1] + consts[r + 8] * a[2],
+    )
 
 
 @kernel
 def _base_and_elbow(consts, p, phi, x, flags, out_q, out_flags, row0, n_joints, theta5):
-    """Steps 2 and 3 for one attitude (φ, and θ5 when ``n_joints`` is 5): rows row0 … row0 + 3.
+    """
+    Steps 2 and 3 for one attitude (φ, and θ5 when ``n_joints`` is 5): rows row0 … row0 + 3.
 
     Returns ``(base_exact, elbow_exact, offset, distance)``.
     """
@@ -137,8 +144,9 @@ def yaw_pitch_4(consts, target, out_q, out_flags):
     k1, n = _at(consts, _Y_AXES), _at(consts, _Y_AXES + 3)
     phi, exact_a, _ = pk1_rotate_onto_one(n, _home_attitude(consts, target), k1, PK_TOL)
     p = (target[0, 3], target[1, 3], target[2, 3])
-    ex1, ex2, height, dist = _base_and_elbow(consts, p, phi, _at(consts, _Y_TOOL), 0, out_q,
-                                             out_flags, 0, 4, 0.0)
+    ex1, ex2, height, dist = _base_and_elbow(
+        consts, p, phi, _at(consts, _Y_TOOL), 0, out_q, out_flags, 0, 4, 0.0
+    )
     if not exact_a:
         return YP_ATTITUDE, 1.0, 0.0
     if not ex1:
@@ -164,8 +172,9 @@ def yaw_pitch_5(consts, target, out_q, out_flags):
         if r[0] == 1 and not (f1 or f5):
             flags |= DOUBLE_ROOT
         x = add(rotate(k5, t5, sub(p0, r5)), r5)
-        ex1, ex2, height, dist = _base_and_elbow(consts, p, phi, x, flags, out_q, out_flags,
-                                                 4 * i, 5, t5)
+        ex1, ex2, height, dist = _base_and_elbow(
+            consts, p, phi, x, flags, out_q, out_flags, 4 * i, 5, t5
+        )
         any1 = any1 or ex1
         any2 = any2 or (ex1 and ex2)
     if not r[5]:

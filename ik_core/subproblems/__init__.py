@@ -1,4 +1,5 @@
-"""Layer 3 of ik_core: subproblems, each returning every solution plus exactness flags.
+"""
+Layer 3 of ik_core: subproblems, each returning every solution plus exactness flags.
 
 * :func:`pk1_rotate_onto` — PK1, rotate p onto q about one axis (seed 000)
 * :func:`pk2_two_axes` — PK2, two intersecting axes (seed 000)
@@ -12,11 +13,11 @@ that kernel over broadcast arrays in a ``prange`` loop.  Conventions in :mod:`._
 """
 
 from ._common import PK_TOL
-from .pk1_point_registration import PK1Result, pk1_rotate_onto, pk1_rotate_onto_one
-from .pk2_two_axes import PK2Result, pk2_plane_terms_one, pk2_two_axes, pk2_two_axes_one
-from .pk3_circle_sphere import PK3Result, pk3_circle_sphere, pk3_circle_sphere_one
-from .sp4_circle_plane import SP4Result, sp4_circle_plane, sp4_circle_plane_one
-from .sp6_two_circles import SP6Result, sp6_two_circles, sp6_two_circles_one
+from .pk1_point_registration import pk1_rotate_onto, pk1_rotate_onto_one, PK1Result
+from .pk2_two_axes import pk2_plane_terms_one, pk2_two_axes, pk2_two_axes_one, PK2Result
+from .pk3_circle_sphere import pk3_circle_sphere, pk3_circle_sphere_one, PK3Result
+from .sp4_circle_plane import sp4_circle_plane, sp4_circle_plane_one, SP4Result
+from .sp6_two_circles import sp6_two_circles, sp6_two_circles_one, SP6Result
 
 __all__ = [
     'PK_TOL',

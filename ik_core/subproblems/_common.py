@@ -1,4 +1,5 @@
-"""Shared conventions of the subproblems.
+"""
+Shared conventions of the subproblems.
 
 * Every axis passes through the origin: callers subtract a point of the axis
   from their points first (seed 000: "let ω be a unit axis through the origin").
@@ -46,7 +47,8 @@ def sqrt_snapped_one(x_sq, scale_sq):
 
 @kernel
 def angle_pair(base, phi):
-    """The solutions ``base ± φ`` of ``cos(θ − base) = cos φ``: ``(count, base + φ, base − φ)``.
+    """
+    The solutions ``base ± φ`` of ``cos(θ − base) = cos φ``: ``(count, base + φ, base − φ)``.
 
     Where φ is 0 or π (``|sin φ| < 1e-12``: a tangency, reached by clamping)
     the two coincide: count 1 and the second NaN.
@@ -57,7 +59,8 @@ def angle_pair(base, phi):
 
 
 def as_batch(*arrays, scalars=0):
-    """Broadcast vectors (…, 3) and scalars to a common batch size N; returns 2-D / 1-D arrays.
+    """
+    Broadcast vectors (…, 3) and scalars to a common batch size N; returns 2-D / 1-D arrays.
 
     The last ``scalars`` arguments are scalars (shape () or (N,)), the others
     vectors (shape (3,) or (N, 3)) — said explicitly, because a batch of

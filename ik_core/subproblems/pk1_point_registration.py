@@ -1,4 +1,5 @@
-"""Paden–Kahan subproblem 1: rotate p onto q about one axis (seed 000, "PK1").
+"""
+Paden–Kahan subproblem 1: rotate p onto q about one axis (seed 000, "PK1").
 
 Find θ with ``R(k, θ) p = q`` for a unit axis ``k`` through the origin.
 Project both points perpendicular to the axis,
@@ -18,19 +19,20 @@ is equally close: 0 is returned (not exact unless p is on the axis too).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from ._common import as_batch, PK_TOL
 from ..geometry.vec3 import cross, dot, norm, scale, sub, vec
 from ..numerics.jit import batch_kernel, kernel, prange
-from ._common import PK_TOL, as_batch
 
 
 @kernel
 def pk1_rotate_onto_one(k, p, q, tol=PK_TOL):
-    """θ with ``R(k, θ) p = q`` for one problem (see the module docstring).
+    """
+    θ with ``R(k, θ) p = q`` for one problem (see the module docstring).
 
     ``k``, ``p``, ``q``: 3-tuples of floats (``k`` a unit axis through the origin);
     ``tol``: ``PK_TOL`` relative to ``max(|p|, |q|)``.

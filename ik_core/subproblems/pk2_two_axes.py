@@ -1,4 +1,5 @@
-"""Paden–Kahan subproblem 2: rotate p about k2, then about k1, onto q (seed 000, "PK2").
+"""
+Paden–Kahan subproblem 2: rotate p about k2, then about k1, onto q (seed 000, "PK2").
 
 Find every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q`` for unit axes
 ``k1``, ``k2`` that meet at the origin.  The intermediate point
@@ -31,22 +32,23 @@ or x on axis k1 — ``free2`` / ``free1``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from ._common import as_batch, PK_TOL, sqrt_snapped_one
+from .pk1_point_registration import pk1_rotate_onto_one
 from ..geometry.vec3 import add, cross, div, dot, norm, scale, sub, vec
 from ..numerics.jit import batch_kernel, kernel, prange
-from ._common import PK_TOL, as_batch, sqrt_snapped_one
-from .pk1_point_registration import pk1_rotate_onto_one
 
 _NAN3 = (math.nan, math.nan, math.nan)
 
 
 @kernel
 def pk2_plane_terms_one(u, v, b, s2):
-    """PK2's in-plane coefficients ``(α, β, |α k1 + β k2|²)`` for one problem.
+    """
+    PK2's in-plane coefficients ``(α, β, |α k1 + β k2|²)`` for one problem.
 
     From ``u = k1ᵀq̂``, ``v = k2ᵀp̂``, ``b = k1ᵀk2`` and ``s2 = |k1 × k2|²`` (floats).
     ``α = (u − b v)/s²`` and ``β = (v − b u)/s²`` as in the module docstring, but
@@ -72,7 +74,8 @@ def pk2_plane_terms_one(u, v, b, s2):
 
 @kernel
 def pk2_two_axes_one(k1, k2, p, q, tol=PK_TOL):
-    """Every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q``, one problem (see the module docstring).
+    """
+    Every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q``, one problem (see the module docstring).
 
     ``k1``, ``k2``, ``p``, ``q``: 3-tuples of floats (unit axes meeting at the
     origin); ``tol``: ``PK_TOL``.
@@ -152,7 +155,8 @@ def _pk2_rows(k1, k2, p, q, tol):
 
 
 def pk2_two_axes(k1, k2, p, q, tol=PK_TOL) -> PK2Result:
-    """Every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q``: :func:`pk2_two_axes_one` on every row.
+    """
+    Every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q``: :func:`pk2_two_axes_one` on every row.
 
     ``|p| ≠ |q|`` makes the answer least-squares (``exact`` False) but leaves the angles the
     best ones.

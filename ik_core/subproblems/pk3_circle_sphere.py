@@ -1,4 +1,5 @@
-"""Paden–Kahan subproblem 3: rotate p about k to a distance δ from q (seed 000, "PK3").
+"""
+Paden–Kahan subproblem 3: rotate p about k to a distance δ from q (seed 000, "PK3").
 
 Find every θ with ``|R(k, θ) p - q| = δ`` (unit ``k`` through the origin).
 The orbit of p is a circle; the distance constraint is a sphere; slicing the
@@ -24,20 +25,21 @@ axis) or ``d = 0`` (q on the axis): the distance does not depend on θ;
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from ._common import angle_pair, as_batch, PK_TOL, sqrt_snapped_one
 from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, scale, sub, vec
 from ..numerics.jit import batch_kernel, kernel, prange
-from ._common import PK_TOL, angle_pair, as_batch, sqrt_snapped_one
 
 
 @kernel
 def pk3_circle_sphere_one(k, p, q, delta, tol=PK_TOL):
-    """Every θ with ``|R(k, θ) p - q| = δ`` for one problem (see the module docstring).
+    """
+    Every θ with ``|R(k, θ) p - q| = δ`` for one problem (see the module docstring).
 
     ``k``, ``p``, ``q``: 3-tuples of floats (``k`` a unit axis through the
     origin); ``delta``: float; ``tol``: ``PK_TOL`` relative to
@@ -62,8 +64,9 @@ def pk3_circle_sphere_one(k, p, q, delta, tol=PK_TOL):
     dperp_sq = delta * delta - h * h
     dperp = sqrt_snapped_one(dperp_sq, sc * sc)
     gamma = math.atan2(dot(k, cross(p_perp, q_perp)), dot(p_perp, q_perp))
-    feasible = (dperp_sq >= -2.0 * ltol * sc and abs(r - dperp) <= d + ltol
-                and d <= r + dperp + ltol)
+    feasible = (
+        dperp_sq >= -2.0 * ltol * sc and abs(r - dperp) <= d + ltol and d <= r + dperp + ltol
+    )
     if feasible:
         cos_phi = (r * r + d * d - dperp * dperp) / (2.0 * r * d)
         count, a, b = angle_pair(gamma, math.acos(min(max(cos_phi, -1.0), 1.0)))
@@ -87,7 +90,8 @@ def _pk3_rows(k, p, q, delta, tol):
     free = np.empty(n, dtype=np.bool_)
     for i in prange(n):
         _, theta[i, 0], theta[i, 1], exact[i], free[i] = pk3_circle_sphere_one(
-            vec(k[i]), vec(p[i]), vec(q[i]), delta[i], tol)
+            vec(k[i]), vec(p[i]), vec(q[i]), delta[i], tol
+        )
     return theta, exact, free
 
 

@@ -1,4 +1,5 @@
-"""Subproblem 4 (beyond the seed; IK-Geo's subproblem 4): a circle meets a plane.
+"""
+Subproblem 4 (beyond the seed; IK-Geo's subproblem 4): a circle meets a plane.
 
 Find every θ with ``hᵀ R(k, θ) p = d`` for unit ``h``, unit ``k`` through the
 origin.  With Rodrigues (seed 002), ``R p = (kᵀp) k + cθ p⊥ + sθ (k × p)``::
@@ -22,15 +23,15 @@ for the three-parallel 6R family (θ1 from the offset along the parallel axes,
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from ._common import angle_pair, as_batch, PK_TOL, SNAP_SQ, sqrt_snapped_one
 from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, scale, sub, vec
 from ..numerics.jit import batch_kernel, kernel, prange
-from ._common import PK_TOL, SNAP_SQ, angle_pair, as_batch, sqrt_snapped_one
 
 # the rounding of e² (a few ε): smaller than PK3's snap, so a true φ of 1e-7 is kept
 TANGENT_SQ = 8 * np.finfo(float).eps
@@ -38,7 +39,8 @@ TANGENT_SQ = 8 * np.finfo(float).eps
 
 @kernel
 def sp4_circle_plane_one(h, k, p, d, tol=PK_TOL):
-    """Every θ with ``hᵀ R(k, θ) p = d`` for one problem (see the module docstring).
+    """
+    Every θ with ``hᵀ R(k, θ) p = d`` for one problem (see the module docstring).
 
     ``h``, ``k``, ``p``: 3-tuples of floats (``h``, ``k`` unit, ``k`` through
     the origin); ``d``: float; ``tol``: ``PK_TOL`` relative to ``max(|p|, |d|)``.
@@ -79,7 +81,8 @@ def _sp4_rows(h, k, p, d, tol):
     free = np.empty(n, dtype=np.bool_)
     for i in prange(n):
         _, theta[i, 0], theta[i, 1], exact[i], free[i] = sp4_circle_plane_one(
-            vec(h[i]), vec(k[i]), vec(p[i]), d[i], tol)
+            vec(h[i]), vec(k[i]), vec(p[i]), d[i], tol
+        )
     return theta, exact, free
 
 

@@ -1,4 +1,5 @@
-"""Subproblem 6 (beyond the seed; IK-Geo's subproblem 6): two angles, two circle–plane equations.
+"""
+Subproblem 6 (beyond the seed; IK-Geo's subproblem 6): two angles, two circle–plane equations.
 
 Find every (θ1, θ2) with, for unit axes ``k1``, ``k2`` through the origin::
 
@@ -37,16 +38,16 @@ True.  Callers check every solution by FK anyway.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
+from ._common import as_batch, PK_TOL
 from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, scale, sub, vec
 from ..numerics.jit import batch_kernel, kernel, prange
 from ..numerics.polynomial import IMAG_TOL, LEADING_TOL, quartic_real_roots_one
-from ._common import PK_TOL, as_batch
 
 # |det| of a block relative to |p||p'| of its two terms: below this it is singular
 DEGENERATE_DET = 1e-9
@@ -70,8 +71,10 @@ def _relative_det(a00, a01, a10, a11, pa, pb):
 def _conic_f(P, Q, S, U, V, W, th):
     """F(θ) of the module docstring and its derivative."""
     c, s = math.cos(th), math.sin(th)
-    return (P * c * c + 2.0 * Q * c * s + S * s * s + U * c + V * s + W,
-            2.0 * (S - P) * c * s + 2.0 * Q * (c * c - s * s) - U * s + V * c)
+    return (
+        P * c * c + 2.0 * Q * c * s + S * s * s + U * c + V * s + W,
+        2.0 * (S - P) * c * s + 2.0 * Q * (c * c - s * s) - U * s + V * c,
+    )
 
 
 @kernel
@@ -103,7 +106,8 @@ def _conic_on_unit_circle(b00, b01, b10, b11, g0, g1, theta):
 
 @kernel
 def sp6_two_circles_one(h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2, tol=PK_TOL):
-    """Every (θ1, θ2) solving the two equations of the module docstring, for one problem.
+    """
+    Every (θ1, θ2) solving the two equations of the module docstring, for one problem.
 
     ``h1`` … ``h4``, ``k1``, ``k2``, ``p1`` … ``p4``: 3-tuples of floats (unit
     ``h``, unit axes ``k`` through the origin); ``d1``, ``d2``: floats;
@@ -168,9 +172,21 @@ def _sp6_rows(h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2, tol):
     theta1, theta2 = np.empty((n, 4)), np.empty((n, 4))
     exact, degenerate = np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.bool_)
     for i in prange(n):
-        r = sp6_two_circles_one(vec(h1[i]), vec(h2[i]), vec(h3[i]), vec(h4[i]), vec(k1[i]),
-                                vec(k2[i]), vec(p1[i]), vec(p2[i]), vec(p3[i]), vec(p4[i]), d1[i],
-                                d2[i], tol)
+        r = sp6_two_circles_one(
+            vec(h1[i]),
+            vec(h2[i]),
+            vec(h3[i]),
+            vec(h4[i]),
+            vec(k1[i]),
+            vec(k2[i]),
+            vec(p1[i]),
+            vec(p2[i]),
+            vec(p3[i]),
+            vec(p4[i]),
+            d1[i],
+            d2[i],
+            tol,
+        )
         theta1[i, 0], theta2[i, 0], theta1[i, 1], theta2[i, 1] = r[1], r[2], r[3], r[4]
         theta1[i, 2], theta2[i, 2], theta1[i, 3], theta2[i, 3] = r[5], r[6], r[7], r[8]
         exact[i], degenerate[i] = r[9], r[10]
@@ -178,7 +194,8 @@ def _sp6_rows(h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2, tol):
 
 
 def sp6_two_circles(h1, h2, h3, h4, k1, k2, p1, p2, p3, p4, d1, d2, tol=PK_TOL) -> SP6Result:
-    """Every (θ1, θ2) solving the module docstring's equations: the kernel on every row.
+    """
+    Every (θ1, θ2) solving the module docstring's equations: the kernel on every row.
 
     :func:`sp6_two_circles_one` on each row of the broadcast inputs.
     """

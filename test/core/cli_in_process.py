@@ -1,4 +1,5 @@
-"""``python -m ik_core ARGS`` run through ``ik_core.cli.main`` in the test process.
+"""
+``python -m ik_core ARGS`` run through ``ik_core.cli.main`` in the test process.
 
 A subprocess pays ~2–3 s of imports per call; the command-line tests keep one real
 subprocess each for the exit code a shell sees and run their other cases here.

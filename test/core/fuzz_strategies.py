@@ -1,4 +1,5 @@
-"""Hypothesis strategies for the solver fuzz tests: chains per family, targets per kind, the invariants.
+"""
+Hypothesis strategies for the solver fuzz tests: chains per family, targets per kind, the invariants.
 
 A drawn case is a :class:`Case`: a chain (3R in standard or modified D–H with
 exact and near degeneracies, a 6R spherical-wrist arm in POE form, or a 6R arm
@@ -29,21 +30,28 @@ Target kinds:
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 
-import numpy as np
 from hypothesis import strategies as st
-
 from ik_core import Chain
 from ik_core.geometry import homogeneous, rodrigues
 from ik_core.refine import jacobian_and_pose
+import numpy as np
 
-LENGTH_KINDS = ("random", "random", "zero", "tiny")
-ALPHA_KINDS = ("random", "random", "zero", "pi", "tiny", "pi_minus_tiny", "half_pi")
-TARGET_KINDS_3R = ("random", "double_root", "near_double_root", "outside", "on_axis1", "home", "far")
-TARGET_KINDS_6R = ("random", "double_root", "near_double_root", "wrist_singular", "home", "far")
-SOLVER_NAMES = ("auto", "pieper", "paden_kahan", "dual_quaternion", "cga")
+LENGTH_KINDS = ('random', 'random', 'zero', 'tiny')
+ALPHA_KINDS = ('random', 'random', 'zero', 'pi', 'tiny', 'pi_minus_tiny', 'half_pi')
+TARGET_KINDS_3R = (
+    'random',
+    'double_root',
+    'near_double_root',
+    'outside',
+    'on_axis1',
+    'home',
+    'far',
+)
+TARGET_KINDS_6R = ('random', 'double_root', 'near_double_root', 'wrist_singular', 'home', 'far')
+SOLVER_NAMES = ('auto', 'pieper', 'paden_kahan', 'dual_quaternion', 'cga')
 
 
 @dataclass
@@ -59,8 +67,10 @@ class Case:
 
     def __repr__(self):
         c = self.chain
-        return (f"Case(kind={self.kind!r}, scale={self.scale:.3g}, notes={self.notes}, q_gen={None if self.q_gen is None else self.q_gen.tolist()},\n"
-                f"  axes={c.axes.tolist()},\n  points={c.points.tolist()},\n  home={c.home.tolist()},\n  target={self.target.tolist()})")
+        return (
+            f'Case(kind={self.kind!r}, scale={self.scale:.3g}, notes={self.notes}, q_gen={None if self.q_gen is None else self.q_gen.tolist()},\n'
+            f'  axes={c.axes.tolist()},\n  points={c.points.tolist()},\n  home={c.home.tolist()},\n  target={self.target.tolist()})'
+        )
 
 
 def _unit(rng):
@@ -69,21 +79,27 @@ def _unit(rng):
 
 
 def _length(kind, rng, scale, tiny):
-    if kind == "zero":
+    if kind == 'zero':
         return 0.0
-    if kind == "tiny":
+    if kind == 'tiny':
         return tiny * rng.choice([-1.0, 1.0])
     return scale * rng.uniform(0.2, 1.0) * rng.choice([-1.0, 1.0])
 
 
 def _alpha(kind, rng, tiny_angle):
-    return {"zero": 0.0, "pi": np.pi, "tiny": tiny_angle, "pi_minus_tiny": np.pi - tiny_angle, "half_pi": np.pi / 2 * rng.choice([-1.0, 1.0])}.get(
-        kind, rng.uniform(-np.pi, np.pi))
+    return {
+        'zero': 0.0,
+        'pi': np.pi,
+        'tiny': tiny_angle,
+        'pi_minus_tiny': np.pi - tiny_angle,
+        'half_pi': np.pi / 2 * rng.choice([-1.0, 1.0]),
+    }.get(kind, rng.uniform(-np.pi, np.pi))
 
 
 @st.composite
 def dh_3r_chains(draw):
-    """A 3R chain from D–H rows, each length exactly zero, tiny (1e-12..1e-4 m) or ordinary, each twist 0, π, near them or random.
+    """
+    A 3R chain from D–H rows, each length exactly zero, tiny (1e-12..1e-4 m) or ordinary, each twist 0, π, near them or random.
 
     Returns ``(chain, scale, notes)``.
     """
@@ -93,9 +109,20 @@ def dh_3r_chains(draw):
     d_kinds = [draw(st.sampled_from(LENGTH_KINDS)) for _ in range(3)]
     alpha_kinds = [draw(st.sampled_from(ALPHA_KINDS)) for _ in range(2)]
     tiny = 10.0 ** -draw(st.integers(4, 12))
-    convention = draw(st.sampled_from(("standard", "modified")))
+    convention = draw(st.sampled_from(('standard', 'modified')))
     chain = build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, convention)
-    return chain, scale, {"seed": seed, "a": a_kinds, "d": d_kinds, "alpha": alpha_kinds, "tiny": tiny, "convention": convention}
+    return (
+        chain,
+        scale,
+        {
+            'seed': seed,
+            'a': a_kinds,
+            'd': d_kinds,
+            'alpha': alpha_kinds,
+            'tiny': tiny,
+            'convention': convention,
+        },
+    )
 
 
 def build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, convention):
@@ -103,27 +130,34 @@ def build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, conventi
     rng = np.random.default_rng(seed)
     a = [_length(k, rng, scale, tiny) for k in a_kinds]
     d = [_length(k, rng, scale, tiny) for k in d_kinds]
-    alpha = [_alpha(k, rng, tiny / max(scale, 1e-300) if tiny < scale else tiny) for k in alpha_kinds] + [rng.uniform(-np.pi, np.pi)]
+    alpha = [
+        _alpha(k, rng, tiny / max(scale, 1e-300) if tiny < scale else tiny) for k in alpha_kinds
+    ] + [rng.uniform(-np.pi, np.pi)]
     offset = rng.uniform(-np.pi, np.pi, 3)
     tool = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), np.zeros(3))
-    chain = Chain.from_dh(a=a, alpha=alpha, d=d, theta_offset=offset, convention=convention, tool=tool)
+    chain = Chain.from_dh(
+        a=a, alpha=alpha, d=d, theta_offset=offset, convention=convention, tool=tool
+    )
     return chain
 
 
 @st.composite
 def wrist_6r_chains(draw):
-    """A 6R arm whose axes 4, 5, 6 meet at w; the first three of a 3R family (exact, near or generic), wrist axes random or aligned.
+    """
+    A 6R arm whose axes 4, 5, 6 meet at w; the first three of a 3R family (exact, near or generic), wrist axes random or aligned.
 
     ``aligned``: axis 6 = axis 4 at home (the wrist is singular at q5 = 0, as on most arms).
     Returns ``(chain, scale, notes)``.
     """
     seed = draw(st.integers(0, 2**32 - 1))
     scale = 10.0 ** draw(st.floats(-3.0, 3.0))
-    family = draw(st.sampled_from(("intersecting_12", "intersecting_23", "parallel_23", "generic")))
+    family = draw(
+        st.sampled_from(('intersecting_12', 'intersecting_23', 'parallel_23', 'generic'))
+    )
     near = draw(st.sampled_from((0.0, 0.0, 1e-12, 1e-9, 1e-6, 1e-4)))
-    wrist = draw(st.sampled_from(("random", "aligned")))
+    wrist = draw(st.sampled_from(('random', 'aligned')))
     chain = build_wrist_6r_chain(seed, scale, family, near, wrist)
-    return chain, scale, {"seed": seed, "family": family, "near": near, "wrist": wrist}
+    return chain, scale, {'seed': seed, 'family': family, 'near': near, 'wrist': wrist}
 
 
 def build_wrist_6r_chain(seed, scale, family, near, wrist):
@@ -132,26 +166,29 @@ def build_wrist_6r_chain(seed, scale, family, near, wrist):
     w = scale * rng.normal(size=3)
     axes = [_unit(rng) for _ in range(3)]
     points = [scale * rng.normal(size=3) for _ in range(3)]
-    if family == "intersecting_12":
+    if family == 'intersecting_12':
         points[1] = points[0] + scale * rng.normal() * axes[0] + near * _unit(rng)
-    elif family == "intersecting_23":
+    elif family == 'intersecting_23':
         points[2] = points[1] + scale * rng.normal() * axes[1] + near * _unit(rng)
-    elif family == "parallel_23":
+    elif family == 'parallel_23':
         axes[2] = axes[1] * rng.choice([-1.0, 1.0]) + near / scale * _unit(rng)
         axes[2] /= np.linalg.norm(axes[2])
     w4 = _unit(rng)
     w5 = _unit(rng)
     w5 = w5 - (w5 @ w4) * w4
     w5 /= np.linalg.norm(w5)
-    w6 = w4 * rng.choice([-1.0, 1.0]) if wrist == "aligned" else _unit(rng)
-    home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), w + scale * rng.normal(size=3))
+    w6 = w4 * rng.choice([-1.0, 1.0]) if wrist == 'aligned' else _unit(rng)
+    home = homogeneous(
+        rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), w + scale * rng.normal(size=3)
+    )
     chain = Chain(np.vstack([axes, [w4, w5, w6]]), np.vstack([points, [w, w, w]]), home)
     return chain
 
 
 @st.composite
 def three_parallel_6r_chains(draw):
-    """A 6R arm of the UR family: axes 2 ∥ 3 ∥ 4 (exactly or nearly), axes 5 and 6 intersecting or skew (also nearly).
+    """
+    A 6R arm of the UR family: axes 2 ∥ 3 ∥ 4 (exactly or nearly), axes 5 and 6 intersecting or skew (also nearly).
 
     ``wrist="ur_like"``: axes 1 and 5 ⟂ the parallel direction h and axis 6 ⟂ axis 5, as on the UR
     arms (the wrist is singular where axis 6 turns parallel to h); ``"random"``: any directions.
@@ -160,11 +197,21 @@ def three_parallel_6r_chains(draw):
     """
     seed = draw(st.integers(0, 2**32 - 1))
     scale = 10.0 ** draw(st.floats(-3.0, 3.0))
-    variant = draw(st.sampled_from(("56_intersecting", "56_intersecting", "56_skew")))
+    variant = draw(st.sampled_from(('56_intersecting', '56_intersecting', '56_skew')))
     near = draw(st.sampled_from((0.0, 0.0, 1e-12, 1e-9, 1e-6, 1e-4)))
-    wrist = draw(st.sampled_from(("ur_like", "random")))
+    wrist = draw(st.sampled_from(('ur_like', 'random')))
     chain = build_three_parallel_chain(seed, scale, variant, near, wrist)
-    return chain, scale, {"seed": seed, "family": "three_parallel", "variant": variant, "near": near, "wrist": wrist}
+    return (
+        chain,
+        scale,
+        {
+            'seed': seed,
+            'family': 'three_parallel',
+            'variant': variant,
+            'near': near,
+            'wrist': wrist,
+        },
+    )
 
 
 def build_three_parallel_chain(seed, scale, variant, near, wrist):
@@ -177,19 +224,23 @@ def build_three_parallel_chain(seed, scale, variant, near, wrist):
         x = x - (x @ v) * v
         return x / np.linalg.norm(x)
 
-    h1 = perp(h) if wrist == "ur_like" else _unit(rng)
-    h5 = perp(h) if wrist == "ur_like" else _unit(rng)
-    h6 = perp(h5) if wrist == "ur_like" else _unit(rng)
+    h1 = perp(h) if wrist == 'ur_like' else _unit(rng)
+    h5 = perp(h) if wrist == 'ur_like' else _unit(rng)
+    h6 = perp(h5) if wrist == 'ur_like' else _unit(rng)
     tilt = [near / scale * _unit(rng) for _ in range(2)]
     h3 = h * rng.choice([-1.0, 1.0]) + tilt[0]
     h4 = h * rng.choice([-1.0, 1.0]) + tilt[1]
     axes = [h1, h, h3 / np.linalg.norm(h3), h4 / np.linalg.norm(h4), h5, h6]
     points = [scale * rng.normal(size=3) for _ in range(5)]
-    if variant == "56_intersecting":
+    if variant == '56_intersecting':
         points.append(points[4] + scale * rng.normal() * h5 + near * _unit(rng))
     else:
-        points.append(points[4] + scale * rng.uniform(0.2, 1.0) * perp(h5) + scale * rng.normal() * h5)
-    home = homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), points[5] + scale * rng.normal(size=3))
+        points.append(
+            points[4] + scale * rng.uniform(0.2, 1.0) * perp(h5) + scale * rng.normal() * h5
+        )
+    home = homogeneous(
+        rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), points[5] + scale * rng.normal(size=3)
+    )
     chain = Chain(np.array(axes), np.array(points), home)
     return chain
 
@@ -198,25 +249,25 @@ def build_three_parallel_chain(seed, scale, variant, near, wrist):
 def three_parallel_cases(draw):
     """A :class:`Case` on a UR-family arm: FK of a random configuration, home, a wrist-singular pose (axis 6 ∥ h), or far."""
     chain, scale, notes = draw(three_parallel_6r_chains())
-    kind = draw(st.sampled_from(("random", "random", "wrist_singular", "home", "far")))
+    kind = draw(st.sampled_from(('random', 'random', 'wrist_singular', 'home', 'far')))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     q = rng.uniform(-np.pi, np.pi, 6)
-    if kind == "home":
+    if kind == 'home':
         q = np.zeros(6)
-    elif kind == "far":
+    elif kind == 'far':
         return Case(chain, _far(chain, rng, chain.fk), kind, None, scale, notes)
-    elif kind == "wrist_singular":
+    elif kind == 'wrist_singular':
         # θ5 turning axis 6 (as moved by joint 5 alone, at q5 = 0 ⟂ h5 on ur_like wrists) onto ±h
         h, h5, h6 = chain.axes[1], chain.axes[4], chain.axes[5]
-        if notes["wrist"] != "ur_like":
-            kind = "random"
+        if notes['wrist'] != 'ur_like':
+            kind = 'random'
         else:
             q[4] = float(np.arctan2(np.cross(h6, h) @ h5, h6 @ h)) + rng.choice([0.0, np.pi])
     return Case(chain, chain.fk(q), kind, q, scale, dict(notes, eps=None))
 
 
 def position_jacobian_det(chain, q):
-    """det of the 3×3 position Jacobian of the first three joints (tool point: home point, or w for 6R) at q (M, n)."""
+    """Det of the 3×3 position Jacobian of the first three joints (tool point: home point, or w for 6R) at q (M, n)."""
     J, _ = jacobian_and_pose(chain, q)
     return np.linalg.det(J[:, :3, :3])
 
@@ -231,7 +282,8 @@ def _position_point_jacobian(chain, q, point):
 
 
 def singular_configuration(chain, rng, point):
-    """A configuration of joints 1–3 (q1 random) where the Jacobian of ``point`` is singular, or None.
+    """
+    A configuration of joints 1–3 (q1 random) where the Jacobian of ``point`` is singular, or None.
 
     Scans q3 (then q2) on a grid for a sign change of the determinant and
     bisects it to rounding.  The determinant does not depend on q1.
@@ -281,19 +333,19 @@ def cases(draw, chains, kinds):
     q = rng.uniform(-np.pi, np.pi, n)
     notes = dict(notes, eps=10.0**-eps_exp)
     fk = (lambda q_: chain.fk_position(q_)) if n == 3 else chain.fk
-    if kind == "home":
+    if kind == 'home':
         q = np.zeros(n)
-    elif kind in ("double_root", "near_double_root", "outside"):
+    elif kind in ('double_root', 'near_double_root', 'outside'):
         q_sing = singular_configuration(chain, rng, wrist_point(chain))
         if q_sing is None:
-            kind = "random"
+            kind = 'random'
         else:
             q[:3] = q_sing
-            if kind != "double_root":
+            if kind != 'double_root':
                 J, _ = _position_point_jacobian(chain, q, wrist_point(chain))
                 U, S, Vt = np.linalg.svd(J)
-                notes["sigma_min"] = float(S[-1])
-                if kind == "near_double_root":
+                notes['sigma_min'] = float(S[-1])
+                if kind == 'near_double_root':
                     q[:3] = q[:3] + 10.0**-eps_exp * Vt[-1] * rng.choice([-1.0, 1.0])
                 else:
                     target = fk(q)
@@ -304,12 +356,14 @@ def cases(draw, chains, kinds):
                         target = target.copy()
                         target[:3, 3] += shift
                     return Case(chain, target, kind, None, scale, notes)
-    elif kind == "wrist_singular":
-        q[4] = 0.0  # aligned wrists: axes 4 and 6 line up; random wrists: an ordinary configuration
-    elif kind == "on_axis1":
+    elif kind == 'wrist_singular':
+        q[4] = (
+            0.0  # aligned wrists: axes 4 and 6 line up; random wrists: an ordinary configuration
+        )
+    elif kind == 'on_axis1':
         s = rng.uniform(-1.0, 1.0) * chain.scale
         return Case(chain, chain.points[0] + s * chain.axes[0], kind, None, scale, notes)
-    elif kind == "far":
+    elif kind == 'far':
         return Case(chain, _far(chain, rng, fk), kind, None, scale, notes)
     return Case(chain, fk(q), kind, q, scale, notes)
 
@@ -331,22 +385,26 @@ def wrapped_diff(a, b):
 
 
 def branch_matches(q_branch, flags, q_gen, tol):
-    """A branch is the generating configuration within ``tol`` rad, ignoring joints flagged free.
+    """
+    A branch is the generating configuration within ``tol`` rad, ignoring joints flagged free.
 
     A singular wrist (``wrist_singular``: axes 4 and 6 in line) determines only
     q4 ± q6, so joint 6 is not compared there either (FK has checked the pose).
     """
     n = len(q_gen)
-    skip = {i for i in range(n) if f"joint{i + 1}_free" in flags}
-    if "wrist_singular" in flags:
+    skip = {i for i in range(n) if f'joint{i + 1}_free' in flags}
+    if 'wrist_singular' in flags:
         skip |= {3, 5}
     keep = [i for i in range(n) if i not in skip]
     tol = np.broadcast_to(np.asarray(tol, dtype=float), (n,))[keep]  # one bound, or one per joint
-    return bool(np.all(np.abs(wrapped_diff(np.asarray(q_branch)[keep], np.asarray(q_gen)[keep])) <= tol))
+    return bool(
+        np.all(np.abs(wrapped_diff(np.asarray(q_branch)[keep], np.asarray(q_gen)[keep])) <= tol)
+    )
 
 
 def wrist_sigma(chain, q):
-    """Smallest singular value of the wrist's angular Jacobian (axes 4, 5, 6 as placed at q): 0 at a wrist singularity.
+    """
+    Smallest singular value of the wrist's angular Jacobian (axes 4, 5, 6 as placed at q): 0 at a wrist singularity.
 
     A position branch off by δ rad (a tangent of joints 1–3) turns R123 by ~δ, which moves the wrist angles by up to
     δ / wrist_sigma.
@@ -361,7 +419,7 @@ def fk_error(chain, q, target):
     if target.shape == (3,):
         return np.linalg.norm(T[:, :3, 3] - target, axis=1), np.zeros(len(T))
     dp = np.linalg.norm(T[:, :3, 3] - target[:3, 3], axis=1)
-    Rerr = np.einsum("ji,njk->nik", target[:3, :3], T[:, :3, :3])
+    Rerr = np.einsum('ji,njk->nik', target[:3, :3], T[:, :3, :3])
     ang = np.arccos(np.clip((np.trace(Rerr, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
     return dp, ang
 
@@ -371,17 +429,33 @@ def math_isclose_sets(qa, qb, tol):
     qa, qb = np.atleast_2d(qa), np.atleast_2d(qb)
     if len(qa) != len(qb):
         return False
-    return all(any(np.all(np.abs(wrapped_diff(x, y)) <= tol) for y in qb) for x in qa) and \
-        all(any(np.all(np.abs(wrapped_diff(x, y)) <= tol) for y in qa) for x in qb)
+    return all(any(np.all(np.abs(wrapped_diff(x, y)) <= tol) for y in qb) for x in qa) and all(
+        any(np.all(np.abs(wrapped_diff(x, y)) <= tol) for y in qa) for x in qb
+    )
 
 
-__all__ = ["Case", "SOLVER_NAMES", "TARGET_KINDS_3R", "TARGET_KINDS_6R", "branch_matches", "cases", "dh_3r_chains", "fk_error",
-           "math_isclose_sets", "math", "singular_configuration", "three_parallel_6r_chains", "three_parallel_cases", "wrist_6r_chains",
-           "wrapped_diff"]
+__all__ = [
+    'Case',
+    'SOLVER_NAMES',
+    'TARGET_KINDS_3R',
+    'TARGET_KINDS_6R',
+    'branch_matches',
+    'cases',
+    'dh_3r_chains',
+    'fk_error',
+    'math_isclose_sets',
+    'math',
+    'singular_configuration',
+    'three_parallel_6r_chains',
+    'three_parallel_cases',
+    'wrist_6r_chains',
+    'wrapped_diff',
+]
 
 
 def conditioning(case):
-    """How well the generating configuration is determined by the target: ``(sigma, fold)``, relative to the robot's size.
+    """
+    How well the generating configuration is determined by the target: ``(sigma, fold)``, relative to the robot's size.
 
     UR-family arms (no wrist centre): ``sigma`` are the largest and the two smallest singular values
     of the full 6×6 Jacobian at ``q_gen`` (position rows divided by the size), and ``fold`` is 0.
@@ -394,7 +468,7 @@ def conditioning(case):
     almost coincident) has a flat singular set and ``fold`` ≈ 0 — there a
     branch within the FK tolerance may lie far from ``q_gen`` in angle.
     """
-    if case.notes.get("family") == "three_parallel":
+    if case.notes.get('family') == 'three_parallel':
         J, _ = jacobian_and_pose(case.chain, np.asarray(case.q_gen, dtype=float)[None])
         J = J[0].copy()
         J[:3] /= case.chain.scale
@@ -408,5 +482,7 @@ def conditioning(case):
     for sgn in (-1.0, 1.0):
         q = np.array(case.q_gen, dtype=float)
         q[:3] += sgn * h * Vt[-1]
-        grow.append(np.linalg.svd(_position_point_jacobian(case.chain, q, point)[0], compute_uv=False)[-1])
+        grow.append(
+            np.linalg.svd(_position_point_jacobian(case.chain, q, point)[0], compute_uv=False)[-1]
+        )
     return S / case.chain.scale, (min(grow) - S[-1]) / (h * case.chain.scale)

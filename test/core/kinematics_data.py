@@ -2,18 +2,19 @@
 
 from pathlib import Path
 
+from ik_core import Chain
 import numpy as np
 
-from ik_core import Chain
-
-URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
-CUSTOM_3R_A1 = {"": 1.0, "_800": 0.8, "_600": 0.6, "_400": 0.4, "_0": 0.0}
+URDF_DIR = Path(__file__).resolve().parents[2] / 'urdf'
+CUSTOM_3R_A1 = {'': 1.0, '_800': 0.8, '_600': 0.6, '_400': 0.4, '_0': 0.0}
 SEED_Q_DEG = (-35.0, -10.0, -170.0)
 
 
 def custom_3r_dh(a1):
     """The seed-000 robot in standard D–H: a = (a1, 2, 1.5), α = (-90, 90, 0)°, d = (1, 1.25, 0.75)."""
-    return Chain.from_dh(a=[a1, 2.0, 1.5], alpha=np.radians([-90.0, 90.0, 0.0]), d=[1.0, 1.25, 0.75])
+    return Chain.from_dh(
+        a=[a1, 2.0, 1.5], alpha=np.radians([-90.0, 90.0, 0.0]), d=[1.0, 1.25, 0.75]
+    )
 
 
 def puma560_modified():
@@ -22,7 +23,7 @@ def puma560_modified():
         a=[0, 0, 0.4318, 0.0203, 0, 0],
         alpha=np.radians([0, -90, 0, -90, 90, -90]),
         d=[0, 0, 0.15005, 0.4318, 0, 0],
-        convention="modified",
+        convention='modified',
     )
 
 
@@ -32,11 +33,15 @@ def puma560_standard():
         a=[0, 0.4318, 0.0203, 0, 0, 0],
         alpha=np.radians([-90, 0, -90, 90, -90, 0]),
         d=[0, 0, 0.15005, 0.4318, 0, 0],
-        convention="standard",
+        convention='standard',
     )
 
 
-UR5E_DH = dict(d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996], a=[0, -0.425, -0.3922, 0, 0, 0], alpha=np.radians([90, 0, 0, 90, -90, 0]))
+UR5E_DH = dict(
+    d=[0.1625, 0, 0, 0.1333, 0.0997, 0.0996],
+    a=[0, -0.425, -0.3922, 0, 0, 0],
+    alpha=np.radians([90, 0, 0, 90, -90, 0]),
+)
 
 
 def ur5e_dh():
@@ -69,17 +74,18 @@ def _unit(rng):
 
 
 def random_3r_family(rng, family, scale=1.0, tool=None):
-    """A random 3R chain of a family: axes (3, 3), points (3, 3) and a tool point (3,).
+    """
+    A random 3R chain of a family: axes (3, 3), points (3, 3) and a tool point (3,).
 
     ``3r_intersecting_12``, ``3r_intersecting_23``, ``3r_parallel_23`` or ``3r_generic``.
     """
     axes = [_unit(rng) for _ in range(3)]
     points = [scale * rng.normal(size=3) for _ in range(3)]
-    if family == "3r_intersecting_12":
+    if family == '3r_intersecting_12':
         points[1] = points[0] + scale * rng.normal() * axes[0]
-    elif family == "3r_intersecting_23":
+    elif family == '3r_intersecting_23':
         points[2] = points[1] + scale * rng.normal() * axes[1]
-    elif family == "3r_parallel_23":
+    elif family == '3r_parallel_23':
         axes[2] = axes[1] * rng.choice([-1.0, 1.0])
     tool = scale * rng.normal(size=3) if tool is None else tool
     return np.array(axes), np.array(points), tool
@@ -88,7 +94,9 @@ def random_3r_family(rng, family, scale=1.0, tool=None):
 def random_pose(rng, scale=1.0):
     from ik_core.geometry import homogeneous, rodrigues
 
-    return homogeneous(rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), scale * rng.normal(size=3))
+    return homogeneous(
+        rodrigues(_unit(rng), rng.uniform(-np.pi, np.pi)), scale * rng.normal(size=3)
+    )
 
 
 def random_3r_chain(rng, family, scale=None):
@@ -112,7 +120,11 @@ def random_spherical_wrist_6r(rng, position_family, scale=None):
 
 def same_branch_sets(qa, qb, tol=1e-6):
     """Each branch of one set is in the other (wrap-aware)."""
-    return len(qa) == len(qb) and all(contains_config(qb, q, tol) for q in qa) and all(contains_config(qa, q, tol) for q in qb)
+    return (
+        len(qa) == len(qb)
+        and all(contains_config(qb, q, tol) for q in qa)
+        and all(contains_config(qa, q, tol) for q in qb)
+    )
 
 
 # The new robots' D–H tables as their makers publish them (tools/generate_arm_urdfs.py cites them)
@@ -120,31 +132,58 @@ def panda_dh():
     """Franka Emika Panda, Craig's modified D–H (Franka's FCI documentation), the flange 0.107 m on z7."""
     tool = np.eye(4)
     tool[2, 3] = 0.107
-    return Chain.from_dh(a=[0, 0, 0, 0.0825, -0.0825, 0, 0.088], alpha=np.radians([0, -90, 90, 90, -90, 90, 90]),
-                         d=[0.333, 0, 0.316, 0, 0.384, 0, 0], convention="modified", tool=tool)
+    return Chain.from_dh(
+        a=[0, 0, 0, 0.0825, -0.0825, 0, 0.088],
+        alpha=np.radians([0, -90, 90, 90, -90, 90, 90]),
+        d=[0.333, 0, 0.316, 0, 0.384, 0, 0],
+        convention='modified',
+        tool=tool,
+    )
 
 
 def iiwa14_dh():
     """KUKA LBR iiwa 14 R820, standard D–H: d = (0.36, 0, 0.42, 0, 0.4, 0, 0.126), a = 0."""
-    return Chain.from_dh(a=[0] * 7, alpha=np.radians([-90, 90, 90, -90, -90, 90, 0]), d=[0.36, 0, 0.42, 0, 0.4, 0, 0.126])
+    return Chain.from_dh(
+        a=[0] * 7,
+        alpha=np.radians([-90, 90, 90, -90, -90, 90, 0]),
+        d=[0.36, 0, 0.42, 0, 0.4, 0, 0.126],
+    )
 
 
 def gen3_dh():
     """Kinova Gen3 7-DOF, the classic D–H table of Kinova's user guide (base Rx(π), θ offsets π on joints 2–7)."""
     base = np.diag([1.0, -1.0, -1.0, 1.0])
-    d = [-(0.1564 + 0.1284), -(0.0054 + 0.0064), -(0.2104 + 0.2104), -(0.0064 + 0.0064), -(0.2084 + 0.1059), 0.0, -(0.1059 + 0.0615)]
-    return Chain.from_dh(a=[0] * 7, alpha=np.radians([90, 90, 90, 90, 90, 90, 180]), d=d, theta_offset=np.radians([0] + [180] * 6),
-                         base=base)
+    d = [
+        -(0.1564 + 0.1284),
+        -(0.0054 + 0.0064),
+        -(0.2104 + 0.2104),
+        -(0.0064 + 0.0064),
+        -(0.2084 + 0.1059),
+        0.0,
+        -(0.1059 + 0.0615),
+    ]
+    return Chain.from_dh(
+        a=[0] * 7,
+        alpha=np.radians([90, 90, 90, 90, 90, 90, 180]),
+        d=d,
+        theta_offset=np.radians([0] + [180] * 6),
+        base=base,
+    )
 
 
 def irb6640_dh():
     """ABB IRB 6640-180/2.55, standard D–H of ABB's dimensions (0.78, 0.32, 1.075, 0.2, 1.1425, 0.2 m)."""
-    return Chain.from_dh(a=[0.32, 1.075, 0.2, 0, 0, 0], alpha=np.radians([-90, 0, -90, 90, -90, 0]), d=[0.78, 0, 0, 1.1425, 0, 0.2],
-                         theta_offset=np.radians([0, -90, 0, 0, 0, 0]))
+    return Chain.from_dh(
+        a=[0.32, 1.075, 0.2, 0, 0, 0],
+        alpha=np.radians([-90, 0, -90, 90, -90, 0]),
+        d=[0.78, 0, 0, 1.1425, 0, 0.2],
+        theta_offset=np.radians([0, -90, 0, 0, 0, 0]),
+    )
 
 
 def irb6640_poe():
-    """The IRB 6640-180/2.55 as IK-Geo's test robot: axes h = (z, y, y, x, y, x), offsets p01 … p6T.
+    """
+    The IRB 6640-180/2.55 as IK-Geo's test robot: axes h = (z, y, y, x, y, x), offsets p01 … p6T.
 
     ``(axes (6, 3), points (6, 3), tool point (3,))``: joint i's point is p01 + … + p(i-1)i, with
     p = (0.78z, 0.32x, 1.075z, 0.2z, 1.1425x, 0.2x, 0).

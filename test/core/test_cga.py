@@ -1,4 +1,5 @@
-"""Solver cga (the CGA preview of seed 000): every step against clifford's G(4,1), the slides' numbers,
+"""
+Solver cga (the CGA preview of seed 000): every step against clifford's G(4,1), the slides' numbers,
 the same branches as pieper, and the degenerate cases of its module docstring.
 
 The oracle is clifford (``clifford.g3c``), not kingdon: its g3c module is the conformal model itself
@@ -9,18 +10,24 @@ package already has, where kingdon brings ipython and notebook widgets along.
 
 import math
 
-import numpy as np
-import pytest
 from clifford.g3c import down, e1, e2, e3, einf, up
-
-from ik_core import Chain, UnsupportedChain, load_urdf, solve, solve_batch
+from ik_core import Chain, load_urdf, solve, solve_batch, UnsupportedChain
 from ik_core.geometry import rodrigues, translation
 from ik_core.solvers import SOLVERS
-from ik_core.solvers.cga import circle_at, cga_model, meet_terms
+from ik_core.solvers.cga import cga_model, circle_at, meet_terms
+import numpy as np
+import pytest
 
 from .fuzz_strategies import position_jacobian_det
-from .kinematics_data import (URDF_DIR, contains_config, puma560_standard, random_3r_chain, random_spherical_wrist_6r,
-                              random_standard_3r, same_branch_sets)
+from .kinematics_data import (
+    contains_config,
+    puma560_standard,
+    random_3r_chain,
+    random_spherical_wrist_6r,
+    random_standard_3r,
+    same_branch_sets,
+    URDF_DIR,
+)
 
 RNG = np.random.default_rng(1717)
 I3 = e1 ^ e2 ^ e3
@@ -58,7 +65,7 @@ def orbit_circle(w, r, p):
 
 
 def custom_3r():
-    return load_urdf(URDF_DIR / "custom_3R_new.urdf")
+    return load_urdf(URDF_DIR / 'custom_3R_new.urdf')
 
 
 def raised_target(chain):
@@ -81,7 +88,7 @@ def test_rotor_sandwich_is_the_joint_rotation():
 def test_circles_match_the_oracle():
     """C_B = Orb_ω1(p_d) and C_A(θ2) = M2 C_A M̃2: the kernel's centre, radius and plane are the oracle's circles."""
     for _ in range(10):
-        chain, _ = random_3r_chain(RNG, "3r_generic", scale=1.0)
+        chain, _ = random_3r_chain(RNG, '3r_generic', scale=1.0)
         model = cga_model(chain)
         p_d = chain.fk_position(RNG.uniform(-np.pi, np.pi, 3))
         t = meet_terms(model, p_d)
@@ -106,20 +113,20 @@ def _w_basis(t):
     """w1, w2, w3 of the module docstring: X(x(φ)) = cos φ w1 + sin φ w2 + w3."""
     w1 = t.rho_b * (mv(t.e1) + float(t.b @ t.e1) * einf)
     w2 = t.rho_b * (mv(t.e2) + float(t.b @ t.e2) * einf)
-    w3 = up(mv(t.b)) + 0.5 * t.rho_b ** 2 * einf
+    w3 = up(mv(t.b)) + 0.5 * t.rho_b**2 * einf
     return w1, w2, w3
 
 
 def test_meet_and_its_square_match_the_oracle():
     """X(θ2) = (C_A(θ2)* ∧ C_B*)* is the kernel's N^k w_k up to a factor, and X·X = κ F(θ2) with one κ > 0."""
     for _ in range(4):
-        chain, _ = random_3r_chain(RNG, "3r_generic", scale=1.0)
+        chain, _ = random_3r_chain(RNG, '3r_generic', scale=1.0)
         model = cga_model(chain)
         p_d = chain.fk_position(RNG.uniform(-np.pi, np.pi, 3))
         t = meet_terms(model, p_d)
         w = _w_basis(t)
         for k in range(3):  # the points of C_B span W with metric diag(ρB², ρB², -ρB²)
-            assert abs(float(w[k] | w[k]) - (t.rho_b ** 2 if k < 2 else -t.rho_b ** 2)) < 1e-10
+            assert abs(float(w[k] | w[k]) - (t.rho_b**2 if k < 2 else -(t.rho_b**2))) < 1e-10
         C_A = orbit_circle(chain.axes[2], chain.points[2], chain.home[:3, 3])
         C_B = orbit_circle(chain.axes[0], chain.points[0], p_d)
         kappas = []
@@ -149,8 +156,11 @@ def test_second_harmonics_cancel_and_the_quartic_is_the_conic():
             direct = np.cross(L[:3] @ m, L[3:] @ m)
             assert np.allclose(direct, t.N(th), atol=1e-11 * np.abs(t.meet).max())
             tt = math.tan(th / 2)
-            assert np.isclose(np.polyval(t.quartic, tt), (1 + tt * tt) ** 2 * t.F(th),
-                              atol=1e-10 * np.abs(t.quartic).max() * (1 + tt * tt) ** 2)
+            assert np.isclose(
+                np.polyval(t.quartic, tt),
+                (1 + tt * tt) ** 2 * t.F(th),
+                atol=1e-10 * np.abs(t.quartic).max() * (1 + tt * tt) ** 2,
+            )
 
 
 def test_at_every_branch_the_meet_is_a_real_point_on_both_circles():
@@ -159,10 +169,12 @@ def test_at_every_branch_the_meet_is_a_real_point_on_both_circles():
     p_d = raised_target(chain)
     C_A = orbit_circle(chain.axes[2], chain.points[2], chain.home[:3, 3])
     C_B = orbit_circle(chain.axes[0], chain.points[0], p_d)
-    sol = solve(chain, p_d, solver="cga", respect_limits=False)
+    sol = solve(chain, p_d, solver='cga', respect_limits=False)
     assert sol.count == 2
     for q in sol.q:
-        X = (sandwich(rotor(chain.axes[1], chain.points[1], q[1]), C_A).dual() ^ C_B.dual()).dual()(1)
+        X = (
+            sandwich(rotor(chain.axes[1], chain.points[1], q[1]), C_A).dual() ^ C_B.dual()
+        ).dual()(1)
         assert abs(float(X | X)) <= 1e-9 * mag(X) ** 2
         x = euclid(down(X))
         r1 = chain.points[0]
@@ -173,8 +185,8 @@ def test_at_every_branch_the_meet_is_a_real_point_on_both_circles():
 def test_the_slides_raised_target():
     """'CGA view · choose a branch': two branches, θ2 = −46.888°, −132.273°, θ3 = −97.515°, −39.698°, θ1 = 8.561°."""
     chain = custom_3r()
-    sol = solve(chain, raised_target(chain), solver="cga", respect_limits=False)
-    assert sol.count == 2 and sol.reason == ""
+    sol = solve(chain, raised_target(chain), solver='cga', respect_limits=False)
+    assert sol.count == 2 and sol.reason == ''
     deg = np.degrees(sol.q)
     by_theta2 = {round(float(q[1]), 3): q for q in deg}
     assert set(by_theta2) == {-46.888, -132.273}
@@ -187,9 +199,15 @@ def test_the_slides_raised_target():
 def test_the_seed_target_has_pieper_s_four_branches():
     chain = custom_3r()
     p = chain.fk_position(np.radians([-35.0, -10.0, -170.0]))
-    sol = solve(chain, p, solver="cga", respect_limits=False)
-    expected = np.radians([[-35, -10, -170], [-14.656, -6.606, -147.608], [178.402, -147.533, -61.150],
-                           [-69.098, -61.976, 166.678]])
+    sol = solve(chain, p, solver='cga', respect_limits=False)
+    expected = np.radians(
+        [
+            [-35, -10, -170],
+            [-14.656, -6.606, -147.608],
+            [178.402, -147.533, -61.150],
+            [-69.098, -61.976, 166.678],
+        ]
+    )
     assert sol.count == 4
     assert all(contains_config(sol.q, q, 1e-4) for q in expected)
 
@@ -199,12 +217,12 @@ def test_same_branch_set_as_pieper_on_random_generic_chains():
     compared = 0
     for _ in range(400):
         chain, _ = random_standard_3r(RNG)
-        if SOLVERS["pieper"].support(chain) is not None:
+        if SOLVERS['pieper'].support(chain) is not None:
             continue
         q = RNG.uniform(-np.pi, np.pi, 3)
         p = chain.fk_position(q)
-        a = solve(chain, p, solver="cga", respect_limits=False)
-        b = solve(chain, p, solver="pieper", respect_limits=False)
+        a = solve(chain, p, solver='cga', respect_limits=False)
+        b = solve(chain, p, solver='pieper', respect_limits=False)
         if any(a.flags) or any(b.flags):
             continue  # tangents and free joints are the degenerate tests' business
         assert contains_config(a.q, q, 1e-6)
@@ -216,25 +234,27 @@ def test_same_branch_set_as_pieper_on_random_generic_chains():
 
 def test_same_branch_set_as_paden_kahan_where_pieper_does_not_apply():
     """a1 = 0 (axes 1 and 2 intersect): pieper refuses, cga does not."""
-    chain = load_urdf(URDF_DIR / "custom_3R_new_0.urdf")
-    assert SOLVERS["pieper"].support(chain) is not None and SOLVERS["cga"].support(chain) is None
+    chain = load_urdf(URDF_DIR / 'custom_3R_new_0.urdf')
+    assert SOLVERS['pieper'].support(chain) is not None and SOLVERS['cga'].support(chain) is None
     for q in RNG.uniform(-np.pi, np.pi, (50, 3)):
         p = chain.fk_position(q)
-        a = solve(chain, p, solver="cga", respect_limits=False)
-        b = solve(chain, p, solver="paden_kahan", respect_limits=False)
+        a = solve(chain, p, solver='cga', respect_limits=False)
+        b = solve(chain, p, solver='paden_kahan', respect_limits=False)
         assert contains_config(a.q, q, 1e-6)
         assert same_branch_sets(a.q, b.q, 1e-6)
 
 
 def test_arm_whose_axes_1_and_3_stay_coplanar_every_meet_a_point_pair():
-    """dq_6r's first three joints: the circles are mirror images in the plane of axes 1 and 3, so every real
-    meet is a cospherical point pair at a double root of F; the branches are pieper's, to rounding, unflagged."""
-    chain = load_urdf(URDF_DIR / "dq_6r.urdf")
+    """
+    dq_6r's first three joints: the circles are mirror images in the plane of axes 1 and 3, so every real
+    meet is a cospherical point pair at a double root of F; the branches are pieper's, to rounding, unflagged.
+    """
+    chain = load_urdf(URDF_DIR / 'dq_6r.urdf')
     sub = Chain(chain.axes[:3], chain.points[:3], translation(chain.points[3]))
     for q in RNG.uniform(-np.pi, np.pi, (200, 3)):
         p = sub.fk_position(q)
-        a = solve(sub, p, solver="cga", respect_limits=False)
-        b = solve(sub, p, solver="pieper", respect_limits=False)
+        a = solve(sub, p, solver='cga', respect_limits=False)
+        b = solve(sub, p, solver='pieper', respect_limits=False)
         assert same_branch_sets(a.q, b.q, 1e-9), (a.q, b.q)
         assert not any(a.flags) and np.all(a.residual <= 1e-12)
 
@@ -243,24 +263,30 @@ def test_solve_equals_solve_batch():
     for _ in range(40):
         chain, _ = random_standard_3r(RNG)
         P = chain.fk_position(RNG.uniform(-np.pi, np.pi, (40, 3)))
-        bat = solve_batch(chain, P, solver="cga", respect_limits=False)
+        bat = solve_batch(chain, P, solver='cga', respect_limits=False)
         for i, p in enumerate(P):
-            one = solve(chain, p, solver="cga", respect_limits=False)
+            one = solve(chain, p, solver='cga', respect_limits=False)
             assert one.count == bat.count[i]
             assert np.allclose(one.q, bat[i].q, atol=1e-12)
             assert one.flags == bat[i].flags
 
 
 def test_spherical_wrist_arms_the_same_branches_as_pieper():
-    chains = [puma560_standard()] + [random_spherical_wrist_6r(RNG, "3r_generic", 1.0)[0] for _ in range(5)]
+    chains = [puma560_standard()] + [
+        random_spherical_wrist_6r(RNG, '3r_generic', 1.0)[0] for _ in range(5)
+    ]
     for chain in chains:
-        assert SOLVERS["cga"].support(chain) is None
+        assert SOLVERS['cga'].support(chain) is None
         Q = RNG.uniform(-np.pi, np.pi, (20, 6))
         T = chain.fk(Q)
-        bat = solve_batch(chain, T, solver="cga", respect_limits=False)
+        bat = solve_batch(chain, T, solver='cga', respect_limits=False)
         for i, (q, pose) in enumerate(zip(Q, T)):
-            a = solve(chain, pose, solver="cga", respect_limits=False)
-            b = solve(chain, pose, solver="pieper", respect_limits=False) if SOLVERS["pieper"].support(chain) is None else None
+            a = solve(chain, pose, solver='cga', respect_limits=False)
+            b = (
+                solve(chain, pose, solver='pieper', respect_limits=False)
+                if SOLVERS['pieper'].support(chain) is None
+                else None
+            )
             assert contains_config(a.q, q, 1e-6)
             assert a.count == bat.count[i] and np.allclose(a.q, bat[i].q, atol=1e-12)
             if b is not None and not any(a.flags) and not any(b.flags):
@@ -282,21 +308,30 @@ def test_tangent_meet_gives_one_branch_flagged_double_root():
     lo, hi = grid[k], grid[k + 1]
     for _ in range(100):
         mid = 0.5 * (lo + hi)
-        if np.sign(position_jacobian_det(chain, np.array([[0.4, -0.7, mid]]))[0]) == np.sign(det[k]):
+        if np.sign(position_jacobian_det(chain, np.array([[0.4, -0.7, mid]]))[0]) == np.sign(
+            det[k]
+        ):
             lo = mid
         else:
             hi = mid
     q = np.array([0.4, -0.7, 0.5 * (lo + hi)])
     p = chain.fk_position(q)
-    sol = solve(chain, p, solver="cga", respect_limits=False)
+    sol = solve(chain, p, solver='cga', respect_limits=False)
     _assert_reaches(chain, sol, p, 1e-8)
     near = [i for i, b in enumerate(sol.q) if contains_config([b], q, 1e-4)]
-    assert len(near) == 1 and "double_root" in sol.flags[near[0]]
+    assert len(near) == 1 and 'double_root' in sol.flags[near[0]]
 
 
 def _axis3_meets_axis1(chain):
     """The θ2 where axis 3, carried by joint 2, meets axis 1 (a chain whose axes 1 and 2 intersect)."""
-    w1, r1, w2, r2, w3, r3 = chain.axes[0], chain.points[0], chain.axes[1], chain.points[1], chain.axes[2], chain.points[2]
+    w1, r1, w2, r2, w3, r3 = (
+        chain.axes[0],
+        chain.points[0],
+        chain.axes[1],
+        chain.points[1],
+        chain.axes[2],
+        chain.points[2],
+    )
 
     def f(th):
         R = rodrigues(w2, th)
@@ -313,17 +348,21 @@ def _axis3_meets_axis1(chain):
 
 
 def test_cospherical_circles_meet_in_a_point_pair():
-    """a1 = 0: where axis 3 (carried by joint 2) meets axis 1 the circles lie on one sphere, and both
-    points of their point pair are branches with the same θ2."""
-    chain = load_urdf(URDF_DIR / "custom_3R_new_0.urdf")
+    """
+    a1 = 0: where axis 3 (carried by joint 2) meets axis 1 the circles lie on one sphere, and both
+    points of their point pair are branches with the same θ2.
+    """
+    chain = load_urdf(URDF_DIR / 'custom_3R_new_0.urdf')
     th2 = _axis3_meets_axis1(chain)
     q = np.array([0.3, th2, 1.1])
     p = chain.fk_position(q)
-    sol = solve(chain, p, solver="cga", respect_limits=False)
+    sol = solve(chain, p, solver='cga', respect_limits=False)
     _assert_reaches(chain, sol, p, 1e-8)
     same = [b for b in sol.q if abs(math.remainder(b[1] - th2, 2 * np.pi)) < 1e-6]
     assert len(same) == 2 and contains_config(same, q, 1e-6)
-    assert same_branch_sets(sol.q, solve(chain, p, solver="paden_kahan", respect_limits=False).q, 1e-6)
+    assert same_branch_sets(
+        sol.q, solve(chain, p, solver='paden_kahan', respect_limits=False).q, 1e-6
+    )
 
 
 def test_coinciding_circles_give_a_free_joint_1():
@@ -331,17 +370,19 @@ def test_coinciding_circles_give_a_free_joint_1():
     axes = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
     points = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]])
     chain = Chain(axes, points, translation([0.5, 0.0, 0.3]))
-    assert SOLVERS["cga"].support(chain) is None
+    assert SOLVERS['cga'].support(chain) is None
     p = chain.fk_position(np.array([0.7, 0.0, 0.0]))
-    sol = solve(chain, p, solver="cga", respect_limits=False)
+    sol = solve(chain, p, solver='cga', respect_limits=False)
     _assert_reaches(chain, sol, p, 1e-7)
-    free = [i for i, f in enumerate(sol.flags) if "joint1_free" in f]
-    assert free and all(abs(math.remainder(sol.q[i][0] + sol.q[i][2] - 0.7, 2 * np.pi)) < 1e-6 for i in free)
+    free = [i for i, f in enumerate(sol.flags) if 'joint1_free' in f]
+    assert free and all(
+        abs(math.remainder(sol.q[i][0] + sol.q[i][2] - 0.7, 2 * np.pi)) < 1e-6 for i in free
+    )
 
 
 def test_target_on_axis_1_gives_a_free_joint_1():
     """C_B of zero radius: the target point must lie on C_A(θ2); θ1 = 0 represents every θ1."""
-    base, _ = random_3r_chain(RNG, "3r_generic", scale=1.0)
+    base, _ = random_3r_chain(RNG, '3r_generic', scale=1.0)
     q = RNG.uniform(-np.pi, np.pi, 3)
     q[0] = 0.0
     x = base.fk_position(q)  # joint 1 does not move x once axis 1 passes through it
@@ -350,31 +391,31 @@ def test_target_on_axis_1_gives_a_free_joint_1():
     points[0] = x - 0.4 * w1
     chain = Chain(base.axes, points, base.home)
     x = chain.fk_position(q)
-    sol = solve(chain, x, solver="cga", respect_limits=False)
+    sol = solve(chain, x, solver='cga', respect_limits=False)
     _assert_reaches(chain, sol, x, 1e-8)
-    assert all("joint1_free" in f for f in sol.flags)
+    assert all('joint1_free' in f for f in sol.flags)
     assert contains_config(sol.q, q, 1e-6)
 
 
 def test_tool_on_axis_3_is_unsupported():
     base = custom_3r()
     home = translation(base.points[2] + 0.3 * base.axes[2])
-    with pytest.raises(UnsupportedChain, match="axis 3"):
-        solve(Chain(base.axes, base.points, home), np.array([1.0, 0.5, 1.0]), solver="cga")
+    with pytest.raises(UnsupportedChain, match='axis 3'):
+        solve(Chain(base.axes, base.points, home), np.array([1.0, 0.5, 1.0]), solver='cga')
 
 
 def test_coinciding_axes_are_unsupported():
     axes = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
     points = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.5], [0.0, 0.0, 1.0]])
     chain = Chain(axes, points, translation([0.5, 0.2, 1.3]))
-    with pytest.raises(UnsupportedChain, match="axes 1 and 2 coincide"):
-        solve(chain, np.array([1.0, 0.5, 1.0]), solver="cga")
+    with pytest.raises(UnsupportedChain, match='axes 1 and 2 coincide'):
+        solve(chain, np.array([1.0, 0.5, 1.0]), solver='cga')
 
 
 def test_unreachable_target_gives_zero_branches_and_the_reason():
     chain = custom_3r()
     for p in ([9.0, 0.0, 0.0], [0.2, 0.0, 9.0]):
-        one = solve(chain, np.array(p), solver="cga")
-        bat = solve_batch(chain, np.array([p]), solver="cga")
+        one = solve(chain, np.array(p), solver='cga')
+        bat = solve_batch(chain, np.array([p]), solver='cga')
         assert one.count == 0 == bat.count[0]
-        assert "never meets" in one.reason and one.reason == bat.reasons[0]
+        assert 'never meets' in one.reason and one.reason == bat.reasons[0]

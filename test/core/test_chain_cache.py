@@ -1,12 +1,11 @@
 """What a chain derives once: one entry per concept, shared by every solver that asks for it."""
 
-import pytest
-
-from ik_core import UnsupportedChain, choose_solver, load_urdf
-from ik_core.model.chain_cache import UNSET, ChainCache
+from ik_core import choose_solver, load_urdf, UnsupportedChain
+from ik_core.model.chain_cache import ChainCache, UNSET
 from ik_core.model.families import classify_chain
 from ik_core.solvers import SOLVERS
 from ik_core.solvers.spherical_wrist import wrist_subchain
+import pytest
 
 from .kinematics_data import URDF_DIR
 

@@ -11,8 +11,9 @@ from .kinematics_data import URDF_DIR
 
 
 def run(*args, timeout=60):
-    return subprocess.run([sys.executable, "-m", "ik_core", *args], capture_output=True, text=True,
-                          timeout=timeout)
+    return subprocess.run(
+        [sys.executable, '-m', 'ik_core', *args], capture_output=True, text=True, timeout=timeout
+    )
 
 
 @pytest.fixture
@@ -21,10 +22,18 @@ def run_here():
 
 
 def test_solve_prints_the_four_seed_branches_in_degrees():
-    r = run("solve", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", "1.7018", "0.0164", "1.8294")
+    r = run(
+        'solve',
+        '--urdf',
+        str(URDF_DIR / 'custom_3R_new.urdf'),
+        '--point',
+        '1.7018',
+        '0.0164',
+        '1.8294',
+    )
     assert r.returncode == 0, r.stderr
-    assert "solver pieper" in r.stdout and "4 branches (degrees" in r.stdout
-    rows = [line.split() for line in r.stdout.splitlines() if re.match(r"^\s+\d+\s+-?\d", line)]
+    assert 'solver pieper' in r.stdout and '4 branches (degrees' in r.stdout
+    rows = [line.split() for line in r.stdout.splitlines() if re.match(r'^\s+\d+\s+-?\d', line)]
     assert len(rows) == 4
     angles = sorted(tuple(round(float(v)) for v in row[1:4]) for row in rows)
     assert angles == sorted([(-69, -62, 167), (-35, -10, -170), (-15, -7, -148), (178, -148, -61)])
@@ -33,33 +42,64 @@ def test_solve_prints_the_four_seed_branches_in_degrees():
 
 
 def test_unreachable_exits_1_with_reason(run_here):
-    r = run_here("solve", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", "30", "0", "0")
-    assert r.returncode == 1 and "0 branches: unreachable" in r.stdout
+    r = run_here(
+        'solve', '--urdf', str(URDF_DIR / 'custom_3R_new.urdf'), '--point', '30', '0', '0'
+    )
+    assert r.returncode == 1 and '0 branches: unreachable' in r.stdout
 
 
 def test_unsupported_chain_and_bad_input_exit_2(run_here):
-    r = run_here("solve", "--urdf", str(URDF_DIR / "custom_3R_new_0.urdf"), "--point", "1", "0", "1", "--solver", "pieper")
-    assert r.returncode == 2 and "axes 1 and 2 intersect" in r.stderr
-    r = run_here("solve", "--urdf", str(URDF_DIR / "custom_3R_new.urdf"), "--point", "nan", "0", "1")
-    assert r.returncode == 2 and "NaN" in r.stderr
-    r = run_here("solve", "--urdf", "/no/such.urdf", "--point", "1", "0", "1")
-    assert r.returncode == 2 and "does not exist" in r.stderr
+    r = run_here(
+        'solve',
+        '--urdf',
+        str(URDF_DIR / 'custom_3R_new_0.urdf'),
+        '--point',
+        '1',
+        '0',
+        '1',
+        '--solver',
+        'pieper',
+    )
+    assert r.returncode == 2 and 'axes 1 and 2 intersect' in r.stderr
+    r = run_here(
+        'solve', '--urdf', str(URDF_DIR / 'custom_3R_new.urdf'), '--point', 'nan', '0', '1'
+    )
+    assert r.returncode == 2 and 'NaN' in r.stderr
+    r = run_here('solve', '--urdf', '/no/such.urdf', '--point', '1', '0', '1')
+    assert r.returncode == 2 and 'does not exist' in r.stderr
 
 
 def test_pose_target_on_a_6r_arm(run_here):
-    r = run_here("solve", "--urdf", str(URDF_DIR / "puma560.urdf"), "--pose", "0.4", "0.2", "0.1", "0", "1.57", "0")
+    r = run_here(
+        'solve',
+        '--urdf',
+        str(URDF_DIR / 'puma560.urdf'),
+        '--pose',
+        '0.4',
+        '0.2',
+        '0.1',
+        '0',
+        '1.57',
+        '0',
+    )
     assert r.returncode == 0, r.stderr
-    assert "solver paden_kahan" in r.stdout and "8 branches" in r.stdout
+    assert 'solver paden_kahan' in r.stdout and '8 branches' in r.stdout
 
 
 def test_warmup_compiles_every_family_with_every_solver_that_takes_it():
-    r = run("warmup", timeout=900)  # a cold cache compiles every kernel (minutes on a loaded 2-core machine)
+    r = run(
+        'warmup', timeout=900
+    )  # a cold cache compiles every kernel (minutes on a loaded 2-core machine)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
-    for family, solver in [("3r_generic", "pieper"), ("3r_intersecting_12", "paden_kahan"), ("6r_wrist_dq_paper", "dual_quaternion"),
-                           ("6r_three_parallel", "paden_kahan")]:
+    for family, solver in [
+        ('3r_generic', 'pieper'),
+        ('3r_intersecting_12', 'paden_kahan'),
+        ('6r_wrist_dq_paper', 'dual_quaternion'),
+        ('6r_three_parallel', 'paden_kahan'),
+    ]:
         assert any(line.split() == [family, solver] for line in lines), r.stdout
-    assert "kernels compiled or loaded in" in lines[-1]
+    assert 'kernels compiled or loaded in' in lines[-1]
 
 
 def test_warmup_prunes_only_stale_caches_of_other_source_states(tmp_path, monkeypatch):
@@ -68,15 +108,15 @@ def test_warmup_prunes_only_stale_caches_of_other_source_states(tmp_path, monkey
 
     from ik_core import warmup
 
-    current = tmp_path / "kernels-current"
-    fresh, stale = tmp_path / "kernels-fresh", tmp_path / "kernels-stale"
+    current = tmp_path / 'kernels-current'
+    fresh, stale = tmp_path / 'kernels-fresh', tmp_path / 'kernels-stale'
     for d in (current, fresh, stale):
         d.mkdir()
-        (d / "k.nbi").write_text("x")
+        (d / 'k.nbi').write_text('x')
     old = time.time() - 30 * 86400
-    for path in (stale / "k.nbi", stale, current / "k.nbi", current):
+    for path in (stale / 'k.nbi', stale, current / 'k.nbi', current):
         os.utime(path, (old, old))
-    monkeypatch.setattr(warmup, "CACHE_DIR", current)
+    monkeypatch.setattr(warmup, 'CACHE_DIR', current)
     assert warmup.prune_stale_caches() == [stale]
     assert current.exists() and fresh.exists() and not stale.exists()
 
@@ -102,11 +142,12 @@ def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path, run_here):
 
 def test_the_parameter_file_holds_the_defaults_of_ik_core():
     """config/ik_node.yaml repeats the tolerances (a YAML file cannot import them): they must be ik_core's."""
-    import yaml
-
     from ik_core import DEFAULT_POSITION_TOLERANCE
     from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE
+    import yaml
 
-    params = yaml.safe_load((URDF_DIR.parent / "config" / "ik_node.yaml").read_text())["ik_node"]["ros__parameters"]
-    assert params["position_tolerance"] == DEFAULT_POSITION_TOLERANCE
-    assert params["structure_tolerance"] == DEFAULT_STRUCTURE_TOLERANCE
+    params = yaml.safe_load((URDF_DIR.parent / 'config' / 'ik_node.yaml').read_text())['ik_node'][
+        'ros__parameters'
+    ]
+    assert params['position_tolerance'] == DEFAULT_POSITION_TOLERANCE
+    assert params['structure_tolerance'] == DEFAULT_STRUCTURE_TOLERANCE

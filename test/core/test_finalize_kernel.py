@@ -1,4 +1,5 @@
-"""The compiled finalize (ik_core.branches) against a small reference from the module doc's rules.
+"""
+The compiled finalize (ik_core.branches) against a small reference from the module doc's rules.
 
 Candidates are true branches (from a solver) moved by whole turns far outside (-π, π], copies of
 them within MERGE_TOL (merged: double_root and the merged one's flags), exact repeats,
@@ -8,26 +9,25 @@ configurations that miss the target, NaN and infinite rows, in random order; lim
 import itertools
 import math
 
-import numpy as np
-import pytest
-
 from ik_core import Chain, solve
 from ik_core.branches import (
+    Candidates,
     DOUBLE_ROOT,
+    finalize,
     FINALIZE_NO_BRANCH,
     FINALIZE_OK,
+    finalize_one,
     FINALIZE_OUTSIDE_LIMITS,
     FINALIZE_OVERFLOW,
-    MERGE_TOL,
-    Candidates,
-    finalize,
-    finalize_one,
     joint_free_flag,
+    MERGE_TOL,
     rotation_angle,
     wrap_angle,
 )
 from ik_core.model.chain import LIMITS_COPIES, LIMITS_NONE, LIMITS_SHIFT
 from ik_core.numerics.jit import PARALLEL_MIN_ROWS
+import numpy as np
+import pytest
 
 from .kinematics_data import custom_3r_dh, ur5e_dh
 

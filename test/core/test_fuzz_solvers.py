@@ -1,4 +1,5 @@
-"""Property-based fuzzing of every solver on degenerate and near-degenerate robots (issue 9).
+"""
+Property-based fuzzing of every solver on degenerate and near-degenerate robots (issue 9).
 
 Strategies are in :mod:`fuzz_strategies`.  The default profile is bounded and
 deterministic (``derandomize=True``) so CI sees the same examples every run;
@@ -45,24 +46,23 @@ near a singularity, where refinement may converge to the neighbouring branch
 
 import os
 
+from hypothesis import given, HealthCheck, settings
+from hypothesis import strategies as st
+from ik_core import Chain, choose_solver, solve, solve_batch, UnsupportedChain
+from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
-
-from ik_core import Chain, UnsupportedChain, choose_solver, solve, solve_batch
-from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE
 
 from .fuzz_strategies import (
-    SOLVER_NAMES,
-    TARGET_KINDS_3R,
-    TARGET_KINDS_6R,
     branch_matches,
     cases,
     conditioning,
     dh_3r_chains,
     fk_error,
     math_isclose_sets,
+    SOLVER_NAMES,
+    TARGET_KINDS_3R,
+    TARGET_KINDS_6R,
     three_parallel_cases,
     wrist_6r_chains,
     wrist_sigma,
@@ -70,14 +70,26 @@ from .fuzz_strategies import (
 
 TOL = 1e-6
 TANGENT_BOUND = 1e-4
-TANGENT_KINDS = ("double_root", "near_double_root", "outside")
+TANGENT_KINDS = ('double_root', 'near_double_root', 'outside')
 
-settings.register_profile("ik_default", max_examples=300, derandomize=True, deadline=None, database=None,
-                          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large])
-settings.register_profile("ik_long", max_examples=5000, deadline=None, suppress_health_check=list(HealthCheck))
-PROFILE = "ik_long" if os.environ.get("IK_FUZZ_LONG") == "1" else "ik_default"
+settings.register_profile(
+    'ik_default',
+    max_examples=300,
+    derandomize=True,
+    deadline=None,
+    database=None,
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.filter_too_much,
+        HealthCheck.data_too_large,
+    ],
+)
+settings.register_profile(
+    'ik_long', max_examples=5000, deadline=None, suppress_health_check=list(HealthCheck)
+)
+PROFILE = 'ik_long' if os.environ.get('IK_FUZZ_LONG') == '1' else 'ik_default'
 # a RuntimeWarning (overflow, division by zero, invalid value) is a finding too
-pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")
+pytestmark = pytest.mark.filterwarnings('error::RuntimeWarning')
 
 
 def _tangent_bound(case):
@@ -86,7 +98,7 @@ def _tangent_bound(case):
 
 
 def _has_free(sol):
-    return any(f.endswith("_free") or f == "wrist_singular" for flags in sol.flags for f in flags)
+    return any(f.endswith('_free') or f == 'wrist_singular' for flags in sol.flags for f in flags)
 
 
 def _determined(case, choice):
@@ -98,7 +110,9 @@ def _determined(case, choice):
         return None  # nearly rank-deficient everywhere: two axes almost coincide
     if sigma[2] > 1e-4:
         if choice.refine and sigma[2] <= 1e-2:
-            return None  # near a singularity on an idealized chain: refinement may pick the neighbour
+            return (
+                None  # near a singularity on an idealized chain: refinement may pick the neighbour
+            )
         return TOL if case.kind not in TANGENT_KINDS else _tangent_bound(case)
     if case.kind in TANGENT_KINDS and fold > 1e-2 and not choice.refine:
         return _tangent_bound(case)
@@ -115,10 +129,13 @@ def check_case(case, solver):
             solve_batch(chain, target[None], solver=solver)
         except UnsupportedChain:
             return None
-        raise AssertionError("solve refused the chain but solve_batch accepted it")
+        raise AssertionError('solve refused the chain but solve_batch accepted it')
     bat = solve_batch(chain, target[None], solver=solver)
     choice = choose_solver(chain, solver)
-    for name, q, res, reason in (("solve", sol.q, sol.residual, sol.reason), ("solve_batch", bat[0].q, bat[0].residual, bat.reasons[0])):
+    for name, q, res, reason in (
+        ('solve', sol.q, sol.residual, sol.reason),
+        ('solve_batch', bat[0].q, bat[0].residual, bat.reasons[0]),
+    ):
         assert np.all(np.isfinite(q)) and np.all(np.isfinite(res)), (name, q, res)
         if len(q):
             dp, ang = fk_error(chain, q, target)
@@ -127,19 +144,30 @@ def check_case(case, solver):
             assert reason, name
     bound = _determined(case, choice)
     # an aligned wrist at q5 = 0 fixes only q4 ± q6 (flagged wrist_singular where the solver sees it exactly)
-    extra = {"wrist_singular"} if case.kind == "wrist_singular" and case.notes.get("wrist") == "aligned" else set()
+    extra = (
+        {'wrist_singular'}
+        if case.kind == 'wrist_singular' and case.notes.get('wrist') == 'aligned'
+        else set()
+    )
     if bound is not None and not _has_free(sol):
         per_joint = bound
-        if bound > TOL and chain.n == 6 and case.notes.get("family") != "three_parallel":
+        if bound > TOL and chain.n == 6 and case.notes.get('family') != 'three_parallel':
             # a tangent of joints 1-3 leaves them `bound` off; the wrist turns that into bound / wrist_sigma
-            per_joint = np.array([bound] * 3 + [bound / min(max(wrist_sigma(chain, case.q_gen), 1e-12), 1.0)] * 3)
-        for name, s in (("solve", sol), ("solve_batch", bat[0])):
-            assert any(branch_matches(q, f | extra, case.q_gen, per_joint) for q, f in zip(s.q, s.flags)), (name, solver, per_joint, s.q, s.reason)
+            per_joint = np.array(
+                [bound] * 3 + [bound / min(max(wrist_sigma(chain, case.q_gen), 1e-12), 1.0)] * 3
+            )
+        for name, s in (('solve', sol), ('solve_batch', bat[0])):
+            assert any(
+                branch_matches(q, f | extra, case.q_gen, per_joint) for q, f in zip(s.q, s.flags)
+            ), (name, solver, per_joint, s.q, s.reason)
         # the two paths agree branch for branch when the FK tolerance is small against the robot; on a robot of
         # 2e-6 m (lengths of 1e-6 m drawn at scale 1) a 1e-6 m tolerance admits near-solutions that one path
         # polishes into the tolerance and the other does not (found by the long profile)
         if bound == TOL and TOL <= 1e-4 * chain.scale:
-            assert sol.count == bat.count[0] and math_isclose_sets(sol.q, bat[0].q, 1e-9), (sol.q, bat[0].q)
+            assert sol.count == bat.count[0] and math_isclose_sets(sol.q, bat[0].q, 1e-9), (
+                sol.q,
+                bat[0].q,
+            )
     return sol
 
 
@@ -153,16 +181,21 @@ def test_fuzz_3r_chains_every_solver(case):
     _run_all_solvers(case)
 
 
-@settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
+@settings(
+    settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3
+)
 @given(cases(wrist_6r_chains(), TARGET_KINDS_6R))
 def test_fuzz_6r_spherical_wrists_every_solver(case):
     _run_all_solvers(case)
 
 
-@settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
+@settings(
+    settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3
+)
 @given(three_parallel_cases())
 def test_fuzz_6r_three_parallel_every_solver(case):
-    """UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly), no joint limits.
+    """
+    UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly), no joint limits.
 
     ``near`` tilts axes 3 and 4 by near/scale rad: well inside the structure tolerance the arm must be
     solved (idealized and refined if not exact); far outside it, it is no longer of the family, and every
@@ -170,9 +203,9 @@ def test_fuzz_6r_three_parallel_every_solver(case):
     profile: near = 1e-4 m on a 1.7 cm arm tilts the axes by 0.46°, and the test expected a solution.
     """
     solved = _run_all_solvers(case)
-    tilt = case.notes["near"] / case.scale
+    tilt = case.notes['near'] / case.scale
     if tilt <= 0.1 * DEFAULT_STRUCTURE_TOLERANCE:
-        assert "paden_kahan" in solved
+        assert 'paden_kahan' in solved
     elif tilt >= 10.0 * DEFAULT_STRUCTURE_TOLERANCE:
         # no longer of the family: every structured solver refuses it; auto may take it by general
         assert [s for s in solved if s not in ('auto', 'general')] == [], solved
@@ -184,8 +217,15 @@ def _scaled(chain, k):
     return Chain(chain.axes, chain.points * k, home)
 
 
-@settings(settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3)
-@given(st.one_of(cases(st.one_of(dh_3r_chains(), wrist_6r_chains()), ("random",)), three_parallel_cases().filter(lambda c: c.kind == "random")))
+@settings(
+    settings.get_profile(PROFILE), max_examples=settings.get_profile(PROFILE).max_examples // 3
+)
+@given(
+    st.one_of(
+        cases(st.one_of(dh_3r_chains(), wrist_6r_chains()), ('random',)),
+        three_parallel_cases().filter(lambda c: c.kind == 'random'),
+    )
+)
 def test_fuzz_units_do_not_matter(case):
     """The robot and the target scaled by 1000 (and the tolerance with them): the same branches."""
     big = _scaled(case.chain, 1000.0)

@@ -1,4 +1,5 @@
-"""The general 6R solver (Raghavan–Roth / Manocha–Canny elimination): every branch of random arms.
+"""
+The general 6R solver (Raghavan–Roth / Manocha–Canny elimination): every branch of random arms.
 
 Random D–H arms with no special structure and with the structures the elimination must survive
 (axes 1 and 2 meeting or parallel, a spherical wrist, the UR and PUMA arms); the generating
@@ -7,18 +8,22 @@ configuration among the branches, every branch checked by FK, ``solve`` equal to
 of the elimination on its own.
 """
 
+from ik_core import Chain, load_urdf, solve, solve_batch
+from ik_core.errors import UnsupportedChain
+from ik_core.refine import jacobian_and_pose
+from ik_core.solvers import choose_solver, SOLVERS
+from ik_core.solvers.general import (
+    CANDIDATE_ROWS,
+    DELTAS,
+    general_candidates,
+    general_constants,
+    reason_text,
+)
 import numpy as np
 import pytest
 from scipy.optimize import brentq, least_squares
 
-from ik_core import Chain, load_urdf, solve, solve_batch
-from ik_core.errors import UnsupportedChain
-from ik_core.refine import jacobian_and_pose
-from ik_core.solvers import SOLVERS, choose_solver
-from ik_core.solvers.general import (CANDIDATE_ROWS, DELTAS, general_candidates, general_constants,
-                                     reason_text)
-
-from .kinematics_data import URDF_DIR, contains_config, wrapped_close
+from .kinematics_data import contains_config, URDF_DIR, wrapped_close
 
 
 def random_arm(rng, kind='generic', scale=1.0):
@@ -45,11 +50,19 @@ def check_branches(chain, sol, q, tol=1e-6):
     assert np.allclose(T, chain.fk(q)[None], atol=1e-9 * chain.scale)
 
 
-@pytest.mark.parametrize('kind', ['generic', 'intersecting_12', 'parallel_23', 'intersecting_45',
-                                  'spherical_wrist'])
+@pytest.mark.parametrize(
+    'kind', ['generic', 'intersecting_12', 'parallel_23', 'intersecting_45', 'spherical_wrist']
+)
 def test_random_arms_generating_configuration_found(kind):
-    rng = np.random.default_rng({'generic': 1, 'intersecting_12': 2, 'parallel_23': 3,
-                                 'intersecting_45': 4, 'spherical_wrist': 5}[kind])
+    rng = np.random.default_rng(
+        {
+            'generic': 1,
+            'intersecting_12': 2,
+            'parallel_23': 3,
+            'intersecting_45': 4,
+            'spherical_wrist': 5,
+        }[kind]
+    )
     for _ in range(8):
         scale = 10 ** rng.uniform(-1, 1)
         chain = random_arm(rng, kind, scale)
@@ -89,6 +102,7 @@ def test_solve_equals_solve_batch_branch_for_branch():
 
 def _multistart_solutions(chain, target, starts, rng):
     """Every distinct configuration scipy's least squares reaches from ``starts`` random starts."""
+
     def err(q):
         T = chain.fk(q)
         return np.concatenate([T[:3, 3] - target[:3, 3], (T[:3, :3] - target[:3, :3]).ravel()])
@@ -133,7 +147,8 @@ def test_structured_arms_same_branches_as_their_family(urdf):
 
 
 def test_degenerate_theta3_shared_by_two_branches_by_the_fallback():
-    """dq_6r opens its loop after joint 5: θ3 of the sequence is joint 2, shared by wrist flips.
+    """
+    dq_6r opens its loop after joint 5: θ3 of the sequence is joint 2, shared by wrist flips.
 
     Each such θ3 is a double eigenvalue whose null space is two-dimensional (or split into a
     near-real pair): both branches come from the six equations at that θ3, flagged double_root.
@@ -213,7 +228,8 @@ def test_unsupported_chains_are_refused_with_the_reason():
 
 
 def test_degenerate_arrangement_with_det_m_identically_zero_is_not_used():
-    """A spherical wrist opened at joint 1 makes M(x3) singular for every x3: refused, another shift used.
+    """
+    A spherical wrist opened at joint 1 makes M(x3) singular for every x3: refused, another shift used.
 
     The kernel names it (reason 3, not a silent empty answer); the probes skip that arrangement.
     """

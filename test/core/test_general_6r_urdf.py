@@ -2,19 +2,19 @@
 
 import importlib.util
 
-import numpy as np
-
 from ik_core import Chain, load_urdf, solve
 from ik_core.solvers import choose_solver
+import numpy as np
 
-from .kinematics_data import URDF_DIR, contains_config
+from .kinematics_data import contains_config, URDF_DIR
 
 PATH = URDF_DIR / 'general_6r.urdf'
 
 
 def _generator():
     spec = importlib.util.spec_from_file_location(
-        'gen', URDF_DIR.parent / 'tools' / 'generate_general_6r_urdf.py')
+        'gen', URDF_DIR.parent / 'tools' / 'generate_general_6r_urdf.py'
+    )
     gen = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(gen)
     return gen

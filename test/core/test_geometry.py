@@ -1,10 +1,7 @@
 """Layer 1: rotations, X-Y-Z fixed angles, transforms, quaternions, SLERP (seed 002)."""
 
-import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
 from ik_core.geometry import (
     homogeneous,
     matrix_to_xyz_fixed,
@@ -25,6 +22,8 @@ from ik_core.geometry import (
     unit_vector,
     xyz_fixed_to_matrix,
 )
+import numpy as np
+import pytest
 
 angles = st.floats(-np.pi, np.pi, allow_nan=False)
 RNG = np.random.default_rng(2)
@@ -101,7 +100,7 @@ def test_xyz_fixed_matches_seed_closed_form():
     assert np.allclose(xyz_fixed_to_matrix(g, b, a), seed)
 
 
-@pytest.mark.parametrize("beta", [np.pi / 2, -np.pi / 2])
+@pytest.mark.parametrize('beta', [np.pi / 2, -np.pi / 2])
 def test_xyz_fixed_gimbal_lock(beta):
     """cβ = 0: only α ∓ γ is defined; α = 0 is returned and the matrix is reproduced."""
     R = xyz_fixed_to_matrix(0.4, beta, 1.3)
@@ -135,7 +134,7 @@ def test_quaternion_matches_rodrigues_and_rotates_vectors():
     assert np.allclose(quat_rotate(q, v), rodrigues(k, t) @ v)
 
 
-@pytest.mark.parametrize("t", [0.0, 1e-9, 0.5, np.pi - 1e-9, np.pi])
+@pytest.mark.parametrize('t', [0.0, 1e-9, 0.5, np.pi - 1e-9, np.pi])
 def test_quat_from_matrix_round_trip_including_half_turns(t):
     for k in (random_unit(), np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 1.0])):
         R = rodrigues(k, t)
@@ -204,7 +203,11 @@ def test_perpendicular_unit_is_unit_and_perpendicular():
     from ik_core.geometry import perpendicular_unit
 
     rng = np.random.default_rng(12)
-    for v in list(rng.normal(size=(200, 3))) + [np.array([1.0, 0, 0]), np.array([0, 0, -1.0]), np.array([0.95, 0.3122, 0])]:
+    for v in list(rng.normal(size=(200, 3))) + [
+        np.array([1.0, 0, 0]),
+        np.array([0, 0, -1.0]),
+        np.array([0.95, 0.3122, 0]),
+    ]:
         v = v / np.linalg.norm(v)
         x = perpendicular_unit(v)
         assert abs(np.linalg.norm(x) - 1.0) < 1e-15 and abs(x @ v) < 1e-15
@@ -239,7 +242,7 @@ def test_zero_and_non_finite_quaternions_are_refused_in_their_own_words():
 
 
 def test_outside_text_is_shortened_and_made_printable():
-    from ik_core.text import TEXT_LIMIT, shorten, shorten_all
+    from ik_core.text import shorten, shorten_all, TEXT_LIMIT
 
     assert shorten('base_link') == 'base_link'
     long = 'x' * 1_000_000

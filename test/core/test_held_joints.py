@@ -1,11 +1,10 @@
 """7-joint arms with a held joint (fixed_joints) and their self-motion."""
 
-import numpy as np
-import pytest
-
-from ik_core import Chain, UnsupportedChain, choose_solver, self_motion, solve, solve_batch
+from ik_core import Chain, choose_solver, self_motion, solve, solve_batch, UnsupportedChain
 from ik_core.geometry import homogeneous, rodrigues
 from ik_core.model.held import held_chain
+import numpy as np
+import pytest
 
 from .kinematics_data import contains_config, iiwa14_dh, panda_dh
 
@@ -18,8 +17,10 @@ def _unit(rng):
 
 
 def random_7r(rng, kind):
-    """A random 7R arm: ``'wrist'`` axes 1, 2 meet and 5, 6, 7 meet (an iiwa-like arm, held joint 3 or 4);
-    ``'shoulder'`` axes 1, 2, 3 meet (a Panda-like arm, held joint 7, solved reversed)."""
+    """
+    A random 7R arm: ``'wrist'`` axes 1, 2 meet and 5, 6, 7 meet (an iiwa-like arm, held joint 3 or 4);
+    ``'shoulder'`` axes 1, 2, 3 meet (a Panda-like arm, held joint 7, solved reversed).
+    """
     axes = [_unit(rng) for _ in range(7)]
     points = [rng.normal(size=3) for _ in range(7)]
     if kind == 'wrist':
@@ -43,7 +44,7 @@ def check_held(chain, q, held, respect_limits=False, tol=1e-9):
     assert sol.joint_names == chain.joint_names
     bat = solve_batch(chain, T[None], fixed_joints={held: q[held]}, respect_limits=respect_limits)
     assert bat.q.shape[2] == 7 and bat.count[0] == sol.count
-    assert np.allclose(bat.q[0, :sol.count], sol.q, atol=1e-12) and bat.flags[0] == sol.flags
+    assert np.allclose(bat.q[0, : sol.count], sol.q, atol=1e-12) and bat.flags[0] == sol.flags
     return sol
 
 
@@ -66,7 +67,17 @@ def test_random_7r_with_a_spherical_shoulder_and_joint_7_held_is_solved_reversed
 
 def test_panda_with_joint_7_held_and_iiwa_with_joint_3_held_within_their_limits():
     for chain, held in ((panda_dh(), 6), (iiwa14_dh(), 2)):
-        limits = np.array([[-2.8, 2.8], [-1.7, 1.7], [-2.8, 2.8], [-3.0, -0.1], [-2.8, 2.8], [0.0, 3.7], [-2.8, 2.8]])
+        limits = np.array(
+            [
+                [-2.8, 2.8],
+                [-1.7, 1.7],
+                [-2.8, 2.8],
+                [-3.0, -0.1],
+                [-2.8, 2.8],
+                [0.0, 3.7],
+                [-2.8, 2.8],
+            ]
+        )
         chain = Chain(chain.axes, chain.points, chain.home, limits=limits)
         for _ in range(20):
             q = RNG.uniform(limits[:, 0], limits[:, 1])
@@ -100,8 +111,10 @@ def test_flags_of_the_remaining_chain_are_in_the_arm_joint_numbers():
 
 
 def test_a_7_joint_arm_without_fixed_joints_names_the_joints_to_hold():
-    every = "'joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6', 'joint7'"  # 1-3 by general
-    with pytest.raises(UnsupportedChain, match=f"joints that leave a solvable 6R: {every}"):
+    every = (
+        "'joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6', 'joint7'"  # 1-3 by general
+    )
+    with pytest.raises(UnsupportedChain, match=f'joints that leave a solvable 6R: {every}'):
         solve(panda_dh(), panda_dh().fk(np.zeros(7)))
     with pytest.raises(UnsupportedChain, match='fixed_joints'):
         solve_batch(iiwa14_dh(), iiwa14_dh().fk(np.zeros((2, 7))))
@@ -109,22 +122,28 @@ def test_a_7_joint_arm_without_fixed_joints_names_the_joints_to_hold():
 
 def test_a_hold_that_leaves_no_solvable_6r_says_why_and_what_to_hold_instead():
     chain = panda_dh()  # without general (auto takes it), holding joint 1 or 2 leaves no family
-    with pytest.raises(UnsupportedChain, match=r"with joint1 = 0.2 rad held, the 6 joints that remain: .*"
-                                               r"joints that may be held instead: 'joint4', 'joint5', 'joint6', 'joint7'"):
+    with pytest.raises(
+        UnsupportedChain,
+        match=r'with joint1 = 0.2 rad held, the 6 joints that remain: .*'
+        r"joints that may be held instead: 'joint4', 'joint5', 'joint6', 'joint7'",
+    ):
         solve(chain, chain.fk(np.full(7, 0.2)), solver='paden_kahan', fixed_joints={'joint1': 0.2})
     with pytest.raises(UnsupportedChain, match="holding 'joint2'"):
         self_motion(chain, chain.fk(np.full(7, 0.2)), 'joint2', solver='paden_kahan')
 
 
-@pytest.mark.parametrize('bad, match', [
-    ({'elbow': 0.1}, "no joint named 'elbow'"),
-    ({7: 0.1}, 'outside 0'),
-    ({'joint3': float('nan')}, 'must be finite'),
-    ({'joint3': 'x'}, 'must be a number'),
-    ({'joint3': 0.1, 2: 0.2}, 'given twice'),
-    ({1.5: 0.1}, 'a joint name or a 0-based index'),
-    ([('joint3', 0.1)], 'must be a mapping'),
-])
+@pytest.mark.parametrize(
+    'bad, match',
+    [
+        ({'elbow': 0.1}, "no joint named 'elbow'"),
+        ({7: 0.1}, 'outside 0'),
+        ({'joint3': float('nan')}, 'must be finite'),
+        ({'joint3': 'x'}, 'must be a number'),
+        ({'joint3': 0.1, 2: 0.2}, 'given twice'),
+        ({1.5: 0.1}, 'a joint name or a 0-based index'),
+        ([('joint3', 0.1)], 'must be a mapping'),
+    ],
+)
 def test_bad_fixed_joints_are_value_errors(bad, match):
     chain = iiwa14_dh()
     with pytest.raises(ValueError, match=match):
@@ -136,7 +155,12 @@ def test_a_held_value_outside_its_limits_is_refused_when_limits_apply():
     chain = Chain(iiwa14_dh().axes, iiwa14_dh().points, iiwa14_dh().home, limits=limits)
     with pytest.raises(ValueError, match=r"'joint3' = 1.5 rad is outside its limits"):
         solve(chain, chain.fk(np.zeros(7)), fixed_joints={'joint3': 1.5})
-    assert solve(chain, chain.fk(np.zeros(7)), fixed_joints={'joint3': 1.5}, respect_limits=False).q.shape[1] == 7
+    assert (
+        solve(
+            chain, chain.fk(np.zeros(7)), fixed_joints={'joint3': 1.5}, respect_limits=False
+        ).q.shape[1]
+        == 7
+    )
 
 
 def test_self_motion_sweeps_the_range_continuously_and_finds_the_generating_configuration():
@@ -145,7 +169,9 @@ def test_self_motion_sweeps_the_range_continuously_and_finds_the_generating_conf
         limits = np.tile([-np.inf, np.inf], (7, 1))
         limits[joint] = [-2.0, 2.0]
         chain = Chain(chain.axes, chain.points, chain.home, limits=limits)
-        motion = self_motion(chain, chain.fk(np.zeros(7)), joint, samples=101, respect_limits=False)
+        motion = self_motion(
+            chain, chain.fk(np.zeros(7)), joint, samples=101, respect_limits=False
+        )
         assert np.allclose(motion.values, np.linspace(-2.0, 2.0, 101))
         q = RNG.uniform(-np.pi, np.pi, 7)
         q[joint] = motion.values[37]
@@ -163,13 +189,26 @@ def test_self_motion_sweeps_the_range_continuously_and_finds_the_generating_conf
             for a, b in motion.track_spans(t):
                 steps = np.abs(np.angle(np.exp(1j * np.diff(motion.q[a:b + 1, t], axis=0))))
                 assert steps.size == 0 or steps.max() <= np.radians(20.0)
-        assert [s for g in motion.gaps for s in range(g[0], g[1] + 1)] == np.flatnonzero(motion.count == 0).tolist()
+        assert [s for g in motion.gaps for s in range(g[0], g[1] + 1)] == np.flatnonzero(
+            motion.count == 0
+        ).tolist()
 
 
 def test_self_motion_of_the_panda_has_gaps_where_its_limits_leave_no_branch():
-    chain = Chain(panda_dh().axes, panda_dh().points, panda_dh().home,
-                  limits=[(-2.8973, 2.8973), (-1.7628, 1.7628), (-2.8973, 2.8973), (-3.0718, -0.0698),
-                          (-2.8973, 2.8973), (-0.0175, 3.7525), (-2.8973, 2.8973)])
+    chain = Chain(
+        panda_dh().axes,
+        panda_dh().points,
+        panda_dh().home,
+        limits=[
+            (-2.8973, 2.8973),
+            (-1.7628, 1.7628),
+            (-2.8973, 2.8973),
+            (-3.0718, -0.0698),
+            (-2.8973, 2.8973),
+            (-0.0175, 3.7525),
+            (-2.8973, 2.8973),
+        ],
+    )
     q = np.array([0.3, -0.5, 0.2, -2.0, 0.4, 1.8, 0.6])
     motion = self_motion(chain, chain.fk(q), 'joint7', samples=181)
     assert motion.solver == 'paden_kahan' and motion.gaps and motion.count.max() >= 1

@@ -1,44 +1,50 @@
-"""The paden_kahan solver: the seed's a1 = 0 example, random chains of every family, 6R arms
-with a spherical wrist, agreement with pieper, singular wrists and near-degenerate chains."""
+"""
+The paden_kahan solver: the seed's a1 = 0 example, random chains of every family, 6R arms
+with a spherical wrist, agreement with pieper, singular wrists and near-degenerate chains.
+"""
 
+from ik_core import Chain, load_urdf, solve, solve_batch, UnsupportedChain
+from ik_core.geometry import rodrigues
+from ik_core.model.families import classify_chain
+from ik_core.subproblems import pk2_two_axes, pk3_circle_sphere
 import numpy as np
 import pytest
 
-from ik_core import Chain, UnsupportedChain, load_urdf, solve, solve_batch
-from ik_core.model.families import classify_chain
-from ik_core.subproblems import pk2_two_axes, pk3_circle_sphere
-from ik_core.geometry import rodrigues
-
 from .kinematics_data import (
-    SEED_Q_DEG,
-    URDF_DIR,
     contains_config,
     puma560_modified,
     random_3r_chain,
     random_pose,
     random_spherical_wrist_6r,
     same_branch_sets,
+    SEED_Q_DEG,
+    URDF_DIR,
 )
 
 RNG = np.random.default_rng(31)
-FAMILIES_3R = ["3r_intersecting_12", "3r_intersecting_23", "3r_parallel_23"]
-SEED_A1_0_BRANCHES = [(-144.280, -108.143, -125.989), (31.800, -4.172, -125.989), (-77.480, -59.757, -170.000), (-35.000, -10.000, -170.000)]
+FAMILIES_3R = ['3r_intersecting_12', '3r_intersecting_23', '3r_parallel_23']
+SEED_A1_0_BRANCHES = [
+    (-144.280, -108.143, -125.989),
+    (31.800, -4.172, -125.989),
+    (-77.480, -59.757, -170.000),
+    (-35.000, -10.000, -170.000),
+]
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope='module')
 def chain0():
-    return load_urdf(URDF_DIR / "custom_3R_new_0.urdf")
+    return load_urdf(URDF_DIR / 'custom_3R_new_0.urdf')
 
 
 def test_seed_a1_zero_four_branches(chain0):
     p = chain0.fk_position(np.radians(SEED_Q_DEG))
     assert np.allclose(p, [0.882624, 0.589970, 1.829387], atol=5e-7)
-    sol = solve(chain0, p, solver="paden_kahan")
-    assert sol.count == 4 and sol.solver == "paden_kahan"
+    sol = solve(chain0, p, solver='paden_kahan')
+    assert sol.count == 4 and sol.solver == 'paden_kahan'
     assert np.all(sol.residual < 1e-12)
     for want in SEED_A1_0_BRANCHES:
         assert any(np.allclose(np.degrees(b), want, atol=1e-3) for b in sol.q), want
-    assert solve(chain0, p).solver == "paden_kahan"  # auto
+    assert solve(chain0, p).solver == 'paden_kahan'  # auto
 
 
 def test_seed_a1_zero_intermediate_values_of_branch_a(chain0):
@@ -66,15 +72,15 @@ def test_seed_a1_zero_intermediate_values_of_branch_a(chain0):
 
 
 def test_custom_3r_a1_one_is_not_paden_kahan(chain0):
-    chain = load_urdf(URDF_DIR / "custom_3R_new.urdf")
+    chain = load_urdf(URDF_DIR / 'custom_3R_new.urdf')
     with pytest.raises(UnsupportedChain) as e:
-        solve(chain, [1.7018, 0.0164, 1.8294], solver="paden_kahan")
+        solve(chain, [1.7018, 0.0164, 1.8294], solver='paden_kahan')
     msg = str(e.value)
-    assert "axes 1 and 2 are 1 m apart" in msg and "paden_kahan needs" in msg
-    assert solve(chain, [1.7018, 0.0164, 1.8294]).solver == "pieper"
+    assert 'axes 1 and 2 are 1 m apart' in msg and 'paden_kahan needs' in msg
+    assert solve(chain, [1.7018, 0.0164, 1.8294]).solver == 'pieper'
 
 
-@pytest.mark.parametrize("family", FAMILIES_3R)
+@pytest.mark.parametrize('family', FAMILIES_3R)
 def test_random_3r_chains_of_each_family(family):
     counts = []
     for _ in range(300):
@@ -82,7 +88,7 @@ def test_random_3r_chains_of_each_family(family):
         assert classify_chain(chain).name == family
         q = RNG.uniform(-np.pi, np.pi, 3)
         p = chain.fk_position(q)
-        sol = solve(chain, p, solver="paden_kahan")
+        sol = solve(chain, p, solver='paden_kahan')
         assert 1 <= sol.count <= 4, sol.reason
         assert np.all(np.linalg.norm(chain.fk_position(sol.q) - p, axis=1) < 1e-9 * scale)
         assert contains_config(sol.q, q), (family, q, sol.q)
@@ -90,36 +96,38 @@ def test_random_3r_chains_of_each_family(family):
     assert 4 in counts
 
 
-@pytest.mark.parametrize("family", ["3r_intersecting_23", "3r_parallel_23"])
+@pytest.mark.parametrize('family', ['3r_intersecting_23', '3r_parallel_23'])
 def test_pieper_and_paden_kahan_agree_on_shared_3r_chains(family):
     for _ in range(200):
         chain, _ = random_3r_chain(RNG, family)
         q = RNG.uniform(-np.pi, np.pi, 3)
         p = chain.fk_position(q)
-        a = solve(chain, p, solver="paden_kahan", respect_limits=False)
-        b = solve(chain, p, solver="pieper", respect_limits=False)
+        a = solve(chain, p, solver='paden_kahan', respect_limits=False)
+        b = solve(chain, p, solver='pieper', respect_limits=False)
         assert same_branch_sets(a.q, b.q), (a.q, b.q)
 
 
-@pytest.mark.parametrize("family", FAMILIES_3R + ["3r_generic"])
+@pytest.mark.parametrize('family', FAMILIES_3R + ['3r_generic'])
 def test_random_6r_spherical_wrist_arms(family):
     for _ in range(150):
         chain, scale = random_spherical_wrist_6r(RNG, family)
         fam = classify_chain(chain)
-        assert fam.name == "6r_spherical_wrist" and fam.position == family
+        assert fam.name == '6r_spherical_wrist' and fam.position == family
         q = RNG.uniform(-np.pi, np.pi, 6)
         T = chain.fk(q)
-        sol = solve(chain, T, solver="paden_kahan")
+        sol = solve(chain, T, solver='paden_kahan')
         assert 2 <= sol.count <= 8, sol.reason
-        assert np.all(sol.residual < 1e-9 * max(1.0, chain.scale)), sol.residual  # relative: the arms reach 30 m
+        assert np.all(sol.residual < 1e-9 * max(1.0, chain.scale)), (
+            sol.residual
+        )  # relative: the arms reach 30 m
         assert contains_config(sol.q, q), (family, q, sol.q)
-        if family != "3r_intersecting_12":  # pieper needs a1 != 0
-            other = solve(chain, T, solver="pieper")
+        if family != '3r_intersecting_12':  # pieper needs a1 != 0
+            other = solve(chain, T, solver='pieper')
             assert same_branch_sets(sol.q, other.q)
 
 
 def test_puma560_urdf_and_eight_branches():
-    chain = load_urdf(URDF_DIR / "puma560.urdf")
+    chain = load_urdf(URDF_DIR / 'puma560.urdf')
     ref = puma560_modified()
     qs = RNG.uniform(-np.pi, np.pi, (200, 6))
     assert np.allclose(chain.fk(qs), ref.fk(qs), atol=1e-12)
@@ -127,43 +135,58 @@ def test_puma560_urdf_and_eight_branches():
     for q in qs[:100]:
         T = chain.fk(q)
         sol = solve(chain, T)
-        assert sol.solver == "paden_kahan"
+        assert sol.solver == 'paden_kahan'
         assert contains_config(sol.q, q) and np.all(sol.residual < 1e-9)
         eights += sol.count == 8
     assert eights == 100  # the PUMA reaches every pose of its workspace 8 ways (limits ±π)
-    with pytest.raises(UnsupportedChain, match="a1 = 0"):
-        solve(chain, chain.fk(qs[0]), solver="pieper")
+    with pytest.raises(UnsupportedChain, match='a1 = 0'):
+        solve(chain, chain.fk(qs[0]), solver='pieper')
 
 
 def test_dq_6r_urdf_matches_the_paper_and_both_solvers_agree():
-    chain = load_urdf(URDF_DIR / "dq_6r.urdf")
-    assert np.allclose(chain.axes, [[0, 0, 1], [1, 0, 0], [0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 1, 0]])
-    on_axis = [(0, 0, 0.5), (0, 0.4, 0.5), (0, 0.4, 0.66), (0, 0.85, 0.66), (0, 0.85, 0.66), (0, 0.85, 0.66)]
+    chain = load_urdf(URDF_DIR / 'dq_6r.urdf')
+    assert np.allclose(
+        chain.axes, [[0, 0, 1], [1, 0, 0], [0, 0, 1], [0, 1, 0], [1, 0, 0], [0, 1, 0]]
+    )
+    on_axis = [
+        (0, 0, 0.5),
+        (0, 0.4, 0.5),
+        (0, 0.4, 0.66),
+        (0, 0.85, 0.66),
+        (0, 0.85, 0.66),
+        (0, 0.85, 0.66),
+    ]
     for h, r, want in zip(chain.axes, chain.points, on_axis):
-        assert np.linalg.norm(np.cross(np.asarray(want) - r, h)) < 1e-12  # the paper's point lies on the axis
+        assert (
+            np.linalg.norm(np.cross(np.asarray(want) - r, h)) < 1e-12
+        )  # the paper's point lies on the axis
     assert np.allclose(chain.home, [[1, 0, 0, 0], [0, 1, 0, 1.0], [0, 0, 1, 0.66], [0, 0, 0, 1]])
     fam = classify_chain(chain)
-    assert fam.position == "3r_intersecting_23" and np.allclose(fam.point, [0, 0.4, 0.5]) and np.allclose(fam.wrist_center, [0, 0.85, 0.66])
+    assert (
+        fam.position == '3r_intersecting_23'
+        and np.allclose(fam.point, [0, 0.4, 0.5])
+        and np.allclose(fam.wrist_center, [0, 0.85, 0.66])
+    )
     eights = 0
     for q in RNG.uniform(-np.pi, np.pi, (100, 6)):
         T = chain.fk(q)
-        a = solve(chain, T, solver="paden_kahan")
-        b = solve(chain, T, solver="pieper")
+        a = solve(chain, T, solver='paden_kahan')
+        b = solve(chain, T, solver='pieper')
         assert contains_config(a.q, q) and same_branch_sets(a.q, b.q)
         eights += a.count == 8
     assert eights == 100
 
 
 def test_wrist_singular_pose_returns_the_documented_representative():
-    chain = load_urdf(URDF_DIR / "puma560.urdf")
+    chain = load_urdf(URDF_DIR / 'puma560.urdf')
     q = np.array([0.3, -0.5, 0.9, 0.7, 0.0, -0.4])  # q5 = 0: axes 4 and 6 aligned
     T = chain.fk(q)
     sol = solve(chain, T)
     assert sol.count >= 1 and np.all(sol.residual < 1e-9)
-    singular = [k for k in range(sol.count) if "wrist_singular" in sol.flags[k]]
+    singular = [k for k in range(sol.count) if 'wrist_singular' in sol.flags[k]]
     assert singular
     for k in singular:
-        assert "joint4_free" in sol.flags[k] and sol.q[k, 3] == 0.0
+        assert 'joint4_free' in sol.flags[k] and sol.q[k, 3] == 0.0
     # the generating configuration, with its q4 + q6 moved into q6, is among them
     want = q.copy()
     want[5] += want[3]
@@ -172,7 +195,7 @@ def test_wrist_singular_pose_returns_the_documented_representative():
 
 
 def test_solve_batch_on_a_6r_arm_equals_solve():
-    chain = load_urdf(URDF_DIR / "dq_6r.urdf")
+    chain = load_urdf(URDF_DIR / 'dq_6r.urdf')
     qs = RNG.uniform(-np.pi, np.pi, (40, 6))
     T = chain.fk(qs)
     bat = solve_batch(chain, T)
@@ -182,10 +205,10 @@ def test_solve_batch_on_a_6r_arm_equals_solve():
 
 
 def test_point_targets_are_refused_on_6r_and_poses_on_3r():
-    with pytest.raises(UnsupportedChain, match="pose targets"):
-        solve(load_urdf(URDF_DIR / "puma560.urdf"), [0.3, 0.1, 0.2])
-    with pytest.raises(UnsupportedChain, match="point targets"):
-        solve(load_urdf(URDF_DIR / "custom_3R_new_0.urdf"), np.eye(4))
+    with pytest.raises(UnsupportedChain, match='pose targets'):
+        solve(load_urdf(URDF_DIR / 'puma560.urdf'), [0.3, 0.1, 0.2])
+    with pytest.raises(UnsupportedChain, match='point targets'):
+        solve(load_urdf(URDF_DIR / 'custom_3R_new_0.urdf'), np.eye(4))
 
 
 def perturb_axis(chain, j, offset):
@@ -194,57 +217,71 @@ def perturb_axis(chain, j, offset):
     n /= np.linalg.norm(n)
     points = chain.points.copy()
     points[j] = points[j] + offset * n
-    return Chain(chain.axes, points, chain.home, joint_names=chain.joint_names, limits=chain.limits)
+    return Chain(
+        chain.axes, points, chain.home, joint_names=chain.joint_names, limits=chain.limits
+    )
 
 
 def test_near_degenerate_wrist_is_idealized_then_refined():
-    """Axis 5 of a PUMA misses the wrist point by 1e-4 m: no exact solver applies; the branches are
-    found on the idealized arm and polished on the true one to machine precision."""
-    true = perturb_axis(load_urdf(URDF_DIR / "puma560.urdf"), 4, 1e-4)
-    assert classify_chain(true).name == "unsupported"
+    """
+    Axis 5 of a PUMA misses the wrist point by 1e-4 m: no exact solver applies; the branches are
+    found on the idealized arm and polished on the true one to machine precision.
+    """
+    true = perturb_axis(load_urdf(URDF_DIR / 'puma560.urdf'), 4, 1e-4)
+    assert classify_chain(true).name == 'unsupported'
     found, residuals = 0, []
     qs = RNG.uniform(-np.pi, np.pi, (40, 6))
-    qs[:, 4] = RNG.choice([-1, 1], 40) * RNG.uniform(0.4, np.pi - 0.4, 40)  # away from the wrist singularity
+    qs[:, 4] = RNG.choice([-1, 1], 40) * RNG.uniform(
+        0.4, np.pi - 0.4, 40
+    )  # away from the wrist singularity
     for q in qs:
         T = true.fk(q)
         sol = solve(true, T)
         assert sol.count >= 1
-        assert np.all(sol.residual <= 1e-6)  # never a branch that misses by more than position_tolerance
+        assert np.all(
+            sol.residual <= 1e-6
+        )  # never a branch that misses by more than position_tolerance
         assert np.all([np.allclose(true.fk(b), T, atol=1e-6) for b in sol.q])
         residuals.extend(sol.residual)
-        assert all("refined" in f for f in sol.flags)
+        assert all('refined' in f for f in sol.flags)
         found += contains_config(sol.q, q, tol=1e-6)
     assert found >= 38  # near a singular elbow the idealized branch may converge onto a neighbour
     assert np.median(residuals) < 1e-14
 
 
 def test_near_degenerate_3r_with_paden_kahan_requested():
-    true = perturb_axis(load_urdf(URDF_DIR / "custom_3R_new_0.urdf"), 1, 1e-4)
+    true = perturb_axis(load_urdf(URDF_DIR / 'custom_3R_new_0.urdf'), 1, 1e-4)
     q = np.radians(SEED_Q_DEG)
     p = true.fk_position(q)
-    sol = solve(true, p, solver="paden_kahan")
+    sol = solve(true, p, solver='paden_kahan')
     assert sol.count == 4 and np.all(sol.residual < 1e-10)
     assert contains_config(sol.q, q)
 
 
 def test_deviation_beyond_the_structure_tolerance_is_unsupported():
     """Beyond the structure tolerance paden_kahan refuses; auto then solves it exactly by general."""
-    true = perturb_axis(load_urdf(URDF_DIR / "puma560.urdf"), 4, 0.05)
-    with pytest.raises(UnsupportedChain, match="do not meet in one point"):
-        solve(true, true.fk(np.zeros(6)), solver="paden_kahan")
+    true = perturb_axis(load_urdf(URDF_DIR / 'puma560.urdf'), 4, 0.05)
+    with pytest.raises(UnsupportedChain, match='do not meet in one point'):
+        solve(true, true.fk(np.zeros(6)), solver='paden_kahan')
     q = np.array([0.3, -0.5, 0.7, 0.2, 0.9, -0.4])  # q = 0 has axes 4 and 6 in line: a continuum
     sol = solve(true, true.fk(q), respect_limits=False)
-    assert sol.solver == "general" and contains_config(sol.q, q)
+    assert sol.solver == 'general' and contains_config(sol.q, q)
     # a tighter structure tolerance refuses the 1e-4 m miss as well
-    near = perturb_axis(load_urdf(URDF_DIR / "puma560.urdf"), 4, 1e-4)
+    near = perturb_axis(load_urdf(URDF_DIR / 'puma560.urdf'), 4, 1e-4)
     with pytest.raises(UnsupportedChain):
-        solve(near, near.fk(np.zeros(6)), solver="paden_kahan", structure_tolerance=1e-6)
+        solve(near, near.fk(np.zeros(6)), solver='paden_kahan', structure_tolerance=1e-6)
 
 
 def test_structure_classification_of_shipped_robots():
-    names = {f: classify_chain(load_urdf(URDF_DIR / f"{f}.urdf")) for f in ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r"]}
-    assert names["custom_3R_new"].name == "3r_generic"
-    assert names["custom_3R_new_0"].name == "3r_intersecting_12"
-    assert names["puma560"].name == "6r_spherical_wrist" and names["puma560"].position == "3r_intersecting_12"
-    assert names["dq_6r"].position == "3r_intersecting_23"
+    names = {
+        f: classify_chain(load_urdf(URDF_DIR / f'{f}.urdf'))
+        for f in ['custom_3R_new', 'custom_3R_new_0', 'puma560', 'dq_6r']
+    }
+    assert names['custom_3R_new'].name == '3r_generic'
+    assert names['custom_3R_new_0'].name == '3r_intersecting_12'
+    assert (
+        names['puma560'].name == '6r_spherical_wrist'
+        and names['puma560'].position == '3r_intersecting_12'
+    )
+    assert names['dq_6r'].position == '3r_intersecting_23'
     assert random_pose(RNG).shape == (4, 4)

@@ -1,11 +1,10 @@
 """paden_kahan's family kernels give the same branches through solve and solve_batch."""
 
+from ik_core import load_urdf, solve, solve_batch
 import numpy as np
 import pytest
 
-from ik_core import load_urdf, solve, solve_batch
-
-from .kinematics_data import URDF_DIR, random_3r_chain, random_spherical_wrist_6r
+from .kinematics_data import random_3r_chain, random_spherical_wrist_6r, URDF_DIR
 
 RNG = np.random.default_rng(99)
 
@@ -14,8 +13,9 @@ def check_same(chain, target, respect_limits=True):
     """Both paths agree on the target; True when it is of the generic case (branches, no flags)."""
     target = np.asarray(target, dtype=float)
     one = solve(chain, target, solver='paden_kahan', respect_limits=respect_limits)
-    general = solve_batch(chain, target[None], solver='paden_kahan',
-                          respect_limits=respect_limits)[0]
+    general = solve_batch(
+        chain, target[None], solver='paden_kahan', respect_limits=respect_limits
+    )[0]
     assert one.count == general.count, (one.q, general.q)
     assert np.allclose(one.q, general.q, atol=1e-9)
     assert one.flags == general.flags and one.reason == general.reason
@@ -35,8 +35,9 @@ def test_solve_equals_solve_batch_3r(family):
     assert used > 250
 
 
-@pytest.mark.parametrize('family', ['3r_intersecting_12', '3r_intersecting_23', '3r_parallel_23',
-                                    '3r_generic'])
+@pytest.mark.parametrize(
+    'family', ['3r_intersecting_12', '3r_intersecting_23', '3r_parallel_23', '3r_generic']
+)
 def test_solve_equals_solve_batch_6r(family):
     used = 0
     for _ in range(200):

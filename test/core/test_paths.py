@@ -1,8 +1,5 @@
 """Layer 5 paths: samplers, SLERP poses, timing, and branch continuity reports."""
 
-import numpy as np
-import pytest
-
 from ik_core import load_urdf, solve_batch
 from ik_core.geometry import quat_from_axis_angle, quat_to_matrix, rot_z
 from ik_core.paths import (
@@ -17,7 +14,9 @@ from ik_core.paths import (
     sample_polyline_poses,
     timestamps,
 )
-from ik_core.presets import CUSTOM_3R_ARC, PRESETS, preset
+from ik_core.presets import CUSTOM_3R_ARC, preset, PRESETS
+import numpy as np
+import pytest
 
 from .kinematics_data import URDF_DIR
 
@@ -29,7 +28,11 @@ def test_line_and_polyline_spacing():
     assert pts.shape == (51, 3) and np.allclose(np.diff(np.linalg.norm(pts, axis=1)), 3 / 50)
     corners = np.array([[0, 0, 0], [1, 0, 0], [1, 3, 0.0]])
     per = sample_polyline(corners, 10)
-    assert per.shape == (21, 3) and np.allclose(per[10], corners[1]) and np.allclose(per[-1], corners[-1])
+    assert (
+        per.shape == (21, 3)
+        and np.allclose(per[10], corners[1])
+        and np.allclose(per[-1], corners[-1])
+    )
     even = sample_polyline(corners, 8, per_segment=False)  # total length 4: equal parts of 0.5
     assert even.shape == (9, 3)
     seg = np.linalg.norm(np.diff(even, axis=0), axis=1)
@@ -44,14 +47,18 @@ def test_arc_through_three_points_hits_all_three_with_equal_spacing():
         pts = sample_arc(a, b, c, 200)
         assert np.allclose(pts[0], a) and np.allclose(pts[-1], c)
         step = np.linalg.norm(pts[1] - pts[0])
-        assert np.min(np.linalg.norm(pts - b, axis=1)) <= step  # via lies on the arc, between two samples
+        assert (
+            np.min(np.linalg.norm(pts - b, axis=1)) <= step
+        )  # via lies on the arc, between two samples
         center, axis, angle = arc_through(a, b, c)
         r = np.linalg.norm(pts - center, axis=1)
         assert np.allclose(r, r[0])
-        assert np.allclose(np.linalg.norm(np.diff(pts, axis=0), axis=1), np.linalg.norm(pts[1] - pts[0]))
+        assert np.allclose(
+            np.linalg.norm(np.diff(pts, axis=0), axis=1), np.linalg.norm(pts[1] - pts[0])
+        )
         fine = sample_arc_center(center, axis, a, angle, 4000)
         assert np.min(np.linalg.norm(fine - b, axis=1)) <= np.linalg.norm(fine[1] - fine[0])
-    with pytest.raises(ValueError, match="collinear"):
+    with pytest.raises(ValueError, match='collinear'):
         sample_arc([0, 0, 0], [1, 1, 1], [2, 2, 2])
 
 
@@ -82,23 +89,29 @@ def test_timestamps_and_velocities():
 
 
 def test_custom_3r_arc_crosses_a_branch_merge_and_the_report_names_it():
-    chain = load_urdf(URDF_DIR / "custom_3R_new.urdf")
-    pr = preset("custom_3r_arc")
-    assert np.allclose(pr.points[0], CUSTOM_3R_ARC[0]) and np.allclose(pr.points[-1], CUSTOM_3R_ARC[2])
+    chain = load_urdf(URDF_DIR / 'custom_3R_new.urdf')
+    pr = preset('custom_3r_arc')
+    assert np.allclose(pr.points[0], CUSTOM_3R_ARC[0]) and np.allclose(
+        pr.points[-1], CUSTOM_3R_ARC[2]
+    )
     report = follow_branches(chain, solve_batch(chain, pr.points))
     assert report.count_changes == [(4, 4, 2)]
     assert not report.unreachable
-    assert "branch count changes at step 4: 4 -> 2" in report.summary()
-    assert report.as_dict()["path_count_changes"] == "4: 4->2"
+    assert 'branch count changes at step 4: 4 -> 2' in report.summary()
+    assert report.as_dict()['path_count_changes'] == '4: 4->2'
 
 
 def test_unreachable_steps_and_jumps_are_reported():
-    chain = load_urdf(URDF_DIR / "custom_3R_new.urdf")
+    chain = load_urdf(URDF_DIR / 'custom_3R_new.urdf')
     pts = sample_line([1.7018, 0.0164, 1.8294], [30.0, 0.0, 0.0], 20)
     report = follow_branches(chain, solve_batch(chain, pts))
-    assert report.unreachable and all("unreachable" in why for _, why in report.unreachable)
-    assert report.as_dict()["path_unreachable_steps"].endswith("20")
-    jumpy = follow_branches(chain, solve_batch(chain, np.array([[1.7018, 0.0164, 1.8294], [-1.7, 0.3, 1.0]])), jump_threshold=0.1)
+    assert report.unreachable and all('unreachable' in why for _, why in report.unreachable)
+    assert report.as_dict()['path_unreachable_steps'].endswith('20')
+    jumpy = follow_branches(
+        chain,
+        solve_batch(chain, np.array([[1.7018, 0.0164, 1.8294], [-1.7, 0.3, 1.0]])),
+        jump_threshold=0.1,
+    )
     assert jumpy.jumps and jumpy.jumps[0][0] == 1
 
 
@@ -106,18 +119,20 @@ def test_presets_exist():
     for name in PRESETS:
         assert preset(name, 10).points.shape[1] == 3
     with pytest.raises(ValueError):
-        preset("nope")
+        preset('nope')
 
 
 def test_times_from_stamps_take_a_timing_or_refuse_it():
     from ik_core.paths import times_from_stamps
 
     assert times_from_stamps([0, 0, 0]) is None and times_from_stamps([5]) is None  # the rate's
-    times = times_from_stamps([10 ** 9, 10 ** 9 + 2 * 10 ** 8, 2 * 10 ** 9])
+    times = times_from_stamps([10**9, 10**9 + 2 * 10**8, 2 * 10**9])
     assert np.allclose(times, [0.0, 0.2, 1.0])
-    for stamps, words in (([0, 2 * 10 ** 8, 10 ** 8], "pose 2's stamp (0.100000000 s) is not"),
-                          ([0, 0, 10 ** 8], "pose 1's stamp (0.000000000 s) is not after"),
-                          ([0, 1, 2], 'is only 1e-09 s after'),
-                          ([0, 10 ** 14], 'more than 86400 s')):
+    for stamps, words in (
+        ([0, 2 * 10**8, 10**8], "pose 2's stamp (0.100000000 s) is not"),
+        ([0, 0, 10**8], "pose 1's stamp (0.000000000 s) is not after"),
+        ([0, 1, 2], 'is only 1e-09 s after'),
+        ([0, 10**14], 'more than 86400 s'),
+    ):
         with pytest.raises(ValueError, match=words.replace('(', r'\(').replace(')', r'\)')):
             times_from_stamps(stamps)

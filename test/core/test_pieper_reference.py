@@ -1,9 +1,7 @@
 """Seed 000's numbers for custom_3R_new (a1 = 1), reproduced exactly (REFERENCE_CASES.md)."""
 
-import numpy as np
-import pytest
-
 from ik_core import load_urdf, solve
+from ik_core.numerics import quartic_real_roots
 from ik_core.solvers.pieper import (
     back_substitute,
     closure_conic,
@@ -13,24 +11,30 @@ from ik_core.solvers.pieper import (
     scaled_quartic,
     target_invariants,
 )
-from ik_core.numerics import quartic_real_roots
+import numpy as np
+import pytest
 
 from .kinematics_data import SEED_Q_DEG, URDF_DIR
 
-SEED_BRANCHES_DEG = [(-35, -10, -170), (-14.656, -6.606, -147.608), (178.402, -147.533, -61.150), (-69.098, -61.976, 166.678)]
+SEED_BRANCHES_DEG = [
+    (-35, -10, -170),
+    (-14.656, -6.606, -147.608),
+    (178.402, -147.533, -61.150),
+    (-69.098, -61.976, 166.678),
+]
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope='module')
 def chain():
-    return load_urdf(URDF_DIR / "custom_3R_new.urdf")
+    return load_urdf(URDF_DIR / 'custom_3R_new.urdf')
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope='module')
 def target(chain):
     return chain.fk_position(np.radians(SEED_Q_DEG))
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope='module')
 def model(chain):
     return pieper_model(chain)[0]
 
@@ -51,7 +55,9 @@ def test_invariants(model, target):
 def test_conic_coefficients(model, target):
     _, _, z, R = target_invariants(model, target[None])
     coeffs = conic_coefficients(closure_conic(model, R, z))[0]
-    assert coeffs == pytest.approx([6.75, 11.25, 3.515625, 11.372422, 10.857764, 4.508745], abs=1e-6)
+    assert coeffs == pytest.approx(
+        [6.75, 11.25, 3.515625, 11.372422, 10.857764, 4.508745], abs=1e-6
+    )
 
 
 def test_scaled_quartic_and_its_roots(model, target):
@@ -61,7 +67,9 @@ def test_scaled_quartic_and_its_roots(model, target):
     roots, degree = quartic_real_roots(b)
     assert degree[0] == 4
     assert roots[0] == pytest.approx([-11.430052, -3.442869, -0.590812, 8.562827], abs=1e-6)
-    assert np.degrees(2 * np.arctan(roots[0])) == pytest.approx([-170.000, -147.608, -61.150, 166.678], abs=1e-3)
+    assert np.degrees(2 * np.arctan(roots[0])) == pytest.approx(
+        [-170.000, -147.608, -61.150, 166.678], abs=1e-3
+    )
 
 
 def test_back_substitution_of_the_first_branch(model, target):
@@ -81,8 +89,8 @@ def test_back_substitution_of_the_first_branch(model, target):
 
 
 def test_four_branches(chain, target):
-    sol = solve(chain, target, solver="pieper")
-    assert sol.count == 4 and sol.reason == ""
+    sol = solve(chain, target, solver='pieper')
+    assert sol.count == 4 and sol.reason == ''
     assert np.all(sol.residual < 1e-12)
     got = sorted(map(tuple, np.round(np.degrees(sol.q), 3)))
     for want in SEED_BRANCHES_DEG:
@@ -91,4 +99,4 @@ def test_four_branches(chain, target):
 
 
 def test_auto_picks_pieper_for_custom_3r(chain, target):
-    assert solve(chain, target).solver == "pieper"
+    assert solve(chain, target).solver == 'pieper'

@@ -2,14 +2,13 @@
 
 import math
 
-import numpy as np
-
 from ik_core import Chain, load_urdf
 from ik_core.geometry import homogeneous, rodrigues
 from ik_core.model.chain import ChainArrays
 from ik_core.model.poe_kernel import poe_frame, poe_point, poe_pose
+import numpy as np
 
-from .kinematics_data import URDF_DIR, puma560_standard
+from .kinematics_data import puma560_standard, URDF_DIR
 
 RNG = np.random.default_rng(20)
 
@@ -18,7 +17,9 @@ def random_chain(n):
     axes = RNG.normal(size=(n, 3))
     points = RNG.uniform(-2.0, 2.0, (n, 3))
     axis = RNG.normal(size=3)
-    home = homogeneous(rodrigues(axis / np.linalg.norm(axis), RNG.uniform(-3, 3)), RNG.uniform(-2, 2, 3))
+    home = homogeneous(
+        rodrigues(axis / np.linalg.norm(axis), RNG.uniform(-3, 3)), RNG.uniform(-2, 2, 3)
+    )
     return Chain(axes, points, home)
 
 

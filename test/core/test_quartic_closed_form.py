@@ -1,10 +1,9 @@
 """Ferrari's closed form: every root, or an honest failure that sends the caller to eigenvalues."""
 
-import numpy as np
-import pytest
-
 from ik_core.numerics.polynomial import quartic_real_roots
 from ik_core.numerics.quartic_closed_form import quartic_roots_batch
+import numpy as np
+import pytest
 
 
 def _max_matched_error(found, ref):
@@ -18,27 +17,29 @@ def _max_matched_error(found, ref):
 
 
 def _quartics(kind, rng, n):
-    if kind == "random":
+    if kind == 'random':
         return rng.normal(size=(n, 5))
     roots = rng.normal(size=(n, 4))
-    if kind == "spread":
+    if kind == 'spread':
         roots *= 10.0 ** rng.uniform(-3, 6, (n, 4))
-    elif kind == "near_double":
+    elif kind == 'near_double':
         roots[:, 1] = roots[:, 0] + 1e-9 * rng.normal(size=n)
-    elif kind == "biquadratic":
+    elif kind == 'biquadratic':
         roots[:, 2:] = -roots[:, :2]
     return np.array([np.poly(r) for r in roots]) * rng.uniform(0.1, 10.0, (n, 1))
 
 
-@pytest.mark.parametrize("kind", ["random", "real", "spread", "near_double", "biquadratic"])
+@pytest.mark.parametrize('kind', ['random', 'real', 'spread', 'near_double', 'biquadratic'])
 def test_batch_roots_are_right_or_flagged(kind):
     rng = np.random.default_rng(3)
     C = _quartics(kind, rng, 600)
     t, ok = quartic_roots_batch(C)
-    tol = 1e-4 if kind == "near_double" else 1e-9  # a double root is ill-conditioned (quartic_real_roots takes eigenvalues there)
+    tol = (
+        1e-4 if kind == 'near_double' else 1e-9
+    )  # a double root is ill-conditioned (quartic_real_roots takes eigenvalues there)
     for i in np.flatnonzero(ok):
         assert _max_matched_error(t[i], np.roots(C[i])) < tol
-    if kind in ("random", "real", "biquadratic"):
+    if kind in ('random', 'real', 'biquadratic'):
         assert ok.mean() > 0.99  # well-conditioned quartics take the fast path
 
 

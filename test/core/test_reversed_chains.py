@@ -1,10 +1,9 @@
 """Chains solved from tool to base: every family reversed, the branches in the chain's own joint order."""
 
+from ik_core import Chain, choose_solver, solve, solve_batch, SOLVERS, UnsupportedChain
+from ik_core.model.reversal import inverse_poses, reversed_chain
 import numpy as np
 import pytest
-
-from ik_core import SOLVERS, Chain, UnsupportedChain, choose_solver, solve, solve_batch
-from ik_core.model.reversal import inverse_poses, reversed_chain
 
 from .kinematics_data import contains_config, puma560_modified, random_spherical_wrist_6r
 from .test_three_parallel import random_three_parallel
@@ -17,7 +16,9 @@ STRUCTURED = ('pieper', 'paden_kahan', 'dual_quaternion')
 def described_backwards(chain, limits=None):
     """``chain`` described from its tool to its base, as a plain chain (nothing says it is reversed)."""
     r = reversed_chain(chain)
-    return Chain(r.axes, r.points, r.home, joint_names=[f'j{i + 1}' for i in range(6)], limits=limits)
+    return Chain(
+        r.axes, r.points, r.home, joint_names=[f'j{i + 1}' for i in range(6)], limits=limits
+    )
 
 
 def check_round_trip(chain, q, solver='auto', respect_limits=False, tol=1e-9):
@@ -43,7 +44,9 @@ def test_the_reversed_chain_is_the_inverse_motion():
     assert np.allclose(reversed_chain(rev).fk(q), chain.fk(q), atol=1e-14)
 
 
-@pytest.mark.parametrize('family', ['3r_intersecting_12', '3r_intersecting_23', '3r_parallel_23', '3r_generic'])
+@pytest.mark.parametrize(
+    'family', ['3r_intersecting_12', '3r_intersecting_23', '3r_parallel_23', '3r_generic']
+)
 def test_every_spherical_wrist_family_reversed(family):
     for _ in range(15):
         fwd, _ = random_spherical_wrist_6r(RNG, family, scale=1.0)
@@ -98,17 +101,24 @@ def test_flags_are_renamed_to_the_chain_joint_numbers():
     sol = solve(chain, chain.fk(q), respect_limits=False)
     fwd = solve(puma, puma.fk(q[::-1]), respect_limits=False)
     assert sol.count == fwd.count and {'wrist_singular', 'joint3_free'} in sol.flags
-    renamed = {frozenset('joint3_free' if f == 'joint4_free' else f for f in flags) for flags in fwd.flags}
+    renamed = {
+        frozenset('joint3_free' if f == 'joint4_free' else f for f in flags) for flags in fwd.flags
+    }
     assert set(sol.flags) == renamed
     for b, flags in zip(sol.q, sol.flags):
         i = int(np.argmin(np.abs(np.angle(np.exp(1j * (fwd.q - b[::-1])))).max(axis=1)))
-        assert np.allclose(np.exp(1j * fwd.q[i]), np.exp(1j * b[::-1]), atol=1e-9) or 'joint3_free' in flags
+        assert (
+            np.allclose(np.exp(1j * fwd.q[i]), np.exp(1j * b[::-1]), atol=1e-9)
+            or 'joint3_free' in flags
+        )
     bat = solve_batch(chain, chain.fk(q)[None], respect_limits=False)
     assert bat.flags[0] == sol.flags
 
 
 def test_the_chain_joint_limits_apply():
-    limits = np.array([[-1.0, 1.0], [-2.0, 0.5], [-3.0, 3.0], [0.0, 2.5], [-1.5, 1.5], [-3.0, 3.0]])
+    limits = np.array(
+        [[-1.0, 1.0], [-2.0, 0.5], [-3.0, 3.0], [0.0, 2.5], [-1.5, 1.5], [-3.0, 3.0]]
+    )
     chain = described_backwards(puma560_modified(), limits=limits)
     found = 0
     for _ in range(40):

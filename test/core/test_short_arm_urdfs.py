@@ -2,13 +2,12 @@
 
 import importlib.util
 
+from ik_core import load_urdf, solve
+from ik_core.geometry import xyz_fixed_to_matrix
+from ik_core.model.families import classify_chain, YAW_PITCH_4, YAW_PITCH_5
 import numpy as np
 import pytest
 import yourdfpy
-
-from ik_core import load_urdf, solve
-from ik_core.geometry import xyz_fixed_to_matrix
-from ik_core.model.families import YAW_PITCH_4, YAW_PITCH_5, classify_chain
 
 from .kinematics_data import URDF_DIR
 from .test_urdf import yourdfpy_fk
@@ -37,8 +36,9 @@ def _published_fk(joints, tool, q):
     return T @ J
 
 
-@pytest.mark.parametrize('name,path', [('generate_so101_urdf', 'so101.urdf'),
-                                       ('generate_px100_urdf', 'px100.urdf')])
+@pytest.mark.parametrize(
+    'name,path', [('generate_so101_urdf', 'so101.urdf'), ('generate_px100_urdf', 'px100.urdf')]
+)
 def test_committed_file_is_the_generator_output(name, path):
     assert (URDF_DIR / path).read_text() == _generator(name).urdf_text()
 
@@ -46,8 +46,13 @@ def test_committed_file_is_the_generator_output(name, path):
 def test_so101_fk_equals_yourdfpy_and_the_published_numbers():
     gen = _generator('generate_so101_urdf')
     chain = load_urdf(URDF_DIR / 'so101.urdf')
-    assert chain.joint_names == ['shoulder_pan', 'shoulder_lift', 'elbow_flex', 'wrist_flex',
-                                 'wrist_roll']
+    assert chain.joint_names == [
+        'shoulder_pan',
+        'shoulder_lift',
+        'elbow_flex',
+        'wrist_flex',
+        'wrist_roll',
+    ]
     assert (chain.base_link, chain.tip_link) == ('base', 'gripperframe')
     assert np.allclose(chain.limits, [j[5:7] for j in gen.PUBLISHED])
     assert classify_chain(chain).name == YAW_PITCH_5
@@ -58,8 +63,9 @@ def test_so101_fk_equals_yourdfpy_and_the_published_numbers():
         assert np.allclose(T, yourdfpy_fk(robot, chain, q), atol=1e-12)
         # the published rpy are pi/2 and pi to 5-6 digits: the arm's 0.45 m reach moves by < 3 um
         P = _published_fk(published, gen.TOOL[3:5], q)
-        assert np.allclose(T[:3, 3], P[:3, 3], atol=3e-6) and np.allclose(T[:3, :3], P[:3, :3],
-                                                                            atol=2e-5)
+        assert np.allclose(T[:3, 3], P[:3, 3], atol=3e-6) and np.allclose(
+            T[:3, :3], P[:3, :3], atol=2e-5
+        )
 
 
 def test_px100_fk_equals_yourdfpy_and_the_xacro_numbers():
@@ -77,8 +83,14 @@ def test_px100_fk_equals_yourdfpy_and_the_xacro_numbers():
         # the upper arm (0.035, 0.1), the forearm 0.1 and the tool 0.113575 m along x; the waist
         s1, s2, s3 = q[1], q[1] + q[2], q[1] + q[2] + q[3]
         r = 0.035 * np.cos(s1) + 0.1 * np.sin(s1) + 0.1 * np.cos(s2) + 0.113575 * np.cos(s3)
-        z = (0.05085 + 0.04225 + 0.1 * np.cos(s1) - 0.035 * np.sin(s1) - 0.1 * np.sin(s2)
-             - 0.113575 * np.sin(s3))
+        z = (
+            0.05085
+            + 0.04225
+            + 0.1 * np.cos(s1)
+            - 0.035 * np.sin(s1)
+            - 0.1 * np.sin(s2)
+            - 0.113575 * np.sin(s3)
+        )
         assert np.allclose(T[:3, 3], [r * np.cos(q[0]), r * np.sin(q[0]), z], atol=1e-12)
     assert gen.JOINTS[0][5] == pytest.approx(-np.pi + 1e-5)
 
@@ -89,21 +101,28 @@ def _published_so101_urdf(gen):
     links = ['base'] + [j[2] for j in gen.PUBLISHED] + [gen.TOOL[2]]
     parts = ['<robot name="so101_published">'] + [f'<link name="{n}"/>' for n in links]
     for name, parent, child, xyz, rpy, lo, hi in gen.PUBLISHED:
-        parts.append(f'<joint name="{name}" type="revolute"><parent link="{parent}"/>'
-                     f'<child link="{child}"/><origin xyz="{num(xyz)}" rpy="{num(rpy)}"/>'
-                     f'<axis xyz="0 0 1"/><limit lower="{lo}" upper="{hi}" effort="10" '
-                     'velocity="10"/></joint>')
+        parts.append(
+            f'<joint name="{name}" type="revolute"><parent link="{parent}"/>'
+            f'<child link="{child}"/><origin xyz="{num(xyz)}" rpy="{num(rpy)}"/>'
+            f'<axis xyz="0 0 1"/><limit lower="{lo}" upper="{hi}" effort="10" '
+            'velocity="10"/></joint>'
+        )
     name, parent, child, xyz, rpy = gen.TOOL
-    parts.append(f'<joint name="{name}" type="fixed"><parent link="{parent}"/>'
-                 f'<child link="{child}"/><origin xyz="{num(xyz)}" rpy="{num(rpy)}"/></joint>'
-                 '</robot>')
+    parts.append(
+        f'<joint name="{name}" type="fixed"><parent link="{parent}"/>'
+        f'<child link="{child}"/><origin xyz="{num(xyz)}" rpy="{num(rpy)}"/></joint>'
+        '</robot>'
+    )
     return ''.join(parts)
 
 
-@pytest.mark.xfail(strict=True, reason='a short arm a few microradians off its family (the '
-                   'maker\'s rounded rpy) is not idealized and refined: idealize() knows parallel '
-                   'and intersecting pairs, not the perpendicular yaw and roll axes, and '
-                   'refine_branches polishes whole poses, not the attitude these arms control')
+@pytest.mark.xfail(
+    strict=True,
+    reason='a short arm a few microradians off its family (the '
+    "maker's rounded rpy) is not idealized and refined: idealize() knows parallel "
+    'and intersecting pairs, not the perpendicular yaw and roll axes, and '
+    'refine_branches polishes whole poses, not the attitude these arms control',
+)
 def test_so101_from_the_makers_rounded_numbers_is_solved_on_its_idealized_family():
     chain = load_urdf(_published_so101_urdf(_generator('generate_so101_urdf')))
     q = np.array([0.3, -0.4, 0.5, 0.6, -0.7])

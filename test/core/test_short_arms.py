@@ -1,19 +1,25 @@
-"""Arms with fewer than six joints (issue 20): 2R and 3R planar, the 4- and 5-joint yaw-pitch arms.
+"""
+Arms with fewer than six joints (issue 20): 2R and 3R planar, the 4- and 5-joint yaw-pitch arms.
 
 Random chains of each family: the generating configuration is among the branches, every branch
 reproduces the controlled components by FK, ``solve`` equals ``solve_batch``; each degenerate
 case with its flag; the targets (ArmTarget, poses, points) and ``partial_pose``.
 """
 
+from ik_core import ArmTarget, Chain, load_urdf, solve, solve_batch, UnsupportedChain
+from ik_core.model.families import (
+    classify_chain,
+    PLANAR_2R,
+    PLANAR_3R,
+    UNSUPPORTED,
+    YAW_PITCH_4,
+    YAW_PITCH_5,
+)
+from ik_core.solvers import choose_solver
 import numpy as np
 import pytest
 
-from ik_core import ArmTarget, Chain, UnsupportedChain, load_urdf, solve, solve_batch
-from ik_core.model.families import (PLANAR_2R, PLANAR_3R, UNSUPPORTED, YAW_PITCH_4, YAW_PITCH_5,
-                                    classify_chain)
-from ik_core.solvers import choose_solver
-
-from .kinematics_data import URDF_DIR, contains_config
+from .kinematics_data import contains_config, URDF_DIR
 
 RNG = np.random.default_rng(20)
 
@@ -105,9 +111,9 @@ def test_solve_equals_solve_batch_branch_for_branch(n):
         one = solve(chain, targets[i], respect_limits=False)
         assert one.count == bat.count[i] and one.reason == bat.reasons[i]
         # the same kernels; the targets' conversion (numpy, one row or N) may round differently
-        assert np.allclose(one.q, bat.q[i, :one.count], rtol=0, atol=1e-12)
+        assert np.allclose(one.q, bat.q[i, : one.count], rtol=0, atol=1e-12)
         assert [set(f) for f in one.flags] == [set(f) for f in bat[i].flags]
-        assert np.allclose(one.offset, bat.offset[i, :one.count], rtol=0, atol=1e-12)
+        assert np.allclose(one.offset, bat.offset[i, : one.count], rtol=0, atol=1e-12)
 
 
 def test_two_links_stretched_and_folded_are_one_branch_flagged_double_root():
@@ -194,12 +200,15 @@ def test_px100_home_pose_reference_numbers():
     sol = solve(chain, ArmTarget(position=(0.248575, 0.0, 0.1931), pitch=0.0))
     assert contains_config(sol.q, np.zeros(4))
     assert sol.count >= 1  # the limits keep q = 0; without them the elbow's other root too:
-    wide = solve(chain, ArmTarget(position=(0.248575, 0.0, 0.1931), pitch=0.0), respect_limits=False)
+    wide = solve(
+        chain, ArmTarget(position=(0.248575, 0.0, 0.1931), pitch=0.0), respect_limits=False
+    )
     # the waist turned by pi would need the wrist 0.362 m behind the shoulder; links 2, 3 reach 0.206
     assert wide.count == 2 and np.allclose(wide.q[:, 0], 0.0)
     # the tool's attitude turned over (pitch pi): the same point only with the waist turned back
-    back = solve(chain, ArmTarget(position=(0.248575, 0.0, 0.1931), pitch=np.pi),
-                 respect_limits=False)
+    back = solve(
+        chain, ArmTarget(position=(0.248575, 0.0, 0.1931), pitch=np.pi), respect_limits=False
+    )
     assert back.count == 2 and np.allclose(np.abs(back.q[:, 0]), np.pi)
 
 
@@ -232,10 +241,14 @@ def test_partial_pose_closest_reports_the_offset_and_reject_refuses():
     q = np.array([0.5, -0.3, 0.4, 0.2])
     T = chain.fk(q)
     off = T.copy()
-    off[:3, :3] = _rot(np.array([0.0, 0.0, 1.0]), 0.2) @ T[:3, :3]  # a yaw the point does not allow
+    off[:3, :3] = (
+        _rot(np.array([0.0, 0.0, 1.0]), 0.2) @ T[:3, :3]
+    )  # a yaw the point does not allow
     closest = solve(chain, off, respect_limits=False)
     assert contains_config(closest.q, q)
-    assert np.allclose(closest.offset[:, 0], 0.0, atol=1e-9) and np.all(closest.offset[:, 1] > 0.19)
+    assert np.allclose(closest.offset[:, 0], 0.0, atol=1e-9) and np.all(
+        closest.offset[:, 1] > 0.19
+    )
     refused = solve(chain, off, respect_limits=False, partial_pose='reject')
     assert refused.count == 0 and "partial_pose is 'reject'" in refused.reason
     assert 'the point and the pitch' in refused.reason
@@ -244,7 +257,7 @@ def test_partial_pose_closest_reports_the_offset_and_reject_refuses():
     assert contains_config(exact.q, q) and np.all(np.max(exact.offset, axis=1) < 1e-9)
     bat = solve_batch(chain, np.stack([off, T]), respect_limits=False, partial_pose='reject')
     assert bat.count.tolist() == [0, exact.count] and 'reject' in bat.reasons[0]
-    assert np.array_equal(bat.q[1, :exact.count], exact.q)
+    assert np.array_equal(bat.q[1, : exact.count], exact.q)
     with pytest.raises(ValueError, match='partial_pose'):
         solve(chain, T, partial_pose='nearest')
 
@@ -260,8 +273,18 @@ def test_batch_bad_rows_keep_their_reasons():
 
 
 def test_structures_outside_the_families_are_refused_with_the_reason():
-    tilted = Chain(np.array([[0, 0, 1.0], _unit(np.array([1.0, 0, 0.3])), _unit(np.array([1.0, 0, 0.3])),
-                             _unit(np.array([1.0, 0, 0.3]))]), RNG.normal(size=(4, 3)), np.eye(4))
+    tilted = Chain(
+        np.array(
+            [
+                [0, 0, 1.0],
+                _unit(np.array([1.0, 0, 0.3])),
+                _unit(np.array([1.0, 0, 0.3])),
+                _unit(np.array([1.0, 0, 0.3])),
+            ]
+        ),
+        RNG.normal(size=(4, 3)),
+        np.eye(4),
+    )
     fam = classify_chain(tilted)
     assert fam.name == UNSUPPORTED and 'not perpendicular' in fam.reason
     with pytest.raises(UnsupportedChain, match='not perpendicular'):
@@ -273,11 +296,13 @@ def test_structures_outside_the_families_are_refused_with_the_reason():
 
 def test_prismatic_joint_is_refused_naming_scara(tmp_path):
     f = tmp_path / 'scara.urdf'
-    f.write_text('<robot name="scara"><link name="a"/><link name="b"/><link name="c"/>'
-                 '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/>'
-                 '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
-                 '<joint name="z" type="prismatic"><parent link="b"/><child link="c"/>'
-                 '<axis xyz="0 0 1"/><limit lower="0" upper="0.1" effort="1" velocity="1"/></joint>'
-                 '</robot>')
+    f.write_text(
+        '<robot name="scara"><link name="a"/><link name="b"/><link name="c"/>'
+        '<joint name="j1" type="revolute"><parent link="a"/><child link="b"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        '<joint name="z" type="prismatic"><parent link="b"/><child link="c"/>'
+        '<axis xyz="0 0 1"/><limit lower="0" upper="0.1" effort="1" velocity="1"/></joint>'
+        '</robot>'
+    )
     with pytest.raises(ValueError, match='SCARA'):
         load_urdf(f)

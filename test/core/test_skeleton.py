@@ -1,21 +1,20 @@
 """The stick-figure geometry (ik_core.model.skeleton) that the branch pictures and the RViz markers draw."""
 
-import numpy as np
-import pytest
-
 from ik_core import load_urdf
 from ik_core.geometry import rotate_about_axis
 from ik_core.model import skeleton
+import numpy as np
+import pytest
 
 from .kinematics_data import SEED_Q_DEG, URDF_DIR
 
-ROBOTS = ["custom_3R_new", "custom_3R_new_0", "puma560", "dq_6r"]
+ROBOTS = ['custom_3R_new', 'custom_3R_new_0', 'puma560', 'dq_6r']
 RNG = np.random.default_rng(11)
 
 
-@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize('robot', ROBOTS)
 def test_zero_configuration_is_the_chain_data_and_the_tool_is_fk(robot):
-    chain = load_urdf(URDF_DIR / f"{robot}.urdf")
+    chain = load_urdf(URDF_DIR / f'{robot}.urdf')
     sk = chain.skeleton(np.zeros(chain.n))
     assert np.allclose(sk.joints, chain.points) and np.allclose(sk.axes, chain.axes)
     assert np.allclose(sk.tool, chain.home[:3, 3])
@@ -29,10 +28,10 @@ def test_zero_configuration_is_the_chain_data_and_the_tool_is_fk(robot):
     assert np.allclose(one.joints, batch.joints[3]) and np.allclose(one.axes, batch.axes[3])
 
 
-@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize('robot', ROBOTS)
 def test_turning_joint_i_rotates_the_tool_about_the_drawn_axis_i(robot):
     """The drawn axis is where joint i really turns: FK(q + δ e_i) is the tool point rotated by δ about it."""
-    chain = load_urdf(URDF_DIR / f"{robot}.urdf")
+    chain = load_urdf(URDF_DIR / f'{robot}.urdf')
     for q in RNG.uniform(-np.pi, np.pi, (10, chain.n)):
         sk = chain.skeleton(q)
         for i in range(chain.n):
@@ -44,11 +43,13 @@ def test_turning_joint_i_rotates_the_tool_about_the_drawn_axis_i(robot):
             # joint i's own angle and the ones after it do not move joints 1..i
             later = q.copy()
             later[i:] += 0.9
-            assert np.allclose(chain.skeleton(later).joints[: i + 1], sk.joints[: i + 1], atol=1e-12)
+            assert np.allclose(
+                chain.skeleton(later).joints[: i + 1], sk.joints[: i + 1], atol=1e-12
+            )
 
 
 def test_seed_configuration_reaches_the_seed_target():
-    chain = load_urdf(URDF_DIR / "custom_3R_new.urdf")
+    chain = load_urdf(URDF_DIR / 'custom_3R_new.urdf')
     sk = chain.skeleton(np.radians(SEED_Q_DEG))
     assert np.allclose(sk.tool, [1.7018, 0.0164, 1.8294], atol=5e-5)
     assert np.allclose(sk.joints[0], [0.0, 0.0, 0.5])  # joint 1 never moves

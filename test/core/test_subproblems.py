@@ -1,10 +1,9 @@
 """Layer 3: PK1, PK2, PK3 and SP4 against problems built from known angles (IK-Geo style)."""
 
-import numpy as np
-import pytest
-
 from ik_core.subproblems import pk1_rotate_onto, pk2_two_axes, pk3_circle_sphere, sp4_circle_plane
 from ik_core.subproblems import setups as S
+import numpy as np
+import pytest
 
 RNG = np.random.default_rng(3)
 N = 2000
@@ -16,16 +15,16 @@ def wrapped(a, b):
 
 def test_pk1_exact():
     prob = S.pk1_setup(RNG, N)
-    r = pk1_rotate_onto(prob["k"], prob["p"], prob["q"])
+    r = pk1_rotate_onto(prob['k'], prob['p'], prob['q'])
     assert np.all(r.exact) and not np.any(r.free)
-    assert np.all(wrapped(r.theta, prob["theta"]) < 1e-9)
+    assert np.all(wrapped(r.theta, prob['theta']) < 1e-9)
     assert np.all(S.pk1_error(prob, r.theta) < 1e-12)
 
 
 def test_pk1_least_squares_is_a_local_minimum():
     prob = S.pk1_setup(RNG, N)
-    prob["q"] = prob["q"] * 1.7 + 0.3 * S.random_unit(RNG, N)
-    r = pk1_rotate_onto(prob["k"], prob["p"], prob["q"])
+    prob['q'] = prob['q'] * 1.7 + 0.3 * S.random_unit(RNG, N)
+    r = pk1_rotate_onto(prob['k'], prob['p'], prob['q'])
     assert not np.any(r.exact)
     assert np.all(S.is_at_local_min(lambda t: S.pk1_error(prob, t), r.theta))
 
@@ -39,12 +38,17 @@ def test_pk1_point_on_axis_is_free_not_nan():
 
 def test_pk2_exact_both_solutions_and_the_generator_among_them():
     prob = S.pk2_setup(RNG, N)
-    r = pk2_two_axes(prob["k1"], prob["k2"], prob["p"], prob["q"])
+    r = pk2_two_axes(prob['k1'], prob['k2'], prob['p'], prob['q'])
     assert np.all(r.exact)
     for j in range(2):
         ok = np.isfinite(r.theta1[:, j])
-        assert np.all(S.pk2_error({k: v[ok] for k, v in prob.items()}, r.theta1[ok, j], r.theta2[ok, j]) < 1e-9)
-    hit = (wrapped(r.theta1, prob["theta1"][:, None]) < 1e-7) & (wrapped(r.theta2, prob["theta2"][:, None]) < 1e-7)
+        assert np.all(
+            S.pk2_error({k: v[ok] for k, v in prob.items()}, r.theta1[ok, j], r.theta2[ok, j])
+            < 1e-9
+        )
+    hit = (wrapped(r.theta1, prob['theta1'][:, None]) < 1e-7) & (
+        wrapped(r.theta2, prob['theta2'][:, None]) < 1e-7
+    )
     assert np.all(hit.any(axis=1))
 
 
@@ -52,7 +56,9 @@ def test_pk2_seed_branch_a_intermediate_points():
     """custom_3R_new_0, θ3 = -125.989°: x± = (∓1.06102, .03631, .82939), (θ1, θ2) from the slide."""
     t = np.array([1.11855, 0.03631, 0.75])
     q = np.array([0.882624, 0.589970, 0.829387])
-    r = pk2_two_axes([0, 0, 1.0], [0, 1.0, 0], t, q, tol=1e-4)  # the slide's numbers carry 5-6 digits
+    r = pk2_two_axes(
+        [0, 0, 1.0], [0, 1.0, 0], t, q, tol=1e-4
+    )  # the slide's numbers carry 5-6 digits
     assert np.allclose(r.x[0, 0], [-1.06102, 0.03631, 0.82939], atol=2e-5)
     assert np.allclose(r.x[0, 1], [1.06102, 0.03631, 0.82939], atol=2e-5)
     deg = np.degrees
@@ -62,7 +68,7 @@ def test_pk2_seed_branch_a_intermediate_points():
 
 def test_pk2_least_squares_and_degenerate_inputs():
     prob = S.pk2_setup_ls(RNG, 200)
-    r = pk2_two_axes(prob["k1"], prob["k2"], prob["p"], prob["q"])
+    r = pk2_two_axes(prob['k1'], prob['k2'], prob['p'], prob['q'])
     assert not np.any(r.exact)
     assert np.all(np.isfinite(r.theta1[:, 0])) and np.all(np.isnan(r.theta1[:, 1]))
     # the closest answer: a local minimum of the error in both angles
@@ -72,9 +78,11 @@ def test_pk2_least_squares_and_degenerate_inputs():
         assert np.all(e0 <= e1 + 1e-12)
     # |p| != |q| but directions reachable: the direction-aligning angles, not exact
     ok = S.pk2_setup(RNG, 50)
-    r = pk2_two_axes(ok["k1"], ok["k2"], ok["p"], ok["q"] * 2.0)
+    r = pk2_two_axes(ok['k1'], ok['k2'], ok['p'], ok['q'] * 2.0)
     assert not np.any(r.exact)
-    hit = (wrapped(r.theta1, ok["theta1"][:, None]) < 1e-7) & (wrapped(r.theta2, ok["theta2"][:, None]) < 1e-7)
+    hit = (wrapped(r.theta1, ok['theta1'][:, None]) < 1e-7) & (
+        wrapped(r.theta2, ok['theta2'][:, None]) < 1e-7
+    )
     assert np.all(hit.any(axis=1))
     # parallel (coincident) axes: θ2 free, θ1 carries the whole rotation
     r = pk2_two_axes([0, 0, 1.0], [0, 0, -1.0], [1.0, 0, 0.5], [0, 1.0, 0.5])
@@ -98,17 +106,17 @@ def test_pk2_tangent_single_solution():
 
 def test_pk3_exact_and_the_generator_among_the_solutions():
     prob = S.pk3_setup(RNG, N)
-    r = pk3_circle_sphere(prob["k"], prob["p"], prob["q"], prob["delta"])
+    r = pk3_circle_sphere(prob['k'], prob['p'], prob['q'], prob['delta'])
     assert np.all(r.exact)
     for j in range(2):
         ok = np.isfinite(r.theta[:, j])
         assert np.all(S.pk3_error({k: v[ok] for k, v in prob.items()}, r.theta[ok, j]) < 1e-9)
-    assert np.all((wrapped(r.theta, prob["theta"][:, None]) < 1e-6).any(axis=1))
+    assert np.all((wrapped(r.theta, prob['theta'][:, None]) < 1e-6).any(axis=1))
 
 
 def test_pk3_tangent_gives_one_solution():
     prob = S.pk3_setup_tangent(RNG, 500)
-    r = pk3_circle_sphere(prob["k"], prob["p"], prob["q"], prob["delta"])
+    r = pk3_circle_sphere(prob['k'], prob['p'], prob['q'], prob['delta'])
     assert np.all(r.exact)
     assert np.all(np.isfinite(r.theta[:, 0]))
     assert np.all(S.pk3_error(prob, r.theta[:, 0]) < 1e-7)
@@ -119,7 +127,7 @@ def test_pk3_tangent_gives_one_solution():
 
 def test_pk3_infeasible_gives_the_closest_angle():
     prob = S.pk3_setup_ls(RNG, 500)
-    r = pk3_circle_sphere(prob["k"], prob["p"], prob["q"], prob["delta"])
+    r = pk3_circle_sphere(prob['k'], prob['p'], prob['q'], prob['delta'])
     assert not np.any(r.exact) and np.all(np.isnan(r.theta[:, 1]))
     assert np.all(S.is_at_local_min(lambda t: S.pk3_error(prob, t), r.theta[:, 0]))
 
@@ -142,14 +150,14 @@ def test_pk3_degenerate_point_on_axis():
 
 def test_sp4_exact_tangent_and_infeasible():
     prob = S.sp4_setup(RNG, N)
-    r = sp4_circle_plane(prob["h"], prob["k"], prob["p"], prob["d"])
+    r = sp4_circle_plane(prob['h'], prob['k'], prob['p'], prob['d'])
     assert np.all(r.exact)
-    assert np.all((wrapped(r.theta, prob["theta"][:, None]) < 1e-6).any(axis=1))
+    assert np.all((wrapped(r.theta, prob['theta'][:, None]) < 1e-6).any(axis=1))
     for j in range(2):
         ok = np.isfinite(r.theta[:, j])
         assert np.all(S.sp4_error({k: v[ok] for k, v in prob.items()}, r.theta[ok, j]) < 1e-9)
     ls = S.sp4_setup_ls(RNG, 300)
-    r = sp4_circle_plane(ls["h"], ls["k"], ls["p"], ls["d"])
+    r = sp4_circle_plane(ls['h'], ls['k'], ls['p'], ls['d'])
     assert not np.any(r.exact)
     assert np.all(S.is_at_local_min(lambda t: S.sp4_error(ls, t), r.theta[:, 0]))
     # height independent of θ: k ∥ h
@@ -172,6 +180,10 @@ def test_chained_pk3_then_pk2_solves_a_position_problem():
         xj = S.rotate(k3[ok], r.theta[ok, j], (p - r3)[ok]) + r3[ok]
         r2 = pk2_two_axes(k1[ok], k2[ok], xj, pd[ok])
         for m in range(2):
-            hit = (wrapped(r.theta[ok, j], t[ok, 2]) < 1e-6) & (wrapped(r2.theta1[:, m], t[ok, 0]) < 1e-6) & (wrapped(r2.theta2[:, m], t[ok, 1]) < 1e-6)
+            hit = (
+                (wrapped(r.theta[ok, j], t[ok, 2]) < 1e-6)
+                & (wrapped(r2.theta1[:, m], t[ok, 0]) < 1e-6)
+                & (wrapped(r2.theta2[:, m], t[ok, 1]) < 1e-6)
+            )
             found[np.flatnonzero(ok)[hit]] = True
     assert found.mean() == 1.0

@@ -6,9 +6,6 @@ import subprocess
 import sys
 import textwrap
 
-import numpy as np
-import pytest
-
 from ik_core.subproblems import (
     pk1_rotate_onto,
     pk1_rotate_onto_one,
@@ -23,6 +20,8 @@ from ik_core.subproblems import (
     sp6_two_circles_one,
 )
 from ik_core.subproblems import setups as S
+import numpy as np
+import pytest
 
 RNG = np.random.default_rng(15)
 N = 400
@@ -104,7 +103,7 @@ def test_pk2_kernel_two_solutions_the_generator_among_them():
         count, exact = r[0], r[5]
         assert count == 2 and exact and not any(r[6:10])
         sols = [(r[1], r[2]), (r[3], r[4])]
-        sub = {k: v[i : i + 1] for k, v in prob.items()}
+        sub = {k: v[i:i + 1] for k, v in prob.items()}
         for (t1, t2), x in zip(sols, (r[10], r[11])):
             assert in_range(t1) and in_range(t2)
             assert S.pk2_error(sub, np.array([t1]), np.array([t2]))[0] < 1e-9
@@ -127,7 +126,7 @@ def test_pk2_kernel_infeasible_gives_one_closest_answer():
             and math.isnan(r[4])
             and all(math.isnan(c) for c in r[11])
         )
-        sub = {k: v[i : i + 1] for k, v in prob.items()}
+        sub = {k: v[i:i + 1] for k, v in prob.items()}
         e0 = S.pk2_error(sub, np.array([r[1]]), np.array([r[2]]))[0]
         for d1, d2 in ((1e-5, 0), (-1e-5, 0), (0, 1e-5), (0, -1e-5)):
             assert e0 <= S.pk2_error(sub, np.array([r[1] + d1]), np.array([r[2] + d2]))[0] + 1e-12
@@ -162,7 +161,9 @@ def test_pk2_plane_terms_equal_the_docstring_formulas_where_those_are_well_condi
     ok = s2 > 0.1
     a_ref, b_ref = (u - b * v) / s2, (v - b * u) / s2
     m_ref = a_ref**2 + b_ref**2 + 2 * a_ref * b_ref * b
-    assert np.allclose(rows[ok], np.stack([a_ref, b_ref, m_ref], axis=1)[ok], rtol=1e-12, atol=1e-12)
+    assert np.allclose(
+        rows[ok], np.stack([a_ref, b_ref, m_ref], axis=1)[ok], rtol=1e-12, atol=1e-12
+    )
 
 
 def test_pk2_batch_is_the_kernel_row_by_row():
@@ -172,9 +173,9 @@ def test_pk2_batch_is_the_kernel_row_by_row():
         prob[key][: N // 8] = ls[key]
     k1, k2, p, q = prob['k1'], prob['k2'], prob['p'], prob['q']
     sign = np.where(RNG.random((N // 8, 1)) < 0.5, 1.0, -1.0)
-    k2[N // 8 : N // 4] = k1[N // 8 : N // 4] * sign  # coincident axes
-    p[N // 4 : N // 4 + 10] = k2[N // 4 : N // 4 + 10]  # p on axis 2
-    q[N // 4 + 10 : N // 4 + 20] *= 1.5  # |p| ≠ |q|
+    k2[N // 8:N // 4] = k1[N // 8:N // 4] * sign  # coincident axes
+    p[N // 4:N // 4 + 10] = k2[N // 4:N // 4 + 10]  # p on axis 2
+    q[N // 4 + 10:N // 4 + 20] *= 1.5  # |p| ≠ |q|
     b = pk2_two_axes(k1, k2, p, q)
     for i in range(N):
         r = pk2_two_axes_one(t(k1[i]), t(k2[i]), t(p[i]), t(q[i]))
@@ -208,7 +209,7 @@ def test_pk3_kernel_tangent_infeasible_and_free():
     for i in range(200):
         count, ta, tb, exact, free = _pk3(prob, i)
         assert exact and not free
-        assert S.pk3_error({k: v[i : i + 1] for k, v in prob.items()}, np.array([ta]))[0] < 1e-7
+        assert S.pk3_error({k: v[i:i + 1] for k, v in prob.items()}, np.array([ta]))[0] < 1e-7
         assert count == 1 and math.isnan(tb) or wrapped(ta, tb) < 1e-6
     prob = S.pk3_setup_ls(RNG, 200)
     theta = []
@@ -270,7 +271,9 @@ def test_sp4_kernel_exact_tangent_infeasible_free():
             h, k, p, float(np.dot(h, k) * kp + math.hypot(A, B))
         )
         assert exact and not free and wrapped(ta, math.atan2(B, A)) < 1e-7
-        assert (count == 1 and math.isnan(tb)) or (count == 2 and wrapped(tb, math.atan2(B, A)) < 1e-7)
+        assert (count == 1 and math.isnan(tb)) or (
+            count == 2 and wrapped(tb, math.atan2(B, A)) < 1e-7
+        )
     ls = S.sp4_setup_ls(RNG, 200)
     theta = []
     for i in range(200):
@@ -310,7 +313,7 @@ def test_sp6_kernel_recovers_the_generating_angles():
         pairs = [(r[1 + 2 * j], r[2 + 2 * j]) for j in range(4)]
         found = [(t1, t2) for t1, t2 in pairs if not math.isnan(t1)]
         assert exact and not degenerate and count == len(found) >= 1
-        sub = {k: v[i : i + 1] for k, v in prob.items()}
+        sub = {k: v[i:i + 1] for k, v in prob.items()}
         for t1, t2 in found:
             assert in_range(t1) and in_range(t2)
             assert S.sp6_error(sub, np.array([t1]), np.array([t2]))[0] < 1e-8

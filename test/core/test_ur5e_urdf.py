@@ -3,21 +3,22 @@
 import importlib.util
 import itertools
 
+from ik_core import load_urdf, solve, solve_batch
+from ik_core.branches import wrap_angle
 import numpy as np
 import yourdfpy
 
-from ik_core import load_urdf, solve, solve_batch
-from ik_core.branches import wrap_angle
-
-from .kinematics_data import URDF_DIR, contains_config, ur5e_dh
+from .kinematics_data import contains_config, ur5e_dh, URDF_DIR
 from .test_urdf import yourdfpy_fk
 
-PATH = URDF_DIR / "ur5e.urdf"
+PATH = URDF_DIR / 'ur5e.urdf'
 RNG = np.random.default_rng(55)
 
 
 def test_committed_file_is_the_generator_output():
-    spec = importlib.util.spec_from_file_location("gen", URDF_DIR.parent / "tools" / "generate_ur5e_urdf.py")
+    spec = importlib.util.spec_from_file_location(
+        'gen', URDF_DIR.parent / 'tools' / 'generate_ur5e_urdf.py'
+    )
     gen = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(gen)
     assert PATH.read_text() == gen.urdf_text()
@@ -25,7 +26,7 @@ def test_committed_file_is_the_generator_output():
 
 def test_urdf_fk_equals_dh_and_yourdfpy_and_limits_are_two_turns():
     chain = load_urdf(PATH)
-    assert chain.joint_names == [f"joint{i}" for i in range(1, 7)] and chain.tip_link == "tool0"
+    assert chain.joint_names == [f'joint{i}' for i in range(1, 7)] and chain.tip_link == 'tool0'
     assert np.allclose(chain.limits, [[-2 * np.pi, 2 * np.pi]] * 6)
     qs = RNG.uniform(-2 * np.pi, 2 * np.pi, (200, 6))
     assert np.allclose(chain.fk(qs), ur5e_dh().fk(qs), atol=1e-12)
@@ -37,7 +38,14 @@ def test_urdf_fk_equals_dh_and_yourdfpy_and_limits_are_two_turns():
 
 def _copies(q):
     """Every q + 2πk inside ±2π, per joint (q wrapped to (-π, π]): the expected multi-turn expansion."""
-    per_joint = [[v + 2 * np.pi * k for k in (-1, 0, 1) if -2 * np.pi - 1e-9 <= v + 2 * np.pi * k <= 2 * np.pi + 1e-9] for v in q]
+    per_joint = [
+        [
+            v + 2 * np.pi * k
+            for k in (-1, 0, 1)
+            if -2 * np.pi - 1e-9 <= v + 2 * np.pi * k <= 2 * np.pi + 1e-9
+        ]
+        for v in q
+    ]
     return [np.array(c) for c in itertools.product(*per_joint)]
 
 
@@ -51,7 +59,9 @@ def test_limits_of_two_turns_return_every_copy_of_every_branch_in_a_stable_order
         expected = [c for b in wrapped.q for c in _copies(b)]
         assert full.count == len(expected)
         assert np.all(np.abs(full.q) <= 2 * np.pi + 1e-12) and np.all(full.residual < 1e-9)
-        assert any(np.allclose(b, q, atol=1e-9) for b in full.q)  # the generating configuration itself, turns included
+        assert any(
+            np.allclose(b, q, atol=1e-9) for b in full.q
+        )  # the generating configuration itself, turns included
         for c in expected:
             assert np.min(np.max(np.abs(full.q - c), axis=1)) < 1e-9
         # ordered by the wrapped branch, its turns together, the same every time
@@ -61,7 +71,9 @@ def test_limits_of_two_turns_return_every_copy_of_every_branch_in_a_stable_order
         assert np.array_equal(again.q, full.q) and again.flags == full.flags
         # a branch's copies carry its flags
         for b, f in zip(full.q, full.flags):
-            k = next(i for i, w in enumerate(wrapped.q) if np.allclose(wrap_angle(b), w, atol=1e-9))
+            k = next(
+                i for i, w in enumerate(wrapped.q) if np.allclose(wrap_angle(b), w, atol=1e-9)
+            )
             assert f == wrapped.flags[k]
 
 

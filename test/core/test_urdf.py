@@ -2,30 +2,33 @@
 
 from pathlib import Path
 
+from ik_core import load_urdf
 import numpy as np
 import pytest
 import yourdfpy
 
-from ik_core import load_urdf
-
-from .kinematics_data import CUSTOM_3R_A1, URDF_DIR, custom_3r_dh
+from .kinematics_data import CUSTOM_3R_A1, custom_3r_dh, URDF_DIR
 
 RNG = np.random.default_rng(11)
-BAD = Path(__file__).resolve().parents[1] / "data" / "bad_urdf"
+BAD = Path(__file__).resolve().parents[1] / 'data' / 'bad_urdf'
 
 
 def yourdfpy_fk(path_or_robot, chain, q):
-    robot = path_or_robot if isinstance(path_or_robot, yourdfpy.URDF) else yourdfpy.URDF.load(str(path_or_robot), load_meshes=False)
+    robot = (
+        path_or_robot
+        if isinstance(path_or_robot, yourdfpy.URDF)
+        else yourdfpy.URDF.load(str(path_or_robot), load_meshes=False)
+    )
     robot.update_cfg(dict(zip(chain.joint_names, q)))
     return robot.get_transform(frame_to=chain.tip_link, frame_from=chain.base_link)
 
 
-@pytest.mark.parametrize("suffix,a1", sorted(CUSTOM_3R_A1.items()))
+@pytest.mark.parametrize('suffix,a1', sorted(CUSTOM_3R_A1.items()))
 def test_custom_3r_urdf_equals_dh_and_yourdfpy(suffix, a1):
-    path = URDF_DIR / f"custom_3R_new{suffix}.urdf"
+    path = URDF_DIR / f'custom_3R_new{suffix}.urdf'
     chain = load_urdf(path)
-    assert chain.joint_names == ["joint1", "joint2", "joint3"]
-    assert (chain.base_link, chain.tip_link) == ("base_link", "tool0")
+    assert chain.joint_names == ['joint1', 'joint2', 'joint3']
+    assert (chain.base_link, chain.tip_link) == ('base_link', 'tool0')
     assert np.allclose(chain.limits, [[-np.pi, np.pi]] * 3)
     # the geometry of REFERENCE_CASES: axes and points
     assert np.allclose(chain.axes, [[0, 0, 1], [0, 1, 0], [0, 0, 1]])
@@ -40,9 +43,13 @@ def test_custom_3r_urdf_equals_dh_and_yourdfpy(suffix, a1):
 
 
 def test_urdf_from_xml_text_equals_from_file():
-    path = URDF_DIR / "custom_3R_new.urdf"
+    path = URDF_DIR / 'custom_3R_new.urdf'
     a, b = load_urdf(path), load_urdf(path.read_text())
-    assert np.allclose(a.axes, b.axes) and np.allclose(a.points, b.points) and np.allclose(a.home, b.home)
+    assert (
+        np.allclose(a.axes, b.axes)
+        and np.allclose(a.points, b.points)
+        and np.allclose(a.home, b.home)
+    )
 
 
 TWISTED = """<?xml version="1.0"?>
@@ -62,39 +69,41 @@ TWISTED = """<?xml version="1.0"?>
 
 def test_any_rpy_axis_direction_and_fixed_joints_match_yourdfpy():
     chain = load_urdf(TWISTED)
-    assert chain.joint_names == ["a", "b", "c"]
-    assert (chain.base_link, chain.tip_link) == ("world", "tool0")
+    assert chain.joint_names == ['a', 'b', 'c']
+    assert (chain.base_link, chain.tip_link) == ('world', 'tool0')
     assert np.allclose(np.linalg.norm(chain.axes, axis=1), 1.0)
     assert np.allclose(chain.limits, [[-2, 2], [-np.inf, np.inf], [-6.5, 6.5]])
-    robot = yourdfpy.URDF.load(__import__("io").StringIO(TWISTED), load_meshes=False)
+    robot = yourdfpy.URDF.load(__import__('io').StringIO(TWISTED), load_meshes=False)
     for q in RNG.uniform(-np.pi, np.pi, (50, 3)):
         assert np.allclose(chain.fk(q), yourdfpy_fk(robot, chain, q), atol=1e-12)
 
 
 def test_base_and_tip_select_a_sub_chain():
-    chain = load_urdf(TWISTED, base_link="base_link", tip_link="l2")
-    assert chain.joint_names == ["a", "b"]
-    robot = yourdfpy.URDF.load(__import__("io").StringIO(TWISTED), load_meshes=False)
+    chain = load_urdf(TWISTED, base_link='base_link', tip_link='l2')
+    assert chain.joint_names == ['a', 'b']
+    robot = yourdfpy.URDF.load(__import__('io').StringIO(TWISTED), load_meshes=False)
     q = np.array([0.3, -1.2])
-    cfg = {"a": 0.3, "b": -1.2, "c": 0.0}
+    cfg = {'a': 0.3, 'b': -1.2, 'c': 0.0}
     robot.update_cfg(cfg)
-    assert np.allclose(chain.fk(q), robot.get_transform(frame_to="l2", frame_from="base_link"), atol=1e-12)
+    assert np.allclose(
+        chain.fk(q), robot.get_transform(frame_to='l2', frame_from='base_link'), atol=1e-12
+    )
 
 
 @pytest.mark.parametrize(
-    "name,kwargs,pattern",
+    'name,kwargs,pattern',
     [
-        ("not_xml.urdf", {}, "not well-formed XML"),
-        ("no_joints.urdf", {}, "no joints"),
-        ("loop.urdf", {}, "loop|two parent|root"),
-        ("prismatic_in_chain.urdf", {}, "joint 'slider' is prismatic"),
-        ("mimic_in_chain.urdf", {}, "joint 'j2' mimics joint 'j1'"),
-        ("zero_axis.urdf", {}, "joint 'j1' has a zero axis"),
-        ("nan_axis.urdf", {}, "joint 'j1' has an invalid axis"),
-        ("missing_parent_link.urdf", {}, "parent link 'ghost_link', which does not exist"),
-        ("two_leaves.urdf", {}, "tip is ambiguous; set tip_link"),
-        ("two_leaves.urdf", {"tip_link": "nowhere"}, "tip_link 'nowhere' is not a link"),
-        ("two_leaves.urdf", {"base_link": "left", "tip_link": "right"}, "not below base_link"),
+        ('not_xml.urdf', {}, 'not well-formed XML'),
+        ('no_joints.urdf', {}, 'no joints'),
+        ('loop.urdf', {}, 'loop|two parent|root'),
+        ('prismatic_in_chain.urdf', {}, "joint 'slider' is prismatic"),
+        ('mimic_in_chain.urdf', {}, "joint 'j2' mimics joint 'j1'"),
+        ('zero_axis.urdf', {}, "joint 'j1' has a zero axis"),
+        ('nan_axis.urdf', {}, "joint 'j1' has an invalid axis"),
+        ('missing_parent_link.urdf', {}, "parent link 'ghost_link', which does not exist"),
+        ('two_leaves.urdf', {}, 'tip is ambiguous; set tip_link'),
+        ('two_leaves.urdf', {'tip_link': 'nowhere'}, "tip_link 'nowhere' is not a link"),
+        ('two_leaves.urdf', {'base_link': 'left', 'tip_link': 'right'}, 'not below base_link'),
     ],
 )
 def test_malformed_urdf_gives_one_clear_error(name, kwargs, pattern):
@@ -104,21 +113,21 @@ def test_malformed_urdf_gives_one_clear_error(name, kwargs, pattern):
 
 
 def test_missing_file_and_wrong_type():
-    with pytest.raises(ValueError, match="does not exist"):
-        load_urdf("/no/such/robot.urdf")
-    with pytest.raises(ValueError, match="path or URDF XML"):
+    with pytest.raises(ValueError, match='does not exist'):
+        load_urdf('/no/such/robot.urdf')
+    with pytest.raises(ValueError, match='path or URDF XML'):
         load_urdf(42)
 
 
 def test_two_leaves_with_tip_link_loads():
-    chain = load_urdf(BAD / "two_leaves.urdf", tip_link="right")
-    assert chain.joint_names == ["j_right"]
+    chain = load_urdf(BAD / 'two_leaves.urdf', tip_link='right')
+    assert chain.joint_names == ['j_right']
 
 
 def test_seven_dof_chain_loads_and_pieper_refuses_it():
-    from ik_core import UnsupportedChain, solve
+    from ik_core import solve, UnsupportedChain
 
-    chain = load_urdf(BAD / "seven_dof.urdf")
+    chain = load_urdf(BAD / 'seven_dof.urdf')
     assert chain.n == 7
-    with pytest.raises(UnsupportedChain, match="7 joints"):
-        solve(chain, [0.1, 0.2, 1.0], solver="pieper")
+    with pytest.raises(UnsupportedChain, match='7 joints'):
+        solve(chain, [0.1, 0.2, 1.0], solver='pieper')

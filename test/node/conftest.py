@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 import rclpy
 
-from .ros_helpers import EXIT_BOUND_S, REPO, Client, NodeProcess
+from .ros_helpers import Client, EXIT_BOUND_S, NodeProcess, REPO
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope='session')
 def ros_context():
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
@@ -24,24 +24,26 @@ def _node_and_client(ros_context, name, params, probe):
     return proc, client
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope='session')
 def node_3r(ros_context):
     """ik_node on the default robot (custom_3R_new), under its own name."""
-    proc, client = _node_and_client(ros_context, "ik_node", [], (1.7018, 0.0164, 1.8294))
+    proc, client = _node_and_client(ros_context, 'ik_node', [], (1.7018, 0.0164, 1.8294))
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < EXIT_BOUND_S, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
+    assert code == 0 and secs < EXIT_BOUND_S, f'SIGINT: exit {code} after {secs:.2f} s\n{out}'
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope='session')
 def node_dq(ros_context):
     """ik_node on the dual-quaternion paper's arm (a 6-DOF spherical wrist), node name ik_dq."""
-    proc, client = _node_and_client(ros_context, "ik_dq", [("urdf_path", str(REPO / "urdf" / "dq_6r.urdf"))], (0.6, 0.5, 0.7))
+    proc, client = _node_and_client(
+        ros_context, 'ik_dq', [('urdf_path', str(REPO / 'urdf' / 'dq_6r.urdf'))], (0.6, 0.5, 0.7)
+    )
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    assert code == 0 and secs < EXIT_BOUND_S, f"SIGINT: exit {code} after {secs:.2f} s\n{out}"
+    assert code == 0 and secs < EXIT_BOUND_S, f'SIGINT: exit {code} after {secs:.2f} s\n{out}'
 
 
 @pytest.fixture

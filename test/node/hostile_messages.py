@@ -1,4 +1,5 @@
-"""Messages a hostile or careless sender could put on the node's subscribed topics.
+"""
+Messages a hostile or careless sender could put on the node's subscribed topics.
 
 :func:`variants` walks every field of a message type (nested messages
 included, via the message classes' own field lists) and yields copies of
@@ -17,8 +18,8 @@ import copy
 import importlib
 import math
 
-import numpy as np
 from hypothesis import strategies as st
+import numpy as np
 
 DOUBLES = (
     math.nan,
@@ -67,7 +68,8 @@ def _sequence_variants(element, base_len, good):
 
 
 def variants(base, good_sequence_values=None, prefix=''):
-    """``(description, message)``: copies of ``base`` with one field (at any depth) extreme.
+    """
+    ``(description, message)``: copies of ``base`` with one field (at any depth) extreme.
 
     ``good_sequence_values``: ``{field: value}`` used to fill primitive
     sequences to a wrong length (e.g. a joint name for ``name``).
@@ -82,7 +84,7 @@ def variants(base, good_sequence_values=None, prefix=''):
                 setattr(m, field, v)
                 yield f'{path} = {_short(v)}', m
         elif type_name.startswith('sequence<'):
-            element = type_name[len('sequence<') : -1]
+            element = type_name[len('sequence<'):-1]
             for seq in _sequence_variants(element, len(value), good_sequence_values.get(field)):
                 m = copy.deepcopy(base)
                 setattr(m, field, seq)

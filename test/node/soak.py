@@ -1,4 +1,5 @@
-"""A mixed-traffic soak of a running ik_node: the driver shared by test_node_soak.py and bench/robustness.py.
+"""
+A mixed-traffic soak of a running ik_node: the driver shared by test_node_soak.py and bench/robustness.py.
 
 Targets at ``rate`` Hz for ``seconds`` on ``/<node>/target``, in random order:
 valid (FK of random configurations of custom_3R_new), NaN, inf, huge (1e300),
@@ -17,22 +18,21 @@ what was sent of each, and the trajectories that came back.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 import os
 import time
-from dataclasses import dataclass, field
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
+from ik_core import load_urdf
+import numpy as np
 from rcl_interfaces.srv import SetParameters
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 
-from ik_core import load_urdf
-
 from .ros_helpers import REPO
 
-KINDS = ("valid", "nan", "inf", "huge", "unreachable", "wrong_frame")
+KINDS = ('valid', 'nan', 'inf', 'huge', 'unreachable', 'wrong_frame')
 WEIGHTS = (0.6, 0.08, 0.08, 0.08, 0.08, 0.08)
 STAMP0 = 1_000_000
 # side traffic: kind -> the node's counter that must count it
@@ -60,9 +60,8 @@ SOAK_MAX_POSES = 300  # the node's trajectory.max_poses when side traffic runs
 
 def side_messages(rng, chain):
     """``(joint state maker, path maker)``: each returns ``(kind, message)`` for a draw."""
-    from nav_msgs.msg import Path
-
     from ik_core.presets import preset
+    from nav_msgs.msg import Path
 
     from .hostile_messages import joint_state, path
 
@@ -72,14 +71,16 @@ def side_messages(rng, chain):
     def state():
         kind = list(JOINT_STATE_KINDS)[rng.integers(len(JOINT_STATE_KINDS))]
         q = rng.uniform(-3.0, 3.0, len(names))
-        m = {'valid': lambda: joint_state(names, q),
-             'short': lambda: joint_state(names, q[:-1]),
-             'velocity mismatch': lambda: JointState(name=names, position=list(q), velocity=[0.0]),
-             'duplicate': lambda: joint_state(names + names[:1], list(q) + [0.0]),
-             'nan': lambda: joint_state(names, [q[0], float('nan'), q[2]]),
-             'huge': lambda: joint_state(names, [1e300, q[1], q[2]]),
-             'effort only': lambda: JointState(name=names, effort=list(q)),
-             'other robot': lambda: joint_state(['gripper'], [0.01])}[kind]()
+        m = {
+            'valid': lambda: joint_state(names, q),
+            'short': lambda: joint_state(names, q[:-1]),
+            'velocity mismatch': lambda: JointState(name=names, position=list(q), velocity=[0.0]),
+            'duplicate': lambda: joint_state(names + names[:1], list(q) + [0.0]),
+            'nan': lambda: joint_state(names, [q[0], float('nan'), q[2]]),
+            'huge': lambda: joint_state(names, [1e300, q[1], q[2]]),
+            'effort only': lambda: JointState(name=names, effort=list(q)),
+            'other robot': lambda: joint_state(['gripper'], [0.01]),
+        }[kind]()
         return kind, m
 
     def a_path(j):
@@ -89,7 +90,7 @@ def side_messages(rng, chain):
         elif kind == 'too long':
             m = path(np.repeat(arc[:1], SOAK_MAX_POSES + 1, axis=0))
         elif kind == 'stamps out of order':
-            m = path(arc, stamps=[(len(arc) - i) * 10 ** 8 for i in range(len(arc))])
+            m = path(arc, stamps=[(len(arc) - i) * 10**8 for i in range(len(arc))])
         else:
             m = path(arc)
             o, p = m.poses[3].pose.orientation, m.poses[3].pose.position
@@ -106,20 +107,20 @@ def side_messages(rng, chain):
 def rss_mb(pid):
     """Resident memory of a process (VmRSS from /proc), MB; NaN once it has exited."""
     try:
-        with open(f"/proc/{pid}/status") as f:
-            return next(int(line.split()[1]) for line in f if line.startswith("VmRSS:")) / 1024.0
+        with open(f'/proc/{pid}/status') as f:
+            return next(int(line.split()[1]) for line in f if line.startswith('VmRSS:')) / 1024.0
     except (OSError, StopIteration):
-        return float("nan")
+        return float('nan')
 
 
 def cpu_s(pid):
     """CPU time (user + system) a process has used, s; NaN once it has been reaped."""
     try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
+        with open(f'/proc/{pid}/stat') as f:
+            fields = f.read().rsplit(')', 1)[1].split()
     except OSError:
-        return float("nan")
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        return float('nan')
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
 @dataclass
@@ -128,7 +129,9 @@ class SoakResult:
 
     sent: dict = field(default_factory=dict)
     answered: dict = field(default_factory=dict)
-    wrong: list = field(default_factory=list)  # (stamp, why) of answers that must not exist or do not reach their target
+    wrong: list = field(
+        default_factory=list
+    )  # (stamp, why) of answers that must not exist or do not reach their target
     solutions_for_invalid: int = 0
     seconds: float = 0.0
     rate: float = 0.0
@@ -136,9 +139,15 @@ class SoakResult:
     probes: int = 0  # handshake targets sent before the stream (the node counts those it received)
     rss_before: float = 0.0
     rss_after: float = 0.0
-    drain_seconds: float = 0.0  # after the last target: until every valid one was answered, or the drain timeout
-    lag_seconds: float = 0.0  # after the last target: until the last answer arrived (how far behind the node was)
-    send_seconds: float = 0.0  # how long publishing took (the client keeps the rate if this is ~seconds)
+    drain_seconds: float = (
+        0.0  # after the last target: until every valid one was answered, or the drain timeout
+    )
+    lag_seconds: float = (
+        0.0  # after the last target: until the last answer arrived (how far behind the node was)
+    )
+    send_seconds: float = (
+        0.0  # how long publishing took (the client keeps the rate if this is ~seconds)
+    )
     node_cpu: float = 0.0  # CPU seconds the node used while the stream was sent and drained
     client_cpu: float = 0.0
     node_values: dict = field(default_factory=dict)  # the node's last /diagnostics key/values
@@ -149,17 +158,33 @@ class SoakResult:
 
     @property
     def valid_missing(self):
-        return self.sent.get("valid", 0) - self.answered.get("valid", 0)
+        return self.sent.get('valid', 0) - self.answered.get('valid', 0)
 
     @property
     def rejected(self):
         """The node's own count of unanswered targets by reason (its last /diagnostics)."""
-        return {k.split(": ", 1)[1]: int(v) for k, v in self.node_values.items() if k.startswith("rejected: ")}
+        return {
+            k.split(': ', 1)[1]: int(v)
+            for k, v in self.node_values.items()
+            if k.startswith('rejected: ')
+        }
 
 
-def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False, seed=9,
-             drain=3.0, depth=1000, hooks=None, side_traffic=False):
-    """Drive the node; returns a :class:`SoakResult` (no assertion here).
+def run_soak(
+    context,
+    node_name,
+    pid,
+    seconds,
+    rate=1000.0,
+    switch_solver=False,
+    seed=9,
+    drain=3.0,
+    depth=1000,
+    hooks=None,
+    side_traffic=False,
+):
+    """
+    Drive the node; returns a :class:`SoakResult` (no assertion here).
 
     ``depth``: the history of the client's publisher and subscriptions.  ``hooks``:
     ``{i: fn}``, ``fn()`` called right after target ``i`` is published (a fault
@@ -169,9 +194,9 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
-    chain = load_urdf(REPO / "urdf" / "custom_3R_new.urdf")
+    chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
     rng = np.random.default_rng(seed)
-    node = rclpy.create_node(f"soak_client_{node_name}", context=context)
+    node = rclpy.create_node(f'soak_client_{node_name}', context=context)
     ex = SingleThreadedExecutor(context=context)
     ex.add_node(node)
     qos = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
@@ -182,37 +207,46 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         chosen.setdefault(m.header.stamp.sec, list(m.position))
         last_arrival[0] = time.perf_counter()
 
-    node.create_subscription(JointState, f"/{node_name}/joint_states", on_chosen, qos)
-    node.create_subscription(JointState, f"/{node_name}/solutions", lambda m: solutions.append(m.header.stamp.sec), qos)
+    node.create_subscription(JointState, f'/{node_name}/joint_states', on_chosen, qos)
+    node.create_subscription(
+        JointState, f'/{node_name}/solutions', lambda m: solutions.append(m.header.stamp.sec), qos
+    )
     diag, diag_stamp = {}, [0.0]
 
     def on_diag(msg):
         for st in msg.status:
-            if st.name.startswith(f"{node_name}:"):
+            if st.name.startswith(f'{node_name}:'):
                 diag.clear()
                 diag.update((kv.key, kv.value) for kv in st.values)
                 diag_stamp[0] = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
 
-    node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, qos)
-    pub = node.create_publisher(PointStamped, f"/{node_name}/target", qos)
-    params = node.create_client(SetParameters, f"/{node_name}/set_parameters")
+    node.create_subscription(DiagnosticArray, '/diagnostics', on_diag, qos)
+    pub = node.create_publisher(PointStamped, f'/{node_name}/target', qos)
+    params = node.create_client(SetParameters, f'/{node_name}/set_parameters')
     side = []
     if side_traffic:
         from nav_msgs.msg import Path
         from trajectory_msgs.msg import JointTrajectory
 
-        pub_state = node.create_publisher(JointState, "/joint_states", qos)
+        pub_state = node.create_publisher(JointState, '/joint_states', qos)
         paths_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
         pub_path = node.create_publisher(Path, f'/{node_name}/path', paths_qos)
         got_traj = set()
-        node.create_subscription(JointTrajectory, f'/{node_name}/trajectory',
-                                 lambda m: got_traj.add(m.header.stamp.sec), qos)
+        node.create_subscription(
+            JointTrajectory,
+            f'/{node_name}/trajectory',
+            lambda m: got_traj.add(m.header.stamp.sec),
+            qos,
+        )
         side = [pub_state, pub_path]
     deadline = time.monotonic() + 20.0
+
     def matched():
-        return (pub.get_subscription_count()
-                and node.count_publishers(f'/{node_name}/joint_states')
-                and all(p.get_subscription_count() for p in side))
+        return (
+            pub.get_subscription_count()
+            and node.count_publishers(f'/{node_name}/joint_states')
+            and all(p.get_subscription_count() for p in side)
+        )
 
     while time.monotonic() < deadline and not matched():
         ex.spin_once(timeout_sec=0.05)
@@ -238,7 +272,9 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     cpu0, ccpu0 = cpu_s(pid), time.process_time()
     n = int(seconds * rate)
     kinds = rng.choice(len(KINDS), size=n, p=WEIGHTS)
-    kinds[-1] = 0  # the last target is valid: the node answers in order, so its answer means every target was handled
+    kinds[-1] = (
+        0  # the last target is valid: the node answers in order, so its answer means every target was handled
+    )
     q = rng.uniform(-np.pi, np.pi, (n, 3))
     points = chain.fk_position(q)
     targets, kind_of = {}, {}
@@ -249,11 +285,17 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
 
     for i in range(n):
         kind = KINDS[kinds[i]]
-        p = {"valid": points[i], "nan": (float("nan"), 0.0, 1.0), "inf": (0.0, float("inf"), 1.0), "huge": (1e300, 0.0, 0.0),
-             "unreachable": (30.0, 0.0, 0.0), "wrong_frame": points[i]}[kind]
+        p = {
+            'valid': points[i],
+            'nan': (float('nan'), 0.0, 1.0),
+            'inf': (0.0, float('inf'), 1.0),
+            'huge': (1e300, 0.0, 0.0),
+            'unreachable': (30.0, 0.0, 0.0),
+            'wrong_frame': points[i],
+        }[kind]
         msg = PointStamped()
         msg.header.stamp.sec = STAMP0 + i
-        msg.header.frame_id = "camera_link" if kind == "wrong_frame" else ""
+        msg.header.frame_id = 'camera_link' if kind == 'wrong_frame' else ''
         msg.point.x, msg.point.y, msg.point.z = (float(v) for v in p)
         targets[STAMP0 + i], kind_of[STAMP0 + i] = np.asarray(p, dtype=float), kind
         res.sent[kind] = res.sent.get(kind, 0) + 1
@@ -271,18 +313,27 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
         if hooks and i in hooks:
             hooks[i]()
         if switch_solver and i % int(rate) == int(rate) // 2 and params.service_is_ready():
-            value = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="pieper" if res.param_switches % 2 == 0 else "auto")
-            params.call_async(SetParameters.Request(parameters=[ParameterMsg(name="solver", value=value)]))
+            value = ParameterValue(
+                type=ParameterType.PARAMETER_STRING,
+                string_value='pieper' if res.param_switches % 2 == 0 else 'auto',
+            )
+            params.call_async(
+                SetParameters.Request(parameters=[ParameterMsg(name='solver', value=value)])
+            )
             res.param_switches += 1
         due = t0 + (i + 1) * period
         while time.perf_counter() < due:
             ex.spin_once(timeout_sec=max(0.0, due - time.perf_counter()))
     res.send_seconds = time.perf_counter() - t0
-    valid = [s for s, k in kind_of.items() if k == "valid"]
+    valid = [s for s, k in kind_of.items() if k == 'valid']
     t_end = time.monotonic() + drain
+
     def drained():
-        return (STAMP0 + n - 1 in chosen and all(s in chosen for s in valid)
-                and (not side_traffic or res.valid_path_stamps <= got_traj))
+        return (
+            STAMP0 + n - 1 in chosen
+            and all(s in chosen for s in valid)
+            and (not side_traffic or res.valid_path_stamps <= got_traj)
+        )
 
     while time.monotonic() < t_end and not drained():
         ex.spin_once(timeout_sec=0.01)
@@ -298,8 +349,11 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
     def counted():
         if diag_stamp[0] <= drained_at:
             return False
-        return not side_traffic or sum(
-            int(v) for k, v in diag.items() if k.startswith('paths rejected: ')) >= refused_paths
+        return (
+            not side_traffic
+            or sum(int(v) for k, v in diag.items() if k.startswith('paths rejected: '))
+            >= refused_paths
+        )
 
     t_end, drained_at = time.monotonic() + max(5.0, drain / 4), time.time()
     while time.monotonic() < t_end and not counted():
@@ -313,11 +367,11 @@ def run_soak(context, node_name, pid, seconds, rate=1000.0, switch_solver=False,
             continue  # the probe
         kind = kind_of[s]
         res.answered[kind] = res.answered.get(kind, 0) + 1
-        if kind != "valid":
-            res.wrong.append((s, f"{kind} target answered"))
+        if kind != 'valid':
+            res.wrong.append((s, f'{kind} target answered'))
         elif np.linalg.norm(chain.fk_position(np.array(pos)) - targets[s]) > 1e-6:
-            res.wrong.append((s, "answer does not reach its target"))
-    res.solutions_for_invalid = sum(1 for s in solutions if s in kind_of and kind_of[s] != "valid")
+            res.wrong.append((s, 'answer does not reach its target'))
+    res.solutions_for_invalid = sum(1 for s in solutions if s in kind_of and kind_of[s] != 'valid')
     ex.remove_node(node)
     node.destroy_node()
     return res

@@ -1,4 +1,5 @@
-"""Run ``ik_node``'s ``main`` once per argument list in one process; print each exit and its log.
+"""
+Run ``ik_node``'s ``main`` once per argument list in one process; print each exit and its log.
 
 Usage: ``python -m test.node.startup_driver ARGS_JSON`` where ``ARGS_JSON`` is a JSON list of
 argument lists (what follows ``ik_node`` on a command line).  Start-up refusals are many and each

@@ -1,4 +1,5 @@
-"""A separate client process that publishes reachable targets to an ik_node until it is killed.
+"""
+A separate client process that publishes reachable targets to an ik_node until it is killed.
 
     python -m test.node.target_publisher NODE_NAME FIRST_STAMP [RATE_HZ]
 
@@ -23,21 +24,24 @@ def target_of(chain, stamp):
 
 
 def main(argv):
-    import rclpy
     from geometry_msgs.msg import PointStamped
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
-
     from ik_core import load_urdf
+    import rclpy
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
 
     node_name, stamp = argv[0], int(argv[1])
     period = 1.0 / float(argv[2]) if len(argv) > 2 else 0.002
-    chain = load_urdf(REPO / "urdf" / "custom_3R_new.urdf")
+    chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
     rclpy.init()
-    node = rclpy.create_node(f"target_publisher_{stamp}")
-    pub = node.create_publisher(PointStamped, f"/{node_name}/target", QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    node = rclpy.create_node(f'target_publisher_{stamp}')
+    pub = node.create_publisher(
+        PointStamped,
+        f'/{node_name}/target',
+        QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
+    )
     while pub.get_subscription_count() == 0:
         time.sleep(0.01)
-    print("publishing", flush=True)
+    print('publishing', flush=True)
     while True:
         msg = PointStamped()
         msg.header.stamp.sec = stamp
@@ -47,5 +51,5 @@ def main(argv):
         time.sleep(period)
 
 
-if __name__ == "__main__":
+if __name__ == '__main__':
     main(sys.argv[1:])

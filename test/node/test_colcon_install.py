@@ -1,4 +1,5 @@
-"""``colcon build`` of the package in a scratch workspace, and its node run from the install space.
+"""
+``colcon build`` of the package in a scratch workspace, and its node run from the install space.
 
 This is how a machine with ROS 2 from apt builds the package.  The build (colcon from PyPI,
 ``colcon-common-extensions`` in the ``test`` extra) takes ~3 s; the checks of the layout are file
@@ -12,16 +13,15 @@ compiled kernels themselves are what the rest of the suite tests.
 """
 
 import os
+from pathlib import Path
 import subprocess
 import sys
-from pathlib import Path
 
+from ik_core import load_urdf, solve
 import numpy as np
 import pytest
 
-from ik_core import load_urdf, solve
-
-from .ros_helpers import REPO, Client, NodeProcess
+from .ros_helpers import Client, NodeProcess, REPO
 
 pytestmark = pytest.mark.install
 
@@ -36,11 +36,28 @@ def install(tmp_path_factory):
     assert COLCON.is_file(), f'{COLCON} is missing: pip install colcon-common-extensions'
     ws = tmp_path_factory.mktemp('colcon_ws')
     env = {k: v for k, v in os.environ.items() if k != 'PYTHONPATH'}
-    env['PATH'] = f'{COLCON.parent}{os.pathsep}{env.get("PATH", "")}'  # setup.py runs on this python
+    env['PATH'] = (
+        f'{COLCON.parent}{os.pathsep}{env.get("PATH", "")}'  # setup.py runs on this python
+    )
     r = subprocess.run(
-        [str(COLCON), '--log-base', str(ws / 'log'), 'build', '--paths', str(REPO),
-         '--build-base', str(ws / 'build'), '--install-base', str(ws / 'install')],
-        cwd=ws, env=env, capture_output=True, text=True, timeout=120)
+        [
+            str(COLCON),
+            '--log-base',
+            str(ws / 'log'),
+            'build',
+            '--paths',
+            str(REPO),
+            '--build-base',
+            str(ws / 'build'),
+            '--install-base',
+            str(ws / 'install'),
+        ],
+        cwd=ws,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     assert 'Summary: 1 package finished' in r.stdout, r.stdout
     return ws / 'install' / 'ik_node'
@@ -63,18 +80,28 @@ def test_the_install_space_holds_the_scripts_the_share_files_and_both_packages(i
     for folder, pattern in (('urdf', '*.urdf'), ('config', '*.yaml'), ('launch', '*.py')):
         want = sorted(p.name for p in (REPO / folder).glob(pattern))
         assert want and sorted(p.name for p in (share / folder).glob(pattern)) == want, folder
-    assert (install / 'share' / 'ament_index' / 'resource_index' / 'packages' / 'ik_node').is_file()
+    assert (
+        install / 'share' / 'ament_index' / 'resource_index' / 'packages' / 'ik_node'
+    ).is_file()
     for package in ('ik_core', 'ik_node'):
         assert (install / SITE / package / '__init__.py').is_file(), package
 
 
 def test_the_installed_node_imports_from_the_install_space_and_answers(install, ros_context):
     env = _install_env(install)
-    code = ('import ik_core, ik_node.node as n; '
-            'print(ik_core.__file__); print(n.__file__); print(n.default_urdf_path())')
+    code = (
+        'import ik_core, ik_node.node as n; '
+        'print(ik_core.__file__); print(n.__file__); print(n.default_urdf_path())'
+    )
     # run from the install space: python -c puts the working directory first on sys.path
-    r = subprocess.run([sys.executable, '-c', code], env=env, cwd=install, capture_output=True,
-                       text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, '-c', code],
+        env=env,
+        cwd=install,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 0, r.stderr
     for line in r.stdout.split():
         assert Path(line).is_relative_to(install), r.stdout  # not this checkout's files

@@ -1,4 +1,5 @@
-"""ik_node with ``robot_description_topic``: the robot from a real std_msgs/String publisher.
+"""
+ik_node with ``robot_description_topic``: the robot from a real std_msgs/String publisher.
 
 Two node processes, started together (about 5 s of the module's cost): ``ik_desc_late``, whose
 topic has no description when it starts, and ``ik_desc_early``, whose description is published
@@ -7,19 +8,19 @@ walks through the states in order — no robot, a bad first description, a robot
 reload — since each is the state the next one starts from.
 """
 
+from ik_core import load_urdf, solve
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Log
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
-from ik_core import load_urdf, solve
-
-from .ros_helpers import REPO, Client, NodeProcess, spin_until
+from .ros_helpers import Client, NodeProcess, REPO, spin_until
 
 PROBE_3R = (1.7018, 0.0164, 1.8294)
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LATCHED = QoSProfile(
+    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+)
 
 
 def _urdf(name):
@@ -37,10 +38,14 @@ class Described:
         if first is not None:  # before the node process exists
             self.publisher.publish(String(data=first))
         self.log = []
-        rosout_qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-                                durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        rosout_qos = QoSProfile(
+            depth=1000,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
         node.create_subscription(
-            Log, '/rosout', lambda m: m.name == name and self.log.append(m.msg), rosout_qos)
+            Log, '/rosout', lambda m: m.name == name and self.log.append(m.msg), rosout_qos
+        )
         self.proc = NodeProcess(name, [('robot_description_topic', self.topic)])
 
     def publish(self, text):
@@ -49,7 +54,8 @@ class Described:
         self.publisher.publish(String(data=text))
 
     def status_after(self, predicate, send=None, timeout=20.0):
-        """The first /diagnostics status from now on that ``predicate(message, values)`` accepts.
+        """
+        The first /diagnostics status from now on that ``predicate(message, values)`` accepts.
 
         ``send``: called every 0.5 s meanwhile (a target, so that the node reports).
         """
@@ -57,8 +63,14 @@ class Described:
         n0 = len(c.diagnostics)
 
         def found():
-            return next((st for st in c.diagnostics[n0:]
-                         if predicate(st.message, {kv.key: kv.value for kv in st.values})), None)
+            return next(
+                (
+                    st
+                    for st in c.diagnostics[n0:]
+                    if predicate(st.message, {kv.key: kv.value for kv in st.values})
+                ),
+                None,
+            )
 
         for _ in range(int(timeout / 0.5)):
             if send is not None:
@@ -114,8 +126,10 @@ def test_targets_wait_for_a_robot_from_the_topic_which_is_reloaded_and_kept_when
 
     # 1. no robot yet: targets and paths are refused with the reason, nothing is answered
     stamps = []
-    st = late.status_after(lambda m, v: 'no robot loaded yet' in m and 'rejected: no robot' in v,
-                           send=lambda: stamps.append(c.send_point(PROBE_3R)))
+    st = late.status_after(
+        lambda m, v: 'no robot loaded yet' in m and 'rejected: no robot' in v,
+        send=lambda: stamps.append(c.send_point(PROBE_3R)),
+    )
     assert st is not None and st.level == b'\x02', [d.message for d in c.diagnostics[-3:]]
     assert late.topic in st.message
     c.send_path([PROBE_3R, PROBE_3R])
@@ -173,13 +187,20 @@ def test_targets_wait_for_a_robot_from_the_topic_which_is_reloaded_and_kept_when
 def test_a_path_solved_for_a_robot_that_was_replaced_meanwhile_is_refused(ros_context):
     """In this process: the path thread's work, a reload, then the executor's publishing."""
     from geometry_msgs.msg import PoseStamped
+    from ik_node.node import IkNode
     from nav_msgs.msg import Path as PathMsg
     from rclpy.serialization import serialize_message
 
-    from ik_node.node import IkNode
-
-    node = IkNode(context=ros_context, cli_args=[
-        '--ros-args', '-r', '__node:=ik_desc_inproc', '-p', 'robot_description_topic:=rd_inproc'])
+    node = IkNode(
+        context=ros_context,
+        cli_args=[
+            '--ros-args',
+            '-r',
+            '__node:=ik_desc_inproc',
+            '-p',
+            'robot_description_topic:=rd_inproc',
+        ],
+    )
     try:
         published = []
         node.pub_trajectory.publish = published.append
@@ -209,7 +230,18 @@ def test_a_path_solved_for_a_robot_that_was_replaced_meanwhile_is_refused(ros_co
 def test_a_topic_name_rcl_cannot_resolve_is_refused_at_start_up(ros_context):
     from ik_node.node import IkNode, StartupError
 
-    with pytest.raises(StartupError, match="robot_description_topic '1x' cannot be used: topic "
-                                           'name token must not start with a number$'):
-        IkNode(context=ros_context, cli_args=[
-            '--ros-args', '-r', '__node:=ik_desc_badname', '-p', 'robot_description_topic:=1x'])
+    with pytest.raises(
+        StartupError,
+        match="robot_description_topic '1x' cannot be used: topic "
+        'name token must not start with a number$',
+    ):
+        IkNode(
+            context=ros_context,
+            cli_args=[
+                '--ros-args',
+                '-r',
+                '__node:=ik_desc_badname',
+                '-p',
+                'robot_description_topic:=1x',
+            ],
+        )

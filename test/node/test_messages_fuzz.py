@@ -1,4 +1,5 @@
-"""Message-level fuzz of the node's edge (ik_node.validation, ik_node.cdr), without a ROS graph.
+"""
+Message-level fuzz of the node's edge (ik_node.validation, ik_node.cdr), without a ROS graph.
 
 Hypothesis draws messages of every subscribed kind with extreme values
 (hostile_messages' strategies) and checks, for each: only ``MessageError``
@@ -12,19 +13,18 @@ random examples a test.
 
 import os
 
-import numpy as np
-import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import assume, given, HealthCheck, settings
 from hypothesis import strategies as st
-from nav_msgs.msg import Path
-from rclpy.serialization import deserialize_message, serialize_message
-from trajectory_msgs.msg import JointTrajectory
-
 from ik_core import load_urdf
 from ik_core.geometry import quat_to_matrix
-from ik_core.session import REFERENCE_IGNORED, REFERENCE_REFUSED, IkSession
+from ik_core.session import IkSession, REFERENCE_IGNORED, REFERENCE_REFUSED
 from ik_node import cdr
 from ik_node import validation as val
+from nav_msgs.msg import Path
+import numpy as np
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from trajectory_msgs.msg import JointTrajectory
 
 from .hostile_messages import joint_state_message, path_message, point_stamped, pose_stamped
 from .ros_helpers import REPO
@@ -216,7 +216,7 @@ def test_any_bytes_as_a_path_are_read_or_refused_as_malformed(msg, data):
         raw = b'\x00\x01\x00\x00' + data.draw(st.binary(max_size=400))
     elif len(raw) > 24:  # the pose count made huge
         start = 12 + 4 * ((len(msg.header.frame_id.encode()) + 1 + 3) // 4)
-        raw[start : start + 4] = (2**32 - 1).to_bytes(4, 'little')
+        raw[start:start + 4] = (2**32 - 1).to_bytes(4, 'little')
     try:
         arrays = val.path_arrays(bytes(raw), 10**6)
     except val.MessageError as e:

@@ -1,15 +1,16 @@
-"""Every field of every subscribed message type at its extremes: the node refuses what it must,
-counts it, keeps its logs and diagnostics short, and still answers a valid target afterwards."""
+"""
+Every field of every subscribed message type at its extremes: the node refuses what it must,
+counts it, keeps its logs and diagnostics short, and still answers a valid target afterwards.
+"""
 
+from geometry_msgs.msg import PointStamped, PoseStamped
+from ik_core.presets import preset
+from nav_msgs.msg import Path
 import numpy as np
 import pytest
-from geometry_msgs.msg import PointStamped, PoseStamped
-from nav_msgs.msg import Path
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
-
-from ik_core.presets import preset
 
 from .hostile_messages import (
     joint_state,

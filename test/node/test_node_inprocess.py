@@ -1,16 +1,15 @@
 """The node object in this process (rclpy, no subprocess): a bug in a callback is reported, not fatal."""
 
+from geometry_msgs.msg import PointStamped
+from ik_node.node import IkNode
 import numpy as np
 import pytest
 import rclpy
-from geometry_msgs.msg import PointStamped
-
-from ik_node.node import IkNode
 
 
 @pytest.fixture
 def node(ros_context):
-    n = IkNode(context=ros_context, cli_args=["--ros-args", "-r", "__node:=ik_inproc"])
+    n = IkNode(context=ros_context, cli_args=['--ros-args', '-r', '__node:=ik_inproc'])
     yield n
     n.destroy_node()
 
@@ -18,23 +17,27 @@ def node(ros_context):
 def test_an_internal_error_is_reported_and_the_node_keeps_answering(node, monkeypatch):
     published = []
     # the node reuses one JointState (publish serializes it at once): keep what each publish was given
-    monkeypatch.setattr(node.pub_joint_states, "publish", lambda m: published.append(list(m.position)))
-    monkeypatch.setattr(node.pub_solutions, "publish", lambda m: None)
+    monkeypatch.setattr(
+        node.pub_joint_states, 'publish', lambda m: published.append(list(m.position))
+    )
+    monkeypatch.setattr(node.pub_solutions, 'publish', lambda m: None)
     real = node.session.solve_point
 
     def broken(*a, **k):
-        raise RuntimeError("simulated bug")
+        raise RuntimeError('simulated bug')
 
-    monkeypatch.setattr(node.session, "solve_point", broken)
+    monkeypatch.setattr(node.session, 'solve_point', broken)
     msg = PointStamped()
     msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
     node.on_target(msg)  # must not raise
     level, message, values = node.session.diagnostics()
-    assert level == 2 and "internal error in ~/target: RuntimeError: simulated bug" in message
+    assert level == 2 and 'internal error in ~/target: RuntimeError: simulated bug' in message
     assert not published
-    monkeypatch.setattr(node.session, "solve_point", real)
+    monkeypatch.setattr(node.session, 'solve_point', real)
     node.on_target(msg)
-    assert len(published) == 1 and np.allclose(np.degrees(published[0]), (-14.652, -6.606, -147.603), atol=2e-3)
+    assert len(published) == 1 and np.allclose(
+        np.degrees(published[0]), (-14.652, -6.606, -147.603), atol=2e-3
+    )
     assert rclpy.ok(context=node.context)
 
 
@@ -48,7 +51,8 @@ def _answered_once(node, monkeypatch):
 
 
 def test_joint_states_of_another_length_than_their_names_after_an_answer_are_refused_not_fatal(
-        node, monkeypatch):
+    node, monkeypatch
+):
     from sensor_msgs.msg import JointState
 
     _answered_once(node, monkeypatch)
@@ -84,9 +88,9 @@ def _path_outcome(node, msg):
 
 
 def test_one_zero_quaternion_refuses_the_path_instead_of_dropping_every_orientation(node):
-    from .hostile_messages import path
-
     from ik_core.presets import preset
+
+    from .hostile_messages import path
 
     points = preset('custom_3r_arc', 10).points
     msg = path(points)
@@ -100,12 +104,12 @@ def test_one_zero_quaternion_refuses_the_path_instead_of_dropping_every_orientat
 
 
 def test_pose_stamps_out_of_order_refuse_the_path_instead_of_taking_the_rate(node):
-    from .hostile_messages import path
-
     from ik_core.presets import preset
 
+    from .hostile_messages import path
+
     points = preset('custom_3r_arc', 10).points
-    stamps = [i * 10 ** 8 for i in range(11)]
+    stamps = [i * 10**8 for i in range(11)]
     stamps[5], stamps[6] = stamps[6], stamps[5]
     published, error = _path_outcome(node, path(points, stamps=stamps))
     assert not published and "pose 6's stamp (0.500000000 s) is not after pose 5's" in error

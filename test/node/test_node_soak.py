@@ -1,4 +1,5 @@
-"""ik_node under 1 kHz mixed traffic (issue 9): every valid target answered, no invalid one, memory flat.
+"""
+ik_node under 1 kHz mixed traffic (issue 9): every valid target answered, no invalid one, memory flat.
 
 Beside the targets, joint states (100 Hz) and paths (5 Hz), valid and malformed in every way the
 node refuses (issue 21): each malformed one counted under its reason, each valid path's trajectory
@@ -25,38 +26,59 @@ import os
 import signal
 
 from .ros_helpers import NodeProcess
-from .soak import JOINT_STATE_KINDS, PATH_KINDS, SOAK_MAX_POSES, run_soak
+from .soak import JOINT_STATE_KINDS, PATH_KINDS, run_soak, SOAK_MAX_POSES
 
-SECONDS = 60.0 if os.environ.get("IK_SOAK_LONG") == "1" else 10.0
+SECONDS = 60.0 if os.environ.get('IK_SOAK_LONG') == '1' else 10.0
 DEPTH = 10_000  # node and client history: 10 s of 1 kHz
 
 
 def test_soak_mixed_traffic_at_1khz_with_solver_switches(ros_context):
-    proc = NodeProcess("ik_soak", [("qos.sensor_data", "false"), ("qos.depth", str(DEPTH)),
-                                   ('trajectory.max_poses', str(SOAK_MAX_POSES))])
+    proc = NodeProcess(
+        'ik_soak',
+        [
+            ('qos.sensor_data', 'false'),
+            ('qos.depth', str(DEPTH)),
+            ('trajectory.max_poses', str(SOAK_MAX_POSES)),
+        ],
+    )
     try:
         # drain: a bound on the wait for a lagging node, not a timing requirement
-        res = run_soak(ros_context, 'ik_soak', proc.proc.pid, SECONDS, switch_solver=True,
-                       depth=DEPTH, drain=60.0, side_traffic=True)
+        res = run_soak(
+            ros_context,
+            'ik_soak',
+            proc.proc.pid,
+            SECONDS,
+            switch_solver=True,
+            depth=DEPTH,
+            drain=60.0,
+            side_traffic=True,
+        )
         alive = proc.proc.poll() is None
     finally:
         code, _, out = proc.stop(signal.SIGTERM)
-    print(f"\nsoak {SECONDS:.0f} s at {res.rate:.0f} Hz: sent {res.sent}, answered {res.answered}, missing valid {res.valid_missing}, "
-          f"rejected by the node {res.rejected}, switches {res.param_switches}, drain {res.drain_seconds:.2f} s, "
-          f"node CPU {res.node_cpu:.1f} s, RSS {res.rss_before:.1f} -> {res.rss_after:.1f} MB; "
-          f'joint states {res.joint_states_sent}, paths {res.paths_sent}, '
-          f'trajectories {len(res.trajectories)}')
+    print(
+        f'\nsoak {SECONDS:.0f} s at {res.rate:.0f} Hz: sent {res.sent}, answered {res.answered}, missing valid {res.valid_missing}, '
+        f'rejected by the node {res.rejected}, switches {res.param_switches}, drain {res.drain_seconds:.2f} s, '
+        f'node CPU {res.node_cpu:.1f} s, RSS {res.rss_before:.1f} -> {res.rss_after:.1f} MB; '
+        f'joint states {res.joint_states_sent}, paths {res.paths_sent}, '
+        f'trajectories {len(res.trajectories)}'
+    )
     assert alive, out
     assert code == 0, out
-    assert "internal error" not in out and "Traceback" not in out, out
-    assert not res.wrong, res.wrong[:5]  # no invalid target answered, every answer reaches its target
+    assert 'internal error' not in out and 'Traceback' not in out, out
+    assert not res.wrong, res.wrong[
+        :5
+    ]  # no invalid target answered, every answer reaches its target
     assert res.solutions_for_invalid == 0
     assert res.valid_missing == 0, (res.sent, res.answered, res.node_values)
-    invalid = sum(res.sent.values()) - res.sent["valid"]
+    invalid = sum(res.sent.values()) - res.sent['valid']
     rejected = res.rejected
-    assert sum(rejected.values()) == invalid, (res.sent, rejected)  # every invalid target reached the node and was refused
-    assert rejected.get("not finite", 0) == res.sent["nan"] + res.sent["inf"], (res.sent, rejected)
-    assert rejected.get("unknown frame", 0) == res.sent["wrong_frame"], (res.sent, rejected)
+    assert sum(rejected.values()) == invalid, (
+        res.sent,
+        rejected,
+    )  # every invalid target reached the node and was refused
+    assert rejected.get('not finite', 0) == res.sent['nan'] + res.sent['inf'], (res.sent, rejected)
+    assert rejected.get('unknown frame', 0) == res.sent['wrong_frame'], (res.sent, rejected)
     assert res.rss_after - res.rss_before < 20.0, (res.rss_before, res.rss_after)
     # the side traffic: every kind sent, each counted where it belongs, every valid path solved
     assert set(res.joint_states_sent) == set(JOINT_STATE_KINDS)

@@ -1,12 +1,11 @@
 """ik_node on urdf/panda.urdf (7 joints): redundancy.joint holds one, ~/solutions are the branches for its value."""
 
+from ik_core import load_urdf, solve
 import numpy as np
 import pytest
 
-from ik_core import load_urdf, solve
-
 from .conftest import _node_and_client
-from .ros_helpers import EXIT_BOUND_S, REPO, NodeProcess, spin_until
+from .ros_helpers import EXIT_BOUND_S, NodeProcess, REPO, spin_until
 
 URDF = REPO / 'urdf' / 'panda.urdf'
 Q = np.array([0.3, -0.5, 0.2, -2.0, 0.4, 1.8, 0.6])  # inside the Panda's limits
@@ -20,16 +19,28 @@ def test_a_7_joint_arm_without_a_held_joint_does_not_start_and_says_what_to_hold
     proc = NodeProcess('ik_panda_unheld', [('urdf_path', str(URDF))])
     proc.proc.wait(timeout=120.0)
     code, _, out = proc.stop()
-    assert code == 1 and 'redundancy.joint' in out and "'joint1', 'joint2', 'joint3', 'joint4', 'joint5'" in out
+    assert (
+        code == 1
+        and 'redundancy.joint' in out
+        and "'joint1', 'joint2', 'joint3', 'joint4', 'joint5'" in out
+    )
 
 
 @pytest.fixture(scope='module')
 def node_panda(ros_context):
     T = load_urdf(URDF).fk(Q)
     rpy = '[' + ','.join(repr(float(v)) for v in _rpy(T[:3, :3])) + ']'
-    proc, client = _node_and_client(ros_context, 'ik_panda', [('urdf_path', str(URDF)), ('redundancy.joint', 'joint7'),
-                                                              ('redundancy.value', '0.6'), ('tool_orientation_rpy', rpy)],
-                                    tuple(T[:3, 3]))
+    proc, client = _node_and_client(
+        ros_context,
+        'ik_panda',
+        [
+            ('urdf_path', str(URDF)),
+            ('redundancy.joint', 'joint7'),
+            ('redundancy.value', '0.6'),
+            ('tool_orientation_rpy', rpy),
+        ],
+        tuple(T[:3, 3]),
+    )
     yield client
     client.destroy()
     code, secs, out = proc.stop()
@@ -44,8 +55,14 @@ def _rpy(R):
 
 
 def _answer(client, stamp, expected):
-    assert spin_until(client.executor, lambda: sum(m.header.stamp.sec == stamp for m in client.solutions) >= expected
-                      and any(m.header.stamp.sec == stamp for m in client.chosen), 15.0)
+    assert spin_until(
+        client.executor,
+        lambda: (
+            sum(m.header.stamp.sec == stamp for m in client.solutions) >= expected
+            and any(m.header.stamp.sec == stamp for m in client.chosen)
+        ),
+        15.0,
+    )
     spin_until(client.executor, lambda: False, 0.1)
     return np.array([list(m.position) for m in client.solutions if m.header.stamp.sec == stamp])
 
@@ -56,9 +73,18 @@ def test_a_held_value_in_radians_gives_the_branches_for_it(node_panda):
     want = solve(chain, T, fixed_joints={'joint7': 0.6})
     stamp = node_panda.send_pose(T)
     got = _answer(node_panda, stamp, want.count)
-    assert got.shape[1] == 7 and np.all(got[:, 6] == 0.6) and _same(got, want.q) and _same(want.q, got)
+    assert (
+        got.shape[1] == 7
+        and np.all(got[:, 6] == 0.6)
+        and _same(got, want.q)
+        and _same(want.q, got)
+    )
     assert any(np.allclose(b, Q, atol=1e-6) for b in got)
-    assert spin_until(node_panda.executor, lambda: node_panda.latest_values().get('redundancy') == 'joint7 at 0.6 rad (set)', 3.0)
+    assert spin_until(
+        node_panda.executor,
+        lambda: node_panda.latest_values().get('redundancy') == 'joint7 at 0.6 rad (set)',
+        3.0,
+    )
 
 
 def test_current_takes_the_held_joint_from_joint_states(node_panda):
@@ -71,12 +97,16 @@ def test_current_takes_the_held_joint_from_joint_states(node_panda):
     want = solve(chain, T, fixed_joints={'joint7': -0.9})
     stamp = node_panda.send_pose(T)
     got = _answer(node_panda, stamp, want.count)
-    assert np.all(got[:, 6] == -0.9) and _same(got, want.q) and any(np.allclose(b, q, atol=1e-6) for b in got)
+    assert (
+        np.all(got[:, 6] == -0.9)
+        and _same(got, want.q)
+        and any(np.allclose(b, q, atol=1e-6) for b in got)
+    )
 
 
 def test_a_joint_that_cannot_be_held_is_refused_with_the_reason(node_panda):
     ok, reason = node_panda.set_param('redundancy.joint', 'joint9')
-    assert not ok and "is not a joint of the chain" in reason
+    assert not ok and 'is not a joint of the chain' in reason
     ok, reason = node_panda.set_param('redundancy.value', 'high')
     assert not ok and 'must be "current" or a finite number' in reason
     assert node_panda.set_param('redundancy.joint', 'joint5') == (True, '')

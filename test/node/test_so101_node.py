@@ -1,14 +1,14 @@
-"""ik_node on urdf/so101.urdf (5 joints: base yaw, three pitch axes, wrist roll).
+"""
+ik_node on urdf/so101.urdf (5 joints: base yaw, three pitch axes, wrist roll).
 
 PoseStamped targets are answered with every branch of the components the arm controls (the
 point, pitch and roll); ``partial_pose`` decides what a pose it cannot take gets, and is
 changeable at run time.
 """
 
+from ik_core import load_urdf, solve
 import numpy as np
 import pytest
-
-from ik_core import load_urdf, solve
 
 from .conftest import _node_and_client
 from .ros_helpers import EXIT_BOUND_S, REPO
@@ -20,8 +20,9 @@ URDF = REPO / 'urdf' / 'so101.urdf'
 def node_so101(ros_context):
     chain = load_urdf(URDF)
     # a point target takes the home attitude: the home point itself is the probe
-    proc, client = _node_and_client(ros_context, 'ik_so101', [('urdf_path', str(URDF))],
-                                    tuple(chain.home[:3, 3]))
+    proc, client = _node_and_client(
+        ros_context, 'ik_so101', [('urdf_path', str(URDF))], tuple(chain.home[:3, 3])
+    )
     yield client
     client.destroy()
     code, secs, out = proc.stop()

@@ -1,15 +1,15 @@
-"""``ik_stream`` refuses user errors before it touches ROS: exit 2, one line, no traceback.
+"""
+``ik_stream`` refuses user errors before it touches ROS: exit 2, one line, no traceback.
 
 Exit 1 stays what it means: steps that were not answered (or a jump).
 """
 
+from pathlib import Path
 import subprocess
 import sys
-from pathlib import Path
-
-import pytest
 
 from ik_node import stream
+import pytest
 
 IK_STREAM = str(Path(sys.executable).parent / 'ik_stream')
 LINE = ['line', '--from', '1.7', '0.0', '1.8', '--to', '1.8', '0.0', '1.9']
@@ -26,8 +26,10 @@ CASES = [
     (LINE + ['--jump-deg', '-1'], '--jump-deg must be'),
     (['line', '--from', 'nan', '0', '1', '--to', '1', '0', '1'], '--from/--start must be'),
     (['line', '--from', '0', '0', '1', '--via', '0', 'inf', '1', '--to', '1', '0', '1'], '--via'),
-    (['arc', '--start', '0', '0', '0', '--via', '1', '1', '1', '--end', '2', '2', '2'],
-     'collinear'),
+    (
+        ['arc', '--start', '0', '0', '0', '--via', '1', '1', '1', '--end', '2', '2', '2'],
+        'collinear',
+    ),
     (['line', '--from', '0', '0', '1'], 'ik_stream line needs --from and --to'),
     (['arc', '--start', '0', '0', '0', '--end', '1', '1', '1'], 'needs --start, one --via and'),
     ([], 'give a shape (line, arc) or --preset'),
