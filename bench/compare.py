@@ -79,7 +79,7 @@ def residuals(chain, Q, target):
 
 
 def score(name, chain, targets, q_true, per_target, times, true_counts, batch_us=np.nan, note=''):
-    """A Row from the solutions each call returned (list of (k, n) arrays)."""
+    """Return a Row from the solutions each call returned (list of (k, n) arrays)."""
     ok = gen = 0
     found, worst = [], 0.0
     for tgt, qt, Q in zip(targets, q_true, per_target):
@@ -125,7 +125,7 @@ BATCH_REPEATS = 3  # batches are timed as the best of 3 runs, ours and EAIK's al
 
 
 def best_of(repeats, fn):
-    """``(result, µs)``: the last result and the shortest of ``repeats`` timed runs of ``fn()``."""
+    """Return ``(result, µs)``: the last result and the shortest of ``repeats`` timed runs of ``fn()``."""
     best = np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -162,7 +162,7 @@ def ours(chain, targets, q_true, calls, fixed=None):
 
 
 def _chooses(choose_solver, chain, name):
-    """True when solver ``name`` takes ``chain`` (as it is or reversed)."""
+    """Return True when solver ``name`` takes ``chain`` (as it is or reversed)."""
     try:
         choose_solver(chain, name)
     except ValueError:
@@ -801,7 +801,7 @@ def machine():
 
 
 def random_general_arm(seed):
-    """A random 6R arm in standard D–H with no special structure (every a_i, α_i away from 0), about 1 m."""
+    """Return a random 6R arm in standard D–H with no special structure (every a_i, α_i away from 0), about 1 m."""
     rng = np.random.default_rng(seed)
     a = rng.uniform(0.05, 0.5, 6) * rng.choice([-1, 1], 6)
     alpha = rng.uniform(0.3, np.pi - 0.3, 6) * rng.choice([-1, 1], 6)

@@ -11,7 +11,7 @@ import re
 
 
 def markers(name):
-    """The begin and end comments of section ``name``."""
+    """Return the begin and end comments of section ``name``."""
     return f'<!-- {name}:begin -->', f'<!-- {name}:end -->'
 
 

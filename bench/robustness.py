@@ -61,7 +61,7 @@ def run(context, seconds, rate, depth):
 
 
 def notes(runs):
-    """What the figures say, per run, from the figures."""
+    """Say what the figures say, per run, from the figures."""
     out = []
     for depth, r, code, _, internal in runs:
         sent = sum(r.sent.values())
@@ -82,7 +82,7 @@ def notes(runs):
 
 
 def section(runs, seconds, rate, load):
-    """The markdown section: one column per node history depth."""
+    """Return the markdown section: one column per node history depth."""
     cols = [f'qos.depth {depth}' for depth, *_ in runs]
     rows = []
 

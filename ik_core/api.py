@@ -145,7 +145,7 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
 
 
 def _short_arm(chain, solver, structure_tolerance, partial_pose):
-    """The chain's family if the chosen solver runs it as an arm with < 6 joints, else None."""
+    """Return the chain's family if the chosen solver runs it as an arm with < 6 joints, else None."""
     check_partial_pose(partial_pose)
     family = short_arm_family(chain)
     if family is None or choose_solver(chain, solver, structure_tolerance).name != 'paden_kahan':
@@ -247,7 +247,7 @@ def _kernel_layout(flags):
 
 def _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):
     """
-    The chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
+    Return the chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
 
     None where :func:`solve` takes the Python path for every target: a solver choice that
     refines its branches, or options that raise (the Python path raises them, after the

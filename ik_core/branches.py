@@ -92,7 +92,7 @@ def joint_difference(a, b, limits):
 
 
 def continuous_joints(limits):
-    """True for joints without finite limits on both sides."""
+    """Return True for joints without finite limits on both sides."""
     return ~(np.isfinite(limits[:, 0]) & np.isfinite(limits[:, 1]))
 
 
@@ -134,7 +134,7 @@ class Solution:
 
     @property
     def flag_bits(self) -> np.ndarray:
-        """The flags of each branch as int64 bit masks (k,)."""
+        """Return the flags of each branch as int64 bit masks (k,)."""
         return np.asarray(self._bits, dtype=np.int64)
 
     @property
@@ -303,7 +303,7 @@ def _copy_range(v, lo, hi):
 
 @kernel
 def _copy_value(v, lo, hi, k):
-    """The copy ``v + 2πk`` of :func:`_copy_range`, clipped onto limits finite on both sides."""
+    """Return the copy ``v + 2πk`` of :func:`_copy_range`, clipped onto limits finite on both sides."""
     w = v + TWO_PI * k
     if lo > -np.inf and hi < np.inf:
         return min(max(w, lo), hi)

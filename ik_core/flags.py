@@ -43,7 +43,7 @@ def joint_free_flag(i):
 
 @functools.lru_cache(maxsize=4096)
 def flag_names(bits: int, n: int) -> frozenset:
-    """The names of the flag bits set in ``bits`` for an n-joint chain (cached: a handful of distinct values)."""
+    """Return the names of the flag bits set in ``bits`` for an n-joint chain (cached: a handful of distinct values)."""
     names = set()
     if bits & DOUBLE_ROOT:
         names.add('double_root')

@@ -51,7 +51,7 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
 
 
 def full_solution(chain, held, sol: Solution) -> Solution:
-    """A solution of the remaining chain as one of ``chain``: full vectors, flags renamed."""
+    """Return a solution of the remaining chain as one of ``chain``: full vectors, flags renamed."""
     free = free_indices(chain, held)
     q = np.empty((sol.count, chain.n))
     q[:, free] = sol.q

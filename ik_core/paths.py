@@ -103,7 +103,7 @@ MAX_PATH_DURATION_S = 86400.0  # s from a path's first pose stamp to its last: a
 
 def times_from_stamps(stamps_ns):
     """
-    A path's times (s from its first pose) from its pose stamps (M,) in integer nanoseconds.
+    Return a path's times (s from its first pose) from its pose stamps (M,) in integer nanoseconds.
 
     Returns None when every stamp is the same (usually all zero: the poses
     carry no times, and the caller's rate decides).  Otherwise the stamps
@@ -202,7 +202,7 @@ def arc_through(start, via, end):
 
 
 def sample_arc(start, via, end, steps=50):
-    """The arc from start through via to end, ``steps + 1`` points equally spaced in angle."""
+    """Return the arc from start through via to end, ``steps + 1`` points equally spaced in angle."""
     center, axis, angle = arc_through(start, via, end)
     return sample_arc_center(center, axis, start, angle, steps)
 

@@ -51,7 +51,7 @@ _FIXED = 13  # blob entries before the constants
 @kernel
 def _solve_into(blob, pose, check, out):
     """
-    The family kernel and finalize for a checked target ``pose`` (4, 4); returns the count.
+    Return the family kernel and finalize for a checked target ``pose`` (4, 4); returns the count.
 
     ``check``: the FK check's mode (``CHECK_POINT``, ``CHECK_POSE``, ``CHECK_ATTITUDE``).
     """
@@ -201,7 +201,7 @@ class SinglePlan:
 
     def solve(self, target):
         """
-        The :class:`Solution` for a C-contiguous float64 target of this plan's kind, or None.
+        Return the :class:`Solution` for a C-contiguous float64 target of this plan's kind, or None.
 
         None: the target needs the Python path (not finite, not rigid, or beyond reach).
         """

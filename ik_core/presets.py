@@ -34,7 +34,7 @@ class Preset:
 
 
 def preset(name, steps=50):
-    """The named :class:`Preset` sampled with ``steps`` per segment."""
+    """Return the named :class:`Preset` sampled with ``steps`` per segment."""
     if name == 'dq_paper_line':
         return Preset(
             name, 'dq_6r.urdf', sample_polyline(dq_paper.LINE_WAYPOINTS, steps), np.eye(3)

@@ -80,7 +80,7 @@ def jacobian_and_pose(chain, q):
 
 
 def _pose_error(chain, x, tgt, pose_target):
-    """The Jacobian (position rows only for point targets) and the error ``[p_d - p; log(R_d Rᵀ)]`` at x (M, n)."""
+    """Return the Jacobian (position rows only for point targets) and the error ``[p_d - p; log(R_d Rᵀ)]`` at x (M, n)."""
     J, pose = jacobian_and_pose(chain, x)
     if pose_target:
         return J, np.concatenate(
@@ -158,7 +158,7 @@ def _collapse_tangent_pairs(chain, start, end, targets):
 
 
 def _wrapped_gap(a, b):
-    """The largest wrap-aware joint difference of configurations a, b (…, n)."""
+    """Return the largest wrap-aware joint difference of configurations a, b (…, n)."""
     return np.max(np.abs(wrap_angle(a - b)), axis=-1)
 
 

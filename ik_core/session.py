@@ -143,7 +143,7 @@ def value_reason(value):
 
 
 def _held_value(value):
-    """``"current"`` or the value in radians (validated by :func:`value_reason`)."""
+    """Return ``"current"`` or the value in radians (validated by :func:`value_reason`)."""
     return 'current' if isinstance(value, str) and value.strip() == 'current' else float(value)
 
 
@@ -252,7 +252,7 @@ class IkSession:
 
     # ------------------------------------------------------------ redundancy
     def _choice_chain(self, joint=None):
-        """The chain the solver is chosen for: the chain, or with the held joint at a generic value."""
+        """Return the chain the solver is chosen for: the chain, or with the held joint at a generic value."""
         j = self.held_joint if joint is None else joint
         return self.chain if j is None else held_chain(self.chain, {j: PROBE_VALUES[0]})
 
@@ -312,7 +312,7 @@ class IkSession:
         return {j: min(max(0.0, lo), hi)}
 
     def redundancy_text(self):
-        """What is held, for the diagnostics: ``"joint3 at 0.52 rad (current)"``, or ``""``."""
+        """Say what is held, for the diagnostics: ``"joint3 at 0.52 rad (current)"``, or ``""``."""
         held = self._held()
         if held is None:
             return ''
@@ -481,7 +481,7 @@ class IkSession:
 
     # ------------------------------------------------------------ targets
     def _to_base(self, frame_id):
-        """The transform from ``frame_id`` to the base; None for the base itself (nothing to do)."""
+        """Return the transform from ``frame_id`` to the base; None for the base itself (nothing to do)."""
         if frame_id in ('', self.chain.base_link):
             return None
         T = self.chain.fixed_frames.get(frame_id)
@@ -495,7 +495,7 @@ class IkSession:
         return T
 
     def reject(self, error):
-        """A target refused before it reached the session (a malformed message), counted as any."""
+        """Return a target refused before it reached the session (a malformed message), counted as any."""
         with self.lock:
             self.stats.received += 1
             return self._fail(error)
@@ -515,7 +515,7 @@ class IkSession:
         )
 
     def solve_point(self, point, frame_id=''):
-        """A PointStamped's content → :class:`TargetResult`."""
+        """Return a PointStamped's content → :class:`TargetResult`."""
         with self.lock:
             return self._solve_point(point, frame_id)
 
@@ -539,7 +539,7 @@ class IkSession:
         return self._solve(p)
 
     def solve_pose(self, T, frame_id=''):
-        """A PoseStamped's content (as a 4×4) → :class:`TargetResult`."""
+        """Return a PoseStamped's content (as a 4×4) → :class:`TargetResult`."""
         with self.lock:
             return self._solve_pose(T, frame_id)
 
@@ -687,7 +687,7 @@ class IkSession:
         return result
 
     def _path_targets(self, targets, frames, pose_kind, tool_R):
-        """The path's targets in the base frame, as the solver takes them (points or poses)."""
+        """Return the path's targets in the base frame, as the solver takes them (points or poses)."""
         M = targets.shape[0]
         frames = [''] * M if frames is None else list(frames)
         if len(frames) != M:

@@ -95,7 +95,7 @@ def check_partial_pose(mode):
 
 
 def short_arm_family(chain):
-    """The chain's family name if it is an arm with fewer than six joints, else None."""
+    """Return the chain's family name if it is an arm with fewer than six joints, else None."""
 
     def family():
         name = classify_chain(chain).name
@@ -128,7 +128,7 @@ def _poses(R, p):
 
 def canonical_targets(chain, family, kind, arr):
     """
-    The targets the family's kernel and FK check take, from validated ``arr`` of ``kind``.
+    Return the targets the family's kernel and FK check take, from validated ``arr`` of ``kind``.
 
     ``arr`` (N, 3) points or (N, 4, 4) poses.  Returns (N, 3) points (2R) or (N, 4, 4) poses
     whose controlled components are the given ones and whose others the arm can take (module
@@ -167,7 +167,7 @@ def canonical_targets(chain, family, kind, arr):
 
 
 def from_arm_target(chain, family, target: ArmTarget):
-    """The kernel's target, (3,) or (4, 4), of an :class:`ArmTarget`; a misfit: ``ValueError``."""
+    """Return the kernel's target, (3,) or (4, 4), of an :class:`ArmTarget`; a misfit: ``ValueError``."""
     p = np.asarray(target.position, dtype=float)
     if p.shape != (3,) or not np.all(np.isfinite(p)):
         raise ValueError(

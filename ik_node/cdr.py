@@ -84,7 +84,7 @@ class _Reader:
 
 
 def _pose_dtype(endian, frame_len):
-    """A PoseStamped that starts 8-aligned, its frame_id ``frame_len`` bytes (with the NUL)."""
+    """Return a PoseStamped that starts 8-aligned, its frame_id ``frame_len`` bytes (with the NUL)."""
     doubles = 12 + frame_len + (-(12 + frame_len) % 8)
     return np.dtype(
         {
@@ -127,7 +127,7 @@ def _endian(raw):
 
 def read_path(raw):
     """
-    A serialized nav_msgs/Path as :class:`PathArrays`.
+    Return a serialized nav_msgs/Path as :class:`PathArrays`.
 
     Poses after the first start 8-aligned; when they all carry frame ids of
     one length (usually all empty) they are one numpy view, else they are
@@ -236,7 +236,7 @@ class _Writer:
 
 def write_joint_trajectory(stamp, frame_id, names, q, velocities, times):
     """
-    A serialized trajectory_msgs/JointTrajectory, one point per row of ``q`` (M, n), n >= 1.
+    Return a serialized trajectory_msgs/JointTrajectory, one point per row of ``q`` (M, n), n >= 1.
 
     ``velocities`` (M, n) rad/s, ``times`` (M,) s from the start (as
     ``time_from_start``, nanoseconds rounded); accelerations and efforts empty.

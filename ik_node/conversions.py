@@ -17,7 +17,7 @@ from sensor_msgs.msg import JointState
 
 
 def joint_state(stamp, names, q):
-    """A JointState with ``name`` and ``position`` (radians) and the given header stamp."""
+    """Return a JointState with ``name`` and ``position`` (radians) and the given header stamp."""
     msg = JointState()
     msg.header.stamp = stamp
     msg.name = list(names)
@@ -40,7 +40,7 @@ class JointStateWriter:
         self.msg.name = list(names)
 
     def fill(self, stamp, q):
-        """The reused message with this stamp and positions ``q`` (radians)."""
+        """Return the reused message with this stamp and positions ``q`` (radians)."""
         self.msg.header.stamp = stamp
         self.msg.position = q.tolist() if isinstance(q, np.ndarray) else [float(v) for v in q]
         return self.msg

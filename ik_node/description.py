@@ -82,7 +82,7 @@ class DescriptionStatus:
                 self.stats.last_error = error
 
     def values(self):
-        """The description's ``/diagnostics`` values (added to the robot's, when there is one)."""
+        """Return the description's ``/diagnostics`` values (added to the robot's, when there is one)."""
         with self.lock:
             return {
                 'robot_description_topic': self.topic,

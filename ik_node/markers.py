@@ -67,7 +67,7 @@ def _marker(frame_id, stamp, ns, id_, type_):
 
 
 def branch_markers(chain, frame_id, stamp, target, q, chosen=None, error=''):
-    """The MarkerArray of one target: ``target`` a (3,) point or (4, 4) pose (base frame, m) or None; ``q`` (k, n) rad."""
+    """Return the MarkerArray of one target: ``target`` a (3,) point or (4, 4) pose (base frame, m) or None; ``q`` (k, n) rad."""
     size = chain.scale
     out = MarkerArray()
     clear = Marker(action=Marker.DELETEALL)

@@ -121,7 +121,7 @@ SWITCH_INTERVAL_S = 0.001  # main(): how soon a thread waiting for the interpret
 
 
 def rejection_reason(error):
-    """The ``rejected: <reason>`` key word of an error message (see REJECTION_REASONS)."""
+    """Return the ``rejected: <reason>`` key word of an error message (see REJECTION_REASONS)."""
     return next((r for r, words in REJECTION_REASONS if any(w in error for w in words)), 'other')
 
 
@@ -187,7 +187,7 @@ def _descriptor(description, type_, read_only=False, constraints=''):
 
 
 def _ranged(name, description, type_, read_only=False):
-    """A descriptor whose constraints state the range of :data:`ik_node.parameters.RANGES`."""
+    """Return a descriptor whose constraints state the range of :data:`ik_node.parameters.RANGES`."""
     return _descriptor(description, type_, read_only, constraints(name))
 
 
@@ -479,7 +479,7 @@ class IkNode(Node):
 
     def _session_for(self, source, label):
         """
-        An IkSession of the robot in ``source`` (a path, or URDF bytes), the parameters as they are.
+        Return an IkSession of the robot in ``source`` (a path, or URDF bytes), the parameters as they are.
 
         Raises :class:`StartupError` naming ``label`` when the robot does not load or no
         solver serves it.
@@ -527,7 +527,7 @@ class IkNode(Node):
 
     # ------------------------------------------------------------ robot description topic
     def _resolved(self, topic):
-        """The full name of ``topic``; :class:`StartupError` if it is not a topic name."""
+        """Return the full name of ``topic``; :class:`StartupError` if it is not a topic name."""
         try:
             return self.resolve_topic_name(topic)
         except RuntimeError as e:  # rcl's words, without the C source location
@@ -795,7 +795,7 @@ class IkNode(Node):
         self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
 
     def on_path(self, raw):
-        """A serialized nav_msgs/Path: refused at once if too long, else to the path thread."""
+        """Return a serialized nav_msgs/Path: refused at once if too long, else to the path thread."""
         self.guarded('~/path', lambda: self._take_path(raw))
 
     def _take_path(self, raw):

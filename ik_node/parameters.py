@@ -30,7 +30,7 @@ class Range:
     zero: str = ''
 
     def text(self):
-        """The range as the refusals and the descriptors state it."""
+        """Return the range as the refusals and the descriptors state it."""
 
         def number(v):
             return str(v) if isinstance(v, int) else f'{v:g}'
@@ -64,5 +64,5 @@ def range_reason(name, value):
 
 
 def constraints(name):
-    """The ``additional_constraints`` text of a parameter with a range."""
+    """Return the ``additional_constraints`` text of a parameter with a range."""
     return RANGES[name].text()

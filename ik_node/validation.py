@@ -189,7 +189,7 @@ def joint_state(msg):
 
 
 def robot_description(msg):
-    """The URDF text of a std_msgs/String robot description, as UTF-8 bytes."""
+    """Return the URDF text of a std_msgs/String robot description, as UTF-8 bytes."""
     text = msg.data.encode('utf-8')
     if not text.strip():
         raise MessageError('the robot description is empty', 'empty')

@@ -32,7 +32,7 @@ def prose(text):
 
 
 def anchors(path):
-    """The anchors of the headings of a markdown file, as GitHub makes them."""
+    """Return the anchors of the headings of a markdown file, as GitHub makes them."""
     seen, out = {}, set()
     for line in without_fences(path.read_text(encoding='utf-8')).splitlines():
         m = re.match(r'#{1,6}\s+(.*?)\s*#*\s*$', line)

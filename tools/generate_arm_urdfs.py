@@ -154,7 +154,7 @@ def _tz(v):
 
 
 def joint_origins(arm):
-    """The fixed transforms before each joint and the tool's (module doc): (n + 1) 4×4 matrices."""
+    """Return the fixed transforms before each joint and the tool's (module doc): (n + 1) 4×4 matrices."""
     n = len(arm['a'])
     a, d = arm['a'], arm['d']
     alpha = [v * DEG for v in arm['alpha']]
@@ -198,7 +198,7 @@ def _origin(T):
 
 
 def urdf_text(name):
-    """The URDF of arm ``name`` as a string."""
+    """Return the URDF of arm ``name`` as a string."""
     arm = ARMS[name]
     n = len(arm['a'])
     G = joint_origins(arm)

@@ -69,7 +69,7 @@ def _link(i: int, d: float, a: float) -> str:
 
 
 def urdf_text() -> str:
-    """The URDF as a string."""
+    """Return the URDF as a string."""
     alpha = [math.radians(v) for v in ALPHA_DEG]
     parts = [
         '<?xml version="1.0"?>',

@@ -84,7 +84,7 @@ def _vec(v) -> str:
 
 
 def urdf_text() -> str:
-    """The URDF as a string."""
+    """Return the URDF as a string."""
     links = ['base_link'] + [j[2] for j in JOINTS] + [f[2] for f in FIXED]
     parts = [
         '<?xml version="1.0"?>',

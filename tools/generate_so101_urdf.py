@@ -83,7 +83,7 @@ EFFORT, VELOCITY = 10.0, 10.0  # as published for every joint
 
 
 def snap(x: float) -> float:
-    """A published number: |x| < 1e-6 is 0; ±1.5708 and ±3.14159 are ±π/2 and ±π."""
+    """Return a published number: |x| < 1e-6 is 0; ±1.5708 and ±3.14159 are ±π/2 and ±π."""
     if abs(x) < 1e-6:
         return 0.0
     for exact in (math.pi / 2, math.pi):
@@ -101,7 +101,7 @@ def _vec(v) -> str:
 
 
 def urdf_text() -> str:
-    """The URDF as a string."""
+    """Return the URDF as a string."""
     links = ['base'] + [j[2] for j in PUBLISHED] + [TOOL[2]]
     parts = [
         '<?xml version="1.0"?>',

@@ -64,7 +64,7 @@ def _joint(i: int, parent: str, xyz, rpy_x: float) -> str:
 
 
 def urdf_text() -> str:
-    """The URDF as a string."""
+    """Return the URDF as a string."""
     alpha = [math.radians(v) for v in ALPHA_DEG]
     parts = [
         '<?xml version="1.0"?>',

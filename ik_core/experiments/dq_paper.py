@@ -56,7 +56,7 @@ URDF = Path(__file__).resolve().parents[2] / 'urdf' / 'dq_6r.urdf'
 
 
 def paper_arc_points(steps=50):
-    """The half circle on the chord ARC_START–ARC_END, vertical plane, bulging upward (see module doc)."""
+    """Return the half circle on the chord ARC_START–ARC_END, vertical plane, bulging upward (see module doc)."""
     center = 0.5 * (ARC_START + ARC_END)
     chord = ARC_END - ARC_START
     up = np.array([0.0, 0.0, 1.0])

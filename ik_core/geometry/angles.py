@@ -17,7 +17,7 @@ TWO_PI = 2.0 * math.pi
 
 
 def _wrap(a):
-    """The angle a wrapped to (-π, π]: a − 2πk for the integer k that puts it there."""
+    """Return the angle a wrapped to (-π, π]: a − 2πk for the integer k that puts it there."""
     if a != a:
         return a  # NaN (an absent candidate) stays NaN, without a floating-point warning
     w = a - TWO_PI * np.floor(

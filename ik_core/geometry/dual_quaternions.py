@@ -44,19 +44,19 @@ from ..numerics.jit import kernel
 
 @kernel
 def dq_real_one(q):
-    """The real part of an 8-tuple dual quaternion, a 4-tuple."""
+    """Return the real part of an 8-tuple dual quaternion, a 4-tuple."""
     return (q[0], q[1], q[2], q[3])
 
 
 @kernel
 def dq_dual_one(q):
-    """The dual part of an 8-tuple dual quaternion, a 4-tuple."""
+    """Return the dual part of an 8-tuple dual quaternion, a 4-tuple."""
     return (q[4], q[5], q[6], q[7])
 
 
 @kernel
 def dq_one(r, d):
-    """The 8-tuple ``r + ε d`` of two 4-tuples."""
+    """Return the 8-tuple ``r + ε d`` of two 4-tuples."""
     return (r[0], r[1], r[2], r[3], d[0], d[1], d[2], d[3])
 
 
@@ -102,7 +102,7 @@ def dq_from_screw_one(r, p, theta, pitch):
 
 @kernel
 def dq_from_transform_one(T):
-    """The unit dual quaternion ``q_R + ε ½ t q_R`` of a rigid transform ``T`` (4×4 array)."""
+    """Return the unit dual quaternion ``q_R + ε ½ t q_R`` of a rigid transform ``T`` (4×4 array)."""
     qr = quat_from_matrix_one(T)
     d = quat_mul_one((T[0, 3], T[1, 3], T[2, 3], 0.0), qr)
     return dq_one(qr, (0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]))
@@ -110,7 +110,7 @@ def dq_from_transform_one(T):
 
 @kernel
 def dq_transform_point_one(q, x):
-    """The point ``x`` (3-tuple) moved by ``q``: the dual part of ``q̂ (1 + ε x) q̂⋄``."""
+    """Return the point ``x`` (3-tuple) moved by ``q``: the dual part of ``q̂ (1 + ε x) q̂⋄``."""
     point = dq_one((0.0, 0.0, 0.0, 1.0), pure_one(x))
     moved = dq_mul_one(dq_mul_one(q, point), dq_combined_conj_one(q))
     return (moved[4], moved[5], moved[6])
@@ -163,7 +163,7 @@ def dq(real, dual):
 
 
 def pure(v):
-    """The pure quaternion ``[v, 0]`` of vector(s) (…, 3)."""
+    """Return the pure quaternion ``[v, 0]`` of vector(s) (…, 3)."""
     v = np.asarray(v, dtype=float)
     return np.concatenate([v, np.zeros(v.shape[:-1] + (1,))], axis=-1)
 
@@ -195,7 +195,7 @@ def dq_combined_conjugate(q):
 
 
 def dq_norm(q):
-    """The dual-number norm ``(|q_r|, q_r·q_d / |q_r|)`` of ``q̂``: ``(1, 0)`` for a unit dual quaternion."""
+    """Return the dual-number norm ``(|q_r|, q_r·q_d / |q_r|)`` of ``q̂``: ``(1, 0)`` for a unit dual quaternion."""
     r, d = _halves(q)
     n = np.linalg.norm(r, axis=-1)
     return n, np.sum(r * d, axis=-1) / n
@@ -217,7 +217,7 @@ def dq_from_screw(direction, point, theta, pitch=0.0):
 
 
 def dq_from_transform(T):
-    """The unit dual quaternions ``q_R + ε ½ t q_R`` of rigid transforms (…, 4, 4)."""
+    """Return the unit dual quaternions ``q_R + ε ½ t q_R`` of rigid transforms (…, 4, 4)."""
     lead, (T,) = broadcast_rows((T, (4, 4)))
     out = np.empty((T.shape[0], 8))
     _dq_from_transform_rows(T, out)
@@ -225,7 +225,7 @@ def dq_from_transform(T):
 
 
 def dq_to_transform(q):
-    """The 4×4 transform of a unit dual quaternion: ``R(q_r)``, ``t = 2 q_d q_r*``."""
+    """Return the 4×4 transform of a unit dual quaternion: ``R(q_r)``, ``t = 2 q_d q_r*``."""
     r, d = _halves(q)
     T = np.zeros(np.shape(r)[:-1] + (4, 4))
     T[..., :3, :3] = quat_to_matrix(r)

@@ -44,7 +44,7 @@ def plucker_line(point, direction):
 
 
 def line_as_dq(line):
-    """The pure dual quaternion ``[r, 0] + ε [m, 0]`` of a line."""
+    """Return the pure dual quaternion ``[r, 0] + ε [m, 0]`` of a line."""
     line = np.asarray(line, dtype=float)
     return dq(pure(line[..., :3]), pure(line[..., 3:]))
 
@@ -58,7 +58,7 @@ def dq_transform_line(q, line):
 
 
 def line_point(line):
-    """The line's point closest to the origin, ``r × m``."""
+    """Return the line's point closest to the origin, ``r × m``."""
     line = np.asarray(line, dtype=float)
     return np.cross(line[..., :3], line[..., 3:])
 
@@ -80,7 +80,7 @@ def line_distance(l1, l2):
 
 def line_intersection(l1, l2, tol=1e-9):
     """
-    The intersection point of two lines and whether they meet: ``(P, meets)``.
+    Return the intersection point of two lines and whether they meet: ``(P, meets)``.
 
     Eq. (5) of the paper, ``P = r1 × m1 + ((r2 × m2)·r1) r1``, holds for
     *perpendicular* lines (the X and Z axes of a frame, its use there).  For

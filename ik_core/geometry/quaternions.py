@@ -25,7 +25,7 @@ from ..numerics.jit import kernel
 
 @kernel
 def pure_one(v):
-    """The pure quaternion ``(v, 0)`` of a 3-vector."""
+    """Return the pure quaternion ``(v, 0)`` of a 3-vector."""
     return (v[0], v[1], v[2], 0.0)
 
 
@@ -95,7 +95,7 @@ def quat_to_matrix(q):
 @kernel
 def quat_from_matrix_one(R):
     """
-    Unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R`` (3×3 or 4×4).
+    Return the unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R`` (3×3 or 4×4).
 
     Shepperd's method: of the four candidate formulas the one with the largest
     pivot (``1 + tr R`` or ``1 + 2 r_ii - tr R``; the first on ties) is used, so the
@@ -136,7 +136,7 @@ def _quat_from_matrix_rows(R, out):
 
 
 def quat_from_matrix(R):
-    """Unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3), by Shepperd's method."""
+    """Return the unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3), by Shepperd's method."""
     lead, (R,) = broadcast_rows((R, (3, 3)))
     out = np.empty((R.shape[0], 4))
     _quat_from_matrix_rows(R, out)
@@ -148,7 +148,7 @@ ZERO_QUATERNION = 'zero quaternion (x, y, z, w all 0): it names no rotation'
 
 def quat_unit(q):
     """
-    Unit quaternions of ``q`` (..., 4), and why any of them has none.
+    Return the unit quaternions of ``q`` (..., 4), and why any of them has none.
 
     Each quaternion is divided by its largest absolute component before its
     norm is taken, so that no square overflows (norm 1e200) or underflows
@@ -181,7 +181,7 @@ def quat_unit(q):
 
 def quat_normalize(q):
     """
-    Unit quaternion(s) of ``q`` (..., 4), without overflow or underflow (see :func:`quat_unit`).
+    Return the unit quaternion(s) of ``q`` (..., 4), without overflow or underflow (see :func:`quat_unit`).
 
     Raises ``ValueError`` naming the first quaternion (``#i`` in a stack)
     that is zero or not finite.

@@ -48,7 +48,7 @@ def rot_z(theta):
 
 
 def skew(v):
-    """The cross-product matrix ``[v]×`` with ``skew(v) @ w == cross(v, w)``."""
+    """Return the cross-product matrix ``[v]×`` with ``skew(v) @ w == cross(v, w)``."""
     v = np.asarray(v, dtype=float)
     out = np.zeros(v.shape[:-1] + (3, 3))
     out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
@@ -99,7 +99,7 @@ def unit_vector(v, what='vector'):
 
 def perpendicular_unit(v):
     """
-    A unit vector ⟂ the unit vector ``v``: x (or y when v is near x) with its v component removed.
+    Return a unit vector ⟂ the unit vector ``v``: x (or y when v is near x) with its v component removed.
 
     The same for a given ``v`` everywhere it is used (the wrist's reference
     vector ⟂ axis 6, the frame on a joint axis), so fast and general paths agree.
@@ -148,7 +148,7 @@ def matrix_to_xyz_fixed(R, eps=1e-12):
 
 
 def is_rotation_matrix(R, tol=1e-9):
-    """True when ``R`` is 3×3, orthonormal within ``tol`` and ``det R = +1``."""
+    """Return True when ``R`` is 3×3, orthonormal within ``tol`` and ``det R = +1``."""
     R = np.asarray(R, dtype=float)
     if R.shape != (3, 3) or not np.all(np.isfinite(R)):
         return False

@@ -15,7 +15,7 @@ from ..numerics.jit import kernel
 
 @kernel
 def vec(a):
-    """The first three entries of a float array as a vector."""
+    """Return the first three entries of a float array as a vector."""
     return (a[0], a[1], a[2])
 
 

@@ -65,7 +65,7 @@ class ChainArrays:
 
     @classmethod
     def of(cls, axes, points, home, limits) -> 'ChainArrays':
-        """The arrays of a chain given by its POE data and limits."""
+        """Return the arrays of a chain given by its POE data and limits."""
         arrs = [np.array(a, dtype=np.float64, order='C') for a in (axes, points, home, limits)]
         for a in arrs:
             a.setflags(write=False)
@@ -90,7 +90,7 @@ class ChainArrays:
 
 def _most_copies(lo, hi):
     """
-    The most angles ``v + 2πk`` of one v inside ``[lo - tol, hi + tol]`` (finite limits).
+    Return the most angles ``v + 2πk`` of one v inside ``[lo - tol, hi + tol]`` (finite limits).
 
     ``floor(w / 2π) + 1`` with ``w = hi - lo + 2 tol``, plus one when w / 2π lies within
     rounding of the next integer (the kernels compute the copies' range with rounding).
@@ -214,18 +214,18 @@ class Chain:
     # ------------------------------------------------------------------ basics
     @property
     def n(self) -> int:
-        """Number of joints."""
+        """Return the number of joints."""
         return self.axes.shape[0]
 
     @cached_property
     def arrays(self) -> ChainArrays:
-        """This chain's :class:`ChainArrays`: its POE data and limits as the kernels take them."""
+        """Return this chain's :class:`ChainArrays`: its POE data and limits as the kernels take them."""
         return ChainArrays.of(self.axes, self.points, self.home, self.limits)
 
     @cached_property
     def scale(self) -> float:
         """
-        A characteristic length of the robot (m), for relative tolerances.
+        Return a characteristic length of the robot (m), for relative tolerances.
 
         The largest distance from the base origin to an axis point or the home
         tool point; 1.0 for a robot of zero size.

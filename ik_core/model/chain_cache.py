@@ -66,7 +66,7 @@ class ChainCache:
         self.held = OrderedDict()
 
     def once(self, field, build):
-        """The single entry ``field``, made by ``build()`` on first use."""
+        """Return the single entry ``field``, made by ``build()`` on first use."""
         value = getattr(self, field)
         if value is UNSET:
             value = build()

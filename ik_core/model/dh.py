@@ -115,7 +115,7 @@ def chain_from_dh(
     **chain_kw,
 ):
     """
-    A :class:`Chain` from D–H rows (angles in radians, lengths in metres).
+    Return a :class:`Chain` from D–H rows (angles in radians, lengths in metres).
 
     ``convention="standard"`` uses ``Rz(θ)Tz(d)Tx(a)Rx(α)`` per row;
     ``"modified"`` uses Craig's ``Rx(α_{i-1})Tx(a_{i-1})Rz(θ)Tz(d)`` (see the
@@ -147,7 +147,7 @@ def _angle_about(u, v, axis):
 
 
 def _perpendicular(v, hint):
-    """A unit vector ⟂ ``v``: ``hint`` with its ``v`` part removed, or another axis if degenerate."""
+    """Return a unit vector ⟂ ``v``: ``hint`` with its ``v`` part removed, or another axis if degenerate."""
     for cand in (hint, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 1.0])):
         w = cand - (cand @ v) * v
         nw = np.linalg.norm(w)

@@ -168,7 +168,7 @@ def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist:
 
 
 def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
-    """The chain's :class:`Family` (see the module table); at the default tolerances, once per chain."""
+    """Return the chain's :class:`Family` (see the module table); at the default tolerances, once per chain."""
     if length_tol is None and angle_tol == 1e-9:
         return chain.cache.once('family', lambda: _classified(chain, None, 1e-9))
     return _classified(chain, length_tol, angle_tol)
@@ -208,7 +208,7 @@ def _parallel_run(chain, first, last, length_tol, angle_tol):
 
 
 def _classify_short(chain: Chain, length_tol, angle_tol) -> Family:
-    """The arms with 2, 4 or 5 joints, and the planar 3R arm (module table)."""
+    """Return the arms with 2, 4 or 5 joints, and the planar 3R arm (module table)."""
     n = chain.n
     if n in (2, 3):
         why = _parallel_run(chain, 0, n - 1, length_tol, angle_tol)
@@ -288,7 +288,7 @@ def _classify(chain: Chain, length_tol, angle_tol) -> Family:
 
 def idealize(chain: Chain, family: Family) -> Chain:
     """
-    A copy of ``chain`` made exactly of ``family`` (found with a loose tolerance).
+    Return a copy of ``chain`` made exactly of ``family`` (found with a loose tolerance).
 
     Intersecting pairs: the second axis is moved along the common normal onto
     the first (for a spherical wrist, axes 4–6 are moved to pass through w;

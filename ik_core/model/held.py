@@ -74,7 +74,7 @@ def held_indices(chain: Chain, fixed_joints) -> dict:
 
 def held_chain(chain: Chain, held: dict) -> Chain:
     """
-    The chain of the free joints with ``held`` ({index: value}) fixed (module doc), cached.
+    Return the chain of the free joints with ``held`` ({index: value}) fixed (module doc), cached.
 
     The last :data:`HELD_CACHE_SIZE` distinct holds are kept in ``chain.cache.held``.
     """
@@ -113,5 +113,5 @@ def held_chain(chain: Chain, held: dict) -> Chain:
 
 
 def free_indices(chain: Chain, held: dict) -> list:
-    """The 0-based indices of the joints not in ``held``, in order."""
+    """Return the 0-based indices of the joints not in ``held``, in order."""
     return [j for j in range(chain.n) if j not in held]

@@ -23,7 +23,7 @@ from ..numerics.jit import batch_kernel, kernel, prange
 @kernel
 def poe_frame(axes, points, home, q):
     """
-    The tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
+    Return the tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
 
     ``x``, ``y``, ``z`` are the columns of the rotation R(q), ``p`` the position: ``T(q) =
     [[x y z p], [0 0 0 1]]``.  ``x``, ``y`` and ``p`` are turned joint by joint; ``z = x × y``
@@ -57,7 +57,7 @@ def poe_pose(axes, points, home, q, out):
 
 @kernel
 def poe_point(axes, points, home, q):
-    """The tool point of T(q) as a 3-tuple: the home point turned about each joint's line."""
+    """Return the tool point of T(q) as a 3-tuple: the home point turned about each joint's line."""
     p = (home[0, 3], home[1, 3], home[2, 3])
     for i in range(axes.shape[0] - 1, -1, -1):
         h = (axes[i, 0], axes[i, 1], axes[i, 2])

@@ -24,7 +24,7 @@ from .chain import Chain
 
 
 def reversed_chain(chain: Chain) -> Chain:
-    """The chain from tool to base (module doc), built once and kept in ``chain.cache``."""
+    """Return the chain from tool to base (module doc), built once and kept in ``chain.cache``."""
     return chain.cache.once('reversed', lambda: _reverse(chain))
 
 

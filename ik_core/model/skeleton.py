@@ -42,13 +42,13 @@ class Skeleton:
 
     @property
     def polyline(self):
-        """Base origin, every joint, tool point: (..., n + 2, 3) m."""
+        """Return the base origin, every joint, tool point: (..., n + 2, 3) m."""
         base = np.zeros(self.tool.shape)[..., None, :]
         return np.concatenate([base, self.joints, self.tool[..., None, :]], axis=-2)
 
 
 def skeleton(chain, q):
-    """The :class:`Skeleton` of ``chain`` at ``q``: shape (n,) gives one arm, (N, n) gives N arms."""
+    """Return the :class:`Skeleton` of ``chain`` at ``q``: shape (n,) gives one arm, (N, n) gives N arms."""
     q = chain.check_q(q)
     E = chain.joint_exponentials(q)  # (..., n, 4, 4)
     T = np.broadcast_to(np.eye(4), q.shape[:-1] + (4, 4)).copy()

@@ -32,7 +32,7 @@ REJECTED_MOVING = ('prismatic', 'planar', 'floating')
 
 
 def _read_urdf_text(path_or_xml) -> tuple[bytes, str]:
-    """The URDF as bytes and a label for messages (the path, or '<xml string>')."""
+    """Return the URDF as bytes and a label for messages (the path, or '<xml string>')."""
     if isinstance(path_or_xml, bytes):
         return path_or_xml, '<xml string>'
     if isinstance(path_or_xml, Path) or (
@@ -74,7 +74,7 @@ def _parse(text: bytes, label: str):
 
 
 def _chain_joints(robot, base_link, tip_link, label):
-    """The URDF joints from ``base_link`` down to ``tip_link``, in order."""
+    """Return the URDF joints from ``base_link`` down to ``tip_link``, in order."""
     links = [lk.name for lk in robot.robot.links]
     link_set = set(links)
     parent_joint = {}
@@ -147,7 +147,7 @@ def _chain_joints(robot, base_link, tip_link, label):
 
 def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
     """
-    A :class:`Chain` from a URDF file path or URDF XML text.
+    Return a :class:`Chain` from a URDF file path or URDF XML text.
 
     Every problem is a ``ValueError`` that names the file and the joint or
     link at fault: not XML, no joints, a loop, a missing link, an ambiguous

@@ -84,7 +84,7 @@ def lu_solve_complete(lu, row_perm, col_perm, b, out):
 @kernel
 def null_vector_complete(a, out):
     """
-    A null vector of ``a`` (n, n; overwritten) into ``out`` (n,), largest entry ±1.
+    Return a null vector of ``a`` (n, n; overwritten) into ``out`` (n,), largest entry ±1.
 
     Factors with complete pivoting, sets the last unknown of ``U y = 0`` to 1 and
     back-substitutes the other n - 1 (the exact null vector when ``a`` has rank n - 1).
@@ -116,7 +116,7 @@ def null_vector_complete(a, out):
 @kernel
 def null_space_complete(lu, col_perm, rank, out):
     """
-    A basis of the null space of a rank-``rank`` matrix from :func:`lu_complete`'s factors.
+    Return a basis of the null space of a rank-``rank`` matrix from :func:`lu_complete`'s factors.
 
     ``out`` (n, n - rank): column j solves ``U y = 0`` with the free unknowns ``y[rank:]`` the
     j-th unit vector (real or complex, as ``lu``).

@@ -60,7 +60,7 @@ _FROM_IMPORT = re.compile(
 
 
 def _module_file(parts):
-    """The file of the ik_core module or package whose dotted path (below ik_core) is ``parts``."""
+    """Return the file of the ik_core module or package whose dotted path (below ik_core) is ``parts``."""
     path = _PACKAGE.joinpath(*parts)
     for candidate in (path / '__init__.py', path.with_suffix('.py')):
         if candidate.is_file():
@@ -69,7 +69,7 @@ def _module_file(parts):
 
 
 def _imported_files(path, text):
-    """The ik_core files that ``path`` imports from (``from .x import y``: x, and y if a module)."""
+    """Return the ik_core files that ``path`` imports from (``from .x import y``: x, and y if a module)."""
     rel = path.relative_to(_PACKAGE).with_suffix('').parts
     package = list(rel[:-1])
     found = set()
@@ -89,7 +89,7 @@ def _imported_files(path, text):
 
 def kernel_sources():
     """
-    The ik_core source files compiled code can depend on, sorted.
+    Return the ik_core source files compiled code can depend on, sorted.
 
     These are the files that define kernels and, transitively, every ik_core module
     they import: a kernel compiles in the functions it calls and the constants it reads

@@ -78,7 +78,7 @@ _KIND_DOUBLE, _NO_VECTORS = ord('d'), ord('N')
 
 @kernel
 def _real_eigenvalues(a):
-    """The eigenvalues of the real square matrix ``a`` (Fortran order) by dgeev; NaN if it fails."""
+    """Return the eigenvalues of the real square matrix ``a`` (Fortran order) by dgeev; NaN if it fails."""
     n = a.shape[0]
     wr, wi = np.empty(n), np.empty(n)
     unused = np.empty(1)
@@ -115,7 +115,7 @@ if (
 
 @kernel
 def _companion_eigenvalues(c, degree):
-    """The roots of ``c`` (descending, ``c[0] ≠ 0``, degree ≥ 1): its companion matrix's eigenvalues."""
+    """Return the roots of ``c`` (descending, ``c[0] ≠ 0``, degree ≥ 1): its companion matrix's eigenvalues."""
     comp = np.zeros((degree, degree)).T  # Fortran order, as LAPACK takes it
     for j in range(degree):
         comp[0, j] = -c[j + 1] / c[0]
@@ -127,7 +127,7 @@ def _companion_eigenvalues(c, degree):
 @kernel
 def quartic_real_roots_one(coeffs, imag_tol, leading_tol, zero_scale, polish, half_angle, out):
     """
-    The real roots of one quartic ``coeffs`` (5,) into ``out`` (4,), ascending, NaN-padded; returns the degree.
+    Return the real roots of one quartic ``coeffs`` (5,) into ``out`` (4,), ascending, NaN-padded; returns the degree.
 
     The degree is the effective one after dropping vanishing leading coefficients
     (``4 - degree`` roots are at infinity); -1 for a polynomial that is identically

@@ -64,7 +64,7 @@ def _largest_cubic_root(A, B, C):
 @kernel
 def quartic_roots(c, out):
     """
-    The four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,); True if verified.
+    Return the four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,); True if verified.
 
     False means the closed form failed its check (Vieta's relations for the sum and
     the product of the Newton-polished roots, or a non-finite root) and the caller

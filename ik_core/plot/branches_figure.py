@@ -79,7 +79,7 @@ def _angles(q):
 
 def branches_figure(chain, target, q, reason='', chosen=None, title=None):
     """
-    The matplotlib Figure of every branch ``q`` (k, n) (radians) of ``target`` (a (3,) point or (4, 4) pose, base frame, m).
+    Return the matplotlib Figure of every branch ``q`` (k, n) (radians) of ``target`` (a (3,) point or (4, 4) pose, base frame, m).
 
     ``chosen`` (a branch index) is drawn bolder and named in the legend;
     ``reason`` titles the picture when there is no branch.

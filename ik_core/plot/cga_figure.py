@@ -35,7 +35,7 @@ def circle_points(centre, normal, radius, samples=CIRCLE_SAMPLES):
 
 
 def crossing_points(chain, target, q):
-    """The meet point ``x = R1(-θ1) p_d`` of each branch q (k, 3): (k, 3)."""
+    """Return the meet point ``x = R1(-θ1) p_d`` of each branch q (k, 3): (k, 3)."""
     w1, r1 = chain.axes[0], chain.points[0]
     return np.array(
         [r1 + rodrigues(w1, -qi[0]) @ (np.asarray(target) - r1) for qi in np.reshape(q, (-1, 3))]
@@ -43,7 +43,7 @@ def crossing_points(chain, target, q):
 
 
 def torus_surface(chain, model, samples=TORUS_SAMPLES):
-    """The torus swept by C_A: ``(X, Y, Z)`` each (samples, CIRCLE_SAMPLES // 4) for ``plot_surface``."""
+    """Return the torus swept by C_A: ``(X, Y, Z)`` each (samples, CIRCLE_SAMPLES // 4) for ``plot_surface``."""
     from ..solvers.cga import circle_at
 
     home = circle_points(*circle_at(model, chain, 0.0), samples=CIRCLE_SAMPLES // 4)
@@ -59,7 +59,7 @@ def _angles(q):
 
 
 def cga_figure(chain, target, q, reason=''):
-    """The matplotlib Figure of the meet C_B ∩ C_A(θ2) for the 3R ``chain``, ``target`` (3,), branches ``q`` (k, 3)."""
+    """Return the matplotlib Figure of the meet C_B ∩ C_A(θ2) for the 3R ``chain``, ``target`` (3,), branches ``q`` (k, 3)."""
     from ..solvers import SOLVERS
     from ..solvers.cga import cga_model, circle_at, meet_terms
 

@@ -221,7 +221,7 @@ def path_figure(
     singular_threshold=1e-3,
 ):
     """
-    The matplotlib Figure of a followed path.
+    Return the matplotlib Figure of a followed path.
 
     ``points`` (M, 3) m, base frame; ``report`` a :class:`ik_core.paths.PathReport`;
     ``verified`` (M, 3) m, FK of ``report.q`` when not given;

@@ -93,7 +93,7 @@ def choose_solver(
     chain, solver='auto', structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE
 ) -> SolverChoice:
     """
-    The :class:`SolverChoice` for ``solver`` (a name in :data:`SOLVERS` or ``"auto"``) on ``chain``.
+    Return the :class:`SolverChoice` for ``solver`` (a name in :data:`SOLVERS` or ``"auto"``) on ``chain``.
 
     Raises ``UnsupportedChain`` (with every solver's measured reason) and
     ``ValueError`` for an unknown name.  The choice depends only on the
@@ -183,7 +183,7 @@ REVERSED_WORDS = 'from tool to base for the inverse target; its joint k is joint
 
 
 def _exact_choice(chain, s, why, refusals, reverse):
-    """The choice of solver ``s``, which supports ``chain`` (the chain or its reversed chain)."""
+    """Return the choice of solver ``s``, which supports ``chain`` (the chain or its reversed chain)."""
     fam = classify_chain(chain)
     why += f' ({fam.reason})'
     if refusals:

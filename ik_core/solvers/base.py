@@ -43,7 +43,7 @@ class Candidates:
 
 def reach_bound(chain):
     """
-    An upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
+    Return an upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
 
     ``|p0 - r_n| + Σ_{i<n} |r_{i+1} - r_i|`` (POE: ``p0`` the home tool point): joint i turns about a
     line through ``r_i``, which keeps the distance to ``r_i`` of everything after it (``r_{i+1}``, …,
@@ -229,7 +229,7 @@ def validate_targets(targets, batch: bool):
 
 def validate_target_rows(targets):
     """
-    A batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved, and why.
+    Return a batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved, and why.
 
     A wrong shape of the whole batch is a ``ValueError``; a bad row is not
     (``solve_batch`` answers it with zero branches and its reason).

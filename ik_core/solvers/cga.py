@@ -178,7 +178,7 @@ def _rotation_parts(w, r, v, is_point):
 
 
 def cga_model(chain) -> CgaModel:
-    """The per-chain constants of :func:`cga_candidates` for a 3R chain."""
+    """Return the per-chain constants of :func:`cga_candidates` for a 3R chain."""
     w, r = chain.axes[:3], chain.points[:3]
     p = chain.home[:3, 3]
     a0 = r[2] + w[2] * (w[2] @ (p - r[2]))
@@ -317,7 +317,7 @@ def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
 @kernel
 def _point_pair(L, row0, c2, s2, size):
     """
-    The φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2): ``(n, φa, φb)``.
+    Return the φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2): ``(n, φa, φb)``.
 
     n = 2 (real pair), 1 (one point: tangent), 0 (imaginary), -1 (ℓ below ``FLAT_RESTRICTION``
     of ``size``: every φ).
@@ -510,7 +510,7 @@ def cga_spherical_wrist(consts, target, out_q, out_flags):
 
 
 def reason_text(code, d0, d1):
-    """The words of a reason code of :func:`cga_candidates` ('' for 0)."""
+    """Return the words of a reason code of :func:`cga_candidates` ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
 
 
@@ -529,17 +529,17 @@ class MeetTerms:
     quartic: np.ndarray  # (5,) in t = tan(θ2/2), descending
 
     def N(self, theta2):
-        """The meet's coordinates N at θ2, (3,)."""
+        """Return the meet's coordinates N at θ2, (3,)."""
         return self.meet @ [math.cos(theta2), math.sin(theta2), 1.0]
 
     def F(self, theta2):
-        """The meet's square N_1² + N_2² - N_3² at θ2 (∝ X·X)."""
+        """Return the meet's square N_1² + N_2² - N_3² at θ2 (∝ X·X)."""
         n = self.N(theta2)
         return float(n[0] ** 2 + n[1] ** 2 - n[2] ** 2)
 
 
 def meet_terms(model: CgaModel, point) -> MeetTerms:
-    """The kernel's intermediate quantities for one target point."""
+    """Return the kernel's intermediate quantities for one target point."""
     c = model.packed
     b, rho, e1, e2 = target_circle_one(c, tuple(float(v) for v in point))
     L = np.empty((6, 3))
@@ -611,7 +611,7 @@ class CgaSolver:
         return chain.cache.get('models', self.name, lambda: cga_model(chain))
 
     def kernel_plan(self, chain):
-        """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):

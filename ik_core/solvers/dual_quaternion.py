@@ -225,7 +225,7 @@ def intermediate_vectors_one(w3, w2, u, v):
 @kernel
 def trilaterate_one(c1, r1, c2, r2, c3, r3):
     """
-    The points at distances r1, r2, r3 from c1, c2, c3 (eq. (9)'s spheres, the workspace's).
+    Return the points at distances r1, r2, r3 from c1, c2, c3 (eq. (9)'s spheres, the workspace's).
 
     Returns ``(x_a, x_b, feasible)``; the two points coincide when the spheres touch; an
     infeasible problem gives the closest point twice (``feasible`` also when the spheres miss
@@ -442,13 +442,13 @@ def intermediate_vectors(w3, w2, u, v):
 
 
 def reason_text(reach, code, d0, d1):
-    """The words of a reason code of the kernels ('' for 0); ``reach`` is the chain's ``|u|``."""
+    """Return the words of a reason code of the kernels ('' for 0); ``reach`` is the chain's ``|u|``."""
     return REASONS[code].format(d0, d1, reach) if code else ''
 
 
 def dq_constants(chain, D, A):
     """
-    The chain's constants for the kernels: a float array, layout in the ``_C_*``, ``_S_*``.
+    Return the chain's constants for the kernels: a float array, layout in the ``_C_*``, ``_S_*``.
 
     ``D``: where axes 2 and 3 meet; ``A``: the home tool point (3R) or the wrist centre (6R).
     """
@@ -567,7 +567,7 @@ class DualQuaternionSolver:
         return self._structure(chain)[0]
 
     def kernel_plan(self, chain):
-        """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):

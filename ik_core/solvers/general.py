@@ -160,7 +160,7 @@ _COMBINATION = np.array(
 
 
 def reason_text(code, d0, d1):
-    """The words of a reason code of the general kernel ('' for 0)."""
+    """Return the words of a reason code of the general kernel ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
 
 
@@ -176,7 +176,7 @@ def _row_vec(a, i):
 
 @kernel
 def _quantities(p, u, out, row):
-    """The 14 quantities of (p, l) (module doc; ``u`` is l) into ``out[row, :14]``."""
+    """Return the 14 quantities of (p, l) (module doc; ``u`` is l) into ``out[row, :14]``."""
     pp, pl = dot(p, p), dot(p, u)
     pxl = cross(p, u)
     for k in range(3):
@@ -209,7 +209,7 @@ def _interpolate(y, stride, count):
 
 @kernel
 def _sequence(c, target, hh, rr):
-    """The arrangement's six lines (rows of ``hh``, ``rr``) and ``G = T M⁻¹``: (R_G, t_G)."""
+    """Return the arrangement's six lines (rows of ``hh``, ``rr``) and ``G = T M⁻¹``: (R_G, t_G)."""
     g = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
@@ -338,7 +338,7 @@ def _matrix_polynomial(K, delta, m):
 @kernel
 def _deflated_eigenvalues(m, comp):
     """
-    The companion's eigenvalues without the eight at ``x3 = ±i`` (module doc): 16, or all 24.
+    Return the companion's eigenvalues without the eight at ``x3 = ±i`` (module doc): 16, or all 24.
 
     ``M(i)`` has a four-dimensional null space V (the factor ``(1 + x3²)``); the companion's
     eigenvectors there are ``[v; i v]``, whose real and imaginary parts span a real invariant
@@ -426,7 +426,7 @@ def _e_theta4(K, theta3, c4, s4, out):
 
 @kernel
 def _equations_residual(K, theta3, theta4, theta5, e):
-    """The six equations at (θ3, θ4, θ5), largest magnitude, relative to K's largest entry."""
+    """Return the six equations at (θ3, θ4, θ5), largest magnitude, relative to K's largest entry."""
     _e_theta4(K, theta3, math.cos(theta4), math.sin(theta4), e)
     c5, s5 = math.cos(theta5), math.sin(theta5)
     worst, big = 0.0, 0.0
@@ -787,7 +787,7 @@ def general_candidates(consts, target, out_q, out_flags):
 
 
 def general_constants(chain, shift) -> np.ndarray:
-    """The kernel's constants for a 6R chain and arrangement ``shift`` (GENERAL_CONSTS floats)."""
+    """Return the kernel's constants for a 6R chain and arrangement ``shift`` (GENERAL_CONSTS floats)."""
     out = np.concatenate(
         [
             chain.axes.ravel(),
@@ -843,7 +843,7 @@ def probe_arrangement(chain, shift, probes=PROBES):
 
 def choose_arrangement(chain):
     """
-    The shift (module doc) whose probes all come back, or None.
+    Return the shift (module doc) whose probes all come back, or None.
 
     The shifts 0-4 open at the fixed adjacent pair (s + 1, s + 2); shift 5 at the pair (6, 1'),
     whose geometry depends on the target (last: a target may happen to make it degenerate).
@@ -882,11 +882,11 @@ class GeneralSolver:
         return 0.0
 
     def arrangement(self, chain):
-        """The shift s (module doc) of :func:`choose_arrangement`, once per chain."""
+        """Return the shift s (module doc) of :func:`choose_arrangement`, once per chain."""
         return chain.cache.get('models', self.name, lambda: choose_arrangement(chain))
 
     def kernel_plan(self, chain):
-        """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
         from .registry import GENERAL_6R, KernelPlan
 
         return chain.cache.get(

@@ -232,7 +232,7 @@ def pieper_model(chain):
 # ------------------------------------------------------------------------------------------- kernels
 @kernel
 def _affine(c, at, c3, s3):
-    """The affine function stored at ``c[at:at+3]`` evaluated at (c3, s3)."""
+    """Return the affine function stored at ``c[at:at+3]`` evaluated at (c3, s3)."""
     return c[at] * c3 + c[at + 1] * s3 + c[at + 2]
 
 
@@ -249,7 +249,7 @@ def invariants_one(c, p):
 @kernel
 def conic_one(c, R, z):
     """
-    The closure ``E² + z_m² - F1² - F2²`` as its form ``(A, B, C, D, E, F) = (Q00, Q01, Q11, Q02, Q12, Q22)``.
+    Return the closure ``E² + z_m² - F1² - F2²`` as its form ``(A, B, C, D, E, F) = (Q00, Q01, Q11, Q02, Q12, Q22)``.
 
     ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin α1`` are affine in ``[c3, s3, 1]``; the
     form is ``E Eᵀ + Z Zᵀ - F1 F1ᵀ - F2 F2ᵀ`` (seed 000's conic
@@ -274,7 +274,7 @@ def conic_one(c, R, z):
 @kernel
 def quartic_one(A, B, C, D, E, F, out):
     """
-    The quartic in ``t = tan(θ3/2)`` (descending, into ``out`` (5,)) equal to ``(1+t²)² · conic``.
+    Return the quartic in ``t = tan(θ3/2)`` (descending, into ``out`` (5,)) equal to ``(1+t²)² · conic``.
 
     t = tan(θ/2) maps [t², t, 1] to (1 + t²)·[c, s, 1] = M [t², t, 1] with
     M = [[-1, 0, 1], [0, 2, 0], [1, 0, 1]]: these are the coefficients of Mᵀ Q M.
@@ -542,7 +542,7 @@ def pieper_candidates(c, p, out_q, out_flags):
 
 
 def reason_text(code, d0, d1):
-    """The words of a reason code of :func:`pieper_candidates` ('' for 0)."""
+    """Return the words of a reason code of :func:`pieper_candidates` ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
 
 
@@ -554,7 +554,7 @@ def target_invariants(model: PieperModel, points):
 
 
 def closure_conic(model: PieperModel, R, z):
-    """The closure as a symmetric 3×3 form in ``[c3, s3, 1]`` per target: ``Q`` (N, 3, 3)."""
+    """Return the closure as a symmetric 3×3 form in ``[c3, s3, 1]`` per target: ``Q`` (N, 3, 3)."""
     Q = np.empty((len(R), 3, 3))
     for i, (Ri, zi) in enumerate(zip(R, z)):
         A, B, C, D, E, F = conic_one(model.packed, float(Ri), float(zi))
@@ -579,7 +579,7 @@ def closure_quartic(Q):
 
 
 def scaled_quartic(b):
-    """The quartic as the seed reports it: sign chosen so that the t⁴ coefficient is positive."""
+    """Return the quartic as the seed reports it: sign chosen so that the t⁴ coefficient is positive."""
     b = np.atleast_2d(b)
     return b * np.where(b[:, :1] < 0, -1.0, 1.0)
 
@@ -701,7 +701,7 @@ class PieperSolver:
         return chain.cache.get('models', self.name, lambda: pieper_model(chain))
 
     def kernel_plan(self, chain):
-        """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):

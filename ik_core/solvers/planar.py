@@ -49,12 +49,12 @@ REASONS = {
 
 
 def reason_text(code, d0, d1):
-    """The words of a reason code of the planar kernels ('' for 0)."""
+    """Return the words of a reason code of the planar kernels ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
 
 
 def planar_constants(chain):
-    """The packed constants (``PLANAR_CONSTS`` floats) of a planar 2R or 3R chain."""
+    """Return the packed constants (``PLANAR_CONSTS`` floats) of a planar 2R or 3R chain."""
     n = chain.n
     axes = np.vstack([chain.axes, chain.axes[-1:]])[:3]
     points = np.vstack([chain.points, chain.points[-1:]])[:3]

@@ -57,7 +57,7 @@ def _degenerate_6r(chain):
 
 
 def holdable_joints(chain, solver='auto', structure_tolerance=1e-3):
-    """The 0-based indices of the joints of a 7-joint ``chain`` that may be held (module doc); cached."""
+    """Return the 0-based indices of the joints of a 7-joint ``chain`` that may be held (module doc); cached."""
     return chain.cache.get(
         'holdable',
         (solver, structure_tolerance),
@@ -70,7 +70,7 @@ def holdable_joints(chain, solver='auto', structure_tolerance=1e-3):
 
 
 def holdable_words(chain, solver='auto', structure_tolerance=1e-3):
-    """The holdable joints in words: ``"joint3, joint7"``, or ``"none"``."""
+    """Return the holdable joints in words: ``"joint3, joint7"``, or ``"none"``."""
     joints = holdable_joints(chain, solver, structure_tolerance) if chain.n == 7 else []
     return ', '.join(repr(chain.joint_names[i]) for i in joints) if joints else 'none'
 

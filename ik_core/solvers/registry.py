@@ -203,7 +203,7 @@ def family_candidates_batch(code, consts, targets, out_q, out_flags, reasons, de
 
 def run_candidates(plan: KernelPlan, targets):
     """
-    The raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4): ``(q, flags, reasons)``.
+    Return the raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4): ``(q, flags, reasons)``.
 
     For the paths that handle candidates in Python (refinement of near-degenerate chains,
     a solver that feeds another's position candidates to its wrist); ``q`` (N, rows, n);

@@ -28,7 +28,7 @@ def reversed_candidates(solver, rev, poses):
 
 @kernel
 def inverse_pose_one(pose):
-    """The rigid transform ``pose`` (4, 4) inverted, ``[Rᵀ, -Rᵀ t]``, a new (4, 4) array."""
+    """Return the rigid transform ``pose`` (4, 4) inverted, ``[Rᵀ, -Rᵀ t]``, a new (4, 4) array."""
     out = np.zeros((4, 4))
     for i in range(3):
         for j in range(3):

@@ -39,7 +39,7 @@ from ..subproblems.pk2_two_axes import pk2_plane_terms_one
 
 
 def position_subchain(chain: Chain, w) -> Chain:
-    """The first three joints with the wrist centre ``w`` as their tool point."""
+    """Return the first three joints with the wrist centre ``w`` as their tool point."""
     return Chain(
         chain.axes[:3],
         chain.points[:3],
@@ -88,7 +88,7 @@ WRIST_CONSTS = 41
 
 
 def wrist_constants(chain: Chain, w) -> np.ndarray:
-    """The wrist's per-chain constants for :func:`wrist_candidates_one` (float array, ``WRIST_CONSTS``)."""
+    """Return the wrist's per-chain constants for :func:`wrist_candidates_one` (float array, ``WRIST_CONSTS``)."""
     C = WristConstants(chain)
     MR, m = chain.home[:3, :3], chain.home[:3, 3]
     out = np.concatenate(
@@ -126,7 +126,7 @@ def wrist_center_one(c, target):
 @kernel
 def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
     """
-    The wrist for one position branch ``q123`` (3,): two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
+    Return the wrist for one position branch ``q123`` (3,): two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
 
     Step 2 of the module docstring, with PK2 and the PK1s written out for the fixed wrist: with
     ``v6 = R_w ω6``, ``d, f, g = ω4·v6, ω5·v6, (ω4 × ω5)·v6`` and ``b = ω4·ω5``, PK2's

@@ -138,7 +138,7 @@ REASONS = {
 
 
 def reason_text(code, d0, d1):
-    """The words of a reason code of the three-parallel kernels ('' for 0)."""
+    """Return the words of a reason code of the three-parallel kernels ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
 
 
@@ -160,7 +160,7 @@ def support(chain, family):
 
 
 def three_parallel_constants(chain, family) -> np.ndarray:
-    """The decomposition's constants for a three-parallel chain (``TP_CONSTS`` floats)."""
+    """Return the decomposition's constants for a three-parallel chain (``TP_CONSTS`` floats)."""
     points = chain.points.copy()
     if family.position == AXES_56_INTERSECTING:
         points[4] = points[5] = family.point
@@ -188,7 +188,7 @@ def three_parallel_constants(chain, family) -> np.ndarray:
 
 
 def kernel_plan(chain, family):
-    """The :class:`~ik_core.solvers.registry.KernelPlan` of a three-parallel chain."""
+    """Return the :class:`~ik_core.solvers.registry.KernelPlan` of a three-parallel chain."""
     from .registry import KernelPlan, PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW
 
     code = (
@@ -216,7 +216,7 @@ def _point(c, j):
 
 @kernel
 def _target_rotation(c, target):
-    """The rows of ``R_d R_Mᵀ`` (three vectors)."""
+    """Return the rows of ``R_d R_Mᵀ`` (three vectors)."""
     m0, m1, m2 = _at(c, _T_MR), _at(c, _T_MR + 3), _at(c, _T_MR + 6)
     d0 = (target[0, 0], target[0, 1], target[0, 2])
     d1 = (target[1, 0], target[1, 1], target[1, 2])
@@ -230,7 +230,7 @@ def _target_rotation(c, target):
 
 @kernel
 def _apply(a0, a1, a2, x):
-    """A x for a matrix given by its rows."""
+    """Return a x for a matrix given by its rows."""
     return (dot(a0, x), dot(a1, x), dot(a2, x))
 
 
@@ -242,7 +242,7 @@ def _apply_t(a0, a1, a2, x):
 
 @kernel
 def _tangent(theta_a, theta_b, exact, free):
-    """A subproblem with two slots gave one exact, non-free solution: two branches merged."""
+    """Return a subproblem with two slots gave one exact, non-free solution: two branches merged."""
     return theta_a == theta_a and theta_b != theta_b and exact and not free
 
 

@@ -60,12 +60,12 @@ REASONS = {
 
 
 def reason_text(code, d0, d1):
-    """The words of a reason code of the yaw-pitch kernels ('' for 0)."""
+    """Return the words of a reason code of the yaw-pitch kernels ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
 
 
 def yaw_pitch_constants(chain):
-    """The packed constants (``YAW_PITCH_CONSTS`` floats) of a 4- or 5-joint yaw-pitch chain."""
+    """Return the packed constants (``YAW_PITCH_CONSTS`` floats) of a 4- or 5-joint yaw-pitch chain."""
     axes = np.vstack([chain.axes, chain.axes[-1:]])[:5]
     points = np.vstack([chain.points, chain.points[-1:]])[:5]
     out = np.concatenate(

@@ -120,7 +120,7 @@ def sp4_error(prob, theta):
 
 
 def is_at_local_min(error_fn, theta, eps=1e-5):
-    """True where the error at θ is no larger than at θ ± eps (a least-squares answer)."""
+    """Return True where the error at θ is no larger than at θ ± eps (a least-squares answer)."""
     e0 = error_fn(theta)
     return (e0 <= error_fn(theta + eps) + 1e-12) & (e0 <= error_fn(theta - eps) + 1e-12)
 
@@ -140,7 +140,7 @@ def sp6_setup(rng, n):
 
 
 def sp6_lhs(prob, theta1, theta2):
-    """The two left-hand sides of SP6 at (θ1, θ2)."""
+    """Return the two left-hand sides of SP6 at (θ1, θ2)."""
 
     def term(h, k, p, t):
         return np.sum(prob[h] * rotate(prob[k], t, prob[p]), axis=1)

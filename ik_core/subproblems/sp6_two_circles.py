@@ -55,7 +55,7 @@ DEGENERATE_DET = 1e-9
 
 @kernel
 def _term(h, k, p):
-    """(a, b, e) of ``hᵀ R(k, θ) p = a cθ + b sθ + e``."""
+    """Return (a, b, e) of ``hᵀ R(k, θ) p = a cθ + b sθ + e``."""
     kp = dot(k, p)
     return dot(h, sub(p, scale(kp, k))), dot(h, cross(k, p)), dot(h, k) * kp
 

@@ -99,7 +99,7 @@ def _alpha(kind, rng, tiny_angle):
 @st.composite
 def dh_3r_chains(draw):
     """
-    A 3R chain from D–H rows, each length exactly zero, tiny (1e-12..1e-4 m) or ordinary, each twist 0, π, near them or random.
+    Return a 3R chain from D–H rows, each length exactly zero, tiny (1e-12..1e-4 m) or ordinary, each twist 0, π, near them or random.
 
     Returns ``(chain, scale, notes)``.
     """
@@ -126,7 +126,7 @@ def dh_3r_chains(draw):
 
 
 def build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, convention):
-    """The chain :func:`dh_3r_chains` draws, from its notes (for regression tests)."""
+    """Return the chain :func:`dh_3r_chains` draws, from its notes (for regression tests)."""
     rng = np.random.default_rng(seed)
     a = [_length(k, rng, scale, tiny) for k in a_kinds]
     d = [_length(k, rng, scale, tiny) for k in d_kinds]
@@ -144,7 +144,7 @@ def build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, conventi
 @st.composite
 def wrist_6r_chains(draw):
     """
-    A 6R arm whose axes 4, 5, 6 meet at w; the first three of a 3R family (exact, near or generic), wrist axes random or aligned.
+    Return a 6R arm whose axes 4, 5, 6 meet at w; the first three of a 3R family (exact, near or generic), wrist axes random or aligned.
 
     ``aligned``: axis 6 = axis 4 at home (the wrist is singular at q5 = 0, as on most arms).
     Returns ``(chain, scale, notes)``.
@@ -161,7 +161,7 @@ def wrist_6r_chains(draw):
 
 
 def build_wrist_6r_chain(seed, scale, family, near, wrist):
-    """The chain :func:`wrist_6r_chains` draws, from its notes (for regression tests)."""
+    """Return the chain :func:`wrist_6r_chains` draws, from its notes (for regression tests)."""
     rng = np.random.default_rng(seed)
     w = scale * rng.normal(size=3)
     axes = [_unit(rng) for _ in range(3)]
@@ -188,7 +188,7 @@ def build_wrist_6r_chain(seed, scale, family, near, wrist):
 @st.composite
 def three_parallel_6r_chains(draw):
     """
-    A 6R arm of the UR family: axes 2 ∥ 3 ∥ 4 (exactly or nearly), axes 5 and 6 intersecting or skew (also nearly).
+    Return a 6R arm of the UR family: axes 2 ∥ 3 ∥ 4 (exactly or nearly), axes 5 and 6 intersecting or skew (also nearly).
 
     ``wrist="ur_like"``: axes 1 and 5 ⟂ the parallel direction h and axis 6 ⟂ axis 5, as on the UR
     arms (the wrist is singular where axis 6 turns parallel to h); ``"random"``: any directions.
@@ -215,7 +215,7 @@ def three_parallel_6r_chains(draw):
 
 
 def build_three_parallel_chain(seed, scale, variant, near, wrist):
-    """The chain :func:`three_parallel_6r_chains` draws, from its notes (for regression tests)."""
+    """Return the chain :func:`three_parallel_6r_chains` draws, from its notes (for regression tests)."""
     rng = np.random.default_rng(seed)
     h = _unit(rng)
 
@@ -247,7 +247,7 @@ def build_three_parallel_chain(seed, scale, variant, near, wrist):
 
 @st.composite
 def three_parallel_cases(draw):
-    """A :class:`Case` on a UR-family arm: FK of a random configuration, home, a wrist-singular pose (axis 6 ∥ h), or far."""
+    """Return a :class:`Case` on a UR-family arm: FK of a random configuration, home, a wrist-singular pose (axis 6 ∥ h), or far."""
     chain, scale, notes = draw(three_parallel_6r_chains())
     kind = draw(st.sampled_from(('random', 'random', 'wrist_singular', 'home', 'far')))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
@@ -283,7 +283,7 @@ def _position_point_jacobian(chain, q, point):
 
 def singular_configuration(chain, rng, point):
     """
-    A configuration of joints 1–3 (q1 random) where the Jacobian of ``point`` is singular, or None.
+    Return a configuration of joints 1–3 (q1 random) where the Jacobian of ``point`` is singular, or None.
 
     Scans q3 (then q2) on a grid for a sign change of the determinant and
     bisects it to rounding.  The determinant does not depend on q1.
@@ -318,13 +318,13 @@ def singular_configuration(chain, rng, point):
 
 
 def wrist_point(chain):
-    """The point whose position the first three joints decide: the tool point (3R) or the wrist centre w (6R)."""
+    """Return the point whose position the first three joints decide: the tool point (3R) or the wrist centre w (6R)."""
     return chain.home[:3, 3] if chain.n == 3 else chain.points[3]
 
 
 @st.composite
 def cases(draw, chains, kinds):
-    """A :class:`Case`: a chain from ``chains`` and a target of a kind from ``kinds``."""
+    """Return a :class:`Case`: a chain from ``chains`` and a target of a kind from ``kinds``."""
     chain, scale, notes = draw(chains)
     kind = draw(st.sampled_from(kinds))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
@@ -386,7 +386,7 @@ def wrapped_diff(a, b):
 
 def branch_matches(q_branch, flags, q_gen, tol):
     """
-    A branch is the generating configuration within ``tol`` rad, ignoring joints flagged free.
+    Return a branch is the generating configuration within ``tol`` rad, ignoring joints flagged free.
 
     A singular wrist (``wrist_singular``: axes 4 and 6 in line) determines only
     q4 ± q6, so joint 6 is not compared there either (FK has checked the pose).

@@ -11,7 +11,7 @@ SEED_Q_DEG = (-35.0, -10.0, -170.0)
 
 
 def custom_3r_dh(a1):
-    """The seed-000 robot in standard D–H: a = (a1, 2, 1.5), α = (-90, 90, 0)°, d = (1, 1.25, 0.75)."""
+    """Return the seed-000 robot in standard D–H: a = (a1, 2, 1.5), α = (-90, 90, 0)°, d = (1, 1.25, 0.75)."""
     return Chain.from_dh(
         a=[a1, 2.0, 1.5], alpha=np.radians([-90.0, 90.0, 0.0]), d=[1.0, 1.25, 0.75]
     )
@@ -28,7 +28,7 @@ def puma560_modified():
 
 
 def puma560_standard():
-    """The same PUMA 560 written by hand in standard D–H (rows shifted by one)."""
+    """Return the same PUMA 560 written by hand in standard D–H (rows shifted by one)."""
     return Chain.from_dh(
         a=[0, 0.4318, 0.0203, 0, 0, 0],
         alpha=np.radians([-90, 0, -90, 90, -90, 0]),
@@ -45,7 +45,7 @@ UR5E_DH = dict(
 
 
 def ur5e_dh():
-    """The UR5e in standard D–H (REFERENCE_CASES): three parallel axes 2, 3, 4; axes 5 and 6 meet."""
+    """Return the UR5e in standard D–H (REFERENCE_CASES): three parallel axes 2, 3, 4; axes 5 and 6 meet."""
     return Chain.from_dh(**UR5E_DH)
 
 
@@ -60,7 +60,7 @@ def contains_config(branches, q, tol=1e-6):
 
 
 def random_standard_3r(rng, scale=None):
-    """A random standard-D–H 3R chain at a random scale in [1e-2, 1e2] m."""
+    """Return a random standard-D–H 3R chain at a random scale in [1e-2, 1e2] m."""
     scale = 10 ** rng.uniform(-2, 2) if scale is None else scale
     a = scale * rng.uniform(0.1, 1.0, 3) * rng.choice([-1, 1], 3)
     alpha = rng.uniform(-np.pi, np.pi, 3)
@@ -75,7 +75,7 @@ def _unit(rng):
 
 def random_3r_family(rng, family, scale=1.0, tool=None):
     """
-    A random 3R chain of a family: axes (3, 3), points (3, 3) and a tool point (3,).
+    Return a random 3R chain of a family: axes (3, 3), points (3, 3) and a tool point (3,).
 
     ``3r_intersecting_12``, ``3r_intersecting_23``, ``3r_parallel_23`` or ``3r_generic``.
     """
@@ -108,7 +108,7 @@ def random_3r_chain(rng, family, scale=None):
 
 
 def random_spherical_wrist_6r(rng, position_family, scale=None):
-    """A random 6R arm whose axes 4, 5, 6 meet at a random w; the first three of a 3R family."""
+    """Return a random 6R arm whose axes 4, 5, 6 meet at a random w; the first three of a 3R family."""
     scale = 10 ** rng.uniform(-1, 1) if scale is None else scale
     w = scale * rng.normal(size=3)
     axes3, points3, _ = random_3r_family(rng, position_family, scale, tool=w)
@@ -183,7 +183,7 @@ def irb6640_dh():
 
 def irb6640_poe():
     """
-    The IRB 6640-180/2.55 as IK-Geo's test robot: axes h = (z, y, y, x, y, x), offsets p01 … p6T.
+    Return the IRB 6640-180/2.55 as IK-Geo's test robot: axes h = (z, y, y, x, y, x), offsets p01 … p6T.
 
     ``(axes (6, 3), points (6, 3), tool point (3,))``: joint i's point is p01 + … + p(i-1)i, with
     p = (0.78z, 0.32x, 1.075z, 0.2z, 1.1425x, 0.2x, 0).

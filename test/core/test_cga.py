@@ -34,12 +34,12 @@ I3 = e1 ^ e2 ^ e3
 
 
 def mv(x):
-    """A Euclidean vector (3,) as a G(4,1) vector."""
+    """Return a Euclidean vector (3,) as a G(4,1) vector."""
     return float(x[0]) * e1 + float(x[1]) * e2 + float(x[2]) * e3
 
 
 def euclid(v):
-    """The e1, e2, e3 coefficients of a G(4,1) vector."""
+    """Return the e1, e2, e3 coefficients of a G(4,1) vector."""
     return np.array([float((v | b)) for b in (e1, e2, e3)])
 
 
@@ -48,7 +48,7 @@ def mag(m):
 
 
 def rotor(w, r, theta):
-    """The motor of the rotation by θ about the line (unit w through r): T exp(-½θ w I₃) T̃."""
+    """Return the motor of the rotation by θ about the line (unit w through r): T exp(-½θ w I₃) T̃."""
     R0 = math.cos(theta / 2) - math.sin(theta / 2) * (mv(w) * I3)
     T = 1 - 0.5 * (mv(r) * einf)
     return T * R0 * ~T
@@ -59,7 +59,7 @@ def sandwich(M, X):
 
 
 def orbit_circle(w, r, p):
-    """The OPNS circle (trivector) through p turned about the line (w, r) by 0, 120°, 240°."""
+    """Return the OPNS circle (trivector) through p turned about the line (w, r) by 0, 120°, 240°."""
     pts = [r + rodrigues(w, t) @ (p - r) for t in (0.0, 2 * np.pi / 3, 4 * np.pi / 3)]
     return up(mv(pts[0])) ^ up(mv(pts[1])) ^ up(mv(pts[2]))
 
@@ -323,7 +323,7 @@ def test_tangent_meet_gives_one_branch_flagged_double_root():
 
 
 def _axis3_meets_axis1(chain):
-    """The θ2 where axis 3, carried by joint 2, meets axis 1 (a chain whose axes 1 and 2 intersect)."""
+    """Return the θ2 where axis 3, carried by joint 2, meets axis 1 (a chain whose axes 1 and 2 intersect)."""
     w1, r1, w2, r2, w3, r3 = (
         chain.axes[0],
         chain.points[0],

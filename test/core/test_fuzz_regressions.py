@@ -8,7 +8,7 @@ from .kinematics_data import contains_config
 
 
 def _custom_3r(a1=1.0, alpha1=-np.pi / 2):
-    """The seed-000 robot with axis 1 moved: a1 (m) and α1 (rad) free."""
+    """Return the seed-000 robot with axis 1 moved: a1 (m) and α1 (rad) free."""
     return Chain.from_dh(a=[a1, 2.0, 1.5], alpha=[alpha1, np.pi / 2, 0.0], d=[1.0, 1.25, 0.75])
 
 
@@ -141,7 +141,7 @@ def test_regression_standard_dh_of_axes_1e12_apart_missed_the_chain_by_1e6():
 
 
 def _arm_1km():
-    """A 1000 m spherical-wrist arm whose axes 2 and 3 miss by 1e-6 m (1e-9 of its size: "intersecting" to the structure test)."""
+    """Return a 1000 m spherical-wrist arm whose axes 2 and 3 miss by 1e-6 m (1e-9 of its size: "intersecting" to the structure test)."""
     points = np.array(
         [
             [-2.3250307746388343, -0.21879166393254573, -1.2459109472530652],

@@ -27,7 +27,7 @@ from .kinematics_data import contains_config, URDF_DIR, wrapped_close
 
 
 def random_arm(rng, kind='generic', scale=1.0):
-    """A random standard-D–H 6R arm of ``kind`` (its special structure), lengths × scale."""
+    """Return a random standard-D–H 6R arm of ``kind`` (its special structure), lengths × scale."""
     a = scale * rng.uniform(0.1, 1.0, 6) * rng.choice([-1, 1], 6)
     alpha = rng.uniform(0.2, np.pi - 0.2, 6) * rng.choice([-1, 1], 6)
     d = scale * rng.uniform(-1.0, 1.0, 6)

@@ -18,7 +18,7 @@ def _unit(rng):
 
 def random_7r(rng, kind):
     """
-    A random 7R arm: ``'wrist'`` axes 1, 2 meet and 5, 6, 7 meet (an iiwa-like arm, held joint 3 or 4);
+    Return a random 7R arm: ``'wrist'`` axes 1, 2 meet and 5, 6, 7 meet (an iiwa-like arm, held joint 3 or 4);
     ``'shoulder'`` axes 1, 2, 3 meet (a Panda-like arm, held joint 7, solved reversed).
     """
     axes = [_unit(rng) for _ in range(7)]
@@ -33,7 +33,7 @@ def random_7r(rng, kind):
 
 
 def check_held(chain, q, held, respect_limits=False, tol=1e-9):
-    """The generating q is found with joint ``held`` at q[held]; full vectors, FK-checked; solve == solve_batch."""
+    """Return the generating q is found with joint ``held`` at q[held]; full vectors, FK-checked; solve == solve_batch."""
     T = chain.fk(q)
     name = chain.joint_names[held]
     sol = solve(chain, T, fixed_joints={name: q[held]}, respect_limits=respect_limits)

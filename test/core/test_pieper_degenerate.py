@@ -166,7 +166,7 @@ def test_double_root_root_finder():
 
 
 def singular_configuration(chain, q12, lo=-np.pi, hi=np.pi):
-    """A configuration with a singular position Jacobian (two branches merge): det J = 0 in θ3."""
+    """Return a configuration with a singular position Jacobian (two branches merge): det J = 0 in θ3."""
 
     def det_j(t3):
         q = np.array([*q12, t3])

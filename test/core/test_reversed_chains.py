@@ -22,7 +22,7 @@ def described_backwards(chain, limits=None):
 
 
 def check_round_trip(chain, q, solver='auto', respect_limits=False, tol=1e-9):
-    """The generating configuration is among the branches, each FK-checked, solve == solve_batch."""
+    """Return the generating configuration is among the branches, each FK-checked, solve == solve_batch."""
     T = chain.fk(q)
     one = solve(chain, T, solver=solver, respect_limits=respect_limits)
     bat = solve_batch(chain, T[None], solver=solver, respect_limits=respect_limits)[0]

@@ -46,7 +46,7 @@ def _home():
 
 
 def random_chain(n):
-    """A random chain of the family with n joints (axes flipped at random, arbitrary offsets)."""
+    """Return a random chain of the family with n joints (axes flipped at random, arbitrary offsets)."""
     flip = lambda: RNG.choice([-1.0, 1.0])  # noqa: E731
     if n in (2, 3):
         k = _unit(RNG.normal(size=3))
@@ -67,7 +67,7 @@ def _target(chain, q):
 
 
 def _attitude(chain, T):
-    """The controlled components: the point and Rᵀ k1 (2R: the point; 3R: the whole pose)."""
+    """Return the controlled components: the point and Rᵀ k1 (2R: the point; 3R: the whole pose)."""
     if chain.n == 2:
         return T[:3, 3]
     if chain.n == 3:

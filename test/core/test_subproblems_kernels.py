@@ -29,7 +29,7 @@ SP6_KEYS = ('h1', 'h2', 'h3', 'h4', 'k1', 'k2', 'p1', 'p2', 'p3', 'p4', 'd1', 'd
 
 
 def t(v):
-    """A row as the kernels take it: a 3-tuple of Python floats."""
+    """Return a row as the kernels take it: a 3-tuple of Python floats."""
     return tuple(float(x) for x in v)
 
 

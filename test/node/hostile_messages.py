@@ -69,7 +69,7 @@ def _sequence_variants(element, base_len, good):
 
 def variants(base, good_sequence_values=None, prefix=''):
     """
-    ``(description, message)``: copies of ``base`` with one field (at any depth) extreme.
+    Yield ``(description, message)``: copies of ``base`` with one field (at any depth) extreme.
 
     ``good_sequence_values``: ``{field: value}`` used to fill primitive
     sequences to a wrong length (e.g. a joint name for ``name``).

@@ -207,7 +207,7 @@ class Client:
         return branches, chosen
 
     def error_after(self, stamp, timeout=10.0):
-        """The diagnostics error message that follows a bad target (and check nothing was answered)."""
+        """Return the diagnostics error message that follows a bad target (and check nothing was answered)."""
         n0 = len(self.diagnostics)
         ok = spin_until(
             self.executor,

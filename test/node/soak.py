@@ -162,7 +162,7 @@ class SoakResult:
 
     @property
     def rejected(self):
-        """The node's own count of unanswered targets by reason (its last /diagnostics)."""
+        """Return the node's own count of unanswered targets by reason (its last /diagnostics)."""
         return {
             k.split(': ', 1)[1]: int(v)
             for k, v in self.node_values.items()

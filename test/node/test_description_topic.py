@@ -55,7 +55,7 @@ class Described:
 
     def status_after(self, predicate, send=None, timeout=20.0):
         """
-        The first /diagnostics status from now on that ``predicate(message, values)`` accepts.
+        Return the first /diagnostics status from now on that ``predicate(message, values)`` accepts.
 
         ``send``: called every 0.5 s meanwhile (a target, so that the node reports).
         """
@@ -80,7 +80,7 @@ class Described:
         return None
 
     def logged(self, words, timeout=10.0):
-        """The first line of the node's log holding ``words``, or None."""
+        """Return the first line of the node's log holding ``words``, or None."""
         spin_until(self.client.executor, lambda: any(words in m for m in self.log), timeout)
         return next((m for m in self.log if words in m), None)
 

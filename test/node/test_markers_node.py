@@ -45,7 +45,7 @@ def _stamp(array):
 
 
 def markers_for(client, stamp, timeout=5.0):
-    """The MarkerArray of the target with this stamp (the rate cap may hold it up to one period)."""
+    """Return the MarkerArray of the target with this stamp (the rate cap may hold it up to one period)."""
     assert spin_until(
         client.executor, lambda: any(_stamp(a) == stamp for a in client.markers), timeout
     ), f'no markers for stamp {stamp}'

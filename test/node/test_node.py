@@ -205,7 +205,7 @@ BAD_PARAMETERS = [
 
 @pytest.fixture(scope='module')
 def refusals():
-    """The start-ups of BAD_ROBOTS, then BAD_PARAMETERS, in one process: (exit code, log) each."""
+    """Return the start-ups of BAD_ROBOTS, then BAD_PARAMETERS, in one process: (exit code, log) each."""
     cases = [
         ['--ros-args', '-r', '__node:=ik_bad', '-p', f'urdf_path:={REPO / urdf}']
         for urdf, _ in BAD_ROBOTS

@@ -53,7 +53,7 @@ def hostile(ros_context):
 
 
 def counters(client, fresh=False):
-    """The node's counters in its last /diagnostics; ``fresh``: in the next one (1 Hz)."""
+    """Return the node's counters in its last /diagnostics; ``fresh``: in the next one (1 Hz)."""
     if fresh:
         n0 = len(client.diagnostics)
         assert spin_until(client.executor, lambda: len(client.diagnostics) > n0, 5.0)

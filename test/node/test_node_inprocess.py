@@ -76,7 +76,7 @@ def test_duplicated_joint_names_are_refused_not_resolved_to_the_last(node):
 
 
 def _path_outcome(node, msg):
-    """A Path through the path thread's code, here: (trajectories published, last error)."""
+    """Return a Path through the path thread's code, here: (trajectories published, last error)."""
     from rclpy.serialization import serialize_message
 
     published = []

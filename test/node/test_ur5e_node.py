@@ -35,7 +35,7 @@ PROBE_Q = np.array(
 
 
 def _start(ros_context, name, params):
-    """A node on the UR5e whose point targets take the probe pose's orientation, so the connection probe is a regular pose."""
+    """Return a node on the UR5e whose point targets take the probe pose's orientation, so the connection probe is a regular pose."""
     T = load_urdf(URDF).fk(PROBE_Q)
     rpy = '[' + ','.join(repr(float(v)) for v in matrix_to_xyz_fixed(T[:3, :3])) + ']'
     proc, client = _node_and_client(
