@@ -34,7 +34,8 @@ def main():
     args = ap.parse_args()
     rng = np.random.default_rng(0)
     print(
-        f'{"robot":<22}{"median µs/call":>16}{"p99 µs/call":>14}{"batch µs/target":>17}{"branches found":>16}'
+        f'{"robot":<22}{"median µs/call":>16}{"p99 µs/call":>14}{"batch µs/target":>17}'
+        f'{"branches found":>16}'
     )
     for name in ['custom_3R_new', 'custom_3R_new_800', 'custom_3R_new_400']:
         chain = load_urdf(REPO / 'urdf' / f'{name}.urdf')
@@ -56,7 +57,8 @@ def main():
         )
         counts[solve(chain, rng.uniform(-2.5, 2.5, 3) * scale, respect_limits=False).count] += 1
     print(
-        f'\nrandom 3R chains, random targets in a box of ±2.5 scale: branch counts {dict(sorted(counts.items()))}'
+        '\nrandom 3R chains, random targets in a box of ±2.5 scale: branch counts '
+        f'{dict(sorted(counts.items()))}'
     )
 
 

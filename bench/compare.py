@@ -1,18 +1,20 @@
 """
 One benchmark, every solver in the same process on the same targets: ours and the peers a user
-would pick instead (EAIK, IK-Geo, Robotics Toolbox ik_LM / ikine_LM / analytic_ik, ikpy, PyBullet). Prints a table per robot and writes
-bench/RESULTS.md. Run by ``make bench`` in its own venv (.venv-bench) with the peers from PyPI.
+would pick instead (EAIK, IK-Geo, Robotics Toolbox ik_LM / ikine_LM / analytic_ik, ikpy, PyBullet).
+Prints a table per robot and writes bench/RESULTS.md. Run by ``make bench`` in its own venv
+(.venv-bench) with the peers from PyPI.
 
 Per robot, 10^4 targets are made by FK of random configurations (seed 0); random general 6R arms
-(``--random-arms``, standard D–H from seeds 1, 2, 3) get ``--random-n`` targets each. For every solver:
-per-call median and p99 µs (over the first ``--calls`` targets; ``--slow-calls`` for the Python numerical peers), batched µs per target at the full N
-where the solver has a batch form (the best of 3 runs), the success rate (some returned solution reproduces the target
-within 1e-6 m and 1e-6 rad, by *our* FK), mean branches found against the true count (the most
-any analytic solver found for that target), how often the generating configuration is among
-them, and the worst residual of the returned solutions. Numerical peers get the zero
-configuration and a random configuration as initial guesses (two rows). A peer that cannot solve
-a robot gets a row that says what happened.  Issue 7's targets are printed as pass / falls-short
-lines from the same run (never asserted: these machines are noisy).
+(``--random-arms``, standard D–H from seeds 1, 2, 3) get ``--random-n`` targets each. For every
+solver: per-call median and p99 µs (over the first ``--calls`` targets; ``--slow-calls`` for the
+Python numerical peers), batched µs per target at the full N where the solver has a batch form (the
+best of 3 runs), the success rate (some returned solution reproduces the target within 1e-6 m and
+1e-6 rad, by *our* FK), mean branches found against the true count (the most any analytic solver
+found for that target), how often the generating configuration is among them, and the worst
+residual of the returned solutions. Numerical peers get the zero configuration and a random
+configuration as initial guesses (two rows). A peer that cannot solve a robot gets a row that says
+what happened.  Issue 7's targets are printed as pass / falls-short lines from the same run (never
+asserted: these machines are noisy).
 """
 
 from __future__ import annotations
@@ -48,7 +50,8 @@ ROBOTS = [
 # 7-DOF arms: the joint held (0-based) and its value (rad, inside its limits) for every target; the
 # targets come from configurations with that joint at that value, so the generating one is findable
 HOLDS = {'panda': (6, 0.5), 'iiwa14': (2, 0.5), 'gen3': (2, 0.5)}
-# random general 6R arms (standard D–H, seeds 1, 2, …): the general elimination next to the peers' search solvers
+# random general 6R arms (standard D–H, seeds 1, 2, …): the general elimination next to the peers'
+# search solvers
 RANDOM_ARM_SEEDS = (1, 2, 3)
 TOL = 1e-6
 
@@ -121,7 +124,9 @@ def timed_calls(fn, targets):
     return out, np.array(us)
 
 
-BATCH_REPEATS = 3  # batches are timed as the best of 3 runs, ours and EAIK's alike (the first run pays for fresh memory pages)
+# batches are timed as the best of 3 runs, ours and EAIK's alike (the first run pays for fresh
+# memory pages)
+BATCH_REPEATS = 3
 
 
 def best_of(repeats, fn):
@@ -172,7 +177,11 @@ def _chooses(choose_solver, chain, name):
 
 # ------------------------------------------------------------------ peers
 def hp_of(chain):
-    """IK-Geo's H (n, 3) and P (n+1, 3) of a POE chain, and the tool rotation it assumes (identity)."""
+    """
+    IK-Geo's H (n, 3) and P (n+1, 3) of a POE chain.
+
+    And the tool rotation it assumes (identity).
+    """
     P = np.vstack(
         [chain.points[0], np.diff(chain.points, axis=0), chain.home[:3, 3] - chain.points[-1]]
     )
@@ -186,7 +195,8 @@ def eaik_rows(chain, targets, q_true, calls, true, fixed=None):
         return [
             Row(
                 'EAIK',
-                note='not run: EAIK takes 4x4 poses of 6-DOF (and some 1-5 DOF) arms; a 3R position target has no orientation',
+                note='not run: EAIK takes 4x4 poses of 6-DOF (and some 1-5 DOF) arms; a 3R '
+                'position target has no orientation',
             )
         ]
     H, P = hp_of(chain)
@@ -271,7 +281,8 @@ def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
     for ctor in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None]):
         robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
         sols = robot.get_ik(cols(probe), probe[:3, 3].tolist())
-        # a search solver (gen_six_dof) flags its answers least-squares: judged by the residual alone
+        # a search solver (gen_six_dof) flags its answers least-squares: judged by the residual
+        # alone
         if any(
             (not ls or ctor == 'gen_six_dof')
             and np.all(np.isfinite(q))
@@ -349,7 +360,11 @@ def rtb_rows(chain, targets, q_true, calls, true, rng):
 
 
 def rtb_analytic_rows(chain, targets, q_true, calls, true):
-    """RTB's closed-form ``DHRobot.analytic_ik()`` (symbolic derivation once, then every solution per pose)."""
+    """
+    RTB's closed-form ``DHRobot.analytic_ik()``.
+
+    Symbolic derivation once, then every solution per pose.
+    """
     import roboticstoolbox as rtb
     from spatialmath import SE3
 
@@ -378,13 +393,18 @@ def rtb_analytic_rows(chain, targets, q_true, calls, true):
             per,
             us,
             true,
-            note=f'{type(solver).__name__}, every solution; symbolic derivation {derive_s:.1f} s once',
+            note=f'{type(solver).__name__}, every solution; symbolic derivation {derive_s:.1f} s '
+            'once',
         )
     ]
 
 
 def rtb_python_rows(chain, targets, q_true, calls, true, rng):
-    """RTB's pure-Python ``ikine_LM`` (a Python numerical peer: the ≥ 100× target is measured against it)."""
+    """
+    RTB's pure-Python ``ikine_LM``.
+
+    A Python numerical peer: the ≥ 100× target is measured against it.
+    """
     import roboticstoolbox as rtb
     from spatialmath import SE3
 
@@ -439,7 +459,11 @@ def rtb_python_rows(chain, targets, q_true, calls, true, rng):
 
 
 def target_lines(results, extras):
-    """Issue 15's targets as pass / falls-short lines, from the rows of this run (ours and the peers, same process)."""
+    """
+    Issue 15's targets as pass / falls-short lines.
+
+    From the rows of this run (ours and the peers, same process).
+    """
 
     def row(robot, name):
         return next((r for r in results.get(robot, []) if r.solver == name), None)
@@ -454,7 +478,8 @@ def target_lines(results, extras):
             out.append(
                 line(
                     r.median_us <= e.median_us,
-                    f'6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs '
+                    f'6R {robot}, one pose through solve(), every branch: median '
+                    f'{r.median_us:.1f} µs '
                     f'vs EAIK {e.median_us:.1f} µs (target: no slower)',
                 )
             )
@@ -462,7 +487,8 @@ def target_lines(results, extras):
             out.append(
                 line(
                     r.batch_us <= 0.5 * e.batch_us,
-                    f'6R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/pose vs EAIK IK_batched '
+                    f'6R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/pose vs EAIK '
+                    'IK_batched '
                     f'(2 threads) {e.batch_us:.2f} µs/pose (target ≤ 0.5×)',
                 )
             )
@@ -481,7 +507,8 @@ def target_lines(results, extras):
             out.append(
                 line(
                     r.batch_us <= 0.3,
-                    f'3R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 0.3 µs)',
+                    f'3R {robot}, solve_batch N = 10⁴: {r.batch_us:.2f} µs/target (target ≤ 0.3 '
+                    'µs)',
                 )
             )
     for robot in [r for r in results if r.startswith('random_general_6r') or r == 'general_6r']:
@@ -491,7 +518,8 @@ def target_lines(results, extras):
         out.append(
             line(
                 r.median_us <= 100.0 and r.generating == 1.0,
-                f'general 6R {robot}, one pose through solve(), every branch: median {r.median_us:.1f} µs, generating '
+                f'general 6R {robot}, one pose through solve(), every branch: median '
+                f'{r.median_us:.1f} µs, generating '
                 f'configuration found {r.generating:.1%} (target ≤ 100 µs, 100%)',
             )
         )
@@ -502,7 +530,8 @@ def target_lines(results, extras):
                     line(
                         r.median_us <= p.median_us,
                         f'general 6R {robot}: {r.median_us:.1f} µs vs {peer} {p.median_us:.1f} µs '
-                        f'({p.note}; branches {r.branches:.2f} vs {p.branches:.2f}; target: faster)',
+                        f'({p.note}; branches {r.branches:.2f} vs {p.branches:.2f}; target: '
+                        'faster)',
                     )
                 )
     for robot, rows in results.items():
@@ -514,7 +543,8 @@ def target_lines(results, extras):
                 line(
                     worst.median_us <= 3 * fastest,
                     f'{robot}: every solver within 3× of the fastest per call (slowest '
-                    f'{worst.solver.split()[1]} {worst.median_us:.1f} µs, fastest {fastest:.1f} µs)',
+                    f'{worst.solver.split()[1]} {worst.median_us:.1f} µs, fastest {fastest:.1f} '
+                    'µs)',
                 )
             )
     for robot in results:  # issue 17: the CGA solver against the elimination it reformulates
@@ -523,7 +553,8 @@ def target_lines(results, extras):
             out.append(
                 line(
                     c.median_us <= 3 * p.median_us and c.batch_us <= 3 * p.batch_us,
-                    f'{robot}: cga within 3× of pieper (per call {c.median_us:.1f} vs {p.median_us:.1f} µs, batch '
+                    f'{robot}: cga within 3× of pieper (per call {c.median_us:.1f} vs '
+                    f'{p.median_us:.1f} µs, batch '
                     f'{c.batch_us:.2f} vs {p.batch_us:.2f} µs/target)',
                 )
             )
@@ -531,7 +562,8 @@ def target_lines(results, extras):
         out.append(
             line(
                 far_us <= 2 * reach_us,
-                f'{robot}: an unreachable target {far_us:.1f} µs vs a reachable one {reach_us:.1f} µs '
+                f'{robot}: an unreachable target {far_us:.1f} µs vs a reachable one '
+                f'{reach_us:.1f} µs '
                 f'(target ≤ 2×)',
             )
         )
@@ -557,9 +589,12 @@ def target_lines(results, extras):
                 )
     out += [
         '',
-        "Where one call's time goes (median µs; `auto`; Python entry = the options' plan lookup and the target's type",
-        "checks; compiled call = the plan's kernel called directly: numba's dispatch, the target's checks, the family",
-        'kernel and finalize; compiled work = the same inside compiled code, without the dispatch; Solution = the',
+        "Where one call's time goes (median µs; `auto`; Python entry = the options' plan lookup "
+        "and the target's type",
+        "checks; compiled call = the plan's kernel called directly: numba's dispatch, the "
+        "target's checks, the family",
+        'kernel and finalize; compiled work = the same inside compiled code, without the '
+        'dispatch; Solution = the',
         'output array and the result object):',
         '',
         '| robot | solve() | Python entry | compiled call | of it compiled work | Solution |',
@@ -567,7 +602,8 @@ def target_lines(results, extras):
     ]
     for robot, (total, entry, call, work) in extras.get('breakdown', {}).items():
         out.append(
-            f'| {robot} | {total:.1f} | {entry:.1f} | {call:.1f} | {work:.1f} | {total - entry - call:.1f} |'
+            f'| {robot} | {total:.1f} | {entry:.1f} | {call:.1f} | {work:.1f} | '
+            f'{total - entry - call:.1f} |'
         )
     return '\n'.join(out) + '\n'
 
@@ -623,7 +659,11 @@ def compiled_work(plan, targets, repeats=5):
 
 
 def unreachable_times(chain, targets, calls=500):
-    """(reachable, unreachable) median µs of solve(): the targets, and the same moved 1.5 reach bounds out."""
+    """
+    (reachable, unreachable) median µs of solve().
+
+    The targets, and the same moved 1.5 reach bounds out.
+    """
     from ik_core.solvers.base import reach_bound
 
     far = targets[:calls].copy()
@@ -763,15 +803,20 @@ def run_peer(fn, *args):
 
 
 def fmt(rows, robot):
-    head = f'| {robot} | median µs/call | p99 µs/call | batch µs/target | success | branches / true | generating found | worst residual | note |'
+    head = (
+        f'| {robot} | median µs/call | p99 µs/call | batch µs/target | success | branches / true '
+        '| generating found | worst residual | note |'
+    )
     lines = [head, '|' + '---|' * 9]
     for r in rows:
         f = lambda v, spec: (
             '–' if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, spec)
         )  # noqa: E731
         lines.append(
-            f'| {r.solver} | {f(r.median_us, ".1f")} | {f(r.p99_us, ".1f")} | {f(r.batch_us, ".2f")} | {f(r.success, ".1%")} | '
-            f'{f(r.branches, ".2f")} / {f(r.true_count, ".2f")} | {f(r.generating, ".1%")} | {f(r.worst, ".1e")} | {r.note} |'
+            f'| {r.solver} | {f(r.median_us, ".1f")} | {f(r.p99_us, ".1f")} | '
+            f'{f(r.batch_us, ".2f")} | {f(r.success, ".1%")} | '
+            f'{f(r.branches, ".2f")} / {f(r.true_count, ".2f")} | {f(r.generating, ".1%")} | '
+            f'{f(r.worst, ".1e")} | {r.note} |'
         )
     return '\n'.join(lines)
 
@@ -801,7 +846,11 @@ def machine():
 
 
 def random_general_arm(seed):
-    """Return a random 6R arm in standard D–H with no special structure (every a_i, α_i away from 0), about 1 m."""
+    """
+    Return a random 6R arm in standard D–H with no special structure (every a_i, α_i away from 0).
+
+    About 1 m.
+    """
     rng = np.random.default_rng(seed)
     a = rng.uniform(0.05, 0.5, 6) * rng.choice([-1, 1], 6)
     alpha = rng.uniform(0.3, np.pi - 0.3, 6) * rng.choice([-1, 1], 6)
@@ -833,8 +882,10 @@ def main():
     args = ap.parse_args()
     sections = [
         f'# Benchmark results\n\n{time.strftime("%Y-%m-%d")} on {machine()}.\n',
-        f'{args.n} targets per robot by FK of random configurations (seed 0); single calls timed on the first '
-        f'{args.calls} ({args.slow_calls} for ikpy and PyBullet); success = a solution within {TOL:g} m / rad by our FK.\n',
+        f'{args.n} targets per robot by FK of random configurations (seed 0); single calls timed '
+        'on the first '
+        f'{args.calls} ({args.slow_calls} for ikpy and PyBullet); success = a solution within '
+        f'{TOL:g} m / rad by our FK.\n',
     ]
     results, extras = {}, {}
     arms = [(robot, REPO / 'urdf' / f'{robot}.urdf') for robot in args.robots]
@@ -896,7 +947,8 @@ def main():
     print(targets_md)
     sections.insert(2, targets_md)
     out = Path(args.out)
-    # sections other scripts write between marker comments (bench/robustness.py: <!-- robustness:begin/end -->) are kept
+    # sections other scripts write between marker comments (bench/robustness.py: <!--
+    # robustness:begin/end -->) are kept
     kept = re.finditer(
         r'<!-- (\w+):begin -->.*?<!-- \1:end -->\n?',
         out.read_text() if out.is_file() else '',

@@ -42,8 +42,10 @@ def main():
     )
     for reps in (1, 5, 10, 20, 30, 40, 50):
         print(
-            f'{reps:>12}{per_rep(lambda: dq_fk(chain, q1), reps):12.1f}{per_rep(lambda: chain.fk(q1), reps):12.1f}'
-            f'{per_rep(lambda: dq_fk(chain, qN), reps):12.0f}{per_rep(lambda: chain.fk(qN), reps):12.0f}'
+            f'{reps:>12}{per_rep(lambda: dq_fk(chain, q1), reps):12.1f}'
+            f'{per_rep(lambda: chain.fk(q1), reps):12.1f}'
+            f'{per_rep(lambda: dq_fk(chain, qN), reps):12.0f}'
+            f'{per_rep(lambda: chain.fk(qN), reps):12.0f}'
         )
     T = chain.fk(qN)
     print('\nIK time (µs per target), 200 single calls and one batch of 1000 poses')
@@ -63,10 +65,13 @@ def main():
         print(f'{solver:>16}{np.median(us):15.0f}{per:14.1f}{np.mean(bat.count):10.2f}')
     print(
         '\nWhy: Chain.fk is one compiled POE kernel per configuration; dq_fk composes the compiled'
-        '\ndual-quaternion kernels from Python (a screw and a product per joint, two line motions and'
+        '\ndual-quaternion kernels from Python (a screw and a product per joint, two line '
+        'motions and'
         '\nthe intersection, eqs. 17-18), one array call each, so its single column is mostly the'
-        '\nPython overhead of those calls and its batch column their row loops. IK: every solver is'
-        '\ncompiled, so the single column is one call into compiled code plus building the Solution.'
+        '\nPython overhead of those calls and its batch column their row loops. IK: every solver '
+        'is'
+        '\ncompiled, so the single column is one call into compiled code plus building the '
+        'Solution.'
     )
 
 

@@ -1,5 +1,7 @@
 """
-Sections of bench/RESULTS.md that a benchmark script owns, between ``<!-- name:begin -->`` and ``<!-- name:end -->``.
+Sections of bench/RESULTS.md that a benchmark script owns.
+
+Between ``<!-- name:begin -->`` and ``<!-- name:end -->``.
 
 bench/compare.py rewrites the file's speed tables and keeps every such
 section; bench/node_latency.py and bench/robustness.py replace their own.
@@ -16,7 +18,11 @@ def markers(name):
 
 
 def write_section(path, name, text):
-    """Replace section ``name`` in ``path`` by ``text`` (which carries its markers), or append it."""
+    """
+    Replace section ``name`` in ``path`` by ``text`` (which carries its markers).
+
+    Or append it.
+    """
     begin, end = markers(name)
     old = path.read_text() if path.is_file() else ''
     pattern = re.compile(re.escape(begin) + r'.*?' + re.escape(end) + r'\n?', re.S)

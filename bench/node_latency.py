@@ -90,7 +90,8 @@ def main():
     chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
     rng = np.random.default_rng(0)
     table = [
-        f'{"rate Hz":>8}{"sent":>8}{"answered":>10}{"dropped":>9}{"median ms":>11}{"p99 ms":>9}{"node CPU %":>12}{"RSS start MB":>14}{"RSS end MB":>12}'
+        f'{"rate Hz":>8}{"sent":>8}{"answered":>10}{"dropped":>9}{"median ms":>11}{"p99 ms":>9}'
+        f'{"node CPU %":>12}{"RSS start MB":>14}{"RSS end MB":>12}'
     ]
     print(table[0])
     key = 0
@@ -126,7 +127,8 @@ def main():
         got = lat.size
         med, p99 = (np.median(lat), np.percentile(lat, 99)) if got else (np.nan, np.nan)
         table.append(
-            f'{rate:8.0f}{n:8d}{got:10d}{n - got:9d}{med:11.3f}{p99:9.3f}{100 * (cpu1 - cpu0) / wall:12.1f}{rss0:14.1f}{rss1:12.1f}'
+            f'{rate:8.0f}{n:8d}{got:10d}{n - got:9d}{med:11.3f}{p99:9.3f}'
+            f'{100 * (cpu1 - cpu0) / wall:12.1f}{rss0:14.1f}{rss1:12.1f}'
         )
         print(table[-1], flush=True)
         verdicts.append((rate, n - got, med, p99, rss1 - rss_first))
@@ -149,7 +151,9 @@ def main():
     print('\n' + '\n'.join(lines))
     if args.out:
         body = (
-            f"{BEGIN}\n## The node's latency (bench/node_latency.py)\n\n{time.strftime('%Y-%m-%d')}: PointStamped → ~/joint_states over SHM, "
+            f"{BEGIN}\n## The node's latency "
+            f'(bench/node_latency.py)\n\n{time.strftime("%Y-%m-%d")}: PointStamped → '
+            '~/joint_states over SHM, '
             f'custom_3R_new, {args.seconds:g} s per rate, send and receive on one clock.\n\n```\n'
             + '\n'.join(table)
             + '\n```\n\n'

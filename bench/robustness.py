@@ -11,7 +11,8 @@ bench/RESULTS.md (replaced if there, else appended; bench/compare.py keeps it
 when it rewrites the speed tables).  Every ROS process here uses SHM
 transport, localhost discovery and its own ROS_DOMAIN_ID.  Not a test.
 
-    .venv/bin/python bench/robustness.py [--seconds 60] [--depths 1000 10000] [--out bench/RESULTS.md]
+    .venv/bin/python bench/robustness.py [--seconds 60] [--depths 1000 10000] [--out
+    bench/RESULTS.md]
 """
 
 from __future__ import annotations
@@ -41,7 +42,11 @@ BEGIN, END = markers('robustness')
 
 
 def run(context, seconds, rate, depth):
-    """One soak against a fresh node with history ``depth``; (SoakResult, exit code, seconds to exit, internal errors logged)."""
+    """
+    One soak against a fresh node with history ``depth``.
+
+    SoakResult, exit code, seconds to exit, internal errors logged.
+    """
     name = f'ik_robust_{depth}'
     proc = NodeProcess(name, [('qos.depth', str(depth))])
     try:
@@ -70,12 +75,17 @@ def notes(runs):
         text = f'qos.depth {depth}: '
         if r.valid_missing:
             text += (
-                f"{r.valid_missing} valid targets not answered; {before} targets never reached the node's callback "
-                f'(its reader history holds {depth} targets, {1000.0 * depth / r.rate:g} ms at {r.rate:g} Hz)'
+                f'{r.valid_missing} valid targets not answered; {before} targets never reached '
+                "the node's callback "
+                f'(its reader history holds {depth} targets, {1000.0 * depth / r.rate:g} ms at '
+                f'{r.rate:g} Hz)'
             )
         else:
             text += 'every valid target answered'
-        text += f'; {sum(r.rejected.values())} of {invalid} invalid targets refused by the node, {len(r.wrong)} answered'
+        text += (
+            f'; {sum(r.rejected.values())} of {invalid} invalid targets refused by the node, '
+            f'{len(r.wrong)} answered'
+        )
         text += f'; exit {code} on SIGTERM, {internal} internal errors.'
         out += [text, '']
     return out[:-1]
@@ -96,7 +106,8 @@ def section(runs, seconds, rate, load):
     row(
         'valid answered (on ~/joint_states)',
         [
-            f'{r.answered.get("valid", 0)} ({100.0 * r.answered.get("valid", 0) / r.sent["valid"]:.2f} %)'
+            f'{r.answered.get("valid", 0)} '
+            f'({100.0 * r.answered.get("valid", 0) / r.sent["valid"]:.2f} %)'
             for r in results
         ],
     )
@@ -122,7 +133,8 @@ def section(runs, seconds, rate, load):
     row(
         'node CPU, s (per target received)',
         [
-            f'{r.node_cpu:.1f} ({1e3 * r.node_cpu / max(1, int(r.node_values.get("targets_received", 1))):.2f} ms)'
+            f'{r.node_cpu:.1f} '
+            f'({1e3 * r.node_cpu / max(1, int(r.node_values.get("targets_received", 1))):.2f} ms)'
             for r in results
         ],
     )
@@ -139,11 +151,15 @@ def section(runs, seconds, rate, load):
         BEGIN,
         '## Robustness',
         '',
-        f'{time.strftime("%Y-%m-%d")}, `bench/robustness.py --seconds {seconds:g}`: {seconds:g} s of {rate:g} Hz PointStamped on '
-        f'~/target of a fresh ik_node (custom_3R_new), kinds in random order (60 % valid: FK of random configurations; NaN, inf, '
-        '1e300, 30 m away, frame_id camera_link), `solver` switched auto ↔ pieper twice a second, then SIGTERM.  Every message '
+        f'{time.strftime("%Y-%m-%d")}, `bench/robustness.py --seconds {seconds:g}`: {seconds:g} '
+        f's of {rate:g} Hz PointStamped on '
+        '~/target of a fresh ik_node (custom_3R_new), kinds in random order (60 % valid: FK of '
+        'random configurations; NaN, inf, '
+        '1e300, 30 m away, frame_id camera_link), `solver` switched auto ↔ pieper twice a '
+        'second, then SIGTERM.  Every message '
         'has its own stamp, so every answer is matched to its target and checked by FK (1e-6 m).  '
-        f'Load average at the start: {load:.1f} on {os.cpu_count()} cores (a shared machine: other processes count).',
+        f'Load average at the start: {load:.1f} on {os.cpu_count()} cores (a shared machine: '
+        'other processes count).',
         '',
         '| | ' + ' | '.join(cols) + ' |',
         '|---|' + '---|' * len(cols),
@@ -170,7 +186,8 @@ def main():
         for depth in args.depths:
             res, code, secs, internal = run(context, args.seconds, args.rate, depth)
             print(
-                f'qos.depth {depth}: sent {res.sent}, answered {res.answered}, rejected {res.rejected}, wrong {len(res.wrong)}, '
+                f'qos.depth {depth}: sent {res.sent}, answered {res.answered}, rejected '
+                f'{res.rejected}, wrong {len(res.wrong)}, '
                 f'RSS {res.rss_before:.1f} -> {res.rss_after:.1f} MB, exit {code}',
                 flush=True,
             )

@@ -4,7 +4,8 @@ The public entry points ``solve`` and ``solve_batch``.
 Both validate the target(s) and choose the solver (``"auto"`` by structure).
 One target is one call into compiled code (:class:`ik_core.pipeline.SinglePlan`: the
 target's checks, the solver's family kernel, then FK validation, de-duplication, joint
-limits and ordering), with a plan made once per chain and option set.  A batch runs the family kernel over the targets, then
+limits and ordering), with a plan made once per chain and option set.  A batch runs the family
+kernel over the targets, then
 :func:`ik_core.branches.finalize`; a near-degenerate chain is solved on its
 idealized copy and its candidates refined on the true chain before finalize.
 """
@@ -52,7 +53,11 @@ def _run(
     batch,
     kind=None,
 ):
-    """Solve ``targets``; ``kind`` given: they are already checked, (N, 3) or (N, 4, 4) float64 of that kind."""
+    """
+    Solve ``targets``; ``kind`` given.
+
+    They are already checked, (N, 3) or (N, 4, 4) float64 of that kind.
+    """
     kind, arr = validate_targets(targets, batch=batch) if kind is None else (kind, targets)
     choice = choose_solver(chain, solver, structure_tolerance)
     s = choice.solver
@@ -63,7 +68,9 @@ def _run(
     far = beyond_reach(chain, arr, position_tolerance)
     if (
         far is not None
-    ):  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
+        # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m
+        # overflowed)
+    ):
         return _with_far_rows(
             chain,
             arr,
@@ -109,7 +116,11 @@ def _run(
 
 
 def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
-    """Zero branches and the reason for targets beyond :func:`~ik_core.solvers.base.reach_bound`; the others by ``run_near``."""
+    """
+    Zero branches and the reason for targets beyond :func:`~ik_core.solvers.base.reach_bound`.
+
+    The others by ``run_near``.
+    """
     mask, dist = far
     N, n = arr.shape[0], chain.n
     out = BatchSolution(
@@ -123,7 +134,8 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
     bound = reach_bound(chain)
     for i in np.flatnonzero(mask).tolist():
         out.reasons[i] = (
-            f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, beyond the arm's reach "
+            f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, "
+            "beyond the arm's reach "
             f'(at most {bound:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times'
         )
     if not np.all(mask):
@@ -145,7 +157,11 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
 
 
 def _short_arm(chain, solver, structure_tolerance, partial_pose):
-    """Return the chain's family if the chosen solver runs it as an arm with < 6 joints, else None."""
+    """
+    Return the chain's family if the chosen solver runs it as an arm with < 6 joints.
+
+    Else None.
+    """
     check_partial_pose(partial_pose)
     family = short_arm_family(chain)
     if family is None or choose_solver(chain, solver, structure_tolerance).name != 'paden_kahan':

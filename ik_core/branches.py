@@ -70,7 +70,8 @@ from .numerics.jit import batch_kernel, kernel, prange
 from .solvers.base import Candidates  # noqa: F401 (re-exported)
 
 MERGE_TOL = 1e-6
-ORDER_RESOLUTION = 1e9  # branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
+# branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
+ORDER_RESOLUTION = 1e9
 
 
 def angle_distance(q1, q2):
@@ -102,7 +103,11 @@ def joint_distance(a, b, limits):
 
 
 def closest_branch(branches, reference, limits):
-    """Index of the branch (k, n) closest to ``reference`` by :func:`joint_distance`; None if k = 0."""
+    """
+    Index of the branch (k, n) closest to ``reference`` by :func:`joint_distance`.
+
+    None if k = 0.
+    """
     if len(branches) == 0:
         return None
     return int(np.argmin(joint_distance(branches, reference, limits)))
@@ -227,7 +232,11 @@ FINALIZE_OVERFLOW = 3  # finalize_one only: its output arrays have fewer rows th
 
 @kernel
 def _merge(q, a, b):
-    """Step 3's test: wrapped rows ``a``, ``b`` of ``q`` within MERGE_TOL in every joint (wrap-aware)."""
+    """
+    Step 3's test: wrapped rows ``a``, ``b`` of ``q`` within MERGE_TOL in every joint.
+
+    Wrap-aware.
+    """
     # the last joint first: distinct branches nearly always differ there
     for j in range(q.shape[1] - 1, -1, -1):
         d = abs(q[a, j] - q[b, j])
@@ -238,7 +247,11 @@ def _merge(q, a, b):
 
 @kernel
 def _order_before(q, a, b):
-    """Step 5's order: row ``a`` of ``q`` before row ``b`` (angles rounded to 1/ORDER_RESOLUTION)."""
+    """
+    Step 5's order: row ``a`` of ``q`` before row ``b``.
+
+    Angles rounded to 1/ORDER_RESOLUTION.
+    """
     for j in range(q.shape[1]):
         ka = np.rint(q[a, j] * ORDER_RESOLUTION)
         kb = np.rint(q[b, j] * ORDER_RESOLUTION)
@@ -303,7 +316,11 @@ def _copy_range(v, lo, hi):
 
 @kernel
 def _copy_value(v, lo, hi, k):
-    """Return the copy ``v + 2πk`` of :func:`_copy_range`, clipped onto limits finite on both sides."""
+    """
+    Return the copy ``v + 2πk`` of :func:`_copy_range`.
+
+    Clipped onto limits finite on both sides.
+    """
     w = v + TWO_PI * k
     if lo > -np.inf and hi < np.inf:
         return min(max(w, lo), hi)
@@ -644,12 +661,17 @@ def finalize(
 
 
 def no_branch_reason(status, n_unique, solver_reason, n_finite, best, tolerance):
-    """Why a target has no branch, from what the finalize kernels return and the solver's own reason."""
+    """
+    Why a target has no branch.
+
+    From what the finalize kernels return and the solver's own reason.
+    """
     if status == FINALIZE_OUTSIDE_LIMITS:
         return f'all {int(n_unique)} branches lie outside the joint limits'
     if solver_reason:
         return solver_reason
     return (
-        f'no candidate passed the FK check ({int(n_finite)} candidates, best residual {float(best):.3g} > '
+        f'no candidate passed the FK check ({int(n_finite)} candidates, best residual '
+        f'{float(best):.3g} > '
         f'tolerance {tolerance:g})'
     )

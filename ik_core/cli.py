@@ -101,7 +101,8 @@ def _parser():
 
 def format_solution(chain, sol, why):
     lines = [
-        f'robot {chain.name or "?"}: {chain.n} joints {chain.joint_names}, {chain.base_link} -> {chain.tip_link}',
+        f'robot {chain.name or "?"}: {chain.n} joints {chain.joint_names}, {chain.base_link} -> '
+        f'{chain.tip_link}',
         f'solver {sol.solver} ({why})',
     ]
     if sol.count == 0:

@@ -23,7 +23,8 @@ import numpy as np
 
 from .numerics.jit import kernel
 
-# the FK check's modes (model.poe_kernel.fk_residual's ``is_pose``): the tool point, the whole pose, or
+# the FK check's modes (model.poe_kernel.fk_residual's ``is_pose``): the tool point, the whole
+# pose, or
 # the tool point and the tool's attitude (the base axis seen from the tool: the arms with a base
 # yaw and fewer than six joints); a family's plan names its mode, the finalize kernels read it
 CHECK_POINT, CHECK_POSE, CHECK_ATTITUDE = 0, 1, 2
@@ -43,7 +44,11 @@ def joint_free_flag(i):
 
 @functools.lru_cache(maxsize=4096)
 def flag_names(bits: int, n: int) -> frozenset:
-    """Return the names of the flag bits set in ``bits`` for an n-joint chain (cached: a handful of distinct values)."""
+    """
+    Return the names of the flag bits set in ``bits`` for an n-joint chain.
+
+    Cached: a handful of distinct values.
+    """
     names = set()
     if bits & DOUBLE_ROOT:
         names.add('double_root')

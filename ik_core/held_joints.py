@@ -1,5 +1,7 @@
 """
-``fixed_joints`` of :func:`ik_core.solve`: hold joints, solve the chain that remains, give full vectors back.
+``fixed_joints`` of :func:`ik_core.solve`.
+
+Hold joints, solve the chain that remains, give full vectors back.
 
 The chain of the free joints is :func:`ik_core.model.held.held_chain`'s (the held joints'
 transforms moved past the later joints); it is solved by whichever solver supports it,
@@ -45,13 +47,20 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
         names = ', '.join(f'{chain.joint_names[i]} = {v:g} rad' for i, v in held.items())
         why = f'with {names} held, the {sub.n} joints that remain: {reason}'
         if chain.n == 7:
-            why += f'; joints that may be held instead: {holdable_words(chain, solver, structure_tolerance)}'
+            why += (
+                '; joints that may be held instead: '
+                f'{holdable_words(chain, solver, structure_tolerance)}'
+            )
         raise UnsupportedChain(name, why)
     return held, sub
 
 
 def full_solution(chain, held, sol: Solution) -> Solution:
-    """Return a solution of the remaining chain as one of ``chain``: full vectors, flags renamed."""
+    """
+    Return a solution of the remaining chain as one of ``chain``: full vectors.
+
+    Flags renamed.
+    """
     free = free_indices(chain, held)
     q = np.empty((sol.count, chain.n))
     q[:, free] = sol.q

@@ -159,7 +159,11 @@ def continuous_trajectory(q, limits):
 
 
 def finite_difference_velocities(q, t):
-    """Joint velocities (M, n) of a joint path q (M, n) at times t (M,): central inside, one-sided at the ends."""
+    """
+    Joint velocities (M, n) of a joint path q (M, n) at times t (M,).
+
+    Central inside, one-sided at the ends.
+    """
     q, t = np.asarray(q, dtype=float), np.asarray(t, dtype=float)
     if q.shape[0] < 2:
         return np.zeros_like(q)
@@ -167,7 +171,11 @@ def finite_difference_velocities(q, t):
 
 
 def sample_arc_center(center, axis, start, angle, steps=50):
-    """Rotate ``start`` about the line (``center``, unit ``axis``) from 0 to ``angle`` in equal steps."""
+    """
+    Rotate ``start`` about the line from 0 to ``angle`` in equal steps.
+
+    ``center``, unit ``axis``.
+    """
     from .geometry import rotate_about_axis, unit_vector
 
     center = np.asarray(center, dtype=float)
@@ -189,7 +197,8 @@ def arc_through(start, via, end):
     nn = float(n @ n)
     if nn < 1e-24 * max(ab @ ab, ac @ ac, 1e-300) ** 2:
         raise ValueError(
-            f'arc points {a.tolist()}, {b.tolist()}, {c.tolist()} are collinear: no circle through them'
+            f'arc points {a.tolist()}, {b.tolist()}, {c.tolist()} are collinear: no circle '
+            'through them'
         )
     center = a + (np.cross(n, ab) * (ac @ ac) + np.cross(ac, n) * (ab @ ab)) / (2.0 * nn)
     axis = n / np.sqrt(nn)
@@ -202,7 +211,11 @@ def arc_through(start, via, end):
 
 
 def sample_arc(start, via, end, steps=50):
-    """Return the arc from start through via to end, ``steps + 1`` points equally spaced in angle."""
+    """
+    Return the arc from start through via to end.
+
+    ``steps + 1`` points equally spaced in angle.
+    """
     center, axis, angle = arc_through(start, via, end)
     return sample_arc_center(center, axis, start, angle, steps)
 
@@ -224,7 +237,8 @@ class PathReport:
     ``q`` (M, n): the chosen branch per step, NaN rows where unreachable;
     ``counts`` (M,); ``unreachable`` [(step, reason)]; ``count_changes``
     [(step, before, after)]; ``jumps`` [(step, rad)] above the threshold;
-    ``singular`` [(step, smallest singular value)]; ``steps`` max joint change per step (M,), NaN at the first step and around gaps.
+    ``singular`` [(step, smallest singular value)]; ``steps`` max joint change per step (M,), NaN
+    at the first step and around gaps.
     """
 
     q: np.ndarray
@@ -274,7 +288,8 @@ class PathReport:
     def summary(self):
         i, s = self.largest_step
         lines = [
-            f'{len(self.counts)} steps, {int(np.sum(self.counts > 0))} solved, branch counts {sorted(set(self.counts.tolist()))}'
+            f'{len(self.counts)} steps, {int(np.sum(self.counts > 0))} solved, branch counts '
+            f'{sorted(set(self.counts.tolist()))}'
         ]
         lines.append(
             f'largest joint step {np.degrees(s):.3f} deg (at step {i})'
@@ -284,7 +299,8 @@ class PathReport:
         if self.unreachable:
             first, last = self.unreachable[0][0], self.unreachable[-1][0]
             lines.append(
-                f'unreachable: {len(self.unreachable)} steps ({first}..{last}); first reason: {self.unreachable[0][1]}'
+                f'unreachable: {len(self.unreachable)} steps ({first}..{last}); first reason: '
+                f'{self.unreachable[0][1]}'
             )
         for step, a, b in self.count_changes:
             lines.append(f'branch count changes at step {step}: {a} -> {b}')
@@ -321,7 +337,8 @@ def follow_branches(
     steps = np.full(M, np.nan)
     report = PathReport(q, batch.count.copy(), steps, np.full(M, -1))
     prev = np.zeros(n) if start_q is None else np.asarray(start_q, dtype=float)
-    prev_ok = False  # the move from start_q to the first step is the start offset, not a step of the path
+    # the move from start_q to the first step is the start offset, not a step of the path
+    prev_ok = False
     first = True
     prev_count = None
     for i in range(M):

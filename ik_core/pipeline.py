@@ -1,5 +1,7 @@
 """
-One target through the compiled pipeline: the family kernel, then the compiled finalize, in one call.
+One target through the compiled pipeline.
+
+The family kernel, then the compiled finalize, in one call.
 
 Layer 5 of ik_core, above the solvers' registry (:mod:`ik_core.solvers.registry`) and
 the finalize kernels (:mod:`ik_core.branches`).
@@ -130,7 +132,11 @@ def solve_pose_into(blob, pose, out):
 
 
 class SinglePlan:
-    """One chain, solver and option set, packed for :func:`solve_point_into` / :func:`solve_pose_into`."""
+    """
+    One chain, solver and option set.
+
+    Packed for :func:`solve_point_into` / :func:`solve_pose_into`.
+    """
 
     __slots__ = (
         'blob',
@@ -201,7 +207,9 @@ class SinglePlan:
 
     def solve(self, target):
         """
-        Return the :class:`Solution` for a C-contiguous float64 target of this plan's kind, or None.
+        Return the :class:`Solution` for a C-contiguous float64 target of this plan's kind.
+
+        Or None.
 
         None: the target needs the Python path (not finite, not rigid, or beyond reach).
         """

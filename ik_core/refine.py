@@ -28,16 +28,22 @@ from .branches import rotation_angle
 from .geometry.angles import wrap_angle
 
 REFINE_ITERATIONS = 15
-# candidates not converged after REFINE_ITERATIONS keep iterating, alone, up to this many: a candidate of the idealized
-# chain with no counterpart on the true one wanders off and may stop near another branch, inside the FK tolerance
-# but not within MERGE_TOL of it — a duplicate that is not exact (a 33 m UR-like arm: 2.7e-4 m off after 15 steps,
+# candidates not converged after REFINE_ITERATIONS keep iterating, alone, up to this many: a
+# candidate of the idealized
+# chain with no counterpart on the true one wanders off and may stop near another branch, inside
+# the FK tolerance
+# but not within MERGE_TOL of it — a duplicate that is not exact (a 33 m UR-like arm: 2.7e-4 m off
+# after 15 steps,
 # converged onto the other branch, and so merged with it, after 30)
 REFINE_MAX_ITERATIONS = 60
-# still this far off (relative to the size) after REFINE_MAX_ITERATIONS: no branch of the true chain here, dropped
+# still this far off (relative to the size) after REFINE_MAX_ITERATIONS: no branch of the true
+# chain here, dropped
 UNCONVERGED = 1e-10
-# candidates that start this far apart (rad, some joint) and end on one branch: one wandered there (_drop_wanderers)
+# candidates that start this far apart (rad, some joint) and end on one branch: one wandered there
+# (_drop_wanderers)
 WANDER_START = 0.1
-# candidates from nearby starts ending this close (rad, every joint): a tangent pair reached slowly (_collapse_tangent_pairs)
+# candidates from nearby starts ending this close (rad, every joint): a tangent pair reached slowly
+# (_collapse_tangent_pairs)
 TANGENT_MERGE = 1e-4
 
 
@@ -80,7 +86,11 @@ def jacobian_and_pose(chain, q):
 
 
 def _pose_error(chain, x, tgt, pose_target):
-    """Return the Jacobian (position rows only for point targets) and the error ``[p_d - p; log(R_d Rᵀ)]`` at x (M, n)."""
+    """
+    Return the Jacobian and the error ``[p_d - p; log(R_d Rᵀ)]`` at x (M, n).
+
+    Position rows only for point targets.
+    """
     J, pose = jacobian_and_pose(chain, x)
     if pose_target:
         return J, np.concatenate(
@@ -115,7 +125,9 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
             break
         step = x[active] + np.einsum('mij,mj->mi', np.linalg.pinv(J, rcond=1e-10), err)
         x[active] = wrap_angle(step)  # angles stay in (-π, π]: no digits lost to turns
-    else:  # the budget ran out: rows still not converged are dropped (NaN), not left for the FK tolerance to pass
+    # the budget ran out: rows still not converged are dropped (NaN), not left for the FK tolerance
+    # to pass
+    else:
         _, err = _pose_error(chain, x[active], tgt[active], pose_target)
         x[active[np.max(np.abs(err), axis=1) >= UNCONVERGED * chain.scale]] = np.nan
     flat[ok] = x
@@ -128,12 +140,14 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
 
 def _collapse_tangent_pairs(chain, start, end, targets):
     """
-    Two candidates from nearby starts that end within ``TANGENT_MERGE`` rad: one branch, slowly reached (in place).
+    Two candidates from nearby starts that end within ``TANGENT_MERGE`` rad.
 
-    At a tangent the Jacobian is singular and Gauss–Newton converges linearly: a tangent pair of the idealized
-    chain can end 2e-6 rad apart, both inside the FK tolerance, too far apart to merge (a fifth branch where there
-    are four).  The one with the larger error takes the other's angles, so finalize merges them and flags
-    ``double_root``, as at a tangent of an exact chain.
+    One branch, slowly reached (in place).
+
+    At a tangent the Jacobian is singular and Gauss–Newton converges linearly: a tangent pair of
+    the idealized chain can end 2e-6 rad apart, both inside the FK tolerance, too far apart to
+    merge (a fifth branch where there are four).  The one with the larger error takes the other's
+    angles, so finalize merges them and flags ``double_root``, as at a tangent of an exact chain.
     """
     N, K, n = end.shape
     i, j = np.triu_indices(K, 1)
@@ -166,10 +180,11 @@ def _drop_wanderers(start, end):
     """
     NaN out refined candidates that converged onto another candidate's branch from a start far from it (in place).
 
-    Two candidates ending within ``TANGENT_MERGE`` would be merged by finalize and flagged ``double_root`` (a
-    tangent), or, 2e-6 rad apart after a slow approach, returned twice; when they started more than
-    ``WANDER_START`` rad apart they are not a tangent pair but one candidate wandering onto the other's branch:
-    the one that moved more is dropped, and the branch keeps its own flags.
+    Two candidates ending within ``TANGENT_MERGE`` would be merged by finalize and flagged
+    ``double_root`` (a tangent), or, 2e-6 rad apart after a slow approach, returned twice; when
+    they started more than ``WANDER_START`` rad apart they are not a tangent pair but one candidate
+    wandering onto the other's branch: the one that moved more is dropped, and the branch keeps its
+    own flags.
     """
     N, K, n = end.shape
     if K < 2:

@@ -80,7 +80,11 @@ class SelfMotion:
 
 
 def sweep_values(chain, joint, samples):
-    """``samples`` values over joint ``joint``'s limits, ends included; ``[-π, π)`` if they are not finite."""
+    """
+    ``samples`` values over joint ``joint``'s limits, ends included.
+
+    ``[-π, π)`` if they are not finite.
+    """
     lo, hi = chain.limits[joint].tolist()
     if math.isfinite(lo) and math.isfinite(hi):
         return np.linspace(lo, hi, samples)
@@ -99,7 +103,9 @@ def self_motion(
     jump_threshold=math.radians(20.0),
 ):
     """
-    Every branch for ``target`` as ``joint`` (a name or 0-based index) sweeps its range (module doc).
+    Every branch for ``target`` as ``joint`` (a name or 0-based index) sweeps its range.
+
+    Module doc.
 
     Returns a :class:`SelfMotion`.  ``samples`` ≥ 2.  A joint whose hold leaves no solvable
     chain (at generic values: :func:`ik_core.solvers.redundancy.hold_refusal`) raises
@@ -114,7 +120,10 @@ def self_motion(
     if refusal is not None:
         why = f'holding {chain.joint_names[j]!r}: {refusal}'
         if chain.n == 7:
-            why += f'; joints that may be held instead: {holdable_words(chain, solver, structure_tolerance)}'
+            why += (
+                '; joints that may be held instead: '
+                f'{holdable_words(chain, solver, structure_tolerance)}'
+            )
         raise UnsupportedChain(solver, why)
     values = sweep_values(chain, j, int(samples))
     S, n = values.shape[0], chain.n

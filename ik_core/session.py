@@ -105,7 +105,11 @@ class TargetResult:
 
 @dataclass
 class PathResult:
-    """A solved path: ``ok`` only when every step has a branch (a trajectory with holes is not executable)."""
+    """
+    A solved path: ``ok`` only when every step has a branch.
+
+    A trajectory with holes is not executable.
+    """
 
     ok: bool
     report: PathReport | None
@@ -138,7 +142,10 @@ def value_reason(value):
     except (TypeError, ValueError):
         v = math.nan
     if isinstance(value, bool) or not math.isfinite(v):
-        return f'redundancy.value must be "current" or a finite number of radians, got {shorten(repr(value))}'
+        return (
+            'redundancy.value must be "current" or a finite number of radians, got '
+            f'{shorten(repr(value))}'
+        )
     return None
 
 
@@ -179,7 +186,11 @@ def _solve_in_chunks(chain, targets, settings):
 
 
 class IkSession:
-    """A chain, its solver choice and settings, and the state that carries from target to target."""
+    """
+    A chain, its solver choice and settings.
+
+    And the state that carries from target to target.
+    """
 
     def __init__(
         self,
@@ -228,7 +239,9 @@ class IkSession:
 
     def warm_up(self):
         """
-        Solve the chain's home target once, off the record, so that the solver's kernels are loaded now.
+        Solve the chain's home target once, off the record.
+
+        So that the solver's kernels are loaded now.
 
         Loading compiled kernels from the cache takes a few hundred ms in a fresh process; a
         server pays it here, at start-up or when its solver is switched, instead of stalling
@@ -252,12 +265,20 @@ class IkSession:
 
     # ------------------------------------------------------------ redundancy
     def _choice_chain(self, joint=None):
-        """Return the chain the solver is chosen for: the chain, or with the held joint at a generic value."""
+        """
+        Return the chain the solver is chosen for.
+
+        The chain, or with the held joint at a generic value.
+        """
         j = self.held_joint if joint is None else joint
         return self.chain if j is None else held_chain(self.chain, {j: PROBE_VALUES[0]})
 
     def target_kind(self):
-        """``"point"`` or ``"pose"``: what the chain's solver takes (a 7-joint arm with a held joint: poses)."""
+        """
+        ``"point"`` or ``"pose"``: what the chain's solver takes.
+
+        A 7-joint arm with a held joint: poses.
+        """
         return self.choice.solver.target_kind(self._choice_chain())
 
     def check_redundancy(self, joint, value, solver=None):
@@ -272,20 +293,28 @@ class IkSession:
                 )
             return None
         if joint not in self.chain.joint_names:
-            return f'redundancy.joint {shorten(joint)!r} is not a joint of the chain {shorten_all(self.chain.joint_names)}'
+            return (
+                f'redundancy.joint {shorten(joint)!r} is not a joint of the chain '
+                f'{shorten_all(self.chain.joint_names)}'
+            )
         j = self.chain.joint_names.index(joint)
         reason = hold_refusal(
             self.chain, j, solver or getattr(self, 'solver', 'auto'), self.structure_tolerance
         )
         if reason is not None:
             return (
-                f'holding {shorten(joint)!r} leaves no solvable chain ({reason}); joints that may be held: '
+                f'holding {shorten(joint)!r} leaves no solvable chain ({reason}); joints that '
+                'may be held: '
                 f'{holdable_words(self.chain, solver or getattr(self, "solver", "auto"), self.structure_tolerance)}'
             )
         return None
 
     def set_redundancy(self, joint, value):
-        """Hold joint ``joint`` (a name; "" = none) at ``value`` ("current" or radians); ``ValueError`` if it cannot be."""
+        """
+        Hold joint ``joint`` (a name; "" = none) at ``value`` ("current" or radians).
+
+        ``ValueError`` if it cannot be.
+        """
         reason = self.check_redundancy(joint, value)
         if reason is not None:
             raise ValueError(reason)
@@ -346,7 +375,10 @@ class IkSession:
         if rpy is None or len(rpy) == 0:
             return None
         if len(rpy) != 3 or not np.all(np.isfinite(np.asarray(rpy, dtype=float))):
-            return f'tool_orientation_rpy must be empty or three finite numbers (roll, pitch, yaw in rad), got {list(rpy)}'
+            return (
+                'tool_orientation_rpy must be empty or three finite numbers (roll, pitch, yaw '
+                f'in rad), got {list(rpy)}'
+            )
         return None
 
     def set_tool_rpy(self, rpy):
@@ -445,7 +477,11 @@ class IkSession:
             self.stats.extra[key] = str(int(self.stats.extra.get(key, 0)) + 1)
 
     def current_reference(self):
-        """``(q, source)``: the newer of the external joint state and the last answer, else zero."""
+        """
+        ``(q, source)``: the newer of the external joint state and the last answer.
+
+        Else zero.
+        """
         if self.reference is not None and self._reference_event > self._chosen_event:
             return self.reference, 'external joint_states'
         if self.last_chosen is not None:
@@ -453,7 +489,11 @@ class IkSession:
         return np.zeros(self.chain.n), 'zero configuration'
 
     def _reference_list(self):
-        """:meth:`current_reference`'s q as a list of floats (the per-target path, without array round trips)."""
+        """
+        :meth:`current_reference`'s q as a list of floats.
+
+        The per-target path, without array round trips.
+        """
         if self.reference is not None and self._reference_event > self._chosen_event:
             return self.reference.tolist()
         if self.last_chosen is not None:
@@ -461,7 +501,11 @@ class IkSession:
         return [0.0] * self.chain.n
 
     def _difference(self, a, b):
-        """:func:`~ik_core.branches.joint_difference` for one pair of joint lists (wrapped on continuous joints)."""
+        """
+        :func:`~ik_core.branches.joint_difference` for one pair of joint lists.
+
+        Wrapped on continuous joints.
+        """
         out = []
         for x, y, wrap in zip(a, b, self._continuous):
             d = x - y
@@ -481,7 +525,11 @@ class IkSession:
 
     # ------------------------------------------------------------ targets
     def _to_base(self, frame_id):
-        """Return the transform from ``frame_id`` to the base; None for the base itself (nothing to do)."""
+        """
+        Return the transform from ``frame_id`` to the base.
+
+        None for the base itself (nothing to do).
+        """
         if frame_id in ('', self.chain.base_link):
             return None
         T = self.chain.fixed_frames.get(frame_id)
@@ -495,7 +543,11 @@ class IkSession:
         return T
 
     def reject(self, error):
-        """Return a target refused before it reached the session (a malformed message), counted as any."""
+        """
+        Return a target refused before it reached the session (a malformed message).
+
+        Counted as any.
+        """
         with self.lock:
             self.stats.received += 1
             return self._fail(error)
@@ -554,7 +606,8 @@ class IkSession:
                 T = T_base @ T
             if self.target_kind() != 'pose' and short_arm_family(self.chain) is None:
                 raise ValueError(
-                    f'pose targets need a 6-joint arm; this chain has {self.chain.n} joints (send a PointStamped to ~/target)'
+                    f'pose targets need a 6-joint arm; this chain has {self.chain.n} joints '
+                    '(send a PointStamped to ~/target)'
                 )
         except ValueError as e:
             return self._fail(str(e))
@@ -687,7 +740,11 @@ class IkSession:
         return result
 
     def _path_targets(self, targets, frames, pose_kind, tool_R):
-        """Return the path's targets in the base frame, as the solver takes them (points or poses)."""
+        """
+        Return the path's targets in the base frame.
+
+        As the solver takes them (points or poses).
+        """
         M = targets.shape[0]
         frames = [''] * M if frames is None else list(frames)
         if len(frames) != M:

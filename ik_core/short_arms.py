@@ -167,7 +167,11 @@ def canonical_targets(chain, family, kind, arr):
 
 
 def from_arm_target(chain, family, target: ArmTarget):
-    """Return the kernel's target, (3,) or (4, 4), of an :class:`ArmTarget`; a misfit: ``ValueError``."""
+    """
+    Return the kernel's target, (3,) or (4, 4), of an :class:`ArmTarget`.
+
+    A misfit: ``ValueError``.
+    """
     p = np.asarray(target.position, dtype=float)
     if p.shape != (3,) or not np.all(np.isfinite(p)):
         raise ValueError(

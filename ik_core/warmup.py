@@ -1,5 +1,7 @@
 """
-``python -m ik_core warmup``: compile every kernel into the cache once, so later processes start compiled.
+``python -m ik_core warmup``: compile every kernel into the cache once.
+
+So later processes start compiled.
 
 ``make`` runs it at install.  Kernels do not depend on a chain's numbers, only on the
 types of their arguments, so one chain of each family — built here from D–H rows, no
@@ -42,7 +44,8 @@ def family_chains():
             d=[0, 0, 0.15005, 0.4318, 0, 0],
             joint_limits=[[-2 * np.pi, 2 * np.pi]] * 6,
         ),
-        # the dual-quaternion paper's arm: a1 ≠ 0 (pieper's wrist centre), axes 2 and 3 meet (dual_quaternion)
+        # the dual-quaternion paper's arm: a1 ≠ 0 (pieper's wrist centre), axes 2 and 3 meet
+        # (dual_quaternion)
         '6r_wrist_dq_paper': Chain.from_dh(
             a=[0.4, 0, 0, 0, 0, 0], alpha=[90 * _DEG] * 5 + [0.0], d=[0.5, 0, 0.16, 0.45, 0, 0.15]
         ),
@@ -86,7 +89,11 @@ def prune_stale_caches(now=None):
 
 
 def warmup(echo=print):
-    """Solve on every family chain with every solver that supports it; returns the seconds it took."""
+    """
+    Solve on every family chain with every solver that supports it.
+
+    Returns the seconds it took.
+    """
     for old in prune_stale_caches():
         echo(f'  removed the stale kernel cache {old}')
     start = time.perf_counter()

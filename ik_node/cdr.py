@@ -84,7 +84,11 @@ class _Reader:
 
 
 def _pose_dtype(endian, frame_len):
-    """Return a PoseStamped that starts 8-aligned, its frame_id ``frame_len`` bytes (with the NUL)."""
+    """
+    Return a PoseStamped that starts 8-aligned.
+
+    Its frame_id ``frame_len`` bytes (with the NUL).
+    """
     doubles = 12 + frame_len + (-(12 + frame_len) % 8)
     return np.dtype(
         {

@@ -36,7 +36,11 @@ def _ros_env():
 
 
 def write_pictures(seed_branches, seed_chosen, out_dir=OUT_DIR):
-    """out/branches_seed.png (the node's branches of the seed target) and out/path_dq_paper_line.png; prints where they are."""
+    """
+    out/branches_seed.png (the node's branches of the seed target) and out/path_dq_paper_line.png.
+
+    Prints where they are.
+    """
     from ik_core import load_urdf
     from ik_core.experiments.dq_paper import run_path
     from ik_core.plot.branches_figure import write_branches_figure
@@ -52,7 +56,8 @@ def write_pictures(seed_branches, seed_chosen, out_dir=OUT_DIR):
         SEED_TARGET,
         seed_branches,
         chosen=chosen,
-        title=f'custom_3R_new: the {len(seed_branches)} branches ik_node returned for the seed target',
+        title=f'custom_3R_new: the {len(seed_branches)} branches ik_node returned for the seed '
+        'target',
     )
     line = preset('dq_paper_line')
     arm = load_urdf(URDF_DIR / line.robot)
@@ -82,7 +87,8 @@ def main():
 
     exe = shutil.which('ik_node', path=os.path.dirname(sys.executable)) or 'ik_node'
     print(
-        f'$ ik_node   (ROS_DOMAIN_ID={os.environ["ROS_DOMAIN_ID"]}, FASTDDS_BUILTIN_TRANSPORTS=SHM, discovery LOCALHOST)'
+        f'$ ik_node   (ROS_DOMAIN_ID={os.environ["ROS_DOMAIN_ID"]}, '
+        'FASTDDS_BUILTIN_TRANSPORTS=SHM, discovery LOCALHOST)'
     )
     node_proc = subprocess.Popen(
         [exe], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
@@ -177,7 +183,8 @@ def main():
     set_solver('paden_kahan')
     stream = shutil.which('ik_stream', path=os.path.dirname(sys.executable)) or 'ik_stream'
     print(
-        '$ ik_stream --preset custom_3r_arc --rate 100 --quiet   (an arc across a branch merge, streamed to the node)'
+        '$ ik_stream --preset custom_3r_arc --rate 100 --quiet   (an arc across a branch merge, '
+        'streamed to the node)'
     )
     r = subprocess.run(
         [stream, '--preset', 'custom_3r_arc', '--rate', '100', '--quiet'],
@@ -205,7 +212,8 @@ def main():
         print('    ' + (line if len(line) < 200 else line[:197] + '...'))
     write_pictures(seed_branches, seed_chosen)
     print(
-        '\nik_core alone: python -m ik_core solve --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294'
+        '\nik_core alone: python -m ik_core solve --urdf urdf/custom_3R_new.urdf --point 1.7018 '
+        '0.0164 1.8294'
     )
     return 0 if node_proc.returncode == 0 else 1
 

@@ -82,7 +82,11 @@ class DescriptionStatus:
                 self.stats.last_error = error
 
     def values(self):
-        """Return the description's ``/diagnostics`` values (added to the robot's, when there is one)."""
+        """
+        Return the description's ``/diagnostics`` values.
+
+        Added to the robot's, when there is one.
+        """
         with self.lock:
             return {
                 'robot_description_topic': self.topic,

@@ -1,5 +1,7 @@
 """
-``~/markers``: every branch of the latest target as a translucent arm in RViz (visualization_msgs/MarkerArray).
+``~/markers``: every branch of the latest target as a translucent arm in RViz.
+
+Visualization_msgs/MarkerArray.
 
 One MarkerArray per answered target, in the chain's base frame, with the
 target's header stamp:
@@ -67,7 +69,11 @@ def _marker(frame_id, stamp, ns, id_, type_):
 
 
 def branch_markers(chain, frame_id, stamp, target, q, chosen=None, error=''):
-    """Return the MarkerArray of one target: ``target`` a (3,) point or (4, 4) pose (base frame, m) or None; ``q`` (k, n) rad."""
+    """
+    Return the MarkerArray of one target.
+
+    ``target`` a (3,) point or (4, 4) pose (base frame, m) or None; ``q`` (k, n) rad.
+    """
     size = chain.scale
     out = MarkerArray()
     clear = Marker(action=Marker.DELETEALL)
@@ -174,7 +180,11 @@ class BranchMarkers:
                 self._set_rate(float(p.value))
 
     def update(self, stamp, result):
-        """Show a target's :class:`ik_core.session.TargetResult`: now, or held for the timer when the rate cap says so."""
+        """
+        Show a target's :class:`ik_core.session.TargetResult`.
+
+        Now, or held for the timer when the rate cap says so.
+        """
         if not self.enabled or self.chain is None:
             return
         self._pending = (stamp, result)

@@ -88,12 +88,16 @@ from .markers import BranchMarkers
 from .parameters import constraints, range_reason, RANGES
 
 NODE_NAME = 'ik_node'
-QOS_DEPTH = 1000  # history depth: at 1 kHz, a 1 s stall of a loaded machine is queued, not lost (newest-only streams: qos.sensor_data)
+# history depth: at 1 kHz, a 1 s stall of a loaded machine is queued, not lost (newest-only
+# streams: qos.sensor_data)
+QOS_DEPTH = 1000
 WARN_PERIOD_S = 1.0  # a repeated warning is logged at most once per second (per kind)
 DIAGNOSTICS_MIN_PERIOD_S = 0.1  # an error is reported at once, a burst of them coalesced to 10 Hz
 DIAGNOSTICS_PERIOD_S = 1.0
-# a target callback also takes up to this many more queued targets of its topic: rclpy's executor builds a
-# whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz soak (measured);
+# a target callback also takes up to this many more queued targets of its topic: rclpy's executor
+# builds a
+# whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz soak
+# (measured);
 # a batch costs one.  Bounded, so timers and services wait at most a batch (~10 ms).
 TAKE_BATCH = 50
 # /diagnostics counts unanswered targets by reason, "rejected: <reason>", and refused paths, "paths
@@ -165,7 +169,11 @@ class PathWorker:
 
 
 def default_urdf_path():
-    """``urdf/custom_3R_new.urdf`` from the installed share directory, else from the source tree."""
+    """
+    ``urdf/custom_3R_new.urdf`` from the installed share directory.
+
+    Else from the source tree.
+    """
     try:
         from ament_index_python.packages import get_package_share_directory
 
@@ -224,7 +232,8 @@ class IkNode(Node):
             'robot_description_topic',
             '',
             _descriptor(
-                'std_msgs/String topic of URDF text (reliable, transient local): the robot is loaded '
+                'std_msgs/String topic of URDF text (reliable, transient local): the robot is '
+                'loaded '
                 'from its first message and reloaded on every new one, targets are refused until '
                 'then; empty: the robot of urdf_path or robot_description',
                 P.PARAMETER_STRING,
@@ -257,7 +266,8 @@ class IkNode(Node):
             'tool_orientation_rpy',
             Parameter.Type.DOUBLE_ARRAY,
             _descriptor(
-                'URDF rpy (rad, X-Y-Z fixed angles) of the tool for point targets on 6-DOF arms; unset: the home orientation',
+                'URDF rpy (rad, X-Y-Z fixed angles) of the tool for point targets on 6-DOF arms; '
+                'unset: the home orientation',
                 P.PARAMETER_DOUBLE_ARRAY,
                 False,
                 '3 finite numbers',
@@ -292,7 +302,8 @@ class IkNode(Node):
             'singular_policy',
             'reject',
             _descriptor(
-                'targets with infinitely many solutions: reject (publish nothing) or representative',
+                'targets with infinitely many solutions: reject (publish nothing) or '
+                'representative',
                 P.PARAMETER_STRING,
                 False,
                 'one of: reject, representative',
@@ -302,7 +313,8 @@ class IkNode(Node):
             'partial_pose',
             DEFAULT_PARTIAL_POSE,
             _descriptor(
-                'arms with fewer than six joints, poses they cannot take: closest (every branch of '
+                'arms with fewer than six joints, poses they cannot take: closest (every branch '
+                'of '
                 'the controlled components, each with its offset from the pose) or reject (only '
                 'branches that reproduce the whole pose)',
                 P.PARAMETER_STRING,
@@ -348,7 +360,8 @@ class IkNode(Node):
             'redundancy.joint',
             '',
             _descriptor(
-                '7-DOF arms: the joint held while the other six are solved (a joint name; empty: none)',
+                '7-DOF arms: the joint held while the other six are solved (a joint name; empty: '
+                'none)',
                 P.PARAMETER_STRING,
             ),
         )
@@ -356,7 +369,8 @@ class IkNode(Node):
             'redundancy.value',
             'current',
             ParameterDescriptor(
-                description='the held joint\'s value: "current" (its latest joint_states position) or radians',
+                description='the held joint\'s value: "current" (its latest joint_states '
+                'position) or radians',
                 dynamic_typing=True,
                 additional_constraints='"current" or a finite number of radians',
             ),
@@ -399,7 +413,8 @@ class IkNode(Node):
             durability=qos_profile_sensor_data.durability,
         )
         targets_qos = sensor if self.get_parameter('qos.sensor_data').value else reliable
-        # QoS event handlers are waitables that rclpy's executor adds to its wait set on every wake-up
+        # QoS event handlers are waitables that rclpy's executor adds to its wait set on every
+        # wake-up
         # (~20 µs each here); only the target subscriptions keep the default incompatible-QoS/type
         # warnings, where a mismatch is a user's usual mistake
         quiet = {'event_callbacks': PublisherEventCallbacks(use_default_callbacks=False)}
@@ -479,7 +494,9 @@ class IkNode(Node):
 
     def _session_for(self, source, label):
         """
-        Return an IkSession of the robot in ``source`` (a path, or URDF bytes), the parameters as they are.
+        Return an IkSession of the robot in ``source`` (a path, or URDF bytes).
+
+        The parameters as they are.
 
         Raises :class:`StartupError` naming ``label`` when the robot does not load or no
         solver serves it.
@@ -725,7 +742,9 @@ class IkNode(Node):
     # ------------------------------------------------------------ callbacks
     def guarded(self, what, fn):
         """
-        Run a callback's work; an unexpected exception is logged and reported, and the node goes on.
+        Run a callback's work.
+
+        An unexpected exception is logged and reported, and the node goes on.
 
         Once SIGINT/SIGTERM has shut the context down, a callback still running fails
         to publish: that is the end of the node, not a bug, and one line says so.
@@ -736,7 +755,8 @@ class IkNode(Node):
             if not self.context.ok():
                 if not self._shutdown_noted:
                     self._shutdown_noted = True
-                    # not the node's logger: that one would also try /rosout and print why it cannot
+                    # not the node's logger: that one would also try /rosout and print why it
+                    # cannot
                     rclpy.logging.get_logger(f'{self.get_name()}.shutdown').info(
                         f'a message on {what} was not answered ({type(e).__name__})'
                     )
@@ -752,7 +772,11 @@ class IkNode(Node):
             self.report()
 
     def _queued(self, sub, msg):
-        """``msg``, then up to ``TAKE_BATCH`` more messages already queued on ``sub`` (see TAKE_BATCH)."""
+        """
+        ``msg``, then up to ``TAKE_BATCH`` more messages already queued on ``sub``.
+
+        See TAKE_BATCH.
+        """
         yield msg
         for _ in range(TAKE_BATCH):
             if not self.context.ok():
@@ -795,7 +819,11 @@ class IkNode(Node):
         self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
 
     def on_path(self, raw):
-        """Return a serialized nav_msgs/Path: refused at once if too long, else to the path thread."""
+        """
+        Return a serialized nav_msgs/Path.
+
+        Refused at once if too long, else to the path thread.
+        """
         self.guarded('~/path', lambda: self._take_path(raw))
 
     def _take_path(self, raw):
@@ -914,7 +942,8 @@ class IkNode(Node):
             self.warn_throttled('answer', result.warning)
         writer = self._writer
         chosen = result.chosen_q
-        # the chosen branch first: it is what a controller waits for, and each publish costs ~0.1 ms in rclpy
+        # the chosen branch first: it is what a controller waits for, and each publish costs ~0.1
+        # ms in rclpy
         self.pub_joint_states.publish(writer.fill(stamp, chosen))
         self._last_output = [float(v) for v in chosen]
         for q in result.q:
@@ -934,7 +963,11 @@ class IkNode(Node):
             self.get_logger().warn(text)
 
     def report(self):
-        """Report an error on /diagnostics now, or within 0.1 s if one was just published (bursts are coalesced)."""
+        """
+        Report an error on /diagnostics now.
+
+        Or within 0.1 s if one was just published (bursts are coalesced).
+        """
         with self._diag_lock:
             if time.monotonic() - self._diag_at < DIAGNOSTICS_MIN_PERIOD_S:
                 self._diag_pending = True

@@ -8,15 +8,13 @@
 
 Points stream to ``/<node>/target`` at ``--rate`` Hz; each step's answer is
 matched by its header stamp.  Per step it prints which of the step's branches
-was chosen ("branch 2/4", in the node's order), its angles (degrees) and flags (``JUMP`` above ``--jump-deg``,
-``UNREACHABLE`` when nothing came back); then a summary.  Exit 0 when every
-step was answered without a jump, 1 otherwise (a step unanswered, or a
-jump), 2 when no node answers or on a user error: a missing or impossible
-argument (``--steps`` outside 1 to 10000, ``--rate`` outside the node's
-0.1 to 1000 Hz, a NaN coordinate, three points that make no arc), told in
-one line without a traceback.
-For a preset with a tool orientation (6-DOF arms) the client first sets the
-node's ``tool_orientation_rpy`` so that streamed points carry it.
+was chosen ("branch 2/4", in the node's order), its angles (degrees) and flags (``JUMP`` above
+``--jump-deg``, ``UNREACHABLE`` when nothing came back); then a summary.  Exit 0 when every step
+was answered without a jump, 1 otherwise (a step unanswered, or a jump), 2 when no node answers or
+on a user error: a missing or impossible argument (``--steps`` outside 1 to 10000, ``--rate``
+outside the node's 0.1 to 1000 Hz, a NaN coordinate, three points that make no arc), told in one
+line without a traceback. For a preset with a tool orientation (6-DOF arms) the client first sets
+the node's ``tool_orientation_rpy`` so that streamed points carry it.
 """
 
 from __future__ import annotations
@@ -206,12 +204,14 @@ class StreamClient:
         self.spin_until(fut.done, self.args.timeout)
         ok = fut.done() and fut.result().results[0].successful
         print(
-            f'set {self.args.node} tool_orientation_rpy = {[round(v, 6) for v in rpy]}: {"ok" if ok else "refused"}'
+            f'set {self.args.node} tool_orientation_rpy = {[round(v, 6) for v in rpy]}: '
+            f'{"ok" if ok else "refused"}'
         )
 
     def run(self, points, orientation, label):
         a = self.args
-        # both directions matched: the node hears us, and we hear each of its outputs (not just someone)
+        # both directions matched: the node hears us, and we hear each of its outputs (not just
+        # someone)
         connected = self.spin_until(
             lambda: (
                 self.pub_point.get_subscription_count() > 0
@@ -224,7 +224,8 @@ class StreamClient:
             connected = self._handshake(points[0], a.timeout)
         if not connected:
             print(
-                f"no ik_node named '{a.node}' answers on this ROS domain ({os.environ.get('ROS_DOMAIN_ID')})",
+                f"no ik_node named '{a.node}' answers on this ROS domain "
+                f'({os.environ.get("ROS_DOMAIN_ID")})',
                 file=sys.stderr,
             )
             return 2
@@ -325,7 +326,8 @@ class StreamClient:
                 )
         errors = [st.message for st in self.diagnostics if st.level == b'\x02']
         print(
-            f'summary: {len(points) - len(missing)}/{len(points)} steps answered, largest joint step {np.degrees(largest):.3f} deg, '
+            f'summary: {len(points) - len(missing)}/{len(points)} steps answered, largest joint '
+            f'step {np.degrees(largest):.3f} deg, '
             f'jumps at {jumps or "none"}, unanswered {missing or "none"}'
         )
         if missing and errors:
@@ -371,11 +373,13 @@ class StreamClient:
             for i, pt in enumerate(traj.points):
                 t = pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec
                 print(
-                    f'  point {i:3d}  t={t:7.3f} s  [{"  ".join(f"{v:8.3f}" for v in np.degrees(pt.positions))}]'
+                    f'  point {i:3d}  t={t:7.3f} s  '
+                    f'[{"  ".join(f"{v:8.3f}" for v in np.degrees(pt.positions))}]'
                 )
         jumps = [int(i) + 1 for i in np.flatnonzero(steps > np.radians(a.jump_deg))]
         print(
-            f'summary: trajectory of {len(traj.points)} points for {traj.joint_names}, largest joint step '
+            f'summary: trajectory of {len(traj.points)} points for {traj.joint_names}, largest '
+            'joint step '
             f'{np.degrees(steps.max() if steps.size else 0):.3f} deg, jumps at {jumps or "none"}'
         )
         return 0 if not jumps else 1

@@ -1,4 +1,8 @@
-"""Static checks: ik_core never imports ROS; ruff (pyflakes, pycodestyle, pep257 docstrings, ruff.toml) is clean."""
+"""
+Static checks: ik_core never imports ROS.
+
+Ruff (pyflakes, pycodestyle, pep257 docstrings, ruff.toml) is clean.
+"""
 
 import ast
 from pathlib import Path

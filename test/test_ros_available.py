@@ -1,4 +1,8 @@
-"""The ROS 2 wheels of the `ros` extra work here: rclpy with Fast DDS, on SHM, on this run's domain."""
+"""
+The ROS 2 wheels of the `ros` extra work here.
+
+Rclpy with Fast DDS, on SHM, on this run's domain.
+"""
 
 import os
 

@@ -17,7 +17,8 @@ Every arm is a D–H table (:data:`ARMS`), lengths in metres, angles in degrees 
   a base transform Rx(180°): d = (-(0.1564 + 0.1284), -(0.0054 + 0.0064), -(0.2104 + 0.2104),
   -(0.0064 + 0.0064), -(0.2084 + 0.1059), 0, -(0.1059 + 0.0615)), a = 0, α = (90, 90, 90, 90, 90,
   90, 180), θ offsets (0, 180, 180, 180, 180, 180, 180); joints 1, 3, 5, 7 continuous, limits of
-  joints 2, 4, 6 ±2.24, ±2.57, ±2.09 rad (ros_kortex's ``GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf``).
+  joints 2, 4, 6 ±2.24, ±2.57, ±2.09 rad (ros_kortex's
+  ``GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf``).
 * **ABB IRB 6640-180/2.55**, standard D–H of ABB's product specification dimensions (the
   product-of-exponentials form IK-Geo and the General Robotics Toolbox test with: h = (z, y, y, x,
   y, x), p = (0.78 z, 0.32 x, 1.075 z, 0.2 z, 1.1425 x, 0.2 x)): d = (0.78, 0, 0, 1.1425, 0, 0.2),
@@ -154,7 +155,11 @@ def _tz(v):
 
 
 def joint_origins(arm):
-    """Return the fixed transforms before each joint and the tool's (module doc): (n + 1) 4×4 matrices."""
+    """
+    Return the fixed transforms before each joint and the tool's (module doc).
+
+    (n + 1) 4×4 matrices.
+    """
     n = len(arm['a'])
     a, d = arm['a'], arm['d']
     alpha = [v * DEG for v in arm['alpha']]

@@ -56,7 +56,11 @@ URDF = Path(__file__).resolve().parents[2] / 'urdf' / 'dq_6r.urdf'
 
 
 def paper_arc_points(steps=50):
-    """Return the half circle on the chord ARC_START–ARC_END, vertical plane, bulging upward (see module doc)."""
+    """
+    Return the half circle on the chord ARC_START–ARC_END, vertical plane.
+
+    Bulging upward (see module doc).
+    """
     center = 0.5 * (ARC_START + ARC_END)
     chord = ARC_END - ARC_START
     up = np.array([0.0, 0.0, 1.0])
@@ -146,7 +150,11 @@ def orientation_free_reach(chain, points):
 
 
 def plot_run(run, out_dir):
-    """Two PNGs per path, like the paper's Figs. 5–8: the path and verified path in 3D (mm); the joint trajectories."""
+    """
+    Two PNGs per path, like the paper's Figs. 5–8: the path and verified path in 3D (mm).
+
+    The joint trajectories.
+    """
     from ..plot.backend import pyplot, save_png
     from ..plot.path_figure import draw_joint_trajectories, draw_path_3d
 
@@ -195,7 +203,8 @@ def main(out_dir, steps=50, solver='dual_quaternion'):
             d, reach = orientation_free_reach(chain, run.points)
             out = np.flatnonzero(d > reach)
             print(
-                f'   with any tool orientation: {out.size} of {len(d)} steps out of reach (nearest distance from the shoulder circle up to '
+                f'   with any tool orientation: {out.size} of {len(d)} steps out of reach '
+                '(nearest distance from the shoulder circle up to '
                 f'{d.max() * 1e3:.1f} mm > reach {reach * 1e3:.1f} mm'
                 + (f', steps {out[0]}..{out[-1]})' if out.size else ')')
             )

@@ -36,7 +36,11 @@ def _wrap_all(flat, out):
 
 
 def wrap_angle(q):
-    """:func:`wrap` of every angle of ``q`` (any shape; NaN stays NaN): a float array of its shape."""
+    """
+    :func:`wrap` of every angle of ``q`` (any shape; NaN stays NaN).
+
+    A float array of its shape.
+    """
     a = np.asarray(q, dtype=np.float64)
     out = np.empty(a.shape)
     _wrap_all(np.ascontiguousarray(a).reshape(-1), out.reshape(-1))

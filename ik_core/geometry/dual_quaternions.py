@@ -102,7 +102,11 @@ def dq_from_screw_one(r, p, theta, pitch):
 
 @kernel
 def dq_from_transform_one(T):
-    """Return the unit dual quaternion ``q_R + ε ½ t q_R`` of a rigid transform ``T`` (4×4 array)."""
+    """
+    Return the unit dual quaternion ``q_R + ε ½ t q_R`` of a rigid transform ``T``.
+
+    4×4 array.
+    """
     qr = quat_from_matrix_one(T)
     d = quat_mul_one((T[0, 3], T[1, 3], T[2, 3], 0.0), qr)
     return dq_one(qr, (0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]))
@@ -203,7 +207,9 @@ def dq_norm(q):
 
 def dq_from_screw(direction, point, theta, pitch=0.0):
     """
-    Eq. (4): rotation θ about the line (unit ``direction`` through ``point``), translation ``pitch·θ`` along it.
+    Eq. (4): rotation θ about the line (unit ``direction`` through ``point``).
+
+    Translation ``pitch·θ`` along it.
 
     ``theta`` may be an array; the result has its shape plus (8,) (:func:`dq_from_screw_one`
     on every row; direction, point and pitch broadcast with it).

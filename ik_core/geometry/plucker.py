@@ -64,7 +64,11 @@ def line_point(line):
 
 
 def line_distance(l1, l2):
-    """Distance between two lines: ``|r1·m2 + r2·m1| / |r1 × r2|``, or ``|r × (m1 - m2)|`` if parallel."""
+    """
+    Distance between two lines.
+
+    ``|r1·m2 + r2·m1| / |r1 × r2|``, or ``|r × (m1 - m2)|`` if parallel.
+    """
     r1, m1 = l1[..., :3], l1[..., 3:]
     r2, m2 = l2[..., :3], l2[..., 3:]
     cross = np.linalg.norm(np.cross(r1, r2), axis=-1)

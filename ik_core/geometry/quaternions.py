@@ -95,7 +95,9 @@ def quat_to_matrix(q):
 @kernel
 def quat_from_matrix_one(R):
     """
-    Return the unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R`` (3×3 or 4×4).
+    Return the unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R``.
+
+    3×3 or 4×4.
 
     Shepperd's method: of the four candidate formulas the one with the largest
     pivot (``1 + tr R`` or ``1 + 2 r_ii - tr R``; the first on ties) is used, so the
@@ -136,7 +138,11 @@ def _quat_from_matrix_rows(R, out):
 
 
 def quat_from_matrix(R):
-    """Return the unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3), by Shepperd's method."""
+    """
+    Return the unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3).
+
+    By Shepperd's method.
+    """
     lead, (R,) = broadcast_rows((R, (3, 3)))
     out = np.empty((R.shape[0], 4))
     _quat_from_matrix_rows(R, out)
@@ -181,7 +187,9 @@ def quat_unit(q):
 
 def quat_normalize(q):
     """
-    Return the unit quaternion(s) of ``q`` (..., 4), without overflow or underflow (see :func:`quat_unit`).
+    Return the unit quaternion(s) of ``q`` (..., 4).
+
+    Without overflow or underflow (see :func:`quat_unit`).
 
     Raises ``ValueError`` naming the first quaternion (``#i`` in a stack)
     that is zero or not finite.

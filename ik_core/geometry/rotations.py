@@ -99,7 +99,9 @@ def unit_vector(v, what='vector'):
 
 def perpendicular_unit(v):
     """
-    Return a unit vector ⟂ the unit vector ``v``: x (or y when v is near x) with its v component removed.
+    Return a unit vector ⟂ the unit vector ``v``: x with its v component removed.
+
+    Or y when v is near x.
 
     The same for a given ``v`` everywhere it is used (the wrist's reference
     vector ⟂ axis 6, the frame on a joint axis), so fast and general paths agree.

@@ -180,7 +180,8 @@ class Chain:
         ):
             # FK turns two columns of the home rotation and takes the third as their cross product
             raise ValueError(
-                f'home pose must be a rigid transform (orthonormal, right-handed rotation; last row '
+                'home pose must be a rigid transform (orthonormal, right-handed rotation; last '
+                'row '
                 f'0 0 0 1), got {home.tolist()}'
             )
         norms = np.linalg.norm(axes, axis=1)
@@ -219,7 +220,11 @@ class Chain:
 
     @cached_property
     def arrays(self) -> ChainArrays:
-        """Return this chain's :class:`ChainArrays`: its POE data and limits as the kernels take them."""
+        """
+        Return this chain's :class:`ChainArrays`.
+
+        Its POE data and limits as the kernels take them.
+        """
         return ChainArrays.of(self.axes, self.points, self.home, self.limits)
 
     @cached_property
@@ -235,7 +240,10 @@ class Chain:
         return s if s > 0.0 else 1.0
 
     def __repr__(self):
-        return f'Chain(name={self.name!r}, n={self.n}, joints={self.joint_names}, base={self.base_link!r}, tip={self.tip_link!r})'
+        return (
+            f'Chain(name={self.name!r}, n={self.n}, joints={self.joint_names}, '
+            f'base={self.base_link!r}, tip={self.tip_link!r})'
+        )
 
     @classmethod
     def from_dh(
@@ -319,7 +327,11 @@ class Chain:
         return out[0] if q.ndim == 1 else out
 
     def skeleton(self, q):
-        """Joint positions and axes at ``q`` for drawing the arm; see :func:`ik_core.model.skeleton.skeleton`."""
+        """
+        Joint positions and axes at ``q`` for drawing the arm.
+
+        See :func:`ik_core.model.skeleton.skeleton`.
+        """
         from .skeleton import skeleton
 
         return skeleton(self, q)

@@ -95,7 +95,8 @@ def _row_lists(a, alpha, d, theta_offset):
     )
     if not (alpha.size == d.size == theta_offset.size == n):
         raise ValueError(
-            f'D-H lists differ in length: a {a.size}, alpha {alpha.size}, d {d.size}, theta_offset {theta_offset.size}'
+            f'D-H lists differ in length: a {a.size}, alpha {alpha.size}, d {d.size}, '
+            f'theta_offset {theta_offset.size}'
         )
     for name, v in (('a', a), ('alpha', alpha), ('d', d), ('theta_offset', theta_offset)):
         if not np.all(np.isfinite(v)):
@@ -147,7 +148,11 @@ def _angle_about(u, v, axis):
 
 
 def _perpendicular(v, hint):
-    """Return a unit vector ⟂ ``v``: ``hint`` with its ``v`` part removed, or another axis if degenerate."""
+    """
+    Return a unit vector ⟂ ``v``: ``hint`` with its ``v`` part removed.
+
+    Or another axis if degenerate.
+    """
     for cand in (hint, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 1.0])):
         w = cand - (cand @ v) * v
         nw = np.linalg.norm(w)
@@ -199,9 +204,12 @@ def standard_dh_from_chain(chain: Chain) -> StandardDH:
             c_next = tool_point
         normal = c_next - c_prev
         cross = np.cross(zp, zi)
-        # x_i must be ⟂ z_{i-1} (and z_i) to rounding: the difference of two nearby feet has lost its direction
-        # (feet 1e-12 m apart on a 0.1 m arm: 1e-5 rad off, and α_i, θ_i built on it missed the chain by 1e-6 m),
-        # so it only picks the sign of z_{i-1} × z_i (skew or intersecting axes), or has its z_{i-1} part removed
+        # x_i must be ⟂ z_{i-1} (and z_i) to rounding: the difference of two nearby feet has lost
+        # its direction
+        # (feet 1e-12 m apart on a 0.1 m arm: 1e-5 rad off, and α_i, θ_i built on it missed the
+        # chain by 1e-6 m),
+        # so it only picks the sign of z_{i-1} × z_i (skew or intersecting axes), or has its
+        # z_{i-1} part removed
         skew = i + 1 < n and not parallel and np.linalg.norm(cross) > 1e-12
         if not skew:
             normal = normal - float(normal @ zp) * zp

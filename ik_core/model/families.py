@@ -122,12 +122,14 @@ def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):
             deviation=r23.angle,
             pairs=((j, k, 'parallel'),),
         )
-    # axes 1 ∥ 2 stays generic (Pieper's reduced problem solves it); recorded so that a nearly parallel pair is idealized
+    # axes 1 ∥ 2 stays generic (Pieper's reduced problem solves it); recorded so that a nearly
+    # parallel pair is idealized
     pairs = ((i, j, 'parallel'),) if r12.kind == 'parallel' else ()
     return Family(
         GENERIC_3R,
         GENERIC_3R,
-        f'axes {i + 1} and {j + 1} are {r12.distance:.4g} m apart ({r12.kind}), axes {j + 1} and {k + 1} are {r23.kind} '
+        f'axes {i + 1} and {j + 1} are {r12.distance:.4g} m apart ({r12.kind}), axes {j + 1} and '
+        f'{k + 1} are {r23.kind} '
         f'({r23.distance:.4g} m, {np.degrees(r23.angle):.3g} deg)',
         deviation=r12.angle if pairs else 0.0,
         pairs=pairs,
@@ -135,17 +137,26 @@ def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):
 
 
 def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist: str) -> Family:
-    """6R without a spherical wrist (``no_wrist`` says why): the three-parallel family, or unsupported."""
+    """
+    6R without a spherical wrist (``no_wrist`` says why).
+
+    The three-parallel family, or unsupported.
+    """
     r23 = chain.axis_relation(1, 2, tol=length_tol, angle_tol=angle_tol)
     r34 = chain.axis_relation(2, 3, tol=length_tol, angle_tol=angle_tol)
     if r23.kind != 'parallel' or r34.kind != 'parallel':
         return Family(
             UNSUPPORTED,
             None,
-            f'6 joints but {no_wrist}, and axes 2, 3, 4 are not parallel with distinct lines (axes 2-3 {r23.kind}, '
-            f'{np.degrees(r23.angle):.3g} deg; axes 3-4 {r34.kind}, {np.degrees(r34.angle):.3g} deg)',
+            f'6 joints but {no_wrist}, and axes 2, 3, 4 are not parallel with distinct lines '
+            f'(axes 2-3 {r23.kind}, '
+            f'{np.degrees(r23.angle):.3g} deg; axes 3-4 {r34.kind}, {np.degrees(r34.angle):.3g} '
+            'deg)',
         )
-    parallel = f'axes 2, 3, 4 are parallel ({r23.distance:.4g} m and {r34.distance:.4g} m apart; no spherical wrist)'
+    parallel = (
+        f'axes 2, 3, 4 are parallel ({r23.distance:.4g} m and {r34.distance:.4g} m apart; no '
+        'spherical wrist)'
+    )
     pairs = ((1, 2, 'parallel'), (2, 3, 'parallel'))
     dev = max(r23.angle, r34.angle)
     if r56.kind == 'intersecting':
@@ -168,7 +179,11 @@ def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist:
 
 
 def classify_chain(chain: Chain, length_tol=None, angle_tol=1e-9) -> Family:
-    """Return the chain's :class:`Family` (see the module table); at the default tolerances, once per chain."""
+    """
+    Return the chain's :class:`Family` (see the module table).
+
+    At the default tolerances, once per chain.
+    """
     if length_tol is None and angle_tol == 1e-9:
         return chain.cache.once('family', lambda: _classified(chain, None, 1e-9))
     return _classified(chain, length_tol, angle_tol)
@@ -255,14 +270,18 @@ def _classify(chain: Chain, length_tol, angle_tol) -> Family:
         r56 = chain.axis_relation(4, 5, tol=length_tol, angle_tol=angle_tol)
         if r45.kind != 'intersecting' or r56.kind != 'intersecting':
             why = (
-                f'axes 4, 5, 6 do not meet in one point (axes 4-5 {r45.kind}, {r45.distance:.4g} m apart; '
+                f'axes 4, 5, 6 do not meet in one point (axes 4-5 {r45.kind}, {r45.distance:.4g} '
+                'm apart; '
                 f'axes 5-6 {r56.kind}, {r56.distance:.4g} m apart)'
             )
             return _classify_three_parallel(chain, r56, length_tol, angle_tol, why)
         w45, w56 = 0.5 * (r45.point_i + r45.point_j), 0.5 * (r56.point_i + r56.point_j)
         miss = float(np.linalg.norm(w45 - w56))
         if miss > length_tol:
-            why = f'axes 4, 5, 6 do not meet in one point (axis 4 meets 5 and 6 meets 5 {miss:.4g} m apart)'
+            why = (
+                f'axes 4, 5, 6 do not meet in one point (axis 4 meets 5 and 6 meets 5 {miss:.4g} '
+                'm apart)'
+            )
             return _classify_three_parallel(chain, r56, length_tol, angle_tol, why)
         w = 0.5 * (w45 + w56)
         sub = Chain(chain.axes[:3], chain.points[:3], translation(w))
@@ -271,7 +290,8 @@ def _classify(chain: Chain, length_tol, angle_tol) -> Family:
         return Family(
             SPHERICAL_WRIST,
             pos.name,
-            f'axes 4, 5, 6 meet at w = {np.round(w, 6).tolist()} (spherical wrist); first three: {pos.reason}',
+            f'axes 4, 5, 6 meet at w = {np.round(w, 6).tolist()} (spherical wrist); first three: '
+            f'{pos.reason}',
             point=pos.point,
             wrist_center=w,
             deviation=dev,

@@ -57,7 +57,11 @@ def poe_pose(axes, points, home, q, out):
 
 @kernel
 def poe_point(axes, points, home, q):
-    """Return the tool point of T(q) as a 3-tuple: the home point turned about each joint's line."""
+    """
+    Return the tool point of T(q) as a 3-tuple.
+
+    The home point turned about each joint's line.
+    """
     p = (home[0, 3], home[1, 3], home[2, 3])
     for i in range(axes.shape[0] - 1, -1, -1):
         h = (axes[i, 0], axes[i, 1], axes[i, 2])
@@ -83,12 +87,14 @@ def poe_point_rows(axes, points, home, q, out):
 @kernel
 def fk_residual(axes, points, home, q, target, is_pose):
     """
-    FK error of one configuration ``q`` (n,) against ``target`` (4, 4) (the FK check of :mod:`ik_core.branches`, step 1).
+    FK error of one configuration ``q`` (n,) against ``target`` (4, 4).
+
+    The FK check of :mod:`ik_core.branches`, step 1.
 
     ``is_pose``: ``max(|Δp|, rotation angle)``, the angle of ``R_targetᵀ R(q)`` by atan2 as
-    :func:`ik_core.branches.rotation_angle`; else ``|Δp|`` (a point target: only the translation column of
-    ``target`` is read).  ``is_pose == CHECK_ATTITUDE`` (the arms with a base yaw and fewer
-    than six joints, :mod:`ik_core.solvers.yaw_pitch`): ``max(|Δp|, angle between Rᵀ k1 and
+    :func:`ik_core.branches.rotation_angle`; else ``|Δp|`` (a point target: only the translation
+    column of ``target`` is read).  ``is_pose == CHECK_ATTITUDE`` (the arms with a base yaw and
+    fewer than six joints, :mod:`ik_core.solvers.yaw_pitch`): ``max(|Δp|, angle between Rᵀ k1 and
     R_targetᵀ k1)``, ``k1`` joint 1's axis — the tool's attitude, whatever its yaw.
     """
     t = (target[0, 3], target[1, 3], target[2, 3])

@@ -48,7 +48,11 @@ class Skeleton:
 
 
 def skeleton(chain, q):
-    """Return the :class:`Skeleton` of ``chain`` at ``q``: shape (n,) gives one arm, (N, n) gives N arms."""
+    """
+    Return the :class:`Skeleton` of ``chain`` at ``q``: shape (n,) gives one arm.
+
+    (N, n) gives N arms.
+    """
     q = chain.check_q(q)
     E = chain.joint_exponentials(q)  # (..., n, 4, 4)
     T = np.broadcast_to(np.eye(4), q.shape[:-1] + (4, 4)).copy()

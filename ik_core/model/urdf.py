@@ -86,7 +86,8 @@ def _chain_joints(robot, base_link, tip_link, label):
                 )
         if j.child in parent_joint:
             raise ValueError(
-                f"{label}: link '{j.child}' has two parent joints ('{parent_joint[j.child].name}' and '{j.name}'): "
+                f"{label}: link '{j.child}' has two parent joints ('{parent_joint[j.child].name}"
+                f"' and '{j.name}'): "
                 'a URDF must be a tree (closed loops are not allowed)'
             )
         parent_joint[j.child] = j
@@ -125,7 +126,8 @@ def _chain_joints(robot, base_link, tip_link, label):
             stack.extend(kids)
         if len(leaves) != 1:
             raise ValueError(
-                f"{label}: {len(leaves)} leaf links below '{base_link}' {sorted(leaves)}: the tip is ambiguous; set tip_link"
+                f"{label}: {len(leaves)} leaf links below '{base_link}' {sorted(leaves)}: the "
+                'tip is ambiguous; set tip_link'
             )
         tip_link = leaves[0]
     elif tip_link not in link_set:
@@ -181,7 +183,8 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
             raise ValueError(f"{label}: joint '{j.name}' has unknown type '{j.type}'")
         if j.mimic is not None:
             raise ValueError(
-                f"{label}: joint '{j.name}' mimics joint '{j.mimic.joint}'; mimic joints inside the chain are not supported"
+                f"{label}: joint '{j.name}' mimics joint '{j.mimic.joint}'; mimic joints inside "
+                'the chain are not supported'
             )
         axis = np.asarray(j.axis if j.axis is not None else [1.0, 0.0, 0.0], dtype=float)
         if axis.shape != (3,) or not np.all(np.isfinite(axis)):

@@ -14,11 +14,11 @@ lives in a directory named after a hash of numba's version and of every source f
 compiled code can depend on (:data:`CACHE_DIR`): the files that define kernels and every
 ik_core module they import, transitively (:func:`kernel_sources`).  An edit to one of those
 starts a fresh cache; an edit to a module no kernel imports (the API, the session, the
-command line, the plots) keeps it.  Processes of different checkouts never share one.  The base directory is ``$NUMBA_CACHE_DIR`` when
-set (a read-only install, for example a colcon install space, sets it to a writable
-place), else ``$XDG_CACHE_HOME/ik_core`` (default ``~/.cache/ik_core``).  numba writes
-cache files atomically (a temporary file, then a rename), so processes that start at
-once and compile the same kernel do not corrupt it.
+command line, the plots) keeps it.  Processes of different checkouts never share one.  The base
+directory is ``$NUMBA_CACHE_DIR`` when set (a read-only install, for example a colcon install
+space, sets it to a writable place), else ``$XDG_CACHE_HOME/ik_core`` (default
+``~/.cache/ik_core``).  numba writes cache files atomically (a temporary file, then a rename), so
+processes that start at once and compile the same kernel do not corrupt it.
 
 Debugging
 ---------
@@ -60,7 +60,11 @@ _FROM_IMPORT = re.compile(
 
 
 def _module_file(parts):
-    """Return the file of the ik_core module or package whose dotted path (below ik_core) is ``parts``."""
+    """
+    Return the file of the ik_core module or package whose dotted path is ``parts``.
+
+    Below ik_core.
+    """
     path = _PACKAGE.joinpath(*parts)
     for candidate in (path / '__init__.py', path.with_suffix('.py')):
         if candidate.is_file():
@@ -69,7 +73,11 @@ def _module_file(parts):
 
 
 def _imported_files(path, text):
-    """Return the ik_core files that ``path`` imports from (``from .x import y``: x, and y if a module)."""
+    """
+    Return the ik_core files that ``path`` imports from.
+
+    ``from .x import y``: x, and y if a module.
+    """
     rel = path.relative_to(_PACKAGE).with_suffix('').parts
     package = list(rel[:-1])
     found = set()
@@ -157,7 +165,8 @@ class BatchKernel:
     """
 
     def __init__(self, fn):
-        # numba names a cache entry by the function's name and line, not by parallel=: compiled from
+        # numba names a cache entry by the function's name and line, not by parallel=: compiled
+        # from
         # one function object the two copies would share an entry, and the serial one load the
         # threaded code; the serial copy is therefore compiled from a renamed twin of the function
         code = fn.__code__.replace(

@@ -39,7 +39,11 @@ AMBIGUOUS_IMAG = 1e-3  # closed-form roots this close to real are recomputed by 
 
 @kernel
 def _polish(c, t, iterations):
-    """Newton-polish the real root ``t`` of the polynomial ``c`` (descending); NaN passes through."""
+    """
+    Newton-polish the real root ``t`` of the polynomial ``c`` (descending).
+
+    NaN passes through.
+    """
     m = c.shape[0]
     for _ in range(iterations):
         p, dp = 0.0, 0.0
@@ -67,9 +71,12 @@ def _sort_nan_last(r):
         r[j + 1] = v
 
 
-# numba's binding of LAPACK's real eigenvalue routine (dgeev, from scipy), the one its np.linalg.eigvals
-# calls: called directly because np.linalg.eigvals refuses a real matrix with complex eigenvalues in
-# compiled code, and the complex routine (zgeev) splits a real double root up to twice as far off the
+# numba's binding of LAPACK's real eigenvalue routine (dgeev, from scipy), the one its
+# np.linalg.eigvals
+# calls: called directly because np.linalg.eigvals refuses a real matrix with complex eigenvalues
+# in
+# compiled code, and the complex routine (zgeev) splits a real double root up to twice as far off
+# the
 # real axis (past the near-real tests) as the real one, which keeps conjugate pairs exact
 ensure_lapack()
 _DGEEV = _LAPACK().numba_ez_rgeev(types.float64)
@@ -78,7 +85,11 @@ _KIND_DOUBLE, _NO_VECTORS = ord('d'), ord('N')
 
 @kernel
 def _real_eigenvalues(a):
-    """Return the eigenvalues of the real square matrix ``a`` (Fortran order) by dgeev; NaN if it fails."""
+    """
+    Return the eigenvalues of the real square matrix ``a`` (Fortran order) by dgeev.
+
+    NaN if it fails.
+    """
     n = a.shape[0]
     wr, wi = np.empty(n), np.empty(n)
     unused = np.empty(1)
@@ -115,7 +126,11 @@ if (
 
 @kernel
 def _companion_eigenvalues(c, degree):
-    """Return the roots of ``c`` (descending, ``c[0] ≠ 0``, degree ≥ 1): its companion matrix's eigenvalues."""
+    """
+    Return the roots of ``c`` (descending, ``c[0] ≠ 0``, degree ≥ 1).
+
+    Its companion matrix's eigenvalues.
+    """
     comp = np.zeros((degree, degree)).T  # Fortran order, as LAPACK takes it
     for j in range(degree):
         comp[0, j] = -c[j + 1] / c[0]
@@ -127,7 +142,9 @@ def _companion_eigenvalues(c, degree):
 @kernel
 def quartic_real_roots_one(coeffs, imag_tol, leading_tol, zero_scale, polish, half_angle, out):
     """
-    Return the real roots of one quartic ``coeffs`` (5,) into ``out`` (4,), ascending, NaN-padded; returns the degree.
+    Return the real roots of one quartic ``coeffs`` (5,) into ``out`` (4,), ascending, NaN-padded.
+
+    Returns the degree.
 
     The degree is the effective one after dropping vanishing leading coefficients
     (``4 - degree`` roots are at infinity); -1 for a polynomial that is identically

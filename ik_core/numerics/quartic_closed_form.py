@@ -2,12 +2,11 @@
 All four roots of a quartic in closed form (Ferrari), verified: a compiled kernel.
 
 The companion-matrix eigenvalues (:mod:`.polynomial`) are backward stable
-but cost a LAPACK call; Ferrari's formulas cost a few dozen operations.  Closed forms can lose accuracy
-(coefficients of very different sizes, clustered roots), so every result
-is *verified*: the four roots are Newton-polished on the polynomial and must
-satisfy Vieta's relations for the sum and the product of the roots.  A
-polynomial that fails the check is reported, and the callers take the
-eigenvalue route for it — the closed form is a fast path, never a weaker one.
+but cost a LAPACK call; Ferrari's formulas cost a few dozen operations.  Closed forms can lose
+accuracy (coefficients of very different sizes, clustered roots), so every result is *verified*:
+the four roots are Newton-polished on the polynomial and must satisfy Vieta's relations for the sum
+and the product of the roots.  A polynomial that fails the check is reported, and the callers take
+the eigenvalue route for it — the closed form is a fast path, never a weaker one.
 
 Method, for ``t⁴ + a t³ + b t² + c t + d`` (divided by the leading
 coefficient): ``t = y − a/4`` gives the depressed ``y⁴ + p y² + q y + r``
@@ -36,7 +35,11 @@ _S_TINY = 1e-7  # s below this (relative) → the biquadratic form
 
 @kernel
 def _largest_cubic_root(A, B, C):
-    """Largest real root of ``u³ + A u² + B u + C``, by Cardano / the trigonometric form, Newton-polished."""
+    """
+    Largest real root of ``u³ + A u² + B u + C``, by Cardano / the trigonometric form.
+
+    Newton-polished.
+    """
     P = B - A * A / 3.0
     Q = 2.0 * A * A * A / 27.0 - A * B / 3.0 + C
     disc = 0.25 * Q * Q + P * P * P / 27.0
@@ -64,7 +67,9 @@ def _largest_cubic_root(A, B, C):
 @kernel
 def quartic_roots(c, out):
     """
-    Return the four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,); True if verified.
+    Return the four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,).
+
+    True if verified.
 
     False means the closed form failed its check (Vieta's relations for the sum and
     the product of the Newton-polished roots, or a non-finite root) and the caller
@@ -119,7 +124,11 @@ def _quartic_roots_rows(c, out, ok):
 
 
 def quartic_roots_batch(coeffs):
-    """:func:`quartic_roots` for every row of ``coeffs`` (N, 5): complex roots (N, 4) and ``ok`` (N,)."""
+    """
+    :func:`quartic_roots` for every row of ``coeffs`` (N, 5).
+
+    Complex roots (N, 4) and ``ok`` (N,).
+    """
     c = np.ascontiguousarray(coeffs, dtype=float).reshape(-1, 5)
     out = np.empty((c.shape[0], 4), dtype=complex)
     ok = np.empty(c.shape[0], dtype=np.bool_)

@@ -36,7 +36,11 @@ def _cube(points, margin=0.08):
 
 
 def draw_arm(ax, sk, color, arrow, alpha=1.0, lw=2.5, label=None):
-    """One stick figure on a 3D axes: links, joints, axis arrows and the tool point of a Skeleton of one configuration."""
+    """
+    One stick figure on a 3D axes.
+
+    Links, joints, axis arrows and the tool point of a Skeleton of one configuration.
+    """
     line = sk.polyline
     ax.plot(
         *line[:2].T, '-', color='0.25', lw=lw, alpha=alpha, solid_capstyle='round'
@@ -79,7 +83,9 @@ def _angles(q):
 
 def branches_figure(chain, target, q, reason='', chosen=None, title=None):
     """
-    Return the matplotlib Figure of every branch ``q`` (k, n) (radians) of ``target`` (a (3,) point or (4, 4) pose, base frame, m).
+    Return the matplotlib Figure of every branch ``q`` (k, n) (radians) of ``target``.
+
+    A (3,) point or (4, 4) pose, base frame, m.
 
     ``chosen`` (a branch index) is drawn bolder and named in the legend;
     ``reason`` titles the picture when there is no branch.
@@ -158,7 +164,11 @@ def branches_figure(chain, target, q, reason='', chosen=None, title=None):
 
 
 def write_branches_figure(path, chain, target, q, reason='', chosen=None, title=None, dpi=100):
-    """Draw :func:`branches_figure` into the PNG file ``path`` (directories created); returns the Path."""
+    """
+    Draw :func:`branches_figure` into the PNG file ``path`` (directories created).
+
+    Returns the Path.
+    """
     plt = pyplot()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

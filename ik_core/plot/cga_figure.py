@@ -25,7 +25,11 @@ TORUS_SAMPLES = 73
 
 
 def circle_points(centre, normal, radius, samples=CIRCLE_SAMPLES):
-    """``samples`` points (samples, 3) of the circle of ``centre``, unit ``normal`` and ``radius``, closed."""
+    """
+    ``samples`` points of the circle of ``centre``, unit ``normal`` and ``radius``, closed.
+
+    Samples, 3.
+    """
     n = np.asarray(normal, dtype=float)
     f1 = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
     f1 /= np.linalg.norm(f1)
@@ -43,7 +47,11 @@ def crossing_points(chain, target, q):
 
 
 def torus_surface(chain, model, samples=TORUS_SAMPLES):
-    """Return the torus swept by C_A: ``(X, Y, Z)`` each (samples, CIRCLE_SAMPLES // 4) for ``plot_surface``."""
+    """
+    Return the torus swept by C_A.
+
+    ``(X, Y, Z)`` each (samples, CIRCLE_SAMPLES // 4) for ``plot_surface``.
+    """
     from ..solvers.cga import circle_at
 
     home = circle_points(*circle_at(model, chain, 0.0), samples=CIRCLE_SAMPLES // 4)
@@ -59,7 +67,11 @@ def _angles(q):
 
 
 def cga_figure(chain, target, q, reason=''):
-    """Return the matplotlib Figure of the meet C_B ∩ C_A(θ2) for the 3R ``chain``, ``target`` (3,), branches ``q`` (k, 3)."""
+    """
+    Return the matplotlib Figure of the meet C_B ∩ C_A(θ2) for the 3R ``chain``, ``target`` (3,).
+
+    Branches ``q`` (k, 3).
+    """
     from ..solvers import SOLVERS
     from ..solvers.cga import cga_model, circle_at, meet_terms
 
@@ -148,7 +160,11 @@ def cga_figure(chain, target, q, reason=''):
 
 
 def write_cga_figure(path, chain, target, q, reason='', dpi=100):
-    """Draw :func:`cga_figure` into the PNG file ``path`` (directories created); returns the Path."""
+    """
+    Draw :func:`cga_figure` into the PNG file ``path`` (directories created).
+
+    Returns the Path.
+    """
     plt = pyplot()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

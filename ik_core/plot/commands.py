@@ -1,12 +1,14 @@
 """
 ``python -m ik_core plot branches|path|cga``: the pictures from the command line.
 
-    python -m ik_core plot branches --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294 --out out/branches.png
-    python -m ik_core plot branches --urdf urdf/dq_6r.urdf --pose 0.6 0.5 0.7 0 0 0 --out out/branches_6r.png
-    python -m ik_core plot path --preset dq_paper_line --out out/path.png
-    python -m ik_core plot path --urdf urdf/custom_3R_new.urdf --line 1.7018 0.0164 1.8294 1.8 0.0 1.9 --out out/line.png
-    python -m ik_core plot path --urdf urdf/custom_3R_new.urdf --arc 1.7018 0.0164 1.8294 1.533 -0.384 1.196 1.311 0.498 1.591
-    python -m ik_core plot cga --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 2.8294 --out docs/cga_raised_target.png
+    python -m ik_core plot branches --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294
+    --out out/branches.png python -m ik_core plot branches --urdf urdf/dq_6r.urdf --pose 0.6 0.5
+    0.7 0 0 0 --out out/branches_6r.png python -m ik_core plot path --preset dq_paper_line --out
+    out/path.png python -m ik_core plot path --urdf urdf/custom_3R_new.urdf --line 1.7018 0.0164
+    1.8294 1.8 0.0 1.9 --out out/line.png python -m ik_core plot path --urdf
+    urdf/custom_3R_new.urdf --arc 1.7018 0.0164 1.8294 1.533 -0.384 1.196 1.311 0.498 1.591 python
+    -m ik_core plot cga --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 2.8294 --out
+    docs/cga_raised_target.png
 
 Exit status: 0 when the picture is written and every target (every path
 step) has a branch, 1 when it is written but a target or some steps are
@@ -36,7 +38,8 @@ def add_parsers(sub, solvers):
     b.add_argument('--out', default='out/branches.png', help='PNG file (default out/branches.png)')
     p = kinds.add_parser(
         'path',
-        help='a Cartesian path and its FK-verified path in 3D, the joint trajectories, jumps and singular steps',
+        help='a Cartesian path and its FK-verified path in 3D, the joint trajectories, jumps and '
+        'singular steps',
     )
     src = p.add_mutually_exclusive_group(required=True)
     from ..presets import PRESETS
@@ -65,7 +68,8 @@ def add_parsers(sub, solvers):
         nargs=3,
         type=float,
         metavar=('R', 'P', 'Yaw'),
-        help="held tool orientation for 6-joint arms, URDF rpy in rad (default: the preset's, else home)",
+        help="held tool orientation for 6-joint arms, URDF rpy in rad (default: the preset's, "
+        'else home)',
     )
     p.add_argument(
         '--rate', type=float, default=50.0, help='control rate, Hz, for the time axis (default 50)'
@@ -86,7 +90,8 @@ def add_parsers(sub, solvers):
     )
     c = kinds.add_parser(
         'cga',
-        help="the CGA picture of a 3R position target: C_B, C_A at home and at each branch's θ2, the torus, the meets",
+        help="the CGA picture of a 3R position target: C_B, C_A at home and at each branch's θ2, "
+        'the torus, the meets',
     )
     c.add_argument('--urdf', required=True, help='robot file (a 3-joint chain)')
     c.add_argument(
@@ -179,7 +184,8 @@ def _path(args):
         if args.line is not None:
             if len(args.line) < 6 or len(args.line) % 3:
                 raise ValueError(
-                    f'--line needs 3 numbers per point and at least two points, got {len(args.line)} numbers'
+                    '--line needs 3 numbers per point and at least two points, got '
+                    f'{len(args.line)} numbers'
                 )
             points, name = sample_polyline(np.reshape(args.line, (-1, 3)), args.steps), 'line'
         else:

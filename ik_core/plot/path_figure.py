@@ -8,8 +8,8 @@ branches per step and the smallest singular value of the Jacobian at the
 chosen configuration (log scale, on a twin axis).  Nothing
 :func:`ik_core.paths.follow_branches` reports is hidden: unreachable steps
 are red crosses in (a) and red bands in (b) and (c); joint jumps are black
-diamonds in (a) and dotted lines in (b), where the joint lines break; near-singular steps are purple
-triangles in (a) and purple ticks in (b); branch-count changes show in (c).
+diamonds in (a) and dotted lines in (b), where the joint lines break; near-singular steps are
+purple triangles in (a) and purple ticks in (b); branch-count changes show in (c).
 
 Base frame; lengths in metres unless ``unit="mm"`` (the paper's unit);
 angles in degrees.  The figure has four matplotlib axes: the 3D panel, the
@@ -30,7 +30,11 @@ UNIT_SCALE = {'m': 1.0, 'mm': 1e3}
 
 
 def draw_path_3d(ax, points, verified, report, unit='m', title=None):
-    """Panel (a) on a 3D axes: ``points`` (M, 3) m, ``verified`` (M, 3) m (NaN where unreachable), marks from ``report``."""
+    """
+    Panel (a) on a 3D axes.
+
+    ``points`` (M, 3) m, ``verified`` (M, 3) m (NaN where unreachable), marks from ``report``.
+    """
     s = UNIT_SCALE[unit]
     pts, ver = np.asarray(points, dtype=float) * s, np.asarray(verified, dtype=float) * s
     ax.plot(*pts.T, '-', color='tab:blue', lw=1.5, label='path (IK input)')
@@ -93,7 +97,11 @@ def _equal_3d(ax, pts):
 
 
 def _face_on_view(pts):
-    """``(elevation, azimuth)`` in degrees looking along the normal of the path's best-fit plane, elevation kept in [20, 60]."""
+    """
+    ``(elevation, azimuth)`` in degrees looking along the normal of the path's best-fit plane.
+
+    Elevation kept in [20, 60].
+    """
     if len(pts) < 3:
         return 22.0, -58.0
     centred = pts - pts.mean(axis=0)
@@ -115,7 +123,11 @@ def _face_on_view(pts):
 
 
 def draw_joint_trajectories(ax, report, joint_names=None, rate_hz=None):
-    """Panel (b): every joint of ``report.q`` in degrees over the steps (time in s on the label when ``rate_hz``)."""
+    """
+    Panel (b): every joint of ``report.q`` in degrees over the steps.
+
+    Time in s on the label when ``rate_hz``.
+    """
     q = np.degrees(report.q)
     cuts = [
         i for i, _ in report.jumps
@@ -181,7 +193,11 @@ def _unreachable_bands(ax, report):
 
 
 def draw_branch_counts(ax, report, singular_threshold=None, rate_hz=None):
-    """Panel (c): branches per step (steps) and σ_min of the Jacobian (twin axis, log); returns the twin axes."""
+    """
+    Panel (c): branches per step (steps) and σ_min of the Jacobian (twin axis, log).
+
+    Returns the twin axes.
+    """
     steps = np.arange(len(report.counts))
     ax.step(steps, report.counts, where='mid', color='k', lw=1.2, label='branches')
     _unreachable_bands(ax, report)
@@ -279,7 +295,11 @@ def path_figure(
 def write_path_figure(
     path, chain, points, report, verified=None, unit='m', title=None, rate_hz=None, dpi=100
 ):
-    """Draw :func:`path_figure` into the PNG file ``path`` (directories created); returns the Path."""
+    """
+    Draw :func:`path_figure` into the PNG file ``path`` (directories created).
+
+    Returns the Path.
+    """
     plt = pyplot()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -56,10 +56,14 @@ STRUCTURED = AUTO_ORDER[:-1]
 
 # relative to the chain's size (lengths) and in radians (directions)
 DEFAULT_STRUCTURE_TOLERANCE = 1e-3
-# a chain of an exact family deviating from it by more than this (relative to its size, or rad: the family's
-# relative_deviation, the larger of its pairs' misses) is still solved on its idealized copy and refined; a URDF's
-# rounding (1e-16 of its size) stays exact.  (It was compared in metres: axes 1e-12 m apart on a 1 cm arm, 1e-10 of
-# its size, were taken as exact, and the dual-quaternion trilateration missed tangent targets by that much.)
+# a chain of an exact family deviating from it by more than this (relative to its size, or rad: the
+# family's
+# relative_deviation, the larger of its pairs' misses) is still solved on its idealized copy and
+# refined; a URDF's
+# rounding (1e-16 of its size) stays exact.  (It was compared in metres: axes 1e-12 m apart on a 1
+# cm arm, 1e-10 of
+# its size, were taken as exact, and the dual-quaternion trilateration missed tangent targets by
+# that much.)
 REFINE_DEVIATION = 1e-12
 
 
@@ -153,7 +157,8 @@ def _choose(chain, solver, structure_tolerance):
                 if SOLVERS[name].support(ideal) is None:
                     how = f' reversed ({REVERSED_WORDS})' if reverse else ''
                     why = (
-                        f'{asked}{name} on the idealized chain{how} ({fam.reason}; the true chain deviates by '
+                        f'{asked}{name} on the idealized chain{how} ({fam.reason}; the true '
+                        'chain deviates by '
                         f'{fam.deviation:.3g}), branches refined on the true chain'
                     )
                     return SolverChoice(
@@ -183,7 +188,11 @@ REVERSED_WORDS = 'from tool to base for the inverse target; its joint k is joint
 
 
 def _exact_choice(chain, s, why, refusals, reverse):
-    """Return the choice of solver ``s``, which supports ``chain`` (the chain or its reversed chain)."""
+    """
+    Return the choice of solver ``s``, which supports ``chain``.
+
+    The chain or its reversed chain.
+    """
     fam = classify_chain(chain)
     why += f' ({fam.reason})'
     if refusals:
@@ -191,8 +200,10 @@ def _exact_choice(chain, s, why, refusals, reverse):
     if s.name == 'general':  # the elimination runs on the chain's own lines, exact or not
         return SolverChoice(s, why, chain, reversed=reverse)
     if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
-        # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact, the branches
-        # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50 poses lost) —
+        # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact,
+        # the branches
+        # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50
+        # poses lost) —
         # so the idealized copy is solved and the branches refined on the true chain
         ideal = idealize(chain, fam)
         if s.support(ideal) is None:
@@ -207,13 +218,16 @@ def _exact_choice(chain, s, why, refusals, reverse):
             )
     miss = s.model_deviation(chain)
     if miss > REFINE_DEVIATION:
-        # the solver's own model (pieper's D–H frames) misses the chain: between axes 1.8e-8 rad from parallel the
-        # common normal's foot is ill-defined, and a 1000 km arm's model missed by 2e-9 of its size (2 mm, above a
+        # the solver's own model (pieper's D–H frames) misses the chain: between axes 1.8e-8 rad
+        # from parallel the
+        # common normal's foot is ill-defined, and a 1000 km arm's model missed by 2e-9 of its size
+        # (2 mm, above a
         # 1 mm tolerance: no branch) — the model's branches are refined on the true chain
         return SolverChoice(
             s,
             why
-            + f'; its model misses the chain by {miss:.3g} of its size: branches refined on the true chain',
+            + f'; its model misses the chain by {miss:.3g} of its size: branches refined on the '
+            'true chain',
             chain,
             refine=True,
             deviation=miss,

@@ -45,9 +45,10 @@ def reach_bound(chain):
     """
     Return an upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
 
-    ``|p0 - r_n| + Σ_{i<n} |r_{i+1} - r_i|`` (POE: ``p0`` the home tool point): joint i turns about a
-    line through ``r_i``, which keeps the distance to ``r_i`` of everything after it (``r_{i+1}``, …,
-    the tool point ride rigidly along), so the triangle inequality adds the links up.  Cached per chain.
+    ``|p0 - r_n| + Σ_{i<n} |r_{i+1} - r_i|`` (POE: ``p0`` the home tool point): joint i turns about
+    a line through ``r_i``, which keeps the distance to ``r_i`` of everything after it
+    (``r_{i+1}``, …, the tool point ride rigidly along), so the triangle inequality adds the links
+    up.  Cached per chain.
     """
 
     def bound():
@@ -57,9 +58,12 @@ def reach_bound(chain):
     return chain.cache.once('reach_bound', bound)
 
 
-# how many reach bounds away a target is answered "unreachable" before any solver runs (nearer ones, reachable or not,
-# get the solver's own reason: which subproblem failed); squares and products of a target's coordinates stay far from
-# overflow below it (a 1 m arm: 1e12 m², where a 1e300 m target overflowed pieper, the subproblems and linalg)
+# how many reach bounds away a target is answered "unreachable" before any solver runs (nearer
+# ones, reachable or not,
+# get the solver's own reason: which subproblem failed); squares and products of a target's
+# coordinates stay far from
+# overflow below it (a 1 m arm: 1e12 m², where a 1e300 m target overflowed pieper, the subproblems
+# and linalg)
 FAR_FACTOR = 1e6
 
 
@@ -69,8 +73,8 @@ def beyond_reach(chain, targets, tolerance):
 
     The distance is measured by the largest coordinate difference (a lower bound of it).  Returns
     ``None`` when none is beyond (the common case; one scalar test for a single target), else
-    ``(mask (N,), distances (N,))``.  Such a target is unreachable whatever the solver; answering it
-    before any solver runs also keeps a 1e300 m target out of arithmetic that would overflow.
+    ``(mask (N,), distances (N,))``.  Such a target is unreachable whatever the solver; answering
+    it before any solver runs also keeps a 1e300 m target out of arithmetic that would overflow.
     """
     pos = targets[:, :3, 3] if targets.ndim == 3 else targets
     limit = FAR_FACTOR * reach_bound(chain) + tolerance
@@ -79,7 +83,8 @@ def beyond_reach(chain, targets, tolerance):
         x, y, z = (pos[0] - r1).tolist()
         if max(abs(x), abs(y), abs(z)) <= limit:
             return None
-    # the largest coordinate difference: a lower bound on the distance that needs no squares (no overflow up to 1.8e308)
+    # the largest coordinate difference: a lower bound on the distance that needs no squares (no
+    # overflow up to 1.8e308)
     dist = np.max(np.abs(pos - r1), axis=1)
     far = dist > limit
     return (far, dist) if np.any(far) else None
@@ -229,7 +234,9 @@ def validate_targets(targets, batch: bool):
 
 def validate_target_rows(targets):
     """
-    Return a batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved, and why.
+    Return a batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved.
+
+    And why.
 
     A wrong shape of the whole batch is a ``ValueError``; a bad row is not
     (``solve_batch`` answers it with zero branches and its reason).

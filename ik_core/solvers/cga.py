@@ -30,18 +30,19 @@ Derivation of the polynomial in tan(θ2/2) (the part the slides defer)
 --------------------------------------------------------------------
 *The meet.*  Two circles in general position span all of space, so their meet is taken with the
 pseudoscalar as join: ``X(θ2) = C_A(θ2) ∨ C_B = (K_A(θ2) ∧ K_B)*``, a vector orthogonal to the four
-vectors ``Σ_A, Π_A, Σ_B, Π_B``.  A point lies on both circles iff it is orthogonal to all four, i.e.
-iff it is a multiple of X and null: the circles meet iff ``X·X = 0`` (the one common point is then
-X itself), and not at all where ``X·X ≠ 0``.  Where ``K_A ∧ K_B = 0`` (X = 0) the circles lie on one
-sphere or plane and the meet, taken in that sphere, is the point pair of C_B with Σ_A (below).
+vectors ``Σ_A, Π_A, Σ_B, Π_B``.  A point lies on both circles iff it is orthogonal to all four,
+i.e. iff it is a multiple of X and null: the circles meet iff ``X·X = 0`` (the one common point is
+then X itself), and not at all where ``X·X ≠ 0``.  Where ``K_A ∧ K_B = 0`` (X = 0) the circles lie
+on one sphere or plane and the meet, taken in that sphere, is the point pair of C_B with Σ_A
+(below).
 
 *Coordinates on C_B.*  With b the centre of C_B (p_d projected on axis 1), ρB its radius,
-``e1 = (p_d - b)/ρB`` and ``e2 = ω1 × e1``, the points of C_B are ``x(φ) = b + ρB(cos φ e1 + sin φ e2)``
-and ``X(x(φ)) = cos φ w1 + sin φ w2 + w3`` with ``w1 = ρB(e1 + (b·e1)e∞)``, ``w2 = ρB(e2 + (b·e2)e∞)``,
-``w3 = X(b) + ½ρB² e∞``: the points of C_B span the 3-space W = K_B* of metric
-``diag(ρB², ρB², -ρB²)`` in the basis w.  X lies in W (it is orthogonal to Σ_B and Π_B), and a vector
-V's products with the points of C_B are ``X(x(φ))·V = ℓ(V)·(cos φ, sin φ, 1)`` with
-``ℓ(V) = (V·w1, V·w2, V·w3)``.  For the sphere and plane of C_A(θ2) (centre a, radius ρA, normal n)::
+``e1 = (p_d - b)/ρB`` and ``e2 = ω1 × e1``, the points of C_B are ``x(φ) = b + ρB(cos φ e1 + sin φ
+e2)`` and ``X(x(φ)) = cos φ w1 + sin φ w2 + w3`` with ``w1 = ρB(e1 + (b·e1)e∞)``, ``w2 = ρB(e2 +
+(b·e2)e∞)``, ``w3 = X(b) + ½ρB² e∞``: the points of C_B span the 3-space W = K_B* of metric
+``diag(ρB², ρB², -ρB²)`` in the basis w.  X lies in W (it is orthogonal to Σ_B and Π_B), and a
+vector V's products with the points of C_B are ``X(x(φ))·V = ℓ(V)·(cos φ, sin φ, 1)`` with ``ℓ(V) =
+(V·w1, V·w2, V·w3)``.  For the sphere and plane of C_A(θ2) (centre a, radius ρA, normal n)::
 
     ℓ_S = (ρB (a - b)·e1,  ρB (a - b)·e2,  -½(ρB² + |a - b|² - ρA²))        (ℓ(Σ_A))
     ℓ_P = (ρB n·e1,        ρB n·e2,        n·(b - a))                        (ℓ(Π_A))
@@ -88,14 +89,15 @@ Degenerate cases
   ``φ = atan2(ℓ_2, ℓ_1) ± acos(-ℓ_3 / |ℓ_12|)``: two points (real pair), one (``double_root``), or
   none (imaginary pair).  F vanishes doubly there (it is quadratic in N), so θ2 is refined where N
   itself vanishes (Newton on N·N').  On arms whose axes 1 and 3 stay coplanar (the dual-quaternion
-  paper's: axis 3 meets axis 2 and both are ⟂ ω2 as axis 1 is) the circles are mirror images in that
-  plane and every real meet is of this kind.
+  paper's: axis 3 meets axis 2 and both are ⟂ ω2 as axis 1 is) the circles are mirror images in
+  that plane and every real meet is of this kind.
 * coinciding circles (ℓ_S = ℓ_P = 0 at a root): every point of C_B is common, θ1 and θ3 turn
   together; ``φ = 0`` (θ1 = 0) is the representative, flagged ``joint1_free``.
 * target on axis 1 (ρB = 0, C_B a point): F ≡ 0; the point b must lie on C_A(θ2): on its sphere
   ``|b - a(θ2)|² = ρA²``, affine in (c2, s2), two θ2; θ1 is free (0, ``joint1_free``), the plane
   condition is left to the FK check.
-* tool on axis 3 (ρA = 0, C_A a point): joint 3 does not move the tool, ``UnsupportedChain``; so are
+* tool on axis 3 (ρA = 0, C_A a point): joint 3 does not move the tool, ``UnsupportedChain``; so
+  are
   chains with coinciding axes 1, 2 or 2, 3 (the meet is then the same for every θ2).
 * F identically zero for one target (every θ2 meets): θ2 = 0 representative, ``joint2_free``.
 * unreachable: no real root (``X·X ≠ 0`` for every θ2), zero branches with that reason.
@@ -130,30 +132,40 @@ from ..numerics import quartic_real_roots_one
 from ..numerics.jit import kernel
 from ..subproblems.pk1_point_registration import pk1_rotate_onto_one
 
-# a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a candidate
-# (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a pair
+# a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a
+# candidate
+# (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a
+# pair
 NEAR_REAL_PAIR = 1e-4
-# |N| at a root below this fraction of its coefficients' size: the circles are cospherical there (X = 0) and
-# the meet is a point pair.  N vanishes linearly at a cospherical root, which the quartic has double, so
+# |N| at a root below this fraction of its coefficients' size: the circles are cospherical there (X
+# = 0) and
+# the meet is a point pair.  N vanishes linearly at a cospherical root, which the quartic has
+# double, so
 # it is polished only to ~√ε in θ2 and N to ~1e-8 of its size: the cut sits above that
 COSPHERICAL = 1e-6
-# a restriction ℓ below this fraction of its size (L² for ℓ_S, L for ℓ_P; L the robot's size) is zero
+# a restriction ℓ below this fraction of its size (L² for ℓ_S, L for ℓ_P; L the robot's size) is
+# zero
 FLAT_RESTRICTION = 1e-6
-# a conic whose coefficients are all below this many ε of its magnitude is identically zero (joint 2 free)
+# a conic whose coefficients are all below this many ε of its magnitude is identically zero (joint
+# 2 free)
 FLAT_CONIC = 1e3
 ROWS = 8  # two per root of the quartic (a cospherical meet is a point pair)
 POLISH_STEPS = 6  # Newton steps refining a cospherical root
 
 REASONS = {
-    1: 'unreachable: C_A(θ2) never meets C_B — the meet X(θ2) = C_A(θ2) ∨ C_B has X·X ≠ 0 for every θ2',
-    2: 'unreachable: the target is on axis 1 and no θ2 puts it on C_A(θ2) (|b - a(θ2)|² = ρA² needs '
+    1: 'unreachable: C_A(θ2) never meets C_B — the meet X(θ2) = C_A(θ2) ∨ C_B has X·X ≠ 0 for '
+    'every θ2',
+    2: 'unreachable: the target is on axis 1 and no θ2 puts it on C_A(θ2) (|b - a(θ2)|² = ρA² '
+    'needs '
     'cos = {0:.6g})',
-    3: 'unreachable: at every θ2 where the circles meet they are cospherical with an imaginary point pair',
+    3: 'unreachable: at every θ2 where the circles meet they are cospherical with an imaginary '
+    'point pair',
 }
 _NO_MEET, _AXIS1_MISS, _IMAGINARY_PAIR = 1, 2, 3
 
 # layout of CgaModel.packed: axes and points (ω_i, r_i), the home tool point, then the affine forms
-# [c, s, 1] of C_A(θ2)'s centre a(θ2) and normal n(θ2) (3 vectors each), ω3·(a0 - r2), ρA², tolerances
+# [c, s, 1] of C_A(θ2)'s centre a(θ2) and normal n(θ2) (3 vectors each), ω3·(a0 - r2), ρA²,
+# tolerances
 _K_W1, _K_R1, _K_W2, _K_R2, _K_W3, _K_R3, _K_P = 0, 3, 6, 9, 12, 15, 18
 _K_AC, _K_AS, _K_A1 = 21, 24, 27
 _K_NC, _K_NS, _K_N1 = 30, 33, 36
@@ -171,7 +183,11 @@ class CgaModel:
 
 
 def _rotation_parts(w, r, v, is_point):
-    """``[v_c, v_s, v_1]`` with ``Rot(w, θ) v = v_c cos θ + v_s sin θ + v_1`` (about the line through r)."""
+    """
+    ``[v_c, v_s, v_1]`` with ``Rot(w, θ) v = v_c cos θ + v_s sin θ + v_1``.
+
+    About the line through r.
+    """
     u = v - r if is_point else v
     par = w * (w @ u)
     return u - par, np.cross(w, u), par + (r if is_point else 0.0)
@@ -207,7 +223,8 @@ def cga_model(chain) -> CgaModel:
     return CgaModel(a0=a0, rho_a=rho_a, packed=packed)
 
 
-# ------------------------------------------------------------------------------------------- kernels
+# -------------------------------------------------------------------------------------------
+# kernels
 @kernel
 def _v(c, i):
     return (c[i], c[i + 1], c[i + 2])
@@ -268,7 +285,11 @@ def _col(L, row0, j):
 
 @kernel
 def meet_form_one(L, out):
-    """N(θ2) = N_c c2 + N_s s2 + N_1 (columns of ``out`` (3, 3)) from the restrictions ``L`` (6, 3)."""
+    """
+    N(θ2) = N_c c2 + N_s s2 + N_1 (columns of ``out`` (3, 3)) from the restrictions ``L``.
+
+    6, 3.
+    """
     sc, ss, s1 = _col(L, 0, 0), _col(L, 0, 1), _col(L, 0, 2)
     pc, ps, p1 = _col(L, 3, 0), _col(L, 3, 1), _col(L, 3, 2)
     a, b = cross(sc, p1), cross(s1, pc)
@@ -317,7 +338,9 @@ def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
 @kernel
 def _point_pair(L, row0, c2, s2, size):
     """
-    Return the φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2): ``(n, φa, φb)``.
+    Return the φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2).
+
+    ``(n, φa, φb)``.
 
     n = 2 (real pair), 1 (one point: tangent), 0 (imaginary), -1 (ℓ below ``FLAT_RESTRICTION``
     of ``size``: every φ).
@@ -347,7 +370,9 @@ def _point_pair(L, row0, c2, s2, size):
 @kernel
 def _cospherical_root(M, th):
     """
-    θ2 refined to the zero of N (a cospherical meet): Newton on ``h = N·N'``, the derivative of ½|N|².
+    θ2 refined to the zero of N (a cospherical meet).
+
+    Newton on ``h = N·N'``, the derivative of ½|N|².
 
     F = N J N vanishes doubly where N does, so the quartic's root carries ~√ε; the minimum of |N|²
     is a simple root of h and is found to rounding (both roots of the double pair land on it).
@@ -372,7 +397,11 @@ def _cospherical_root(M, th):
 
 @kernel
 def _on_axis1(c, p, b, e1, e2, L, out_q, out_flags):
-    """ρB = 0: θ2 from ``ℓ_S3(θ2) = 0`` (b on the sphere of C_A(θ2)); θ1 free.  Returns the reason."""
+    """
+    ρB = 0: θ2 from ``ℓ_S3(θ2) = 0`` (b on the sphere of C_A(θ2)).
+
+    Θ1 free.  Returns the reason.
+    """
     al, be, ga = L[2, 0], L[2, 1], L[2, 2]
     h = math.hypot(al, be)
     ratio = -ga / h if h > 0.0 else np.inf
@@ -389,10 +418,13 @@ def _on_axis1(c, p, b, e1, e2, L, out_q, out_flags):
 @kernel
 def cga_candidates(c, p, out_q, out_flags):
     """
-    Every candidate (up to ``ROWS``, into ``out_q`` (8, 3) NaN-padded, ``out_flags`` (8,)) for the point ``p``.
+    Every candidate) for the point ``p``.
 
-    Returns ``(reason, detail0, detail1)``: 0 when there are candidates, else a key of :data:`REASONS`.
-    Root k of the quartic writes rows 2k (its meet point, or the first of a point pair) and 2k + 1.
+    Up to ``ROWS``, into ``out_q`` (8, 3) NaN-padded, ``out_flags`` (8,.
+
+    Returns ``(reason, detail0, detail1)``: 0 when there are candidates, else a key of
+    :data:`REASONS`. Root k of the quartic writes rows 2k (its meet point, or the first of a point
+    pair) and 2k + 1.
     """
     for k in range(ROWS):
         out_flags[k] = 0
@@ -461,7 +493,8 @@ def cga_candidates(c, p, out_q, out_flags):
             out_flags[2 * k] = flags2
             found = True
             continue
-        # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0), at the θ2
+        # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0),
+        # at the θ2
         # where N vanishes; the double root's twin lands there too and is skipped
         th2 = _cospherical_root(M, th2)
         c2, s2 = math.cos(th2), math.sin(th2)
@@ -517,7 +550,11 @@ def reason_text(code, d0, d1):
 # ------------------------------------------------------------------------- Python views for tests
 @dataclass
 class MeetTerms:
-    """One target's intermediate quantities (module docstring): C_B, ℓ_S, ℓ_P, N, the conic, the quartic."""
+    """
+    One target's intermediate quantities (module docstring).
+
+    C_B, ℓ_S, ℓ_P, N, the conic, the quartic.
+    """
 
     b: np.ndarray
     rho_b: float
@@ -566,7 +603,11 @@ def circle_at(model: CgaModel, chain, theta2):
 
 
 class CgaSolver:
-    """The circle–circle meet of seed 000's CGA preview, for 3R position IK and 6R spherical wrists."""
+    """
+    The circle–circle meet of seed 000's CGA preview.
+
+    For 3R position IK and 6R spherical wrists.
+    """
 
     name = 'cga'
 
@@ -587,18 +628,25 @@ class CgaSolver:
                 else f'spherical wrist, but for the first three joints: {reason}'
             )
         if chain.n != 3:
-            return f'cga solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints'
+            return (
+                'cga solves 3-joint position IK and 6R arms with a spherical wrist; this chain '
+                f'has {chain.n} joints'
+            )
         tol = 1e-9 * chain.scale
         w, r = chain.axes, chain.points
         for i in (0, 1):
             par = np.linalg.norm(np.cross(w[i], w[i + 1]))
             dist = np.linalg.norm(np.cross(r[i + 1] - r[i], w[i]))
             if par < 1e-9 and dist < tol:
-                return f'axes {i + 1} and {i + 2} coincide: the chain is degenerate (the meet is the same for every θ2)'
+                return (
+                    f'axes {i + 1} and {i + 2} coincide: the chain is degenerate (the meet is '
+                    'the same for every θ2)'
+                )
         model = self._model(chain)
         if model.rho_a < tol:
             return (
-                'the tool point lies on axis 3: the home circle C_A has zero radius, joint 3 does not move the '
+                'the tool point lies on axis 3: the home circle C_A has zero radius, joint 3 '
+                'does not move the '
                 'tool, so 3R position IK is underdetermined'
             )
         return None
@@ -611,7 +659,11 @@ class CgaSolver:
         return chain.cache.get('models', self.name, lambda: cga_model(chain))
 
     def kernel_plan(self, chain):
-        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """
+        Return the compiled family for ``chain``.
+
+        A :class:`~ik_core.solvers.registry.KernelPlan`.
+        """
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):

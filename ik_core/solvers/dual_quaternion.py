@@ -442,7 +442,11 @@ def intermediate_vectors(w3, w2, u, v):
 
 
 def reason_text(reach, code, d0, d1):
-    """Return the words of a reason code of the kernels ('' for 0); ``reach`` is the chain's ``|u|``."""
+    """
+    Return the words of a reason code of the kernels ('' for 0).
+
+    ``reach`` is the chain's ``|u|``.
+    """
     return REASONS[code].format(d0, d1, reach) if code else ''
 
 
@@ -504,7 +508,8 @@ class DualQuaternionSolver:
             fam = classify_chain(chain)
             if fam.name != SPHERICAL_WRIST:
                 return (
-                    f'dual_quaternion solves 3R arms whose axes 2 and 3 meet, and 6R arms with a spherical wrist; {fam.reason}',
+                    'dual_quaternion solves 3R arms whose axes 2 and 3 meet, and 6R arms with a '
+                    f'spherical wrist; {fam.reason}',
                     None,
                     None,
                 )
@@ -513,7 +518,8 @@ class DualQuaternionSolver:
             A = chain.home[:3, 3]
         else:
             return (
-                f'dual_quaternion solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints',
+                'dual_quaternion solves 3-joint position IK and 6R arms with a spherical wrist; '
+                f'this chain has {chain.n} joints',
                 None,
                 None,
             )
@@ -521,7 +527,8 @@ class DualQuaternionSolver:
         r23 = chain.axis_relation(1, 2)
         if r23.kind != 'intersecting':
             return (
-                f'axes 2 and 3 are {r23.distance:.4g} m apart ({r23.kind}); the new sub-problem needs them to intersect',
+                f'axes 2 and 3 are {r23.distance:.4g} m apart ({r23.kind}); the new sub-problem '
+                'needs them to intersect',
                 None,
                 None,
             )
@@ -529,17 +536,22 @@ class DualQuaternionSolver:
         off = D - chain.points[0]
         if np.linalg.norm(off - (off @ chain.axes[0]) * chain.axes[0]) < tol:
             return (
-                'axes 1, 2 and 3 meet in one point: the spheres of eq. (9) and about D are coaxial (use paden_kahan)',
+                'axes 1, 2 and 3 meet in one point: the spheres of eq. (9) and about D are '
+                'coaxial (use paden_kahan)',
                 None,
                 None,
             )
-        # eq. (11) divides by 1 - SR{ω3∘ω2}² = sin² and |VR{ω3∘ω2}|² = sin² of the angle between axes 2 and 3: the
-        # branches' FK error grows like ε·size/sin (measured: 1e-15 of the size at sin = 0.1, 1e-12 at 1e-3, 3e-10 at
-        # 1e-5, where a fifth of the generating configurations are lost); below CONDITION_SIN the chain is refused
+        # eq. (11) divides by 1 - SR{ω3∘ω2}² = sin² and |VR{ω3∘ω2}|² = sin² of the angle between
+        # axes 2 and 3: the
+        # branches' FK error grows like ε·size/sin (measured: 1e-15 of the size at sin = 0.1, 1e-12
+        # at 1e-3, 3e-10 at
+        # 1e-5, where a fifth of the generating configurations are lost); below CONDITION_SIN the
+        # chain is refused
         sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
         if sin23 < CONDITION_SIN:
             return (
-                f'axes 2 and 3 meet at {np.degrees(np.arcsin(min(sin23, 1.0))):.3g} deg (sin {sin23:.3g}, below {CONDITION_SIN:g}): eq. (11) '
+                f'axes 2 and 3 meet at {np.degrees(np.arcsin(min(sin23, 1.0))):.3g} deg (sin '
+                f'{sin23:.3g}, below {CONDITION_SIN:g}): eq. (11) '
                 'divides by sin² of that angle and is ill-conditioned (use paden_kahan)',
                 None,
                 None,
@@ -556,7 +568,8 @@ class DualQuaternionSolver:
             return ('two adjacent wrist axes coincide: the wrist is degenerate', None, None)
         if chain.n == 6 and np.linalg.norm(np.cross(chain.axes[3], chain.axes[4])) < CONDITION_SIN:
             return (
-                f'wrist axes 4 and 5 are nearly parallel (sin below {CONDITION_SIN:g}): eq. (11) for the wrist is ill-conditioned '
+                f'wrist axes 4 and 5 are nearly parallel (sin below {CONDITION_SIN:g}): eq. (11) '
+                'for the wrist is ill-conditioned '
                 '(use paden_kahan)',
                 None,
                 None,
@@ -567,7 +580,11 @@ class DualQuaternionSolver:
         return self._structure(chain)[0]
 
     def kernel_plan(self, chain):
-        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """
+        Return the compiled family for ``chain``.
+
+        A :class:`~ik_core.solvers.registry.KernelPlan`.
+        """
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):

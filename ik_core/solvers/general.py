@@ -209,7 +209,11 @@ def _interpolate(y, stride, count):
 
 @kernel
 def _sequence(c, target, hh, rr):
-    """Return the arrangement's six lines (rows of ``hh``, ``rr``) and ``G = T M⁻¹``: (R_G, t_G)."""
+    """
+    Return the arrangement's six lines (rows of ``hh``, ``rr``) and ``G = T M⁻¹``.
+
+    R_G, t_G.
+    """
     g = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
@@ -338,7 +342,9 @@ def _matrix_polynomial(K, delta, m):
 @kernel
 def _deflated_eigenvalues(m, comp):
     """
-    Return the companion's eigenvalues without the eight at ``x3 = ±i`` (module doc): 16, or all 24.
+    Return the companion's eigenvalues without the eight at ``x3 = ±i`` (module doc).
+
+    16, or all 24.
 
     ``M(i)`` has a four-dimensional null space V (the factor ``(1 + x3²)``); the companion's
     eigenvectors there are ``[v; i v]``, whose real and imaginary parts span a real invariant
@@ -426,7 +432,11 @@ def _e_theta4(K, theta3, c4, s4, out):
 
 @kernel
 def _equations_residual(K, theta3, theta4, theta5, e):
-    """Return the six equations at (θ3, θ4, θ5), largest magnitude, relative to K's largest entry."""
+    """
+    Return the six equations at (θ3, θ4, θ5), largest magnitude.
+
+    Relative to K's largest entry.
+    """
     _e_theta4(K, theta3, math.cos(theta4), math.sin(theta4), e)
     c5, s5 = math.cos(theta5), math.sin(theta5)
     worst, big = 0.0, 0.0
@@ -787,7 +797,11 @@ def general_candidates(consts, target, out_q, out_flags):
 
 
 def general_constants(chain, shift) -> np.ndarray:
-    """Return the kernel's constants for a 6R chain and arrangement ``shift`` (GENERAL_CONSTS floats)."""
+    """
+    Return the kernel's constants for a 6R chain and arrangement ``shift``.
+
+    GENERAL_CONSTS floats.
+    """
     out = np.concatenate(
         [
             chain.axes.ravel(),
@@ -886,7 +900,11 @@ class GeneralSolver:
         return chain.cache.get('models', self.name, lambda: choose_arrangement(chain))
 
     def kernel_plan(self, chain):
-        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """
+        Return the compiled family for ``chain``.
+
+        A :class:`~ik_core.solvers.registry.KernelPlan`.
+        """
         from .registry import GENERAL_6R, KernelPlan
 
         return chain.cache.get(

@@ -124,7 +124,9 @@ def reason_text(code, d0, d1):
 
 def position_constants(axes, points, p0, family, c=None):
     """
-    Return the packed constants of a 3R decomposition (``POSITION_CONSTS`` floats, ``_P_*`` layout).
+    Return the packed constants of a 3R decomposition.
+
+    ``POSITION_CONSTS`` floats, ``_P_*`` layout.
 
     ``axes``, ``points`` (3, 3) of the first three joints, ``p0`` the tool point (the wrist
     centre for a 6R arm), ``family`` one of :data:`POSITION_FAMILIES`, ``c`` its intersection
@@ -408,7 +410,11 @@ class PadenKahanSolver:
         return 0.0
 
     def kernel_plan(self, chain):
-        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """
+        Return the compiled family for ``chain``.
+
+        A :class:`~ik_core.solvers.registry.KernelPlan`.
+        """
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):

@@ -1,5 +1,7 @@
 """
-Solver ``pieper``: Pieper's ordered elimination (seed 000) for 3R position IK, as a compiled kernel.
+Solver ``pieper``: Pieper's ordered elimination (seed 000) for 3R position IK.
+
+As a compiled kernel.
 
 6R arms with a spherical wrist are solved by seed 002's decoupling (the wrist
 centre by this quartic, the wrist by :mod:`.spherical_wrist`).
@@ -84,25 +86,34 @@ from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import kernel
 
-# Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the robot's size
-# (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see ik_core.solvers)
+# Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the
+# robot's size
+# (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see
+# ik_core.solvers)
 CONDITION_RATIO = 1e-3
-# a model miss (relative) below this is rounding, already the ε of the coefficients: exact chains keep their near-real test
+# a model miss (relative) below this is rounding, already the ε of the coefficients: exact chains
+# keep their near-real test
 MODEL_MISS_ROUNDING = 1e-13
-# the configurations at which pieper_model measures how far its D–H model is from the chain (fixed: deterministic)
+# the configurations at which pieper_model measures how far its D–H model is from the chain (fixed:
+# deterministic)
 _PROBE_Q = np.array([[0.0, 0.0, 0.0], [0.7, -1.9, 2.6], [-2.3, 1.1, -0.4], [2.9, 2.2, 1.3]])
 # how far past |cos| = 1 the reduced problem (axes 1 ∥ 2) still takes the clamped θ2 as a candidate
 REDUCED_SLACK = 1e-6
 DOUBLE_ROOT_SPLIT = (
     4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach
 )
-# a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ) is below this is kept as a candidate (its real
-# part polished, FK judging it): a double root splits by √(target rounding / the fold's curvature), and a flat fold
-# (axes 2, 3 1e-4 rad from antiparallel) split exact tangents into ±1.3e-6 — the default 1e-6 had dropped them
+# a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ) is below this is kept as a
+# candidate (its real
+# part polished, FK judging it): a double root splits by √(target rounding / the fold's curvature),
+# and a flat fold
+# (axes 2, 3 1e-4 rad from antiparallel) split exact tangents into ±1.3e-6 — the default 1e-6 had
+# dropped them
 NEAR_REAL_PAIR = 1e-4
-# a closure whose coefficients are all below this many times their own error is taken as identically zero (joint 3 free)
+# a closure whose coefficients are all below this many times their own error is taken as
+# identically zero (joint 3 free)
 FLAT_CLOSURE = 100.0
-NEAR_PI_LEAD = 1e-6  # below this relative t⁴ coefficient θ3 = π is also tried (a tangent near θ3 = π may split far)
+# below this relative t⁴ coefficient θ3 = π is also tried (a tangent near θ3 = π may split far)
+NEAR_PI_LEAD = 1e-6
 POLISH_STEPS = (
     4  # Newton steps on the closure per candidate (and as many on its derivative for double roots)
 )
@@ -116,7 +127,8 @@ REASONS = {
 }
 _NO_REAL, _HEIGHT, _NO_THETA2 = 1, 2, 3
 
-# layout of PieperModel.packed: scalars, then the affine vectors [k_c, k_s, k_1] of F1, F2, u_z, F3, F4,
+# layout of PieperModel.packed: scalars, then the affine vectors [k_c, k_s, k_1] of F1, F2, u_z,
+# F3, F4,
 # then base_inv's top rows (3×4) and the D–H θ offsets
 _C_A1, _C_SA1, _C_CA1, _C_D1, _C_PAR12, _C_LTOL, _C_MISS, _C_F3G, _C_UZG = range(9)
 _C_F1, _C_F2, _C_UZ, _C_F3, _C_F4 = 9, 12, 15, 18, 21
@@ -148,9 +160,12 @@ class PieperModel:
     theta_offset: np.ndarray
     parallel_12: bool
     length_tol: float
-    model_miss: float = 0.0  # how far the model's tool point is from the chain's, relative to the size; 0 at rounding level
-    # the sizes of F3's and u_z's constant terms before their terms cancel (d2² + d3² against 2 d2 c_α2 d3 when the D–H
-    # frames lie far out along nearly parallel axes 2, 3): their rounding is ε times these, not ε times F3, u_z
+    # how far the model's tool point is from the chain's, relative to the size; 0 at rounding level
+    model_miss: float = 0.0
+    # the sizes of F3's and u_z's constant terms before their terms cancel (d2² + d3² against 2 d2
+    # c_α2 d3 when the D–H
+    # frames lie far out along nearly parallel axes 2, 3): their rounding is ε times these, not ε
+    # times F3, u_z
     F3_gross: float = 0.0
     uz_gross: float = 0.0
     packed: np.ndarray = field(default=None, compare=False, repr=False)
@@ -163,8 +178,10 @@ def pieper_model(chain):
     d1, d2, d3 = dh.d
     sa1, ca1 = np.sin(dh.alpha[0]), np.cos(dh.alpha[0])
     sa2, ca2 = np.sin(dh.alpha[1]), np.cos(dh.alpha[1])
-    # the model is the chain only to rounding when the chain is exact; within the structure tests (axes 1e-9 rad from
-    # parallel are taken as parallel, twists below 1e-12 snapped to 0) it may miss by more, measured here once
+    # the model is the chain only to rounding when the chain is exact; within the structure tests
+    # (axes 1e-9 rad from
+    # parallel are taken as parallel, twists below 1e-12 snapped to 0) it may miss by more,
+    # measured here once
     miss = (
         max(float(np.linalg.norm(dh.fk(q)[:3, 3] - chain.fk_position(q))) for q in _PROBE_Q)
         / chain.scale
@@ -229,7 +246,8 @@ def pieper_model(chain):
     return m, dh
 
 
-# ------------------------------------------------------------------------------------------- kernels
+# -------------------------------------------------------------------------------------------
+# kernels
 @kernel
 def _affine(c, at, c3, s3):
     """Return the affine function stored at ``c[at:at+3]`` evaluated at (c3, s3)."""
@@ -238,7 +256,11 @@ def _affine(c, at, c3, s3):
 
 @kernel
 def invariants_one(c, p):
-    """``(x, y, z, R)`` of a target point ``p`` in D–H frame 0: z shifted by d1, ``R = x² + y² + z²``."""
+    """
+    ``(x, y, z, R)`` of a target point ``p`` in D–H frame 0.
+
+    Z shifted by d1, ``R = x² + y² + z²``.
+    """
     b = _C_BASE
     x = c[b] * p[0] + c[b + 1] * p[1] + c[b + 2] * p[2] + c[b + 3]
     y = c[b + 4] * p[0] + c[b + 5] * p[1] + c[b + 6] * p[2] + c[b + 7]
@@ -306,7 +328,9 @@ def _conic_value(A, B, C, D, E, F, th):
 @kernel
 def _newton_on_closure(A, B, C, D, E, F, th, conv, on_derivative):
     """
-    Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish): ``(θ, |g(θ)|)``.
+    Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish).
+
+    ``(θ, |g(θ)|)``.
 
     Each step is kept only where it lowers |g|, until |g| ≤ conv; θ is an angle, so each
     step is wrapped (a step on a flat closure can be huge).
@@ -331,7 +355,11 @@ def _newton_on_closure(A, B, C, D, E, F, th, conv, on_derivative):
 
 @kernel
 def polish_one(A, B, C, D, E, F, th, conv):
-    """θ3 refined on the closure g(θ) = 0 itself: Newton on g, and where that stops above ``conv``, on g'."""
+    """
+    θ3 refined on the closure g(θ) = 0 itself.
+
+    Newton on g, and where that stops above ``conv``, on g'.
+    """
     best, g_best = _newton_on_closure(A, B, C, D, E, F, th, conv, False)
     if g_best > conv:
         alt, g_alt = _newton_on_closure(A, B, C, D, E, F, th, conv, True)
@@ -345,12 +373,13 @@ def _closure_rounding(c, R, z, magnitude):
     """
     Absolute rounding error of the closure's coefficients, from the sizes before cancellation.
 
-    The conic is ``E² + z_m² - F1² - F2²`` with ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin α1``
-    (seed 000); ``magnitude`` bounds its terms' squares, so their products round by ``ε·magnitude``.  E and
-    z_m themselves are differences: they carry ``ε (R + F3_gross)/(2|a1|)`` and ``ε (|z| + u_z gross)/|sin α1|``,
-    times ``2√magnitude`` in the squares.  On ordinary arms this is ε·magnitude again; where the D–H frames
-    lie far out (axes 2, 3 within 1e-3 rad of parallel: d2 ≈ −d3 ≈ 400 m on a 0.24 m arm) it dominates —
-    a tangent branch pair then splits into ±3e-5 i, not ±1e-8 i, and must still be kept.
+    The conic is ``E² + z_m² - F1² - F2²`` with ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin
+    α1`` (seed 000); ``magnitude`` bounds its terms' squares, so their products round by
+    ``ε·magnitude``.  E and z_m themselves are differences: they carry ``ε (R + F3_gross)/(2|a1|)``
+    and ``ε (|z| + u_z gross)/|sin α1|``, times ``2√magnitude`` in the squares.  On ordinary arms
+    this is ε·magnitude again; where the D–H frames lie far out (axes 2, 3 within 1e-3 rad of
+    parallel: d2 ≈ −d3 ≈ 400 m on a 0.24 m arm) it dominates — a tangent branch pair then splits
+    into ±3e-5 i, not ±1e-8 i, and must still be kept.
     """
     eps = 2.220446049250313e-16
     dE = eps * (abs(R) + c[_C_F3G]) / (2.0 * abs(c[_C_A1]))
@@ -360,7 +389,11 @@ def _closure_rounding(c, R, z, magnitude):
 
 @kernel
 def _theta3_general(c, R, z, th, flags):
-    """θ3 candidates (into ``th`` (4,), NaN-padded) from the closure quartic; returns ``(conic, reason)``."""
+    """
+    θ3 candidates (into ``th`` (4,), NaN-padded) from the closure quartic.
+
+    Returns ``(conic, reason)``.
+    """
     A, B, C, D, E, F = conic_one(c, R, z)
     b = np.empty(5)
     quartic_one(A, B, C, D, E, F, b)
@@ -374,11 +407,16 @@ def _theta3_general(c, R, z, th, flags):
         f4sq += c[_C_F4 + k] ** 2
     a1, sa1 = c[_C_A1], c[_C_SA1]
     magnitude = 4.0 * (sq + (R * R + f3sq) / (2.0 * a1) ** 2) + (z * z + f4sq) / (sa1 * sa1)
-    # a double root splits into a complex pair of imaginary part ~ √(error of the coefficients / their size); where
-    # they cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds NEAR_REAL_PAIR and a
-    # tangent branch would be dropped: such pairs are candidates too (FK judges them).  The error is rounding plus
-    # the model's: a D–H model missing the chain by model_miss of the size moves the closure by up to
-    # model_miss·magnitude (a tangent of a 0.1 m arm with axes 2, 3 1e-11 rad from parallel split into ±2.3e-6 i)
+    # a double root splits into a complex pair of imaginary part ~ √(error of the coefficients /
+    # their size); where
+    # they cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds
+    # NEAR_REAL_PAIR and a
+    # tangent branch would be dropped: such pairs are candidates too (FK judges them).  The error
+    # is rounding plus
+    # the model's: a D–H model missing the chain by model_miss of the size moves the closure by up
+    # to
+    # model_miss·magnitude (a tangent of a 0.1 m arm with axes 2, 3 1e-11 rad from parallel split
+    # into ±2.3e-6 i)
     coef_err = _closure_rounding(c, R, z, magnitude) + c[_C_MISS] * magnitude
     big = 0.0
     for k in range(5):
@@ -386,8 +424,10 @@ def _theta3_general(c, R, z, th, flags):
     imag_tol = max(NEAR_REAL_PAIR, DOUBLE_ROOT_SPLIT * math.sqrt(coef_err / max(big, 1e-300)))
     roots = np.empty(4)
     degree = quartic_real_roots_one(b, imag_tol, 1e-13, magnitude, False, True, roots)
-    # a closure within FLAT_CLOSURE times its own error of zero is zero: axes 2, 3 coinciding to 1e-12 (not
-    # exactly) leave coefficients of rounding size, whose roots are noise; as for exactly coincident axes, joint 3
+    # a closure within FLAT_CLOSURE times its own error of zero is zero: axes 2, 3 coinciding to
+    # 1e-12 (not
+    # exactly) leave coefficients of rounding size, whose roots are noise; as for exactly
+    # coincident axes, joint 3
     # is free (q3 = 0, not moved by the polish)
     if big <= FLAT_CLOSURE * coef_err or degree < 0:
         for k in range(4):
@@ -402,8 +442,10 @@ def _theta3_general(c, R, z, th, flags):
             n_nan += 1
         elif abs(th[k]) > math.pi - 1e-3:
             near_pi = True
-    # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4).  When it nearly vanishes, a
-    # root near θ3 = π is a huge t, and a double one there (a tangent at θ3 ≈ π) may split into a huge imaginary
+    # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4).  When it nearly
+    # vanishes, a
+    # root near θ3 = π is a huge t, and a double one there (a tangent at θ3 ≈ π) may split into a
+    # huge imaginary
     # pair and be lost: θ3 = π is then a candidate too, polished and judged by FK like every other
     lead = abs(b[0]) / max(big, 1e-300)
     if degree < 4 or (lead <= NEAR_PI_LEAD and not near_pi and n_nan > 0):
@@ -411,8 +453,10 @@ def _theta3_general(c, R, z, th, flags):
             if th[k] != th[k]:
                 th[k] = math.pi
                 break
-    # a double root may also split into two real roots (the target's rounding on a flat fold: 1e-5 rad apart)
-    # rather than a complex pair: real roots as close as a split pair's imaginary parts are one tangent,
+    # a double root may also split into two real roots (the target's rounding on a flat fold: 1e-5
+    # rad apart)
+    # rather than a complex pair: real roots as close as a split pair's imaginary parts are one
+    # tangent,
     # flagged as such (each stays a candidate; FK and the merge judge them)
     for k in range(4):
         for m in range(k + 1, 4):
@@ -433,10 +477,11 @@ def back_substitution_one(c, x, y, z, R, th3, column):
     """
     θ1, θ2 for one θ3 candidate (seed 000, "Backpropagation") and the intermediate quantities.
 
-    Returns ``(F1, F2, F3, E, z_m, C, angle_target2, angle_coeff2, θ2, angle_target1, angle_coeff1, θ1,
-    flags)``: ``θ2 = atan2(z_m, E) - atan2(-F2, F1)``, ``θ1 = atan2(y, x) - atan2(C, a1 + E)`` (D–H angles;
-    representatives where a joint is free, see ``flags``).  Axes 1 ∥ 2 (the reduced problem):
-    ``E = √(F1² + F2²) cos(θ2 - φ)``, ``φ = atan2(F2, F1)``; ``column`` 0, 1 take +acos, 2, 3 −acos.
+    Returns ``(F1, F2, F3, E, z_m, C, angle_target2, angle_coeff2, θ2, angle_target1, angle_coeff1,
+    θ1, flags)``: ``θ2 = atan2(z_m, E) - atan2(-F2, F1)``, ``θ1 = atan2(y, x) - atan2(C, a1 + E)``
+    (D–H angles; representatives where a joint is free, see ``flags``).  Axes 1 ∥ 2 (the reduced
+    problem): ``E = √(F1² + F2²) cos(θ2 - φ)``, ``φ = atan2(F2, F1)``; ``column`` 0, 1 take +acos,
+    2, 3 −acos.
     """
     c3, s3 = math.cos(th3), math.sin(th3)
     F1, F2 = _affine(c, _C_F1, c3, s3), _affine(c, _C_F2, c3, s3)
@@ -451,7 +496,8 @@ def back_substitution_one(c, x, y, z, R, th3, column):
     angle_coeff2 = math.atan2(-F2, F1)
     if c[_C_PAR12] != 0.0:
         ratio = E / math.sqrt(n2) if n2 > 0.0 else (np.inf if E != 0.0 else np.nan)
-        # clamped just outside: a least-squares candidate (the FK check judges; refinement on a near-parallel chain
+        # clamped just outside: a least-squares candidate (the FK check judges; refinement on a
+        # near-parallel chain
         # starts from it when the idealized problem is barely infeasible)
         reach = abs(ratio) <= 1.0 + REDUCED_SLACK
         sign = 1.0 if column < 2 else -1.0
@@ -499,7 +545,9 @@ def back_substitution_one(c, x, y, z, R, th3, column):
 @kernel
 def pieper_candidates(c, p, out_q, out_flags):
     """
-    Every candidate (up to 4, into ``out_q`` (4, 3) NaN-padded, ``out_flags`` (4,)) for the point ``p``.
+    Every candidate) for the point ``p``.
+
+    Up to 4, into ``out_q`` (4, 3) NaN-padded, ``out_flags`` (4,.
 
     Returns ``(reason, detail0, detail1)``: ``reason`` 0 when there are candidates, else a key of
     :data:`REASONS` whose text ``detail0``, ``detail1`` fill in.
@@ -554,7 +602,11 @@ def target_invariants(model: PieperModel, points):
 
 
 def closure_conic(model: PieperModel, R, z):
-    """Return the closure as a symmetric 3×3 form in ``[c3, s3, 1]`` per target: ``Q`` (N, 3, 3)."""
+    """
+    Return the closure as a symmetric 3×3 form in ``[c3, s3, 1]`` per target.
+
+    ``Q`` (N, 3, 3).
+    """
     Q = np.empty((len(R), 3, 3))
     for i, (Ri, zi) in enumerate(zip(R, z)):
         A, B, C, D, E, F = conic_one(model.packed, float(Ri), float(zi))
@@ -579,7 +631,11 @@ def closure_quartic(Q):
 
 
 def scaled_quartic(b):
-    """Return the quartic as the seed reports it: sign chosen so that the t⁴ coefficient is positive."""
+    """
+    Return the quartic as the seed reports it.
+
+    Sign chosen so that the t⁴ coefficient is positive.
+    """
     b = np.atleast_2d(b)
     return b * np.where(b[:, :1] < 0, -1.0, 1.0)
 
@@ -603,7 +659,11 @@ _TERMS = (
 
 @dataclass
 class BackSubstitution:
-    """The intermediate quantities of seed 000's back-substitution, per candidate (N, K) (see back_substitution_one)."""
+    """
+    The intermediate quantities of seed 000's back-substitution.
+
+    Per candidate (N, K) (see back_substitution_one).
+    """
 
     F1: np.ndarray
     F2: np.ndarray
@@ -634,7 +694,11 @@ def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
 
 
 class PieperSolver:
-    """Pieper's ordered elimination for 3R position IK (seed 000), and 6R arms with a spherical wrist."""
+    """
+    Pieper's ordered elimination for 3R position IK (seed 000).
+
+    And 6R arms with a spherical wrist.
+    """
 
     name = 'pieper'
 
@@ -645,7 +709,10 @@ class PieperSolver:
         if chain.n == 6:
             fam = classify_chain(chain)
             if fam.name != SPHERICAL_WRIST:
-                return f'pieper solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
+                return (
+                    'pieper solves 3R position IK and 6R arms with a spherical wrist; '
+                    f'{fam.reason}'
+                )
             reason = self.support(wrist_subchain(chain))
             return (
                 None
@@ -653,46 +720,74 @@ class PieperSolver:
                 else f'spherical wrist, but for the first three joints: {reason}'
             )
         if chain.n != 3:
-            return f'pieper solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints'
+            return (
+                'pieper solves 3-joint position IK and 6R arms with a spherical wrist; this '
+                f'chain has {chain.n} joints'
+            )
         model, dh = self._model(chain)
         tol = model.length_tol
         if abs(model.a1) < tol:
             if model.parallel_12:
                 return 'axes 1 and 2 coincide: the chain is degenerate'
-            return f'axes 1 and 2 intersect (a1 = {model.a1:.3g} m): E = (R - F3)/(2 a1) is undefined; paden_kahan applies'
-        # the elimination divides by a1 and by sin α1: the closure's coefficients then carry (size/a1)² and
-        # 1/sin²α1 times the rounding error (E² and z_m² cancel down to the conic); below CONDITION_RATIO the
-        # branches would fail the FK check, so the chain goes to its idealized family instead (then refined)
+            return (
+                f'axes 1 and 2 intersect (a1 = {model.a1:.3g} m): E = (R - F3)/(2 a1) is '
+                'undefined; paden_kahan applies'
+            )
+        # the elimination divides by a1 and by sin α1: the closure's coefficients then carry
+        # (size/a1)² and
+        # 1/sin²α1 times the rounding error (E² and z_m² cancel down to the conic); below
+        # CONDITION_RATIO the
+        # branches would fail the FK check, so the chain goes to its idealized family instead (then
+        # refined)
         if abs(model.a1) < CONDITION_RATIO * chain.scale:
             return (
-                f"axes 1 and 2 nearly intersect (a1 = {model.a1:.3g} m, {abs(model.a1) / chain.scale:.2g} of the robot's size, below "
-                f'{CONDITION_RATIO:g}): E = (R - F3)/(2 a1) is ill-conditioned; paden_kahan applies to the idealized chain'
+                f'axes 1 and 2 nearly intersect (a1 = {model.a1:.3g} m, '
+                f"{abs(model.a1) / chain.scale:.2g} of the robot's size, below "
+                f'{CONDITION_RATIO:g}): E = (R - F3)/(2 a1) is ill-conditioned; paden_kahan '
+                'applies to the idealized chain'
             )
         if not model.parallel_12 and abs(model.s_alpha1) < CONDITION_RATIO:
             return (
-                f'axes 1 and 2 are nearly parallel (sin α1 = {model.s_alpha1:.3g}, below {CONDITION_RATIO:g}): z_m = (z - F4)/sin α1 is '
+                f'axes 1 and 2 are nearly parallel (sin α1 = {model.s_alpha1:.3g}, below '
+                f'{CONDITION_RATIO:g}): z_m = (z - F4)/sin α1 is '
                 'ill-conditioned; the idealized chain (axes 1 and 2 parallel) is solved instead'
             )
-        # the D–H frames sit on the common normals; between nearly parallel axes (sin α2 ≪ 1) its feet lie ~size/sin α2
-        # out along the axes: d2, d3 ~ 1e6 m on a 1 m arm at sin α2 = 8e-7, and F3 = |u|² + a1² (terms d², cancelling
-        # down to size²) keeps only ε·(d/size)² of the precision (branches 2e-4 m off); below size/CONDITION_RATIO the
-        # loss is at most ε·1e6 — the same bound as for a1 and sin α1 above.  Such chains go to the idealized family.
+        # the D–H frames sit on the common normals; between nearly parallel axes (sin α2 ≪ 1) its
+        # feet lie ~size/sin α2
+        # out along the axes: d2, d3 ~ 1e6 m on a 1 m arm at sin α2 = 8e-7, and F3 = |u|² + a1²
+        # (terms d², cancelling
+        # down to size²) keeps only ε·(d/size)² of the precision (branches 2e-4 m off); below
+        # size/CONDITION_RATIO the
+        # loss is at most ε·1e6 — the same bound as for a1 and sin α1 above.  Such chains go to the
+        # idealized family.
         lever = float(max(np.max(np.abs(dh.d[:3])), np.max(np.abs(dh.a[:3]))))
         if lever > chain.scale / CONDITION_RATIO:
             sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
             return (
-                f"the D–H frames lie {lever:.3g} m out along the axes ({lever / chain.scale:.3g} times the robot's size, above "
-                f'1/{CONDITION_RATIO:g}; axes 2 and 3 at sin α2 = {sin23:.3g}): the elimination would cancel that squared of the precision; '
+                f'the D–H frames lie {lever:.3g} m out along the axes ({lever / chain.scale:.3g} '
+                "times the robot's size, above "
+                f'1/{CONDITION_RATIO:g}; axes 2 and 3 at sin α2 = {sin23:.3g}): the elimination '
+                'would cancel that squared of the precision; '
                 'the idealized chain is solved instead'
             )
         if abs(dh.a[2]) < tol:
-            return 'the tool point lies on axis 3: joint 3 does not move it, so 3R position IK is underdetermined'
+            return (
+                'the tool point lies on axis 3: joint 3 does not move it, so 3R position IK is '
+                'underdetermined'
+            )
         if model.parallel_12 and abs(model.uz[1]) < tol:
-            return 'axes 1 and 2 are parallel and the height of the tool never changes: the position workspace is planar'
+            return (
+                'axes 1 and 2 are parallel and the height of the tool never changes: the '
+                'position workspace is planar'
+            )
         return None
 
     def model_deviation(self, chain):
-        """How far the D–H model of the (position) chain misses it, relative to the size (0 at rounding level)."""
+        """
+        How far the D–H model of the (position) chain misses it.
+
+        Relative to the size (0 at rounding level).
+        """
         if chain.n == 6:
             return self.model_deviation(wrist_subchain(chain))
         return self._model(chain)[0].model_miss
@@ -701,7 +796,11 @@ class PieperSolver:
         return chain.cache.get('models', self.name, lambda: pieper_model(chain))
 
     def kernel_plan(self, chain):
-        """Return the compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """
+        Return the compiled family for ``chain``.
+
+        A :class:`~ik_core.solvers.registry.KernelPlan`.
+        """
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):

@@ -40,7 +40,11 @@ def hold_refusal(chain, index, solver, structure_tolerance):
 
 
 def degenerate_6r(chain):
-    """Why a 6R chain that a solver supports still has no finite set of branches, or ``''`` (cached per chain)."""
+    """
+    Why a 6R chain that a solver supports still has no finite set of branches.
+
+    Or ``''`` (cached per chain).
+    """
     return chain.cache.once('degenerate_6r', lambda: _degenerate_6r(chain))
 
 
@@ -57,7 +61,11 @@ def _degenerate_6r(chain):
 
 
 def holdable_joints(chain, solver='auto', structure_tolerance=1e-3):
-    """Return the 0-based indices of the joints of a 7-joint ``chain`` that may be held (module doc); cached."""
+    """
+    Return the 0-based indices of the joints of a 7-joint ``chain`` that may be held (module doc).
+
+    Cached.
+    """
     return chain.cache.get(
         'holdable',
         (solver, structure_tolerance),

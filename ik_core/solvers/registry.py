@@ -61,7 +61,8 @@ FAMILY_NAMES.update(
         PK_WRIST_INTERSECTING_12: 'paden_kahan: 6R, spherical wrist, axes 1 and 2 intersecting',
         PK_WRIST_INTERSECTING_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 intersecting',
         PK_WRIST_PARALLEL_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 parallel',
-        PK_THREE_PARALLEL_56_INTERSECTING: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 intersecting',
+        PK_THREE_PARALLEL_56_INTERSECTING: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 '
+        'intersecting',
         PK_THREE_PARALLEL_56_SKEW: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 skew',
     }
 )
@@ -93,7 +94,8 @@ FAMILY_NAMES.update(
         PLANAR_2R: 'paden_kahan: 2R planar, a point in the plane',
         PLANAR_3R: 'paden_kahan: 3R planar, a point and the tool angle',
         YAW_PITCH_4: 'paden_kahan: 4 joints, base yaw and three pitch axes: a point and the pitch',
-        YAW_PITCH_5: 'paden_kahan: 5 joints, base yaw, three pitch axes, wrist roll: a point, pitch '
+        YAW_PITCH_5: 'paden_kahan: 5 joints, base yaw, three pitch axes, wrist roll: a point, '
+        'pitch '
         'and roll',
     }
 )
@@ -127,7 +129,9 @@ class KernelPlan:
 @kernel
 def pieper_spherical_wrist(consts, target, out_q, out_flags):
     """
-    6R with a spherical wrist: pieper for the wrist centre, then the wrist for each of its branches.
+    6R with a spherical wrist.
+
+    Pieper for the wrist centre, then the wrist for each of its branches.
 
     ``consts``: the wrist's constants, then pieper's for the first three joints.  Up to 8 rows
     (position branch k gives rows 2k, 2k + 1).
@@ -193,7 +197,11 @@ def family_candidates(code, consts, target, out_q, out_flags):
 
 @batch_kernel
 def family_candidates_batch(code, consts, targets, out_q, out_flags, reasons, details):
-    """:func:`family_candidates` for every target (N, 4, 4) into (N, rows, n), (N, rows), (N,), (N, 2)."""
+    """
+    :func:`family_candidates` for every target (N, 4, 4) into (N, rows, n), (N, rows), (N,).
+
+    (N, 2).
+    """
     for i in prange(targets.shape[0]):
         rows, r, d0, d1 = family_candidates(code, consts, targets[i], out_q[i], out_flags[i])
         reasons[i] = r
@@ -203,7 +211,9 @@ def family_candidates_batch(code, consts, targets, out_q, out_flags, reasons, de
 
 def run_candidates(plan: KernelPlan, targets):
     """
-    Return the raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4): ``(q, flags, reasons)``.
+    Return the raw candidates of ``plan`` for validated targets (N, 3) or (N, 4, 4).
+
+    ``(q, flags, reasons)``.
 
     For the paths that handle candidates in Python (refinement of near-degenerate chains,
     a solver that feeds another's position candidates to its wrist); ``q`` (N, rows, n);
@@ -257,7 +267,11 @@ class ReasonWords:
 
 
 def as_poses(targets):
-    """Validated targets (N, 3) or (N, 4, 4) as (N, 4, 4) float64: a point is a translation column."""
+    """
+    Validated targets (N, 3) or (N, 4, 4) as (N, 4, 4) float64.
+
+    A point is a translation column.
+    """
     if targets.ndim == 3:
         return np.ascontiguousarray(targets, dtype=np.float64)
     poses = np.zeros((targets.shape[0], 4, 4))

@@ -19,7 +19,11 @@ from ..numerics.jit import kernel
 
 
 def reversed_candidates(solver, rev, poses):
-    """``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4), in the chain's joint order."""
+    """
+    ``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4).
+
+    In the chain's joint order.
+    """
     cand = candidates(solver, rev, inverse_poses(np.asarray(poses, dtype=np.float64)))
     cand.q = np.ascontiguousarray(cand.q[..., ::-1])
     cand.flags = remap_joint_flags(cand.flags, range(rev.n - 1, -1, -1))
@@ -41,7 +45,9 @@ def inverse_pose_one(pose):
 @kernel
 def unreverse_candidates_one(q, flags, rows):
     """
-    Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order, in place.
+    Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order.
+
+    In place.
 
     The columns reversed, and each ``joint{r}_free`` bit moved to joint ``n − 1 − r``
     (as :func:`reversed_candidates` does for a batch).

@@ -80,15 +80,21 @@ class WristConstants:
         self.w6_x6 = np.cross(w6, self.x6)
 
 
-# layout of wrist_constants: axes 1–6, then b = ω4·ω5, e = ω5·ω6, ω4·ω6, s² = |ω4 × ω5|², ω4·(ω5 × ω6),
-# then ω4 × ω5, x6 ⟂ ω6, ω6 × x6, M_Rᵀ ω6, M_Rᵀ x6 and M⁻¹ w (the wrist centre in the home tool frame)
+# layout of wrist_constants: axes 1–6, then b = ω4·ω5, e = ω5·ω6, ω4·ω6, s² = |ω4 × ω5|², ω4·(ω5 ×
+# ω6),
+# then ω4 × ω5, x6 ⟂ ω6, ω6 × x6, M_Rᵀ ω6, M_Rᵀ x6 and M⁻¹ w (the wrist centre in the home tool
+# frame)
 _W_AXES, _W_B, _W_E, _W_46, _W_S2, _W_TRIPLE = 0, 18, 19, 20, 21, 22
 _W_N12, _W_X6, _W_W6X6, _W_MW6, _W_MX6, _W_MINV_W = 23, 26, 29, 32, 35, 38
 WRIST_CONSTS = 41
 
 
 def wrist_constants(chain: Chain, w) -> np.ndarray:
-    """Return the wrist's per-chain constants for :func:`wrist_candidates_one` (float array, ``WRIST_CONSTS``)."""
+    """
+    Return the wrist's per-chain constants for :func:`wrist_candidates_one`.
+
+    Float array, ``WRIST_CONSTS``.
+    """
     C = WristConstants(chain)
     MR, m = chain.home[:3, :3], chain.home[:3, 3]
     out = np.concatenate(
@@ -126,7 +132,9 @@ def wrist_center_one(c, target):
 @kernel
 def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
     """
-    Return the wrist for one position branch ``q123`` (3,): two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
+    Return the wrist for one position branch ``q123`` (3,).
+
+    Two candidate rows of ``out_q`` (2, 6), ``out_flags`` (2,).
 
     Step 2 of the module docstring, with PK2 and the PK1s written out for the fixed wrist: with
     ``v6 = R_w ω6``, ``d, f, g = ω4·v6, ω5·v6, (ω4 × ω5)·v6`` and ``b = ω4·ω5``, PK2's

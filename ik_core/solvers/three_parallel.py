@@ -242,7 +242,11 @@ def _apply_t(a0, a1, a2, x):
 
 @kernel
 def _tangent(theta_a, theta_b, exact, free):
-    """Return a subproblem with two slots gave one exact, non-free solution: two branches merged."""
+    """
+    Return a subproblem with two slots gave one exact, non-free solution.
+
+    Two branches merged.
+    """
     return theta_a == theta_a and theta_b != theta_b and exact and not free
 
 

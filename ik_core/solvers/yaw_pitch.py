@@ -65,7 +65,11 @@ def reason_text(code, d0, d1):
 
 
 def yaw_pitch_constants(chain):
-    """Return the packed constants (``YAW_PITCH_CONSTS`` floats) of a 4- or 5-joint yaw-pitch chain."""
+    """
+    Return the packed constants of a 4- or 5-joint yaw-pitch chain.
+
+    ``YAW_PITCH_CONSTS`` floats.
+    """
     axes = np.vstack([chain.axes, chain.axes[-1:]])[:5]
     points = np.vstack([chain.points, chain.points[-1:]])[:5]
     out = np.concatenate(

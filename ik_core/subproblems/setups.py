@@ -45,7 +45,11 @@ def pk2_setup(rng, n):
 
 
 def pk2_setup_ls(rng, n):
-    """Infeasible: |p| = |q| but no x has both k2ᵀx = k2ᵀp and k1ᵀx = k1ᵀq on the sphere (γ² < 0)."""
+    """
+    Infeasible: |p| = |q| but no x has both k2ᵀx = k2ᵀp and k1ᵀx = k1ᵀq on the sphere.
+
+    Γ² < 0.
+    """
     out = {key: [] for key in ('k1', 'k2', 'p', 'q')}
     while len(out['p']) < n:
         k1, k2 = random_unit(rng, 1)[0], random_unit(rng, 1)[0]

@@ -1,5 +1,7 @@
 """
-Hypothesis strategies for the solver fuzz tests: chains per family, targets per kind, the invariants.
+Hypothesis strategies for the solver fuzz tests.
+
+Chains per family, targets per kind, the invariants.
 
 A drawn case is a :class:`Case`: a chain (3R in standard or modified D–H with
 exact and near degeneracies, a 6R spherical-wrist arm in POE form, or a 6R arm
@@ -68,8 +70,10 @@ class Case:
     def __repr__(self):
         c = self.chain
         return (
-            f'Case(kind={self.kind!r}, scale={self.scale:.3g}, notes={self.notes}, q_gen={None if self.q_gen is None else self.q_gen.tolist()},\n'
-            f'  axes={c.axes.tolist()},\n  points={c.points.tolist()},\n  home={c.home.tolist()},\n  target={self.target.tolist()})'
+            f'Case(kind={self.kind!r}, scale={self.scale:.3g}, notes={self.notes}, '
+            f'q_gen={None if self.q_gen is None else self.q_gen.tolist()},\n'
+            f'  axes={c.axes.tolist()},\n  points={c.points.tolist()},\n  home={c.home.tolist()}'
+            f',\n  target={self.target.tolist()})'
         )
 
 
@@ -99,7 +103,9 @@ def _alpha(kind, rng, tiny_angle):
 @st.composite
 def dh_3r_chains(draw):
     """
-    Return a 3R chain from D–H rows, each length exactly zero, tiny (1e-12..1e-4 m) or ordinary, each twist 0, π, near them or random.
+    Return a 3R chain from D–H rows, each length exactly zero, tiny (1e-12..1e-4 m) or ordinary.
+
+    Each twist 0, π, near them or random.
 
     Returns ``(chain, scale, notes)``.
     """
@@ -144,7 +150,9 @@ def build_dh_3r_chain(seed, scale, a_kinds, d_kinds, alpha_kinds, tiny, conventi
 @st.composite
 def wrist_6r_chains(draw):
     """
-    Return a 6R arm whose axes 4, 5, 6 meet at w; the first three of a 3R family (exact, near or generic), wrist axes random or aligned.
+    Return a 6R arm whose axes 4, 5, 6 meet at w.
+
+    The first three of a 3R family (exact, near or generic), wrist axes random or aligned.
 
     ``aligned``: axis 6 = axis 4 at home (the wrist is singular at q5 = 0, as on most arms).
     Returns ``(chain, scale, notes)``.
@@ -188,7 +196,9 @@ def build_wrist_6r_chain(seed, scale, family, near, wrist):
 @st.composite
 def three_parallel_6r_chains(draw):
     """
-    Return a 6R arm of the UR family: axes 2 ∥ 3 ∥ 4 (exactly or nearly), axes 5 and 6 intersecting or skew (also nearly).
+    Return a 6R arm of the UR family.
+
+    Axes 2 ∥ 3 ∥ 4 (exactly or nearly), axes 5 and 6 intersecting or skew (also nearly).
 
     ``wrist="ur_like"``: axes 1 and 5 ⟂ the parallel direction h and axis 6 ⟂ axis 5, as on the UR
     arms (the wrist is singular where axis 6 turns parallel to h); ``"random"``: any directions.
@@ -215,7 +225,11 @@ def three_parallel_6r_chains(draw):
 
 
 def build_three_parallel_chain(seed, scale, variant, near, wrist):
-    """Return the chain :func:`three_parallel_6r_chains` draws, from its notes (for regression tests)."""
+    """
+    Return the chain :func:`three_parallel_6r_chains` draws.
+
+    From its notes (for regression tests).
+    """
     rng = np.random.default_rng(seed)
     h = _unit(rng)
 
@@ -247,7 +261,11 @@ def build_three_parallel_chain(seed, scale, variant, near, wrist):
 
 @st.composite
 def three_parallel_cases(draw):
-    """Return a :class:`Case` on a UR-family arm: FK of a random configuration, home, a wrist-singular pose (axis 6 ∥ h), or far."""
+    """
+    Return a :class:`Case` on a UR-family arm.
+
+    FK of a random configuration, home, a wrist-singular pose (axis 6 ∥ h), or far.
+    """
     chain, scale, notes = draw(three_parallel_6r_chains())
     kind = draw(st.sampled_from(('random', 'random', 'wrist_singular', 'home', 'far')))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
@@ -267,13 +285,21 @@ def three_parallel_cases(draw):
 
 
 def position_jacobian_det(chain, q):
-    """Det of the 3×3 position Jacobian of the first three joints (tool point: home point, or w for 6R) at q (M, n)."""
+    """
+    Det of the 3×3 position Jacobian of the first three joints at q (M, n).
+
+    Tool point: home point, or w for 6R.
+    """
     J, _ = jacobian_and_pose(chain, q)
     return np.linalg.det(J[:, :3, :3])
 
 
 def _position_point_jacobian(chain, q, point):
-    """3×3 Jacobian of the point carried by joints 1–3 (``point`` in the joint-3 link, at home) at q (3,)."""
+    """
+    3×3 Jacobian of the point carried by joints 1–3 (``point`` in the joint-3 link, at home) at q.
+
+    3,.
+    """
     from ik_core.model.chain import Chain as _Chain
 
     sub = _Chain(chain.axes[:3], chain.points[:3], homogeneous(np.eye(3), point))
@@ -283,7 +309,9 @@ def _position_point_jacobian(chain, q, point):
 
 def singular_configuration(chain, rng, point):
     """
-    Return a configuration of joints 1–3 (q1 random) where the Jacobian of ``point`` is singular, or None.
+    Return a configuration of joints 1–3 (q1 random) where the Jacobian of ``point`` is singular.
+
+    Or None.
 
     Scans q3 (then q2) on a grid for a sign change of the determinant and
     bisects it to rounding.  The determinant does not depend on q1.
@@ -318,7 +346,11 @@ def singular_configuration(chain, rng, point):
 
 
 def wrist_point(chain):
-    """Return the point whose position the first three joints decide: the tool point (3R) or the wrist centre w (6R)."""
+    """
+    Return the point whose position the first three joints decide.
+
+    The tool point (3R) or the wrist centre w (6R).
+    """
     return chain.home[:3, 3] if chain.n == 3 else chain.points[3]
 
 
@@ -386,7 +418,9 @@ def wrapped_diff(a, b):
 
 def branch_matches(q_branch, flags, q_gen, tol):
     """
-    Return a branch is the generating configuration within ``tol`` rad, ignoring joints flagged free.
+    Return a branch is the generating configuration within ``tol`` rad.
+
+    Ignoring joints flagged free.
 
     A singular wrist (``wrist_singular``: axes 4 and 6 in line) determines only
     q4 ± q6, so joint 6 is not compared there either (FK has checked the pose).
@@ -404,17 +438,23 @@ def branch_matches(q_branch, flags, q_gen, tol):
 
 def wrist_sigma(chain, q):
     """
-    Smallest singular value of the wrist's angular Jacobian (axes 4, 5, 6 as placed at q): 0 at a wrist singularity.
+    Smallest singular value of the wrist's angular Jacobian (axes 4, 5, 6 as placed at q).
 
-    A position branch off by δ rad (a tangent of joints 1–3) turns R123 by ~δ, which moves the wrist angles by up to
-    δ / wrist_sigma.
+    0 at a wrist singularity.
+
+    A position branch off by δ rad (a tangent of joints 1–3) turns R123 by ~δ, which moves the
+    wrist angles by up to δ / wrist_sigma.
     """
     J, _ = jacobian_and_pose(chain, np.asarray(q, dtype=float)[None])
     return float(np.linalg.svd(J[0, 3:, 3:], compute_uv=False)[-1])
 
 
 def fk_error(chain, q, target):
-    """Independent FK check of branches q (k, n): position error (m) and, for poses, rotation error (rad)."""
+    """
+    Independent FK check of branches q (k, n).
+
+    Position error (m) and, for poses, rotation error (rad).
+    """
     T = chain.fk(np.atleast_2d(q))
     if target.shape == (3,):
         return np.linalg.norm(T[:, :3, 3] - target, axis=1), np.zeros(len(T))
@@ -455,10 +495,13 @@ __all__ = [
 
 def conditioning(case):
     """
-    How well the generating configuration is determined by the target: ``(sigma, fold)``, relative to the robot's size.
+    How well the generating configuration is determined by the target.
 
-    UR-family arms (no wrist centre): ``sigma`` are the largest and the two smallest singular values
-    of the full 6×6 Jacobian at ``q_gen`` (position rows divided by the size), and ``fold`` is 0.
+    ``(sigma, fold)``, relative to the robot's size.
+
+    UR-family arms (no wrist centre): ``sigma`` are the largest and the two smallest singular
+    values of the full 6×6 Jacobian at ``q_gen`` (position rows divided by the size), and ``fold``
+    is 0.
 
     ``sigma``: the singular values of the position Jacobian of joints 1–3 at
     ``q_gen`` (for 6R, of the wrist centre).  ``fold``: at a singular

@@ -11,7 +11,11 @@ SEED_Q_DEG = (-35.0, -10.0, -170.0)
 
 
 def custom_3r_dh(a1):
-    """Return the seed-000 robot in standard D–H: a = (a1, 2, 1.5), α = (-90, 90, 0)°, d = (1, 1.25, 0.75)."""
+    """
+    Return the seed-000 robot in standard D–H.
+
+    A = (a1, 2, 1.5), α = (-90, 90, 0)°, d = (1, 1.25, 0.75).
+    """
     return Chain.from_dh(
         a=[a1, 2.0, 1.5], alpha=np.radians([-90.0, 90.0, 0.0]), d=[1.0, 1.25, 0.75]
     )
@@ -45,7 +49,11 @@ UR5E_DH = dict(
 
 
 def ur5e_dh():
-    """Return the UR5e in standard D–H (REFERENCE_CASES): three parallel axes 2, 3, 4; axes 5 and 6 meet."""
+    """
+    Return the UR5e in standard D–H (REFERENCE_CASES): three parallel axes 2, 3, 4.
+
+    Axes 5 and 6 meet.
+    """
     return Chain.from_dh(**UR5E_DH)
 
 
@@ -108,7 +116,11 @@ def random_3r_chain(rng, family, scale=None):
 
 
 def random_spherical_wrist_6r(rng, position_family, scale=None):
-    """Return a random 6R arm whose axes 4, 5, 6 meet at a random w; the first three of a 3R family."""
+    """
+    Return a random 6R arm whose axes 4, 5, 6 meet at a random w.
+
+    The first three of a 3R family.
+    """
     scale = 10 ** rng.uniform(-1, 1) if scale is None else scale
     w = scale * rng.normal(size=3)
     axes3, points3, _ = random_3r_family(rng, position_family, scale, tool=w)
@@ -129,7 +141,11 @@ def same_branch_sets(qa, qb, tol=1e-6):
 
 # The new robots' D–H tables as their makers publish them (tools/generate_arm_urdfs.py cites them)
 def panda_dh():
-    """Franka Emika Panda, Craig's modified D–H (Franka's FCI documentation), the flange 0.107 m on z7."""
+    """
+    Franka Emika Panda, Craig's modified D–H (Franka's FCI documentation).
+
+    The flange 0.107 m on z7.
+    """
     tool = np.eye(4)
     tool[2, 3] = 0.107
     return Chain.from_dh(
@@ -151,7 +167,11 @@ def iiwa14_dh():
 
 
 def gen3_dh():
-    """Kinova Gen3 7-DOF, the classic D–H table of Kinova's user guide (base Rx(π), θ offsets π on joints 2–7)."""
+    """
+    Kinova Gen3 7-DOF, the classic D–H table of Kinova's user guide.
+
+    Base Rx(π), θ offsets π on joints 2–7.
+    """
     base = np.diag([1.0, -1.0, -1.0, 1.0])
     d = [
         -(0.1564 + 0.1284),
@@ -172,7 +192,11 @@ def gen3_dh():
 
 
 def irb6640_dh():
-    """ABB IRB 6640-180/2.55, standard D–H of ABB's dimensions (0.78, 0.32, 1.075, 0.2, 1.1425, 0.2 m)."""
+    """
+    ABB IRB 6640-180/2.55.
+
+    Standard D–H of ABB's dimensions (0.78, 0.32, 1.075, 0.2, 1.1425, 0.2 m).
+    """
     return Chain.from_dh(
         a=[0.32, 1.075, 0.2, 0, 0, 0],
         alpha=np.radians([-90, 0, -90, 90, -90, 0]),
@@ -183,7 +207,9 @@ def irb6640_dh():
 
 def irb6640_poe():
     """
-    Return the IRB 6640-180/2.55 as IK-Geo's test robot: axes h = (z, y, y, x, y, x), offsets p01 … p6T.
+    Return the IRB 6640-180/2.55 as IK-Geo's test robot.
+
+    Axes h = (z, y, y, x, y, x), offsets p01 … p6T.
 
     ``(axes (6, 3), points (6, 3), tool point (3,))``: joint i's point is p01 + … + p(i-1)i, with
     p = (0.78z, 0.32x, 1.075z, 0.2z, 1.1425x, 0.2x, 0).

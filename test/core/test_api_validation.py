@@ -88,7 +88,9 @@ def test_single_targets_still_raise(chain3):
 
 def test_read_only_targets_are_solved_as_writeable_ones():
     """
-    A read-only target (chain.home, a message's buffer) is another numba type: it is copied, not compiled for.
+    A read-only target (chain.home, a message's buffer) is another numba type.
+
+    It is copied, not compiled for.
 
     Found when the node's warm-up passed ``chain.home`` itself and the compile of the read-only
     variant failed in a kernel that assigns a block of the pose.

@@ -1,4 +1,8 @@
-"""urdf/panda, iiwa14, gen3, irb6640: generated from the makers' D–H tables, FK equal to them, solved within limits."""
+"""
+urdf/panda, iiwa14, gen3, irb6640.
+
+Generated from the makers' D–H tables, FK equal to them, solved within limits.
+"""
 
 import importlib.util
 
@@ -109,7 +113,8 @@ def test_irb6640_equals_ik_geo_product_of_exponentials():
 
 
 def test_gen3_dh_table_matches_ros_kortex_urdf_within_its_rounding():
-    # joint origins (xyz m, rpy rad) of ros_kortex's GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf; its rpy are
+    # joint origins (xyz m, rpy rad) of ros_kortex's GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf; its
+    # rpy are
     # rounded to 1.5708 and it carries 0.17505 mm offsets the D-H table leaves out
     kortex = [
         ((0, 0, 0.15643), (3.1416, 0, 0)),

@@ -1,11 +1,14 @@
 """
-Solver cga (the CGA preview of seed 000): every step against clifford's G(4,1), the slides' numbers,
+Solver cga (the CGA preview of seed 000).
+
+Every step against clifford's G(4,1), the slides' numbers,.
+
 the same branches as pieper, and the degenerate cases of its module docstring.
 
-The oracle is clifford (``clifford.g3c``), not kingdon: its g3c module is the conformal model itself
-(``up``, ``down``, ``einf`` with e∞·e0 = -1, the convention of the solver's docstring), its multivectors
-are plain numpy arrays to compare, and it installs with h5py and sparse beside the numba and scipy the
-package already has, where kingdon brings ipython and notebook widgets along.
+The oracle is clifford (``clifford.g3c``), not kingdon: its g3c module is the conformal model
+itself (``up``, ``down``, ``einf`` with e∞·e0 = -1, the convention of the solver's docstring), its
+multivectors are plain numpy arrays to compare, and it installs with h5py and sparse beside the
+numba and scipy the package already has, where kingdon brings ipython and notebook widgets along.
 """
 
 import math
@@ -48,7 +51,11 @@ def mag(m):
 
 
 def rotor(w, r, theta):
-    """Return the motor of the rotation by θ about the line (unit w through r): T exp(-½θ w I₃) T̃."""
+    """
+    Return the motor of the rotation by θ about the line (unit w through r).
+
+    T exp(-½θ w I₃) T̃.
+    """
     R0 = math.cos(theta / 2) - math.sin(theta / 2) * (mv(w) * I3)
     T = 1 - 0.5 * (mv(r) * einf)
     return T * R0 * ~T
@@ -59,7 +66,11 @@ def sandwich(M, X):
 
 
 def orbit_circle(w, r, p):
-    """Return the OPNS circle (trivector) through p turned about the line (w, r) by 0, 120°, 240°."""
+    """
+    Return the OPNS circle (trivector) through p turned about the line (w, r) by 0, 120°.
+
+    240°.
+    """
     pts = [r + rodrigues(w, t) @ (p - r) for t in (0.0, 2 * np.pi / 3, 4 * np.pi / 3)]
     return up(mv(pts[0])) ^ up(mv(pts[1])) ^ up(mv(pts[2]))
 
@@ -73,7 +84,8 @@ def raised_target(chain):
     return p + [0.0, 0.0, 1.0]
 
 
-# ------------------------------------------------------------------------------ the oracle, step by step
+# ------------------------------------------------------------------------------ the oracle, step
+# by step
 def test_rotor_sandwich_is_the_joint_rotation():
     chain = custom_3r()
     for _ in range(20):
@@ -86,7 +98,11 @@ def test_rotor_sandwich_is_the_joint_rotation():
 
 
 def test_circles_match_the_oracle():
-    """C_B = Orb_ω1(p_d) and C_A(θ2) = M2 C_A M̃2: the kernel's centre, radius and plane are the oracle's circles."""
+    """
+    C_B = Orb_ω1(p_d) and C_A(θ2) = M2 C_A M̃2.
+
+    The kernel's centre, radius and plane are the oracle's circles.
+    """
     for _ in range(10):
         chain, _ = random_3r_chain(RNG, '3r_generic', scale=1.0)
         model = cga_model(chain)
@@ -118,7 +134,11 @@ def _w_basis(t):
 
 
 def test_meet_and_its_square_match_the_oracle():
-    """X(θ2) = (C_A(θ2)* ∧ C_B*)* is the kernel's N^k w_k up to a factor, and X·X = κ F(θ2) with one κ > 0."""
+    """
+    X(θ2) = (C_A(θ2)* ∧ C_B*)* is the kernel's N^k w_k up to a factor.
+
+    And X·X = κ F(θ2) with one κ > 0.
+    """
     for _ in range(4):
         chain, _ = random_3r_chain(RNG, '3r_generic', scale=1.0)
         model = cga_model(chain)
@@ -164,7 +184,11 @@ def test_second_harmonics_cancel_and_the_quartic_is_the_conic():
 
 
 def test_at_every_branch_the_meet_is_a_real_point_on_both_circles():
-    """X·X = 0 at each branch's θ2, and down(X) is the branch's point x = R2(θ2) R3(θ3) p = R1(-θ1) p_d."""
+    """
+    X·X = 0 at each branch's θ2.
+
+    And down(X) is the branch's point x = R2(θ2) R3(θ3) p = R1(-θ1) p_d.
+    """
     chain = custom_3r()
     p_d = raised_target(chain)
     C_A = orbit_circle(chain.axes[2], chain.points[2], chain.home[:3, 3])
@@ -181,9 +205,14 @@ def test_at_every_branch_the_meet_is_a_real_point_on_both_circles():
         assert np.allclose(x, r1 + rodrigues(chain.axes[0], -q[0]) @ (p_d - r1), atol=1e-9)
 
 
-# -------------------------------------------------------------------------------------- reference numbers
+# -------------------------------------------------------------------------------------- reference
+# numbers
 def test_the_slides_raised_target():
-    """'CGA view · choose a branch': two branches, θ2 = −46.888°, −132.273°, θ3 = −97.515°, −39.698°, θ1 = 8.561°."""
+    """
+    'CGA view · choose a branch'.
+
+    Two branches, θ2 = −46.888°, −132.273°, θ3 = −97.515°, −39.698°, θ1 = 8.561°.
+    """
     chain = custom_3r()
     sol = solve(chain, raised_target(chain), solver='cga', respect_limits=False)
     assert sol.count == 2 and sol.reason == ''
@@ -212,7 +241,8 @@ def test_the_seed_target_has_pieper_s_four_branches():
     assert all(contains_config(sol.q, q, 1e-4) for q in expected)
 
 
-# ------------------------------------------------------------------------------------ against the others
+# ------------------------------------------------------------------------------------ against the
+# others
 def test_same_branch_set_as_pieper_on_random_generic_chains():
     compared = 0
     for _ in range(400):
@@ -246,8 +276,12 @@ def test_same_branch_set_as_paden_kahan_where_pieper_does_not_apply():
 
 def test_arm_whose_axes_1_and_3_stay_coplanar_every_meet_a_point_pair():
     """
-    dq_6r's first three joints: the circles are mirror images in the plane of axes 1 and 3, so every real
-    meet is a cospherical point pair at a double root of F; the branches are pieper's, to rounding, unflagged.
+    dq_6r's first three joints.
+
+    The circles are mirror images in the plane of axes 1 and 3, so every real.
+
+    meet is a cospherical point pair at a double root of F; the branches are pieper's, to rounding,
+    unflagged.
     """
     chain = load_urdf(URDF_DIR / 'dq_6r.urdf')
     sub = Chain(chain.axes[:3], chain.points[:3], translation(chain.points[3]))
@@ -293,7 +327,8 @@ def test_spherical_wrist_arms_the_same_branches_as_pieper():
                 assert same_branch_sets(a.q, b.q, 1e-6)
 
 
-# ------------------------------------------------------------------------------------------- degenerate
+# -------------------------------------------------------------------------------------------
+# degenerate
 def _assert_reaches(chain, sol, p, tol=1e-9):
     assert sol.count > 0, sol.reason
     assert np.all(np.linalg.norm(chain.fk_position(sol.q) - p, axis=1) <= tol)
@@ -323,7 +358,11 @@ def test_tangent_meet_gives_one_branch_flagged_double_root():
 
 
 def _axis3_meets_axis1(chain):
-    """Return the θ2 where axis 3, carried by joint 2, meets axis 1 (a chain whose axes 1 and 2 intersect)."""
+    """
+    Return the θ2 where axis 3, carried by joint 2.
+
+    Meets axis 1 (a chain whose axes 1 and 2 intersect).
+    """
     w1, r1, w2, r2, w3, r3 = (
         chain.axes[0],
         chain.points[0],
@@ -366,7 +405,11 @@ def test_cospherical_circles_meet_in_a_point_pair():
 
 
 def test_coinciding_circles_give_a_free_joint_1():
-    """Axis 3 on axis 1 at θ2 = 0 and the target on C_A: every point of C_B is common (θ1 + θ3 fixed)."""
+    """
+    Axis 3 on axis 1 at θ2 = 0 and the target on C_A.
+
+    Every point of C_B is common (θ1 + θ3 fixed).
+    """
     axes = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
     points = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]])
     chain = Chain(axes, points, translation([0.5, 0.0, 0.3]))

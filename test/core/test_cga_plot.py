@@ -1,4 +1,8 @@
-"""The cga picture: its circles are the solver's, its crossing points the branches', and the command writes it."""
+"""
+The cga picture: its circles are the solver's, its crossing points the branches'.
+
+And the command writes it.
+"""
 
 import subprocess
 import sys

@@ -1,4 +1,8 @@
-"""``python -m ik_core``: once as a user runs it (a subprocess), the other cases through ``main`` here."""
+"""
+``python -m ik_core``: once as a user runs it (a subprocess).
+
+The other cases through ``main`` here.
+"""
 
 import re
 import subprocess
@@ -141,7 +145,11 @@ def test_user_errors_exit_2_with_one_line_and_no_traceback(tmp_path, run_here):
 
 
 def test_the_parameter_file_holds_the_defaults_of_ik_core():
-    """config/ik_node.yaml repeats the tolerances (a YAML file cannot import them): they must be ik_core's."""
+    """
+    config/ik_node.yaml repeats the tolerances (a YAML file cannot import them).
+
+    They must be ik_core's.
+    """
     from ik_core import DEFAULT_POSITION_TOLERANCE
     from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE
     import yaml

@@ -211,7 +211,11 @@ def _assert_solve_equals_batch(chain, targets):
 
 
 def test_dual_quaternion_solve_equals_solve_batch_on_dq_6r():
-    """One kernel: solve (one compiled call) and solve_batch (the batch loop) agree branch for branch."""
+    """
+    One kernel: solve and solve_batch (the batch loop) agree branch for branch.
+
+    One compiled call.
+    """
     chain = load_urdf(URDF_DIR / 'dq_6r.urdf')
     rng = np.random.default_rng(15)
     q = rng.uniform(-np.pi, np.pi, (400, 6))
@@ -223,8 +227,10 @@ def test_dual_quaternion_solve_equals_solve_batch_on_dq_6r():
     assert any('wrist_singular' in f for i in range(10) for f in bat[i].flags)
     reasons = set(r.split(':')[1] for r in bat.reasons[200:] if r)
     assert reasons == {
-        ' the circle C_y of the target about axis 1 (eq. (9)) misses the sphere |x - D| = |u| of the 2-DOF workspace',
-        ' the points of C_y at distance |u| from D lie outside the 2-DOF workspace U (e3² < 0 in eq. (11))',
+        ' the circle C_y of the target about axis 1 (eq. (9)) misses the sphere |x - D| = |u| of '
+        'the 2-DOF workspace',
+        ' the points of C_y at distance |u| from D lie outside the 2-DOF workspace U (e3² < 0 in '
+        'eq. (11))',
     }, reasons
 
 

@@ -1,4 +1,8 @@
-"""The compiled POE FK (Chain.fk, fk_position, the FK check's residual) equals the stacked 4×4 product."""
+"""
+The compiled POE FK equals the stacked 4×4 product.
+
+Chain.fk, fk_position, the FK check's residual.
+"""
 
 from ik_core import load_urdf
 from ik_core.branches import fk_residual, rotation_angle
@@ -60,7 +64,8 @@ def test_fk_residual_is_the_larger_of_position_and_rotation_error():
     ang = rotation_angle(np.einsum('nji,njk->nik', poses[:, :3, :3], T[:, :3, :3]))
     res = [fk_residual(a.axes, a.points, a.home, q[i], poses[i], True) for i in range(200)]
     assert np.allclose(res, np.maximum(dp, ang), rtol=1e-9, atol=1e-14)
-    # tiny rotation errors keep their precision (atan2 of the skew part, not the arccos of the trace)
+    # tiny rotation errors keep their precision (atan2 of the skew part, not the arccos of the
+    # trace)
     eps = 1e-10
     Rz = np.array(
         [

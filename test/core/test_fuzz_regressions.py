@@ -1,4 +1,8 @@
-"""Regression tests for what the solver fuzzing (test_fuzz_solvers.py) found, one named test per finding."""
+"""
+Regression tests for what the solver fuzzing (test_fuzz_solvers.py) found.
+
+One named test per finding.
+"""
 
 from ik_core import Chain, choose_solver, solve, solve_batch, UnsupportedChain
 import numpy as np
@@ -15,7 +19,9 @@ def _custom_3r(a1=1.0, alpha1=-np.pi / 2):
 @pytest.mark.parametrize('a1', [1e-8, 1e-6, 1e-4])
 def test_regression_pieper_nearly_intersecting_axes_1_2_lost_every_branch(a1):
     """
-    a1 just above the exactness threshold: E = (R - F3)/(2 a1) cancelled (size/a1)² of the precision away.
+    a1 just above the exactness threshold.
+
+    E = (R - F3)/(2 a1) cancelled (size/a1)² of the precision away.
 
     Before: ``auto`` chose pieper, whose candidates all failed the FK check (199 of 200 random
     targets answered "unreachable" at a1 = 1e-6 m).  Now pieper refuses such chains with the
@@ -38,7 +44,9 @@ def test_regression_pieper_nearly_intersecting_axes_1_2_lost_every_branch(a1):
 @pytest.mark.parametrize('alpha1', [1e-9, 1e-6, np.pi - 1e-6])
 def test_regression_pieper_nearly_parallel_axes_1_2_lost_every_branch(alpha1):
     """
-    Sin α1 just above 1e-12: z_m = (z - F4)/sin α1 lost 1/sin²α1 of the precision (164 of 200 lost at 1e-6).
+    Sin α1 just above 1e-12.
+
+    Z_m = (z - F4)/sin α1 lost 1/sin²α1 of the precision (164 of 200 lost at 1e-6).
 
     Now the family records axes 1 ∥ 2 for idealization, pieper's elimination refuses the nearly
     parallel chain exactly, and pieper (requested or by auto) runs its reduced problem on the
@@ -60,12 +68,14 @@ def test_regression_pieper_nearly_parallel_axes_1_2_lost_every_branch(alpha1):
 
 def test_regression_pieper_batch_dropped_a_double_root_of_a_nearly_degenerate_quartic():
     """
-    Axes 2 and 3 nearly coincide: the closure's coefficients (1e-7) cancel far below their magnitude (1).
+    Axes 2 and 3 nearly coincide.
+
+    The closure's coefficients (1e-7) cancel far below their magnitude (1).
 
     The tangent (double) root then splits into a complex pair with imaginary part 2.9e-5, above
     the near-real test of 1e-6: ``solve_batch`` answered "unreachable" while the scalar path
-    found the branch (residual 2e-16).  Pairs within √(ε · magnitude / |coefficients|) are kept now.
-    The two paths may still split the tangent differently (two branches 6e-5 rad apart, or one
+    found the branch (residual 2e-16).  Pairs within √(ε · magnitude / |coefficients|) are kept
+    now. The two paths may still split the tangent differently (two branches 6e-5 rad apart, or one
     merged): both reach the target.
     """
     chain = Chain(
@@ -94,7 +104,8 @@ def test_regression_pieper_batch_dropped_a_double_root_of_a_nearly_degenerate_qu
     assert all(contains_config(single.q, q, tol=1e-4) for q in batch[0].q)
 
 
-# A 0.1 m spherical-wrist arm whose axes 2 and 3 miss each other by 1e-12 m (the fuzz's intersecting_23, near = 1e-12)
+# A 0.1 m spherical-wrist arm whose axes 2 and 3 miss each other by 1e-12 m (the fuzz's
+# intersecting_23, near = 1e-12)
 _ARM_01 = Chain(
     [
         [0.16021416297716448, -0.818128926665578, 0.5522648652001644],
@@ -121,12 +132,15 @@ _ARM_01 = Chain(
 
 def test_regression_standard_dh_of_axes_1e12_apart_missed_the_chain_by_1e6():
     """
-    The D–H x axis between axes 1e-12 m apart was the difference of the two feet: 1e-5 rad off the common normal.
+    The D–H x axis between axes 1e-12 m apart was the difference of the two feet.
 
-    Before: pieper's branches on this 0.1 m arm all missed the pose by 1.1e-6 m (> the 1e-6 m tolerance:
-    "no candidate passed the FK check"), because its D–H model (α2, θ3 offset built on that x axis) was
-    not the chain.  Now x_i is z_{i-1} × z_i for non-parallel axes (the feet only pick its sign), and
-    otherwise the feet's difference with its z_{i-1} part removed: the D–H model is the chain to rounding.
+    1e-5 rad off the common normal.
+
+    Before: pieper's branches on this 0.1 m arm all missed the pose by 1.1e-6 m (> the 1e-6 m
+    tolerance: "no candidate passed the FK check"), because its D–H model (α2, θ3 offset built on
+    that x axis) was not the chain.  Now x_i is z_{i-1} × z_i for non-parallel axes (the feet only
+    pick its sign), and otherwise the feet's difference with its z_{i-1} part removed: the D–H
+    model is the chain to rounding.
     """
     from ik_core.model.dh import standard_dh_from_chain
 
@@ -141,7 +155,11 @@ def test_regression_standard_dh_of_axes_1e12_apart_missed_the_chain_by_1e6():
 
 
 def _arm_1km():
-    """Return a 1000 m spherical-wrist arm whose axes 2 and 3 miss by 1e-6 m (1e-9 of its size: "intersecting" to the structure test)."""
+    """
+    Return a 1000 m spherical-wrist arm whose axes 2 and 3 miss by 1e-6 m.
+
+    1e-9 of its size: "intersecting" to the structure test.
+    """
     points = np.array(
         [
             [-2.3250307746388343, -0.21879166393254573, -1.2459109472530652],
@@ -157,12 +175,15 @@ def _arm_1km():
 
 def test_regression_dual_quaternion_wrist_took_the_position_residual_into_its_angles():
     """
-    Step 3 aimed the wrist at a point 1 m along k6 from the reached wrist centre: the 1e-6 m position residual became 1e-6 rad.
+    Step 3 aimed the wrist at a point 1 m along k6 from the reached wrist centre.
 
-    Before: on this 1000 m arm every dual_quaternion branch missed the pose by 1.9e-3 to 2.9e-3 m (the wrist
-    angles 1e-6 rad off, times the 1000 m tool lever) and the answer at tolerance 1e-3 m was empty, while
-    the same arm at 1 m had all 8 branches.  Now v6 is the direction of the target's axis-6 line moved back
-    by q̂_123 (eq. (6)): the wrist angles do not depend on how exactly the wrist centre was reached.
+    The 1e-6 m position residual became 1e-6 rad.
+
+    Before: on this 1000 m arm every dual_quaternion branch missed the pose by 1.9e-3 to 2.9e-3 m
+    (the wrist angles 1e-6 rad off, times the 1000 m tool lever) and the answer at tolerance 1e-3 m
+    was empty, while the same arm at 1 m had all 8 branches.  Now v6 is the direction of the
+    target's axis-6 line moved back by q̂_123 (eq. (6)): the wrist angles do not depend on how
+    exactly the wrist centre was reached.
     """
     chain = _arm_1km()
     q_gen = np.array([0.86055566, -1.44647274, -2.88414841, -3.03774646, 1.96833496, 2.59341978])
@@ -179,12 +200,14 @@ def test_regression_dual_quaternion_wrist_took_the_position_residual_into_its_an
 
 def test_regression_pieper_nearly_parallel_axes_2_3_put_the_dh_frames_1e6_m_out():
     """
-    Axes 2 and 3 at 8e-7 rad: the common normal's feet, where the D–H frames sit, are 1.3e6 m out along them.
+    Axes 2 and 3 at 8e-7 rad.
 
-    Before: pieper (and paden_kahan's wrist-centre step, which uses it) built d2, d3 ~ 1.3e6 m on this 1 m
-    arm; F3 = |u|² + a1² cancels 1e12 m² down to 1 m², and every branch missed the pose by 2e-4 m
-    ("no candidate passed the FK check").  Now pieper refuses D–H levers above size/CONDITION_RATIO, and the
-    chain is solved on its idealized family (axes 2 ∥ 3) and refined.
+    The common normal's feet, where the D–H frames sit, are 1.3e6 m out along them.
+
+    Before: pieper (and paden_kahan's wrist-centre step, which uses it) built d2, d3 ~ 1.3e6 m on
+    this 1 m arm; F3 = |u|² + a1² cancels 1e12 m² down to 1 m², and every branch missed the pose by
+    2e-4 m ("no candidate passed the FK check").  Now pieper refuses D–H levers above
+    size/CONDITION_RATIO, and the chain is solved on its idealized family (axes 2 ∥ 3) and refined.
     """
     chain = Chain(
         [
@@ -228,12 +251,15 @@ def test_regression_pieper_nearly_parallel_axes_2_3_put_the_dh_frames_1e6_m_out(
 
 def test_regression_pieper_lost_a_tangent_branch_of_axes_1e11_rad_from_parallel():
     """
-    Axes 2 and 3 of a 0.1 m arm 1e-11 rad from parallel (taken as parallel by the D–H frames, exact to 1e-9).
+    Axes 2 and 3 of a 0.1 m arm 1e-11 rad from parallel.
 
-    The target is FK at a double root (the elbow stretched, θ3 ≈ 1e-10).  The model's 1e-12 m miss puts it
-    just outside the model's workspace: the double root split into t = ±2.3e-6 i, above the kept split
-    √(ε · magnitude / |b|), and pieper answered "unreachable" while paden_kahan found the branch.  The kept
-    split now also covers the model's measured miss (model_miss · magnitude); the FK check judges the pair.
+    Taken as parallel by the D–H frames, exact to 1e-9.
+
+    The target is FK at a double root (the elbow stretched, θ3 ≈ 1e-10).  The model's 1e-12 m miss
+    puts it just outside the model's workspace: the double root split into t = ±2.3e-6 i, above the
+    kept split √(ε · magnitude / |b|), and pieper answered "unreachable" while paden_kahan found
+    the branch.  The kept split now also covers the model's measured miss (model_miss · magnitude);
+    the FK check judges the pair.
     """
     chain = Chain(
         [
@@ -268,12 +294,15 @@ def test_regression_pieper_lost_a_tangent_branch_of_axes_1e11_rad_from_parallel(
 @pytest.mark.parametrize('alpha2', [1e-8, 1e-5, np.pi - 1e-8])
 def test_regression_dual_quaternion_divided_by_zero_when_axes_2_3_meet_nearly_parallel(alpha2):
     """
-    Axes 2 and 3 intersect (a2 = 0) at 1e-8 rad: SR{ω3∘ω2}² rounds to 1 and eq. (11) divided 0 by 0.
+    Axes 2 and 3 intersect (a2 = 0) at 1e-8 rad.
 
-    Before: RuntimeWarnings (divide by zero, invalid value) and inf/NaN arithmetic in the candidates;
-    at 1e-5 rad the divisions were finite but ill-conditioned.  Now dual_quaternion refuses angles with
-    sin below CONDITION_SIN with the reason, ``auto`` still solves the chain, and eq. (11) called on
-    exactly coincident axes returns no candidate (infeasible) without warnings.
+    SR{ω3∘ω2}² rounds to 1 and eq. (11) divided 0 by 0.
+
+    Before: RuntimeWarnings (divide by zero, invalid value) and inf/NaN arithmetic in the
+    candidates; at 1e-5 rad the divisions were finite but ill-conditioned.  Now dual_quaternion
+    refuses angles with sin below CONDITION_SIN with the reason, ``auto`` still solves the chain,
+    and eq. (11) called on exactly coincident axes returns no candidate (infeasible) without
+    warnings.
     """
     import warnings
 
@@ -300,11 +329,15 @@ def test_regression_dual_quaternion_divided_by_zero_when_axes_2_3_meet_nearly_pa
 @pytest.mark.parametrize('far', [1e300, -1.7e308, 1e100, 1e9])
 def test_regression_a_1e300_m_target_overflowed_in_every_solver(urdf_dir, urdf, far):
     """
-    A target 1e300 m away: overflow / invalid-value RuntimeWarnings from pieper, the subproblems and linalg (in the node log).
+    A target 1e300 m away.
 
-    Now a target beyond FAR_FACTOR (1e6) reach bounds (the sum of its links from joint 1's axis point; 1e9 m here) is answered
-    "unreachable" with that reason before any solver runs, by ``solve``, ``solve_batch`` (also among
-    reachable targets) and ``IkSession.solve_point``, with no warning.
+    Overflow / invalid-value RuntimeWarnings from pieper, the subproblems and linalg (in the node
+    log).
+
+    Now a target beyond FAR_FACTOR (1e6) reach bounds (the sum of its links from joint 1's axis
+    point; 1e9 m here) is answered "unreachable" with that reason before any solver runs, by
+    ``solve``, ``solve_batch`` (also among reachable targets) and ``IkSession.solve_point``, with
+    no warning.
     """
     import warnings
 
@@ -345,12 +378,14 @@ def test_regression_a_1e300_m_target_overflowed_in_every_solver(urdf_dir, urdf, 
 
 def test_regression_three_parallel_arm_1000_m_within_exactness_lost_most_poses():
     """
-    A 1000 m UR-like arm whose axes 5 and 6 miss by 4.3e-7 m and axes 3, 4 tilt 1e-9 rad: "exact" to the structure tests.
+    A 1000 m UR-like arm whose axes 5 and 6 miss by 4.3e-7 m and axes 3, 4 tilt 1e-9 rad.
 
-    Found by the UR-family fuzz (long profile).  Before: solved as exact, the branches missed by up to
-    2.2e-6 m (1e-9 of the size) and 42 of 50 random poses had no branch within the 1e-6 m tolerance.  Now
-    a chain deviating from its family by more than REFINE_DEVIATION (1e-12) is solved on its idealized
-    copy and every branch refined on the true chain.
+    "exact" to the structure tests.
+
+    Found by the UR-family fuzz (long profile).  Before: solved as exact, the branches missed by up
+    to 2.2e-6 m (1e-9 of the size) and 42 of 50 random poses had no branch within the 1e-6 m
+    tolerance.  Now a chain deviating from its family by more than REFINE_DEVIATION (1e-12) is
+    solved on its idealized copy and every branch refined on the true chain.
     """
     chain = Chain(
         [
@@ -386,13 +421,15 @@ def test_regression_three_parallel_arm_1000_m_within_exactness_lost_most_poses()
 
 def test_regression_pieper_lost_a_tangent_wrist_centre_at_theta3_near_pi():
     """
-    A 6R arm, axes 2 and 3 1e-12 rad from parallel, the wrist centre at a tangent with θ3 (D–H) ≈ π.
+    A 6R arm, axes 2 and 3 1e-12 rad from parallel.
+
+    The wrist centre at a tangent with θ3 (D–H) ≈ π.
 
     The closure quartic's t⁴ coefficient was 2e-13 of the others (t = tan(θ3/2) ≈ 5e12): above the
     "vanishes" test, so θ3 = π was not tried, and the double root at t = ∞ had split into the pair
-    ±2.3e6 i, so both branches through the generating configuration were lost (found by the 6R fuzz,
-    1500 derandomized examples).  θ3 = π is now a candidate whenever that coefficient is below 1e-6 of
-    the others; the single-target path hands such targets to the general one.
+    ±2.3e6 i, so both branches through the generating configuration were lost (found by the 6R
+    fuzz, 1500 derandomized examples).  θ3 = π is now a candidate whenever that coefficient is
+    below 1e-6 of the others; the single-target path hands such targets to the general one.
     """
     axes = np.array(
         [
@@ -452,16 +489,18 @@ def test_regression_pieper_lost_a_tangent_wrist_centre_at_theta3_near_pi():
 
 def test_regression_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_parallel():
     """
-    A 6R spherical wrist whose axes 2, 3 miss parallel by 1e-4 m / 0.237 m: too far to be idealized as parallel_23.
+    A 6R spherical wrist whose axes 2, 3 miss parallel by 1e-4 m / 0.237 m.
+
+    Too far to be idealized as parallel_23.
 
     It is solved exactly as a generic first three (Pieper's quartic for the wrist centre).  At a
     double-root target (the elbow at a tangent) all three solvers returned 4 branches, none within
-    2.4 rad of the generating configuration: the tangent pair was lost.  The D–H frames lie 397 m out
-    along axes 2, 3, so F3's constant term (d2² + d3² + 2 d2 c_α2 d3) cancels from 3e5 m² down to the
-    arm's size²: the coefficients carried ε·(d/size)² of rounding, the pair split into ±2.9e-5 i and the
-    kept tolerance (from ε·magnitude after the cancellation) dropped it.  ``closure_rounding`` now counts
-    the sizes before cancellation.  The chain is
-    the fuzz strategy's (wrist_6r_chains: seed 1000000, scale 0.2371…, parallel_23, near 1e-4, random
+    2.4 rad of the generating configuration: the tangent pair was lost.  The D–H frames lie 397 m
+    out along axes 2, 3, so F3's constant term (d2² + d3² + 2 d2 c_α2 d3) cancels from 3e5 m² down
+    to the arm's size²: the coefficients carried ε·(d/size)² of rounding, the pair split into
+    ±2.9e-5 i and the kept tolerance (from ε·magnitude after the cancellation) dropped it.
+    ``closure_rounding`` now counts the sizes before cancellation.  The chain is the fuzz
+    strategy's (wrist_6r_chains: seed 1000000, scale 0.2371…, parallel_23, near 1e-4, random
     wrist), rebuilt here.
     """
     from .fuzz_strategies import build_wrist_6r_chain
@@ -482,7 +521,8 @@ def test_regression_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_para
                 name,
                 sol.q,
             )  # 2 simple wrist centres + the merged tangent one, × 2 wrist flips
-    # the 3R position problem of the same arm, through pieper's 3R kernel (which must hand this root on)
+    # the 3R position problem of the same arm, through pieper's 3R kernel (which must hand this
+    # root on)
     from ik_core.model.families import classify_chain
     from ik_core.solvers.spherical_wrist import position_subchain, wrist_center_targets
 
@@ -498,10 +538,11 @@ def test_regression_tangent_pair_near_theta3_pi_judged_in_theta_not_in_t():
     """
     A 1 mm 3R arm (a1 = 0.1 mm, α2 = 0.1 rad) at a double root near θ3 = π (t = tan(θ3/2) ≈ −73.8).
 
-    Found by IK_FUZZ_LONG=1 (dh_3r_chains seed 4).  The tangent pair split into −73.845 ± 4e-4 i: in θ a
-    split of 1.5e-7 rad, but the near-real test was relative to 1 + |t| (5.4e-6 > 1e-6) and dropped it;
-    pieper returned 2 branches, the nearest 0.61 rad from the generating configuration.  The test is now
-    relative to 1 + |t|² (dθ = 2 dt/(1 + t²)), in the vectorized and the scalar path.
+    Found by IK_FUZZ_LONG=1 (dh_3r_chains seed 4).  The tangent pair split into −73.845 ± 4e-4 i:
+    in θ a split of 1.5e-7 rad, but the near-real test was relative to 1 + |t| (5.4e-6 > 1e-6) and
+    dropped it; pieper returned 2 branches, the nearest 0.61 rad from the generating configuration.
+    The test is now relative to 1 + |t|² (dθ = 2 dt/(1 + t²)), in the vectorized and the scalar
+    path.
     """
     from .fuzz_strategies import build_dh_3r_chain
 
@@ -528,12 +569,13 @@ def test_regression_refined_candidate_wandering_onto_another_branch_is_dropped()
     """
     A UR-like arm (three_parallel_6r_chains seed 29767: 3.3 cm, random wrist, 1e-12 tilt: idealized and refined).
 
-    Found by IK_FUZZ_LONG=1 (units test).  One idealized candidate (the other θ1) has no counterpart on the true
-    chain: Gauss–Newton wandered from it for 15 steps and stopped 2.7e-4 m (8e-6 of the size) from another
-    branch — inside the FK tolerance but 1e-5 rad from that branch, too far to merge.  At 1000× the size it was
-    a fifth branch; at 1× it converged onto a branch and flagged it ``double_root`` (no tangent there).  Now rows
-    not converged keep iterating up to REFINE_MAX_ITERATIONS and are dropped if still off, and a candidate
-    that ends on another's branch from a start far from it is dropped, not merged.
+    Found by IK_FUZZ_LONG=1 (units test).  One idealized candidate (the other θ1) has no
+    counterpart on the true chain: Gauss–Newton wandered from it for 15 steps and stopped 2.7e-4 m
+    (8e-6 of the size) from another branch — inside the FK tolerance but 1e-5 rad from that branch,
+    too far to merge.  At 1000× the size it was a fifth branch; at 1× it converged onto a branch
+    and flagged it ``double_root`` (no tangent there).  Now rows not converged keep iterating up to
+    REFINE_MAX_ITERATIONS and are dropped if still off, and a candidate that ends on another's
+    branch from a start far from it is dropped, not merged.
     """
     from .fuzz_strategies import build_three_parallel_chain
 
@@ -565,12 +607,15 @@ def test_regression_refined_candidate_wandering_onto_another_branch_is_dropped()
 
 def test_regression_wrist_near_its_fold_keeps_both_pk2_solutions():
     """
-    A random (non-orthogonal) spherical wrist 1e-5 from singular (wrist_6r_chains seed 63748, intersecting_12).
+    A random (non-orthogonal) spherical wrist 1e-5 from singular.
 
-    Found by IK_FUZZ_LONG=1.  PK2's two wrist solutions lay 3e-4 rad apart with γ² below PK_TOL (1e-9), which the
-    vectorized PK2 took for a tangent: one point between them, 1.5e-4 rad from each, so solve_batch returned one
-    branch and lost the generating configuration, while the scalar fast path found both.  PK2 now returns both
-    wherever γ survives the rounding snap; a true tangent (one solution) is flagged ``double_root``.
+    Wrist_6r_chains seed 63748, intersecting_12.
+
+    Found by IK_FUZZ_LONG=1.  PK2's two wrist solutions lay 3e-4 rad apart with γ² below PK_TOL
+    (1e-9), which the vectorized PK2 took for a tangent: one point between them, 1.5e-4 rad from
+    each, so solve_batch returned one branch and lost the generating configuration, while the
+    scalar fast path found both.  PK2 now returns both wherever γ survives the rounding snap; a
+    true tangent (one solution) is flagged ``double_root``.
     """
     from .fuzz_strategies import build_wrist_6r_chain
 
@@ -585,11 +630,14 @@ def test_regression_wrist_near_its_fold_keeps_both_pk2_solutions():
 
 def test_regression_flat_fold_tangent_pair_split_by_rounding_is_kept():
     """
-    A 1 m 3R arm with axes 2, 3 1e-4 rad from antiparallel (dh_3r_chains seed 117), at exact double roots.
+    A 1 m 3R arm with axes 2, 3 1e-4 rad from antiparallel (dh_3r_chains seed 117).
 
-    Found by IK_FUZZ_LONG=1.  Its fold is flat, so the rounding of the target alone split each tangent pair of the
-    quartic into ±1.3e-6 i (in θ), above the 1e-6 near-real test: both solvers' paths lost the generating
-    configuration (12 of 200 double roots).  Pairs within NEAR_REAL_PAIR = 1e-4 are now candidates, judged by FK.
+    At exact double roots.
+
+    Found by IK_FUZZ_LONG=1.  Its fold is flat, so the rounding of the target alone split each
+    tangent pair of the quartic into ±1.3e-6 i (in θ), above the 1e-6 near-real test: both solvers'
+    paths lost the generating configuration (12 of 200 double roots).  Pairs within NEAR_REAL_PAIR
+    = 1e-4 are now candidates, judged by FK.
     """
     from .fuzz_strategies import build_dh_3r_chain, singular_configuration, wrist_point
 
@@ -609,12 +657,15 @@ def test_regression_flat_fold_tangent_pair_split_by_rounding_is_kept():
 
 def test_regression_pieper_model_missing_the_chain_is_refined():
     """
-    A 3R arm with axes 2, 3 1.8e-8 rad from parallel (dh_3r_chains seed 3, 562 m), and the same ×1000.
+    A 3R arm with axes 2, 3 1.8e-8 rad from parallel (dh_3r_chains seed 3, 562 m).
 
-    Found by IK_FUZZ_LONG=1 (units test).  Pieper's D–H model missed the chain by 2e-9 of its size at 1000 km (the
-    common normal's foot between nearly parallel axes is ill-defined): both branches 2.1 mm off, above the 1 mm
-    tolerance, so the large arm had no branch while the small one had two.  A solver whose model misses the chain
-    by more than REFINE_DEVIATION now refines its branches on the true chain.
+    And the same ×1000.
+
+    Found by IK_FUZZ_LONG=1 (units test).  Pieper's D–H model missed the chain by 2e-9 of its size
+    at 1000 km (the common normal's foot between nearly parallel axes is ill-defined): both
+    branches 2.1 mm off, above the 1 mm tolerance, so the large arm had no branch while the small
+    one had two.  A solver whose model misses the chain by more than REFINE_DEVIATION now refines
+    its branches on the true chain.
     """
     from .fuzz_strategies import build_dh_3r_chain
 
@@ -635,13 +686,16 @@ def test_regression_pieper_model_missing_the_chain_is_refined():
 
 def test_regression_dual_quaternion_keeps_tangent_targets_of_a_nearly_exact_chain():
     """
-    A 2.3 cm spherical-wrist arm whose axes 2, 3 miss by 1e-12 m (wrist_6r_chains seed 1592523), at double roots.
+    A 2.3 cm spherical-wrist arm whose axes 2, 3 miss by 1e-12 m (wrist_6r_chains seed 1592523).
 
-    Found by IK_FUZZ_LONG=1.  The miss is 3e-11 of the size, but the exactness test compared it in metres with
-    1e-12, so the chain was taken as exact; at a tangent target the trilateration of eq. (9) (near axis 1, which
-    magnifies) came out z² = -2e-9 r1², beyond its 1e-9, and dual_quaternion answered "unreachable" (21 of 300).
-    The deviation is now relative (the chain is idealized and refined) and eq. (9)/(11) infeasible by less than
-    1e-6 give their closest point as a candidate for the FK check.
+    At double roots.
+
+    Found by IK_FUZZ_LONG=1.  The miss is 3e-11 of the size, but the exactness test compared it in
+    metres with 1e-12, so the chain was taken as exact; at a tangent target the trilateration of
+    eq. (9) (near axis 1, which magnifies) came out z² = -2e-9 r1², beyond its 1e-9, and
+    dual_quaternion answered "unreachable" (21 of 300). The deviation is now relative (the chain is
+    idealized and refined) and eq. (9)/(11) infeasible by less than 1e-6 give their closest point
+    as a candidate for the FK check.
     """
     from .fuzz_strategies import build_wrist_6r_chain, singular_configuration, wrist_point
 
@@ -662,13 +716,16 @@ def test_regression_dual_quaternion_keeps_tangent_targets_of_a_nearly_exact_chai
 
 def test_regression_newton_on_a_flat_closure_gave_an_angle_of_4e17_rad_and_a_wrong_branch():
     """
-    A 1 m 3R arm whose axes 2, 3 coincide to 1e-12 m and 6e-11 deg (dh_3r_chains seed 165398), at double roots.
+    A 1 m 3R arm whose axes 2, 3 coincide to 1e-12 m and 6e-11 deg (dh_3r_chains seed 165398).
 
-    Found by IK_FUZZ_LONG=1: a WRONG answer.  The closure is flat there, a Newton step on it sent θ3 to ±4e17 rad;
-    FK checked that angle and passed it, then finalize wrapped it to (-π, π], which keeps none of its digits: the
-    branch returned missed the target by 0.52 m (74 of 400 double roots).  Newton steps (pieper's polish and the
-    refinement) now stay in [-π, π], the scalar path wraps before its FK check, and finalize checks the wrapped
-    angles, which are the ones it returns.
+    At double roots.
+
+    Found by IK_FUZZ_LONG=1: a WRONG answer.  The closure is flat there, a Newton step on it sent
+    θ3 to ±4e17 rad; FK checked that angle and passed it, then finalize wrapped it to (-π, π],
+    which keeps none of its digits: the branch returned missed the target by 0.52 m (74 of 400
+    double roots).  Newton steps (pieper's polish and the refinement) now stay in [-π, π], the
+    scalar path wraps before its FK check, and finalize checks the wrapped angles, which are the
+    ones it returns.
     """
     from .fuzz_strategies import build_dh_3r_chain, fk_error, singular_configuration, wrist_point
 
@@ -698,9 +755,10 @@ def test_axes_2_3_coinciding_to_rounding_give_the_joint3_free_representative():
     """
     The chain of the test above (axes 2, 3 coincide to 1e-12 m and 6e-11 deg) at random targets.
 
-    Its closure is zero to within its own error, so its roots were noise: 1 to 3 branches flagged double_root,
-    varying from target to target.  A closure within FLAT_CLOSURE times its error of zero is now taken as
-    identically zero, as for exactly coincident axes: q3 = 0 as the representative, flagged ``joint3_free``.
+    Its closure is zero to within its own error, so its roots were noise: 1 to 3 branches flagged
+    double_root, varying from target to target.  A closure within FLAT_CLOSURE times its error of
+    zero is now taken as identically zero, as for exactly coincident axes: q3 = 0 as the
+    representative, flagged ``joint3_free``.
     """
     from .fuzz_strategies import build_dh_3r_chain, fk_error
 
@@ -734,13 +792,16 @@ def test_axes_2_3_coinciding_to_rounding_give_the_joint3_free_representative():
 )
 def test_regression_pk2_with_nearly_parallel_axes_lost_its_digits(scale, tiny, solver):
     """
-    Axes 2, 3 intersecting at 1e-3 rad (dh_3r_chains seed 0: a2 = 0, α2 = 1e-4 m / scale), solved by PK2.
+    Axes 2, 3 intersecting at 1e-3 rad (dh_3r_chains seed 0: a2 = 0, α2 = 1e-4 m / scale).
 
-    Found by IK_FUZZ_LONG=1.  PK2's α and β grow like 1/sin of the angle between the axes and cancelled in
-    γ² = (1 − α² − β² − 2αβb)/s²: an error of ε/s⁴ (2e-4 at s = 1e-3).  The branches were 1.4e-4 rad from
-    the generating configuration (inside the FK tolerance of a 0.1 m arm), and solve and solve_batch
-    differed by 1e-8.  ``pk2_plane_terms`` rearranges the terms (ε/s³ in γ²).  The dual-quaternion eq. (11)
-    is the same computation (its e1, e2, e3² are PK2's α, β, γ²): 2e-6 rad off at 1.8e-3 rad, same fix.
+    Solved by PK2.
+
+    Found by IK_FUZZ_LONG=1.  PK2's α and β grow like 1/sin of the angle between the axes and
+    cancelled in γ² = (1 − α² − β² − 2αβb)/s²: an error of ε/s⁴ (2e-4 at s = 1e-3).  The branches
+    were 1.4e-4 rad from the generating configuration (inside the FK tolerance of a 0.1 m arm), and
+    solve and solve_batch differed by 1e-8.  ``pk2_plane_terms`` rearranges the terms (ε/s³ in γ²).
+    The dual-quaternion eq. (11) is the same computation (its e1, e2, e3² are PK2's α, β, γ²): 2e-6
+    rad off at 1.8e-3 rad, same fix.
     """
     from .fuzz_strategies import build_dh_3r_chain
 

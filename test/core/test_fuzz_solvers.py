@@ -34,14 +34,13 @@ the problem, so at (near-)double roots the test asserts ``TANGENT_BOUND`` =
 1e-4 rad, not 1e-6 — or √(position_tolerance / size) on robots smaller than
 0.1 m, where the FK tolerance itself admits a branch that far from the tangent
 (a 1 cm robot: 1e-2 rad; fuzzing met 1.7e-4 rad there).  On a 6R arm the wrist turns an error δ of
-joints 1–3 into up to δ / σ of its own (the smallest singular value of the wrist axes' Jacobian), so
-joints 4–6 are held to that.  Targets that do not determine their configuration are
-not held to it: a joint flagged free (infinitely many solutions), a chain
-whose Jacobian is nearly rank-deficient everywhere (two axes almost
-coincident: σ₂ < 1e-4 · size), a singular set that is flat rather than a
-simple fold, and — on idealized (near-degenerate) chains — configurations
-near a singularity, where refinement may converge to the neighbouring branch
-(documented in docs/solvers.md).
+joints 1–3 into up to δ / σ of its own (the smallest singular value of the wrist axes' Jacobian),
+so joints 4–6 are held to that.  Targets that do not determine their configuration are not held to
+it: a joint flagged free (infinitely many solutions), a chain whose Jacobian is nearly
+rank-deficient everywhere (two axes almost coincident: σ₂ < 1e-4 · size), a singular set that is
+flat rather than a simple fold, and — on idealized (near-degenerate) chains — configurations near a
+singularity, where refinement may converge to the neighbouring branch (documented in
+docs/solvers.md).
 """
 
 import os
@@ -93,7 +92,11 @@ pytestmark = pytest.mark.filterwarnings('error::RuntimeWarning')
 
 
 def _tangent_bound(case):
-    """TANGENT_BOUND, or √(TOL / size) when larger: at a tangent the FK check itself admits that much (small robots)."""
+    """
+    TANGENT_BOUND, or √(TOL / size) when larger.
+
+    At a tangent the FK check itself admits that much (small robots).
+    """
     return max(TANGENT_BOUND, float(np.sqrt(TOL / case.chain.scale)))
 
 
@@ -102,7 +105,11 @@ def _has_free(sol):
 
 
 def _determined(case, choice):
-    """Which bound the generating configuration is held to: 1e-6, TANGENT_BOUND, or None (not determined; see module doc)."""
+    """
+    Which bound the generating configuration is held to.
+
+    1e-6, TANGENT_BOUND, or None (not determined; see module doc).
+    """
     if case.q_gen is None:
         return None
     sigma, fold = conditioning(case)
@@ -120,7 +127,11 @@ def _determined(case, choice):
 
 
 def check_case(case, solver):
-    """Every invariant of the module docstring for one case and one solver; returns the Solution or None (unsupported)."""
+    """
+    Every invariant of the module docstring for one case and one solver.
+
+    Returns the Solution or None (unsupported).
+    """
     chain, target = case.chain, case.target
     try:
         sol = solve(chain, target, solver=solver)
@@ -143,7 +154,8 @@ def check_case(case, solver):
         else:
             assert reason, name
     bound = _determined(case, choice)
-    # an aligned wrist at q5 = 0 fixes only q4 ± q6 (flagged wrist_singular where the solver sees it exactly)
+    # an aligned wrist at q5 = 0 fixes only q4 ± q6 (flagged wrist_singular where the solver sees
+    # it exactly)
     extra = (
         {'wrist_singular'}
         if case.kind == 'wrist_singular' and case.notes.get('wrist') == 'aligned'
@@ -152,7 +164,8 @@ def check_case(case, solver):
     if bound is not None and not _has_free(sol):
         per_joint = bound
         if bound > TOL and chain.n == 6 and case.notes.get('family') != 'three_parallel':
-            # a tangent of joints 1-3 leaves them `bound` off; the wrist turns that into bound / wrist_sigma
+            # a tangent of joints 1-3 leaves them `bound` off; the wrist turns that into bound /
+            # wrist_sigma
             per_joint = np.array(
                 [bound] * 3 + [bound / min(max(wrist_sigma(chain, case.q_gen), 1e-12), 1.0)] * 3
             )
@@ -160,8 +173,10 @@ def check_case(case, solver):
             assert any(
                 branch_matches(q, f | extra, case.q_gen, per_joint) for q, f in zip(s.q, s.flags)
             ), (name, solver, per_joint, s.q, s.reason)
-        # the two paths agree branch for branch when the FK tolerance is small against the robot; on a robot of
-        # 2e-6 m (lengths of 1e-6 m drawn at scale 1) a 1e-6 m tolerance admits near-solutions that one path
+        # the two paths agree branch for branch when the FK tolerance is small against the robot;
+        # on a robot of
+        # 2e-6 m (lengths of 1e-6 m drawn at scale 1) a 1e-6 m tolerance admits near-solutions that
+        # one path
         # polishes into the tolerance and the other does not (found by the long profile)
         if bound == TOL and TOL <= 1e-4 * chain.scale:
             assert sol.count == bat.count[0] and math_isclose_sets(sol.q, bat[0].q, 1e-9), (
@@ -195,12 +210,15 @@ def test_fuzz_6r_spherical_wrists_every_solver(case):
 @given(three_parallel_cases())
 def test_fuzz_6r_three_parallel_every_solver(case):
     """
-    UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly), no joint limits.
+    UR-family arms (axes 2 ∥ 3 ∥ 4; axes 5, 6 intersecting or skew; exact or nearly).
 
-    ``near`` tilts axes 3 and 4 by near/scale rad: well inside the structure tolerance the arm must be
-    solved (idealized and refined if not exact); far outside it, it is no longer of the family, and every
-    solver must refuse it (``UnsupportedChain``, checked in :func:`check_case`).  Found by the long
-    profile: near = 1e-4 m on a 1.7 cm arm tilts the axes by 0.46°, and the test expected a solution.
+    No joint limits.
+
+    ``near`` tilts axes 3 and 4 by near/scale rad: well inside the structure tolerance the arm must
+    be solved (idealized and refined if not exact); far outside it, it is no longer of the family,
+    and every solver must refuse it (``UnsupportedChain``, checked in :func:`check_case`).  Found
+    by the long profile: near = 1e-4 m on a 1.7 cm arm tilts the axes by 0.46°, and the test
+    expected a solution.
     """
     solved = _run_all_solvers(case)
     tilt = case.notes['near'] / case.scale

@@ -229,7 +229,9 @@ def test_unsupported_chains_are_refused_with_the_reason():
 
 def test_degenerate_arrangement_with_det_m_identically_zero_is_not_used():
     """
-    A spherical wrist opened at joint 1 makes M(x3) singular for every x3: refused, another shift used.
+    A spherical wrist opened at joint 1 makes M(x3) singular for every x3.
+
+    Refused, another shift used.
 
     The kernel names it (reason 3, not a silent empty answer); the probes skip that arrangement.
     """

@@ -1,4 +1,8 @@
-"""urdf/general_6r.urdf: generated from its D–H table, FK as the table, auto solves it by general."""
+"""
+urdf/general_6r.urdf: generated from its D–H table, FK as the table.
+
+Auto solves it by general.
+"""
 
 import importlib.util
 

@@ -18,7 +18,10 @@ def _unit(rng):
 
 def random_7r(rng, kind):
     """
-    Return a random 7R arm: ``'wrist'`` axes 1, 2 meet and 5, 6, 7 meet (an iiwa-like arm, held joint 3 or 4);
+    Return a random 7R arm.
+
+    ``'wrist'`` axes 1, 2 meet and 5, 6, 7 meet (an iiwa-like arm, held joint 3 or 4);.
+
     ``'shoulder'`` axes 1, 2, 3 meet (a Panda-like arm, held joint 7, solved reversed).
     """
     axes = [_unit(rng) for _ in range(7)]
@@ -33,7 +36,11 @@ def random_7r(rng, kind):
 
 
 def check_held(chain, q, held, respect_limits=False, tol=1e-9):
-    """Return the generating q is found with joint ``held`` at q[held]; full vectors, FK-checked; solve == solve_batch."""
+    """
+    Return the generating q is found with joint ``held`` at q[held]; full vectors, FK-checked.
+
+    Solve == solve_batch.
+    """
     T = chain.fk(q)
     name = chain.joint_names[held]
     sol = solve(chain, T, fixed_joints={name: q[held]}, respect_limits=respect_limits)
@@ -98,7 +105,8 @@ def test_a_batch_with_one_held_value_for_every_target():
 
 
 def test_flags_of_the_remaining_chain_are_in_the_arm_joint_numbers():
-    # iiwa, joint 3 held: the 6R is joints 1, 2, 4, 5, 6, 7; with q6 = 0 axes 5 and 7 align (a singular
+    # iiwa, joint 3 held: the 6R is joints 1, 2, 4, 5, 6, 7; with q6 = 0 axes 5 and 7 align (a
+    # singular
     # wrist) and the 6R's joint4_free is the arm's joint5_free
     chain = iiwa14_dh()
     q = np.array([0.3, 0.6, 0.2, -1.1, 0.4, 0.0, 0.5])

@@ -259,7 +259,11 @@ def test_near_degenerate_3r_with_paden_kahan_requested():
 
 
 def test_deviation_beyond_the_structure_tolerance_is_unsupported():
-    """Beyond the structure tolerance paden_kahan refuses; auto then solves it exactly by general."""
+    """
+    Beyond the structure tolerance paden_kahan refuses.
+
+    Auto then solves it exactly by general.
+    """
     true = perturb_axis(load_urdf(URDF_DIR / 'puma560.urdf'), 4, 0.05)
     with pytest.raises(UnsupportedChain, match='do not meet in one point'):
         solve(true, true.fk(np.zeros(6)), solver='paden_kahan')

@@ -166,7 +166,11 @@ def test_double_root_root_finder():
 
 
 def singular_configuration(chain, q12, lo=-np.pi, hi=np.pi):
-    """Return a configuration with a singular position Jacobian (two branches merge): det J = 0 in θ3."""
+    """
+    Return a configuration with a singular position Jacobian (two branches merge).
+
+    Det J = 0 in θ3.
+    """
 
     def det_j(t3):
         q = np.array([*q12, t3])
@@ -203,7 +207,11 @@ def test_double_root_tangent_target_keeps_the_branch_and_flags_it():
 
 
 def test_coincident_axes_2_3_closure_identically_zero():
-    """a2 = 0, α2 = 0: axes 2 and 3 coincide, every θ3 solves the closure; q3 = 0 representative."""
+    """
+    a2 = 0, α2 = 0: axes 2 and 3 coincide, every θ3 solves the closure.
+
+    Q3 = 0 representative.
+    """
     chain = Chain.from_dh(a=[1.0, 0.0, 0.8], alpha=[-np.pi / 2, 0.0, 0.0], d=[0.5, 0.3, 0.0])
     q = np.array([0.3, 0.5, 0.9])
     p = chain.fk_position(q)
@@ -259,7 +267,11 @@ def test_joint_limits_drop_and_expand_branches():
 
 
 def test_vectorized_and_per_target_limits_agree():
-    """Half-infinite and one-turn limits take the vectorized path; it must match expand_into_limits."""
+    """
+    Half-infinite and one-turn limits take the vectorized path.
+
+    It must match expand_into_limits.
+    """
     base = custom_3r_dh(1.0)
     limits = [[-0.5, np.inf], [-np.inf, 0.3], [-np.pi, np.pi]]
     chain = Chain(base.axes, base.points, base.home, limits=limits)

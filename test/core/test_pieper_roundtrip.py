@@ -69,7 +69,8 @@ def test_random_standard_dh_chains(capsys):
         box[solve(chain, p, solver='pieper', respect_limits=False).count] += 1
     with capsys.disabled():
         print(
-            f'\n[pieper random chains] FK targets: branch counts {dict(sorted(counts.items()))}, worst residual/scale {worst:.2e}'
+            f'\n[pieper random chains] FK targets: branch counts {dict(sorted(counts.items()))}, '
+            f'worst residual/scale {worst:.2e}'
         )
         print(f'[pieper random chains] box targets: branch counts {dict(sorted(box.items()))}')
     assert set(counts) <= {1, 2, 3, 4}

@@ -11,13 +11,15 @@ RNG = np.random.default_rng(77)
 
 def check_same(chain, p, respect_limits=True):
     if SOLVERS['pieper'].support(chain) is not None:
-        return False  # e.g. sin α1 below pieper's CONDITION_RATIO: solved on the idealized chain and refined
+        # e.g. sin α1 below pieper's CONDITION_RATIO: solved on the idealized chain and refined
+        return False
     fast = solve(chain, np.asarray(p, dtype=float), solver='pieper', respect_limits=respect_limits)
     general = solve_batch(
         chain, np.asarray(p)[None], solver='pieper', respect_limits=respect_limits
     )[0]
     if fast.count == 0 or any(fast.flags):
-        return False  # the generic case: free joints and double roots are the degenerate tests' business
+        # the generic case: free joints and double roots are the degenerate tests' business
+        return False
     assert fast.count == general.count
     assert np.allclose(fast.q, general.q, atol=1e-9), (
         fast.q,

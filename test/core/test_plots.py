@@ -1,4 +1,8 @@
-"""The pictures (ik_core.plot): what each figure draws, and the PNG files the command line writes."""
+"""
+The pictures (ik_core.plot).
+
+What each figure draws, and the PNG files the command line writes.
+"""
 
 import subprocess
 import sys
@@ -34,7 +38,10 @@ def png_size(path):
 
 
 def test_importing_ik_core_and_its_plot_package_does_not_import_matplotlib():
-    code = "import sys, ik_core, ik_core.plot, ik_core.plot.colors, ik_core.model; assert 'matplotlib' not in sys.modules, 'imported'"
+    code = (
+        'import sys, ik_core, ik_core.plot, ik_core.plot.colors, ik_core.model; assert '
+        "'matplotlib' not in sys.modules, 'imported'"
+    )
     r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
 

@@ -53,7 +53,11 @@ def test_quartic_real_roots_keeps_every_real_root():
 
 
 def test_near_double_real_roots_are_not_lost():
-    """Two real roots 1e-9 apart: the closed form may split them into a complex pair; the eigenvalues then decide."""
+    """
+    Two real roots 1e-9 apart: the closed form may split them into a complex pair.
+
+    The eigenvalues then decide.
+    """
     rng = np.random.default_rng(6)
     roots = rng.uniform(-3, 3, (3000, 4))
     roots[:, 1] = roots[:, 0] + 1e-9 * rng.uniform(0.1, 1.0, 3000)

@@ -1,4 +1,8 @@
-"""Chains solved from tool to base: every family reversed, the branches in the chain's own joint order."""
+"""
+Chains solved from tool to base.
+
+Every family reversed, the branches in the chain's own joint order.
+"""
 
 from ik_core import Chain, choose_solver, solve, solve_batch, SOLVERS, UnsupportedChain
 from ik_core.model.reversal import inverse_poses, reversed_chain
@@ -14,7 +18,11 @@ STRUCTURED = ('pieper', 'paden_kahan', 'dual_quaternion')
 
 
 def described_backwards(chain, limits=None):
-    """``chain`` described from its tool to its base, as a plain chain (nothing says it is reversed)."""
+    """
+    ``chain`` described from its tool to its base.
+
+    As a plain chain (nothing says it is reversed).
+    """
     r = reversed_chain(chain)
     return Chain(
         r.axes, r.points, r.home, joint_names=[f'j{i + 1}' for i in range(6)], limits=limits
@@ -22,7 +30,11 @@ def described_backwards(chain, limits=None):
 
 
 def check_round_trip(chain, q, solver='auto', respect_limits=False, tol=1e-9):
-    """Return the generating configuration is among the branches, each FK-checked, solve == solve_batch."""
+    """
+    Return the generating configuration is among the branches, each FK-checked.
+
+    Solve == solve_batch.
+    """
     T = chain.fk(q)
     one = solve(chain, T, solver=solver, respect_limits=respect_limits)
     bat = solve_batch(chain, T[None], solver=solver, respect_limits=respect_limits)[0]

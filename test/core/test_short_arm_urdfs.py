@@ -96,7 +96,11 @@ def test_px100_fk_equals_yourdfpy_and_the_xacro_numbers():
 
 
 def _published_so101_urdf(gen):
-    """Return the SO-101's joints with the maker's rpy as printed (1.5708 for pi/2: 3.7e-6 rad off)."""
+    """
+    Return the SO-101's joints with the maker's rpy as printed.
+
+    1.5708 for pi/2: 3.7e-6 rad off.
+    """
     num = lambda v: ' '.join(repr(float(x)) for x in v)  # noqa: E731
     links = ['base'] + [j[2] for j in gen.PUBLISHED] + [gen.TOOL[2]]
     parts = ['<robot name="so101_published">'] + [f'<link name="{n}"/>' for n in links]

@@ -46,7 +46,11 @@ def _home():
 
 
 def random_chain(n):
-    """Return a random chain of the family with n joints (axes flipped at random, arbitrary offsets)."""
+    """
+    Return a random chain of the family with n joints.
+
+    Axes flipped at random, arbitrary offsets.
+    """
     flip = lambda: RNG.choice([-1.0, 1.0])  # noqa: E731
     if n in (2, 3):
         k = _unit(RNG.normal(size=3))
@@ -67,7 +71,11 @@ def _target(chain, q):
 
 
 def _attitude(chain, T):
-    """Return the controlled components: the point and Rᵀ k1 (2R: the point; 3R: the whole pose)."""
+    """
+    Return the controlled components.
+
+    The point and Rᵀ k1 (2R: the point; 3R: the whole pose).
+    """
     if chain.n == 2:
         return T[:3, 3]
     if chain.n == 3:
@@ -194,7 +202,11 @@ def test_shipped_robots_random_configurations_within_limits(path):
 
 
 def test_px100_home_pose_reference_numbers():
-    """The xacro's offsets: tool at x = 0.035 + 0.1 + 0.063 + 0.023 + 0.027575, z = 0.05085 + 0.04225 + 0.1."""
+    """
+    The xacro's offsets: tool at x = 0.035 + 0.1 + 0.063 + 0.023 + 0.027575.
+
+    Z = 0.05085 + 0.04225 + 0.1.
+    """
     chain = load_urdf(PX100)
     assert np.allclose(chain.home[:3, 3], [0.248575, 0.0, 0.1931], atol=1e-12)
     sol = solve(chain, ArmTarget(position=(0.248575, 0.0, 0.1931), pitch=0.0))
@@ -203,7 +215,8 @@ def test_px100_home_pose_reference_numbers():
     wide = solve(
         chain, ArmTarget(position=(0.248575, 0.0, 0.1931), pitch=0.0), respect_limits=False
     )
-    # the waist turned by pi would need the wrist 0.362 m behind the shoulder; links 2, 3 reach 0.206
+    # the waist turned by pi would need the wrist 0.362 m behind the shoulder; links 2, 3 reach
+    # 0.206
     assert wide.count == 2 and np.allclose(wide.q[:, 0], 0.0)
     # the tool's attitude turned over (pitch pi): the same point only with the waist turned back
     back = solve(

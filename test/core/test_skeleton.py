@@ -1,4 +1,8 @@
-"""The stick-figure geometry (ik_core.model.skeleton) that the branch pictures and the RViz markers draw."""
+"""
+The stick-figure geometry that the branch pictures and the RViz markers draw.
+
+Ik_core.model.skeleton.
+"""
 
 from ik_core import load_urdf
 from ik_core.geometry import rotate_about_axis
@@ -30,7 +34,11 @@ def test_zero_configuration_is_the_chain_data_and_the_tool_is_fk(robot):
 
 @pytest.mark.parametrize('robot', ROBOTS)
 def test_turning_joint_i_rotates_the_tool_about_the_drawn_axis_i(robot):
-    """The drawn axis is where joint i really turns: FK(q + δ e_i) is the tool point rotated by δ about it."""
+    """
+    The drawn axis is where joint i really turns.
+
+    FK(q + δ e_i) is the tool point rotated by δ about it.
+    """
     chain = load_urdf(URDF_DIR / f'{robot}.urdf')
     for q in RNG.uniform(-np.pi, np.pi, (10, chain.n)):
         sk = chain.skeleton(q)

@@ -1,4 +1,8 @@
-"""Subproblem 6 against problems built from known angles (IK-Geo style): exact, θ = π, infeasible, degenerate."""
+"""
+Subproblem 6 against problems built from known angles (IK-Geo style).
+
+Exact, θ = π, infeasible, degenerate.
+"""
 
 from ik_core.subproblems import setups as S
 from ik_core.subproblems import sp6_two_circles

@@ -53,7 +53,11 @@ def test_pk2_exact_both_solutions_and_the_generator_among_them():
 
 
 def test_pk2_seed_branch_a_intermediate_points():
-    """custom_3R_new_0, θ3 = -125.989°: x± = (∓1.06102, .03631, .82939), (θ1, θ2) from the slide."""
+    """
+    custom_3R_new_0, θ3 = -125.989°.
+
+    X± = (∓1.06102, .03631, .82939), (θ1, θ2) from the slide.
+    """
     t = np.array([1.11855, 0.03631, 0.75])
     q = np.array([0.882624, 0.589970, 0.829387])
     r = pk2_two_axes(
@@ -133,7 +137,11 @@ def test_pk3_infeasible_gives_the_closest_angle():
 
 
 def test_pk3_lecture_values_for_custom_3r_new_0():
-    """θ3 ∈ {-125.989°, -170°}: the tool point's orbit about axis 3 at δ = 1.3472 from c = (0, 0, 1)."""
+    """
+    θ3 ∈ {-125.989°, -170°}.
+
+    The tool point's orbit about axis 3 at δ = 1.3472 from c = (0, 0, 1).
+    """
     c, r3, p = np.array([0, 0, 1.0]), np.array([2.0, 1.25, 1.0]), np.array([3.5, 1.25, 1.75])
     pd = np.array([0.882624, 0.589970, 1.829387])
     r = pk3_circle_sphere([0, 0, 1.0], p - r3, c - r3, np.linalg.norm(pd - c), tol=1e-6)
@@ -166,7 +174,11 @@ def test_sp4_exact_tangent_and_infeasible():
 
 
 def test_chained_pk3_then_pk2_solves_a_position_problem():
-    """Feed one subproblem into the next: PK3 gives θ3, PK2 gives (θ1, θ2) — the 3R decomposition."""
+    """
+    Feed one subproblem into the next.
+
+    PK3 gives θ3, PK2 gives (θ1, θ2) — the 3R decomposition.
+    """
     k1, k2, k3 = S.random_unit(RNG, 300), S.random_unit(RNG, 300), S.random_unit(RNG, 300)
     r3 = RNG.normal(size=(300, 3))
     p = RNG.normal(size=(300, 3))

@@ -260,7 +260,8 @@ def test_sp4_kernel_exact_tangent_infeasible_free():
         count, ta, tb, exact, free = _sp4(prob, i)
         assert exact and not free and count == 2 and in_range(ta) and in_range(tb)
         assert min(wrapped(ta, prob['theta'][i]), wrapped(tb, prob['theta'][i])) < 1e-6
-    # tangent: d at the top of the circle's heights, e = √(A² + B²): one exact solution, or, where the
+    # tangent: d at the top of the circle's heights, e = √(A² + B²): one exact solution, or, where
+    # the
     # rounding of d leaves the tangent a hair inside, two within √ε of it (finalize merges them)
     h = k = None
     for i in range(50):

@@ -1,7 +1,10 @@
 """
-The three-parallel 6R family (axes 2 ∥ 3 ∥ 4, the UR arms): random chains of both variants round-tripped,
-the UR5e from its D–H, singular wrists and shoulders, the θ1 = ±π/2 and θ5 = 0 neighbourhoods, refusals by
-the other solvers, and near-degenerate chains.
+The three-parallel 6R family (axes 2 ∥ 3 ∥ 4, the UR arms).
+
+Random chains of both variants round-tripped,.
+
+the UR5e from its D–H, singular wrists and shoulders, the θ1 = ±π/2 and θ5 = 0 neighbourhoods,
+refusals by the other solvers, and near-degenerate chains.
 """
 
 from ik_core import Chain, solve, solve_batch, UnsupportedChain
@@ -22,7 +25,11 @@ def _unit(rng):
 
 
 def random_three_parallel(rng, variant, scale=None):
-    """Random axes h1, h (axes 2-4, random signs), h5, h6 and points at a random scale; axes 5 and 6 meet for ``56_intersecting``."""
+    """
+    Random axes h1, h (axes 2-4, random signs), h5, h6 and points at a random scale.
+
+    Axes 5 and 6 meet for ``56_intersecting``.
+    """
     scale = 10 ** rng.uniform(-1, 1) if scale is None else scale
     h = _unit(rng)
     axes = [
@@ -43,7 +50,11 @@ def random_three_parallel(rng, variant, scale=None):
 
 
 def random_ur_like_dh(rng):
-    """UR-shaped standard D–H with random lengths and offsets: a = (0, a2, a3, 0, 0, 0), α = (±90, 0, 0, ±90, ±90, 0)°."""
+    """
+    UR-shaped standard D–H with random lengths and offsets.
+
+    A = (0, a2, a3, 0, 0, 0), α = (±90, 0, 0, ±90, ±90, 0)°.
+    """
     s = rng.choice([-1, 1], 3)
     return Chain.from_dh(
         d=[
@@ -174,7 +185,11 @@ def _w_radius(chain, q):
 
 
 def _shoulder_singular(chain, q):
-    """Q with q2 moved so that w has no component along the arm's plane ⟂ axis 1 (the radius is then |offset|)."""
+    """
+    Q with q2 moved so that w has no component along the arm's plane ⟂ axis 1.
+
+    The radius is then |offset|.
+    """
 
     def radial(t):
         qq = np.r_[q[0], t, q[2:]]
@@ -197,7 +212,11 @@ def test_shoulder_singular_ur5e_merges_the_two_theta1_and_flags_it():
 
 
 def test_shoulder_singular_without_offset_gives_the_theta1_zero_representative():
-    """d4 = 0: the arm's plane holds axis 1, and w on axis 1 frees θ1 (θ1 = 0 returned, flagged)."""
+    """
+    d4 = 0: the arm's plane holds axis 1.
+
+    And w on axis 1 frees θ1 (θ1 = 0 returned, flagged).
+    """
     chain = Chain.from_dh(**{**UR5E_DH, 'd': [0.1625, 0, 0, 0.0, 0.0997, 0.0996]})
     q = _shoulder_singular(chain, np.array([0.0, 0.0, 1.3, -0.4, 0.8, -0.6]))
     assert _w_radius(chain, q) < 1e-12
@@ -210,9 +229,12 @@ def test_shoulder_singular_without_offset_gives_the_theta1_zero_representative()
 @pytest.mark.parametrize('q1', [np.pi / 2, -np.pi / 2])
 def test_sweep_near_theta1_half_pi_and_theta5_zero_loses_no_branch(q1):
     """
-    A grid around θ1 = ±π/2 and θ5 = 0 (the textbook UR solutions' atan2/acos trouble spots): the generating
-    configuration is always found (or, within rounding of θ5 = 0, the singular representative with its θ1), and every branch
-    reproduces the target.
+    A grid around θ1 = ±π/2 and θ5 = 0 (the textbook UR solutions' atan2/acos trouble spots).
+
+    The generating.
+
+    configuration is always found (or, within rounding of θ5 = 0, the singular representative with
+    its θ1), and every branch reproduces the target.
     """
     chain = ur5e()
     base = RNG.uniform(-np.pi, np.pi, (6, 6))
@@ -225,7 +247,8 @@ def test_sweep_near_theta1_half_pi_and_theta5_zero_loses_no_branch(q1):
                 sol = solve(chain, T, respect_limits=False)
                 singular = [k for k in range(sol.count) if 'wrist_singular' in sol.flags[k]]
                 regular = [k for k in range(sol.count) if k not in singular]
-                # within ~4e-8 rad of θ5 = 0 or π, θ5 is snapped onto the singularity (cos θ5 cannot resolve it better)
+                # within ~4e-8 rad of θ5 = 0 or π, θ5 is snapped onto the singularity (cos θ5
+                # cannot resolve it better)
                 near = abs(np.sin(q5)) < 1e-6
                 assert sol.count >= 1 and np.all(
                     sol.residual[regular] < (1e-7 if near else 1e-9)
@@ -283,7 +306,10 @@ def test_near_degenerate_ur_is_idealized_then_refined():
 
 def test_skew_and_intersecting_solve_the_same_ur5e_when_axis_6_is_moved_along_its_normal():
     """
-    Moving the axis-6 point along axis 6 changes nothing; the skew path (SP6) on a chain whose axes 5 and 6 miss
+    Moving the axis-6 point along axis 6 changes nothing.
+
+    The skew path (SP6) on a chain whose axes 5 and 6 miss.
+
     by 1 mm agrees with a Newton-free check: every branch reproduces the target.
     """
     chain = ur5e()

@@ -1,4 +1,8 @@
-"""urdf/ur5e.urdf: generated from the D–H table, FK equal to D–H and yourdfpy, and its ±2π limits giving every turn of every branch."""
+"""
+urdf/ur5e.urdf: generated from the D–H table, FK equal to D–H and yourdfpy.
+
+And its ±2π limits giving every turn of every branch.
+"""
 
 import importlib.util
 import itertools
@@ -37,7 +41,11 @@ def test_urdf_fk_equals_dh_and_yourdfpy_and_limits_are_two_turns():
 
 
 def _copies(q):
-    """Every q + 2πk inside ±2π, per joint (q wrapped to (-π, π]): the expected multi-turn expansion."""
+    """
+    Every q + 2πk inside ±2π, per joint (q wrapped to (-π, π]).
+
+    The expected multi-turn expansion.
+    """
     per_joint = [
         [
             v + 2 * np.pi * k

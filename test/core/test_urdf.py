@@ -1,4 +1,8 @@
-"""URDF loading: the shipped custom 3R family, agreement with yourdfpy, and every malformed-file error."""
+"""
+URDF loading: the shipped custom 3R family, agreement with yourdfpy.
+
+And every malformed-file error.
+"""
 
 from pathlib import Path
 

@@ -196,7 +196,11 @@ class Client:
         return msg.header.stamp.sec
 
     def answer(self, stamp, timeout=10.0):
-        """(branches [positions], chosen positions) for the target with this stamp, or None on timeout."""
+        """
+        (branches [positions], chosen positions) for the target with this stamp.
+
+        Or None on timeout.
+        """
         if not spin_until(
             self.executor, lambda: any(m.header.stamp.sec == stamp for m in self.chosen), timeout
         ):
@@ -207,7 +211,11 @@ class Client:
         return branches, chosen
 
     def error_after(self, stamp, timeout=10.0):
-        """Return the diagnostics error message that follows a bad target (and check nothing was answered)."""
+        """
+        Return the diagnostics error message that follows a bad target.
+
+        And check nothing was answered.
+        """
         n0 = len(self.diagnostics)
         ok = spin_until(
             self.executor,
@@ -239,7 +247,11 @@ class Client:
         return r.successful, r.reason
 
     def send_path(self, points, R=None, times=None):
-        """Publish a nav_msgs/Path (orientation R, or all-zero quaternions: none; pose stamps from times); returns its stamp."""
+        """
+        Publish a nav_msgs/Path; returns its stamp.
+
+        Orientation R, or all-zero quaternions: none; pose stamps from times.
+        """
         import numpy as np
 
         msg = PathMsg()

@@ -1,5 +1,7 @@
 """
-A mixed-traffic soak of a running ik_node: the driver shared by test_node_soak.py and bench/robustness.py.
+A mixed-traffic soak of a running ik_node.
+
+The driver shared by test_node_soak.py and bench/robustness.py.
 
 Targets at ``rate`` Hz for ``seconds`` on ``/<node>/target``, in random order:
 valid (FK of random configurations of custom_3R_new), NaN, inf, huge (1e300),
@@ -250,7 +252,8 @@ def run_soak(
 
     while time.monotonic() < deadline and not matched():
         ex.spin_once(timeout_sec=0.05)
-    # probe handshake: offer a reachable target until it is answered, so no answer is lost to matching
+    # probe handshake: offer a reachable target until it is answered, so no answer is lost to
+    # matching
     probe = chain.fk_position(np.array([0.3, -0.4, 1.0]))
     stamp = 1
     while time.monotonic() < deadline:
@@ -273,7 +276,9 @@ def run_soak(
     n = int(seconds * rate)
     kinds = rng.choice(len(KINDS), size=n, p=WEIGHTS)
     kinds[-1] = (
-        0  # the last target is valid: the node answers in order, so its answer means every target was handled
+        # the last target is valid: the node answers in order, so its answer means every target was
+        # handled
+        0
     )
     q = rng.uniform(-np.pi, np.pi, (n, 3))
     points = chain.fk_position(q)

@@ -32,7 +32,11 @@ SITE = f'lib/python{sys.version_info.major}.{sys.version_info.minor}/site-packag
 
 @pytest.fixture(scope='module')
 def install(tmp_path_factory):
-    """Return the install space of a ``colcon build`` of this repository (its prefix ``install/ik_node``)."""
+    """
+    Return the install space of a ``colcon build`` of this repository.
+
+    Its prefix ``install/ik_node``.
+    """
     assert COLCON.is_file(), f'{COLCON} is missing: pip install colcon-common-extensions'
     ws = tmp_path_factory.mktemp('colcon_ws')
     env = {k: v for k, v in os.environ.items() if k != 'PYTHONPATH'}

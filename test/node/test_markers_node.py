@@ -1,4 +1,8 @@
-"""~/markers on a real ROS graph: one target marker, one arm per branch at its FK, stale arms cleared, rate cap, off switch."""
+"""
+~/markers on a real ROS graph.
+
+One target marker, one arm per branch at its FK, stale arms cleared, rate cap, off switch.
+"""
 
 from ik_core import load_urdf
 from ik_core.presets import preset
@@ -45,7 +49,11 @@ def _stamp(array):
 
 
 def markers_for(client, stamp, timeout=5.0):
-    """Return the MarkerArray of the target with this stamp (the rate cap may hold it up to one period)."""
+    """
+    Return the MarkerArray of the target with this stamp.
+
+    The rate cap may hold it up to one period.
+    """
     assert spin_until(
         client.executor, lambda: any(_stamp(a) == stamp for a in client.markers), timeout
     ), f'no markers for stamp {stamp}'

@@ -35,7 +35,8 @@ def test_seed_target_gives_the_four_branches_and_a_chosen_one(node_3r):
     for want in SEED_BRANCHES_DEG:
         assert any(np.allclose(np.degrees(b), want, atol=2e-3) for b in branches), want
     assert chosen in branches
-    # chosen: the branch closest to the zero configuration for the connection probe (the same target, no
+    # chosen: the branch closest to the zero configuration for the connection probe (the same
+    # target, no
     # external joint state yet), then closest to that previous answer: the same branch
     assert np.allclose(np.degrees(chosen), (-14.652, -6.606, -147.603), atol=2e-3)
     assert np.allclose(
@@ -205,7 +206,11 @@ BAD_PARAMETERS = [
 
 @pytest.fixture(scope='module')
 def refusals():
-    """Return the start-ups of BAD_ROBOTS, then BAD_PARAMETERS, in one process: (exit code, log) each."""
+    """
+    Return the start-ups of BAD_ROBOTS, then BAD_PARAMETERS, in one process.
+
+    (exit code, log) each.
+    """
     cases = [
         ['--ros-args', '-r', '__node:=ik_bad', '-p', f'urdf_path:={REPO / urdf}']
         for urdf, _ in BAD_ROBOTS
@@ -225,7 +230,11 @@ def test_start_up_fails_loudly_on_a_bad_robot(index, refusals):
 
 
 def test_params_file_and_python_dash_m():
-    """`ik_node --ros-args --params-file config/ik_node.yaml -p solver:=pieper` starts; so does `python -m ik_node`."""
+    """
+    `ik_node --ros-args --params-file config/ik_node.yaml -p solver:=pieper` starts.
+
+    So does `python -m ik_node`.
+    """
     proc = NodeProcess(
         'ik_params',
         extra_args=[
@@ -243,7 +252,11 @@ def test_params_file_and_python_dash_m():
 
 
 def _wait_for_log(proc, text, timeout=20.0):
-    """Read the node's log until ``text`` appears, then stop it with SIGTERM: (exit code, secs, log)."""
+    """
+    Read the node's log until ``text`` appears, then stop it with SIGTERM.
+
+    (exit code, secs, log).
+    """
     sel = selectors.DefaultSelector()
     sel.register(proc.proc.stdout, selectors.EVENT_READ)
     seen, deadline = '', time.monotonic() + timeout
@@ -258,7 +271,8 @@ def _wait_for_log(proc, text, timeout=20.0):
 def test_robot_description_and_a_frame_fixed_to_the_base(tmp_path, ros_context):
     """
     robot_description (URDF text, via a params file) wins over urdf_path; a target in a link fixed
-    to the base is moved into the base frame (the URDF here gets a 'world' root in front of base_link).
+    to the base is moved into the base frame (the URDF here gets a 'world' root in front of
+    base_link).
     """
     from ik_core.geometry import homogeneous, rot_z, transform_point
     import yaml
@@ -267,7 +281,8 @@ def test_robot_description_and_a_frame_fixed_to_the_base(tmp_path, ros_context):
 
     text = (REPO / 'urdf' / 'custom_3R_new.urdf').read_text()
     mount = (
-        '<link name="world"/><joint name="mount" type="fixed"><parent link="world"/><child link="base_link"/>'
+        '<link name="world"/><joint name="mount" type="fixed"><parent link="world"/><child '
+        'link="base_link"/>'
         '<origin xyz="1.0 -0.5 0.2" rpy="0 0 0.3"/></joint>'
     )
     text = text.replace('<link name="base_link">', mount + '<link name="base_link">', 1)

@@ -1,5 +1,8 @@
 """
-ik_node under faults: signals during a busy stream, a restart while clients keep publishing, a publisher
+ik_node under faults: signals during a busy stream, a restart while clients keep publishing.
+
+A publisher.
+
 killed mid-stream, subscribers that come and go, bad robot files.
 """
 
@@ -24,7 +27,8 @@ BAD = REPO / 'test' / 'data' / 'bad_urdf'
 
 
 # rclpy's own noise at interpreter exit: a Task whose __init__ the signal interrupted is collected
-# and its Future.__del__ reads an attribute never set (rclpy/task.py; seen once in CI, 1 of 2 signals)
+# and its Future.__del__ reads an attribute never set (rclpy/task.py; seen once in CI, 1 of 2
+# signals)
 _RCLPY_TASK_GC = re.compile(
     r'Exception ignored in: <function Future.__del__ at 0x[0-9a-f]+>\n'
     r'Traceback \(most recent call last\):\n(?:  .*\n)+?'
@@ -38,7 +42,11 @@ def _without_rclpy_task_gc_noise(out):
 
 @pytest.mark.parametrize('sig', [signal.SIGTERM, signal.SIGINT])
 def test_signal_during_a_busy_stream_exits_cleanly(ros_context, sig):
-    """The signal arrives half-way through a 1 kHz mixed stream, most likely while a callback is solving."""
+    """
+    The signal arrives half-way through a 1 kHz mixed stream.
+
+    Most likely while a callback is solving.
+    """
     proc = NodeProcess(f'ik_sig_{sig.name.lower()}')
     try:
         res = run_soak(
@@ -55,7 +63,8 @@ def test_signal_during_a_busy_stream_exits_cleanly(ros_context, sig):
         code, secs, out = proc.stop(sig)
     assert code == 0, out
     out = _without_rclpy_task_gc_noise(out)
-    # a callback still running when the signal shuts the context down cannot publish: one calm line, no error
+    # a callback still running when the signal shuts the context down cannot publish: one calm
+    # line, no error
     assert (
         'Traceback' not in out
         and 'internal error' not in out
@@ -65,7 +74,11 @@ def test_signal_during_a_busy_stream_exits_cleanly(ros_context, sig):
 
 
 def test_restart_while_a_client_keeps_publishing(ros_context):
-    """The node is stopped and started again under the same name; the client's publisher never goes away."""
+    """
+    The node is stopped and started again under the same name.
+
+    The client's publisher never goes away.
+    """
     chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
     rng = np.random.default_rng(21)
     proc = NodeProcess('ik_restart')
@@ -111,7 +124,11 @@ def test_restart_while_a_client_keeps_publishing(ros_context):
 
 
 def _wrong_answers(chain, messages, target_of_stamp):
-    """Answers (JointState) whose FK misses the target their stamp names; stamps not in ``target_of_stamp`` are skipped."""
+    """
+    Answers (JointState) whose FK misses the target their stamp names.
+
+    Stamps not in ``target_of_stamp`` are skipped.
+    """
     wrong = []
     for m in messages:
         p = target_of_stamp(m.header.stamp.sec)
@@ -138,7 +155,11 @@ def _start_publisher(node_name, first_stamp, rate_hz=200):
 
 
 def test_a_publisher_killed_mid_stream_then_a_new_one(ros_context):
-    """A separate client process is SIGKILLed while publishing; the node goes on and answers its successor."""
+    """
+    A separate client process is SIGKILLed while publishing.
+
+    The node goes on and answers its successor.
+    """
     chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
     first = {'killed': 10_000_000, 'new': 20_000_000}
     proc = NodeProcess('ik_pubkill')
@@ -179,7 +200,11 @@ def test_a_publisher_killed_mid_stream_then_a_new_one(ros_context):
 
 
 def test_subscribers_that_come_and_go_while_targets_stream(ros_context):
-    """20 times: a subscriber to ~/joint_states appears (reliable or best effort), hears a few answers, goes away."""
+    """
+    20 times: a subscriber to ~/joint_states appears (reliable or best effort).
+
+    Hears a few answers, goes away.
+    """
     chain = load_urdf(REPO / 'urdf' / 'custom_3R_new.urdf')
     rng = np.random.default_rng(33)
     proc = NodeProcess('ik_subflap')
@@ -221,7 +246,8 @@ def test_subscribers_that_come_and_go_while_targets_stream(ros_context):
     assert 'internal error' not in out and 'Traceback' not in out, out
 
 
-# each corpus file: the node exits non-zero at start-up and its log names the problem (urdf file, expected words)
+# each corpus file: the node exits non-zero at start-up and its log names the problem (urdf file,
+# expected words)
 CORPUS = [
     ('not_xml.urdf', 'not well-formed XML'),
     ('no_joints.urdf', 'no joints'),
@@ -266,7 +292,11 @@ def test_bad_robot_file_stops_the_node_at_start_up_with_a_readable_reason(
 
 
 def test_the_installed_node_exits_1_on_a_bad_robot_file():
-    """The console script itself, once: its exit code and its log (the others run in one process)."""
+    """
+    The console script itself, once.
+
+    Its exit code and its log (the others run in one process).
+    """
     name, expect = CORPUS[0]
     r = subprocess.run(
         [IK_NODE, '--ros-args', '-r', '__node:=ik_badfile', '-p', f'urdf_path:={BAD / name}'],

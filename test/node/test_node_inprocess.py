@@ -1,4 +1,8 @@
-"""The node object in this process (rclpy, no subprocess): a bug in a callback is reported, not fatal."""
+"""
+The node object in this process (rclpy, no subprocess).
+
+A bug in a callback is reported, not fatal.
+"""
 
 from geometry_msgs.msg import PointStamped
 from ik_node.node import IkNode
@@ -16,7 +20,8 @@ def node(ros_context):
 
 def test_an_internal_error_is_reported_and_the_node_keeps_answering(node, monkeypatch):
     published = []
-    # the node reuses one JointState (publish serializes it at once): keep what each publish was given
+    # the node reuses one JointState (publish serializes it at once): keep what each publish was
+    # given
     monkeypatch.setattr(
         node.pub_joint_states, 'publish', lambda m: published.append(list(m.position))
     )

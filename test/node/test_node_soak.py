@@ -1,5 +1,7 @@
 """
-ik_node under 1 kHz mixed traffic (issue 9): every valid target answered, no invalid one, memory flat.
+ik_node under 1 kHz mixed traffic (issue 9).
+
+Every valid target answered, no invalid one, memory flat.
 
 Beside the targets, joint states (100 Hz) and paths (5 Hz), valid and malformed in every way the
 node refuses (issue 21): each malformed one counted under its reason, each valid path's trajectory
@@ -57,8 +59,10 @@ def test_soak_mixed_traffic_at_1khz_with_solver_switches(ros_context):
     finally:
         code, _, out = proc.stop(signal.SIGTERM)
     print(
-        f'\nsoak {SECONDS:.0f} s at {res.rate:.0f} Hz: sent {res.sent}, answered {res.answered}, missing valid {res.valid_missing}, '
-        f'rejected by the node {res.rejected}, switches {res.param_switches}, drain {res.drain_seconds:.2f} s, '
+        f'\nsoak {SECONDS:.0f} s at {res.rate:.0f} Hz: sent {res.sent}, answered {res.answered}, '
+        f'missing valid {res.valid_missing}, '
+        f'rejected by the node {res.rejected}, switches {res.param_switches}, drain '
+        f'{res.drain_seconds:.2f} s, '
         f'node CPU {res.node_cpu:.1f} s, RSS {res.rss_before:.1f} -> {res.rss_after:.1f} MB; '
         f'joint states {res.joint_states_sent}, paths {res.paths_sent}, '
         f'trajectories {len(res.trajectories)}'

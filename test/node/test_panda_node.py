@@ -1,4 +1,8 @@
-"""ik_node on urdf/panda.urdf (7 joints): redundancy.joint holds one, ~/solutions are the branches for its value."""
+"""
+ik_node on urdf/panda.urdf (7 joints).
+
+Redundancy.joint holds one, ~/solutions are the branches for its value.
+"""
 
 from ik_core import load_urdf, solve
 import numpy as np
@@ -44,7 +48,8 @@ def node_panda(ros_context):
     yield client
     client.destroy()
     code, secs, out = proc.stop()
-    # the exit's speed is test_node's business (2 s); a 7-joint node's exit is only checked to be clean
+    # the exit's speed is test_node's business (2 s); a 7-joint node's exit is only checked to be
+    # clean
     assert code == 0 and secs < EXIT_BOUND_S, f'SIGINT: exit {code} after {secs:.2f} s\n{out}'
 
 

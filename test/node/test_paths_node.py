@@ -1,4 +1,8 @@
-"""Paths through the node: nav_msgs/Path → JointTrajectory, PointStamped streams, and their reports."""
+"""
+Paths through the node.
+
+Nav_msgs/Path → JointTrajectory, PointStamped streams, and their reports.
+"""
 
 from ik_core import load_urdf
 from ik_core.experiments import dq_paper

@@ -1,5 +1,8 @@
 """
-ik_node on urdf/ur5e.urdf (three parallel axes): PoseStamped targets answered with every branch, with and
+ik_node on urdf/ur5e.urdf (three parallel axes).
+
+PoseStamped targets answered with every branch, with and.
+
 without the ±2π joint limits (every turn of every branch, or the wrapped set).
 """
 
@@ -35,7 +38,11 @@ PROBE_Q = np.array(
 
 
 def _start(ros_context, name, params):
-    """Return a node on the UR5e whose point targets take the probe pose's orientation, so the connection probe is a regular pose."""
+    """
+    Return a node on the UR5e whose point targets take the probe pose's orientation.
+
+    So the connection probe is a regular pose.
+    """
     T = load_urdf(URDF).fk(PROBE_Q)
     rpy = '[' + ','.join(repr(float(v)) for v in matrix_to_xyz_fixed(T[:3, :3])) + ']'
     proc, client = _node_and_client(
