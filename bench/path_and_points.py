@@ -176,27 +176,27 @@ class Bench:
         rss_peak = peak.stop()
         during = [s for s, t in sent.items() if t < t_traj]
         lat = np.array([(self.arrived[s] - sent[s]) * 1e3 for s in during if s in self.arrived])
-        return dict(
-            points=len(during),
-            answered=lat.size,
-            lat=lat,
-            path_s=t_traj - t0,
-            rss0=rss0,
-            rss_peak=rss_peak,
-        )
+        return {
+            'points': len(during),
+            'answered': lat.size,
+            'lat': lat,
+            'path_s': t_traj - t0,
+            'rss0': rss0,
+            'rss_peak': rss_peak,
+        }
 
     def run_idle(self, points, seconds):
         sent = self.points_while(points, lambda: False, seconds)
         self.spin_for(0.5)
         lat = np.array([(self.arrived[s] - t) * 1e3 for s, t in sent.items() if s in self.arrived])
-        return dict(
-            points=len(sent),
-            answered=lat.size,
-            lat=lat,
-            path_s=np.nan,
-            rss0=rss_mb(self.proc.pid),
-            rss_peak=np.nan,
-        )
+        return {
+            'points': len(sent),
+            'answered': lat.size,
+            'lat': lat,
+            'path_s': np.nan,
+            'rss0': rss_mb(self.proc.pid),
+            'rss_peak': np.nan,
+        }
 
     def close(self):
         self.ex.remove_node(self.client)

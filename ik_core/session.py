@@ -251,13 +251,13 @@ class IkSession:
         target = np.array(
             home[:3, 3] if self.target_kind() == 'point' else home
         )  # a writeable copy
-        settings = dict(
-            solver=self.solver,
-            respect_limits=self.respect_limits,
-            position_tolerance=self.position_tolerance,
-            structure_tolerance=self.structure_tolerance,
-            fixed_joints=self._held(),
-        )
+        settings = {
+            'solver': self.solver,
+            'respect_limits': self.respect_limits,
+            'position_tolerance': self.position_tolerance,
+            'structure_tolerance': self.structure_tolerance,
+            'fixed_joints': self._held(),
+        }
         solve(self.chain, target, **settings)
         # and a path's chunks: their batch kernels (~25 MB of machine code with every family) were
         # loaded by the first path, which waited for them
@@ -689,14 +689,14 @@ class IkSession:
         with self.lock:
             self.stats.received += 1
             ref, _ = self.current_reference()
-            settings = dict(
-                solver=self.solver,
-                respect_limits=self.respect_limits,
-                position_tolerance=self.position_tolerance,
-                structure_tolerance=self.structure_tolerance,
-                partial_pose=self.partial_pose,
-                fixed_joints=self._held(),
-            )
+            settings = {
+                'solver': self.solver,
+                'respect_limits': self.respect_limits,
+                'position_tolerance': self.position_tolerance,
+                'structure_tolerance': self.structure_tolerance,
+                'partial_pose': self.partial_pose,
+                'fixed_joints': self._held(),
+            }
             pose_kind = self.target_kind() == 'pose'
             tool_R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
             jump_threshold = self.jump_threshold

@@ -31,7 +31,7 @@ _DEG = np.pi / 180.0
 
 def family_chains():
     """One chain per family the solvers handle: ``{name: Chain}``."""
-    seed = dict(a=[1.0, 2.0, 1.5], alpha=[-90 * _DEG, 90 * _DEG, 0.0], d=[1.0, 1.25, 0.75])
+    seed = {'a': [1.0, 2.0, 1.5], 'alpha': [-90 * _DEG, 90 * _DEG, 0.0], 'd': [1.0, 1.25, 0.75]}
     return {
         '3r_generic': Chain.from_dh(**seed),
         '3r_intersecting_12': Chain.from_dh(**{**seed, 'a': [0.0, 2.0, 1.5]}),

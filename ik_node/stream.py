@@ -171,7 +171,7 @@ class StreamClient:
         self.pub_point = self.node.create_publisher(PointStamped, f'{ns}/target', 1000)
         self.pub_path = self.node.create_publisher(Path, f'{ns}/path', 10)
         self.params = self.node.create_client(SetParameters, f'{ns}/set_parameters')
-        self.msgs = dict(PointStamped=PointStamped, Path=Path)
+        self.msgs = {'PointStamped': PointStamped, 'Path': Path}
 
     def _diag(self, msg):
         self.diagnostics.extend(

@@ -46,16 +46,16 @@ URDF_DIR = Path(__file__).resolve().parents[1] / 'urdf'
 DEG = math.pi / 180.0
 
 ARMS = {
-    'panda': dict(
-        title="Franka Emika Panda, Craig (modified) D-H from Franka's FCI documentation",
-        convention='modified',
-        a=(0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088),
-        d=(0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0),
-        alpha=(0.0, -90.0, 90.0, 90.0, -90.0, 90.0, 90.0),
-        offset=(0.0,) * 7,
-        tool_d=0.107,
-        base_rx=0.0,
-        limits=(
+    'panda': {
+        'title': "Franka Emika Panda, Craig (modified) D-H from Franka's FCI documentation",
+        'convention': 'modified',
+        'a': (0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088),
+        'd': (0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0),
+        'alpha': (0.0, -90.0, 90.0, 90.0, -90.0, 90.0, 90.0),
+        'offset': (0.0,) * 7,
+        'tool_d': 0.107,
+        'base_rx': 0.0,
+        'limits': (
             (-2.8973, 2.8973),
             (-1.7628, 1.7628),
             (-2.8973, 2.8973),
@@ -64,27 +64,27 @@ ARMS = {
             (-0.0175, 3.7525),
             (-2.8973, 2.8973),
         ),
-        effort=(87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0),
-        velocity=(2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
-    ),
-    'iiwa14': dict(
-        title="KUKA LBR iiwa 14 R820, standard D-H (link lengths of KUKA's data sheet)",
-        convention='standard',
-        a=(0.0,) * 7,
-        d=(0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.126),
-        alpha=(-90.0, 90.0, 90.0, -90.0, -90.0, 90.0, 0.0),
-        offset=(0.0,) * 7,
-        tool_d=0.0,
-        base_rx=0.0,
-        limits=tuple((-v * DEG, v * DEG) for v in (170, 120, 170, 120, 170, 120, 175)),
-        effort=(320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0),
-        velocity=tuple(v * DEG for v in (85, 85, 100, 75, 130, 135, 135)),
-    ),
-    'gen3': dict(
-        title="Kinova Gen3 7-DOF, standard D-H of Kinova's Gen3 user guide (base Rx(180 deg))",
-        convention='standard',
-        a=(0.0,) * 7,
-        d=(
+        'effort': (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0),
+        'velocity': (2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
+    },
+    'iiwa14': {
+        'title': "KUKA LBR iiwa 14 R820, standard D-H (link lengths of KUKA's data sheet)",
+        'convention': 'standard',
+        'a': (0.0,) * 7,
+        'd': (0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.126),
+        'alpha': (-90.0, 90.0, 90.0, -90.0, -90.0, 90.0, 0.0),
+        'offset': (0.0,) * 7,
+        'tool_d': 0.0,
+        'base_rx': 0.0,
+        'limits': tuple((-v * DEG, v * DEG) for v in (170, 120, 170, 120, 170, 120, 175)),
+        'effort': (320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0),
+        'velocity': tuple(v * DEG for v in (85, 85, 100, 75, 130, 135, 135)),
+    },
+    'gen3': {
+        'title': "Kinova Gen3 7-DOF, standard D-H of Kinova's Gen3 user guide (base Rx(180 deg))",
+        'convention': 'standard',
+        'a': (0.0,) * 7,
+        'd': (
             -(0.1564 + 0.1284),
             -(0.0054 + 0.0064),
             -(0.2104 + 0.2104),
@@ -93,11 +93,11 @@ ARMS = {
             0.0,
             -(0.1059 + 0.0615),
         ),
-        alpha=(90.0, 90.0, 90.0, 90.0, 90.0, 90.0, 180.0),
-        offset=(0.0, 180.0, 180.0, 180.0, 180.0, 180.0, 180.0),
-        tool_d=0.0,
-        base_rx=180.0,
-        limits=(
+        'alpha': (90.0, 90.0, 90.0, 90.0, 90.0, 90.0, 180.0),
+        'offset': (0.0, 180.0, 180.0, 180.0, 180.0, 180.0, 180.0),
+        'tool_d': 0.0,
+        'base_rx': 180.0,
+        'limits': (
             (-math.inf, math.inf),
             (-2.24, 2.24),
             (-math.inf, math.inf),
@@ -106,19 +106,19 @@ ARMS = {
             (-2.09, 2.09),
             (-math.inf, math.inf),
         ),
-        effort=(39.0, 39.0, 39.0, 39.0, 9.0, 9.0, 9.0),
-        velocity=(1.3963, 1.3963, 1.3963, 1.3963, 1.2218, 1.2218, 1.2218),
-    ),
-    'irb6640': dict(
-        title="ABB IRB 6640-180/2.55, standard D-H of ABB's product specification dimensions",
-        convention='standard',
-        a=(0.32, 1.075, 0.2, 0.0, 0.0, 0.0),
-        d=(0.78, 0.0, 0.0, 1.1425, 0.0, 0.2),
-        alpha=(-90.0, 0.0, -90.0, 90.0, -90.0, 0.0),
-        offset=(0.0, -90.0, 0.0, 0.0, 0.0, 0.0),
-        tool_d=0.0,
-        base_rx=0.0,
-        limits=(
+        'effort': (39.0, 39.0, 39.0, 39.0, 9.0, 9.0, 9.0),
+        'velocity': (1.3963, 1.3963, 1.3963, 1.3963, 1.2218, 1.2218, 1.2218),
+    },
+    'irb6640': {
+        'title': "ABB IRB 6640-180/2.55, standard D-H of ABB's product specification dimensions",
+        'convention': 'standard',
+        'a': (0.32, 1.075, 0.2, 0.0, 0.0, 0.0),
+        'd': (0.78, 0.0, 0.0, 1.1425, 0.0, 0.2),
+        'alpha': (-90.0, 0.0, -90.0, 90.0, -90.0, 0.0),
+        'offset': (0.0, -90.0, 0.0, 0.0, 0.0, 0.0),
+        'tool_d': 0.0,
+        'base_rx': 0.0,
+        'limits': (
             (-170 * DEG, 170 * DEG),
             (-65 * DEG, 85 * DEG),
             (-180 * DEG, 70 * DEG),
@@ -126,9 +126,9 @@ ARMS = {
             (-120 * DEG, 120 * DEG),
             (-360 * DEG, 360 * DEG),
         ),
-        effort=(0.0,) * 6,
-        velocity=tuple(v * DEG for v in (100, 90, 90, 170, 140, 190)),
-    ),
+        'effort': (0.0,) * 6,
+        'velocity': tuple(v * DEG for v in (100, 90, 90, 170, 140, 190)),
+    },
 }
 
 

@@ -46,12 +46,12 @@ ARC_END = np.array([298.85, 49.85, 1161.31]) * MM
 ARC_TOOL_R = np.array(
     [[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
 )  # Rz(-90°) · home (home = I)
-DEMO_ARC = dict(
-    center=np.array([0.5, 0.4, 0.7]),
-    axis=np.array([0.0, 0.0, 1.0]),
-    start=np.array([0.7, 0.4, 0.7]),
-    angle=np.pi,
-)
+DEMO_ARC = {
+    'center': np.array([0.5, 0.4, 0.7]),
+    'axis': np.array([0.0, 0.0, 1.0]),
+    'start': np.array([0.7, 0.4, 0.7]),
+    'angle': np.pi,
+}
 URDF = Path(__file__).resolve().parents[2] / 'urdf' / 'dq_6r.urdf'
 
 

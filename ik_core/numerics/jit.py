@@ -137,7 +137,7 @@ CACHE_DIR = _cache_base() / ('kernels-' + _source_hash())
 # if the user set none) in CACHE_DIR
 numba.config.CACHE_DIR = str(CACHE_DIR)
 
-_OPTIONS = dict(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+_OPTIONS = {'cache': True, 'nogil': True, 'error_model': 'numpy', 'boundscheck': False}
 
 
 def kernel(fn):

@@ -29,7 +29,7 @@ def rotate(k, theta, p):
 def pk1_setup(rng, n):
     k, p = random_unit(rng, n), rng.normal(size=(n, 3))
     theta = rng.uniform(-np.pi, np.pi, n)
-    return dict(k=k, p=p, q=rotate(k, theta, p), theta=theta)
+    return {'k': k, 'p': p, 'q': rotate(k, theta, p), 'theta': theta}
 
 
 def pk1_error(prob, theta):
@@ -41,7 +41,7 @@ def pk2_setup(rng, n):
     k1, k2, p = random_unit(rng, n), random_unit(rng, n), rng.normal(size=(n, 3))
     t1, t2 = rng.uniform(-np.pi, np.pi, n), rng.uniform(-np.pi, np.pi, n)
     q = rotate(k1, t1, rotate(k2, t2, p))
-    return dict(k1=k1, k2=k2, p=p, q=q, theta1=t1, theta2=t2)
+    return {'k1': k1, 'k2': k2, 'p': p, 'q': q, 'theta1': t1, 'theta2': t2}
 
 
 def pk2_setup_ls(rng, n):
@@ -75,7 +75,7 @@ def pk3_setup(rng, n):
     k, p, q = random_unit(rng, n), rng.normal(size=(n, 3)), rng.normal(size=(n, 3))
     theta = rng.uniform(-np.pi, np.pi, n)
     delta = np.linalg.norm(rotate(k, theta, p) - q, axis=1)
-    return dict(k=k, p=p, q=q, delta=delta, theta=theta)
+    return {'k': k, 'p': p, 'q': q, 'delta': delta, 'theta': theta}
 
 
 def pk3_setup_tangent(rng, n):
@@ -109,7 +109,7 @@ def sp4_setup(rng, n):
     h, k, p = random_unit(rng, n), random_unit(rng, n), rng.normal(size=(n, 3))
     theta = rng.uniform(-np.pi, np.pi, n)
     d = np.sum(h * rotate(k, theta, p), axis=1)
-    return dict(h=h, k=k, p=p, d=d, theta=theta)
+    return {'h': h, 'k': k, 'p': p, 'd': d, 'theta': theta}
 
 
 def sp4_setup_ls(rng, n):

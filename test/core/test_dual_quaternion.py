@@ -225,7 +225,7 @@ def test_dual_quaternion_solve_equals_solve_batch_on_dq_6r():
     bat = _assert_solve_equals_batch(chain, T)
     assert np.all(bat.count[10:200] == 8)
     assert any('wrist_singular' in f for i in range(10) for f in bat[i].flags)
-    reasons = set(r.split(':')[1] for r in bat.reasons[200:] if r)
+    reasons = {r.split(':')[1] for r in bat.reasons[200:] if r}
     assert reasons == {
         ' the circle C_y of the target about axis 1 (eq. (9)) misses the sphere |x - D| = |u| of '
         'the 2-DOF workspace',

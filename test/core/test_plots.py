@@ -103,7 +103,7 @@ def test_path_figure_marks_the_unreachable_steps_of_the_paper_arc():
     verified = next(line for line in ax3.get_lines() if line.get_label().startswith('verified'))
     v = np.array(verified.get_data_3d()).T
     assert np.allclose(v[:6], arc.points[:6], atol=1e-9) and np.all(np.isnan(v[6:]))
-    assert len([p for p in axq.patches]) == 45  # one red band per unreachable step
+    assert len(list(axq.patches)) == 45  # one red band per unreachable step
     assert '6/51 steps solved' in fig._suptitle.get_text()
 
 
