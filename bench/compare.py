@@ -1,6 +1,8 @@
 """
-One benchmark, every solver in the same process on the same targets: ours and the peers a user
-would pick instead (EAIK, IK-Geo, Robotics Toolbox ik_LM / ikine_LM / analytic_ik, ikpy, PyBullet).
+Run one benchmark: every solver in the same process on the same targets.
+
+Ours and the peers a user would pick instead (EAIK, IK-Geo, Robotics Toolbox ik_LM / ikine_LM /
+analytic_ik, ikpy, PyBullet).
 Prints a table per robot and writes bench/RESULTS.md. Run by ``make bench`` in its own venv
 (.venv-bench) with the peers from PyPI.
 
@@ -130,7 +132,11 @@ BATCH_REPEATS = 3
 
 
 def best_of(repeats, fn):
-    """Return ``(result, µs)``: the last result and the shortest of ``repeats`` timed runs of ``fn()``."""
+    """
+    Return ``(result, µs)``: the last result and the fastest of ``repeats`` runs.
+
+    µs is the shortest of the ``repeats`` timed runs of ``fn()``.
+    """
     best = np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -141,7 +147,11 @@ def best_of(repeats, fn):
 
 # ------------------------------------------------------------------ ours
 def ours(chain, targets, q_true, calls, fixed=None):
-    """Our solvers' rows; ``fixed`` ({joint: rad}) holds a joint of a 7-DOF arm for every target."""
+    """
+    Return our solvers' rows.
+
+    ``fixed`` ({joint: rad}) holds a joint of a 7-DOF arm for every target.
+    """
     from ik_core.model.held import held_chain
     from ik_core.solvers import choose_solver
 
@@ -208,7 +218,11 @@ def eaik_rows(chain, targets, q_true, calls, true, fixed=None):
     )  # EAIK's tool frame has the last joint's orientation
 
     def full(Q):
-        """EAIK's branches as full vectors (with fixed axes it returns the free joints' angles)."""
+        """
+        Return EAIK's branches as full vectors.
+
+        With fixed axes EAIK returns the free joints' angles only.
+        """
         Q = np.asarray(Q, dtype=float).reshape(
             -1, np.asarray(Q).shape[-1] if np.size(Q) else chain.n
         )
@@ -276,7 +290,8 @@ def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
         return [Row('IK-Geo', note='not run: the ik-geo package solves 6- and 7-DOF arms only')]
     H, P = hp_of(chain)
     RM = chain.home[:3, :3]
-    cols = lambda T: (T[:3, :3] @ RM.T).T.tolist()  # noqa: E731  ik_geo passes rotations as lists of columns
+    # ik_geo passes rotations as lists of columns
+    cols = lambda T: (T[:3, :3] @ RM.T).T.tolist()  # noqa: E731
     probe = targets[0]
     for ctor in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None]):
         robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
@@ -361,7 +376,7 @@ def rtb_rows(chain, targets, q_true, calls, true, rng):
 
 def rtb_analytic_rows(chain, targets, q_true, calls, true):
     """
-    RTB's closed-form ``DHRobot.analytic_ik()``.
+    Return the rows of RTB's closed-form ``DHRobot.analytic_ik()``.
 
     Symbolic derivation once, then every solution per pose.
     """
@@ -401,7 +416,7 @@ def rtb_analytic_rows(chain, targets, q_true, calls, true):
 
 def rtb_python_rows(chain, targets, q_true, calls, true, rng):
     """
-    RTB's pure-Python ``ikine_LM``.
+    Return the rows of RTB's pure-Python ``ikine_LM``.
 
     A Python numerical peer: the ≥ 100× target is measured against it.
     """
@@ -610,7 +625,9 @@ def target_lines(results, extras):
 
 def breakdown(chain, targets, calls=2000):
     """
-    (solve(), Python entry, compiled call, compiled work) median µs over ``calls`` single calls of ``auto``.
+    Return (solve(), Python entry, compiled call, compiled work) median µs of ``auto``.
+
+    Each over ``calls`` single calls.
 
     The compiled call is :class:`~ik_core.pipeline.SinglePlan`'s kernel called directly (numba's
     dispatch of its three arguments included); the compiled work is the same kernel's time inside
@@ -809,7 +826,7 @@ def fmt(rows, robot):
     )
     lines = [head, '|' + '---|' * 9]
     for r in rows:
-        f = lambda v, spec: (
+        f = lambda v, spec: (  # noqa: E731
             '–' if v is None or (isinstance(v, float) and np.isnan(v)) else format(v, spec)
         )  # noqa: E731
         lines.append(

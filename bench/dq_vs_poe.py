@@ -1,6 +1,9 @@
 """
-Seed 001's Fig. 9 measurement, here: FK by dual quaternions vs. product of exponentials,
-and IK by dual_quaternion vs. paden_kahan, on the paper's arm (urdf/dq_6r.urdf).
+Measure FK by dual quaternions against the product of exponentials, as Fig. 9 does.
+
+The figure is of Chen, Zielinska, Wang and Ge, *Solution of an inverse kinematics problem using
+dual quaternions*; here also IK by dual_quaternion against paden_kahan, on the paper's arm
+(urdf/dq_6r.urdf).
 
 FK is computed 1 to 50 times in a row ("repetitions"), the time divided by the
 repetitions, for single configurations (the paper's setting) and for one

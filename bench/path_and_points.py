@@ -75,6 +75,8 @@ class RssPeak:
 
 
 class Bench:
+    """One ik_node process, its topics and what it answered."""
+
     def __init__(self, node_name, max_poses):
         self.name = node_name
         exe = str(Path(sys.executable).parent / 'ik_node')

@@ -65,7 +65,9 @@ from .flags import (  # noqa: F401 (re-exported)  # noqa: F401 (re-exported)
 )
 from .geometry.angles import TWO_PI, wrap, wrap_angle
 from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
-from .model.poe_kernel import fk_residual, poe_frame, poe_point  # noqa: F401 (fk_residual re-exported)
+
+# fk_residual is re-exported
+from .model.poe_kernel import fk_residual, poe_frame, poe_point  # noqa: F401
 from .numerics.jit import batch_kernel, kernel, prange
 from .solvers.base import Candidates  # noqa: F401 (re-exported)
 
@@ -371,9 +373,11 @@ def finalize_check(
     target : float64 (4, 4)
         The pose; for a point target its translation column (the rotation is not read).
     is_pose : bool
+        Whether the target is a pose (else a point).
     cand_q : float64 (K, n)
         The candidates, any angles; a row with a NaN or infinite entry is absent.
     cand_flags : int64 (K,)
+        The candidates' flag bits.
     tol : float
         The FK tolerance.
     uq, ures, uflags : float64 (≥ K, n), float64 (≥ K,), int64 (≥ K,)

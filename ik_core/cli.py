@@ -26,7 +26,11 @@ from .solvers import choose_solver, SOLVERS
 
 
 def add_target_arguments(parser):
-    """``--urdf`` and one of ``--point X Y Z`` / ``--pose X Y Z R P Yaw``: the target options of ``solve`` and ``plot branches``."""
+    """
+    Add the target options of ``solve`` and ``plot branches`` to a parser.
+
+    ``--urdf`` and one of ``--point X Y Z`` / ``--pose X Y Z R P Yaw``.
+    """
     parser.add_argument('--urdf', required=True, help='robot file')
     tgt = parser.add_mutually_exclusive_group(required=True)
     tgt.add_argument(

@@ -34,7 +34,7 @@ from .branches import continuous_joints, joint_difference
 
 
 def sample_line(start, end, steps=50):
-    """``steps + 1`` points from start to end, equally spaced."""
+    """Return ``steps + 1`` points from start to end, equally spaced."""
     start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
     mu = np.linspace(0.0, 1.0, steps + 1)[:, None]
     return (1.0 - mu) * start + mu * end

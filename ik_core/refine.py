@@ -178,7 +178,9 @@ def _wrapped_gap(a, b):
 
 def _drop_wanderers(start, end):
     """
-    NaN out refined candidates that converged onto another candidate's branch from a start far from it (in place).
+    Set to NaN the refined candidates that converged onto another candidate's branch.
+
+    Those that started far from it, in place.
 
     Two candidates ending within ``TANGENT_MERGE`` would be merged by finalize and flagged
     ``double_root`` (a tangent), or, 2e-6 rad apart after a slow approach, returned twice; when

@@ -81,7 +81,7 @@ class SelfMotion:
 
 def sweep_values(chain, joint, samples):
     """
-    ``samples`` values over joint ``joint``'s limits, ends included.
+    Return ``samples`` values over joint ``joint``'s limits, ends included.
 
     ``[-π, π)`` if they are not finite.
     """

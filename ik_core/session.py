@@ -282,15 +282,19 @@ class IkSession:
         return self.choice.solver.target_kind(self._choice_chain())
 
     def check_redundancy(self, joint, value, solver=None):
-        """None if joint ``joint`` (a name; "" = none) may be held at ``value`` ("current" or radians), else why."""
+        """
+        Return None if joint ``joint`` may be held at ``value``, else why.
+
+        ``joint`` is a name ("" = none); ``value`` is "current" or radians.
+        """
         if value_reason(value):
             return value_reason(value)
         if not joint:
             if self.chain.n == 7:
-                return (
-                    'a 7-joint arm needs a held joint (redundancy.joint): one of '
-                    f'{holdable_words(self.chain, solver or self.solver, self.structure_tolerance)}'
+                holdable = holdable_words(
+                    self.chain, solver or self.solver, self.structure_tolerance
                 )
+                return f'a 7-joint arm needs a held joint (redundancy.joint): one of {holdable}'
             return None
         if joint not in self.chain.joint_names:
             return (
@@ -298,14 +302,13 @@ class IkSession:
                 f'{shorten_all(self.chain.joint_names)}'
             )
         j = self.chain.joint_names.index(joint)
-        reason = hold_refusal(
-            self.chain, j, solver or getattr(self, 'solver', 'auto'), self.structure_tolerance
-        )
+        solver = solver or getattr(self, 'solver', 'auto')
+        reason = hold_refusal(self.chain, j, solver, self.structure_tolerance)
         if reason is not None:
+            holdable = holdable_words(self.chain, solver, self.structure_tolerance)
             return (
                 f'holding {shorten(joint)!r} leaves no solvable chain ({reason}); joints that '
-                'may be held: '
-                f'{holdable_words(self.chain, solver or getattr(self, "solver", "auto"), self.structure_tolerance)}'
+                f'may be held: {holdable}'
             )
         return None
 

@@ -71,7 +71,7 @@ STALE_CACHE_DAYS = 7
 
 def prune_stale_caches(now=None):
     """
-    Remove the kernel caches of other source states that nothing wrote to for :data:`STALE_CACHE_DAYS`.
+    Remove the kernel caches of other source states unwritten for :data:`STALE_CACHE_DAYS`.
 
     Another checkout may still use its own (its directory is written whenever it compiles), so
     only old ones go.  Returns the removed directories.

@@ -195,7 +195,7 @@ def _descriptor(description, type_, read_only=False, constraints=''):
 
 
 def _ranged(name, description, type_, read_only=False):
-    """Return a descriptor whose constraints state the range of :data:`ik_node.parameters.RANGES`."""
+    """Return a descriptor whose constraints state the range in ``parameters.RANGES``."""
     return _descriptor(description, type_, read_only, constraints(name))
 
 

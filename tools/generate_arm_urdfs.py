@@ -1,5 +1,7 @@
 """
-Write ``urdf/panda.urdf``, ``urdf/iiwa14.urdf``, ``urdf/gen3.urdf`` and ``urdf/irb6640.urdf`` from the makers' D–H tables.
+Write the URDFs of four arms from the makers' D–H tables.
+
+``urdf/panda.urdf``, ``urdf/iiwa14.urdf``, ``urdf/gen3.urdf`` and ``urdf/irb6640.urdf``.
 
 Every arm is a D–H table (:data:`ARMS`), lengths in metres, angles in degrees here:
 

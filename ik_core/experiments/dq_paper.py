@@ -97,7 +97,7 @@ def run_path(
     chain, name, points, solver='dual_quaternion', R=None, jump_threshold=np.radians(10.0)
 ):
     """
-    Solve ``points`` (M, 3) m as one batch and follow the closest branch from the zero configuration.
+    Solve ``points`` (M, 3) m as one batch; follow the closest branch from the zero configuration.
 
     A 6-joint arm gets poses with the tool orientation ``R`` (default its
     home orientation); a 3-joint arm gets the points.  A joint step above
@@ -151,9 +151,9 @@ def orientation_free_reach(chain, points):
 
 def plot_run(run, out_dir):
     """
-    Two PNGs per path, like the paper's Figs. 5–8: the path and verified path in 3D (mm).
+    Draw two PNGs per path, like the paper's Figs. 5–8.
 
-    The joint trajectories.
+    One of the path and the verified path in 3D (mm), one of the joint trajectories.
     """
     from ..plot.backend import pyplot, save_png
     from ..plot.path_figure import draw_joint_trajectories, draw_path_3d

@@ -77,7 +77,7 @@ def dq_conj_one(q):
 
 @kernel
 def dq_combined_conj_one(q):
-    """Combined conjugate ``q̂⋄ = q_r* - ε q_d*`` of an 8-tuple."""
+    """Return the combined conjugate ``q̂⋄ = q_r* - ε q_d*`` of an 8-tuple."""
     return (-q[0], -q[1], -q[2], q[3], q[4], q[5], q[6], -q[7])
 
 
@@ -193,13 +193,17 @@ def dq_dual_conjugate(q):
 
 
 def dq_combined_conjugate(q):
-    """Combined conjugate ``q̂⋄ = q_r* - ε q_d*`` (used for points)."""
+    """Return the combined conjugate ``q̂⋄ = q_r* - ε q_d*`` (used for points)."""
     r, d = _halves(q)
     return dq(quat_conjugate(r), -quat_conjugate(d))
 
 
 def dq_norm(q):
-    """Return the dual-number norm ``(|q_r|, q_r·q_d / |q_r|)`` of ``q̂``: ``(1, 0)`` for a unit dual quaternion."""
+    """
+    Return the dual-number norm ``(|q_r|, q_r·q_d / |q_r|)`` of ``q̂``.
+
+    It is ``(1, 0)`` for a unit dual quaternion.
+    """
     r, d = _halves(q)
     n = np.linalg.norm(r, axis=-1)
     return n, np.sum(r * d, axis=-1) / n

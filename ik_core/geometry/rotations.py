@@ -48,7 +48,7 @@ def rot_z(theta):
 
 
 def skew(v):
-    """Return the cross-product matrix ``[v]×`` with ``skew(v) @ w == cross(v, w)``."""
+    """Return the cross-product matrix ``[v]×`` of v: its product with w is v × w."""
     v = np.asarray(v, dtype=float)
     out = np.zeros(v.shape[:-1] + (3, 3))
     out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]

@@ -25,7 +25,11 @@ def homogeneous(R=None, p=None):
 
 
 def translation(x, y=None, z=None):
-    """Pure translation; ``translation([x, y, z])`` or ``translation(x, y, z)``."""
+    """
+    Return the pure translation by (x, y, z).
+
+    Takes one 3-vector or three numbers.
+    """
     p = np.asarray(x, dtype=float) if y is None else np.array([x, y, z], dtype=float)
     return homogeneous(p=p)
 

@@ -277,7 +277,11 @@ class Chain:
 
     @cached_property
     def _screw_constants(self):
-        """Per joint ``K = [h]×``, ``K²``, ``K p`` and ``K² p``: Rodrigues as ``R = I + sθ K + (1 - cθ) K²``."""
+        """
+        Return per joint ``K = [h]×``, ``K²``, ``K p`` and ``K² p``.
+
+        Rodrigues as ``R = I + sθ K + (1 - cθ) K²``.
+        """
         K = skew(self.axes)
         K2 = K @ K
         return (

@@ -229,5 +229,8 @@ def standard_dh_from_chain(chain: Chain) -> StandardDH:
         z.append(zi)
         x.append(xi)
         o.append(c_next)
-    frame = lambda k: homogeneous(np.column_stack([x[k], np.cross(z[k], x[k]), z[k]]), o[k])  # noqa: E731
+
+    def frame(k):
+        return homogeneous(np.column_stack([x[k], np.cross(z[k], x[k]), z[k]]), o[k])
+
     return StandardDH(a, alpha, d, off, frame(0), transform_inverse(frame(n)) @ chain.home)

@@ -63,7 +63,7 @@ def _module_file(parts):
     """
     Return the file of the ik_core module or package whose dotted path is ``parts``.
 
-    Below ik_core.
+    The path is below ik_core.
     """
     path = _PACKAGE.joinpath(*parts)
     for candidate in (path / '__init__.py', path.with_suffix('.py')):
@@ -141,7 +141,7 @@ _OPTIONS = {'cache': True, 'nogil': True, 'error_model': 'numpy', 'boundscheck':
 
 
 def kernel(fn):
-    """Compile ``fn`` as a scalar kernel (``numba.njit``, cached, releases the GIL)."""
+    """Compile a function with ``numba.njit`` as a scalar kernel: cached, releasing the GIL."""
     return numba.njit(**_OPTIONS)(fn)
 
 

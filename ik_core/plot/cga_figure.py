@@ -26,9 +26,9 @@ TORUS_SAMPLES = 73
 
 def circle_points(centre, normal, radius, samples=CIRCLE_SAMPLES):
     """
-    ``samples`` points of the circle of ``centre``, unit ``normal`` and ``radius``, closed.
+    Return ``samples`` points of the closed circle of ``centre``, ``normal`` and ``radius``.
 
-    Samples, 3.
+    ``normal`` is a unit vector; the points are an array (samples, 3).
     """
     n = np.asarray(normal, dtype=float)
     f1 = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])

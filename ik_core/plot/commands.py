@@ -26,7 +26,7 @@ URDF_DIR = Path(__file__).resolve().parents[2] / 'urdf'
 
 
 def add_parsers(sub, solvers):
-    """Add the ``plot`` command and its ``branches`` and ``path`` subcommands to the subparsers ``sub``."""
+    """Add the ``plot`` command and its ``branches`` and ``path`` subcommands to ``sub``."""
     plot = sub.add_parser(
         'plot', help='write a PNG picture of every branch of a target, or of a path followed by IK'
     )

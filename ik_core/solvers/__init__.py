@@ -76,9 +76,8 @@ class SolverChoice:
     chain: Chain
     refine: bool = False
     deviation: float = 0.0
-    reversed: bool = (
-        False  # ``chain`` is the reversed chain (tool to base): solved for the inverse target
-    )
+    # ``chain`` is the reversed chain (tool to base): solved for the inverse target
+    reversed: bool = False  # noqa: A003 (the field's name in every caller)
 
     @property
     def name(self):
@@ -97,7 +96,9 @@ def choose_solver(
     chain, solver='auto', structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE
 ) -> SolverChoice:
     """
-    Return the :class:`SolverChoice` for ``solver`` (a name in :data:`SOLVERS` or ``"auto"``) on ``chain``.
+    Return the :class:`SolverChoice` for ``solver`` on ``chain``.
+
+    ``solver`` is a name in :data:`SOLVERS` or ``"auto"``.
 
     Raises ``UnsupportedChain`` (with every solver's measured reason) and
     ``ValueError`` for an unknown name.  The choice depends only on the
@@ -209,8 +210,8 @@ def _exact_choice(chain, s, why, refusals, reverse):
         if s.support(ideal) is None:
             return SolverChoice(
                 s,
-                why
-                + f'; the chain deviates by {fam.deviation:.3g} from it: solved idealized, refined',
+                f'{why}; the chain deviates by {fam.deviation:.3g} from it: solved idealized, '
+                'refined',
                 ideal,
                 refine=True,
                 deviation=fam.deviation,

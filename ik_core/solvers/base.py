@@ -43,7 +43,9 @@ class Candidates:
 
 def reach_bound(chain):
     """
-    Return an upper bound (m) on the tool point's distance from ``r1`` (joint 1's axis point) over every configuration.
+    Return an upper bound (m) on the tool point's distance from ``r1`` over every configuration.
+
+    ``r1`` is joint 1's axis point.
 
     ``|p0 - r_n| + Σ_{i<n} |r_{i+1} - r_i|`` (POE: ``p0`` the home tool point): joint i turns about
     a line through ``r_i``, which keeps the distance to ``r_i`` of everything after it
@@ -69,7 +71,10 @@ FAR_FACTOR = 1e6
 
 def beyond_reach(chain, targets, tolerance):
     """
-    Which validated targets (N, 3) or (N, 4, 4) lie farther from ``r1`` than ``FAR_FACTOR`` × :func:`reach_bound` (+ ``tolerance``).
+    Return which validated targets lie beyond the reach of the arm, by far.
+
+    The targets are (N, 3) or (N, 4, 4); beyond is farther from ``r1`` than ``FAR_FACTOR`` ×
+    :func:`reach_bound` (+ ``tolerance``).
 
     The distance is measured by the largest coordinate difference (a lower bound of it).  Returns
     ``None`` when none is beyond (the common case; one scalar test for a single target), else

@@ -71,7 +71,8 @@ with ``ℓ_S = S_c c2 + S_s s2 + S_1`` and ``ℓ_P = P_c c2 + P_s s2 + P_1``::
 ``S_c, S_s`` by 90°, which keeps its area element).  Hence, with ``M = [N_c N_s N_1]`` and
 ``J = diag(1, 1, -1)``, ``F(θ2) = [c2, s2, 1] Q [c2, s2, 1]ᵀ`` with ``Q = Mᵀ J M`` — a conic in
 (c2, s2), as pieper's closure is in (c3, s3) — and t = tan(θ2/2), ``(1 + t²)[c2, s2, 1] =
-[1 - t², 2t, 1 + t²]``, turns ``(1 + t²)² F`` into the quartic ``b4 t⁴ + b3 t³ + b2 t² + b1 t + b0``::
+[1 - t², 2t, 1 + t²]``, turns ``(1 + t²)² F`` into the quartic
+``b4 t⁴ + b3 t³ + b2 t² + b1 t + b0``::
 
     b4 = Q00 + Q22 - 2 Q02,   b3 = 4(Q12 - Q01),   b2 = 4 Q11 + 2(Q22 - Q00),
     b1 = 4(Q01 + Q12),        b0 = Q00 + Q22 + 2 Q02.

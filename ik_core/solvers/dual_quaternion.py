@@ -558,7 +558,8 @@ class DualQuaternionSolver:
             )
         if np.linalg.norm(A - D) < tol:
             return (
-                'the tool point is the intersection of axes 2 and 3: joints 2 and 3 do not move it',
+                'the tool point is the intersection of axes 2 and 3: '
+                'joints 2 and 3 do not move it',
                 None,
                 None,
             )

@@ -271,7 +271,9 @@ def invariants_one(c, p):
 @kernel
 def conic_one(c, R, z):
     """
-    Return the closure ``E² + z_m² - F1² - F2²`` as its form ``(A, B, C, D, E, F) = (Q00, Q01, Q11, Q02, Q12, Q22)``.
+    Return the closure ``E² + z_m² - F1² - F2²`` as its form ``(A, B, C, D, E, F)``.
+
+    The form is ``(Q00, Q01, Q11, Q02, Q12, Q22)``.
 
     ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin α1`` are affine in ``[c3, s3, 1]``; the
     form is ``E Eᵀ + Z Zᵀ - F1 F1ᵀ - F2 F2ᵀ`` (seed 000's conic
@@ -296,7 +298,9 @@ def conic_one(c, R, z):
 @kernel
 def quartic_one(A, B, C, D, E, F, out):
     """
-    Return the quartic in ``t = tan(θ3/2)`` (descending, into ``out`` (5,)) equal to ``(1+t²)² · conic``.
+    Return the quartic in ``t = tan(θ3/2)`` equal to ``(1+t²)² · conic``.
+
+    Its coefficients are written descending into ``out`` (5,).
 
     t = tan(θ/2) maps [t², t, 1] to (1 + t²)·[c, s, 1] = M [t², t, 1] with
     M = [[-1, 0, 1], [0, 2, 0], [1, 0, 1]]: these are the coefficients of Mᵀ Q M.

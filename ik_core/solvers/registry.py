@@ -268,7 +268,7 @@ class ReasonWords:
 
 def as_poses(targets):
     """
-    Validated targets (N, 3) or (N, 4, 4) as (N, 4, 4) float64.
+    Return validated targets (N, 3) or (N, 4, 4) as (N, 4, 4) float64.
 
     A point is a translation column.
     """

@@ -304,7 +304,7 @@ def _theta1_theta5_skew(c, w, v, t1, t5, f15):
 @kernel
 def _elbow(c, pd, th1, th5, th6, a, b, flags, out_q, out_flags, row):
     """
-    Steps 5–6 for one (θ1, θ5, θ6), given ``a = R234 (y - r4)`` and ``b = R234 u4``.
+    Run steps 5–6 for one (θ1, θ5, θ6), given ``a = R234 (y - r4)`` and ``b = R234 u4``.
 
     Writes the elbow's branches (0–2) from ``row`` on; returns ``(next row, PK3 exact)``.
     """
@@ -335,7 +335,11 @@ def _elbow(c, pd, th1, th5, th6, a, b, flags, out_q, out_flags, row):
 
 @kernel
 def _branches(c, target, w, t1, t5, f15, out_q, out_flags):
-    """Steps 4–6 for every (θ1, θ5) slot: the candidate rows; whether some elbow PK3 was exact."""
+    """
+    Run steps 4–6 for every (θ1, θ5) slot.
+
+    Returns the candidate rows and whether some elbow PK3 was exact.
+    """
     h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
     r1, r2, r4, r5, r6 = _point(c, 0), _point(c, 1), _point(c, 3), _point(c, 4), _point(c, 5)
     t_home, u4, u6 = _at(c, _T_MT), _at(c, _T_U4), _at(c, _T_U6)

@@ -104,7 +104,7 @@ def _home_attitude(consts, target):
 @kernel
 def _base_and_elbow(consts, p, phi, x, flags, out_q, out_flags, row0, n_joints, theta5):
     """
-    Steps 2 and 3 for one attitude (φ, and θ5 when ``n_joints`` is 5): rows row0 … row0 + 3.
+    Run steps 2 and 3 for one attitude (φ, and θ5 when ``n_joints`` is 5): rows row0 … row0 + 3.
 
     Returns ``(base_exact, elbow_exact, offset, distance)``.
     """

@@ -48,7 +48,9 @@ def sqrt_snapped_one(x_sq, scale_sq):
 @kernel
 def angle_pair(base, phi):
     """
-    Return the solutions ``base ± φ`` of ``cos(θ − base) = cos φ``: ``(count, base + φ, base − φ)``.
+    Return the solutions ``base ± φ`` of ``cos(θ − base) = cos φ``.
+
+    As ``(count, base + φ, base − φ)``.
 
     Where φ is 0 or π (``|sin φ| < 1e-12``: a tangency, reached by clamping)
     the two coincide: count 1 and the second NaN.

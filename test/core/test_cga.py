@@ -388,8 +388,9 @@ def _axis3_meets_axis1(chain):
 
 def test_cospherical_circles_meet_in_a_point_pair():
     """
-    a1 = 0: where axis 3 (carried by joint 2) meets axis 1 the circles lie on one sphere, and both
-    points of their point pair are branches with the same θ2.
+    Check a1 = 0: where axis 3 (carried by joint 2) meets axis 1 the circles lie on one sphere.
+
+    Both points of their point pair are branches with the same θ2.
     """
     chain = load_urdf(URDF_DIR / 'custom_3R_new_0.urdf')
     th2 = _axis3_meets_axis1(chain)

@@ -1,5 +1,8 @@
 """
-Seed 001: dual-quaternion algebra, Plücker lines, DQ forward kinematics, the dual_quaternion
+Test the dual-quaternion paper's methods.
+
+Chen, Zielinska, Wang and Ge, *Solution of an inverse kinematics problem using dual
+quaternions*: dual-quaternion algebra, Plücker lines, DQ forward kinematics, the dual_quaternion
 solver with its corrected equations, and the paper's line/arc experiment.
 """
 

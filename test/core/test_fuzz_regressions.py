@@ -567,7 +567,9 @@ def test_regression_tangent_pair_near_theta3_pi_judged_in_theta_not_in_t():
 
 def test_regression_refined_candidate_wandering_onto_another_branch_is_dropped():
     """
-    A UR-like arm (three_parallel_6r_chains seed 29767: 3.3 cm, random wrist, 1e-12 tilt: idealized and refined).
+    Check a UR-like arm that is idealized and refined.
+
+    three_parallel_6r_chains seed 29767: 3.3 cm, random wrist, 1e-12 tilt.
 
     Found by IK_FUZZ_LONG=1 (units test).  One idealized candidate (the other θ1) has no
     counterpart on the true chain: Gauss–Newton wandered from it for 15 steps and stopped 2.7e-4 m

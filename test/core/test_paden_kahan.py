@@ -1,6 +1,8 @@
 """
-The paden_kahan solver: the seed's a1 = 0 example, random chains of every family, 6R arms
-with a spherical wrist, agreement with pieper, singular wrists and near-degenerate chains.
+Test the paden_kahan solver.
+
+The lecture's a1 = 0 example, random chains of every family, 6R arms with a spherical wrist,
+agreement with pieper, singular wrists and near-degenerate chains.
 """
 
 from ik_core import Chain, load_urdf, solve, solve_batch, UnsupportedChain
@@ -224,8 +226,9 @@ def perturb_axis(chain, j, offset):
 
 def test_near_degenerate_wrist_is_idealized_then_refined():
     """
-    Axis 5 of a PUMA misses the wrist point by 1e-4 m: no exact solver applies; the branches are
-    found on the idealized arm and polished on the true one to machine precision.
+    Axis 5 of a PUMA misses the wrist point by 1e-4 m: no exact solver applies.
+
+    The branches are found on the idealized arm and polished on the true one to machine precision.
     """
     true = perturb_axis(load_urdf(URDF_DIR / 'puma560.urdf'), 4, 1e-4)
     assert classify_chain(true).name == 'unsupported'

@@ -1,6 +1,8 @@
 """
-Pieper round trips: random configuration → FK → solve → every branch reproduces the
-target and the generating configuration is among the branches (IK-Geo's habit).
+Test Pieper round trips: random configuration → FK → solve.
+
+Every branch reproduces the target and the generating configuration is among the branches
+(IK-Geo's habit).
 """
 
 from collections import Counter

@@ -58,15 +58,22 @@ def test_urdf_from_xml_text_equals_from_file():
 
 TWISTED = """<?xml version="1.0"?>
 <robot name="twisted">
-  <link name="world"/><link name="base_link"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="flange"/><link name="tool0"/>
-  <joint name="mount" type="fixed"><parent link="world"/><child link="base_link"/><origin xyz="0.1 -0.2 0.3" rpy="0.1 0.2 0.3"/></joint>
-  <joint name="a" type="revolute"><parent link="base_link"/><child link="l1"/><origin xyz="0 0 0.4" rpy="0.3 -0.5 1.0"/><axis xyz="0 0.6 0.8"/>
+  <link name="world"/><link name="base_link"/><link name="l1"/><link name="l2"/><link name="l3"/>
+  <link name="flange"/><link name="tool0"/>
+  <joint name="mount" type="fixed"><parent link="world"/><child link="base_link"/>
+    <origin xyz="0.1 -0.2 0.3" rpy="0.1 0.2 0.3"/></joint>
+  <joint name="a" type="revolute"><parent link="base_link"/><child link="l1"/>
+    <origin xyz="0 0 0.4" rpy="0.3 -0.5 1.0"/><axis xyz="0 0.6 0.8"/>
     <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-  <joint name="b" type="continuous"><parent link="l1"/><child link="l2"/><origin xyz="0.5 0.1 0" rpy="1.2 0 -0.4"/><axis xyz="1 1 0"/></joint>
-  <joint name="c" type="revolute"><parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0.2" rpy="0 0.7 0"/><axis xyz="0 0 -1"/>
+  <joint name="b" type="continuous"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.5 0.1 0" rpy="1.2 0 -0.4"/><axis xyz="1 1 0"/></joint>
+  <joint name="c" type="revolute"><parent link="l2"/><child link="l3"/>
+    <origin xyz="0.3 0 0.2" rpy="0 0.7 0"/><axis xyz="0 0 -1"/>
     <limit lower="-6.5" upper="6.5" effort="1" velocity="1"/></joint>
-  <joint name="flange_joint" type="fixed"><parent link="l3"/><child link="flange"/><origin xyz="0.2 0 0" rpy="0 0 0.5"/></joint>
-  <joint name="tool_joint" type="fixed"><parent link="flange"/><child link="tool0"/><origin xyz="0 0 0.1" rpy="-0.3 0 0"/></joint>
+  <joint name="flange_joint" type="fixed"><parent link="l3"/><child link="flange"/>
+    <origin xyz="0.2 0 0" rpy="0 0 0.5"/></joint>
+  <joint name="tool_joint" type="fixed"><parent link="flange"/><child link="tool0"/>
+    <origin xyz="0 0 0.1" rpy="-0.3 0 0"/></joint>
 </robot>
 """
 

@@ -58,7 +58,7 @@ def _message_class(type_name):
 
 
 def _sequence_variants(element, base_len, good):
-    """Lists for a ``sequence<element>`` field whose valid length is ``base_len``."""
+    """Return lists for a ``sequence<element>`` field whose valid length is ``base_len``."""
     if element in PRIMITIVES:
         fill = good if good is not None else PRIMITIVES[element][-1]
         out = [[], [fill] * max(base_len - 1, 0), [fill] * (base_len + 1), [fill] * 10_000]

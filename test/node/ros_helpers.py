@@ -287,7 +287,7 @@ class Client:
         return {kv.key: kv.value for kv in self.diagnostics[-1].values} if self.diagnostics else {}
 
     def wait_reference(self, positions, names, timeout=5.0):
-        """Publish an external joint state and wait until the node's diagnostics say it is the reference."""
+        """Publish an external joint state; wait until the diagnostics name it the reference."""
         assert spin_until(self.executor, lambda: self.pub_state.get_subscription_count() > 0)
         n0 = len(self.diagnostics)
         self.pub_state.publish(

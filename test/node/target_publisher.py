@@ -18,7 +18,11 @@ from .ros_helpers import REPO
 
 
 def target_of(chain, stamp):
-    """Return the point this publisher sends with header stamp ``stamp``: FK of a configuration drawn from the stamp."""
+    """
+    Return the point this publisher sends with header stamp ``stamp``.
+
+    It is the FK of a configuration drawn from the stamp.
+    """
     q = np.random.default_rng(stamp).uniform(-np.pi, np.pi, 3)
     return chain.fk_position(q)
 

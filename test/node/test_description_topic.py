@@ -55,7 +55,9 @@ class Described:
 
     def status_after(self, predicate, send=None, timeout=20.0):
         """
-        Return the first /diagnostics status from now on that ``predicate(message, values)`` accepts.
+        Return the first /diagnostics status from now on that ``predicate`` accepts.
+
+        ``predicate(message, values)``.
 
         ``send``: called every 0.5 s meanwhile (a target, so that the node reports).
         """

@@ -121,7 +121,10 @@ def test_a_fast_stream_is_capped_and_ends_at_its_last_target(markers_node):
     for i in range(40):  # a 200 Hz stream for 0.2 s
         stamps.append(markers_node.send_point(np.array(SEED) + [0.0, 0.0, 0.002 * i]))
         spin_until(markers_node.executor, lambda: False, 0.005)
-    answered = lambda: {m.header.stamp.sec for m in markers_node.chosen} & set(stamps)  # noqa: E731
+
+    def answered():
+        return {m.header.stamp.sec for m in markers_node.chosen} & set(stamps)
+
     assert spin_until(markers_node.executor, lambda: len(answered()) == 40, 10.0), (
         f'{len(answered())} of 40 answered'
     )

@@ -270,9 +270,10 @@ def _wait_for_log(proc, text, timeout=20.0):
 
 def test_robot_description_and_a_frame_fixed_to_the_base(tmp_path, ros_context):
     """
-    robot_description (URDF text, via a params file) wins over urdf_path; a target in a link fixed
-    to the base is moved into the base frame (the URDF here gets a 'world' root in front of
-    base_link).
+    Check that robot_description (URDF text, via a params file) wins over urdf_path.
+
+    A target in a link fixed to the base is moved into the base frame (the URDF here gets a
+    'world' root in front of base_link).
     """
     from ik_core.geometry import homogeneous, rot_z, transform_point
     import yaml

@@ -1,6 +1,8 @@
 """
-Every field of every subscribed message type at its extremes: the node refuses what it must,
-counts it, keeps its logs and diagnostics short, and still answers a valid target afterwards.
+Send every field of every subscribed message type at its extremes.
+
+The node refuses what it must, counts it, keeps its logs and diagnostics short, and still
+answers a valid target afterwards.
 """
 
 from geometry_msgs.msg import PointStamped, PoseStamped
