@@ -10,7 +10,7 @@ printed), 2 on a bad input or an unsupported chain: one line on stderr,
 no traceback (a usage error too; ``--help`` shows the usage).
 
 ``python -m ik_core plot branches|path|cga ...`` writes pictures (see
-:mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces seed 001.
+:mod:`ik_core.plot.commands`); ``experiment dq_paper`` reproduces the dual-quaternion paper.
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ def _parser():
     e.add_argument(
         'name',
         choices=['dq_paper'],
-        help="dq_paper: seed 001 section 5 (line and arc on the paper's arm)",
+        help="dq_paper: Section 5 of the dual-quaternion paper (line and arc on the paper's arm)",
     )
     e.add_argument('--out', default='out', help='directory for the PNG files (default out/)')
     e.add_argument('--steps', type=int, default=50, help='control steps per segment (default 50)')

@@ -4,10 +4,10 @@ Layer 5 of ik_core: Cartesian paths and branch continuity along them.
 Sampling (metres, base frame):
 
 * :func:`sample_line` / :func:`sample_polyline`: ``steps`` equal parts per
-  segment (seed 001 uses 50 "control steps"), i.e. ``steps + 1`` points per
+  segment (the dual-quaternion paper uses 50 "control steps"), i.e. ``steps + 1`` points per
   segment, shared corners counted once; or, with ``per_segment=False``,
   ``steps`` equal arc lengths over the whole polyline.
-  :func:`sample_polyline_poses` adds orientations by SLERP (seed 002).
+  :func:`sample_polyline_poses` adds orientations by SLERP (the robotics cheat sheet).
 * :func:`sample_arc`: the circle through start, via and end, from start
   through via to end, in equal angles (equal arc length);
   :func:`sample_arc_center`: centre, axis (right-handed), start point, angle.
@@ -44,7 +44,7 @@ def polyline_parameters(points, steps=50, per_segment=True):
     """
     Where the samples of a polyline fall: ``(segment index (M,), fraction along it (M,))``.
 
-    ``per_segment``: ``steps`` equal parts on every segment (seed 001); else
+    ``per_segment``: ``steps`` equal parts on every segment (the dual-quaternion paper); else
     ``steps`` equal parts of the whole length (equal arc length throughout).
     """
     points = np.asarray(points, dtype=float)
@@ -80,7 +80,7 @@ def sample_polyline_poses(waypoints, steps=50, per_segment=True):
     Poses along a polyline of waypoint poses (K, 4, 4).
 
     Positions are interpolated linearly and orientations by SLERP between the
-    waypoints' (seed 002: ``T_μ = {R_slerp, t_lerp}``); equal waypoint
+    waypoints' (the robotics cheat sheet: ``T_μ = {R_slerp, t_lerp}``); equal waypoint
     orientations give a held orientation.
     """
     from .geometry import quat_from_matrix, quat_slerp, quat_to_matrix

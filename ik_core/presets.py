@@ -1,9 +1,11 @@
 """
 Named Cartesian paths for demos, tests and the ``ik_stream`` client (metres, base frame).
 
-* ``dq_paper_line`` — seed 001's line segments on ``dq_6r`` (50 steps per segment, home
+* ``dq_paper_line`` — the dual-quaternion paper's line segments on ``dq_6r`` (50 steps per segment,
+  home
   orientation).
-* ``dq_paper_arc`` — seed 001's arc on ``dq_6r`` as read in :mod:`ik_core.experiments.dq_paper`
+* ``dq_paper_arc`` — the dual-quaternion paper's arc on ``dq_6r`` as read in
+  :mod:`ik_core.experiments.dq_paper`
   (its end is out of reach); tool held turned -90° about z.
 * ``dq_demo_arc`` — a reachable half circle on ``dq_6r``.
 * ``custom_3r_arc`` — an arc on ``custom_3R_new`` from the seed target that crosses a branch

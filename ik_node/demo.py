@@ -69,7 +69,7 @@ def write_pictures(seed_branches, seed_chosen, out_dir=OUT_DIR):
         run.report,
         run.verified,
         unit='mm',
-        title="dq_6r: the dual-quaternion paper's line (seed 001, Figs. 5-6)",
+        title="dq_6r: the dual-quaternion paper's line (the dual-quaternion paper, Figs. 5-6)",
         rate_hz=50.0,
     )
     print(f'  wrote {f1.resolve()}\n  wrote {f2.resolve()}')

@@ -6,9 +6,10 @@ three axes meet, no three are parallel: ``auto`` solves it by the general elimin
 (``ik_core.solvers.general``).  The numbers are chosen, not a maker's: an arm about 1 m long with
 offsets of a few centimetres to decimetres, like an industrial arm whose wrist is offset.
 
-Standard D–H, ``T_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)`` (seed 000): joint i turns about
-z_{i-1}; in URDF each joint's origin is the previous row at θ = 0, ``xyz = (a, 0, d)``,
-``rpy = (α, 0, 0)``, axis z; ``tool0`` is D–H frame 6.  Limits ±π on every joint.
+Standard D–H, ``T_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)`` (the lecture *Inverse Kinematics of 3R
+Robots*): joint i turns about z_{i-1}; in URDF each joint's origin is the previous row at θ = 0,
+``xyz = (a, 0, d)``, ``rpy = (α, 0, 0)``, axis z; ``tool0`` is D–H frame 6.  Limits ±π on every
+joint.
 
 Run ``python tools/generate_general_6r_urdf.py`` from the repository root; the test suite checks
 that the committed file equals this script's output and its FK equals the D–H table's.

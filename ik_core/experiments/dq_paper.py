@@ -1,5 +1,7 @@
 """
-Section 5 of seed 001 reproduced: the line and arc experiment on the paper's 6-DOF arm.
+Section 5 of the dual-quaternion paper reproduced.
+
+The line and arc experiment on the paper's 6-DOF arm.
 
 * **Line path**: (863.42, 152.24, 420.74) → (688.51, 441.72, 791.31) →
   (483.21, 727.63, 444.00) mm, 50 control steps per segment, tool frame held

@@ -1,5 +1,8 @@
 """
-Unit dual quaternions for rigid motions (seed 001, Section 2).
+Unit dual quaternions for rigid motions.
+
+Chen, Zielinska, Wang and Ge, *Solution of an inverse kinematics problem using dual quaternions*,
+Section 2.
 
 Storage: an array (..., 8) = ``[real, dual]``, each half a quaternion stored
 **scalar last** ``[x, y, z, w]`` like :mod:`.quaternions` (the paper writes

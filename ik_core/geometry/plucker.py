@@ -1,5 +1,7 @@
 """
-Plücker lines and their motion by dual quaternions (seed 001, eqs. (5), (6), (16)).
+Plücker lines and their motion by dual quaternions.
+
+The dual-quaternion paper, eqs. (5), (6), (16).
 
 A line is ``l̂ = (r, m)``: unit direction ``r`` and moment ``m = p × r`` for
 any point p of the line (eq. (16)); as a dual quaternion it is the pure

@@ -1,8 +1,8 @@
 """
-Unit quaternions for rotations, and SLERP (seed 002, "Quaternions").
+Unit quaternions for rotations, and SLERP (the robotics cheat sheet, "Quaternions").
 
 Storage order is **scalar last**, ``q = [x, y, z, w] = [k sin(θ/2), cos(θ/2)]``
-as in seed 002 and in ``geometry_msgs/Quaternion``.  ``q`` and ``-q`` are the
+as in the robotics cheat sheet and in ``geometry_msgs/Quaternion``.  ``q`` and ``-q`` are the
 same rotation.  Products follow Hamilton's rule ``i² = j² = k² = ijk = -1``,
 so ``quat_to_matrix(quat_multiply(p, q)) == quat_to_matrix(p) @ quat_to_matrix(q)``.
 All functions broadcast over leading dimensions.
@@ -76,7 +76,11 @@ def quat_from_axis_angle(axis, theta):
 
 
 def quat_to_matrix(q):
-    """Rotation matrix of a unit quaternion (seed 002's matrix in q1..q4 = x, y, z, w)."""
+    """
+    Rotation matrix of a unit quaternion.
+
+    The robotics cheat sheet's matrix in q1..q4 = x, y, z, w.
+    """
     q = np.asarray(q, dtype=float)
     x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     R = np.empty(q.shape[:-1] + (3, 3))
@@ -202,7 +206,11 @@ def quat_normalize(q):
 
 
 def quat_rotate(q, v):
-    """Rotate vector(s) ``v`` by unit quaternion ``q``: ``q [v, 0] q*`` (seed 002)."""
+    """
+    Rotate vector(s) ``v`` by unit quaternion ``q``: ``q [v, 0] q*``.
+
+    The robotics cheat sheet.
+    """
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
     qv, w = q[..., :3], q[..., 3:]
@@ -212,13 +220,13 @@ def quat_rotate(q, v):
 
 def quat_slerp(q1, q2, mu, parallel_tol=1e-9):
     """
-    Spherical linear interpolation (seed 002).
+    Spherical linear interpolation (the robotics cheat sheet).
 
     ::
 
         Slerp(q1, q2; μ) = sin((1-μ)θ)/sin θ · q1 + sin(μθ)/sin θ · q2,  cos θ = q1·q2
 
-    ``μ = 0`` gives ``q1`` and ``μ = 1`` gives ``q2`` (note that seed 002's
+    ``μ = 0`` gives ``q1`` and ``μ = 1`` gives ``q2`` (note that the robotics cheat sheet's
     translation line ``μ t1 + (1-μ) t2`` runs the other way; this module
     uses one direction for both).  Special cases:
 

@@ -1,10 +1,10 @@
 """
 Rotation matrices: elementary rotations, Rodrigues, X-Y-Z fixed angles.
 
-Conventions (seed 002, "Spatial Transformation"):
+Conventions (the robotics cheat sheet, "Spatial Transformation"):
 
 * Rotation matrices act on column vectors, ``v_A = R_AB @ v_B``.
-* ``rot_x``, ``rot_y``, ``rot_z`` are the elementary rotations of seed 002.
+* ``rot_x``, ``rot_y``, ``rot_z`` are the elementary rotations of the robotics cheat sheet.
 * ``rodrigues(k, theta)`` is Rodrigues' formula
   ``R = cθ I + (1 - cθ) k kᵀ + sθ [k]×`` for a unit axis ``k``.
 * X-Y-Z *fixed* angles ``(γ, β, α)`` about the fixed X, Y, Z axes in that
@@ -30,19 +30,19 @@ def _stack(c, s, rows):
 
 
 def rot_x(theta):
-    """Rotation about the X axis by ``theta`` (seed 002, Rx)."""
+    """Rotation about the X axis by ``theta`` (the robotics cheat sheet, Rx)."""
     c, s = np.cos(theta), np.sin(theta)
     return _stack(c, s, [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def rot_y(theta):
-    """Rotation about the Y axis by ``theta`` (seed 002, Ry)."""
+    """Rotation about the Y axis by ``theta`` (the robotics cheat sheet, Ry)."""
     c, s = np.cos(theta), np.sin(theta)
     return _stack(c, s, [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def rot_z(theta):
-    """Rotation about the Z axis by ``theta`` (seed 002, Rz)."""
+    """Rotation about the Z axis by ``theta`` (the robotics cheat sheet, Rz)."""
     c, s = np.cos(theta), np.sin(theta)
     return _stack(c, s, [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
@@ -59,7 +59,7 @@ def skew(v):
 
 def rodrigues(axis, theta):
     """
-    Rotation by ``theta`` about the unit ``axis`` (seed 002, Rodrigues).
+    Rotation by ``theta`` about the unit ``axis`` (the robotics cheat sheet, Rodrigues).
 
     ``axis`` has shape (3,); ``theta`` is a scalar or an array, the result
     (..., 3, 3).  The axis must be a unit vector: it is not normalised here,
@@ -77,7 +77,7 @@ def rotate_about_axis(axis, theta, v):
     """
     Rotate vector(s) ``v`` about the unit ``axis`` by ``theta``.
 
-    Rodrigues' vector form (seed 002):
+    Rodrigues' vector form (the robotics cheat sheet):
     ``v cθ + (1 - cθ)(k·v) k + (k × v) sθ``.  Broadcasts over ``theta`` and
     ``v`` (shape (..., 3)).
     """
@@ -114,7 +114,7 @@ def perpendicular_unit(v):
 
 def xyz_fixed_to_matrix(gamma, beta, alpha):
     """
-    X-Y-Z fixed angles to a matrix: ``Rz(α) Ry(β) Rx(γ)`` (seed 002).
+    X-Y-Z fixed angles to a matrix: ``Rz(α) Ry(β) Rx(γ)`` (the robotics cheat sheet).
 
     Identical to URDF ``rpy = (γ, β, α)``.
     """
@@ -125,7 +125,7 @@ def matrix_to_xyz_fixed(R, eps=1e-12):
     """
     Inverse of :func:`xyz_fixed_to_matrix`: returns ``(γ, β, α)``.
 
-    The general solution of seed 002::
+    The general solution of the robotics cheat sheet::
 
         β = atan2(-r31, sqrt(r11² + r21²)),  β ∈ [-π/2, π/2]
         α = atan2(r21, r11),  γ = atan2(r32, r33)

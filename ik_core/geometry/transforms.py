@@ -1,5 +1,5 @@
 """
-Homogeneous transforms (seed 002, "Homogeneous representation").
+Homogeneous transforms (the robotics cheat sheet, "Homogeneous representation").
 
 ``T = [[R, p], [0, 1]]`` maps coordinates in frame B to frame A:
 ``P_A = T_AB @ [P_B, 1]``.  Compound transforms multiply left to right,
@@ -35,7 +35,7 @@ def translation(x, y=None, z=None):
 
 
 def transform_inverse(T):
-    """Inverse of a rigid transform without a general matrix inverse (seed 002)."""
+    """Inverse of a rigid transform without a general matrix inverse (the robotics cheat sheet)."""
     T = np.asarray(T, dtype=float)
     R = T[..., :3, :3]
     Rt = np.swapaxes(R, -1, -2)

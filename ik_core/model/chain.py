@@ -7,13 +7,14 @@ Conventions
   seeds) turns about the unit axis ``axes[i]`` through the point
   ``points[i]``, both in the **base frame at the zero configuration**.
 * ``home`` is the tool frame's pose in the base frame at ``q = 0``.
-* Forward kinematics (Murray–Li–Sastry, the POE formula that seed 000's
+* Forward kinematics (Murray, Li and Sastry, *A Mathematical Introduction to Robotic Manipulation*:
+  the POE formula that the 3R lecture's
   geometric method uses)::
 
       T(q) = exp(ξ1 q1) exp(ξ2 q2) ... exp(ξn qn) · home,
       exp(ξ θ) = [[R(h, θ), (I - R(h, θ)) p], [0, 1]]
 
-  with ``R(h, θ)`` Rodrigues' rotation (seed 002).
+  with ``R(h, θ)`` Rodrigues' rotation (the robotics cheat sheet).
 * Positive ``q`` turns right-handedly about ``axes[i]``; radians; metres.
 * ``limits[i] = (lower, upper)``; ``(-inf, inf)`` for a continuous joint.
 """
@@ -295,7 +296,7 @@ class Chain:
         """
         ``exp(ξ_i q_i)`` for every joint: shape (..., n, 4, 4).
 
-        ``R = I + sin q K + (1 - cos q) K²`` (Rodrigues, seed 002) and
+        ``R = I + sin q K + (1 - cos q) K²`` (Rodrigues, the robotics cheat sheet) and
         ``t = (I - R) p = -(sin q K p + (1 - cos q) K² p)``, with the K terms
         precomputed per chain.
         """

@@ -3,12 +3,14 @@ Denavit–Hartenberg parameters: both conventions, to and from the POE chain.
 
 Conventions
 -----------
-* **Standard** D–H (seed 000): ``ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ)``.
+* **Standard** D–H (the lecture *Inverse Kinematics of 3R Robots*): ``ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ)
+  Rx(αᵢ)``.
   Frame ``i`` sits on axis ``i+1``; joint ``i`` turns about ``z_{i-1}``.
-* **Modified** (Craig) D–H (seed 002): ``ⁱ⁻¹Tᵢ = Rx(α_{i-1}) Tx(a_{i-1}) Rz(θᵢ) Tz(dᵢ)``.
+* **Modified** D–H (Craig's *Introduction to Robotics: Mechanics and Control*): ``ⁱ⁻¹Tᵢ =
+  Rx(α_{i-1}) Tx(a_{i-1}) Rz(θᵢ) Tz(dᵢ)``.
   Frame ``i`` sits on axis ``i``; the parameter lists are indexed so that
   ``alpha[i]``, ``a[i]`` are ``α_{i}``, ``a_{i}`` of the row of joint ``i+1``
-  (the 0-based row ``i`` holds ``α_{i-1}, a_{i-1}, d_i`` of seed 002's table).
+  (the 0-based row ``i`` holds ``α_{i-1}, a_{i-1}, d_i`` of Craig's table).
 * In both, ``θᵢ = qᵢ + theta_offset[i]``; ``base`` is a fixed transform before
   the first row, ``tool`` a fixed transform after the last.
 
@@ -30,7 +32,11 @@ from ..geometry import homogeneous, rot_x, rot_z, transform_inverse, unit_vector
 
 
 def dh_standard_transform(theta, d, a, alpha):
-    """``Rz(θ) Tz(d) Tx(a) Rx(α)`` (seed 000); broadcasts over ``theta``."""
+    """
+    ``Rz(θ) Tz(d) Tx(a) Rx(α)`` (the lecture *Inverse Kinematics of 3R Robots*).
+
+    Broadcasts over ``theta``.
+    """
     theta = np.asarray(theta, dtype=float)
     T = homogeneous(rot_z(theta) @ rot_x(alpha), np.zeros(theta.shape + (3,)))
     c, s = np.cos(theta), np.sin(theta)
@@ -41,7 +47,11 @@ def dh_standard_transform(theta, d, a, alpha):
 
 
 def dh_modified_transform(alpha_prev, a_prev, theta, d):
-    """``Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ) Tz(d)`` (seed 002, Craig)."""
+    """
+    ``Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ) Tz(d)``.
+
+    Craig's *Introduction to Robotics: Mechanics and Control*.
+    """
     theta = np.asarray(theta, dtype=float)
     R = rot_x(alpha_prev) @ rot_z(theta)
     p = np.zeros(theta.shape + (3,))

@@ -1,5 +1,7 @@
 """
-Forward kinematics with dual quaternions and Plücker lines (seed 001, eqs. (6), (17), (18)).
+Forward kinematics with dual quaternions and Plücker lines.
+
+The dual-quaternion paper, eqs. (6), (17), (18).
 
 For a POE :class:`Chain` each joint is the screw ``q̂_i = dq_from_screw(h_i,
 p_i, q_i)`` (eq. (4), zero pitch) and ``q̂_1n = q̂_1 ∘ … ∘ q̂_n``.  The tool

@@ -7,7 +7,7 @@ Conventions
   to ``tip_link`` (default: the single leaf below the base).  The chain's
   base frame is ``base_link``'s frame; its tool frame is ``tip_link``'s frame.
 * Joint origins are URDF ``<origin xyz rpy>``: ``rpy`` are X-Y-Z fixed
-  angles, ``R = Rz(y) Ry(p) Rx(r)`` (seed 002).  A joint's ``<axis>`` is in
+  angles, ``R = Rz(y) Ry(p) Rx(r)`` (the robotics cheat sheet).  A joint's ``<axis>`` is in
   the joint frame (URDF default ``1 0 0``) and is normalised.
 * Revolute and continuous joints become POE joints; fixed joints are folded
   into the transforms between them.  Prismatic, planar and floating joints,

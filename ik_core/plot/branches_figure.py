@@ -1,5 +1,5 @@
 """
-Every IK branch of one target as a stick figure (the style of seed 000's branch figures).
+Every IK branch of one target as a stick figure (the style of the 3R lecture's branch figures).
 
 One large panel overlays all branches in distinct colours at the common
 target (a red star); one small panel per branch shows that branch alone,

@@ -1,5 +1,5 @@
 """
-The CGA "global solution picture" of one 3R position target (seed 000, slides "CGA view").
+The CGA "global solution picture" of one 3R position target (the 3R lecture, slides "CGA view").
 
 Drawn in the base frame, metres: the target circle ``C_B = Orb_ω1(p_d)`` (red), the home circle
 ``C_A = Orb_ω3(p)`` (grey, dashed), the torus it sweeps as joint 2 turns (faint surface), and for

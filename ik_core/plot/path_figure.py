@@ -1,5 +1,5 @@
 """
-A Cartesian path followed by IK, in the style of seed 001's Figs. 5–8.
+A Cartesian path followed by IK, in the style of the dual-quaternion paper's Figs. 5–8.
 
 Three panels: (a) the path given to IK and the *verified* path, FK of the
 chosen joint trajectory, in 3D, with arrows for the direction of motion;

@@ -1,10 +1,11 @@
 """
 Solver ``cga``: 3R position IK as the meet of two circles in conformal geometric algebra.
 
-After the lecture's "Advanced formulation · geometric preview" and "CGA view" slides (seed 000),
-adapted there from Nayak & Salunkhe, *Inverse kinematic solution for generic 3R positional robots
-using Conformal Geometric Algebra*.  6R arms with a spherical wrist are solved by seed 002's
-decoupling: the wrist centre by this construction, the wrist by :mod:`.spherical_wrist`.
+After the lecture's "Advanced formulation · geometric preview" and "CGA view" slides (the lecture
+*Inverse Kinematics of 3R Robots*), adapted there from Nayak & Salunkhe, *Inverse kinematic
+solution for generic 3R positional robots using Conformal Geometric Algebra*.  6R arms with a
+spherical wrist are solved by the robotics cheat sheet's decoupling: the wrist centre by this
+construction, the wrist by :mod:`.spherical_wrist`.
 
 Conventions
 -----------
@@ -605,7 +606,7 @@ def circle_at(model: CgaModel, chain, theta2):
 
 class CgaSolver:
     """
-    The circle–circle meet of seed 000's CGA preview.
+    The circle–circle meet of the 3R lecture's CGA preview.
 
     For 3R position IK and 6R spherical wrists.
     """

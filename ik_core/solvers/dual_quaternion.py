@@ -1,5 +1,7 @@
 """
-Solver ``dual_quaternion``: the decomposition of Chen, Zielinska, Wang and Ge (seed 001).
+Solver ``dual_quaternion``: the decomposition of Chen, Zielinska, Wang and Ge.
+
+*Solution of an inverse kinematics problem using dual quaternions*.
 
 Conventions: the POE chain (joint screws ``q̂_i`` by eq. (4), zero pitch);
 dual quaternions as in :mod:`ik_core.geometry.dual_quaternions`; for pure
@@ -488,7 +490,7 @@ def dq_constants(chain, D, A):
 
 
 class DualQuaternionSolver:
-    """The paper's dual-quaternion decomposition (seed 001)."""
+    """The paper's dual-quaternion decomposition (the dual-quaternion paper)."""
 
     name = 'dual_quaternion'
 

@@ -1,5 +1,7 @@
 """
-Solver ``paden_kahan``: geometric decompositions into subproblems (seed 000, Method 2).
+Solver ``paden_kahan``: geometric decompositions into subproblems.
+
+The lecture *Inverse Kinematics of 3R Robots*, Method 2.
 
 Convention: the POE chain (no D–H); angles are the joint angles themselves.
 A revolute joint moves a point on a circle; IK asks where that circle meets
@@ -8,7 +10,7 @@ another constraint.  ``r_i`` is a point of axis i, ``ω_i`` its direction,
 
 3R position IK, by family (:mod:`ik_core.model.families`):
 
-* **axes 1, 2 meet at c** (seed 000's ``custom_3R_new_0``): joints 1 and 2
+* **axes 1, 2 meet at c** (the 3R lecture's ``custom_3R_new_0``): joints 1 and 2
   fix c, so ``|exp(ξ3θ3) p0 - c| = |p_d - c| = δ`` — PK3 about axis 3 gives
   θ3 (0–2); then ``R(ω1,θ1) R(ω2,θ2) (t - c) = p_d - c`` with
   ``t = exp(ξ3θ3) p0`` is PK2 — two (θ1, θ2) each: up to 4 branches.

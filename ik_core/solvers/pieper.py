@@ -1,9 +1,11 @@
 """
-Solver ``pieper``: Pieper's ordered elimination (seed 000) for 3R position IK.
+Solver ``pieper``: Pieper's ordered elimination for 3R position IK.
+
+As in the lecture *Inverse Kinematics of 3R Robots*.
 
 As a compiled kernel.
 
-6R arms with a spherical wrist are solved by seed 002's decoupling (the wrist
+6R arms with a spherical wrist are solved by the robotics cheat sheet's decoupling (the wrist
 centre by this quartic, the wrist by :mod:`.spherical_wrist`).
 
 Convention: **standard D–H**, ``ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ)``.  Any
@@ -11,7 +13,7 @@ chain (URDF, modified D–H) is first given standard D–H frames by
 :func:`ik_core.model.dh.standard_dh_from_chain`, whose last frame's origin
 is the tool point, so the target is ``O₃`` expressed in D–H frame 0.
 
-The elimination (seed 000, "Ordered elimination of joint variables"):
+The elimination (the 3R lecture, "Ordered elimination of joint variables"):
 
 * ``u(θ3) = [a2, 0, d2] + Rx(α2)[a3 c3, a3 s3, d3]``  (every θ3 term);
   ``F1 = u_x = a2 + a3 c3``, ``F2 = -u_y = s_α2 d3 - c_α2 a3 s3``,
@@ -276,7 +278,7 @@ def conic_one(c, R, z):
     The form is ``(Q00, Q01, Q11, Q02, Q12, Q22)``.
 
     ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin α1`` are affine in ``[c3, s3, 1]``; the
-    form is ``E Eᵀ + Z Zᵀ - F1 F1ᵀ - F2 F2ᵀ`` (seed 000's conic
+    form is ``E Eᵀ + Z Zᵀ - F1 F1ᵀ - F2 F2ᵀ`` (the 3R lecture's conic
     ``A c² + 2A_xy c s + A_yy s² + 2B_x c + 2B_y s + C0``).
     """
     inv2a = 1.0 / (2.0 * c[_C_A1])
@@ -378,12 +380,12 @@ def _closure_rounding(c, R, z, magnitude):
     Absolute rounding error of the closure's coefficients, from the sizes before cancellation.
 
     The conic is ``E² + z_m² - F1² - F2²`` with ``E = (R - F3)/(2 a1)`` and ``z_m = (z - F4)/sin
-    α1`` (seed 000); ``magnitude`` bounds its terms' squares, so their products round by
-    ``ε·magnitude``.  E and z_m themselves are differences: they carry ``ε (R + F3_gross)/(2|a1|)``
-    and ``ε (|z| + u_z gross)/|sin α1|``, times ``2√magnitude`` in the squares.  On ordinary arms
-    this is ε·magnitude again; where the D–H frames lie far out (axes 2, 3 within 1e-3 rad of
-    parallel: d2 ≈ −d3 ≈ 400 m on a 0.24 m arm) it dominates — a tangent branch pair then splits
-    into ±3e-5 i, not ±1e-8 i, and must still be kept.
+    α1`` (the lecture *Inverse Kinematics of 3R Robots*); ``magnitude`` bounds its terms' squares,
+    so their products round by ``ε·magnitude``.  E and z_m themselves are differences: they carry
+    ``ε (R + F3_gross)/(2|a1|)`` and ``ε (|z| + u_z gross)/|sin α1|``, times ``2√magnitude`` in the
+    squares.  On ordinary arms this is ε·magnitude again; where the D–H frames lie far out (axes 2,
+    3 within 1e-3 rad of parallel: d2 ≈ −d3 ≈ 400 m on a 0.24 m arm) it dominates — a tangent
+    branch pair then splits into ±3e-5 i, not ±1e-8 i, and must still be kept.
     """
     eps = 2.220446049250313e-16
     dE = eps * (abs(R) + c[_C_F3G]) / (2.0 * abs(c[_C_A1]))
@@ -479,7 +481,9 @@ def _theta3_general(c, R, z, th, flags):
 @kernel
 def back_substitution_one(c, x, y, z, R, th3, column):
     """
-    θ1, θ2 for one θ3 candidate (seed 000, "Backpropagation") and the intermediate quantities.
+    θ1, θ2 for one θ3 candidate and the intermediate quantities.
+
+    The 3R lecture, "Backpropagation".
 
     Returns ``(F1, F2, F3, E, z_m, C, angle_target2, angle_coeff2, θ2, angle_target1, angle_coeff1,
     θ1, flags)``: ``θ2 = atan2(z_m, E) - atan2(-F2, F1)``, ``θ1 = atan2(y, x) - atan2(C, a1 + E)``
@@ -619,7 +623,7 @@ def closure_conic(model: PieperModel, R, z):
 
 
 def conic_coefficients(Q):
-    """Seed 000's conic ``(A, 2A_xy, A_yy, 2B_x, 2B_y, C0)`` from the form ``Q``."""
+    """Return the 3R lecture's conic ``(A, 2A_xy, A_yy, 2B_x, 2B_y, C0)`` from the form ``Q``."""
     return np.stack(
         [Q[:, 0, 0], 2 * Q[:, 0, 1], Q[:, 1, 1], 2 * Q[:, 0, 2], 2 * Q[:, 1, 2], Q[:, 2, 2]],
         axis=1,
@@ -664,7 +668,7 @@ _TERMS = (
 @dataclass
 class BackSubstitution:
     """
-    The intermediate quantities of seed 000's back-substitution.
+    The intermediate quantities of the 3R lecture's back-substitution.
 
     Per candidate (N, K) (see back_substitution_one).
     """
@@ -685,7 +689,7 @@ class BackSubstitution:
 
 
 def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
-    """θ2 then θ1 for every θ3 candidate ``th3`` (N, K) (seed 000, "Backpropagation")."""
+    """θ2 then θ1 for every θ3 candidate ``th3`` (N, K) (the 3R lecture, "Backpropagation")."""
     th3 = np.asarray(th3, dtype=float)
     out = np.empty(th3.shape + (len(_TERMS),))
     for i, k in np.ndindex(th3.shape):
@@ -699,7 +703,9 @@ def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
 
 class PieperSolver:
     """
-    Pieper's ordered elimination for 3R position IK (seed 000).
+    Pieper's ordered elimination for 3R position IK.
+
+    The lecture *Inverse Kinematics of 3R Robots*.
 
     And 6R arms with a spherical wrist.
     """

@@ -5,7 +5,7 @@ Convention: the POE chain (no D–H), angles are the joint angles; ``r_i`` a poi
 ``k_i`` its unit direction, ``n = k_1`` the common direction of the parallel axes, ``s_i =
 k_iᵀ n = ±1``, ``p0`` the home tool point, ``R0`` the home tool orientation.  Every link moves
 in a plane perpendicular to ``n``, and the last link's orientation is ``R(n, Φ) R0`` with
-``Φ = Σ s_i θ_i`` (the lecture's planar elbow: two parallel axes, seed 000 "axes 2 ∥ 3").
+``Φ = Σ s_i θ_i`` (the lecture's planar elbow: two parallel axes, the 3R lecture "axes 2 ∥ 3").
 
 **Two parallel joints** (:func:`parallel_pair`) take a point x0 to x: joint a fixes the foot
 ``c_a`` of x on axis a, so ``|R(k_b, θ_b)(x0 - r_b) + r_b - c_a| = |x - c_a|`` is PK3 about

@@ -87,7 +87,7 @@ FAMILY_NAMES.update(
     }
 )
 JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
-# paden_kahan: arms with fewer than six joints (issue 20: codes 30-39)
+# paden_kahan: arms with fewer than six joints (flag codes 30-39)
 PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5 = 30, 31, 32, 33
 FAMILY_NAMES.update(
     {

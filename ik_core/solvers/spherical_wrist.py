@@ -1,5 +1,7 @@
 """
-Decoupling of 6R arms with a spherical wrist (seed 002, "Pieper robot: axes 4, 5, 6 intersect").
+Decoupling of 6R arms with a spherical wrist.
+
+The robotics cheat sheet, "Pieper robot: axes 4, 5, 6 intersect".
 
 Conventions: POE chain (see :mod:`ik_core.model.chain`); ``w`` is the point
 where axes 4, 5, 6 meet; ``M`` the home tool pose; targets are tool poses
@@ -7,7 +9,7 @@ where axes 4, 5, 6 meet; ``M`` the home tool pose; targets are tool poses
 
 1. Position.  ``exp(ξ4θ4) exp(ξ5θ5) exp(ξ6θ6)`` fix ``w``, so
    ``exp(ξ1θ1) exp(ξ2θ2) exp(ξ3θ3) w = T_d M⁻¹ w =: p_w`` — a 3R position
-   problem with tool point ``w`` (seed 002: ``⁰₆P = ⁰₄P``), solved by the
+   problem with tool point ``w`` (the robotics cheat sheet: ``⁰₆P = ⁰₄P``), solved by the
    3R decomposition that fits the first three axes.
 2. Orientation.  ``R4 R5 R6 = R_w := R123ᵀ R_d R_Mᵀ``.  ``R6`` leaves ω6
    alone, so ``R4 R5 ω6 = R_w ω6`` is PK2 about (ω4, ω5) — two (θ4, θ5) —

@@ -8,7 +8,7 @@ the target ``T_d = (R_d, p_d)``; ``R_i = R(h_i, θ_i)``; ``e_i(x) = R_i (x - r_i
 the motion of joint i; ``h = h2`` the common direction of axes 2, 3, 4
 (``h3``, ``h4`` may be ``±h``).  Metres, radians.
 
-Derivation (in the manner of seed 000's geometric method)
+Derivation (in the manner of the 3R lecture's geometric method)
 --------------------------------------------------------
 FK is ``p_d = e1 e2 e3 e4 e5 e6 (t)`` and ``R_d = R1 R2 R3 R4 R5 R6 R_M``.
 Joints 2, 3, 4 turn about parallel lines, so ``R234 = R2 R3 R4`` is a rotation

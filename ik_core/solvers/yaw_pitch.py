@@ -12,7 +12,7 @@ and orientation.  The tool's orientation is
 *attitude*: the base axis seen from the tool, ``a = Rᵀ k1`` (an aircraft's roll and pitch are
 the gravity direction in its body frame).  A 4-joint arm sets one angle of it (the pitch φ; a
 stays in the plane perpendicular to ``R0ᵀ n``), a 5-joint arm both (pitch and roll); the yaw
-about k1 is what the point leaves.  Every branch is a composition of subproblems (seed 000's
+about k1 is what the point leaves.  Every branch is a composition of subproblems (the 3R lecture's
 PK1-PK3 and subproblem 4):
 
 1. **Attitude.**  ``R(n, φ) [R(k5, θ5)] R0 a = k1``.  4 joints: PK1 about n gives φ.  5 joints:

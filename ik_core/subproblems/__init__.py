@@ -1,9 +1,11 @@
 """
 Layer 3 of ik_core: subproblems, each returning every solution plus exactness flags.
 
-* :func:`pk1_rotate_onto` — PK1, rotate p onto q about one axis (seed 000)
-* :func:`pk2_two_axes` — PK2, two intersecting axes (seed 000)
-* :func:`pk3_circle_sphere` — PK3, a rotated point at a distance (seed 000)
+* :func:`pk1_rotate_onto` — PK1, rotate p onto q about one axis (the lecture *Inverse Kinematics of
+  3R Robots*)
+* :func:`pk2_two_axes` — PK2, two intersecting axes (the lecture *Inverse Kinematics of 3R Robots*)
+* :func:`pk3_circle_sphere` — PK3, a rotated point at a distance (the lecture *Inverse Kinematics
+  of 3R Robots*)
 * :func:`sp4_circle_plane` — rotated point at a height along a direction (beyond the seed)
 * :func:`sp6_two_circles` — two angles in two circle–plane equations (beyond the seed)
 

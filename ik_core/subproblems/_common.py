@@ -2,7 +2,7 @@
 Shared conventions of the subproblems.
 
 * Every axis passes through the origin: callers subtract a point of the axis
-  from their points first (seed 000: "let ω be a unit axis through the origin").
+  from their points first (the 3R lecture: "let ω be a unit axis through the origin").
 * Each subproblem is one compiled scalar kernel, ``*_one``: vectors in as 3-tuples
   of floats, a flat tuple out (its layout in the kernel's docstring).  That kernel
   is the implementation; the public function of the same name without ``_one``

@@ -1,5 +1,5 @@
 """
-Paden–Kahan subproblem 1: rotate p onto q about one axis (seed 000, "PK1").
+Paden–Kahan subproblem 1: rotate p onto q about one axis (the 3R lecture, "PK1").
 
 Find θ with ``R(k, θ) p = q`` for a unit axis ``k`` through the origin.
 Project both points perpendicular to the axis,

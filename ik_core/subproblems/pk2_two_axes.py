@@ -1,5 +1,5 @@
 """
-Paden–Kahan subproblem 2: rotate p about k2, then about k1, onto q (seed 000, "PK2").
+Paden–Kahan subproblem 2: rotate p about k2, then about k1, onto q (the 3R lecture, "PK2").
 
 Find every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q`` for unit axes
 ``k1``, ``k2`` that meet at the origin.  The intermediate point

@@ -1,9 +1,9 @@
 """
-Paden–Kahan subproblem 3: rotate p about k to a distance δ from q (seed 000, "PK3").
+Paden–Kahan subproblem 3: rotate p about k to a distance δ from q (the 3R lecture, "PK3").
 
 Find every θ with ``|R(k, θ) p - q| = δ`` (unit ``k`` through the origin).
 The orbit of p is a circle; the distance constraint is a sphere; slicing the
-sphere by the orbit plane gives a second circle (seed 000, "Planar reduction")::
+sphere by the orbit plane gives a second circle (the 3R lecture, "Planar reduction")::
 
     c = (kᵀp) k,  p⊥ = p - c,  r = |p⊥|
     h = kᵀ(q - c),  q⊥ = (I - k kᵀ)(q - c),  d = |q⊥|

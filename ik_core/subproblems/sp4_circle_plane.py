@@ -2,7 +2,7 @@
 Subproblem 4 (beyond the seed; IK-Geo's subproblem 4): a circle meets a plane.
 
 Find every θ with ``hᵀ R(k, θ) p = d`` for unit ``h``, unit ``k`` through the
-origin.  With Rodrigues (seed 002), ``R p = (kᵀp) k + cθ p⊥ + sθ (k × p)``::
+origin.  With Rodrigues (the robotics cheat sheet), ``R p = (kᵀp) k + cθ p⊥ + sθ (k × p)``::
 
     A cθ + B sθ = e,   A = hᵀp⊥,  B = hᵀ(k × p),  e = d - (hᵀk)(kᵀp)
     θ = atan2(B, A) ± φ,   φ = atan2(√(A² + B² - e²), e)   (= arccos(e / √(A² + B²)))

@@ -6,7 +6,7 @@ Find every (θ1, θ2) with, for unit axes ``k1``, ``k2`` through the origin::
     h1ᵀ R(k1, θ1) p1 + h2ᵀ R(k2, θ2) p2 = d1
     h3ᵀ R(k1, θ1) p3 + h4ᵀ R(k2, θ2) p4 = d2
 
-Each term is linear in (cθ, sθ) (Rodrigues, seed 002, as in SP4)::
+Each term is linear in (cθ, sθ) (Rodrigues, the robotics cheat sheet, as in SP4)::
 
     hᵀ R(k, θ) p = a cθ + b sθ + e,   a = hᵀp⊥,  b = hᵀ(k × p),  e = (hᵀk)(kᵀp)
 

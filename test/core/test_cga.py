@@ -1,5 +1,5 @@
 """
-Solver cga (the CGA preview of seed 000).
+Solver cga (the CGA preview of the 3R lecture).
 
 Every step against clifford's G(4,1), the slides' numbers,.
 

@@ -1,4 +1,8 @@
-"""Layer 1: rotations, X-Y-Z fixed angles, transforms, quaternions, SLERP (seed 002)."""
+"""
+Layer 1: rotations, X-Y-Z fixed angles, transforms, quaternions.
+
+SLERP (the robotics cheat sheet).
+"""
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
