@@ -29,6 +29,9 @@
   <test_depend>python3-hypothesis</test_depend>
   <!-- the test that builds this package with colcon build in a scratch workspace -->
   <test_depend>python3-colcon-common-extensions</test_depend>
+  <!-- test_flake8.py and test_pep257.py: ROS's own linters with their default configuration -->
+  <test_depend>ament_flake8</test_depend>
+  <test_depend>ament_pep257</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -1,7 +1,9 @@
 """
-Static checks: ik_core never imports ROS.
+Static checks: ik_core never imports ROS, and ruff check is clean.
 
-Ruff (pyflakes, pycodestyle, pep257 docstrings, ruff.toml) is clean.
+Ruff (ruff.toml: pyflakes, pycodestyle at 99 columns, quotes, import order, comprehensions and
+pep257 docstrings, configured as ament_flake8 and ament_pep257 are) runs in a second, where
+test_flake8.py and test_pep257.py take about 25 s: the quick check while editing.
 """
 
 import ast
@@ -46,7 +48,7 @@ def test_ruff_clean():
     if not Path(ruff).exists():
         pytest.skip('ruff is not installed (it is in the test extra)')
     r = subprocess.run(
-        [ruff, 'check', 'ik_core', 'ik_node', 'test', 'bench'],
+        [ruff, 'check', 'ik_core', 'ik_node', 'test', 'bench', 'tools', 'setup.py'],
         cwd=REPO,
         capture_output=True,
         text=True,
