@@ -147,7 +147,47 @@ def closest_points_of_lines(p1, h1, p2, h2, parallel_tol=1e-12):
 
 
 class Chain:
-    """A serial revolute chain: POE data, joint names and limits, FK, structure queries."""
+    """
+    A serial revolute chain: POE data, joint names and limits, FK, structure queries.
+
+    The product-of-exponentials form of Murray, Li and Sastry, *A Mathematical Introduction to
+    Robotic Manipulation*: every vector is in the base frame at the home configuration (all
+    joint angles zero), lengths in metres, angles in radians.
+
+    Parameters
+    ----------
+    axes : array_like, shape (n, 3)
+        Joint i's axis direction ``h_i``; normalized here (a zero axis is refused).
+    points : array_like, shape (n, 3)
+        A point ``p_i`` on joint i's axis.
+    home : array_like, shape (4, 4)
+        The tool pose at the home configuration; a rigid transform.
+    joint_names : sequence of str, optional
+        One per joint; ``joint1`` … ``jointn`` by default.
+    limits : array_like, shape (n, 2), optional
+        (lower, upper) per joint in radians; ±inf where a joint has none (the default).
+    base_link, tip_link : str
+        The frames the chain runs between (the URDF link names).
+    name : str
+        The robot's name.
+
+    Attributes
+    ----------
+    n : int
+        The number of joints.
+    axes, points, home, limits : numpy.ndarray
+        As given (axes normalized), read-only.
+    fixed_frames : dict of str to numpy.ndarray, shape (4, 4)
+        Frames rigidly attached to the base, as poses in the base frame.
+
+    Raises
+    ------
+    ValueError
+        For no joints, mismatched shapes, a NaN or infinite entry, a home pose that is not a
+        rigid transform, a zero axis, or limits that are not (lower <= upper) pairs; the message
+        names the offending value.
+
+    """
 
     def __init__(
         self,
@@ -259,7 +299,36 @@ class Chain:
         tool=None,
         **kw,
     ):
-        """Build a chain from D–H parameters; see :func:`ik_core.model.dh.chain_from_dh`."""
+        """
+        Build a chain from D–H parameters; see :func:`ik_core.model.dh.chain_from_dh`.
+
+        Parameters
+        ----------
+        a, alpha, d : array_like, shape (n,)
+            The D–H rows: link lengths (m), twists (rad) and offsets (m).
+        theta_offset : array_like, shape (n,), optional
+            The joint angle of each row at the chain's zero configuration (rad); zeros by default.
+        convention : {'standard', 'modified'}
+            Standard D–H, ``Rz(θ) Tz(d) Tx(a) Rx(α)`` per row, or the modified D–H of Craig's
+            *Introduction to Robotics: Mechanics and Control*, ``Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ)
+            Tz(d)``.
+        joint_limits : array_like, shape (n, 2), optional
+            (lower, upper) per joint in radians.
+        base, tool : array_like, shape (4, 4), optional
+            Fixed transforms before the first row and after the last.
+        **kw
+            Passed to :class:`Chain` (``joint_names``, ``base_link``, ``tip_link``, ``name``).
+
+        Returns
+        -------
+        Chain
+
+        Raises
+        ------
+        ValueError
+            For an unknown convention or rows of different lengths.
+
+        """
         from .dh import chain_from_dh
 
         return chain_from_dh(a, alpha, d, theta_offset, convention, joint_limits, base, tool, **kw)
@@ -311,9 +380,25 @@ class Chain:
 
     def fk(self, q):
         """
-        Tool pose(s) in the base frame: (4, 4) for q of shape (n,), (N, 4, 4) for (N, n).
+        Return the tool pose(s) in the base frame.
 
         The compiled POE product (:mod:`ik_core.model.poe_kernel`), row by row.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,) or (N, n)
+            Joint angles in radians.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4, 4) or (N, 4, 4)
+            The tool pose of each configuration.
+
+        Raises
+        ------
+        ValueError
+            For another shape or a NaN or infinite angle.
+
         """
         q = np.ascontiguousarray(self.check_q(q))
         a = self.arrays

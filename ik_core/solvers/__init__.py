@@ -98,11 +98,34 @@ def choose_solver(
     """
     Return the :class:`SolverChoice` for ``solver`` on ``chain``.
 
-    ``solver`` is a name in :data:`SOLVERS` or ``"auto"``.
+    The choice depends only on the chain's structure, so it is made once per chain and
+    remembered.
 
-    Raises ``UnsupportedChain`` (with every solver's measured reason) and
-    ``ValueError`` for an unknown name.  The choice depends only on the
-    chain's structure, so it is made once per chain and remembered.
+    Parameters
+    ----------
+    chain : Chain
+        The arm.
+    solver : str
+        A name in :data:`SOLVERS`, or ``"auto"``: the first solver in order of structure that
+        supports the chain (as given, or reversed from tool to base).
+    structure_tolerance : float
+        Relative tolerance of the structure tests (intersecting, parallel axes); a chain within
+        it of a solvable family is solved idealized and refined on the true chain.
+
+    Returns
+    -------
+    SolverChoice
+        The solver, the chain it runs on, why it was chosen, and whether it is refined or
+        reversed.
+
+    Raises
+    ------
+    UnsupportedChain
+        When no solver asked for supports the chain; the message has every solver's measured
+        reason.
+    ValueError
+        For an unknown solver name.
+
     """
 
     def build():
