@@ -180,27 +180,57 @@ def solve(
     fixed_joints=None,
 ) -> Solution:
     """
-    Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
+    Return every IK branch for one target, in the base frame.
 
-    Returns a :class:`~ik_core.branches.Solution`.  An unreachable target gives
-    zero branches and ``reason``; a bad target raises ``ValueError``; a chain
-    the solver cannot handle raises ``UnsupportedChain``.  3-joint chains take
-    points, 6-joint chains poses.  ``structure_tolerance`` (relative to the
-    robot's size, and in radians) is how far a chain may miss a solvable
-    family and still be solved on its idealized geometry plus refinement.
-    A tolerance that is NaN, infinite or negative (``position_tolerance``
-    also 0) raises ``ValueError``.  Arms with fewer than six joints take the
+    An unreachable target is not an error: it gives zero branches and ``reason``.  3-joint
+    chains take points, 6-joint chains poses.  Arms with fewer than six joints take the
     components they control (:mod:`ik_core.short_arms`): an
-    :class:`~ik_core.short_arms.ArmTarget`, or a pose (a point for the 2R arm)
-    of which those components are used; each branch's ``offset`` says how far
-    it is from the given pose, and ``partial_pose='reject'`` keeps only the
-    branches that reproduce it.
+    :class:`~ik_core.short_arms.ArmTarget`, or a pose (a point for the 2R arm) of which those
+    components are used.
 
-    ``fixed_joints`` ({joint name or 0-based index: radians}) holds those joints and solves
-    the joints that remain (a 7-joint arm: hold one, six remain and take poses); the
-    branches are full vectors with the held joints at their values
-    (:mod:`ik_core.held_joints`).  A 7-joint chain without it raises ``UnsupportedChain``
-    naming the joints that may be held.
+    Parameters
+    ----------
+    chain : Chain
+        The arm.
+    target : array_like, shape (3,) or (4, 4), or ArmTarget
+        A point (m) or a rigid pose in the base frame.
+    solver : str
+        A name in :data:`ik_core.SOLVERS`, or ``"auto"`` (see
+        :func:`~ik_core.solvers.choose_solver`).
+    respect_limits : bool
+        Keep the branches inside the joint limits (every copy ``q + 2πk`` inside them); with
+        False, every branch with its angles wrapped to (-π, π].
+    position_tolerance : float
+        The FK check: a branch is kept when its residual is at most this (m, and rad for the
+        rotation of a pose); finite and > 0.
+    structure_tolerance : float
+        How far (relative to the robot's size, and in radians) a chain may miss a solvable
+        family and still be solved on its idealized geometry plus refinement; finite and >= 0.
+    partial_pose : {'closest', 'reject'}
+        Arms with fewer than six joints: keep the branches closest to the given pose
+        (``offset`` says how far), or only those that reproduce it.
+    fixed_joints : dict, optional
+        {joint name or 0-based index: radians}: hold those joints and solve the joints that
+        remain (a 7-joint arm: hold one, six remain and take poses); the branches are full
+        vectors with the held joints at their values (:mod:`ik_core.held_joints`).
+
+    Returns
+    -------
+    Solution
+        ``q`` (k, n) radians, every branch found; ``residual`` (k,) the FK error of each;
+        ``flags`` per branch; ``reason`` why there are none; ``offset`` (k, 2) for arms with
+        fewer than six joints.
+
+    Raises
+    ------
+    ValueError
+        For a target of the wrong shape, with a NaN or infinite value, or a pose that is not
+        rigid; for a tolerance that is NaN, infinite or negative (``position_tolerance`` also
+        0); the message has the offending value.
+    UnsupportedChain
+        When the solver cannot handle the chain, and for a 7-joint chain without
+        ``fixed_joints`` (naming the joints that may be held).
+
     """
     if fixed_joints:
         validate_tolerances(position_tolerance, structure_tolerance)
@@ -315,16 +345,54 @@ def solve_batch(
     fixed_joints=None,
 ) -> BatchSolution:
     """
-    Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
+    Return every branch for N targets: the same branches as :func:`solve`, target by target.
 
-    A row that cannot be solved (NaN or infinite values, a pose that is not
-    rigid) gets zero branches and its reason in ``reasons``, like an
-    unreachable one, and the other rows are solved; with ``strict=True``
-    it raises ``ValueError`` instead, as :func:`solve` does.  An empty
-    batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).  A wrong
-    shape of the whole batch, or a bad tolerance, raises ``ValueError``.
-    Arms with fewer than six joints: as :func:`solve` (``offset`` (N, K, 2)).
-    ``fixed_joints`` as in :func:`solve` (the same held values for every target).
+    A row that cannot be solved (NaN or infinite values, a pose that is not rigid) gets zero
+    branches and its reason in ``reasons``, like an unreachable one, and the other rows are
+    solved.  An empty batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).
+
+    Parameters
+    ----------
+    chain : Chain
+        The arm.
+    targets : array_like, shape (N, 3) or (N, 4, 4)
+        Points (m) or rigid poses in the base frame.
+    solver : str
+        A name in :data:`ik_core.SOLVERS`, or ``"auto"`` (see
+        :func:`~ik_core.solvers.choose_solver`).
+    respect_limits : bool
+        Keep the branches inside the joint limits (every copy ``q + 2πk`` inside them); with
+        False, every branch with its angles wrapped to (-π, π].
+    position_tolerance : float
+        The FK check: a branch is kept when its residual is at most this (m, and rad for the
+        rotation of a pose); finite and > 0.
+    structure_tolerance : float
+        How far (relative to the robot's size, and in radians) a chain may miss a solvable
+        family and still be solved on its idealized geometry plus refinement; finite and >= 0.
+    partial_pose : {'closest', 'reject'}
+        Arms with fewer than six joints: keep the branches closest to the given pose
+        (``offset`` says how far), or only those that reproduce it.
+    fixed_joints : dict, optional
+        {joint name or 0-based index: radians}: hold those joints and solve the joints that
+        remain (a 7-joint arm: hold one, six remain and take poses); the branches are full
+        vectors with the held joints at their values, the same for every target.
+    strict : bool
+        Raise ``ValueError`` for the first row that cannot be solved, as :func:`solve` does.
+
+    Returns
+    -------
+    BatchSolution
+        ``q`` (N, K, n) radians, NaN-padded; ``count`` (N,) branches per target; ``residual``
+        (N, K); ``flag_bits`` (N, K); ``reasons`` (N,); ``offset`` (N, K, 2) for arms with fewer
+        than six joints.
+
+    Raises
+    ------
+    ValueError
+        For a batch of the wrong shape, a bad tolerance, or (``strict=True``) a bad row.
+    UnsupportedChain
+        As :func:`solve`.
+
     """
     validate_tolerances(position_tolerance, structure_tolerance)
     if fixed_joints:

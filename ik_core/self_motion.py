@@ -103,15 +103,42 @@ def self_motion(
     jump_threshold=math.radians(20.0),
 ):
     """
-    Every branch for ``target`` as ``joint`` (a name or 0-based index) sweeps its range.
+    Return every branch for ``target`` as ``joint`` sweeps its range (see the module doc).
 
-    Module doc.
+    A sample where the held geometry degenerates (a family lost at that value) is a gap with
+    that reason.
 
-    Returns a :class:`SelfMotion`.  ``samples`` ≥ 2.  A joint whose hold leaves no solvable
-    chain (at generic values: :func:`ik_core.solvers.redundancy.hold_refusal`) raises
-    ``UnsupportedChain`` with the reason and the joints that may be held instead; a sample
-    where the held geometry degenerates (a family lost at that value) is a gap with that
-    reason.
+    Parameters
+    ----------
+    chain : Chain
+        The arm, typically with 7 joints.
+    target : array_like, shape (3,) or (4, 4)
+        A point (m) or a rigid pose in the base frame, as the chain without ``joint`` takes.
+    joint : str or int
+        The held joint: a name or a 0-based index.
+    samples : int
+        The number of values over the joint's limits (``[-π, π)`` if they are not finite);
+        at least 2.
+    solver, respect_limits, position_tolerance, structure_tolerance
+        As in :func:`ik_core.solve`.
+    jump_threshold : float
+        The largest step (rad) a track may take between samples and stay one track.
+
+    Returns
+    -------
+    SelfMotion
+        ``values`` (S,), ``q`` (S, T, n) NaN-padded tracks, ``residual`` (S, T), ``count`` (S,)
+        and ``reasons`` (S,).
+
+    Raises
+    ------
+    ValueError
+        For ``samples`` not an integer >= 2, an unknown joint, or a bad target or tolerance.
+    UnsupportedChain
+        When holding ``joint`` leaves no solvable chain (at generic values:
+        :func:`ik_core.solvers.redundancy.hold_refusal`), with the reason and the joints that
+        may be held instead.
+
     """
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
         raise ValueError(f'samples must be an integer >= 2, got {samples!r}')

@@ -187,9 +187,40 @@ def _solve_in_chunks(chain, targets, settings):
 
 class IkSession:
     """
-    A chain, its solver choice and settings.
+    A chain, its solver choice and settings, and the state that carries from target to target.
 
-    And the state that carries from target to target.
+    What the node serves, without ROS: every change of state and settings holds ``lock``.
+
+    Parameters
+    ----------
+    chain : Chain
+        The arm.
+    solver : str
+        A name in :data:`ik_core.SOLVERS`, or ``"auto"``.
+    respect_limits : bool
+        As in :func:`ik_core.solve`.
+    position_tolerance, structure_tolerance : float
+        As in :func:`ik_core.solve`.
+    tool_rpy : sequence of float, shape (3,), optional
+        A fixed tool orientation (roll, pitch, yaw in rad) that point targets of a 6-joint arm
+        are given; empty or None for none.
+    singular_policy : {'reject', 'representative'}
+        Whether a branch at a singular configuration is refused or kept as the representative
+        of its family.
+    partial_pose : {'closest', 'reject'}
+        As in :func:`ik_core.solve`.
+    redundancy_joint : str
+        The joint a 7-joint arm holds ("" = none).
+    redundancy_value : str or float
+        ``"current"`` (the latest joint state's angle) or the held angle in radians.
+
+    Raises
+    ------
+    ValueError
+        For a bad tolerance, tool orientation, policy or held value.
+    UnsupportedChain
+        When no solver fits the chain, or the held joint leaves no solvable chain.
+
     """
 
     def __init__(

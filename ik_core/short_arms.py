@@ -78,8 +78,19 @@ class ArmTarget:
     """
     The components an arm with fewer than six joints controls (module doc, conventions).
 
-    ``position`` (3,) m in the base frame; ``tool_angle`` for the 3R planar arm, ``pitch`` for
-    the 4-joint arm, ``pitch`` and ``roll`` for the 5-joint arm (rad); the others None.
+    Parameters
+    ----------
+    position : tuple of float, shape (3,)
+        The tool point in the base frame, m.
+    pitch : float, optional
+        The tool's pitch (rad): the 4- and 5-joint arms.
+    roll : float, optional
+        The tool's roll about its own axis (rad): the 5-joint arm.
+    tool_angle : float, optional
+        The tool's angle in the arm's plane (rad): the 3R planar arm.
+
+    The components the arm does not control stay None.
+
     """
 
     position: tuple

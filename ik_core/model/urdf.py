@@ -151,10 +151,28 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
     """
     Return a :class:`Chain` from a URDF file path or URDF XML text.
 
-    Every problem is a ``ValueError`` that names the file and the joint or
-    link at fault: not XML, no joints, a loop, a missing link, an ambiguous
-    tip, a prismatic/planar/floating or mimic joint in the chain, a zero or
-    non-finite axis, a chain with no revolute joint.
+    Parameters
+    ----------
+    path_or_xml : str or os.PathLike
+        A URDF file, or the XML text itself.
+    base_link : str, optional
+        The chain's first link; the tree's root by default.
+    tip_link : str, optional
+        The chain's last link; the one leaf below ``base_link`` by default.
+
+    Returns
+    -------
+    Chain
+        The revolute and continuous joints from ``base_link`` to ``tip_link`` in POE form,
+        in ``base_link``'s frame, with the URDF's joint names and limits.
+
+    Raises
+    ------
+    ValueError
+        For every problem, naming the file and the joint or link at fault: not XML, no
+        joints, a loop, a missing link, an ambiguous tip, a prismatic/planar/floating or mimic
+        joint in the chain, a zero or non-finite axis, a chain with no revolute joint.
+
     """
     text, label = _read_urdf_text(path_or_xml)
     robot = _parse(text, label)
