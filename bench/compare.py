@@ -15,7 +15,7 @@ best of 3 runs), the success rate (some returned solution reproduces the target 
 found for that target), how often the generating configuration is among them, and the worst
 residual of the returned solutions. Numerical peers get the zero configuration and a random
 configuration as initial guesses (two rows). A peer that cannot solve a robot gets a row that says
-what happened.  Issue 7's targets are printed as pass / falls-short lines from the same run (never
+what happened.  The speed targets are printed as pass / falls-short lines from the same run (never
 asserted: these machines are noisy).
 """
 
@@ -475,7 +475,7 @@ def rtb_python_rows(chain, targets, q_true, calls, true, rng):
 
 def target_lines(results, extras):
     """
-    Issue 15's targets as pass / falls-short lines.
+    Return the speed targets as pass / falls-short lines.
 
     From the rows of this run (ours and the peers, same process).
     """
@@ -486,7 +486,7 @@ def target_lines(results, extras):
     def line(ok, text):
         return f'- {"PASS" if ok else "FALLS SHORT"}: {text}'
 
-    out = ['## Targets (issue 15), from this run', '']
+    out = ['## Speed targets, from this run', '']
     for robot in ('puma560', 'dq_6r', 'ur5e'):
         r, e = row(robot, 'ik_node auto'), row(robot, 'EAIK')
         if r and e and np.isfinite(e.median_us):
@@ -562,7 +562,7 @@ def target_lines(results, extras):
                     'µs)',
                 )
             )
-    for robot in results:  # issue 17: the CGA solver against the elimination it reformulates
+    for robot in results:  # the CGA solver against the elimination it reformulates
         c, p = row(robot, 'ik_node cga'), row(robot, 'ik_node pieper')
         if c and p:
             out.append(

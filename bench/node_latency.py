@@ -4,7 +4,7 @@ ik_node latency and throughput over SHM: PointStamped → ~/joint_states.
 Starts the node (console script) on custom_3R_new, offers targets at 100 Hz and
 1000 Hz for ``--seconds`` each, and prints per rate: answers received,
 dropped, latency median and p99 (ms, send to receive, one clock), the node's
-CPU use, and its resident memory at start and end, with issue 7's targets as
+CPU use, and its resident memory at start and end, with the latency targets as
 pass / falls-short lines; the same goes into a marked section of
 bench/RESULTS.md (``--out``).  Every ROS process here
 uses SHM transport, localhost discovery and its own ROS_DOMAIN_ID.  Not a test.
@@ -133,7 +133,7 @@ def main():
         print(table[-1], flush=True)
         verdicts.append((rate, n - got, med, p99, rss1 - rss_first))
     lines = [
-        'Targets (issue 7): median ≤ 1 ms, p99 ≤ 5 ms, no drops at 1000 Hz, memory growth ≤ 5 MB'
+        'Latency targets: median ≤ 1 ms, p99 ≤ 5 ms, no drops at 1000 Hz, memory growth ≤ 5 MB'
     ]
     for rate, dropped, med, p99, growth in verdicts:
         checks = [

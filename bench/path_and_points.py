@@ -2,7 +2,7 @@
 Point targets while ik_node solves a long Path: how long a point waits, what a path costs.
 
 Starts the node (console script) on custom_3R_new and, per path length (default 20000 poses;
-issue 21's target: a point sent during the path is answered within 50 ms), ``--runs`` times:
+the target: a point sent during the path is answered within 50 ms), ``--runs`` times:
 publishes one nav_msgs/Path along a reachable line, then offers a point target every 10 ms
 until the path's JointTrajectory arrives, and measures each point's latency (send to its
 ``~/joint_states``, one clock).  Also, with no path, the same points at the same rate.  It
@@ -248,7 +248,7 @@ def main():
             if m is not None:
                 verdicts.append((label, worst, res['points'] == res['answered']))
         lines = [
-            f'Target (issue 21): a point sent during a 20000-pose path answered within '
+            f'Target: a point sent during a 20000-pose path answered within '
             f'{TARGET_MS:g} ms'
         ]
         for label, worst, all_answered in verdicts:

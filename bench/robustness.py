@@ -1,5 +1,5 @@
 """
-ik_node robustness figures (issue 9): the 1 kHz mixed-traffic soak, written into bench/RESULTS.md.
+ik_node robustness figures: the 1 kHz mixed-traffic soak, written into bench/RESULTS.md.
 
 Runs the driver of the soak test (test/node/soak.py) against a fresh ik_node
 process on custom_3R_new for ``--seconds`` (default 60) at ``--rate`` Hz, once

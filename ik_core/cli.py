@@ -85,7 +85,7 @@ def _parser():
         default=DEFAULT_POSITION_TOLERANCE,
         help=f'FK check of every branch, m (default {DEFAULT_POSITION_TOLERANCE:g})',
     )
-    e = sub.add_parser('experiment', help="reproduce a seed's experiment and write its plots")
+    e = sub.add_parser('experiment', help='reproduce a published experiment and write its plots')
     e.add_argument(
         'name',
         choices=['dq_paper'],

@@ -8,7 +8,7 @@ Named Cartesian paths for demos, tests and the ``ik_stream`` client (metres, bas
   :mod:`ik_core.experiments.dq_paper`
   (its end is out of reach); tool held turned -90° about z.
 * ``dq_demo_arc`` — a reachable half circle on ``dq_6r``.
-* ``custom_3r_arc`` — an arc on ``custom_3R_new`` from the seed target that crosses a branch
+* ``custom_3r_arc`` — an arc on ``custom_3R_new`` from the lecture's target that crosses a branch
   merge: 4 branches for its first steps, then 2 (two branches meet and vanish near step 4).
 """
 

@@ -1,10 +1,10 @@
 """
-``make run``'s demo: ik_node answering the seed target, with a run-time solver switch.
+``make run``'s demo: ik_node answering the 3R lecture's target, with a run-time solver switch.
 
-It starts ik_node on the default robot, sends the seed target, prints every
+It starts ik_node on the default robot, sends the lecture's target, prints every
 branch, switches the solver at run time, streams an arc to it with
 ``ik_stream`` (as points, then as one Path), and stops the node by its pid.
-Then it draws the seed target's branches (as the node returned them) to
+Then it draws the target's branches (as the node returned them) to
 ``out/branches_seed.png`` and the paper's line path to
 ``out/path_dq_paper_line.png``, and prints where they are.
 
@@ -56,8 +56,8 @@ def write_pictures(seed_branches, seed_chosen, out_dir=OUT_DIR):
         SEED_TARGET,
         seed_branches,
         chosen=chosen,
-        title=f'custom_3R_new: the {len(seed_branches)} branches ik_node returned for the seed '
-        'target',
+        title=f'custom_3R_new: the {len(seed_branches)} branches ik_node returned for the '
+        "lecture's target",
     )
     line = preset('dq_paper_line')
     arm = load_urdf(URDF_DIR / line.robot)
@@ -175,7 +175,7 @@ def main():
         node_proc.kill()
         print(node_proc.communicate()[0])
         return 1
-    print(f"$ publish /ik_node/target {SEED_TARGET} (the seed lecture's target, m)")
+    print(f"$ publish /ik_node/target {SEED_TARGET} (the 3R lecture's target, m)")
     seed_branches, seed_chosen = ask(1)
     set_solver('pieper')
     print(f'$ publish /ik_node/target {SEED_TARGET}')

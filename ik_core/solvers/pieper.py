@@ -121,7 +121,7 @@ POLISH_STEPS = (
 )
 
 # reasons (codes the kernel returns; the words are the Python side's)
-NO_REAL_THETA3 = 'unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2² (seed 000)'
+NO_REAL_THETA3 = 'unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2²'
 REASONS = {
     1: NO_REAL_THETA3,
     2: 'unreachable: height z = {0:.6g} m needs sin θ3 = {1:.6g}, outside [-1, 1]',
@@ -640,7 +640,7 @@ def closure_quartic(Q):
 
 def scaled_quartic(b):
     """
-    Return the quartic as the seed reports it.
+    Return the quartic as the 3R lecture reports it.
 
     Sign chosen so that the t⁴ coefficient is positive.
     """

@@ -6,8 +6,8 @@ Layer 3 of ik_core: subproblems, each returning every solution plus exactness fl
 * :func:`pk2_two_axes` — PK2, two intersecting axes (the lecture *Inverse Kinematics of 3R Robots*)
 * :func:`pk3_circle_sphere` — PK3, a rotated point at a distance (the lecture *Inverse Kinematics
   of 3R Robots*)
-* :func:`sp4_circle_plane` — rotated point at a height along a direction (beyond the seed)
-* :func:`sp6_two_circles` — two angles in two circle–plane equations (beyond the seed)
+* :func:`sp4_circle_plane` — rotated point at a height along a direction (beyond the 3R lecture)
+* :func:`sp6_two_circles` — two angles in two circle–plane equations (beyond the 3R lecture)
 
 Each is a compiled scalar kernel for one problem (the same name with ``_one``:
 tuples in, a flat tuple out; kernels call these) and a batch function that runs

@@ -10,7 +10,7 @@ Find every (θ1, θ2) with ``R(k1, θ1) R(k2, θ2) p = q`` for unit axes
     γ² = (|p|² - α² - β² - 2 α β b) / |k1 × k2|²
 
 and ``x± = α k1 + β k2 ± γ (k1 × k2)``.  For orthogonal axes (``b = 0``) this
-is the seed's ``x± = ζ ω1 + η ω2 ± γ (ω1 × ω2)`` with ``η = ω2ᵀt``,
+is the 3R lecture's ``x± = ζ ω1 + η ω2 ± γ (ω1 × ω2)`` with ``η = ω2ᵀt``,
 ``ζ = ω1ᵀq``, ``γ = √(|t|² - η² - ζ²)``.  Then PK1 twice:
 ``R(k2, θ2) p = x±`` and ``R(k1, θ1) x± = q``.  Rotations only move
 directions, so the construction runs on ``p/|p|`` and ``q/|q|`` (as IK-Geo's

@@ -1,5 +1,5 @@
 """
-Subproblem 4 (beyond the seed; IK-Geo's subproblem 4): a circle meets a plane.
+Subproblem 4 (beyond the 3R lecture; IK-Geo's subproblem 4): a circle meets a plane.
 
 Find every θ with ``hᵀ R(k, θ) p = d`` for unit ``h``, unit ``k`` through the
 origin.  With Rodrigues (the robotics cheat sheet), ``R p = (kᵀp) k + cθ p⊥ + sθ (k × p)``::

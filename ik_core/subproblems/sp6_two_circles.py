@@ -1,5 +1,7 @@
 """
-Subproblem 6 (beyond the seed; IK-Geo's subproblem 6): two angles, two circle–plane equations.
+Subproblem 6 (beyond the 3R lecture; IK-Geo's subproblem 6): two angles.
+
+Two angles in two circle–plane equations.
 
 Find every (θ1, θ2) with, for unit axes ``k1``, ``k2`` through the origin::
 

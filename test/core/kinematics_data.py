@@ -12,7 +12,7 @@ SEED_Q_DEG = (-35.0, -10.0, -170.0)
 
 def custom_3r_dh(a1):
     """
-    Return the seed-000 robot in standard D–H.
+    Return the 3R lecture's robot in standard D–H.
 
     A = (a1, 2, 1.5), α = (-90, 90, 0)°, d = (1, 1.25, 0.75).
     """

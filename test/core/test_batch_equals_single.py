@@ -1,5 +1,5 @@
 """
-solve_batch equals solve target by target, on 10⁴ random targets per robot (issue 7).
+solve_batch equals solve target by target, on 10⁴ random targets per robot.
 
 ``solve`` of one target runs the compiled pipeline (the family kernel, then
 ``finalize_one``); ``solve_batch`` the same kernels over the batch (then

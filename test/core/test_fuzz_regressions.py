@@ -12,7 +12,7 @@ from .kinematics_data import contains_config
 
 
 def _custom_3r(a1=1.0, alpha1=-np.pi / 2):
-    """Return the seed-000 robot with axis 1 moved: a1 (m) and α1 (rad) free."""
+    """Return the 3R lecture's robot with axis 1 moved: a1 (m) and α1 (rad) free."""
     return Chain.from_dh(a=[a1, 2.0, 1.5], alpha=[alpha1, np.pi / 2, 0.0], d=[1.0, 1.25, 0.75])
 
 

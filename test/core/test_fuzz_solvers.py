@@ -1,5 +1,5 @@
 """
-Property-based fuzzing of every solver on degenerate and near-degenerate robots (issue 9).
+Property-based fuzzing of every solver on degenerate and near-degenerate robots.
 
 Strategies are in :mod:`fuzz_strategies`.  The default profile is bounded and
 deterministic (``derandomize=True``) so CI sees the same examples every run;

@@ -1,5 +1,5 @@
 """
-Arms with fewer than six joints (issue 20): 2R and 3R planar, the 4- and 5-joint yaw-pitch arms.
+Arms with fewer than six joints: 2R and 3R planar, the 4- and 5-joint yaw-pitch arms.
 
 Random chains of each family: the generating configuration is among the branches, every branch
 reproduces the controlled components by FK, ``solve`` equals ``solve_batch``; each degenerate

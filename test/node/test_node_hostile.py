@@ -163,8 +163,8 @@ def test_extreme_joint_states_are_counted_and_never_become_the_reference(hostile
         'ignored: other joints',
     ):
         assert c.get(f'joint_states {key}', 0) > 0, (key, c)
-    # a valid joint state far from the seed's default choice: the next answer follows it, so the
-    # refused ones before it did not stick
+    # a valid joint state far from the lecture target's default choice: the next answer follows
+    # it, so the refused ones before it did not stick
     far = np.radians([178.0, -147.0, -61.0])
     assert client.wait_reference(far, NAMES)
     _, chosen = client.answer(client.send_point(SEED))

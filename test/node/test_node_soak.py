@@ -1,10 +1,10 @@
 """
-ik_node under 1 kHz mixed traffic (issue 9).
+ik_node under 1 kHz mixed traffic.
 
 Every valid target answered, no invalid one, memory flat.
 
 Beside the targets, joint states (100 Hz) and paths (5 Hz), valid and malformed in every way the
-node refuses (issue 21): each malformed one counted under its reason, each valid path's trajectory
+node refuses: each malformed one counted under its reason, each valid path's trajectory
 back.
 
 10 s by default; ``IK_SOAK_LONG=1`` for 60 s.  The figures go to stdout (``-s``);
