@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  PUMA 560 from Craig's modified D-H (shared/REFERENCE_CASES.md):
+  PUMA 560 from Craig's modified D-H (docs/reference_cases.md):
     T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)
     alpha = (0, -90, 0, -90, 90, -90) deg
     a     = (0, 0, 0.4318, 0.0203, 0, 0) m

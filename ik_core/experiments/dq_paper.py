@@ -15,7 +15,7 @@ The line and arc experiment on the paper's 6-DOF arm.
   tool is held turned -90° about z from home (k6 along +x, away from the
   shoulder; with the home orientation not even the start is reachable).
   With the published dimensions the end is out of reach whatever the
-  orientation (``shared/REFERENCE_CASES.md``): steps 0-5 are solved, and the
+  orientation (``docs/reference_cases.md``): steps 0-5 are solved, and the
   report lists the unreachable steps and why.
 * **Demo arc** (reachable, for demos): centre (0.5, 0.4, 0.7) m, axis +z,
   radius 0.2 m, half a turn from (0.7, 0.4, 0.7) to (0.3, 0.4, 0.7), home

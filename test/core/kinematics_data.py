@@ -1,4 +1,4 @@
-"""Robots and helpers shared by the core tests (numbers from shared/REFERENCE_CASES.md)."""
+"""Robots and helpers shared by the core tests (numbers from docs/reference_cases.md)."""
 
 from pathlib import Path
 
@@ -22,7 +22,7 @@ def custom_3r_dh(a1):
 
 
 def puma560_modified():
-    """PUMA 560 in Craig's modified D–H (REFERENCE_CASES)."""
+    """PUMA 560 in Craig's modified D–H (docs/reference_cases.md)."""
     return Chain.from_dh(
         a=[0, 0, 0.4318, 0.0203, 0, 0],
         alpha=np.radians([0, -90, 0, -90, 90, -90]),
@@ -50,7 +50,7 @@ UR5E_DH = {
 
 def ur5e_dh():
     """
-    Return the UR5e in standard D–H (REFERENCE_CASES): three parallel axes 2, 3, 4.
+    Return the UR5e in standard D–H (docs/reference_cases.md): three parallel axes 2, 3, 4.
 
     Axes 5 and 6 meet.
     """

@@ -291,7 +291,7 @@ def test_paper_arc_reports_its_unreachable_steps(experiment):
     d, reach = dq_paper.orientation_free_reach(chain, dq_paper.ARC_END[None])
     assert d[0] == pytest.approx(0.668, abs=1e-3) and reach == pytest.approx(
         0.6276, abs=1e-4
-    )  # REFERENCE_CASES
+    )  # docs/reference_cases.md
 
 
 def test_demo_arc_is_reachable_everywhere(experiment):

@@ -1,4 +1,4 @@
-"""The 3R lecture's numbers for custom_3R_new (a1 = 1), reproduced exactly (REFERENCE_CASES.md)."""
+"""The 3R lecture's numbers for custom_3R_new (a1 = 1), exactly (docs/reference_cases.md)."""
 
 from ik_core import load_urdf, solve
 from ik_core.numerics import quartic_real_roots

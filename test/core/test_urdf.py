@@ -34,7 +34,7 @@ def test_custom_3r_urdf_equals_dh_and_yourdfpy(suffix, a1):
     assert chain.joint_names == ['joint1', 'joint2', 'joint3']
     assert (chain.base_link, chain.tip_link) == ('base_link', 'tool0')
     assert np.allclose(chain.limits, [[-np.pi, np.pi]] * 3)
-    # the geometry of REFERENCE_CASES: axes and points
+    # the geometry of docs/reference_cases.md: axes and points
     assert np.allclose(chain.axes, [[0, 0, 1], [0, 1, 0], [0, 0, 1]])
     assert np.allclose(chain.points, [[0, 0, 0.5], [a1, 0, 1], [a1 + 2, 1.25, 1]])
     assert np.allclose(chain.home[:3, 3], [a1 + 3.5, 1.25, 1.75])

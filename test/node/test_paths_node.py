@@ -61,7 +61,7 @@ def test_paper_arc_reports_exactly_the_unreachable_steps(node_dq):
     expected = [i for i, _ in next(r for r in runs if r.name == 'paper_arc').report.unreachable]
     assert expected == list(
         range(6, 51)
-    )  # the end is out of reach (REFERENCE_CASES); steps 0-5 are not
+    )  # the end is out of reach (docs/reference_cases.md); steps 0-5 are not
     n0 = len(node_dq.trajectories)
     node_dq.send_path(arc.points, arc.orientation)
     assert spin_until(
