@@ -213,9 +213,8 @@ def eaik_rows(chain, targets, q_true, calls, true, fixed=None):
     robot = HPRobot(H, P) if fixed is None else HPRobot(H, P, fixed_axes=list(fixed.items()))
     RM = chain.home[:3, :3]
     conv = targets.copy()
-    conv[:, :3, :3] = (
-        targets[:, :3, :3] @ RM.T
-    )  # EAIK's tool frame has the last joint's orientation
+    # EAIK's tool frame has the last joint's orientation
+    conv[:, :3, :3] = targets[:, :3, :3] @ RM.T
 
     def full(Q):
         """
@@ -264,9 +263,8 @@ IKGEO_CONSTRUCTORS = {
 def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
     import ik_geo
 
-    if (
-        fixed is not None
-    ):  # the ik-geo package has no 7-DOF constructor: it solves the 6R that the hold leaves
+    # the ik-geo package has no 7-DOF constructor: it solves the 6R that the hold leaves
+    if fixed is not None:
         from ik_core.model.held import free_indices, held_chain
 
         free = free_indices(chain, fixed)
@@ -333,9 +331,8 @@ def rtb_rows(chain, targets, q_true, calls, true, rng):
         rtb.RevoluteDH(d=d, a=a, alpha=al, offset=o)
         for a, al, d, o in zip(dh.a, dh.alpha, dh.d, dh.theta_offset)
     ]
-    robot = rtb.DHRobot(
-        links, base=SE3(dh.base, check=False)
-    )  # ik_LM ignores a DHRobot's tool: targets are moved to the flange
+    # ik_LM ignores a DHRobot's tool: targets are moved to the flange
+    robot = rtb.DHRobot(links, base=SE3(dh.base, check=False))
     tool_inv = np.linalg.inv(dh.tool)
     rows = []
     mask = [1, 1, 1, 0, 0, 0] if chain.n == 3 else [1] * 6
@@ -937,9 +934,8 @@ def main():
         ]
         rows += run_peer(eaik_rows, chain, targets, q_true, args.calls, true, fixed)
         rows += run_peer(ikgeo_rows, chain, targets, q_true, args.calls, true, fixed)
-        if (
-            args.analytic_only or fixed is not None
-        ):  # numerical peers do not hold a joint of a 7-DOF arm
+        # numerical peers do not hold a joint of a 7-DOF arm
+        if args.analytic_only or fixed is not None:
             table = fmt(rows, robot)
             print(table + '\n', flush=True)
             sections.append(table + '\n')

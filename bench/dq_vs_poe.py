@@ -54,9 +54,8 @@ def main():
     print('\nIK time (µs per target), 200 single calls and one batch of 1000 poses')
     print(f'{"solver":>16}{"median single":>15}{"batch/target":>14}{"branches":>10}')
     for solver in ('dual_quaternion', 'paden_kahan', 'pieper'):
-        solve_batch(
-            chain, T[:64], solver=solver
-        )  # compiled (or loaded from the cache) before timing
+        # compiled (or loaded from the cache) before timing
+        solve_batch(chain, T[:64], solver=solver)
         us = []
         for Ti in T[:200]:
             t0 = time.perf_counter()

@@ -66,11 +66,9 @@ def _run(
             s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
         )
     far = beyond_reach(chain, arr, position_tolerance)
-    if (
-        far is not None
-        # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m
-        # overflowed)
-    ):
+    # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m
+    # overflowed)
+    if far is not None:
         return _with_far_rows(
             chain,
             arr,
@@ -91,9 +89,8 @@ def _run(
     if not batch and not choice.refine:  # one compiled call: the family kernel and finalize
         plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
         out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
-        if (
-            out is not None
-        ):  # None: a pose at the edge of the rigidity test, which the batch path takes
+        # None: a pose at the edge of the rigidity test, which the batch path takes
+        if out is not None:
             return [out]
     cand = (
         reversed_candidates(s, choice.chain, arr)

@@ -250,9 +250,8 @@ class PathReport:
     jumps: list = field(default_factory=list)
     singular: list = field(default_factory=list)
     sigma_min: np.ndarray | None = None
-    start_offset: float = float(
-        'nan'
-    )  # rad: largest joint change from ``start_q`` to the first step (not a path jump)
+    # rad: largest joint change from ``start_q`` to the first step (not a path jump)
+    start_offset: float = float('nan')
 
     @property
     def largest_step(self):
@@ -352,9 +351,8 @@ def follow_branches(
             continue
         branches = batch.q[i, :k]
         diff = np.abs(joint_difference(branches, prev, chain.limits))
-        j = int(
-            np.argmin(np.linalg.norm(diff, axis=1))
-        )  # the metric of single targets (joint_distance)
+        # the metric of single targets (joint_distance)
+        j = int(np.argmin(np.linalg.norm(diff, axis=1)))
         q[i] = branches[j]
         report.chosen[i] = j
         if first:

@@ -75,9 +75,8 @@ def _solve_into(blob, pose, check, out):
     out_q = out[HEADER:HEADER + R * n].reshape((R, n))
     out_res = out[HEADER + R * n:HEADER + R * n + R]
     out_flags = np.empty(R, dtype=np.int64)
-    if (
-        blob[12] != 0.0
-    ):  # the reversed chain's family, for the inverse target, then the chain's joint order
+    # the reversed chain's family, for the inverse target, then the chain's joint order
+    if blob[12] != 0.0:
         written, reason, d0, d1 = family_candidates(
             code, consts, inverse_pose_one(pose), cand_q, cand_flags
         )

@@ -193,9 +193,8 @@ def _drop_wanderers(start, end):
         return
     i, j = np.triu_indices(K, 1)
     with np.errstate(invalid='ignore'):
-        same_end = (
-            _wrapped_gap(end[:, i], end[:, j]) < TANGENT_MERGE
-        )  # reached exactly or slowly (a singular Jacobian there)
+        # reached exactly or slowly (a singular Jacobian there)
+        same_end = _wrapped_gap(end[:, i], end[:, j]) < TANGENT_MERGE
         far_start = _wrapped_gap(start[:, i], start[:, j]) > WANDER_START
         hit = same_end & far_start
         if not np.any(hit):

@@ -247,9 +247,8 @@ class IkSession:
                 raise UnsupportedChain(solver, reason)
             self.held_joint = chain.joint_names.index(redundancy_joint)
             self.held_value = _held_value(redundancy_value)
-        self.choice = choose_solver(
-            self._choice_chain(), solver, structure_tolerance
-        )  # raises if nothing fits: the caller must not run
+        # raises if nothing fits: the caller must not run
+        self.choice = choose_solver(self._choice_chain(), solver, structure_tolerance)
         self.solver = solver
         self.respect_limits = bool(respect_limits)
         self.position_tolerance = float(position_tolerance)
@@ -261,9 +260,8 @@ class IkSession:
         self.last_chosen = None
         self._events = 0  # orders external states and answers: the newer one is the reference
         self._reference_event = self._chosen_event = -1
-        self.jump_threshold = np.radians(
-            10.0
-        )  # rad: a larger step between consecutive answers is reported
+        # rad: a larger step between consecutive answers is reported
+        self.jump_threshold = np.radians(10.0)
         self.stats = SessionStats()
         self._continuous = continuous_joints(chain.limits).tolist()
         self.warm_up()
@@ -279,9 +277,8 @@ class IkSession:
         the first targets it is sent.
         """
         home = self.chain.home
-        target = np.array(
-            home[:3, 3] if self.target_kind() == 'point' else home
-        )  # a writeable copy
+        # a writeable copy
+        target = np.array(home[:3, 3] if self.target_kind() == 'point' else home)
         settings = {
             'solver': self.solver,
             'respect_limits': self.respect_limits,
@@ -683,9 +680,8 @@ class IkSession:
                 return self._fail(msg + "; singular_policy is 'reject'", target, us)
             warning = msg + '; publishing the documented representatives'
         ref = self._reference_list()
-        if (
-            sol.count > 32
-        ):  # many branches (joints that turn more than once): one vectorized distance
+        # many branches (joints that turn more than once): one vectorized distance
+        if sol.count > 32:
             k = closest_branch(sol.q, np.asarray(ref), self.chain.limits)
             branches = {k: sol.q[k].tolist()}
         else:  # a few: plain floats beat numpy's per-call cost

@@ -116,9 +116,8 @@ def main():
         msg = PointStamped()
         msg.header.stamp.sec = stamp
         msg.point.x, msg.point.y, msg.point.z = SEED_TARGET
-        for _ in range(
-            50
-        ):  # offered again until answered: the first answer can beat graph matching
+        # offered again until answered: the first answer can beat graph matching
+        for _ in range(50):
             pub.publish(msg)
             if spin_until(lambda: any(m.header.stamp.sec == stamp for m in chosen), 0.2):
                 break

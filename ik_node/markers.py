@@ -140,12 +140,13 @@ class BranchMarkers:
             ),
         )
         self.enabled = bool(node.get_parameter('markers.enabled').value)
+        # see IkNode: no per-wake-up cost
         self.publisher = node.create_publisher(
             MarkerArray,
             '~/markers',
             QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE),
             event_callbacks=PublisherEventCallbacks(use_default_callbacks=False),
-        )  # see IkNode: no per-wake-up cost
+        )
         self._pending = None  # (stamp, result) held by the rate cap
         self._last = -np.inf  # time.monotonic() of the last publish
         self._timer = None

@@ -401,9 +401,8 @@ class IkNode(Node):
         # None until a robot description arrives on the topic (see ik_node.description)
         self.session = None if topic else self._load_session()
         self._last_output = None  # the joint positions we published last (chain order)
-        self._stream = (
-            None  # (timer, joint path, next index) of the joint-state stream of the last path
-        )
+        # (timer, joint path, next index) of the joint-state stream of the last path
+        self._stream = None
         self._diag_lock = threading.Lock()  # the path thread reports too
         depth = int(self.get_parameter('qos.depth').value)
         reliable = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
@@ -703,9 +702,8 @@ class IkNode(Node):
         self.guarded('set_parameters', lambda: self._apply_parameters(params))
 
     def _apply_parameters(self, params):
-        if (
-            self.session is None
-        ):  # the robot to come is loaded with the parameters as they are then
+        # the robot to come is loaded with the parameters as they are then
+        if self.session is None:
             self.publish_diagnostics()
             return
         for p in params:

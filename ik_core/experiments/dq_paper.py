@@ -45,9 +45,8 @@ LINE_WAYPOINTS = (
 )
 ARC_START = np.array([835.16, -231.52, 660.95]) * MM
 ARC_END = np.array([298.85, 49.85, 1161.31]) * MM
-ARC_TOOL_R = np.array(
-    [[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
-)  # Rz(-90°) · home (home = I)
+# Rz(-90°) · home (home = I)
+ARC_TOOL_R = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
 DEMO_ARC = {
     'center': np.array([0.5, 0.4, 0.7]),
     'axis': np.array([0.0, 0.0, 1.0]),

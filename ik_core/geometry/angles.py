@@ -20,9 +20,8 @@ def _wrap(a):
     """Return the angle a wrapped to (-π, π]: a − 2πk for the integer k that puts it there."""
     if a != a:
         return a  # NaN (an absent candidate) stays NaN, without a floating-point warning
-    w = a - TWO_PI * np.floor(
-        (a + math.pi) / TWO_PI
-    )  # [-π, π); np.floor stays a float (math.floor is an int)
+    # [-π, π); np.floor stays a float (math.floor is an int)
+    w = a - TWO_PI * np.floor((a + math.pi) / TWO_PI)
     return math.pi if w == -math.pi else w
 
 

@@ -82,12 +82,10 @@ class Family:
     point: np.ndarray | None = None
     wrist_center: np.ndarray | None = None
     deviation: float = 0.0
-    pairs: tuple = field(
-        default=()
-    )  # the (i, j, "intersecting"|"parallel") relations the family relies on
-    relative_deviation: float = (
-        0.0  # the same, lengths divided by the chain's size: the scale-free test of exactness
-    )
+    # the (i, j, "intersecting"|"parallel") relations the family relies on
+    pairs: tuple = field(default=())
+    # the same, lengths divided by the chain's size: the scale-free test of exactness
+    relative_deviation: float = 0.0
 
 
 def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):

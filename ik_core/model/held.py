@@ -23,9 +23,8 @@ import numpy as np
 
 from .chain import Chain
 
-HELD_CACHE_SIZE = (
-    256  # remaining chains kept per chain (a sweep's samples, a node's current values)
-)
+# remaining chains kept per chain (a sweep's samples, a node's current values)
+HELD_CACHE_SIZE = 256
 
 
 def held_indices(chain: Chain, fixed_joints) -> dict:

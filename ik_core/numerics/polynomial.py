@@ -107,18 +107,16 @@ def _real_eigenvalues(a):
         unused.ctypes,
         1,
     )
-    _dummy_liveness_func(
-        [a.size, wr.size, wi.size, unused.size]
-    )  # .ctypes does not keep them alive
+    # .ctypes does not keep them alive
+    _dummy_liveness_func([a.size, wr.size, wi.size, unused.size])
     ev = np.empty(n, dtype=np.complex128)
     for k in range(n):
         ev[k] = complex(wr[k], wi[k]) if info == 0 else complex(np.nan, np.nan)
     return ev
 
 
-if (
-    numba.config.DISABLE_JIT
-):  # plain Python (debugging): numpy's eigvals is the same LAPACK routine
+# plain Python (debugging): numpy's eigvals is the same LAPACK routine
+if numba.config.DISABLE_JIT:
 
     def _real_eigenvalues(a):  # noqa: F811
         return np.linalg.eigvals(a).astype(np.complex128)

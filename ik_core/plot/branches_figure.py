@@ -42,9 +42,8 @@ def draw_arm(ax, sk, color, arrow, alpha=1.0, lw=2.5, label=None):
     Links, joints, axis arrows and the tool point of a Skeleton of one configuration.
     """
     line = sk.polyline
-    ax.plot(
-        *line[:2].T, '-', color='0.25', lw=lw, alpha=alpha, solid_capstyle='round'
-    )  # base origin to joint 1: fixed
+    # base origin to joint 1: fixed
+    ax.plot(*line[:2].T, '-', color='0.25', lw=lw, alpha=alpha, solid_capstyle='round')
     ax.plot(*line[1:].T, '-', color=color, lw=lw, alpha=alpha, label=label, solid_capstyle='round')
     ax.plot(*sk.joints.T, 'o', color=color, ms=4 if lw > 1.5 else 2, alpha=alpha)
     if arrow > 0:
@@ -97,9 +96,8 @@ def branches_figure(chain, target, q, reason='', chosen=None, title=None):
     p = target[:3, 3] if target.shape == (4, 4) else target
     arms = [chain.skeleton(qi) for qi in q] or [chain.skeleton(np.zeros(chain.n))]
     arrow = AXIS_ARROW * chain.scale
-    frame = (
-        p + 1.5 * arrow * target[:3, :3].T if target.shape == (4, 4) else p[None]
-    )  # a pose target's x, y, z tips
+    # a pose target's x, y, z tips
+    frame = p + 1.5 * arrow * target[:3, :3].T if target.shape == (4, 4) else p[None]
     lo, hi = _cube(np.vstack([p[None], frame] + [a.polyline for a in arms]))
     cols = 0 if k <= 1 else int(np.ceil(k / 2))
     main_w = 5.2  # inches: the overlay panel; each column of small panels adds 2.4

@@ -129,9 +129,8 @@ def draw_joint_trajectories(ax, report, joint_names=None, rate_hz=None):
     Time in s on the label when ``rate_hz``.
     """
     q = np.degrees(report.q)
-    cuts = [
-        i for i, _ in report.jumps
-    ]  # no line across a jump: it is not a motion the arm can make in one step
+    # no line across a jump: it is not a motion the arm can make in one step
+    cuts = [i for i, _ in report.jumps]
     qd = np.insert(q, cuts, np.nan, axis=0)
     steps = np.insert(np.arange(q.shape[0], dtype=float), cuts, np.nan)
     names = joint_names or [f'θ{j + 1}' for j in range(q.shape[1])]

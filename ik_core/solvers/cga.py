@@ -361,9 +361,8 @@ def _point_pair(L, row0, c2, s2, size):
     psi = math.atan2(l2, l1)
     if abs(ratio) > 1.0 + FLAT_RESTRICTION:
         return 0, 0.0, 0.0
-    if (
-        abs(abs(ratio) - 1.0) <= 1e-9 or abs(ratio) > 1.0
-    ):  # one point, clamped (θ2 polished to ~√ε)
+    # one point, clamped (θ2 polished to ~√ε)
+    if abs(abs(ratio) - 1.0) <= 1e-9 or abs(ratio) > 1.0:
         return 1, psi + math.acos(min(max(ratio, -1.0), 1.0)), 0.0
     da = math.acos(ratio)
     return 2, psi + da, psi - da

@@ -101,9 +101,8 @@ MODEL_MISS_ROUNDING = 1e-13
 _PROBE_Q = np.array([[0.0, 0.0, 0.0], [0.7, -1.9, 2.6], [-2.3, 1.1, -0.4], [2.9, 2.2, 1.3]])
 # how far past |cos| = 1 the reduced problem (axes 1 ∥ 2) still takes the clamped θ2 as a candidate
 REDUCED_SLACK = 1e-6
-DOUBLE_ROOT_SPLIT = (
-    4.0  # how many times √(coefficient error / size) a double root's imaginary part may reach
-)
+# how many times √(coefficient error / size) a double root's imaginary part may reach
+DOUBLE_ROOT_SPLIT = 4.0
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ) is below this is kept as a
 # candidate (its real
 # part polished, FK judging it): a double root splits by √(target rounding / the fold's curvature),
@@ -116,9 +115,8 @@ NEAR_REAL_PAIR = 1e-4
 FLAT_CLOSURE = 100.0
 # below this relative t⁴ coefficient θ3 = π is also tried (a tangent near θ3 = π may split far)
 NEAR_PI_LEAD = 1e-6
-POLISH_STEPS = (
-    4  # Newton steps on the closure per candidate (and as many on its derivative for double roots)
-)
+# Newton steps on the closure per candidate (and as many on its derivative for double roots)
+POLISH_STEPS = 4
 
 # reasons (codes the kernel returns; the words are the Python side's)
 NO_REAL_THETA3 = 'unreachable: no real θ3 satisfies the closure E² + z_m² = F1² + F2²'

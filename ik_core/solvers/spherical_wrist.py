@@ -175,9 +175,8 @@ def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
             alpha * triple + G * (b * e - w46),
             alpha * w46 + beta * e + G * triple - e * (alpha * b + beta),
         )
-        singular = (
-            math.sqrt(s2 * (beta * beta + G * G)) <= PK_TOL or rq <= PK_TOL
-        )  # x (or v6) on axis 4: θ4 free
+        # x (or v6) on axis 4: θ4 free
+        singular = math.sqrt(s2 * (beta * beta + G * G)) <= PK_TOL or rq <= PK_TOL
         th4 = (
             0.0
             if singular
@@ -185,9 +184,10 @@ def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
                 beta * g + G * (b * d - f), alpha * d + beta * f + G * g - (alpha + beta * b) * d
             )
         )
+        # R5ᵀ R4ᵀ R_w x6
         t = rotate_cs(
             w5, math.cos(th5), -math.sin(th5), rotate_cs(w4, math.cos(th4), -math.sin(th4), vx)
-        )  # R5ᵀ R4ᵀ R_w x6
+        )
         out_q[j, 0], out_q[j, 1], out_q[j, 2] = q123[0], q123[1], q123[2]
         out_q[j, 3], out_q[j, 4], out_q[j, 5] = th4, th5, math.atan2(dot(t, w6_x6), dot(t, x6))
         if singular:

@@ -389,9 +389,8 @@ def cases(draw, chains, kinds):
                         target[:3, 3] += shift
                     return Case(chain, target, kind, None, scale, notes)
     elif kind == 'wrist_singular':
-        q[4] = (
-            0.0  # aligned wrists: axes 4 and 6 line up; random wrists: an ordinary configuration
-        )
+        # aligned wrists: axes 4 and 6 line up; random wrists: an ordinary configuration
+        q[4] = 0.0
     elif kind == 'on_axis1':
         s = rng.uniform(-1.0, 1.0) * chain.scale
         return Case(chain, chain.points[0] + s * chain.axes[0], kind, None, scale, notes)

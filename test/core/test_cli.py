@@ -91,9 +91,8 @@ def test_pose_target_on_a_6r_arm(run_here):
 
 
 def test_warmup_compiles_every_family_with_every_solver_that_takes_it():
-    r = run(
-        'warmup', timeout=900
-    )  # a cold cache compiles every kernel (minutes on a loaded 2-core machine)
+    # a cold cache compiles every kernel (minutes on a loaded 2-core machine)
+    r = run('warmup', timeout=900)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     for family, solver in [

@@ -96,9 +96,8 @@ def test_plucker_lines_moments_motion_intersection_distance():
     skew = plucker_line(X + 0.4 * n, e2)
     _, meets = line_intersection(plucker_line(X, e1), skew)
     assert not meets and np.isclose(line_distance(plucker_line(X, e1), skew), 0.4)
-    assert np.isclose(
-        line_distance(plucker_line(X, e1), plucker_line(X + 0.25 * n, -e1)), 0.25
-    )  # parallel
+    # parallel
+    assert np.isclose(line_distance(plucker_line(X, e1), plucker_line(X + 0.25 * n, -e1)), 0.25)
 
 
 @pytest.mark.parametrize('n', [1, 2, 3, 6, 7])
@@ -151,9 +150,8 @@ def test_corrected_eq_12_is_pk1_and_the_print_is_off_by_pi():
         got, free = rotation_onto(w, a[None], b[None])
         assert not free[0] and abs(np.angle(np.exp(1j * (got[0] - th)))) < 1e-9
         a_p, b_p = a - (w @ a) * w, b - (w @ b) * w
-        printed = np.arctan2(
-            SR(w, a_p, b_p), SR(a_p, b_p)
-        )  # eq. (12) as printed, with correct projections
+        # eq. (12) as printed, with correct projections
+        printed = np.arctan2(SR(w, a_p, b_p), SR(a_p, b_p))
         assert abs(abs(np.angle(np.exp(1j * (printed - th)))) - np.pi) < 1e-9
 
 

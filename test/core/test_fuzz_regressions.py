@@ -190,9 +190,8 @@ def test_regression_dual_quaternion_wrist_took_the_position_residual_into_its_an
     target = chain.fk(q_gen)
     sol = solve(chain, target, solver='dual_quaternion', position_tolerance=1e-3)
     assert sol.count == 8, sol.reason
-    assert np.all(sol.residual <= 1e-5), (
-        sol.residual
-    )  # the position step's own miss (axes 2, 3 1e-6 m apart), not 1e-3
+    # the position step's own miss (axes 2, 3 1e-6 m apart), not 1e-3
+    assert np.all(sol.residual <= 1e-5), sol.residual
     assert contains_config(sol.q, q_gen, tol=1e-8)
     ref = solve(chain, target, solver='pieper', position_tolerance=1e-3)
     assert all(contains_config(ref.q, q, tol=1e-8) for q in sol.q)
@@ -286,9 +285,8 @@ def test_regression_pieper_lost_a_tangent_branch_of_axes_1e11_rad_from_parallel(
     q_gen = np.array([0.67001234, 1.44196942, 0.31350804, -3.03774646, 1.96833496, 2.59341978])
     sol = solve(chain, chain.fk(q_gen), solver='pieper')
     assert sol.count >= 1, sol.reason
-    assert contains_config(
-        sol.q, q_gen, tol=1e-4
-    )  # a tangent: √(model error / size) in angle, see test_fuzz_solvers
+    # a tangent: √(model error / size) in angle, see test_fuzz_solvers
+    assert contains_config(sol.q, q_gen, tol=1e-4)
 
 
 @pytest.mark.parametrize('alpha2', [1e-8, 1e-5, np.pi - 1e-8])
@@ -513,14 +511,16 @@ def test_regression_generic_wrist_centre_tangent_with_axes_2_3_4e4_rad_from_para
             solve(chain, target, solver=name, respect_limits=False),
             solve_batch(chain, target[None], solver=name, respect_limits=False)[0],
         ):
+            # the fuzz's tangent bound for this arm
             assert contains_config(sol.q, q_gen, 1.5e-3), (
                 name,
                 sol.q,
-            )  # the fuzz's tangent bound for this arm
+            )
+            # 2 simple wrist centres + the merged tangent one, × 2 wrist flips
             assert sol.count == 6, (
                 name,
                 sol.q,
-            )  # 2 simple wrist centres + the merged tangent one, × 2 wrist flips
+            )
     # the 3R position problem of the same arm, through pieper's 3R kernel (which must hand this
     # root on)
     from ik_core.model.families import classify_chain
@@ -650,10 +650,11 @@ def test_regression_flat_fold_tangent_pair_split_by_rounding_is_kept():
         q_sing = singular_configuration(chain, np.random.default_rng(seed), wrist_point(chain))
         target = chain.fk_position(q_sing)
         for sol in (solve(chain, target), solve_batch(chain, target[None])[0]):
+            # the tangent bound √(tol/size) of the fuzz
             assert contains_config(sol.q, q_sing, 1e-3), (
                 seed,
                 sol.q,
-            )  # the tangent bound √(tol/size) of the fuzz
+            )
             assert any('double_root' in f for f in sol.flags), sol.flags
 
 
@@ -710,10 +711,11 @@ def test_regression_dual_quaternion_keeps_tangent_targets_of_a_nearly_exact_chai
         for solver in ('dual_quaternion', 'paden_kahan'):
             sol = solve(chain, chain.fk(q), solver=solver)
             assert sol.count > 0, (solver, sol.reason)
+            # √(tol/size), the fuzz's tangent bound
             assert contains_config(sol.q[:, :3], q[:3], 7e-3), (
                 solver,
                 sol.q,
-            )  # √(tol/size), the fuzz's tangent bound
+            )
 
 
 def test_regression_newton_on_a_flat_closure_gave_an_angle_of_4e17_rad_and_a_wrong_branch():

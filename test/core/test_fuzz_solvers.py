@@ -117,9 +117,8 @@ def _determined(case, choice):
         return None  # nearly rank-deficient everywhere: two axes almost coincide
     if sigma[2] > 1e-4:
         if choice.refine and sigma[2] <= 1e-2:
-            return (
-                None  # near a singularity on an idealized chain: refinement may pick the neighbour
-            )
+            # near a singularity on an idealized chain: refinement may pick the neighbour
+            return None
         return TOL if case.kind not in TANGENT_KINDS else _tangent_bound(case)
     if case.kind in TANGENT_KINDS and fold > 1e-2 and not choice.refine:
         return _tangent_bound(case)

@@ -119,9 +119,8 @@ def test_flags_of_the_remaining_chain_are_in_the_arm_joint_numbers():
 
 
 def test_a_7_joint_arm_without_fixed_joints_names_the_joints_to_hold():
-    every = (
-        "'joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6', 'joint7'"  # 1-3 by general
-    )
+    # 1-3 by general
+    every = "'joint1', 'joint2', 'joint3', 'joint4', 'joint5', 'joint6', 'joint7'"
     with pytest.raises(UnsupportedChain, match=f'joints that leave a solvable 6R: {every}'):
         solve(panda_dh(), panda_dh().fk(np.zeros(7)))
     with pytest.raises(UnsupportedChain, match='fixed_joints'):

@@ -119,9 +119,8 @@ def test_random_6r_spherical_wrist_arms(family):
         T = chain.fk(q)
         sol = solve(chain, T, solver='paden_kahan')
         assert 2 <= sol.count <= 8, sol.reason
-        assert np.all(sol.residual < 1e-9 * max(1.0, chain.scale)), (
-            sol.residual
-        )  # relative: the arms reach 30 m
+        # relative: the arms reach 30 m
+        assert np.all(sol.residual < 1e-9 * max(1.0, chain.scale)), sol.residual
         assert contains_config(sol.q, q), (family, q, sol.q)
         if family != '3r_intersecting_12':  # pieper needs a1 != 0
             other = solve(chain, T, solver='pieper')
@@ -159,9 +158,8 @@ def test_dq_6r_urdf_matches_the_paper_and_both_solvers_agree():
         (0, 0.85, 0.66),
     ]
     for h, r, want in zip(chain.axes, chain.points, on_axis):
-        assert (
-            np.linalg.norm(np.cross(np.asarray(want) - r, h)) < 1e-12
-        )  # the paper's point lies on the axis
+        # the paper's point lies on the axis
+        assert np.linalg.norm(np.cross(np.asarray(want) - r, h)) < 1e-12
     assert np.allclose(chain.home, [[1, 0, 0, 0], [0, 1, 0, 1.0], [0, 0, 1, 0.66], [0, 0, 0, 1]])
     fam = classify_chain(chain)
     assert (
@@ -234,16 +232,14 @@ def test_near_degenerate_wrist_is_idealized_then_refined():
     assert classify_chain(true).name == 'unsupported'
     found, residuals = 0, []
     qs = RNG.uniform(-np.pi, np.pi, (40, 6))
-    qs[:, 4] = RNG.choice([-1, 1], 40) * RNG.uniform(
-        0.4, np.pi - 0.4, 40
-    )  # away from the wrist singularity
+    # away from the wrist singularity
+    qs[:, 4] = RNG.choice([-1, 1], 40) * RNG.uniform(0.4, np.pi - 0.4, 40)
     for q in qs:
         T = true.fk(q)
         sol = solve(true, T)
         assert sol.count >= 1
-        assert np.all(
-            sol.residual <= 1e-6
-        )  # never a branch that misses by more than position_tolerance
+        # never a branch that misses by more than position_tolerance
+        assert np.all(sol.residual <= 1e-6)
         assert np.all([np.allclose(true.fk(b), T, atol=1e-6) for b in sol.q])
         residuals.extend(sol.residual)
         assert all('refined' in f for f in sol.flags)

@@ -47,9 +47,8 @@ def test_arc_through_three_points_hits_all_three_with_equal_spacing():
         pts = sample_arc(a, b, c, 200)
         assert np.allclose(pts[0], a) and np.allclose(pts[-1], c)
         step = np.linalg.norm(pts[1] - pts[0])
-        assert (
-            np.min(np.linalg.norm(pts - b, axis=1)) <= step
-        )  # via lies on the arc, between two samples
+        # via lies on the arc, between two samples
+        assert np.min(np.linalg.norm(pts - b, axis=1)) <= step
         center, axis, angle = arc_through(a, b, c)
         r = np.linalg.norm(pts - center, axis=1)
         assert np.allclose(r, r[0])

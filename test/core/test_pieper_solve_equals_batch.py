@@ -21,13 +21,15 @@ def check_same(chain, p, respect_limits=True):
         # the generic case: free joints and double roots are the degenerate tests' business
         return False
     assert fast.count == general.count
+    # the same branches, polished alike
     assert np.allclose(fast.q, general.q, atol=1e-9), (
         fast.q,
         general.q,
-    )  # the same branches, polished alike
+    )
+    # as the round trips
     assert np.all(fast.residual <= 1e-10 * chain.scale) and np.all(
         general.residual <= 1e-10 * chain.scale
-    )  # as the round trips
+    )
     assert fast.flags == general.flags and fast.reason == general.reason == ''
     return True
 

@@ -229,10 +229,11 @@ def test_plot_path_command_presets_lines_and_arcs(tmp_path):
         '--out',
         str(tmp_path / 'arc3.png'),
     )
+    # 195° < 200°
     assert (
         r.returncode == 0
         and 'joint jump at step 37' in r.stdout
         and 'jump at step 4:' not in r.stdout
-    ), r.stdout  # 195° < 200°
+    ), r.stdout
     r = run('plot', 'path', '--line', '1', '2', '3', '4', '5', '6')
     assert r.returncode == 2 and '--urdf' in r.stderr

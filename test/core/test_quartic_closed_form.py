@@ -34,9 +34,8 @@ def test_batch_roots_are_right_or_flagged(kind):
     rng = np.random.default_rng(3)
     C = _quartics(kind, rng, 600)
     t, ok = quartic_roots_batch(C)
-    tol = (
-        1e-4 if kind == 'near_double' else 1e-9
-    )  # a double root is ill-conditioned (quartic_real_roots takes eigenvalues there)
+    # a double root is ill-conditioned (quartic_real_roots takes eigenvalues there)
+    tol = 1e-4 if kind == 'near_double' else 1e-9
     for i in np.flatnonzero(ok):
         assert _max_matched_error(t[i], np.roots(C[i])) < tol
     if kind in ('random', 'real', 'biquadratic'):

@@ -24,14 +24,14 @@ def test_choice_follows_reference_then_last_then_zero(session):
     zero_pick = closest_branch(r.q, np.zeros(3), session.chain.limits)
     assert r.chosen == zero_pick
     far = r.q[(r.chosen + 1) % 4]
+    # any order, extras ignored
     assert session.set_reference(
         ['joint3', 'joint1', 'joint2', 'gripper'], [far[2], far[0], far[1], 0.0]
-    )  # any order, extras ignored
+    )
     assert np.allclose(session.solve_point(SEED).chosen_q, far)
     assert not session.set_reference(['joint1'], [0.0])  # incomplete: ignored
-    assert (
-        session.current_reference()[1] == 'last answer'
-    )  # the answer is newer than the external state
+    # the answer is newer than the external state
+    assert session.current_reference()[1] == 'last answer'
     session.set_reference(['joint1', 'joint2', 'joint3'], [0.0, 0.0, 0.0])
     assert session.current_reference()[1] == 'external joint_states'
     assert session.solve_point(SEED).chosen == zero_pick

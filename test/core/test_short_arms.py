@@ -254,9 +254,8 @@ def test_partial_pose_closest_reports_the_offset_and_reject_refuses():
     q = np.array([0.5, -0.3, 0.4, 0.2])
     T = chain.fk(q)
     off = T.copy()
-    off[:3, :3] = (
-        _rot(np.array([0.0, 0.0, 1.0]), 0.2) @ T[:3, :3]
-    )  # a yaw the point does not allow
+    # a yaw the point does not allow
+    off[:3, :3] = _rot(np.array([0.0, 0.0, 1.0]), 0.2) @ T[:3, :3]
     closest = solve(chain, off, respect_limits=False)
     assert contains_config(closest.q, q)
     assert np.allclose(closest.offset[:, 0], 0.0, atol=1e-9) and np.all(

@@ -60,9 +60,8 @@ def test_pk2_seed_branch_a_intermediate_points():
     """
     t = np.array([1.11855, 0.03631, 0.75])
     q = np.array([0.882624, 0.589970, 0.829387])
-    r = pk2_two_axes(
-        [0, 0, 1.0], [0, 1.0, 0], t, q, tol=1e-4
-    )  # the slide's numbers carry 5-6 digits
+    # the slide's numbers carry 5-6 digits
+    r = pk2_two_axes([0, 0, 1.0], [0, 1.0, 0], t, q, tol=1e-4)
     assert np.allclose(r.x[0, 0], [-1.06102, 0.03631, 0.82939], atol=2e-5)
     assert np.allclose(r.x[0, 1], [1.06102, 0.03631, 0.82939], atol=2e-5)
     deg = np.degrees

@@ -253,9 +253,8 @@ def test_sweep_near_theta1_half_pi_and_theta5_zero_loses_no_branch(q1):
                 assert sol.count >= 1 and np.all(
                     sol.residual[regular] < (1e-7 if near else 1e-9)
                 ), (d1, q5, sol.reason, sol.residual)
-                assert np.all(
-                    sol.residual[singular] < 1e-6
-                )  # the representative is exact at the singularity, within 1e-7 rad of it
+                # the representative is exact at the singularity, within 1e-7 rad of it
+                assert np.all(sol.residual[singular] < 1e-6)
                 if singular:
                     assert any(abs(np.cos(sol.q[k, 0] - q[0]) - 1) < 1e-12 for k in singular), (
                         d1,

@@ -67,9 +67,8 @@ def test_limits_of_two_turns_return_every_copy_of_every_branch_in_a_stable_order
         expected = [c for b in wrapped.q for c in _copies(b)]
         assert full.count == len(expected)
         assert np.all(np.abs(full.q) <= 2 * np.pi + 1e-12) and np.all(full.residual < 1e-9)
-        assert any(
-            np.allclose(b, q, atol=1e-9) for b in full.q
-        )  # the generating configuration itself, turns included
+        # the generating configuration itself, turns included
+        assert any(np.allclose(b, q, atol=1e-9) for b in full.q)
         for c in expected:
             assert np.min(np.max(np.abs(full.q - c), axis=1)) < 1e-9
         # ordered by the wrapped branch, its turns together, the same every time

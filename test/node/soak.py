@@ -131,9 +131,8 @@ class SoakResult:
 
     sent: dict = field(default_factory=dict)
     answered: dict = field(default_factory=dict)
-    wrong: list = field(
-        default_factory=list
-    )  # (stamp, why) of answers that must not exist or do not reach their target
+    # (stamp, why) of answers that must not exist or do not reach their target
+    wrong: list = field(default_factory=list)
     solutions_for_invalid: int = 0
     seconds: float = 0.0
     rate: float = 0.0
@@ -141,15 +140,12 @@ class SoakResult:
     probes: int = 0  # handshake targets sent before the stream (the node counts those it received)
     rss_before: float = 0.0
     rss_after: float = 0.0
-    drain_seconds: float = (
-        0.0  # after the last target: until every valid one was answered, or the drain timeout
-    )
-    lag_seconds: float = (
-        0.0  # after the last target: until the last answer arrived (how far behind the node was)
-    )
-    send_seconds: float = (
-        0.0  # how long publishing took (the client keeps the rate if this is ~seconds)
-    )
+    # after the last target: until every valid one was answered, or the drain timeout
+    drain_seconds: float = 0.0
+    # after the last target: until the last answer arrived (how far behind the node was)
+    lag_seconds: float = 0.0
+    # how long publishing took (the client keeps the rate if this is ~seconds)
+    send_seconds: float = 0.0
     node_cpu: float = 0.0  # CPU seconds the node used while the stream was sent and drained
     client_cpu: float = 0.0
     node_values: dict = field(default_factory=dict)  # the node's last /diagnostics key/values

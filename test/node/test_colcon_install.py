@@ -40,9 +40,8 @@ def install(tmp_path_factory):
     assert COLCON.is_file(), f'{COLCON} is missing: pip install colcon-common-extensions'
     ws = tmp_path_factory.mktemp('colcon_ws')
     env = {k: v for k, v in os.environ.items() if k != 'PYTHONPATH'}
-    env['PATH'] = (
-        f'{COLCON.parent}{os.pathsep}{env.get("PATH", "")}'  # setup.py runs on this python
-    )
+    # setup.py runs on this python
+    env['PATH'] = f'{COLCON.parent}{os.pathsep}{env.get("PATH", "")}'
     r = subprocess.run(
         [
             str(COLCON),

@@ -95,9 +95,8 @@ def test_every_branch_is_an_arm_whose_points_are_the_fk_skeleton(markers_node):
         )
         assert 0.0 < links[k].color.a < 1.0  # translucent
     k_chosen = next(k for k, q in enumerate(branches) if q == chosen)
-    assert links[k_chosen].color.a == max(
-        m.color.a for m in links
-    )  # the chosen arm is the most opaque
+    # the chosen arm is the most opaque
+    assert links[k_chosen].color.a == max(m.color.a for m in links)
     assert len({(m.color.r, m.color.g, m.color.b) for m in links}) == 4  # distinct colours
 
 
@@ -128,15 +127,13 @@ def test_a_fast_stream_is_capped_and_ends_at_its_last_target(markers_node):
     assert spin_until(markers_node.executor, lambda: len(answered()) == 40, 10.0), (
         f'{len(answered())} of 40 answered'
     )
-    last = markers_for(
-        markers_node, stamps[-1], 2.0
-    )  # the held newest target is published by the timer
+    # the held newest target is published by the timer
+    last = markers_for(markers_node, stamps[-1], 2.0)
     branches, _ = markers_node.answer(stamps[-1])
     assert len(by_ns(last, 'links')) == len(branches) > 0
     published = len(markers_node.markers) - n0
-    assert 1 <= published <= 10, (
-        published
-    )  # markers.max_rate_hz = 10 by default: a few, not one per target
+    # markers.max_rate_hz = 10 by default: a few, not one per target
+    assert 1 <= published <= 10, published
 
 
 def test_markers_parameters_switch_off_and_refuse_bad_rates(markers_node):

@@ -138,9 +138,8 @@ def test_diagnostics_carry_solver_reason_and_timing(node_3r):
     stamp = node_3r.send_point(SEED_TARGET)
     node_3r.answer(stamp)
     n0 = len(node_3r.diagnostics)
-    assert spin_until(
-        node_3r.executor, lambda: len(node_3r.diagnostics) > n0, 3.0
-    )  # the 1 Hz timer
+    # the 1 Hz timer
+    assert spin_until(node_3r.executor, lambda: len(node_3r.diagnostics) > n0, 3.0)
     values = {kv.key: kv.value for kv in node_3r.diagnostics[-1].values}
     assert (
         values['solver'] == 'pieper'
@@ -313,13 +312,11 @@ def test_robot_description_and_a_frame_fixed_to_the_base(tmp_path, ros_context):
         )
         in_world = client.answer(client.send_point(world_point, 'world'))
         assert same_sets(in_world[0], in_base_link[0])
-        in_empty = client.answer(
-            client.send_point(world_point, '')
-        )  # empty = the chain's base ('world')
+        # empty = the chain's base ('world')
+        in_empty = client.answer(client.send_point(world_point, ''))
         assert same_sets(in_empty[0], in_base_link[0])
-        message, answered = client.error_after(
-            client.send_point(SEED_TARGET, 'link2')
-        )  # moves with joint 2
+        # moves with joint 2
+        message, answered = client.error_after(client.send_point(SEED_TARGET, 'link2'))
         assert message and "frame_id 'link2'" in message and not answered
     finally:
         client.destroy()

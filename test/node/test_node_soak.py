@@ -70,17 +70,17 @@ def test_soak_mixed_traffic_at_1khz_with_solver_switches(ros_context):
     assert alive, out
     assert code == 0, out
     assert 'internal error' not in out and 'Traceback' not in out, out
-    assert not res.wrong, res.wrong[
-        :5
-    ]  # no invalid target answered, every answer reaches its target
+    # no invalid target answered, every answer reaches its target
+    assert not res.wrong, res.wrong[:5]
     assert res.solutions_for_invalid == 0
     assert res.valid_missing == 0, (res.sent, res.answered, res.node_values)
     invalid = sum(res.sent.values()) - res.sent['valid']
     rejected = res.rejected
+    # every invalid target reached the node and was refused
     assert sum(rejected.values()) == invalid, (
         res.sent,
         rejected,
-    )  # every invalid target reached the node and was refused
+    )
     assert rejected.get('not finite', 0) == res.sent['nan'] + res.sent['inf'], (res.sent, rejected)
     assert rejected.get('unknown frame', 0) == res.sent['wrong_frame'], (res.sent, rejected)
     assert res.rss_after - res.rss_before < 20.0, (res.rss_before, res.rss_after)

@@ -11,17 +11,15 @@ import numpy as np
 
 from .ros_helpers import REPO, spin_until
 
-LINE_STEP_BOUND_DEG = (
-    10.0  # the paper's line with 50 steps per segment moves no joint more than this per step
-)
+# the paper's line with 50 steps per segment moves no joint more than this per step
+LINE_STEP_BOUND_DEG = 10.0
 
 
 def test_paper_line_as_a_path_and_as_a_50hz_stream_give_the_same_joints(node_dq):
     chain = load_urdf(REPO / 'urdf' / 'dq_6r.urdf')
     line = preset('dq_paper_line')
-    assert node_dq.set_param('tool_orientation_rpy', [0.0, 0.0, 0.0])[
-        0
-    ]  # home: the paper holds it
+    # home: the paper holds it
+    assert node_dq.set_param('tool_orientation_rpy', [0.0, 0.0, 0.0])[0]
     q0 = np.array([0.0, -0.5, 0.9, 0.0, 0.5, 0.0])
     assert node_dq.wait_reference(q0, chain.joint_names)
     traj = node_dq.trajectory(node_dq.send_path(line.points, np.eye(3)))
@@ -31,9 +29,8 @@ def test_paper_line_as_a_path_and_as_a_50hz_stream_give_the_same_joints(node_dq)
     assert np.max(np.linalg.norm(chain.fk_position(Q) - line.points, axis=1)) < 1e-9
     assert np.degrees(np.max(np.abs(np.diff(Q, axis=0)))) < LINE_STEP_BOUND_DEG
     times = [p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in traj.points]
-    assert np.allclose(
-        times, np.arange(101) / 50.0
-    )  # trajectory.rate_hz when the Path has no times
+    # trajectory.rate_hz when the Path has no times
+    assert np.allclose(times, np.arange(101) / 50.0)
     assert len(traj.points[3].velocities) == 6
     assert spin_until(
         node_dq.executor, lambda: node_dq.latest_values().get('path_steps_solved') == '101', 5.0
@@ -103,9 +100,8 @@ def test_ik_stream_client_against_the_node(node_3r):
         timeout=60,
     )
     assert '51/51 steps answered' in r.stdout, r.stdout + r.stderr
-    assert (
-        'jumps at [4' in r.stdout and r.returncode == 1
-    )  # the merge at step 4 forces a branch change
+    # the merge at step 4 forces a branch change
+    assert 'jumps at [4' in r.stdout and r.returncode == 1
     r = subprocess.run(
         [
             exe,
@@ -182,9 +178,8 @@ def test_sensor_data_qos_takes_best_effort_streams(ros_context):
     proc = NodeProcess('ik_qos', params=[('qos.sensor_data', 'true')])
     client = Client(ros_context, 'ik_qos', target_qos=qos_profile_sensor_data)
     try:
-        assert client.wait_connected(), proc.stop()[
-            2
-        ]  # the probe is offered until answered: best effort may drop one
+        # the probe is offered until answered: best effort may drop one
+        assert client.wait_connected(), proc.stop()[2]
         ans = client.answer(client.send_point((1.7018, 0.0164, 1.8294)), timeout=5.0)
         if ans is None:  # best effort: a sample may be lost; one retry
             ans = client.answer(client.send_point((1.7018, 0.0164, 1.8294)), timeout=5.0)

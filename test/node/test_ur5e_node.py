@@ -32,9 +32,8 @@ def _deep(client, depth=2000):
     return client
 
 
-PROBE_Q = np.array(
-    [0.2, -1.0, 1.2, -0.6, 0.9, 0.3]
-)  # away from the wrist singularity (the home pose, q5 = 0, is singular)
+# away from the wrist singularity (the home pose, q5 = 0, is singular)
+PROBE_Q = np.array([0.2, -1.0, 1.2, -0.6, 0.9, 0.3])
 
 
 def _start(ros_context, name, params):
@@ -120,9 +119,8 @@ def test_pose_target_with_two_turn_limits_gives_every_turn_of_every_branch(node_
     q = np.array(POSES_Q[0])
     T = chain.fk(q)
     want = solve(chain, T)
-    assert (
-        want.count == 64 * solve(chain, T, respect_limits=False).count
-    )  # 2 turns on each of 6 joints
+    # 2 turns on each of 6 joints
+    assert want.count == 64 * solve(chain, T, respect_limits=False).count
     stamp = node_ur5e.send_pose(T)
     got, chosen = _branches(node_ur5e, stamp, want.count)
     assert len(got) == want.count and _same(got, want.q)
