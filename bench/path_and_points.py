@@ -1,7 +1,8 @@
-"""Point targets while ik_node solves a long Path: how long a point waits, what a path costs.
+"""
+Point targets while ik_node solves a long Path: how long a point waits, what a path costs.
 
 Starts the node (console script) on custom_3R_new and, per path length (default 20000 poses;
-issue 21's target: a point sent during the path is answered within 50 ms), ``--runs`` times:
+the target: a point sent during the path is answered within 50 ms), ``--runs`` times:
 publishes one nav_msgs/Path along a reachable line, then offers a point target every 10 ms
 until the path's JointTrajectory arrives, and measures each point's latency (send to its
 ``~/joint_states``, one clock).  Also, with no path, the same points at the same rate.  It
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from pathlib import Path
 import random
 import signal
 import struct
@@ -25,23 +27,21 @@ import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 os.environ.setdefault('FASTDDS_BUILTIN_TRANSPORTS', 'SHM')
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('ROS_DOMAIN_ID', str(random.randint(1, 101)))
 
+from geometry_msgs.msg import PointStamped, PoseStamped  # noqa: E402
+from ik_core.paths import sample_line  # noqa: E402
+from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
+from nav_msgs.msg import Path as PathMsg  # noqa: E402
 import numpy as np  # noqa: E402
 import rclpy  # noqa: E402
-from geometry_msgs.msg import PointStamped, PoseStamped  # noqa: E402
-from nav_msgs.msg import Path as PathMsg  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from trajectory_msgs.msg import JointTrajectory  # noqa: E402
-
-from ik_core.paths import sample_line  # noqa: E402
-from marked_sections import markers, write_section  # noqa: E402  (bench/, the script's directory)
 
 REPO = Path(__file__).resolve().parents[1]
 BEGIN, END = markers('path_and_points')
@@ -75,6 +75,8 @@ class RssPeak:
 
 
 class Bench:
+    """One ik_node process, its topics and what it answered."""
+
     def __init__(self, node_name, max_poses):
         self.name = node_name
         exe = str(Path(sys.executable).parent / 'ik_node')
@@ -176,27 +178,27 @@ class Bench:
         rss_peak = peak.stop()
         during = [s for s, t in sent.items() if t < t_traj]
         lat = np.array([(self.arrived[s] - sent[s]) * 1e3 for s in during if s in self.arrived])
-        return dict(
-            points=len(during),
-            answered=lat.size,
-            lat=lat,
-            path_s=t_traj - t0,
-            rss0=rss0,
-            rss_peak=rss_peak,
-        )
+        return {
+            'points': len(during),
+            'answered': lat.size,
+            'lat': lat,
+            'path_s': t_traj - t0,
+            'rss0': rss0,
+            'rss_peak': rss_peak,
+        }
 
     def run_idle(self, points, seconds):
         sent = self.points_while(points, lambda: False, seconds)
         self.spin_for(0.5)
         lat = np.array([(self.arrived[s] - t) * 1e3 for s, t in sent.items() if s in self.arrived])
-        return dict(
-            points=len(sent),
-            answered=lat.size,
-            lat=lat,
-            path_s=np.nan,
-            rss0=rss_mb(self.proc.pid),
-            rss_peak=np.nan,
-        )
+        return {
+            'points': len(sent),
+            'answered': lat.size,
+            'lat': lat,
+            'path_s': np.nan,
+            'rss0': rss_mb(self.proc.pid),
+            'rss_peak': np.nan,
+        }
 
     def close(self):
         self.ex.remove_node(self.client)
@@ -246,7 +248,7 @@ def main():
             if m is not None:
                 verdicts.append((label, worst, res['points'] == res['answered']))
         lines = [
-            f'Target (issue 21): a point sent during a 20000-pose path answered within '
+            f'Target: a point sent during a 20000-pose path answered within '
             f'{TARGET_MS:g} ms'
         ]
         for label, worst, all_answered in verdicts:

@@ -1,5 +1,7 @@
-"""Reachability maps: samples per second on 1 and 2 local Dask workers, a 10^6-sample UR5e map,
-and a numerical baseline on the same grid.
+"""
+Reachability maps: samples per second, a 10^6-sample UR5e map, and a numerical baseline.
+
+The rates on 1 and 2 local Dask workers, and the baseline on the same grid.
 
 * scaling: one UR5e capability map (``--scaling-step``, 16 orientations) on a LocalCluster of
   1 and then 2 worker processes (one thread each), the cluster warmed by a small map first;
@@ -21,13 +23,12 @@ from __future__ import annotations
 import argparse
 import datetime
 import os
-import time
 from pathlib import Path
-
-import numpy as np
+import time
 
 from ik_core import load_urdf
 from ik_core.reach import connect, map_chunk, reachability_map
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 BOX = (-1.0, -1.0, -0.6, 1.0, 1.0, 1.2)
@@ -40,7 +41,7 @@ def timed_map(chain, step, orientations, client):
 
 
 def rtb_baseline(chain, m, samples, seed=5):
-    """``(s per call, misses, reached by the map, n, successes the map does not reach)`` of ik_LM."""
+    """Run ik_LM: ``(s per call, misses, reached by the map, n, successes the map lacks)``."""
     import roboticstoolbox as rtb
 
     robot = rtb.Robot.URDF(str(ROOT / 'urdf' / 'ur5e.urdf'))
@@ -60,7 +61,13 @@ def rtb_baseline(chain, m, samples, seed=5):
         sol = robot.ik_LM(T[k], q0=q0, joint_limits=True)
         ok[k] = bool(sol.success if hasattr(sol, 'success') else sol[1])
     per = (time.perf_counter() - t0) / len(pick)
-    return per, int(np.sum(reached & ~ok)), int(np.sum(reached)), len(pick), int(np.sum(ok & ~reached))
+    return (
+        per,
+        int(np.sum(reached & ~ok)),
+        int(np.sum(reached)),
+        len(pick),
+        int(np.sum(ok & ~reached)),
+    )
 
 
 def main():
@@ -78,35 +85,61 @@ def main():
             reachability_map(chain, BOX, 0.4, 4, client=client)  # workers load the kernels
             m, secs = timed_map(chain, args.scaling_step, 16, client)
             rate[workers] = m.samples / secs
-            rows.append(f'scaling map, {workers} worker{"s" if workers > 1 else ""}'.ljust(34)
-                        + f'{m.samples:>9} {secs:>8.1f} {rate[workers]:>10.0f}')
+            rows.append(
+                f'scaling map, {workers} worker{"s" if workers > 1 else ""}'.ljust(34)
+                + f'{m.samples:>9} {secs:>8.1f} {rate[workers]:>10.0f}'
+            )
             if workers == 2:
                 big, big_s = timed_map(chain, 0.05, 18, client)
-                rows.append('10^6-sample map, 2 workers'.ljust(34)
-                            + f'{big.samples:>9} {big_s:>8.1f} {big.samples / big_s:>10.0f}')
+                rows.append(
+                    '10^6-sample map, 2 workers'.ljust(34)
+                    + f'{big.samples:>9} {big_s:>8.1f} {big.samples / big_s:>10.0f}'
+                )
         finally:
             client.close()
             client.cluster.close()
     speedup = rate[2] / rate[1]
     lines = [f'{"case":<34}{"samples":>9} {"s":>8} {"samples/s":>10}', *rows]
-    verdict = [f'- 1 -> 2 workers: {speedup:.2f}x ({"PASS" if speedup >= 1.7 else "FAIL"}, target >= 1.7x)',
-               f'- 10^6-sample UR5e map: {big_s:.1f} s ({"PASS" if big_s <= 60 else "FAIL"}, target <= 60 s)',
-               f'- reached: {100 * np.mean(big.reachable > 0):.1f} % of the voxels, mean reachable fraction '
-               f'{np.mean(big.reachable):.3f}']
+    scaled = 'PASS' if speedup >= 1.7 else 'FAIL'
+    fast = 'PASS' if big_s <= 60 else 'FAIL'
+    verdict = [
+        f'- 1 -> 2 workers: {speedup:.2f}x ({scaled}, target >= 1.7x)',
+        f'- 10^6-sample UR5e map: {big_s:.1f} s ({fast}, target <= 60 s)',
+        f'- reached: {100 * np.mean(big.reachable > 0):.1f} % of the voxels, '
+        f'mean reachable fraction {np.mean(big.reachable):.3f}',
+    ]
     try:
         per, missed, reached, n, extra = rtb_baseline(chain, big, args.rtb_samples)
-        verdict.append(f'- baseline RTB ik_LM (one call per sample, joint limits, q0 = 0) on {n} samples of the '
-                       f'same grid: {per * 1e6:.0f} us per call, {per * big.samples:.0f} s for the whole map; '
-                       f'it misses {missed} of the {reached} samples the map reaches ({100 * missed / max(reached, 1):.1f} %), '
-                       f'and succeeds on {extra} the map does not reach (a check of the frames)')
+        verdict.append(
+            f'- baseline RTB ik_LM (one call per sample, joint limits, q0 = 0) on {n} samples '
+            f'of the same grid: {per * 1e6:.0f} us per call, {per * big.samples:.0f} s for the '
+            f'whole map; it misses {missed} of the {reached} samples the map reaches '
+            f'({100 * missed / max(reached, 1):.1f} %), '
+            f'and succeeds on {extra} the map does not reach (a check of the frames)'
+        )
     except ImportError:
-        verdict.append('- baseline RTB ik_LM: skipped (roboticstoolbox not installed: run in .venv-bench)')
+        verdict.append(
+            '- baseline RTB ik_LM: skipped (roboticstoolbox not installed: run in .venv-bench)'
+        )
     load = os.getloadavg()[0]
-    text = '\n'.join([
-        '<!-- reach_map:begin -->', '## Reachability maps (bench/reach_map.py)', '',
-        f'{datetime.date.today()}: ur5e, box {BOX} m, local Dask workers of one thread each; load average '
-        f'{load:.1f} on {os.cpu_count()} cores at the end (the machine was shared: the numbers are low '
-        'and noisy).', '', '```', *lines, '```', '', *verdict, '<!-- reach_map:end -->', ''])
+    text = '\n'.join(
+        [
+            '<!-- reach_map:begin -->',
+            '## Reachability maps (bench/reach_map.py)',
+            '',
+            f'{datetime.date.today()}: ur5e, box {BOX} m, local Dask workers of one thread each; '
+            f'load average {load:.1f} on {os.cpu_count()} cores at the end (the machine was '
+            'shared: the numbers are low and noisy).',
+            '',
+            '```',
+            *lines,
+            '```',
+            '',
+            *verdict,
+            '<!-- reach_map:end -->',
+            '',
+        ]
+    )
     print(text)
     from marked_sections import write_section
 

@@ -1,9 +1,11 @@
-"""The public entry points ``solve`` and ``solve_batch``.
+"""
+The public entry points ``solve`` and ``solve_batch``.
 
 Both validate the target(s) and choose the solver (``"auto"`` by structure).
 One target is one call into compiled code (:class:`ik_core.pipeline.SinglePlan`: the
 target's checks, the solver's family kernel, then FK validation, de-duplication, joint
-limits and ordering), with a plan made once per chain and option set.  A batch runs the family kernel over the targets, then
+limits and ordering), with a plan made once per chain and option set.  A batch runs the family
+kernel over the targets, then
 :func:`ik_core.branches.finalize`; a near-degenerate chain is solved on its
 idealized copy and its candidates refined on the true chain before finalize.
 """
@@ -12,57 +14,127 @@ from __future__ import annotations
 
 import numpy as np
 
-from .branches import REFINED, BatchSolution, Solution, finalize
+from .branches import BatchSolution, finalize, REFINED, Solution
 from .errors import UnsupportedChain
 from .held_joints import full_batch, full_solution, hold
 from .pipeline import SinglePlan
 from .refine import refine_branches
-from .short_arms import (DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES, apply_partial_pose,
-                         apply_partial_pose_batch, check_partial_pose, convert, short_arm_family)
-from .solvers import DEFAULT_STRUCTURE_TOLERANCE, choose_solver
+from .short_arms import (
+    apply_partial_pose,
+    apply_partial_pose_batch,
+    check_partial_pose,
+    convert,
+    DEFAULT_PARTIAL_POSE,
+    PARTIAL_POSE_MODES,
+    short_arm_family,
+)
+from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE
+from .solvers.base import (
+    beyond_reach,
+    FAR_FACTOR,
+    reach_bound,
+    validate_target_rows,
+    validate_targets,
+    validate_tolerances,
+)
 from .solvers.registry import candidates
 from .solvers.reversal import reversed_candidates
-from .solvers.base import (FAR_FACTOR, beyond_reach, reach_bound,
-                           validate_target_rows, validate_targets, validate_tolerances)
 
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
 
-def _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch, kind=None):
-    """Solve ``targets``; ``kind`` given: they are already checked, (N, 3) or (N, 4, 4) float64 of that kind."""
+def _run(
+    chain,
+    targets,
+    solver,
+    respect_limits,
+    position_tolerance,
+    structure_tolerance,
+    batch,
+    kind=None,
+):
+    """
+    Solve ``targets``; ``kind`` given.
+
+    They are already checked, (N, 3) or (N, 4, 4) float64 of that kind.
+    """
     kind, arr = validate_targets(targets, batch=batch) if kind is None else (kind, targets)
     choice = choose_solver(chain, solver, structure_tolerance)
     s = choice.solver
     if kind != s.target_kind(chain):
-        raise UnsupportedChain(s.name, f"a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}")
+        raise UnsupportedChain(
+            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
+        )
     far = beyond_reach(chain, arr, position_tolerance)
-    if far is not None:  # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m overflowed)
-        return _with_far_rows(chain, arr, far, s.name, lambda sub: _run(chain, sub, solver, respect_limits, position_tolerance,
-                                                                         structure_tolerance, True, kind), batch)
+    # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m
+    # overflowed)
+    if far is not None:
+        return _with_far_rows(
+            chain,
+            arr,
+            far,
+            s.name,
+            lambda sub: _run(
+                chain,
+                sub,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                True,
+                kind,
+            ),
+            batch,
+        )
     if not batch and not choice.refine:  # one compiled call: the family kernel and finalize
         plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
         out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
-        if out is not None:  # None: a pose at the edge of the rigidity test, which the batch path takes
+        # None: a pose at the edge of the rigidity test, which the batch path takes
+        if out is not None:
             return [out]
-    cand = reversed_candidates(s, choice.chain, arr) if choice.reversed else candidates(s, choice.chain, arr)
+    cand = (
+        reversed_candidates(s, choice.chain, arr)
+        if choice.reversed
+        else candidates(s, choice.chain, arr)
+    )
     if choice.refine:
         cand.q = refine_branches(chain, cand.q, arr)
         cand.flags |= REFINED
     check = s.kernel_plan(choice.chain).check if hasattr(s, 'kernel_plan') else -1
-    return finalize(chain, arr, cand, s.name, respect_limits=respect_limits,
-                    tolerance=position_tolerance, check=check)
+    return finalize(
+        chain,
+        arr,
+        cand,
+        s.name,
+        respect_limits=respect_limits,
+        tolerance=position_tolerance,
+        check=check,
+    )
 
 
 def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
-    """Zero branches and the reason for targets beyond :func:`~ik_core.solvers.base.reach_bound`; the others by ``run_near``."""
+    """
+    Zero branches and the reason for targets beyond :func:`~ik_core.solvers.base.reach_bound`.
+
+    The others by ``run_near``.
+    """
     mask, dist = far
     N, n = arr.shape[0], chain.n
-    out = BatchSolution(np.full((N, 0, n), np.nan), np.zeros(N, dtype=np.int64), np.full((N, 0), np.nan), np.zeros((N, 0), dtype=np.int64),
-                        [""] * N, solver_name)
+    out = BatchSolution(
+        np.full((N, 0, n), np.nan),
+        np.zeros(N, dtype=np.int64),
+        np.full((N, 0), np.nan),
+        np.zeros((N, 0), dtype=np.int64),
+        [''] * N,
+        solver_name,
+    )
     bound = reach_bound(chain)
     for i in np.flatnonzero(mask).tolist():
-        out.reasons[i] = (f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, beyond the arm's reach "
-                          f"(at most {bound:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times")
+        out.reasons[i] = (
+            f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, "
+            "beyond the arm's reach "
+            f'(at most {bound:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times'
+        )
     if not np.all(mask):
         near = run_near(arr[~mask])
         K = near.q.shape[1]
@@ -70,56 +142,120 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
         out.residual = np.full((N, K), np.nan)
         out.flag_bits = np.zeros((N, K), dtype=np.int64)
         idx = np.flatnonzero(~mask)
-        out.q[idx], out.residual[idx], out.flag_bits[idx], out.count[idx] = near.q, near.residual, near.flag_bits, near.count
+        out.q[idx], out.residual[idx], out.flag_bits[idx], out.count[idx] = (
+            near.q,
+            near.residual,
+            near.flag_bits,
+            near.count,
+        )
         for j, i in enumerate(idx.tolist()):
             out.reasons[i] = near.reasons[j]
     return out if batch else [out[0]]
 
 
 def _short_arm(chain, solver, structure_tolerance, partial_pose):
-    """The chain's family if the chosen solver runs it as an arm with < 6 joints, else None."""
+    """
+    Return the chain's family if the chosen solver runs it as an arm with < 6 joints.
+
+    Else None.
+    """
     check_partial_pose(partial_pose)
     family = short_arm_family(chain)
-    if family is None or choose_solver(chain, solver, structure_tolerance).name != "paden_kahan":
+    if family is None or choose_solver(chain, solver, structure_tolerance).name != 'paden_kahan':
         return None
     return family
 
 
-def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-          structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
-          partial_pose=DEFAULT_PARTIAL_POSE, fixed_joints=None) -> Solution:
-    """Every IK branch for one target: a point (3,) or a pose (4, 4), base frame, metres.
+def solve(
+    chain,
+    target,
+    solver='auto',
+    respect_limits=True,
+    position_tolerance=DEFAULT_POSITION_TOLERANCE,
+    structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+    partial_pose=DEFAULT_PARTIAL_POSE,
+    fixed_joints=None,
+) -> Solution:
+    """
+    Return every IK branch for one target, in the base frame.
 
-    Returns a :class:`~ik_core.branches.Solution`.  An unreachable target gives
-    zero branches and ``reason``; a bad target raises ``ValueError``; a chain
-    the solver cannot handle raises ``UnsupportedChain``.  3-joint chains take
-    points, 6-joint chains poses.  ``structure_tolerance`` (relative to the
-    robot's size, and in radians) is how far a chain may miss a solvable
-    family and still be solved on its idealized geometry plus refinement.
-    A tolerance that is NaN, infinite or negative (``position_tolerance``
-    also 0) raises ``ValueError``.  Arms with fewer than six joints take the
+    An unreachable target is not an error: it gives zero branches and ``reason``.  3-joint
+    chains take points, 6-joint chains poses.  Arms with fewer than six joints take the
     components they control (:mod:`ik_core.short_arms`): an
-    :class:`~ik_core.short_arms.ArmTarget`, or a pose (a point for the 2R arm)
-    of which those components are used; each branch's ``offset`` says how far
-    it is from the given pose, and ``partial_pose='reject'`` keeps only the
-    branches that reproduce it.
+    :class:`~ik_core.short_arms.ArmTarget`, or a pose (a point for the 2R arm) of which those
+    components are used.
 
-    ``fixed_joints`` ({joint name or 0-based index: radians}) holds those joints and solves
-    the joints that remain (a 7-joint arm: hold one, six remain and take poses); the
-    branches are full vectors with the held joints at their values
-    (:mod:`ik_core.held_joints`).  A 7-joint chain without it raises ``UnsupportedChain``
-    naming the joints that may be held.
+    Parameters
+    ----------
+    chain : Chain
+        The arm.
+    target : array_like, shape (3,) or (4, 4), or ArmTarget
+        A point (m) or a rigid pose in the base frame.
+    solver : str
+        A name in :data:`ik_core.SOLVERS`, or ``"auto"`` (see
+        :func:`~ik_core.solvers.choose_solver`).
+    respect_limits : bool
+        Keep the branches inside the joint limits (every copy ``q + 2πk`` inside them); with
+        False, every branch with its angles wrapped to (-π, π].
+    position_tolerance : float
+        The FK check: a branch is kept when its residual is at most this (m, and rad for the
+        rotation of a pose); finite and > 0.
+    structure_tolerance : float
+        How far (relative to the robot's size, and in radians) a chain may miss a solvable
+        family and still be solved on its idealized geometry plus refinement; finite and >= 0.
+    partial_pose : {'closest', 'reject'}
+        Arms with fewer than six joints: keep the branches closest to the given pose
+        (``offset`` says how far), or only those that reproduce it.
+    fixed_joints : dict, optional
+        {joint name or 0-based index: radians}: hold those joints and solve the joints that
+        remain (a 7-joint arm: hold one, six remain and take poses); the branches are full
+        vectors with the held joints at their values (:mod:`ik_core.held_joints`).
+
+    Returns
+    -------
+    Solution
+        ``q`` (k, n) radians, every branch found; ``residual`` (k,) the FK error of each;
+        ``flags`` per branch; ``reason`` why there are none; ``offset`` (k, 2) for arms with
+        fewer than six joints.
+
+    Raises
+    ------
+    ValueError
+        For a target of the wrong shape, with a NaN or infinite value, or a pose that is not
+        rigid; for a tolerance that is NaN, infinite or negative (``position_tolerance`` also
+        0); the message has the offending value.
+    UnsupportedChain
+        When the solver cannot handle the chain, and for a 7-joint chain without
+        ``fixed_joints`` (naming the joints that may be held).
+
     """
     if fixed_joints:
         validate_tolerances(position_tolerance, structure_tolerance)
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
-        return full_solution(chain, held, solve(sub, target, solver, respect_limits, position_tolerance,
-                                                structure_tolerance, partial_pose))
+        return full_solution(
+            chain,
+            held,
+            solve(
+                sub,
+                target,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                partial_pose,
+            ),
+        )
     plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-    if (plan is not None and plan.direct and partial_pose in PARTIAL_POSE_MODES
-            and type(target) is np.ndarray and target.dtype == np.float64
-            and target.ndim == (2 if plan.is_pose else 1) and _kernel_layout(target.flags)
-            and target.shape == ((4, 4) if plan.is_pose else (3,))):
+    if (
+        plan is not None
+        and plan.direct
+        and partial_pose in PARTIAL_POSE_MODES
+        and type(target) is np.ndarray
+        and target.dtype == np.float64
+        and target.ndim == (2 if plan.is_pose else 1)
+        and _kernel_layout(target.flags)
+        and target.shape == ((4, 4) if plan.is_pose else (3,))
+    ):
         out = plan.solve(target)
         if out is not None:
             return out
@@ -127,13 +263,22 @@ def solve(chain, target, solver="auto", respect_limits=True, position_tolerance=
     family = _short_arm(chain, solver, structure_tolerance, partial_pose)
     if family is not None:
         canonical, given = convert(chain, family, target, batch=False)
-        out = _run(chain, canonical, solver, respect_limits, position_tolerance,
-                   structure_tolerance, batch=False)[0]
+        out = _run(
+            chain,
+            canonical,
+            solver,
+            respect_limits,
+            position_tolerance,
+            structure_tolerance,
+            batch=False,
+        )[0]
         if given is not None:
             apply_partial_pose(chain, family, out, *given, partial_pose, position_tolerance)
         out.joint_names = list(chain.joint_names)
         return out
-    out = _run(chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False)[0]
+    out = _run(
+        chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False
+    )[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
 
@@ -144,7 +289,8 @@ def _kernel_layout(flags):
 
 
 def _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):
-    """The chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
+    """
+    Return the chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
 
     None where :func:`solve` takes the Python path for every target: a solver choice that
     refines its branches, or options that raise (the Python path raises them, after the
@@ -166,60 +312,154 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
         return None
     s = choice.solver
     direct = short_arm_family(chain) is None or s.name != 'paden_kahan'
-    plan = None if choice.refine else SinglePlan(chain, s.kernel_plan(choice.chain), s.target_kind(choice.chain) == 'pose',
-                                                 bool(respect_limits), float(position_tolerance), s.name, direct,
-                                                 choice.reversed)
+    plan = (
+        None
+        if choice.refine
+        else SinglePlan(
+            chain,
+            s.kernel_plan(choice.chain),
+            s.target_kind(choice.chain) == 'pose',
+            bool(respect_limits),
+            float(position_tolerance),
+            s.name,
+            direct,
+            choice.reversed,
+        )
+    )
     plans[key] = plan
     return plan
 
 
-def solve_batch(chain, targets, solver="auto", respect_limits=True, position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, strict=False,
-                partial_pose=DEFAULT_PARTIAL_POSE, fixed_joints=None) -> BatchSolution:
-    """Every branch for N targets, (N, 3) or (N, 4, 4): ``q`` (N, K, n) NaN-padded, ``count`` (N,).
+def solve_batch(
+    chain,
+    targets,
+    solver='auto',
+    respect_limits=True,
+    position_tolerance=DEFAULT_POSITION_TOLERANCE,
+    structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+    strict=False,
+    partial_pose=DEFAULT_PARTIAL_POSE,
+    fixed_joints=None,
+) -> BatchSolution:
+    """
+    Return every branch for N targets: the same branches as :func:`solve`, target by target.
 
-    A row that cannot be solved (NaN or infinite values, a pose that is not
-    rigid) gets zero branches and its reason in ``reasons``, like an
-    unreachable one, and the other rows are solved; with ``strict=True``
-    it raises ``ValueError`` instead, as :func:`solve` does.  An empty
-    batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).  A wrong
-    shape of the whole batch, or a bad tolerance, raises ``ValueError``.
-    Arms with fewer than six joints: as :func:`solve` (``offset`` (N, K, 2)).
-    ``fixed_joints`` as in :func:`solve` (the same held values for every target).
+    A row that cannot be solved (NaN or infinite values, a pose that is not rigid) gets zero
+    branches and its reason in ``reasons``, like an unreachable one, and the other rows are
+    solved.  An empty batch, (0, 3) or (0, 4, 4), gives an empty result (K = 0).
+
+    Parameters
+    ----------
+    chain : Chain
+        The arm.
+    targets : array_like, shape (N, 3) or (N, 4, 4)
+        Points (m) or rigid poses in the base frame.
+    solver : str
+        A name in :data:`ik_core.SOLVERS`, or ``"auto"`` (see
+        :func:`~ik_core.solvers.choose_solver`).
+    respect_limits : bool
+        Keep the branches inside the joint limits (every copy ``q + 2πk`` inside them); with
+        False, every branch with its angles wrapped to (-π, π].
+    position_tolerance : float
+        The FK check: a branch is kept when its residual is at most this (m, and rad for the
+        rotation of a pose); finite and > 0.
+    structure_tolerance : float
+        How far (relative to the robot's size, and in radians) a chain may miss a solvable
+        family and still be solved on its idealized geometry plus refinement; finite and >= 0.
+    partial_pose : {'closest', 'reject'}
+        Arms with fewer than six joints: keep the branches closest to the given pose
+        (``offset`` says how far), or only those that reproduce it.
+    fixed_joints : dict, optional
+        {joint name or 0-based index: radians}: hold those joints and solve the joints that
+        remain (a 7-joint arm: hold one, six remain and take poses); the branches are full
+        vectors with the held joints at their values, the same for every target.
+    strict : bool
+        Raise ``ValueError`` for the first row that cannot be solved, as :func:`solve` does.
+
+    Returns
+    -------
+    BatchSolution
+        ``q`` (N, K, n) radians, NaN-padded; ``count`` (N,) branches per target; ``residual``
+        (N, K); ``flag_bits`` (N, K); ``reasons`` (N,); ``offset`` (N, K, 2) for arms with fewer
+        than six joints.
+
+    Raises
+    ------
+    ValueError
+        For a batch of the wrong shape, a bad tolerance, or (``strict=True``) a bad row.
+    UnsupportedChain
+        As :func:`solve`.
+
     """
     validate_tolerances(position_tolerance, structure_tolerance)
     if fixed_joints:
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
-        return full_batch(chain, held, solve_batch(sub, targets, solver, respect_limits, position_tolerance,
-                                                   structure_tolerance, strict, partial_pose))
+        return full_batch(
+            chain,
+            held,
+            solve_batch(
+                sub,
+                targets,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                strict,
+                partial_pose,
+            ),
+        )
     family = _short_arm(chain, solver, structure_tolerance, partial_pose)
     if family is not None:
         canonical, (kind, given) = convert(chain, family, targets, batch=True)
-        out = _solve_batch(chain, canonical, solver, respect_limits, position_tolerance,
-                           structure_tolerance, strict)
-        return apply_partial_pose_batch(chain, family, out, kind, given, partial_pose,
-                                        position_tolerance)
-    return _solve_batch(chain, targets, solver, respect_limits, position_tolerance,
-                        structure_tolerance, strict)
+        out = _solve_batch(
+            chain,
+            canonical,
+            solver,
+            respect_limits,
+            position_tolerance,
+            structure_tolerance,
+            strict,
+        )
+        return apply_partial_pose_batch(
+            chain, family, out, kind, given, partial_pose, position_tolerance
+        )
+    return _solve_batch(
+        chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
+    )
 
 
-def _solve_batch(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance,
-                 strict):
+def _solve_batch(
+    chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
+):
     """:func:`solve_batch` of checked tolerances, its targets as the solver's kernel takes them."""
     if not strict:
         kind, arr, bad = validate_target_rows(targets)
         if bad or arr.shape[0] == 0:
+
             def run_good(sub):
-                return _run(chain, sub, solver, respect_limits, position_tolerance,
-                            structure_tolerance, True, kind)
+                return _run(
+                    chain,
+                    sub,
+                    solver,
+                    respect_limits,
+                    position_tolerance,
+                    structure_tolerance,
+                    True,
+                    kind,
+                )
 
             return _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good)
-        return _run(chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind)
-    return _run(chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch=True)
+        return _run(
+            chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind
+        )
+    return _run(
+        chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch=True
+    )
 
 
 def _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good):
-    """Rows ``bad`` ({row: reason}) with zero branches and their reason; the rest by ``run_good``.
+    """
+    Rows ``bad`` ({row: reason}) with zero branches and their reason; the rest by ``run_good``.
 
     The merge is :func:`_with_far_rows`'s, with these rows' own reasons.  The
     solver choice and the target kind are checked first, so that an empty or
@@ -228,7 +468,8 @@ def _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_g
     s = choose_solver(chain, solver, structure_tolerance).solver
     if kind != s.target_kind(chain):
         raise UnsupportedChain(
-            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}')
+            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
+        )
     mask = np.zeros(arr.shape[0], dtype=bool)
     mask[list(bad)] = True
     out = _with_far_rows(chain, arr, (mask, np.zeros(arr.shape[0])), s.name, run_good, batch=True)

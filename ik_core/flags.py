@@ -1,4 +1,5 @@
-"""Per-branch flags: bit masks in the kernels, names in results.
+"""
+Per-branch flags: bit masks in the kernels, names in results.
 
 Below every layer that sets them (the solvers' kernels) or reads them (branches,
 the node), so that no layer imports one above it.
@@ -22,7 +23,8 @@ import numpy as np
 
 from .numerics.jit import kernel
 
-# the FK check's modes (model.poe_kernel.fk_residual's ``is_pose``): the tool point, the whole pose, or
+# the FK check's modes (model.poe_kernel.fk_residual's ``is_pose``): the tool point, the whole
+# pose, or
 # the tool point and the tool's attitude (the base axis seen from the tool: the arms with a base
 # yaw and fewer than six joints); a family's plan names its mode, the finalize kernels read it
 CHECK_POINT, CHECK_POSE, CHECK_ATTITUDE = 0, 1, 2
@@ -42,7 +44,11 @@ def joint_free_flag(i):
 
 @functools.lru_cache(maxsize=4096)
 def flag_names(bits: int, n: int) -> frozenset:
-    """The names of the flag bits set in ``bits`` for an n-joint chain (cached: a handful of distinct values)."""
+    """
+    Return the names of the flag bits set in ``bits`` for an n-joint chain.
+
+    Cached: a handful of distinct values.
+    """
     names = set()
     if bits & DOUBLE_ROOT:
         names.add('double_root')
@@ -59,7 +65,8 @@ def flag_names(bits: int, n: int) -> frozenset:
 
 
 def remap_joint_flags(bits, joints):
-    """Flag bits (int64 array) of a chain derived from another, in the other's joint numbers.
+    """
+    Flag bits (int64 array) of a chain derived from another, in the other's joint numbers.
 
     ``joints[r]`` is the 0-based joint of the other chain that joint r is (a reversed chain:
     ``n - 1 - r``; a chain with held joints: the free joints' indices).  The ``joint{r}_free``

@@ -1,4 +1,7 @@
-"""``fixed_joints`` of :func:`ik_core.solve`: hold joints, solve the chain that remains, give full vectors back.
+"""
+``fixed_joints`` of :func:`ik_core.solve`.
+
+Hold joints, solve the chain that remains, give full vectors back.
 
 The chain of the free joints is :func:`ik_core.model.held.held_chain`'s (the held joints'
 transforms moved past the later joints); it is solved by whichever solver supports it,
@@ -30,8 +33,10 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
         for i, v in held.items():
             lo, hi = chain.limits[i].tolist()
             if not lo - LIMIT_TOLERANCE <= v <= hi + LIMIT_TOLERANCE:
-                raise ValueError(f'fixed_joints: {chain.joint_names[i]!r} = {v!r} rad is outside its '
-                                 f'limits [{lo:g}, {hi:g}] rad (respect_limits is on)')
+                raise ValueError(
+                    f'fixed_joints: {chain.joint_names[i]!r} = {v!r} rad is outside its '
+                    f'limits [{lo:g}, {hi:g}] rad (respect_limits is on)'
+                )
     sub = held_chain(chain, held)
     try:
         choose_solver(sub, solver, structure_tolerance)
@@ -42,20 +47,34 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
         names = ', '.join(f'{chain.joint_names[i]} = {v:g} rad' for i, v in held.items())
         why = f'with {names} held, the {sub.n} joints that remain: {reason}'
         if chain.n == 7:
-            why += f'; joints that may be held instead: {holdable_words(chain, solver, structure_tolerance)}'
+            why += (
+                '; joints that may be held instead: '
+                f'{holdable_words(chain, solver, structure_tolerance)}'
+            )
         raise UnsupportedChain(name, why)
     return held, sub
 
 
 def full_solution(chain, held, sol: Solution) -> Solution:
-    """A solution of the remaining chain as one of ``chain``: full vectors, flags renamed."""
+    """
+    Return a solution of the remaining chain as one of ``chain``: full vectors.
+
+    Flags renamed.
+    """
     free = free_indices(chain, held)
     q = np.empty((sol.count, chain.n))
     q[:, free] = sol.q
     for i, v in held.items():
         q[:, i] = v
-    return Solution(q, sol.residual, remap_joint_flags(sol.flag_bits, free), sol.reason, sol.solver,
-                    list(chain.joint_names), sol.offset)
+    return Solution(
+        q,
+        sol.residual,
+        remap_joint_flags(sol.flag_bits, free),
+        sol.reason,
+        sol.solver,
+        list(chain.joint_names),
+        sol.offset,
+    )
 
 
 def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
@@ -67,5 +86,6 @@ def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
     rows = np.arange(K)[None, :] < bat.count[:, None]
     for i, v in held.items():
         q[:, :, i] = np.where(rows, v, np.nan)
-    return BatchSolution(q, bat.count, bat.residual, remap_joint_flags(bat.flag_bits, free), bat.reasons,
-                         bat.solver)
+    return BatchSolution(
+        q, bat.count, bat.residual, remap_joint_flags(bat.flag_bits, free), bat.reasons, bat.solver
+    )

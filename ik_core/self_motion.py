@@ -1,4 +1,5 @@
-"""The self-motion of a redundant arm: every branch for one pose as one joint sweeps its range.
+"""
+The self-motion of a redundant arm: every branch for one pose as one joint sweeps its range.
 
 Layer 5 of ik_core, beside :mod:`ik_core.paths`.  A 7R arm reaches a pose along curves in
 joint space (its self-motion manifold: Burdick, *On the inverse kinematics of redundant
@@ -16,8 +17,8 @@ the other joints' limits); each sample keeps its reason.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -31,7 +32,8 @@ from .solvers.redundancy import hold_refusal, holdable_words
 
 @dataclass
 class SelfMotion:
-    """The branches along a held joint's range.
+    """
+    The branches along a held joint's range.
 
     ``joint`` (0-based) and ``joint_name``: the swept joint; ``values`` (S,) its samples, rad;
     ``q`` (S, T, n): track t's full joint vector at sample s, NaN where the track has no
@@ -78,23 +80,65 @@ class SelfMotion:
 
 
 def sweep_values(chain, joint, samples):
-    """``samples`` values over joint ``joint``'s limits, ends included; ``[-π, π)`` if they are not finite."""
+    """
+    Return ``samples`` values over joint ``joint``'s limits, ends included.
+
+    ``[-π, π)`` if they are not finite.
+    """
     lo, hi = chain.limits[joint].tolist()
     if math.isfinite(lo) and math.isfinite(hi):
         return np.linspace(lo, hi, samples)
     return np.linspace(-math.pi, math.pi, samples, endpoint=False)
 
 
-def self_motion(chain, target, joint, samples=181, solver='auto', respect_limits=True,
-                position_tolerance=DEFAULT_POSITION_TOLERANCE,
-                structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE, jump_threshold=math.radians(20.0)):
-    """Every branch for ``target`` as ``joint`` (a name or 0-based index) sweeps its range (module doc).
+def self_motion(
+    chain,
+    target,
+    joint,
+    samples=181,
+    solver='auto',
+    respect_limits=True,
+    position_tolerance=DEFAULT_POSITION_TOLERANCE,
+    structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+    jump_threshold=math.radians(20.0),
+):
+    """
+    Return every branch for ``target`` as ``joint`` sweeps its range (see the module doc).
 
-    Returns a :class:`SelfMotion`.  ``samples`` ≥ 2.  A joint whose hold leaves no solvable
-    chain (at generic values: :func:`ik_core.solvers.redundancy.hold_refusal`) raises
-    ``UnsupportedChain`` with the reason and the joints that may be held instead; a sample
-    where the held geometry degenerates (a family lost at that value) is a gap with that
-    reason.
+    A sample where the held geometry degenerates (a family lost at that value) is a gap with
+    that reason.
+
+    Parameters
+    ----------
+    chain : Chain
+        The arm, typically with 7 joints.
+    target : array_like, shape (3,) or (4, 4)
+        A point (m) or a rigid pose in the base frame, as the chain without ``joint`` takes.
+    joint : str or int
+        The held joint: a name or a 0-based index.
+    samples : int
+        The number of values over the joint's limits (``[-π, π)`` if they are not finite);
+        at least 2.
+    solver, respect_limits, position_tolerance, structure_tolerance
+        As in :func:`ik_core.solve`.
+    jump_threshold : float
+        The largest step (rad) a track may take between samples and stay one track.
+
+    Returns
+    -------
+    SelfMotion
+        ``values`` (S,), ``q`` (S, T, n) NaN-padded tracks, ``residual`` (S, T), ``count`` (S,)
+        and ``reasons`` (S,).
+
+    Raises
+    ------
+    ValueError
+        For ``samples`` not an integer >= 2, an unknown joint, or a bad target or tolerance.
+    UnsupportedChain
+        When holding ``joint`` leaves no solvable chain (at generic values:
+        :func:`ik_core.solvers.redundancy.hold_refusal`), with the reason and the joints that
+        may be held instead.
+
     """
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
         raise ValueError(f'samples must be an integer >= 2, got {samples!r}')
@@ -103,15 +147,25 @@ def self_motion(chain, target, joint, samples=181, solver='auto', respect_limits
     if refusal is not None:
         why = f'holding {chain.joint_names[j]!r}: {refusal}'
         if chain.n == 7:
-            why += f'; joints that may be held instead: {holdable_words(chain, solver, structure_tolerance)}'
+            why += (
+                '; joints that may be held instead: '
+                f'{holdable_words(chain, solver, structure_tolerance)}'
+            )
         raise UnsupportedChain(solver, why)
     values = sweep_values(chain, j, int(samples))
     S, n = values.shape[0], chain.n
     per_sample, count, reasons, name = [], np.zeros(S, dtype=np.int64), [''] * S, ''
     for s, v in enumerate(values.tolist()):
         try:
-            sol = solve(chain, target, solver, respect_limits, position_tolerance, structure_tolerance,
-                        fixed_joints={j: v})
+            sol = solve(
+                chain,
+                target,
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                fixed_joints={j: v},
+            )
         except UnsupportedChain as e:
             per_sample.append((np.empty((0, n)), np.empty(0)))
             reasons[s] = f'at this value: {e.reason}'

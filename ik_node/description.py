@@ -1,4 +1,5 @@
-"""The robot from a ``robot_description`` topic: what the node knows and reports about it.
+"""
+The robot from a ``robot_description`` topic: what the node knows and reports about it.
 
 With the parameter ``robot_description_topic`` set, the node starts without a
 robot and takes it from that topic (std_msgs/String of URDF text, subscribed
@@ -81,7 +82,11 @@ class DescriptionStatus:
                 self.stats.last_error = error
 
     def values(self):
-        """The description's ``/diagnostics`` values (added to the robot's, when there is one)."""
+        """
+        Return the description's ``/diagnostics`` values.
+
+        Added to the robot's, when there is one.
+        """
         with self.lock:
             return {
                 'robot_description_topic': self.topic,

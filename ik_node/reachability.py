@@ -1,4 +1,5 @@
-"""``~/reachability``: a map of ``python -m ik_core reach`` as a sensor_msgs/PointCloud2 for RViz.
+"""
+``~/reachability``: a map of ``python -m ik_core reach`` as a sensor_msgs/PointCloud2 for RViz.
 
 One point per voxel with a reachable sample (the unreached voxels would hide the robot), at
 its centre in the map's base frame, with the float32 fields ``x``, ``y``, ``z`` (m),
@@ -8,19 +9,19 @@ its centre in the map's base frame, with the float32 fields ``x``, ``y``, ``z`` 
 
 from __future__ import annotations
 
+from ik_core.reach import ReachMap
 import numpy as np
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2, PointField
 
-from ik_core.reach import ReachMap
-
 FIELDS = ('x', 'y', 'z', 'reachable', 'branches', 'sigma_min')
-QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+QOS = QoSProfile(
+    depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+)
 
 
 def map_cloud(m: ReachMap, stamp, frame_id=None):
-    """The PointCloud2 of the map ``m`` (see the module doc); ``frame_id`` default: its base link."""
+    """Return the PointCloud2 of the map ``m`` (module doc); ``frame_id`` defaults to its base."""
     keep = m.reachable > 0
     data = np.empty((int(keep.sum()), len(FIELDS)), dtype=np.float32)
     data[:, :3] = m.centers[keep]
@@ -31,8 +32,10 @@ def map_cloud(m: ReachMap, stamp, frame_id=None):
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id if frame_id is not None else m.base_link
     msg.height, msg.width = 1, data.shape[0]
-    msg.fields = [PointField(name=n, offset=4 * k, datatype=PointField.FLOAT32, count=1)
-                  for k, n in enumerate(FIELDS)]
+    msg.fields = [
+        PointField(name=n, offset=4 * k, datatype=PointField.FLOAT32, count=1)
+        for k, n in enumerate(FIELDS)
+    ]
     msg.is_bigendian = False
     msg.point_step = 4 * len(FIELDS)
     msg.row_step = msg.point_step * msg.width

@@ -1,4 +1,4 @@
-"""Launch ik_node with the package's default parameters (for machines with ROS launch installed)."""
+"""Launch ik_node with the package's default parameters (on machines with ROS launch)."""
 
 import os
 
@@ -8,5 +8,8 @@ from launch_ros.actions import Node
 
 
 def generate_launch_description():
-    params = os.path.join(get_package_share_directory("ik_node"), "config", "ik_node.yaml")
-    return LaunchDescription([Node(package="ik_node", executable="ik_node", name="ik_node", parameters=[params], output="screen")])
+    params = os.path.join(get_package_share_directory('ik_node'), 'config', 'ik_node.yaml')
+    return LaunchDescription([
+        Node(package='ik_node', executable='ik_node', name='ik_node', parameters=[params],
+             output='screen'),
+    ])

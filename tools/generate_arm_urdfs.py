@@ -1,4 +1,7 @@
-"""Write ``urdf/panda.urdf``, ``urdf/iiwa14.urdf``, ``urdf/gen3.urdf`` and ``urdf/irb6640.urdf`` from the makers' D–H tables.
+"""
+Write the URDFs of four arms from the makers' D–H tables.
+
+``urdf/panda.urdf``, ``urdf/iiwa14.urdf``, ``urdf/gen3.urdf`` and ``urdf/irb6640.urdf``.
 
 Every arm is a D–H table (:data:`ARMS`), lengths in metres, angles in degrees here:
 
@@ -16,7 +19,8 @@ Every arm is a D–H table (:data:`ARMS`), lengths in metres, angles in degrees 
   a base transform Rx(180°): d = (-(0.1564 + 0.1284), -(0.0054 + 0.0064), -(0.2104 + 0.2104),
   -(0.0064 + 0.0064), -(0.2084 + 0.1059), 0, -(0.1059 + 0.0615)), a = 0, α = (90, 90, 90, 90, 90,
   90, 180), θ offsets (0, 180, 180, 180, 180, 180, 180); joints 1, 3, 5, 7 continuous, limits of
-  joints 2, 4, 6 ±2.24, ±2.57, ±2.09 rad (ros_kortex's ``GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf``).
+  joints 2, 4, 6 ±2.24, ±2.57, ±2.09 rad (ros_kortex's
+  ``GEN3-7DOF-NOVISION_FOR_URDF_ARM_V12.urdf``).
 * **ABB IRB 6640-180/2.55**, standard D–H of ABB's product specification dimensions (the
   product-of-exponentials form IK-Geo and the General Robotics Toolbox test with: h = (z, y, y, x,
   y, x), p = (0.78 z, 0.32 x, 1.075 z, 0.2 z, 1.1425 x, 0.2 x)): d = (0.78, 0, 0, 1.1425, 0, 0.2),
@@ -35,8 +39,8 @@ equal this script's output and that their FK equals the D–H table's.
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
+import sys
 
 import numpy as np
 
@@ -44,62 +48,89 @@ URDF_DIR = Path(__file__).resolve().parents[1] / 'urdf'
 DEG = math.pi / 180.0
 
 ARMS = {
-    'panda': dict(
-        title='Franka Emika Panda, Craig (modified) D-H from Franka\'s FCI documentation',
-        convention='modified',
-        a=(0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088),
-        d=(0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0),
-        alpha=(0.0, -90.0, 90.0, 90.0, -90.0, 90.0, 90.0),
-        offset=(0.0,) * 7,
-        tool_d=0.107,
-        base_rx=0.0,
-        limits=((-2.8973, 2.8973), (-1.7628, 1.7628), (-2.8973, 2.8973), (-3.0718, -0.0698),
-                (-2.8973, 2.8973), (-0.0175, 3.7525), (-2.8973, 2.8973)),
-        effort=(87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0),
-        velocity=(2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
-    ),
-    'iiwa14': dict(
-        title='KUKA LBR iiwa 14 R820, standard D-H (link lengths of KUKA\'s data sheet)',
-        convention='standard',
-        a=(0.0,) * 7,
-        d=(0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.126),
-        alpha=(-90.0, 90.0, 90.0, -90.0, -90.0, 90.0, 0.0),
-        offset=(0.0,) * 7,
-        tool_d=0.0,
-        base_rx=0.0,
-        limits=tuple((-v * DEG, v * DEG) for v in (170, 120, 170, 120, 170, 120, 175)),
-        effort=(320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0),
-        velocity=tuple(v * DEG for v in (85, 85, 100, 75, 130, 135, 135)),
-    ),
-    'gen3': dict(
-        title='Kinova Gen3 7-DOF, standard D-H of Kinova\'s Gen3 user guide (base Rx(180 deg))',
-        convention='standard',
-        a=(0.0,) * 7,
-        d=(-(0.1564 + 0.1284), -(0.0054 + 0.0064), -(0.2104 + 0.2104), -(0.0064 + 0.0064),
-           -(0.2084 + 0.1059), 0.0, -(0.1059 + 0.0615)),
-        alpha=(90.0, 90.0, 90.0, 90.0, 90.0, 90.0, 180.0),
-        offset=(0.0, 180.0, 180.0, 180.0, 180.0, 180.0, 180.0),
-        tool_d=0.0,
-        base_rx=180.0,
-        limits=((-math.inf, math.inf), (-2.24, 2.24), (-math.inf, math.inf), (-2.57, 2.57),
-                (-math.inf, math.inf), (-2.09, 2.09), (-math.inf, math.inf)),
-        effort=(39.0, 39.0, 39.0, 39.0, 9.0, 9.0, 9.0),
-        velocity=(1.3963, 1.3963, 1.3963, 1.3963, 1.2218, 1.2218, 1.2218),
-    ),
-    'irb6640': dict(
-        title='ABB IRB 6640-180/2.55, standard D-H of ABB\'s product specification dimensions',
-        convention='standard',
-        a=(0.32, 1.075, 0.2, 0.0, 0.0, 0.0),
-        d=(0.78, 0.0, 0.0, 1.1425, 0.0, 0.2),
-        alpha=(-90.0, 0.0, -90.0, 90.0, -90.0, 0.0),
-        offset=(0.0, -90.0, 0.0, 0.0, 0.0, 0.0),
-        tool_d=0.0,
-        base_rx=0.0,
-        limits=((-170 * DEG, 170 * DEG), (-65 * DEG, 85 * DEG), (-180 * DEG, 70 * DEG),
-                (-300 * DEG, 300 * DEG), (-120 * DEG, 120 * DEG), (-360 * DEG, 360 * DEG)),
-        effort=(0.0,) * 6,
-        velocity=tuple(v * DEG for v in (100, 90, 90, 170, 140, 190)),
-    ),
+    'panda': {
+        'title': "Franka Emika Panda, Craig (modified) D-H from Franka's FCI documentation",
+        'convention': 'modified',
+        'a': (0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088),
+        'd': (0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0),
+        'alpha': (0.0, -90.0, 90.0, 90.0, -90.0, 90.0, 90.0),
+        'offset': (0.0,) * 7,
+        'tool_d': 0.107,
+        'base_rx': 0.0,
+        'limits': (
+            (-2.8973, 2.8973),
+            (-1.7628, 1.7628),
+            (-2.8973, 2.8973),
+            (-3.0718, -0.0698),
+            (-2.8973, 2.8973),
+            (-0.0175, 3.7525),
+            (-2.8973, 2.8973),
+        ),
+        'effort': (87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0),
+        'velocity': (2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
+    },
+    'iiwa14': {
+        'title': "KUKA LBR iiwa 14 R820, standard D-H (link lengths of KUKA's data sheet)",
+        'convention': 'standard',
+        'a': (0.0,) * 7,
+        'd': (0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.126),
+        'alpha': (-90.0, 90.0, 90.0, -90.0, -90.0, 90.0, 0.0),
+        'offset': (0.0,) * 7,
+        'tool_d': 0.0,
+        'base_rx': 0.0,
+        'limits': tuple((-v * DEG, v * DEG) for v in (170, 120, 170, 120, 170, 120, 175)),
+        'effort': (320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0),
+        'velocity': tuple(v * DEG for v in (85, 85, 100, 75, 130, 135, 135)),
+    },
+    'gen3': {
+        'title': "Kinova Gen3 7-DOF, standard D-H of Kinova's Gen3 user guide (base Rx(180 deg))",
+        'convention': 'standard',
+        'a': (0.0,) * 7,
+        'd': (
+            -(0.1564 + 0.1284),
+            -(0.0054 + 0.0064),
+            -(0.2104 + 0.2104),
+            -(0.0064 + 0.0064),
+            -(0.2084 + 0.1059),
+            0.0,
+            -(0.1059 + 0.0615),
+        ),
+        'alpha': (90.0, 90.0, 90.0, 90.0, 90.0, 90.0, 180.0),
+        'offset': (0.0, 180.0, 180.0, 180.0, 180.0, 180.0, 180.0),
+        'tool_d': 0.0,
+        'base_rx': 180.0,
+        'limits': (
+            (-math.inf, math.inf),
+            (-2.24, 2.24),
+            (-math.inf, math.inf),
+            (-2.57, 2.57),
+            (-math.inf, math.inf),
+            (-2.09, 2.09),
+            (-math.inf, math.inf),
+        ),
+        'effort': (39.0, 39.0, 39.0, 39.0, 9.0, 9.0, 9.0),
+        'velocity': (1.3963, 1.3963, 1.3963, 1.3963, 1.2218, 1.2218, 1.2218),
+    },
+    'irb6640': {
+        'title': "ABB IRB 6640-180/2.55, standard D-H of ABB's product specification dimensions",
+        'convention': 'standard',
+        'a': (0.32, 1.075, 0.2, 0.0, 0.0, 0.0),
+        'd': (0.78, 0.0, 0.0, 1.1425, 0.0, 0.2),
+        'alpha': (-90.0, 0.0, -90.0, 90.0, -90.0, 0.0),
+        'offset': (0.0, -90.0, 0.0, 0.0, 0.0, 0.0),
+        'tool_d': 0.0,
+        'base_rx': 0.0,
+        'limits': (
+            (-170 * DEG, 170 * DEG),
+            (-65 * DEG, 85 * DEG),
+            (-180 * DEG, 70 * DEG),
+            (-300 * DEG, 300 * DEG),
+            (-120 * DEG, 120 * DEG),
+            (-360 * DEG, 360 * DEG),
+        ),
+        'effort': (0.0,) * 6,
+        'velocity': tuple(v * DEG for v in (100, 90, 90, 170, 140, 190)),
+    },
 }
 
 
@@ -126,7 +157,11 @@ def _tz(v):
 
 
 def joint_origins(arm):
-    """The fixed transforms before each joint and the tool's (module doc): (n + 1) 4×4 matrices."""
+    """
+    Return the fixed transforms before each joint and the tool's (module doc).
+
+    (n + 1) 4×4 matrices.
+    """
     n = len(arm['a'])
     a, d = arm['a'], arm['d']
     alpha = [v * DEG for v in arm['alpha']]
@@ -170,39 +205,54 @@ def _origin(T):
 
 
 def urdf_text(name):
-    """The URDF of arm ``name`` as a string."""
+    """Return the URDF of arm ``name`` as a string."""
     arm = ARMS[name]
     n = len(arm['a'])
     G = joint_origins(arm)
-    parts = ['<?xml version="1.0"?>', '<!--',
-             '  Generated by tools/generate_arm_urdfs.py: do not edit by hand.',
-             f'  {arm["title"]}:', f'    convention = {arm["convention"]}',
-             f'    a      = {arm["a"]} m', f'    d      = {tuple(round(v, 6) for v in arm["d"])} m',
-             f'    alpha  = {arm["alpha"]} deg', f'    offset = {arm["offset"]} deg',
-             f'    base Rx = {arm["base_rx"]} deg, flange {arm["tool_d"]} m along the last z',
-             '  Joint i turns about its own z; tool0 is the last D-H frame.', '-->',
-             f'<robot name="{name}">',
-             '  <material name="grey"><color rgba="0.6 0.6 0.6 1"/></material>',
-             '  <material name="orange"><color rgba="0.95 0.5 0.1 1"/></material>',
-             '  <link name="base_link">\n    <visual>\n      <geometry><cylinder radius="0.06" '
-             'length="0.04"/></geometry>\n      <material name="grey"/>\n    </visual>\n  </link>']
+    parts = [
+        '<?xml version="1.0"?>',
+        '<!--',
+        '  Generated by tools/generate_arm_urdfs.py: do not edit by hand.',
+        f'  {arm["title"]}:',
+        f'    convention = {arm["convention"]}',
+        f'    a      = {arm["a"]} m',
+        f'    d      = {tuple(round(v, 6) for v in arm["d"])} m',
+        f'    alpha  = {arm["alpha"]} deg',
+        f'    offset = {arm["offset"]} deg',
+        f'    base Rx = {arm["base_rx"]} deg, flange {arm["tool_d"]} m along the last z',
+        '  Joint i turns about its own z; tool0 is the last D-H frame.',
+        '-->',
+        f'<robot name="{name}">',
+        '  <material name="grey"><color rgba="0.6 0.6 0.6 1"/></material>',
+        '  <material name="orange"><color rgba="0.95 0.5 0.1 1"/></material>',
+        '  <link name="base_link">\n    <visual>\n      <geometry><cylinder radius="0.06" '
+        'length="0.04"/></geometry>\n      <material name="grey"/>\n    </visual>\n  </link>',
+    ]
     parent = 'base_link'
     for i in range(n):
         lo, hi = arm['limits'][i]
         kind = 'continuous' if math.isinf(lo) else 'revolute'
         bounds = '' if kind == 'continuous' else f'lower="{_num(lo)}" upper="{_num(hi)}" '
-        parts.append(f'  <joint name="joint{i + 1}" type="{kind}">\n    <parent link="{parent}"/>\n'
-                     f'    <child link="link{i + 1}"/>\n    {_origin(G[i])}\n    <axis xyz="0 0 1"/>\n'
-                     f'    <limit {bounds}effort="{_num(arm["effort"][i])}" '
-                     f'velocity="{_num(arm["velocity"][i])}"/>\n  </joint>')
-        parts.append(f'  <link name="link{i + 1}">\n    <visual>\n      <geometry><cylinder '
-                     'radius="0.04" length="0.1"/></geometry>\n      <material name="grey"/>\n'
-                     '    </visual>\n  </link>')
+        parts.append(
+            f'  <joint name="joint{i + 1}" type="{kind}">\n    <parent link="{parent}"/>\n'
+            f'    <child link="link{i + 1}"/>\n    {_origin(G[i])}\n    <axis xyz="0 0 1"/>\n'
+            f'    <limit {bounds}effort="{_num(arm["effort"][i])}" '
+            f'velocity="{_num(arm["velocity"][i])}"/>\n  </joint>'
+        )
+        parts.append(
+            f'  <link name="link{i + 1}">\n    <visual>\n      <geometry><cylinder '
+            'radius="0.04" length="0.1"/></geometry>\n      <material name="grey"/>\n'
+            '    </visual>\n  </link>'
+        )
         parent = f'link{i + 1}'
-    parts.append(f'  <joint name="tool_joint" type="fixed">\n    <parent link="{parent}"/>\n'
-                 f'    <child link="tool0"/>\n    {_origin(G[n])}\n  </joint>')
-    parts.append('  <link name="tool0">\n    <visual>\n      <geometry><sphere radius="0.02"/>'
-                 '</geometry>\n      <material name="orange"/>\n    </visual>\n  </link>')
+    parts.append(
+        f'  <joint name="tool_joint" type="fixed">\n    <parent link="{parent}"/>\n'
+        f'    <child link="tool0"/>\n    {_origin(G[n])}\n  </joint>'
+    )
+    parts.append(
+        '  <link name="tool0">\n    <visual>\n      <geometry><sphere radius="0.02"/>'
+        '</geometry>\n      <material name="orange"/>\n    </visual>\n  </link>'
+    )
     parts.append('</robot>')
     return '\n'.join(parts) + '\n'
 

@@ -1,4 +1,5 @@
-"""Angle wrapping: the one convention of ik_core, ``(-π, π]``.
+"""
+Angle wrapping: the one convention of ik_core, ``(-π, π]``.
 
 :func:`wrap` is a scalar kernel (kernels call it); :func:`wrap_angle` applies it to
 an array of any shape (NaN stays NaN).
@@ -16,10 +17,11 @@ TWO_PI = 2.0 * math.pi
 
 
 def _wrap(a):
-    """The angle a wrapped to (-π, π]: a − 2πk for the integer k that puts it there."""
+    """Return the angle a wrapped to (-π, π]: a − 2πk for the integer k that puts it there."""
     if a != a:
         return a  # NaN (an absent candidate) stays NaN, without a floating-point warning
-    w = a - TWO_PI * np.floor((a + math.pi) / TWO_PI)  # [-π, π); np.floor stays a float (math.floor is an int)
+    # [-π, π); np.floor stays a float (math.floor is an int)
+    w = a - TWO_PI * np.floor((a + math.pi) / TWO_PI)
     return math.pi if w == -math.pi else w
 
 
@@ -33,7 +35,11 @@ def _wrap_all(flat, out):
 
 
 def wrap_angle(q):
-    """:func:`wrap` of every angle of ``q`` (any shape; NaN stays NaN): a float array of its shape."""
+    """
+    :func:`wrap` of every angle of ``q`` (any shape; NaN stays NaN).
+
+    A float array of its shape.
+    """
     a = np.asarray(q, dtype=np.float64)
     out = np.empty(a.shape)
     _wrap_all(np.ascontiguousarray(a).reshape(-1), out.reshape(-1))

@@ -1,4 +1,8 @@
-"""Unit dual quaternions for rigid motions (seed 001, Section 2).
+"""
+Unit dual quaternions for rigid motions.
+
+Chen, Zielinska, Wang and Ge, *Solution of an inverse kinematics problem using dual quaternions*,
+Section 2.
 
 Storage: an array (..., 8) = ``[real, dual]``, each half a quaternion stored
 **scalar last** ``[x, y, z, w]`` like :mod:`.quaternions` (the paper writes
@@ -29,7 +33,6 @@ import math
 
 import numpy as np
 
-from ..numerics.jit import kernel
 from ._rows import broadcast_rows
 from .quaternions import (
     pure_one,
@@ -39,23 +42,24 @@ from .quaternions import (
     quat_multiply,
     quat_to_matrix,
 )
+from ..numerics.jit import kernel
 
 
 @kernel
 def dq_real_one(q):
-    """The real part of an 8-tuple dual quaternion, a 4-tuple."""
+    """Return the real part of an 8-tuple dual quaternion, a 4-tuple."""
     return (q[0], q[1], q[2], q[3])
 
 
 @kernel
 def dq_dual_one(q):
-    """The dual part of an 8-tuple dual quaternion, a 4-tuple."""
+    """Return the dual part of an 8-tuple dual quaternion, a 4-tuple."""
     return (q[4], q[5], q[6], q[7])
 
 
 @kernel
 def dq_one(r, d):
-    """The 8-tuple ``r + ε d`` of two 4-tuples."""
+    """Return the 8-tuple ``r + ε d`` of two 4-tuples."""
     return (r[0], r[1], r[2], r[3], d[0], d[1], d[2], d[3])
 
 
@@ -76,7 +80,7 @@ def dq_conj_one(q):
 
 @kernel
 def dq_combined_conj_one(q):
-    """Combined conjugate ``q̂⋄ = q_r* - ε q_d*`` of an 8-tuple."""
+    """Return the combined conjugate ``q̂⋄ = q_r* - ε q_d*`` of an 8-tuple."""
     return (-q[0], -q[1], -q[2], q[3], q[4], q[5], q[6], -q[7])
 
 
@@ -87,13 +91,25 @@ def dq_from_screw_one(r, p, theta, pitch):
     k = pitch * theta
     c, s = math.cos(theta / 2.0), math.sin(theta / 2.0)
     h = (k / 2.0) * c
-    return (s * r[0], s * r[1], s * r[2], c,
-            s * m[0] + h * r[0], s * m[1] + h * r[1], s * m[2] + h * r[2], -(k / 2.0) * s)
+    return (
+        s * r[0],
+        s * r[1],
+        s * r[2],
+        c,
+        s * m[0] + h * r[0],
+        s * m[1] + h * r[1],
+        s * m[2] + h * r[2],
+        -(k / 2.0) * s,
+    )
 
 
 @kernel
 def dq_from_transform_one(T):
-    """The unit dual quaternion ``q_R + ε ½ t q_R`` of a rigid transform ``T`` (4×4 array)."""
+    """
+    Return the unit dual quaternion ``q_R + ε ½ t q_R`` of a rigid transform ``T``.
+
+    4×4 array.
+    """
     qr = quat_from_matrix_one(T)
     d = quat_mul_one((T[0, 3], T[1, 3], T[2, 3], 0.0), qr)
     return dq_one(qr, (0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]))
@@ -101,7 +117,7 @@ def dq_from_transform_one(T):
 
 @kernel
 def dq_transform_point_one(q, x):
-    """The point ``x`` (3-tuple) moved by ``q``: the dual part of ``q̂ (1 + ε x) q̂⋄``."""
+    """Return the point ``x`` (3-tuple) moved by ``q``: the dual part of ``q̂ (1 + ε x) q̂⋄``."""
     point = dq_one((0.0, 0.0, 0.0, 1.0), pure_one(x))
     moved = dq_mul_one(dq_mul_one(q, point), dq_combined_conj_one(q))
     return (moved[4], moved[5], moved[6])
@@ -120,8 +136,9 @@ def _dq_mul_rows(a, b, out):
 @kernel
 def _dq_from_screw_rows(r, p, theta, pitch, out):
     for i in range(r.shape[0]):
-        q = dq_from_screw_one((r[i, 0], r[i, 1], r[i, 2]), (p[i, 0], p[i, 1], p[i, 2]), theta[i],
-                              pitch[i])
+        q = dq_from_screw_one(
+            (r[i, 0], r[i, 1], r[i, 2]), (p[i, 0], p[i, 1], p[i, 2]), theta[i], pitch[i]
+        )
         for j in range(8):
             out[i, j] = q[j]
 
@@ -153,7 +170,7 @@ def dq(real, dual):
 
 
 def pure(v):
-    """The pure quaternion ``[v, 0]`` of vector(s) (…, 3)."""
+    """Return the pure quaternion ``[v, 0]`` of vector(s) (…, 3)."""
     v = np.asarray(v, dtype=float)
     return np.concatenate([v, np.zeros(v.shape[:-1] + (1,))], axis=-1)
 
@@ -179,33 +196,41 @@ def dq_dual_conjugate(q):
 
 
 def dq_combined_conjugate(q):
-    """Combined conjugate ``q̂⋄ = q_r* - ε q_d*`` (used for points)."""
+    """Return the combined conjugate ``q̂⋄ = q_r* - ε q_d*`` (used for points)."""
     r, d = _halves(q)
     return dq(quat_conjugate(r), -quat_conjugate(d))
 
 
 def dq_norm(q):
-    """The dual-number norm ``(|q_r|, q_r·q_d / |q_r|)`` of ``q̂``: ``(1, 0)`` for a unit dual quaternion."""
+    """
+    Return the dual-number norm ``(|q_r|, q_r·q_d / |q_r|)`` of ``q̂``.
+
+    It is ``(1, 0)`` for a unit dual quaternion.
+    """
     r, d = _halves(q)
     n = np.linalg.norm(r, axis=-1)
     return n, np.sum(r * d, axis=-1) / n
 
 
 def dq_from_screw(direction, point, theta, pitch=0.0):
-    """Eq. (4): rotation θ about the line (unit ``direction`` through ``point``), translation ``pitch·θ`` along it.
+    """
+    Eq. (4): rotation θ about the line (unit ``direction`` through ``point``).
+
+    Translation ``pitch·θ`` along it.
 
     ``theta`` may be an array; the result has its shape plus (8,) (:func:`dq_from_screw_one`
     on every row; direction, point and pitch broadcast with it).
     """
-    lead, (r, p, theta, pitch) = broadcast_rows((direction, (3,)), (point, (3,)), (theta, ()),
-                                                (pitch, ()))
+    lead, (r, p, theta, pitch) = broadcast_rows(
+        (direction, (3,)), (point, (3,)), (theta, ()), (pitch, ())
+    )
     out = np.empty((r.shape[0], 8))
     _dq_from_screw_rows(r, p, theta, pitch, out)
     return out.reshape(lead + (8,))
 
 
 def dq_from_transform(T):
-    """The unit dual quaternions ``q_R + ε ½ t q_R`` of rigid transforms (…, 4, 4)."""
+    """Return the unit dual quaternions ``q_R + ε ½ t q_R`` of rigid transforms (…, 4, 4)."""
     lead, (T,) = broadcast_rows((T, (4, 4)))
     out = np.empty((T.shape[0], 8))
     _dq_from_transform_rows(T, out)
@@ -213,7 +238,7 @@ def dq_from_transform(T):
 
 
 def dq_to_transform(q):
-    """The 4×4 transform of a unit dual quaternion: ``R(q_r)``, ``t = 2 q_d q_r*``."""
+    """Return the 4×4 transform of a unit dual quaternion: ``R(q_r)``, ``t = 2 q_d q_r*``."""
     r, d = _halves(q)
     T = np.zeros(np.shape(r)[:-1] + (4, 4))
     T[..., :3, :3] = quat_to_matrix(r)

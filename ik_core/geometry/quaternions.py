@@ -1,7 +1,8 @@
-"""Unit quaternions for rotations, and SLERP (seed 002, "Quaternions").
+"""
+Unit quaternions for rotations, and SLERP (the robotics cheat sheet, "Quaternions").
 
 Storage order is **scalar last**, ``q = [x, y, z, w] = [k sin(θ/2), cos(θ/2)]``
-as in seed 002 and in ``geometry_msgs/Quaternion``.  ``q`` and ``-q`` are the
+as in the robotics cheat sheet and in ``geometry_msgs/Quaternion``.  ``q`` and ``-q`` are the
 same rotation.  Products follow Hamilton's rule ``i² = j² = k² = ijk = -1``,
 so ``quat_to_matrix(quat_multiply(p, q)) == quat_to_matrix(p) @ quat_to_matrix(q)``.
 All functions broadcast over leading dimensions.
@@ -18,28 +19,31 @@ import math
 
 import numpy as np
 
-from ..numerics.jit import kernel
 from ._rows import broadcast_rows
+from ..numerics.jit import kernel
 
 
 @kernel
 def pure_one(v):
-    """The pure quaternion ``(v, 0)`` of a 3-vector."""
+    """Return the pure quaternion ``(v, 0)`` of a 3-vector."""
     return (v[0], v[1], v[2], 0.0)
 
 
 @kernel
 def quat_mul_one(p, q):
-    """Hamilton product ``p q`` of two 4-tuples (scalar last).
+    """
+    Hamilton product ``p q`` of two 4-tuples (scalar last).
 
     ``(p_w q_v + q_w p_v + p_v × q_v, p_w q_w − p_v·q_v)``.
     """
     px, py, pz, pw = p[0], p[1], p[2], p[3]
     qx, qy, qz, qw = q[0], q[1], q[2], q[3]
-    return (pw * qx + qw * px + (py * qz - pz * qy),
-            pw * qy + qw * py + (pz * qx - px * qz),
-            pw * qz + qw * pz + (px * qy - py * qx),
-            pw * qw - (px * qx + py * qy + pz * qz))
+    return (
+        pw * qx + qw * px + (py * qz - pz * qy),
+        pw * qy + qw * py + (pz * qx - px * qz),
+        pw * qz + qw * pz + (px * qy - py * qx),
+        pw * qw - (px * qx + py * qy + pz * qz),
+    )
 
 
 @kernel
@@ -72,7 +76,11 @@ def quat_from_axis_angle(axis, theta):
 
 
 def quat_to_matrix(q):
-    """Rotation matrix of a unit quaternion (seed 002's matrix in q1..q4 = x, y, z, w)."""
+    """
+    Rotation matrix of a unit quaternion.
+
+    The robotics cheat sheet's matrix in q1..q4 = x, y, z, w.
+    """
     q = np.asarray(q, dtype=float)
     x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     R = np.empty(q.shape[:-1] + (3, 3))
@@ -90,7 +98,10 @@ def quat_to_matrix(q):
 
 @kernel
 def quat_from_matrix_one(R):
-    """Unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R`` (3×3 or 4×4).
+    """
+    Return the unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R``.
+
+    3×3 or 4×4.
 
     Shepperd's method: of the four candidate formulas the one with the largest
     pivot (``1 + tr R`` or ``1 + 2 r_ii - tr R``; the first on ties) is used, so the
@@ -131,7 +142,11 @@ def _quat_from_matrix_rows(R, out):
 
 
 def quat_from_matrix(R):
-    """Unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3), by Shepperd's method."""
+    """
+    Return the unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3).
+
+    By Shepperd's method.
+    """
     lead, (R,) = broadcast_rows((R, (3, 3)))
     out = np.empty((R.shape[0], 4))
     _quat_from_matrix_rows(R, out)
@@ -142,7 +157,8 @@ ZERO_QUATERNION = 'zero quaternion (x, y, z, w all 0): it names no rotation'
 
 
 def quat_unit(q):
-    """Unit quaternions of ``q`` (..., 4), and why any of them has none.
+    """
+    Return the unit quaternions of ``q`` (..., 4), and why any of them has none.
 
     Each quaternion is divided by its largest absolute component before its
     norm is taken, so that no square overflows (norm 1e200) or underflows
@@ -169,13 +185,15 @@ def quat_unit(q):
     u[ok] = scaled / np.linalg.norm(scaled, axis=1)[:, None]
     reasons = [''] * flat.shape[0]
     for i in np.flatnonzero(~ok).tolist():
-        reasons[i] = (ZERO_QUATERNION if finite[i]
-                      else f'quaternion not finite: {flat[i].tolist()}')
+        reasons[i] = ZERO_QUATERNION if finite[i] else f'quaternion not finite: {flat[i].tolist()}'
     return u.reshape(q.shape), reasons
 
 
 def quat_normalize(q):
-    """Unit quaternion(s) of ``q`` (..., 4), without overflow or underflow (see :func:`quat_unit`).
+    """
+    Return the unit quaternion(s) of ``q`` (..., 4).
+
+    Without overflow or underflow (see :func:`quat_unit`).
 
     Raises ``ValueError`` naming the first quaternion (``#i`` in a stack)
     that is zero or not finite.
@@ -188,7 +206,11 @@ def quat_normalize(q):
 
 
 def quat_rotate(q, v):
-    """Rotate vector(s) ``v`` by unit quaternion ``q``: ``q [v, 0] q*`` (seed 002)."""
+    """
+    Rotate vector(s) ``v`` by unit quaternion ``q``: ``q [v, 0] q*``.
+
+    The robotics cheat sheet.
+    """
     q = np.asarray(q, dtype=float)
     v = np.asarray(v, dtype=float)
     qv, w = q[..., :3], q[..., 3:]
@@ -197,13 +219,14 @@ def quat_rotate(q, v):
 
 
 def quat_slerp(q1, q2, mu, parallel_tol=1e-9):
-    """Spherical linear interpolation (seed 002).
+    """
+    Spherical linear interpolation (the robotics cheat sheet).
 
     ::
 
         Slerp(q1, q2; μ) = sin((1-μ)θ)/sin θ · q1 + sin(μθ)/sin θ · q2,  cos θ = q1·q2
 
-    ``μ = 0`` gives ``q1`` and ``μ = 1`` gives ``q2`` (note that seed 002's
+    ``μ = 0`` gives ``q1`` and ``μ = 1`` gives ``q2`` (note that the robotics cheat sheet's
     translation line ``μ t1 + (1-μ) t2`` runs the other way; this module
     uses one direction for both).  Special cases:
 

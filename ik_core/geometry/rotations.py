@@ -1,9 +1,10 @@
-"""Rotation matrices: elementary rotations, Rodrigues, X-Y-Z fixed angles.
+"""
+Rotation matrices: elementary rotations, Rodrigues, X-Y-Z fixed angles.
 
-Conventions (seed 002, "Spatial Transformation"):
+Conventions (the robotics cheat sheet, "Spatial Transformation"):
 
 * Rotation matrices act on column vectors, ``v_A = R_AB @ v_B``.
-* ``rot_x``, ``rot_y``, ``rot_z`` are the elementary rotations of seed 002.
+* ``rot_x``, ``rot_y``, ``rot_z`` are the elementary rotations of the robotics cheat sheet.
 * ``rodrigues(k, theta)`` is Rodrigues' formula
   ``R = cθ I + (1 - cθ) k kᵀ + sθ [k]×`` for a unit axis ``k``.
 * X-Y-Z *fixed* angles ``(γ, β, α)`` about the fixed X, Y, Z axes in that
@@ -29,25 +30,25 @@ def _stack(c, s, rows):
 
 
 def rot_x(theta):
-    """Rotation about the X axis by ``theta`` (seed 002, Rx)."""
+    """Rotation about the X axis by ``theta`` (the robotics cheat sheet, Rx)."""
     c, s = np.cos(theta), np.sin(theta)
     return _stack(c, s, [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def rot_y(theta):
-    """Rotation about the Y axis by ``theta`` (seed 002, Ry)."""
+    """Rotation about the Y axis by ``theta`` (the robotics cheat sheet, Ry)."""
     c, s = np.cos(theta), np.sin(theta)
     return _stack(c, s, [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def rot_z(theta):
-    """Rotation about the Z axis by ``theta`` (seed 002, Rz)."""
+    """Rotation about the Z axis by ``theta`` (the robotics cheat sheet, Rz)."""
     c, s = np.cos(theta), np.sin(theta)
     return _stack(c, s, [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def skew(v):
-    """The cross-product matrix ``[v]×`` with ``skew(v) @ w == cross(v, w)``."""
+    """Return the cross-product matrix ``[v]×`` of v: its product with w is v × w."""
     v = np.asarray(v, dtype=float)
     out = np.zeros(v.shape[:-1] + (3, 3))
     out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
@@ -57,7 +58,8 @@ def skew(v):
 
 
 def rodrigues(axis, theta):
-    """Rotation by ``theta`` about the unit ``axis`` (seed 002, Rodrigues).
+    """
+    Rotation by ``theta`` about the unit ``axis`` (the robotics cheat sheet, Rodrigues).
 
     ``axis`` has shape (3,); ``theta`` is a scalar or an array, the result
     (..., 3, 3).  The axis must be a unit vector: it is not normalised here,
@@ -72,9 +74,10 @@ def rodrigues(axis, theta):
 
 
 def rotate_about_axis(axis, theta, v):
-    """Rotate vector(s) ``v`` about the unit ``axis`` by ``theta``.
+    """
+    Rotate vector(s) ``v`` about the unit ``axis`` by ``theta``.
 
-    Rodrigues' vector form (seed 002):
+    Rodrigues' vector form (the robotics cheat sheet):
     ``v cθ + (1 - cθ)(k·v) k + (k × v) sθ``.  Broadcasts over ``theta`` and
     ``v`` (shape (..., 3)).
     """
@@ -85,17 +88,20 @@ def rotate_about_axis(axis, theta, v):
     return v * c + (1.0 - c) * (v @ k)[..., None] * k + np.cross(k, v) * s
 
 
-def unit_vector(v, what="vector"):
+def unit_vector(v, what='vector'):
     """``v / |v|``; a zero, NaN or infinite vector is a ``ValueError``."""
     v = np.asarray(v, dtype=float)
     n = np.linalg.norm(v)
     if not np.isfinite(n) or n == 0.0:
-        raise ValueError(f"{what} {v.tolist()} cannot be normalised (norm {n})")
+        raise ValueError(f'{what} {v.tolist()} cannot be normalised (norm {n})')
     return v / n
 
 
 def perpendicular_unit(v):
-    """A unit vector ⟂ the unit vector ``v``: x (or y when v is near x) with its v component removed.
+    """
+    Return a unit vector ⟂ the unit vector ``v``: x with its v component removed.
+
+    Or y when v is near x.
 
     The same for a given ``v`` everywhere it is used (the wrist's reference
     vector ⟂ axis 6, the frame on a joint axis), so fast and general paths agree.
@@ -107,7 +113,8 @@ def perpendicular_unit(v):
 
 
 def xyz_fixed_to_matrix(gamma, beta, alpha):
-    """X-Y-Z fixed angles to a matrix: ``Rz(α) Ry(β) Rx(γ)`` (seed 002).
+    """
+    X-Y-Z fixed angles to a matrix: ``Rz(α) Ry(β) Rx(γ)`` (the robotics cheat sheet).
 
     Identical to URDF ``rpy = (γ, β, α)``.
     """
@@ -115,9 +122,10 @@ def xyz_fixed_to_matrix(gamma, beta, alpha):
 
 
 def matrix_to_xyz_fixed(R, eps=1e-12):
-    """Inverse of :func:`xyz_fixed_to_matrix`: returns ``(γ, β, α)``.
+    """
+    Inverse of :func:`xyz_fixed_to_matrix`: returns ``(γ, β, α)``.
 
-    The general solution of seed 002::
+    The general solution of the robotics cheat sheet::
 
         β = atan2(-r31, sqrt(r11² + r21²)),  β ∈ [-π/2, π/2]
         α = atan2(r21, r11),  γ = atan2(r32, r33)
@@ -142,7 +150,7 @@ def matrix_to_xyz_fixed(R, eps=1e-12):
 
 
 def is_rotation_matrix(R, tol=1e-9):
-    """True when ``R`` is 3×3, orthonormal within ``tol`` and ``det R = +1``."""
+    """Return True when ``R`` is 3×3, orthonormal within ``tol`` and ``det R = +1``."""
     R = np.asarray(R, dtype=float)
     if R.shape != (3, 3) or not np.all(np.isfinite(R)):
         return False

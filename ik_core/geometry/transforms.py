@@ -1,4 +1,5 @@
-"""Homogeneous transforms (seed 002, "Homogeneous representation").
+"""
+Homogeneous transforms (the robotics cheat sheet, "Homogeneous representation").
 
 ``T = [[R, p], [0, 1]]`` maps coordinates in frame B to frame A:
 ``P_A = T_AB @ [P_B, 1]``.  Compound transforms multiply left to right,
@@ -24,22 +25,25 @@ def homogeneous(R=None, p=None):
 
 
 def translation(x, y=None, z=None):
-    """Pure translation; ``translation([x, y, z])`` or ``translation(x, y, z)``."""
+    """
+    Return the pure translation by (x, y, z).
+
+    Takes one 3-vector or three numbers.
+    """
     p = np.asarray(x, dtype=float) if y is None else np.array([x, y, z], dtype=float)
     return homogeneous(p=p)
 
 
 def transform_inverse(T):
-    """Inverse of a rigid transform without a general matrix inverse (seed 002)."""
+    """Inverse of a rigid transform without a general matrix inverse (the robotics cheat sheet)."""
     T = np.asarray(T, dtype=float)
     R = T[..., :3, :3]
     Rt = np.swapaxes(R, -1, -2)
-    return homogeneous(Rt, -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3]))
+    return homogeneous(Rt, -np.einsum('...ij,...j->...i', Rt, T[..., :3, 3]))
 
 
 def transform_point(T, p):
     """Apply ``T`` to point(s) ``p`` of shape (..., 3)."""
     T = np.asarray(T, dtype=float)
     p = np.asarray(p, dtype=float)
-    return np.einsum("...ij,...j->...i", T[..., :3, :3], p) + T[..., :3, 3]
-
+    return np.einsum('...ij,...j->...i', T[..., :3, :3], p) + T[..., :3, 3]

@@ -1,13 +1,16 @@
-"""Denavit–Hartenberg parameters: both conventions, to and from the POE chain.
+"""
+Denavit–Hartenberg parameters: both conventions, to and from the POE chain.
 
 Conventions
 -----------
-* **Standard** D–H (seed 000): ``ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ)``.
+* **Standard** D–H (the lecture *Inverse Kinematics of 3R Robots*): ``ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ)
+  Rx(αᵢ)``.
   Frame ``i`` sits on axis ``i+1``; joint ``i`` turns about ``z_{i-1}``.
-* **Modified** (Craig) D–H (seed 002): ``ⁱ⁻¹Tᵢ = Rx(α_{i-1}) Tx(a_{i-1}) Rz(θᵢ) Tz(dᵢ)``.
+* **Modified** D–H (Craig's *Introduction to Robotics: Mechanics and Control*): ``ⁱ⁻¹Tᵢ =
+  Rx(α_{i-1}) Tx(a_{i-1}) Rz(θᵢ) Tz(dᵢ)``.
   Frame ``i`` sits on axis ``i``; the parameter lists are indexed so that
   ``alpha[i]``, ``a[i]`` are ``α_{i}``, ``a_{i}`` of the row of joint ``i+1``
-  (the 0-based row ``i`` holds ``α_{i-1}, a_{i-1}, d_i`` of seed 002's table).
+  (the 0-based row ``i`` holds ``α_{i-1}, a_{i-1}, d_i`` of Craig's table).
 * In both, ``θᵢ = qᵢ + theta_offset[i]``; ``base`` is a fixed transform before
   the first row, ``tool`` a fixed transform after the last.
 
@@ -24,12 +27,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry import homogeneous, rot_x, rot_z, transform_inverse, unit_vector
 from .chain import Chain, closest_points_of_lines
+from ..geometry import homogeneous, rot_x, rot_z, transform_inverse, unit_vector
 
 
 def dh_standard_transform(theta, d, a, alpha):
-    """``Rz(θ) Tz(d) Tx(a) Rx(α)`` (seed 000); broadcasts over ``theta``."""
+    """
+    ``Rz(θ) Tz(d) Tx(a) Rx(α)`` (the lecture *Inverse Kinematics of 3R Robots*).
+
+    Broadcasts over ``theta``.
+    """
     theta = np.asarray(theta, dtype=float)
     T = homogeneous(rot_z(theta) @ rot_x(alpha), np.zeros(theta.shape + (3,)))
     c, s = np.cos(theta), np.sin(theta)
@@ -40,7 +47,11 @@ def dh_standard_transform(theta, d, a, alpha):
 
 
 def dh_modified_transform(alpha_prev, a_prev, theta, d):
-    """``Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ) Tz(d)`` (seed 002, Craig)."""
+    """
+    ``Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ) Tz(d)``.
+
+    Craig's *Introduction to Robotics: Mechanics and Control*.
+    """
     theta = np.asarray(theta, dtype=float)
     R = rot_x(alpha_prev) @ rot_z(theta)
     p = np.zeros(theta.shape + (3,))
@@ -53,7 +64,8 @@ def dh_modified_transform(alpha_prev, a_prev, theta, d):
 
 @dataclass(frozen=True)
 class StandardDH:
-    """Standard D–H description of a chain, with its fixed base and tool transforms.
+    """
+    Standard D–H description of a chain, with its fixed base and tool transforms.
 
     ``fk(q) = base · Π Rz(qᵢ + theta_offset[i]) Tz(d[i]) Tx(a[i]) Rx(alpha[i]) · tool``
     equals the POE chain's FK.  ``base`` is frame 0 in the chain's base
@@ -73,7 +85,9 @@ class StandardDH:
         out = np.empty((n + 1, 4, 4))
         out[0] = self.base
         for i in range(n):
-            out[i + 1] = out[i] @ dh_standard_transform(q[i] + self.theta_offset[i], self.d[i], self.a[i], self.alpha[i])
+            out[i + 1] = out[i] @ dh_standard_transform(
+                q[i] + self.theta_offset[i], self.d[i], self.a[i], self.alpha[i]
+            )
         return out
 
     def fk(self, q):
@@ -86,17 +100,33 @@ def _row_lists(a, alpha, d, theta_offset):
     alpha = np.asarray(alpha, dtype=float).ravel()
     d = np.asarray(d, dtype=float).ravel()
     n = a.size
-    theta_offset = np.zeros(n) if theta_offset is None else np.asarray(theta_offset, dtype=float).ravel()
+    theta_offset = (
+        np.zeros(n) if theta_offset is None else np.asarray(theta_offset, dtype=float).ravel()
+    )
     if not (alpha.size == d.size == theta_offset.size == n):
-        raise ValueError(f"D-H lists differ in length: a {a.size}, alpha {alpha.size}, d {d.size}, theta_offset {theta_offset.size}")
-    for name, v in (("a", a), ("alpha", alpha), ("d", d), ("theta_offset", theta_offset)):
+        raise ValueError(
+            f'D-H lists differ in length: a {a.size}, alpha {alpha.size}, d {d.size}, '
+            f'theta_offset {theta_offset.size}'
+        )
+    for name, v in (('a', a), ('alpha', alpha), ('d', d), ('theta_offset', theta_offset)):
         if not np.all(np.isfinite(v)):
-            raise ValueError(f"D-H parameter {name} contains NaN or infinite values: {v.tolist()}")
+            raise ValueError(f'D-H parameter {name} contains NaN or infinite values: {v.tolist()}')
     return a, alpha, d, theta_offset
 
 
-def chain_from_dh(a, alpha, d, theta_offset=None, convention="standard", joint_limits=None, base=None, tool=None, **chain_kw):
-    """A :class:`Chain` from D–H rows (angles in radians, lengths in metres).
+def chain_from_dh(
+    a,
+    alpha,
+    d,
+    theta_offset=None,
+    convention='standard',
+    joint_limits=None,
+    base=None,
+    tool=None,
+    **chain_kw,
+):
+    """
+    Return a :class:`Chain` from D–H rows (angles in radians, lengths in metres).
 
     ``convention="standard"`` uses ``Rz(θ)Tz(d)Tx(a)Rx(α)`` per row;
     ``"modified"`` uses Craig's ``Rx(α_{i-1})Tx(a_{i-1})Rz(θ)Tz(d)`` (see the
@@ -109,11 +139,11 @@ def chain_from_dh(a, alpha, d, theta_offset=None, convention="standard", joint_l
     tool = np.eye(4) if tool is None else np.asarray(tool, dtype=float)
     axes = np.empty((n, 3))
     points = np.empty((n, 3))
-    if convention == "standard":
+    if convention == 'standard':
         for i in range(n):
             axes[i], points[i] = T[:3, 2], T[:3, 3]  # joint i turns about z_{i-1}
             T = T @ dh_standard_transform(theta_offset[i], d[i], a[i], alpha[i])
-    elif convention == "modified":
+    elif convention == 'modified':
         for i in range(n):
             T = T @ dh_modified_transform(alpha[i], a[i], theta_offset[i], d[i])
             axes[i], points[i] = T[:3, 2], T[:3, 3]  # joint i turns about z_i
@@ -128,17 +158,22 @@ def _angle_about(u, v, axis):
 
 
 def _perpendicular(v, hint):
-    """A unit vector ⟂ ``v``: ``hint`` with its ``v`` part removed, or another axis if degenerate."""
+    """
+    Return a unit vector ⟂ ``v``: ``hint`` with its ``v`` part removed.
+
+    Or another axis if degenerate.
+    """
     for cand in (hint, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 1.0])):
         w = cand - (cand @ v) * v
         nw = np.linalg.norm(w)
         if nw > 1e-6:
             return w / nw
-    raise AssertionError("unreachable: some basis vector is not parallel to v")
+    raise AssertionError('unreachable: some basis vector is not parallel to v')
 
 
 def standard_dh_from_chain(chain: Chain) -> StandardDH:
-    """Place standard D–H frames on a POE chain's axes.
+    """
+    Place standard D–H frames on a POE chain's axes.
 
     * ``z_{i-1}`` is joint i's axis, with its direction as given (so
       ``θᵢ = qᵢ + theta_offset[i]`` with no sign flips).
@@ -167,7 +202,9 @@ def standard_dh_from_chain(chain: Chain) -> StandardDH:
         zp, xp, op = z[i], x[i], o[i]
         if i + 1 < n:
             zi = chain.axes[i + 1]
-            c_prev, c_next, parallel = closest_points_of_lines(op, zp, chain.points[i + 1], zi, parallel_tol=1e-18)
+            c_prev, c_next, parallel = closest_points_of_lines(
+                op, zp, chain.points[i + 1], zi, parallel_tol=1e-18
+            )
             if parallel:
                 c_prev = op
                 c_next = chain.points[i + 1] + float((op - chain.points[i + 1]) @ zi) * zi
@@ -177,9 +214,12 @@ def standard_dh_from_chain(chain: Chain) -> StandardDH:
             c_next = tool_point
         normal = c_next - c_prev
         cross = np.cross(zp, zi)
-        # x_i must be ⟂ z_{i-1} (and z_i) to rounding: the difference of two nearby feet has lost its direction
-        # (feet 1e-12 m apart on a 0.1 m arm: 1e-5 rad off, and α_i, θ_i built on it missed the chain by 1e-6 m),
-        # so it only picks the sign of z_{i-1} × z_i (skew or intersecting axes), or has its z_{i-1} part removed
+        # x_i must be ⟂ z_{i-1} (and z_i) to rounding: the difference of two nearby feet has lost
+        # its direction
+        # (feet 1e-12 m apart on a 0.1 m arm: 1e-5 rad off, and α_i, θ_i built on it missed the
+        # chain by 1e-6 m),
+        # so it only picks the sign of z_{i-1} × z_i (skew or intersecting axes), or has its
+        # z_{i-1} part removed
         skew = i + 1 < n and not parallel and np.linalg.norm(cross) > 1e-12
         if not skew:
             normal = normal - float(normal @ zp) * zp
@@ -199,5 +239,8 @@ def standard_dh_from_chain(chain: Chain) -> StandardDH:
         z.append(zi)
         x.append(xi)
         o.append(c_next)
-    frame = lambda k: homogeneous(np.column_stack([x[k], np.cross(z[k], x[k]), z[k]]), o[k])  # noqa: E731
+
+    def frame(k):
+        return homogeneous(np.column_stack([x[k], np.cross(z[k], x[k]), z[k]]), o[k])
+
     return StandardDH(a, alpha, d, off, frame(0), transform_inverse(frame(n)) @ chain.home)

@@ -1,4 +1,5 @@
-"""Compiled forward kinematics of one configuration: the POE formula of :mod:`ik_core.model.chain`.
+"""
+Compiled forward kinematics of one configuration: the POE formula of :mod:`ik_core.model.chain`.
 
 ``T(q) = exp(ξ1 q1) … exp(ξn qn) · home`` on plain arrays, as the kernels take a chain
 (:class:`~ik_core.model.chain.ChainArrays`): ``axes`` (n, 3) unit axes, ``points`` (n, 3) a
@@ -21,7 +22,8 @@ from ..numerics.jit import batch_kernel, kernel, prange
 
 @kernel
 def poe_frame(axes, points, home, q):
-    """The tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
+    """
+    Return the tool frame at ``q``: ``(x, y, z, p)``, 3-tuples.
 
     ``x``, ``y``, ``z`` are the columns of the rotation R(q), ``p`` the position: ``T(q) =
     [[x y z p], [0 0 0 1]]``.  ``x``, ``y`` and ``p`` are turned joint by joint; ``z = x × y``
@@ -55,7 +57,11 @@ def poe_pose(axes, points, home, q, out):
 
 @kernel
 def poe_point(axes, points, home, q):
-    """The tool point of T(q) as a 3-tuple: the home point turned about each joint's line."""
+    """
+    Return the tool point of T(q) as a 3-tuple.
+
+    The home point turned about each joint's line.
+    """
     p = (home[0, 3], home[1, 3], home[2, 3])
     for i in range(axes.shape[0] - 1, -1, -1):
         h = (axes[i, 0], axes[i, 1], axes[i, 2])
@@ -80,12 +86,15 @@ def poe_point_rows(axes, points, home, q, out):
 
 @kernel
 def fk_residual(axes, points, home, q, target, is_pose):
-    """FK error of one configuration ``q`` (n,) against ``target`` (4, 4) (the FK check of :mod:`ik_core.branches`, step 1).
+    """
+    FK error of one configuration ``q`` (n,) against ``target`` (4, 4).
+
+    The FK check of :mod:`ik_core.branches`, step 1.
 
     ``is_pose``: ``max(|Δp|, rotation angle)``, the angle of ``R_targetᵀ R(q)`` by atan2 as
-    :func:`ik_core.branches.rotation_angle`; else ``|Δp|`` (a point target: only the translation column of
-    ``target`` is read).  ``is_pose == CHECK_ATTITUDE`` (the arms with a base yaw and fewer
-    than six joints, :mod:`ik_core.solvers.yaw_pitch`): ``max(|Δp|, angle between Rᵀ k1 and
+    :func:`ik_core.branches.rotation_angle`; else ``|Δp|`` (a point target: only the translation
+    column of ``target`` is read).  ``is_pose == CHECK_ATTITUDE`` (the arms with a base yaw and
+    fewer than six joints, :mod:`ik_core.solvers.yaw_pitch`): ``max(|Δp|, angle between Rᵀ k1 and
     R_targetᵀ k1)``, ``k1`` joint 1's axis — the tool's attitude, whatever its yaw.
     """
     t = (target[0, 3], target[1, 3], target[2, 3])
@@ -96,9 +105,11 @@ def fk_residual(axes, points, home, q, target, is_pose):
     if is_pose == CHECK_ATTITUDE:
         k = (axes[0, 0], axes[0, 1], axes[0, 2])
         a = (dot(x, k), dot(y, k), dot(z, k))  # the base axis seen from the tool: Rᵀ k1
-        b = (target[0, 0] * k[0] + target[1, 0] * k[1] + target[2, 0] * k[2],
-             target[0, 1] * k[0] + target[1, 1] * k[1] + target[2, 1] * k[2],
-             target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2])
+        b = (
+            target[0, 0] * k[0] + target[1, 0] * k[1] + target[2, 0] * k[2],
+            target[0, 1] * k[0] + target[1, 1] * k[1] + target[2, 1] * k[2],
+            target[0, 2] * k[0] + target[1, 2] * k[1] + target[2, 2] * k[2],
+        )
         angle = math.atan2(norm(cross(a, b)), dot(a, b))
         return dp if dp >= angle else angle
     angle = rotation_error(x, y, z, target)
@@ -107,7 +118,8 @@ def fk_residual(axes, points, home, q, target, is_pose):
 
 @kernel
 def rotation_error(x, y, z, target):
-    """The angle (rad) of ``R_targetᵀ R`` for R = [x y z] (3-tuples) and ``target`` (4, 4).
+    """
+    Return the angle (rad) of ``R_targetᵀ R`` for R = [x y z] (3-tuples) and ``target`` (4, 4).
 
     By atan2 of the rotation's sine and cosine (accurate near 0, as
     :func:`ik_core.branches.rotation_angle`).

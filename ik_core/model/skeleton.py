@@ -1,4 +1,5 @@
-"""The arm as a stick figure: where every joint axis is in a given configuration.
+"""
+The arm as a stick figure: where every joint axis is in a given configuration.
 
 Shared by the branch pictures (:mod:`ik_core.plot`) and the node's RViz
 markers, so both draw the same arm.
@@ -28,7 +29,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Skeleton:
-    """Joint positions and axes of one or many configurations, base frame.
+    """
+    Joint positions and axes of one or many configurations, base frame.
 
     ``joints`` (..., n, 3) m; ``axes`` (..., n, 3) unit vectors; ``tool``
     (..., 3) m, the tool frame's origin (equal to ``chain.fk_position(q)``).
@@ -40,13 +42,17 @@ class Skeleton:
 
     @property
     def polyline(self):
-        """Base origin, every joint, tool point: (..., n + 2, 3) m."""
+        """Return the base origin, every joint, tool point: (..., n + 2, 3) m."""
         base = np.zeros(self.tool.shape)[..., None, :]
         return np.concatenate([base, self.joints, self.tool[..., None, :]], axis=-2)
 
 
 def skeleton(chain, q):
-    """The :class:`Skeleton` of ``chain`` at ``q``: shape (n,) gives one arm, (N, n) gives N arms."""
+    """
+    Return the :class:`Skeleton` of ``chain`` at ``q``: shape (n,) gives one arm.
+
+    (N, n) gives N arms.
+    """
     q = chain.check_q(q)
     E = chain.joint_exponentials(q)  # (..., n, 4, 4)
     T = np.broadcast_to(np.eye(4), q.shape[:-1] + (4, 4)).copy()

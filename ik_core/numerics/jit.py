@@ -1,4 +1,5 @@
-"""The one place where ik_core's kernels are compiled: numba settings, the cache, threads.
+"""
+The one place where ik_core's kernels are compiled: numba settings, the cache, threads.
 
 Every kernel is decorated with :func:`kernel` (one target, scalar arithmetic) or
 :func:`parallel_kernel` (a ``prange`` loop over a batch of targets).  Both are
@@ -15,11 +16,11 @@ ik_core module they import, transitively (:func:`kernel_sources`).  An edit to o
 starts a fresh cache; an edit to a module no kernel imports (the API, the session, the
 command line, the plots) keeps it.  The package's own directory is part of the hash: numba
 marks each cached kernel with its source file's time stamp, so two checkouts of the same
-sources sharing one cache would each find the other's kernels stale and compile them again.  The base directory is ``$NUMBA_CACHE_DIR`` when
-set (a read-only install, for example a colcon install space, sets it to a writable
-place), else ``$XDG_CACHE_HOME/ik_core`` (default ``~/.cache/ik_core``).  numba writes
-cache files atomically (a temporary file, then a rename), so processes that start at
-once and compile the same kernel do not corrupt it.
+sources sharing one cache would each find the other's kernels stale and compile them again.
+The base directory is ``$NUMBA_CACHE_DIR`` when set (a read-only install, for example a colcon
+install space, sets it to a writable place), else ``$XDG_CACHE_HOME/ik_core`` (default
+``~/.cache/ik_core``).  numba writes cache files atomically (a temporary file, then a rename), so
+processes that start at once and compile the same kernel do not corrupt it.
 
 Debugging
 ---------
@@ -36,9 +37,9 @@ from __future__ import annotations
 
 import hashlib
 import os
+from pathlib import Path
 import re
 import types
-from pathlib import Path
 
 import numba
 
@@ -50,15 +51,22 @@ _PACKAGE = Path(__file__).resolve().parents[1]
 _DEFINES_KERNELS = re.compile(
     r'^[ \t]*@(kernel|parallel_kernel|batch_kernel)\b'
     r'|[=(][ \t]*(kernel|parallel_kernel|batch_kernel)\('
-    r'|^[ \t]*(import numba|from numba)', re.M)
+    r'|^[ \t]*(import numba|from numba)',
+    re.M,
+)
 # ``from .a.b import c, d`` (parenthesised lists may span lines); ik_core imports its own modules
 # relatively
-_FROM_IMPORT = re.compile(r'^[ \t]*from[ \t]+(\.+)([\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n]*)',
-                          re.M)
+_FROM_IMPORT = re.compile(
+    r'^[ \t]*from[ \t]+(\.+)([\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n]*)', re.M
+)
 
 
 def _module_file(parts):
-    """The file of the ik_core module or package whose dotted path (below ik_core) is ``parts``."""
+    """
+    Return the file of the ik_core module or package whose dotted path is ``parts``.
+
+    The path is below ik_core.
+    """
     path = _PACKAGE.joinpath(*parts)
     for candidate in (path / '__init__.py', path.with_suffix('.py')):
         if candidate.is_file():
@@ -67,7 +75,11 @@ def _module_file(parts):
 
 
 def _imported_files(path, text):
-    """The ik_core files that ``path`` imports from (``from .x import y``: x, and y if a module)."""
+    """
+    Return the ik_core files that ``path`` imports from.
+
+    ``from .x import y``: x, and y if a module.
+    """
     rel = path.relative_to(_PACKAGE).with_suffix('').parts
     package = list(rel[:-1])
     found = set()
@@ -75,7 +87,7 @@ def _imported_files(path, text):
         up = len(dots) - 1
         if up > len(package):
             continue
-        base = package[:len(package) - up] + [m for m in module.split('.') if m]
+        base = package[: len(package) - up] + [m for m in module.split('.') if m]
         for name in [None] + [n.split(' as ')[0].strip() for n in names.strip('()').split(',')]:
             if name == '':
                 continue
@@ -86,7 +98,8 @@ def _imported_files(path, text):
 
 
 def kernel_sources():
-    """The ik_core source files compiled code can depend on, sorted.
+    """
+    Return the ik_core source files compiled code can depend on, sorted.
 
     These are the files that define kernels and, transitively, every ik_core module
     they import: a kernel compiles in the functions it calls and the constants it reads
@@ -127,11 +140,11 @@ CACHE_DIR = _cache_base() / ('kernels-' + _source_hash())
 # if the user set none) in CACHE_DIR
 numba.config.CACHE_DIR = str(CACHE_DIR)
 
-_OPTIONS = dict(cache=True, nogil=True, error_model='numpy', boundscheck=False)
+_OPTIONS = {'cache': True, 'nogil': True, 'error_model': 'numpy', 'boundscheck': False}
 
 
 def kernel(fn):
-    """Compile ``fn`` as a scalar kernel (``numba.njit``, cached, releases the GIL)."""
+    """Compile a function with ``numba.njit`` as a scalar kernel: cached, releasing the GIL."""
     return numba.njit(**_OPTIONS)(fn)
 
 
@@ -148,17 +161,23 @@ PARALLEL_MIN_ROWS = 32
 
 
 class BatchKernel:
-    """One batch loop compiled twice: serially (``prange`` as ``range``) and on numba's threads.
+    """
+    One batch loop compiled twice: serially (``prange`` as ``range``) and on numba's threads.
 
     Calling it with the row count first picks the serial one below :data:`PARALLEL_MIN_ROWS`.
     """
 
     def __init__(self, fn):
-        # numba names a cache entry by the function's name and line, not by parallel=: compiled from
+        # numba names a cache entry by the function's name and line, not by parallel=: compiled
+        # from
         # one function object the two copies would share an entry, and the serial one load the
         # threaded code; the serial copy is therefore compiled from a renamed twin of the function
-        code = fn.__code__.replace(co_name=fn.__name__ + '_serial', co_qualname=fn.__qualname__ + '_serial')
-        twin = types.FunctionType(code, fn.__globals__, code.co_name, fn.__defaults__, fn.__closure__)
+        code = fn.__code__.replace(
+            co_name=fn.__name__ + '_serial', co_qualname=fn.__qualname__ + '_serial'
+        )
+        twin = types.FunctionType(
+            code, fn.__globals__, code.co_name, fn.__defaults__, fn.__closure__
+        )
         twin.__module__ = fn.__module__
         self.serial = numba.njit(**_OPTIONS)(twin)
         self.parallel = numba.njit(parallel=True, **_OPTIONS)(fn)
@@ -178,7 +197,7 @@ def set_threads(count: int) -> None:
     """Use ``count`` threads (1 .. numba's pool size) in the batch kernels of this thread."""
     limit = numba.config.NUMBA_NUM_THREADS
     if not 1 <= int(count) <= limit:
-        raise ValueError(f'threads must be between 1 and {limit} (numba\'s pool size), got {count}')
+        raise ValueError(f"threads must be between 1 and {limit} (numba's pool size), got {count}")
     numba.set_num_threads(int(count))
 
 

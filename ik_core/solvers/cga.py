@@ -1,9 +1,11 @@
-"""Solver ``cga``: 3R position IK as the meet of two circles in conformal geometric algebra.
+"""
+Solver ``cga``: 3R position IK as the meet of two circles in conformal geometric algebra.
 
-After the lecture's "Advanced formulation · geometric preview" and "CGA view" slides (seed 000),
-adapted there from Nayak & Salunkhe, *Inverse kinematic solution for generic 3R positional robots
-using Conformal Geometric Algebra*.  6R arms with a spherical wrist are solved by seed 002's
-decoupling: the wrist centre by this construction, the wrist by :mod:`.spherical_wrist`.
+After the lecture's "Advanced formulation · geometric preview" and "CGA view" slides (the lecture
+*Inverse Kinematics of 3R Robots*), adapted there from Nayak & Salunkhe, *Inverse kinematic
+solution for generic 3R positional robots using Conformal Geometric Algebra*.  6R arms with a
+spherical wrist are solved by the robotics cheat sheet's decoupling: the wrist centre by this
+construction, the wrist by :mod:`.spherical_wrist`.
 
 Conventions
 -----------
@@ -29,18 +31,19 @@ Derivation of the polynomial in tan(θ2/2) (the part the slides defer)
 --------------------------------------------------------------------
 *The meet.*  Two circles in general position span all of space, so their meet is taken with the
 pseudoscalar as join: ``X(θ2) = C_A(θ2) ∨ C_B = (K_A(θ2) ∧ K_B)*``, a vector orthogonal to the four
-vectors ``Σ_A, Π_A, Σ_B, Π_B``.  A point lies on both circles iff it is orthogonal to all four, i.e.
-iff it is a multiple of X and null: the circles meet iff ``X·X = 0`` (the one common point is then
-X itself), and not at all where ``X·X ≠ 0``.  Where ``K_A ∧ K_B = 0`` (X = 0) the circles lie on one
-sphere or plane and the meet, taken in that sphere, is the point pair of C_B with Σ_A (below).
+vectors ``Σ_A, Π_A, Σ_B, Π_B``.  A point lies on both circles iff it is orthogonal to all four,
+i.e. iff it is a multiple of X and null: the circles meet iff ``X·X = 0`` (the one common point is
+then X itself), and not at all where ``X·X ≠ 0``.  Where ``K_A ∧ K_B = 0`` (X = 0) the circles lie
+on one sphere or plane and the meet, taken in that sphere, is the point pair of C_B with Σ_A
+(below).
 
 *Coordinates on C_B.*  With b the centre of C_B (p_d projected on axis 1), ρB its radius,
-``e1 = (p_d - b)/ρB`` and ``e2 = ω1 × e1``, the points of C_B are ``x(φ) = b + ρB(cos φ e1 + sin φ e2)``
-and ``X(x(φ)) = cos φ w1 + sin φ w2 + w3`` with ``w1 = ρB(e1 + (b·e1)e∞)``, ``w2 = ρB(e2 + (b·e2)e∞)``,
-``w3 = X(b) + ½ρB² e∞``: the points of C_B span the 3-space W = K_B* of metric
-``diag(ρB², ρB², -ρB²)`` in the basis w.  X lies in W (it is orthogonal to Σ_B and Π_B), and a vector
-V's products with the points of C_B are ``X(x(φ))·V = ℓ(V)·(cos φ, sin φ, 1)`` with
-``ℓ(V) = (V·w1, V·w2, V·w3)``.  For the sphere and plane of C_A(θ2) (centre a, radius ρA, normal n)::
+``e1 = (p_d - b)/ρB`` and ``e2 = ω1 × e1``, the points of C_B are ``x(φ) = b + ρB(cos φ e1 + sin φ
+e2)`` and ``X(x(φ)) = cos φ w1 + sin φ w2 + w3`` with ``w1 = ρB(e1 + (b·e1)e∞)``, ``w2 = ρB(e2 +
+(b·e2)e∞)``, ``w3 = X(b) + ½ρB² e∞``: the points of C_B span the 3-space W = K_B* of metric
+``diag(ρB², ρB², -ρB²)`` in the basis w.  X lies in W (it is orthogonal to Σ_B and Π_B), and a
+vector V's products with the points of C_B are ``X(x(φ))·V = ℓ(V)·(cos φ, sin φ, 1)`` with ``ℓ(V) =
+(V·w1, V·w2, V·w3)``.  For the sphere and plane of C_A(θ2) (centre a, radius ρA, normal n)::
 
     ℓ_S = (ρB (a - b)·e1,  ρB (a - b)·e2,  -½(ρB² + |a - b|² - ρA²))        (ℓ(Σ_A))
     ℓ_P = (ρB n·e1,        ρB n·e2,        n·(b - a))                        (ℓ(Π_A))
@@ -69,7 +72,8 @@ with ``ℓ_S = S_c c2 + S_s s2 + S_1`` and ``ℓ_P = P_c c2 + P_s s2 + P_1``::
 ``S_c, S_s`` by 90°, which keeps its area element).  Hence, with ``M = [N_c N_s N_1]`` and
 ``J = diag(1, 1, -1)``, ``F(θ2) = [c2, s2, 1] Q [c2, s2, 1]ᵀ`` with ``Q = Mᵀ J M`` — a conic in
 (c2, s2), as pieper's closure is in (c3, s3) — and t = tan(θ2/2), ``(1 + t²)[c2, s2, 1] =
-[1 - t², 2t, 1 + t²]``, turns ``(1 + t²)² F`` into the quartic ``b4 t⁴ + b3 t³ + b2 t² + b1 t + b0``::
+[1 - t², 2t, 1 + t²]``, turns ``(1 + t²)² F`` into the quartic
+``b4 t⁴ + b3 t³ + b2 t² + b1 t + b0``::
 
     b4 = Q00 + Q22 - 2 Q02,   b3 = 4(Q12 - Q01),   b2 = 4 Q11 + 2(Q22 - Q00),
     b1 = 4(Q01 + Q12),        b0 = Q00 + Q22 + 2 Q02.
@@ -87,14 +91,15 @@ Degenerate cases
   ``φ = atan2(ℓ_2, ℓ_1) ± acos(-ℓ_3 / |ℓ_12|)``: two points (real pair), one (``double_root``), or
   none (imaginary pair).  F vanishes doubly there (it is quadratic in N), so θ2 is refined where N
   itself vanishes (Newton on N·N').  On arms whose axes 1 and 3 stay coplanar (the dual-quaternion
-  paper's: axis 3 meets axis 2 and both are ⟂ ω2 as axis 1 is) the circles are mirror images in that
-  plane and every real meet is of this kind.
+  paper's: axis 3 meets axis 2 and both are ⟂ ω2 as axis 1 is) the circles are mirror images in
+  that plane and every real meet is of this kind.
 * coinciding circles (ℓ_S = ℓ_P = 0 at a root): every point of C_B is common, θ1 and θ3 turn
   together; ``φ = 0`` (θ1 = 0) is the representative, flagged ``joint1_free``.
 * target on axis 1 (ρB = 0, C_B a point): F ≡ 0; the point b must lie on C_A(θ2): on its sphere
   ``|b - a(θ2)|² = ρA²``, affine in (c2, s2), two θ2; θ1 is free (0, ``joint1_free``), the plane
   condition is left to the FK check.
-* tool on axis 3 (ρA = 0, C_A a point): joint 3 does not move the tool, ``UnsupportedChain``; so are
+* tool on axis 3 (ρA = 0, C_A a point): joint 3 does not move the tool, ``UnsupportedChain``; so
+  are
   chains with coinciding axes 1, 2 or 2, 3 (the meet is then the same for every θ2).
 * F identically zero for one target (every θ2 meets): θ2 = 0 representative, ``joint2_free``.
 * unreachable: no real root (``X·X ≠ 0`` for every θ2), zero branches with that reason.
@@ -108,45 +113,61 @@ its intermediate quantities for the tests and the pictures (:mod:`ik_core.plot.c
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
+import math
 
 import numpy as np
 
+from .pieper import polish_one, quartic_one
+from .spherical_wrist import (
+    wrist_center_one,
+    wrist_constants,
+    WRIST_CONSTS,
+    wrist_rows,
+    wrist_subchain,
+)
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, rotate, sub
-from ..model.families import SPHERICAL_WRIST, classify_chain
+from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import kernel
 from ..subproblems.pk1_point_registration import pk1_rotate_onto_one
-from .pieper import polish_one, quartic_one
-from .spherical_wrist import WRIST_CONSTS, wrist_center_one, wrist_constants, wrist_rows, wrist_subchain
 
-# a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a candidate
-# (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a pair
+# a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a
+# candidate
+# (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a
+# pair
 NEAR_REAL_PAIR = 1e-4
-# |N| at a root below this fraction of its coefficients' size: the circles are cospherical there (X = 0) and
-# the meet is a point pair.  N vanishes linearly at a cospherical root, which the quartic has double, so
+# |N| at a root below this fraction of its coefficients' size: the circles are cospherical there (X
+# = 0) and
+# the meet is a point pair.  N vanishes linearly at a cospherical root, which the quartic has
+# double, so
 # it is polished only to ~√ε in θ2 and N to ~1e-8 of its size: the cut sits above that
 COSPHERICAL = 1e-6
-# a restriction ℓ below this fraction of its size (L² for ℓ_S, L for ℓ_P; L the robot's size) is zero
+# a restriction ℓ below this fraction of its size (L² for ℓ_S, L for ℓ_P; L the robot's size) is
+# zero
 FLAT_RESTRICTION = 1e-6
-# a conic whose coefficients are all below this many ε of its magnitude is identically zero (joint 2 free)
+# a conic whose coefficients are all below this many ε of its magnitude is identically zero (joint
+# 2 free)
 FLAT_CONIC = 1e3
 ROWS = 8  # two per root of the quartic (a cospherical meet is a point pair)
 POLISH_STEPS = 6  # Newton steps refining a cospherical root
 
 REASONS = {
-    1: 'unreachable: C_A(θ2) never meets C_B — the meet X(θ2) = C_A(θ2) ∨ C_B has X·X ≠ 0 for every θ2',
-    2: 'unreachable: the target is on axis 1 and no θ2 puts it on C_A(θ2) (|b - a(θ2)|² = ρA² needs '
-       'cos = {0:.6g})',
-    3: 'unreachable: at every θ2 where the circles meet they are cospherical with an imaginary point pair',
+    1: 'unreachable: C_A(θ2) never meets C_B — the meet X(θ2) = C_A(θ2) ∨ C_B has X·X ≠ 0 for '
+    'every θ2',
+    2: 'unreachable: the target is on axis 1 and no θ2 puts it on C_A(θ2) (|b - a(θ2)|² = ρA² '
+    'needs '
+    'cos = {0:.6g})',
+    3: 'unreachable: at every θ2 where the circles meet they are cospherical with an imaginary '
+    'point pair',
 }
 _NO_MEET, _AXIS1_MISS, _IMAGINARY_PAIR = 1, 2, 3
 
 # layout of CgaModel.packed: axes and points (ω_i, r_i), the home tool point, then the affine forms
-# [c, s, 1] of C_A(θ2)'s centre a(θ2) and normal n(θ2) (3 vectors each), ω3·(a0 - r2), ρA², tolerances
+# [c, s, 1] of C_A(θ2)'s centre a(θ2) and normal n(θ2) (3 vectors each), ω3·(a0 - r2), ρA²,
+# tolerances
 _K_W1, _K_R1, _K_W2, _K_R2, _K_W3, _K_R3, _K_P = 0, 3, 6, 9, 12, 15, 18
 _K_AC, _K_AS, _K_A1 = 21, 24, 27
 _K_NC, _K_NS, _K_N1 = 30, 33, 36
@@ -164,27 +185,48 @@ class CgaModel:
 
 
 def _rotation_parts(w, r, v, is_point):
-    """``[v_c, v_s, v_1]`` with ``Rot(w, θ) v = v_c cos θ + v_s sin θ + v_1`` (about the line through r)."""
+    """
+    ``[v_c, v_s, v_1]`` with ``Rot(w, θ) v = v_c cos θ + v_s sin θ + v_1``.
+
+    About the line through r.
+    """
     u = v - r if is_point else v
     par = w * (w @ u)
     return u - par, np.cross(w, u), par + (r if is_point else 0.0)
 
 
 def cga_model(chain) -> CgaModel:
-    """The per-chain constants of :func:`cga_candidates` for a 3R chain."""
+    """Return the per-chain constants of :func:`cga_candidates` for a 3R chain."""
     w, r = chain.axes[:3], chain.points[:3]
     p = chain.home[:3, 3]
     a0 = r[2] + w[2] * (w[2] @ (p - r[2]))
     rho_a = float(np.linalg.norm(p - a0))
     ac, as_, a1 = _rotation_parts(w[1], r[1], a0, True)
     nc, ns, n1 = _rotation_parts(w[1], r[1], w[2], False)
-    packed = np.concatenate([w[0], r[0], w[1], r[1], w[2], r[2], p, ac, as_, a1, nc, ns, n1,
-                             [w[2] @ (a0 - r[1]), rho_a ** 2, 1e-9 * chain.scale, chain.scale]])
+    packed = np.concatenate(
+        [
+            w[0],
+            r[0],
+            w[1],
+            r[1],
+            w[2],
+            r[2],
+            p,
+            ac,
+            as_,
+            a1,
+            nc,
+            ns,
+            n1,
+            [w[2] @ (a0 - r[1]), rho_a**2, 1e-9 * chain.scale, chain.scale],
+        ]
+    )
     assert packed.shape == (_K_SIZE,)
     return CgaModel(a0=a0, rho_a=rho_a, packed=packed)
 
 
-# ------------------------------------------------------------------------------------------- kernels
+# -------------------------------------------------------------------------------------------
+# kernels
 @kernel
 def _v(c, i):
     return (c[i], c[i + 1], c[i + 2])
@@ -203,8 +245,11 @@ def target_circle_one(c, p):
         e1 = (u[0] / rho, u[1] / rho, u[2] / rho)
     else:  # any unit vector ⟂ ω1: the circle is the point b
         k = 0 if abs(w1[0]) < 0.9 else 1
-        t = (1.0 - w1[0] * w1[0], -w1[1] * w1[0], -w1[2] * w1[0]) if k == 0 else \
-            (-w1[0] * w1[1], 1.0 - w1[1] * w1[1], -w1[2] * w1[1])
+        t = (
+            (1.0 - w1[0] * w1[0], -w1[1] * w1[0], -w1[2] * w1[0])
+            if k == 0
+            else (-w1[0] * w1[1], 1.0 - w1[1] * w1[1], -w1[2] * w1[1])
+        )
         nt = norm(t)
         e1 = (t[0] / nt, t[1] / nt, t[2] / nt)
     return b, rho, e1, cross(w1, e1)
@@ -212,7 +257,8 @@ def target_circle_one(c, p):
 
 @kernel
 def restrictions_one(c, b, rho, e1, e2, out):
-    """ℓ_S, ℓ_P (rows of ``out`` (6, 3): components, columns the affine form [c2, s2, 1]).
+    """
+    ℓ_S, ℓ_P (rows of ``out`` (6, 3): components, columns the affine form [c2, s2, 1]).
 
     Row k < 3 is component k of ``ℓ(Σ_A(θ2))``, row 3 + k of ``ℓ(Π_A(θ2))`` (module docstring).
     """
@@ -241,7 +287,11 @@ def _col(L, row0, j):
 
 @kernel
 def meet_form_one(L, out):
-    """N(θ2) = N_c c2 + N_s s2 + N_1 (columns of ``out`` (3, 3)) from the restrictions ``L`` (6, 3)."""
+    """
+    N(θ2) = N_c c2 + N_s s2 + N_1 (columns of ``out`` (3, 3)) from the restrictions ``L``.
+
+    6, 3.
+    """
     sc, ss, s1 = _col(L, 0, 0), _col(L, 0, 1), _col(L, 0, 2)
     pc, ps, p1 = _col(L, 3, 0), _col(L, 3, 1), _col(L, 3, 2)
     a, b = cross(sc, p1), cross(s1, pc)
@@ -273,8 +323,11 @@ def _affine_at(L, row, c2, s2):
 def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
     """θ1 = -φ (x = x(φ) on C_B) and θ3 from ``R3(θ3) p = R2(-θ2) x`` (PK1) into ``out_q[row]``."""
     cp, sp = math.cos(phi), math.sin(phi)
-    x = (b[0] + rho * (cp * e1[0] + sp * e2[0]), b[1] + rho * (cp * e1[1] + sp * e2[1]),
-         b[2] + rho * (cp * e1[2] + sp * e2[2]))
+    x = (
+        b[0] + rho * (cp * e1[0] + sp * e2[0]),
+        b[1] + rho * (cp * e1[1] + sp * e2[1]),
+        b[2] + rho * (cp * e1[2] + sp * e2[2]),
+    )
     r2, r3 = _v(c, _K_R2), _v(c, _K_R3)
     y = rotate(_v(c, _K_W2), -th2, sub(x, r2))
     y = (y[0] + r2[0] - r3[0], y[1] + r2[1] - r3[1], y[2] + r2[2] - r3[2])
@@ -286,12 +339,19 @@ def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
 
 @kernel
 def _point_pair(L, row0, c2, s2, size):
-    """The φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2): ``(n, φa, φb)``.
+    """
+    Return the φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2).
+
+    ``(n, φa, φb)``.
 
     n = 2 (real pair), 1 (one point: tangent), 0 (imaginary), -1 (ℓ below ``FLAT_RESTRICTION``
     of ``size``: every φ).
     """
-    l1, l2, l3 = _affine_at(L, row0, c2, s2), _affine_at(L, row0 + 1, c2, s2), _affine_at(L, row0 + 2, c2, s2)
+    l1, l2, l3 = (
+        _affine_at(L, row0, c2, s2),
+        _affine_at(L, row0 + 1, c2, s2),
+        _affine_at(L, row0 + 2, c2, s2),
+    )
     h = math.hypot(l1, l2)
     if h + abs(l3) <= FLAT_RESTRICTION * size:
         return -1, 0.0, 0.0
@@ -301,7 +361,8 @@ def _point_pair(L, row0, c2, s2, size):
     psi = math.atan2(l2, l1)
     if abs(ratio) > 1.0 + FLAT_RESTRICTION:
         return 0, 0.0, 0.0
-    if abs(abs(ratio) - 1.0) <= 1e-9 or abs(ratio) > 1.0:  # one point, clamped (θ2 polished to ~√ε)
+    # one point, clamped (θ2 polished to ~√ε)
+    if abs(abs(ratio) - 1.0) <= 1e-9 or abs(ratio) > 1.0:
         return 1, psi + math.acos(min(max(ratio, -1.0), 1.0)), 0.0
     da = math.acos(ratio)
     return 2, psi + da, psi - da
@@ -309,7 +370,10 @@ def _point_pair(L, row0, c2, s2, size):
 
 @kernel
 def _cospherical_root(M, th):
-    """θ2 refined to the zero of N (a cospherical meet): Newton on ``h = N·N'``, the derivative of ½|N|².
+    """
+    θ2 refined to the zero of N (a cospherical meet).
+
+    Newton on ``h = N·N'``, the derivative of ½|N|².
 
     F = N J N vanishes doubly where N does, so the quartic's root carries ~√ε; the minimum of |N|²
     is a simple root of h and is found to rounding (both roots of the double pair land on it).
@@ -334,7 +398,11 @@ def _cospherical_root(M, th):
 
 @kernel
 def _on_axis1(c, p, b, e1, e2, L, out_q, out_flags):
-    """ρB = 0: θ2 from ``ℓ_S3(θ2) = 0`` (b on the sphere of C_A(θ2)); θ1 free.  Returns the reason."""
+    """
+    ρB = 0: θ2 from ``ℓ_S3(θ2) = 0`` (b on the sphere of C_A(θ2)).
+
+    Θ1 free.  Returns the reason.
+    """
     al, be, ga = L[2, 0], L[2, 1], L[2, 2]
     h = math.hypot(al, be)
     ratio = -ga / h if h > 0.0 else np.inf
@@ -350,10 +418,14 @@ def _on_axis1(c, p, b, e1, e2, L, out_q, out_flags):
 
 @kernel
 def cga_candidates(c, p, out_q, out_flags):
-    """Every candidate (up to ``ROWS``, into ``out_q`` (8, 3) NaN-padded, ``out_flags`` (8,)) for the point ``p``.
+    """
+    Every candidate) for the point ``p``.
 
-    Returns ``(reason, detail0, detail1)``: 0 when there are candidates, else a key of :data:`REASONS`.
-    Root k of the quartic writes rows 2k (its meet point, or the first of a point pair) and 2k + 1.
+    Up to ``ROWS``, into ``out_q`` (8, 3) NaN-padded, ``out_flags`` (8,.
+
+    Returns ``(reason, detail0, detail1)``: 0 when there are candidates, else a key of
+    :data:`REASONS`. Root k of the quartic writes rows 2k (its meet point, or the first of a point
+    pair) and 2k + 1.
     """
     for k in range(ROWS):
         out_flags[k] = 0
@@ -386,7 +458,9 @@ def cga_candidates(c, p, out_q, out_flags):
         flags2 = joint_free_flag(1)
     else:
         roots = np.empty(4)
-        degree = quartic_real_roots_one(quartic, NEAR_REAL_PAIR, 1e-13, magnitude, False, True, roots)
+        degree = quartic_real_roots_one(
+            quartic, NEAR_REAL_PAIR, 1e-13, magnitude, False, True, roots
+        )
         for k in range(4):
             th[k] = 2.0 * math.atan(roots[k])
         if degree < 4:  # t = ∞ is a root: θ2 = π
@@ -405,16 +479,23 @@ def cga_candidates(c, p, out_q, out_flags):
             continue
         any_root = True
         c2, s2 = math.cos(th2), math.sin(th2)
-        n1, n2, n3 = M[0, 0] * c2 + M[0, 1] * s2 + M[0, 2], M[1, 0] * c2 + M[1, 1] * s2 + M[1, 2], \
-            M[2, 0] * c2 + M[2, 1] * s2 + M[2, 2]
-        if math.sqrt(n1 * n1 + n2 * n2 + n3 * n3) > COSPHERICAL * math.sqrt(magnitude) and n3 != 0.0:
+        n1, n2, n3 = (
+            M[0, 0] * c2 + M[0, 1] * s2 + M[0, 2],
+            M[1, 0] * c2 + M[1, 1] * s2 + M[1, 2],
+            M[2, 0] * c2 + M[2, 1] * s2 + M[2, 2],
+        )
+        if (
+            math.sqrt(n1 * n1 + n2 * n2 + n3 * n3) > COSPHERICAL * math.sqrt(magnitude)
+            and n3 != 0.0
+        ):
             # X = N^k w_k: the common point, cos φ = N1/N3, sin φ = N2/N3
             sg = 1.0 if n3 > 0.0 else -1.0
             _joint_angles(c, p, b, rho, e1, e2, math.atan2(sg * n2, sg * n1), th2, out_q, 2 * k)
             out_flags[2 * k] = flags2
             found = True
             continue
-        # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0), at the θ2
+        # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0),
+        # at the θ2
         # where N vanishes; the double root's twin lands there too and is skipped
         th2 = _cospherical_root(M, th2)
         c2, s2 = math.cos(th2), math.sin(th2)
@@ -447,27 +528,34 @@ def cga_candidates(c, p, out_q, out_flags):
 
 @kernel
 def cga_spherical_wrist(consts, target, out_q, out_flags):
-    """6R with a spherical wrist: cga for the wrist centre, the wrist under each of its rows.
+    """
+    6R with a spherical wrist: cga for the wrist centre, the wrist under each of its rows.
 
     ``consts``: the wrist's constants, then cga's for the first three joints.  Up to 16 rows
     (position row k gives rows 2k, 2k + 1).
     """
     q3 = np.empty((ROWS, 3))
     f3 = np.empty(ROWS, dtype=np.int64)
-    reason, d0, d1 = cga_candidates(consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3)
+    reason, d0, d1 = cga_candidates(
+        consts[WRIST_CONSTS:], wrist_center_one(consts, target), q3, f3
+    )
     wrist_rows(consts, target, q3, f3, out_q, out_flags)
     return reason, d0, d1
 
 
 def reason_text(code, d0, d1):
-    """The words of a reason code of :func:`cga_candidates` ('' for 0)."""
+    """Return the words of a reason code of :func:`cga_candidates` ('' for 0)."""
     return REASONS[code].format(d0, d1) if code else ''
 
 
 # ------------------------------------------------------------------------- Python views for tests
 @dataclass
 class MeetTerms:
-    """One target's intermediate quantities (module docstring): C_B, ℓ_S, ℓ_P, N, the conic, the quartic."""
+    """
+    One target's intermediate quantities (module docstring).
+
+    C_B, ℓ_S, ℓ_P, N, the conic, the quartic.
+    """
 
     b: np.ndarray
     rho_b: float
@@ -479,17 +567,17 @@ class MeetTerms:
     quartic: np.ndarray  # (5,) in t = tan(θ2/2), descending
 
     def N(self, theta2):
-        """The meet's coordinates N at θ2, (3,)."""
+        """Return the meet's coordinates N at θ2, (3,)."""
         return self.meet @ [math.cos(theta2), math.sin(theta2), 1.0]
 
     def F(self, theta2):
-        """The meet's square N_1² + N_2² - N_3² at θ2 (∝ X·X)."""
+        """Return the meet's square N_1² + N_2² - N_3² at θ2 (∝ X·X)."""
         n = self.N(theta2)
         return float(n[0] ** 2 + n[1] ** 2 - n[2] ** 2)
 
 
 def meet_terms(model: CgaModel, point) -> MeetTerms:
-    """The kernel's intermediate quantities for one target point."""
+    """Return the kernel's intermediate quantities for one target point."""
     c = model.packed
     b, rho, e1, e2 = target_circle_one(c, tuple(float(v) for v in point))
     L = np.empty((6, 3))
@@ -506,13 +594,21 @@ def circle_at(model: CgaModel, chain, theta2):
     """C_A(θ2): ``(centre, normal, radius)`` (the home circle carried by joint 2)."""
     c = model.packed
     m = np.array([math.cos(theta2), math.sin(theta2), 1.0])
-    centre = np.column_stack([c[_K_AC:_K_AC + 3], c[_K_AS:_K_AS + 3], c[_K_A1:_K_A1 + 3]]) @ m
-    normal = np.column_stack([c[_K_NC:_K_NC + 3], c[_K_NS:_K_NS + 3], c[_K_N1:_K_N1 + 3]]) @ m
+    centre = (
+        np.column_stack([c[_K_AC:_K_AC + 3], c[_K_AS:_K_AS + 3], c[_K_A1:_K_A1 + 3]]) @ m
+    )
+    normal = (
+        np.column_stack([c[_K_NC:_K_NC + 3], c[_K_NS:_K_NS + 3], c[_K_N1:_K_N1 + 3]]) @ m
+    )
     return centre, normal, model.rho_a
 
 
 class CgaSolver:
-    """The circle–circle meet of seed 000's CGA preview, for 3R position IK and 6R spherical wrists."""
+    """
+    The circle–circle meet of the 3R lecture's CGA preview.
+
+    For 3R position IK and 6R spherical wrists.
+    """
 
     name = 'cga'
 
@@ -523,22 +619,37 @@ class CgaSolver:
         if chain.n == 6:
             fam = classify_chain(chain)
             if fam.name != SPHERICAL_WRIST:
-                return f'cga solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
+                return (
+                    f'cga solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
+                )
             reason = self.support(wrist_subchain(chain))
-            return None if reason is None else f'spherical wrist, but for the first three joints: {reason}'
+            return (
+                None
+                if reason is None
+                else f'spherical wrist, but for the first three joints: {reason}'
+            )
         if chain.n != 3:
-            return f'cga solves 3-joint position IK and 6R arms with a spherical wrist; this chain has {chain.n} joints'
+            return (
+                'cga solves 3-joint position IK and 6R arms with a spherical wrist; this chain '
+                f'has {chain.n} joints'
+            )
         tol = 1e-9 * chain.scale
         w, r = chain.axes, chain.points
         for i in (0, 1):
             par = np.linalg.norm(np.cross(w[i], w[i + 1]))
             dist = np.linalg.norm(np.cross(r[i + 1] - r[i], w[i]))
             if par < 1e-9 and dist < tol:
-                return f'axes {i + 1} and {i + 2} coincide: the chain is degenerate (the meet is the same for every θ2)'
+                return (
+                    f'axes {i + 1} and {i + 2} coincide: the chain is degenerate (the meet is '
+                    'the same for every θ2)'
+                )
         model = self._model(chain)
         if model.rho_a < tol:
-            return ('the tool point lies on axis 3: the home circle C_A has zero radius, joint 3 does not move the '
-                    'tool, so 3R position IK is underdetermined')
+            return (
+                'the tool point lies on axis 3: the home circle C_A has zero radius, joint 3 '
+                'does not move the '
+                'tool, so 3R position IK is underdetermined'
+            )
         return None
 
     def model_deviation(self, chain):
@@ -549,14 +660,22 @@ class CgaSolver:
         return chain.cache.get('models', self.name, lambda: cga_model(chain))
 
     def kernel_plan(self, chain):
-        """The compiled family for ``chain`` (a :class:`~ik_core.solvers.registry.KernelPlan`)."""
+        """
+        Return the compiled family for ``chain``.
+
+        A :class:`~ik_core.solvers.registry.KernelPlan`.
+        """
         return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):
         from .registry import CGA_3R, CGA_SPHERICAL_WRIST, KernelPlan
 
         if chain.n == 6:
-            consts = np.concatenate([wrist_constants(chain, classify_chain(chain).wrist_center),
-                                     self._model(wrist_subchain(chain)).packed])
+            consts = np.concatenate(
+                [
+                    wrist_constants(chain, classify_chain(chain).wrist_center),
+                    self._model(wrist_subchain(chain)).packed,
+                ]
+            )
             return KernelPlan(CGA_SPHERICAL_WRIST, consts, 2 * ROWS, reason_text)
         return KernelPlan(CGA_3R, self._model(chain).packed, ROWS, reason_text)

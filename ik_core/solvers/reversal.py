@@ -1,4 +1,5 @@
-"""Solving a chain by its reversed chain (tool to base): candidates in the chain's own terms.
+"""
+Solving a chain by its reversed chain (tool to base): candidates in the chain's own terms.
 
 The reversed chain and the inverse target are :mod:`ik_core.model.reversal`'s; a solver that
 supports the reversed chain gives candidates in its joint order (joint k is joint n + 1 - k
@@ -11,14 +12,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from .registry import candidates
 from ..flags import joint_free_flag, remap_joint_flags
 from ..model.reversal import inverse_poses
 from ..numerics.jit import kernel
-from .registry import candidates
 
 
 def reversed_candidates(solver, rev, poses):
-    """``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4), in the chain's joint order."""
+    """
+    ``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4).
+
+    In the chain's joint order.
+    """
     cand = candidates(solver, rev, inverse_poses(np.asarray(poses, dtype=np.float64)))
     cand.q = np.ascontiguousarray(cand.q[..., ::-1])
     cand.flags = remap_joint_flags(cand.flags, range(rev.n - 1, -1, -1))
@@ -27,7 +32,7 @@ def reversed_candidates(solver, rev, poses):
 
 @kernel
 def inverse_pose_one(pose):
-    """The rigid transform ``pose`` (4, 4) inverted, ``[Rᵀ, -Rᵀ t]``, a new (4, 4) array."""
+    """Return the rigid transform ``pose`` (4, 4) inverted, ``[Rᵀ, -Rᵀ t]``, a new (4, 4) array."""
     out = np.zeros((4, 4))
     for i in range(3):
         for j in range(3):
@@ -39,7 +44,10 @@ def inverse_pose_one(pose):
 
 @kernel
 def unreverse_candidates_one(q, flags, rows):
-    """Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order, in place.
+    """
+    Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order.
+
+    In place.
 
     The columns reversed, and each ``joint{r}_free`` bit moved to joint ``n − 1 − r``
     (as :func:`reversed_candidates` does for a batch).

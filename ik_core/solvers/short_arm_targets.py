@@ -1,4 +1,5 @@
-"""Compiled conversions of the short arms' targets: canonical targets and branch offsets.
+"""
+Compiled conversions of the short arms' targets: canonical targets and branch offsets.
 
 The conventions are :mod:`ik_core.short_arms`'s (base frame, radians; ``n`` the direction of
 the parallel axes, ``R0`` and ``p0`` the home tool orientation and point, ``k1`` joint 1's
@@ -46,7 +47,8 @@ def _rotation_product(A, B, r, c):
 
 @kernel
 def canonical_target_one(family, n, R0, p0, k1, position, rotation, out):
-    """Write the canonical target of one given target into ``out`` (4, 4) (module doc).
+    """
+    Write the canonical target of one given target into ``out`` (4, 4) (module doc).
 
     ``family`` a ``*_CODE``; ``n``, ``k1`` (3,) unit axes; ``R0`` (3, 3), ``p0`` (3,) the home
     tool orientation and point; ``position`` (3,) and ``rotation`` (3, 3) the given target
@@ -76,22 +78,31 @@ def canonical_target_one(family, n, R0, p0, k1, position, rotation, out):
         for r in range(3):
             for c in range(3):
                 nMn += nn[r] * _rotation_product(rotation, R0, r, c) * nn[c]
-        v = (_rotation_product(rotation, R0, 2, 1) - _rotation_product(rotation, R0, 1, 2),
-             _rotation_product(rotation, R0, 0, 2) - _rotation_product(rotation, R0, 2, 0),
-             _rotation_product(rotation, R0, 1, 0) - _rotation_product(rotation, R0, 0, 1))
-        trace = (_rotation_product(rotation, R0, 0, 0) + _rotation_product(rotation, R0, 1, 1)
-                 + _rotation_product(rotation, R0, 2, 2))
+        v = (
+            _rotation_product(rotation, R0, 2, 1) - _rotation_product(rotation, R0, 1, 2),
+            _rotation_product(rotation, R0, 0, 2) - _rotation_product(rotation, R0, 2, 0),
+            _rotation_product(rotation, R0, 1, 0) - _rotation_product(rotation, R0, 0, 1),
+        )
+        trace = (
+            _rotation_product(rotation, R0, 0, 0)
+            + _rotation_product(rotation, R0, 1, 1)
+            + _rotation_product(rotation, R0, 2, 2)
+        )
         phi = math.atan2(dot(v, nn), trace - nMn)
         _write_pose(nn, phi, R0, p, out)
         return True
     # the 4-joint arm: the attitude at home, R0 Rgᵀ k1, its part the pitch axes turn, its angle
     k = (k1[0], k1[1], k1[2])
-    g = (rotation[0, 0] * k[0] + rotation[1, 0] * k[1] + rotation[2, 0] * k[2],
-         rotation[0, 1] * k[0] + rotation[1, 1] * k[1] + rotation[2, 1] * k[2],
-         rotation[0, 2] * k[0] + rotation[1, 2] * k[1] + rotation[2, 2] * k[2])  # Rgᵀ k1
-    v = (R0[0, 0] * g[0] + R0[0, 1] * g[1] + R0[0, 2] * g[2],
-         R0[1, 0] * g[0] + R0[1, 1] * g[1] + R0[1, 2] * g[2],
-         R0[2, 0] * g[0] + R0[2, 1] * g[1] + R0[2, 2] * g[2])
+    g = (
+        rotation[0, 0] * k[0] + rotation[1, 0] * k[1] + rotation[2, 0] * k[2],
+        rotation[0, 1] * k[0] + rotation[1, 1] * k[1] + rotation[2, 1] * k[2],
+        rotation[0, 2] * k[0] + rotation[1, 2] * k[1] + rotation[2, 2] * k[2],
+    )  # Rgᵀ k1
+    v = (
+        R0[0, 0] * g[0] + R0[0, 1] * g[1] + R0[0, 2] * g[2],
+        R0[1, 0] * g[0] + R0[1, 1] * g[1] + R0[1, 2] * g[2],
+        R0[2, 0] * g[0] + R0[2, 1] * g[1] + R0[2, 2] * g[2],
+    )
     vn = dot(v, nn)
     v = (v[0] - vn * nn[0], v[1] - vn * nn[1], v[2] - vn * nn[2])
     if not norm(v) > PITCH_UNDEFINED:
@@ -106,7 +117,8 @@ def canonical_target_one(family, n, R0, p0, k1, position, rotation, out):
 
 @batch_kernel
 def canonical_target_rows(family, n, R0, p0, k1, positions, rotations, out, ok):
-    """Run :func:`canonical_target_one` for every row.
+    """
+    Run :func:`canonical_target_one` for every row.
 
     ``positions`` (N, 3) and ``rotations`` (N, 3, 3) into ``out`` (N, 4, 4) and ``ok`` (N,).
     """
@@ -116,7 +128,8 @@ def canonical_target_rows(family, n, R0, p0, k1, positions, rotations, out, ok):
 
 @kernel
 def offset_one(axes, points, home, q, target, is_pose):
-    """``(position error m, rotation angle rad)`` of the FK of ``q`` (n,) against ``target``.
+    """
+    ``(position error m, rotation angle rad)`` of the FK of ``q`` (n,) against ``target``.
 
     ``target`` (4, 4); ``is_pose`` False: only its translation is read (the angle is 0).
     """
@@ -127,6 +140,6 @@ def offset_one(axes, points, home, q, target, is_pose):
 
 @batch_kernel
 def offset_rows(axes, points, home, q, targets, is_pose, out):
-    """Run :func:`offset_one` for every row: ``q`` (M, n), ``targets`` (M, 4, 4) into ``out`` (M, 2)."""
+    """Run :func:`offset_one` for each row: ``q`` (M, n), ``targets`` (M, 4, 4), ``out`` (M, 2)."""
     for i in prange(q.shape[0]):
         out[i, 0], out[i, 1] = offset_one(axes, points, home, q[i], targets[i], is_pose)

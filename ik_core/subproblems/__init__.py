@@ -1,10 +1,13 @@
-"""Layer 3 of ik_core: subproblems, each returning every solution plus exactness flags.
+"""
+Layer 3 of ik_core: subproblems, each returning every solution plus exactness flags.
 
-* :func:`pk1_rotate_onto` — PK1, rotate p onto q about one axis (seed 000)
-* :func:`pk2_two_axes` — PK2, two intersecting axes (seed 000)
-* :func:`pk3_circle_sphere` — PK3, a rotated point at a distance (seed 000)
-* :func:`sp4_circle_plane` — rotated point at a height along a direction (beyond the seed)
-* :func:`sp6_two_circles` — two angles in two circle–plane equations (beyond the seed)
+* :func:`pk1_rotate_onto` — PK1, rotate p onto q about one axis (the lecture *Inverse Kinematics of
+  3R Robots*)
+* :func:`pk2_two_axes` — PK2, two intersecting axes (the lecture *Inverse Kinematics of 3R Robots*)
+* :func:`pk3_circle_sphere` — PK3, a rotated point at a distance (the lecture *Inverse Kinematics
+  of 3R Robots*)
+* :func:`sp4_circle_plane` — rotated point at a height along a direction (beyond the 3R lecture)
+* :func:`sp6_two_circles` — two angles in two circle–plane equations (beyond the 3R lecture)
 
 Each is a compiled scalar kernel for one problem (the same name with ``_one``:
 tuples in, a flat tuple out; kernels call these) and a batch function that runs
@@ -12,11 +15,11 @@ that kernel over broadcast arrays in a ``prange`` loop.  Conventions in :mod:`._
 """
 
 from ._common import PK_TOL
-from .pk1_point_registration import PK1Result, pk1_rotate_onto, pk1_rotate_onto_one
-from .pk2_two_axes import PK2Result, pk2_plane_terms_one, pk2_two_axes, pk2_two_axes_one
-from .pk3_circle_sphere import PK3Result, pk3_circle_sphere, pk3_circle_sphere_one
-from .sp4_circle_plane import SP4Result, sp4_circle_plane, sp4_circle_plane_one
-from .sp6_two_circles import SP6Result, sp6_two_circles, sp6_two_circles_one
+from .pk1_point_registration import pk1_rotate_onto, pk1_rotate_onto_one, PK1Result
+from .pk2_two_axes import pk2_plane_terms_one, pk2_two_axes, pk2_two_axes_one, PK2Result
+from .pk3_circle_sphere import pk3_circle_sphere, pk3_circle_sphere_one, PK3Result
+from .sp4_circle_plane import sp4_circle_plane, sp4_circle_plane_one, SP4Result
+from .sp6_two_circles import sp6_two_circles, sp6_two_circles_one, SP6Result
 
 __all__ = [
     'PK_TOL',

@@ -1,15 +1,18 @@
-"""Every field of every subscribed message type at its extremes: the node refuses what it must,
-counts it, keeps its logs and diagnostics short, and still answers a valid target afterwards."""
+"""
+Send every field of every subscribed message type at its extremes.
 
+The node refuses what it must, counts it, keeps its logs and diagnostics short, and still
+answers a valid target afterwards.
+"""
+
+from geometry_msgs.msg import PointStamped, PoseStamped
+from ik_core.presets import preset
+from nav_msgs.msg import Path
 import numpy as np
 import pytest
-from geometry_msgs.msg import PointStamped, PoseStamped
-from nav_msgs.msg import Path
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
-
-from ik_core.presets import preset
 
 from .hostile_messages import (
     joint_state,
@@ -52,7 +55,7 @@ def hostile(ros_context):
 
 
 def counters(client, fresh=False):
-    """The node's counters in its last /diagnostics; ``fresh``: in the next one (1 Hz)."""
+    """Return the node's counters in its last /diagnostics; ``fresh``: in the next one (1 Hz)."""
     if fresh:
         n0 = len(client.diagnostics)
         assert spin_until(client.executor, lambda: len(client.diagnostics) > n0, 5.0)
@@ -160,8 +163,8 @@ def test_extreme_joint_states_are_counted_and_never_become_the_reference(hostile
         'ignored: other joints',
     ):
         assert c.get(f'joint_states {key}', 0) > 0, (key, c)
-    # a valid joint state far from the seed's default choice: the next answer follows it, so the
-    # refused ones before it did not stick
+    # a valid joint state far from the lecture target's default choice: the next answer follows
+    # it, so the refused ones before it did not stick
     far = np.radians([178.0, -147.0, -61.0])
     assert client.wait_reference(far, NAMES)
     _, chosen = client.answer(client.send_point(SEED))

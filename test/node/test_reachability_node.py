@@ -1,17 +1,19 @@
-"""``reachability.map``: the node publishes the map as a PointCloud2 on ~/reachability (transient local).
+"""
+``reachability.map``: the node publishes the map as a PointCloud2 on ~/reachability.
+
+The cloud is transient local, so a subscriber that comes later still gets it.
 
 Cost: two node start-ups (~3-5 s each) and a 3R map of 512 voxels.
 """
 
+from ik_core import load_urdf
+from ik_core.reach import reachability_map, ReachMap
+from ik_node.reachability import cloud_array, FIELDS, QOS
 import numpy as np
 import pytest
 from sensor_msgs.msg import PointCloud2, PointField
 
-from ik_core import load_urdf
-from ik_core.reach import ReachMap, reachability_map
-from ik_node.reachability import FIELDS, QOS, cloud_array
-
-from .ros_helpers import REPO, Client, NodeProcess, spin_until
+from .ros_helpers import Client, NodeProcess, REPO, spin_until
 
 
 @pytest.fixture(scope='module')
@@ -24,7 +26,7 @@ def map_file(tmp_path_factory):
 
 
 def _late_subscriber(ros_context, node_name, topic, msg_type, qos, timeout=20.0):
-    """Messages on ``topic``, subscribed after the node has published (transient local delivers them)."""
+    """Collect the messages on ``topic``, subscribed after the node has published them."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
@@ -43,7 +45,9 @@ def test_the_map_is_published_as_a_pointcloud2_with_its_fields(ros_context, map_
     client = Client(ros_context, 'ik_reach')
     try:
         assert client.wait_connected(), proc.stop()[2]  # serving: started, then subscribed late
-        node, executor, got = _late_subscriber(ros_context, 'ok', '/ik_reach/reachability', PointCloud2, QOS)
+        node, executor, got = _late_subscriber(
+            ros_context, 'ok', '/ik_reach/reachability', PointCloud2, QOS
+        )
         assert got, f'no PointCloud2 on /ik_reach/reachability:\n{proc.stop()[2]}'
         msg = got[0]
         assert [f.name for f in msg.fields] == list(FIELDS)
@@ -74,8 +78,11 @@ def test_a_bad_map_file_is_reported_and_the_node_keeps_serving(ros_context, tmp_
         assert client.wait_connected(), proc.stop()[2]  # it serves targets without the map
 
         def reported():
-            return any(kv.key == 'reachability' and 'not a reachability map' in kv.value
-                       for st in client.diagnostics for kv in st.values)
+            return any(
+                kv.key == 'reachability' and 'not a reachability map' in kv.value
+                for st in client.diagnostics
+                for kv in st.values
+            )
 
         assert spin_until(client.executor, reported, 20.0), proc.stop()[2]
         assert proc.proc.poll() is None  # still running
