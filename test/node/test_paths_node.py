@@ -205,6 +205,7 @@ def test_points_sent_during_a_20000_pose_path_are_answered_before_its_trajectory
         assert client.wait_connected(), proc.stop()[2]
         points = sample_line((1.7018, 0.0164, 1.8294), (1.8, 0.0, 1.9), 19_999)
         path_stamp = client.send_path(points)
+        path_sent = time.monotonic()
         sent = {}
         arrived = {}
         traj_at = []
@@ -229,7 +230,11 @@ def test_points_sent_during_a_20000_pose_path_are_answered_before_its_trajectory
         first = min(sent)
         assert arrived[first] < traj_at[0], 'the first point waited for the path'
         during = [s for s in sent if sent[s] < traj_at[0] - 0.1]
-        assert len(during) >= 3  # the path took a while, and points were answered all along
+        if traj_at[0] - path_sent > 0.5:  # a path that took a while: points were sent all along
+            assert len(during) >= 3
+        # a quiet machine solves and sends the path in ~0.1 s: then only the first point is
+        # sure to have been sent while the path was on its thread
+        during = during or [first]
         assert all(arrived[s] < traj_at[0] for s in during)
         worst = max(arrived[s] - sent[s] for s in during)
         assert worst < 5.0  # a generous bound; bench/path_and_points.py measures the figure
