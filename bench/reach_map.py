@@ -61,6 +61,14 @@ def rtb_baseline(chain, m, samples, seed=5):
         sol = robot.ik_LM(T[k], q0=q0, joint_limits=True)
         ok[k] = bool(sol.success if hasattr(sol, 'success') else sol[1])
     per = (time.perf_counter() - t0) / len(pick)
+    # ik_LM's success is its own tolerance on its error measure: a success the map has not is a
+    # true branch only if its FK on the chain meets the map's tolerance (1e-6 m and rad)
+    for k in np.flatnonzero(ok & ~reached).tolist():
+        sol = robot.ik_LM(T[k], q0=q0, joint_limits=True)
+        Tq = chain.fk(np.asarray(sol.q if hasattr(sol, 'q') else sol[0], dtype=float))
+        err = max(np.linalg.norm(Tq[:3, 3] - T[k, :3, 3]),
+                  np.linalg.norm(Tq[:3, :3] - T[k, :3, :3]))
+        ok[k] = err <= 1e-6
     return (
         per,
         int(np.sum(reached & ~ok)),
@@ -115,7 +123,7 @@ def main():
             f'of the same grid: {per * 1e6:.0f} us per call, {per * big.samples:.0f} s for the '
             f'whole map; it misses {missed} of the {reached} samples the map reaches '
             f'({100 * missed / max(reached, 1):.1f} %), '
-            f'and succeeds on {extra} the map does not reach (a check of the frames)'
+            f'and finds a configuration within 1e-6 of {extra} samples the map does not reach'
         )
     except ImportError:
         verdict.append(
