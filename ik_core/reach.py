@@ -38,6 +38,8 @@ import time
 
 import numpy as np
 
+from .geometry import quat_to_matrix
+
 MAX_VOXELS = 1_000_000  # a larger grid is refused unless the caller raises the limit
 CHUNK_SAMPLES = 8192  # targets per solve_batch call (one Dask task)
 HOLD_PREFERENCE = (2, 6)  # 0-based joints a 7-joint arm holds first (see default_hold)
@@ -60,24 +62,9 @@ def so3_grid(count):
     s = np.arange(count, dtype=float) + 0.5
     r, R = np.sqrt(s / count), np.sqrt(1.0 - s / count)
     a, b = 2.0 * np.pi * s / _PHI, 2.0 * np.pi * s / _PSI
-    return _quat_xyzw_to_matrix(
+    return quat_to_matrix(
         np.stack([r * np.sin(a), r * np.cos(a), R * np.sin(b), R * np.cos(b)], axis=1)
     )
-
-
-def _quat_xyzw_to_matrix(q):
-    x, y, z, w = (q[:, k] for k in range(4))
-    out = np.empty((q.shape[0], 3, 3))
-    out[:, 0] = np.stack(
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=1
-    )
-    out[:, 1] = np.stack(
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=1
-    )
-    out[:, 2] = np.stack(
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=1
-    )
-    return out
 
 
 def _positive_int(value, name):

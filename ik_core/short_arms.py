@@ -46,6 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import UnsupportedChain
+from .geometry import homogeneous, rodrigues
 from .model.families import (
     classify_chain,
     PLANAR_2R,
@@ -129,21 +130,8 @@ def short_arm_family(chain):
     return chain.cache.once('short_arm_family', family)
 
 
-def _rotations(k, theta):
-    """R(k, θ) for a unit k and angles θ (N,): (N, 3, 3), Rodrigues."""
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    s, c = np.sin(theta)[:, None, None], np.cos(theta)[:, None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
-
-
 def _pitch_axis(chain, family):
     return chain.axes[0] if family in (PLANAR_2R, PLANAR_3R) else chain.axes[1]
-
-
-def _poses(R, p):
-    out = np.zeros((p.shape[0], 4, 4))
-    out[:, :3, :3], out[:, :3, 3], out[:, 3, 3] = R, p, 1.0
-    return out
 
 
 def canonical_targets(chain, family, kind, arr):
@@ -214,12 +202,12 @@ def from_arm_target(chain, family, target: ArmTarget):
     if family == PLANAR_2R:
         return canonical_targets(chain, family, 'point', p[None])[0]
     if family == PLANAR_3R:
-        R = _rotations(n, np.array([float(target.tool_angle)]))[0] @ R0
-        return canonical_targets(chain, family, 'pose', _poses(R[None], p[None]))[0]
-    R = _rotations(n, np.array([float(target.pitch)]))[0]
+        R = rodrigues(n, float(target.tool_angle)) @ R0
+        return canonical_targets(chain, family, 'pose', homogeneous(R, p)[None])[0]
+    R = rodrigues(n, float(target.pitch))
     if family == YAW_PITCH_5:
-        R = R @ _rotations(chain.axes[4], np.array([float(target.roll)]))[0]
-    return _poses((R @ R0)[None], p[None])[0]
+        R = R @ rodrigues(chain.axes[4], float(target.roll))
+    return homogeneous(R @ R0, p)
 
 
 def convert(chain, family, target, batch):
