@@ -158,3 +158,22 @@ def test_the_parameter_file_holds_the_defaults_of_ik_core():
     ]
     assert params['position_tolerance'] == DEFAULT_POSITION_TOLERANCE
     assert params['structure_tolerance'] == DEFAULT_STRUCTURE_TOLERANCE
+
+
+def test_warmup_solves_a_batch_on_each_side_of_the_parallel_threshold(monkeypatch):
+    """Batches below PARALLEL_MIN_ROWS run the serial copies a path's chunks use: both compiled."""
+    from ik_core import warmup
+    from ik_core.numerics.jit import PARALLEL_MIN_ROWS
+
+    one = {'3r_generic': warmup.family_chains()['3r_generic']}
+    rows = set()
+
+    def solve_batch(chain, targets, **options):
+        rows.add(len(targets))
+
+    monkeypatch.setattr(warmup, 'family_chains', lambda: one)
+    monkeypatch.setattr(warmup, 'solve', lambda chain, target, **options: None)
+    monkeypatch.setattr(warmup, 'solve_batch', solve_batch)
+    monkeypatch.setattr(warmup, 'prune_stale_caches', lambda: [])
+    warmup.warmup(echo=lambda line: None)
+    assert min(rows) < PARALLEL_MIN_ROWS <= max(rows)

@@ -1,6 +1,7 @@
 """The kernel cache's key: the files compiled code can depend on, and only those."""
 
 from pathlib import Path
+import shutil
 
 from ik_core.numerics import jit
 
@@ -45,3 +46,11 @@ def test_a_parenthesised_import_list_over_several_lines_is_followed(tmp_path):
     finally:
         jit._PACKAGE = old
     assert found == {package / 'consts.py', package / 'other.py'}
+
+
+def test_two_checkouts_of_the_same_sources_have_caches_of_their_own(tmp_path, monkeypatch):
+    copy = tmp_path / 'ik_core'
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns('__pycache__'))
+    here = jit._source_hash()
+    monkeypatch.setattr(jit, '_PACKAGE', copy)
+    assert jit._source_hash() != here

@@ -3,7 +3,7 @@
 
 The cloud is transient local, so a subscriber that comes later still gets it.
 
-Cost: two node start-ups (~3-5 s each) and a 3R map of 512 voxels.
+Cost: two node start-ups (~3-5 s each), one node in this process and a 3R map of 512 voxels.
 """
 
 from ik_core import load_urdf
@@ -90,3 +90,34 @@ def test_a_bad_map_file_is_reported_and_the_node_keeps_serving(ros_context, tmp_
         client.destroy()
         code, _, out = proc.stop()
     assert code == 0 and 'reachability.map' in out, out
+
+
+def test_the_map_s_status_stays_on_the_diagnostics_of_every_robot_loaded_later(
+    ros_context, map_file
+):
+    """In this process: a node on robot_description_topic, the map, then two robots in turn."""
+    from ik_node.node import IkNode
+    from std_msgs.msg import String
+
+    path, m = map_file
+    node = IkNode(
+        context=ros_context,
+        cli_args=[
+            '--ros-args',
+            '-r',
+            '__node:=ik_reach_reload',
+            '-p',
+            'robot_description_topic:=rd_reach_reload',
+            '-p',
+            f'reachability.map:={path}',
+        ],
+    )
+    try:
+        before = node.description.stats.extra['reachability']
+        assert f'of {len(m.reachable)} voxels reached' in before
+        for name in ('custom_3R_new.urdf', 'dq_6r.urdf'):
+            node.on_robot_description(String(data=(REPO / 'urdf' / name).read_text()))
+            assert node.session.chain.name == load_urdf(str(REPO / 'urdf' / name)).name
+            assert node.session.stats.extra['reachability'] == before
+    finally:
+        node.destroy_node()
