@@ -34,10 +34,12 @@ def lu_complete(a, row_perm, col_perm):
         row_perm[k] = k
         col_perm[k] = k
     for k in range(n):
+        # the largest |a[i, j]|², compared without a square root (a complex |z| is a hypot)
         best, bi, bj = -1.0, k, k
         for i in range(k, n):
             for j in range(k, n):
-                v = abs(a[i, j])
+                x = a[i, j]
+                v = x.real * x.real + x.imag * x.imag
                 if v > best:
                     best, bi, bj = v, i, j
         if bi != k:

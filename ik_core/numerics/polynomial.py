@@ -24,16 +24,17 @@ from __future__ import annotations
 import cmath
 import math
 
-import numba
-from numba import types
-from numba.np.linalg import _dummy_liveness_func, _LAPACK, ensure_lapack
 import numpy as np
 
+from .hessenberg_qr import real_eigenvalues
 from .jit import kernel, parallel_kernel, prange
 from .quartic_closed_form import quartic_roots
 
 LEADING_TOL = 1e-13
-IMAG_TOL = 1e-6
+# the eigenvalues split a real double root of a quartic with coefficients near 1 into a pair up
+# to ~1.3e-6 (relative to 1 + |t|) off the real axis (3000 roots 1e-9 apart,
+# test_near_double_real_roots_are_not_lost): kept as real with a margin, judged by the caller's FK
+IMAG_TOL = 3e-6
 AMBIGUOUS_IMAG = 1e-3  # closed-form roots this close to real are recomputed by eigenvalues
 
 
@@ -71,57 +72,6 @@ def _sort_nan_last(r):
         r[j + 1] = v
 
 
-# numba's binding of LAPACK's real eigenvalue routine (dgeev, from scipy), the one its
-# np.linalg.eigvals
-# calls: called directly because np.linalg.eigvals refuses a real matrix with complex eigenvalues
-# in
-# compiled code, and the complex routine (zgeev) splits a real double root up to twice as far off
-# the
-# real axis (past the near-real tests) as the real one, which keeps conjugate pairs exact
-ensure_lapack()
-_DGEEV = _LAPACK().numba_ez_rgeev(types.float64)
-_KIND_DOUBLE, _NO_VECTORS = ord('d'), ord('N')
-
-
-@kernel
-def _real_eigenvalues(a):
-    """
-    Return the eigenvalues of the real square matrix ``a`` (Fortran order) by dgeev.
-
-    NaN if it fails.
-    """
-    n = a.shape[0]
-    wr, wi = np.empty(n), np.empty(n)
-    unused = np.empty(1)
-    info = _DGEEV(
-        _KIND_DOUBLE,
-        _NO_VECTORS,
-        _NO_VECTORS,
-        n,
-        a.ctypes,
-        n,
-        wr.ctypes,
-        wi.ctypes,
-        unused.ctypes,
-        1,
-        unused.ctypes,
-        1,
-    )
-    # .ctypes does not keep them alive
-    _dummy_liveness_func([a.size, wr.size, wi.size, unused.size])
-    ev = np.empty(n, dtype=np.complex128)
-    for k in range(n):
-        ev[k] = complex(wr[k], wi[k]) if info == 0 else complex(np.nan, np.nan)
-    return ev
-
-
-# plain Python (debugging): numpy's eigvals is the same LAPACK routine
-if numba.config.DISABLE_JIT:
-
-    def _real_eigenvalues(a):  # noqa: F811
-        return np.linalg.eigvals(a).astype(np.complex128)
-
-
 @kernel
 def _companion_eigenvalues(c, degree):
     """
@@ -129,12 +79,12 @@ def _companion_eigenvalues(c, degree):
 
     Its companion matrix's eigenvalues.
     """
-    comp = np.zeros((degree, degree)).T  # Fortran order, as LAPACK takes it
+    comp = np.zeros((degree, degree))
     for j in range(degree):
         comp[0, j] = -c[j + 1] / c[0]
     for j in range(1, degree):
         comp[j, j - 1] = 1.0
-    return _real_eigenvalues(comp)
+    return real_eigenvalues(comp)
 
 
 @kernel

@@ -2,7 +2,7 @@
 All four roots of a quartic in closed form (Ferrari), verified: a compiled kernel.
 
 The companion-matrix eigenvalues (:mod:`.polynomial`) are backward stable
-but cost a LAPACK call; Ferrari's formulas cost a few dozen operations.  Closed forms can lose
+but cost a QR iteration; Ferrari's formulas cost a few dozen operations.  Closed forms can lose
 accuracy (coefficients of very different sizes, clustered roots), so every result is *verified*:
 the four roots are Newton-polished on the polynomial and must satisfy Vieta's relations for the sum
 and the product of the roots.  A polynomial that fails the check is reported, and the callers take

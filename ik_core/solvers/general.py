@@ -68,7 +68,8 @@ which keeps real roots real and ``±i`` at ``±i``; the leading matrix ``M2`` is
 ``M2`` is best conditioned (complete-pivoting LU) is taken.  The 24 × 24 companion
 ``[[0, I], [-M2⁻¹ M0, -M2⁻¹ M1]]`` (Manocha–Canny, eq. 12) has the eigenvectors ``[v; x v]``;
 ``M(i)`` has a four-dimensional null space, so the eight eigenvalues at ``±i`` are deflated by
-their known invariant subspace and the other 16 computed by LAPACK's dgeev (16 × 16).
+their known invariant subspace and the other 16 computed by Francis QR steps
+(:mod:`ik_core.numerics.hessenberg_qr`, 16 × 16).
 
 Back substitution
 -----------------
@@ -106,9 +107,9 @@ from ..numerics.complete_pivoting import (
     null_space_complete,
     null_vector_complete,
 )
+from ..numerics.hessenberg_qr import real_eigenvalues
 from ..numerics.householder import householder_qr, qr_least_squares
 from ..numerics.jit import kernel
-from ..numerics.polynomial import _real_eigenvalues
 from ..subproblems import pk1_rotate_onto_one
 
 CANDIDATE_ROWS = 32
@@ -363,7 +364,7 @@ def _deflated_eigenvalues(m, comp):
     if not (
         top > 0.0 and abs(mi[7, 7]) > SPURIOUS_RANK * top and abs(mi[8, 8]) <= SPURIOUS_NULL * top
     ):
-        return _real_eigenvalues(comp)
+        return real_eigenvalues(comp)
     vc = np.empty((12, 4), dtype=np.complex128)
     null_space_complete(mi, cp, 8, vc)
     z = np.empty((24, 8))
@@ -374,7 +375,7 @@ def _deflated_eigenvalues(m, comp):
             z[r, 2 * j + 1], z[12 + r, 2 * j + 1] = b, a
     qd = np.empty((24, 24))
     if householder_qr(z, qd) < SPURIOUS_RANK:
-        return _real_eigenvalues(comp)
+        return real_eigenvalues(comp)
     cq = np.zeros((24, 16))
     for r in range(24):
         for k in range(24):
@@ -382,13 +383,13 @@ def _deflated_eigenvalues(m, comp):
             if ck != 0.0:
                 for j in range(16):
                     cq[r, j] += ck * qd[k, 8 + j]
-    a22 = np.zeros((16, 16)).T  # Fortran order
+    a22 = np.zeros((16, 16))
     for i in range(16):
         for r in range(24):
             qi = qd[r, 8 + i]
             for j in range(16):
                 a22[i, j] += qi * cq[r, j]
-    return _real_eigenvalues(a22)
+    return real_eigenvalues(a22)
 
 
 @kernel
@@ -485,12 +486,12 @@ def _theta45_fallback(K, theta3, out45):
         roots[n_roots] = math.pi
         n_roots += 1
     if degree >= 1:
-        comp = np.zeros((degree, degree)).T
+        comp = np.zeros((degree, degree))
         for j in range(degree):
             comp[0, j] = -coeffs[lead + j + 1] / coeffs[lead]
         for j in range(1, degree):
             comp[j, j - 1] = 1.0
-        ev = _real_eigenvalues(comp)
+        ev = real_eigenvalues(comp)
         for j in range(degree):
             z = ev[j]
             if n_roots < 6 and abs(z.imag) <= NEAR_REAL * (1.0 + abs(z) ** 2):
@@ -528,18 +529,15 @@ def _theta45_fallback(K, theta3, out45):
 @kernel
 def _pose_error(c, q, target, jac, err):
     """FK of the true chain at ``q``: the error ``err`` (6,) and the Jacobian ``jac``."""
-    # running product T_acc = e1 … e_i as rows of R and t
+    # running product T_acc = e1 … e_i as rows of R and t; joint i's line in the base frame is
+    # (w_i, o_i): w_i goes to jac[3:, i], o_i waits in jac[:3, i] until the tool point is known
     r0, r1, r2 = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
     t = (0.0, 0.0, 0.0)
-    ws = np.empty((6, 3))
-    os_ = np.empty((6, 3))
     for i in range(6):
         h, r = _vec(c, _C_AXES + 3 * i), _vec(c, _C_POINTS + 3 * i)
-        w = (dot(r0, h), dot(r1, h), dot(r2, h))
         o = add((dot(r0, r), dot(r1, r), dot(r2, r)), t)
-        for k in range(3):
-            ws[i, k] = w[k]
-            os_[i, k] = o[k]
+        jac[0, i], jac[1, i], jac[2, i] = o
+        jac[3, i], jac[4, i], jac[5, i] = dot(r0, h), dot(r1, h), dot(r2, h)
         ci, si = math.cos(q[i]), math.sin(q[i])
         # T_acc exp(ξ_i θ_i): t += R_acc (r - R_i r), and R_acc's rows become R_iᵀ applied to them
         d = sub(r, rotate_cs(h, ci, si, r))
@@ -549,31 +547,19 @@ def _pose_error(c, q, target, jac, err):
         r2 = rotate_cs(h, ci, -si, r2)
     tm = _vec(c, _C_MT)
     p = add((dot(r0, tm), dot(r1, tm), dot(r2, tm)), t)
-    # R = R_acc R_M: column j of R is R_acc (column j of R_M)
-    err_p = (target[0, 3] - p[0], target[1, 3] - p[1], target[2, 3] - p[2])
-    cols = np.empty((3, 3))
-    for j in range(3):
-        mj = (c[_C_MR + j], c[_C_MR + 3 + j], c[_C_MR + 6 + j])
-        cols[j, 0], cols[j, 1], cols[j, 2] = dot(r0, mj), dot(r1, mj), dot(r2, mj)
-    # rotation error ω with R_T ≈ exp(ω) R: ω = ½ Σ_j R_j × T_j over the columns
+    err[0], err[1], err[2] = target[0, 3] - p[0], target[1, 3] - p[1], target[2, 3] - p[2]
+    # R = R_acc R_M: column j of R is R_acc (column j of R_M); the rotation error ω with
+    # R_T ≈ exp(ω) R is ½ Σ_j R_j × T_j over the columns
     om = (0.0, 0.0, 0.0)
     for j in range(3):
-        om = add(
-            om,
-            cross(
-                (cols[j, 0], cols[j, 1], cols[j, 2]), (target[0, j], target[1, j], target[2, j])
-            ),
-        )
-    om = scale(0.5, om)
-    for k in range(3):
-        err[k] = err_p[k]
-        err[3 + k] = om[k]
+        mj = (c[_C_MR + j], c[_C_MR + 3 + j], c[_C_MR + 6 + j])
+        col = (dot(r0, mj), dot(r1, mj), dot(r2, mj))
+        om = add(om, cross(col, (target[0, j], target[1, j], target[2, j])))
+    err[3], err[4], err[5] = 0.5 * om[0], 0.5 * om[1], 0.5 * om[2]
     for i in range(6):
-        w = _row_vec(ws, i)
-        v = cross(w, sub(p, _row_vec(os_, i)))
-        for k in range(3):
-            jac[k, i] = v[k]
-            jac[3 + k, i] = w[k]
+        w = (jac[3, i], jac[4, i], jac[5, i])
+        v = cross(w, sub(p, (jac[0, i], jac[1, i], jac[2, i])))
+        jac[0, i], jac[1, i], jac[2, i] = v
 
 
 @kernel
@@ -715,7 +701,7 @@ def general_candidates(consts, target, out_q, out_flags):
             rhs[r, 12 + q] = m[1, r, q]
     x = np.empty((12, 24))
     lu_solve_complete(lead, rp, cp, rhs, x)
-    comp = np.zeros((24, 24)).T  # Fortran order, as LAPACK takes it
+    comp = np.zeros((24, 24))
     for r in range(12):
         comp[r, 12 + r] = 1.0
         for q in range(24):
