@@ -127,14 +127,14 @@ class Solution:
     ``solver`` the solver that produced them; ``joint_names`` the chain's.
     """
 
-    __slots__ = ('q', 'residual', '_bits', '_flags', 'reason', 'solver', 'joint_names', 'offset')
+    __slots__ = ('q', 'residual', '_bits', '_flags', '_reason', 'solver', 'joint_names', 'offset')
 
     def __init__(self, q, residual, flag_bits, reason, solver, joint_names=None, offset=None):
         self.q = q
         self.residual = residual
         self._bits = flag_bits
         self._flags = None
-        self.reason = reason
+        self._reason = reason  # a str, or a function of no arguments that words it on first use
         self.solver = solver
         self.joint_names = [] if joint_names is None else joint_names
         self.offset = offset  # (k, 2) arms with < 6 joints: see ik_core.short_arms
@@ -151,6 +151,25 @@ class Solution:
             n = self.q.shape[1]
             self._flags = [flag_names(int(b), n) for b in self._bits]
         return self._flags
+
+    @property
+    def reason(self) -> str:
+        """Why there are no branches ('' when there are)."""
+        if not isinstance(self._reason, str):
+            self._reason = self._reason()
+        return self._reason
+
+    @reason.setter
+    def reason(self, text):
+        self._reason = text
+
+    def __reduce__(self):
+        """Pickle and copy with the reason worded (a function of it does not pickle)."""
+        return (
+            Solution,
+            (self.q, self.residual, self._bits, self.reason, self.solver, self.joint_names,
+             self.offset),
+        )
 
     @property
     def count(self) -> int:

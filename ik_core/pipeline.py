@@ -226,14 +226,19 @@ class SinglePlan:
                 self.solver,
                 list(self.joint_names),
             )
-        why = no_branch_reason(
-            out[4],
-            out[3],
-            self.reason_text(int(out[0]), out[1], out[2]),
-            out[5],
-            out[6],
-            self.tolerance,
-        )
+        codes = out[:7].tolist()
         return Solution(
-            np.empty((0, n)), np.empty(0), np.empty(0), why, self.solver, list(self.joint_names)
+            np.empty((0, n)),
+            np.empty(0),
+            np.empty(0, dtype=np.int64),
+            lambda: self.reason(codes),  # worded when read: an unreachable target costs no text
+            self.solver,
+            list(self.joint_names),
+        )
+
+    def reason(self, codes):
+        """Word why a target has no branch, from the first seven numbers the kernel wrote."""
+        code, d0, d1, n_unique, status, n_finite, best = codes
+        return no_branch_reason(
+            status, n_unique, self.reason_text(int(code), d0, d1), n_finite, best, self.tolerance
         )

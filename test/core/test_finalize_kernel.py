@@ -376,3 +376,22 @@ def test_angles_on_the_edges_of_a_turn():
             )
         else:
             assert np.allclose(sol.q[0], rows, rtol=0, atol=1e-12)
+
+
+def test_an_unreachable_targets_reason_is_worded_when_read_and_survives_copies():
+    """The single-target path words the reason on first read; batch, pickle and copy agree."""
+    import copy
+    import pickle
+
+    from ik_core import solve_batch
+
+    chain = custom_3r_dh(0.0)
+    far = np.array([50.0, 0.0, 0.0])
+    sol = solve(chain, far)
+    assert sol.count == 0
+    expected = solve_batch(chain, far[None])[0].reason
+    assert expected.startswith('unreachable')
+    for s in (pickle.loads(pickle.dumps(solve(chain, far))), copy.copy(solve(chain, far)), sol):
+        assert s.reason == expected
+    sol.reason = 'set by hand'
+    assert sol.reason == 'set by hand'
