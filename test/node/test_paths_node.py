@@ -190,6 +190,9 @@ def test_sensor_data_qos_takes_best_effort_streams(ros_context):
         assert code == 0, out
 
 
+ANSWER_SLACK_S = 0.5
+
+
 def test_points_sent_during_a_20000_pose_path_are_answered_before_its_trajectory(ros_context):
     """A path is solved off the thread that answers points; one over max_poses is refused."""
     import time
@@ -229,9 +232,11 @@ def test_points_sent_during_a_20000_pose_path_are_answered_before_its_trajectory
             arrived.setdefault(m.header.stamp.sec, time.monotonic())
         first = min(sent)
         assert arrived[first] < traj_at[0], 'the first point waited for the path'
-        during = [s for s in sent if sent[s] < traj_at[0] - 0.1]
-        if traj_at[0] - path_sent > 0.5:  # a path that took a while: points were sent all along
-            assert len(during) >= 3
+        # points sent at least ANSWER_SLACK_S before the trajectory: a point's answer takes
+        # ~1 ms on a quiet machine, but up to a few 100 ms while the other test worker loads it
+        during = [s for s in sent if sent[s] < traj_at[0] - ANSWER_SLACK_S]
+        if traj_at[0] - path_sent > 2 * ANSWER_SLACK_S:  # a path that took a while: points were
+            assert len(during) >= 3  # sent all along
         # a quiet machine solves and sends the path in ~0.1 s: then only the first point is
         # sure to have been sent while the path was on its thread
         during = during or [first]
