@@ -253,6 +253,8 @@ def eaik_rows(chain, targets, q_true, calls, true, fixed=None):
     ]
 
 
+# the residual (m, rad) within which IK-Geo's 2D search (gen_six_dof) counts as running on an arm
+SEARCH_TOL = 1e-3
 # the ik_geo constructors tried, per family of ours (None: every other 6R arm)
 IKGEO_CONSTRUCTORS = {
     THREE_PARALLEL: ('three_parallel_two_intersecting', 'three_parallel'),
@@ -294,12 +296,13 @@ def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
     for ctor in IKGEO_CONSTRUCTORS.get(classify_chain(chain).name, IKGEO_CONSTRUCTORS[None]):
         robot = getattr(ik_geo.Robot, ctor)(H.tolist(), P.tolist())
         sols = robot.get_ik(cols(probe), probe[:3, 3].tolist())
-        # a search solver (gen_six_dof) flags its answers least-squares: judged by the residual
-        # alone
+        # a search solver (gen_six_dof) flags every answer least-squares and stops its search
+        # near 1e-4: it runs when an answer is within SEARCH_TOL of the probe, and its rows are
+        # scored at TOL like every other
         if any(
             (not ls or ctor == 'gen_six_dof')
             and np.all(np.isfinite(q))
-            and residuals(chain, [q], probe)[0] < TOL
+            and residuals(chain, [q], probe)[0] < (SEARCH_TOL if ctor == 'gen_six_dof' else TOL)
             for q, ls in sols
         ):
             break
@@ -317,7 +320,9 @@ def ikgeo_rows(chain, targets, q_true, calls, true, fixed=None):
             per,
             us,
             true,
-            note=f'ik_geo.Robot.{ctor} (Rust); no batch form',
+            note=f'ik_geo.Robot.{ctor} (Rust'
+            + ('; a 2D search, least-squares answers' if ctor == 'gen_six_dof' else '')
+            + '); no batch form',
         )
     ]
 

@@ -4,8 +4,9 @@ Reachability maps: samples per second, a 10^6-sample UR5e map, and a numerical b
 The rates on 1 and 2 local Dask workers, and the baseline on the same grid.
 
 * scaling: one UR5e capability map (``--scaling-step``, 16 orientations) on a LocalCluster of
-  1 and then 2 worker processes (one thread each), the cluster warmed by a small map first;
-  target: >= 1.7x from 1 to 2 workers;
+  1 and then 2 worker processes (one thread each), the cluster warmed by a small map first, the
+  best of ``--repeats`` runs on each (a run is a few seconds: one busy moment of another process
+  would otherwise decide the ratio); target: >= 1.7x from 1 to 2 workers;
 * the 10^6-sample map: the box (-1, -1, -0.6)-(1, 1, 1.2) m at 0.05 m (57600 voxels) times
   18 orientations (1.04 M samples) on 2 workers; target: <= 60 s;
 * baseline: roboticstoolbox-python ``ik_LM`` (one call per sample, joint limits on, from the
@@ -32,6 +33,21 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 BOX = (-1.0, -1.0, -0.6, 1.0, 1.0, 1.2)
+
+
+def _cpu_ticks():
+    """Return the machine's CPU time so far in ticks: ``(all, idle + iowait)``."""
+    with open('/proc/stat') as f:
+        v = [int(x) for x in f.readline().split()[1:]]
+    return sum(v), v[3] + v[4]
+
+
+def busy_cores(seconds=2.0):
+    """Return how many cores other processes kept busy over ``seconds`` (this one sleeps)."""
+    total0, idle0 = _cpu_ticks()
+    time.sleep(seconds)
+    total1, idle1 = _cpu_ticks()
+    return os.cpu_count() * (1.0 - (idle1 - idle0) / max(total1 - total0, 1))
 
 
 def timed_map(chain, step, orientations, client):
@@ -82,8 +98,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--scaling-step', type=float, default=0.1)
     ap.add_argument('--rtb-samples', type=int, default=5000)
+    ap.add_argument('--repeats', type=int, default=3)
     ap.add_argument('--out', default=str(ROOT / 'bench' / 'RESULTS.md'))
     args = ap.parse_args()
+    busy_before = busy_cores()
     chain = load_urdf(str(ROOT / 'urdf' / 'ur5e.urdf'))
     rows = []
     rate = {}
@@ -91,7 +109,8 @@ def main():
         client = connect(workers=workers)
         try:
             reachability_map(chain, BOX, 0.4, 4, client=client)  # workers load the kernels
-            m, secs = timed_map(chain, args.scaling_step, 16, client)
+            runs = [timed_map(chain, args.scaling_step, 16, client) for _ in range(args.repeats)]
+            m, secs = min(runs, key=lambda run: run[1])
             rate[workers] = m.samples / secs
             rows.append(
                 f'scaling map, {workers} worker{"s" if workers > 1 else ""}'.ljust(34)
@@ -129,15 +148,17 @@ def main():
         verdict.append(
             '- baseline RTB ik_LM: skipped (roboticstoolbox not installed: run in .venv-bench)'
         )
-    load = os.getloadavg()[0]
+    shared = (
+        ' (the machine was shared: the numbers are low and noisy)' if busy_before >= 0.3 else ''
+    )
     text = '\n'.join(
         [
             '<!-- reach_map:begin -->',
             '## Reachability maps (bench/reach_map.py)',
             '',
             f'{datetime.date.today()}: ur5e, box {BOX} m, local Dask workers of one thread each; '
-            f'load average {load:.1f} on {os.cpu_count()} cores at the end (the machine was '
-            'shared: the numbers are low and noisy).',
+            f'{busy_before:.2f} of {os.cpu_count()} cores busy with other work just before the '
+            f'run{shared}; scaling: the best of {args.repeats} runs on each cluster.',
             '',
             '```',
             *lines,
