@@ -137,6 +137,8 @@ FALLBACK_NULL = 1e-4
 SPURIOUS_RANK = 1e-8
 SPURIOUS_NULL = 1e-10
 POLISH_ITERATIONS = 4
+# the pose error, relative to the arm's size, at which polishing stops: a few roundings of FK
+POLISH_DONE = 4e-15
 POLISH_FLAG = 1e-6
 
 _NO_REAL_ROOT, _DEGENERATE_B, _SINGULAR_LEADING = 1, 2, 3
@@ -574,18 +576,19 @@ def _error_size(c, err):
 @kernel
 def _polish(c, target, q):
     """Newton steps on the true chain's FK (module doc) on ``q`` (6,) in place; the total step."""
-    jac = np.empty((6, 6))
-    err = np.empty(6)
-    rhs = np.empty((6, 1))
-    step = np.empty((6, 1))
-    rp = np.empty(6, dtype=np.int64)
-    cp = np.empty(6, dtype=np.int64)
-    trial = np.empty(6)
+    work = np.empty(60)  # one block for the scratch arrays (an allocation each costs more)
+    jac = work[:36].reshape((6, 6))
+    err = work[36:42]
+    rhs = work[42:48].reshape((6, 1))
+    step = work[48:54].reshape((6, 1))
+    trial = work[54:60]
+    perm = np.empty(12, dtype=np.int64)
+    rp, cp = perm[:6], perm[6:]
     moved = 0.0
     _pose_error(c, q, target, jac, err)
     size = _error_size(c, err)
     for _ in range(POLISH_ITERATIONS):
-        if size <= 1e-15 * c[_C_SCALE]:
+        if size <= POLISH_DONE * c[_C_SCALE]:
             break
         if lu_complete(jac, rp, cp) < 1e-14:
             break  # a singular configuration: no Newton step
