@@ -381,6 +381,22 @@ class ReachMap:
         )
 
 
+def chunk_bounds(voxels, per, chunk_samples, threads):
+    """
+    Return the chunks' ``(start, stop)`` voxel ranges: at most ``chunk_samples`` samples each.
+
+    ``per`` samples per voxel.  The chunk count is rounded up to a multiple of ``threads`` (the
+    cluster's worker threads), at most one chunk per voxel, and the sizes differ by at most one
+    voxel, so that the last round of tasks keeps every worker busy: 17 chunks on 2 workers take
+    9 rounds, 18 of them also 9.
+    """
+    per_chunk = max(1, int(chunk_samples) // per)
+    count = -(-voxels // per_chunk)
+    count = max(1, min(voxels, -(-count // threads) * threads))
+    edges = [voxels * k // count for k in range(count + 1)]
+    return list(zip(edges[:-1], edges[1:]))
+
+
 def reachability_map(
     chain,
     box,
@@ -423,8 +439,10 @@ def reachability_map(
     )
     solve_batch(chain, probe, solver=solver, fixed_joints=fixed_joints or None)
     per = max(rotations.shape[0], 1)
-    size = max(1, int(chunk_samples) // per)
-    chunks = [centers[i:i + size] for i in range(0, centers.shape[0], size)]
+    threads = 1 if client is None else max(1, sum(client.nthreads().values()))
+    chunks = [
+        centers[a:b] for a, b in chunk_bounds(centers.shape[0], per, chunk_samples, threads)
+    ]
     if client is None:
         parts = []
         for k, chunk in enumerate(chunks):

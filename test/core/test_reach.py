@@ -316,3 +316,20 @@ def test_cli_writes_the_map_and_its_picture(urdf_dir, tmp_path, capsys):
         and m.urdf.endswith('ur5e.urdf')
     )
     assert png.stat().st_size > 10_000
+
+
+def test_chunks_are_within_the_sample_limit_and_a_multiple_of_the_workers():
+    from ik_core.reach import chunk_bounds
+
+    rng = np.random.default_rng(4)
+    for _ in range(300):
+        voxels, per = int(rng.integers(1, 20000)), int(rng.integers(1, 40))
+        limit, threads = int(rng.integers(per, 20000)), int(rng.integers(1, 9))
+        bounds = chunk_bounds(voxels, per, limit, threads)
+        assert bounds[0][0] == 0 and bounds[-1][1] == voxels
+        assert all(b0[1] == b1[0] for b0, b1 in zip(bounds, bounds[1:]))
+        sizes = [b - a for a, b in bounds]
+        assert min(sizes) >= 1 and max(sizes) - min(sizes) <= 1
+        assert max(sizes) * per <= limit
+        assert len(bounds) % threads == 0 or len(bounds) == voxels
+    assert len(chunk_bounds(8379, 16, 8192, 2)) == 18  # 17 before: 9 rounds on 2 workers
