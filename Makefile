@@ -36,9 +36,14 @@ run: warmup
 	@echo "== ik_node on the default robot (urdf/custom_3R_new.urdf): the seed target, every branch, a solver switch, pictures in out/"
 	$(PY) -m ik_node.demo
 
-# two workers: the ROS tests in order on one, the core tests shared out (see test/conftest.py)
-test: warmup
-	$(PY) -m pytest -q -n 2 --dist loadgroup test
+# the static checks (linters, doc links) need no kernels: they run while the warmup compiles on one
+# core; then two workers, the ROS tests in order on one, the core tests shared out (test/conftest.py)
+STATIC_TESTS := test/test_flake8.py test/test_pep257.py test/test_lint.py test/test_docs_links.py
+test: $(STAMP)
+	$(PY) -m ik_core warmup & warm=$$!; \
+	  $(PY) -m pytest -q $(STATIC_TESTS); static=$$?; \
+	  wait $$warm && test $$static -eq 0
+	$(PY) -m pytest -q -n 2 --dist loadgroup test $(addprefix --ignore=,$(STATIC_TESTS))
 
 # Benchmarks in a venv of their own (the peers are large and never needed by the package)
 $(BENCH_VENV)/.installed: setup.py setup.cfg
