@@ -177,3 +177,58 @@ def test_warmup_solves_a_batch_on_each_side_of_the_parallel_threshold(monkeypatc
     monkeypatch.setattr(warmup, 'prune_stale_caches', lambda: [])
     warmup.warmup(echo=lambda line: None)
     assert min(rows) < PARALLEL_MIN_ROWS <= max(rows)
+
+
+def test_warmup_paths_run_only_their_own_kind_of_solve(monkeypatch):
+    from ik_core import warmup
+
+    calls = []
+    one = {'3r': warmup.family_chains()['3r_generic']}
+    monkeypatch.setattr(warmup, 'family_chains', lambda: one)
+    monkeypatch.setattr(warmup, 'solve', lambda chain, target, **o: calls.append('single'))
+    monkeypatch.setattr(warmup, 'solve_batch', lambda chain, targets, **o: calls.append('batch'))
+    monkeypatch.setattr(warmup, 'prune_stale_caches', lambda: [])
+    warmup.warmup(echo=lambda line: None, paths=('single',))
+    assert set(calls) == {'single'}
+    calls.clear()
+    warmup.warmup(echo=lambda line: None, paths=('batch',))
+    assert set(calls) == {'batch'}
+
+
+def test_parallel_warmup_compiles_both_paths_at_once_then_loads_all_here(monkeypatch):
+    from ik_core import warmup
+
+    started, passes = [], []
+
+    class FakeProcess:
+
+        def __init__(self, argv, **kwargs):
+            started.append(argv)
+            self.returncode = 1 if argv[-1] == 'batch' else 0  # a failed process: compiled here
+
+        def wait(self):
+            return self.returncode
+
+    monkeypatch.setattr(warmup.subprocess, 'Popen', FakeProcess)
+    monkeypatch.setattr(
+        warmup, 'warmup', lambda echo=print, paths=warmup.PATHS: passes.append(paths)
+    )
+    monkeypatch.setattr(warmup, 'prune_stale_caches', lambda: [])
+    lines = []
+    warmup.parallel_warmup(echo=lines.append, jobs=2)
+    assert [argv[-3:] for argv in started] == [
+        ['1', '--paths', 'single'],
+        ['1', '--paths', 'batch'],
+    ]
+    assert passes == [warmup.PATHS]  # then every kernel once more in this process
+    assert any('batch warmup process exited 1' in line for line in lines)
+    started.clear()
+    warmup.parallel_warmup(echo=lines.append, jobs=1)
+    assert started == [] and passes == [warmup.PATHS, warmup.PATHS]
+
+
+def test_warmup_refuses_a_job_count_below_one(capsys):
+    from ik_core.cli import main as cli_main
+
+    assert cli_main(['warmup', '--jobs', '0']) == 2
+    assert '--jobs must be at least 1' in capsys.readouterr().err
