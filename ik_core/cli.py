@@ -95,21 +95,8 @@ def _parser():
     e.add_argument('--out', default='out', help='directory for the PNG files (default out/)')
     e.add_argument('--steps', type=int, default=50, help='control steps per segment (default 50)')
     e.add_argument('--solver', default='dual_quaternion', choices=['auto', *SOLVERS])
-    w = sub.add_parser(
+    sub.add_parser(
         'warmup', help='compile every kernel into the cache (make does this at install)'
-    )
-    w.add_argument(
-        '--jobs',
-        type=int,
-        default=None,
-        help='processes that compile at once: 2 (the default on two cores or more) or 1',
-    )
-    w.add_argument(
-        '--paths',
-        nargs='+',
-        choices=['single', 'batch'],
-        default=['single', 'batch'],
-        help='with --jobs 1: the kernels of single-target solves, of batches, or both',
     )
     from .plot import commands as plot_commands
 
@@ -146,15 +133,9 @@ def format_solution(chain, sol, why):
 def main(argv=None):
     args = _parser().parse_args(argv)
     if args.command == 'warmup':
-        from .warmup import parallel_warmup, warmup
+        from .warmup import warmup
 
-        if args.jobs is not None and args.jobs < 1:
-            print(f'ik_core warmup: --jobs must be at least 1, not {args.jobs}', file=sys.stderr)
-            return 2
-        if args.jobs == 1:
-            warmup(paths=tuple(args.paths))
-        else:
-            parallel_warmup(jobs=args.jobs)
+        warmup()
         return 0
     if args.command == 'experiment':
         from .experiments import dq_paper

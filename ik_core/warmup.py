@@ -11,21 +11,11 @@ single-target kernels), a batch of one row fewer than
 a path's chunks use) and a batch of that many (their threaded copies), each with and
 without joint limits, including limits wider than one turn.
 The cache directory is :data:`ik_core.numerics.jit.CACHE_DIR`.
-
-numba compiles on one thread, and the single-target path and the batch paths compile mostly
-different specializations, so :func:`parallel_warmup` (the command's default on a machine with
-two cores or more) compiles the two paths in two processes at once, then loads every kernel in
-this one to check that none is missing (a cold cache: 192 against about 280 s on this 2-core
-machine).  numba writes each cache file atomically, so the two may compile a shared kernel
-both without harm.
 """
 
 from __future__ import annotations
 
-import os
 import shutil
-import subprocess
-import sys
 import time
 
 import numpy as np
@@ -98,16 +88,11 @@ def prune_stale_caches(now=None):
     return removed
 
 
-# the two halves of the work, run in processes of their own by parallel_warmup
-PATHS = ('single', 'batch')
-
-
-def warmup(echo=print, paths=PATHS):
+def warmup(echo=print):
     """
     Solve on every family chain with every solver that supports it.
 
-    ``paths``: ``'single'`` solves one target (the single-target kernels), ``'batch'`` two
-    batches (the batch kernels' serial and threaded copies).  Returns the seconds it took.
+    Returns the seconds it took.
     """
     for old in prune_stale_caches():
         echo(f'  removed the stale kernel cache {old}')
@@ -120,52 +105,12 @@ def warmup(echo=print, paths=PATHS):
         for name in SOLVERS:
             try:
                 for limits in (True, False):
-                    if 'single' in paths:
-                        solve(chain, targets[0], solver=name, respect_limits=limits)
-                    if 'batch' in paths:
-                        solve_batch(chain, targets[1:], solver=name, respect_limits=limits)
-                        solve_batch(chain, targets, solver=name, respect_limits=limits)
+                    solve(chain, targets[0], solver=name, respect_limits=limits)
+                    solve_batch(chain, targets[1:], solver=name, respect_limits=limits)
+                    solve_batch(chain, targets, solver=name, respect_limits=limits)
             except UnsupportedChain:
                 continue
             echo(f'  {family:20s} {name}')
     took = time.perf_counter() - start
     echo(f'kernels compiled or loaded in {took:.1f} s (cache: {CACHE_DIR})')
-    return took
-
-
-def default_jobs():
-    """Return the processes :func:`parallel_warmup` uses by default: 2, or 1 on one core."""
-    return 2 if (os.cpu_count() or 1) >= 2 else 1
-
-
-def parallel_warmup(echo=print, jobs=None):
-    """
-    Compile the single-target and the batch paths in two processes, then load all here.
-
-    ``jobs`` 1 (or one core): :func:`warmup` in this process only.  A process that fails
-    changes nothing but the time: this process's pass compiles whatever is missing.  Returns
-    the seconds it took.
-    """
-    jobs = default_jobs() if jobs is None else jobs
-    if jobs < 2:
-        return warmup(echo)
-    start = time.perf_counter()
-    for old in prune_stale_caches():
-        echo(f'  removed the stale kernel cache {old}')
-    procs = [
-        subprocess.Popen(
-            [sys.executable, '-m', 'ik_core', 'warmup', '--jobs', '1', '--paths', path],
-            stdout=subprocess.DEVNULL,
-        )
-        for path in PATHS
-    ]
-    for path, proc in zip(PATHS, procs):
-        if proc.wait() != 0:
-            echo(f'  the {path} warmup process exited {proc.returncode}: compiling here')
-    echo(f'  the single-target and batch paths compiled in {time.perf_counter() - start:.1f} s')
-    warmup(lambda line: None if line.startswith('kernels compiled') else echo(line))
-    took = time.perf_counter() - start
-    echo(
-        f'kernels compiled or loaded in {took:.1f} s (cache: {CACHE_DIR}; {len(PATHS)} processes)'
-    )
     return took
