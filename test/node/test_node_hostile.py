@@ -110,16 +110,20 @@ def test_extreme_paths_are_refused_whole_with_a_reason(hostile):
     for what, msg in cases + [(f'garbage {i}', g) for i, g in enumerate(garbage)]:
         n_traj = len(client.trajectories)
         base = sum(v for k, v in counters(client).items() if k.startswith('paths rejected: '))
-        client.pubs[Path].publish(msg)
-        done = spin_until(
-            client.executor,
-            lambda: (
-                len(client.trajectories) > n_traj
-                or sum(v for k, v in counters(client).items() if k.startswith('paths rejected: '))
-                > base
-            ),
-            20.0,
-        )
+
+        def answered(n_traj=n_traj, base=base):
+            rejected = counters(client).items()
+            return len(client.trajectories) > n_traj or (
+                sum(v for k, v in rejected if k.startswith('paths rejected: ')) > base
+            )
+
+        # a message may be lost on its way (one CI run had no answer in 20 s): sent again after
+        # 5 s without one
+        for _ in range(4):
+            client.pubs[Path].publish(msg)
+            done = spin_until(client.executor, answered, 5.0)
+            if done:
+                break
         assert done, what
         outcomes += 1
     c = counters(client)
