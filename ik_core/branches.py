@@ -654,9 +654,10 @@ def finalize(
     bits = np.ascontiguousarray(cand.flags, dtype=np.int64)
     N = q.shape[0]
     targets = np.asarray(targets, dtype=np.float64)
-    is_pose = targets.ndim == 3
-    if is_pose and check >= 0:
-        is_pose = check  # the FK check's mode (CHECK_*) of the family's plan
+    # the FK check's mode (CHECK_*): a pose target's is the family plan's when it names one
+    is_pose = CHECK_POSE if targets.ndim == 3 else CHECK_POINT
+    if targets.ndim == 3 and check >= 0:
+        is_pose = check
     if targets.ndim == 3:
         poses = np.ascontiguousarray(targets)
     else:

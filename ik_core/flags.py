@@ -21,7 +21,7 @@ import functools
 
 import numpy as np
 
-from .numerics.jit import kernel
+from .numerics.jit import inline_kernel
 
 # the FK check's modes (model.poe_kernel.fk_residual's ``is_pose``): the tool point, the whole
 # pose, or
@@ -36,9 +36,13 @@ POLISHED = 64
 _JOINT_FREE_SHIFT = 8
 
 
-@kernel
+@inline_kernel
 def joint_free_flag(i):
-    """Bit for "joint i (0-based) is free at this branch"."""
+    """
+    Bit for "joint i (0-based) is free at this branch".
+
+    Inlined into the kernels; Python code (no compile) shifts ``1`` by ``_JOINT_FREE_SHIFT + i``.
+    """
     return 1 << (_JOINT_FREE_SHIFT + i)
 
 
@@ -59,7 +63,7 @@ def flag_names(bits: int, n: int) -> frozenset:
     if bits & POLISHED:
         names.add('polished')
     for i in range(n):
-        if bits & joint_free_flag(i):
+        if bits & (1 << (_JOINT_FREE_SHIFT + i)):
             names.add(f'joint{i + 1}_free')
     return frozenset(names)
 

@@ -23,7 +23,8 @@ The packed array (``blob``), float64::
     [0] family code   [1] n      [2] candidate rows   [3] output rows R   [4] limit mode
     [5] FK tolerance  [6] the far limit (FAR_FACTOR × reach bound + tolerance)
     [7:10] r1 (joint 1's axis point)   [10] the number of constants m
-    [11] the FK check of a pose target (``CHECK_POSE``, or the family's ``KernelPlan.check``)
+    [11] the FK check: a pose target's (``CHECK_POSE``, or the family's ``KernelPlan.check``), or
+         ``CHECK_POINT``
     [12] 1: the family solves the reversed chain (tool to base) for the inverse target, else 0
     [13:13+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
     limits (n, 2), each C-ordered
@@ -119,7 +120,7 @@ def solve_point_into(blob, point, out):
         return -1
     pose = np.zeros((4, 4))
     pose[0, 3], pose[1, 3], pose[2, 3] = point[0], point[1], point[2]
-    return _solve_into(blob, pose, CHECK_POINT, out)
+    return _solve_into(blob, pose, int(blob[11]), out)  # CHECK_POINT, as a pose's mode: one copy
 
 
 @kernel
@@ -169,6 +170,8 @@ class SinglePlan:
         far = FAR_FACTOR * reach_bound(chain) + tolerance
         consts = np.asarray(kernel_plan.consts, dtype=np.float64).ravel()
         check = CHECK_POSE if kernel_plan.check < 0 else kernel_plan.check
+        if not is_pose:
+            check = CHECK_POINT
         head = [
             kernel_plan.code,
             n,

@@ -10,7 +10,13 @@ from __future__ import annotations
 
 import math
 
-from ..numerics.jit import kernel
+from ..numerics.jit import inline_kernel, kernel
+
+
+@inline_kernel
+def vec_at(c, i):
+    """Return the 3-vector ``(c[i], c[i + 1], c[i + 2])`` of a flat float array."""
+    return (c[i], c[i + 1], c[i + 2])
 
 
 @kernel

@@ -1,8 +1,9 @@
 """
 The one place where ik_core's kernels are compiled: numba settings, the cache, threads.
 
-Every kernel is decorated with :func:`kernel` (one target, scalar arithmetic) or
-:func:`parallel_kernel` (a ``prange`` loop over a batch of targets).  Both are
+Every kernel is decorated with :func:`kernel` (one target, scalar arithmetic),
+:func:`parallel_kernel` (a ``prange`` loop over a batch of targets) or :func:`inline_kernel` (a
+small accessor inlined into its callers).  The first two are
 ``numba.njit(cache=True)``: the machine code is written to a cache on first use and
 loaded from it by later processes (``python -m ik_core warmup`` fills it at install).
 
@@ -49,8 +50,8 @@ _PACKAGE = Path(__file__).resolve().parents[1]
 # a module defines compiled code when it decorates or wraps a function with one of this module's
 # compilers, or uses numba itself
 _DEFINES_KERNELS = re.compile(
-    r'^[ \t]*@(kernel|parallel_kernel|batch_kernel)\b'
-    r'|[=(][ \t]*(kernel|parallel_kernel|batch_kernel)\('
+    r'^[ \t]*@(kernel|parallel_kernel|batch_kernel|inline_kernel)\b'
+    r'|[=(][ \t]*(kernel|parallel_kernel|batch_kernel|inline_kernel)\('
     r'|^[ \t]*(import numba|from numba)',
     re.M,
 )
@@ -146,6 +147,19 @@ _OPTIONS = {'cache': True, 'nogil': True, 'error_model': 'numpy', 'boundscheck':
 def kernel(fn):
     """Compile a function with ``numba.njit`` as a scalar kernel: cached, releasing the GIL."""
     return numba.njit(**_OPTIONS)(fn)
+
+
+def inline_kernel(fn):
+    """
+    Compile a small helper that numba inlines into every kernel that calls it.
+
+    For accessors such as "the 3-vector at offset i of a constants array": a kernel is compiled
+    once per argument type, and numba types a constant int argument as that very number, so a
+    helper called with twelve different constant offsets would be compiled (and cached) twelve
+    times.  Inlined at numba's IR level, it is compiled as part of its callers, with its
+    constants folded in.  It has no cache entry of its own.
+    """
+    return numba.njit(inline='always', nogil=True, error_model='numpy', boundscheck=False)(fn)
 
 
 def parallel_kernel(fn):

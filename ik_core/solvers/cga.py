@@ -128,10 +128,11 @@ from .spherical_wrist import (
 )
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.angles import wrap
-from ..geometry.vec3 import cross, dot, norm, rotate, sub
+from ..geometry.vec3 import cross, dot, norm, rotate, sub, vec_at
 from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
-from ..numerics.jit import kernel
+from ..numerics.jit import inline_kernel, kernel
+from ..subproblems import PK_TOL
 from ..subproblems.pk1_point_registration import pk1_rotate_onto_one
 
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a
@@ -228,14 +229,9 @@ def cga_model(chain) -> CgaModel:
 # -------------------------------------------------------------------------------------------
 # kernels
 @kernel
-def _v(c, i):
-    return (c[i], c[i + 1], c[i + 2])
-
-
-@kernel
 def target_circle_one(c, p):
     """C_B = Orb_ω1(p_d): ``(b, ρB, e1, e2)`` — centre, radius and the in-plane frame of its φ."""
-    w1, r1 = _v(c, _K_W1), _v(c, _K_R1)
+    w1, r1 = vec_at(c, _K_W1), vec_at(c, _K_R1)
     d = sub(p, r1)
     h = dot(w1, d)
     b = (r1[0] + h * w1[0], r1[1] + h * w1[1], r1[2] + h * w1[2])
@@ -263,8 +259,8 @@ def restrictions_one(c, b, rho, e1, e2, out):
     Row k < 3 is component k of ``ℓ(Σ_A(θ2))``, row 3 + k of ``ℓ(Π_A(θ2))`` (module docstring).
     """
     rb2 = c[_K_R2], c[_K_R2 + 1], c[_K_R2 + 2]
-    ac, as_, a1 = _v(c, _K_AC), _v(c, _K_AS), _v(c, _K_A1)
-    nc, ns, n1 = _v(c, _K_NC), _v(c, _K_NS), _v(c, _K_N1)
+    ac, as_, a1 = vec_at(c, _K_AC), vec_at(c, _K_AS), vec_at(c, _K_A1)
+    nc, ns, n1 = vec_at(c, _K_NC), vec_at(c, _K_NS), vec_at(c, _K_N1)
     d1 = sub(a1, b)  # a - b = ac c2 + as s2 + d1
     br = sub(b, rb2)
     # ℓ_S
@@ -280,7 +276,7 @@ def restrictions_one(c, b, rho, e1, e2, out):
     out[5, 0], out[5, 1], out[5, 2] = dot(nc, br), dot(ns, br), dot(n1, br) - c[_K_NA]
 
 
-@kernel
+@inline_kernel
 def _col(L, row0, j):
     return (L[row0, j], L[row0 + 1, j], L[row0 + 2, j])
 
@@ -314,7 +310,7 @@ def meet_conic_one(M):
     return q[0, 0], q[0, 1], q[1, 1], q[0, 2], q[1, 2], q[2, 2]
 
 
-@kernel
+@inline_kernel
 def _affine_at(L, row, c2, s2):
     return L[row, 0] * c2 + L[row, 1] * s2 + L[row, 2]
 
@@ -328,10 +324,10 @@ def _joint_angles(c, p, b, rho, e1, e2, phi, th2, out_q, row):
         b[1] + rho * (cp * e1[1] + sp * e2[1]),
         b[2] + rho * (cp * e1[2] + sp * e2[2]),
     )
-    r2, r3 = _v(c, _K_R2), _v(c, _K_R3)
-    y = rotate(_v(c, _K_W2), -th2, sub(x, r2))
+    r2, r3 = vec_at(c, _K_R2), vec_at(c, _K_R3)
+    y = rotate(vec_at(c, _K_W2), -th2, sub(x, r2))
     y = (y[0] + r2[0] - r3[0], y[1] + r2[1] - r3[1], y[2] + r2[2] - r3[2])
-    th3 = pk1_rotate_onto_one(_v(c, _K_W3), sub(_v(c, _K_P), r3), y)[0]
+    th3 = pk1_rotate_onto_one(vec_at(c, _K_W3), sub(vec_at(c, _K_P), r3), y, PK_TOL)[0]
     out_q[row, 0] = -phi if rho > 0.0 else 0.0
     out_q[row, 1] = th2
     out_q[row, 2] = th3

@@ -86,9 +86,9 @@ from ..geometry.dual_quaternions import (
 )
 from ..geometry.plucker import dq_transform_line_one
 from ..geometry.quaternions import pure_one, quat_mul_one
-from ..geometry.vec3 import add, cross, div, dot, norm, scale, sub
+from ..geometry.vec3 import add, cross, div, dot, norm, scale, sub, vec_at
 from ..model.families import classify_chain, SPHERICAL_WRIST
-from ..numerics.jit import kernel
+from ..numerics.jit import inline_kernel, kernel
 from ..subproblems._common import as_batch, sqrt_snapped_one
 from ..subproblems.pk2_two_axes import pk2_plane_terms_one
 
@@ -165,11 +165,6 @@ def vr(a, b):
     """``VR{a ∘ b}`` of two pure quaternions (3-tuples): ``a × b``."""
     p = quat_mul_one(pure_one(a), pure_one(b))
     return (p[0], p[1], p[2])
-
-
-@kernel
-def _c3(c, i):
-    return (c[i], c[i + 1], c[i + 2])
 
 
 @kernel
@@ -261,13 +256,13 @@ def new_subproblem_3r_one(c, B, out_q, out_flags):
     a key of :data:`REASONS` (for C_y missing the sphere: the target's nearest and farthest
     distance from the circle that D sweeps about axis 1).
     """
-    w1, w2, w3 = _c3(c, _C_W1), _c3(c, _C_W2), _c3(c, _C_W3)
-    pb1, D, u = _c3(c, _C_PB1), _c3(c, _C_D), _c3(c, _C_U)
+    w1, w2, w3 = vec_at(c, _C_W1), vec_at(c, _C_W2), vec_at(c, _C_W3)
+    pb1, D, u = vec_at(c, _C_PB1), vec_at(c, _C_D), vec_at(c, _C_U)
     for s in range(4):
         out_q[s, 0] = out_q[s, 1] = out_q[s, 2] = np.nan
         out_flags[s] = 0
-    r1, r2 = norm(sub(B, pb1)), norm(sub(B, _c3(c, _C_PB2)))
-    C_a, C_b, ok_c = trilaterate_one(pb1, r1, _c3(c, _C_PB2), r2, D, c[_C_UNORM])
+    r1, r2 = norm(sub(B, pb1)), norm(sub(B, vec_at(c, _C_PB2)))
+    C_a, C_b, ok_c = trilaterate_one(pb1, r1, vec_at(c, _C_PB2), r2, D, c[_C_UNORM])
     any_t = False
     for jc in range(2):
         C = C_a if jc == 0 else C_b
@@ -306,7 +301,7 @@ def dq_3r_candidates(consts, target, out_q, out_flags):
     return new_subproblem_3r_one(consts, B, out_q, out_flags)
 
 
-@kernel
+@inline_kernel
 def _line(c, i):
     return (c[i], c[i + 1], c[i + 2], c[i + 3], c[i + 4], c[i + 5])
 
@@ -325,14 +320,14 @@ def wrist_one(c, target, q_dm, q123, flags123, out_q, out_flags):
             out_q[j, k] = np.nan
     if not (q123[0] == q123[0] and q123[1] == q123[1] and q123[2] == q123[2]):
         return
-    w4, w5, w6, A = _c3(c, _S_W4), _c3(c, _S_W5), _c3(c, _S_W6), _c3(c, _S_A)
+    w4, w5, w6, A = vec_at(c, _S_W4), vec_at(c, _S_W5), vec_at(c, _S_W6), vec_at(c, _S_A)
     k6_home = _line(c, _S_K6)
     q_123 = dq_mul_one(
         dq_mul_one(
-            dq_from_screw_one(_c3(c, _C_W1), _c3(c, _C_PB1), q123[0], 0.0),
-            dq_from_screw_one(_c3(c, _C_W2), _c3(c, _S_P2), q123[1], 0.0),
+            dq_from_screw_one(vec_at(c, _C_W1), vec_at(c, _C_PB1), q123[0], 0.0),
+            dq_from_screw_one(vec_at(c, _C_W2), vec_at(c, _S_P2), q123[1], 0.0),
         ),
-        dq_from_screw_one(_c3(c, _C_W3), _c3(c, _S_P3), q123[2], 0.0),
+        dq_from_screw_one(vec_at(c, _C_W3), vec_at(c, _S_P3), q123[2], 0.0),
     )
     # the target's axis-6 line moved back by q̂_123 (eq. (6)); only its direction is used: a point
     # difference B6 - A would carry the position step's residual (w reached to 1e-6 m on a 1000 m
@@ -385,7 +380,7 @@ def dq_spherical_wrist_candidates(consts, target, out_q, out_flags):
     q3 = np.empty((4, 3))
     f3 = np.empty(4, dtype=np.int64)
     reason, d0, d1 = new_subproblem_3r_one(
-        consts, dq_transform_point_one(q_dm, _c3(consts, _S_A)), q3, f3
+        consts, dq_transform_point_one(q_dm, vec_at(consts, _S_A)), q3, f3
     )
     for k in range(4):
         wrist_one(

@@ -99,8 +99,8 @@ import math
 
 import numpy as np
 
-from ..flags import DOUBLE_ROOT, POLISHED
-from ..geometry.vec3 import add, cross, dot, norm, rotate_cs, scale, sub
+from ..flags import CHECK_POSE, DOUBLE_ROOT, POLISHED
+from ..geometry.vec3 import add, cross, dot, norm, rotate_cs, scale, sub, vec_at
 from ..numerics.complete_pivoting import (
     lu_complete,
     lu_solve_complete,
@@ -109,7 +109,7 @@ from ..numerics.complete_pivoting import (
 )
 from ..numerics.hessenberg_qr import real_eigenvalues
 from ..numerics.householder import householder_qr, qr_least_squares
-from ..numerics.jit import kernel
+from ..numerics.jit import inline_kernel, kernel
 from ..subproblems import pk1_rotate_onto_one
 
 CANDIDATE_ROWS = 32
@@ -167,12 +167,7 @@ def reason_text(code, d0, d1):
     return REASONS[code].format(d0, d1) if code else ''
 
 
-@kernel
-def _vec(c, i):
-    return (c[i], c[i + 1], c[i + 2])
-
-
-@kernel
+@inline_kernel
 def _row_vec(a, i):
     return (a[i, 0], a[i, 1], a[i, 2])
 
@@ -225,7 +220,7 @@ def _sequence(c, target, hh, rr):
                 + target[i, 1] * c[_C_MR + 3 * j + 1]
                 + target[i, 2] * c[_C_MR + 3 * j + 2]
             )
-    tm = _vec(c, _C_MT)
+    tm = vec_at(c, _C_MT)
     tg = (
         target[0, 3] - dot(_row_vec(g, 0), tm),
         target[1, 3] - dot(_row_vec(g, 1), tm),
@@ -234,7 +229,7 @@ def _sequence(c, target, hh, rr):
     s = int(c[_C_SHIFT])
     for i in range(6):
         k = (s + i) % 6
-        h, r = _vec(c, _C_AXES + 3 * k), _vec(c, _C_POINTS + 3 * k)
+        h, r = vec_at(c, _C_AXES + 3 * k), vec_at(c, _C_POINTS + 3 * k)
         if k < s:  # the line G⁻¹(line k): R_Gᵀ h, R_Gᵀ (r - t_G)
             d = sub(r, tg)
             h = (
@@ -536,7 +531,7 @@ def _pose_error(c, q, target, jac, err):
     r0, r1, r2 = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
     t = (0.0, 0.0, 0.0)
     for i in range(6):
-        h, r = _vec(c, _C_AXES + 3 * i), _vec(c, _C_POINTS + 3 * i)
+        h, r = vec_at(c, _C_AXES + 3 * i), vec_at(c, _C_POINTS + 3 * i)
         o = add((dot(r0, r), dot(r1, r), dot(r2, r)), t)
         jac[0, i], jac[1, i], jac[2, i] = o
         jac[3, i], jac[4, i], jac[5, i] = dot(r0, h), dot(r1, h), dot(r2, h)
@@ -547,7 +542,7 @@ def _pose_error(c, q, target, jac, err):
         r0 = rotate_cs(h, ci, -si, r0)
         r1 = rotate_cs(h, ci, -si, r1)
         r2 = rotate_cs(h, ci, -si, r2)
-    tm = _vec(c, _C_MT)
+    tm = vec_at(c, _C_MT)
     p = add((dot(r0, tm), dot(r1, tm), dot(r2, tm)), t)
     err[0], err[1], err[2] = target[0, 3] - p[0], target[1, 3] - p[1], target[2, 3] - p[2]
     # R = R_acc R_M: column j of R is R_acc (column j of R_M); the rotation error ω with
@@ -789,7 +784,8 @@ def general_constants(chain, shift) -> np.ndarray:
     """
     Return the kernel's constants for a 6R chain and arrangement ``shift``.
 
-    GENERAL_CONSTS floats.
+    GENERAL_CONSTS floats, read-only: the kernels are compiled for the read-only constants the
+    pipeline passes (one compiled copy).
     """
     out = np.concatenate(
         [
@@ -803,6 +799,7 @@ def general_constants(chain, shift) -> np.ndarray:
         ]
     )
     assert out.shape == (GENERAL_CONSTS,)
+    out.setflags(write=False)
     return out
 
 
@@ -837,7 +834,8 @@ def probe_arrangement(chain, shift, probes=PROBES):
             if (
                 row[0] == row[0]
                 and np.max(np.abs(np.angle(np.exp(1j * (row - q))))) < 1e-6
-                and fk_residual(a.axes, a.points, a.home, row, target, True) < 1e-9 * chain.scale
+                and fk_residual(a.axes, a.points, a.home, row, target, CHECK_POSE)
+                < 1e-9 * chain.scale
             ):
                 found += 1
                 break

@@ -70,7 +70,7 @@ from .spherical_wrist import (
     wrist_subchain,
 )
 from ..flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE, DOUBLE_ROOT, joint_free_flag
-from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub
+from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub, vec_at
 from ..model.families import (
     classify_chain,
     GENERIC_3R,
@@ -148,11 +148,6 @@ def position_constants(axes, points, p0, family, c=None):
 
 
 @kernel
-def _at(c, i):
-    return (c[i], c[i + 1], c[i + 2])
-
-
-@kernel
 def _merged(theta_a, theta_b, free):
     """One solution where there are generically two (a tangent or a boundary), no free angle."""
     return theta_a == theta_a and theta_b != theta_b and not free
@@ -181,8 +176,8 @@ def intersecting_12_one(c, p, out_q, out_flags):
     ``(reason, detail0, detail1)``.
     """
     _clear(out_q, out_flags)
-    k1, k2, k3 = _at(c, _P_AXES), _at(c, _P_AXES + 3), _at(c, _P_AXES + 6)
-    r3, p0, cc = _at(c, _P_POINTS + 6), _at(c, _P_TOOL), _at(c, _P_C)
+    k1, k2, k3 = vec_at(c, _P_AXES), vec_at(c, _P_AXES + 3), vec_at(c, _P_AXES + 6)
+    r3, p0, cc = vec_at(c, _P_POINTS + 6), vec_at(c, _P_TOOL), vec_at(c, _P_C)
     delta = norm(sub(p, cc))
     _, t3a, t3b, exact3, free3 = pk3_circle_sphere_one(k3, sub(p0, r3), sub(cc, r3), delta, PK_TOL)
     base = joint_free_flag(2) if free3 else 0
@@ -221,8 +216,8 @@ def intersecting_23_one(c, p, out_q, out_flags):
     As :func:`intersecting_12_one`.  PK3 gives the turn t with ``R(ω1, t) p_d = q1``: θ1 = -t.
     """
     _clear(out_q, out_flags)
-    k1, k2, k3 = _at(c, _P_AXES), _at(c, _P_AXES + 3), _at(c, _P_AXES + 6)
-    r1, p0, cc, delta = _at(c, _P_POINTS), _at(c, _P_TOOL), _at(c, _P_C), c[_P_SCALAR]
+    k1, k2, k3 = vec_at(c, _P_AXES), vec_at(c, _P_AXES + 3), vec_at(c, _P_AXES + 6)
+    r1, p0, cc, delta = vec_at(c, _P_POINTS), vec_at(c, _P_TOOL), vec_at(c, _P_C), c[_P_SCALAR]
     _, ta, tb, exact1, free1 = pk3_circle_sphere_one(k1, sub(p, r1), sub(cc, r1), delta, PK_TOL)
     base = joint_free_flag(0) if free1 else 0
     merged1 = _merged(ta, tb, free1)
@@ -260,9 +255,9 @@ def parallel_23_one(c, p, out_q, out_flags):
     As :func:`intersecting_12_one`.  SP4 gives the turn t with ``R(ω1, t) p_d = q1``: θ1 = -t.
     """
     _clear(out_q, out_flags)
-    k1, h, k3 = _at(c, _P_AXES), _at(c, _P_AXES + 3), _at(c, _P_AXES + 6)
-    r1, r2, r3 = _at(c, _P_POINTS), _at(c, _P_POINTS + 3), _at(c, _P_POINTS + 6)
-    p0, height = _at(c, _P_TOOL), c[_P_SCALAR]
+    k1, h, k3 = vec_at(c, _P_AXES), vec_at(c, _P_AXES + 3), vec_at(c, _P_AXES + 6)
+    r1, r2, r3 = vec_at(c, _P_POINTS), vec_at(c, _P_POINTS + 3), vec_at(c, _P_POINTS + 6)
+    p0, height = vec_at(c, _P_TOOL), c[_P_SCALAR]
     _, ta, tb, exact1, free1 = sp4_circle_plane_one(h, k1, sub(p, r1), height, PK_TOL)
     base = joint_free_flag(0) if free1 else 0
     merged1 = _merged(ta, tb, free1)

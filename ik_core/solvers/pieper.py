@@ -86,7 +86,7 @@ from ..geometry.angles import wrap
 from ..model.dh import standard_dh_from_chain
 from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
-from ..numerics.jit import kernel
+from ..numerics.jit import inline_kernel, kernel
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the
 # robot's size
@@ -248,7 +248,7 @@ def pieper_model(chain):
 
 # -------------------------------------------------------------------------------------------
 # kernels
-@kernel
+@inline_kernel
 def _affine(c, at, c3, s3):
     """Return the affine function stored at ``c[at:at+3]`` evaluated at (c3, s3)."""
     return c[at] * c3 + c[at + 1] * s3 + c[at + 2]

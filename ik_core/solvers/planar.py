@@ -31,7 +31,7 @@ import math
 import numpy as np
 
 from ..flags import DOUBLE_ROOT, joint_free_flag
-from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub
+from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub, vec_at
 from ..numerics.jit import kernel
 from ..subproblems import pk1_rotate_onto_one, pk3_circle_sphere_one, PK_TOL
 
@@ -64,11 +64,6 @@ def planar_constants(chain):
     out = np.concatenate([axes.ravel(), points.ravel(), p0, w0, chain.home[:3, :3].ravel()])
     assert out.shape == (PLANAR_CONSTS,)
     return out
-
-
-@kernel
-def _at(c, i):
-    return (c[i], c[i + 1], c[i + 2])
 
 
 @kernel
@@ -115,11 +110,11 @@ def clear_rows(out_q, out_flags):
 def planar_2r(consts, target, out_q, out_flags):
     """Family kernel (registry signature): 2R planar, the target's translation; 2 rows (n = 2)."""
     clear_rows(out_q, out_flags)
-    k1, k2 = _at(consts, _C_AXES), _at(consts, _C_AXES + 3)
-    r1, r2 = _at(consts, _C_POINTS), _at(consts, _C_POINTS + 3)
+    k1, k2 = vec_at(consts, _C_AXES), vec_at(consts, _C_AXES + 3)
+    r1, r2 = vec_at(consts, _C_POINTS), vec_at(consts, _C_POINTS + 3)
     p = (target[0, 3], target[1, 3], target[2, 3])
     t1a, t2a, fa, t1b, t2b, fb, exact, dist = parallel_pair(
-        k1, r1, k2, r2, _at(consts, _C_TOOL), p, 0, 1
+        k1, r1, k2, r2, vec_at(consts, _C_TOOL), p, 0, 1
     )
     out_q[0, 0], out_q[0, 1], out_flags[0] = t1a, t2a, fa
     out_q[1, 0], out_q[1, 1], out_flags[1] = t1b, t2b, fb
@@ -134,7 +129,7 @@ def tool_angle(consts, target):
     For ``M = R_target R0ᵀ``, ``trace(R(n, Φ)ᵀ M) = cos Φ (tr M - nᵀMn) + sin Φ nᵀv + nᵀMn``
     with ``v = (M32 - M23, M13 - M31, M21 - M12)``: largest at ``Φ = atan2(nᵀv, tr M - nᵀMn)``.
     """
-    n = _at(consts, _C_AXES)
+    n = vec_at(consts, _C_AXES)
     M = np.zeros((3, 3))
     for i in range(3):
         for j in range(3):
@@ -154,10 +149,10 @@ def tool_angle(consts, target):
 def planar_3r(consts, target, out_q, out_flags):
     """Family kernel: 3R planar, the target's translation and tool angle; 2 rows (n = 3)."""
     clear_rows(out_q, out_flags)
-    n = _at(consts, _C_AXES)
-    k2, k3 = _at(consts, _C_AXES + 3), _at(consts, _C_AXES + 6)
-    r1, r2 = _at(consts, _C_POINTS), _at(consts, _C_POINTS + 3)
-    p0, w0 = _at(consts, _C_TOOL), _at(consts, _C_WRIST)
+    n = vec_at(consts, _C_AXES)
+    k2, k3 = vec_at(consts, _C_AXES + 3), vec_at(consts, _C_AXES + 6)
+    r1, r2 = vec_at(consts, _C_POINTS), vec_at(consts, _C_POINTS + 3)
+    p0, w0 = vec_at(consts, _C_TOOL), vec_at(consts, _C_WRIST)
     phi = tool_angle(consts, target)
     p = (target[0, 3], target[1, 3], target[2, 3])
     w = sub(p, rotate(n, phi, sub(p0, w0)))

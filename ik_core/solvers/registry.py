@@ -226,7 +226,11 @@ def run_candidates(plan: KernelPlan, targets):
     q = np.empty((N, plan.rows, n))
     flags = np.empty((N, plan.rows), dtype=np.int64)
     reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
-    family_candidates_batch(N, plan.code, plan.consts, poses, q, flags, reasons, details)
+    # read-only, as the single-target pipeline passes them (a slice of its frozen array): one
+    # compiled copy of every family kernel, not one per writeability
+    consts = np.asarray(plan.consts, dtype=np.float64).ravel().view()
+    consts.setflags(write=False)
+    family_candidates_batch(N, plan.code, consts, poses, q, flags, reasons, details)
     return q, flags, ReasonWords(plan.reason_text, reasons, details)
 
 

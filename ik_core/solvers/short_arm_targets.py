@@ -20,7 +20,7 @@ import math
 
 from ..geometry.vec3 import cross, dot, norm, rotate, sub
 from ..model.poe_kernel import poe_frame, rotation_error
-from ..numerics.jit import batch_kernel, kernel, prange
+from ..numerics.jit import batch_kernel, inline_kernel, kernel, prange
 
 # the families' codes in these kernels (short_arms.FAMILY_CODES maps the family names)
 PLANAR_2R_CODE, PLANAR_3R_CODE, YAW_PITCH_4_CODE, YAW_PITCH_5_CODE = 0, 1, 2, 3
@@ -39,7 +39,7 @@ def _write_pose(n, phi, R0, p, out):
     out[3, 3] = 1.0
 
 
-@kernel
+@inline_kernel
 def _rotation_product(A, B, r, c):
     """Entry (r, c) of A Bᵀ for (3, 3) arrays."""
     return A[r, 0] * B[c, 0] + A[r, 1] * B[c, 1] + A[r, 2] * B[c, 2]

@@ -32,10 +32,10 @@ import numpy as np
 
 from ..flags import DOUBLE_ROOT, joint_free_flag, WRIST_SINGULAR
 from ..geometry import perpendicular_unit, translation
-from ..geometry.vec3 import add, dot, mat_vec, rotate, rotate_cs
+from ..geometry.vec3 import add, dot, mat_vec, rotate, rotate_cs, vec_at
 from ..model.chain import Chain
 from ..model.families import classify_chain
-from ..numerics.jit import kernel
+from ..numerics.jit import inline_kernel, kernel
 from ..subproblems._common import PK_TOL, sqrt_snapped_one
 from ..subproblems.pk2_two_axes import pk2_plane_terms_one
 
@@ -115,20 +115,15 @@ def wrist_constants(chain: Chain, w) -> np.ndarray:
     return out
 
 
-@kernel
+@inline_kernel
 def _axis(c, j):
     return (c[_W_AXES + 3 * j], c[_W_AXES + 3 * j + 1], c[_W_AXES + 3 * j + 2])
 
 
 @kernel
-def _at(c, i):
-    return (c[i], c[i + 1], c[i + 2])
-
-
-@kernel
 def wrist_center_one(c, target):
     """``p_w = T_d M⁻¹ w`` for one pose ``target`` (4, 4)."""
-    return add(mat_vec(target, _at(c, _W_MINV_W)), (target[0, 3], target[1, 3], target[2, 3]))
+    return add(mat_vec(target, vec_at(c, _W_MINV_W)), (target[0, 3], target[1, 3], target[2, 3]))
 
 
 @kernel
@@ -156,19 +151,19 @@ def wrist_candidates_one(c, target, q123, flags123, out_q, out_flags):
             out_q[j, k] = np.nan
     if not (q123[0] == q123[0] and q123[1] == q123[1] and q123[2] == q123[2]):
         return
-    v6 = mat_vec(target, _at(c, _W_MW6))
-    vx = mat_vec(target, _at(c, _W_MX6))
+    v6 = mat_vec(target, vec_at(c, _W_MW6))
+    vx = mat_vec(target, vec_at(c, _W_MX6))
     for j in range(3):  # R123ᵀ = R3ᵀ R2ᵀ R1ᵀ: joint 1's turn undone first
         v6 = rotate(_axis(c, j), -q123[j], v6)
         vx = rotate(_axis(c, j), -q123[j], vx)
     w4, w5 = _axis(c, 3), _axis(c, 4)
     b, e, s2, w46, triple = c[_W_B], c[_W_E], c[_W_S2], c[_W_46], c[_W_TRIPLE]
-    d, f, g = dot(v6, w4), dot(v6, w5), dot(v6, _at(c, _W_N12))
+    d, f, g = dot(v6, w4), dot(v6, w5), dot(v6, vec_at(c, _W_N12))
     alpha, beta, m_sq = pk2_plane_terms_one(d, e, b, s2)
     gamma = sqrt_snapped_one((1.0 - m_sq) / s2, 1.0)
     two = gamma > 0.0
     rq = math.sqrt(max(1.0 - d * d, 0.0))  # |v6 ⟂ ω4|
-    x6, w6_x6 = _at(c, _W_X6), _at(c, _W_W6X6)
+    x6, w6_x6 = vec_at(c, _W_X6), vec_at(c, _W_W6X6)
     for j in range(2 if two else 1):
         G = gamma if j == 0 else -gamma
         th5 = math.atan2(

@@ -100,9 +100,9 @@ import numpy as np
 
 from ..flags import DOUBLE_ROOT, joint_free_flag, WRIST_SINGULAR
 from ..geometry import perpendicular_unit
-from ..geometry.vec3 import add, axpy, cross, dot, norm, rotate, scale, sub
+from ..geometry.vec3 import add, axpy, cross, dot, norm, rotate, scale, sub, vec_at
 from ..model.families import AXES_56_INTERSECTING
-from ..numerics.jit import kernel
+from ..numerics.jit import inline_kernel, kernel
 from ..subproblems import (
     pk1_rotate_onto_one,
     pk3_circle_sphere_one,
@@ -199,25 +199,20 @@ def kernel_plan(chain, family):
     return KernelPlan(code, three_parallel_constants(chain, family), CANDIDATE_ROWS, reason_text)
 
 
-@kernel
-def _at(c, i):
-    return (c[i], c[i + 1], c[i + 2])
-
-
-@kernel
+@inline_kernel
 def _axis(c, j):
-    return _at(c, _T_AXES + 3 * j)
+    return vec_at(c, _T_AXES + 3 * j)
 
 
-@kernel
+@inline_kernel
 def _point(c, j):
-    return _at(c, _T_POINTS + 3 * j)
+    return vec_at(c, _T_POINTS + 3 * j)
 
 
 @kernel
 def _target_rotation(c, target):
     """Return the rows of ``R_d R_Mᵀ`` (three vectors)."""
-    m0, m1, m2 = _at(c, _T_MR), _at(c, _T_MR + 3), _at(c, _T_MR + 6)
+    m0, m1, m2 = vec_at(c, _T_MR), vec_at(c, _T_MR + 3), vec_at(c, _T_MR + 6)
     d0 = (target[0, 0], target[0, 1], target[0, 2])
     d1 = (target[1, 0], target[1, 1], target[1, 2])
     d2 = (target[2, 0], target[2, 1], target[2, 2])
@@ -253,7 +248,7 @@ def _tangent(theta_a, theta_b, exact, free):
 @kernel
 def _theta1_theta5_intersecting(c, w, v, t1, t5, f15):
     """Step 3 for ``56_intersecting``: SP4 about axis 1 (θ1 = -τ), then axis 5; a reason code."""
-    h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
+    h, h1, h5, h6 = vec_at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
     _, ta, tb, exact1, free1 = sp4_circle_plane_one(
         h, h1, sub(w, _point(c, 0)), c[_T_OFFSET], PK_TOL
     )
@@ -280,7 +275,7 @@ def _theta1_theta5_intersecting(c, w, v, t1, t5, f15):
 @kernel
 def _theta1_theta5_skew(c, w, v, t1, t5, f15):
     """Step 3 for ``56_skew``: SP6 in (-θ1, θ5), equations (1) and (2) together; a reason code."""
-    h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
+    h, h1, h5, h6 = vec_at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
     r = sp6_two_circles_one(
         h,
         h,
@@ -317,7 +312,7 @@ def _elbow(c, pd, th1, th5, th6, a, b, flags, out_q, out_flags, row):
     )
     flags |= joint_free_flag(2) if free3 else 0
     flags |= DOUBLE_ROOT if _tangent(t3a, t3b, exact3, free3) else 0
-    u4 = _at(c, _T_U4)
+    u4 = vec_at(c, _T_U4)
     for m in range(2):
         th3 = t3a if m == 0 else t3b
         if th3 != th3:
@@ -340,9 +335,9 @@ def _branches(c, target, w, t1, t5, f15, out_q, out_flags):
 
     Returns the candidate rows and whether some elbow PK3 was exact.
     """
-    h, h1, h5, h6 = _at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
+    h, h1, h5, h6 = vec_at(c, _T_H), _axis(c, 0), _axis(c, 4), _axis(c, 5)
     r1, r2, r4, r5, r6 = _point(c, 0), _point(c, 1), _point(c, 3), _point(c, 4), _point(c, 5)
-    t_home, u4, u6 = _at(c, _T_MT), _at(c, _T_U4), _at(c, _T_U6)
+    t_home, u4, u6 = vec_at(c, _T_MT), vec_at(c, _T_U4), vec_at(c, _T_U6)
     a0, a1, a2 = _target_rotation(c, target)
     pd = (target[0, 3], target[1, 3], target[2, 3])
     row = 0
@@ -401,7 +396,7 @@ def _start(c, target):
     """``w = T_d M⁻¹ r6`` (step 1) and ``v = R_d R_Mᵀ h6`` (step 2), and empty (θ1, θ5) slots."""
     a0, a1, a2 = _target_rotation(c, target)
     pd = (target[0, 3], target[1, 3], target[2, 3])
-    w = add(_apply(a0, a1, a2, sub(_point(c, 5), _at(c, _T_MT))), pd)
+    w = add(_apply(a0, a1, a2, sub(_point(c, 5), vec_at(c, _T_MT))), pd)
     v = _apply(a0, a1, a2, _axis(c, 5))
     return w, v, np.full(4, np.nan), np.full(4, np.nan), np.zeros(4, dtype=np.int64)
 

@@ -39,7 +39,7 @@ import numpy as np
 
 from .planar import clear_rows, parallel_pair
 from ..flags import DOUBLE_ROOT, joint_free_flag
-from ..geometry.vec3 import add, dot, rotate, sub
+from ..geometry.vec3 import add, dot, rotate, sub, vec_at
 from ..numerics.jit import kernel
 from ..subproblems import pk1_rotate_onto_one, pk2_two_axes_one, PK_TOL, sp4_circle_plane_one
 
@@ -80,14 +80,9 @@ def yaw_pitch_constants(chain):
 
 
 @kernel
-def _at(c, i):
-    return (c[i], c[i + 1], c[i + 2])
-
-
-@kernel
 def _home_attitude(consts, target):
     """``R0 a``, ``a = R_targetᵀ k1``: the attitude asked, turned back to the home tool frame."""
-    k1 = _at(consts, _Y_AXES)
+    k1 = vec_at(consts, _Y_AXES)
     a = (
         target[0, 0] * k1[0] + target[1, 0] * k1[1] + target[2, 0] * k1[2],
         target[0, 1] * k1[0] + target[1, 1] * k1[1] + target[2, 1] * k1[2],
@@ -108,10 +103,10 @@ def _base_and_elbow(consts, p, phi, x, flags, out_q, out_flags, row0, n_joints, 
 
     Returns ``(base_exact, elbow_exact, offset, distance)``.
     """
-    k1, n = _at(consts, _Y_AXES), _at(consts, _Y_AXES + 3)
-    k3, k4 = _at(consts, _Y_AXES + 6), _at(consts, _Y_AXES + 9)
-    r1, r2 = _at(consts, _Y_POINTS), _at(consts, _Y_POINTS + 3)
-    r3, r4 = _at(consts, _Y_POINTS + 6), _at(consts, _Y_POINTS + 9)
+    k1, n = vec_at(consts, _Y_AXES), vec_at(consts, _Y_AXES + 3)
+    k3, k4 = vec_at(consts, _Y_AXES + 6), vec_at(consts, _Y_AXES + 9)
+    r1, r2 = vec_at(consts, _Y_POINTS), vec_at(consts, _Y_POINTS + 3)
+    r3, r4 = vec_at(consts, _Y_POINTS + 6), vec_at(consts, _Y_POINTS + 9)
     u = rotate(n, phi, sub(x, r4))
     height = dot(n, sub(r4, r1)) + dot(n, u)
     _, ta, tb, exact1, free1 = sp4_circle_plane_one(n, k1, sub(p, r1), height, PK_TOL)
@@ -145,11 +140,11 @@ def _base_and_elbow(consts, p, phi, x, flags, out_q, out_flags, row0, n_joints, 
 def yaw_pitch_4(consts, target, out_q, out_flags):
     """Family kernel (registry signature): the 4-joint arm, point and pitch; 4 rows."""
     clear_rows(out_q, out_flags)
-    k1, n = _at(consts, _Y_AXES), _at(consts, _Y_AXES + 3)
+    k1, n = vec_at(consts, _Y_AXES), vec_at(consts, _Y_AXES + 3)
     phi, exact_a, _ = pk1_rotate_onto_one(n, _home_attitude(consts, target), k1, PK_TOL)
     p = (target[0, 3], target[1, 3], target[2, 3])
     ex1, ex2, height, dist = _base_and_elbow(
-        consts, p, phi, _at(consts, _Y_TOOL), 0, out_q, out_flags, 0, 4, 0.0
+        consts, p, phi, vec_at(consts, _Y_TOOL), 0, out_q, out_flags, 0, 4, 0.0
     )
     if not exact_a:
         return YP_ATTITUDE, 1.0, 0.0
@@ -162,8 +157,9 @@ def yaw_pitch_4(consts, target, out_q, out_flags):
 def yaw_pitch_5(consts, target, out_q, out_flags):
     """Family kernel: the 5-joint arm, point, pitch and roll; 8 rows."""
     clear_rows(out_q, out_flags)
-    k1, n = _at(consts, _Y_AXES), _at(consts, _Y_AXES + 3)
-    k5, r5, p0 = _at(consts, _Y_AXES + 12), _at(consts, _Y_POINTS + 12), _at(consts, _Y_TOOL)
+    k1, n = vec_at(consts, _Y_AXES), vec_at(consts, _Y_AXES + 3)
+    k5, r5 = vec_at(consts, _Y_AXES + 12), vec_at(consts, _Y_POINTS + 12)
+    p0 = vec_at(consts, _Y_TOOL)
     r = pk2_two_axes_one(n, k5, _home_attitude(consts, target), k1, PK_TOL)
     p = (target[0, 3], target[1, 3], target[2, 3])
     any1, any2 = False, False

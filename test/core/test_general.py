@@ -164,6 +164,8 @@ def test_degenerate_theta3_shared_by_two_branches_by_the_fallback():
 def _kernel(chain, consts, target):
     out_q = np.empty((CANDIDATE_ROWS, 6))
     out_flags = np.empty(CANDIDATE_ROWS, dtype=np.int64)
+    consts = consts.view()
+    consts.setflags(write=False)  # as the pipeline passes them: the cached compiled copy
     reason = general_candidates(consts, target, out_q, out_flags)
     return reason, out_q[~np.isnan(out_q[:, 0])]
 
@@ -176,7 +178,7 @@ def test_degenerate_singular_leading_matrix_switches_the_variable():
     q = rng.uniform(-np.pi, np.pi, 6)
     q[(shift + 2) % 6] = DELTAS[0] + np.pi  # the sequence's θ3
     target = chain.fk(q)
-    only_first = general_constants(chain, shift)
+    only_first = general_constants(chain, shift).copy()
     only_first[49:52] = DELTAS[0]
     (code, ratio, _), _ = _kernel(chain, only_first, target)
     assert code == 3 and ratio < 1e-13, (code, ratio)

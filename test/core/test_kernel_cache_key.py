@@ -16,7 +16,8 @@ def test_every_module_that_defines_kernels_is_in_the_key():
     keyed = _relative(jit.kernel_sources())
     for path in PACKAGE.rglob('*.py'):
         text = path.read_text(encoding='utf-8')
-        if '@kernel' in text or '@batch_kernel' in text or '@parallel_kernel' in text:
+        decorators = ('kernel', 'batch_kernel', 'parallel_kernel', 'inline_kernel')
+        if any(f'@{d}' in text for d in decorators):
             assert str(path.relative_to(PACKAGE)) in keyed
 
 
