@@ -12,7 +12,9 @@ solver: per-call median and p99 µs (over the first ``--calls`` targets; ``--slo
 Python numerical peers), batched µs per target at the full N where the solver has a batch form (the
 best of 3 runs), the success rate (some returned solution reproduces the target within 1e-6 m and
 1e-6 rad, by *our* FK), mean branches found against the true count (the most any analytic solver
-found for that target), how often the generating configuration is among them, and the worst
+found for that target with a residual of at most ``EXACT`` = 1e-9: near a singular pose
+``general`` can also return a near-solution whose residual is only within the tolerance, which is
+not a branch the others miss), how often the generating configuration is among them, and the worst
 residual of the returned solutions. Numerical peers get the zero configuration and a random
 configuration as initial guesses (two rows). A peer that cannot solve a robot gets a row that says
 what happened.  The speed targets are printed as pass / falls-short lines from the same run (never
@@ -56,6 +58,7 @@ HOLDS = {'panda': (6, 0.5), 'iiwa14': (2, 0.5), 'gen3': (2, 0.5)}
 # search solvers
 RANDOM_ARM_SEEDS = (1, 2, 3)
 TOL = 1e-6
+EXACT = 1e-9  # a branch counted in the true count: exact to rounding, not only within TOL
 
 
 @dataclass
@@ -170,7 +173,7 @@ def ours(chain, targets, q_true, calls, fixed=None):
             lambda t: solve(chain, t, solver=name, respect_limits=False, fixed_joints=fixed).q,
             targets[:calls],
         )
-        counts = bat.count
+        counts = np.sum(np.nan_to_num(bat.residual, nan=np.inf) <= EXACT, axis=1)
         true = counts if true is None else np.maximum(true, counts)
         rows.append((name, per, us, batch_us, counts))
     return rows, true
