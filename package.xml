@@ -23,11 +23,13 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- reachability maps (python -m ik_core reach): dask.distributed -->
   <exec_depend>python3-distributed</exec_depend>
-  <!-- yourdfpy is on PyPI only: rosdep's pip key -->
-  <exec_depend>python3-yourdfpy-pip</exec_depend>
+  <!-- URDF parsing (ik_core.model.urdf_xml) -->
+  <exec_depend>python3-lxml</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-xdist</test_depend>
+  <!-- the tests' URDF oracle; on PyPI only: rosdep's pip key -->
+  <test_depend>python3-yourdfpy-pip</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <!-- the test that builds this package with colcon build in a scratch workspace -->
   <test_depend>python3-colcon-common-extensions</test_depend>

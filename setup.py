@@ -24,7 +24,8 @@ setup(
         ('share/' + PACKAGE + '/launch', glob('launch/*.py')),
     ],
     python_requires='>=3.10',
-    install_requires=['numpy', 'numba', 'scipy', 'yourdfpy'],
+    # lxml parses URDF (ik_core.model.urdf_xml); yourdfpy is the tests' URDF oracle
+    install_requires=['numpy', 'numba', 'scipy', 'lxml'],
     extras_require={
         'ros': ['ros-jazzy-rclpy', 'ros-jazzy-common-interfaces', 'ros-jazzy-rmw-fastrtps-cpp'],
         'plot': ['matplotlib'],
@@ -43,6 +44,7 @@ setup(
             'matplotlib',
             'pyyaml',
             'clifford',
+            'yourdfpy',
             'colcon-common-extensions',
             'dask[distributed]',
             'ros-jazzy-ament-flake8',

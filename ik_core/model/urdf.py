@@ -1,5 +1,7 @@
 """
-Load a revolute chain from URDF (through yourdfpy) into POE form.
+Load a revolute chain from URDF into POE form.
+
+The XML is parsed with lxml and its kinematic elements read by :mod:`ik_core.model.urdf_xml`.
 
 Conventions
 -----------
@@ -18,13 +20,13 @@ Conventions
 
 from __future__ import annotations
 
-import io
 import os
 from pathlib import Path
 
 import numpy as np
 
 from .chain import Chain
+from .urdf_xml import read_urdf_tree, UrdfTree
 from ..geometry import transform_inverse
 
 SUPPORTED_MOVING = ('revolute', 'continuous')
@@ -55,9 +57,8 @@ def _read_urdf_text(path_or_xml) -> tuple[bytes, str]:
     raise ValueError(f'load_urdf takes a path or URDF XML text, got {type(path_or_xml).__name__}')
 
 
-def _parse(text: bytes, label: str):
+def _parse(text: bytes, label: str) -> UrdfTree:
     from lxml import etree
-    import yourdfpy
 
     try:
         root = etree.fromstring(text, parser=etree.XMLParser(remove_blank_text=True))
@@ -66,19 +67,17 @@ def _parse(text: bytes, label: str):
     if root.tag != 'robot':
         raise ValueError(f'{label}: URDF root element must be <robot>, got <{root.tag}>')
     try:
-        return yourdfpy.URDF.load(io.BytesIO(text), build_scene_graph=False, load_meshes=False)
-    except Exception as e:  # yourdfpy raises assorted types on bad attribute values
-        raise ValueError(
-            f'{label}: yourdfpy could not read the URDF: {type(e).__name__}: {e}'
-        ) from None
+        return read_urdf_tree(root)
+    except ValueError as e:
+        raise ValueError(f'{label}: {e}') from None
 
 
 def _chain_joints(robot, base_link, tip_link, label):
     """Return the URDF joints from ``base_link`` down to ``tip_link``, in order."""
-    links = [lk.name for lk in robot.robot.links]
+    links = list(robot.links)
     link_set = set(links)
     parent_joint = {}
-    for j in robot.robot.joints:
+    for j in robot.joints:
         for role, lk in (('parent', j.parent), ('child', j.child)):
             if lk not in link_set:
                 raise ValueError(
@@ -91,7 +90,7 @@ def _chain_joints(robot, base_link, tip_link, label):
                 'a URDF must be a tree (closed loops are not allowed)'
             )
         parent_joint[j.child] = j
-    if not robot.robot.joints:
+    if not robot.joints:
         raise ValueError(f'{label}: the URDF has no joints')
     # Cycle check: walking up from any link must end at a root.
     for lk in links:
@@ -114,7 +113,7 @@ def _chain_joints(robot, base_link, tip_link, label):
             f"{label}: base_link '{base_link}' is not a link of the URDF (links: {links})"
         )
     children = {}
-    for j in robot.robot.joints:
+    for j in robot.joints:
         children.setdefault(j.parent, []).append(j.child)
     if tip_link is None:
         leaves, stack = [], [base_link]
@@ -180,28 +179,28 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
     T = np.eye(4)
     axes, points, names, limits = [], [], [], []
     for j in joints:
-        origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
+        origin = j.origin
         if not np.all(np.isfinite(origin)):
             raise ValueError(f"{label}: joint '{j.name}' has a non-finite <origin>")
         T = T @ origin
-        if j.type == 'fixed':
+        if j.kind == 'fixed':
             continue
-        if j.type in REJECTED_MOVING:
+        if j.kind in REJECTED_MOVING:
             why = (
                 ' (SCARA arms and other arms with a prismatic joint are out of scope: '
                 "ik_core's families are all-revolute)"
-                if j.type == 'prismatic'
+                if j.kind == 'prismatic'
                 else ''
             )
             raise ValueError(
-                f"{label}: joint '{j.name}' is {j.type}; only revolute and "
+                f"{label}: joint '{j.name}' is {j.kind}; only revolute and "
                 f'continuous joints are supported in the chain{why}'
             )
-        if j.type not in SUPPORTED_MOVING:
-            raise ValueError(f"{label}: joint '{j.name}' has unknown type '{j.type}'")
+        if j.kind not in SUPPORTED_MOVING:
+            raise ValueError(f"{label}: joint '{j.name}' has unknown type '{j.kind}'")
         if j.mimic is not None:
             raise ValueError(
-                f"{label}: joint '{j.name}' mimics joint '{j.mimic.joint}'; mimic joints inside "
+                f"{label}: joint '{j.name}' mimics joint '{j.mimic}'; mimic joints inside "
                 'the chain are not supported'
             )
         axis = np.asarray(j.axis if j.axis is not None else [1.0, 0.0, 0.0], dtype=float)
@@ -213,11 +212,11 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
         axes.append(T[:3, :3] @ (axis / norm))
         points.append(T[:3, 3].copy())
         names.append(j.name)
-        if j.type == 'continuous':
+        if j.kind == 'continuous':
             limits.append((-np.inf, np.inf))
         else:
-            lo = j.limit.lower if j.limit is not None and j.limit.lower is not None else -np.inf
-            hi = j.limit.upper if j.limit is not None and j.limit.upper is not None else np.inf
+            lo = -np.inf if j.lower is None else j.lower
+            hi = np.inf if j.upper is None else j.upper
             if np.isnan(lo) or np.isnan(hi) or lo > hi:
                 raise ValueError(
                     f"{label}: joint '{j.name}' has invalid limits lower={lo} upper={hi}"
@@ -225,7 +224,7 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
             limits.append((lo, hi))
     if not axes:
         raise ValueError(f"{label}: no revolute joint between '{base_link}' and '{tip_link}'")
-    name = robot.robot.name or ''
+    name = robot.name or ''
     chain = Chain(
         axes,
         points,
@@ -247,12 +246,12 @@ def _fixed_frames(robot, base_link):
     Targets given in such a frame can be moved into the base frame without tf2.
     """
     out = {base_link: np.eye(4)}
-    fixed = [j for j in robot.robot.joints if j.type == 'fixed']
+    fixed = [j for j in robot.joints if j.kind == 'fixed']
     changed = True
     while changed:
         changed = False
         for j in fixed:
-            origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
+            origin = j.origin
             if j.parent in out and j.child not in out:
                 out[j.child] = out[j.parent] @ origin
                 changed = True
