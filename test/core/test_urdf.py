@@ -142,3 +142,47 @@ def test_seven_dof_chain_loads_and_pieper_refuses_it():
     assert chain.n == 7
     with pytest.raises(UnsupportedChain, match='7 joints'):
         solve(chain, [0.1, 0.2, 1.0], solver='pieper')
+
+
+def _one_joint(joint_body):
+    return (
+        '<robot name="r"><link name="a"/><link name="b"/>'
+        f'<joint name="j1" type="revolute">{joint_body}</joint></robot>'
+    )
+
+
+@pytest.mark.parametrize(
+    'body,pattern',
+    [
+        (
+            '<parent link="a"/><child link="b"/><origin xyz="1 2"/>',
+            r"joint 'j1': <origin xyz=\"1 2\"> must be 3 numbers",
+        ),
+        (
+            '<parent link="a"/><child link="b"/><origin rpy="0 x 0"/>',
+            r"joint 'j1': <origin rpy=\"0 x 0\"> must be 3 numbers",
+        ),
+        (
+            '<parent link="a"/><child link="b"/><axis xyz="0 0 1 0"/>',
+            r"joint 'j1': <axis xyz=\"0 0 1 0\"> must be 3 numbers",
+        ),
+        (
+            '<parent link="a"/><child link="b"/><limit lower="low" upper="1"/>',
+            r"joint 'j1': <limit lower=\"low\"> is not a number",
+        ),
+        ('<child link="b"/>', r"joint 'j1' has no <parent link=\"...\">"),
+        ('<parent link="a"/><child/>', r"joint 'j1' has no <child link=\"...\">"),
+    ],
+)
+def test_malformed_joint_elements_name_the_joint_and_the_element(body, pattern):
+    with pytest.raises(ValueError, match=pattern) as e:
+        load_urdf(_one_joint(body))
+    assert str(e.value).startswith('<xml string>: ')
+
+
+def test_a_missing_origin_axis_or_limit_takes_the_urdf_defaults():
+    """No <origin>: identity; no <axis>: x; no <limit> bounds: unbounded (as yourdfpy reads it)."""
+    chain = load_urdf(_one_joint('<parent link="a"/><child link="b"/>'))
+    assert np.allclose(chain.axes, [[1, 0, 0]]) and np.allclose(chain.points, [[0, 0, 0]])
+    assert np.allclose(chain.home, np.eye(4))
+    assert chain.limits.tolist() == [[-np.inf, np.inf]]
