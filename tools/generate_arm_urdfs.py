@@ -43,6 +43,7 @@ from pathlib import Path
 import sys
 
 import numpy as np
+from urdf_writing import joint, limit_attributes, vec
 
 URDF_DIR = Path(__file__).resolve().parents[1] / 'urdf'
 DEG = math.pi / 180.0
@@ -198,10 +199,8 @@ def _num(x):
     return repr(round(x, 15))
 
 
-def _origin(T):
-    xyz = ' '.join(_num(v) for v in T[:3, 3])
-    rpy = ' '.join(_num(v) for v in rpy_of(T[:3, :3]))
-    return f'<origin xyz="{xyz}" rpy="{rpy}"/>'
+def _xyz_rpy(T):
+    return vec(T[:3, 3], _num), vec(rpy_of(T[:3, :3]), _num)
 
 
 def urdf_text(name):
@@ -232,12 +231,15 @@ def urdf_text(name):
     for i in range(n):
         lo, hi = arm['limits'][i]
         kind = 'continuous' if math.isinf(lo) else 'revolute'
-        bounds = '' if kind == 'continuous' else f'lower="{_num(lo)}" upper="{_num(hi)}" '
+        limit = limit_attributes(
+            None if kind == 'continuous' else lo,
+            hi,
+            _num(arm['effort'][i]),
+            _num(arm['velocity'][i]),
+            fmt=_num,
+        )
         parts.append(
-            f'  <joint name="joint{i + 1}" type="{kind}">\n    <parent link="{parent}"/>\n'
-            f'    <child link="link{i + 1}"/>\n    {_origin(G[i])}\n    <axis xyz="0 0 1"/>\n'
-            f'    <limit {bounds}effort="{_num(arm["effort"][i])}" '
-            f'velocity="{_num(arm["velocity"][i])}"/>\n  </joint>'
+            joint(f'joint{i + 1}', kind, parent, f'link{i + 1}', *_xyz_rpy(G[i]), '0 0 1', limit)
         )
         parts.append(
             f'  <link name="link{i + 1}">\n    <visual>\n      <geometry><cylinder '
@@ -245,10 +247,7 @@ def urdf_text(name):
             '    </visual>\n  </link>'
         )
         parent = f'link{i + 1}'
-    parts.append(
-        f'  <joint name="tool_joint" type="fixed">\n    <parent link="{parent}"/>\n'
-        f'    <child link="tool0"/>\n    {_origin(G[n])}\n  </joint>'
-    )
+    parts.append(joint('tool_joint', 'fixed', parent, 'tool0', *_xyz_rpy(G[n])))
     parts.append(
         '  <link name="tool0">\n    <visual>\n      <geometry><sphere radius="0.02"/>'
         '</geometry>\n      <material name="orange"/>\n    </visual>\n  </link>'

@@ -21,52 +21,13 @@ import math
 from pathlib import Path
 import sys
 
+from urdf_writing import dh_arm, dh_link, limit_attributes, write
+
 D = (0.32, 0.11, -0.07, 0.41, 0.09, 0.12)
 A = (0.08, 0.46, 0.05, 0.07, 0.06, 0.0)
 ALPHA_DEG = (72.0, -18.0, 83.0, -64.0, 51.0, 0.0)
 LIMIT = math.pi
 OUT = Path(__file__).resolve().parents[1] / 'urdf' / 'general_6r.urdf'
-
-
-def _num(x: float) -> str:
-    return repr(float(x)) if x != 0.0 else '0'
-
-
-def _joint(i: int, parent: str, xyz, rpy_x: float) -> str:
-    return (
-        f'  <joint name="joint{i}" type="revolute">\n    <parent link="{parent}"/>\n'
-        f'    <child link="link{i}"/>\n'
-        f'    <origin xyz="{" ".join(_num(v) for v in xyz)}" rpy="{_num(rpy_x)} 0 0"/>\n'
-        f'    <axis xyz="0 0 1"/>\n'
-        f'    <limit lower="{_num(-LIMIT)}" upper="{_num(LIMIT)}" effort="50" velocity="3"/>\n'
-        '  </joint>'
-    )
-
-
-def _link(i: int, d: float, a: float) -> str:
-    """Link i: a cylinder on its joint axis and one along each D–H offset, for RViz."""
-    out = [
-        f'  <link name="link{i}">',
-        '    <visual>\n      <geometry><cylinder radius="0.04" length="0.1"/></geometry>\n'
-        '      <material name="blue"/>\n    </visual>',
-    ]
-    if d != 0.0:
-        out.append(
-            f'    <visual>\n      <origin xyz="0 0 {_num(d / 2)}" rpy="0 0 0"/>\n'
-            '      <geometry><cylinder radius="0.025" '
-            f'length="{_num(abs(d))}"/></geometry>\n'
-            '      <material name="grey"/>\n    </visual>'
-        )
-    if a != 0.0:
-        out.append(
-            f'    <visual>\n      <origin xyz="{_num(a / 2)} 0 {_num(d)}" '
-            f'rpy="0 {_num(math.pi / 2)} 0"/>\n'
-            '      <geometry><cylinder radius="0.025" '
-            f'length="{_num(abs(a))}"/></geometry>\n'
-            '      <material name="grey"/>\n    </visual>'
-        )
-    out.append('  </link>')
-    return '\n'.join(out)
 
 
 def urdf_text() -> str:
@@ -91,30 +52,18 @@ def urdf_text() -> str:
         '      <geometry><cylinder radius="0.07" length="0.06"/></geometry>\n'
         '      <material name="grey"/>\n    </visual>\n  </link>',
     ]
-    parent, xyz, rx = 'base_link', (0.0, 0.0, 0.0), 0.0
-    for i in range(1, 7):
-        parts.append(_joint(i, parent, xyz, rx))
-        parts.append(_link(i, D[i - 1], A[i - 1]))
-        parent, xyz, rx = f'link{i}', (A[i - 1], 0.0, D[i - 1]), alpha[i - 1]
-    parts.append(
-        '  <joint name="tool_joint" type="fixed">\n    <parent link="link6"/>\n'
-        '    <child link="tool0"/>\n'
-        f'    <origin xyz="{" ".join(_num(v) for v in xyz)}" rpy="{_num(rx)} 0 0"/>\n'
-        '  </joint>'
+    parts += dh_arm(
+        D,
+        A,
+        alpha,
+        lambda i: limit_attributes(-LIMIT, LIMIT, '50', '3'),
+        lambda i, d, a: dh_link(i, d, a, '0.04', '0.1', '0.025'),
     )
-    parts.append(
-        '  <link name="tool0">\n    <visual>\n'
-        '      <geometry><sphere radius="0.03"/></geometry>\n'
-        '      <material name="orange"/>\n    </visual>\n  </link>'
-    )
-    parts.append('</robot>')
     return '\n'.join(parts) + '\n'
 
 
 def main(argv=None) -> int:
-    OUT.write_text(urdf_text())
-    print(f'wrote {OUT}')
-    return 0
+    return write(OUT, urdf_text())
 
 
 if __name__ == '__main__':

@@ -20,6 +20,8 @@ import math
 from pathlib import Path
 import sys
 
+from urdf_writing import joint, limit_attributes, num, vec, write
+
 OUT = Path(__file__).resolve().parents[1] / 'urdf' / 'px100.urdf'
 PI_OFFSET = 0.00001  # the xacro's pi_offset
 
@@ -75,14 +77,6 @@ FIXED = (
 VELOCITY = math.pi  # the xacro's *_limit_vel
 
 
-def _num(x: float) -> str:
-    return repr(float(x)) if x != 0.0 else '0'
-
-
-def _vec(v) -> str:
-    return ' '.join(_num(x) for x in v)
-
-
 def urdf_text() -> str:
     """Return the URDF as a string."""
     links = ['base_link'] + [j[2] for j in JOINTS] + [f[2] for f in FIXED]
@@ -98,27 +92,16 @@ def urdf_text() -> str:
     ]
     parts += [f'  <link name="{name}"/>' for name in links]
     for name, parent, child, xyz, axis, lo, hi, effort in JOINTS:
-        parts.append(
-            f'  <joint name="{name}" type="revolute">\n    <parent link="{parent}"/>\n'
-            f'    <child link="{child}"/>\n    <origin xyz="{_vec(xyz)}" rpy="0 0 0"/>\n'
-            f'    <axis xyz="{_vec(axis)}"/>\n    <limit lower="{_num(lo)}" '
-            f'upper="{_num(hi)}" effort="{_num(effort)}" velocity="{_num(VELOCITY)}"/>\n'
-            '  </joint>'
-        )
+        limit = limit_attributes(lo, hi, num(effort), num(VELOCITY))
+        parts.append(joint(name, 'revolute', parent, child, vec(xyz), '0 0 0', vec(axis), limit))
     for name, parent, child, xyz in FIXED:
-        parts.append(
-            f'  <joint name="{name}" type="fixed">\n    <parent link="{parent}"/>\n'
-            f'    <child link="{child}"/>\n    <origin xyz="{_vec(xyz)}" rpy="0 0 0"/>\n'
-            '  </joint>'
-        )
+        parts.append(joint(name, 'fixed', parent, child, vec(xyz), '0 0 0'))
     parts.append('</robot>')
     return '\n'.join(parts) + '\n'
 
 
 def main() -> int:
-    OUT.write_text(urdf_text())
-    print(f'wrote {OUT}')
-    return 0
+    return write(OUT, urdf_text())
 
 
 if __name__ == '__main__':

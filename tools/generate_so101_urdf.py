@@ -22,6 +22,8 @@ import math
 from pathlib import Path
 import sys
 
+from urdf_writing import joint, limit_attributes, num, vec, write
+
 OUT = Path(__file__).resolve().parents[1] / 'urdf' / 'so101.urdf'
 
 # (name, parent, child, xyz, rpy, lower, upper) as published; rpy to be snapped by _snap
@@ -92,12 +94,8 @@ def snap(x: float) -> float:
     return x
 
 
-def _num(x: float) -> str:
-    return repr(float(x)) if x != 0.0 else '0'
-
-
 def _vec(v) -> str:
-    return ' '.join(_num(snap(x)) for x in v)
+    return vec(v, lambda x: num(snap(x)))
 
 
 def urdf_text() -> str:
@@ -116,26 +114,18 @@ def urdf_text() -> str:
     ]
     parts += [f'  <link name="{name}"/>' for name in links]
     for name, parent, child, xyz, rpy, lo, hi in PUBLISHED:
+        limit = limit_attributes(lo, hi, num(EFFORT), num(VELOCITY))
         parts.append(
-            f'  <joint name="{name}" type="revolute">\n    <parent link="{parent}"/>\n'
-            f'    <child link="{child}"/>\n    <origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>\n'
-            f'    <axis xyz="0 0 1"/>\n    <limit lower="{_num(lo)}" upper="{_num(hi)}" '
-            f'effort="{_num(EFFORT)}" velocity="{_num(VELOCITY)}"/>\n  </joint>'
+            joint(name, 'revolute', parent, child, _vec(xyz), _vec(rpy), '0 0 1', limit)
         )
     name, parent, child, xyz, rpy = TOOL
-    parts.append(
-        f'  <joint name="{name}" type="fixed">\n    <parent link="{parent}"/>\n'
-        f'    <child link="{child}"/>\n    <origin xyz="{_vec(xyz)}" rpy="{_vec(rpy)}"/>\n'
-        '  </joint>'
-    )
+    parts.append(joint(name, 'fixed', parent, child, _vec(xyz), _vec(rpy)))
     parts.append('</robot>')
     return '\n'.join(parts) + '\n'
 
 
 def main() -> int:
-    OUT.write_text(urdf_text())
-    print(f'wrote {OUT}')
-    return 0
+    return write(OUT, urdf_text())
 
 
 if __name__ == '__main__':

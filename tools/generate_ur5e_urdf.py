@@ -22,56 +22,14 @@ import math
 from pathlib import Path
 import sys
 
+from urdf_writing import dh_arm, dh_link, limit_attributes, num, write
+
 D = (0.1625, 0.0, 0.0, 0.1333, 0.0997, 0.0996)
 A = (0.0, -0.425, -0.3922, 0.0, 0.0, 0.0)
 ALPHA_DEG = (90.0, 0.0, 0.0, 90.0, -90.0, 0.0)
 EFFORT = (150.0, 150.0, 150.0, 28.0, 28.0, 28.0)
 LIMIT = 2.0 * math.pi
 OUT = Path(__file__).resolve().parents[1] / 'urdf' / 'ur5e.urdf'
-
-
-def _num(x: float) -> str:
-    return repr(float(x)) if x != 0.0 else '0'
-
-
-def _link(i: int, d: float, a: float) -> str:
-    """
-    Link i (frame i-1 turned by q_i).
-
-    Its joint axis and the offsets d (along z) and a (along x) of row i.
-    """
-    lines = [
-        f'  <link name="link{i}">',
-        '    <visual>\n      <origin xyz="0 0 0" rpy="0 0 0"/>\n      <geometry><cylinder '
-        'radius="0.045" length="0.12"/></geometry>\n'
-        '      <material name="blue"/>\n    </visual>',
-    ]
-    if d != 0.0:
-        lines.append(
-            f'    <visual>\n      <origin xyz="0 0 {_num(d / 2)}" rpy="0 0 0"/>\n'
-            f'      <geometry><cylinder radius="0.03" length="{_num(abs(d))}"/></geometry>\n     '
-            ' <material name="grey"/>\n    </visual>'
-        )
-    if a != 0.0:
-        lines.append(
-            f'    <visual>\n      <origin xyz="{_num(a / 2)} 0 {_num(d)}" rpy="0 '
-            f'{_num(math.pi / 2)} 0"/>\n'
-            f'      <geometry><cylinder radius="0.03" length="{_num(abs(a))}"/></geometry>\n     '
-            ' <material name="grey"/>\n    </visual>'
-        )
-    lines.append('  </link>')
-    return '\n'.join(lines)
-
-
-def _joint(i: int, parent: str, xyz, rpy_x: float) -> str:
-    return (
-        f'  <joint name="joint{i}" type="revolute">\n    <parent link="{parent}"/>\n    <child '
-        f'link="link{i}"/>\n'
-        f'    <origin xyz="{" ".join(_num(v) for v in xyz)}" rpy="{_num(rpy_x)} 0 0"/>\n    '
-        '<axis xyz="0 0 1"/>\n'
-        f'    <limit lower="{_num(-LIMIT)}" upper="{_num(LIMIT)}" effort="{_num(EFFORT[i - 1])}" '
-        f'velocity="{_num(math.pi)}"/>\n  </joint>'
-    )
 
 
 def urdf_text() -> str:
@@ -99,29 +57,18 @@ def urdf_text() -> str:
         '      <geometry><cylinder radius="0.075" length="0.06"/></geometry>\n      <material '
         'name="grey"/>\n    </visual>\n  </link>',
     ]
-    parent, xyz, rx = 'base_link', (0.0, 0.0, 0.0), 0.0
-    for i in range(1, 7):
-        parts.append(_joint(i, parent, xyz, rx))
-        parts.append(_link(i, D[i - 1], A[i - 1]))
-        parent, xyz, rx = f'link{i}', (A[i - 1], 0.0, D[i - 1]), alpha[i - 1]
-    parts.append(
-        '  <joint name="tool_joint" type="fixed">\n    <parent link="link6"/>\n    <child '
-        'link="tool0"/>\n'
-        f'    <origin xyz="{" ".join(_num(v) for v in xyz)}" rpy="{_num(rx)} 0 0"/>\n  </joint>'
+    parts += dh_arm(
+        D,
+        A,
+        alpha,
+        lambda i: limit_attributes(-LIMIT, LIMIT, num(EFFORT[i - 1]), num(math.pi)),
+        lambda i, d, a: dh_link(i, d, a, '0.045', '0.12', '0.03', joint_origin=True),
     )
-    parts.append(
-        '  <link name="tool0">\n    <visual>\n      <geometry><sphere '
-        'radius="0.03"/></geometry>\n      <material name="orange"/>\n'
-        '    </visual>\n  </link>'
-    )
-    parts.append('</robot>')
     return '\n'.join(parts) + '\n'
 
 
 def main(argv=None) -> int:
-    OUT.write_text(urdf_text())
-    print(f'wrote {OUT}')
-    return 0
+    return write(OUT, urdf_text())
 
 
 if __name__ == '__main__':

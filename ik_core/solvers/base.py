@@ -41,6 +41,23 @@ class Candidates:
     reasons: object
 
 
+class FamilySolver:
+    """
+    A solver whose families are compiled kernels: its plan for a chain is made once.
+
+    A subclass has a ``name`` and ``_plan(chain)``, which returns the chain's
+    :class:`~ik_core.solvers.registry.KernelPlan`.
+    """
+
+    def kernel_plan(self, chain):
+        """
+        Return the compiled family for ``chain`` (made on first use, kept in ``chain.cache``).
+
+        A :class:`~ik_core.solvers.registry.KernelPlan`.
+        """
+        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
+
+
 def reach_bound(chain):
     """
     Return an upper bound (m) on the tool point's distance from ``r1`` over every configuration.

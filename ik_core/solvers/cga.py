@@ -118,10 +118,12 @@ import math
 
 import numpy as np
 
+from .base import FamilySolver
 from .pieper import polish_one, quartic_one
 from .spherical_wrist import (
+    spherical_wrist_constants,
+    spherical_wrist_support,
     wrist_center_one,
-    wrist_constants,
     WRIST_CONSTS,
     wrist_rows,
     wrist_subchain,
@@ -129,7 +131,6 @@ from .spherical_wrist import (
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, rotate, sub, vec_at
-from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import inline_kernel, kernel
 from ..subproblems import PK_TOL
@@ -599,7 +600,7 @@ def circle_at(model: CgaModel, chain, theta2):
     return centre, normal, model.rho_a
 
 
-class CgaSolver:
+class CgaSolver(FamilySolver):
     """
     The circle–circle meet of the 3R lecture's CGA preview.
 
@@ -613,17 +614,7 @@ class CgaSolver:
 
     def support(self, chain):
         if chain.n == 6:
-            fam = classify_chain(chain)
-            if fam.name != SPHERICAL_WRIST:
-                return (
-                    f'cga solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
-                )
-            reason = self.support(wrist_subchain(chain))
-            return (
-                None
-                if reason is None
-                else f'spherical wrist, but for the first three joints: {reason}'
-            )
+            return spherical_wrist_support(chain, self.name, self.support)
         if chain.n != 3:
             return (
                 'cga solves 3-joint position IK and 6R arms with a spherical wrist; this chain '
@@ -655,23 +646,10 @@ class CgaSolver:
     def _model(self, chain):
         return chain.cache.get('models', self.name, lambda: cga_model(chain))
 
-    def kernel_plan(self, chain):
-        """
-        Return the compiled family for ``chain``.
-
-        A :class:`~ik_core.solvers.registry.KernelPlan`.
-        """
-        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
-
     def _plan(self, chain):
         from .registry import CGA_3R, CGA_SPHERICAL_WRIST, KernelPlan
 
         if chain.n == 6:
-            consts = np.concatenate(
-                [
-                    wrist_constants(chain, classify_chain(chain).wrist_center),
-                    self._model(wrist_subchain(chain)).packed,
-                ]
-            )
+            consts = spherical_wrist_constants(chain, self._model(wrist_subchain(chain)).packed)
             return KernelPlan(CGA_SPHERICAL_WRIST, consts, 2 * ROWS, reason_text)
         return KernelPlan(CGA_3R, self._model(chain).packed, ROWS, reason_text)

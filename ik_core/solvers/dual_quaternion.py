@@ -74,6 +74,7 @@ import math
 
 import numpy as np
 
+from .base import FamilySolver
 from ..errors import UnsupportedChain
 from ..flags import joint_free_flag, WRIST_SINGULAR
 from ..geometry import dq_conjugate, dq_from_transform, plucker_line, pure, quat_multiply
@@ -484,7 +485,7 @@ def dq_constants(chain, D, A):
     return out
 
 
-class DualQuaternionSolver:
+class DualQuaternionSolver(FamilySolver):
     """The paper's dual-quaternion decomposition (the dual-quaternion paper)."""
 
     name = 'dual_quaternion'
@@ -576,14 +577,6 @@ class DualQuaternionSolver:
 
     def support(self, chain):
         return self._structure(chain)[0]
-
-    def kernel_plan(self, chain):
-        """
-        Return the compiled family for ``chain``.
-
-        A :class:`~ik_core.solvers.registry.KernelPlan`.
-        """
-        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
 
     def _plan(self, chain):
         from .registry import DQ_3R, DQ_SPHERICAL_WRIST, KernelPlan

@@ -62,9 +62,10 @@ from __future__ import annotations
 import numpy as np
 
 from . import planar, three_parallel, yaw_pitch
+from .base import FamilySolver
 from .spherical_wrist import (
+    spherical_wrist_constants,
     wrist_center_one,
-    wrist_constants,
     WRIST_CONSTS,
     wrist_rows,
     wrist_subchain,
@@ -353,7 +354,7 @@ def pk_wrist_parallel_23(consts, target, out_q, out_flags):
     return reason, d0, d1
 
 
-class PadenKahanSolver:
+class PadenKahanSolver(FamilySolver):
     """Paden–Kahan decompositions: 3R position IK; 6R pose IK (spherical wrist, three parallel)."""
 
     name = 'paden_kahan'
@@ -406,14 +407,6 @@ class PadenKahanSolver:
             return PieperSolver().model_deviation(wrist_subchain(chain))
         return 0.0
 
-    def kernel_plan(self, chain):
-        """
-        Return the compiled family for ``chain``.
-
-        A :class:`~ik_core.solvers.registry.KernelPlan`.
-        """
-        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
-
     def _plan(self, chain):
         from . import registry as reg
         from .pieper import PieperSolver
@@ -460,5 +453,5 @@ class PadenKahanSolver:
         position = position_constants(
             sub.axes, sub.points, sub.home[:3, 3], fam.position, fam.point
         )
-        consts = np.concatenate([wrist_constants(chain, fam.wrist_center), position])
+        consts = spherical_wrist_constants(chain, position, fam.wrist_center)
         return reg.KernelPlan(code, consts, 8, reason_text)

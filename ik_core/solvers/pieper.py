@@ -79,12 +79,16 @@ import math
 
 import numpy as np
 
-from .spherical_wrist import wrist_constants, wrist_subchain
+from .base import FamilySolver
+from .spherical_wrist import (
+    spherical_wrist_constants,
+    spherical_wrist_support,
+    wrist_subchain,
+)
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry import transform_inverse
 from ..geometry.angles import wrap
 from ..model.dh import standard_dh_from_chain
-from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import inline_kernel, kernel
 
@@ -699,7 +703,7 @@ def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
     return BackSubstitution(**parts)
 
 
-class PieperSolver:
+class PieperSolver(FamilySolver):
     """
     Pieper's ordered elimination for 3R position IK.
 
@@ -715,18 +719,7 @@ class PieperSolver:
 
     def support(self, chain):
         if chain.n == 6:
-            fam = classify_chain(chain)
-            if fam.name != SPHERICAL_WRIST:
-                return (
-                    'pieper solves 3R position IK and 6R arms with a spherical wrist; '
-                    f'{fam.reason}'
-                )
-            reason = self.support(wrist_subchain(chain))
-            return (
-                None
-                if reason is None
-                else f'spherical wrist, but for the first three joints: {reason}'
-            )
+            return spherical_wrist_support(chain, self.name, self.support)
         if chain.n != 3:
             return (
                 'pieper solves 3-joint position IK and 6R arms with a spherical wrist; this '
@@ -803,23 +796,10 @@ class PieperSolver:
     def _model(self, chain):
         return chain.cache.get('models', self.name, lambda: pieper_model(chain))
 
-    def kernel_plan(self, chain):
-        """
-        Return the compiled family for ``chain``.
-
-        A :class:`~ik_core.solvers.registry.KernelPlan`.
-        """
-        return chain.cache.get('plans', self.name, lambda: self._plan(chain))
-
     def _plan(self, chain):
         from .registry import KernelPlan, PIEPER_3R, PIEPER_SPHERICAL_WRIST
 
         if chain.n == 6:
-            consts = np.concatenate(
-                [
-                    wrist_constants(chain, classify_chain(chain).wrist_center),
-                    self._model(wrist_subchain(chain))[0].packed,
-                ]
-            )
+            consts = spherical_wrist_constants(chain, self._model(wrist_subchain(chain))[0].packed)
             return KernelPlan(PIEPER_SPHERICAL_WRIST, consts, 8, reason_text)
         return KernelPlan(PIEPER_3R, self._model(chain)[0].packed, 4, reason_text)

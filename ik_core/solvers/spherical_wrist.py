@@ -34,7 +34,7 @@ from ..flags import DOUBLE_ROOT, joint_free_flag, WRIST_SINGULAR
 from ..geometry import perpendicular_unit, translation
 from ..geometry.vec3 import add, dot, mat_vec, rotate, rotate_cs, vec_at
 from ..model.chain import Chain
-from ..model.families import classify_chain
+from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics.jit import inline_kernel, kernel
 from ..subproblems._common import PK_TOL, sqrt_snapped_one
 from ..subproblems.pk2_two_axes import pk2_plane_terms_one
@@ -113,6 +113,33 @@ def wrist_constants(chain: Chain, w) -> np.ndarray:
     )
     assert out.shape == (WRIST_CONSTS,)
     return out
+
+
+def spherical_wrist_support(chain: Chain, name, position_support):
+    """
+    Why solver ``name`` cannot take a 6R chain as a spherical wrist on its 3R position IK, or None.
+
+    ``position_support(subchain)``: the solver's reason for the first three joints
+    (:func:`wrist_subchain`), None when it takes them.
+    """
+    fam = classify_chain(chain)
+    if fam.name != SPHERICAL_WRIST:
+        return f'{name} solves 3R position IK and 6R arms with a spherical wrist; {fam.reason}'
+    reason = position_support(wrist_subchain(chain))
+    return None if reason is None else f'spherical wrist, but for the first three joints: {reason}'
+
+
+def spherical_wrist_constants(chain: Chain, position, w=None) -> np.ndarray:
+    """
+    Return a 6R chain's family constants: the wrist's (:func:`wrist_constants`), then ``position``.
+
+    ``position``: the position family's constants for the first three joints (of
+    :func:`wrist_subchain`); ``w`` the wrist centre, ``classify_chain(chain).wrist_center`` by
+    default.
+    """
+    if w is None:
+        w = classify_chain(chain).wrist_center
+    return np.concatenate([wrist_constants(chain, w), np.asarray(position, dtype=float)])
 
 
 @inline_kernel

@@ -4,7 +4,6 @@ urdf/panda, iiwa14, gen3, irb6640.
 Generated from the makers' D–H tables, FK equal to them, solved within limits.
 """
 
-import importlib.util
 
 from ik_core import Chain, choose_solver, load_urdf, solve, solve_batch, UnsupportedChain
 from ik_core.model.held import held_chain
@@ -23,6 +22,7 @@ from .kinematics_data import (
     URDF_DIR,
 )
 from .test_urdf import yourdfpy_fk
+from .tool_scripts import load_tool
 
 RNG = np.random.default_rng(6640)
 DH = {'panda': panda_dh, 'iiwa14': iiwa14_dh, 'gen3': gen3_dh, 'irb6640': irb6640_dh}
@@ -67,12 +67,7 @@ HOLDS = {
 
 
 def _generator():
-    spec = importlib.util.spec_from_file_location(
-        'gen', URDF_DIR.parent / 'tools' / 'generate_arm_urdfs.py'
-    )
-    gen = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(gen)
-    return gen
+    return load_tool('generate_arm_urdfs')
 
 
 def _within(limits, rng, count):

@@ -4,24 +4,19 @@ urdf/general_6r.urdf: generated from its D–H table, FK as the table.
 Auto solves it by general.
 """
 
-import importlib.util
 
 from ik_core import Chain, load_urdf, solve
 from ik_core.solvers import choose_solver
 import numpy as np
 
 from .kinematics_data import contains_config, URDF_DIR
+from .tool_scripts import load_tool
 
 PATH = URDF_DIR / 'general_6r.urdf'
 
 
 def _generator():
-    spec = importlib.util.spec_from_file_location(
-        'gen', URDF_DIR.parent / 'tools' / 'generate_general_6r_urdf.py'
-    )
-    gen = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(gen)
-    return gen
+    return load_tool('generate_general_6r_urdf')
 
 
 def test_committed_file_is_the_generator_output():

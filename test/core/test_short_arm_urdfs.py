@@ -1,6 +1,5 @@
 """urdf/so101.urdf, urdf/px100.urdf: written by tools/, FK as yourdfpy and the makers' numbers."""
 
-import importlib.util
 
 from ik_core import load_urdf, solve
 from ik_core.geometry import xyz_fixed_to_matrix
@@ -11,15 +10,13 @@ import yourdfpy
 
 from .kinematics_data import URDF_DIR
 from .test_urdf import yourdfpy_fk
+from .tool_scripts import load_tool
 
 RNG = np.random.default_rng(101)
 
 
 def _generator(name):
-    spec = importlib.util.spec_from_file_location(name, URDF_DIR.parent / 'tools' / f'{name}.py')
-    gen = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(gen)
-    return gen
+    return load_tool(name)
 
 
 def _published_fk(joints, tool, q):

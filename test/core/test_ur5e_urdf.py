@@ -4,7 +4,6 @@ urdf/ur5e.urdf: generated from the D–H table, FK equal to D–H and yourdfpy.
 And its ±2π limits giving every turn of every branch.
 """
 
-import importlib.util
 import itertools
 
 from ik_core import load_urdf, solve, solve_batch
@@ -14,18 +13,14 @@ import yourdfpy
 
 from .kinematics_data import contains_config, ur5e_dh, URDF_DIR
 from .test_urdf import yourdfpy_fk
+from .tool_scripts import load_tool
 
 PATH = URDF_DIR / 'ur5e.urdf'
 RNG = np.random.default_rng(55)
 
 
 def test_committed_file_is_the_generator_output():
-    spec = importlib.util.spec_from_file_location(
-        'gen', URDF_DIR.parent / 'tools' / 'generate_ur5e_urdf.py'
-    )
-    gen = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(gen)
-    assert PATH.read_text() == gen.urdf_text()
+    assert PATH.read_text() == load_tool('generate_ur5e_urdf').urdf_text()
 
 
 def test_urdf_fk_equals_dh_and_yourdfpy_and_limits_are_two_turns():
