@@ -1,0 +1,47 @@
+"""
+A node that answers without solving: bench/node_latency.py's baseline for rclpy and DDS.
+
+Each PointStamped on ``~/target`` comes back at once as a JointState on ``~/joint_states`` with
+the target's stamp, three zero positions and ik_node's joint names, over the QoS ik_node uses
+(reliable, depth 1000).  What a round trip through it costs is what ik_node's costs before its
+callback does any work.  Not a test; started by node_latency.py with the DDS settings it sets.
+
+    .venv/bin/python bench/echo_node.py --ros-args -r __node:=NAME
+"""
+
+from __future__ import annotations
+
+from geometry_msgs.msg import PointStamped
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+
+NAMES = ['joint1', 'joint2', 'joint3']
+
+
+def main():
+    rclpy.init()
+    node = rclpy.create_node('echo_node')
+    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    pub = node.create_publisher(JointState, '~/joint_states', qos)
+
+    def echo(msg):
+        out = JointState()
+        out.header = msg.header
+        out.name = NAMES
+        out.position = [0.0, 0.0, 0.0]
+        pub.publish(out)
+
+    node.create_subscription(PointStamped, '~/target', echo, qos)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
