@@ -615,34 +615,33 @@ def target_lines(results, extras):
         "target's checks, the family",
         'kernel and finalize; compiled work = the same inside compiled code, without the '
         'dispatch; Solution = the',
-        'output array and the result object; floor = solve() with the compiled work taken out: '
-        'the same path',
-        'and an empty compiled kernel given the same three arguments, what any call costs '
-        'before solving anything):',
+        "output array and the result object; floor = solve() with the plan's kernel replaced by "
+        'a compiled function',
+        'that only returns a branch count: what a call costs before it solves anything):',
         '',
         '| robot | solve() | Python entry | compiled call | of it compiled work | Solution '
         '| floor |',
         '|---|---|---|---|---|---|---|',
     ]
-    for robot, (total, entry, call, work, empty) in extras.get('breakdown', {}).items():
+    for robot, (total, entry, call, work, floor) in extras.get('breakdown', {}).items():
         out.append(
             f'| {robot} | {total:.1f} | {entry:.1f} | {call:.1f} | {work:.1f} | '
-            f'{total - entry - call:.1f} | {total - call + empty:.1f} |'
+            f'{total - entry - call:.1f} | {floor:.1f} |'
         )
     return '\n'.join(out) + '\n'
 
 
 def breakdown(chain, targets, calls=2000):
     """
-    Return (solve(), Python entry, compiled call, compiled work, empty call) median µs of ``auto``.
+    Return (solve(), Python entry, compiled call, compiled work, floor) median µs of ``auto``.
 
     Each over ``calls`` single calls.
 
     The compiled call is :class:`~ik_core.pipeline.SinglePlan`'s kernel called directly (numba's
     dispatch of its three arguments included); the compiled work is the same kernel's time inside
-    compiled code (a compiled loop over the targets, divided by their number); the empty call is
-    a compiled function that does nothing called with the same three arguments (numba's dispatch
-    alone).
+    compiled code (a compiled loop over the targets, divided by their number); the floor is
+    solve() with the plan's kernel replaced by a compiled function that only returns a branch
+    count: everything a call costs but the solving.
     """
     from ik_core.api import _single_plan
     import numba
@@ -663,9 +662,16 @@ def breakdown(chain, targets, calls=2000):
     out = np.empty(plan.out_size)
     call = med_over(targets, lambda t: plan.run(plan.blob, t, out))
     work = compiled_work(plan, targets[:calls])
-    nothing = numba.njit(lambda blob, target, out: 0)
-    empty = med_over(targets, lambda t: nothing(plan.blob, t, out))
-    return total, total - whole, call, work, empty
+    # the floor: the same solve() calls with the plan's kernel replaced by one that only returns
+    # a real call's branch count (the Solution is then cut from the output array as it was made)
+    count = plan.run(plan.blob, targets[0], out)
+    run = plan.run
+    plan.run = numba.njit(lambda blob, target, out: count)
+    try:
+        floor = med_over(targets, lambda t: solve(chain, t))
+    finally:
+        plan.run = run
+    return total, total - whole, call, work, floor
 
 
 def compiled_work(plan, targets, repeats=5):

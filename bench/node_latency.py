@@ -200,7 +200,8 @@ def main():
         '',
         'Where the median round trip goes (ms): rclpy and DDS = the echo node, which answers '
         'without solving;',
-        "ik_node's callback = the rest (the IK, both JointState messages, the second publish):",
+        "ik_node's callback = the rest (validating the target, the IK, choosing and writing the "
+        'answer):',
         '',
         "| rate Hz | round trip | rclpy and DDS | ik_node's callback |",
         '|---|---|---|---|',

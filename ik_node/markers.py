@@ -186,8 +186,8 @@ class BranchMarkers:
 
         Now, or held for the timer when the rate cap says so.
         """
-        if not self.enabled or self.chain is None:
-            return
+        if not self.enabled or self.chain is None or not self.publisher.get_subscription_count():
+            return  # nobody listens (volatile): no FK of every branch, no MarkerArray
         self._pending = (stamp, result)
         if time.monotonic() - self._last >= self.period:
             self._flush()

@@ -199,6 +199,29 @@ def _ranged(name, description, type_, read_only=False):
     return _descriptor(description, type_, read_only, constraints(name))
 
 
+def queued_messages(context, sub, msg):
+    """
+    ``msg``, then up to ``TAKE_BATCH`` more messages already queued on ``sub``.
+
+    See TAKE_BATCH.  (bench/echo_node.py answers the same way, so that its round trip is the
+    node's floor.)
+    """
+    yield msg
+    for _ in range(TAKE_BATCH):
+        if not context.ok():
+            return
+        try:
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, sub.raw)
+        except (
+            Exception
+        ):  # destroyed, or the context is shutting down: the executor takes it from here
+            return
+        if taken is None:
+            return
+        yield taken[0]
+
+
 class IkNode(Node):
     """Point and pose targets in, every IK branch and the chosen one out."""
 
@@ -829,25 +852,7 @@ class IkNode(Node):
             self.report()
 
     def _queued(self, sub, msg):
-        """
-        ``msg``, then up to ``TAKE_BATCH`` more messages already queued on ``sub``.
-
-        See TAKE_BATCH.
-        """
-        yield msg
-        for _ in range(TAKE_BATCH):
-            if not self.context.ok():
-                return
-            try:
-                with sub.handle:
-                    taken = sub.handle.take_message(sub.msg_type, sub.raw)
-            except (
-                Exception
-            ):  # destroyed, or the context is shutting down: the executor takes it from here
-                return
-            if taken is None:
-                return
-            yield taken[0]
+        return queued_messages(self.context, sub, msg)
 
     def on_target(self, msg):
         for m in self._queued(self.sub_target, msg):
@@ -1003,8 +1008,11 @@ class IkNode(Node):
         # ms in rclpy
         self.pub_joint_states.publish(writer.fill(stamp, chosen))
         self._last_output = [float(v) for v in chosen]
-        for q in result.q:
-            self.pub_solutions.publish(writer.fill(stamp, q))
+        # every branch only while someone listens (a volatile topic: nobody misses one): with
+        # nobody on ~/solutions the branches' messages were most of a 3R target's callback
+        if self.pub_solutions.get_subscription_count():
+            for q in result.q:
+                self.pub_solutions.publish(writer.fill(stamp, q))
         self.markers.update(stamp, result)
 
     def warn_throttled(self, kind, text):
