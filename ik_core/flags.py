@@ -77,7 +77,13 @@ def remap_joint_flags(bits, joints):
     bits move to ``joints[r]``; the other bits stay.
     """
     bits = np.asarray(bits, dtype=np.int64)
-    if not np.any(bits >> _JOINT_FREE_SHIFT):  # no joint flag (the usual case): nothing to move
+    # no joint flag (the usual case): nothing to move; for the few rows of one target a Python scan
+    # costs a tenth of np.any's reduction
+    if (
+        not any(b >> _JOINT_FREE_SHIFT for b in bits.ravel().tolist())
+        if bits.size <= 64
+        else not np.any(bits >> _JOINT_FREE_SHIFT)
+    ):
         return bits
     mask = 0
     out = np.zeros_like(bits)

@@ -21,13 +21,37 @@ from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
 from .flags import remap_joint_flags
 from .model.chain import LIMIT_TOLERANCE
-from .model.held import free_indices, held_chain, held_indices
+from .model.held import free_indices, HELD_CACHE_SIZE, held_chain, held_indices
 from .solvers import choose_solver
 from .solvers.redundancy import degenerate_6r, holdable_words
 
 
 def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
-    """``(held {index: value}, the remaining chain)``, validated and with a solver for it."""
+    """
+    ``(held {index: value}, the remaining chain)``, validated and with a solver for it.
+
+    The last :data:`~ik_core.model.held.HELD_CACHE_SIZE` holds that passed are kept in
+    ``chain.cache.holds`` (a stream of targets at one held value checks it once); one that
+    raises is checked, and raises, every time.
+    """
+    try:
+        key = (tuple(fixed_joints.items()), solver, bool(respect_limits), structure_tolerance)
+        hash(key)
+    except (AttributeError, TypeError):  # not a mapping, or unhashable: the checks word it
+        key = None
+    cache = chain.cache.holds
+    if key is not None and key in cache:
+        cache.move_to_end(key)
+        return cache[key]
+    out = _checked_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+    if key is not None:
+        cache[key] = out
+        if len(cache) > HELD_CACHE_SIZE:
+            cache.popitem(last=False)
+    return out
+
+
+def _checked_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
     held = held_indices(chain, fixed_joints)
     if respect_limits:
         for i, v in held.items():
@@ -61,15 +85,19 @@ def full_solution(chain, held, sol: Solution) -> Solution:
 
     Flags renamed.
     """
-    free = free_indices(chain, held)
     q = np.empty((sol.count, chain.n))
-    q[:, free] = sol.q
-    for i, v in held.items():
+    # the free joints' columns between the held ones, as slices (a third of a fancy index's cost)
+    done = used = 0
+    for i, v in held.items():  # ascending indices
+        q[:, done:i] = sol.q[:, used:used + i - done]
+        used += i - done
         q[:, i] = v
+        done = i + 1
+    q[:, done:] = sol.q[:, used:]
     return Solution(
         q,
         sol.residual,
-        remap_joint_flags(sol.flag_bits, free),
+        remap_joint_flags(sol.flag_bits, free_indices(chain, held)),
         sol.reason,
         sol.solver,
         list(chain.joint_names),

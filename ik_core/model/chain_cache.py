@@ -39,7 +39,10 @@ class ChainCache:
     - ``single_plans``: ``(solver, respect_limits, position_tolerance,
       structure_tolerance)`` → ``solve()``'s compiled plan, or None for the Python path;
     - ``held``: a hold's ``((index, value), ...)`` → the chain of the free joints, oldest
-      first (:func:`ik_core.model.held.held_chain` keeps the last few).
+      first (:func:`ik_core.model.held.held_chain` keeps the last few);
+    - ``holds``: ``(fixed_joints items, solver, respect_limits, structure_tolerance)`` → a
+      checked hold ``(held, remaining chain)``, oldest first
+      (:func:`ik_core.held_joints.hold` keeps the last few).
     """
 
     __slots__ = (
@@ -56,6 +59,7 @@ class ChainCache:
         'holdable',
         'single_plans',
         'held',
+        'holds',
     )
 
     def __init__(self):
@@ -64,6 +68,7 @@ class ChainCache:
         for table in ('models', 'plans', 'choices', 'idealized', 'holdable', 'single_plans'):
             setattr(self, table, {})
         self.held = OrderedDict()
+        self.holds = OrderedDict()
 
     def once(self, field, build):
         """Return the single entry ``field``, made by ``build()`` on first use."""
