@@ -79,11 +79,10 @@ def remap_joint_flags(bits, joints):
     bits = np.asarray(bits, dtype=np.int64)
     # no joint flag (the usual case): nothing to move; for the few rows of one target a Python scan
     # costs a tenth of np.any's reduction
-    if (
-        not any(b >> _JOINT_FREE_SHIFT for b in bits.ravel().tolist())
-        if bits.size <= 64
-        else not np.any(bits >> _JOINT_FREE_SHIFT)
-    ):
+    if bits.size <= 64:
+        if not any(b >> _JOINT_FREE_SHIFT for b in bits.ravel().tolist()):
+            return bits
+    elif not np.any(bits >> _JOINT_FREE_SHIFT):
         return bits
     mask = 0
     out = np.zeros_like(bits)

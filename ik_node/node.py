@@ -851,15 +851,12 @@ class IkNode(Node):
             self.get_logger().error(error + '\n' + shorten(traceback.format_exc(), 4000))
             self.report()
 
-    def _queued(self, sub, msg):
-        return queued_messages(self.context, sub, msg)
-
     def on_target(self, msg):
-        for m in self._queued(self.sub_target, msg):
+        for m in queued_messages(self.context, self.sub_target, msg):
             self.guarded('~/target', lambda m=m: self._point(m))
 
     def on_target_pose(self, msg):
-        for m in self._queued(self.sub_target_pose, msg):
+        for m in queued_messages(self.context, self.sub_target_pose, msg):
             self.guarded('~/target_pose', lambda m=m: self._pose(m))
 
     def _point(self, msg):
@@ -1008,8 +1005,8 @@ class IkNode(Node):
         # ms in rclpy
         self.pub_joint_states.publish(writer.fill(stamp, chosen))
         self._last_output = [float(v) for v in chosen]
-        # every branch only while someone listens (a volatile topic: nobody misses one): with
-        # nobody on ~/solutions the branches' messages were most of a 3R target's callback
+        # every branch only while someone listens (a volatile topic: nobody misses one); writing
+        # and publishing a message per branch is most of a 3R target's callback
         if self.pub_solutions.get_subscription_count():
             for q in result.q:
                 self.pub_solutions.publish(writer.fill(stamp, q))

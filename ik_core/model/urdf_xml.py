@@ -5,7 +5,7 @@ What :func:`~ik_core.model.urdf.load_urdf` needs of a URDF is its tree: the robo
 links' names and its joints (name, type, parent and child link, ``<origin>``, ``<axis>``,
 ``<limit lower upper>``, ``<mimic joint>``).  Visuals, collisions, inertias, meshes and
 transmissions are not read.  (yourdfpy reads all of it, and importing it imports trimesh and
-scipy.spatial: 1.3 s of every process that loads a robot, the node's start-up included.  The
+scipy.spatial: 1.1 s of every process that loads a robot, the node's start-up included.  The
 tests check this reader's FK against yourdfpy's on every shipped robot.)
 
 Conventions (the URDF specification):

@@ -259,7 +259,7 @@ def restrictions_one(c, b, rho, e1, e2, out):
 
     Row k < 3 is component k of ``ℓ(Σ_A(θ2))``, row 3 + k of ``ℓ(Π_A(θ2))`` (module docstring).
     """
-    rb2 = c[_K_R2], c[_K_R2 + 1], c[_K_R2 + 2]
+    rb2 = vec_at(c, _K_R2)
     ac, as_, a1 = vec_at(c, _K_AC), vec_at(c, _K_AS), vec_at(c, _K_A1)
     nc, ns, n1 = vec_at(c, _K_NC), vec_at(c, _K_NS), vec_at(c, _K_N1)
     d1 = sub(a1, b)  # a - b = ac c2 + as s2 + d1

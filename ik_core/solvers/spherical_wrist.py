@@ -144,7 +144,7 @@ def spherical_wrist_constants(chain: Chain, position, w=None) -> np.ndarray:
 
 @inline_kernel
 def _axis(c, j):
-    return (c[_W_AXES + 3 * j], c[_W_AXES + 3 * j + 1], c[_W_AXES + 3 * j + 2])
+    return vec_at(c, _W_AXES + 3 * j)
 
 
 @kernel

@@ -241,3 +241,18 @@ def test_a_checked_hold_is_kept_and_a_refused_one_is_refused_every_time():
     for _ in range(2):
         with pytest.raises(ValueError, match='must be finite'):
             hold(chain, {'joint3': float('nan')}, 'auto', True, 1e-3)
+
+
+def test_full_vectors_put_every_held_value_between_the_free_joints():
+    from ik_core.branches import Solution
+    from ik_core.held_joints import full_solution
+
+    chain = iiwa14_dh()
+    free_q = np.arange(10.0).reshape(2, 5)
+    sol = Solution(free_q, np.zeros(2), np.zeros(2, dtype=np.int64), '', 'x')
+    out = full_solution(chain, {1: -0.2, 4: 0.3}, sol)
+    assert out.q.tolist() == [
+        [0.0, -0.2, 1.0, 2.0, 0.3, 3.0, 4.0],
+        [5.0, -0.2, 6.0, 7.0, 0.3, 8.0, 9.0],
+    ]
+    assert out.joint_names == chain.joint_names

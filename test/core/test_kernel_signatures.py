@@ -10,6 +10,7 @@ kernel (numba's ``_cache_file._load_index()``) lists the types it was compiled f
 from ik_core import solve, solve_batch
 from ik_core.geometry.vec3 import vec_at
 from ik_core.numerics.jit import PARALLEL_MIN_ROWS
+from ik_core.pipeline import _solve_into
 from ik_core.solvers import registry, SOLVERS
 from ik_core.solvers.general import general_candidates
 from ik_core.solvers.pieper import pieper_candidates
@@ -41,6 +42,7 @@ def test_single_batch_and_raw_candidate_paths_compile_each_family_kernel_once():
         registry.family_candidates_batch.parallel,
         pieper_candidates,
         general_candidates,
+        _solve_into,  # point and pose plans both pass the FK check's mode as a value
     ):
         assert len(_compiled_types(dispatcher)) == 1, _compiled_types(dispatcher)
 

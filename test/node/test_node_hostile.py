@@ -117,8 +117,7 @@ def test_extreme_paths_are_refused_whole_with_a_reason(hostile):
                 sum(v for k, v in rejected if k.startswith('paths rejected: ')) > base
             )
 
-        # a message may be lost on its way (one CI run had no answer in 20 s): sent again after
-        # 5 s without one
+        # a message may be lost on its way: sent again after 5 s without an answer
         for _ in range(4):
             client.pubs[Path].publish(msg)
             done = spin_until(client.executor, answered, 5.0)

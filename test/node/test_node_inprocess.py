@@ -129,3 +129,25 @@ def test_impossible_trajectory_rates_are_refused_with_the_range(node, value):
     assert not result.successful
     assert 'trajectory.rate_hz must be from 0.1 to 1000 Hz' in result.reason
     assert node.get_parameter('trajectory.rate_hz').value == 50.0
+
+
+def test_branches_and_markers_are_built_only_while_someone_subscribes(node, monkeypatch):
+    """~/solutions and ~/markers are volatile: with no subscriber nothing is written for them."""
+    solutions, markers, listeners = [], [], {'solutions': 0, 'markers': 0}
+    monkeypatch.setattr(node.pub_joint_states, 'publish', lambda m: None)
+    monkeypatch.setattr(node.pub_solutions, 'publish', lambda m: solutions.append(m))
+    monkeypatch.setattr(
+        node.pub_solutions, 'get_subscription_count', lambda: listeners['solutions']
+    )
+    monkeypatch.setattr(node.markers.publisher, 'publish', lambda m: markers.append(m))
+    monkeypatch.setattr(
+        node.markers.publisher, 'get_subscription_count', lambda: listeners['markers']
+    )
+    node.markers.period = 0.0  # every answered target drawn at once
+    msg = PointStamped()
+    msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
+    node.on_target(msg)
+    assert node._last_output is not None and not solutions and not markers
+    listeners.update(solutions=1, markers=1)
+    node.on_target(msg)
+    assert len(solutions) >= 2 and len(markers) == 1  # the seed target has several branches
