@@ -65,22 +65,36 @@ def lu_complete(a, row_perm, col_perm):
 
 @kernel
 def lu_solve_complete(lu, row_perm, col_perm, b, out):
-    """Solve ``A X = b`` (b (n, m)) with :func:`lu_complete`'s factors of A into ``out`` (n, m)."""
+    """
+    Solve ``A X = b`` (b (n, m)) with :func:`lu_complete`'s factors of A into ``out`` (n, m).
+
+    All m columns at once, row by row: each elimination step is one pass along a row of the
+    right sides (contiguous, so the compiler vectorizes it).
+    """
     n, m = b.shape
-    y = np.empty(n)
-    for c in range(m):
-        for i in range(n):
-            s = b[row_perm[i], c]
-            for j in range(i):
-                s -= lu[i, j] * y[j]
-            y[i] = s
-        for i in range(n - 1, -1, -1):
-            s = y[i]
-            for j in range(i + 1, n):
-                s -= lu[i, j] * y[j]
-            y[i] = s / lu[i, i]
-        for i in range(n):
-            out[col_perm[i], c] = y[i]
+    y = np.empty((n, m))
+    for i in range(n):
+        src = row_perm[i]
+        for c in range(m):
+            y[i, c] = b[src, c]
+        for j in range(i):
+            f = lu[i, j]
+            if f != 0.0:
+                for c in range(m):
+                    y[i, c] -= f * y[j, c]
+    for i in range(n - 1, -1, -1):
+        for j in range(i + 1, n):
+            f = lu[i, j]
+            if f != 0.0:
+                for c in range(m):
+                    y[i, c] -= f * y[j, c]
+        d = lu[i, i]
+        for c in range(m):
+            y[i, c] /= d
+    for i in range(n):
+        dst = col_perm[i]
+        for c in range(m):
+            out[dst, c] = y[i, c]
 
 
 @kernel

@@ -8,7 +8,9 @@ Computations*, 4th ed., ch. 7):
   eigenvalues and eigenvectors*, Numer. Math. 13 (1969)): a diagonal similarity by powers of 2
   that makes each row and its column about equally large (their 2-norms, as LAPACK's dgebal),
   so that the rounding errors of the later stages are small relative to the eigenvalues;
-* reduction to upper Hessenberg form by Householder reflections (algorithm 7.4.2);
+* reduction to upper Hessenberg form by stabilized elementary similarities (Wilkinson's
+  elimination with interchanges, EISPACK's ``elmhes``: half the work of Householder
+  reflections, algorithm 7.4.2, and as accurate for the eigenvalues in practice);
 * the implicit double-shift QR iteration (Francis; algorithm 7.5.1 and 7.5.2), with deflation
   where a subdiagonal entry is negligible next to its two diagonal neighbours, the search for
   two consecutive small subdiagonal entries that starts the step lower down, and exceptional
@@ -20,9 +22,9 @@ Computations*, 4th ed., ch. 7):
 Eigenvalues only: the QR steps update only the active block.  A real matrix's complex
 eigenvalues come out as exact conjugate pairs (each 2 × 2 block's pair is computed once), and a
 real double root splits at most into a pair about √ε off the real axis, which callers test for.
-The same algorithm as LAPACK's ``dgeev`` without vectors (``dgebal``, ``dgehrd``, ``dlahqr``),
-written out because calling LAPACK from compiled code costs more than the work for the 4 × 4 to
-24 × 24 matrices of the solvers (29 against 46 µs for a 16 × 16 on this machine).
+The algorithm of LAPACK's ``dgeev`` without vectors (``dgebal``, ``dlahqr``; the reduction as
+EISPACK's ``elmhes`` rather than ``dgehrd``), written out because calling LAPACK from compiled
+code costs more than the work for the 4 × 4 to 24 × 24 matrices of the solvers.
 """
 
 from __future__ import annotations
@@ -79,47 +81,39 @@ def balance(a):
 
 @kernel
 def hessenberg(a):
-    """Reduce ``a`` (n, n) in place to upper Hessenberg form by a Householder similarity."""
+    """
+    Reduce ``a`` (n, n) in place to upper Hessenberg form by stabilized elementary similarities.
+
+    Column by column, the largest entry below the diagonal is swapped into the subdiagonal (a
+    row and the same column interchanged) and the entries under it are eliminated, each
+    elimination undone on the columns from the right (Wilkinson, *The Algebraic Eigenvalue
+    Problem*, ch. 6, sec. 8; EISPACK's ``elmhes``).  The multipliers are at most 1, and it costs
+    half the multiplications of Householder reflections, with every update a pass along a row or
+    a column of ``a``.
+    """
     n = a.shape[0]
-    v = np.empty(n)
-    w = np.empty(n)
-    for k in range(n - 2):
-        size = 0.0
-        for i in range(k + 1, n):
-            size += a[i, k] * a[i, k]
-        size = math.sqrt(size)
-        if size == 0.0:
+    for m in range(1, n - 1):
+        x, pivot = 0.0, m
+        for i in range(m, n):
+            if abs(a[i, m - 1]) > abs(x):
+                x, pivot = a[i, m - 1], i
+        if pivot != m:
+            for j in range(m - 1, n):
+                a[pivot, j], a[m, j] = a[m, j], a[pivot, j]
+            for i in range(n):
+                a[i, pivot], a[i, m] = a[i, m], a[i, pivot]
+        if x == 0.0:
             continue
-        for i in range(k + 1, n):
-            v[i] = a[i, k]
-        v[k + 1] -= -size if a[k + 1, k] >= 0.0 else size
-        vv = 0.0
-        for i in range(k + 1, n):
-            vv += v[i] * v[i]
-        if vv == 0.0:
-            continue
-        beta = 2.0 / vv
-        # from the left: rows k+1.. of columns k.. (w = vᵀ a, then a -= β v w)
-        for j in range(k, n):
-            w[j] = 0.0
-        for i in range(k + 1, n):
-            vi = v[i]
-            for j in range(k, n):
-                w[j] += vi * a[i, j]
-        for i in range(k + 1, n):
-            f = beta * v[i]
-            for j in range(k, n):
-                a[i, j] -= f * w[j]
-        # from the right: columns k+1.. of every row
-        for i in range(n):
-            s = 0.0
-            for j in range(k + 1, n):
-                s += a[i, j] * v[j]
-            s *= beta
-            for j in range(k + 1, n):
-                a[i, j] -= s * v[j]
-        for i in range(k + 2, n):
-            a[i, k] = 0.0
+        for i in range(m + 1, n):
+            y = a[i, m - 1]
+            if y == 0.0:
+                continue
+            y /= x
+            a[i, m - 1] = 0.0
+            for j in range(m, n):
+                a[i, j] -= y * a[m, j]
+            for r in range(n):
+                a[r, m] += y * a[r, i]
 
 
 @kernel
@@ -265,20 +259,26 @@ def _double_shift_step(h, low, m, last, p, q, r):
         p += s
         x, y, z = p / s, q / s, r / s
         q, r = q / p, r / p
-        for j in range(k, last + 1):  # rows k, k+1, k+2
-            t = h[k, j] + q * h[k + 1, j]
-            if k != last - 1:
-                t += r * h[k + 2, j]
+        if k != last - 1:
+            for j in range(k, last + 1):  # rows k, k+1, k+2
+                t = h[k, j] + q * h[k + 1, j] + r * h[k + 2, j]
                 h[k + 2, j] -= t * z
-            h[k + 1, j] -= t * y
-            h[k, j] -= t * x
-        for i in range(low, min(last, k + 3) + 1):  # columns k, k+1, k+2
-            t = x * h[i, k] + y * h[i, k + 1]
-            if k != last - 1:
-                t += z * h[i, k + 2]
+                h[k + 1, j] -= t * y
+                h[k, j] -= t * x
+            for i in range(low, min(last, k + 3) + 1):  # columns k, k+1, k+2
+                t = x * h[i, k] + y * h[i, k + 1] + z * h[i, k + 2]
                 h[i, k + 2] -= t * r
-            h[i, k + 1] -= t * q
-            h[i, k] -= t
+                h[i, k + 1] -= t * q
+                h[i, k] -= t
+        else:  # the last reflection acts on two rows and columns
+            for j in range(k, last + 1):
+                t = h[k, j] + q * h[k + 1, j]
+                h[k + 1, j] -= t * y
+                h[k, j] -= t * x
+            for i in range(low, last + 1):
+                t = x * h[i, k] + y * h[i, k + 1]
+                h[i, k + 1] -= t * q
+                h[i, k] -= t
 
 
 @kernel

@@ -107,6 +107,7 @@ from ..numerics.complete_pivoting import (
     null_space_complete,
     null_vector_complete,
 )
+from ..numerics.deflation import deflate_invariant_subspace
 from ..numerics.hessenberg_qr import real_eigenvalues
 from ..numerics.householder import householder_qr, qr_least_squares
 from ..numerics.jit import inline_kernel, kernel
@@ -269,6 +270,8 @@ def _coefficients(hh, rr, g, tg, left, right):
     """
     h1, h2, h6 = _row_vec(hh, 0), _row_vec(hh, 1), _row_vec(hh, 5)
     r1, r2, r3, r6 = _row_vec(rr, 0), _row_vec(rr, 1), _row_vec(rr, 2), _row_vec(rr, 5)
+    h3, h4, h5 = _row_vec(hh, 2), _row_vec(hh, 3), _row_vec(hh, 4)
+    r4, r5 = _row_vec(rr, 3), _row_vec(rr, 4)
     lg = (dot(_row_vec(g, 0), h6), dot(_row_vec(g, 1), h6), dot(_row_vec(g, 2), h6))
     pg = add((dot(_row_vec(g, 0), r6), dot(_row_vec(g, 1), r6), dot(_row_vec(g, 2), r6)), tg)
     for a in range(3):
@@ -279,8 +282,19 @@ def _coefficients(hh, rr, g, tg, left, right):
             cb, sb = _SAMPLE_C[b], _SAMPLE_S[b]
             p = add(rotate_cs(h2, cb, -sb, p1), sub(r2, r3))
             _quantities(p, rotate_cs(h2, cb, -sb, l1), right, 3 * a + b)
-            for k in range(3):
-                p, u = _left_line(hh, rr, ca, sa, cb, sb, _SAMPLE_C[k], _SAMPLE_S[k])
+    # the left side as _left_line computes it, its inner rotations shared between the samples:
+    # θ5's three, θ4's nine, θ3's 27
+    for k in range(3):
+        ck, sk = _SAMPLE_C[k], _SAMPLE_S[k]
+        v5 = add(rotate_cs(h5, ck, sk, sub(r6, r5)), sub(r5, r4))
+        u5 = rotate_cs(h5, ck, sk, h6)
+        for b in range(3):
+            cb, sb = _SAMPLE_C[b], _SAMPLE_S[b]
+            v4 = add(rotate_cs(h4, cb, sb, v5), sub(r4, r3))
+            u4 = rotate_cs(h4, cb, sb, u5)
+            for a in range(3):
+                ca, sa = _SAMPLE_C[a], _SAMPLE_S[a]
+                p, u = rotate_cs(h3, ca, sa, v4), rotate_cs(h3, ca, sa, u4)
                 _quantities(p, u, left, 9 * a + 3 * b + k)
     _interpolate(right, 3, 9)
     _interpolate(right, 1, 9)
@@ -346,10 +360,10 @@ def _deflated_eigenvalues(m, comp):
 
     ``M(i)`` has a four-dimensional null space V (the factor ``(1 + x3²)``); the companion's
     eigenvectors there are ``[v; i v]``, whose real and imaginary parts span a real invariant
-    subspace of dimension 8.  With an orthonormal basis Q = [Q1 Q2] whose Q1 spans it,
-    ``Qᵀ C Q`` is block upper triangular and ``Q2ᵀ C Q2`` (16 × 16) has the other eigenvalues
-    (Golub and Van Loan, sec. 7.2.3, deflation by an invariant subspace).  When ``M(i)``'s
-    pivots do not show rank 8 (a chain where the structure differs) all 24 are computed.
+    subspace of dimension 8, deflated by a Gaussian similarity
+    (:mod:`ik_core.numerics.deflation`) to the 16 × 16 matrix of the other eigenvalues.  When
+    ``M(i)``'s pivots do not show rank 8 (a chain where the structure differs) all 24 are
+    computed.
     """
     mi = np.empty((12, 12), dtype=np.complex128)
     for r in range(12):
@@ -370,22 +384,9 @@ def _deflated_eigenvalues(m, comp):
             a, b = vc[r, j].real, vc[r, j].imag
             z[r, 2 * j], z[12 + r, 2 * j] = a, -b
             z[r, 2 * j + 1], z[12 + r, 2 * j + 1] = b, a
-    qd = np.empty((24, 24))
-    if householder_qr(z, qd) < SPURIOUS_RANK:
+    a22 = np.empty((16, 16))
+    if deflate_invariant_subspace(comp, z, a22) < SPURIOUS_RANK:
         return real_eigenvalues(comp)
-    cq = np.zeros((24, 16))
-    for r in range(24):
-        for k in range(24):
-            ck = comp[r, k]
-            if ck != 0.0:
-                for j in range(16):
-                    cq[r, j] += ck * qd[k, 8 + j]
-    a22 = np.zeros((16, 16))
-    for i in range(16):
-        for r in range(24):
-            qi = qd[r, 8 + i]
-            for j in range(16):
-                a22[i, j] += qi * cq[r, j]
     return real_eigenvalues(a22)
 
 
@@ -607,7 +608,7 @@ def _polish(c, target, q):
 
 @kernel
 def _branch(
-    c, target, hh, rr, g, B, Q, right, theta3, theta4, theta5, flags, out_q, out_flags, row
+    c, target, hh, rr, g, B, QT, right, theta3, theta4, theta5, flags, out_q, out_flags, row
 ):
     """θ1, θ2, θ6 for one (θ3, θ4, θ5) mapped back and polished, into ``out_q[row]``."""
     c3, s3, c4, s4 = math.cos(theta3), math.sin(theta3), math.cos(theta4), math.sin(theta4)
@@ -619,7 +620,7 @@ def _branch(
     for k in range(14):
         rhs[k] = q14[0, k] - right[0, k]
     m12 = np.empty(8)
-    qr_least_squares(B, Q, rhs, m12)  # B holds its R
+    qr_least_squares(B, QT, rhs, m12)  # B holds its R
     phi = np.empty(6)
     phi[0] = math.atan2(m12[5], m12[2])
     phi[1] = math.atan2(m12[1], m12[0])
@@ -661,8 +662,8 @@ def general_candidates(consts, target, out_q, out_flags):
     for qi in range(14):
         for m in range(8):
             B[qi, m] = right[1 + m, qi]
-    Q = np.empty((14, 14))
-    ratio = householder_qr(B, Q)  # B's R in its upper triangle; Q's last six columns: N
+    QT = np.empty((14, 14))
+    ratio = householder_qr(B, QT)  # B's R in its upper triangle; Qᵀ's last six rows: N
     if not ratio > RANK_TOL:
         return _DEGENERATE_B, ratio, 0.0
     K = np.zeros((6, 27))  # N A: the six equations' coefficients
@@ -670,7 +671,7 @@ def general_candidates(consts, target, out_q, out_flags):
         for t in range(27):
             v = 0.0
             for qi in range(14):
-                v += Q[qi, 8 + e] * (left[t, qi] - (right[0, qi] if t == 0 else 0.0))
+                v += QT[8 + e, qi] * (left[t, qi] - (right[0, qi] if t == 0 else 0.0))
             K[e, t] = v
     m = np.empty((3, 12, 12))
     lead = np.empty((12, 12))
@@ -736,7 +737,7 @@ def general_candidates(consts, target, out_q, out_flags):
                             rr,
                             g,
                             B,
-                            Q,
+                            QT,
                             right,
                             theta3,
                             t4,
@@ -767,7 +768,7 @@ def general_candidates(consts, target, out_q, out_flags):
                     rr,
                     g,
                     B,
-                    Q,
+                    QT,
                     right,
                     theta3,
                     pairs[j, 0],
