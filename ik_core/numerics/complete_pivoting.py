@@ -108,8 +108,8 @@ def null_vector_complete(a, out):
     too means the null space is (nearly) two-dimensional and the vector is one of many.
     """
     n = a.shape[0]
-    rp = np.empty(n, dtype=np.int64)
-    cp = np.empty(n, dtype=np.int64)
+    perm = np.empty(2 * n, dtype=np.int64)
+    rp, cp = perm[:n], perm[n:]
     lu_complete(a, rp, cp)
     top = abs(a[0, 0])
     y = np.empty(n)

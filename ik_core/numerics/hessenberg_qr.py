@@ -104,11 +104,12 @@ def hessenberg(a):
                 a[i, pivot], a[i, m] = a[i, m], a[i, pivot]
         if x == 0.0:
             continue
+        f = 1.0 / x
         for i in range(m + 1, n):
             y = a[i, m - 1]
             if y == 0.0:
                 continue
-            y /= x
+            y *= f
             a[i, m - 1] = 0.0
             for j in range(m, n):
                 a[i, j] -= y * a[m, j]
@@ -247,7 +248,8 @@ def _double_shift_step(h, low, m, last, p, q, r):
             r = h[k + 2, k - 1] if k != last - 1 else 0.0
             x = abs(p) + abs(q) + abs(r)
             if x != 0.0:
-                p, q, r = p / x, q / x, r / x
+                f = 1.0 / x  # one division where three are written (a division costs ~4 products)
+                p, q, r = p * f, q * f, r * f
         s = math.copysign(math.sqrt(p * p + q * q + r * r), p)
         if s == 0.0:
             continue
@@ -257,8 +259,10 @@ def _double_shift_step(h, low, m, last, p, q, r):
         else:
             h[k, k - 1] = -s * x
         p += s
-        x, y, z = p / s, q / s, r / s
-        q, r = q / p, r / p
+        f = 1.0 / s
+        x, y, z = p * f, q * f, r * f
+        f = 1.0 / p
+        q, r = q * f, r * f
         if k != last - 1:
             for j in range(k, last + 1):  # rows k, k+1, k+2
                 t = h[k, j] + q * h[k + 1, j] + r * h[k + 2, j]

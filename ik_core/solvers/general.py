@@ -153,6 +153,9 @@ REASONS = {
 _SQRT3 = math.sqrt(3.0)
 _SAMPLE_C = np.array([1.0, -0.5, -0.5])
 _SAMPLE_S = np.array([0.0, 0.5 * _SQRT3, -0.5 * _SQRT3])
+# (1, c, s) in half angles, times (1 + x²): row b holds the coefficients of x⁰, x¹, x² of
+# 1 → 1 + x², c → 1 - x², s → 2x
+_HALF_ANGLE = np.array([[1.0, 0.0, 1.0], [1.0, 0.0, -1.0], [0.0, 2.0, 0.0]])
 # a fixed 3 × 6 combination of E(θ4)'s six rows for the two-dimensional null space fallback
 _COMBINATION = np.array(
     [
@@ -318,25 +321,16 @@ def _matrix_polynomial(K, delta, m):
                 kc, ks = kc * cd + ks * sd, ks * cd - kc * sd  # coefficients of cos, sin of θ3 - δ
                 # x3 powers 0, 1, 2 of 1 → 1 + x², c → 1 - x², s → 2x
                 px = (k1 + kc, 2.0 * ks, k1 - kc)
-                for i in range(3):
-                    # the (θ4, θ5) factors: b, cc → the x4, x5 powers they feed
-                    for j in range(3):
-                        w4 = (
-                            (1.0, 0.0, 1.0)[j]
-                            if b == 0
-                            else ((1.0, 0.0, -1.0)[j] if b == 1 else (0.0, 2.0, 0.0)[j])
-                        )
-                        if w4 == 0.0:
+                for j in range(3):
+                    w4 = _HALF_ANGLE[b, j]
+                    if w4 == 0.0:
+                        continue
+                    for k in range(3):
+                        w5 = w4 * _HALF_ANGLE[cc, k]
+                        if w5 == 0.0:
                             continue
-                        for k in range(3):
-                            w5 = (
-                                (1.0, 0.0, 1.0)[k]
-                                if cc == 0
-                                else ((1.0, 0.0, -1.0)[k] if cc == 1 else (0.0, 2.0, 0.0)[k])
-                            )
-                            if w5 == 0.0:
-                                continue
-                            v = px[i] * w4 * w5
+                        for i in range(3):
+                            v = px[i] * w5
                             m[i, e, 3 * j + k] += v
                             m[i, 6 + e, 3 * (j + 1) + k] += v
     for i in range(3):
@@ -344,10 +338,11 @@ def _matrix_polynomial(K, delta, m):
             for q in range(12):
                 big = max(big, abs(m[i, r, q]))
     if big > 0.0:
+        f = 1.0 / big
         for i in range(3):
             for r in range(12):
                 for q in range(12):
-                    m[i, r, q] /= big
+                    m[i, r, q] *= f
     return big
 
 
@@ -614,14 +609,13 @@ def _branch(
     c3, s3, c4, s4 = math.cos(theta3), math.sin(theta3), math.cos(theta4), math.sin(theta4)
     c5, s5 = math.cos(theta5), math.sin(theta5)
     p, u = _left_line(hh, rr, c3, s3, c4, s4, c5, s5)
-    q14 = np.empty((1, 14))
+    work = np.empty(48)  # one block for the scratch arrays (an allocation each costs more)
+    q14 = work[:14].reshape((1, 14))
+    rhs, m12, phi, q = work[14:28], work[28:36], work[36:42], work[42:48]
     _quantities(p, u, q14, 0)
-    rhs = np.empty(14)
     for k in range(14):
         rhs[k] = q14[0, k] - right[0, k]
-    m12 = np.empty(8)
     qr_least_squares(B, QT, rhs, m12)  # B holds its R
-    phi = np.empty(6)
     phi[0] = math.atan2(m12[5], m12[2])
     phi[1] = math.atan2(m12[1], m12[0])
     phi[2], phi[3], phi[4] = theta3, theta4, theta5
@@ -635,7 +629,6 @@ def _branch(
         v = rotate_cs(_row_vec(hh, i), math.cos(phi[i]), -math.sin(phi[i]), v)
     phi[5] = pk1_rotate_onto_one(h6, u, v, 1e-9)[0]
     s = int(c[_C_SHIFT])
-    q = np.empty(6)
     for i in range(6):
         q[(s + i) % 6] = phi[i]
     moved = _polish(c, target, q)
