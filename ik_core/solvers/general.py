@@ -100,6 +100,7 @@ import math
 import numpy as np
 
 from ..flags import CHECK_POSE, DOUBLE_ROOT, POLISHED
+from ..geometry.angles import wrap
 from ..geometry.vec3 import add, cross, dot, norm, rotate_cs, scale, sub, vec_at
 from ..numerics.complete_pivoting import (
     lu_complete,
@@ -635,7 +636,7 @@ def _branch(
     if moved > POLISH_FLAG:
         flags |= POLISHED
     for k in range(6):
-        out_q[row, k] = math.atan2(math.sin(q[k]), math.cos(q[k]))
+        out_q[row, k] = wrap(q[k])
     out_flags[row] = flags
     return row + 1
 
