@@ -53,8 +53,10 @@ def lu_complete(a, row_perm, col_perm):
         pivot = a[k, k]
         if pivot == 0.0:
             continue
+        # one division per column: a complex one costs about ten products
+        inv = 1.0 / pivot
         for i in range(k + 1, n):
-            f = a[i, k] / pivot
+            f = a[i, k] * inv
             a[i, k] = f
             if f != 0.0:
                 for j in range(k + 1, n):
