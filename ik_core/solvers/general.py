@@ -53,7 +53,7 @@ up to rounding, for any chain given by its lines (no D–H frames needed).
 
 Elimination (Raghavan–Roth, eqs. 15–18)
 --------------------------------------
-The left null space ``N`` (6 × 14) of B (the last columns of B's Householder QR) removes θ1,
+The left null space ``N`` (6 × 14) of B (the last rows of Qᵀ of B's Householder QR) removes θ1,
 θ2: ``N A(θ3) m45 = 0``, six equations.  With half angles, multiplied by
 ``(1 + x3²)(1 + x4²)(1 + x5²)`` (``1 → 1 + x², c → 1 - x², s → 2x``) they are polynomials of
 degree 2 in each of x3, x4, x5; with the six multiplied by x4 as well they read::
@@ -68,8 +68,8 @@ which keeps real roots real and ``±i`` at ``±i``; the leading matrix ``M2`` is
 ``M2`` is best conditioned (complete-pivoting LU) is taken.  The 24 × 24 companion
 ``[[0, I], [-M2⁻¹ M0, -M2⁻¹ M1]]`` (Manocha–Canny, eq. 12) has the eigenvectors ``[v; x v]``;
 ``M(i)`` has a four-dimensional null space, so the eight eigenvalues at ``±i`` are deflated by
-their known invariant subspace and the other 16 computed by Francis QR steps
-(:mod:`ik_core.numerics.hessenberg_qr`, 16 × 16).
+their known invariant subspace (a Gaussian similarity, :mod:`ik_core.numerics.deflation`) and the
+other 16 computed by Francis QR steps (:mod:`ik_core.numerics.hessenberg_qr`, 16 × 16).
 
 Back substitution
 -----------------
