@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .branches import continuous_joints, joint_difference
+from .branch_following import follow_closest
+from .branches import continuous_joints
 
 
 def sample_line(start, end, steps=50):
@@ -332,38 +333,29 @@ def follow_branches(
 
     M = len(batch.count)
     n = chain.n
-    q = np.full((M, n), np.nan)
-    steps = np.full(M, np.nan)
-    report = PathReport(q, batch.count.copy(), steps, np.full(M, -1))
-    prev = np.zeros(n) if start_q is None else np.asarray(start_q, dtype=float)
+    q = np.empty((M, n))
+    steps = np.empty(M)
+    chosen = np.empty(M, dtype=np.int64)
+    count = np.ascontiguousarray(batch.count, dtype=np.int64)
+    start = np.zeros(n) if start_q is None else np.array(start_q, dtype=float).reshape(n)
+    offset = follow_closest(
+        np.ascontiguousarray(batch.q, dtype=float),
+        count,
+        start,
+        continuous_joints(chain.limits),
+        chosen,
+        q,
+        steps,
+    )
+    report = PathReport(q, count.copy(), steps, chosen)
     # the move from start_q to the first step is the start offset, not a step of the path
-    prev_ok = False
-    first = True
-    prev_count = None
-    for i in range(M):
-        k = int(batch.count[i])
-        if prev_count is not None and k != prev_count:
-            report.count_changes.append((i, prev_count, k))
-        prev_count = k
-        if k == 0:
-            report.unreachable.append((i, batch.reasons[i]))
-            prev_ok = False
-            continue
-        branches = batch.q[i, :k]
-        diff = np.abs(joint_difference(branches, prev, chain.limits))
-        # the metric of single targets (joint_distance)
-        j = int(np.argmin(np.linalg.norm(diff, axis=1)))
-        q[i] = branches[j]
-        report.chosen[i] = j
-        if first:
-            first = False
-            if start_q is not None:
-                report.start_offset = float(np.max(diff[j]))
-        if prev_ok:
-            steps[i] = float(np.max(diff[j]))
-            if steps[i] > jump_threshold:
-                report.jumps.append((i, float(steps[i])))
-        prev, prev_ok = q[i], True
+    if start_q is not None:
+        report.start_offset = float(offset)
+    changed = np.flatnonzero(count[1:] != count[:-1]) + 1
+    report.count_changes = [(int(i), int(count[i - 1]), int(count[i])) for i in changed]
+    report.unreachable = [(int(i), batch.reasons[i]) for i in np.flatnonzero(count == 0)]
+    big = np.flatnonzero(np.nan_to_num(steps, nan=-np.inf) > jump_threshold)
+    report.jumps = [(int(i), float(steps[i])) for i in big]
     ok = np.all(np.isfinite(q), axis=1)
     sig = np.full(M, np.nan)
     if np.any(ok):

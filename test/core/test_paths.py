@@ -1,6 +1,7 @@
 """Layer 5 paths: samplers, SLERP poses, timing, and branch continuity reports."""
 
-from ik_core import load_urdf, solve_batch
+from ik_core import Chain, load_urdf, solve_batch
+from ik_core.branches import BatchSolution, continuous_joints, joint_difference
 from ik_core.geometry import quat_from_axis_angle, quat_to_matrix, rot_z
 from ik_core.paths import (
     arc_through,
@@ -112,6 +113,55 @@ def test_unreachable_steps_and_jumps_are_reported():
         jump_threshold=0.1,
     )
     assert jumpy.jumps and jumpy.jumps[0][0] == 1
+
+
+def _closest_rule(batch, start, limits):
+    """Return the rule of follow_branches applied step by step (numpy per step): chosen, steps."""
+    chosen, steps, prev, prev_ok = [], [], start, False
+    for i, k in enumerate(batch.count):
+        if k == 0:
+            chosen.append(-1)
+            steps.append(np.nan)
+            prev_ok = False
+            continue
+        diff = np.abs(joint_difference(batch.q[i, :k], prev, limits))
+        j = int(np.argmin(np.linalg.norm(diff, axis=1)))
+        chosen.append(j)
+        steps.append(float(np.max(diff[j])) if prev_ok else np.nan)
+        prev, prev_ok = batch.q[i, j], True
+    return np.array(chosen), np.array(steps)
+
+
+def test_the_compiled_branch_following_keeps_the_rule_through_gaps_and_wrapped_joints():
+    # joints 1 and 3 continuous (wrapped differences), 2 with limits (plain ones)
+    limits = [(-np.inf, np.inf), (-2.0, 2.0), (-np.inf, np.inf)]
+    chain = Chain.from_dh(
+        a=[0.3, 0.2, 0.1], alpha=[0.5, 0.4, 0.0], d=[0.0, 0.1, 0.0], joint_limits=limits
+    )
+    assert list(continuous_joints(chain.limits)) == [True, False, True]
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        M, K = 60, 4
+        count = rng.integers(0, K + 1, M)
+        q = np.full((M, K, 3), np.nan)
+        for i in range(M):
+            q[i, : count[i]] = rng.uniform(-3.5, 3.5, (count[i], 3))
+        batch = BatchSolution(
+            q, count, np.zeros((M, K)), np.zeros((M, K), dtype=np.int64), ['gap'] * M, 'test'
+        )
+        start = rng.uniform(-3, 3, 3)
+        report = follow_branches(chain, batch, start_q=start, jump_threshold=1.0)
+        chosen, steps = _closest_rule(batch, start, chain.limits)
+        np.testing.assert_array_equal(report.chosen, chosen)
+        np.testing.assert_allclose(report.steps, steps, rtol=0, atol=1e-15)
+        solved = chosen >= 0
+        np.testing.assert_array_equal(report.q[solved], q[solved, chosen[solved]])
+        assert np.all(np.isnan(report.q[~solved]))
+        assert [i for i, _ in report.unreachable] == list(np.flatnonzero(count == 0))
+        assert [i for i, _ in report.jumps] == list(np.flatnonzero(np.nan_to_num(steps) > 1.0))
+        first = int(np.flatnonzero(solved)[0])
+        expected = np.max(np.abs(joint_difference(q[first, chosen[first]], start, chain.limits)))
+        assert report.start_offset == pytest.approx(expected, abs=1e-15)
 
 
 def test_presets_exist():
