@@ -176,3 +176,21 @@ def test_path_errors_name_the_pose(session):
     assert not r.ok and r.error.startswith("pose 1 of 2: frame_id 'map'")
     r = session.solve_path(np.array([SEED, SEED]), frames=['x' * 10_000, ''])
     assert '…(10000 chars)' in r.error and len(r.error) < 400
+
+
+def test_a_new_session_has_loaded_every_kernel_a_path_needs():
+    """In a fresh process: a node's first path must not load kernels (it would hold the GIL)."""
+    import subprocess
+    import sys
+
+    code = (
+        'from ik_core import load_urdf\n'
+        'from ik_core.branch_following import follow_closest\n'
+        'from ik_core.session import IkSession\n'
+        f'IkSession(load_urdf({str(URDF_DIR / "custom_3R_new.urdf")!r}))\n'
+        'print(len(follow_closest.signatures))\n'
+    )
+    out = subprocess.run(
+        [sys.executable, '-c', code], capture_output=True, text=True, check=True, timeout=300
+    )
+    assert int(out.stdout.split()[-1]) >= 1
