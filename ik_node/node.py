@@ -1088,6 +1088,16 @@ def main(args=None):
         executor.shutdown()
         rclpy.try_shutdown()
         return 1
+    except (KeyboardInterrupt, Exception) as e:
+        # a signal during the start-up: SIGINT raises KeyboardInterrupt (rclpy's handler chains to
+        # Python's), and either signal shuts the context down under the node being built, whose
+        # next publisher or subscription then fails to be created (rclpy's RCLError, "context is
+        # invalid").  That is a stop, not a fault.
+        if not isinstance(e, KeyboardInterrupt) and rclpy.ok():
+            raise
+        executor.shutdown()
+        rclpy.try_shutdown()
+        return 0
     sys.setswitchinterval(SWITCH_INTERVAL_S)
     try:
         executor.add_node(node)

@@ -305,3 +305,30 @@ def test_the_installed_node_exits_1_on_a_bad_robot_file():
         timeout=30,
     )
     _refused_with(r.returncode, r.stdout + r.stderr, name, expect)
+
+
+# main() of a node that signals itself just before it creates its publishers and subscriptions:
+# rclpy's handler shuts the context down, and the next creation fails
+_SIGNAL_DURING_SETUP = """
+import os, signal, sys
+import ik_node.node as n
+setup = n.IkNode._setup
+def signalled_setup(self):
+    os.kill(os.getpid(), signal.{sig})
+    setup(self)
+n.IkNode._setup = signalled_setup
+sys.exit(n.main(['ik_node', '--ros-args', '-r', '__node:=ik_sig_setup_{sig}']))
+"""
+
+
+@pytest.mark.parametrize('sig', ['SIGINT', 'SIGTERM'])
+def test_a_signal_during_start_up_is_a_stop_with_exit_0_and_no_traceback(sig):
+    r = subprocess.run(
+        [sys.executable, '-c', _SIGNAL_DURING_SETUP.format(sig=sig)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=REPO,
+    )
+    out = r.stdout + r.stderr
+    assert r.returncode == 0 and 'Traceback' not in out and '[ERROR]' not in out, out
