@@ -157,7 +157,10 @@ def read_path(raw):
         (frame_len,) = (
             struct.unpack_from(endian + 'I', body, r.pos + 8) if r.pos + 12 <= len(body) else (0,)
         )
-        dt = _pose_dtype(endian, frame_len) if frame_len else None
+        # a frame id longer than the bytes left is malformed: read one by one, which says so
+        # (numpy cannot even describe a record of more than 2³¹ bytes)
+        fits = 0 < frame_len <= len(body) - r.pos
+        dt = _pose_dtype(endian, frame_len) if fits else None
         if dt is not None and r.pos + (M - 1) * dt.itemsize <= len(body):
             rec = np.frombuffer(body, dtype=dt, count=M - 1, offset=r.pos)
             if np.all(rec['len'] == frame_len) and not np.any(rec['frame'][:, -1]):

@@ -253,6 +253,20 @@ def test_big_endian_paths_are_read():
     assert arrays.quaternions.tolist() == [[0.0, 0.0, 0.0, 1.0]] * 2
 
 
+@pytest.mark.parametrize('frame_len', [2**31 + 1, 2**32 - 1, 1000])
+def test_a_second_pose_whose_frame_id_is_longer_than_the_message_is_malformed(frame_len):
+    """Found by the long fuzz: numpy could not describe a record of 2³¹ bytes (ValueError)."""
+    import struct
+
+    body = struct.pack('<iI', 1, 2) + struct.pack('<I', 1) + b'\x00' * 4 + struct.pack('<I', 2)
+    for length in (1, frame_len):
+        body += b'\x00' * (-len(body) % 4) + struct.pack('<iI', 0, 0) + struct.pack('<I', length)
+        body += b'\x00' + b'\x00' * (-(len(body) + 1) % 8) + struct.pack('<7d', *[0.0] * 7)
+    with pytest.raises(val.MessageError) as e:
+        val.path_arrays(b'\x00\x01\x00\x00' + body, 10**6)
+    assert e.value.label == 'malformed'
+
+
 def test_a_path_in_another_encoding_goes_to_rmw_and_is_read_or_refused():
     from .hostile_messages import path
 
