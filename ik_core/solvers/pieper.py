@@ -130,6 +130,9 @@ REASONS = {
     3: 'unreachable: no θ2 satisfies E = F1 c2 + F2 s2 for the θ3 that give the target height',
 }
 _NO_REAL, _HEIGHT, _NO_THETA2 = 1, 2, 3
+# the model's length tolerance relative to the chain's size (its constant _C_LTOL, in m)
+LENGTH_TOL = 1e-9
+_EPS = 2.220446049250313e-16
 
 # layout of PieperModel.packed: scalars, then the affine vectors [k_c, k_s, k_1] of F1, F2, u_z,
 # F3, F4,
@@ -218,7 +221,7 @@ def pieper_model(chain):
         base_inv=base_inv,
         theta_offset=dh.theta_offset.copy(),
         parallel_12=abs(sa1) < 1e-12,
-        length_tol=1e-9 * chain.scale,
+        length_tol=LENGTH_TOL * chain.scale,
         model_miss=miss + snapped if miss + snapped > MODEL_MISS_ROUNDING else 0.0,
         F3_gross=float(a2**2 + d2**2 + a3**2 + d3**2 + 2 * abs(d2 * ca2 * d3) + a1**2),
         uz_gross=float(abs(d2) + abs(ca2 * d3)),
@@ -570,7 +573,13 @@ def pieper_candidates(c, p, out_q, out_flags):
     if c[_C_PAR12] != 0.0:
         # axes 1 ∥ 2: z = c_α1 u_z(θ3) gives s3 directly (c_α1² = 1)
         s3 = (c[_C_CA1] * z - c[_C_UZ + 2]) / c[_C_UZ + 1]
-        if abs(s3) <= 1.0 + 1e-12:
+        # z carries rounding and the model's miss of the chain (axes 1, 2 within the structure
+        # tests of parallel: model_miss of the size), so a height at the tangent s3 = ±1 may land
+        # that far beyond it
+        slack = (
+            c[_C_MISS] * c[_C_LTOL] / LENGTH_TOL + _EPS * (abs(z) + c[_C_UZG])
+        ) / abs(c[_C_UZ + 1])
+        if abs(s3) <= 1.0 + 1e-12 + slack:
             base = math.asin(min(max(s3, -1.0), 1.0))
             th[0] = th[2] = base
             th[1] = th[3] = math.pi - base

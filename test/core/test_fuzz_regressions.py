@@ -824,3 +824,30 @@ def test_regression_pk2_with_nearly_parallel_axes_lost_its_digits(scale, tiny, s
     assert single.count == batch.count and np.allclose(
         np.sort(single.q, axis=0), np.sort(batch.q, axis=0), atol=1e-9
     )
+
+
+def test_regression_pieper_parallel_12_tangent_height_beyond_sin_1_by_the_models_miss():
+    """
+    Axes 1, 2 1e-12 rad from antiparallel, the target at the tangent sin θ3 = -1.
+
+    Found by the long fuzz: the model (axes snapped parallel) misses the chain by 5.6e-13 of its
+    size, and the height gave sin θ3 = -1 - 1.2e-12, beyond the 1e-12 allowed: "unreachable".
+    Now the allowance includes the model's miss and the height's rounding.
+    """
+    from .fuzz_strategies import build_dh_3r_chain
+
+    chain = build_dh_3r_chain(
+        12069574,
+        1.7782794100389228,
+        ['random'] * 3,
+        ['random', 'random', 'zero'],
+        ['pi_minus_tiny', 'random'],
+        1e-12,
+        'standard',
+    )
+    q = np.array([-2.0150715, -0.94317372, 0.90096721])
+    p = chain.fk_position(q)
+    for sol in (solve(chain, p), solve_batch(chain, p[None])[0]):
+        assert len(sol.q), sol.reason
+        assert np.all(np.linalg.norm(chain.fk_position(sol.q) - p, axis=1) <= 1e-9)
+        assert np.min(np.max(np.abs(np.angle(np.exp(1j * (sol.q - q)))), axis=1)) <= 1e-4
