@@ -851,3 +851,20 @@ def test_regression_pieper_parallel_12_tangent_height_beyond_sin_1_by_the_models
         assert len(sol.q), sol.reason
         assert np.all(np.linalg.norm(chain.fk_position(sol.q) - p, axis=1) <= 1e-9)
         assert np.min(np.max(np.abs(np.angle(np.exp(1j * (sol.q - q)))), axis=1)) <= 1e-4
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason='idealization near a fold: the idealized chain (2.6e-5 of its size from the true one) '
+    'has no real branch near this configuration, whose position Jacobian is nearly singular, so '
+    'refinement has nothing to start from; a solver of the true chain (or a continuation from '
+    'the idealized chain) would find it',
+)
+def test_regression_near_intersecting_12_arm_near_a_fold_loses_the_generating_pair():
+    """Found by the long fuzz (6R spherical wrist, axes 1, 2 1e-4 m from meeting, a 1 cm arm)."""
+    from .fuzz_strategies import build_wrist_6r_chain
+
+    chain = build_wrist_6r_chain(157, 0.01, 'intersecting_12', 1e-4, 'random')
+    q = np.array([-2.30637759, -2.69504605, -2.85443384, 2.33631892, 0.09231823, 2.32930744])
+    sol = solve(chain, chain.fk(q))
+    assert contains_config(sol.q, q), sol.q
