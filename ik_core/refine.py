@@ -29,12 +29,10 @@ from .geometry.angles import wrap_angle
 
 REFINE_ITERATIONS = 15
 # candidates not converged after REFINE_ITERATIONS keep iterating, alone, up to this many: a
-# candidate of the idealized
-# chain with no counterpart on the true one wanders off and may stop near another branch, inside
-# the FK tolerance
-# but not within MERGE_TOL of it — a duplicate that is not exact (a 33 m UR-like arm: 2.7e-4 m off
-# after 15 steps,
-# converged onto the other branch, and so merged with it, after 30)
+# candidate of the idealized chain with no counterpart on the true one wanders off and may stop
+# near another branch, inside the FK tolerance but not within MERGE_TOL of it — a duplicate that is
+# not exact (a 33 m UR-like arm: 2.7e-4 m off after 15 steps, converged onto the other branch, and
+# so merged with it, after 30)
 REFINE_MAX_ITERATIONS = 60
 # still this far off (relative to the size) after REFINE_MAX_ITERATIONS: no branch of the true
 # chain here, dropped

@@ -95,10 +95,9 @@ WARN_PERIOD_S = 1.0  # a repeated warning is logged at most once per second (per
 DIAGNOSTICS_MIN_PERIOD_S = 0.1  # an error is reported at once, a burst of them coalesced to 10 Hz
 DIAGNOSTICS_PERIOD_S = 1.0
 # a target callback also takes up to this many more queued targets of its topic: rclpy's executor
-# builds a
-# whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz soak
-# (measured);
-# a batch costs one.  Bounded, so timers and services wait at most a batch (~10 ms).
+# builds a whole wait set for every message it hands out, 15-30 % of the node's CPU in the 1 kHz
+# soak (measured); a batch costs one.  Bounded, so timers and services wait at most a batch
+# (~10 ms).
 TAKE_BATCH = 50
 # /diagnostics counts unanswered targets by reason, "rejected: <reason>", and refused paths, "paths
 # rejected: <reason>": the first of these that occurs in the error message (ik_core.session and
@@ -446,9 +445,8 @@ class IkNode(Node):
         )
         targets_qos = sensor if self.get_parameter('qos.sensor_data').value else reliable
         # QoS event handlers are waitables that rclpy's executor adds to its wait set on every
-        # wake-up
-        # (~20 µs each here); only the target subscriptions keep the default incompatible-QoS/type
-        # warnings, where a mismatch is a user's usual mistake
+        # wake-up (~20 µs each here); only the target subscriptions keep the default
+        # incompatible-QoS/type warnings, where a mismatch is a user's usual mistake
         quiet = {'event_callbacks': PublisherEventCallbacks(use_default_callbacks=False)}
         self.pub_solutions = self.create_publisher(JointState, '~/solutions', reliable, **quiet)
         self.pub_joint_states = self.create_publisher(

@@ -215,11 +215,9 @@ def standard_dh_from_chain(chain: Chain) -> StandardDH:
         normal = c_next - c_prev
         cross = np.cross(zp, zi)
         # x_i must be ⟂ z_{i-1} (and z_i) to rounding: the difference of two nearby feet has lost
-        # its direction
-        # (feet 1e-12 m apart on a 0.1 m arm: 1e-5 rad off, and α_i, θ_i built on it missed the
-        # chain by 1e-6 m),
-        # so it only picks the sign of z_{i-1} × z_i (skew or intersecting axes), or has its
-        # z_{i-1} part removed
+        # its direction (feet 1e-12 m apart on a 0.1 m arm: 1e-5 rad off, and α_i, θ_i built on it
+        # missed the chain by 1e-6 m), so it only picks the sign of z_{i-1} × z_i (skew or
+        # intersecting axes), or has its z_{i-1} part removed
         skew = i + 1 < n and not parallel and np.linalg.norm(cross) > 1e-12
         if not skew:
             normal = normal - float(normal @ zp) * zp

@@ -183,8 +183,7 @@ class BatchKernel:
 
     def __init__(self, fn):
         # numba names a cache entry by the function's name and line, not by parallel=: compiled
-        # from
-        # one function object the two copies would share an entry, and the serial one load the
+        # from one function object the two copies would share an entry, and the serial one load the
         # threaded code; the serial copy is therefore compiled from a renamed twin of the function
         code = fn.__code__.replace(
             co_name=fn.__name__ + '_serial', co_qualname=fn.__qualname__ + '_serial'

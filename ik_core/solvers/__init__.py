@@ -57,13 +57,10 @@ STRUCTURED = AUTO_ORDER[:-1]
 # relative to the chain's size (lengths) and in radians (directions)
 DEFAULT_STRUCTURE_TOLERANCE = 1e-3
 # a chain of an exact family deviating from it by more than this (relative to its size, or rad: the
-# family's
-# relative_deviation, the larger of its pairs' misses) is still solved on its idealized copy and
-# refined; a URDF's
-# rounding (1e-16 of its size) stays exact.  (It was compared in metres: axes 1e-12 m apart on a 1
-# cm arm, 1e-10 of
-# its size, were taken as exact, and the dual-quaternion trilateration missed tangent targets by
-# that much.)
+# family's relative_deviation, the larger of its pairs' misses) is still solved on its idealized
+# copy and refined; a URDF's rounding (1e-16 of its size) stays exact.  (It was compared in metres:
+# axes 1e-12 m apart on a 1 cm arm, 1e-10 of its size, were taken as exact, and the dual-quaternion
+# trilateration missed tangent targets by that much.)
 REFINE_DEVIATION = 1e-12
 
 
@@ -225,10 +222,9 @@ def _exact_choice(chain, s, why, refusals, reverse):
         return SolverChoice(s, why, chain, reversed=reverse)
     if fam.pairs and fam.relative_deviation > REFINE_DEVIATION:
         # within the exactness tests (1e-9 of the size, 1e-9 rad) but not exact: taken as exact,
-        # the branches
-        # miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance (42 of 50
-        # poses lost) —
-        # so the idealized copy is solved and the branches refined on the true chain
+        # the branches miss by up to that much — 2e-6 m on a 1000 m arm, above a 1e-6 m tolerance
+        # (42 of 50 poses lost) — so the idealized copy is solved and the branches refined on the
+        # true chain
         ideal = idealize(chain, fam)
         if s.support(ideal) is None:
             return SolverChoice(
@@ -243,10 +239,9 @@ def _exact_choice(chain, s, why, refusals, reverse):
     miss = s.model_deviation(chain)
     if miss > REFINE_DEVIATION:
         # the solver's own model (pieper's D–H frames) misses the chain: between axes 1.8e-8 rad
-        # from parallel the
-        # common normal's foot is ill-defined, and a 1000 km arm's model missed by 2e-9 of its size
-        # (2 mm, above a
-        # 1 mm tolerance: no branch) — the model's branches are refined on the true chain
+        # from parallel the common normal's foot is ill-defined, and a 1000 km arm's model missed
+        # by 2e-9 of its size (2 mm, above a 1 mm tolerance: no branch) — the model's branches are
+        # refined on the true chain
         return SolverChoice(
             s,
             why

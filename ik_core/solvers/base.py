@@ -78,11 +78,9 @@ def reach_bound(chain):
 
 
 # how many reach bounds away a target is answered "unreachable" before any solver runs (nearer
-# ones, reachable or not,
-# get the solver's own reason: which subproblem failed); squares and products of a target's
-# coordinates stay far from
-# overflow below it (a 1 m arm: 1e12 m², where a 1e300 m target overflowed pieper, the subproblems
-# and linalg)
+# ones, reachable or not, get the solver's own reason: which subproblem failed); squares and
+# products of a target's coordinates stay far from overflow below it (a 1 m arm: 1e12 m², where a
+# 1e300 m target overflowed pieper, the subproblems and linalg)
 FAR_FACTOR = 1e6
 
 

@@ -137,15 +137,13 @@ from ..subproblems import PK_TOL
 from ..subproblems.pk1_point_registration import pk1_rotate_onto_one
 
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ2) is below this is kept as a
-# candidate
-# (its real part polished on the conic, FK judging it): a tangent meet splits by √(rounding) into a
-# pair
+# candidate (its real part polished on the conic, FK judging it): a tangent meet splits by
+# √(rounding) into a pair
 NEAR_REAL_PAIR = 1e-4
-# |N| at a root below this fraction of its coefficients' size: the circles are cospherical there (X
-# = 0) and
-# the meet is a point pair.  N vanishes linearly at a cospherical root, which the quartic has
-# double, so
-# it is polished only to ~√ε in θ2 and N to ~1e-8 of its size: the cut sits above that
+# |N| at a root below this fraction of its coefficients' size: the circles are cospherical there
+# (X = 0) and the meet is a point pair.  N vanishes linearly at a cospherical root, which the
+# quartic has double, so it is polished only to ~√ε in θ2 and N to ~1e-8 of its size: the cut sits
+# above that
 COSPHERICAL = 1e-6
 # a restriction ℓ below this fraction of its size (L² for ℓ_S, L for ℓ_P; L the robot's size) is
 # zero
@@ -492,8 +490,7 @@ def cga_candidates(c, p, out_q, out_flags):
             found = True
             continue
         # cospherical: the point pair of C_B with the sphere of C_A(θ2) (or its plane if ℓ_S = 0),
-        # at the θ2
-        # where N vanishes; the double root's twin lands there too and is skipped
+        # at the θ2 where N vanishes; the double root's twin lands there too and is skipped
         th2 = _cospherical_root(M, th2)
         c2, s2 = math.cos(th2), math.sin(th2)
         twin = False

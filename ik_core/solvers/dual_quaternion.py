@@ -540,11 +540,9 @@ class DualQuaternionSolver(FamilySolver):
                 None,
             )
         # eq. (11) divides by 1 - SR{ω3∘ω2}² = sin² and |VR{ω3∘ω2}|² = sin² of the angle between
-        # axes 2 and 3: the
-        # branches' FK error grows like ε·size/sin (measured: 1e-15 of the size at sin = 0.1, 1e-12
-        # at 1e-3, 3e-10 at
-        # 1e-5, where a fifth of the generating configurations are lost); below CONDITION_SIN the
-        # chain is refused
+        # axes 2 and 3: the branches' FK error grows like ε·size/sin (measured: 1e-15 of the size
+        # at sin = 0.1, 1e-12 at 1e-3, 3e-10 at 1e-5, where a fifth of the generating
+        # configurations are lost); below CONDITION_SIN the chain is refused
         sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))
         if sin23 < CONDITION_SIN:
             return (

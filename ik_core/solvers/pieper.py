@@ -93,9 +93,8 @@ from ..numerics import quartic_real_roots_one
 from ..numerics.jit import inline_kernel, kernel
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the
-# robot's size
-# (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined, see
-# ik_core.solvers)
+# robot's size (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined,
+# see ik_core.solvers)
 CONDITION_RATIO = 1e-3
 # a model miss (relative) below this is rounding, already the ε of the coefficients: exact chains
 # keep their near-real test
@@ -108,11 +107,9 @@ REDUCED_SLACK = 1e-6
 # how many times √(coefficient error / size) a double root's imaginary part may reach
 DOUBLE_ROOT_SPLIT = 4.0
 # a root pair whose imaginary part (relative to 1 + |t|², i.e. in θ) is below this is kept as a
-# candidate (its real
-# part polished, FK judging it): a double root splits by √(target rounding / the fold's curvature),
-# and a flat fold
-# (axes 2, 3 1e-4 rad from antiparallel) split exact tangents into ±1.3e-6 — the default 1e-6 had
-# dropped them
+# candidate (its real part polished, FK judging it): a double root splits by √(target rounding /
+# the fold's curvature), and a flat fold (axes 2, 3 1e-4 rad from antiparallel) split exact
+# tangents into ±1.3e-6 — the default 1e-6 had dropped them
 NEAR_REAL_PAIR = 1e-4
 # a closure whose coefficients are all below this many times their own error is taken as
 # identically zero (joint 3 free)
@@ -135,8 +132,7 @@ LENGTH_TOL = 1e-9
 _EPS = 2.220446049250313e-16
 
 # layout of PieperModel.packed: scalars, then the affine vectors [k_c, k_s, k_1] of F1, F2, u_z,
-# F3, F4,
-# then base_inv's top rows (3×4) and the D–H θ offsets
+# F3, F4, then base_inv's top rows (3×4) and the D–H θ offsets
 _C_A1, _C_SA1, _C_CA1, _C_D1, _C_PAR12, _C_LTOL, _C_MISS, _C_F3G, _C_UZG = range(9)
 _C_F1, _C_F2, _C_UZ, _C_F3, _C_F4 = 9, 12, 15, 18, 21
 _C_BASE = 24
@@ -170,9 +166,8 @@ class PieperModel:
     # how far the model's tool point is from the chain's, relative to the size; 0 at rounding level
     model_miss: float = 0.0
     # the sizes of F3's and u_z's constant terms before their terms cancel (d2² + d3² against 2 d2
-    # c_α2 d3 when the D–H
-    # frames lie far out along nearly parallel axes 2, 3): their rounding is ε times these, not ε
-    # times F3, u_z
+    # c_α2 d3 when the D–H frames lie far out along nearly parallel axes 2, 3): their rounding is ε
+    # times these, not ε times F3, u_z
     F3_gross: float = 0.0
     uz_gross: float = 0.0
     packed: np.ndarray = field(default=None, compare=False, repr=False)
@@ -186,9 +181,8 @@ def pieper_model(chain):
     sa1, ca1 = np.sin(dh.alpha[0]), np.cos(dh.alpha[0])
     sa2, ca2 = np.sin(dh.alpha[1]), np.cos(dh.alpha[1])
     # the model is the chain only to rounding when the chain is exact; within the structure tests
-    # (axes 1e-9 rad from
-    # parallel are taken as parallel, twists below 1e-12 snapped to 0) it may miss by more,
-    # measured here once
+    # (axes 1e-9 rad from parallel are taken as parallel, twists below 1e-12 snapped to 0) it may
+    # miss by more, measured here once
     miss = (
         max(float(np.linalg.norm(dh.fk(q)[:3, 3] - chain.fk_position(q))) for q in _PROBE_Q)
         / chain.scale
@@ -419,15 +413,11 @@ def _theta3_general(c, R, z, th, flags):
     a1, sa1 = c[_C_A1], c[_C_SA1]
     magnitude = 4.0 * (sq + (R * R + f3sq) / (2.0 * a1) ** 2) + (z * z + f4sq) / (sa1 * sa1)
     # a double root splits into a complex pair of imaginary part ~ √(error of the coefficients /
-    # their size); where
-    # they cancel far below their magnitude (axes 2 and 3 nearly coincident) that exceeds
-    # NEAR_REAL_PAIR and a
-    # tangent branch would be dropped: such pairs are candidates too (FK judges them).  The error
-    # is rounding plus
-    # the model's: a D–H model missing the chain by model_miss of the size moves the closure by up
-    # to
-    # model_miss·magnitude (a tangent of a 0.1 m arm with axes 2, 3 1e-11 rad from parallel split
-    # into ±2.3e-6 i)
+    # their size); where they cancel far below their magnitude (axes 2 and 3 nearly coincident)
+    # that exceeds NEAR_REAL_PAIR and a tangent branch would be dropped: such pairs are candidates
+    # too (FK judges them).  The error is rounding plus the model's: a D–H model missing the chain
+    # by model_miss of the size moves the closure by up to model_miss·magnitude (a tangent of a
+    # 0.1 m arm with axes 2, 3 1e-11 rad from parallel split into ±2.3e-6 i)
     coef_err = _closure_rounding(c, R, z, magnitude) + c[_C_MISS] * magnitude
     big = 0.0
     for k in range(5):
@@ -436,10 +426,8 @@ def _theta3_general(c, R, z, th, flags):
     roots = np.empty(4)
     degree = quartic_real_roots_one(b, imag_tol, 1e-13, magnitude, False, True, roots)
     # a closure within FLAT_CLOSURE times its own error of zero is zero: axes 2, 3 coinciding to
-    # 1e-12 (not
-    # exactly) leave coefficients of rounding size, whose roots are noise; as for exactly
-    # coincident axes, joint 3
-    # is free (q3 = 0, not moved by the polish)
+    # 1e-12 (not exactly) leave coefficients of rounding size, whose roots are noise; as for
+    # exactly coincident axes, joint 3 is free (q3 = 0, not moved by the polish)
     if big <= FLAT_CLOSURE * coef_err or degree < 0:
         for k in range(4):
             th[k] = np.nan
@@ -454,10 +442,9 @@ def _theta3_general(c, R, z, th, flags):
         elif abs(th[k]) > math.pi - 1e-3:
             near_pi = True
     # t = ∞ ⇔ θ3 = π: a root exactly when the t⁴ coefficient vanishes (degree < 4).  When it nearly
-    # vanishes, a
-    # root near θ3 = π is a huge t, and a double one there (a tangent at θ3 ≈ π) may split into a
-    # huge imaginary
-    # pair and be lost: θ3 = π is then a candidate too, polished and judged by FK like every other
+    # vanishes, a root near θ3 = π is a huge t, and a double one there (a tangent at θ3 ≈ π) may
+    # split into a huge imaginary pair and be lost: θ3 = π is then a candidate too, polished and
+    # judged by FK like every other
     lead = abs(b[0]) / max(big, 1e-300)
     if degree < 4 or (lead <= NEAR_PI_LEAD and not near_pi and n_nan > 0):
         for k in range(4):
@@ -465,10 +452,8 @@ def _theta3_general(c, R, z, th, flags):
                 th[k] = math.pi
                 break
     # a double root may also split into two real roots (the target's rounding on a flat fold: 1e-5
-    # rad apart)
-    # rather than a complex pair: real roots as close as a split pair's imaginary parts are one
-    # tangent,
-    # flagged as such (each stays a candidate; FK and the merge judge them)
+    # rad apart) rather than a complex pair: real roots as close as a split pair's imaginary parts
+    # are one tangent, flagged as such (each stays a candidate; FK and the merge judge them)
     for k in range(4):
         for m in range(k + 1, 4):
             if abs(th[k] - th[m]) <= 4.0 * imag_tol:
@@ -510,8 +495,7 @@ def back_substitution_one(c, x, y, z, R, th3, column):
     if c[_C_PAR12] != 0.0:
         ratio = E / math.sqrt(n2) if n2 > 0.0 else (np.inf if E != 0.0 else np.nan)
         # clamped just outside: a least-squares candidate (the FK check judges; refinement on a
-        # near-parallel chain
-        # starts from it when the idealized problem is barely infeasible)
+        # near-parallel chain starts from it when the idealized problem is barely infeasible)
         reach = abs(ratio) <= 1.0 + REDUCED_SLACK
         sign = 1.0 if column < 2 else -1.0
         th2 = (
@@ -744,11 +728,9 @@ class PieperSolver(FamilySolver):
                 'undefined; paden_kahan applies'
             )
         # the elimination divides by a1 and by sin α1: the closure's coefficients then carry
-        # (size/a1)² and
-        # 1/sin²α1 times the rounding error (E² and z_m² cancel down to the conic); below
-        # CONDITION_RATIO the
-        # branches would fail the FK check, so the chain goes to its idealized family instead (then
-        # refined)
+        # (size/a1)² and 1/sin²α1 times the rounding error (E² and z_m² cancel down to the conic);
+        # below CONDITION_RATIO the branches would fail the FK check, so the chain goes to its
+        # idealized family instead (then refined)
         if abs(model.a1) < CONDITION_RATIO * chain.scale:
             return (
                 f'axes 1 and 2 nearly intersect (a1 = {model.a1:.3g} m, '
@@ -763,13 +745,10 @@ class PieperSolver(FamilySolver):
                 'ill-conditioned; the idealized chain (axes 1 and 2 parallel) is solved instead'
             )
         # the D–H frames sit on the common normals; between nearly parallel axes (sin α2 ≪ 1) its
-        # feet lie ~size/sin α2
-        # out along the axes: d2, d3 ~ 1e6 m on a 1 m arm at sin α2 = 8e-7, and F3 = |u|² + a1²
-        # (terms d², cancelling
-        # down to size²) keeps only ε·(d/size)² of the precision (branches 2e-4 m off); below
-        # size/CONDITION_RATIO the
-        # loss is at most ε·1e6 — the same bound as for a1 and sin α1 above.  Such chains go to the
-        # idealized family.
+        # feet lie ~size/sin α2 out along the axes: d2, d3 ~ 1e6 m on a 1 m arm at sin α2 = 8e-7,
+        # and F3 = |u|² + a1² (terms d², cancelling down to size²) keeps only ε·(d/size)² of the
+        # precision (branches 2e-4 m off); below size/CONDITION_RATIO the loss is at most ε·1e6 —
+        # the same bound as for a1 and sin α1 above.  Such chains go to the idealized family.
         lever = float(max(np.max(np.abs(dh.d[:3])), np.max(np.abs(dh.a[:3]))))
         if lever > chain.scale / CONDITION_RATIO:
             sin23 = float(np.linalg.norm(np.cross(chain.axes[1], chain.axes[2])))

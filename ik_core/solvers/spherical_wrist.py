@@ -83,9 +83,8 @@ class WristConstants:
 
 
 # layout of wrist_constants: axes 1–6, then b = ω4·ω5, e = ω5·ω6, ω4·ω6, s² = |ω4 × ω5|², ω4·(ω5 ×
-# ω6),
-# then ω4 × ω5, x6 ⟂ ω6, ω6 × x6, M_Rᵀ ω6, M_Rᵀ x6 and M⁻¹ w (the wrist centre in the home tool
-# frame)
+# ω6), then ω4 × ω5, x6 ⟂ ω6, ω6 × x6, M_Rᵀ ω6, M_Rᵀ x6 and M⁻¹ w (the wrist centre in the home
+# tool frame)
 _W_AXES, _W_B, _W_E, _W_46, _W_S2, _W_TRIPLE = 0, 18, 19, 20, 21, 22
 _W_N12, _W_X6, _W_W6X6, _W_MW6, _W_MX6, _W_MINV_W = 23, 26, 29, 32, 35, 38
 WRIST_CONSTS = 41
