@@ -220,6 +220,24 @@ def _parallel_run(chain, first, last, length_tol, angle_tol):
     return ''
 
 
+# an arm with fewer than six joints this close (rad) to perpendicular axes is most likely a URDF
+# whose rpy were rounded (the SO-101 maker's 1.5708 for π/2 is 3.7e-6 rad off)
+ROUNDED_RPY = 1e-3
+
+
+def _rounding_hint(dot):
+    """Return a refusal's hint when ``|cos|`` of a nearly perpendicular pair is only rounding."""
+    off = float(np.arcsin(min(dot, 1.0)))
+    if off > ROUNDED_RPY:
+        return ''
+    return (
+        f', {off:.2g} rad off.  An arm with fewer than six joints is solved only when its axes '
+        'match the family to 1e-9 rad, and an off-by-rounding angle like this one usually comes '
+        "from a URDF's rpy written with few digits (1.5708 for π/2): write them in full "
+        'precision (1.5707963267948966, or π/2 in xacro)'
+    )
+
+
 def _classify_short(chain: Chain, length_tol, angle_tol) -> Family:
     """Return the arms with 2, 4 or 5 joints, and the planar 3R arm (module table)."""
     n = chain.n
@@ -234,14 +252,14 @@ def _classify_short(chain: Chain, length_tol, angle_tol) -> Family:
     if not why and yaw_dot > np.sin(angle_tol):
         why = (
             f'axis 1 is not perpendicular to the pitch axes 2, 3, 4 (angle '
-            f'{np.degrees(np.arccos(min(yaw_dot, 1.0))):.6g} deg)'
+            f'{np.degrees(np.arccos(min(yaw_dot, 1.0))):.6g} deg)' + _rounding_hint(yaw_dot)
         )
     if not why and n == 5:
         roll_dot = abs(float(chain.axes[4] @ chain.axes[1]))
         if roll_dot > np.sin(angle_tol):
             why = (
                 f'axis 5 is not perpendicular to the pitch axes (angle '
-                f'{np.degrees(np.arccos(min(roll_dot, 1.0))):.6g} deg)'
+                f'{np.degrees(np.arccos(min(roll_dot, 1.0))):.6g} deg)' + _rounding_hint(roll_dot)
             )
     if why:
         return Family(

@@ -1,7 +1,7 @@
 """urdf/so101.urdf, urdf/px100.urdf: written by tools/, FK as yourdfpy and the makers' numbers."""
 
 
-from ik_core import load_urdf, solve
+from ik_core import load_urdf, solve, UnsupportedChain
 from ik_core.geometry import xyz_fixed_to_matrix
 from ik_core.model.families import classify_chain, YAW_PITCH_4, YAW_PITCH_5
 import numpy as np
@@ -129,3 +129,12 @@ def test_so101_from_the_makers_rounded_numbers_is_solved_on_its_idealized_family
     q = np.array([0.3, -0.4, 0.5, 0.6, -0.7])
     sol = solve(chain, chain.fk(q))
     assert any(np.allclose(b, q, atol=1e-6) for b in sol.q)
+
+
+def test_the_makers_rounded_so101_is_refused_with_the_rounding_named():
+    chain = load_urdf(_published_so101_urdf(_generator('generate_so101_urdf')))
+    with pytest.raises(UnsupportedChain) as e:
+        solve(chain, chain.fk(np.array([0.3, -0.4, 0.5, 0.6, -0.7])))
+    why = str(e.value)
+    assert 'axis 5 is not perpendicular' in why and '3.7e-06 rad off' in why
+    assert '1.5708 for π/2' in why and 'full precision' in why
