@@ -868,3 +868,20 @@ def test_regression_near_intersecting_12_arm_near_a_fold_loses_the_generating_pa
     q = np.array([-2.30637759, -2.69504605, -2.85443384, 2.33631892, 0.09231823, 2.32930744])
     sol = solve(chain, chain.fk(q))
     assert contains_config(sol.q, q), sol.q
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason='a UR-family arm whose axes 5, 6 are skew by 0.2 % of its size is idealized to axes 5, '
+    '6 intersecting (within the 1e-3 structure tolerance, because axes 3, 4 are 1e-6 rad off '
+    'parallel), and refinement from a model that far off misses branches; the skew variant '
+    '(subproblem 6) would solve axes 5, 6 as they are, idealizing only the parallel axes',
+)
+def test_regression_three_parallel_skew_56_idealized_as_intersecting_loses_branches():
+    """Found by the long fuzz (test_fuzz_units_do_not_matter: 2 branches at 1 m, 1 at 1000 m)."""
+    from .fuzz_strategies import build_three_parallel_chain
+
+    chain = build_three_parallel_chain(1151, 1.0, '56_skew', 1e-6, 'random')
+    q = np.array([-0.08946599, -1.57245597, 1.38469571, 0.84580475, 2.71792841, -2.89324878])
+    sol = solve(chain, chain.fk(q))
+    assert contains_config(sol.q, q), sol.q
