@@ -134,6 +134,11 @@ def _classify_3r(chain: Chain, axes_idx, length_tol, angle_tol):
     )
 
 
+# axes 5, 6 of a three-parallel arm at most this far apart (relative to its size) are idealized as
+# intersecting; farther ones are solved as skew
+SNAP_56 = 1e-6
+
+
 def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist: str) -> Family:
     """
     6R without a spherical wrist (``no_wrist`` says why).
@@ -157,7 +162,12 @@ def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist:
     )
     pairs = ((1, 2, 'parallel'), (2, 3, 'parallel'))
     dev = max(r23.angle, r34.angle)
-    if r56.kind == 'intersecting':
+    # the skew variant solves axes 5, 6 as they are (subproblem 6): they are snapped to
+    # intersecting only when they nearly are, not whenever a loose tolerance taken for axes 2-4
+    # would allow it (axes 5, 6 0.2 % of the size apart, snapped, lost branches in refinement)
+    if r56.kind == 'intersecting' and r56.distance <= max(
+        min(length_tol, SNAP_56 * chain.scale), 1e-9 * chain.scale
+    ):
         c = 0.5 * (r56.point_i + r56.point_j)
         return Family(
             THREE_PARALLEL,
@@ -170,7 +180,8 @@ def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist:
     return Family(
         THREE_PARALLEL,
         AXES_56_SKEW,
-        f'{parallel}; axes 5 and 6 are {r56.kind} ({r56.distance:.4g} m apart)',
+        f'{parallel}; axes 5 and 6 are {"skew" if r56.kind == "intersecting" else r56.kind} '
+        f'({r56.distance:.4g} m apart)',
         deviation=dev,
         pairs=pairs,
     )

@@ -870,18 +870,27 @@ def test_regression_near_intersecting_12_arm_near_a_fold_loses_the_generating_pa
     assert contains_config(sol.q, q), sol.q
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason='a UR-family arm whose axes 5, 6 are skew by 0.2 % of its size is idealized to axes 5, '
-    '6 intersecting (within the 1e-3 structure tolerance, because axes 3, 4 are 1e-6 rad off '
-    'parallel), and refinement from a model that far off misses branches; the skew variant '
-    '(subproblem 6) would solve axes 5, 6 as they are, idealizing only the parallel axes',
-)
-def test_regression_three_parallel_skew_56_idealized_as_intersecting_loses_branches():
-    """Found by the long fuzz (test_fuzz_units_do_not_matter: 2 branches at 1 m, 1 at 1000 m)."""
+def test_regression_three_parallel_skew_56_idealized_as_intersecting_lost_branches():
+    """
+    Axes 5, 6 skew by 0.2 % of the size, axes 3, 4 1e-6 rad off parallel.
+
+    Found by the long fuzz (test_fuzz_units_do_not_matter: 2 branches at 1 m, 1 at 1000 m, the
+    generating one missing at 1 m).  The parallel axes made the chain idealized, and at the 1e-3
+    structure tolerance axes 5, 6 were snapped to intersecting too: refinement from a model
+    2e-3 off lost branches.  Now axes 5, 6 are snapped only within SNAP_56 of the size, and here
+    they are solved as skew (subproblem 6), the chain idealized only for its parallel axes.
+    """
     from .fuzz_strategies import build_three_parallel_chain
 
     chain = build_three_parallel_chain(1151, 1.0, '56_skew', 1e-6, 'random')
     q = np.array([-0.08946599, -1.57245597, 1.38469571, 0.84580475, 2.71792841, -2.89324878])
-    sol = solve(chain, chain.fk(q))
-    assert contains_config(sol.q, q), sol.q
+    assert 'axes 5 and 6 are skew' in choose_solver(chain).why
+    T = chain.fk(q)
+    home = chain.home.copy()
+    home[:3, 3] *= 1000.0
+    big, T_big = Chain(chain.axes, chain.points * 1000.0, home), T.copy()
+    T_big[:3, 3] *= 1000.0
+    large = solve(big, T_big, position_tolerance=1e-3)
+    for sol in (solve(chain, T), solve_batch(chain, T[None])[0], large):
+        assert contains_config(sol.q, q), sol.q
+        assert len(sol.q) == 4
