@@ -7,8 +7,8 @@ difference wrapped to (-π, π] for a continuous joint, plain for a joint with l
 the first of equal ones).  The first step is compared with the start configuration; an
 unreachable step (no branch) is skipped, and the step after it has no step size.  Radians.
 
-One compiled loop, releasing the interpreter: a path of 20000 steps took 0.75 s of Python
-(numpy calls per step) that held the interpreter, which a node's point targets then waited for.
+One compiled loop, releasing the interpreter: numpy calls per step would hold it for tens of
+microseconds a step, while a server's other threads (a node's point targets) wait.
 """
 
 from __future__ import annotations

@@ -287,9 +287,8 @@ class IkSession:
             'fixed_joints': self._held(),
         }
         solve(self.chain, target, **settings)
-        # and a path's chunks and the branch following along it: their kernels (~25 MB of machine
-        # code with every family) were loaded by the first path, which held the interpreter
-        # meanwhile
+        # and a path's chunks and the branch following along it: else the first path would load
+        # their kernels (~25 MB of machine code with every family), holding the interpreter
         chunk = solve_batch(self.chain, np.repeat(target[None], PATH_CHUNK, axis=0), **settings)
         follow_branches(self.chain, chunk)
 

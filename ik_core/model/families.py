@@ -164,7 +164,7 @@ def _classify_three_parallel(chain: Chain, r56, length_tol, angle_tol, no_wrist:
     dev = max(r23.angle, r34.angle)
     # the skew variant solves axes 5, 6 as they are (subproblem 6): they are snapped to
     # intersecting only when they nearly are, not whenever a loose tolerance taken for axes 2-4
-    # would allow it (axes 5, 6 0.2 % of the size apart, snapped, lost branches in refinement)
+    # would allow it (a model that far off leaves refinement too far to go)
     if r56.kind == 'intersecting' and r56.distance <= max(
         min(length_tol, SNAP_56 * chain.scale), 1e-9 * chain.scale
     ):

@@ -22,21 +22,22 @@ from .jit import kernel
 @kernel
 def lu_complete(a, row_perm, col_perm):
     """
-    Factor ``a`` (n, n) in place as ``P a Q = L U`` (unit L below the diagonal, U on and above).
+    Factor ``a`` (m, n), m ≥ n, in place as ``P a Q = L U`` (unit L below the diagonal, U above).
 
-    ``row_perm``, ``col_perm`` (n,) int64 receive the permutations: row k of ``P a Q`` is row
-    ``row_perm[k]`` of ``a``, its column k is column ``col_perm[k]``.  Returns the pivots'
-    smallest-to-largest magnitude ratio ``|U[n-1, n-1]| / |U[0, 0]|`` (0 for a zero matrix), a
-    cheap reciprocal-condition estimate.
+    U is n × n.  ``row_perm`` (m,), ``col_perm`` (n,) int64 receive the permutations: row k of
+    ``P a Q`` is row ``row_perm[k]`` of ``a``, its column k is column ``col_perm[k]``.  Returns the
+    pivots' smallest-to-largest magnitude ratio ``|U[n-1, n-1]| / |U[0, 0]|`` (0 for a zero
+    matrix), a cheap reciprocal-condition estimate (a rank indicator of a tall ``a``).
     """
-    n = a.shape[0]
-    for k in range(n):
+    m, n = a.shape
+    for k in range(m):
         row_perm[k] = k
+    for k in range(n):
         col_perm[k] = k
     for k in range(n):
         # the largest |a[i, j]|², compared without a square root (a complex |z| is a hypot)
         best, bi, bj = -1.0, k, k
-        for i in range(k, n):
+        for i in range(k, m):
             for j in range(k, n):
                 x = a[i, j]
                 v = x.real * x.real + x.imag * x.imag
@@ -47,7 +48,7 @@ def lu_complete(a, row_perm, col_perm):
                 a[k, j], a[bi, j] = a[bi, j], a[k, j]
             row_perm[k], row_perm[bi] = row_perm[bi], row_perm[k]
         if bj != k:
-            for i in range(n):
+            for i in range(m):
                 a[i, k], a[i, bj] = a[i, bj], a[i, k]
             col_perm[k], col_perm[bj] = col_perm[bj], col_perm[k]
         pivot = a[k, k]
@@ -55,7 +56,7 @@ def lu_complete(a, row_perm, col_perm):
             continue
         # one division per column: a complex one costs about ten products
         inv = 1.0 / pivot
-        for i in range(k + 1, n):
+        for i in range(k + 1, m):
             f = a[i, k] * inv
             a[i, k] = f
             if f != 0.0:

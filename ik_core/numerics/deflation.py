@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .complete_pivoting import lu_complete
 from .jit import kernel
 
 
@@ -31,39 +32,16 @@ def deflate_invariant_subspace(a, z, out):
     """
     Write the deflated matrix of ``a`` (n, n) by the invariant subspace ``z`` (n, k) into ``out``.
 
-    ``out`` (n - k, n - k); ``z`` is overwritten by its factors.  Returns U's smallest to
-    largest pivot magnitude, a rank indicator of ``z`` (0 when it is rank-deficient; ``out`` is
-    then not written).
+    ``out`` (n - k, n - k); ``z`` is overwritten by its factors (:func:`lu_complete`).  Returns
+    U's last to first pivot magnitude, a rank indicator of ``z`` (0 when it is rank-deficient;
+    ``out`` is then not written).
     """
     n, k = z.shape
-    rows = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        rows[i] = i
-    top, small = 0.0, np.inf
-    for p in range(k):
-        best, bi, bj = -1.0, p, p
-        for i in range(p, n):
-            for j in range(p, k):
-                v = abs(z[i, j])
-                if v > best:
-                    best, bi, bj = v, i, j
-        if bi != p:
-            for j in range(k):
-                z[p, j], z[bi, j] = z[bi, j], z[p, j]
-            rows[p], rows[bi] = rows[bi], rows[p]
-        if bj != p:
-            for i in range(n):
-                z[i, p], z[i, bj] = z[i, bj], z[i, p]
-        top = max(top, best)
-        small = min(small, best)
-        if best == 0.0:
-            return 0.0
-        pivot = z[p, p]
-        for i in range(p + 1, n):
-            f = z[i, p] / pivot
-            z[i, p] = f
-            for j in range(p + 1, k):
-                z[i, j] -= f * z[p, j]
+    perm = np.empty(n + k, dtype=np.int64)
+    rows = perm[:n]
+    ratio = lu_complete(z, rows, perm[n:])  # the column order only changes the basis
+    if not ratio > 0.0:
+        return 0.0
     # W = L₂ L₁⁻¹, row by row from W L₁ = L₂ (L₁ unit lower triangular): into z[k:, :k]
     for r in range(k, n):
         for j in range(k - 1, -1, -1):
@@ -82,4 +60,4 @@ def deflate_invariant_subspace(a, z, out):
                 ai = rows[i]
                 for c in range(m):
                     out[r, c] -= w * a[ai, rows[k + c]]
-    return small / top
+    return ratio
