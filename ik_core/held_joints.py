@@ -15,6 +15,8 @@ arm (:mod:`ik_core.solvers.redundancy`).
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from .branches import BatchSolution, Solution
@@ -39,16 +41,12 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
         hash(key)
     except (AttributeError, TypeError):  # not a mapping, or unhashable: the checks word it
         key = None
-    cache = chain.cache.holds
-    if key is not None and key in cache:
-        cache.move_to_end(key)
-        return cache[key]
-    out = _checked_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
-    if key is not None:
-        cache[key] = out
-        if len(cache) > HELD_CACHE_SIZE:
-            cache.popitem(last=False)
-    return out
+    check = partial(
+        _checked_hold, chain, fixed_joints, solver, respect_limits, structure_tolerance
+    )
+    if key is None:
+        return check()
+    return chain.cache.get_recent('holds', key, check, HELD_CACHE_SIZE)
 
 
 def _checked_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):

@@ -86,3 +86,14 @@ class ChainCache:
         except KeyError:
             value = entries[key] = build()
             return value
+
+    def get_recent(self, table, key, build, size):
+        """Entry ``key`` of the ordered table ``table``, kept among its last ``size`` used."""
+        entries = getattr(self, table)
+        if key in entries:
+            entries.move_to_end(key)
+            return entries[key]
+        value = entries[key] = build()
+        if len(entries) > size:
+            entries.popitem(last=False)
+        return value

@@ -77,11 +77,13 @@ def held_chain(chain: Chain, held: dict) -> Chain:
 
     The last :data:`HELD_CACHE_SIZE` distinct holds are kept in ``chain.cache.held``.
     """
-    cache = chain.cache.held
-    key = tuple(held.items())
-    if key in cache:
-        cache.move_to_end(key)
-        return cache[key]
+    return chain.cache.get_recent(
+        'held', tuple(held.items()), lambda: _held_chain(chain, held), HELD_CACHE_SIZE
+    )
+
+
+def _held_chain(chain, held):
+    """Build :func:`held_chain`'s chain (uncached)."""
     q = np.zeros(chain.n)
     for i, v in held.items():
         q[i] = v
@@ -95,7 +97,7 @@ def held_chain(chain: Chain, held: dict) -> Chain:
         axes.append(G[:3, :3] @ chain.axes[j])
         points.append(G[:3, :3] @ chain.points[j] + G[:3, 3])
         free.append(j)
-    sub = Chain(
+    return Chain(
         axes,
         points,
         G @ chain.home,
@@ -105,10 +107,6 @@ def held_chain(chain: Chain, held: dict) -> Chain:
         tip_link=chain.tip_link,
         name=chain.name,
     )
-    cache[key] = sub
-    if len(cache) > HELD_CACHE_SIZE:
-        cache.popitem(last=False)
-    return sub
 
 
 def free_indices(chain: Chain, held: dict) -> list:
