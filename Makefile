@@ -19,7 +19,7 @@ BENCH_VENV ?= .venv-bench
 BENCH_PY := $(BENCH_VENV)/bin/python
 BENCH_PEERS := eaik ik-geo ikpy roboticstoolbox-python pybullet
 
-.PHONY: run test install clean bench warmup
+.PHONY: run test install clean bench bench-cold warmup
 
 install: $(STAMP)
 
@@ -28,11 +28,14 @@ $(STAMP): setup.py setup.cfg package.xml
 	$(PY) -m pip install --quiet --disable-pip-version-check -e '.[ros,plot,maps,test]'
 	touch $(STAMP)
 
-# the kernels' compile cache (python -m ik_core warmup): filled once per source state, loaded after that
+# the kernels' compile cache (python -m ik_core warmup): filled once per source state, loaded after
+# that; every family also compiles on its first use
 warmup: $(STAMP)
 	$(PY) -m ik_core warmup
 
-run: warmup
+# the demo's robot is the 3R lecture's: its family (pieper_3r) and what paths share
+run: $(STAMP)
+	$(PY) -m ik_core warmup --family pieper_3r --family shared
 	@echo "== ik_node on the default robot (urdf/custom_3R_new.urdf): the seed target, every branch, a solver switch, pictures in out/"
 	$(PY) -m ik_node.demo
 
@@ -55,10 +58,15 @@ bench: $(BENCH_VENV)/.installed warmup
 	$(BENCH_PY) bench/compare.py
 	$(BENCH_PY) bench/bench_pieper.py
 	$(BENCH_PY) bench/dq_vs_poe.py
+	$(PY) bench/target_types.py
 	$(PY) bench/node_latency.py --seconds 30
 	$(PY) bench/path_and_points.py
 	$(BENCH_PY) bench/reach_map.py
 	$(PY) bench/robustness.py  # ROS: in .venv; its section of bench/RESULTS.md survives compare.py
+
+# first use on empty kernel caches: the first solves, the warmup, a cold node, make run on a clone
+bench-cold: $(STAMP)
+	$(PY) bench/cold_start.py --fresh-clone
 
 clean:
 	rm -rf $(VENV) $(BENCH_VENV) build *.egg-info .pytest_cache .hypothesis

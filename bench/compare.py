@@ -637,13 +637,13 @@ def breakdown(chain, targets, calls=2000):
 
     Each over ``calls`` single calls.
 
-    The compiled call is :class:`~ik_core.pipeline.SinglePlan`'s kernel called directly (numba's
+    The compiled call is :class:`~ik_core.pipeline.Plan`'s kernel called directly (numba's
     dispatch of its three arguments included); the compiled work is the same kernel's time inside
     compiled code (a compiled loop over the targets, divided by their number); the floor is
     solve() with the plan's kernel replaced by a compiled function that only returns a branch
     count: everything a call costs but the solving.
     """
-    from ik_core.api import _single_plan
+    from ik_core.api import _plan
     import numba
 
     def med_over(inputs, fn):
@@ -657,7 +657,7 @@ def breakdown(chain, targets, calls=2000):
 
     targets = np.ascontiguousarray(targets)
     total = med_over(targets, lambda t: solve(chain, t))
-    plan = _single_plan(chain, 'auto', True, 1e-6, 1e-3)
+    plan = _plan(chain, 'auto', True, 1e-6, 1e-3)
     whole = med_over(targets, plan.solve)
     out = np.empty(plan.out_size)
     call = med_over(targets, lambda t: plan.run(plan.blob, t, out))

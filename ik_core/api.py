@@ -1,13 +1,14 @@
 """
 The public entry points ``solve`` and ``solve_batch``.
 
-Both validate the target(s) and choose the solver (``"auto"`` by structure).
-One target is one call into compiled code (:class:`ik_core.pipeline.SinglePlan`: the
-target's checks, the solver's family kernel, then FK validation, de-duplication, joint
-limits and ordering), with a plan made once per chain and option set.  A batch runs the family
-kernel over the targets, then
-:func:`ik_core.branches.finalize`; a near-degenerate chain is solved on its
-idealized copy and its candidates refined on the true chain before finalize.
+Both check the options and choose the solver (``"auto"`` by structure), then run the chain's
+:class:`~ik_core.pipeline.Plan`, made once per chain and option set: one target is one call into
+its family's compiled pipeline (the target's checks, the family kernel, then FK validation,
+de-duplication, joint limits and ordering), a batch the same stages over its rows.  Any target
+type (a list, a tuple, an array of any layout) is copied into the kernels' array type first.
+Held joints are solved on the chain that remains (:mod:`ik_core.held_joints`); arms with fewer
+than six joints by their canonical targets (:mod:`ik_core.short_arms`).  A near-degenerate chain
+is solved on its idealized copy and its candidates refined on the true chain before finalize.
 """
 
 from __future__ import annotations
@@ -16,8 +17,8 @@ import numpy as np
 
 from .branches import BatchSolution, finalize, REFINED, Solution
 from .errors import UnsupportedChain
-from .held_joints import full_batch, full_solution, hold
-from .pipeline import SinglePlan
+from .held_joints import end_hold, full_batch, full_solution, hold
+from .pipeline import as_poses, candidates, Plan, reversed_candidates
 from .refine import refine_branches
 from .short_arms import (
     apply_partial_pose,
@@ -30,15 +31,17 @@ from .short_arms import (
 )
 from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE
 from .solvers.base import (
+    batch_kind,
     beyond_reach,
-    FAR_FACTOR,
+    pose_check,
     reach_bound,
+    TARGET_FAR,
+    TARGET_OK,
+    target_words,
     validate_target_rows,
     validate_targets,
     validate_tolerances,
 )
-from .solvers.registry import candidates
-from .solvers.reversal import reversed_candidates
 
 DEFAULT_POSITION_TOLERANCE = 1e-6
 
@@ -54,9 +57,10 @@ def _run(
     kind=None,
 ):
     """
-    Solve ``targets``; ``kind`` given.
+    Solve ``targets`` (N, 3) or (N, 4, 4) of ``kind``, or validate them first (``kind`` None).
 
-    They are already checked, (N, 3) or (N, 4, 4) float64 of that kind.
+    A batch's rows that cannot be solved get no branch and their reason; ``kind`` None (one target,
+    or a strict batch) raises for the first.
     """
     kind, arr = validate_targets(targets, batch=batch) if kind is None else (kind, targets)
     choice = choose_solver(chain, solver, structure_tolerance)
@@ -65,58 +69,57 @@ def _run(
         raise UnsupportedChain(
             s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
         )
-    far = beyond_reach(chain, arr, position_tolerance)
-    # beyond every configuration's reach: answered here, before any solver arithmetic (1e300 m
-    # overflowed)
-    if far is not None:
-        return _with_far_rows(
-            chain,
-            arr,
-            far,
-            s.name,
-            lambda sub: _run(
-                chain,
-                sub,
-                solver,
-                respect_limits,
-                position_tolerance,
-                structure_tolerance,
-                True,
-                kind,
-            ),
-            batch,
+    if not choice.refine:
+        plan = _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
+        out = plan.solve_rows(as_poses(arr))
+        return out if batch else [out[0]]
+    return _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch)
+
+
+def _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch):
+    """Solve on the chain's idealized family, refine the candidates on the true chain, finalize."""
+    _, arr, bad = validate_target_rows(arr) if batch else (kind, arr, {})
+    s = choice.solver
+
+    def run_good(sub):
+        far = beyond_reach(chain, sub, position_tolerance)
+        if far is not None:
+            return _with_far_rows(chain, sub, far, s.name, run_good, True)
+        cand = (
+            reversed_candidates(s, choice.chain, sub)
+            if choice.reversed
+            else candidates(s, choice.chain, sub)
         )
-    if not batch and not choice.refine:  # one compiled call: the family kernel and finalize
-        plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-        out = plan.solve(np.ascontiguousarray(arr[0])) if plan is not None else None
-        # None: a pose at the edge of the rigidity test, which the batch path takes
-        if out is not None:
-            return [out]
-    cand = (
-        reversed_candidates(s, choice.chain, arr)
-        if choice.reversed
-        else candidates(s, choice.chain, arr)
-    )
-    if choice.refine:
-        cand.q = refine_branches(chain, cand.q, arr)
+        cand.q = refine_branches(chain, cand.q, sub)
         cand.flags |= REFINED
-    check = s.kernel_plan(choice.chain).check if hasattr(s, 'kernel_plan') else -1
-    return finalize(
-        chain,
-        arr,
-        cand,
-        s.name,
-        respect_limits=respect_limits,
-        tolerance=position_tolerance,
-        check=check,
-    )
+        check = s.kernel_plan(choice.chain).check if hasattr(s, 'kernel_plan') else -1
+        return finalize(
+            chain,
+            sub,
+            cand,
+            s.name,
+            respect_limits=respect_limits,
+            tolerance=position_tolerance,
+            check=check,
+        )
+
+    if bad or arr.shape[0] == 0:
+        mask = np.zeros(arr.shape[0], dtype=bool)
+        mask[list(bad)] = True
+        out = _with_far_rows(chain, arr, (mask, None), s.name, run_good, True)
+        for i, reason in bad.items():
+            out.reasons[i] = reason
+    else:
+        out = run_good(arr)
+    return out if batch else [out[0]]
 
 
 def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
     """
-    Zero branches and the reason for targets beyond :func:`~ik_core.solvers.base.reach_bound`.
+    Zero branches for the rows of ``far`` (``(mask, distances)``; distances None: refused rows).
 
-    The others by ``run_near``.
+    Their reason is ``unreachable`` beyond the reach (:func:`~ik_core.solvers.base.reach_bound`);
+    the other rows by ``run_near``.
     """
     mask, dist = far
     N, n = arr.shape[0], chain.n
@@ -128,13 +131,9 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
         [''] * N,
         solver_name,
     )
-    bound = reach_bound(chain)
-    for i in np.flatnonzero(mask).tolist():
-        out.reasons[i] = (
-            f"unreachable: the target is at least {dist[i]:.4g} m from joint 1's axis point, "
-            "beyond the arm's reach "
-            f'(at most {bound:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times'
-        )
+    if dist is not None:
+        for i in np.flatnonzero(mask).tolist():
+            out.reasons[i] = target_words(TARGET_FAR, arr[i], chain.points[0], reach_bound(chain))
     if not np.all(mask):
         near = run_near(arr[~mask])
         K = near.q.shape[1]
@@ -231,6 +230,12 @@ def solve(
     """
     if fixed_joints:
         validate_tolerances(position_tolerance, structure_tolerance)
+        out = _end_held(
+            chain, target, fixed_joints, solver, respect_limits, position_tolerance,
+            structure_tolerance,
+        )
+        if out is not None:
+            return out
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
         return full_solution(
             chain,
@@ -245,20 +250,13 @@ def solve(
                 partial_pose,
             ),
         )
-    plan = _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-    if (
-        plan is not None
-        and plan.direct
-        and partial_pose in PARTIAL_POSE_MODES
-        and type(target) is np.ndarray
-        and target.dtype == np.float64
-        and target.ndim == (2 if plan.is_pose else 1)
-        and _kernel_layout(target.flags)
-        and target.shape == ((4, 4) if plan.is_pose else (3,))
-    ):
-        out = plan.solve(target)
-        if out is not None:
-            return out
+    plan = _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
+    if plan is not None and plan.direct and partial_pose in PARTIAL_POSE_MODES:
+        arr = _kernel_target(target, plan.is_pose)
+        if arr is not None:
+            out = plan.solve(arr)
+            if out is not None:
+                return out
     validate_tolerances(position_tolerance, structure_tolerance)
     family = _short_arm(chain, solver, structure_tolerance, partial_pose)
     if family is not None:
@@ -283,14 +281,56 @@ def solve(
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
 
 
-def _kernel_layout(flags):
-    """C-contiguous and writeable: the array type the single-target kernels are compiled for."""
-    return flags.c_contiguous and flags.writeable
-
-
-def _single_plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):
+def _end_held(
+    chain, target, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
+):
     """
-    Return the chain's :class:`~ik_core.pipeline.SinglePlan` for these options, made on first use.
+    :func:`solve` of a pose with the first or last joint held, by moving the pose (EndHold).
+
+    None where that does not apply (another hold, a point target, a target the kernels refuse):
+    the general route of held joints answers then, with its own words.
+    """
+    end = end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+    if end is None:
+        return None
+    held, eh = end
+    plan = _plan(eh.sub, solver, respect_limits, position_tolerance, structure_tolerance)
+    arr = _kernel_target(target, True)
+    if plan is None or not plan.direct or not plan.is_pose or arr is None:
+        return None
+    if pose_check(arr) != TARGET_OK:
+        return None
+    out = plan.solve(eh.target(held[eh.joint], arr))
+    return None if out is None else full_solution(chain, held, out)
+
+
+def _kernel_target(target, is_pose):
+    """
+    ``target`` as the array type the single-target kernels are compiled for, or None.
+
+    That type is a C-contiguous, writeable, native float64 array of shape (4, 4) or (3,); any
+    other array, list or tuple is copied into one (a fraction of a microsecond), so every
+    target type takes the compiled path.  None: not such a shape (the Python path words why).
+    """
+    shape = (4, 4) if is_pose else (3,)
+    if (
+        type(target) is np.ndarray
+        and target.dtype == np.float64
+        and target.flags.c_contiguous
+        and target.flags.writeable
+        and target.dtype.isnative
+    ):
+        return target if target.shape == shape else None
+    try:
+        arr = np.array(target, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None
+    return arr if arr.shape == shape else None
+
+
+def _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):
+    """
+    Return the chain's :class:`~ik_core.pipeline.Plan` for these options, made on first use.
 
     None where :func:`solve` takes the Python path for every target: a solver choice that
     refines its branches, or options that raise (the Python path raises them, after the
@@ -315,7 +355,7 @@ def _single_plan(chain, solver, respect_limits, position_tolerance, structure_to
     plan = (
         None
         if choice.refine
-        else SinglePlan(
+        else Plan(
             chain,
             s.kernel_plan(choice.chain),
             s.target_kind(choice.chain) == 'pose',
@@ -393,6 +433,25 @@ def solve_batch(
     """
     validate_tolerances(position_tolerance, structure_tolerance)
     if fixed_joints:
+        end = end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+        poses = np.asarray(targets, dtype=np.float64) if end is not None else None
+        if poses is not None and poses.ndim == 3 and poses.shape[1:] == (4, 4):
+            held, eh = end
+            bad = {} if strict else validate_target_rows(poses)[2]
+            if strict:
+                validate_targets(poses, batch=True)
+            out = _solve_batch(
+                eh.sub,
+                eh.targets(held[eh.joint], np.ascontiguousarray(poses)),
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                strict,
+            )
+            for i, reason in bad.items():  # worded with the given values, not the moved ones
+                out.reasons[i] = reason
+            return full_batch(chain, held, out)
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
         return full_batch(
             chain,
@@ -432,47 +491,11 @@ def _solve_batch(
     chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
 ):
     """:func:`solve_batch` of checked tolerances, its targets as the solver's kernel takes them."""
-    if not strict:
-        kind, arr, bad = validate_target_rows(targets)
-        if bad or arr.shape[0] == 0:
-
-            def run_good(sub):
-                return _run(
-                    chain,
-                    sub,
-                    solver,
-                    respect_limits,
-                    position_tolerance,
-                    structure_tolerance,
-                    True,
-                    kind,
-                )
-
-            return _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good)
-        return _run(
-            chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind
-        )
+    if strict:
+        kind, arr = validate_targets(targets, batch=True)
+    else:
+        arr = np.asarray(targets, dtype=np.float64)
+        kind = batch_kind(arr)
     return _run(
-        chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, batch=True
+        chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind
     )
-
-
-def _with_refused_rows(chain, arr, kind, bad, solver, structure_tolerance, run_good):
-    """
-    Rows ``bad`` ({row: reason}) with zero branches and their reason; the rest by ``run_good``.
-
-    The merge is :func:`_with_far_rows`'s, with these rows' own reasons.  The
-    solver choice and the target kind are checked first, so that an empty or
-    all-bad batch is refused where a good one would be.
-    """
-    s = choose_solver(chain, solver, structure_tolerance).solver
-    if kind != s.target_kind(chain):
-        raise UnsupportedChain(
-            s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
-        )
-    mask = np.zeros(arr.shape[0], dtype=bool)
-    mask[list(bad)] = True
-    out = _with_far_rows(chain, arr, (mask, np.zeros(arr.shape[0])), s.name, run_good, batch=True)
-    for i, reason in bad.items():
-        out.reasons[i] = reason
-    return out

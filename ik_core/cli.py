@@ -95,8 +95,19 @@ def _parser():
     e.add_argument('--out', default='out', help='directory for the PNG files (default out/)')
     e.add_argument('--steps', type=int, default=50, help='control steps per segment (default 50)')
     e.add_argument('--solver', default='dual_quaternion', choices=['auto', *SOLVERS])
-    sub.add_parser(
-        'warmup', help='compile every kernel into the cache (make does this at install)'
+    warm = sub.add_parser(
+        'warmup',
+        help='compile the kernels into the cache, family by family, in parallel (each family '
+        'also compiles on its first use)',
+    )
+    warm.add_argument(
+        '--family',
+        action='append',
+        metavar='NAME',
+        help='warm only this family (repeatable); an unknown name lists the families',
+    )
+    warm.add_argument(
+        '--jobs', type=int, default=None, help='worker processes (default: one per core)'
     )
     from .plot import commands as plot_commands
 
@@ -135,7 +146,11 @@ def main(argv=None):
     if args.command == 'warmup':
         from .warmup import warmup
 
-        warmup()
+        try:
+            warmup(args.family, args.jobs)
+        except ValueError as e:
+            print(f'error: {e}', file=sys.stderr)
+            return 2
         return 0
     if args.command == 'experiment':
         from .experiments import dq_paper

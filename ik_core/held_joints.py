@@ -5,8 +5,10 @@ Hold joints, solve the chain that remains, give full vectors back.
 
 The chain of the free joints is :func:`ik_core.model.held.held_chain`'s (the held joints'
 transforms moved past the later joints); it is solved by whichever solver supports it,
-reversed included.  Its branches come back as full vectors of the chain, the held joints at
-their values, and its flags in the chain's joint numbers.  With ``respect_limits`` a held
+reversed included.  With the first or the last joint held, a pose target moves instead
+(:class:`EndHold`): one remaining chain serves every held value.  Its branches come back as
+full vectors of the chain, the held joints at their values, and its flags in the chain's joint
+numbers.  With ``respect_limits`` a held
 value outside its joint's limits is a ``ValueError``.  A hold that leaves a chain no solver
 supports, or a degenerate one (:func:`~ik_core.solvers.redundancy.degenerate_6r`), raises
 ``UnsupportedChain`` with the reason, and the joints that may be held instead on a 7-joint
@@ -23,9 +25,78 @@ from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
 from .flags import remap_joint_flags
 from .model.chain import LIMIT_TOLERANCE
-from .model.held import free_indices, HELD_CACHE_SIZE, held_chain, held_indices
+from .model.held import (
+    end_held_target,
+    end_hold_constants,
+    free_indices,
+    HELD_CACHE_SIZE,
+    held_chain,
+    held_indices,
+)
 from .solvers import choose_solver
 from .solvers.redundancy import degenerate_6r, holdable_words
+
+
+class EndHold:
+    """
+    The first or last joint held, for every value: the remaining chain, and how a target moves.
+
+    :mod:`ik_core.model.held`'s module doc: the remaining chain is the chain at value 0, and a pose
+    target moves by :func:`~ik_core.model.held.end_held_target`; a new held value makes no new
+    chain, solver choice or plan.
+    """
+
+    __slots__ = ('joint', 'sub', 'consts', 'first')
+
+    def __init__(self, chain, joint, sub):
+        self.joint = joint
+        self.sub = sub
+        self.consts = end_hold_constants(chain, joint)
+        self.first = joint == 0
+
+    def target(self, value, pose):
+        """Return the remaining chain's target for ``pose`` (4, 4) with the joint at ``value``."""
+        out = np.empty((4, 4))
+        end_held_target(self.consts, self.first, value, pose, out)
+        return out
+
+    def targets(self, value, poses):
+        """:meth:`target` for every pose of ``poses`` (N, 4, 4)."""
+        out = np.empty_like(poses)
+        for i in range(poses.shape[0]):
+            end_held_target(self.consts, self.first, value, poses[i], out[i])
+        return out
+
+
+def end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+    """
+    Return ``(held {index: value}, EndHold)`` when ``fixed_joints`` holds the first or last joint.
+
+    Else None.  The held value is checked (a number, inside the limits with ``respect_limits``)
+    on every call; the remaining chain and its solver once per joint and options.
+    """
+    if not hasattr(fixed_joints, 'items') or len(fixed_joints) != 1 or chain.n < 3:
+        return None
+    held = held_indices(chain, fixed_joints)
+    (joint, value), = held.items()
+    if joint not in (0, chain.n - 1):
+        return None
+    if respect_limits:
+        _check_limits(chain, held)
+    key = (joint, solver, bool(respect_limits), structure_tolerance)
+    try:
+        hash(key)
+    except TypeError:
+        return None
+
+    def build():
+        sub = _checked_hold(chain, {joint: 0.0}, solver, False, structure_tolerance)[1]
+        return EndHold(chain, joint, sub)
+
+    try:
+        return held, chain.cache.get('end_holds', key, build)
+    except UnsupportedChain:  # refused: hold() words it with the value given
+        return None
 
 
 def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
@@ -49,16 +120,20 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
     return chain.cache.get_recent('holds', key, check, HELD_CACHE_SIZE)
 
 
+def _check_limits(chain, held):
+    for i, v in held.items():
+        lo, hi = chain.limits[i].tolist()
+        if not lo - LIMIT_TOLERANCE <= v <= hi + LIMIT_TOLERANCE:
+            raise ValueError(
+                f'fixed_joints: {chain.joint_names[i]!r} = {v!r} rad is outside its '
+                f'limits [{lo:g}, {hi:g}] rad (respect_limits is on)'
+            )
+
+
 def _checked_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
     held = held_indices(chain, fixed_joints)
     if respect_limits:
-        for i, v in held.items():
-            lo, hi = chain.limits[i].tolist()
-            if not lo - LIMIT_TOLERANCE <= v <= hi + LIMIT_TOLERANCE:
-                raise ValueError(
-                    f'fixed_joints: {chain.joint_names[i]!r} = {v!r} rad is outside its '
-                    f'limits [{lo:g}, {hi:g}] rad (respect_limits is on)'
-                )
+        _check_limits(chain, held)
     sub = held_chain(chain, held)
     try:
         choose_solver(sub, solver, structure_tolerance)

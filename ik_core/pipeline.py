@@ -1,22 +1,31 @@
 """
-One target through the compiled pipeline.
+The compiled per-target pipeline, one copy per family, compiled on the family's first use.
 
-The family kernel, then the compiled finalize, in one call.
+Layer 5 of ik_core, above the solvers' registry (:mod:`ik_core.solvers.registry`) and the
+finalize kernels (:mod:`ik_core.branches`).
 
-Layer 5 of ik_core, above the solvers' registry (:mod:`ik_core.solvers.registry`) and
-the finalize kernels (:mod:`ik_core.branches`).
+One target goes through :func:`_stage` (the target's checks, the family kernel on the target or,
+for a reversed chain, on its inverse, then finalize's FK check, de-duplication and ordering) and
+:func:`~ik_core.branches.finalize_expand` (joint limits, 2π copies).  :func:`_solve_point` and
+:func:`_solve_pose` run both for one target; a batch runs the same two, :func:`_stage_rows` over
+its rows and then :func:`expand_rows`, each split over the batch threads
+(:func:`~ik_core.numerics.jit.run_in_chunks`).
 
-:class:`SinglePlan` is what :func:`ik_core.solve` runs for one target: everything that
-depends only on the chain and the call's options (the solver choice, the family's
-constants, the chain's arrays, the limit mode, the FK tolerance, the reach bound) is
-packed once into one float64 array, so that a call is one compiled call with three
-arguments (numba's dispatch costs about 0.15 µs per argument).  The kernel
-(:func:`solve_point_into`, :func:`solve_pose_into`) checks the target with the kernels
-of :func:`~ik_core.solvers.base.validate_targets` and as
-:func:`~ik_core.solvers.base.beyond_reach` does; a target that fails a check is handed
-back (``-1``) to the Python path, which words the error or the reason.
-Batches take the same two stages row by row (``family_candidates_batch`` then
-``finalize_batch``).
+Per family
+----------
+The family kernel is a global name of these functions, ``family_candidates``.  For each family
+:func:`family_pipeline` makes copies of them whose globals bind that name to the family's kernel
+(and their names carry the family's, so that each has a cache entry of its own).  A chain
+therefore compiles only its own family's pipeline and what every family shares (finalize, the FK
+check, the numerics it calls), on first use; the other families stay uncompiled.
+
+The plan
+--------
+:class:`Plan` is what :func:`ik_core.solve` and :func:`ik_core.solve_batch` run: everything that
+depends only on the chain and the call's options (the solver choice, the family's constants, the
+chain's arrays, the limit mode, the FK tolerance, the reach bound) is packed once into one float64
+array, so that a call is one compiled call with three arguments (numba's dispatch costs about
+0.15 µs per argument).
 
 The packed array (``blob``), float64::
 
@@ -29,41 +38,62 @@ The packed array (``blob``), float64::
     [13:13+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
     limits (n, 2), each C-ordered
 
-The output array (``out``), float64, :data:`HEADER` entries then R·n joint values, R
+The output of one target (``out``), float64, :data:`HEADER` entries then R·n joint values, R
 residuals and R flag masks (exact in float64)::
 
     [0] reason  [1] detail0  [2] detail1  [3] n_unique  [4] status  [5] n_finite  [6] best
+    [7] the target's own status (``TARGET_OK``, ``TARGET_NOT_FINITE``, ``TARGET_NOT_RIGID``,
+        ``TARGET_FAR``)
 """
 
 from __future__ import annotations
 
+import math
+import types
+
 import numpy as np
 
-from .branches import finalize_one, no_branch_reason, Solution
-from .flags import CHECK_POINT, CHECK_POSE
+from .branches import (
+    BatchSolution,
+    finalize_check,
+    finalize_expand,
+    no_branch_reason,
+    Solution,
+)
+from .flags import CHECK_POINT, CHECK_POSE, joint_free_flag, remap_joint_flags
 from .model.chain import LIMITS_COPIES
-from .numerics.jit import kernel
-from .solvers.base import FAR_FACTOR, point_check, pose_check, reach_bound, TARGET_OK
-from .solvers.registry import family_candidates, JOINTS
-from .solvers.reversal import inverse_pose_one, unreverse_candidates_one
+from .model.reversal import inverse_poses
+from .numerics.jit import inline_kernel, kernel, run_in_chunks, say_compiling
+from .solvers.base import (
+    Candidates,
+    FAR_FACTOR,
+    point_check,
+    pose_check,
+    reach_bound,
+    TARGET_FAR,
+    TARGET_NOT_FINITE,
+    TARGET_OK,
+    target_words,
+)
+from .solvers.registry import FAMILY_IDS, FAMILY_KERNELS, FAMILY_NAMES, JOINTS
 
-HEADER = 7
+HEADER = 8
+# seconds a family's single-target pipeline takes to compile on an empty cache (2-core machine,
+# bench/cold_start.py), for the announcement of a compile
+COMPILE_SECONDS = {}
 _FIXED = 13  # blob entries before the constants
 
 
-@kernel
-def _solve_into(blob, pose, check, out):
-    """
-    Return the family kernel and finalize for a checked target ``pose`` (4, 4); returns the count.
+@inline_kernel
+def _consts(blob):
+    return blob[_FIXED:_FIXED + int(blob[10])]
 
-    ``check``: the FK check's mode (``CHECK_POINT``, ``CHECK_POSE``, ``CHECK_ATTITUDE``).
-    """
-    code, n, rows, R, mode = int(blob[0]), int(blob[1]), int(blob[2]), int(blob[3]), int(blob[4])
-    tol = blob[5]
-    m = int(blob[10])
-    o = _FIXED
-    consts = blob[o:o + m]
-    o += m
+
+@inline_kernel
+def _chain(blob):
+    """Return the chain's axes (n, 3), points (n, 3), home (4, 4) and limits (n, 2) in ``blob``."""
+    n = int(blob[1])
+    o = _FIXED + int(blob[10])
     axes = blob[o:o + 3 * n].reshape((n, 3))
     o += 3 * n
     points = blob[o:o + 3 * n].reshape((n, 3))
@@ -71,71 +101,246 @@ def _solve_into(blob, pose, check, out):
     home = blob[o:o + 16].reshape((4, 4))
     o += 16
     limits = blob[o:o + 2 * n].reshape((n, 2))
-    cand_q = np.empty((rows, n))
-    cand_flags = np.empty(rows, dtype=np.int64)
-    out_q = out[HEADER:HEADER + R * n].reshape((R, n))
-    out_res = out[HEADER + R * n:HEADER + R * n + R]
-    out_flags = np.empty(R, dtype=np.int64)
-    # the reversed chain's family, for the inverse target, then the chain's joint order
-    if blob[12] != 0.0:
-        written, reason, d0, d1 = family_candidates(
-            code, consts, inverse_pose_one(pose), cand_q, cand_flags
-        )
-        unreverse_candidates_one(cand_q, cand_flags, written)
-    else:
-        written, reason, d0, d1 = family_candidates(code, consts, pose, cand_q, cand_flags)
-    u, c, st, f, b = finalize_one(
-        axes,
-        points,
-        home,
-        limits,
-        mode,
-        pose,
-        check,
-        cand_q[:written],
-        cand_flags[:written],
-        tol,
-        out_q,
-        out_res,
-        out_flags,
-    )
-    base = HEADER + R * n + R
-    for k in range(c):
-        out[base + k] = out_flags[k]
-    out[0], out[1], out[2], out[3], out[4], out[5], out[6] = reason, d0, d1, u, st, f, b
-    return c
+    return axes, points, home, limits
 
 
-@kernel
+@inline_kernel
 def _near(blob, x, y, z):
     """Within the far limit of r1 (largest coordinate difference, as beyond_reach)."""
     dx, dy, dz = abs(x - blob[7]), abs(y - blob[8]), abs(z - blob[9])
     return max(dx, max(dy, dz)) <= blob[6]
 
 
-@kernel
-def solve_point_into(blob, point, out):
-    """One point target (3,): the branch count into ``out``, or -1 for the Python path."""
-    if point_check(point) != TARGET_OK or not _near(blob, point[0], point[1], point[2]):
+@inline_kernel
+def _inverse_pose(pose):
+    """Return the rigid transform ``pose`` (4, 4) inverted, ``[Rᵀ, -Rᵀ t]``, a new array."""
+    out = np.zeros((4, 4))
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = pose[j, i]
+        out[i, 3] = -(pose[0, i] * pose[0, 3] + pose[1, i] * pose[1, 3] + pose[2, i] * pose[2, 3])
+    out[3, 3] = 1.0
+    return out
+
+
+@inline_kernel
+def _unreverse(q, flags, rows):
+    """
+    Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order.
+
+    In place: the columns reversed, and each ``joint{r}_free`` bit moved to joint ``n − 1 − r``.
+    """
+    n = q.shape[1]
+    for k in range(rows):
+        for j in range(n // 2):
+            a = q[k, j]
+            q[k, j] = q[k, n - 1 - j]
+            q[k, n - 1 - j] = a
+        bits = flags[k]
+        out = bits
+        for r in range(n):
+            out &= ~joint_free_flag(r)
+        for r in range(n):
+            if bits & joint_free_flag(r):
+                out |= joint_free_flag(n - 1 - r)
+        flags[k] = out
+
+
+def family_candidates(consts, target, out_q, out_flags):
+    """Stand for the family kernel: each family's copies bind this name to its own."""
+    raise NotImplementedError('only the family copies of the pipeline run a family kernel')
+
+
+def _stage(blob, pose, check, uq, ures, uflags, head):
+    """
+    Run the family kernel on a checked target ``pose`` (4, 4), then finalize's stage 1.
+
+    ``check``: the FK check's mode (``CHECK_POINT``, ``CHECK_POSE``, ``CHECK_ATTITUDE``).  Writes
+    the distinct branches into rows of ``uq``, ``ures``, ``uflags`` (at least the family's
+    candidate rows) and ``head[0:7]``; returns how many output rows they make (every copy).
+    """
+    n, rows, mode, tol = int(blob[1]), int(blob[2]), int(blob[4]), blob[5]
+    axes, points, home, limits = _chain(blob)
+    cand_q = np.empty((rows, n))
+    cand_flags = np.empty(rows, dtype=np.int64)
+    if blob[12] != 0.0:  # the reversed chain's family, for the inverse target
+        reason, d0, d1 = family_candidates(_consts(blob), _inverse_pose(pose), cand_q, cand_flags)
+        _unreverse(cand_q, cand_flags, rows)
+    else:
+        reason, d0, d1 = family_candidates(_consts(blob), pose, cand_q, cand_flags)
+    u, n_out, st, f, b = finalize_check(
+        axes, points, home, limits, mode, pose, check, cand_q, cand_flags, tol, uq, ures, uflags
+    )
+    head[0], head[1], head[2], head[3], head[4], head[5], head[6] = reason, d0, d1, u, st, f, b
+    return n_out
+
+
+def _solve_into(blob, pose, out):
+    """:func:`_stage` then :func:`finalize_expand` for a checked target into ``out``."""
+    n, R, mode = int(blob[1]), int(blob[3]), int(blob[4])
+    limits = _chain(blob)[3]
+    out_q = out[HEADER:HEADER + R * n].reshape((R, n))
+    out_res = out[HEADER + R * n:HEADER + R * n + R]
+    out_flags = np.empty(R, dtype=np.int64)
+    count = _stage(blob, pose, int(blob[11]), out_q, out_res, out_flags, out)
+    finalize_expand(
+        limits, mode, out_q, out_res, out_flags, int(out[3]), out_q, out_res, out_flags
+    )
+    base = HEADER + R * n + R
+    for k in range(count):
+        out[base + k] = out_flags[k]
+    out[7] = TARGET_OK
+    return count
+
+
+def _solve_point(blob, point, out):
+    """One point target (3,): its branch count into ``out``, or -1 (a bad or far target)."""
+    st = point_check(point)
+    if st != TARGET_OK:
+        out[7] = st
+        return -1
+    if not _near(blob, point[0], point[1], point[2]):
+        out[7] = TARGET_FAR
         return -1
     pose = np.zeros((4, 4))
     pose[0, 3], pose[1, 3], pose[2, 3] = point[0], point[1], point[2]
-    return _solve_into(blob, pose, int(blob[11]), out)  # CHECK_POINT, as a pose's mode: one copy
+    return _solve_into(blob, pose, out)
+
+
+def _solve_pose(blob, pose, out):
+    """One pose target (4, 4): its branch count into ``out``, or -1 (a bad or far target)."""
+    st = pose_check(pose)
+    if st != TARGET_OK:
+        out[7] = st
+        return -1
+    if not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
+        out[7] = TARGET_FAR
+        return -1
+    return _solve_into(blob, pose, out)
+
+
+def _row_status(blob, pose):
+    """Return a batch row's own status: a point's or pose's checks, then the far test."""
+    if int(blob[11]) == CHECK_POINT:
+        for k in range(3):
+            if not math.isfinite(pose[k, 3]):
+                return TARGET_NOT_FINITE
+    else:
+        st = pose_check(pose)
+        if st != TARGET_OK:
+            return st
+    if not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
+        return TARGET_FAR
+    return TARGET_OK
+
+
+def _stage_rows(blob, poses, uq, ures, uflags, head, count, lo, hi):
+    """
+    Rows ``lo … hi − 1`` of targets ``poses`` (N, 4, 4) through their checks and :func:`_stage`.
+
+    A point target is a translation column.  Writes row t's distinct branches into ``uq[t]``,
+    ``ures[t]``, ``uflags[t]`` (N, rows, …), its :data:`HEADER` numbers into ``head[t]`` and the
+    output rows they make into ``count[t]``.
+    """
+    check = int(blob[11])
+    for t in range(lo, hi):
+        st = _row_status(blob, poses[t])
+        head[t, 7] = st
+        count[t] = 0
+        if st == TARGET_OK:
+            count[t] = _stage(blob, poses[t], check, uq[t], ures[t], uflags[t], head[t])
 
 
 @kernel
-def solve_pose_into(blob, pose, out):
-    """One pose target (4, 4): the branch count into ``out``, or -1 for the Python path."""
-    if pose_check(pose) != TARGET_OK or not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
-        return -1
-    return _solve_into(blob, pose, int(blob[11]), out)
-
-
-class SinglePlan:
+def expand_rows(blob, uq, ures, uflags, head, count, q, res, flags, lo, hi):
     """
-    One chain, solver and option set.
+    Rows ``lo … hi − 1`` of :func:`_stage_rows`' output into ``q``, ``res``, ``flags`` (N, K, …).
 
-    Packed for :func:`solve_point_into` / :func:`solve_pose_into`.
+    :func:`~ik_core.branches.finalize_expand` (joint limits, 2π copies) of each row; every
+    family shares this kernel.
+    """
+    mode = int(blob[4])
+    limits = _chain(blob)[3]
+    for t in range(lo, hi):
+        if count[t]:
+            finalize_expand(
+                limits, mode, uq[t], ures[t], uflags[t], int(head[t, 3]), q[t], res[t], flags[t]
+            )
+
+
+def _candidates_rows(consts, targets, out_q, out_flags, reasons, details):
+    """Write the family kernel's raw candidates of every target (N, 4, 4) (refinement route)."""
+    for i in range(targets.shape[0]):
+        r, d0, d1 = family_candidates(consts, targets[i], out_q[i], out_flags[i])
+        reasons[i] = r
+        details[i, 0] = d0
+        details[i, 1] = d1
+
+
+class FamilyPipeline:
+    """
+    One family's compiled copies of the pipeline (module doc), each compiled on first call.
+
+    ``point`` and ``pose``: one target; ``rows``: a range of a batch's rows (:func:`_stage_rows`,
+    run by :meth:`Plan.solve_rows` on the batch threads); ``candidates``: the family kernel's raw
+    candidates for a batch (the refinement route).
+    """
+
+    def __init__(self, code):
+        tag = FAMILY_IDS[code]
+        scope = dict(globals())
+        scope['family_candidates'] = FAMILY_KERNELS[code]
+
+        def copy(fn):
+            code_ = fn.__code__.replace(
+                co_name=f'{fn.__name__}_{tag}', co_qualname=f'{fn.__qualname__}_{tag}'
+            )
+            twin = types.FunctionType(code_, scope, code_.co_name, fn.__defaults__)
+            twin.__module__, twin.__doc__ = fn.__module__, fn.__doc__
+            return twin
+
+        # the copies call one another through ``scope``: each name bound to the family's copy.
+        # The stages are inlined into the entry points: each is compiled once, as part of them,
+        # and not as a layer whose linked code the compiler optimizes again (module doc)
+        for fn in (_stage, _solve_into, _row_status):
+            scope[fn.__name__] = inline_kernel(copy(fn))
+        for fn in (_solve_point, _solve_pose, _stage_rows):
+            scope[fn.__name__] = kernel(copy(fn))
+        self.family = tag
+        self.words = FAMILY_NAMES[code]
+        self.point = scope['_solve_point']
+        self.pose = scope['_solve_pose']
+        self.rows = scope['_stage_rows']
+        self.candidates = kernel(copy(_candidates_rows))
+
+    def announce(self, dispatcher):
+        """
+        Say that ``dispatcher`` (one of this family's entry points) compiles, if it will.
+
+        It will when this process has not compiled or loaded it and the cache holds no entry of
+        it (:func:`~ik_core.numerics.jit.say_compiling`).
+        """
+        say_compiling(
+            dispatcher, f'the family {self.words!r}', COMPILE_SECONDS.get(self.family)
+        )
+
+
+_PIPELINES = {}
+
+
+def family_pipeline(code) -> FamilyPipeline:
+    """Return the :class:`FamilyPipeline` of family ``code``, made on first use."""
+    try:
+        return _PIPELINES[code]
+    except KeyError:
+        return _PIPELINES.setdefault(code, FamilyPipeline(code))
+
+
+class Plan:
+    """
+    One chain, solver and option set, packed for its family's pipeline (module doc).
+
+    :meth:`solve` runs one target, :meth:`solve_rows` a batch; both the same compiled stages.
     """
 
     __slots__ = (
@@ -145,11 +350,14 @@ class SinglePlan:
         'out_size',
         'is_pose',
         'run',
+        'rows',
         'solver',
         'reason_text',
         'tolerance',
         'joint_names',
         'direct',
+        'reach',
+        'r1',
     )
 
     def __init__(
@@ -167,7 +375,8 @@ class SinglePlan:
         n = JOINTS[kernel_plan.code]
         mode = a.limit_mode(respect_limits)
         rows_out = kernel_plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
-        far = FAR_FACTOR * reach_bound(chain) + tolerance
+        self.reach = reach_bound(chain)
+        far = FAR_FACTOR * self.reach + tolerance
         consts = np.asarray(kernel_plan.consts, dtype=np.float64).ravel()
         check = CHECK_POSE if kernel_plan.check < 0 else kernel_plan.check
         if not is_pose:
@@ -196,11 +405,15 @@ class SinglePlan:
             ]
         )
         self.blob.setflags(write=False)
+        self.r1 = chain.points[0].copy()
         self.n = n
         self.rows_out = rows_out
         self.out_size = HEADER + rows_out * (n + 2)
         self.is_pose = is_pose
-        self.run = solve_pose_into if is_pose else solve_point_into
+        pipeline = family_pipeline(kernel_plan.code)
+        self.run = pipeline.pose if is_pose else pipeline.point
+        pipeline.announce(self.run)
+        self.rows = pipeline.rows
         self.solver = solver_name
         self.reason_text = kernel_plan.reason_text
         self.tolerance = tolerance
@@ -211,16 +424,15 @@ class SinglePlan:
         """
         Return the :class:`Solution` for a C-contiguous float64 target of this plan's kind.
 
-        Or None.
-
-        None: the target needs the Python path (not finite, not rigid, or beyond reach).
+        None for a target that is not finite or not rigid (:func:`ik_core.solve` raises, naming
+        the value); one beyond reach by far gets no branch and its reason.
         """
         out = np.empty(self.out_size)
         count = self.run(self.blob, target, out)
-        if count < 0:
+        if count < 0 and out[7] != TARGET_FAR:
             return None
         n, R = self.n, self.rows_out
-        if count:
+        if count > 0:
             return Solution(
                 out[HEADER:HEADER + count * n].reshape(count, n),
                 out[HEADER + R * n:HEADER + R * n + count],
@@ -229,19 +441,124 @@ class SinglePlan:
                 self.solver,
                 list(self.joint_names),
             )
-        codes = out[:7].tolist()
+        codes = out[:HEADER].tolist()
         return Solution(
             np.empty((0, n)),
             np.empty(0),
             np.empty(0, dtype=np.int64),
-            lambda: self.reason(codes),  # worded when read: an unreachable target costs no text
+            lambda: self.reason(codes, target),  # worded when read: no text for most targets
             self.solver,
             list(self.joint_names),
         )
 
-    def reason(self, codes):
-        """Word why a target has no branch, from the first seven numbers the kernel wrote."""
-        code, d0, d1, n_unique, status, n_finite, best = codes
+    def solve_rows(self, poses) -> BatchSolution:
+        """
+        Return the :class:`BatchSolution` of targets ``poses`` (N, 4, 4) C-contiguous float64.
+
+        A point target is a translation column (:func:`as_poses`).  A row that is not finite, not
+        rigid or beyond reach gets no branch and its reason.
+        """
+        N, n, rows = poses.shape[0], self.n, int(self.blob[2])
+        family_pipeline(int(self.blob[0])).announce(self.rows)
+        uq = np.empty((N, rows, n))
+        ures = np.empty((N, rows))
+        uflags = np.empty((N, rows), dtype=np.int64)
+        head = np.zeros((N, HEADER))
+        count = np.zeros(N, dtype=np.int64)
+        run_in_chunks(N, self.rows, self.blob, poses, uq, ures, uflags, head, count)
+        K = int(count.max()) if N else 0
+        q = np.full((N, K, n), np.nan)
+        res = np.full((N, K), np.nan)
+        flags = np.zeros((N, K), dtype=np.int64)
+        run_in_chunks(N, expand_rows, self.blob, uq, ures, uflags, head, count, q, res, flags)
+        reasons = [''] * N
+        for t in np.flatnonzero(count == 0).tolist():
+            row = poses[t, :3, 3] if not self.is_pose else poses[t]
+            reasons[t] = self.reason(head[t].tolist(), row)
+        return BatchSolution(q, count, res, flags, reasons, self.solver)
+
+    def reason(self, codes, target):
+        """Word why ``target`` has no branch, from the :data:`HEADER` numbers the kernel wrote."""
+        code, d0, d1, n_unique, status, n_finite, best, own = codes
+        if own != TARGET_OK:
+            return target_words(int(own), np.asarray(target), self.r1, self.reach)
         return no_branch_reason(
             status, n_unique, self.reason_text(int(code), d0, d1), n_finite, best, self.tolerance
         )
+
+
+def as_poses(targets):
+    """
+    Return validated targets (N, 3) or (N, 4, 4) as (N, 4, 4) C-contiguous float64.
+
+    A point is a translation column.
+    """
+    if targets.ndim == 3:
+        return np.ascontiguousarray(targets, dtype=np.float64)
+    poses = np.zeros((targets.shape[0], 4, 4))
+    poses[:, :3, 3] = targets
+    return poses
+
+
+def run_candidates(plan, targets):
+    """
+    Return the raw candidates of ``plan`` (a :class:`~ik_core.solvers.registry.KernelPlan`).
+
+    For validated targets (N, 3) or (N, 4, 4): ``(q (N, rows, n), flags, reasons)``, for the
+    route that refines candidates on the true chain; ``reasons`` a :class:`ReasonWords`.
+    """
+    targets = np.asarray(targets, dtype=np.float64)
+    N = targets.shape[0]
+    poses = as_poses(targets)
+    n = JOINTS[plan.code]
+    q = np.empty((N, plan.rows, n))
+    flags = np.empty((N, plan.rows), dtype=np.int64)
+    reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
+    # read-only, as the plan's packed array is: one compiled copy of every family kernel
+    consts = np.asarray(plan.consts, dtype=np.float64).ravel().view()
+    consts.setflags(write=False)
+    family_pipeline(plan.code).candidates(consts, poses, q, flags, reasons, details)
+    return q, flags, ReasonWords(plan.reason_text, reasons, details)
+
+
+def candidates(solver, chain, targets) -> Candidates:
+    """``solver``'s raw :class:`Candidates` on ``chain`` for validated targets."""
+    return Candidates(*run_candidates(solver.kernel_plan(chain), targets))
+
+
+def reversed_candidates(solver, rev, poses):
+    """
+    ``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4).
+
+    In the chain's joint order: columns reversed, ``joint{k}_free`` flags renamed.
+    """
+    cand = candidates(solver, rev, inverse_poses(np.asarray(poses, dtype=np.float64)))
+    cand.q = np.ascontiguousarray(cand.q[..., ::-1])
+    cand.flags = remap_joint_flags(cand.flags, range(rev.n - 1, -1, -1))
+    return cand
+
+
+class ReasonWords:
+    """
+    The reasons of a batch's rows as words, worded when read (most rows are never read).
+
+    ``words[i]`` is ``reason_text(codes[i], *details[i])``: "" for a row with candidates.
+    """
+
+    __slots__ = ('reason_text', 'codes', 'details')
+
+    def __init__(self, reason_text, codes, details):
+        self.reason_text = reason_text
+        self.codes = codes
+        self.details = details
+
+    def __len__(self):
+        return self.codes.shape[0]
+
+    def __getitem__(self, i):
+        return self.reason_text(
+            int(self.codes[i]), float(self.details[i, 0]), float(self.details[i, 1])
+        )
+
+    def __iter__(self):
+        return (self[i] for i in range(len(self)))

@@ -42,7 +42,9 @@ class ChainCache:
       first (:func:`ik_core.model.held.held_chain` keeps the last few);
     - ``holds``: ``(fixed_joints items, solver, respect_limits, structure_tolerance)`` → a
       checked hold ``(held, remaining chain)``, oldest first
-      (:func:`ik_core.held_joints.hold` keeps the last few).
+      (:func:`ik_core.held_joints.hold` keeps the last few);
+    - ``end_holds``: ``(joint, solver, respect_limits, structure_tolerance)`` → the checked
+      :class:`~ik_core.held_joints.EndHold` of the first or last joint, for every held value.
     """
 
     __slots__ = (
@@ -58,6 +60,7 @@ class ChainCache:
         'idealized',
         'holdable',
         'single_plans',
+        'end_holds',
         'held',
         'holds',
     )
@@ -65,7 +68,9 @@ class ChainCache:
     def __init__(self):
         for name in self.__slots__:
             setattr(self, name, UNSET)
-        for table in ('models', 'plans', 'choices', 'idealized', 'holdable', 'single_plans'):
+        for table in (
+            'models', 'plans', 'choices', 'idealized', 'holdable', 'single_plans', 'end_holds'
+        ):
             setattr(self, table, {})
         self.held = OrderedDict()
         self.holds = OrderedDict()

@@ -13,6 +13,12 @@ Several held joints compose the same way, ``H = H_{k1} H_{k2} …`` from the fir
 on (each held factor is the original twist's exponential, since ``e^{Ad_G ξ v} G = G e^{ξ v}``).
 The remaining chain keeps the free joints' names and limits, in order; its geometry (which
 axes meet or are parallel) may depend on the held values.
+
+Holding the first or the last joint moves the target, not the chain: with joint 1 held,
+``T(q) = e^{ξ1 v} · T0(q2 … qn)`` (``T0`` the remaining chain at v = 0), so ``T0 = e^{-ξ1 v} T``;
+with joint n held, ``T(q) = T0(q1 … q_{n-1}) · M⁻¹ e^{ξn v} M`` (``T0`` with home ``M``), so
+``T0 = T · M⁻¹ e^{-ξn v} M`` (:func:`end_held_target`).  The remaining chain is the same for every
+held value.
 """
 
 from __future__ import annotations
@@ -22,6 +28,7 @@ import math
 import numpy as np
 
 from .chain import Chain
+from ..numerics.jit import inline_kernel, kernel
 
 # remaining chains kept per chain (a sweep's samples, a node's current values)
 HELD_CACHE_SIZE = 256
@@ -112,3 +119,57 @@ def _held_chain(chain, held):
 def free_indices(chain: Chain, held: dict) -> list:
     """Return the 0-based indices of the joints not in ``held``, in order."""
     return [j for j in range(chain.n) if j not in held]
+
+
+def end_hold_constants(chain: Chain, joint: int) -> np.ndarray:
+    """
+    Return the constants of :func:`end_held_target` for ``joint`` (0 or n − 1): (56,) float64.
+
+    ``K = [h]×`` (9), ``K²`` (9), ``K p`` (3), ``K² p`` (3) of the joint, the home ``M`` (16) and
+    ``M⁻¹`` (16), C-ordered.
+    """
+    K, K2, Kp, K2p = (c[joint] for c in chain._screw_constants)
+    M = chain.home
+    Minv = np.eye(4)
+    Minv[:3, :3] = M[:3, :3].T
+    Minv[:3, 3] = -M[:3, :3].T @ M[:3, 3]
+    return np.concatenate([K.ravel(), K2.ravel(), Kp, K2p, M.ravel(), Minv.ravel()])
+
+
+@kernel
+def end_held_target(c, first, v, target, out):
+    """
+    Write into ``out`` the remaining chain's target with the first (or last) joint at ``v``.
+
+    ``target`` (4, 4); ``first``: the first joint is held, else the last.
+    ``out = e^{-ξ v} target`` (first joint) or ``target · M⁻¹ e^{-ξ v} M`` (last joint), with
+    ``e^{ξ v} = [R, t]``, ``R = I + sin v K + (1 − cos v) K²``, ``t = −(sin v K p + (1 − cos v)
+    K² p)`` (Rodrigues; module doc); ``c`` from :func:`end_hold_constants`.
+    """
+    s, w = math.sin(v), 1.0 - math.cos(v)
+    E = np.zeros((4, 4))  # the inverse of e^{ξ v}: [Rᵀ, −Rᵀ t]
+    for i in range(3):
+        for j in range(3):
+            E[j, i] = (1.0 if i == j else 0.0) + s * c[3 * i + j] + w * c[9 + 3 * i + j]
+    for i in range(3):
+        t = -(s * c[18 + i] + w * c[21 + i])
+        for j in range(3):
+            E[j, 3] -= E[j, i] * t
+    E[3, 3] = 1.0
+    if first:
+        _product(E, target, out)
+    else:
+        EM, G = np.empty((4, 4)), np.empty((4, 4))
+        _product(E, c[24:40].reshape((4, 4)), EM)
+        _product(c[40:56].reshape((4, 4)), EM, G)
+        _product(target, G, out)
+
+
+@inline_kernel
+def _product(a, b, out):
+    """``out = a b`` for 4 × 4 matrices."""
+    for i in range(4):
+        for j in range(4):
+            out[i, j] = (
+                a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j] + a[i, 3] * b[3, j]
+            )

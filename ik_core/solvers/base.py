@@ -10,10 +10,7 @@ A solver is an object with
   (3-joint chains points, 6-joint chains poses);
 * ``kernel_plan(chain)`` — the chain's compiled family
   (:class:`~ik_core.solvers.registry.KernelPlan`, kept in ``chain.cache.plans``),
-  which :func:`ik_core.solvers.registry.candidates` runs for a batch of validated
-  targets (raw :class:`Candidates`, then checked by FK in
-  :func:`ik_core.branches.finalize`) and :mod:`ik_core.pipeline` with the compiled
-  finalize for one target.
+  which :mod:`ik_core.pipeline` runs with the compiled finalize for one target or a batch.
 """
 
 from __future__ import annotations
@@ -130,6 +127,11 @@ def validate_tolerances(position_tolerance, structure_tolerance):
             raise ValueError(f'{name} must be a finite {low[2:]}, got {value!r}')
 
 
+def batch_kind(arr):
+    """``'point'`` for a batch of shape (N, 3), ``'pose'`` for (N, 4, 4), else ``ValueError``."""
+    return _kind_of(arr, True)
+
+
 def _kind_of(arr, batch):
     """``'point'`` or ``'pose'`` from the shape; a ``ValueError`` for any other shape."""
     if batch:
@@ -147,7 +149,8 @@ def _kind_of(arr, batch):
     )
 
 
-TARGET_OK, TARGET_NOT_FINITE, TARGET_NOT_RIGID = 0, 1, 2
+# a target's own status, before any solver runs; TARGET_FAR: beyond reach by far (beyond_reach)
+TARGET_OK, TARGET_NOT_FINITE, TARGET_NOT_RIGID, TARGET_FAR = 0, 1, 2, 3
 RIGID_TOLERANCE = 1e-6  # |RᵀR − I| and |det R − 1| of a pose target
 ROW_TOLERANCE = 1e-12  # |last row − (0, 0, 0, 1)| of a pose target
 
@@ -212,13 +215,32 @@ def _bad_rows(arr, kind):
     codes = np.empty(arr.shape[0], dtype=np.int64)
     check = _check_pose_rows if kind == 'pose' else _check_point_rows
     check(np.ascontiguousarray(arr, dtype=np.float64), codes)
-    bad = {}
-    for i in np.flatnonzero(codes).tolist():
-        if codes[i] == TARGET_NOT_FINITE:
-            bad[i] = ('target', f'contains NaN or infinite values: {arr[i].tolist()}')
-        else:
-            bad[i] = ('target pose', f'is not a rigid transform: {arr[i].tolist()}')
-    return bad
+    return {i: _target_what_why(int(codes[i]), arr[i]) for i in np.flatnonzero(codes).tolist()}
+
+
+def _target_what_why(status, target):
+    if status == TARGET_NOT_FINITE:
+        return 'target', f'contains NaN or infinite values: {np.asarray(target).tolist()}'
+    return 'target pose', f'is not a rigid transform: {np.asarray(target).tolist()}'
+
+
+def target_words(status, target, r1, reach):
+    """
+    Why a target of status ``status`` (not ``TARGET_OK``) gets no branch, in words.
+
+    ``target`` (3,) or (4, 4); ``r1`` joint 1's axis point and ``reach`` the chain's
+    :func:`reach_bound`, for ``TARGET_FAR``.
+    """
+    if status != TARGET_FAR:
+        return ' '.join(_target_what_why(status, target))
+    target = np.asarray(target)
+    pos = target[:3, 3] if target.ndim == 2 else target
+    dist = float(np.max(np.abs(pos - r1)))
+    return (
+        f"unreachable: the target is at least {dist:.4g} m from joint 1's axis point, "
+        "beyond the arm's reach "
+        f'(at most {reach:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times'
+    )
 
 
 def _writeable(arr):

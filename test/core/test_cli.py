@@ -90,19 +90,25 @@ def test_pose_target_on_a_6r_arm(run_here):
     assert 'solver paden_kahan' in r.stdout and '8 branches' in r.stdout
 
 
-def test_warmup_compiles_every_family_with_every_solver_that_takes_it():
+def test_warmup_compiles_every_family_and_reports_each():
     # a cold cache compiles every kernel (minutes on a loaded 2-core machine)
     r = run('warmup', timeout=900)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
-    for family, solver in [
-        ('3r_generic', 'pieper'),
-        ('3r_intersecting_12', 'paden_kahan'),
-        ('6r_wrist_dq_paper', 'dual_quaternion'),
-        ('6r_three_parallel', 'paden_kahan'),
-    ]:
-        assert any(line.split() == [family, solver] for line in lines), r.stdout
+    from ik_core.warmup import families, SHARED
+
+    names = [*families(), SHARED]
+    for family in ('pieper_3r', 'pk_3r_intersecting_12', 'dq_spherical_wrist', 'general_6r'):
+        assert family in names
+    for family in names:
+        assert sum(family in line.split() for line in lines) == 1, (family, r.stdout)
     assert 'kernels compiled or loaded in' in lines[-1]
+
+
+def test_warmup_of_an_unknown_family_exits_2_naming_the_families():
+    r = run('warmup', '--family', 'pieper_9r', timeout=120)
+    assert r.returncode == 2 and "unknown family 'pieper_9r'" in r.stderr, r.stderr
+    assert 'pieper_3r' in r.stderr and r.stderr.count('\n') == 1
 
 
 def test_warmup_prunes_only_stale_caches_of_other_source_states(tmp_path, monkeypatch):
@@ -158,22 +164,3 @@ def test_the_parameter_file_holds_the_defaults_of_ik_core():
     ]
     assert params['position_tolerance'] == DEFAULT_POSITION_TOLERANCE
     assert params['structure_tolerance'] == DEFAULT_STRUCTURE_TOLERANCE
-
-
-def test_warmup_solves_a_batch_on_each_side_of_the_parallel_threshold(monkeypatch):
-    """Batches below PARALLEL_MIN_ROWS run the serial copies a path's chunks use: both compiled."""
-    from ik_core import warmup
-    from ik_core.numerics.jit import PARALLEL_MIN_ROWS
-
-    one = {'3r_generic': warmup.family_chains()['3r_generic']}
-    rows = set()
-
-    def solve_batch(chain, targets, **options):
-        rows.add(len(targets))
-
-    monkeypatch.setattr(warmup, 'family_chains', lambda: one)
-    monkeypatch.setattr(warmup, 'solve', lambda chain, target, **options: None)
-    monkeypatch.setattr(warmup, 'solve_batch', solve_batch)
-    monkeypatch.setattr(warmup, 'prune_stale_caches', lambda: [])
-    warmup.warmup(echo=lambda line: None)
-    assert min(rows) < PARALLEL_MIN_ROWS <= max(rows)

@@ -256,3 +256,37 @@ def test_full_vectors_put_every_held_value_between_the_free_joints():
         [5.0, -0.2, 6.0, 7.0, 0.3, 8.0, 9.0],
     ]
     assert out.joint_names == chain.joint_names
+
+
+@pytest.mark.parametrize('joint', [0, 6])
+def test_the_first_or_last_joint_held_at_a_new_value_each_call_needs_no_new_chain(joint):
+    chain = panda_dh()
+    name = chain.joint_names[joint]
+    rng = np.random.default_rng(40 + joint)
+    lo, hi = np.clip(chain.limits[:, 0], -np.pi, np.pi), np.clip(chain.limits[:, 1], -np.pi, np.pi)
+    q = rng.uniform(lo, hi, (25, 7))
+    T = chain.fk(q)
+    for i in range(len(q)):
+        sol = solve(chain, T[i], fixed_joints={name: q[i, joint]})
+        assert sol.count and np.all(sol.residual < 1e-9), (i, sol.reason)
+        assert np.allclose(sol.q[:, joint], q[i, joint])
+        assert contains_config(sol.q, q[i]), i
+        assert np.allclose(chain.fk(sol.q), T[i], atol=1e-9)
+    # one remaining chain and one plan served every value
+    assert len(chain.cache.held) <= 1 and len(chain.cache.end_holds) == 1
+    bat = solve_batch(chain, T, fixed_joints={name: 0.25})
+    for i in range(len(q)):
+        one = solve(chain, T[i], fixed_joints={name: 0.25})
+        k = int(bat.count[i])
+        assert k == one.count and np.allclose(bat.q[i, :k], one.q)
+        assert bat.reasons[i] == one.reason
+
+
+def test_a_bad_target_with_an_end_joint_held_is_refused_naming_its_own_values():
+    chain = panda_dh()
+    T = chain.fk(np.zeros(7))
+    T[0, 3] = np.nan
+    with pytest.raises(ValueError, match='NaN'):
+        solve(chain, T, fixed_joints={chain.joint_names[6]: 0.1})
+    bat = solve_batch(chain, np.stack([T, chain.fk(np.zeros(7))]), fixed_joints={6: 0.0})
+    assert bat.count[0] == 0 and 'nan' in bat.reasons[0] and bat.count[1] > 0

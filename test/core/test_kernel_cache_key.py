@@ -49,9 +49,9 @@ def test_a_parenthesised_import_list_over_several_lines_is_followed(tmp_path):
     assert found == {package / 'consts.py', package / 'other.py'}
 
 
-def test_two_checkouts_of_the_same_sources_have_caches_of_their_own(tmp_path, monkeypatch):
+def test_two_checkouts_of_the_same_sources_have_one_key(tmp_path, monkeypatch):
     copy = tmp_path / 'ik_core'
     shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns('__pycache__'))
     here = jit._source_hash()
     monkeypatch.setattr(jit, '_PACKAGE', copy)
-    assert jit._source_hash() != here
+    assert jit._source_hash() == here

@@ -10,7 +10,7 @@ kernel (numba's ``_cache_file._load_index()``) lists the types it was compiled f
 from ik_core import solve, solve_batch
 from ik_core.geometry.vec3 import vec_at
 from ik_core.numerics.jit import PARALLEL_MIN_ROWS
-from ik_core.pipeline import _solve_into
+from ik_core.pipeline import candidates, family_pipeline
 from ik_core.solvers import registry, SOLVERS
 from ik_core.solvers.general import general_candidates
 from ik_core.solvers.pieper import pieper_candidates
@@ -35,16 +35,25 @@ def test_single_batch_and_raw_candidate_paths_compile_each_family_kernel_once():
             solve(chain, targets[0], solver=name)
             solve_batch(chain, targets[:2], solver=name)
             solve_batch(chain, targets, solver=name)
-            registry.candidates(SOLVERS[name], chain, targets[:2])  # the raw-candidates path
-    for dispatcher in (
-        registry.family_candidates,
-        registry.family_candidates_batch.serial,
-        registry.family_candidates_batch.parallel,
-        pieper_candidates,
-        general_candidates,
-        _solve_into,  # point and pose plans both pass the FK check's mode as a value
-    ):
-        assert len(_compiled_types(dispatcher)) == 1, _compiled_types(dispatcher)
+            candidates(SOLVERS[name], chain, targets[:2])  # the raw-candidates path
+    pipelines = [
+        family_pipeline(code)
+        for code in (registry.PIEPER_3R, registry.PIEPER_SPHERICAL_WRIST, registry.GENERAL_6R)
+    ]
+    entries = [pipelines[0].point, pipelines[1].pose, pipelines[2].pose]
+    for p in pipelines:
+        entries += [p.rows, p.candidates]
+    for dispatcher in entries + [pieper_candidates, general_candidates]:
+        assert len(_compiled_types(dispatcher)) == 1, (dispatcher, _compiled_types(dispatcher))
+
+
+def test_each_family_has_a_pipeline_of_its_own_with_a_cache_entry_of_its_own():
+    one = family_pipeline(registry.PIEPER_3R)
+    other = family_pipeline(registry.CGA_3R)
+    assert one is family_pipeline(registry.PIEPER_3R)
+    assert one.point is not other.point
+    names = {one.point._cache._cache_file._index_name, other.point._cache._cache_file._index_name}
+    assert len(names) == 2
 
 
 def test_the_constant_accessor_is_inlined_not_cached_per_offset():

@@ -1,0 +1,14 @@
+"""The warmup's table of families: every family once, each with a chain and solver that run it."""
+
+from ik_core.solvers import choose_solver
+from ik_core.solvers.registry import FAMILY_IDS
+from ik_core.warmup import FAMILIES, family_chains
+
+
+def test_every_family_has_a_chain_and_solver_that_run_it():
+    chains = family_chains()
+    assert sorted(FAMILIES) == sorted(FAMILY_IDS.values())
+    for family, (chain_name, solver) in FAMILIES.items():
+        choice = choose_solver(chains[chain_name], solver)
+        assert not choice.refine, family
+        assert FAMILY_IDS[choice.solver.kernel_plan(choice.chain).code] == family
