@@ -20,6 +20,12 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/urdf', glob('urdf/*.urdf')),
+        # the makers' files with their README and license texts (docs/robots.md)
+        (
+            'share/' + PACKAGE + '/urdf/makers',
+            [*glob('urdf/makers/*.urdf'), 'urdf/makers/README.md'],
+        ),
+        ('share/' + PACKAGE + '/urdf/makers/licenses', glob('urdf/makers/licenses/*')),
         ('share/' + PACKAGE + '/config', glob('config/*.yaml')),
         ('share/' + PACKAGE + '/launch', glob('launch/*.py')),
     ],

@@ -80,7 +80,13 @@ def test_the_install_space_holds_the_scripts_the_share_files_and_both_packages(i
         assert path.is_file() and os.access(path, os.X_OK), path
     share = install / 'share' / 'ik_node'
     assert (share / 'package.xml').read_bytes() == (REPO / 'package.xml').read_bytes()
-    for folder, pattern in (('urdf', '*.urdf'), ('config', '*.yaml'), ('launch', '*.py')):
+    for folder, pattern in (
+        ('urdf', '*.urdf'),
+        ('urdf/makers', '*.urdf'),
+        ('urdf/makers/licenses', '*'),
+        ('config', '*.yaml'),
+        ('launch', '*.py'),
+    ):
         want = sorted(p.name for p in (REPO / folder).glob(pattern))
         assert want and sorted(p.name for p in (share / folder).glob(pattern)) == want, folder
     assert (
