@@ -1,0 +1,149 @@
+"""
+The makers' URDF files (urdf/makers/, docs/robots.md): they load, FK as yourdfpy's, poses solved.
+
+For every file: it loads with its tip given and with no tip (the default chain), and its chain's
+FK equals yourdfpy's.  For the 6R arms and the 7R arms with one joint held, poses from the arm's
+own FK at random configurations over its whole joint range are solved by ``solver='auto'``: every
+branch reproduces the pose, the generating configuration is among them, and the set equals the
+general elimination's on the same pose.  The short arms (2–5 joints) are solved on their own
+FK poses too.  What does not hold today is a strict xfail naming what is missing.
+"""
+
+from functools import cache
+
+from ik_core import load_urdf, UnsupportedChain
+import numpy as np
+import pytest
+import yourdfpy
+
+from .makers_data import (
+    BY_FILE,
+    contains,
+    EXACT,
+    load,
+    MAKERS,
+    missing,
+    random_configurations,
+    RESIDUAL_TOLERANCE,
+    SHORT,
+    solve_pose,
+    SOLVED,
+)
+
+POSES = 30  # per arm
+FK_CONFIGURATIONS = 25
+
+# the default chain finder: these files have several leaves below the root (a fixed `base` frame
+# beside `tool0`, gripper fingers, a head or sensor frames), refused without `tip_link`
+NO_DEFAULT_TIP = {
+    'franka_fer.urdf': 'two prismatic finger links beside the tool frame fer_hand_tcp',
+    'kuka_lbr_iiwa_14_r820.urdf': "the ROS-Industrial fixed frame 'base' beside tool0",
+    'rethink_sawyer.urdf': 'the head, its screen and camera, the pedestal and 10 other leaves',
+    'ur5e.urdf': "the fixed frames 'base' and 'ft_frame' beside tool0",
+    'abb_irb120_3_58.urdf': "the ROS-Industrial fixed frame 'base' beside tool0",
+    'fanuc_lrmate200id.urdf': "the ROS-Industrial fixed frame 'base' beside tool0",
+    'so101_new_calib.urdf': 'the moving jaw beside gripper_frame_link',
+    'kinova_mico_m1n4s200.urdf': 'two fingers with two joints each beside the end effector',
+}
+
+# held 7R chains near a structured family: auto solves them on an idealized copy and refines,
+# which loses branches of the true chain (the generating one among them) that the general
+# elimination finds; a complete method on the true chain is missing
+INCOMPLETE = {
+    'kuka_lbr_iiwa_14_r820.urdf': (
+        'iiwa14 R820 with joint 3 held: near-spherical (0.44 mm wrist offset), solved on an '
+        'idealized copy and refined, loses branches the general elimination finds'
+    ),
+    'kinova_gen3_7dof.urdf': (
+        'Gen3 with joint 3 held: near-spherical (0.175 mm wrist offsets, rpy 1.5708), solved on '
+        'an idealized copy and refined, loses branches the general elimination finds'
+    ),
+}
+
+# short arms that auto refuses today
+REFUSED = {
+    'so101_new_calib.urdf': 'a 5-joint arm whose wrist roll is 3.7e-6 rad off perpendicular '
+    '(rpy 1.5708): refused, short arms must match their family to 1e-9 rad',
+    'kinova_mico_m1n4s200.urdf': 'a 4-joint yaw–pitch–pitch–roll arm: not a family of its own, '
+    'refused',
+    'quanser_qarm.urdf': 'a 4-joint yaw–pitch–pitch–roll arm (axes 3, 4 2.9e-6 m apart): not a '
+    'family of its own, refused',
+    'rtb_al5d.urdf': 'base yaw 1.8e-9 rad off perpendicular to the pitch axes: refused, short '
+    'arms must match their family to 1e-9 rad',
+    'flir_ptu_d46.urdf': 'a 2R pan–tilt unit (intersecting axes): not planar, refused',
+}
+
+
+def _marked(makers, failing, raises):
+    return [
+        pytest.param(
+            m,
+            id=m.file,
+            marks=(
+                [pytest.mark.xfail(strict=True, raises=raises, reason=failing[m.file])]
+                if m.file in failing
+                else []
+            ),
+        )
+        for m in makers
+    ]
+
+
+@pytest.mark.parametrize('maker', MAKERS, ids=[m.file for m in MAKERS])
+def test_makers_file_loads_with_its_tip_and_fk_equals_yourdfpy(maker):
+    chain = load(maker)
+    assert tuple(chain.joint_names) == maker.joints
+    assert chain.tip_link == maker.tip
+    robot = yourdfpy.URDF.load(str(maker.path), load_meshes=False, build_scene_graph=True)
+    rest = dict.fromkeys(robot.actuated_joint_names, 0.0)  # fingers, a head: off the chain
+    for q in random_configurations(chain, np.random.default_rng(3), FK_CONFIGURATIONS):
+        robot.update_cfg({**rest, **dict(zip(chain.joint_names, q))})
+        expected = robot.get_transform(frame_to=chain.tip_link, frame_from=chain.base_link)
+        assert np.allclose(chain.fk(q), expected, atol=1e-12)
+
+
+@pytest.mark.parametrize('maker', _marked(MAKERS, NO_DEFAULT_TIP, ValueError))
+def test_makers_file_loads_without_tip_link(maker):
+    chain = load_urdf(maker.path)
+    assert tuple(chain.joint_names) == maker.joints
+    assert chain.tip_link in maker.default_tips
+
+
+@cache
+def _solutions(file):
+    """Return the configurations and (auto, general) Solutions of one arm's FK poses."""
+    maker = BY_FILE[file]
+    chain = load(maker)
+    qs = random_configurations(chain, np.random.default_rng(0), POSES)
+    return qs, [
+        (solve_pose(maker, chain, q, 'auto'), solve_pose(maker, chain, q, 'general')) for q in qs
+    ]
+
+
+@pytest.mark.parametrize('maker', _marked(SOLVED, INCOMPLETE, AssertionError))
+def test_makers_arm_auto_returns_the_generating_configuration_and_exact_branches(maker):
+    qs, sols = _solutions(maker.file)
+    for q, (auto, _) in zip(qs, sols):
+        assert auto.q.shape[0] > 0, f'no branch for the pose of {q.tolist()}: {auto.reason}'
+        assert auto.residual.max() <= RESIDUAL_TOLERANCE
+        assert contains(auto.q, q), f'the generating configuration {q.tolist()} is missing'
+
+
+@pytest.mark.parametrize('maker', _marked(SOLVED, INCOMPLETE, AssertionError))
+def test_makers_arm_auto_branch_set_equals_the_general_elimination(maker):
+    qs, sols = _solutions(maker.file)
+    for q, (auto, general) in zip(qs, sols):
+        exact = general.q[general.residual <= EXACT]
+        lost = missing(exact, auto.q)
+        assert len(lost) == 0, f'pose of {q.tolist()}: auto misses {lost.tolist()}'
+        extra = missing(auto.q, general.q)
+        assert len(extra) == 0, f'pose of {q.tolist()}: only auto finds {extra.tolist()}'
+
+
+@pytest.mark.parametrize('maker', _marked(SHORT, REFUSED, UnsupportedChain))
+def test_makers_short_arm_solves_its_own_fk_poses(maker):
+    chain = load(maker)
+    for q in random_configurations(chain, np.random.default_rng(5), 10):
+        sol = solve_pose(maker, chain, q, 'auto')
+        assert sol.q.shape[0] > 0 and sol.residual.max() <= RESIDUAL_TOLERANCE
+        assert contains(sol.q, q), f'the generating configuration {q.tolist()} is missing'
