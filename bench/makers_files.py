@@ -20,6 +20,7 @@ repository root (after ``make install``; the first run compiles the kernels).
 from __future__ import annotations
 
 import argparse
+import importlib
 from pathlib import Path
 import sys
 import time
@@ -33,15 +34,8 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from test.core.makers_data import (  # noqa: E402 (the repository root on the path first)
-    contains,
-    EXACT,
-    load,
-    MAKERS,
-    missing,
-    random_configurations,
-    solve_pose,
-)
+# the files' table and checks, shared with test/core/test_makers_urdfs.py
+md = importlib.import_module('test.core.makers_data')
 
 ONE_HOLD = 0.5  # rad: the held value of the "one hold" column (inside every arm's limits)
 HEADER = (
@@ -97,8 +91,8 @@ def _one_hold_us(maker, chain, qs):
 
 
 def _row(maker, poses):
-    chain = load(maker)
-    qs = random_configurations(chain, np.random.default_rng(0), poses)
+    chain = md.load(maker)
+    qs = md.random_configurations(chain, np.random.default_rng(0), poses)
     sub = (
         chain if maker.hold is None else held_chain(chain, {maker.hold: float(qs[0, maker.hold])})
     )
@@ -110,22 +104,22 @@ def _row(maker, poses):
             ' – |' * 5
         )
     if chain.n < 6:  # a short arm auto takes: its own poses, no general elimination to compare
-        found = sum(contains(solve_pose(maker, chain, q, 'auto').q, q) for q in qs)
-        us = _median_us([lambda q=q: solve_pose(maker, chain, q, 'auto') for q in qs])
+        found = sum(md.contains(md.solve_pose(maker, chain, q, 'auto').q, q) for q in qs)
+        us = _median_us([lambda q=q: md.solve_pose(maker, chain, q, 'auto') for q in qs])
         return (
             f'| `{maker.file}` | {maker.robot} | {chain.n} | {_family(choice)} | '
             f'{_route(choice)} | {us:.0f} | – | – | {found}/{poses} | – |'
         )
-    auto = [solve_pose(maker, chain, q, 'auto') for q in qs]  # compiles, fills caches
-    general = [solve_pose(maker, chain, q, 'general') for q in qs]
+    auto = [md.solve_pose(maker, chain, q, 'auto') for q in qs]  # compiles, fills caches
+    general = [md.solve_pose(maker, chain, q, 'general') for q in qs]
     # new poses: on a 7R arm a held value never seen before in every call
-    fresh = random_configurations(chain, np.random.default_rng(1), poses)
-    us = _median_us([lambda q=q: solve_pose(maker, chain, q, 'auto') for q in fresh])
+    fresh = md.random_configurations(chain, np.random.default_rng(1), poses)
+    us = _median_us([lambda q=q: md.solve_pose(maker, chain, q, 'auto') for q in fresh])
     one = '–' if maker.hold is None else f'{_one_hold_us(maker, chain, qs):.0f}'
     n_auto = sum(a.q.shape[0] for a in auto)
     n_general = sum(g.q.shape[0] for g in general)
-    lost = sum(len(missing(g.q[g.residual <= EXACT], a.q)) for a, g in zip(auto, general))
-    found = sum(contains(a.q, q) for a, q in zip(auto, qs))
+    lost = sum(len(md.missing(g.q[g.residual <= md.EXACT], a.q)) for a, g in zip(auto, general))
+    found = sum(md.contains(a.q, q) for a, q in zip(auto, qs))
     worst = max((float(a.residual.max()) for a in auto if a.q.shape[0]), default=float('nan'))
     return (
         f'| `{maker.file}` | {maker.robot} | {chain.n} | {_family(choice)} | {_route(choice)} | '
@@ -143,7 +137,7 @@ def main():
     args = parser.parse_args()
     print(HEADER)
     print('|' + ' --- |' * HEADER.count(' | ') + ' --- |')
-    for maker in MAKERS:
+    for maker in md.MAKERS:
         print(_row(maker, args.poses), flush=True)
 
 
