@@ -136,6 +136,13 @@ MAKERS = (
         frozenset({'m1n4s200_end_effector'}),
     ),
     MakerFile(
+        'kinova_jaco_j2n4s300.urdf',
+        'Kinova Jaco 4-DOF (j2n4s300)',
+        _names('j2n4s300_joint_', 4),
+        'j2n4s300_end_effector',
+        frozenset({'j2n4s300_end_effector'}),
+    ),
+    MakerFile(
         'quanser_qarm.urdf',
         'Quanser QArm',
         ('YAW', 'SHOULDER', 'ELBOW', 'WRIST'),

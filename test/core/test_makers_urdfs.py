@@ -44,6 +44,7 @@ NO_DEFAULT_TIP = {
     'fanuc_lrmate200id.urdf': "the ROS-Industrial fixed frame 'base' beside tool0",
     'so101_new_calib.urdf': 'the moving jaw beside gripper_frame_link',
     'kinova_mico_m1n4s200.urdf': 'two fingers with two joints each beside the end effector',
+    'kinova_jaco_j2n4s300.urdf': 'three fingers with two joints each beside the end effector',
 }
 
 # held 7R chains near a structured family: auto solves them on an idealized copy and refines,
@@ -65,6 +66,8 @@ REFUSED = {
     'so101_new_calib.urdf': 'a 5-joint arm whose wrist roll is 3.7e-6 rad off perpendicular '
     '(rpy 1.5708): refused, short arms must match their family to 1e-9 rad',
     'kinova_mico_m1n4s200.urdf': 'a 4-joint yaw–pitch–pitch–roll arm: not a family of its own, '
+    'refused',
+    'kinova_jaco_j2n4s300.urdf': 'a 4-joint yaw–pitch–pitch–roll arm: not a family of its own, '
     'refused',
     'quanser_qarm.urdf': 'a 4-joint yaw–pitch–pitch–roll arm (axes 3, 4 2.9e-6 m apart): not a '
     'family of its own, refused',
