@@ -23,13 +23,13 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- reachability maps (python -m ik_core reach): dask.distributed -->
   <exec_depend>python3-distributed</exec_depend>
-  <!-- URDF parsing (ik_core.model.urdf_xml) -->
+  <!-- URDF reading (ik_core.model.urdf_model: yourdfpy's model; lxml parses the XML); yourdfpy
+       is on PyPI only: rosdep's pip key -->
   <exec_depend>python3-lxml</exec_depend>
+  <exec_depend>python3-yourdfpy-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-pytest-xdist</test_depend>
-  <!-- the tests' URDF oracle; on PyPI only: rosdep's pip key -->
-  <test_depend>python3-yourdfpy-pip</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <!-- the test that builds this package with colcon build in a scratch workspace -->
   <test_depend>python3-colcon-common-extensions</test_depend>

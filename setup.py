@@ -24,8 +24,8 @@ setup(
         ('share/' + PACKAGE + '/launch', glob('launch/*.py')),
     ],
     python_requires='>=3.10',
-    # lxml parses URDF (ik_core.model.urdf_xml); yourdfpy is the tests' URDF oracle
-    install_requires=['numpy', 'numba', 'scipy', 'lxml'],
+    # yourdfpy reads URDF (ik_core.model.urdf_model), lxml parses its XML
+    install_requires=['numpy', 'numba', 'scipy', 'lxml', 'yourdfpy'],
     extras_require={
         'ros': ['ros-jazzy-rclpy', 'ros-jazzy-common-interfaces', 'ros-jazzy-rmw-fastrtps-cpp'],
         'plot': ['matplotlib'],
@@ -44,7 +44,6 @@ setup(
             'matplotlib',
             'pyyaml',
             'clifford',
-            'yourdfpy',
             'colcon-common-extensions',
             'dask[distributed]',
             'ros-jazzy-ament-flake8',

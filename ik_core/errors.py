@@ -1,7 +1,8 @@
 """
 Exceptions of ik_core.
 
-* ``ValueError``: a bad input (NaN/inf, wrong shape, malformed robot file).
+* ``ValueError``: a bad input (NaN/inf, wrong shape); :class:`UrdfError`, a ``ValueError``:
+  a robot file refused, in one line naming the file and the element at fault.
 * :class:`UnsupportedChain`: a solver was asked for a chain whose structure it
   does not handle; the message names the structural reason.
 An unreachable target is *not* an exception: it gives zero branches and a reason.
@@ -20,3 +21,7 @@ class UnsupportedChain(ValueError):
         self.solver = solver
         self.reason = reason
         super().__init__(f"solver '{solver}' cannot solve this chain: {reason}")
+
+
+class UrdfError(ValueError):
+    """A URDF refused by :func:`ik_core.load_urdf`; ``str(e)`` is one line naming the file."""

@@ -110,7 +110,7 @@ def test_base_and_tip_select_a_sub_chain():
         ('prismatic_in_chain.urdf', {}, "joint 'slider' is prismatic"),
         ('mimic_in_chain.urdf', {}, "joint 'j2' mimics joint 'j1'"),
         ('zero_axis.urdf', {}, "joint 'j1' has a zero axis"),
-        ('nan_axis.urdf', {}, "joint 'j1' has an invalid axis"),
+        ('nan_axis.urdf', {}, "joint 'j1': <axis xyz=\"0 nan 1\"> must be 3 numbers"),
         ('missing_parent_link.urdf', {}, "parent link 'ghost_link', which does not exist"),
         ('two_leaves.urdf', {}, 'tip is ambiguous; set tip_link'),
         ('two_leaves.urdf', {'tip_link': 'nowhere'}, "tip_link 'nowhere' is not a link"),
