@@ -46,7 +46,7 @@ class DescriptionStatus:
         self.loaded = 0
         self.refused = 0
         self.last_refused = ''
-        self.text = None  # the bytes of the loaded description
+        self.text = None  # the text of the loaded description
 
     @property
     def waiting_reason(self):
@@ -67,7 +67,7 @@ class DescriptionStatus:
             self.stats.extra[key] = str(int(self.stats.extra.get(key, 0)) + 1)
 
     def took(self, text):
-        """Note that ``text`` (bytes) is the robot now."""
+        """Note that ``text`` is the robot now."""
         with self.lock:
             self.loaded += 1
             self.text = text

@@ -59,6 +59,7 @@ import traceback
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped, PoseStamped
 from ik_core import DEFAULT_POSITION_TOLERANCE, load_urdf, UnsupportedChain
+from ik_core.model.urdf_source import path_label
 from ik_core.session import IkSession, REFERENCE_REFUSED, SINGULAR_POLICIES, value_reason
 from ik_core.short_arms import DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
@@ -565,13 +566,18 @@ class IkNode(Node):
 
     def _load_session(self):
         gp = lambda name: self.get_parameter(name).value  # noqa: E731
-        source = gp('robot_description') or gp('urdf_path') or default_urdf_path()
-        label = 'robot_description' if gp('robot_description') else source
-        return self._session_for(source, label)
+        if gp('robot_description'):  # text, never a path
+            try:
+                source = val.description_text(gp('robot_description'))
+            except val.MessageError as e:
+                raise StartupError(f'cannot load the robot (robot_description): {e}') from None
+            return self._session_for(source, 'robot_description')
+        source = Path(gp('urdf_path') or default_urdf_path())
+        return self._session_for(source, path_label(source))
 
     def _session_for(self, source, label):
         """
-        Return an IkSession of the robot in ``source`` (a path, or URDF bytes).
+        Return an IkSession of the robot in ``source`` (a path, or URDF text).
 
         The parameters as they are.
 

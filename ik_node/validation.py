@@ -26,23 +26,25 @@ of a path) and with which value.  The rules:
   and effort empty or as long as the names); what the positions must be is
   :meth:`ik_core.session.IkSession.take_reference`'s.
 * **A robot description** (std_msgs/String on ``robot_description_topic``) is URDF text, not
-  empty and at most ``MAX_DESCRIPTION_BYTES``; it is handed on as bytes, so it is always parsed
-  as XML and never read as a file path.  Whether it makes a robot is the loader's question.
+  empty, at most ``MAX_DESCRIPTION_BYTES`` (ik_core's cap on every URDF) and XML text (``<``
+  first, after a byte order mark and white space), so the loader parses it from its characters
+  and never reads it as a file path.  Whether it makes a robot is the loader's question.
 * Frame ids are checked, and shortened where an error repeats them, by the session.
 """
 
 from __future__ import annotations
 
 from ik_core.geometry import homogeneous, quat_to_matrix, quat_unit
+from ik_core.model.urdf_source import is_urdf_text, MAX_URDF_BYTES
 from ik_core.paths import times_from_stamps
+from ik_core.text import shorten
 import numpy as np
 
 from . import cdr
 
 NANOSEC_PER_SEC = 1_000_000_000
-# the largest robot_description taken: URDF text of a large robot is ~1 MB (meshes are files it
-# names, not its content); 16 MB refuses a runaway publisher before the XML parser sees it
-MAX_DESCRIPTION_BYTES = 16 * 1024 * 1024
+# the largest robot_description taken: the loader's cap on every URDF, files included
+MAX_DESCRIPTION_BYTES = MAX_URDF_BYTES
 
 
 class MessageError(ValueError):
@@ -189,13 +191,25 @@ def joint_state(msg):
 
 
 def robot_description(msg):
-    """Return the URDF text of a std_msgs/String robot description, as UTF-8 bytes."""
-    text = msg.data.encode('utf-8')
+    """Return the URDF text of a std_msgs/String robot description (a ``str`` of XML text)."""
+    text = msg.data
     if not text.strip():
         raise MessageError('the robot description is empty', 'empty')
-    if len(text) > MAX_DESCRIPTION_BYTES:
+    size = len(text.encode('utf-8'))
+    if size > MAX_DESCRIPTION_BYTES:
         raise MessageError(
-            f'the robot description has {len(text)} bytes, more than {MAX_DESCRIPTION_BYTES}',
+            f'the robot description has {size} bytes, more than {MAX_DESCRIPTION_BYTES}',
             'too long',
+        )
+    return description_text(text)
+
+
+def description_text(text):
+    """Return ``text`` if it is URDF XML text (``<`` first); :class:`MessageError` if not."""
+    if not is_urdf_text(text):
+        raise MessageError(
+            f'the robot description is not URDF XML text: it starts with '
+            f'{shorten(text.lstrip()[:24])!r}, not "<"',
+            'not xml',
         )
     return text

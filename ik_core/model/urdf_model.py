@@ -153,7 +153,7 @@ class UrdfModel:
 
     @property
     def name(self):
-        """The ``<robot name>``."""
+        """Return the ``<robot name>`` (empty when the file gives none)."""
         return self.robot.name or ''
 
 
