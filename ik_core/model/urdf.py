@@ -133,10 +133,8 @@ def _chain(model, base_link, tip_link, joints):
     T = np.eye(4)
     axes, points, names, limits = [], [], [], []
     for j in joints:
-        if j.origin is not None:
+        if j.origin is not None:  # bounded numbers (urdf_model): a product of them is finite
             T = T @ j.origin
-        if not np.all(np.isfinite(T)):
-            raise UrdfError(f"joint '{shorten(j.name)}': the chain's transform is not finite")
         if j.type == 'fixed':
             continue
         _check_moving(j)

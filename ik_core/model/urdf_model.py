@@ -45,18 +45,13 @@ _DECIMAL = re.compile(r'[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?', 
 _SPACE = re.compile(r'[ \t\r\n]+')
 _GRAMMAR = 'decimal numbers as urdfdom reads them, such as -1.5 or 2e-3'
 
-# (element, attribute, count, bound, unit) of a joint's numbers checked before yourdfpy
-_JOINT_NUMBERS = (
-    ('origin', 'xyz', 3, MAX_ORIGIN_M, 'm'),
-    ('origin', 'rpy', 3, MAX_ANGLE_RAD, 'rad'),
-    ('axis', 'xyz', 3, None, ''),
-    ('limit', 'lower', 1, None, ''),
-    ('limit', 'upper', 1, None, ''),
-    ('limit', 'effort', 1, None, ''),
-    ('limit', 'velocity', 1, None, ''),
-    ('mimic', 'multiplier', 1, None, ''),
-    ('mimic', 'offset', 1, None, ''),
-)
+# {element: ((attribute, count, bound, unit), ...)}: a joint's numbers checked before yourdfpy
+_JOINT_NUMBERS = {
+    'origin': (('xyz', 3, MAX_ORIGIN_M, 'm'), ('rpy', 3, MAX_ANGLE_RAD, 'rad')),
+    'axis': (('xyz', 3, None, ''),),
+    'limit': tuple((name, 1, None, '') for name in ('lower', 'upper', 'effort', 'velocity')),
+    'mimic': (('multiplier', 1, None, ''), ('offset', 1, None, '')),
+}
 
 
 def parse_decimals(text, count):
@@ -82,6 +77,22 @@ def _joint_label(element):
     return f"joint '{shorten(name)}'"
 
 
+def _check_numbers(where, sub):
+    """Refuse the numbers of ``sub``, one of a joint's elements, that urdfdom would not read."""
+    for attribute, count, bound, unit in _JOINT_NUMBERS[sub.tag]:
+        text = sub.get(attribute)
+        if text is None:
+            continue
+        try:
+            values = parse_decimals(text, count)
+        except UrdfError as e:
+            raise UrdfError(f'{where}: <{sub.tag} {attribute}="{shorten(text)}"> {e}') from None
+        if bound is not None and any(abs(v) > bound for v in values):
+            raise UrdfError(
+                f'{where}: <{sub.tag} {attribute}="{shorten(text)}"> is beyond ±{bound:g} {unit}'
+            )
+
+
 def check_joint_numbers(root):
     """Refuse a ``<joint>`` whose kinematic numbers or links urdfdom would not read."""
     for element in root.iterfind('link'):
@@ -91,22 +102,18 @@ def check_joint_numbers(root):
         where = _joint_label(joint)
         if not joint.get('type'):
             raise UrdfError(f'{where} has no type')
+        seen = set()
+        for sub in joint:  # the first of each element is the one read, as yourdfpy reads it
+            tag = sub.tag
+            if tag in seen:
+                continue
+            seen.add(tag)
+            if tag in _JOINT_NUMBERS:
+                _check_numbers(where, sub)
         for role in ('parent', 'child'):
             sub = joint.find(role)
             if sub is None or not sub.get('link'):
                 raise UrdfError(f'{where} has no <{role} link="...">')
-        for tag, attribute, count, bound, unit in _JOINT_NUMBERS:
-            sub = joint.find(tag)
-            text = None if sub is None else sub.get(attribute)
-            if text is None:
-                continue
-            shown = f'{where}: <{tag} {attribute}="{shorten(text)}">'
-            try:
-                values = parse_decimals(text, count)
-            except UrdfError as e:
-                raise UrdfError(f'{shown} {e}') from None
-            if bound is not None and any(abs(v) > bound for v in values):
-                raise UrdfError(f'{shown} is beyond ±{bound:g} {unit}')
 
 
 def _yourdfpy_robot(root):
