@@ -10,13 +10,17 @@ Prints three tables; not a test (timings on shared machines are noisy):
 3. ``load_urdf`` of a chain of one revolute joint and N fixed links, N up to 64,000 (16 MiB of
    text holds about 150,000): linear means a constant time per link.
 
-    .venv/bin/python bench/urdf_load.py [--runs 5]
+    .venv/bin/python bench/urdf_load.py [--runs 5] [--results bench/RESULTS.md]
+
+``--results``: also write the tables into that file's ``urdf_load`` section.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
+import os
 from pathlib import Path
 import subprocess
 import sys
@@ -58,7 +62,7 @@ def _fresh(code, runs):
 
 def _row(label, seconds):
     ms = 1e3 * np.asarray(seconds)
-    print(f'{label:<44}{np.median(ms):>10.1f}{ms.min():>10.1f}{ms.max():>10.1f}')
+    return f'{label:<44}{np.median(ms):>10.1f}{ms.min():>10.1f}{ms.max():>10.1f}'
 
 
 def fixed_chain(n_fixed):
@@ -77,38 +81,66 @@ def fixed_chain(n_fixed):
     )
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument('--runs', type=int, default=5)
-    args = ap.parse_args()
+def tables(runs):
+    """Return the three tables' lines."""
     path = str(REPO / 'urdf' / 'ur5e.urdf')
+    out = [
+        f'fresh processes, {runs} runs each (ms)',
+        f'{"":<44}{"median":>10}{"min":>10}{"max":>10}',
+    ]
+    out.append(_row('import yourdfpy (alone)', _fresh(_YOURDFPY_ALONE, runs)[:, 0]))
+    fresh = _fresh(_FRESH.format(path=path), runs)
+    out.append(_row('import ik_core', fresh[:, 0]))
+    out.append(_row('first load_urdf(ur5e), yourdfpy imported', fresh[:, 1]))
+    out.append(_row('second load_urdf(ur5e)', fresh[:, 2]))
 
-    print(f'fresh processes, {args.runs} runs each (ms)')
-    print(f'{"":<44}{"median":>10}{"min":>10}{"max":>10}')
-    _row('import yourdfpy (alone)', _fresh(_YOURDFPY_ALONE, args.runs)[:, 0])
-    fresh = _fresh(_FRESH.format(path=path), args.runs)
-    _row('import ik_core', fresh[:, 0])
-    _row('first load_urdf(ur5e), yourdfpy imported', fresh[:, 1])
-    _row('second load_urdf(ur5e)', fresh[:, 2])
-
-    print('\nshipped robots, warm (ms, median of 20)')
+    out += ['', 'shipped robots, warm (ms, median of 20)']
     for urdf in sorted((REPO / 'urdf').glob('*.urdf')):
         times = []
         for _ in range(20):
             t0 = time.perf_counter()
             load_urdf(urdf)
             times.append(time.perf_counter() - t0)
-        print(f'{urdf.name:<28}{1e3 * np.median(times):>8.2f}')
+        out.append(f'{urdf.name:<28}{1e3 * np.median(times):>8.2f}')
 
-    print('\na revolute joint and N fixed links in a chain')
-    print(f'{"N":>8}{"MB":>8}{"load s":>10}{"µs per link":>13}')
+    out += ['', 'a revolute joint and N fixed links in a chain']
+    out.append(f'{"N":>8}{"MB":>8}{"load s":>10}{"µs per link":>13}')
     for n in (1000, 4000, 16000, 64000):
         text = fixed_chain(n)
         t0 = time.perf_counter()
         chain = load_urdf(text)
         dt = time.perf_counter() - t0
         assert chain.tip_link == f'f{n - 1}'
-        print(f'{n:>8}{len(text) / 1e6:>8.2f}{dt:>10.3f}{1e6 * dt / n:>13.1f}')
+        out.append(f'{n:>8}{len(text) / 1e6:>8.2f}{dt:>10.3f}{1e6 * dt / n:>13.1f}')
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('--runs', type=int, default=5)
+    ap.add_argument('--results', default=None, help='a RESULTS.md to write the tables into')
+    args = ap.parse_args()
+    load = os.getloadavg()[0]
+    out = tables(args.runs)
+    print('\n'.join(out))
+    if args.results:
+        from marked_sections import write_section
+
+        text = '\n'.join([
+            '<!-- urdf_load:begin -->',
+            '## URDF loading (bench/urdf_load.py)',
+            '',
+            f'{datetime.date.today()}, load average {load:.1f} at the start (2 cores, shared): '
+            "what yourdfpy's import adds to the first load_urdf of a fresh process, warm loads, "
+            'and load time against tree size (linear: a constant time per link).',
+            '',
+            '```',
+            *out,
+            '```',
+            '<!-- urdf_load:end -->',
+            '',
+        ])
+        write_section(Path(args.results), 'urdf_load', text)
 
 
 if __name__ == '__main__':
