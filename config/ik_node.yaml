@@ -6,7 +6,7 @@ ik_node:
     robot_description: ""    # URDF text; overrides urdf_path when set
     robot_description_topic: ""  # std_msgs/String of URDF text: the robot, reloaded; "": off
     base_link: ""            # empty: the URDF's root link
-    tip_link: ""             # empty: the single leaf below base_link
+    tip_link: ""             # empty: the end of the arm below base_link (docs/robots.md)
     solver: auto             # auto | pieper | paden_kahan | dual_quaternion | cga | general (run time)
     # tool_orientation_rpy: [0.0, 0.0, 0.0]   # 6-DOF arms fed points; unset: the home orientation
     respect_joint_limits: true

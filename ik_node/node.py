@@ -272,7 +272,9 @@ class IkNode(Node):
             'tip_link',
             '',
             _descriptor(
-                'last link of the chain; empty: the single leaf', P.PARAMETER_STRING, True
+                "last link of the chain; empty: the arm's end (its tool0, end_effector or flange)",
+                P.PARAMETER_STRING,
+                True,
             ),
         )
         self.declare_parameter(

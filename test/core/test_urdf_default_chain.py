@@ -198,3 +198,17 @@ def test_a_tree_with_only_hand_joints_has_no_arm():
     text = urdf('hand', [('finger_1', 'revolute', 'base_link', 'a')])
     with pytest.raises(UrdfError, match="no moving joint below 'base_link'"):
         load_urdf(text)
+
+
+def test_the_model_keeps_yourdfpys_mimic_of_a_joint_off_the_chain():
+    from ik_core.model.urdf_model import read_model
+    from ik_core.model.urdf_source import read_urdf_xml
+
+    text = franka().replace(
+        '<mimic joint="panda_finger_joint1"/>',
+        '<mimic joint="panda_finger_joint1" multiplier="-1" offset="0.01"/>',
+    )
+    model = read_model(read_urdf_xml(text)[0])
+    mimic = next(j for j in model.joints if j.name == 'panda_finger_joint2').mimic
+    assert (mimic.joint, mimic.multiplier, mimic.offset) == ('panda_finger_joint1', -1.0, 0.01)
+    assert load_urdf(text).n == 7
