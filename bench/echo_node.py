@@ -29,7 +29,7 @@ def main():
     pub = node.create_publisher(JointState, '~/joint_states', qos)
 
     def echo(msg):
-        for m in queued_messages(node.context, sub, msg):
+        for m, _ in queued_messages(node.context, sub, msg):
             out = JointState()
             out.header = m.header
             out.name = NAMES

@@ -91,3 +91,14 @@ def remap_joint_flags(bits, joints):
         mask |= b
         out |= np.where(bits & b, np.int64(1 << (_JOINT_FREE_SHIFT + int(j))), np.int64(0))
     return out | (bits & ~np.int64(mask))
+
+
+def singular_branches(bits):
+    """
+    Return where flag bits mark a singular branch: some joint free, or a singular wrist.
+
+    ``bits``: an int64 array (any shape) of flag bits; returns a bool array of that shape.  The
+    same branches whose flag names end in ``_free`` or are ``wrist_singular``.
+    """
+    bits = np.asarray(bits, dtype=np.int64)
+    return ((bits >> _JOINT_FREE_SHIFT) != 0) | ((bits & WRIST_SINGULAR) != 0)

@@ -273,13 +273,13 @@ class PathReport:
         return {
             'path_steps': str(len(self.counts)),
             'path_steps_solved': str(int(np.sum(self.counts > 0))),
-            'path_unreachable_steps': _ranges(un),
+            'path_unreachable_steps': index_ranges(un),
             'path_unreachable_reason': self.unreachable[0][1] if self.unreachable else '',
             'path_largest_joint_step_deg': f'{np.degrees(s):.4f}'
             + (f' at step {i}' if i is not None else ''),
             'path_jumps': ', '.join(f'{k} ({np.degrees(r):.2f} deg)' for k, r in self.jumps),
             'path_count_changes': ', '.join(f'{k}: {a}->{b}' for k, a, b in self.count_changes),
-            'path_singular_steps': _ranges([k for k, _ in self.singular]),
+            'path_singular_steps': index_ranges([k for k, _ in self.singular]),
             'path_start_offset_deg': ''
             if np.isnan(self.start_offset)
             else f'{np.degrees(self.start_offset):.4f}',
@@ -311,7 +311,7 @@ class PathReport:
         return '\n'.join(lines)
 
 
-def _ranges(indices):
+def index_ranges(indices):
     """``[1, 2, 3, 7]`` → ``"1-3, 7"``."""
     out, start, prev = [], None, None
     for k in list(indices) + [None]:

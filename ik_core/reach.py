@@ -35,10 +35,12 @@ from dataclasses import dataclass, field
 import math
 import sys
 import time
+import zipfile
 
 import numpy as np
 
 from .geometry import quat_to_matrix
+from .text import shorten
 
 MAX_VOXELS = 1_000_000  # a larger grid is refused unless the caller raises the limit
 CHUNK_SAMPLES = 8192  # targets per solve_batch call (one Dask task)
@@ -330,8 +332,8 @@ class ReachMap:
         try:
             with np.load(path, allow_pickle=False) as f:
                 d = {k: f[k] for k in f.files}
-        except (OSError, ValueError, EOFError) as e:
-            raise ValueError(f'cannot read the map {path}: {e}') from None
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+            raise ValueError(f'cannot read the map {shorten(path)}: {shorten(e, 200)}') from None
         need = (
             'centers',
             'reachable',
@@ -358,6 +360,13 @@ class ReachMap:
         def text(key):
             return str(d[key]) if key in d else ''
 
+        try:
+            return cls._of_arrays(d, c, text)
+        except (TypeError, ValueError, KeyError, IndexError) as e:  # a field of the wrong shape
+            raise ValueError(f'{shorten(path)} is not a readable map: {shorten(e, 200)}') from None
+
+    @classmethod
+    def _of_arrays(cls, d, c, text):
         names = [str(n) for n in d.get('fixed_joint_names', [])]
         values = [float(v) for v in d.get('fixed_joint_values', [])]
         return cls(

@@ -44,6 +44,7 @@ the error.  Rules:
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, field
 import math
 import threading
@@ -54,6 +55,7 @@ import numpy as np
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
 from .branches import BatchSolution, closest_branch, continuous_joints
 from .errors import UnsupportedChain
+from .flags import singular_branches
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .model.held import held_chain
 from .numerics.jit import PARALLEL_MIN_ROWS
@@ -61,6 +63,7 @@ from .paths import (
     continuous_trajectory,
     finite_difference_velocities,
     follow_branches,
+    index_ranges,
     PathReport,
     timestamps,
 )
@@ -68,7 +71,7 @@ from .short_arms import check_partial_pose, DEFAULT_PARTIAL_POSE, short_arm_fami
 from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from .solvers.base import validate_tolerances
 from .solvers.redundancy import hold_refusal, holdable_words, PROBE_VALUES
-from .text import shorten, shorten_all
+from .text import REASON_LIMIT, shorten, shorten_all
 
 _TWO_PI = 2.0 * math.pi
 
@@ -83,6 +86,49 @@ PATH_CHUNK = PARALLEL_MIN_ROWS - 1
 # why a joint state is not taken: refused (malformed) or ignored (legal, nothing for this chain)
 REFERENCE_REFUSED = ('length mismatch', 'duplicate names', 'not finite', 'out of range')
 REFERENCE_IGNORED = ('no positions', 'other joints', 'own output')
+# joint vectors a server published that are still known as its own when they come back: at 1 kHz,
+# the joint_states queue's default depth (1000) and a path's stream behind it
+OWN_OUTPUTS = 4096
+
+
+class OwnOutputs:
+    """
+    The last ``size`` joint vectors a server published, to know them when they come back.
+
+    A server whose output topic is also its input (``~/joint_states`` remapped to
+    ``/joint_states``) receives its own answers, late by up to a queue's depth.  A joint state
+    whose positions (in chain order) are bit for bit one of these is its own output: doubles
+    cross the middleware unchanged, and a robot's measured state does not repeat an answer to
+    the last bit (a simulator that copies the answers back is its own output too).
+    """
+
+    def __init__(self, size=OWN_OUTPUTS):
+        self._order = deque()
+        self._count = {}  # positions tuple -> how many of the kept ones are it
+        self._size = size
+
+    def add(self, q):
+        """Remember ``q`` (a list of floats) as published."""
+        key = tuple(q)
+        self._order.append(key)
+        self._count[key] = self._count.get(key, 0) + 1
+        if len(self._order) > self._size:
+            old = self._order.popleft()
+            left = self._count[old] - 1
+            if left:
+                self._count[old] = left
+            else:
+                del self._count[old]
+
+    def __contains__(self, q):
+        return tuple(q) in self._count
+
+    def __len__(self):
+        return len(self._order)
+
+    def clear(self):
+        self._order.clear()
+        self._count.clear()
 
 
 @dataclass
@@ -97,6 +143,7 @@ class TargetResult:
     warning: str = ''
     solve_us: float = 0.0
     target: np.ndarray | None = None  # in the base frame
+    residual: np.ndarray = field(default_factory=lambda: np.empty(0))  # (k,) FK error per branch
 
     @property
     def chosen_q(self):
@@ -117,6 +164,8 @@ class PathResult:
     times: np.ndarray  # (M,) s from the start
     velocities: np.ndarray  # (M, n) rad/s by finite differences
     error: str = ''
+    warning: str = ''  # published, with this to know (singular representatives)
+    residual: np.ndarray = field(default_factory=lambda: np.empty(0))  # (M,) of the followed
 
 
 @dataclass
@@ -152,6 +201,13 @@ def value_reason(value):
 def _held_value(value):
     """Return ``"current"`` or the value in radians (validated by :func:`value_reason`)."""
     return 'current' if isinstance(value, str) and value.strip() == 'current' else float(value)
+
+
+def _singular_steps(batch):
+    """Return the steps of a solved path where some branch is singular (a free joint, a wrist)."""
+    K = batch.q.shape[1]
+    real = np.arange(K)[None, :] < batch.count[:, None]
+    return np.flatnonzero(np.any(singular_branches(batch.flag_bits) & real, axis=1)).tolist()
 
 
 def _solve_in_chunks(chain, targets, settings):
@@ -239,6 +295,7 @@ class IkSession:
         self.lock = threading.RLock()  # every change of state and settings; see the module doc
         validate_tolerances(position_tolerance, structure_tolerance)
         self.chain = chain
+        self.loaded_limits = chain.limits  # the robot file's: narrowed ones stay inside them
         self.structure_tolerance = structure_tolerance
         self.held_joint, self.held_value = None, 'current'  # redundancy: see the module doc
         if redundancy_joint:
@@ -310,11 +367,12 @@ class IkSession:
         """
         return self.choice.solver.target_kind(self._choice_chain())
 
-    def check_redundancy(self, joint, value, solver=None):
+    def check_redundancy(self, joint, value, solver=None, limits=None):
         """
         Return None if joint ``joint`` may be held at ``value``, else why.
 
-        ``joint`` is a name ("" = none); ``value`` is "current" or radians.
+        ``joint`` is a name ("" = none); ``value`` is "current" or radians, inside the joint's
+        limits: ``limits`` (n, 2) when given (limits about to be set), else the chain's.
         """
         if value_reason(value):
             return value_reason(value)
@@ -331,6 +389,12 @@ class IkSession:
                 f'{shorten_all(self.chain.joint_names)}'
             )
         j = self.chain.joint_names.index(joint)
+        lo, hi = (self.chain.limits if limits is None else np.asarray(limits))[j].tolist()
+        if _held_value(value) != 'current' and not lo <= float(value) <= hi:
+            return (
+                f'redundancy.value {float(value):.6g} rad is outside the limits of '
+                f'{shorten(joint)!r}, [{lo:.6g}, {hi:.6g}] rad'
+            )
         solver = solver or getattr(self, 'solver', 'auto')
         reason = hold_refusal(self.chain, j, solver, self.structure_tolerance)
         if reason is not None:
@@ -381,11 +445,75 @@ class IkSession:
         how = 'current' if self.held_value == 'current' else 'set'
         return f'{shorten(self.chain.joint_names[j])} at {v:.6g} rad ({how})'
 
+    # ------------------------------------------------------------ joint limits
+    def limits_with(self, narrowed):
+        """
+        Return the chain's limits (n, 2) with ``narrowed`` ({joint: (lower, upper)} rad) applied.
+
+        Joints not named keep the robot file's limits.  ``ValueError`` names the first pair that
+        is not two numbers lower <= upper inside the robot file's limits, or a joint the chain
+        does not have.
+        """
+        limits = np.array(self.loaded_limits, dtype=float)
+        for name, pair in narrowed.items():
+            if name not in self.chain.joint_names:
+                raise ValueError(
+                    f'joint_limits.{shorten(name)}: not a joint of the chain '
+                    f'{shorten_all(self.chain.joint_names)}'
+                )
+            j = self.chain.joint_names.index(name)
+            lo0, hi0 = self.loaded_limits[j].tolist()
+            try:
+                lo, hi = (float(v) for v in pair)
+            except (TypeError, ValueError):
+                lo = hi = math.nan
+            if not (lo0 <= lo <= hi <= hi0):
+                raise ValueError(
+                    f'joint_limits.{shorten(name)} must be [lower, upper] rad with '
+                    f"{lo0:.6g} <= lower <= upper <= {hi0:.6g} (the robot file's limits), got "
+                    f'{shorten(list(pair) if isinstance(pair, (list, tuple)) else pair)}'
+                )
+            limits[j] = lo, hi
+        return limits
+
+    def set_limits(self, limits, redundancy=None):
+        """
+        Solve with joint limits ``limits`` (n, 2) rad from now on (see :meth:`limits_with`).
+
+        ``redundancy``: ``(joint, value)`` to hold from now on too (as :meth:`set_redundancy`),
+        checked against the new limits; else the held value must lie inside them.  The chain
+        is rebuilt with the limits, its solver chosen again and its kernels loaded, once.
+        ``ValueError`` if the held value falls outside them; nothing changes then.
+        """
+        limits = np.asarray(limits, dtype=float)
+        if redundancy is None:
+            joint = '' if self.held_joint is None else self.chain.joint_names[self.held_joint]
+            redundancy = (joint, self.held_value)
+        reason = self.check_redundancy(*redundancy, limits=limits)
+        if reason is not None:
+            raise ValueError(reason)
+        joint, value = redundancy
+        chain = self.chain.with_limits(limits)
+        with self.lock:
+            old = self.chain, self.choice, self.held_joint, self.held_value
+            self.chain = chain
+            self.held_joint = chain.joint_names.index(joint) if joint else None
+            self.held_value = _held_value(value)
+            try:
+                self.choice = choose_solver(
+                    self._choice_chain(), self.solver, self.structure_tolerance
+                )
+            except UnsupportedChain:
+                self.chain, self.choice, self.held_joint, self.held_value = old
+                raise
+            self._continuous = continuous_joints(chain.limits).tolist()
+            self.warm_up()
+
     # ------------------------------------------------------------ settings
     def check_solver(self, name):
         """None if ``name`` can serve this chain, else the reason it cannot."""
         if name != 'auto' and name not in SOLVERS:
-            return f'unknown solver {name!r}; choose one of {["auto", *SOLVERS]}'
+            return f'unknown solver {shorten(name)!r}; choose one of {["auto", *SOLVERS]}'
         try:
             choose_solver(self._choice_chain(), name, self.structure_tolerance)
         except UnsupportedChain as e:
@@ -407,9 +535,10 @@ class IkSession:
         if rpy is None or len(rpy) == 0:
             return None
         if len(rpy) != 3 or not np.all(np.isfinite(np.asarray(rpy, dtype=float))):
+            got = list(rpy) if len(rpy) == 3 else f'{len(rpy)} numbers'
             return (
                 'tool_orientation_rpy must be empty or three finite numbers (roll, pitch, yaw '
-                f'in rad), got {list(rpy)}'
+                f'in rad), got {got}'
             )
         return None
 
@@ -443,7 +572,7 @@ class IkSession:
 
         ``label`` is one of :data:`REFERENCE_REFUSED` (a malformed message) or
         :data:`REFERENCE_IGNORED` (no positions, none of the chain's joints, or
-        equal to ``echo``: the caller's own last output coming back), and is
+        one of ``echo``'s (an :class:`OwnOutputs`: the caller's own output coming back), and is
         counted in the diagnostics; extra joints are ignored.
         """
         label, why, q = self._reference_of(list(names), list(positions), echo)
@@ -488,8 +617,8 @@ class IkSession:
                 f'beyond ±{MAX_JOINT_POSITION:g} rad'
             )
             return 'out of range', why, None
-        if echo is not None and np.allclose(q, echo):
-            return 'own output', 'equal to our own last output', None
+        if echo is not None and q.tolist() in echo:
+            return 'own output', 'one of our own published answers', None
         return '', '', q
 
     def refuse_reference(self, label, why):
@@ -497,9 +626,8 @@ class IkSession:
         with self.lock:
             extra = self.stats.extra
             kind = 'rejected' if label in REFERENCE_REFUSED else 'ignored'
-            if label != 'own output':
-                key = f'joint_states {kind}: {label}'
-                extra[key] = str(int(extra.get(key, 0)) + 1)
+            key = f'joint_states {kind}: {label}'
+            extra[key] = str(int(extra.get(key, 0)) + 1)
             if kind == 'rejected':
                 extra['joint_states_last_rejected'] = why
 
@@ -698,7 +826,16 @@ class IkSession:
         self.stats.answered += 1
         self.stats.last_ok = True
         self.stats.last_warning = warning
-        return TargetResult(True, sol.q, k, sol.flags, warning=warning, solve_us=us, target=target)
+        return TargetResult(
+            True,
+            sol.q,
+            k,
+            sol.flags,
+            warning=warning,
+            solve_us=us,
+            target=target,
+            residual=sol.residual,
+        )
 
     # ------------------------------------------------------------ paths
     def solve_path(self, targets, frames=None, times=None, rate_hz=50.0):
@@ -718,6 +855,7 @@ class IkSession:
         n = self.chain.n
         empty = PathResult(False, None, np.full((M, n), np.nan), np.zeros(M), np.zeros((M, n)))
         with self.lock:
+            chain = self.chain  # one chain for the whole path: limits may be narrowed meanwhile
             self.stats.received += 1
             ref, _ = self.current_reference()
             settings = {
@@ -729,14 +867,15 @@ class IkSession:
                 'fixed_joints': self._held(),
             }
             pose_kind = self.target_kind() == 'pose'
-            tool_R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
+            tool_R = self.tool_R if self.tool_R is not None else chain.home[:3, :3]
             jump_threshold = self.jump_threshold
+            singular_policy = self.singular_policy
         try:
             if M == 0:
                 raise ValueError('the path has no poses')
             tgt = self._path_targets(targets, frames, pose_kind, tool_R)
             t0 = time.perf_counter()
-            batch = _solve_in_chunks(self.chain, tgt, settings)
+            batch = _solve_in_chunks(chain, tgt, settings)
             solve_us = (time.perf_counter() - t0) * 1e6
             times = timestamps(M, rate_hz) if times is None else np.asarray(times, dtype=float)
         except ValueError as e:
@@ -744,7 +883,8 @@ class IkSession:
             with self.lock:
                 self._fail(str(e))
             return empty
-        report = follow_branches(self.chain, batch, start_q=ref, jump_threshold=jump_threshold)
+        report = follow_branches(chain, batch, start_q=ref, jump_threshold=jump_threshold)
+        singular = _singular_steps(batch)
         if report.unreachable:
             first, why = report.unreachable[0]
             msg = (
@@ -752,9 +892,22 @@ class IkSession:
                 f'({report.as_dict()["path_unreachable_steps"]}); step {first}: {why}'
             )
             result = PathResult(False, report, report.q, times, np.zeros((M, n)), msg)
+        elif singular and singular_policy == 'reject':
+            msg = (
+                f'path refused: {len(singular)} of {M} steps singular (infinitely many '
+                f"solutions) at steps {index_ranges(singular)}; singular_policy is 'reject'"
+            )
+            result = PathResult(False, report, report.q, times, np.zeros((M, n)), msg)
         else:
-            q = continuous_trajectory(report.q, self.chain.limits)
+            q = continuous_trajectory(report.q, chain.limits)
             result = PathResult(True, report, q, times, finite_difference_velocities(q, times))
+            if singular:
+                result.warning = (
+                    f'singular steps {index_ranges(singular)} (infinitely many solutions): the '
+                    'documented representatives'
+                )
+            rows = np.arange(M)
+            result.residual = batch.residual[rows, np.maximum(report.chosen, 0)]
         with self.lock:
             self.stats.last_solve_us = solve_us
             self.stats.extra.update(report.as_dict())
@@ -767,7 +920,10 @@ class IkSession:
             self.stats.answered += 1
             self.stats.last_ok = True
             jumps = report.as_dict()['path_jumps']
-            self.stats.last_warning = f'path joint jumps at steps {jumps}' if report.jumps else ''
+            warnings = [result.warning] if result.warning else []
+            if report.jumps:
+                warnings.append(f'path joint jumps at steps {jumps}')
+            self.stats.last_warning = '; '.join(warnings)
         return result
 
     def _path_targets(self, targets, frames, pose_kind, tool_R):
@@ -814,9 +970,9 @@ class IkSession:
     def _diagnostics(self):
         s = self.stats
         if not s.last_ok:
-            level, message = 2, f'error: {s.last_error}'
+            level, message = 2, f'error: {shorten(s.last_error, REASON_LIMIT)}'
         elif s.last_warning:
-            level, message = 1, s.last_warning
+            level, message = 1, shorten(s.last_warning, REASON_LIMIT)
         else:
             level, message = 0, 'ok' if s.received else 'waiting for targets'
         values = {
@@ -828,7 +984,7 @@ class IkSession:
             'last_target': s.last_target,
             'branches': str(s.last_count),
             'solve_time_us': f'{s.last_solve_us:.1f}',
-            'last_error': s.last_error,
+            'last_error': shorten(s.last_error, REASON_LIMIT),
             'targets_received': str(s.received),
             'targets_answered': str(s.answered),
             'errors': str(s.errors),

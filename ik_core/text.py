@@ -10,6 +10,9 @@ newline in a name would otherwise forge a log line).
 from __future__ import annotations
 
 TEXT_LIMIT = 64  # characters of outside text kept where it is repeated
+# characters of a whole reason (which quotes outside text shortened) kept in a log line, a status,
+# a parameter refusal
+REASON_LIMIT = 400
 
 
 def _escape(c):

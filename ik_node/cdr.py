@@ -120,6 +120,21 @@ def path_length(raw):
     return r.take('I', 4)[0]
 
 
+def path_header(raw):
+    """
+    ``((sec, nanosec), frame_id)`` of a serialized Path's header, or ``((0, 0), '')``.
+
+    For a status about a path refused before it is read: bytes that are no plain-CDR header
+    give the zero stamp and no frame.
+    """
+    try:
+        r = _Reader(memoryview(raw)[4:], _endian(raw))
+        stamp = r.take('iI', 4)
+        return (int(stamp[0]), int(stamp[1])), r.string()
+    except (MalformedMessage, OtherEncoding, UnicodeDecodeError):
+        return (0, 0), ''
+
+
 def _endian(raw):
     if len(raw) < 4:
         raise MalformedMessage(f'{len(raw)} bytes: not even an encapsulation header')
@@ -289,6 +304,25 @@ def write_joint_trajectory(stamp, frame_id, names, q, velocities, times):
         rec['p'], rec['v'] = q[1:], velocities[1:]
         rec['sec'], rec['nsec'] = sec[1:], nsec[1:]
         w.out += rec.tobytes()
+    return bytes(w.out)
+
+
+def write_joint_positions(stamp, frame_id, names, q):
+    """
+    Return a serialized trajectory_msgs/JointTrajectory of positions only: one point per row.
+
+    ``q`` (k, n) rad, k >= 0; every point's velocities, accelerations, efforts are empty and
+    its ``time_from_start`` zero (an answer's branches, not a motion).
+    """
+    w = _Writer()
+    w.put('iI', 4, int(stamp[0]), int(stamp[1]))
+    w.string(frame_id)
+    w.put('I', 4, len(names))
+    for name in names:
+        w.string(name)
+    w.put('I', 4, len(q))
+    for row in q:
+        _write_point(w, row, (), 0, 0)
     return bytes(w.out)
 
 

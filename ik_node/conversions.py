@@ -46,15 +46,20 @@ class JointStateWriter:
         return self.msg
 
 
-def diagnostic_array(stamp, name, hardware_id, level, message, values):
-    """One DiagnosticStatus in a DiagnosticArray; ``level`` 0 OK, 1 WARN, 2 ERROR."""
+def diagnostic_status(name, hardware_id, level, message, values):
+    """Return a DiagnosticStatus; ``level`` 0 OK, 1 WARN, 2 ERROR; ``values`` {key: text}."""
     status = DiagnosticStatus()
     status.level = bytes([int(level)])
     status.name = name
     status.hardware_id = hardware_id
     status.message = message
     status.values = [KeyValue(key=str(k), value=str(v)) for k, v in values.items()]
+    return status
+
+
+def diagnostic_array(stamp, name, hardware_id, level, message, values):
+    """One DiagnosticStatus in a DiagnosticArray; ``level`` 0 OK, 1 WARN, 2 ERROR."""
     out = DiagnosticArray()
     out.header.stamp = stamp
-    out.status = [status]
+    out.status = [diagnostic_status(name, hardware_id, level, message, values)]
     return out

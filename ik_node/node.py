@@ -56,14 +56,23 @@ import threading
 import time
 import traceback
 
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped, PoseStamped
 from ik_core import DEFAULT_POSITION_TOLERANCE, load_urdf, UnsupportedChain
-from ik_core.session import IkSession, REFERENCE_REFUSED, SINGULAR_POLICIES, value_reason
+from ik_core.answer_status import path_status, target_status
+from ik_core.session import (
+    IkSession,
+    OwnOutputs,
+    PathResult,
+    REFERENCE_REFUSED,
+    SINGULAR_POLICIES,
+    value_reason,
+)
 from ik_core.short_arms import DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES
 from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
-from ik_core.text import shorten, shorten_all
+from ik_core.text import REASON_LIMIT, shorten, shorten_all
 from nav_msgs.msg import Path as PathMsg
+import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
 import rclpy
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
@@ -84,6 +93,7 @@ from . import cdr
 from . import conversions as conv
 from . import validation as val
 from .description import DescriptionStatus
+from .drops import TargetDrops
 from .markers import BranchMarkers
 from .parameters import constraints, range_reason, RANGES
 
@@ -120,7 +130,11 @@ REJECTION_REASONS = (
 )
 PATH_QOS_DEPTH = 4  # history of ~/path: paths not taken yet (each of trajectory.max_poses at most)
 PATH_QUEUE = 4  # paths taken and waiting for the path thread; one more is refused
-SWITCH_INTERVAL_S = 0.001  # main(): how soon a thread waiting for the interpreter gets it (5 ms)
+SWITCH_INTERVAL_S = 0.001  # main(): how soon a thread waiting for the interpreter gets it
+# s after start-up: the graph is looked at once for another node of the same name (discovery on
+# one host takes well under a second; the node serves meanwhile)
+SAME_NAME_CHECK_S = 1.5
+JOINT_LIMITS = 'joint_limits.'  # the prefix of the per-joint limit parameters
 
 
 def rejection_reason(error):
@@ -198,14 +212,14 @@ def _ranged(name, description, type_, read_only=False):
     return _descriptor(description, type_, read_only, constraints(name))
 
 
-def queued_messages(context, sub, msg):
+def queued_messages(context, sub, msg, info=None):
     """
-    ``msg``, then up to ``TAKE_BATCH`` more messages already queued on ``sub``.
+    ``(msg, info)``, then up to ``TAKE_BATCH`` more ``(message, message info)`` queued on ``sub``.
 
     See TAKE_BATCH.  (bench/echo_node.py answers the same way, so that its round trip is the
     node's floor.)
     """
-    yield msg
+    yield msg, info
     for _ in range(TAKE_BATCH):
         if not context.ok():
             return
@@ -218,7 +232,7 @@ def queued_messages(context, sub, msg):
             return
         if taken is None:
             return
-        yield taken[0]
+        yield taken
 
 
 class IkNode(Node):
@@ -432,7 +446,9 @@ class IkNode(Node):
         self.description = DescriptionStatus(self._resolved(topic)) if topic else None
         # None until a robot description arrives on the topic (see ik_node.description)
         self.session = None if topic else self._load_session()
-        self._last_output = None  # the joint positions we published last (chain order)
+        # the joint positions we published (chain order): known when they come back as input
+        self.own_outputs = OwnOutputs()
+        self.drops = TargetDrops()
         # (timer, joint path, next index) of the joint-state stream of the last path
         self._stream = None
         self._diag_lock = threading.Lock()  # the path thread reports too
@@ -458,11 +474,20 @@ class IkNode(Node):
         self.pub_trajectory = self.create_publisher(
             JointTrajectory, '~/trajectory', reliable, **quiet
         )
+        self.pub_answer = self.create_publisher(JointTrajectory, '~/answer', reliable, **quiet)
+        self.pub_status = self.create_publisher(DiagnosticStatus, '~/status', reliable, **quiet)
+        # the target subscriptions keep rclpy's default warnings and count the middleware's
+        # lost-message events (see ik_node.drops)
+        counted = {
+            'event_callbacks': SubscriptionEventCallbacks(
+                message_lost=lambda e: self.drops.lost(e.total_count_change)
+            )
+        }
         self.sub_target = self.create_subscription(
-            PointStamped, '~/target', self.on_target, targets_qos
+            PointStamped, '~/target', self.on_target, targets_qos, **counted
         )
         self.sub_target_pose = self.create_subscription(
-            PoseStamped, '~/target_pose', self.on_target_pose, targets_qos
+            PoseStamped, '~/target_pose', self.on_target_pose, targets_qos, **counted
         )
         quiet_sub = {'event_callbacks': SubscriptionEventCallbacks(use_default_callbacks=False)}
         paths_qos = QoSProfile(depth=PATH_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
@@ -495,7 +520,25 @@ class IkNode(Node):
         if topic:
             self._subscribe_description(topic)
         else:
+            self._declare_joint_limits(self.session)
             self.get_logger().info(f'robot {self._robot_text(self.session)}')
+        self._same_name_timer = self.create_timer(
+            SAME_NAME_CHECK_S, lambda: self.guarded('the start-up check', self._check_same_name)
+        )
+
+    def _check_same_name(self):
+        """Warn once if another node of this name and namespace is on the graph."""
+        self.destroy_timer(self._same_name_timer)
+        me = (self.get_name(), self.get_namespace())
+        count = sum(1 for n in self.get_node_names_and_namespaces() if n == me)
+        if count > 1:
+            name = self.get_fully_qualified_name()
+            self.get_logger().warn(
+                f'{count - 1} other node(s) named {shorten(name)} on the graph: each target '
+                'is answered by every one of them (give this one another name: -r __node:=NAME)'
+            )
+            self._books().stats.extra['same_name_nodes'] = str(count)
+            self.report()
 
     @staticmethod
     def _robot_text(session):
@@ -529,13 +572,14 @@ class IkNode(Node):
         )
         try:
             m = ReachMap.load(path)
-        except ValueError as e:  # the node serves without the map
-            self._note_reachability(f'error: {shorten(e, 200)}')
+            msg = reachability.map_cloud(m, self.get_clock().now().to_msg())
+        except Exception as e:  # any fault of the file: the node serves without the map
+            why = str(e) if isinstance(e, ValueError) else f'{type(e).__name__}: {e}'
+            self._note_reachability(f'error: {shorten(why, 200)}')
             self.get_logger().error(
-                f'reachability.map: {shorten(e, 400)}; ~/reachability not published'
+                f'reachability.map: {shorten(why, REASON_LIMIT)}; ~/reachability not published'
             )
             return
-        msg = reachability.map_cloud(m, self.get_clock().now().to_msg())
         self.pub_reachability.publish(msg)
         what = (f'{msg.width} of {len(m.reachable)} voxels reached, '
                 f'frame {shorten(msg.header.frame_id)!r}')
@@ -609,6 +653,41 @@ class IkNode(Node):
         session.jump_threshold = float(gp('trajectory.jump_threshold'))
         return session
 
+    def _declare_joint_limits(self, session):
+        """
+        Declare ``joint_limits.<joint>`` for every joint of ``session``'s chain.
+
+        The default is the robot file's pair; a value given at start-up (``-p``, a params file)
+        is validated and applied as a set of it would be at run time.  Limits of joints the
+        chain no longer has (another robot) are undeclared.  Call with ``self.session`` set.
+        """
+        names = session.chain.joint_names
+        for joint in list(self.get_parameters_by_prefix(JOINT_LIMITS[:-1])):
+            if joint not in names:
+                self.undeclare_parameter(JOINT_LIMITS + joint)
+        todo = []
+        for joint, (lo, hi) in zip(names, session.loaded_limits.tolist()):
+            if self.has_parameter(JOINT_LIMITS + joint):
+                continue
+            descriptor = _descriptor(
+                f'[lower, upper] rad: the limits {joint!r} is solved within, inside the robot '
+                f"file's [{lo:.6g}, {hi:.6g}]; settable at run time",
+                ParameterType.PARAMETER_DOUBLE_ARRAY,
+                False,
+                f'2 numbers, {lo:.6g} <= lower <= upper <= {hi:.6g}',
+            )
+            todo.append((JOINT_LIMITS + joint, [lo, hi], descriptor))
+        if not todo:
+            return
+        try:
+            self.declare_parameters('', todo)
+        except (InvalidParameterValueException, InvalidParameterTypeException) as e:
+            raise StartupError(f'joint_limits refused: {shorten(e, REASON_LIMIT)}') from None
+        except Exception as e:  # a joint name that is no parameter name (rclpy's checks)
+            self.get_logger().warn(
+                f'joint_limits.* not declared: {type(e).__name__}: {shorten(e, REASON_LIMIT)}'
+            )
+
     def _apply_tool_orientation(self, session):
         try:
             rpy = self.get_parameter('tool_orientation_rpy').value
@@ -673,12 +752,16 @@ class IkNode(Node):
             self._stream = None
         self._writer = conv.JointStateWriter(session.chain.joint_names)
         self.markers.set_chain(session.chain)
-        self._last_output = None
+        self.own_outputs.clear()
         self.description.took(text)
         if self._reachability_note is not None:  # a new robot's counters start empty
             session.stats.extra['reachability'] = self._reachability_note
         # one assignment: the path thread reads self.session once per path (see the module doc)
         self.session = session
+        try:
+            self._declare_joint_limits(session)
+        except StartupError as e:  # the new robot serves within its file's limits
+            self.get_logger().error(str(e))
         if old is None:
             self.get_logger().info(
                 f'robot from {self.description.topic}: {self._robot_text(session)}'
@@ -692,6 +775,7 @@ class IkNode(Node):
 
     def _description_refused(self, error):
         """Log, count and report a refused description; the robot, if any, stays."""
+        error = shorten(error, REASON_LIMIT)
         self.description.refuse(error)
         session = self.session
         if session is None:
@@ -704,78 +788,96 @@ class IkNode(Node):
             self.get_logger().error(f"{error}; the robot stays '{shorten(session.chain.name)}'")
         self.report()
 
-    def _no_robot(self, what):
+    def _no_robot(self, what, header=None):
         """Refuse a target (or a path: ``what``) that came before any robot."""
         reason = self.description.waiting_reason
         self.description.reject(f'{what} refused: {reason}')
         self.description.count(f'{"paths " if what == "path" else ""}rejected: no robot')
         self.warn_throttled('no robot', f'{what} not answered: {reason}')
         self.report()
+        if header is not None and self.pub_status.get_subscription_count():
+            values = {
+                'stamp': f'{header.stamp.sec}.{header.stamp.nanosec:09d}',
+                'frame_id': shorten(header.frame_id),
+                'branches': '0',
+            }
+            self.pub_status.publish(
+                conv.diagnostic_status(f'{self.get_name()}: answer', '', 2, reason, values)
+            )
 
     # ------------------------------------------------------------ parameters
     def validate_parameters(self, params):
-        """Refuse invalid values with the reason; no side effects here."""
-        try:
-            return self._validate_parameters(params)
-        except Exception as e:  # a bug must not break the parameter service
-            name = type(e).__name__
-            self.get_logger().error(
-                f'internal error validating parameters: {name}: {shorten(e, 400)}'
-            )
-            return SetParametersResult(successful=False, reason=f'internal error: {name}')
+        """
+        Refuse an invalid set of values with the reason; no side effects here.
 
-    def _validate_parameters(self, params):
+        The set is checked as one: the held joint's value against the joint and the limits as
+        they are after the whole set (``redundancy.joint``, ``redundancy.value`` and
+        ``joint_limits.*`` together).  The reason is one line; no exception reaches the
+        parameter service.
+        """
+        try:
+            reason = self._parameters_reason(params)
+        except Exception as e:  # a bug must not break the parameter service, nor show in it
+            names = shorten(', '.join(p.name for p in params))
+            self.get_logger().error(
+                f'checking parameters {names}: {type(e).__name__}: {shorten(e, REASON_LIMIT)}'
+            )
+            reason = f'{names}: the value cannot be checked, so it is refused'
+        if reason is None:
+            return SetParametersResult(successful=True)
+        reason = shorten(reason, REASON_LIMIT)
+        self.get_logger().warn(f'parameters refused: {reason}')
+        return SetParametersResult(successful=False, reason=reason)
+
+    def _parameters_reason(self, params):
+        """None if the set ``params`` may be taken, else why not (the first fault)."""
         for p in params:
-            reason = None
-            if p.name == 'solver':
-                reason = (
-                    'solver must be a string'
-                    if not isinstance(p.value, str)
-                    else self._solver_reason(p.value)
-                )
-            elif p.name in RANGES:
-                reason = range_reason(p.name, p.value)
-            elif p.name == 'tool_orientation_rpy':
-                value = [] if p.value is None else list(p.value)
-                reason = (
-                    IkSession.check_tool_rpy(value)
-                    if len(value) in (0, 3)
-                    else f'tool_orientation_rpy needs 3 numbers, got {value}'
-                )
-            elif p.name == 'singular_policy':
-                reason = (
-                    None
-                    if p.value in SINGULAR_POLICIES
-                    else f'singular_policy must be one of {list(SINGULAR_POLICIES)}'
-                )
-            elif p.name == 'partial_pose':
-                reason = (
-                    None
-                    if p.value in PARTIAL_POSE_MODES
-                    else f'partial_pose must be one of {list(PARTIAL_POSE_MODES)}'
-                )
-            elif p.name in ('redundancy.joint', 'redundancy.value'):
-                joint, value = self._redundancy_after(params)
-                reason = (
-                    'redundancy.joint must be a string'
-                    if not isinstance(joint, str)
-                    else value_reason(value)
-                    if self.session is None
-                    else self.session.check_redundancy(joint, value)
-                )
+            reason = self._parameter_reason(p)
             if reason is not None:
-                self.get_logger().warn(
-                    f'refused {shorten(p.name)} = {shorten(repr(p.value))}: {reason}'
-                )
-                return SetParametersResult(successful=False, reason=reason)
-        return SetParametersResult(successful=True)
+                return f'{shorten(p.name)} = {shorten(repr(p.value))}: {reason}'
+        names = {p.name for p in params}
+        if not any(n.startswith(('redundancy.', JOINT_LIMITS)) for n in names):
+            return None
+        joint, value = self._redundancy_after(params)
+        if not isinstance(joint, str):
+            return 'redundancy.joint must be a string'
+        if self.session is None:  # the robot to come is checked when it is loaded
+            return value_reason(value)
+        try:
+            limits = self.session.limits_with(self._joint_limits_after(params))
+        except ValueError as e:
+            return str(e)
+        return self.session.check_redundancy(joint, value, limits=limits)
+
+    def _parameter_reason(self, p):
+        """None if parameter ``p`` alone may take its value, else why not."""
+        if p.name == 'solver':
+            return 'solver must be a string' if not isinstance(p.value, str) else (
+                self._solver_reason(p.value)
+            )
+        if p.name in RANGES:
+            return range_reason(p.name, p.value)
+        if p.name == 'tool_orientation_rpy':
+            value = [] if p.value is None else list(p.value)
+            if len(value) not in (0, 3):
+                return f'tool_orientation_rpy needs 3 numbers, got {len(value)}'
+            return IkSession.check_tool_rpy(value)
+        if p.name == 'singular_policy' and p.value not in SINGULAR_POLICIES:
+            return f'singular_policy must be one of {list(SINGULAR_POLICIES)}'
+        if p.name == 'partial_pose' and p.value not in PARTIAL_POSE_MODES:
+            return f'partial_pose must be one of {list(PARTIAL_POSE_MODES)}'
+        if p.name.startswith(JOINT_LIMITS):
+            value = [] if p.value is None else list(p.value)
+            if len(value) != 2:
+                return f'a joint_limits pair is [lower, upper] rad, got {len(value)} numbers'
+        return None
 
     def _solver_reason(self, name):
         """None if solver ``name`` may be set (before a robot: if it exists), else why not."""
         if self.session is not None:
             return self.session.check_solver(name)
         if name != 'auto' and name not in SOLVERS:
-            return f'unknown solver {name!r}; choose one of {["auto", *SOLVERS]}'
+            return f'unknown solver {shorten(name)!r}; choose one of {["auto", *SOLVERS]}'
         return None
 
     def apply_parameters(self, params):
@@ -802,13 +904,48 @@ class IkNode(Node):
                 self.session.set_partial_pose(p.value)
             elif p.name == 'trajectory.jump_threshold':
                 self.session.jump_threshold = float(p.value)
-        if any(p.name.startswith('redundancy.') for p in params):
+        held = any(p.name.startswith('redundancy.') for p in params)
+        limits = None
+        if any(p.name.startswith(JOINT_LIMITS) for p in params):
+            limits = self.session.limits_with(self._joint_limits_after(params))
+            if np.array_equal(limits, self.session.chain.limits):
+                limits = None  # the same limits (a declaration at start-up): nothing to rebuild
+        if limits is not None:
+            self.session.set_limits(limits, self._redundancy_after(params) if held else None)
+            self.get_logger().info(
+                f'joint limits {self._limits_text()}; solver {self.session.choice.why}'
+            )
+        elif held:
             self.session.set_redundancy(*self._redundancy_after(params))
+        if held:
             self.get_logger().info(
                 f'redundancy: {self.session.redundancy_text() or "none"}; '
                 f'solver {self.session.choice.why}'
             )
         self.publish_diagnostics()
+
+    def _limits_text(self):
+        """Return the narrowed joints' limits, ``"joint1 [-1, 1]"``, for the log."""
+        c, s = self.session.chain, self.session
+        narrowed = [
+            f'{shorten(n)} [{lo:.6g}, {hi:.6g}]'
+            for n, (lo, hi), loaded in zip(c.joint_names, c.limits.tolist(), s.loaded_limits)
+            if [lo, hi] != loaded.tolist()
+        ]
+        return ', '.join(narrowed[:8]) or 'as in the robot file'
+
+    def _joint_limits_after(self, params):
+        """``{joint: [lower, upper]}`` of every ``joint_limits.*`` with ``params`` applied."""
+        # get_parameters_by_prefix's keys are the joint names (the prefix and its dot dropped)
+        out = {
+            joint: list(p.value)
+            for joint, p in self.get_parameters_by_prefix(JOINT_LIMITS[:-1]).items()
+            if p.value is not None
+        }
+        for p in params:
+            if p.name.startswith(JOINT_LIMITS) and p.value is not None:
+                out[p.name[len(JOINT_LIMITS):]] = list(p.value)
+        return out
 
     def _redundancy_after(self, params):
         """``(redundancy.joint, redundancy.value)`` as they are with ``params`` applied."""
@@ -849,31 +986,37 @@ class IkNode(Node):
             self.get_logger().error(error + '\n' + shorten(traceback.format_exc(), 4000))
             self.report()
 
-    def on_target(self, msg):
-        for m in queued_messages(self.context, self.sub_target, msg):
-            self.guarded('~/target', lambda m=m: self._point(m))
+    def on_target(self, msg, info=None):
+        self._take_targets(self.sub_target, msg, info, '~/target', self._point)
 
-    def on_target_pose(self, msg):
-        for m in queued_messages(self.context, self.sub_target_pose, msg):
-            self.guarded('~/target_pose', lambda m=m: self._pose(m))
+    def on_target_pose(self, msg, info=None):
+        self._take_targets(self.sub_target_pose, msg, info, '~/target_pose', self._pose)
+
+    def _take_targets(self, sub, msg, info, what, solve):
+        """Answer ``msg`` and the targets queued behind it; count the ones lost before."""
+        publishers = sub.get_publisher_count()
+        for m, i in queued_messages(self.context, sub, msg, info):
+            seq = None if i is None else i.get('publication_sequence_number')
+            self.drops.taken(what, seq, publishers)
+            self.guarded(what, lambda m=m: solve(m))
 
     def _point(self, msg):
         if self.session is None:
-            return self._no_robot('target')
+            return self._no_robot('target', msg.header)
         try:
             frame, p = val.point_target(msg)
         except val.MessageError as e:
-            return self.answer(msg.header.stamp, self.session.reject(str(e)))
-        self.answer(msg.header.stamp, self.session.solve_point(p, frame))
+            return self.answer(msg.header, self.session.reject(str(e)))
+        self.answer(msg.header, self.session.solve_point(p, frame))
 
     def _pose(self, msg):
         if self.session is None:
-            return self._no_robot('pose target')
+            return self._no_robot('pose target', msg.header)
         try:
             frame, T = val.pose_target(msg)
         except val.MessageError as e:
-            return self.answer(msg.header.stamp, self.session.reject(str(e)))
-        self.answer(msg.header.stamp, self.session.solve_pose(T, frame))
+            return self.answer(msg.header, self.session.reject(str(e)))
+        self.answer(msg.header, self.session.solve_pose(T, frame))
 
     def on_path(self, raw):
         """
@@ -892,10 +1035,10 @@ class IkNode(Node):
             rate = float(self.get_parameter('trajectory.rate_hz').value)
             self.paths.submit((raw, max_poses, rate))
         except val.MessageError as e:
-            self._path_refused(str(e), by_session=False)
+            self._path_refused(str(e), by_session=False, raw=raw)
         except queue.Full:
             busy = f'{PATH_QUEUE} paths already wait to be solved; send it again later'
-            self._path_refused(busy, by_session=False)
+            self._path_refused(busy, by_session=False, raw=raw)
 
     def _solve_path(self, job):
         """On the path thread: bytes → arrays → solved → bytes (see :meth:`_publish_paths`)."""
@@ -906,7 +1049,7 @@ class IkNode(Node):
             want_poses = session.target_kind() == 'pose'
             frames, targets, times = val.path_targets(path, want_poses, max_poses)
         except val.MessageError as e:
-            self._solved_paths.put((None, str(e), None, rate, session))
+            self._solved_paths.put((None, str(e), None, rate, session, raw))
         else:
             result = session.solve_path(targets, frames, times, rate)
             data = None
@@ -919,37 +1062,58 @@ class IkNode(Node):
                     result.velocities,
                     result.times,
                 )
-            self._solved_paths.put((result, result.error, data, rate, session))
+            self._solved_paths.put((result, result.error, data, rate, session, raw))
         self._path_done.trigger()
 
     def _publish_paths(self):
         """On the executor's thread: publish what the path thread solved (or report why not)."""
         while True:
             try:
-                result, error, data, rate, session = self._solved_paths.get_nowait()
+                result, error, data, rate, session, raw = self._solved_paths.get_nowait()
             except queue.Empty:
                 return
             if session is not self.session:
                 changed = 'the robot changed while the path was solved; send it again'
-                self._path_refused(changed, by_session=False)
+                self._path_refused(changed, by_session=False, raw=raw)
             elif result is None or not result.ok:
-                self._path_refused(error, by_session=result is not None)
+                self._path_refused(error, by_session=result is not None, raw=raw, result=result)
             else:
+                if result.warning:
+                    self.get_logger().warn(f'path: {shorten(result.warning, REASON_LIMIT)}')
                 if result.report.jumps:
                     jumps = result.report.as_dict()['path_jumps']
-                    self.get_logger().warn(f'path joint jumps at steps {jumps}')
+                    self.get_logger().warn(f'path joint jumps at steps {shorten(jumps, 400)}')
                 self.pub_trajectory.publish(data)
+                self._publish_path_status(raw, result)
                 self._start_stream(result.q, rate)
                 self.report()
 
-    def _path_refused(self, error, by_session):
+    def _path_refused(self, error, by_session, raw=None, result=None):
         """Count, log and report an unsolved path (``by_session``: the session counted it)."""
         books = self._books()
         if not by_session:
             books.reject(f'path refused: {error}')
         books.count(f'paths rejected: {rejection_reason(error)}')
-        self.warn_throttled('path', f'path not solved: {error}')
+        self.warn_throttled('path', f'path not solved: {shorten(error, REASON_LIMIT)}')
         self.report()
+        if raw is not None:
+            if result is None:
+                n = 0 if self.session is None else self.session.chain.n
+                result = PathResult(False, None, np.empty((0, n)), np.empty(0), None, error)
+            self._publish_path_status(raw, result)
+
+    def _publish_path_status(self, raw, result):
+        """One ``~/status`` per path (see ik_core.answer_status), while someone listens."""
+        if self.session is None or not self.pub_status.get_subscription_count():
+            return
+        stamp, frame = cdr.path_header(raw)
+        steps = 0 if result.report is None else len(result.report.counts)
+        level, message, values = path_status(
+            result, self.session.choice.name, stamp, frame, steps
+        )
+        self.pub_status.publish(
+            conv.diagnostic_status(f'{self.get_name()}: path', '', level, message, values)
+        )
 
     def _start_stream(self, q, rate):
         if self._stream is not None:
@@ -962,10 +1126,9 @@ class IkNode(Node):
     def _stream_step(self):
         timer, q, i = self._stream
         names = self.session.chain.joint_names
-        self._last_output = q[i].tolist()
-        self.pub_joint_states.publish(
-            conv.joint_state(self.get_clock().now().to_msg(), names, q[i])
-        )
+        msg = conv.joint_state(self.get_clock().now().to_msg(), names, q[i])
+        self.pub_joint_states.publish(msg)
+        self.own_outputs.add(list(msg.position))
         self._stream[2] = i + 1
         if i + 1 >= len(q):
             self.destroy_timer(timer)
@@ -980,7 +1143,7 @@ class IkNode(Node):
             return
         try:
             names, positions = val.joint_state(msg)
-            label, why = self.session.take_reference(names, positions, echo=self._last_output)
+            label, why = self.session.take_reference(names, positions, echo=self.own_outputs)
         except val.MessageError as e:
             label, why = e.label, str(e)
             self.session.refuse_reference(label, why)
@@ -988,27 +1151,58 @@ class IkNode(Node):
             self.warn_throttled('joint_states', f'joint_states refused ({label}): {why}')
             self.report()
 
-    def answer(self, stamp, result):
+    def answer(self, header, result):
+        """Publish one target's answer: joint states, ~/answer, ~/status, markers."""
+        stamp = header.stamp
         if not result.ok:
             self.session.count(f'rejected: {rejection_reason(result.error)}')
-            self.warn_throttled('target', f'target not answered: {result.error}')
+            self.warn_throttled(
+                'target', f'target not answered: {shorten(result.error, REASON_LIMIT)}'
+            )
             self.report()
+            self._publish_answer(header, result)
             self.markers.update(stamp, result)
             return
         if result.warning:
-            self.warn_throttled('answer', result.warning)
+            self.warn_throttled('answer', shorten(result.warning, REASON_LIMIT))
         writer = self._writer
         chosen = result.chosen_q
         # the chosen branch first: it is what a controller waits for, and each publish costs ~0.1
         # ms in rclpy
         self.pub_joint_states.publish(writer.fill(stamp, chosen))
-        self._last_output = [float(v) for v in chosen]
+        self.own_outputs.add(writer.msg.position.tolist())
         # every branch only while someone listens (a volatile topic: nobody misses one); writing
         # and publishing a message per branch is most of a 3R target's callback
         if self.pub_solutions.get_subscription_count():
             for q in result.q:
                 self.pub_solutions.publish(writer.fill(stamp, q))
+        self._publish_answer(header, result)
         self.markers.update(stamp, result)
+
+    def _publish_answer(self, header, result):
+        """
+        ``~/answer`` and ``~/status`` of one target, each only while someone listens.
+
+        ~/answer: the target's stamp and frame, the chain's joint names, one point per branch,
+        the chosen one first (none when there is none).  ~/status: see ik_core.answer_status.
+        """
+        frame = shorten(header.frame_id)
+        stamp = (header.stamp.sec, header.stamp.nanosec)
+        if self.pub_answer.get_subscription_count():
+            q = result.q
+            if result.chosen is not None and result.chosen != 0:
+                order = [result.chosen, *(i for i in range(len(q)) if i != result.chosen)]
+                q = q[order]
+            self.pub_answer.publish(
+                cdr.write_joint_positions(stamp, frame, self.session.chain.joint_names, q)
+            )
+        if self.pub_status.get_subscription_count():
+            level, message, values = target_status(
+                result, self.session.choice.name, stamp, header.frame_id
+            )
+            self.pub_status.publish(
+                conv.diagnostic_status(f'{self.get_name()}: answer', '', level, message, values)
+            )
 
     def warn_throttled(self, kind, text):
         """
@@ -1055,6 +1249,7 @@ class IkNode(Node):
             level, message, values = session.diagnostics()
             if self.description is not None:
                 values.update(self.description.values())
+        values.update(self.drops.values())
         self.pub_diagnostics.publish(
             conv.diagnostic_array(
                 self.get_clock().now().to_msg(),
@@ -1082,7 +1277,7 @@ def main(args=None):
     try:
         node = IkNode()
     except StartupError as e:
-        rclpy.logging.get_logger(NODE_NAME).error(str(e))
+        rclpy.logging.get_logger(NODE_NAME).error(shorten(e, REASON_LIMIT))
         executor.shutdown()
         rclpy.try_shutdown()
         return 1

@@ -280,6 +280,27 @@ class Chain:
         s = float(np.max(np.linalg.norm(pts, axis=1)))
         return s if s > 0.0 else 1.0
 
+    def with_limits(self, limits):
+        """
+        Return the same chain with other joint limits (n, 2), rad; its fixed frames kept.
+
+        A new chain (its derived data computed afresh: the solver choice, the kernels'
+        constants and the limit handling depend on the limits); ``ValueError`` as the
+        constructor's for limits that are not (lower <= upper) pairs.
+        """
+        other = Chain(
+            self.axes,
+            self.points,
+            self.home,
+            self.joint_names,
+            limits,
+            self.base_link,
+            self.tip_link,
+            self.name,
+        )
+        other.fixed_frames = dict(self.fixed_frames)
+        return other
+
     def __repr__(self):
         return (
             f'Chain(name={self.name!r}, n={self.n}, joints={self.joint_names}, '

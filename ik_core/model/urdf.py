@@ -28,6 +28,7 @@ import numpy as np
 from .chain import Chain
 from .urdf_xml import read_urdf_tree, UrdfTree
 from ..geometry import transform_inverse
+from ..text import shorten, shorten_all
 
 SUPPORTED_MOVING = ('revolute', 'continuous')
 REJECTED_MOVING = ('prismatic', 'planar', 'floating')
@@ -65,7 +66,7 @@ def _parse(text: bytes, label: str) -> UrdfTree:
     except etree.XMLSyntaxError as e:
         raise ValueError(f'{label}: URDF is not well-formed XML: {e}') from None
     if root.tag != 'robot':
-        raise ValueError(f'{label}: URDF root element must be <robot>, got <{root.tag}>')
+        raise ValueError(f'{label}: URDF root element must be <robot>, got <{shorten(root.tag)}>')
     try:
         return read_urdf_tree(root)
     except ValueError as e:
@@ -81,12 +82,13 @@ def _chain_joints(robot, base_link, tip_link, label):
         for role, lk in (('parent', j.parent), ('child', j.child)):
             if lk not in link_set:
                 raise ValueError(
-                    f"{label}: joint '{j.name}' names {role} link '{lk}', which does not exist"
+                    f"{label}: joint '{shorten(j.name)}' names {role} link '{shorten(lk)}', "
+                    'which does not exist'
                 )
         if j.child in parent_joint:
             raise ValueError(
-                f"{label}: link '{j.child}' has two parent joints ('{parent_joint[j.child].name}"
-                f"' and '{j.name}'): "
+                f"{label}: link '{shorten(j.child)}' has two parent joints "
+                f"('{shorten(parent_joint[j.child].name)}' and '{shorten(j.name)}'): "
                 'a URDF must be a tree (closed loops are not allowed)'
             )
         parent_joint[j.child] = j
@@ -98,19 +100,23 @@ def _chain_joints(robot, base_link, tip_link, label):
         cur = lk
         while cur in parent_joint:
             if cur in seen:
-                raise ValueError(f"{label}: the joints form a closed loop through link '{cur}'")
+                raise ValueError(
+                    f"{label}: the joints form a closed loop through link '{shorten(cur)}'"
+                )
             seen.add(cur)
             cur = parent_joint[cur].parent
     roots = [lk for lk in links if lk not in parent_joint]
     if base_link is None:
         if len(roots) != 1:
             raise ValueError(
-                f'{label}: the URDF has {len(roots)} root links {roots}; set base_link'
+                f'{label}: the URDF has {len(roots)} root links {shorten_all(roots)}; set '
+                'base_link'
             )
         base_link = roots[0]
     elif base_link not in link_set:
         raise ValueError(
-            f"{label}: base_link '{base_link}' is not a link of the URDF (links: {links})"
+            f"{label}: base_link '{shorten(base_link)}' is not a link of the URDF (links: "
+            f'{shorten_all(links)})'
         )
     children = {}
     for j in robot.joints:
@@ -125,20 +131,23 @@ def _chain_joints(robot, base_link, tip_link, label):
             stack.extend(kids)
         if len(leaves) != 1:
             raise ValueError(
-                f"{label}: {len(leaves)} leaf links below '{base_link}' {sorted(leaves)}: the "
+                f"{label}: {len(leaves)} leaf links below '{shorten(base_link)}' "
+                f'{shorten_all(sorted(leaves))}: the '
                 'tip is ambiguous; set tip_link'
             )
         tip_link = leaves[0]
     elif tip_link not in link_set:
         raise ValueError(
-            f"{label}: tip_link '{tip_link}' is not a link of the URDF (links: {links})"
+            f"{label}: tip_link '{shorten(tip_link)}' is not a link of the URDF (links: "
+            f'{shorten_all(links)})'
         )
     path = []
     cur = tip_link
     while cur != base_link:
         if cur not in parent_joint:
             raise ValueError(
-                f"{label}: tip_link '{tip_link}' is not below base_link '{base_link}'"
+                f"{label}: tip_link '{shorten(tip_link)}' is not below base_link "
+                f"'{shorten(base_link)}'"
             )
         j = parent_joint[cur]
         path.append(j)
@@ -181,7 +190,7 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
     for j in joints:
         origin = j.origin
         if not np.all(np.isfinite(origin)):
-            raise ValueError(f"{label}: joint '{j.name}' has a non-finite <origin>")
+            raise ValueError(f"{label}: joint '{shorten(j.name)}' has a non-finite <origin>")
         T = T @ origin
         if j.kind == 'fixed':
             continue
@@ -193,22 +202,26 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
                 else ''
             )
             raise ValueError(
-                f"{label}: joint '{j.name}' is {j.kind}; only revolute and "
+                f"{label}: joint '{shorten(j.name)}' is {j.kind}; only revolute and "
                 f'continuous joints are supported in the chain{why}'
             )
         if j.kind not in SUPPORTED_MOVING:
-            raise ValueError(f"{label}: joint '{j.name}' has unknown type '{j.kind}'")
+            raise ValueError(
+                f"{label}: joint '{shorten(j.name)}' has unknown type '{shorten(j.kind)}'"
+            )
         if j.mimic is not None:
             raise ValueError(
-                f"{label}: joint '{j.name}' mimics joint '{j.mimic}'; mimic joints inside "
-                'the chain are not supported'
+                f"{label}: joint '{shorten(j.name)}' mimics joint '{shorten(j.mimic)}'; mimic "
+                'joints inside the chain are not supported'
             )
         axis = np.asarray(j.axis if j.axis is not None else [1.0, 0.0, 0.0], dtype=float)
         if axis.shape != (3,) or not np.all(np.isfinite(axis)):
-            raise ValueError(f"{label}: joint '{j.name}' has an invalid axis {axis.tolist()}")
+            raise ValueError(
+                f"{label}: joint '{shorten(j.name)}' has an invalid axis {axis.tolist()}"
+            )
         norm = float(np.linalg.norm(axis))
         if norm < 1e-12:
-            raise ValueError(f"{label}: joint '{j.name}' has a zero axis")
+            raise ValueError(f"{label}: joint '{shorten(j.name)}' has a zero axis")
         axes.append(T[:3, :3] @ (axis / norm))
         points.append(T[:3, 3].copy())
         names.append(j.name)
@@ -219,11 +232,14 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
             hi = np.inf if j.upper is None else j.upper
             if np.isnan(lo) or np.isnan(hi) or lo > hi:
                 raise ValueError(
-                    f"{label}: joint '{j.name}' has invalid limits lower={lo} upper={hi}"
+                    f"{label}: joint '{shorten(j.name)}' has invalid limits lower={lo} upper={hi}"
                 )
             limits.append((lo, hi))
     if not axes:
-        raise ValueError(f"{label}: no revolute joint between '{base_link}' and '{tip_link}'")
+        raise ValueError(
+            f"{label}: no revolute joint between '{shorten(base_link)}' and "
+            f"'{shorten(tip_link)}'"
+        )
     name = robot.name or ''
     chain = Chain(
         axes,

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry.rotations import xyz_fixed_to_matrix
+from ..text import shorten
 
 
 @dataclass(frozen=True)
@@ -65,7 +66,7 @@ def _numbers(element, attribute, count, where):
         values = None
     if values is None or values.shape != (count,):
         raise ValueError(
-            f'{where}: <{element.tag} {attribute}="{text}"> must be {count} numbers'
+            f'{where}: <{element.tag} {attribute}="{shorten(text)}"> must be {count} numbers'
         )
     return values
 
@@ -77,7 +78,9 @@ def _optional_number(element, attribute, where):
     try:
         return float(text)
     except ValueError:
-        raise ValueError(f'{where}: <limit {attribute}="{text}"> is not a number') from None
+        raise ValueError(
+            f'{where}: <limit {attribute}="{shorten(text)}"> is not a number'
+        ) from None
 
 
 def _link_name(joint, role, where):
@@ -92,7 +95,7 @@ def _joint(element):
     name = element.get('name')
     if not name:
         raise ValueError('a <joint> has no name')
-    where = f"joint '{name}'"
+    where = f"joint '{shorten(name)}'"
     kind = element.get('type')
     if not kind:
         raise ValueError(f'{where} has no type')

@@ -3,7 +3,7 @@
 from ik_core import load_urdf
 from ik_core.branches import closest_branch, joint_distance
 from ik_core.geometry import homogeneous, xyz_fixed_to_matrix
-from ik_core.session import IkSession
+from ik_core.session import IkSession, OwnOutputs
 import numpy as np
 import pytest
 
@@ -128,8 +128,25 @@ def test_joint_states_are_taken_or_refused_with_their_reason(session):
     assert 'joint3' in extra['joint_states_last_rejected'] and session.reference is None
     assert session.take_reference(names, [0.1, 0.2, 0.3]) == ('', '')
     assert extra['joint_states_used'] == '1'
-    assert session.take_reference(names, [0.1, 0.2, 0.3], echo=[0.1, 0.2, 0.3])[0] == 'own output'
-    assert 'joint_states ignored: own output' not in extra  # our own output is not counted
+    own = OwnOutputs(size=2)
+    for q in ([0.1, 0.2, 0.3], [0.4, 0.5, 0.6]):
+        own.add(q)
+    assert session.take_reference(names, [0.1, 0.2, 0.3], echo=own)[0] == 'own output'
+    assert extra['joint_states ignored: own output'] == '1'
+    own.add([0.7, 0.8, 0.9])  # the oldest one is forgotten
+    assert session.take_reference(names, [0.1, 0.2, 0.3], echo=own) == ('', '')
+
+
+def test_own_outputs_know_every_kept_vector_bit_for_bit_and_forget_the_oldest():
+    own = OwnOutputs(size=3)
+    for q in ([1.0, 2.0], [1.0, 2.0], [3.0, 4.0]):
+        own.add(q)
+    assert [1.0, 2.0] in own and [3.0, 4.0] in own
+    assert [1.0, float(np.nextafter(2.0, 3.0))] not in own  # one ulp off: not an echo
+    own.add([5.0, 6.0])  # forgets one copy of [1, 2]: the other is still kept
+    assert [1.0, 2.0] in own and len(own) == 3
+    own.add([7.0, 8.0])
+    assert [1.0, 2.0] not in own
 
 
 def test_a_long_path_is_solved_in_chunks_as_one_batch(session):

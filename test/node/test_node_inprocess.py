@@ -52,7 +52,7 @@ def _answered_once(node, monkeypatch):
     msg = PointStamped()
     msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
     node.on_target(msg)
-    assert node._last_output is not None
+    assert len(node.own_outputs) > 0
 
 
 def test_joint_states_of_another_length_than_their_names_after_an_answer_are_refused_not_fatal(
@@ -147,7 +147,7 @@ def test_branches_and_markers_are_built_only_while_someone_subscribes(node, monk
     msg = PointStamped()
     msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
     node.on_target(msg)
-    assert node._last_output is not None and not solutions and not markers
+    assert len(node.own_outputs) > 0 and not solutions and not markers
     listeners.update(solutions=1, markers=1)
     node.on_target(msg)
     assert len(solutions) >= 2 and len(markers) == 1  # the seed target has several branches
