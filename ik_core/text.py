@@ -12,7 +12,7 @@ from __future__ import annotations
 TEXT_LIMIT = 64  # characters of outside text kept where it is repeated
 # characters of a whole reason (which quotes outside text shortened) kept in a log line, a status,
 # a parameter refusal
-REASON_LIMIT = 400
+REASON_LIMIT = 1000
 
 
 def _escape(c):

@@ -29,7 +29,9 @@ class TargetDrops:
 
     def taken(self, topic, seq, publishers):
         """Note a message of ``topic`` with sequence number ``seq`` (``publishers`` on it)."""
-        if seq is None or publishers != 1:
+        if seq is None:  # no message info (a caller outside the executor)
+            return
+        if publishers != 1:
             self._last.pop(topic, None)
             if publishers > 1:
                 self.uncounted[topic] = publishers

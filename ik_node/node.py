@@ -826,7 +826,8 @@ class IkNode(Node):
         if reason is None:
             return SetParametersResult(successful=True)
         reason = shorten(reason, REASON_LIMIT)
-        self.get_logger().warn(f'parameters refused: {reason}')
+        names = shorten(', '.join(p.name for p in params))
+        self.get_logger().warn(f'parameters refused ({names}): {reason}')
         return SetParametersResult(successful=False, reason=reason)
 
     def _parameters_reason(self, params):
@@ -834,7 +835,7 @@ class IkNode(Node):
         for p in params:
             reason = self._parameter_reason(p)
             if reason is not None:
-                return f'{shorten(p.name)} = {shorten(repr(p.value))}: {reason}'
+                return reason
         names = {p.name for p in params}
         if not any(n.startswith(('redundancy.', JOINT_LIMITS)) for n in names):
             return None
@@ -986,10 +987,11 @@ class IkNode(Node):
             self.get_logger().error(error + '\n' + shorten(traceback.format_exc(), 4000))
             self.report()
 
-    def on_target(self, msg, info=None):
+    # (message, message info): rclpy passes the info to a callback that takes two arguments
+    def on_target(self, msg, info):
         self._take_targets(self.sub_target, msg, info, '~/target', self._point)
 
-    def on_target_pose(self, msg, info=None):
+    def on_target_pose(self, msg, info):
         self._take_targets(self.sub_target_pose, msg, info, '~/target_pose', self._pose)
 
     def _take_targets(self, sub, msg, info, what, solve):

@@ -34,6 +34,7 @@ from ..errors import UnsupportedChain
 from ..model.chain import Chain
 from ..model.families import classify_chain, idealize, UNSUPPORTED
 from ..model.reversal import reversed_chain
+from ..text import shorten
 
 SOLVERS = {
     s.name: s
@@ -139,7 +140,7 @@ def choose_solver(
 
 def _choose(chain, solver, structure_tolerance):
     if solver != 'auto' and solver not in SOLVERS:
-        raise ValueError(f'unknown solver {solver!r}; choose one of {["auto", *SOLVERS]}')
+        raise ValueError(f'unknown solver {shorten(solver)!r}; choose one of {["auto", *SOLVERS]}')
     if chain.n > 6:
         from .redundancy import redundant_refusal  # it chooses solvers for the chains that remain
 

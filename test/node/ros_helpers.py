@@ -87,7 +87,7 @@ EXIT_BOUND_S = 10.0
 class Client:
     """A test-side node: publishes targets to one ik_node, records its answers."""
 
-    def __init__(self, context, target_node, target_qos=10):
+    def __init__(self, context, target_node, target_qos=10, joint_states_topic=None):
         self.node = rclpy.create_node(f'test_client_{target_node}', context=context)
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.node)
@@ -103,7 +103,7 @@ class Client:
                 JointState, f'{ns}/solutions', self.solutions.append, qos
             ),
             self.node.create_subscription(
-                JointState, f'{ns}/joint_states', self.chosen.append, qos
+                JointState, joint_states_topic or f'{ns}/joint_states', self.chosen.append, qos
             ),
         ]
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, qos)
@@ -228,22 +228,29 @@ class Client:
 
     def set_param(self, name, value, timeout=10.0):
         """Set a parameter through the node's standard service: (successful, reason)."""
-        pv = ParameterValue()
-        if isinstance(value, bool):
-            pv.type, pv.bool_value = ParameterType.PARAMETER_BOOL, value
-        elif isinstance(value, str):
-            pv.type, pv.string_value = ParameterType.PARAMETER_STRING, value
-        elif isinstance(value, float):
-            pv.type, pv.double_value = ParameterType.PARAMETER_DOUBLE, value
-        else:
-            pv.type, pv.double_array_value = (
-                ParameterType.PARAMETER_DOUBLE_ARRAY,
-                [float(v) for v in value],
-            )
-        req = SetParameters.Request(parameters=[ParameterMsg(name=name, value=pv)])
+        req = SetParameters.Request(
+            parameters=[ParameterMsg(name=name, value=_parameter_value(value))]
+        )
         fut = self.param_client.call_async(req)
         assert spin_until(self.executor, fut.done, timeout), 'parameter service did not answer'
         r = fut.result().results[0]
+        return r.successful, r.reason
+
+    def set_params(self, pairs, timeout=10.0):
+        """Set ``[(name, value), ...]`` as one set (set_parameters_atomically)."""
+        from rcl_interfaces.srv import SetParametersAtomically
+
+        if not hasattr(self, 'atomic_client'):
+            self.atomic_client = self.node.create_client(
+                SetParametersAtomically, f'/{self.target_node}/set_parameters_atomically'
+            )
+        assert spin_until(self.executor, self.atomic_client.service_is_ready, timeout)
+        req = SetParametersAtomically.Request(
+            parameters=[ParameterMsg(name=n, value=_parameter_value(v)) for n, v in pairs]
+        )
+        fut = self.atomic_client.call_async(req)
+        assert spin_until(self.executor, fut.done, timeout), 'parameter service did not answer'
+        r = fut.result().result
         return r.successful, r.reason
 
     def send_path(self, points, R=None, times=None):
@@ -306,6 +313,23 @@ class Client:
     def destroy(self):
         self.executor.remove_node(self.node)
         self.node.destroy_node()
+
+
+def _parameter_value(value):
+    """Return a ParameterValue of a bool, str, float or sequence of floats."""
+    pv = ParameterValue()
+    if isinstance(value, bool):
+        pv.type, pv.bool_value = ParameterType.PARAMETER_BOOL, value
+    elif isinstance(value, str):
+        pv.type, pv.string_value = ParameterType.PARAMETER_STRING, value
+    elif isinstance(value, float):
+        pv.type, pv.double_value = ParameterType.PARAMETER_DOUBLE, value
+    else:
+        pv.type, pv.double_array_value = (
+            ParameterType.PARAMETER_DOUBLE_ARRAY,
+            [float(v) for v in value],
+        )
+    return pv
 
 
 def start_ups(cases, timeout=120):

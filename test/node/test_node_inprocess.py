@@ -34,12 +34,12 @@ def test_an_internal_error_is_reported_and_the_node_keeps_answering(node, monkey
     monkeypatch.setattr(node.session, 'solve_point', broken)
     msg = PointStamped()
     msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
-    node.on_target(msg)  # must not raise
+    node.on_target(msg, None)  # must not raise
     level, message, values = node.session.diagnostics()
     assert level == 2 and 'internal error in ~/target: RuntimeError: simulated bug' in message
     assert not published
     monkeypatch.setattr(node.session, 'solve_point', real)
-    node.on_target(msg)
+    node.on_target(msg, None)
     assert len(published) == 1 and np.allclose(
         np.degrees(published[0]), (-14.652, -6.606, -147.603), atol=2e-3
     )
@@ -51,7 +51,7 @@ def _answered_once(node, monkeypatch):
     monkeypatch.setattr(node.pub_solutions, 'publish', lambda m: None)
     msg = PointStamped()
     msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
-    node.on_target(msg)
+    node.on_target(msg, None)
     assert len(node.own_outputs) > 0
 
 
@@ -146,8 +146,8 @@ def test_branches_and_markers_are_built_only_while_someone_subscribes(node, monk
     node.markers.period = 0.0  # every answered target drawn at once
     msg = PointStamped()
     msg.point.x, msg.point.y, msg.point.z = 1.7018, 0.0164, 1.8294
-    node.on_target(msg)
+    node.on_target(msg, None)
     assert len(node.own_outputs) > 0 and not solutions and not markers
     listeners.update(solutions=1, markers=1)
-    node.on_target(msg)
+    node.on_target(msg, None)
     assert len(solutions) >= 2 and len(markers) == 1  # the seed target has several branches

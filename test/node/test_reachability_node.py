@@ -121,3 +121,45 @@ def test_the_map_s_status_stays_on_the_diagnostics_of_every_robot_loaded_later(
             assert node.session.stats.extra['reachability'] == before
     finally:
         node.destroy_node()
+
+
+def _broken(path, tmp_path, **change):
+    """Return a copy of the map at ``path`` with fields replaced."""
+    with np.load(path) as f:
+        d = {k: f[k] for k in f.files}
+    d.update(change)
+    out = tmp_path / f'broken_{len(list(tmp_path.iterdir()))}.npz'
+    np.savez(out, **d)
+    return out
+
+
+def test_maps_with_fields_of_the_wrong_shape_or_garbage_are_refused_with_a_reason(
+    map_file, tmp_path
+):
+    path, _ = map_file
+    garbage = tmp_path / 'garbage.npz'
+    garbage.write_bytes(b'PK\x03\x04' + bytes(range(256)) * 4)
+    for bad in (
+        _broken(path, tmp_path, shape=np.array(5)),
+        _broken(path, tmp_path, step=np.array([1.0, 2.0])),
+        garbage,
+    ):
+        with pytest.raises(ValueError, match='map'):
+            ReachMap.load(bad)
+
+
+def test_a_map_with_a_0d_shape_is_reported_and_the_node_serves(ros_context, map_file, tmp_path):
+    bad = _broken(map_file[0], tmp_path, shape=np.array(5))
+    proc = NodeProcess('ik_reach_0d', [('reachability.map', str(bad))])
+    client = Client(ros_context, 'ik_reach_0d')
+    try:
+        assert client.wait_connected(), proc.stop()[2]
+        assert spin_until(
+            client.executor,
+            lambda: 'error: ' in client.latest_values().get('reachability', ''),
+            20.0,
+        ), proc.stop()[2]
+    finally:
+        client.destroy()
+        code, _, out = proc.stop()
+    assert code == 0 and 'not a readable map' in out, out
