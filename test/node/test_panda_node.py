@@ -116,3 +116,34 @@ def test_a_joint_that_cannot_be_held_is_refused_with_the_reason(node_panda):
     assert not ok and 'must be "current" or a finite number' in reason
     assert node_panda.set_param('redundancy.joint', 'joint5') == (True, '')
     assert node_panda.set_param('redundancy.joint', 'joint7') == (True, '')
+
+
+def test_a_held_value_outside_its_joints_limits_is_refused_also_when_the_joint_changes(
+    node_panda,
+):
+    ok, reason = node_panda.set_param('redundancy.value', 5.0)  # joint7: ±2.8973
+    assert not ok and 'outside the limits' in reason and "'joint7'" in reason
+    assert node_panda.set_params([('redundancy.value', -1.0)]) == (True, '')
+    ok, reason = node_panda.set_param('redundancy.joint', 'joint6')  # [-0.0175, 3.7525]
+    assert not ok and 'outside the limits' in reason and "'joint6'" in reason
+    both = [('redundancy.joint', 'joint6'), ('redundancy.value', -1.0)]
+    ok, reason = node_panda.set_params(both)
+    assert not ok and 'outside the limits' in reason
+    both = [('redundancy.joint', 'joint5'), ('redundancy.value', -1.0)]
+    assert node_panda.set_params(both) == (True, '')
+    ok, reason = node_panda.set_params([('joint_limits.joint5', [0.0, 1.0])])
+    assert not ok and 'outside the limits' in reason  # the held -1.0 would leave the new limits
+    both = [('joint_limits.joint5', [-1.5, 1.0]), ('redundancy.value', 0.5)]
+    assert node_panda.set_params(both) == (True, '')
+    assert spin_until(
+        node_panda.executor,
+        lambda: node_panda.latest_values().get('redundancy') == 'joint5 at 0.5 rad (set)',
+        3.0,
+    )
+    lo, hi = load_urdf(URDF).limits[4].tolist()
+    restore = [
+        ('joint_limits.joint5', [lo, hi]),
+        ('redundancy.joint', 'joint7'),
+        ('redundancy.value', 0.6),
+    ]
+    assert node_panda.set_params(restore) == (True, '')
