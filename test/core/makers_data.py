@@ -34,8 +34,7 @@ class MakerFile:
     file: str
     robot: str
     joints: tuple  # the arm's joints, base to tip, as the file names them
-    tip: str  # the link that ends the arm (the tool frame the maker provides)
-    default_tips: frozenset  # tips a default chain finder may take for this arm
+    tip: str  # the link that ends the arm (the tool frame the maker provides; the default tip)
     hold: int = None  # 7-joint arms: the joint held (index)
 
     @property
@@ -59,7 +58,6 @@ MAKERS = (
         'Franka Emika Panda (FER)',
         _names('fer_joint', 7),
         'fer_hand_tcp',
-        frozenset({'fer_hand_tcp', 'fer_hand', 'fer_link8'}),
         hold=6,
     ),
     MakerFile(
@@ -67,7 +65,6 @@ MAKERS = (
         'KUKA LBR iiwa 14 R820',
         _names('joint_a', 7),
         'tool0',
-        frozenset({'tool0'}),
         hold=2,
     ),
     MakerFile(
@@ -75,7 +72,6 @@ MAKERS = (
         'Kinova Gen3 7-DOF',
         _names('joint_', 7),
         'end_effector_link',
-        frozenset({'end_effector_link'}),
         hold=2,
     ),
     MakerFile(
@@ -83,7 +79,6 @@ MAKERS = (
         'Rethink Robotics Sawyer',
         _names('right_j', 7, first=0),
         'right_hand',
-        frozenset({'right_hand', 'right_l6'}),
         hold=2,
     ),
     MakerFile(
@@ -98,70 +93,60 @@ MAKERS = (
             'wrist_3_joint',
         ),
         'tool0',
-        frozenset({'tool0'}),
     ),
     MakerFile(
         'abb_irb120_3_58.urdf',
         'ABB IRB 120-3/0.58',
         _names('joint_', 6),
         'tool0',
-        frozenset({'tool0'}),
     ),
     MakerFile(
         'rtb_puma560.urdf',
         'PUMA 560 (Robotics Toolbox)',
         _names('j', 6),
         'link7',
-        frozenset({'link7'}),
     ),
     MakerFile(
         'fanuc_lrmate200id.urdf',
         'FANUC LR Mate 200iD',
         _names('joint_', 6),
         'tool0',
-        frozenset({'tool0'}),
     ),
     MakerFile(
         'so101_new_calib.urdf',
         'SO-101',
         ('shoulder_pan', 'shoulder_lift', 'elbow_flex', 'wrist_flex', 'wrist_roll'),
         'gripper_frame_link',
-        frozenset({'gripper_frame_link', 'gripper_link'}),
     ),
     MakerFile(
         'kinova_mico_m1n4s200.urdf',
         'Kinova Mico 4-DOF (m1n4s200)',
         _names('m1n4s200_joint_', 4),
         'm1n4s200_end_effector',
-        frozenset({'m1n4s200_end_effector'}),
     ),
     MakerFile(
         'kinova_jaco_j2n4s300.urdf',
         'Kinova Jaco 4-DOF (j2n4s300)',
         _names('j2n4s300_joint_', 4),
         'j2n4s300_end_effector',
-        frozenset({'j2n4s300_end_effector'}),
     ),
     MakerFile(
         'quanser_qarm.urdf',
         'Quanser QArm',
         ('YAW', 'SHOULDER', 'ELBOW', 'WRIST'),
         'END-EFFECTOR',
-        frozenset({'END-EFFECTOR'}),
     ),
     MakerFile(
         'rtb_al5d.urdf',
         'Lynxmotion AL5D (Robotics Toolbox)',
         _names('j', 4),
         'link4',
-        frozenset({'link4'}),
     ),
     MakerFile(
         'flir_ptu_d46.urdf',
         'FLIR PTU-D46 pan-tilt unit',
         ('ptu_pan', 'ptu_tilt'),
         'ptu_mount_link',
-        frozenset({'ptu_mount_link'}),
     ),
 )
 BY_FILE = {m.file: m for m in MAKERS}

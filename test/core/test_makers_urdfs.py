@@ -1,12 +1,13 @@
 """
 The makers' URDF files (urdf/makers/, docs/robots.md): they load, FK as yourdfpy's, poses solved.
 
-For every file: it loads with its tip given and with no tip (the default chain), and its chain's
-FK equals yourdfpy's.  For the 6R arms and the 7R arms with one joint held, poses from the arm's
-own FK at random configurations over its whole joint range are solved by ``solver='auto'``: every
-branch reproduces the pose, the generating configuration is among them, and the set equals the
-general elimination's on the same pose.  The short arms (2–5 joints) are solved on their own
-FK poses too.  What does not hold today is a strict xfail naming what is missing.
+For every file: it loads with its tip given, its chain's FK equal to yourdfpy's, and with no tip
+the default chain is the same arm, ending on the maker's tool frame.  For the 6R arms and the 7R
+arms with one joint held, poses from the arm's own FK at random configurations over its whole
+joint range are solved by ``solver='auto'``: every branch reproduces the pose, the generating
+configuration is among them, and the set equals the general elimination's on the same pose.  The
+short arms (2–5 joints) are solved on their own FK poses too.  What does not hold yet is a strict
+xfail naming what is missing.
 """
 
 from functools import cache
@@ -32,20 +33,6 @@ from .makers_data import (
 
 POSES = 30  # per arm
 FK_CONFIGURATIONS = 25
-
-# the default chain finder: these files have several leaves below the root (a fixed `base` frame
-# beside `tool0`, gripper fingers, a head or sensor frames), refused without `tip_link`
-NO_DEFAULT_TIP = {
-    'franka_fer.urdf': 'two prismatic finger links beside the tool frame fer_hand_tcp',
-    'kuka_lbr_iiwa_14_r820.urdf': "the ROS-Industrial fixed frame 'base' beside tool0",
-    'rethink_sawyer.urdf': 'the head, its screen and camera, the pedestal and 10 other leaves',
-    'ur5e.urdf': "the fixed frames 'base' and 'ft_frame' beside tool0",
-    'abb_irb120_3_58.urdf': "the ROS-Industrial fixed frame 'base' beside tool0",
-    'fanuc_lrmate200id.urdf': "the ROS-Industrial fixed frame 'base' beside tool0",
-    'so101_new_calib.urdf': 'the moving jaw beside gripper_frame_link',
-    'kinova_mico_m1n4s200.urdf': 'two fingers with two joints each beside the end effector',
-    'kinova_jaco_j2n4s300.urdf': 'three fingers with two joints each beside the end effector',
-}
 
 # held 7R chains near a structured family: auto solves them on an idealized copy and refines,
 # which loses branches of the true chain (the generating one among them) that the general
@@ -105,11 +92,15 @@ def test_makers_file_loads_with_its_tip_and_fk_equals_yourdfpy(maker):
         assert np.allclose(chain.fk(q), expected, atol=1e-12)
 
 
-@pytest.mark.parametrize('maker', _marked(MAKERS, NO_DEFAULT_TIP, ValueError))
-def test_makers_file_loads_without_tip_link(maker):
+@pytest.mark.parametrize('maker', MAKERS, ids=[m.file for m in MAKERS])
+def test_makers_file_loads_without_tip_link_as_the_arm_to_its_tool_frame(maker):
     chain = load_urdf(maker.path)
     assert tuple(chain.joint_names) == maker.joints
-    assert chain.tip_link in maker.default_tips
+    assert chain.tip_link == maker.tip
+    given = load(maker)
+    assert chain.base_link == given.base_link
+    q = random_configurations(chain, np.random.default_rng(5), 1)[0]
+    assert np.array_equal(chain.fk(q), given.fk(q))
 
 
 @cache
