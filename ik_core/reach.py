@@ -41,6 +41,9 @@ import numpy as np
 from .geometry import quat_to_matrix
 
 MAX_VOXELS = 1_000_000  # a larger grid is refused unless the caller raises the limit
+# voxels x orientations (the targets solved) above this are refused unless the caller raises
+# the limit: minutes of work at the tens of thousands of samples a second of two cores
+MAX_SAMPLES = 10_000_000
 CHUNK_SAMPLES = 8192  # targets per solve_batch call (one Dask task)
 HOLD_PREFERENCE = (2, 6)  # 0-based joints a 7-joint arm holds first (see default_hold)
 # the golden ratios of the super-Fibonacci spiral: psi is the real root of psi**4 = psi + 4
@@ -108,17 +111,61 @@ def voxel_grid(box, step, max_voxels=MAX_VOXELS):
     step = float(step)
     if not (math.isfinite(step) and step > 0):
         raise ValueError(f'step must be a finite number of metres above 0, got {step!r}')
-    counts = np.maximum(1, np.ceil((hi - lo) / step - 1e-9)).astype(np.int64)
-    total = int(np.prod(counts.astype(float)))
-    if total > max_voxels:
+    resolution = float(np.spacing(np.abs(b).max()))
+    if step <= 4.0 * resolution:
         raise ValueError(
-            f'step {step:g} m makes {counts[0]} x {counts[1]} x {counts[2]} = {total} voxels, '
+            f'step {step:g} m is below the resolution of the numbers of the box '
+            f'({resolution:.3g} m): its voxel centres would coincide'
+        )
+    # counted in floats first: a tiny step makes more voxels per axis than an int64 holds
+    with np.errstate(over='ignore'):
+        per_axis = np.maximum(1.0, np.ceil((hi - lo) / step - 1e-9))
+        total = float(np.prod(per_axis))  # inf when the product overflows: refused below
+    if not total <= max_voxels:
+        n = ' x '.join(f'{c:.0f}' if c < 1e15 else f'{c:.3g}' for c in per_axis)
+        many = f'{total:.0f}' if total < 1e15 else f'{total:.3g}' if math.isfinite(total) else (
+            'more than 1e308'
+        )
+        raise ValueError(
+            f'step {step:g} m makes {n} = {many} voxels, '
             f'more than the limit of {max_voxels} (take a larger step, or raise the limit: '
             'max_voxels, --max-voxels)'
         )
+    counts = per_axis.astype(np.int64)
     axes = [lo[k] + (np.arange(counts[k]) + 0.5) * step for k in range(3)]
     grid = np.stack(np.meshgrid(*axes, indexing='ij'), axis=-1).reshape(-1, 3)
     return grid, tuple(int(c) for c in counts)
+
+
+def check_samples(chain, voxels, orientations, max_samples=MAX_SAMPLES, chunk_samples=None):
+    """
+    Refuse a map of more samples (voxels x orientations) than ``max_samples``: ``ValueError``.
+
+    Checked before any rotation is made, so that a huge ``orientations`` count costs nothing.
+    ``orientations`` as :func:`rotations_of` takes it; a point-target arm has one sample per
+    voxel.  With ``chunk_samples`` given, one voxel's orientations must also fit one chunk
+    (a chunk is one ``solve_batch`` call holding every branch of its samples in memory).
+    """
+    if takes_points(chain) or orientations is None:
+        per = 1
+    elif isinstance(orientations, (int, np.integer)) and not isinstance(orientations, bool):
+        per = _positive_int(orientations, 'orientations')
+    else:
+        shape = np.shape(orientations)
+        per = 1 if len(shape) < 3 else int(shape[0])
+    total = voxels * per
+    if total > max_samples:
+        raise ValueError(
+            f'{voxels} voxels x {per} orientations = {total} samples, more than the limit of '
+            f'{max_samples} (fewer orientations or a larger step, or raise the limit: '
+            'max_samples, --max-samples)'
+        )
+    if chunk_samples is not None and per > chunk_samples:
+        raise ValueError(
+            f'{per} orientations per voxel is more than one chunk of {chunk_samples} samples '
+            f'holds (give at most {chunk_samples})'
+        )
+    return total
 
 
 def takes_points(chain):
@@ -301,7 +348,11 @@ class ReachMap:
         return self.centers.shape[0] * max(self.rotations.shape[0], 1)
 
     def save(self, path):
-        """Write the map to the ``.npz`` file ``path`` (numpy arrays only: no pickle to load)."""
+        """
+        Write the map in ``.npz`` form to ``path`` (numpy arrays only: no pickle to load).
+
+        ``path``: a file name (numpy appends ``.npz`` when it does not end so) or a binary file.
+        """
         np.savez_compressed(
             path,
             centers=self.centers,
@@ -409,6 +460,7 @@ def reachability_map(
     chunk_samples=CHUNK_SAMPLES,
     progress=None,
     urdf='',
+    max_samples=MAX_SAMPLES,
 ):
     """
     Map ``chain`` over ``box`` (m, base frame) on voxels of ``step`` m: a :class:`ReachMap`.
@@ -417,13 +469,16 @@ def reachability_map(
     ``client``: a ``distributed.Client`` whose workers run the chunks, or None to run them
     in this process.  ``fixed_joints`` ({name: rad}) is held for every sample; a 7-joint
     arm without it holds :func:`default_hold`'s joint.  ``progress(done, total)`` is called
-    as chunks finish.  ``ValueError`` for a bad box, step or orientation, and
+    as chunks finish.  ``max_voxels`` caps the grid, ``max_samples`` the voxels times the
+    orientations (:func:`check_samples`).  ``ValueError`` for a bad box, step or orientation,
+    too many voxels or samples, and
     ``UnsupportedChain`` for a chain no solver takes (both before any work starts).
     """
     from .api import solve_batch
 
     t0 = time.perf_counter()
     centers, shape = voxel_grid(box, step, max_voxels)
+    check_samples(chain, centers.shape[0], orientations, max_samples, chunk_samples)
     rotations = rotations_of(chain, orientations)
     if fixed_joints is None:
         fixed_joints = default_hold(chain, solver)
