@@ -3,8 +3,11 @@ Command line for people without ROS: ``python -m ik_core solve ...``.
 
     python -m ik_core solve --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294
     python -m ik_core solve --urdf urdf/puma560.urdf --pose 0.4 0.2 0.1 0 1.57 0
+    python -m ik_core solve --urdf urdf/iiwa14.urdf --pose 0.5 0 0.6 0 3.1416 0 --hold joint3=0
 
-prints every branch in degrees with its FK residual and flags.  Exit status:
+prints every branch in radians (in degrees with ``--degrees``, which also reads the pose's
+angles and the ``--hold`` values in degrees: :mod:`ik_core.cli_angles`) with its FK residual
+and flags.  A 7-joint arm is solved with one joint held (``--hold NAME=VALUE``).  Exit status:
 0 with at least one branch, 1 when the target is unreachable (the reason is
 printed), 2 on a bad input or an unsupported chain: one line on stderr,
 no traceback (a usage error too; ``--help`` shows the usage).
@@ -22,6 +25,13 @@ import sys
 import numpy as np
 
 from . import DEFAULT_POSITION_TOLERANCE, load_urdf, solve
+from .cli_angles import (
+    add_degrees_argument,
+    add_hold_argument,
+    AngleUnit,
+    check_holds,
+    parse_holds,
+)
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import choose_solver, SOLVERS
 
@@ -46,8 +56,47 @@ def add_target_arguments(parser):
         nargs=6,
         type=float,
         metavar=('X', 'Y', 'Z', 'R', 'P', 'Yaw'),
-        help='pose target: position (m) and URDF rpy (rad, X-Y-Z fixed angles) (6-joint arms)',
+        help='pose target: position (m) and URDF rpy (X-Y-Z fixed angles; rad, deg with '
+        '--degrees) (6-joint arms, 7 with --hold)',
     )
+    add_hold_argument(parser)
+    add_degrees_argument(parser)
+
+
+def solve_target(args, solver, respect_limits=True, position_tolerance=None):
+    """
+    Load the chain of ``args`` and solve its target: ``(chain, target, solution, why)``.
+
+    The arguments of :func:`add_target_arguments` (``--hold`` and ``--degrees`` included);
+    ``why`` says why the solver was chosen.  ``ValueError`` (``UnsupportedChain`` among them)
+    for a bad input, a hold in the options' terms (:func:`ik_core.cli_angles.check_holds`).
+    """
+    from .model.held import held_chain, held_indices
+
+    unit = AngleUnit(args.degrees)
+    holds = parse_holds(args.hold, unit)
+    chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
+    check_holds(chain, holds, solver, respect_limits, unit)
+    solved = held_chain(chain, held_indices(chain, holds)) if holds else chain
+    why = choose_solver(solved, solver).why
+    if args.point is not None:
+        target = np.array(args.point)
+    else:
+        rpy = [unit.read(v) for v in args.pose[3:]]
+        target = homogeneous(xyz_fixed_to_matrix(*rpy), args.pose[:3])
+    options = {} if position_tolerance is None else {'position_tolerance': position_tolerance}
+    sol = solve(
+        chain,
+        target,
+        solver=solver,
+        respect_limits=respect_limits,
+        fixed_joints=holds or None,
+        **options,
+    )
+    if holds:
+        held = ', '.join(f'{k} = {unit.text(v)}' for k, v in holds.items())
+        why = f'{why}; held {held}'
+    return chain, target, sol, why
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -68,7 +117,7 @@ def _parser():
         prog='python -m ik_core', description='Analytic IK: every branch, no initial guess.'
     )
     sub = p.add_subparsers(dest='command', required=True, parser_class=OneLineParser)
-    s = sub.add_parser('solve', help='solve a point target and print every branch')
+    s = sub.add_parser('solve', help='solve a point or pose target and print every branch')
     add_target_arguments(s)
     s.add_argument(
         '--solver', default='auto', choices=['auto', *SOLVERS], help='solver (default auto)'
@@ -78,7 +127,7 @@ def _parser():
     s.add_argument(
         '--no-limits',
         action='store_true',
-        help='ignore joint limits (angles wrapped to (-180, 180])',
+        help='ignore joint limits (angles wrapped to (-pi, pi])',
     )
     s.add_argument(
         '--tolerance',
@@ -107,7 +156,13 @@ def _parser():
     return p
 
 
-def format_solution(chain, sol, why):
+def format_solution(chain, sol, why, unit=None):
+    """
+    Return the text ``solve`` prints: the robot, the solver and why, every branch and residual.
+
+    Angles in ``unit`` (an :class:`~ik_core.cli_angles.AngleUnit`; radians by default).
+    """
+    unit = unit or AngleUnit()
     lines = [
         f'robot {chain.name or "?"}: {chain.n} joints {chain.joint_names}, {chain.base_link} -> '
         f'{chain.tip_link}',
@@ -117,14 +172,14 @@ def format_solution(chain, sol, why):
         lines.append(f'0 branches: {sol.reason}')
         return '\n'.join(lines)
     lines.append(
-        f'{sol.count} branches (degrees; residual in m, for poses the larger of m and rad):'
+        f'{sol.count} branches ({unit.word}; residual in m, for poses the larger of m and rad):'
     )
     head = (
         '  #  ' + ''.join(f'{name:>12}' for name in chain.joint_names) + '    residual      flags'
     )
     lines.append(head)
     for k in range(sol.count):
-        angles = ''.join(f'{v:12.3f}' for v in np.degrees(sol.q[k]))
+        angles = ''.join(f'{v:12.{unit.decimals}f}' for v in unit.show(sol.q[k]))
         flags = ','.join(sorted(sol.flags[k])) or '-'
         lines.append(f'  {k + 1:<3}{angles}    {sol.residual[k]:12.3e}  {flags}')
     return '\n'.join(lines)
@@ -151,23 +206,13 @@ def main(argv=None):
 
         return plot_commands.run(args)
     try:
-        chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
-        why = choose_solver(chain, args.solver).why
-        if args.point is not None:
-            target = np.array(args.point)
-        else:
-            target = homogeneous(xyz_fixed_to_matrix(*args.pose[3:]), args.pose[:3])
-        sol = solve(
-            chain,
-            target,
-            solver=args.solver,
-            respect_limits=not args.no_limits,
-            position_tolerance=args.tolerance,
+        chain, _, sol, why = solve_target(
+            args, args.solver, respect_limits=not args.no_limits, position_tolerance=args.tolerance
         )
     except ValueError as e:  # a bad input, or an unsupported chain (an UnsupportedChain)
         print(f'error: {e}', file=sys.stderr)
         return 2
-    print(format_solution(chain, sol, why))
+    print(format_solution(chain, sol, why, AngleUnit(args.degrees)))
     return 0 if sol.count else 1
 
 

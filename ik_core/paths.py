@@ -285,14 +285,19 @@ class PathReport:
             else f'{np.degrees(self.start_offset):.4f}',
         }
 
-    def summary(self):
+    def summary(self, degrees=False):
+        """Return the report in lines of text, joint steps in radians (or in degrees)."""
+
+        def angle(rad):
+            return f'{np.degrees(rad):.3f} deg' if degrees else f'{rad:.5f} rad'
+
         i, s = self.largest_step
         lines = [
             f'{len(self.counts)} steps, {int(np.sum(self.counts > 0))} solved, branch counts '
             f'{sorted(set(self.counts.tolist()))}'
         ]
         lines.append(
-            f'largest joint step {np.degrees(s):.3f} deg (at step {i})'
+            f'largest joint step {angle(s)} (at step {i})'
             if i is not None
             else 'no two consecutive steps solved'
         )
@@ -305,7 +310,7 @@ class PathReport:
         for step, a, b in self.count_changes:
             lines.append(f'branch count changes at step {step}: {a} -> {b}')
         for step, rad in self.jumps:
-            lines.append(f'joint jump at step {step}: {np.degrees(rad):.3f} deg')
+            lines.append(f'joint jump at step {step}: {angle(rad)}')
         for step, sv in self.singular:
             lines.append(f'near-singular at step {step}: smallest singular value {sv:.3g}')
         return '\n'.join(lines)

@@ -105,20 +105,6 @@ def add_parser(sub, solvers):
     r.add_argument('--png', default=None, help='also draw the map into this PNG file')
 
 
-def _holds(items):
-    out = {}
-    for item in items:
-        name, sep, value = item.partition('=')
-        try:
-            v = float(value)
-        except ValueError:
-            v = math.nan
-        if not sep or not name or not math.isfinite(v):
-            raise ValueError(f'--hold takes NAME=VALUE (radians, finite), got {item!r}')
-        out[name] = v
-    return out
-
-
 def output_name(out):
     """Return the file a map named ``out`` is written to: ``out``, or ``out.npz`` when new."""
     out = os.fspath(out)
@@ -162,6 +148,7 @@ def _write(path, what, write):
 def run(args):
     """Run ``reach``; the exit status."""
     from . import load_urdf
+    from .cli_angles import parse_holds
     from .errors import UnsupportedChain
     from .geometry import xyz_fixed_to_matrix
     from .reach import (
@@ -197,7 +184,7 @@ def run(args):
             if args.rpy is not None
             else None
         )
-        holds = _holds(args.hold) if args.hold else None
+        holds = parse_holds(args.hold) if args.hold else None
         # refused here, before a cluster starts
         centers, _ = voxel_grid(args.box, args.step, args.max_voxels)
         check_samples(chain, centers.shape[0], orientations, args.max_samples, CHUNK_SAMPLES)

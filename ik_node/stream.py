@@ -8,8 +8,10 @@
 
 Points stream to ``/<node>/target`` at ``--rate`` Hz; each step's answer is
 matched by its header stamp.  Per step it prints which of the step's branches
-was chosen ("branch 2/4", in the node's order), its angles (degrees) and flags (``JUMP`` above
-``--jump-deg``, ``UNREACHABLE`` when nothing came back); then a summary.  Exit 0 when every step
+was chosen ("branch 2/4", in the node's order), its angles and flags (``JUMP`` above
+``--jump``, ``UNREACHABLE`` when nothing came back); then a summary.  Angles are radians, as the
+node publishes them, or degrees with ``--degrees`` (``--jump`` then too; the convention of
+``python -m ik_core``, :mod:`ik_core.cli_angles`).  Exit 0 when every step
 was answered without a jump, 1 otherwise (a step unanswered, or a jump), 2 when no node answers or
 on a user error: a missing or impossible argument (``--steps`` outside 1 to 10000, ``--rate``
 outside the node's 0.1 to 1000 Hz, a NaN coordinate, three points that make no arc), told in one
@@ -19,6 +21,7 @@ the node's ``tool_orientation_rpy`` so that streamed points carry it.
 
 from __future__ import annotations
 
+import math
 import os
 import random
 import sys
@@ -27,6 +30,7 @@ import time
 
 def _parser():
     from ik_core.cli import OneLineParser
+    from ik_core.cli_angles import add_degrees_argument
     from ik_core.presets import PRESETS
 
     p = OneLineParser(prog='ik_stream', description='Stream a Cartesian line or arc to ik_node.')
@@ -59,11 +63,14 @@ def _parser():
         '--frame', default='', help="frame_id of the points (default: the robot's base)"
     )
     p.add_argument(
-        '--jump-deg',
+        '--jump',
         type=float,
-        default=10.0,
-        help='flag steps whose largest joint change exceeds this',
+        default=None,
+        metavar='ANGLE',
+        help='flag steps whose largest joint change exceeds this, rad (deg with --degrees; '
+        'default 10 deg)',
     )
+    add_degrees_argument(p)
     p.add_argument(
         '--timeout', type=float, default=10.0, help='s to wait for the node and for answers'
     )
@@ -99,20 +106,32 @@ def build_points(args):
 OPTION_RANGES = {
     'steps': (1, 10_000, 'parts per segment'),
     'rate': (0.1, 1000.0, 'Hz'),
-    'jump_deg': (1e-6, 360.0, 'degrees'),
     'timeout': (0.01, 3600.0, 's'),
 }
+JUMP_RANGE_RAD = (1e-6, math.tau)  # the node's trajectory.jump_threshold's
 
 
 def check_arguments(args):
-    """Raise ``ValueError`` naming the first impossible option value (ranges, finite points)."""
-    import math
+    """
+    Raise ``ValueError`` naming the first impossible option value (ranges, finite points).
+
+    Sets ``args.jump_rad``, the jump threshold in radians.
+    """
+    from ik_core.cli_angles import AngleUnit, JUMP_DEFAULT_RAD
 
     for name, (low, high, unit) in OPTION_RANGES.items():
         v = getattr(args, name)
         if not (math.isfinite(v) and low <= v <= high):
             flag = '--' + name.replace('_', '-')
             raise ValueError(f'{flag} must be from {low:g} to {high:g} {unit}, got {v:g}')
+    angles = AngleUnit(args.degrees)
+    args.jump_rad = JUMP_DEFAULT_RAD if args.jump is None else angles.read(args.jump)
+    low, high = JUMP_RANGE_RAD
+    if not (math.isfinite(args.jump_rad) and low <= args.jump_rad <= high):
+        raise ValueError(
+            f'--jump must be from {angles.show(low):g} to {angles.show(high):g} '
+            f'{angles.symbol}, got {args.jump:g}'
+        )
     for flag, value in (('--from/--start', args.start), ('--to/--end', args.end)):
         if value is not None and not all(math.isfinite(v) for v in value):
             raise ValueError(f'{flag} must be three finite numbers, got {value}')
@@ -272,9 +291,11 @@ class StreamClient:
         return False
 
     def _run_stream(self, points):
+        from ik_core.cli_angles import AngleUnit
         import numpy as np
 
         a = self.args
+        unit = AngleUnit(a.degrees)
         base = int(time.time()) % 100000 * 1000
         period = 1.0 / a.rate
         t_next = time.monotonic()
@@ -311,23 +332,28 @@ class StreamClient:
                 if prev is not None:
                     step = float(np.max(np.abs(q - prev)))
                     largest = max(largest, step)
-                    if step > np.radians(a.jump_deg):
+                    if step > a.jump_rad:
                         jumps.append(i)
-                        flags.append(f'JUMP {np.degrees(step):.1f} deg')
+                        flags.append(f'JUMP {unit.text(step)}')
                 prev = q
             if not a.quiet:
                 mine = branches.get(i, [])
                 which = next(
                     (k + 1 for k, b in enumerate(mine) if q is not None and np.allclose(b, q)), 0
                 )
-                angles = '  '.join(f'{v:8.3f}' for v in np.degrees(q)) if q is not None else '-'
+                angles = (
+                    '  '.join(f'{v:9.{unit.decimals}f}' for v in unit.show(q))
+                    if q is not None
+                    else '-'
+                )
                 print(
-                    f'  step {i:3d}  branch {which}/{len(mine)}  [{angles}] deg  {" ".join(flags)}'
+                    f'  step {i:3d}  branch {which}/{len(mine)}  [{angles}] {unit.symbol}  '
+                    f'{" ".join(flags)}'
                 )
         errors = [st.message for st in self.diagnostics if st.level == b'\x02']
         print(
             f'summary: {len(points) - len(missing)}/{len(points)} steps answered, largest joint '
-            f'step {np.degrees(largest):.3f} deg, '
+            f'step {unit.text(largest)}, '
             f'jumps at {jumps or "none"}, unanswered {missing or "none"}'
         )
         if missing and errors:
@@ -336,10 +362,12 @@ class StreamClient:
 
     def _run_path(self, points, orientation):
         from geometry_msgs.msg import PoseStamped
+        from ik_core.cli_angles import AngleUnit
         from ik_core.geometry import quat_from_matrix
         import numpy as np
 
         a = self.args
+        unit = AngleUnit(a.degrees)
         msg = self.msgs['Path']()
         msg.header.frame_id = a.frame
         msg.header.stamp.sec = int(time.time())
@@ -374,13 +402,14 @@ class StreamClient:
                 t = pt.time_from_start.sec + 1e-9 * pt.time_from_start.nanosec
                 print(
                     f'  point {i:3d}  t={t:7.3f} s  '
-                    f'[{"  ".join(f"{v:8.3f}" for v in np.degrees(pt.positions))}]'
+                    f'[{"  ".join(f"{v:9.{unit.decimals}f}" for v in unit.show(pt.positions))}] '
+                    f'{unit.symbol}'
                 )
-        jumps = [int(i) + 1 for i in np.flatnonzero(steps > np.radians(a.jump_deg))]
+        jumps = [int(i) + 1 for i in np.flatnonzero(steps > a.jump_rad)]
         print(
             f'summary: trajectory of {len(traj.points)} points for {traj.joint_names}, largest '
-            'joint step '
-            f'{np.degrees(steps.max() if steps.size else 0):.3f} deg, jumps at {jumps or "none"}'
+            f'joint step {unit.text(steps.max() if steps.size else 0.0)}, '
+            f'jumps at {jumps or "none"}'
         )
         return 0 if not jumps else 1
 

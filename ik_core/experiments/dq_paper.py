@@ -95,21 +95,28 @@ class PathRun:
 
 
 def run_path(
-    chain, name, points, solver='dual_quaternion', R=None, jump_threshold=np.radians(10.0)
+    chain,
+    name,
+    points,
+    solver='dual_quaternion',
+    R=None,
+    jump_threshold=np.radians(10.0),
+    fixed_joints=None,
 ):
     """
     Solve ``points`` (M, 3) m as one batch; follow the closest branch from the zero configuration.
 
-    A 6-joint arm gets poses with the tool orientation ``R`` (default its
-    home orientation); a 3-joint arm gets the points.  A joint step above
-    ``jump_threshold`` (rad) is reported as a jump.
+    An arm of six joints or more gets poses with the tool orientation ``R`` (default its
+    home orientation); a 3-joint arm gets the points.  ``fixed_joints`` ({name: rad}) is held
+    at every step (a 7-joint arm holds one).  A joint step above ``jump_threshold`` (rad) is
+    reported as a jump.
     """
     targets = (
         poses_with_orientation(points, chain.home[:3, :3] if R is None else R)
-        if chain.n == 6
+        if chain.n >= 6
         else points
     )
-    batch = solve_batch(chain, targets, solver=solver)
+    batch = solve_batch(chain, targets, solver=solver, fixed_joints=fixed_joints)
     report = follow_branches(chain, batch, jump_threshold=jump_threshold)
     verified = np.full_like(points, np.nan)
     ok = np.all(np.isfinite(report.q), axis=1)

@@ -1,18 +1,25 @@
 """
 ``python -m ik_core plot branches|path|cga``: the pictures from the command line.
 
-    python -m ik_core plot branches --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 1.8294
-    --out out/branches.png python -m ik_core plot branches --urdf urdf/dq_6r.urdf --pose 0.6 0.5
-    0.7 0 0 0 --out out/branches_6r.png python -m ik_core plot path --preset dq_paper_line --out
-    out/path.png python -m ik_core plot path --urdf urdf/custom_3R_new.urdf --line 1.7018 0.0164
-    1.8294 1.8 0.0 1.9 --out out/line.png python -m ik_core plot path --urdf
-    urdf/custom_3R_new.urdf --arc 1.7018 0.0164 1.8294 1.533 -0.384 1.196 1.311 0.498 1.591 python
-    -m ik_core plot cga --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 2.8294 --out
-    docs/cga_raised_target.png
+    python -m ik_core plot branches --urdf urdf/custom_3R_new.urdf \
+        --point 1.7018 0.0164 1.8294 --out out/branches.png
+    python -m ik_core plot branches --urdf urdf/dq_6r.urdf --pose 0.6 0.5 0.7 0 0 0 \
+        --out out/branches_6r.png
+    python -m ik_core plot branches --urdf urdf/iiwa14.urdf --pose 0.5 0 0.6 0 3.1416 0 \
+        --hold joint3=0.5 --out out/branches_iiwa14.png
+    python -m ik_core plot path --preset dq_paper_line --out out/path.png
+    python -m ik_core plot path --urdf urdf/custom_3R_new.urdf \
+        --line 1.7018 0.0164 1.8294 1.8 0.0 1.9 --out out/line.png
+    python -m ik_core plot path --urdf urdf/custom_3R_new.urdf \
+        --arc 1.7018 0.0164 1.8294 1.533 -0.384 1.196 1.311 0.498 1.591
+    python -m ik_core plot cga --urdf urdf/custom_3R_new.urdf --point 1.7018 0.0164 2.8294 \
+        --out docs/cga_raised_target.png
 
-Exit status: 0 when the picture is written and every target (every path
-step) has a branch, 1 when it is written but a target or some steps are
-unreachable, 2 on a bad input or an unsupported chain (nothing written).
+Angles on the command line and in the text printed are radians, degrees with ``--degrees``
+(:mod:`ik_core.cli_angles`); the pictures label angles in degrees.  ``--hold NAME=VALUE``
+holds a joint (a 7-joint arm holds one).  Exit status: 0 when the picture is written and
+every target (every path step) has a branch, 1 when it is written but a target or some steps
+are unreachable, 2 on a bad input or an unsupported chain (nothing written).
 """
 
 from __future__ import annotations
@@ -21,6 +28,8 @@ from pathlib import Path
 import sys
 
 import numpy as np
+
+from ..cli_angles import add_degrees_argument, add_hold_argument, AngleUnit, JUMP_DEFAULT_RAD
 
 URDF_DIR = Path(__file__).resolve().parents[2] / 'urdf'
 
@@ -68,18 +77,22 @@ def add_parsers(sub, solvers):
         nargs=3,
         type=float,
         metavar=('R', 'P', 'Yaw'),
-        help="held tool orientation for 6-joint arms, URDF rpy in rad (default: the preset's, "
-        'else home)',
+        help='held tool orientation for 6-joint arms, URDF rpy in rad (deg with --degrees) '
+        "(default: the preset's, else home)",
     )
     p.add_argument(
         '--rate', type=float, default=50.0, help='control rate, Hz, for the time axis (default 50)'
     )
     p.add_argument(
-        '--jump-deg',
+        '--jump',
         type=float,
-        default=10.0,
-        help='a larger joint step is marked as a jump (default 10)',
+        default=None,
+        metavar='ANGLE',
+        help=f'a larger joint step is marked as a jump, rad (deg with --degrees) '
+        f'(default {JUMP_DEFAULT_RAD:.4f} rad = 10 deg)',
     )
+    add_hold_argument(p)
+    add_degrees_argument(p)
     p.add_argument(
         '--unit', choices=['m', 'mm'], default='m', help='length unit of the 3D panel (default m)'
     )
@@ -103,6 +116,7 @@ def add_parsers(sub, solvers):
         help='target point, m',
     )
     c.add_argument('--out', default='out/cga.png', help='PNG file (default out/cga.png)')
+    add_degrees_argument(c)
     c.add_argument('--base-link', default=None)
     c.add_argument('--tip-link', default=None)
     for parser in (b, p):
@@ -126,20 +140,10 @@ def run(args):
 
 def _branches(args):
     from .branches_figure import write_branches_figure
-    from .. import load_urdf, solve
-    from ..cli import format_solution
-    from ..geometry import homogeneous, xyz_fixed_to_matrix
-    from ..solvers import choose_solver
+    from ..cli import format_solution, solve_target
 
-    chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
-    why = choose_solver(chain, args.solver).why
-    target = (
-        np.array(args.point)
-        if args.point is not None
-        else homogeneous(xyz_fixed_to_matrix(*args.pose[3:]), args.pose[:3])
-    )
-    sol = solve(chain, target, solver=args.solver)
-    print(format_solution(chain, sol, why))
+    chain, target, sol, why = solve_target(args, args.solver)
+    print(format_solution(chain, sol, why, AngleUnit(args.degrees)))
     out = write_branches_figure(args.out, chain, target, sol.q, reason=sol.reason)
     print(f'wrote {out}')
     return 0 if sol.count else 1
@@ -155,7 +159,7 @@ def _cga(args):
     why = choose_solver(chain, 'cga').why
     target = np.array(args.point, dtype=float)
     sol = solve(chain, target, solver='cga')
-    print(format_solution(chain, sol, why))
+    print(format_solution(chain, sol, why, AngleUnit(args.degrees)))
     out = write_cga_figure(args.out, chain, target, sol.q, reason=sol.reason)
     print(f'wrote {out}')
     return 0 if sol.count else 1
@@ -164,6 +168,7 @@ def _cga(args):
 def _path(args):
     from .path_figure import write_path_figure
     from .. import load_urdf
+    from ..cli_angles import check_holds, parse_holds
     from ..experiments.dq_paper import run_path
     from ..geometry import xyz_fixed_to_matrix
     from ..paths import sample_arc, sample_polyline
@@ -191,13 +196,19 @@ def _path(args):
         else:
             points, name = sample_arc(*np.reshape(args.arc, (3, 3)), args.steps), 'arc'
         urdf = args.urdf
+    unit = AngleUnit(args.degrees)
     if args.rpy is not None:
-        R = xyz_fixed_to_matrix(*args.rpy)
+        R = xyz_fixed_to_matrix(*(unit.read(v) for v in args.rpy))
+    jump = JUMP_DEFAULT_RAD if args.jump is None else unit.read(args.jump)
+    if not (np.isfinite(jump) and jump > 0):
+        raise ValueError(f'--jump must be a finite angle above 0, got {args.jump}')
+    holds = parse_holds(args.hold, unit)
     chain = load_urdf(urdf, base_link=args.base_link, tip_link=args.tip_link)
-    run_ = run_path(chain, name, points, args.solver, R, np.radians(args.jump_deg))
+    check_holds(chain, holds, args.solver, True, unit)
+    run_ = run_path(chain, name, points, args.solver, R, jump, fixed_joints=holds or None)
     report = run_.report
     print(f'{name} on {chain.name or urdf} ({len(points)} points, solver {args.solver})')
-    print('  ' + report.summary().replace('\n', '\n  '))
+    print('  ' + report.summary(args.degrees).replace('\n', '\n  '))
     out = args.out or f'out/path_{args.preset or name}.png'
     write_path_figure(
         out,

@@ -4,6 +4,7 @@
 The other cases through ``main`` here.
 """
 
+import math
 import re
 import subprocess
 import sys
@@ -25,24 +26,81 @@ def run_here():
     return run_in_process
 
 
-def test_solve_prints_the_four_seed_branches_in_degrees():
-    r = run(
-        'solve',
-        '--urdf',
-        str(URDF_DIR / 'custom_3R_new.urdf'),
-        '--point',
-        '1.7018',
-        '0.0164',
-        '1.8294',
+SEED_BRANCHES_DEG = [(-69, -62, 167), (-35, -10, -170), (-15, -7, -148), (178, -148, -61)]
+SEED_POINT = ('--point', '1.7018', '0.0164', '1.8294')
+
+
+def _branch_rows(stdout):
+    rows = [line.split() for line in stdout.splitlines() if re.match(r'^\s+\d+\s+-?\d', line)]
+    return [tuple(float(v) for v in row[1:4]) for row in rows], [float(row[4]) for row in rows]
+
+
+def test_solve_prints_the_four_seed_branches_in_radians():
+    r = run('solve', '--urdf', str(URDF_DIR / 'custom_3R_new.urdf'), *SEED_POINT)
+    assert r.returncode == 0, r.stderr
+    assert 'solver pieper' in r.stdout and '4 branches (radians' in r.stdout
+    angles, residuals = _branch_rows(r.stdout)
+    assert len(angles) == 4
+    got = sorted(tuple(round(math.degrees(v)) for v in row) for row in angles)
+    assert got == sorted(SEED_BRANCHES_DEG)
+    assert all(res < 1e-9 for res in residuals)
+
+
+def test_solve_prints_degrees_when_asked(run_here):
+    r = run_here(
+        'solve', '--urdf', str(URDF_DIR / 'custom_3R_new.urdf'), *SEED_POINT, '--degrees'
     )
     assert r.returncode == 0, r.stderr
-    assert 'solver pieper' in r.stdout and '4 branches (degrees' in r.stdout
+    assert '4 branches (degrees' in r.stdout
+    angles, _ = _branch_rows(r.stdout)
+    assert sorted(tuple(round(v) for v in row) for row in angles) == sorted(SEED_BRANCHES_DEG)
+
+
+IIWA_POSE = ('--pose', '0.5', '0.1', '0.6', '0', '3.1416', '0')
+
+
+def test_a_seven_joint_arm_is_solved_with_a_held_joint(run_here):
+    urdf = str(URDF_DIR / 'iiwa14.urdf')
+    r = run_here('solve', '--urdf', urdf, *IIWA_POSE, '--hold', 'joint3=0.3')
+    assert r.returncode == 0, r.stderr
+    assert 'held joint3 = 0.30000 rad' in r.stdout
     rows = [line.split() for line in r.stdout.splitlines() if re.match(r'^\s+\d+\s+-?\d', line)]
-    assert len(rows) == 4
-    angles = sorted(tuple(round(float(v)) for v in row[1:4]) for row in rows)
-    assert angles == sorted([(-69, -62, 167), (-35, -10, -170), (-15, -7, -148), (178, -148, -61)])
-    residuals = [float(row[4]) for row in rows]
-    assert all(res < 1e-9 for res in residuals)
+    assert rows and all(len(row) >= 9 and float(row[3]) == 0.3 for row in rows)  # 7 angles
+    assert all(float(row[8]) < 1e-6 for row in rows)
+    # --degrees reads the pose's angles and the held value in degrees too
+    pose_deg = (*IIWA_POSE[:4], '0', str(math.degrees(3.1416)), '0')
+    deg = run_here(
+        'solve', '--urdf', urdf, *pose_deg, '--hold', f'joint3={math.degrees(0.3)}', '--degrees'
+    )
+    assert deg.returncode == 0 and len(_branch_rows(deg.stdout)[0]) == len(rows), deg.stderr
+    assert 'held joint3 = 17.189 deg' in deg.stdout
+
+
+@pytest.mark.parametrize(
+    'hold, words',
+    [
+        ((), 'hold one with --hold NAME=VALUE; joints that leave a solvable 6R:'),
+        (('--hold', 'joint3=9'), "--hold joint3=9.00000: outside the joint's limits"),
+        (('--hold', 'elbow=0'), "the chain has no joint 'elbow'"),
+        (('--hold', 'joint3'), '--hold takes NAME=VALUE'),
+        (('--hold', 'joint3=0', '--hold', 'joint3=1'), 'given twice'),
+    ],
+)
+def test_hold_errors_are_worded_for_the_command_line(run_here, hold, words):
+    r = run_here('solve', '--urdf', str(URDF_DIR / 'iiwa14.urdf'), *IIWA_POSE, *hold)
+    assert r.returncode == 2 and r.stderr.count('\n') == 1 and words in r.stderr, r.stderr
+    assert 'fixed_joints' not in r.stderr and r.stdout == ''
+
+
+def test_plot_branches_of_a_seven_joint_arm_with_a_held_joint(run_here, tmp_path):
+    out = tmp_path / 'b.png'
+    r = run_here(
+        'plot', 'branches', '--urdf', str(URDF_DIR / 'iiwa14.urdf'), *IIWA_POSE,
+        '--hold', 'joint3=0.3', '--out', out,
+    )
+    assert r.returncode == 0 and out.stat().st_size > 10_000, r.stderr
+    r = run_here('plot', 'branches', '--urdf', str(URDF_DIR / 'iiwa14.urdf'), *IIWA_POSE)
+    assert r.returncode == 2 and '--hold NAME=VALUE' in r.stderr, r.stderr
 
 
 def test_unreachable_exits_1_with_reason(run_here):

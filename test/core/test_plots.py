@@ -224,8 +224,9 @@ def test_plot_path_command_presets_lines_and_arcs(tmp_path):
         '1.311',
         '0.498',
         '1.591',
-        '--jump-deg',
+        '--jump',
         '200',
+        '--degrees',
         '--out',
         str(tmp_path / 'arc3.png'),
     )

@@ -89,6 +89,7 @@ def test_custom_3r_arc_names_the_branch_merge(node_3r):
 
 def test_ik_stream_client_against_the_node(node_3r):
     from pathlib import Path
+    import re
     import subprocess
     import sys
 
@@ -102,6 +103,8 @@ def test_ik_stream_client_against_the_node(node_3r):
     assert '51/51 steps answered' in r.stdout, r.stdout + r.stderr
     # the merge at step 4 forces a branch change
     assert 'jumps at [4' in r.stdout and r.returncode == 1
+    # radians, as the node publishes them, unless --degrees
+    assert re.search(r'largest joint step \d+\.\d{5} rad,', r.stdout), r.stdout
     r = subprocess.run(
         [
             exe,
@@ -116,8 +119,9 @@ def test_ik_stream_client_against_the_node(node_3r):
             '1.9',
             '--steps',
             '10',
-            '--jump-deg',
+            '--jump',
             '90',
+            '--degrees',
             '--quiet',
         ],
         capture_output=True,
@@ -125,6 +129,7 @@ def test_ik_stream_client_against_the_node(node_3r):
         timeout=60,
     )
     assert r.returncode == 0 and '11/11 steps answered' in r.stdout, r.stdout + r.stderr
+    assert re.search(r'largest joint step \d+\.\d{3} deg,', r.stdout), r.stdout
     r = subprocess.run(
         [
             exe,

@@ -23,7 +23,9 @@ CASES = [
     (LINE + ['--rate', 'inf'], '--rate must be from 0.1 to 1000 Hz, got inf'),
     (LINE + ['--rate', '1e300'], '--rate must be from 0.1 to 1000 Hz'),
     (LINE + ['--timeout', 'nan'], '--timeout must be'),
-    (LINE + ['--jump-deg', '-1'], '--jump-deg must be'),
+    (LINE + ['--jump', '-1'], '--jump must be from 1e-06 to 6.28319 rad, got -1'),
+    (LINE + ['--jump', '720', '--degrees'], '--jump must be from 5.72958e-05 to 360 deg, got 720'),
+    (LINE + ['--jump', 'nan'], '--jump must be'),
     (['line', '--from', 'nan', '0', '1', '--to', '1', '0', '1'], '--from/--start must be'),
     (['line', '--from', '0', '0', '1', '--via', '0', 'inf', '1', '--to', '1', '0', '1'], '--via'),
     (
