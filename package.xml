@@ -15,6 +15,10 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <!-- launch/ik_node.launch.py (ros2 launch ik_node ik_node.launch.py) -->
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- the compiled kernels of ik_core; scipy provides the LAPACK that numba's np.linalg calls -->
   <exec_depend>python3-numba</exec_depend>

@@ -2,11 +2,16 @@
 # also the node's built-in default; copy this file to change them.
 ik_node:
   ros__parameters:
-    urdf_path: ""            # empty: the package's urdf/custom_3R_new.urdf
-    robot_description: ""    # URDF text; overrides urdf_path when set
-    robot_description_topic: ""  # std_msgs/String of URDF text: the robot, reloaded; "": off
-    base_link: ""            # empty: the URDF's root link
-    tip_link: ""             # empty: the single leaf below base_link
+    # The robot: unset here, so the node's defaults apply (the package's default robot, its
+    # root link, the single leaf below it). Set one of urdf_path, robot_description or
+    # robot_description_topic. URDF text goes here (or on a topic), not in a
+    # -p robot_description:="$(cat robot.urdf)" argument, which rcl's argument parser rejects.
+    # urdf_path: /path/to/robot.urdf
+    # robot_description: |            # URDF text; overrides urdf_path
+    #   <robot name="my_arm"> ... </robot>
+    # robot_description_topic: /robot_description  # std_msgs/String of URDF text, reloaded
+    # base_link: base_link            # unset: the URDF's root link
+    # tip_link: tool0                 # unset: the single leaf below base_link
     solver: auto             # auto | pieper | paden_kahan | dual_quaternion | cga | general (run time)
     # tool_orientation_rpy: [0.0, 0.0, 0.0]   # 6-DOF arms fed points; unset: the home orientation
     respect_joint_limits: true
