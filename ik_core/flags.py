@@ -51,7 +51,7 @@ def flag_names(bits: int, n: int) -> frozenset:
     """
     Return the names of the flag bits set in ``bits`` for an n-joint chain.
 
-    Cached: a handful of distinct values.
+    The names are cached: a solve meets a handful of distinct values.
     """
     names = set()
     if bits & DOUBLE_ROOT:

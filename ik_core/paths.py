@@ -173,9 +173,9 @@ def finite_difference_velocities(q, t):
 
 def sample_arc_center(center, axis, start, angle, steps=50):
     """
-    Rotate ``start`` about the line from 0 to ``angle`` in equal steps.
+    Rotate ``start`` about a line from 0 to ``angle`` in equal steps.
 
-    ``center``, unit ``axis``.
+    The line passes through ``center`` along the unit vector ``axis``.
     """
     from .geometry import rotate_about_axis, unit_vector
 

@@ -510,9 +510,9 @@ class IkSession:
 
     def current_reference(self):
         """
-        ``(q, source)``: the newer of the external joint state and the last answer.
+        Return ``(q, source)``: the newer of the external joint state and the last answer.
 
-        Else zero.
+        With neither, ``q`` is zero.
         """
         if self.reference is not None and self._reference_event > self._chosen_event:
             return self.reference, 'external joint_states'
@@ -578,7 +578,7 @@ class IkSession:
         """
         Return a target refused before it reached the session (a malformed message).
 
-        Counted as any.
+        It is counted as any other refused target.
         """
         with self.lock:
             self.stats.received += 1

@@ -37,9 +37,10 @@ def _ros_env():
 
 def write_pictures(seed_branches, seed_chosen, out_dir=OUT_DIR):
     """
-    out/branches_seed.png (the node's branches of the seed target) and out/path_dq_paper_line.png.
+    Write the pictures of the demo into out/ and print where they are.
 
-    Prints where they are.
+    They are out/branches_seed.png (the node's branches of the seed target) and
+    out/path_dq_paper_line.png.
     """
     from ik_core import load_urdf
     from ik_core.experiments.dq_paper import run_path

@@ -1,7 +1,7 @@
 """
 ``~/markers``: every branch of the latest target as a translucent arm in RViz.
 
-Visualization_msgs/MarkerArray.
+The message is a ``visualization_msgs/MarkerArray``.
 
 One MarkerArray per answered target, in the chain's base frame, with the
 target's header stamp:

@@ -120,7 +120,7 @@ REJECTION_REASONS = (
 )
 PATH_QOS_DEPTH = 4  # history of ~/path: paths not taken yet (each of trajectory.max_poses at most)
 PATH_QUEUE = 4  # paths taken and waiting for the path thread; one more is refused
-SWITCH_INTERVAL_S = 0.001  # main(): how soon a thread waiting for the interpreter gets it (5 ms)
+SWITCH_INTERVAL_S = 0.001  # main(): a waiting thread gets the interpreter in 1 ms (default 5 ms)
 
 
 def rejection_reason(error):

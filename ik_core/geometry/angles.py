@@ -36,9 +36,9 @@ def _wrap_all(flat, out):
 
 def wrap_angle(q):
     """
-    :func:`wrap` of every angle of ``q`` (any shape; NaN stays NaN).
+    Return :func:`wrap` of every angle of ``q`` (any shape; NaN stays NaN).
 
-    A float array of its shape.
+    The result is a float array of ``q``'s shape.
     """
     a = np.asarray(q, dtype=np.float64)
     out = np.empty(a.shape)

@@ -108,7 +108,7 @@ def dq_from_transform_one(T):
     """
     Return the unit dual quaternion ``q_R + ε ½ t q_R`` of a rigid transform ``T``.
 
-    4×4 array.
+    ``T`` is a 4×4 array.
     """
     qr = quat_from_matrix_one(T)
     d = quat_mul_one((T[0, 3], T[1, 3], T[2, 3], 0.0), qr)

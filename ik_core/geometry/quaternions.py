@@ -101,7 +101,7 @@ def quat_from_matrix_one(R):
     """
     Return the unit quaternion ``(x, y, z, w)``, ``w >= 0``, of the rotation block of ``R``.
 
-    3×3 or 4×4.
+    ``R`` is 3×3 or 4×4.
 
     Shepperd's method: of the four candidate formulas the one with the largest
     pivot (``1 + tr R`` or ``1 + 2 r_ii - tr R``; the first on ties) is used, so the
@@ -145,7 +145,7 @@ def quat_from_matrix(R):
     """
     Return the unit quaternions (…, 4), ``w >= 0``, of rotations (…, 3, 3).
 
-    By Shepperd's method.
+    Each is computed by Shepperd's method, as in :func:`quat_from_matrix_one`.
     """
     lead, (R,) = broadcast_rows((R, (3, 3)))
     out = np.empty((R.shape[0], 4))

@@ -101,7 +101,7 @@ def perpendicular_unit(v):
     """
     Return a unit vector ⟂ the unit vector ``v``: x with its v component removed.
 
-    Or y when v is near x.
+    When ``v`` is near x, y is taken instead of x.
 
     The same for a given ``v`` everywhere it is used (the wrist's reference
     vector ⟂ axis 6, the frame on a joint axis), so fast and general paths agree.

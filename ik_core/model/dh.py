@@ -161,7 +161,7 @@ def _perpendicular(v, hint):
     """
     Return a unit vector ⟂ ``v``: ``hint`` with its ``v`` part removed.
 
-    Or another axis if degenerate.
+    When ``hint`` is (nearly) along ``v``, another axis is taken instead.
     """
     for cand in (hint, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 1.0])):
         w = cand - (cand @ v) * v

@@ -49,9 +49,9 @@ class Skeleton:
 
 def skeleton(chain, q):
     """
-    Return the :class:`Skeleton` of ``chain`` at ``q``: shape (n,) gives one arm.
+    Return the :class:`Skeleton` of ``chain`` at ``q``.
 
-    (N, n) gives N arms.
+    A ``q`` of shape (n,) gives one arm, of shape (N, n) N arms.
     """
     q = chain.check_q(q)
     E = chain.joint_exponentials(q)  # (..., n, 4, 4)

@@ -36,9 +36,9 @@ _S_TINY = 1e-7  # s below this (relative) → the biquadratic form
 @kernel
 def _largest_cubic_root(A, B, C):
     """
-    Largest real root of ``u³ + A u² + B u + C``, by Cardano / the trigonometric form.
+    Return the largest real root of ``u³ + A u² + B u + C``.
 
-    Newton-polished.
+    It is found by Cardano's formula or the trigonometric form, then polished by Newton steps.
     """
     P = B - A * A / 3.0
     Q = 2.0 * A * A * A / 27.0 - A * B / 3.0 + C
@@ -69,11 +69,9 @@ def quartic_roots(c, out):
     """
     Return the four complex roots of ``c[0] t⁴ + … + c[4]`` (``c[0] ≠ 0``) into ``out`` (4,).
 
-    True if verified.
-
-    False means the closed form failed its check (Vieta's relations for the sum and
-    the product of the Newton-polished roots, or a non-finite root) and the caller
-    must take the eigenvalues.
+    The return value is True when the roots pass their check.  False means the closed form
+    failed it (Vieta's relations for the sum and the product of the Newton-polished roots, or a
+    non-finite root) and the caller must take the eigenvalues.
     """
     inv = 1.0 / c[0]
     a, b, cc, d = c[1] * inv, c[2] * inv, c[3] * inv, c[4] * inv

@@ -68,9 +68,9 @@ def _angles(q):
 
 def cga_figure(chain, target, q, reason=''):
     """
-    Return the matplotlib Figure of the meet C_B ∩ C_A(θ2) for the 3R ``chain``, ``target`` (3,).
+    Return the matplotlib Figure of the meet C_B ∩ C_A(θ2) for the 3R ``chain``.
 
-    Branches ``q`` (k, 3).
+    ``target`` is the point (3,), ``q`` its branches (k, 3).
     """
     from ..solvers import SOLVERS
     from ..solvers.cga import cga_model, circle_at, meet_terms

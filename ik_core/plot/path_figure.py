@@ -98,9 +98,9 @@ def _equal_3d(ax, pts):
 
 def _face_on_view(pts):
     """
-    ``(elevation, azimuth)`` in degrees looking along the normal of the path's best-fit plane.
+    Return ``(elevation, azimuth)`` in degrees along the normal of the path's best-fit plane.
 
-    Elevation kept in [20, 60].
+    The elevation is kept in [20, 60].
     """
     if len(pts) < 3:
         return 22.0, -58.0

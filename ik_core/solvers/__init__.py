@@ -58,9 +58,9 @@ STRUCTURED = AUTO_ORDER[:-1]
 DEFAULT_STRUCTURE_TOLERANCE = 1e-3
 # a chain of an exact family deviating from it by more than this (relative to its size, or rad: the
 # family's relative_deviation, the larger of its pairs' misses) is still solved on its idealized
-# copy and refined; a URDF's rounding (1e-16 of its size) stays exact.  (It was compared in metres:
-# axes 1e-12 m apart on a 1 cm arm, 1e-10 of its size, were taken as exact, and the dual-quaternion
-# trilateration missed tangent targets by that much.)
+# copy and refined; a URDF's rounding (1e-16 of its size) stays exact.  Relative, not in metres:
+# axes 1e-12 m apart on a 1 cm arm are 1e-10 of its size, enough for the dual-quaternion
+# trilateration to miss tangent targets by that much if taken as exact.
 REFINE_DEVIATION = 1e-12
 
 

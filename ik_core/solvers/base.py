@@ -254,9 +254,9 @@ def validate_targets(targets, batch: bool):
 
 def validate_target_rows(targets):
     """
-    Return a batch's ``(kind, array (N, ...), {row: reason})``: which rows cannot be solved.
+    Return a batch's ``(kind, array (N, ...), {row: reason})``.
 
-    And why.
+    The dict names the rows that cannot be solved, and why.
 
     A wrong shape of the whole batch is a ``ValueError``; a bad row is not
     (``solve_batch`` answers it with zero branches and its reason).

@@ -283,9 +283,9 @@ def _col(L, row0, j):
 @kernel
 def meet_form_one(L, out):
     """
-    N(θ2) = N_c c2 + N_s s2 + N_1 (columns of ``out`` (3, 3)) from the restrictions ``L``.
+    Write N(θ2) = N_c c2 + N_s s2 + N_1 into ``out`` (3, 3), its columns N_c, N_s, N_1.
 
-    6, 3.
+    They are made from the restrictions ``L`` (6, 3).
     """
     sc, ss, s1 = _col(L, 0, 0), _col(L, 0, 1), _col(L, 0, 2)
     pc, ps, p1 = _col(L, 3, 0), _col(L, 3, 1), _col(L, 3, 2)
@@ -394,9 +394,9 @@ def _cospherical_root(M, th):
 @kernel
 def _on_axis1(c, p, b, e1, e2, L, out_q, out_flags):
     """
-    ρB = 0: θ2 from ``ℓ_S3(θ2) = 0`` (b on the sphere of C_A(θ2)).
+    Solve ρB = 0: θ2 from ``ℓ_S3(θ2) = 0`` (b on the sphere of C_A(θ2)).
 
-    Θ1 free.  Returns the reason.
+    θ1 is free.  Returns the reason.
     """
     al, be, ga = L[2, 0], L[2, 1], L[2, 2]
     h = math.hypot(al, be)

@@ -443,7 +443,7 @@ def reason_text(reach, code, d0, d1):
     """
     Return the words of a reason code of the kernels ('' for 0).
 
-    ``reach`` is the chain's ``|u|``.
+    ``reach`` is the chain's ``|u|``, which some reasons quote.
     """
     return REASONS[code].format(d0, d1, reach) if code else ''
 

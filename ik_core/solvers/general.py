@@ -215,7 +215,7 @@ def _sequence(c, target, hh, rr):
     """
     Return the arrangement's six lines (rows of ``hh``, ``rr``) and ``G = T M⁻¹``.
 
-    R_G, t_G.
+    ``G`` comes as its rotation and translation, ``(R_G, t_G)``.
     """
     g = np.empty((3, 3))
     for i in range(3):
@@ -352,7 +352,7 @@ def _deflated_eigenvalues(m, comp):
     """
     Return the companion's eigenvalues without the eight at ``x3 = ±i`` (module doc).
 
-    16, or all 24.
+    That is 16 eigenvalues, or all 24 when the eight cannot be deflated.
 
     ``M(i)`` has a four-dimensional null space V (the factor ``(1 + x3²)``); the companion's
     eigenvectors there are ``[v; i v]``, whose real and imaginary parts span a real invariant

@@ -1,9 +1,7 @@
 """
 Solver ``pieper``: Pieper's ordered elimination for 3R position IK.
 
-As in the lecture *Inverse Kinematics of 3R Robots*.
-
-As a compiled kernel.
+The elimination is the lecture's (*Inverse Kinematics of 3R Robots*), run as a compiled kernel.
 
 6R arms with a spherical wrist are solved by the robotics cheat sheet's decoupling (the wrist
 centre by this quartic, the wrist by :mod:`.spherical_wrist`).
@@ -258,9 +256,9 @@ def _affine(c, at, c3, s3):
 @kernel
 def invariants_one(c, p):
     """
-    ``(x, y, z, R)`` of a target point ``p`` in D–H frame 0.
+    Return ``(x, y, z, R)`` of a target point ``p`` in D–H frame 0.
 
-    Z shifted by d1, ``R = x² + y² + z²``.
+    ``z`` is shifted by d1, and ``R = x² + y² + z²``.
     """
     b = _C_BASE
     x = c[b] * p[0] + c[b + 1] * p[1] + c[b + 2] * p[2] + c[b + 3]

@@ -41,9 +41,9 @@ def hold_refusal(chain, index, solver, structure_tolerance):
 
 def degenerate_6r(chain):
     """
-    Why a 6R chain that a solver supports still has no finite set of branches.
+    Return why a 6R chain that a solver supports still has no finite set of branches.
 
-    Or ``''`` (cached per chain).
+    ``''`` when it has one; cached per chain.
     """
     return chain.cache.once('degenerate_6r', lambda: _degenerate_6r(chain))
 
@@ -64,7 +64,7 @@ def holdable_joints(chain, solver='auto', structure_tolerance=1e-3):
     """
     Return the 0-based indices of the joints of a 7-joint ``chain`` that may be held (module doc).
 
-    Cached.
+    The list is cached per chain.
     """
     return chain.cache.get(
         'holdable',

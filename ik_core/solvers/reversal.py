@@ -45,9 +45,9 @@ def inverse_pose_one(pose):
 @kernel
 def unreverse_candidates_one(q, flags, rows):
     """
-    Rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order.
+    Put rows ``0 … rows − 1`` of the reversed chain's candidates into the chain's joint order.
 
-    In place.
+    The rows are changed in place.
 
     The columns reversed, and each ``joint{r}_free`` bit moved to joint ``n − 1 − r``
     (as :func:`reversed_candidates` does for a batch).

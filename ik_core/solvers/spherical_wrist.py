@@ -94,7 +94,7 @@ def wrist_constants(chain: Chain, w) -> np.ndarray:
     """
     Return the wrist's per-chain constants for :func:`wrist_candidates_one`.
 
-    Float array, ``WRIST_CONSTS``.
+    They are a float array of ``WRIST_CONSTS`` values.
     """
     C = WristConstants(chain)
     MR, m = chain.home[:3, :3], chain.home[:3, 3]

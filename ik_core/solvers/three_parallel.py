@@ -238,9 +238,9 @@ def _apply_t(a0, a1, a2, x):
 @kernel
 def _tangent(theta_a, theta_b, exact, free):
     """
-    Return a subproblem with two slots gave one exact, non-free solution.
+    Tell whether a subproblem with two slots gave one exact, non-free solution.
 
-    Two branches merged.
+    Such a solution is two branches merged.
     """
     return theta_a == theta_a and theta_b != theta_b and exact and not free
 

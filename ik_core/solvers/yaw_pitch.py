@@ -68,7 +68,7 @@ def yaw_pitch_constants(chain):
     """
     Return the packed constants of a 4- or 5-joint yaw-pitch chain.
 
-    ``YAW_PITCH_CONSTS`` floats.
+    They are a float array of ``YAW_PITCH_CONSTS`` values.
     """
     axes = np.vstack([chain.axes, chain.axes[-1:]])[:5]
     points = np.vstack([chain.points, chain.points[-1:]])[:5]

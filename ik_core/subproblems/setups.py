@@ -48,7 +48,7 @@ def pk2_setup_ls(rng, n):
     """
     Infeasible: |p| = |q| but no x has both k2ᵀx = k2ᵀp and k1ᵀx = k1ᵀq on the sphere.
 
-    Γ² < 0.
+    In PK2's terms, γ² < 0.
     """
     out = {key: [] for key in ('k1', 'k2', 'p', 'q')}
     while len(out['p']) < n:

@@ -296,9 +296,9 @@ def position_jacobian_det(chain, q):
 
 def _position_point_jacobian(chain, q, point):
     """
-    3×3 Jacobian of the point carried by joints 1–3 (``point`` in the joint-3 link, at home) at q.
+    Return the 3×3 Jacobian of the point carried by joints 1–3 at ``q`` (3,).
 
-    3,.
+    ``point`` is given in the joint-3 link, at home.
     """
     from ik_core.model.chain import Chain as _Chain
 

@@ -47,9 +47,9 @@ def test_batch_equals_single_on_1e4_targets(robot, count, respect_limits):
 
 def test_a_batch_of_three_targets_is_not_mistaken_for_one_vector():
     """
-    Regression: the subproblems took a array of per-target distances for a single 3-vector.
+    Regression: the subproblems took a (3,) array of per-target distances for one 3-vector.
 
-    3,.
+    Three targets make such an array; each must be solved as its own target.
     """
     chain = load_urdf(URDF_DIR / 'custom_3R_new_0.urdf')
     q = np.random.default_rng(3).uniform(-3, 3, (3, 3))

@@ -54,7 +54,7 @@ def rotor(w, r, theta):
     """
     Return the motor of the rotation by θ about the line (unit w through r).
 
-    T exp(-½θ w I₃) T̃.
+    The motor is ``T exp(-½θ w I₃) T̃``.
     """
     R0 = math.cos(theta / 2) - math.sin(theta / 2) * (mv(w) * I3)
     T = 1 - 0.5 * (mv(r) * einf)
@@ -67,9 +67,9 @@ def sandwich(M, X):
 
 def orbit_circle(w, r, p):
     """
-    Return the OPNS circle (trivector) through p turned about the line (w, r) by 0, 120°.
+    Return the OPNS circle (trivector) through p turned about the line (w, r).
 
-    240°.
+    The circle passes through p turned by 0, 120° and 240°.
     """
     pts = [r + rodrigues(w, t) @ (p - r) for t in (0.0, 2 * np.pi / 3, 4 * np.pi / 3)]
     return up(mv(pts[0])) ^ up(mv(pts[1])) ^ up(mv(pts[2]))

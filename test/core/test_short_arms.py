@@ -203,9 +203,9 @@ def test_shipped_robots_random_configurations_within_limits(path):
 
 def test_px100_home_pose_reference_numbers():
     """
-    The xacro's offsets: tool at x = 0.035 + 0.1 + 0.063 + 0.023 + 0.027575.
+    The xacro's offsets put the tool at x = 0.035 + 0.1 + 0.063 + 0.023 + 0.027575.
 
-    Z = 0.05085 + 0.04225 + 0.1.
+    Its height is z = 0.05085 + 0.04225 + 0.1.
     """
     chain = load_urdf(PX100)
     assert np.allclose(chain.home[:3, 3], [0.248575, 0.0, 0.1931], atol=1e-12)

@@ -1,7 +1,7 @@
 """
 The stick-figure geometry that the branch pictures and the RViz markers draw.
 
-Ik_core.model.skeleton.
+It is :mod:`ik_core.model.skeleton`.
 """
 
 from ik_core import load_urdf

@@ -231,10 +231,8 @@ def test_sweep_near_theta1_half_pi_and_theta5_zero_loses_no_branch(q1):
     """
     A grid around θ1 = ±π/2 and θ5 = 0 (the textbook UR solutions' atan2/acos trouble spots).
 
-    The generating.
-
-    configuration is always found (or, within rounding of θ5 = 0, the singular representative with
-    its θ1), and every branch reproduces the target.
+    The generating configuration is always found (or, within rounding of θ5 = 0, the singular
+    representative with its θ1), and every branch reproduces the target.
     """
     chain = ur5e()
     base = RNG.uniform(-np.pi, np.pi, (6, 6))

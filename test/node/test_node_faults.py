@@ -1,9 +1,7 @@
 """
 ik_node under faults: signals during a busy stream, a restart while clients keep publishing.
 
-A publisher.
-
-killed mid-stream, subscribers that come and go, bad robot files.
+Also a publisher killed mid-stream, subscribers that come and go, and bad robot files.
 """
 
 from pathlib import Path
