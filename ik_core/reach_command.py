@@ -23,6 +23,7 @@ import math
 import os
 import sys
 
+from .cli_angles import add_degrees_argument
 from .reach import MAX_SAMPLES, MAX_VOXELS
 
 
@@ -45,8 +46,8 @@ def add_parser(sub, solvers):
         nargs=3,
         type=float,
         metavar=('R', 'P', 'Y'),
-        help='one tool orientation, URDF rpy in rad (arms of 4 joints or more; '
-        'default: the home orientation)',
+        help='one tool orientation, URDF rpy in rad, deg with --degrees (arms of 4 joints or '
+        'more; default: the home orientation)',
     )
     ori.add_argument(
         '--orientations',
@@ -59,8 +60,10 @@ def add_parser(sub, solvers):
         action='append',
         default=[],
         metavar='NAME=VALUE',
-        help='hold a joint at VALUE rad (7-joint arms; default: see docs/reachability.md)',
+        help='hold a joint at VALUE rad, deg with --degrees (7-joint arms; default: see '
+        'docs/reachability.md)',
     )
+    add_degrees_argument(r)
     r.add_argument(
         '--workers',
         type=int,
@@ -148,7 +151,7 @@ def _write(path, what, write):
 def run(args):
     """Run ``reach``; the exit status."""
     from . import load_urdf
-    from .cli_angles import parse_holds
+    from .cli_angles import AngleUnit, parse_holds
     from .errors import UnsupportedChain
     from .geometry import xyz_fixed_to_matrix
     from .reach import (
@@ -177,14 +180,15 @@ def run(args):
         if args.rpy is not None and not all(math.isfinite(v) for v in args.rpy):
             raise ValueError(f'--rpy must be finite, got {args.rpy}')
         chain = load_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link)
+        unit = AngleUnit(args.degrees)
         orientations = (
             args.orientations
             if args.orientations is not None
-            else xyz_fixed_to_matrix(*args.rpy)
+            else xyz_fixed_to_matrix(*(unit.read(v) for v in args.rpy))
             if args.rpy is not None
             else None
         )
-        holds = parse_holds(args.hold) if args.hold else None
+        holds = parse_holds(args.hold, unit) if args.hold else None
         # refused here, before a cluster starts
         centers, _ = voxel_grid(args.box, args.step, args.max_voxels)
         check_samples(chain, centers.shape[0], orientations, args.max_samples, CHUNK_SAMPLES)
@@ -230,7 +234,7 @@ def run(args):
         if m.rotations.shape[0] == 0
         else f'{len(m.reachable)} voxels x {m.rotations.shape[0]} orientations'
     )
-    held = ', '.join(f'{k} = {v:g} rad' for k, v in m.fixed_joints.items())
+    held = ', '.join(f'{k} = {unit.text(v)}' for k, v in m.fixed_joints.items())
     print(
         f'wrote {out}: {kind} = {m.samples} samples in {m.seconds:.1f} s '
         f'({m.samples / max(m.seconds, 1e-9):.0f} samples/s); {reached:.1f} % of the voxels '

@@ -63,6 +63,7 @@ def test_plot_cga_command_writes_the_png(tmp_path):
         'cga',
         '--urdf',
         str(URDF_DIR / 'custom_3R_new.urdf'),
+        '--degrees',  # the slides' numbers are degrees
         '--point',
         *map(str, RAISED),
         '--out',

@@ -133,3 +133,22 @@ def test_a_full_disk_is_a_write_error_not_success(urdf_dir):
     line = _one_line(r)
     assert r.returncode == 1 and line.startswith('error: cannot write the map to /dev/full: ')
     assert 'No space left' in line and 'wrote' not in r.stdout
+
+
+def test_reach_reads_and_prints_degrees_when_asked(urdf_dir, tmp_path):
+    import math
+
+    from ik_core.reach import ReachMap
+
+    out = tmp_path / 'm.npz'
+    r = run_in_process(
+        'reach', '--urdf', urdf_dir / 'iiwa14.urdf',
+        '--box', '0.3', '0', '0.3', '0.6', '0.3', '0.6', '--step', '0.3',
+        '--rpy', '0', '180', '0', '--hold', 'joint3=30', '--degrees',
+        '--workers', '0', '--out', out,
+    )
+    assert r.returncode == 0, r.stderr
+    assert 'held joint3 = 30.000 deg' in r.stdout
+    m = ReachMap.load(out)
+    assert math.isclose(m.fixed_joints['joint3'], math.radians(30.0))
+    assert abs(m.rotations[0][2, 2] + 1.0) < 1e-12  # 180 deg about y: the tool points down
