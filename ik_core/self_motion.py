@@ -83,7 +83,7 @@ def sweep_values(chain, joint, samples):
     """
     Return ``samples`` values over joint ``joint``'s limits, ends included.
 
-    ``[-π, π)`` if they are not finite.
+    Limits that are not finite are swept as ``[-π, π)``.
     """
     lo, hi = chain.limits[joint].tolist()
     if math.isfinite(lo) and math.isfinite(hi):

@@ -345,7 +345,7 @@ class IkSession:
         """
         Hold joint ``joint`` (a name; "" = none) at ``value`` ("current" or radians).
 
-        ``ValueError`` if it cannot be.
+        Raises ``ValueError`` when it cannot be held there.
         """
         reason = self.check_redundancy(joint, value)
         if reason is not None:

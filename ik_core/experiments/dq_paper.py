@@ -58,9 +58,9 @@ URDF = Path(__file__).resolve().parents[2] / 'urdf' / 'dq_6r.urdf'
 
 def paper_arc_points(steps=50):
     """
-    Return the half circle on the chord ARC_START–ARC_END, vertical plane.
+    Return the half circle on the chord ARC_START–ARC_END, in a vertical plane.
 
-    Bulging upward (see module doc).
+    The half circle bulges upward (see the module doc).
     """
     center = 0.5 * (ARC_START + ARC_END)
     chord = ARC_END - ARC_START

@@ -216,7 +216,7 @@ def dq_from_screw(direction, point, theta, pitch=0.0):
     """
     Eq. (4): rotation θ about the line (unit ``direction`` through ``point``).
 
-    Translation ``pitch·θ`` along it.
+    The screw also translates by ``pitch·θ`` along the line.
 
     ``theta`` may be an array; the result has its shape plus (8,) (:func:`dq_from_screw_one`
     on every row; direction, point and pitch broadcast with it).

@@ -67,9 +67,9 @@ def line_point(line):
 
 def line_distance(l1, l2):
     """
-    Distance between two lines.
+    Return the distance between two lines.
 
-    ``|r1·m2 + r2·m1| / |r1 × r2|``, or ``|r × (m1 - m2)|`` if parallel.
+    It is ``|r1·m2 + r2·m1| / |r1 × r2|``, or ``|r × (m1 - m2)|`` if they are parallel.
     """
     r1, m1 = l1[..., :3], l1[..., 3:]
     r2, m2 = l2[..., :3], l2[..., 3:]

@@ -212,7 +212,7 @@ def _exact_choice(chain, s, why, refusals, reverse):
     """
     Return the choice of solver ``s``, which supports ``chain``.
 
-    The chain or its reversed chain.
+    ``s`` supports the chain as given or its reversed chain.
     """
     fam = classify_chain(chain)
     why += f' ({fam.reason})'

@@ -337,10 +337,8 @@ def _point_pair(L, row0, c2, s2, size):
     """
     Return the φ of the point pair ``ℓ·(cos φ, sin φ, 1) = 0`` (ℓ rows row0.. of L at θ2).
 
-    ``(n, φa, φb)``.
-
-    n = 2 (real pair), 1 (one point: tangent), 0 (imaginary), -1 (ℓ below ``FLAT_RESTRICTION``
-    of ``size``: every φ).
+    The result is ``(n, φa, φb)``: n = 2 (real pair), 1 (one point: tangent), 0 (imaginary),
+    -1 (ℓ below ``FLAT_RESTRICTION`` of ``size``: every φ).
     """
     l1, l2, l3 = (
         _affine_at(L, row0, c2, s2),

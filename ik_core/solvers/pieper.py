@@ -331,9 +331,9 @@ def _conic_value(A, B, C, D, E, F, th):
 @kernel
 def _newton_on_closure(A, B, C, D, E, F, th, conv, on_derivative):
     """
-    Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish).
+    Run Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish).
 
-    ``(θ, |g(θ)|)``.
+    Returns ``(θ, |g(θ)|)``.
 
     Each step is kept only where it lowers |g|, until |g| ≤ conv; θ is an angle, so each
     step is wrapped (a step on a flat closure can be huge).
@@ -606,7 +606,7 @@ def closure_conic(model: PieperModel, R, z):
     """
     Return the closure as a symmetric 3×3 form in ``[c3, s3, 1]`` per target.
 
-    ``Q`` (N, 3, 3).
+    The forms are an array ``Q`` (N, 3, 3).
     """
     Q = np.empty((len(R), 3, 3))
     for i, (Ri, zi) in enumerate(zip(R, z)):
@@ -696,11 +696,9 @@ def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
 
 class PieperSolver(FamilySolver):
     """
-    Pieper's ordered elimination for 3R position IK.
+    Pieper's ordered elimination for 3R position IK, and 6R arms with a spherical wrist.
 
-    The lecture *Inverse Kinematics of 3R Robots*.
-
-    And 6R arms with a spherical wrist.
+    The elimination is the one of the lecture *Inverse Kinematics of 3R Robots*.
     """
 
     name = 'pieper'

@@ -20,9 +20,9 @@ from ..numerics.jit import kernel
 
 def reversed_candidates(solver, rev, poses):
     """
-    ``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4).
+    Return ``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4).
 
-    In the chain's joint order.
+    They come in the chain's joint order.
     """
     cand = candidates(solver, rev, inverse_poses(np.asarray(poses, dtype=np.float64)))
     cand.q = np.ascontiguousarray(cand.q[..., ::-1])
