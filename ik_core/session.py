@@ -409,7 +409,7 @@ class IkSession:
         """
         Hold joint ``joint`` (a name; "" = none) at ``value`` ("current" or radians).
 
-        ``ValueError`` if it cannot be.
+        Raises ``ValueError`` when it cannot be held there.
         """
         reason = self.check_redundancy(joint, value)
         if reason is not None:
@@ -638,9 +638,9 @@ class IkSession:
 
     def current_reference(self):
         """
-        ``(q, source)``: the newer of the external joint state and the last answer.
+        Return ``(q, source)``: the newer of the external joint state and the last answer.
 
-        Else zero.
+        With neither, ``q`` is zero.
         """
         if self.reference is not None and self._reference_event > self._chosen_event:
             return self.reference, 'external joint_states'
@@ -706,7 +706,7 @@ class IkSession:
         """
         Return a target refused before it reached the session (a malformed message).
 
-        Counted as any.
+        It is counted as any other refused target.
         """
         with self.lock:
             self.stats.received += 1

@@ -131,7 +131,7 @@ REJECTION_REASONS = (
 )
 PATH_QOS_DEPTH = 4  # history of ~/path: paths not taken yet (each of trajectory.max_poses at most)
 PATH_QUEUE = 4  # paths taken and waiting for the path thread; one more is refused
-SWITCH_INTERVAL_S = 0.001  # main(): how soon a thread waiting for the interpreter gets it
+SWITCH_INTERVAL_S = 0.001  # main(): a waiting thread gets the interpreter in 1 ms (default 5 ms)
 # s after start-up: the graph is looked at once for another node of the same name (discovery on
 # one host takes well under a second; the node serves meanwhile)
 SAME_NAME_CHECK_S = 1.5
