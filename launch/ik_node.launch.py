@@ -8,7 +8,7 @@ Launch ik_node on machines with ROS 2 launch (``ros2 launch ik_node ik_node.laun
 Arguments: ``params_file`` (default the package's ``config/ik_node.yaml``; empty: none) and
 ``urdf_path``, ``tip_link``, ``robot_description_topic``, ``solver``.  Those four are empty by
 default, and an empty one is not passed: the node then takes the params file's value, else its
-own default (the package's ``urdf/custom_3R_new.urdf``, the single leaf, no topic, ``auto``).
+own default (the package's ``urdf/custom_3R_new.urdf``, the end of the arm, no topic, ``auto``).
 A value given overrides the params file's.  A robot description as URDF text goes in a params
 file (``robot_description: |`` and the text below it) or comes on ``robot_description_topic``;
 a ``-p robot_description:="$(cat robot.urdf)"`` argument dies inside rcl's argument parser.
@@ -25,7 +25,7 @@ from launch_ros.actions import Node
 # the node parameters a launch argument of the same name sets, when given
 OVERRIDES = {
     'urdf_path': "robot file (URDF); empty: the params file's, else the package's default robot",
-    'tip_link': "the chain's last link; empty: the params file's, else the single leaf",
+    'tip_link': "the chain's last link; empty: the params file's, else the end of the arm",
     'robot_description_topic': (
         'a std_msgs/String topic of URDF text (transient local) the robot comes from; '
         "empty: the params file's, else off"
