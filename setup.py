@@ -20,12 +20,18 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/urdf', glob('urdf/*.urdf')),
+        # the makers' files with their README and license texts (docs/robots.md)
+        (
+            'share/' + PACKAGE + '/urdf/makers',
+            [*glob('urdf/makers/*.urdf'), 'urdf/makers/README.md'],
+        ),
+        ('share/' + PACKAGE + '/urdf/makers/licenses', glob('urdf/makers/licenses/*')),
         ('share/' + PACKAGE + '/config', glob('config/*.yaml')),
         ('share/' + PACKAGE + '/launch', glob('launch/*.py')),
     ],
     python_requires='>=3.10',
-    # lxml parses URDF (ik_core.model.urdf_xml); yourdfpy is the tests' URDF oracle
-    install_requires=['numpy', 'numba', 'scipy', 'lxml'],
+    # yourdfpy reads URDF (ik_core.model.urdf_model), lxml parses its XML
+    install_requires=['numpy', 'numba', 'scipy', 'lxml', 'yourdfpy'],
     extras_require={
         'ros': ['ros-jazzy-rclpy', 'ros-jazzy-common-interfaces', 'ros-jazzy-rmw-fastrtps-cpp'],
         'plot': ['matplotlib'],
@@ -44,7 +50,6 @@ setup(
             'matplotlib',
             'pyyaml',
             'clifford',
-            'yourdfpy',
             'colcon-common-extensions',
             'dask[distributed]',
             'ros-jazzy-ament-flake8',

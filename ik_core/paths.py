@@ -173,9 +173,9 @@ def finite_difference_velocities(q, t):
 
 def sample_arc_center(center, axis, start, angle, steps=50):
     """
-    Rotate ``start`` about the line from 0 to ``angle`` in equal steps.
+    Rotate ``start`` about a line from 0 to ``angle`` in equal steps.
 
-    ``center``, unit ``axis``.
+    The line passes through ``center`` along the unit vector ``axis``.
     """
     from .geometry import rotate_about_axis, unit_vector
 
@@ -273,26 +273,31 @@ class PathReport:
         return {
             'path_steps': str(len(self.counts)),
             'path_steps_solved': str(int(np.sum(self.counts > 0))),
-            'path_unreachable_steps': _ranges(un),
+            'path_unreachable_steps': index_ranges(un),
             'path_unreachable_reason': self.unreachable[0][1] if self.unreachable else '',
             'path_largest_joint_step_deg': f'{np.degrees(s):.4f}'
             + (f' at step {i}' if i is not None else ''),
             'path_jumps': ', '.join(f'{k} ({np.degrees(r):.2f} deg)' for k, r in self.jumps),
             'path_count_changes': ', '.join(f'{k}: {a}->{b}' for k, a, b in self.count_changes),
-            'path_singular_steps': _ranges([k for k, _ in self.singular]),
+            'path_singular_steps': index_ranges([k for k, _ in self.singular]),
             'path_start_offset_deg': ''
             if np.isnan(self.start_offset)
             else f'{np.degrees(self.start_offset):.4f}',
         }
 
-    def summary(self):
+    def summary(self, degrees=False):
+        """Return the report in lines of text, joint steps in radians (or in degrees)."""
+
+        def angle(rad):
+            return f'{np.degrees(rad):.3f} deg' if degrees else f'{rad:.5f} rad'
+
         i, s = self.largest_step
         lines = [
             f'{len(self.counts)} steps, {int(np.sum(self.counts > 0))} solved, branch counts '
             f'{sorted(set(self.counts.tolist()))}'
         ]
         lines.append(
-            f'largest joint step {np.degrees(s):.3f} deg (at step {i})'
+            f'largest joint step {angle(s)} (at step {i})'
             if i is not None
             else 'no two consecutive steps solved'
         )
@@ -305,13 +310,13 @@ class PathReport:
         for step, a, b in self.count_changes:
             lines.append(f'branch count changes at step {step}: {a} -> {b}')
         for step, rad in self.jumps:
-            lines.append(f'joint jump at step {step}: {np.degrees(rad):.3f} deg')
+            lines.append(f'joint jump at step {step}: {angle(rad)}')
         for step, sv in self.singular:
             lines.append(f'near-singular at step {step}: smallest singular value {sv:.3g}')
         return '\n'.join(lines)
 
 
-def _ranges(indices):
+def index_ranges(indices):
     """``[1, 2, 3, 7]`` → ``"1-3, 7"``."""
     out, start, prev = [], None, None
     for k in list(indices) + [None]:

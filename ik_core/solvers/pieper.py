@@ -1,9 +1,7 @@
 """
 Solver ``pieper``: Pieper's ordered elimination for 3R position IK.
 
-As in the lecture *Inverse Kinematics of 3R Robots*.
-
-As a compiled kernel.
+The elimination is the lecture's (*Inverse Kinematics of 3R Robots*), run as a compiled kernel.
 
 6R arms with a spherical wrist are solved by the robotics cheat sheet's decoupling (the wrist
 centre by this quartic, the wrist by :mod:`.spherical_wrist`).
@@ -258,9 +256,9 @@ def _affine(c, at, c3, s3):
 @kernel
 def invariants_one(c, p):
     """
-    ``(x, y, z, R)`` of a target point ``p`` in D–H frame 0.
+    Return ``(x, y, z, R)`` of a target point ``p`` in D–H frame 0.
 
-    Z shifted by d1, ``R = x² + y² + z²``.
+    ``z`` is shifted by d1, and ``R = x² + y² + z²``.
     """
     b = _C_BASE
     x = c[b] * p[0] + c[b + 1] * p[1] + c[b + 2] * p[2] + c[b + 3]
@@ -333,9 +331,9 @@ def _conic_value(A, B, C, D, E, F, th):
 @kernel
 def _newton_on_closure(A, B, C, D, E, F, th, conv, on_derivative):
     """
-    Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish).
+    Run Newton on g (or, ``on_derivative``, on g': a double root is where g and g' vanish).
 
-    ``(θ, |g(θ)|)``.
+    Returns ``(θ, |g(θ)|)``.
 
     Each step is kept only where it lowers |g|, until |g| ≤ conv; θ is an angle, so each
     step is wrapped (a step on a flat closure can be huge).
@@ -608,7 +606,7 @@ def closure_conic(model: PieperModel, R, z):
     """
     Return the closure as a symmetric 3×3 form in ``[c3, s3, 1]`` per target.
 
-    ``Q`` (N, 3, 3).
+    The forms are an array ``Q`` (N, 3, 3).
     """
     Q = np.empty((len(R), 3, 3))
     for i, (Ri, zi) in enumerate(zip(R, z)):
@@ -698,11 +696,9 @@ def back_substitute(model: PieperModel, x, y, z, R, th3) -> BackSubstitution:
 
 class PieperSolver(FamilySolver):
     """
-    Pieper's ordered elimination for 3R position IK.
+    Pieper's ordered elimination for 3R position IK, and 6R arms with a spherical wrist.
 
-    The lecture *Inverse Kinematics of 3R Robots*.
-
-    And 6R arms with a spherical wrist.
+    The elimination is the one of the lecture *Inverse Kinematics of 3R Robots*.
     """
 
     name = 'pieper'
