@@ -49,6 +49,7 @@ waiting behind it (a further one is refused with that reason).
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 import queue
 import sys
@@ -83,6 +84,7 @@ from rclpy.exceptions import (
     ParameterUninitializedException,
 )
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
@@ -236,11 +238,33 @@ def queued_messages(context, sub, msg, info=None):
         yield taken
 
 
+class _CoreLogForward(logging.Handler):
+    """Records of the ``ik_core`` logger (a kernel compile said aloud) as the node's log lines."""
+
+    def __init__(self, logger):
+        super().__init__(logging.INFO)
+        self.logger = logger
+
+    def emit(self, record):
+        text = shorten(record.getMessage(), REASON_LIMIT)
+        (self.logger.warning if record.levelno >= logging.WARNING else self.logger.info)(text)
+
+
+def forward_core_log(logger):
+    """Send the ``ik_core`` logger's records to ``logger`` (rclpy's), instead of bare stderr."""
+    core = logging.getLogger('ik_core')
+    for old in [h for h in core.handlers if isinstance(h, _CoreLogForward)]:
+        core.removeHandler(old)
+    core.addHandler(_CoreLogForward(logger))
+    core.propagate = False
+
+
 class IkNode(Node):
     """Point and pose targets in, every IK branch and the chosen one out."""
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
+        forward_core_log(self.get_logger())
         try:
             self._declare_parameters()
             self.check_ranges()
@@ -1272,6 +1296,15 @@ class IkNode(Node):
         )
 
 
+def _shut_down(executor):
+    """Shut ``executor`` and rclpy down; a signal's handler may have shut the context already."""
+    executor.shutdown()
+    try:
+        rclpy.try_shutdown()
+    except rclpy_implementation.RCLError:  # "rcl_shutdown already called": the handler was first
+        pass
+
+
 def main(args=None):
     """
     Console script ``ik_node``: run until SIGINT/SIGTERM (exit 0); exit 1 if it cannot serve.
@@ -1288,8 +1321,7 @@ def main(args=None):
         node = IkNode()
     except StartupError as e:
         rclpy.logging.get_logger(NODE_NAME).error(shorten(e, REASON_LIMIT))
-        executor.shutdown()
-        rclpy.try_shutdown()
+        _shut_down(executor)
         return 1
     except (KeyboardInterrupt, Exception) as e:
         # a signal during the start-up: SIGINT raises KeyboardInterrupt (rclpy's handler chains to
@@ -1298,8 +1330,7 @@ def main(args=None):
         # invalid").  That is a stop, not a fault.
         if not isinstance(e, KeyboardInterrupt) and rclpy.ok():
             raise
-        executor.shutdown()
-        rclpy.try_shutdown()
+        _shut_down(executor)
         return 0
     sys.setswitchinterval(SWITCH_INTERVAL_S)
     try:

@@ -151,3 +151,19 @@ def test_branches_and_markers_are_built_only_while_someone_subscribes(node, monk
     listeners.update(solutions=1, markers=1)
     node.on_target(msg, None)
     assert len(solutions) >= 2 and len(markers) == 1  # the seed target has several branches
+
+
+def test_what_ik_core_says_aloud_goes_to_the_nodes_log(node, monkeypatch):
+    import logging
+
+    said = []
+    monkeypatch.setattr(
+        node.get_logger(), 'warning', lambda text, **kw: said.append(text), raising=False
+    )
+    from ik_node.node import forward_core_log
+
+    forward_core_log(node.get_logger())
+    logging.getLogger('ik_core').warning(
+        'ik_core: compiling the kernels of %s (first use on this machine)', 'the family x'
+    )
+    assert said == ['ik_core: compiling the kernels of the family x (first use on this machine)']
