@@ -63,7 +63,7 @@ from .branches import (
 from .flags import CHECK_POINT, CHECK_POSE, joint_free_flag, remap_joint_flags
 from .model.chain import LIMITS_COPIES
 from .model.reversal import inverse_poses
-from .numerics.jit import inline_kernel, kernel, run_in_chunks, say_compiling
+from .numerics.jit import inline_kernel, kernel, run_in_chunks, say_compiling, will_compile
 from .solvers.base import (
     Candidates,
     FAR_FACTOR,
@@ -78,9 +78,32 @@ from .solvers.base import (
 from .solvers.registry import FAMILY_IDS, FAMILY_KERNELS, FAMILY_NAMES, JOINTS
 
 HEADER = 8
-# seconds a family's single-target pipeline takes to compile on an empty cache (2-core machine,
-# bench/cold_start.py), for the announcement of a compile
-COMPILE_SECONDS = {}
+# seconds a family's kernels take to compile, for the announcement of a compile: measured by
+# ``python -m ik_core warmup`` on an empty cache (2-core machine, two families at a time), with
+# the kernels every family shares compiled already; the first family on an empty cache also
+# compiles those (finalize_check and the eigenvalue and quartic numerics: SHARED_COMPILE_SECONDS)
+COMPILE_SECONDS = {
+    'pieper_3r': 12,
+    'cga_3r': 14,
+    'pk_3r_intersecting_12': 8,
+    'pk_3r_intersecting_23': 8,
+    'dq_3r': 8,
+    'pk_3r_parallel_23': 8,
+    'pk_wrist_intersecting_12': 7,
+    'cga_spherical_wrist': 10,
+    'pieper_spherical_wrist': 6,
+    'pk_wrist_intersecting_23': 5,
+    'dq_spherical_wrist': 9,
+    'pk_wrist_parallel_23': 5,
+    'general_6r': 39,
+    'pk_three_parallel_56_intersecting': 11,
+    'pk_three_parallel_56_skew': 13,
+    'planar_2r': 6,
+    'planar_3r': 3,
+    'yaw_pitch_4': 4,
+    'yaw_pitch_5': 3,
+}
+SHARED_COMPILE_SECONDS = 8
 _FIXED = 13  # blob entries before the constants
 
 
@@ -320,9 +343,10 @@ class FamilyPipeline:
         It will when this process has not compiled or loaded it and the cache holds no entry of
         it (:func:`~ik_core.numerics.jit.say_compiling`).
         """
-        say_compiling(
-            dispatcher, f'the family {self.words!r}', COMPILE_SECONDS.get(self.family)
-        )
+        seconds = COMPILE_SECONDS.get(self.family)
+        if seconds and will_compile(finalize_check):
+            seconds += SHARED_COMPILE_SECONDS
+        say_compiling(dispatcher, f'the family {self.words!r}', seconds)
 
 
 _PIPELINES = {}
@@ -418,7 +442,9 @@ class Plan:
         self.reason_text = kernel_plan.reason_text
         self.tolerance = tolerance
         self.joint_names = list(chain.joint_names)
-        self.direct = direct  # the user's target is the kernel's (False: an arm with < 6 joints)
+        # the user's target is the kernel's (False: an arm with < 6 joints, or a singular target
+        # also solved on the refined route)
+        self.direct = direct
 
     def solve(self, target):
         """

@@ -161,24 +161,33 @@ def say_once(key, text):
 _checked = set()
 
 
+def will_compile(dispatcher):
+    """
+    Return True if ``dispatcher`` compiles on its next call in this process.
+
+    It does when this process has neither compiled nor loaded it and the cache holds no entry of
+    it; plain Python (``NUMBA_DISABLE_JIT=1``) never compiles.
+    """
+    if not isinstance(dispatcher, numba.core.dispatcher.Dispatcher) or dispatcher.signatures:
+        return False
+    try:
+        return not dispatcher._cache._cache_file._load_index()
+    except Exception:  # noqa: B902 (an unreadable index: it compiles, KernelCache says why)
+        return True
+
+
 def say_compiling(dispatcher, what, seconds=None):
     """
     Say once, on the ``ik_core`` logger, that ``dispatcher`` compiles on its next call.
 
-    It does when this process has neither compiled nor loaded it and the cache holds no entry of
-    it; ``what`` names it for people (a family's words; each ``what`` is said once), ``seconds``
-    the usual time.  Later calls for the same dispatcher cost a set lookup.
+    ``what`` names it for people (a family's words; each ``what`` is said once), ``seconds`` the
+    usual time.  Later calls for the same dispatcher cost a set lookup.
     """
     if id(dispatcher) in _checked or what in _checked:
         return
     _checked.add(id(dispatcher))
-    if not isinstance(dispatcher, numba.core.dispatcher.Dispatcher) or dispatcher.signatures:
-        return  # plain Python (NUMBA_DISABLE_JIT=1), or compiled or loaded already
-    try:
-        if dispatcher._cache._cache_file._load_index():
-            return
-    except Exception:  # noqa: B902 (an unreadable index: it compiles, KernelCache says why)
-        pass
+    if not will_compile(dispatcher):
+        return
     about = f', about {seconds:.0f} s' if seconds else ''
     _checked.add(what)  # one announcement for all of a family's kernels
     _log.warning(

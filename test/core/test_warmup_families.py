@@ -1,5 +1,6 @@
 """The warmup's table of families: every family once, each with a chain and solver that run it."""
 
+from ik_core.pipeline import COMPILE_SECONDS
 from ik_core.solvers import choose_solver
 from ik_core.solvers.registry import FAMILY_IDS
 from ik_core.warmup import FAMILIES, family_chains
@@ -12,3 +13,8 @@ def test_every_family_has_a_chain_and_solver_that_run_it():
         choice = choose_solver(chains[chain_name], solver)
         assert not choice.refine, family
         assert FAMILY_IDS[choice.solver.kernel_plan(choice.chain).code] == family
+
+
+def test_every_family_has_its_compile_seconds_for_the_announcement():
+    assert sorted(COMPILE_SECONDS) == sorted(FAMILY_IDS.values())
+    assert all(0 < s < 120 for s in COMPILE_SECONDS.values())
