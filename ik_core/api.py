@@ -15,8 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .branches import BatchSolution, finalize, REFINED, Solution
+from .branches import angle_distance, BatchSolution, finalize, REFINED, Solution
 from .errors import UnsupportedChain
+from .flags import DOUBLE_ROOT, joint_free_bit
 from .held_joints import end_hold, full_batch, full_solution, hold
 from .pipeline import as_poses, candidates, Plan, reversed_candidates
 from .refine import refine_branches
@@ -72,8 +73,88 @@ def _run(
     if not choice.refine:
         plan = _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
         out = plan.solve_rows(as_poses(arr))
+        if choice.singular is not None:
+            _refine_singular_rows(chain, arr, kind, choice.singular, out, respect_limits,
+                                  position_tolerance)
         return out if batch else [out[0]]
     return _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch)
+
+
+def _refine_singular_rows(chain, arr, kind, refined, out, respect_limits, position_tolerance):
+    """
+    Complete ``out``'s singular rows (a double root, or no branch) with ``refined``'s branches.
+
+    ``out``: the general elimination's BatchSolution of ``arr`` on a near-family chain, changed in
+    place.  At a singular target the elimination returns points of the self-motion as double
+    roots, or finds its matrix polynomial degenerate and no branch; the idealized-and-refined
+    route returns the self-motion as one branch with its free joint named.  Such a row's
+    branches become the refined route's, then the elimination's other branches that none of
+    those is within :data:`SAME_BRANCH_RAD` of (refinement can miss some); a row neither finds
+    keeps the elimination's reason.
+    """
+    K = out.q.shape[1]
+    live = np.arange(K)[None, :] < out.count[:, None]
+    double = np.any(live & ((out.flag_bits & DOUBLE_ROOT) != 0), axis=1)
+    rows = np.flatnonzero(double | (out.count == 0))
+    if rows.size == 0:
+        return
+    extra = _refined(chain, arr[rows], kind, refined, respect_limits, position_tolerance, True)
+    merged = []
+    for j, i in enumerate(rows.tolist()):
+        k, m = int(out.count[i]), int(extra.count[j])
+        known = [(extra.q[j, e], _determined_joints(int(extra.flag_bits[j, e]), chain.n))
+                 for e in range(m)]
+        keep = [b for b in range(k) if not _among(out.q[i, b], int(out.flag_bits[i, b]), known)]
+        merged.append(
+            (
+                np.concatenate([extra.q[j, :m], out.q[i, keep]]),
+                np.concatenate([extra.residual[j, :m], out.residual[i, keep]]),
+                np.concatenate([extra.flag_bits[j, :m], out.flag_bits[i, keep]]),
+                out.reasons[i] if m + len(keep) == 0 else '',
+            )
+        )
+    width = max(K, max(len(q) for q, *_ in merged))
+    if width > K:
+        pad = width - K
+        out.q = np.concatenate([out.q, np.full((len(out), pad, chain.n), np.nan)], axis=1)
+        out.residual = np.concatenate([out.residual, np.full((len(out), pad), np.nan)], axis=1)
+        out.flag_bits = np.concatenate(
+            [out.flag_bits, np.zeros((len(out), pad), dtype=out.flag_bits.dtype)], axis=1
+        )
+    for i, (q, res, bits, reason) in zip(rows.tolist(), merged):
+        k = len(q)
+        out.q[i] = np.nan
+        out.residual[i] = np.nan
+        out.flag_bits[i] = 0
+        out.q[i, :k], out.residual[i, :k], out.flag_bits[i, :k] = q, res, bits
+        out.count[i] = k
+        out.reasons[i] = reason
+
+
+# branches of two routes closer than this in every joint (rad, wrapped) are the same branch
+SAME_BRANCH_RAD = 1e-6
+
+
+def _determined_joints(bits, n):
+    """Return the joints a branch with flag ``bits`` fixes: those before its first free joint."""
+    free = [i for i in range(n) if bits & joint_free_bit(i)]
+    return slice(0, free[0] if free else n)
+
+
+def _among(q, bits, known):
+    """
+    Return True if branch ``q`` is one of ``known`` (``(q, determined joints)`` pairs).
+
+    It is when it is within :data:`SAME_BRANCH_RAD` of one, or, a double root, a point of the
+    self-motion of one with a free joint (equal in the joints that branch determines).
+    """
+    for other, fixed in known:
+        d = angle_distance(other, q)
+        if np.max(d) <= SAME_BRANCH_RAD:
+            return True
+        if bits & DOUBLE_ROOT and fixed.stop < len(q) and np.max(d[fixed]) <= SAME_BRANCH_RAD:
+            return True
+    return False
 
 
 def _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch):
@@ -351,7 +432,11 @@ def _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance
     except (ValueError, UnsupportedChain):
         return None
     s = choice.solver
-    direct = short_arm_family(chain) is None or s.name != 'paden_kahan'
+    # not direct: the target is converted first (a short arm), or a singular one also takes the
+    # refined route (the general elimination on a near-family chain: _refine_singular_rows)
+    direct = (
+        short_arm_family(chain) is None or s.name != 'paden_kahan'
+    ) and choice.singular is None
     plan = (
         None
         if choice.refine

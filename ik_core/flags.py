@@ -46,6 +46,11 @@ def joint_free_flag(i):
     return 1 << (_JOINT_FREE_SHIFT + i)
 
 
+def joint_free_bit(i):
+    """Bit for "joint i (0-based) is free at this branch", in Python (no compile)."""
+    return 1 << (_JOINT_FREE_SHIFT + i)
+
+
 @functools.lru_cache(maxsize=4096)
 def flag_names(bits: int, n: int) -> frozenset:
     """

@@ -7,9 +7,14 @@ the first solver in :data:`AUTO_ORDER` that supports the chain.
 
 Near-degenerate chains: when no solver supports the chain exactly but the
 chain is within ``structure_tolerance`` of a supported family (a calibrated
-URDF whose axes miss intersecting by 1e-4 m), the choice carries an
-*idealized* copy of the chain to solve on, and ``refine=True``: every branch
-is then polished on the true chain (:mod:`ik_core.refine`) and checked by FK.
+URDF whose axes miss intersecting by 1e-4 m), ``auto`` solves a 6R chain
+deviating by :data:`GENERAL_FROM` or more with the general elimination on the
+true chain (complete there, where refinement loses branches; a target where
+the elimination finds a double root or no branch is also solved idealized and
+refined, which names a self-motion).  Otherwise the
+choice carries an *idealized* copy of the chain to solve on, and
+``refine=True``: every branch is then polished on the true chain
+(:mod:`ik_core.refine`) and checked by FK.
 
 Reversed chains: a 6R chain that no solver supports as given, but whose reversed chain
 (:func:`ik_core.model.reversal.reversed_chain`: tool to base) one does, is solved that way
@@ -65,6 +70,28 @@ DEFAULT_STRUCTURE_TOLERANCE = 1e-3
 REFINE_DEVIATION = 1e-12
 
 
+# a 6R chain near a family by at least this much (relative to its size, or rad) is solved by the
+# general elimination on the true chain, not on its idealized copy refined: from about 1e-4
+# refinement loses branches (a branch of the true chain with no idealized branch near it, where
+# the position Jacobian is nearly singular), while below 1e-9 the elimination's own conditioning
+# loses some (test_near_family_chains: both measured from 1e-12 to 1e-3)
+GENERAL_FROM = 1e-8
+GENERAL_FROM_WORDS = (
+    'solved completely there by the general elimination, not idealized and refined'
+)
+
+
+def _general_is_complete_here(chain, solver, fam):
+    """Return True if auto solves ``chain``, ``fam``'s near-family 6R, by general on itself."""
+    deviation = fam.relative_deviation or fam.deviation
+    return (
+        solver == 'auto'
+        and chain.n == 6
+        and deviation >= GENERAL_FROM
+        and SOLVERS['general'].support(chain) is None
+    )
+
+
 @dataclass
 class SolverChoice:
     """The solver to run, the chain to run it on, and why."""
@@ -76,6 +103,10 @@ class SolverChoice:
     deviation: float = 0.0
     # ``chain`` is the reversed chain (tool to base): solved for the inverse target
     reversed: bool = False  # noqa: A003 (the field's name in every caller)
+    # the general elimination on a near-family chain: the idealized-and-refined choice that also
+    # solves its targets where the elimination finds a double root (points of a self-motion it
+    # does not name) or no branch (ik_core.api._refine_singular_rows)
+    singular: 'SolverChoice | None' = None
 
     @property
     def name(self):
@@ -183,13 +214,22 @@ def _choose(chain, solver, structure_tolerance):
                         'chain deviates by '
                         f'{fam.deviation:.3g}), branches refined on the true chain'
                     )
-                    return SolverChoice(
+                    refined = SolverChoice(
                         SOLVERS[name],
                         why,
                         ideal,
                         refine=True,
                         deviation=fam.deviation,
                         reversed=reverse,
+                    )
+                    if not _general_is_complete_here(chain, solver, fam):
+                        return refined
+                    return SolverChoice(
+                        SOLVERS['general'],
+                        f'auto: general on the true chain ({fam.reason}, but the chain deviates '
+                        f'by {fam.deviation:.3g} from it: {GENERAL_FROM_WORDS})',
+                        chain,
+                        singular=refined,
                     )
     if solver != 'auto':
         raise UnsupportedChain(solver, refusals[0].split(': ', 1)[1])

@@ -203,10 +203,10 @@ def test_regression_pieper_nearly_parallel_axes_2_3_put_the_dh_frames_1e6_m_out(
 
     The common normal's feet, where the D–H frames sit, are 1.3e6 m out along them.
 
-    Before: pieper (and paden_kahan's wrist-centre step, which uses it) built d2, d3 ~ 1.3e6 m on
-    this 1 m arm; F3 = |u|² + a1² cancels 1e12 m² down to 1 m², and every branch missed the pose by
-    2e-4 m ("no candidate passed the FK check").  Now pieper refuses D–H levers above
-    size/CONDITION_RATIO, and the chain is solved on its idealized family (axes 2 ∥ 3) and refined.
+    D–H levers that long would make F3 = |u|² + a1² cancel 1e12 m² down to 1 m² and every branch
+    miss the pose, so pieper refuses D–H levers above size/CONDITION_RATIO; pieper and
+    paden_kahan asked for solve the chain on its idealized family (axes 2 ∥ 3) and refine, auto
+    runs the general elimination on the true chain.
     """
     chain = Chain(
         [
@@ -242,7 +242,8 @@ def test_regression_pieper_nearly_parallel_axes_2_3_put_the_dh_frames_1e6_m_out(
     assert 'D–H frames lie' in (SOLVERS['pieper'].support(chain) or '')
     for name in ('auto', 'pieper', 'paden_kahan'):
         choice = choose_solver(chain, name)
-        assert choice.refine, (name, choice.why)
+        # auto: the general elimination on the true chain (8e-7 rad from the family)
+        assert choice.refine == (name != 'auto'), (name, choice.why)
         sol = solve(chain, target, solver=name)
         assert sol.count == 8 and np.all(sol.residual <= 1e-12), (name, sol.reason)
         assert contains_config(sol.q, q_gen), name
@@ -853,15 +854,13 @@ def test_regression_pieper_parallel_12_tangent_height_beyond_sin_1_by_the_models
         assert np.min(np.max(np.abs(np.angle(np.exp(1j * (sol.q - q)))), axis=1)) <= 1e-4
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason='idealization near a fold: the idealized chain (2.6e-5 of its size from the true one) '
-    'has no real branch near this configuration, whose position Jacobian is nearly singular, so '
-    'refinement has nothing to start from; a solver of the true chain (or a continuation from '
-    'the idealized chain) would find it',
-)
-def test_regression_near_intersecting_12_arm_near_a_fold_loses_the_generating_pair():
-    """Found by the long fuzz (6R spherical wrist, axes 1, 2 1e-4 m from meeting, a 1 cm arm)."""
+def test_near_intersecting_12_arm_near_a_fold_keeps_the_generating_pair():
+    """
+    A 6R spherical wrist, axes 1, 2 1e-4 m from meeting on a 1 cm arm, near a fold.
+
+    The idealized chain has no real branch near this configuration (its position Jacobian is
+    nearly singular): auto solves the true chain with the general elimination.
+    """
     from .fuzz_strategies import build_wrist_6r_chain
 
     chain = build_wrist_6r_chain(157, 0.01, 'intersecting_12', 1e-4, 'random')

@@ -67,7 +67,10 @@ def test_random_7r_with_a_spherical_wrist_and_a_held_elbow_joint(held):
 def test_random_7r_with_a_spherical_shoulder_and_joint_7_held_is_solved_reversed():
     for _ in range(15):
         chain = random_7r(RNG, 'shoulder')
-        assert choose_solver(held_chain(chain, {6: -0.8})).reversed
+        choice = choose_solver(held_chain(chain, {6: -0.8}))
+        # from the tool the held chain is a spherical wrist; where its other three axes are near
+        # (not at) a structured pair, auto runs the general elimination on it instead
+        assert choice.reversed or choice.name == 'general', choice.why
         for q in RNG.uniform(-np.pi, np.pi, (3, 7)):
             check_held(chain, q, 6)
 

@@ -34,20 +34,6 @@ from .makers_data import (
 POSES = 30  # per arm
 FK_CONFIGURATIONS = 25
 
-# held 7R chains near a structured family: auto solves them on an idealized copy and refines,
-# which loses branches of the true chain (the generating one among them) that the general
-# elimination finds; a complete method on the true chain is missing
-INCOMPLETE = {
-    'kuka_lbr_iiwa_14_r820.urdf': (
-        'iiwa14 R820 with joint 3 held: near-spherical (0.44 mm wrist offset), solved on an '
-        'idealized copy and refined, loses branches the general elimination finds'
-    ),
-    'kinova_gen3_7dof.urdf': (
-        'Gen3 with joint 3 held: near-spherical (0.175 mm wrist offsets, rpy 1.5708), solved on '
-        'an idealized copy and refined, loses branches the general elimination finds'
-    ),
-}
-
 # short arms that auto refuses today
 REFUSED = {
     'so101_new_calib.urdf': 'a 5-joint arm whose wrist roll is 3.7e-6 rad off perpendicular '
@@ -114,7 +100,7 @@ def _solutions(file):
     ]
 
 
-@pytest.mark.parametrize('maker', _marked(SOLVED, INCOMPLETE, AssertionError))
+@pytest.mark.parametrize('maker', SOLVED, ids=[m.file for m in SOLVED])
 def test_makers_arm_auto_returns_the_generating_configuration_and_exact_branches(maker):
     qs, sols = _solutions(maker.file)
     for q, (auto, _) in zip(qs, sols):
@@ -123,7 +109,7 @@ def test_makers_arm_auto_returns_the_generating_configuration_and_exact_branches
         assert contains(auto.q, q), f'the generating configuration {q.tolist()} is missing'
 
 
-@pytest.mark.parametrize('maker', _marked(SOLVED, INCOMPLETE, AssertionError))
+@pytest.mark.parametrize('maker', SOLVED, ids=[m.file for m in SOLVED])
 def test_makers_arm_auto_branch_set_equals_the_general_elimination(maker):
     qs, sols = _solutions(maker.file)
     for q, (auto, general) in zip(qs, sols):

@@ -5,7 +5,7 @@ The lecture's a1 = 0 example, random chains of every family, 6R arms with a sphe
 agreement with pieper, singular wrists and near-degenerate chains.
 """
 
-from ik_core import Chain, load_urdf, solve, solve_batch, UnsupportedChain
+from ik_core import Chain, choose_solver, load_urdf, solve, solve_batch, UnsupportedChain
 from ik_core.geometry import rodrigues
 from ik_core.model.families import classify_chain
 from ik_core.subproblems import pk2_two_axes, pk3_circle_sphere
@@ -222,14 +222,17 @@ def perturb_axis(chain, j, offset):
     )
 
 
-def test_near_degenerate_wrist_is_idealized_then_refined():
+def test_near_degenerate_wrist_is_solved_completely_on_the_true_chain():
     """
     Axis 5 of a PUMA misses the wrist point by 1e-4 m: no exact solver applies.
 
-    The branches are found on the idealized arm and polished on the true one to machine precision.
+    ``auto`` runs the general elimination on the true arm: every generating configuration is
+    found, to machine precision; ``paden_kahan`` asked for solves the idealized arm and polishes
+    its branches on the true one.
     """
     true = perturb_axis(load_urdf(URDF_DIR / 'puma560.urdf'), 4, 1e-4)
     assert classify_chain(true).name == 'unsupported'
+    assert choose_solver(true).name == 'general'
     found, residuals = 0, []
     qs = RNG.uniform(-np.pi, np.pi, (40, 6))
     # away from the wrist singularity
@@ -237,14 +240,14 @@ def test_near_degenerate_wrist_is_idealized_then_refined():
     for q in qs:
         T = true.fk(q)
         sol = solve(true, T)
-        assert sol.count >= 1
         # never a branch that misses by more than position_tolerance
         assert np.all(sol.residual <= 1e-6)
         assert np.all([np.allclose(true.fk(b), T, atol=1e-6) for b in sol.q])
         residuals.extend(sol.residual)
-        assert all('refined' in f for f in sol.flags)
         found += contains_config(sol.q, q, tol=1e-6)
-    assert found >= 38  # near a singular elbow the idealized branch may converge onto a neighbour
+        refined = solve(true, T, solver='paden_kahan')
+        assert refined.count >= 1 and all('refined' in f for f in refined.flags)
+    assert found == len(qs)
     assert np.median(residuals) < 1e-14
 
 

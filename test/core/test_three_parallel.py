@@ -7,7 +7,7 @@ the UR5e from its D–H, singular wrists and shoulders, the θ1 = ±π/2 and θ5
 refusals by the other solvers, and near-degenerate chains.
 """
 
-from ik_core import Chain, solve, solve_batch, UnsupportedChain
+from ik_core import Chain, choose_solver, solve, solve_batch, UnsupportedChain
 from ik_core.geometry import homogeneous, rodrigues
 from ik_core.model.families import classify_chain
 import numpy as np
@@ -279,8 +279,13 @@ def test_unreachable_pose_has_zero_branches_and_a_reason():
     assert sol.count == 0 and 'unreachable' in sol.reason
 
 
-def test_near_degenerate_ur_is_idealized_then_refined():
-    """A calibrated UR5e: axis 3 tilted by 1e-5 rad and axis 6 moved 1e-4 m off axis 5."""
+def test_near_degenerate_ur_is_solved_completely_on_the_true_chain():
+    """
+    A calibrated UR5e: axis 3 tilted by 1e-5 rad and axis 6 moved 1e-4 m off axis 5.
+
+    ``auto`` runs the general elimination on the true arm: every generating configuration is
+    found; ``paden_kahan`` asked for solves the idealized arm and refines.
+    """
     true = ur5e()
     axes, points = true.axes.copy(), true.points.copy()
     axes[2] = rodrigues(np.array([0.6, 0.0, 0.8]), 1e-5) @ axes[2]
@@ -289,6 +294,7 @@ def test_near_degenerate_ur_is_idealized_then_refined():
     )
     true = Chain(axes, points, true.home)
     assert classify_chain(true).name == 'unsupported'
+    assert choose_solver(true).name == 'general'
     found = 0
     qs = RNG.uniform(-np.pi, np.pi, (40, 6))
     qs[:, 4] = RNG.choice([-1, 1], 40) * RNG.uniform(0.4, np.pi - 0.4, 40)
@@ -296,9 +302,10 @@ def test_near_degenerate_ur_is_idealized_then_refined():
         T = true.fk(q)
         sol = solve(true, T, respect_limits=False)
         assert sol.count >= 1 and np.all(sol.residual <= 1e-6)
-        assert all('refined' in f for f in sol.flags)
         found += contains_config(sol.q, q, tol=1e-6)
-    assert found >= 38
+        refined = solve(true, T, respect_limits=False, solver='paden_kahan')
+        assert refined.count >= 1 and all('refined' in f for f in refined.flags)
+    assert found == len(qs)
 
 
 def test_skew_and_intersecting_solve_the_same_ur5e_when_axis_6_is_moved_along_its_normal():
