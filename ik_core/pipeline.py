@@ -335,14 +335,19 @@ class FamilyPipeline:
         self.pose = scope['_solve_pose']
         self.rows = scope['_stage_rows']
         self.candidates = kernel(copy(_candidates_rows))
+        self.announced = set()  # ids of the entry points announce has checked
 
     def announce(self, dispatcher):
         """
         Say that ``dispatcher`` (one of this family's entry points) compiles, if it will.
 
         It will when this process has not compiled or loaded it and the cache holds no entry of
-        it (:func:`~ik_core.numerics.jit.say_compiling`).
+        it (:func:`~ik_core.numerics.jit.say_compiling`).  Checked once per entry point: a later
+        call costs a set lookup.
         """
+        if id(dispatcher) in self.announced:
+            return
+        self.announced.add(id(dispatcher))
         seconds = COMPILE_SECONDS.get(self.family)
         if seconds and will_compile(finalize_check):
             seconds += SHARED_COMPILE_SECONDS
