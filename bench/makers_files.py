@@ -3,7 +3,8 @@ The makers' URDF files (urdf/makers/, docs/robots.md): what ``solver='auto'`` do
 
 Prints one markdown table row per file: the robot, its joints, the family and solver auto chooses,
 the route (exact: solved as it is; refined: solved on an idealized copy within the structure
-tolerance, then refined on the true chain; reversed: solved from tool to base), the median µs per
+tolerance, then refined on the true chain; reversed: solved from tool to base; virtual joints: a
+short arm solved as the arm with them appended), the median µs per
 ``solve`` call, the branches found by auto against the general elimination's on the same poses
 (summed), how often the generating configuration was among auto's branches, and the largest
 residual of auto's branches.  7R arms are solved with one joint held (test/core/makers_data.py
@@ -57,6 +58,8 @@ def _family(choice):
 
 def _route(choice):
     words = [w for w, on in (('reversed', choice.reversed), ('refined', choice.refine)) if on]
+    if choice.augmented:
+        words.append(f'{choice.augmented} virtual joints')
     return ', '.join(words) or 'exact'
 
 

@@ -19,6 +19,7 @@ from .branches import angle_distance, BatchSolution, finalize, REFINED, Solution
 from .errors import UnsupportedChain
 from .flags import DOUBLE_ROOT, joint_free_bit
 from .held_joints import end_hold, full_batch, full_solution, hold
+from .model.augmented import short_arm_rows
 from .pipeline import as_poses, candidates, Plan, reversed_candidates
 from .refine import refine_branches
 from .short_arms import (
@@ -34,6 +35,7 @@ from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE
 from .solvers.base import (
     batch_kind,
     beyond_reach,
+    Candidates,
     pose_check,
     reach_bound,
     TARGET_FAR,
@@ -66,6 +68,14 @@ def _run(
     kind, arr = validate_targets(targets, batch=batch) if kind is None else (kind, targets)
     choice = choose_solver(chain, solver, structure_tolerance)
     s = choice.solver
+    if choice.augmented:
+        if kind != s.target_kind(choice.chain):
+            raise UnsupportedChain(
+                'auto',
+                f'a {chain.n}-joint arm off the short-arm families takes '
+                f'{s.target_kind(choice.chain)} targets it reaches exactly, not a {kind}',
+            )
+        return _augmented(chain, arr, choice, respect_limits, position_tolerance, batch)
     if kind != s.target_kind(chain):
         raise UnsupportedChain(
             s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
@@ -78,6 +88,83 @@ def _run(
                                   position_tolerance)
         return out if batch else [out[0]]
     return _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch)
+
+
+def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
+    """
+    Solve a short arm on its augmented arm (``choice.chain``), keep the branches at zero virtual.
+
+    The augmented arm's branches without limits; those whose virtual joints are at zero
+    (:func:`~ik_core.model.augmented.short_arm_rows`; polished on the short arm where they are
+    not exactly) are finalized on the short arm (its limits, the FK check, 2π copies).
+    """
+    _, arr, bad = validate_target_rows(arr) if batch else (None, arr, {})
+    name = choice.solver.name
+    longer_solver = 'general' if choice.chain.n == 6 else 'auto'
+    virtual = sum(joint_free_bit(i) for i in range(chain.n, choice.chain.n))
+    good = np.setdiff1d(np.arange(arr.shape[0]), list(bad))
+    out = BatchSolution(
+        np.full((arr.shape[0], 0, chain.n), np.nan),
+        np.zeros(arr.shape[0], dtype=np.int64),
+        np.full((arr.shape[0], 0), np.nan),
+        np.zeros((arr.shape[0], 0), dtype=np.int64),
+        [''] * arr.shape[0],
+        name,
+    )
+    if good.size:
+        sub = arr[good]
+        longer = _run(
+            choice.chain,
+            sub,
+            longer_solver,
+            False,
+            position_tolerance,
+            DEFAULT_STRUCTURE_TOLERANCE,
+            True,
+            'pose' if sub.ndim == 3 else 'point',
+        )
+        q, keep, polish = short_arm_rows(longer.q, chain.n)
+        bits = np.where(keep, longer.flag_bits & ~virtual, 0)
+        if np.any(polish):
+            rows = np.flatnonzero(np.any(polish, axis=1))
+            near = np.where(polish[rows, :, None], q[rows], np.nan)
+            done = refine_branches(chain, near, sub[rows], iterations=VIRTUAL_POLISH_STEPS)
+            q[rows] = np.where(polish[rows, :, None], done, q[rows])
+        reasons = [
+            longer.reasons[i] or ('' if np.any(keep[i]) else VIRTUAL_WORDS)
+            for i in range(len(good))
+        ]
+        done = finalize(
+            chain,
+            sub,
+            Candidates(q, bits, reasons),
+            name,
+            respect_limits=respect_limits,
+            tolerance=position_tolerance,
+        )
+        K = done.q.shape[1]
+        out.q = np.full((arr.shape[0], K, chain.n), np.nan)
+        out.residual = np.full((arr.shape[0], K), np.nan)
+        out.flag_bits = np.zeros((arr.shape[0], K), dtype=np.int64)
+        out.q[good], out.residual[good] = done.q, done.residual
+        out.flag_bits[good] = done.flag_bits
+        out.count[good] = done.count
+        for j, i in enumerate(good.tolist()):
+            out.reasons[i] = done.reasons[j]
+    for i, reason in bad.items():
+        out.reasons[i] = reason
+    return out if batch else [out[0]]
+
+
+# Gauss–Newton steps on the short arm for a kept branch whose virtual joints are not within
+# VIRTUAL_EXACT of zero (within VIRTUAL_ZERO, it is that close to the short arm's branch:
+# quadratic convergence); a branch not converged by then keeps iterating (ik_core.refine)
+VIRTUAL_POLISH_STEPS = 3
+# the reason of a target the augmented arm reaches only with its virtual joints turned
+VIRTUAL_WORDS = (
+    'unreachable: this arm cannot take this pose (the arm with virtual joints reaches it only '
+    'with them turned)'
+)
 
 
 def _refine_singular_rows(chain, arr, kind, refined, out, respect_limits, position_tolerance):
@@ -439,7 +526,7 @@ def _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance
     ) and choice.singular is None
     plan = (
         None
-        if choice.refine
+        if choice.refine or choice.augmented
         else Plan(
             chain,
             s.kernel_plan(choice.chain),

@@ -44,7 +44,9 @@ class ChainCache:
       checked hold ``(held, remaining chain)``, oldest first
       (:func:`ik_core.held_joints.hold` keeps the last few);
     - ``end_holds``: ``(joint, solver, respect_limits, structure_tolerance)`` → the checked
-      :class:`~ik_core.held_joints.EndHold` of the first or last joint, for every held value.
+      :class:`~ik_core.held_joints.EndHold` of the first or last joint, for every held value;
+    - ``augmented``: a joint count → the arm with virtual joints up to it
+      (:func:`ik_core.model.augmented.augmented_chain`).
     """
 
     __slots__ = (
@@ -61,6 +63,7 @@ class ChainCache:
         'holdable',
         'single_plans',
         'end_holds',
+        'augmented',
         'held',
         'holds',
     )
@@ -69,7 +72,14 @@ class ChainCache:
         for name in self.__slots__:
             setattr(self, name, UNSET)
         for table in (
-            'models', 'plans', 'choices', 'idealized', 'holdable', 'single_plans', 'end_holds'
+            'models',
+            'plans',
+            'choices',
+            'idealized',
+            'holdable',
+            'single_plans',
+            'end_holds',
+            'augmented',
         ):
             setattr(self, table, {})
         self.held = OrderedDict()

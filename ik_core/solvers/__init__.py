@@ -22,6 +22,11 @@ Reversed chains: a 6R chain that no solver supports as given, but whose reversed
 columns reversed back into the chain's joint order and their flags renamed to its joint
 numbers, then checked by FK on the chain itself (:func:`reversed_candidates`).
 
+Short arms no family takes (a yaw–pitch–pitch–roll arm, a pan–tilt unit, a 5-joint arm a few
+microradians off its family): ``auto`` solves the arm with virtual joints appended
+(:mod:`ik_core.model.augmented`; ``augmented`` > 0, ``chain`` the longer arm) and keeps its
+branches with the virtual joints at zero.
+
 Chains of more than six joints are refused, naming the joints that may be held
 (:mod:`ik_core.solvers.redundancy`; ``fixed_joints`` of :func:`ik_core.solve`).
 """
@@ -36,6 +41,7 @@ from .general import GeneralSolver
 from .paden_kahan import PadenKahanSolver
 from .pieper import PieperSolver
 from ..errors import UnsupportedChain
+from ..model.augmented import augmented_chain
 from ..model.chain import Chain
 from ..model.families import classify_chain, idealize, UNSUPPORTED
 from ..model.reversal import reversed_chain
@@ -107,6 +113,8 @@ class SolverChoice:
     # solves its targets where the elimination finds a double root (points of a self-motion it
     # does not name) or no branch (ik_core.api._refine_singular_rows)
     singular: 'SolverChoice | None' = None
+    # ``chain`` is the short arm with this many virtual joints appended (ik_core.model.augmented)
+    augmented: int = 0
 
     @property
     def name(self):
@@ -233,6 +241,9 @@ def _choose(chain, solver, structure_tolerance):
                     )
     if solver != 'auto':
         raise UnsupportedChain(solver, refusals[0].split(': ', 1)[1])
+    augmented = _augmented_choice(chain, structure_tolerance, refusals)
+    if augmented is not None:
+        return augmented
     reason = SOLVERS['general'].support(chain)
     if reason is None:
         fam = classify_chain(chain)
@@ -243,6 +254,37 @@ def _choose(chain, solver, structure_tolerance):
         )
     refusals.append(f'general: {reason}')
     raise UnsupportedChain('auto', 'no solver supports this chain — ' + '; '.join(refusals))
+
+
+# the joints a short arm is augmented to, by its joint count: a pose for 4 and 5 joints (the
+# general elimination), a point for 2 (the 3R position solvers)
+AUGMENTED_JOINTS = {2: 3, 4: 6, 5: 6}
+
+
+def _augmented_choice(chain, structure_tolerance, refusals):
+    """
+    Return auto's choice for a short arm no family takes: its augmented arm's solver, or None.
+
+    :mod:`ik_core.model.augmented`: the arm with virtual joints appended, solved completely,
+    its branches with the virtual joints at zero kept.
+    """
+    joints = AUGMENTED_JOINTS.get(chain.n)
+    if joints is None:
+        return None
+    longer = augmented_chain(chain, joints)
+    try:
+        inner = choose_solver(longer, 'auto' if joints == 3 else 'general', structure_tolerance)
+    except UnsupportedChain:
+        return None
+    what = 'a pose' if joints == 6 else 'a point'
+    return SolverChoice(
+        inner.solver,
+        f'auto: {inner.name} on the arm with {joints - chain.n} virtual joints after its last '
+        f'({joints} joints for {what}), its branches with the virtual joints at zero; not '
+        + '; '.join(refusals),
+        longer,
+        augmented=joints - chain.n,
+    )
 
 
 # how a reversed choice reads: what is solved, and how its joints are numbered

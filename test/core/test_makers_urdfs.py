@@ -6,13 +6,14 @@ the default chain is the same arm, ending on the maker's tool frame.  For the 6R
 arms with one joint held, poses from the arm's own FK at random configurations over its whole
 joint range are solved by ``solver='auto'``: every branch reproduces the pose, the generating
 configuration is among them, and the set equals the general elimination's on the same pose.  The
-short arms (2–5 joints) are solved on their own FK poses too.  What does not hold yet is a strict
-xfail naming what is missing.
+short arms (2–5 joints) are solved on their own FK poses too (a 2-joint arm on its tool point):
+the yaw–pitch–pitch–roll arms, the pan–tilt unit and the arms a few microradians off their family
+on the arm with virtual joints appended (:mod:`ik_core.model.augmented`).
 """
 
 from functools import cache
 
-from ik_core import load_urdf, UnsupportedChain
+from ik_core import load_urdf
 import numpy as np
 import pytest
 import yourdfpy
@@ -33,36 +34,6 @@ from .makers_data import (
 
 POSES = 30  # per arm
 FK_CONFIGURATIONS = 25
-
-# short arms that auto refuses today
-REFUSED = {
-    'so101_new_calib.urdf': 'a 5-joint arm whose wrist roll is 3.7e-6 rad off perpendicular '
-    '(rpy 1.5708): refused, short arms must match their family to 1e-9 rad',
-    'kinova_mico_m1n4s200.urdf': 'a 4-joint yaw–pitch–pitch–roll arm: not a family of its own, '
-    'refused',
-    'kinova_jaco_j2n4s300.urdf': 'a 4-joint yaw–pitch–pitch–roll arm: not a family of its own, '
-    'refused',
-    'quanser_qarm.urdf': 'a 4-joint yaw–pitch–pitch–roll arm (axes 3, 4 2.9e-6 m apart): not a '
-    'family of its own, refused',
-    'rtb_al5d.urdf': 'base yaw 1.8e-9 rad off perpendicular to the pitch axes: refused, short '
-    'arms must match their family to 1e-9 rad',
-    'flir_ptu_d46.urdf': 'a 2R pan–tilt unit (intersecting axes): not planar, refused',
-}
-
-
-def _marked(makers, failing, raises):
-    return [
-        pytest.param(
-            m,
-            id=m.file,
-            marks=(
-                [pytest.mark.xfail(strict=True, raises=raises, reason=failing[m.file])]
-                if m.file in failing
-                else []
-            ),
-        )
-        for m in makers
-    ]
 
 
 @pytest.mark.parametrize('maker', MAKERS, ids=[m.file for m in MAKERS])
@@ -120,7 +91,7 @@ def test_makers_arm_auto_branch_set_equals_the_general_elimination(maker):
         assert len(extra) == 0, f'pose of {q.tolist()}: only auto finds {extra.tolist()}'
 
 
-@pytest.mark.parametrize('maker', _marked(SHORT, REFUSED, UnsupportedChain))
+@pytest.mark.parametrize('maker', SHORT, ids=[m.file for m in SHORT])
 def test_makers_short_arm_solves_its_own_fk_poses(maker):
     chain = load(maker)
     for q in random_configurations(chain, np.random.default_rng(5), 10):

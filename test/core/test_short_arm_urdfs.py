@@ -1,7 +1,7 @@
 """urdf/so101.urdf, urdf/px100.urdf: written by tools/, FK as yourdfpy and the makers' numbers."""
 
 
-from ik_core import load_urdf, solve, UnsupportedChain
+from ik_core import choose_solver, load_urdf, solve, UnsupportedChain
 from ik_core.geometry import xyz_fixed_to_matrix
 from ik_core.model.families import classify_chain, YAW_PITCH_4, YAW_PITCH_5
 import numpy as np
@@ -117,24 +117,19 @@ def _published_so101_urdf(gen):
     return ''.join(parts)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason='a short arm a few microradians off its family (the '
-    "maker's rounded rpy) is not idealized and refined: idealize() knows parallel "
-    'and intersecting pairs, not the perpendicular yaw and roll axes, and '
-    'refine_branches polishes whole poses, not the attitude these arms control',
-)
-def test_so101_from_the_makers_rounded_numbers_is_solved_on_its_idealized_family():
+def test_so101_from_the_makers_rounded_numbers_is_solved_on_the_arm_with_a_virtual_joint():
     chain = load_urdf(_published_so101_urdf(_generator('generate_so101_urdf')))
     q = np.array([0.3, -0.4, 0.5, 0.6, -0.7])
     sol = solve(chain, chain.fk(q))
     assert any(np.allclose(b, q, atol=1e-6) for b in sol.q)
 
 
-def test_the_makers_rounded_so101_is_refused_with_the_rounding_named():
+def test_the_makers_rounded_so101_says_why_its_family_does_not_take_it():
     chain = load_urdf(_published_so101_urdf(_generator('generate_so101_urdf')))
-    with pytest.raises(UnsupportedChain) as e:
-        solve(chain, chain.fk(np.array([0.3, -0.4, 0.5, 0.6, -0.7])))
-    why = str(e.value)
+    choice = choose_solver(chain)
+    assert choice.augmented == 1 and choice.name == 'general'
+    why = choice.why
     assert 'axis 5 is not perpendicular' in why and '3.7e-06 rad off' in why
     assert '1.5708 for π/2' in why and 'full precision' in why
+    with pytest.raises(UnsupportedChain, match='1.5708 for π/2'):
+        solve(chain, chain.fk(np.array([0.3, -0.4, 0.5, 0.6, -0.7])), solver='paden_kahan')

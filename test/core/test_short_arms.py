@@ -7,6 +7,7 @@ case with its flag; the targets (ArmTarget, poses, points) and ``partial_pose``.
 """
 
 from ik_core import ArmTarget, Chain, load_urdf, solve, solve_batch, UnsupportedChain
+from ik_core.geometry import homogeneous, rodrigues
 from ik_core.model.families import (
     classify_chain,
     PLANAR_2R,
@@ -284,7 +285,7 @@ def test_batch_bad_rows_keep_their_reasons():
     assert 'rigid' in out.reasons[1] and 'NaN' in out.reasons[2]
 
 
-def test_structures_outside_the_families_are_refused_with_the_reason():
+def test_structures_outside_the_families_are_solved_on_the_arm_with_virtual_joints():
     tilted = Chain(
         np.array(
             [
@@ -299,11 +300,24 @@ def test_structures_outside_the_families_are_refused_with_the_reason():
     )
     fam = classify_chain(tilted)
     assert fam.name == UNSUPPORTED and 'not perpendicular' in fam.reason
-    with pytest.raises(UnsupportedChain, match='not perpendicular'):
-        solve(tilted, np.eye(4))
-    skew = Chain(np.array([[0, 0, 1.0], [1.0, 0, 0]]), np.zeros((2, 3)), np.eye(4))
-    with pytest.raises(UnsupportedChain, match='not planar'):
-        solve(skew, np.zeros(3))
+    choice = choose_solver(tilted)
+    assert choice.augmented == 2 and 'not perpendicular' in choice.why
+    for q in RNG.uniform(-np.pi, np.pi, (5, 4)):
+        sol = solve(tilted, tilted.fk(q), respect_limits=False)
+        assert contains_config(sol.q, q) and np.all(sol.residual <= 1e-9)
+    turned = tilted.fk(q) @ homogeneous(rodrigues(np.array([0.0, 1.0, 0.0]), 0.3), np.zeros(3))
+    sol = solve(tilted, turned, respect_limits=False)  # a pose this arm cannot take
+    assert sol.count == 0 and 'unreachable' in sol.reason
+    # a pan–tilt unit with skew axes (1 cm apart) and its tool point
+    skew = Chain(
+        np.array([[0, 0, 1.0], [1.0, 0, 0]]),
+        np.array([[0, 0, 0], [0, 0.01, 0.1]]),
+        homogeneous(np.eye(3), np.array([0.05, 0.2, 0.15])),
+    )
+    assert choose_solver(skew).augmented == 1
+    for q in RNG.uniform(-np.pi, np.pi, (5, 2)):
+        sol = solve(skew, skew.fk_position(q), respect_limits=False)
+        assert contains_config(sol.q, q) and np.all(sol.residual <= 1e-9)
 
 
 def test_prismatic_joint_is_refused_naming_scara(tmp_path):
