@@ -149,6 +149,9 @@ def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
         out.q[good], out.residual[good] = done.q, done.residual
         out.flag_bits[good] = done.flag_bits
         out.count[good] = done.count
+        if done.copies_left_out is not None:
+            out.copies_left_out = np.zeros(arr.shape[0], dtype=np.int64)
+            out.copies_left_out[good] = done.copies_left_out
         for j, i in enumerate(good.tolist()):
             out.reasons[i] = done.reasons[j]
     for i, reason in bad.items():
@@ -317,6 +320,9 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
         )
         for j, i in enumerate(idx.tolist()):
             out.reasons[i] = near.reasons[j]
+        if near.copies_left_out is not None:
+            out.copies_left_out = np.zeros(N, dtype=np.int64)
+            out.copies_left_out[idx] = near.copies_left_out
     return out if batch else [out[0]]
 
 

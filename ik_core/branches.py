@@ -70,6 +70,7 @@ from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
 from .model.poe_kernel import fk_residual, poe_frame, poe_point  # noqa: F401
 from .numerics.jit import batch_kernel, kernel, prange
 from .solvers.base import Candidates  # noqa: F401 (re-exported)
+from .turn_copies import kernel_limit_mode, within_bound
 
 MERGE_TOL = 1e-6
 # branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
@@ -127,9 +128,29 @@ class Solution:
     ``solver`` the solver that produced them; ``joint_names`` the chain's.
     """
 
-    __slots__ = ('q', 'residual', '_bits', '_flags', '_reason', 'solver', 'joint_names', 'offset')
+    __slots__ = (
+        'q',
+        'residual',
+        '_bits',
+        '_flags',
+        '_reason',
+        'solver',
+        'joint_names',
+        'offset',
+        'copies_left_out',
+    )
 
-    def __init__(self, q, residual, flag_bits, reason, solver, joint_names=None, offset=None):
+    def __init__(
+        self,
+        q,
+        residual,
+        flag_bits,
+        reason,
+        solver,
+        joint_names=None,
+        offset=None,
+        copies_left_out=0,
+    ):
         self.q = q
         self.residual = residual
         self._bits = flag_bits
@@ -138,6 +159,8 @@ class Solution:
         self.solver = solver
         self.joint_names = [] if joint_names is None else joint_names
         self.offset = offset  # (k, 2) arms with < 6 joints: see ik_core.short_arms
+        # 2π copies beyond ik_core.turn_copies.MAX_BRANCHES rows, not returned
+        self.copies_left_out = int(copies_left_out)
 
     @property
     def flag_bits(self) -> np.ndarray:
@@ -168,7 +191,7 @@ class Solution:
         return (
             Solution,
             (self.q, self.residual, self._bits, self.reason, self.solver, self.joint_names,
-             self.offset),
+             self.offset, self.copies_left_out),
         )
 
     @property
@@ -210,6 +233,8 @@ class BatchSolution:
     reasons: list
     solver: str
     offset: np.ndarray | None = None  # (N, K, 2) arms with < 6 joints: see ik_core.short_arms
+    # (N,) 2π copies beyond ik_core.turn_copies.MAX_BRANCHES rows, not returned (None: none)
+    copies_left_out: np.ndarray | None = None
 
     @property
     def flags(self):
@@ -228,6 +253,7 @@ class BatchSolution:
             self.reasons[i],
             self.solver,
             offset=None if self.offset is None else self.offset[i, :k].copy(),
+            copies_left_out=0 if self.copies_left_out is None else self.copies_left_out[i],
         )
 
     def __len__(self):
@@ -653,6 +679,7 @@ def finalize(
     q = np.ascontiguousarray(cand.q, dtype=np.float64)
     bits = np.ascontiguousarray(cand.flags, dtype=np.int64)
     N = q.shape[0]
+    mode, bounded = kernel_limit_mode(a, respect_limits, q.shape[1])
     targets = np.asarray(targets, dtype=np.float64)
     # the FK check's mode (CHECK_*): a pose target's is the family plan's when it names one
     is_pose = CHECK_POSE if targets.ndim == 3 else CHECK_POINT
@@ -669,19 +696,21 @@ def finalize(
         a.points,
         a.home,
         a.limits,
-        a.limit_mode(respect_limits),
+        mode,
         poses,
         is_pose,
         q,
         bits,
         tolerance,
     )
+    q_out, r_out, b_out, count, left_out = within_bound(a.limits, q_out, r_out, b_out, count,
+                                                        bounded)
     reasons = [''] * N
     for t in np.flatnonzero(count == 0).tolist():
         reasons[t] = no_branch_reason(
             status[t], n_unique[t], cand.reasons[t], n_finite[t], best[t], tolerance
         )
-    return BatchSolution(q_out, count, r_out, b_out, reasons, solver)
+    return BatchSolution(q_out, count, r_out, b_out, reasons, solver, copies_left_out=left_out)
 
 
 def no_branch_reason(status, n_unique, solver_reason, n_finite, best, tolerance):

@@ -34,6 +34,7 @@ from .cli_angles import (
 )
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import choose_solver, SOLVERS
+from .turn_copies import copies_left_out_words
 
 
 def add_target_arguments(parser):
@@ -185,6 +186,8 @@ def format_solution(chain, sol, why, unit=None):
     lines.append(
         f'{sol.count} branches ({unit.word}; residual in m, for poses the larger of m and rad):'
     )
+    if sol.copies_left_out:
+        lines.append(copies_left_out_words(sol.copies_left_out))
     head = (
         '  #  ' + ''.join(f'{name:>12}' for name in chain.joint_names) + '    residual      flags'
     )

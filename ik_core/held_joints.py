@@ -175,6 +175,7 @@ def full_solution(chain, held, sol: Solution) -> Solution:
         sol.solver,
         list(chain.joint_names),
         sol.offset,
+        sol.copies_left_out,
     )
 
 
@@ -188,5 +189,11 @@ def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
     for i, v in held.items():
         q[:, :, i] = np.where(rows, v, np.nan)
     return BatchSolution(
-        q, bat.count, bat.residual, remap_joint_flags(bat.flag_bits, free), bat.reasons, bat.solver
+        q,
+        bat.count,
+        bat.residual,
+        remap_joint_flags(bat.flag_bits, free),
+        bat.reasons,
+        bat.solver,
+        copies_left_out=bat.copies_left_out,
     )

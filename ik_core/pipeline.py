@@ -76,6 +76,7 @@ from .solvers.base import (
     target_words,
 )
 from .solvers.registry import FAMILY_IDS, FAMILY_KERNELS, FAMILY_NAMES, JOINTS
+from .turn_copies import kernel_limit_mode, MAX_BRANCHES, within_bound
 
 HEADER = 8
 # seconds a family's kernels take to compile, for the announcement of a compile: measured by
@@ -387,6 +388,8 @@ class Plan:
         'direct',
         'reach',
         'r1',
+        'bounded',
+        'limits',
     )
 
     def __init__(
@@ -402,7 +405,8 @@ class Plan:
     ):
         a = chain.arrays
         n = JOINTS[kernel_plan.code]
-        mode = a.limit_mode(respect_limits)
+        mode, self.bounded = kernel_limit_mode(a, respect_limits, kernel_plan.rows)
+        self.limits = a.limits
         rows_out = kernel_plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
         self.reach = reach_bound(chain)
         far = FAR_FACTOR * self.reach + tolerance
@@ -464,14 +468,20 @@ class Plan:
             return None
         n, R = self.n, self.rows_out
         if count > 0:
-            return Solution(
-                out[HEADER:HEADER + count * n].reshape(count, n),
-                out[HEADER + R * n:HEADER + R * n + count],
-                out[HEADER + R * (n + 1):HEADER + R * (n + 1) + count],
-                '',
-                self.solver,
-                list(self.joint_names),
-            )
+            q = out[HEADER:HEADER + count * n].reshape(count, n)
+            res = out[HEADER + R * n:HEADER + R * n + count]
+            bits = out[HEADER + R * (n + 1):HEADER + R * (n + 1) + count]
+            left = 0
+            if self.bounded or count > MAX_BRANCHES:
+                q, res, bits, kept, left = within_bound(
+                    self.limits, q[None], res[None], bits[None].astype(np.int64),
+                    np.array([count]), self.bounded,
+                )
+                m = int(kept[0])
+                q, res, bits = q[0, :m], res[0, :m], bits[0, :m]
+                left = 0 if left is None else left[0]
+            return Solution(q, res, bits, '', self.solver, list(self.joint_names),
+                            copies_left_out=left)
         codes = out[:HEADER].tolist()
         return Solution(
             np.empty((0, n)),
@@ -502,11 +512,12 @@ class Plan:
         res = np.full((N, K), np.nan)
         flags = np.zeros((N, K), dtype=np.int64)
         run_in_chunks(N, expand_rows, self.blob, uq, ures, uflags, head, count, q, res, flags)
+        q, res, flags, count, left = within_bound(self.limits, q, res, flags, count, self.bounded)
         reasons = [''] * N
         for t in np.flatnonzero(count == 0).tolist():
             row = poses[t, :3, 3] if not self.is_pose else poses[t]
             reasons[t] = self.reason(head[t].tolist(), row)
-        return BatchSolution(q, count, res, flags, reasons, self.solver)
+        return BatchSolution(q, count, res, flags, reasons, self.solver, copies_left_out=left)
 
     def reason(self, codes, target):
         """Word why ``target`` has no branch, from the :data:`HEADER` numbers the kernel wrote."""

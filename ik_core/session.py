@@ -72,6 +72,7 @@ from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
 from .solvers.base import validate_tolerances
 from .solvers.redundancy import hold_refusal, holdable_words, PROBE_VALUES
 from .text import REASON_LIMIT, shorten, shorten_all
+from .turn_copies import copies_left_out_words
 
 _TWO_PI = 2.0 * math.pi
 
@@ -808,6 +809,9 @@ class IkSession:
             if self.singular_policy == 'reject':
                 return self._fail(msg + "; singular_policy is 'reject'", target, us)
             warning = msg + '; publishing the documented representatives'
+        if sol.copies_left_out:
+            note = copies_left_out_words(sol.copies_left_out)
+            warning = f'{warning}; {note}' if warning else note
         ref = self._reference_list()
         # many branches (joints that turn more than once): one vectorized distance
         if sol.count > 32:
