@@ -132,18 +132,32 @@ def closest_points_of_lines(p1, h1, p2, h2, parallel_tol=1e-12):
         s = ((p2 - p1) × h2) · n / |n|²,   t = ((p2 - p1) × h1) · n / |n|²
 
     For parallel lines (``|n|² < parallel_tol``) the normal through ``p1`` is
-    returned.  Returns ``(c1, c2, parallel)``.
+    returned.  Returns ``(c1, c2, parallel)``.  In Python floats: the structure tests call this
+    for every pair of axes of every chain (each held value of a 7-joint arm makes one), where
+    numpy's per-call cost on 3-vectors is most of the time.
     """
-    n = np.cross(h1, h2)
-    nn = float(n @ n)
-    w = p2 - p1
+    p1, h1, p2, h2 = (np.asarray(v, dtype=float) for v in (p1, h1, p2, h2))
+    a, b = h1.tolist(), h2.tolist()
+    n = _cross3(a, b)
+    nn = _dot3(n, n)
+    w = (p2 - p1).tolist()
     if nn < parallel_tol:
         c1 = np.array(p1, dtype=float)
-        c2 = p2 + float((p1 - p2) @ h2) * h2
+        c2 = p2 + _dot3((p1 - p2).tolist(), b) * h2
         return c1, c2, True
-    s = float(np.cross(w, h2) @ n) / nn
-    t = float(np.cross(w, h1) @ n) / nn
+    s = _dot3(_cross3(w, b), n) / nn
+    t = _dot3(_cross3(w, a), n) / nn
     return p1 + s * h1, p2 + t * h2, False
+
+
+def _cross3(a, b):
+    """Return ``a × b`` of two 3-sequences of floats, as a tuple."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot3(a, b):
+    """Return ``a · b`` of two 3-sequences of floats."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 class Chain:
@@ -462,10 +476,12 @@ class Chain:
         tol = 1e-9 * self.scale if tol is None else tol
         hi, hj = self.axes[i], self.axes[j]
         pi, pj = self.points[i], self.points[j]
-        sin_angle = float(np.linalg.norm(np.cross(hi, hj)))
-        angle = float(np.arcsin(min(sin_angle, 1.0)))
+        n = _cross3(hi.tolist(), hj.tolist())
+        sin_angle = math.sqrt(_dot3(n, n))
+        angle = math.asin(min(sin_angle, 1.0))
         ci, cj, parallel = closest_points_of_lines(pi, hi, pj, hj, parallel_tol=angle_tol**2)
-        dist = float(np.linalg.norm(cj - ci))
+        d = (cj - ci).tolist()
+        dist = math.sqrt(_dot3(d, d))
         if parallel:
             kind = 'coincident' if dist < tol else 'parallel'
         else:
