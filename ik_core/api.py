@@ -128,7 +128,9 @@ def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
         if np.any(polish):
             rows = np.flatnonzero(np.any(polish, axis=1))
             near = np.where(polish[rows, :, None], q[rows], np.nan)
-            done = refine_branches(chain, near, sub[rows], iterations=VIRTUAL_POLISH_STEPS)
+            done = refine_branches(
+                chain, near, sub[rows], VIRTUAL_POLISH_STEPS, VIRTUAL_POLISH_MAX_STEPS
+            )
             q[rows] = np.where(polish[rows, :, None], done, q[rows])
         reasons = [
             longer.reasons[i] or ('' if np.any(keep[i]) else VIRTUAL_WORDS)
@@ -161,8 +163,11 @@ def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
 
 # Gauss–Newton steps on the short arm for a kept branch whose virtual joints are not within
 # VIRTUAL_EXACT of zero (within VIRTUAL_ZERO, it is that close to the short arm's branch:
-# quadratic convergence); a branch not converged by then keeps iterating (ik_core.refine)
+# quadratic convergence); one not converged by VIRTUAL_POLISH_MAX_STEPS is not a branch of the
+# short arm (an arm 1e-9 rad off its family has near-branches, where its family has branches,
+# that miss the target by about that much and never converge) and is dropped
 VIRTUAL_POLISH_STEPS = 3
+VIRTUAL_POLISH_MAX_STEPS = 8
 # the reason of a target the augmented arm reaches only with its virtual joints turned
 VIRTUAL_WORDS = (
     'unreachable: this arm cannot take this pose (the arm with virtual joints reaches it only '

@@ -101,8 +101,15 @@ def _pose_error(chain, x, tgt, pose_target):
     return J[:, :3], tgt - pose[:, :3, 3]
 
 
-def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
-    """Gauss–Newton polish of candidates ``q`` (N, K, n) toward ``targets`` (N, 3) or (N, 4, 4)."""
+def refine_branches(
+    chain, q, targets, iterations=REFINE_ITERATIONS, max_iterations=REFINE_MAX_ITERATIONS
+):
+    """
+    Gauss–Newton polish of candidates ``q`` (N, K, n) toward ``targets`` (N, 3) or (N, 4, 4).
+
+    ``iterations`` steps for every candidate, then up to ``max_iterations`` in all for those not
+    converged; still :data:`UNCONVERGED` off by then, a candidate is dropped (NaN).
+    """
     N, K, n = q.shape
     flat = q.reshape(N * K, n).copy()
     ok = np.all(np.isfinite(flat), axis=1)
@@ -112,7 +119,7 @@ def refine_branches(chain, q, targets, iterations=REFINE_ITERATIONS):
     x = flat[ok]
     pose_target = tgt.ndim == 3
     active = np.arange(x.shape[0])  # the rows still iterating
-    for it in range(max(iterations, REFINE_MAX_ITERATIONS)):
+    for it in range(max(iterations, max_iterations)):
         J, err = _pose_error(chain, x[active], tgt[active], pose_target)
         if it >= iterations:  # past the common budget: only the rows not converged
             going = np.max(np.abs(err), axis=1) >= 1e-12 * chain.scale
