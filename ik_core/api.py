@@ -18,8 +18,9 @@ import numpy as np
 from .branches import angle_distance, BatchSolution, finalize, REFINED, Solution
 from .errors import UnsupportedChain
 from .flags import DOUBLE_ROOT, joint_free_bit
-from .held_joints import end_hold, full_batch, full_solution, hold
+from .held_joints import end_hold, full_batch, full_solution, held_columns, hold
 from .model.augmented import short_arm_rows
+from .model.chain import LIMIT_TOLERANCE
 from .pipeline import as_poses, candidates, Plan, reversed_candidates
 from .refine import refine_branches
 from .short_arms import (
@@ -103,14 +104,7 @@ def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
     longer_solver = 'general' if choice.chain.n == 6 else 'auto'
     virtual = sum(joint_free_bit(i) for i in range(chain.n, choice.chain.n))
     good = np.setdiff1d(np.arange(arr.shape[0]), list(bad))
-    out = BatchSolution(
-        np.full((arr.shape[0], 0, chain.n), np.nan),
-        np.zeros(arr.shape[0], dtype=np.int64),
-        np.full((arr.shape[0], 0), np.nan),
-        np.zeros((arr.shape[0], 0), dtype=np.int64),
-        [''] * arr.shape[0],
-        name,
-    )
+    out = BatchSolution.empty(arr.shape[0], chain.n, name)
     if good.size:
         sub = arr[good]
         longer = _run(
@@ -136,26 +130,17 @@ def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
             longer.reasons[i] or ('' if np.any(keep[i]) else VIRTUAL_WORDS)
             for i in range(len(good))
         ]
-        done = finalize(
-            chain,
-            sub,
-            Candidates(q, bits, reasons),
-            name,
-            respect_limits=respect_limits,
-            tolerance=position_tolerance,
+        out.put_rows(
+            good,
+            finalize(
+                chain,
+                sub,
+                Candidates(q, bits, reasons),
+                name,
+                respect_limits=respect_limits,
+                tolerance=position_tolerance,
+            ),
         )
-        K = done.q.shape[1]
-        out.q = np.full((arr.shape[0], K, chain.n), np.nan)
-        out.residual = np.full((arr.shape[0], K), np.nan)
-        out.flag_bits = np.zeros((arr.shape[0], K), dtype=np.int64)
-        out.q[good], out.residual[good] = done.q, done.residual
-        out.flag_bits[good] = done.flag_bits
-        out.count[good] = done.count
-        if done.copies_left_out is not None:
-            out.copies_left_out = np.zeros(arr.shape[0], dtype=np.int64)
-            out.copies_left_out[good] = done.copies_left_out
-        for j, i in enumerate(good.tolist()):
-            out.reasons[i] = done.reasons[j]
     for i, reason in bad.items():
         out.reasons[i] = reason
     return out if batch else [out[0]]
@@ -298,36 +283,12 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
     the other rows by ``run_near``.
     """
     mask, dist = far
-    N, n = arr.shape[0], chain.n
-    out = BatchSolution(
-        np.full((N, 0, n), np.nan),
-        np.zeros(N, dtype=np.int64),
-        np.full((N, 0), np.nan),
-        np.zeros((N, 0), dtype=np.int64),
-        [''] * N,
-        solver_name,
-    )
+    out = BatchSolution.empty(arr.shape[0], chain.n, solver_name)
     if dist is not None:
         for i in np.flatnonzero(mask).tolist():
             out.reasons[i] = target_words(TARGET_FAR, arr[i], chain.points[0], reach_bound(chain))
     if not np.all(mask):
-        near = run_near(arr[~mask])
-        K = near.q.shape[1]
-        out.q = np.full((N, K, n), np.nan)
-        out.residual = np.full((N, K), np.nan)
-        out.flag_bits = np.zeros((N, K), dtype=np.int64)
-        idx = np.flatnonzero(~mask)
-        out.q[idx], out.residual[idx], out.flag_bits[idx], out.count[idx] = (
-            near.q,
-            near.residual,
-            near.flag_bits,
-            near.count,
-        )
-        for j, i in enumerate(idx.tolist()):
-            out.reasons[i] = near.reasons[j]
-        if near.copies_left_out is not None:
-            out.copies_left_out = np.zeros(N, dtype=np.int64)
-            out.copies_left_out[idx] = near.copies_left_out
+        out.put_rows(np.flatnonzero(~mask), run_near(arr[~mask]))
     return out if batch else [out[0]]
 
 
@@ -595,7 +556,10 @@ def solve_batch(
     fixed_joints : dict, optional
         {joint name or 0-based index: radians}: hold those joints and solve the joints that
         remain (a 7-joint arm: hold one, six remain and take poses); the branches are full
-        vectors with the held joints at their values, the same for every target.
+        vectors with the held joints at their values.  A value is one number for every target
+        or an array of one per target (N,): the first or last joint held that way moves each
+        pose by its own value and solves the batch at once; other joints are solved in groups
+        of equal values.
     strict : bool
         Raise ``ValueError`` for the first row that cannot be solved, as :func:`solve` does.
 
@@ -615,6 +579,19 @@ def solve_batch(
 
     """
     validate_tolerances(position_tolerance, structure_tolerance)
+    columns = held_columns(fixed_joints, targets)
+    if columns is not None:
+        return _solve_batch_held_columns(
+            chain,
+            targets,
+            columns,
+            solver,
+            respect_limits,
+            position_tolerance,
+            structure_tolerance,
+            strict,
+            partial_pose,
+        )
     if fixed_joints:
         end = end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
         poses = np.asarray(targets, dtype=np.float64) if end is not None else None
@@ -668,6 +645,80 @@ def solve_batch(
     return _solve_batch(
         chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
     )
+
+
+def _solve_batch_held_columns(
+    chain,
+    targets,
+    columns,
+    solver,
+    respect_limits,
+    position_tolerance,
+    structure_tolerance,
+    strict,
+    partial_pose,
+):
+    """
+    :func:`solve_batch` with a held value per target (``columns``: {joint key: (N,) radians}).
+
+    One joint, the first or last, and pose targets: each pose moved by its own held value
+    (:class:`~ik_core.held_joints.EndHold`) and the batch solved once on the remaining chain.
+    Otherwise the targets are solved in groups of equal held values.  A group whose values
+    :func:`solve_batch` refuses (outside the joint's limits) gets no branch and that reason,
+    unless ``strict``.
+    """
+    arr = np.asarray(targets, dtype=np.float64)
+    keys = list(columns)
+    values = np.stack([columns[k] for k in keys], axis=1)  # (N, held joints)
+    if len(keys) == 1 and arr.ndim == 3 and arr.shape[1:] == (4, 4) and len(arr):
+        end = end_hold(chain, {keys[0]: float(values[0, 0])}, solver, False, structure_tolerance)
+        if end is not None:
+            held, eh = end
+            joint = eh.joint
+            lo, hi = chain.limits[joint].tolist()
+            column = values[:, 0]
+            inside = (column >= lo - LIMIT_TOLERANCE) & (column <= hi + LIMIT_TOLERANCE)
+            if not respect_limits or np.all(inside):
+                bad = {} if strict else validate_target_rows(arr)[2]
+                if strict:
+                    validate_targets(arr, batch=True)
+                moved = eh.targets(values[:, 0], np.ascontiguousarray(arr))
+                out = _solve_batch(
+                    eh.sub,
+                    moved,
+                    solver,
+                    respect_limits,
+                    position_tolerance,
+                    structure_tolerance,
+                    strict,
+                )
+                for i, reason in bad.items():  # worded with the given values, not the moved ones
+                    out.reasons[i] = reason
+                return full_batch(chain, {joint: values[:, 0]}, out)
+    groups, which = np.unique(values, axis=0, return_inverse=True)
+    out = BatchSolution.empty(len(arr), chain.n, solver)
+    for g, held in enumerate(groups.tolist()):
+        rows = np.flatnonzero(which.ravel() == g)
+        try:
+            part = solve_batch(
+                chain,
+                arr[rows],
+                solver,
+                respect_limits,
+                position_tolerance,
+                structure_tolerance,
+                strict,
+                partial_pose,
+                dict(zip(keys, held)),
+            )
+        except (ValueError, UnsupportedChain) as e:
+            if strict:
+                raise
+            part = BatchSolution.empty(len(rows), chain.n, solver)
+            part.reasons = [str(e)] * len(rows)
+        out.solver = part.solver
+        out.put_rows(rows, part)
+    return out
 
 
 def _solve_batch(

@@ -259,6 +259,56 @@ class BatchSolution:
     def __len__(self):
         return self.count.shape[0]
 
+    @classmethod
+    def empty(cls, N, n, solver):
+        """Return N targets without branches (their reasons ''), for :meth:`put_rows`."""
+        return cls(
+            np.full((N, 0, n), np.nan),
+            np.zeros(N, dtype=np.int64),
+            np.full((N, 0), np.nan),
+            np.zeros((N, 0), dtype=np.int64),
+            [''] * N,
+            solver,
+        )
+
+    def put_rows(self, rows, other):
+        """
+        Set targets ``rows`` (indices) to those of ``other``, a BatchSolution of ``len(rows)``.
+
+        The branch axis widens to the wider of the two (NaN-padded); offsets and copies left out
+        come along when ``other`` has them.
+        """
+        rows = np.asarray(rows, dtype=np.int64)
+        N, K, n = self.q.shape
+        width = max(K, other.q.shape[1])
+        if width > K:
+            pad = width - K
+            self.q = np.concatenate([self.q, np.full((N, pad, n), np.nan)], axis=1)
+            self.residual = np.concatenate([self.residual, np.full((N, pad), np.nan)], axis=1)
+            self.flag_bits = np.concatenate(
+                [self.flag_bits, np.zeros((N, pad), dtype=np.int64)], axis=1
+            )
+            if self.offset is not None:
+                self.offset = np.concatenate([self.offset, np.full((N, pad, 2), np.nan)], axis=1)
+        k = other.q.shape[1]
+        self.q[rows] = np.nan
+        self.residual[rows] = np.nan
+        self.flag_bits[rows] = 0
+        self.q[rows, :k], self.residual[rows, :k] = other.q, other.residual
+        self.flag_bits[rows, :k] = other.flag_bits
+        self.count[rows] = other.count
+        if other.offset is not None:
+            if self.offset is None:
+                self.offset = np.full((N, width, 2), np.nan)
+            self.offset[rows] = np.nan
+            self.offset[rows, :k] = other.offset
+        if other.copies_left_out is not None:
+            if self.copies_left_out is None:
+                self.copies_left_out = np.zeros(N, dtype=np.int64)
+            self.copies_left_out[rows] = other.copies_left_out
+        for j, i in enumerate(rows.tolist()):
+            self.reasons[i] = other.reasons[j]
+
 
 def rotation_angle(R):
     """Angle of rotation matrices (M, 3, 3), accurate near 0 (atan2, not arccos of the trace)."""

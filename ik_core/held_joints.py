@@ -35,6 +35,7 @@ from .model.held import (
 )
 from .solvers import choose_solver
 from .solvers.redundancy import degenerate_6r, holdable_words
+from .text import shorten
 
 
 class EndHold:
@@ -61,11 +62,46 @@ class EndHold:
         return out
 
     def targets(self, value, poses):
-        """:meth:`target` for every pose of ``poses`` (N, 4, 4)."""
+        """:meth:`target` for every pose of ``poses`` (N, 4, 4); ``value`` one or (N,)."""
         out = np.empty_like(poses)
+        values = np.broadcast_to(np.asarray(value, dtype=np.float64), (poses.shape[0],))
         for i in range(poses.shape[0]):
-            end_held_target(self.consts, self.first, value, poses[i], out[i])
+            end_held_target(self.consts, self.first, float(values[i]), poses[i], out[i])
         return out
+
+
+def held_columns(fixed_joints, targets):
+    """
+    Return ``fixed_joints`` as {key: (N,) radians} when a value is one per target, else None.
+
+    ``targets`` the batch (its first axis N).  ``ValueError`` naming the key for an array of
+    another length or of values that are not finite.
+    """
+    if not hasattr(fixed_joints, 'items') or not any(
+        np.ndim(v) > 0 for v in fixed_joints.values()
+    ):
+        return None
+    N = np.shape(targets)[0] if np.ndim(targets) else 0
+    out = {}
+    for key, value in fixed_joints.items():
+        try:
+            column = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f'fixed_joints: the value of {key!r} must be radians, one number or one per '
+                f'target, got {shorten(value)}'
+            ) from None
+        if column.ndim == 0:
+            column = np.full(N, float(column))
+        if column.shape != (N,):
+            raise ValueError(
+                f'fixed_joints: the values of {key!r} must be one number or one per target '
+                f'({N}), got shape {column.shape}'
+            )
+        if not np.all(np.isfinite(column)):
+            raise ValueError(f'fixed_joints: the values of {key!r} must be finite')
+        out[key] = column
+    return out
 
 
 def end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
@@ -186,8 +222,8 @@ def full_batch(chain, held, bat: BatchSolution) -> BatchSolution:
     q = np.full((N, K, chain.n), np.nan)
     q[:, :, free] = bat.q
     rows = np.arange(K)[None, :] < bat.count[:, None]
-    for i, v in held.items():
-        q[:, :, i] = np.where(rows, v, np.nan)
+    for i, v in held.items():  # one value, or one per target (N,)
+        q[:, :, i] = np.where(rows, np.reshape(v, (-1, 1)) if np.ndim(v) else v, np.nan)
     return BatchSolution(
         q,
         bat.count,

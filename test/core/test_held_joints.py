@@ -293,3 +293,39 @@ def test_a_bad_target_with_an_end_joint_held_is_refused_naming_its_own_values():
         solve(chain, T, fixed_joints={chain.joint_names[6]: 0.1})
     bat = solve_batch(chain, np.stack([T, chain.fk(np.zeros(7))]), fixed_joints={6: 0.0})
     assert bat.count[0] == 0 and 'nan' in bat.reasons[0] and bat.count[1] > 0
+
+
+@pytest.mark.parametrize('joint', [0, 6, 2])
+def test_solve_batch_takes_a_held_value_per_target(joint):
+    """Joints 1 and 7 move each pose by its own value; joint 3 is solved in groups of values."""
+    chain = panda_dh()
+    qs = RNG.uniform(-2.5, 2.5, (12, 7))
+    qs[4, joint] = qs[3, joint]  # two targets share a value
+    poses = np.stack([chain.fk(q) for q in qs])
+    name = chain.joint_names[joint]
+    batch = solve_batch(chain, poses, respect_limits=False, fixed_joints={name: qs[:, joint]})
+    for k, q in enumerate(qs):
+        one = solve(chain, poses[k], respect_limits=False, fixed_joints={name: q[joint]})
+        assert contains_config(batch[k].q, q, 1e-6)
+        assert batch[k].count == one.count and np.all(batch[k].q[:, joint] == q[joint])
+        assert np.allclose(np.sort(batch[k].q, axis=0), np.sort(one.q, axis=0), atol=1e-9)
+
+
+def test_held_values_per_target_are_checked_and_a_value_outside_the_limits_refuses_its_row():
+    chain = Chain(
+        panda_dh().axes, panda_dh().points, panda_dh().home, limits=np.tile([-2.8, 2.8], (7, 1))
+    )
+    qs = RNG.uniform(-2.0, 2.0, (4, 7))
+    poses = np.stack([chain.fk(q) for q in qs])
+    values = qs[:, 6].copy()
+    with pytest.raises(ValueError, match='one number or one per target'):
+        solve_batch(chain, poses, fixed_joints={'joint7': values[:3]})
+    with pytest.raises(ValueError, match='finite'):
+        solve_batch(chain, poses, fixed_joints={'joint7': np.array([0.1, np.nan, 0.2, 0.3])})
+    values[2] = 3.5
+    batch = solve_batch(chain, poses, fixed_joints={'joint7': values})
+    assert batch.count[2] == 0 and 'outside its limits' in batch.reasons[2]
+    for k in (0, 1, 3):
+        assert contains_config(batch[k].q, qs[k], 1e-6)
+    with pytest.raises(ValueError, match='outside its limits'):
+        solve_batch(chain, poses, fixed_joints={'joint7': values}, strict=True)
