@@ -597,21 +597,17 @@ def solve_batch(
         poses = np.asarray(targets, dtype=np.float64) if end is not None else None
         if poses is not None and poses.ndim == 3 and poses.shape[1:] == (4, 4):
             held, eh = end
-            bad = {} if strict else validate_target_rows(poses)[2]
-            if strict:
-                validate_targets(poses, batch=True)
-            out = _solve_batch(
-                eh.sub,
-                eh.targets(held[eh.joint], np.ascontiguousarray(poses)),
+            return _end_held_batch(
+                chain,
+                poses,
+                eh,
+                held[eh.joint],
                 solver,
                 respect_limits,
                 position_tolerance,
                 structure_tolerance,
                 strict,
             )
-            for i, reason in bad.items():  # worded with the given values, not the moved ones
-                out.reasons[i] = reason
-            return full_batch(chain, held, out)
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
         return full_batch(
             chain,
@@ -647,6 +643,40 @@ def solve_batch(
     )
 
 
+def _end_held_batch(
+    chain,
+    poses,
+    eh,
+    value,
+    solver,
+    respect_limits,
+    position_tolerance,
+    structure_tolerance,
+    strict,
+):
+    """
+    :func:`solve_batch` of ``poses`` with the first or last joint (``eh``) held at ``value``.
+
+    ``value`` one number or one per pose (N,): each pose is moved by its value
+    (:class:`~ik_core.held_joints.EndHold`) and the batch solved once on the remaining chain.
+    """
+    bad = {} if strict else validate_target_rows(poses)[2]
+    if strict:
+        validate_targets(poses, batch=True)
+    out = _solve_batch(
+        eh.sub,
+        eh.targets(value, np.ascontiguousarray(poses)),
+        solver,
+        respect_limits,
+        position_tolerance,
+        structure_tolerance,
+        strict,
+    )
+    for i, reason in bad.items():  # worded with the given values, not the moved ones
+        out.reasons[i] = reason
+    return full_batch(chain, {eh.joint: value}, out)
+
+
 def _solve_batch_held_columns(
     chain,
     targets,
@@ -673,28 +703,22 @@ def _solve_batch_held_columns(
     if len(keys) == 1 and arr.ndim == 3 and arr.shape[1:] == (4, 4) and len(arr):
         end = end_hold(chain, {keys[0]: float(values[0, 0])}, solver, False, structure_tolerance)
         if end is not None:
-            held, eh = end
-            joint = eh.joint
-            lo, hi = chain.limits[joint].tolist()
+            eh = end[1]
+            lo, hi = chain.limits[eh.joint].tolist()
             column = values[:, 0]
             inside = (column >= lo - LIMIT_TOLERANCE) & (column <= hi + LIMIT_TOLERANCE)
             if not respect_limits or np.all(inside):
-                bad = {} if strict else validate_target_rows(arr)[2]
-                if strict:
-                    validate_targets(arr, batch=True)
-                moved = eh.targets(values[:, 0], np.ascontiguousarray(arr))
-                out = _solve_batch(
-                    eh.sub,
-                    moved,
+                return _end_held_batch(
+                    chain,
+                    arr,
+                    eh,
+                    column,
                     solver,
                     respect_limits,
                     position_tolerance,
                     structure_tolerance,
                     strict,
                 )
-                for i, reason in bad.items():  # worded with the given values, not the moved ones
-                    out.reasons[i] = reason
-                return full_batch(chain, {joint: values[:, 0]}, out)
     groups, which = np.unique(values, axis=0, return_inverse=True)
     out = BatchSolution.empty(len(arr), chain.n, solver)
     for g, held in enumerate(groups.tolist()):
