@@ -179,36 +179,20 @@ def _refine_singular_rows(chain, arr, kind, refined, out, respect_limits, positi
     if rows.size == 0:
         return
     extra = _refined(chain, arr[rows], kind, refined, respect_limits, position_tolerance, True)
-    merged = []
     for j, i in enumerate(rows.tolist()):
         k, m = int(out.count[i]), int(extra.count[j])
         known = [(extra.q[j, e], _determined_joints(int(extra.flag_bits[j, e]), chain.n))
                  for e in range(m)]
         keep = [b for b in range(k) if not _among(out.q[i, b], int(out.flag_bits[i, b]), known)]
-        merged.append(
-            (
-                np.concatenate([extra.q[j, :m], out.q[i, keep]]),
-                np.concatenate([extra.residual[j, :m], out.residual[i, keep]]),
-                np.concatenate([extra.flag_bits[j, :m], out.flag_bits[i, keep]]),
-                out.reasons[i] if m + len(keep) == 0 else '',
-            )
+        row = BatchSolution(
+            np.concatenate([extra.q[j, :m], out.q[i, keep]])[None],
+            np.array([m + len(keep)]),
+            np.concatenate([extra.residual[j, :m], out.residual[i, keep]])[None],
+            np.concatenate([extra.flag_bits[j, :m], out.flag_bits[i, keep]])[None],
+            [out.reasons[i] if m + len(keep) == 0 else ''],
+            out.solver,
         )
-    width = max(K, max(len(q) for q, *_ in merged))
-    if width > K:
-        pad = width - K
-        out.q = np.concatenate([out.q, np.full((len(out), pad, chain.n), np.nan)], axis=1)
-        out.residual = np.concatenate([out.residual, np.full((len(out), pad), np.nan)], axis=1)
-        out.flag_bits = np.concatenate(
-            [out.flag_bits, np.zeros((len(out), pad), dtype=out.flag_bits.dtype)], axis=1
-        )
-    for i, (q, res, bits, reason) in zip(rows.tolist(), merged):
-        k = len(q)
-        out.q[i] = np.nan
-        out.residual[i] = np.nan
-        out.flag_bits[i] = 0
-        out.q[i, :k], out.residual[i, :k], out.flag_bits[i, :k] = q, res, bits
-        out.count[i] = k
-        out.reasons[i] = reason
+        out.put_rows([i], row)
 
 
 # branches of two routes closer than this in every joint (rad, wrapped) are the same branch

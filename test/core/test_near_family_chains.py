@@ -8,7 +8,7 @@ elimination finds on the same pose (below 1e-8 it solves the idealized copy and 
 :data:`ik_core.solvers.GENERAL_FROM` it runs the general elimination on the true chain).
 """
 
-from ik_core import choose_solver, solve
+from ik_core import choose_solver, solve, solve_batch
 from ik_core.model.chain import Chain
 from ik_core.solvers import GENERAL_FROM
 import numpy as np
@@ -51,3 +51,22 @@ def test_auto_on_a_near_family_chain_has_every_branch_the_general_elimination_fi
             for branch in general.q:
                 assert contains_config(auto.q, branch), (seed, choice.why)
             assert np.all(auto.residual <= 1e-9), auto.residual
+
+
+def test_a_singular_target_of_a_near_family_chain_names_its_self_motion():
+    """
+    The wrist singular (axes 4 and 6 aligned at q5 = 0) on a chain 1e-6 from its family.
+
+    The general elimination gives points of the self-motion as double roots; auto answers with
+    the refined branch that names it (joint 4 free) and the two regular branches, nothing twice.
+    """
+    chain = build_wrist_6r_chain(0, 1.0, 'intersecting_12', 1e-6, 'aligned')
+    assert choose_solver(chain).name == 'general'
+    target = chain.fk(np.zeros(6))
+    sol = solve(chain, target)
+    batch = solve_batch(chain, target[None])
+    assert sol.count == batch.count[0] == 3
+    assert any('joint4_free' in f and 'wrist_singular' in f for f in sol.flags)
+    assert contains_config(sol.q, np.zeros(6))
+    assert not any('double_root' in f for f in sol.flags)
+    assert np.all(sol.residual <= 1e-9)
