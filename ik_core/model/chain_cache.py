@@ -49,38 +49,17 @@ class ChainCache:
       (:func:`ik_core.model.augmented.augmented_chain`).
     """
 
-    __slots__ = (
-        'family',
-        'wrist_subchain',
-        'reversed',
-        'reach_bound',
-        'short_arm_family',
-        'degenerate_6r',
-        'models',
-        'plans',
-        'choices',
-        'idealized',
-        'holdable',
-        'single_plans',
-        'end_holds',
-        'augmented',
-        'held',
-        'holds',
-    )
+    # entries made once, dict tables keyed by their options, and ordered recent-use tables
+    _ONCE = ('family', 'wrist_subchain', 'reversed', 'reach_bound', 'short_arm_family',
+             'degenerate_6r')
+    _TABLES = ('models', 'plans', 'choices', 'idealized', 'holdable', 'single_plans',
+               'end_holds', 'augmented')
+    __slots__ = _ONCE + _TABLES + ('held', 'holds')
 
     def __init__(self):
-        for name in self.__slots__:
+        for name in self._ONCE:
             setattr(self, name, UNSET)
-        for table in (
-            'models',
-            'plans',
-            'choices',
-            'idealized',
-            'holdable',
-            'single_plans',
-            'end_holds',
-            'augmented',
-        ):
+        for table in self._TABLES:
             setattr(self, table, {})
         self.held = OrderedDict()
         self.holds = OrderedDict()
