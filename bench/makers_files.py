@@ -30,6 +30,7 @@ from ik_core import solve, UnsupportedChain
 from ik_core.model.families import classify_chain
 from ik_core.model.held import held_chain
 from ik_core.solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE
+from marked_sections import markers, write_section
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
@@ -134,14 +135,31 @@ def _row(maker, poses):
 
 
 def main():
-    """Print the table."""
+    """Print the table, and write it as the ``makers_files`` section of bench/RESULTS.md."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--poses', type=int, default=30, help='poses per arm (default 30)')
+    parser.add_argument('--out', default=str(REPO / 'bench' / 'RESULTS.md'),
+                        help="the results file ('' for none)")
     args = parser.parse_args()
-    print(HEADER)
-    print('|' + ' --- |' * HEADER.count(' | ') + ' --- |')
+    rows = [HEADER, '|' + ' --- |' * HEADER.count(' | ') + ' --- |']
     for maker in md.MAKERS:
-        print(_row(maker, args.poses), flush=True)
+        rows.append(_row(maker, args.poses))
+        print(rows[-1] if len(rows) > 3 else '\n'.join(rows), flush=True)
+    begin, end = markers('makers_files')
+    text = '\n'.join([
+        begin,
+        "## Makers' files (bench/makers_files.py)",
+        '',
+        f'{args.poses} poses per arm; "µs" the median solve() call, a 7R arm with its held joint '
+        'at a new value every call; "µs one hold" at one value (the module doc of '
+        'bench/makers_files.py).',
+        '',
+        *rows,
+        end,
+        '',
+    ])
+    if args.out:
+        write_section(Path(args.out), 'makers_files', text)
 
 
 if __name__ == '__main__':

@@ -6,7 +6,8 @@ Both check the options and choose the solver (``"auto"`` by structure), then run
 its family's compiled pipeline (the target's checks, the family kernel, then FK validation,
 de-duplication, joint limits and ordering), a batch the same stages over its rows.  Any target
 type (a list, a tuple, an array of any layout) is copied into the kernels' array type first.
-Held joints are solved on the chain that remains (:mod:`ik_core.held_joints`); arms with fewer
+Held joints are solved on the chain that remains (:mod:`ik_core.held_joints`: a held end joint
+moves the target, a held middle joint the plan); arms with fewer
 than six joints by their canonical targets (:mod:`ik_core.short_arms`).  A near-degenerate chain
 is solved on its idealized copy and its candidates refined on the true chain before finalize.
 """
@@ -18,7 +19,15 @@ import numpy as np
 from .branches import angle_distance, BatchSolution, finalize, REFINED, Solution
 from .errors import UnsupportedChain
 from .flags import DOUBLE_ROOT, joint_free_bit
-from .held_joints import end_hold, full_batch, full_solution, held_columns, hold
+from .held_joints import (
+    end_hold,
+    full_batch,
+    full_solution,
+    held_columns,
+    hold,
+    is_recent_hold,
+    middle_hold,
+)
 from .model.augmented import short_arm_rows
 from .model.chain import LIMIT_TOLERANCE
 from .pipeline import as_poses, candidates, Plan, reversed_candidates
@@ -358,6 +367,11 @@ def solve(
             chain, target, fixed_joints, solver, respect_limits, position_tolerance,
             structure_tolerance,
         )
+        if out is None:
+            out = _middle_held(
+                chain, target, fixed_joints, solver, respect_limits, position_tolerance,
+                structure_tolerance,
+            )
         if out is not None:
             return out
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
@@ -426,6 +440,35 @@ def _end_held(
         return None
     out = plan.solve(eh.target(held[eh.joint], arr))
     return None if out is None else full_solution(chain, held, out)
+
+
+def _middle_held(
+    chain, target, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
+):
+    """
+    :func:`solve` of a pose with a middle joint of a 7-joint arm held (MiddleHold).
+
+    None where that does not apply (another hold or choice, a target the kernels refuse, a
+    singular target of a near-family chain) and for a value :func:`hold` keeps (its plan made
+    already, for any solver): the general route of held joints answers then.
+    """
+    if is_recent_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+        return None  # a value held again: hold()'s chain and plan are made
+    mid = middle_hold(
+        chain, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
+    )
+    arr = _kernel_target(target, True) if mid is not None else None
+    if arr is None or pose_check(arr) != TARGET_OK:
+        return None
+    held, mh = mid
+    moved = mh.plan(held[mh.joint])
+    if moved is None:
+        return None
+    plan, singular = moved
+    out = plan.solve(arr)
+    if out is None or singular and (out.count == 0 or np.any(out.flag_bits & DOUBLE_ROOT)):
+        return None
+    return full_solution(chain, held, out)
 
 
 def _kernel_target(target, is_pose):
@@ -592,6 +635,12 @@ def solve_batch(
                 structure_tolerance,
                 strict,
             )
+        out = _middle_held_batch(
+            chain, targets, fixed_joints, solver, respect_limits, position_tolerance,
+            structure_tolerance, strict,
+        )
+        if out is not None:
+            return out
         held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
         return full_batch(
             chain,
@@ -659,6 +708,47 @@ def _end_held_batch(
     for i, reason in bad.items():  # worded with the given values, not the moved ones
         out.reasons[i] = reason
     return full_batch(chain, {eh.joint: value}, out)
+
+
+def _middle_held_batch(
+    chain, targets, fixed_joints, solver, respect_limits, position_tolerance,
+    structure_tolerance, strict,
+):
+    """
+    :func:`solve_batch` of poses with a middle joint of a 7-joint arm held (MiddleHold).
+
+    The batch runs on the moved plan; a row with a double root or no branch of a near-family
+    chain is solved again on the remaining chain (:func:`hold`'s route), as :func:`solve` does.
+    None where that does not apply (as :func:`_middle_held`).
+    """
+    mid = middle_hold(
+        chain, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
+    )
+    poses = np.asarray(targets, dtype=np.float64) if mid is not None else None
+    if poses is None or poses.ndim != 3 or poses.shape[1:] != (4, 4):
+        return None
+    held, mh = mid
+    moved = mh.plan(held[mh.joint])
+    if moved is None:
+        return None
+    plan, singular = moved
+    if strict:
+        validate_targets(poses, batch=True)
+    out = plan.solve_rows(np.ascontiguousarray(poses))
+    if singular:
+        rows = np.flatnonzero(
+            (out.count == 0) | np.any(out.flag_bits & DOUBLE_ROOT, axis=1)
+        )
+        if rows.size:
+            sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)[1]
+            out.put_rows(
+                rows,
+                solve_batch(
+                    sub, poses[rows], solver, respect_limits, position_tolerance,
+                    structure_tolerance,
+                ),
+            )
+    return full_batch(chain, held, out)
 
 
 def _solve_batch_held_columns(

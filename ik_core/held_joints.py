@@ -6,7 +6,10 @@ Hold joints, solve the chain that remains, give full vectors back.
 The chain of the free joints is :func:`ik_core.model.held.held_chain`'s (the held joints'
 transforms moved past the later joints); it is solved by whichever solver supports it,
 reversed included.  With the first or the last joint held, a pose target moves instead
-(:class:`EndHold`): one remaining chain serves every held value.  Its branches come back as
+(:class:`EndHold`): one remaining chain serves every held value.  With a middle joint of a 7-joint
+arm held, the remaining chain at each value is computed in compiled code and solved on a plan
+moved to it (:class:`MiddleHold`): one chain and plan per structure of the remaining chain, not
+per value.  Its branches come back as
 full vectors of the chain, the held joints at their values, and its flags in the chain's joint
 numbers.  With ``respect_limits`` a held
 value outside its joint's limits is a ``ValueError``.  A hold that leaves a chain no solver
@@ -29,11 +32,15 @@ from .model.held import (
     end_held_target,
     end_hold_constants,
     free_indices,
+    held_arrays,
     HELD_CACHE_SIZE,
     held_chain,
     held_indices,
+    held_structure,
 )
-from .solvers import choose_solver
+from .pipeline import Plan
+from .solvers import choose_solver, GENERAL_FROM, REFINE_DEVIATION
+from .solvers.general import general_constants_of, PAIR_TOL
 from .solvers.redundancy import degenerate_6r, holdable_words
 from .text import shorten
 
@@ -68,6 +75,121 @@ class EndHold:
         for i in range(poses.shape[0]):
             end_held_target(self.consts, self.first, float(values[i]), poses[i], out[i])
         return out
+
+
+class MiddleHold:
+    """
+    A middle joint held, for every value: one plan per structure of the remaining chain.
+
+    At a held value :func:`~ik_core.model.held.held_arrays` computes the remaining chain and
+    :func:`~ik_core.model.held.held_structure` its structure code (which pairs of axes across the
+    held joint meet, are parallel, or miss by how much), both compiled.  The first value of each
+    structure code chooses the solver on a :class:`~ik_core.model.chain.Chain` as any hold does;
+    where that is the general elimination on the chain itself (every makers' 7-joint file held at
+    joint 3), the plan is kept and every later value of that code only moves it
+    (:meth:`~ik_core.pipeline.Plan.moved`): no chain, choice or plan is built.  Another choice (a
+    structured family, refinement, reversal) leaves that code to :func:`hold`'s route.
+
+    ``singular``: the choice also solves singular targets idealized and refined
+    (``SolverChoice.singular``): a target with a double root or no branch takes :func:`hold`'s
+    route.
+    """
+
+    __slots__ = ('chain', 'joint', 'options', 'mask', 'thresholds', 'templates')
+
+    # structure codes kept per held joint and options
+    TEMPLATES = 16
+
+    def __init__(self, chain, joint, solver, respect_limits, position_tolerance,
+                 structure_tolerance):
+        self.chain = chain
+        self.joint = joint
+        self.options = (solver, respect_limits, position_tolerance, structure_tolerance)
+        self.mask = np.zeros(chain.n, dtype=np.bool_)
+        self.mask[joint] = True
+        # every threshold a structure test of the remaining chain compares with (module doc of
+        # ik_core.solvers: exact, general-from and structure tolerance; the general elimination's
+        # opening pair; axis_relation's parallel and meeting tests)
+        self.thresholds = np.unique(
+            [REFINE_DEVIATION, 1e-9, GENERAL_FROM, PAIR_TOL, float(structure_tolerance)]
+        )
+        self.templates = {}
+
+    def plan(self, value):
+        """
+        Return ``(plan, singular)`` of the remaining chain at ``value`` (radians), or None.
+
+        None: the code's first value did not choose the general elimination on the chain itself.
+        """
+        a = self.chain.arrays
+        m = self.chain.n - 1
+        axes, points, home = np.empty((m, 3)), np.empty((m, 3)), np.empty((4, 4))
+        q = np.zeros(self.chain.n)
+        q[self.joint] = value
+        held_arrays(a.axes, a.points, a.home, self.mask, q, axes, points, home)
+        codes = np.empty(self.joint * (m - self.joint), dtype=np.int64)
+        scale = held_structure(axes, points, home, self.joint, self.thresholds, codes)
+        key = codes.tobytes()
+        try:
+            template = self.templates[key]
+        except KeyError:
+            template = self._template(value)
+            if len(self.templates) < self.TEMPLATES:
+                self.templates[key] = template
+        if template is None:
+            return None
+        plan, shift, singular = template
+        return plan.moved(general_constants_of(axes, points, home, scale, shift), axes, points,
+                          home), singular
+
+    def _template(self, value):
+        solver, respect_limits, position_tolerance, structure_tolerance = self.options
+        sub = held_chain(self.chain, {self.joint: value})
+        try:
+            choice = choose_solver(sub, solver, structure_tolerance)
+        except (UnsupportedChain, ValueError):
+            return None
+        s = choice.solver
+        if s.name != 'general' or choice.refine or choice.reversed or choice.augmented:
+            return None
+        plan = Plan(sub, s.kernel_plan(sub), True, bool(respect_limits),
+                    float(position_tolerance), s.name)
+        return plan, s.arrangement(sub), choice.singular is not None
+
+
+def middle_hold(chain, fixed_joints, solver, respect_limits, position_tolerance,
+                structure_tolerance):
+    """
+    Return ``(held {index: value}, MiddleHold)`` when ``fixed_joints`` holds one middle joint.
+
+    Else None, and for a value outside the joint's limits with ``respect_limits`` (:func:`hold`
+    refuses it, in its words).  Only a 7-joint chain: six joints remain, the elimination's.
+    """
+    if not hasattr(fixed_joints, 'items') or len(fixed_joints) != 1 or chain.n != 7:
+        return None
+    try:
+        held = held_indices(chain, fixed_joints)
+    except ValueError:
+        return None
+    (joint, value), = held.items()
+    if joint in (0, chain.n - 1):
+        return None
+    if respect_limits:
+        lo, hi = chain.limits[joint].tolist()
+        if not lo - LIMIT_TOLERANCE <= value <= hi + LIMIT_TOLERANCE:
+            return None
+    key = (joint, solver, bool(respect_limits), position_tolerance, structure_tolerance)
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    mid = chain.cache.get(
+        'middle_holds',
+        key,
+        lambda: MiddleHold(chain, joint, solver, respect_limits, position_tolerance,
+                           structure_tolerance),
+    )
+    return held, mid
 
 
 def held_columns(fixed_joints, targets):
@@ -143,17 +265,28 @@ def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
     ``chain.cache.holds`` (a stream of targets at one held value checks it once); one that
     raises is checked, and raises, every time.
     """
-    try:
-        key = (tuple(fixed_joints.items()), solver, bool(respect_limits), structure_tolerance)
-        hash(key)
-    except (AttributeError, TypeError):  # not a mapping, or unhashable: the checks word it
-        key = None
+    key = _hold_key(fixed_joints, solver, respect_limits, structure_tolerance)
     check = partial(
         _checked_hold, chain, fixed_joints, solver, respect_limits, structure_tolerance
     )
     if key is None:
         return check()
     return chain.cache.get_recent('holds', key, check, HELD_CACHE_SIZE)
+
+
+def is_recent_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+    """Return True if :func:`hold` keeps this hold (a value held again: its plan is made)."""
+    key = _hold_key(fixed_joints, solver, respect_limits, structure_tolerance)
+    return key is not None and key in chain.cache.holds
+
+
+def _hold_key(fixed_joints, solver, respect_limits, structure_tolerance):
+    try:
+        key = (tuple(fixed_joints.items()), solver, bool(respect_limits), structure_tolerance)
+        hash(key)
+    except (AttributeError, TypeError):  # not a mapping, or unhashable: the checks word it
+        return None
+    return key
 
 
 def _check_limits(chain, held):

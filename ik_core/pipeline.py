@@ -70,6 +70,7 @@ from .solvers.base import (
     point_check,
     pose_check,
     reach_bound,
+    reach_of,
     TARGET_FAR,
     TARGET_NOT_FINITE,
     TARGET_OK,
@@ -454,6 +455,34 @@ class Plan:
         # the user's target is the kernel's (False: an arm with < 6 joints, or a singular target
         # also solved on the refined route)
         self.direct = direct
+
+    def moved(self, consts, axes, points, home):
+        """
+        Return this plan for a chain of the same family, joints and options in another geometry.
+
+        ``consts`` the family's constants of that chain (as many as this plan's), ``axes``,
+        ``points`` (n, 3) and ``home`` (4, 4) its POE arrays, the first axis point the same: a
+        held middle joint's remaining chain at another value
+        (:class:`~ik_core.held_joints.MiddleHold`), with no :class:`~ik_core.model.chain.Chain`
+        built.  The far limit is the moved chain's reach bound's.
+        """
+        twin = object.__new__(Plan)
+        for name in Plan.__slots__:
+            setattr(twin, name, getattr(self, name))
+        n, m = self.n, consts.size
+        assert m == int(self.blob[10])
+        blob = self.blob.copy()
+        twin.reach = reach_of(points, home)
+        blob[6] = FAR_FACTOR * twin.reach + self.tolerance
+        o = _FIXED
+        blob[o:o + m] = consts
+        o += m
+        blob[o:o + 3 * n] = axes.ravel()
+        blob[o + 3 * n:o + 6 * n] = points.ravel()
+        blob[o + 6 * n:o + 6 * n + 16] = home.ravel()
+        blob.setflags(write=False)
+        twin.blob = blob
+        return twin
 
     def solve(self, target):
         """

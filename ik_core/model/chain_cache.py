@@ -45,6 +45,8 @@ class ChainCache:
       (:func:`ik_core.held_joints.hold` keeps the last few);
     - ``end_holds``: ``(joint, solver, respect_limits, structure_tolerance)`` → the checked
       :class:`~ik_core.held_joints.EndHold` of the first or last joint, for every held value;
+    - ``middle_holds``: ``(joint, solver, respect_limits, position_tolerance,
+      structure_tolerance)`` → the :class:`~ik_core.held_joints.MiddleHold` of a middle joint;
     - ``augmented``: a joint count → the arm with virtual joints up to it
       (:func:`ik_core.model.augmented.augmented_chain`).
     """
@@ -53,7 +55,7 @@ class ChainCache:
     _ONCE = ('family', 'wrist_subchain', 'reversed', 'reach_bound', 'short_arm_family',
              'degenerate_6r')
     _TABLES = ('models', 'plans', 'choices', 'idealized', 'holdable', 'single_plans',
-               'end_holds', 'augmented')
+               'end_holds', 'middle_holds', 'augmented')
     __slots__ = _ONCE + _TABLES + ('held', 'holds')
 
     def __init__(self):

@@ -19,6 +19,12 @@ Holding the first or the last joint moves the target, not the chain: with joint 
 with joint n held, ``T(q) = T0(q1 … q_{n-1}) · M⁻¹ e^{ξn v} M`` (``T0`` with home ``M``), so
 ``T0 = T · M⁻¹ e^{-ξn v} M`` (:func:`end_held_target`).  The remaining chain is the same for every
 held value.
+
+Holding a middle joint moves the later joints' lines, so the remaining chain depends on the value;
+:func:`held_arrays` computes it in compiled code, and :func:`held_structure` the relations that can
+change with the value (between an axis before the held joint and one after it), so that a caller
+can tell whether two held values give chains of one structure
+(:class:`ik_core.held_joints.MiddleHold`).
 """
 
 from __future__ import annotations
@@ -91,29 +97,120 @@ def held_chain(chain: Chain, held: dict) -> Chain:
 
 def _held_chain(chain, held):
     """Build :func:`held_chain`'s chain (uncached)."""
-    q = np.zeros(chain.n)
-    for i, v in held.items():
-        q[i] = v
-    E = chain.joint_exponentials(q)
-    G = np.eye(4)
-    axes, points, free = [], [], []
-    for j in range(chain.n):
-        if j in held:
-            G = G @ E[j]
-            continue
-        axes.append(G[:3, :3] @ chain.axes[j])
-        points.append(G[:3, :3] @ chain.points[j] + G[:3, 3])
-        free.append(j)
+    axes, points, home = held_geometry(chain, held)
+    free = free_indices(chain, held)
     return Chain(
         axes,
         points,
-        G @ chain.home,
+        home,
         joint_names=[chain.joint_names[j] for j in free],
         limits=chain.limits[free],
         base_link=chain.base_link,
         tip_link=chain.tip_link,
         name=chain.name,
     )
+
+
+def held_geometry(chain: Chain, held: dict):
+    """Return the remaining chain's axes (m, 3), points (m, 3) and home (4, 4) (module doc)."""
+    mask = np.zeros(chain.n, dtype=np.bool_)
+    q = np.zeros(chain.n)
+    for i, v in held.items():
+        mask[i], q[i] = True, v
+    m = chain.n - len(held)
+    axes, points, home = np.empty((m, 3)), np.empty((m, 3)), np.empty((4, 4))
+    a = chain.arrays
+    held_arrays(a.axes, a.points, a.home, mask, q, axes, points, home)
+    return axes, points, home
+
+
+@kernel
+def held_arrays(axes, points, home, held, q, out_axes, out_points, out_home):
+    """
+    Write the chain of the free joints into ``out_axes``, ``out_points`` (m, 3) and ``out_home``.
+
+    ``held`` (n,) booleans, ``q`` (n,) the held values (radians; the others unread).  The module
+    doc's ``H``, the product of the held joints' exponentials from the first on, moves every later
+    free joint's line (axis ``R_H h``, point ``H p``) and the home pose (``H M``); Rodrigues'
+    ``e^{ξ v} = [R, (I − R) p]``, ``R = I + sin v K + (1 − cos v) K²``, ``K = [h]×``.
+    """
+    n = axes.shape[0]
+    G = np.eye(4)
+    E = np.zeros((4, 4))
+    GE = np.empty((4, 4))
+    m = 0
+    for j in range(n):
+        h, p = axes[j], points[j]
+        if held[j]:
+            s, w = math.sin(q[j]), 1.0 - math.cos(q[j])
+            K = np.zeros((3, 3))
+            K[0, 1], K[0, 2], K[1, 2] = -h[2], h[1], -h[0]
+            K[1, 0], K[2, 0], K[2, 1] = h[2], -h[1], h[0]
+            for r in range(3):
+                for c in range(3):
+                    K2 = K[r, 0] * K[0, c] + K[r, 1] * K[1, c] + K[r, 2] * K[2, c]
+                    E[r, c] = (1.0 if r == c else 0.0) + s * K[r, c] + w * K2
+            for r in range(3):
+                E[r, 3] = p[r] - (E[r, 0] * p[0] + E[r, 1] * p[1] + E[r, 2] * p[2])
+            E[3, 3] = 1.0
+            _product(G, E, GE)
+            G[:, :] = GE
+            continue
+        for r in range(3):
+            out_axes[m, r] = G[r, 0] * h[0] + G[r, 1] * h[1] + G[r, 2] * h[2]
+            out_points[m, r] = G[r, 0] * p[0] + G[r, 1] * p[1] + G[r, 2] * p[2] + G[r, 3]
+        m += 1
+    _product(G, home, out_home)
+
+
+@kernel
+def held_structure(axes, points, home, first_after, thresholds, out):
+    """
+    Write the structure code of each pair of axes ``i < first_after <= j`` into ``out``.
+
+    ``axes``, ``points`` (m, 3) and ``home`` (4, 4) a remaining chain (:func:`held_arrays`), the
+    joint held between its axes ``first_after − 1`` and ``first_after``: those pairs' relations
+    change with the held value, the others do not.  A pair's code is
+    ``b(sin angle) + (T + 1) · b(distance / scale)``, ``b(x)`` the number of the ``T`` ascending
+    ``thresholds`` at most ``x``, the distance that of the lines (of the common normal, or between
+    parallel lines) and the scale :attr:`~ik_core.model.chain.Chain.scale`'s.  Equal codes: every
+    structure test at those thresholds (which pairs meet, are parallel, deviate by how much)
+    answers the same.  Return the scale.
+    """
+    m = axes.shape[0]
+    scale = math.sqrt(home[0, 3] ** 2 + home[1, 3] ** 2 + home[2, 3] ** 2)
+    for j in range(m):
+        scale = max(scale, math.sqrt(points[j, 0] ** 2 + points[j, 1] ** 2 + points[j, 2] ** 2))
+    if scale <= 0.0:
+        scale = 1.0
+    T = thresholds.shape[0]
+    k = 0
+    for i in range(first_after):
+        for j in range(first_after, m):
+            a, b = axes[i], axes[j]
+            nx = a[1] * b[2] - a[2] * b[1]
+            ny = a[2] * b[0] - a[0] * b[2]
+            nz = a[0] * b[1] - a[1] * b[0]
+            sine = math.sqrt(nx * nx + ny * ny + nz * nz)
+            wx = points[j, 0] - points[i, 0]
+            wy = points[j, 1] - points[i, 1]
+            wz = points[j, 2] - points[i, 2]
+            if sine > 1e-9:
+                d = abs(wx * nx + wy * ny + wz * nz) / sine
+            else:  # parallel: the distance from point j to line i
+                cx = wy * a[2] - wz * a[1]
+                cy = wz * a[0] - wx * a[2]
+                cz = wx * a[1] - wy * a[0]
+                d = math.sqrt(cx * cx + cy * cy + cz * cz)
+            bs = bd = 0
+            for t in range(T):
+                if sine >= thresholds[t]:
+                    bs += 1
+                if d / scale >= thresholds[t]:
+                    bd += 1
+            out[k] = bs + (T + 1) * bd
+            k += 1
+    return scale
 
 
 def free_indices(chain: Chain, held: dict) -> list:

@@ -66,12 +66,13 @@ def reach_bound(chain):
     (``r_{i+1}``, …, the tool point ride rigidly along), so the triangle inequality adds the links
     up.  Cached per chain.
     """
+    return chain.cache.once('reach_bound', lambda: reach_of(chain.points, chain.home))
 
-    def bound():
-        pts = np.vstack([chain.points, chain.home[:3, 3]])
-        return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
 
-    return chain.cache.once('reach_bound', bound)
+def reach_of(points, home):
+    """:func:`reach_bound` of a chain's axis points (n, 3) and home pose (4, 4), uncached."""
+    pts = np.vstack([points, home[:3, 3]])
+    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
 
 
 # how many reach bounds away a target is answered "unreachable" before any solver runs (nearer

@@ -782,15 +782,25 @@ def general_constants(chain, shift) -> np.ndarray:
     GENERAL_CONSTS floats, read-only: the kernels are compiled for the read-only constants the
     pipeline passes (one compiled copy).
     """
+    return general_constants_of(chain.axes, chain.points, chain.home, chain.scale, shift)
+
+
+def general_constants_of(axes, points, home, scale, shift) -> np.ndarray:
+    """
+    :func:`general_constants` of a 6R chain given by its POE arrays and scale (m).
+
+    ``axes``, ``points`` (6, 3), ``home`` (4, 4): a chain that exists only as arrays (a held
+    middle joint's remaining chain, :class:`ik_core.held_joints.MiddleHold`).
+    """
     out = np.concatenate(
         [
-            chain.axes.ravel(),
-            chain.points.ravel(),
-            chain.home[:3, :3].ravel(),
-            chain.home[:3, 3],
+            axes.ravel(),
+            points.ravel(),
+            home[:3, :3].ravel(),
+            home[:3, 3],
             [float(shift)],
             DELTAS,
-            [chain.scale],
+            [scale],
         ]
     )
     assert out.shape == (GENERAL_CONSTS,)

@@ -279,6 +279,17 @@ def test_unreachable_pose_has_zero_branches_and_a_reason():
     assert sol.count == 0 and 'unreachable' in sol.reason
 
 
+def _calibrated_ur5e():
+    """Return the UR5e with axis 3 tilted by 1e-5 rad and axis 6 moved 1e-4 m off axis 5."""
+    true = ur5e()
+    axes, points = true.axes.copy(), true.points.copy()
+    axes[2] = rodrigues(np.array([0.6, 0.0, 0.8]), 1e-5) @ axes[2]
+    points[5] = points[5] + 1e-4 * np.cross(axes[5], axes[4]) / np.linalg.norm(
+        np.cross(axes[5], axes[4])
+    )
+    return Chain(axes, points, true.home)
+
+
 def test_near_degenerate_ur_is_solved_completely_on_the_true_chain():
     """
     A calibrated UR5e: axis 3 tilted by 1e-5 rad and axis 6 moved 1e-4 m off axis 5.
@@ -286,18 +297,13 @@ def test_near_degenerate_ur_is_solved_completely_on_the_true_chain():
     ``auto`` runs the general elimination on the true arm: every generating configuration is
     found; ``paden_kahan`` asked for solves the idealized arm and refines.
     """
-    true = ur5e()
-    axes, points = true.axes.copy(), true.points.copy()
-    axes[2] = rodrigues(np.array([0.6, 0.0, 0.8]), 1e-5) @ axes[2]
-    points[5] = points[5] + 1e-4 * np.cross(axes[5], axes[4]) / np.linalg.norm(
-        np.cross(axes[5], axes[4])
-    )
-    true = Chain(axes, points, true.home)
+    true = _calibrated_ur5e()
     assert classify_chain(true).name == 'unsupported'
     assert choose_solver(true).name == 'general'
     found = 0
-    qs = RNG.uniform(-np.pi, np.pi, (40, 6))
-    qs[:, 4] = RNG.choice([-1, 1], 40) * RNG.uniform(0.4, np.pi - 0.4, 40)
+    rng = np.random.default_rng(5306)  # its own draws: the module's RNG depends on test order
+    qs = rng.uniform(-np.pi, np.pi, (40, 6))
+    qs[:, 4] = rng.choice([-1, 1], 40) * rng.uniform(0.4, np.pi - 0.4, 40)
     for q in qs:
         T = true.fk(q)
         sol = solve(true, T, respect_limits=False)
@@ -306,6 +312,27 @@ def test_near_degenerate_ur_is_solved_completely_on_the_true_chain():
         refined = solve(true, T, respect_limits=False, solver='paden_kahan')
         assert refined.count >= 1 and all('refined' in f for f in refined.flags)
     assert found == len(qs)
+
+
+# configurations of the calibrated UR5e above (test_near_degenerate_ur_…) whose pose auto does not
+# solve completely: the elbow 0.1 rad from folded (the elimination finds no real root, the refined
+# route no branch), and folded to 7e-5 rad (the refined route's branches miss it by 1.8e-3 rad)
+NEAR_FOLDED = (
+    [1.3892176341115405, 2.735272369658367, 3.036283312054156, -0.002374690783698341,
+     -0.7005273164178756, 1.9876126282101767],
+    [2.611189500176791, 2.478495195030855, -3.1415214075057163, 1.2369948202316294,
+     -2.137668553843914, 1.9127164377493822],
+)
+
+
+@pytest.mark.xfail(strict=True, reason='auto misses these near-folded configurations of a '
+                   'calibrated UR5e: no complete method for them yet')
+@pytest.mark.parametrize('q', NEAR_FOLDED)
+def test_near_degenerate_ur_keeps_a_near_folded_elbow_configuration(q):
+    true = _calibrated_ur5e()
+    q = np.array(q)
+    sol = solve(true, true.fk(q), respect_limits=False)
+    assert contains_config(sol.q, q, tol=1e-6)
 
 
 def test_skew_and_intersecting_solve_the_same_ur5e_when_axis_6_is_moved_along_its_normal():
