@@ -644,6 +644,7 @@ def breakdown(chain, targets, calls=2000):
     count: everything a call costs but the solving.
     """
     from ik_core.api import _plan
+    from ik_core.options import solve_options
     import numba
 
     def med_over(inputs, fn):
@@ -657,7 +658,7 @@ def breakdown(chain, targets, calls=2000):
 
     targets = np.ascontiguousarray(targets)
     total = med_over(targets, lambda t: solve(chain, t))
-    plan = _plan(chain, 'auto', True, 1e-6, 1e-3)
+    plan = _plan(chain, solve_options())
     whole = med_over(targets, plan.solve)
     out = np.empty(plan.out_size)
     call = med_over(targets, lambda t: plan.run(plan.blob, t, out))

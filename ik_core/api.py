@@ -30,15 +30,14 @@ from .held_joints import (
 )
 from .model.augmented import short_arm_rows
 from .model.chain import LIMIT_TOLERANCE
+from .options import DEFAULT_POSITION_TOLERANCE, solve_options
 from .pipeline import as_poses, candidates, Plan, reversed_candidates
 from .refine import refine_branches
 from .short_arms import (
     apply_partial_pose,
     apply_partial_pose_batch,
-    check_partial_pose,
     convert,
     DEFAULT_PARTIAL_POSE,
-    PARTIAL_POSE_MODES,
     short_arm_family,
 )
 from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE
@@ -53,22 +52,13 @@ from .solvers.base import (
     target_words,
     validate_target_rows,
     validate_targets,
-    validate_tolerances,
 )
+from .turn_copies import MAX_BRANCHES
 
-DEFAULT_POSITION_TOLERANCE = 1e-6
+__all__ = ['DEFAULT_POSITION_TOLERANCE', 'solve', 'solve_batch']
 
 
-def _run(
-    chain,
-    targets,
-    solver,
-    respect_limits,
-    position_tolerance,
-    structure_tolerance,
-    batch,
-    kind=None,
-):
+def _run(chain, targets, opts, batch, kind=None):
     """
     Solve ``targets`` (N, 3) or (N, 4, 4) of ``kind``, or validate them first (``kind`` None).
 
@@ -76,7 +66,7 @@ def _run(
     or a strict batch) raises for the first.
     """
     kind, arr = validate_targets(targets, batch=batch) if kind is None else (kind, targets)
-    choice = choose_solver(chain, solver, structure_tolerance)
+    choice = choose_solver(chain, opts.solver, opts.structure_tolerance)
     s = choice.solver
     if choice.augmented:
         if kind != s.target_kind(choice.chain):
@@ -85,22 +75,20 @@ def _run(
                 f'a {chain.n}-joint arm off the short-arm families takes '
                 f'{s.target_kind(choice.chain)} targets it reaches exactly, not a {kind}',
             )
-        return _augmented(chain, arr, choice, respect_limits, position_tolerance, batch)
+        return _augmented(chain, arr, choice, opts, batch)
     if kind != s.target_kind(chain):
         raise UnsupportedChain(
             s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
         )
     if not choice.refine:
-        plan = _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-        out = plan.solve_rows(as_poses(arr))
+        out = _plan(chain, opts).solve_rows(as_poses(arr))
         if choice.singular is not None:
-            _refine_singular_rows(chain, arr, kind, choice.singular, out, respect_limits,
-                                  position_tolerance)
+            _refine_singular_rows(chain, arr, kind, choice.singular, out, opts)
         return out if batch else [out[0]]
-    return _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch)
+    return _refined(chain, arr, kind, choice, opts, batch)
 
 
-def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
+def _augmented(chain, arr, choice, opts, batch):
     """
     Solve a short arm on its augmented arm (``choice.chain``), keep the branches at zero virtual.
 
@@ -110,22 +98,17 @@ def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
     """
     _, arr, bad = validate_target_rows(arr) if batch else (None, arr, {})
     name = choice.solver.name
-    longer_solver = 'general' if choice.chain.n == 6 else 'auto'
+    longer = opts._replace(
+        solver='general' if choice.chain.n == 6 else 'auto',
+        respect_limits=False,
+        structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
+    )
     virtual = sum(joint_free_bit(i) for i in range(chain.n, choice.chain.n))
     good = np.setdiff1d(np.arange(arr.shape[0]), list(bad))
     out = BatchSolution.empty(arr.shape[0], chain.n, name)
     if good.size:
         sub = arr[good]
-        longer = _run(
-            choice.chain,
-            sub,
-            longer_solver,
-            False,
-            position_tolerance,
-            DEFAULT_STRUCTURE_TOLERANCE,
-            True,
-            'pose' if sub.ndim == 3 else 'point',
-        )
+        longer = _run(choice.chain, sub, longer, True, 'pose' if sub.ndim == 3 else 'point')
         q, keep, polish = short_arm_rows(longer.q, chain.n)
         bits = np.where(keep, longer.flag_bits & ~virtual, 0)
         if np.any(polish):
@@ -146,8 +129,9 @@ def _augmented(chain, arr, choice, respect_limits, position_tolerance, batch):
                 sub,
                 Candidates(q, bits, reasons),
                 name,
-                respect_limits=respect_limits,
-                tolerance=position_tolerance,
+                respect_limits=opts.respect_limits,
+                tolerance=opts.position_tolerance,
+                max_branches=opts.max_branches,
             ),
         )
     for i, reason in bad.items():
@@ -169,7 +153,7 @@ VIRTUAL_WORDS = (
 )
 
 
-def _refine_singular_rows(chain, arr, kind, refined, out, respect_limits, position_tolerance):
+def _refine_singular_rows(chain, arr, kind, refined, out, opts):
     """
     Complete ``out``'s singular rows (a double root, or no branch) with ``refined``'s branches.
 
@@ -187,7 +171,7 @@ def _refine_singular_rows(chain, arr, kind, refined, out, respect_limits, positi
     rows = np.flatnonzero(double | (out.count == 0))
     if rows.size == 0:
         return
-    extra = _refined(chain, arr[rows], kind, refined, respect_limits, position_tolerance, True)
+    extra = _refined(chain, arr[rows], kind, refined, opts, True)
     for j, i in enumerate(rows.tolist()):
         k, m = int(out.count[i]), int(extra.count[j])
         known = [(extra.q[j, e], _determined_joints(int(extra.flag_bits[j, e]), chain.n))
@@ -230,13 +214,13 @@ def _among(q, bits, known):
     return False
 
 
-def _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch):
+def _refined(chain, arr, kind, choice, opts, batch):
     """Solve on the chain's idealized family, refine the candidates on the true chain, finalize."""
     _, arr, bad = validate_target_rows(arr) if batch else (kind, arr, {})
     s = choice.solver
 
     def run_good(sub):
-        far = beyond_reach(chain, sub, position_tolerance)
+        far = beyond_reach(chain, sub, opts.position_tolerance)
         if far is not None:
             return _with_far_rows(chain, sub, far, s.name, run_good, True)
         cand = (
@@ -252,9 +236,10 @@ def _refined(chain, arr, kind, choice, respect_limits, position_tolerance, batch
             sub,
             cand,
             s.name,
-            respect_limits=respect_limits,
-            tolerance=position_tolerance,
+            respect_limits=opts.respect_limits,
+            tolerance=opts.position_tolerance,
             check=check,
+            max_branches=opts.max_branches,
         )
 
     if bad or arr.shape[0] == 0:
@@ -285,15 +270,17 @@ def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
     return out if batch else [out[0]]
 
 
-def _short_arm(chain, solver, structure_tolerance, partial_pose):
+def _short_arm(chain, opts):
     """
     Return the chain's family if the chosen solver runs it as an arm with < 6 joints.
 
     Else None.
     """
-    check_partial_pose(partial_pose)
     family = short_arm_family(chain)
-    if family is None or choose_solver(chain, solver, structure_tolerance).name != 'paden_kahan':
+    if (
+        family is None
+        or choose_solver(chain, opts.solver, opts.structure_tolerance).name != 'paden_kahan'
+    ):
         return None
     return family
 
@@ -307,6 +294,7 @@ def solve(
     structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
     partial_pose=DEFAULT_PARTIAL_POSE,
     fixed_joints=None,
+    max_branches=MAX_BRANCHES,
 ) -> Solution:
     """
     Return every IK branch for one target, in the base frame.
@@ -342,6 +330,10 @@ def solve(
         {joint name or 0-based index: radians}: hold those joints and solve the joints that
         remain (a 7-joint arm: hold one, six remain and take poses); the branches are full
         vectors with the held joints at their values (:mod:`ik_core.held_joints`).
+    max_branches : int
+        The most branches one target gets, 2π copies included (joints that turn more than once:
+        every branch first once, then twice, …; ``copies_left_out`` counts the rest); an integer
+        from 1 to 65536.
 
     Returns
     -------
@@ -361,78 +353,55 @@ def solve(
         ``fixed_joints`` (naming the joints that may be held).
 
     """
+    opts = solve_options(
+        solver, respect_limits, position_tolerance, structure_tolerance, partial_pose, max_branches
+    )
     if fixed_joints:
-        validate_tolerances(position_tolerance, structure_tolerance)
-        out = _end_held(
-            chain, target, fixed_joints, solver, respect_limits, position_tolerance,
-            structure_tolerance,
-        )
+        out = _end_held(chain, target, fixed_joints, opts)
         if out is None:
-            out = _middle_held(
-                chain, target, fixed_joints, solver, respect_limits, position_tolerance,
-                structure_tolerance,
-            )
+            out = _middle_held(chain, target, fixed_joints, opts)
         if out is not None:
             return out
-        held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
-        return full_solution(
-            chain,
-            held,
-            solve(
-                sub,
-                target,
-                solver,
-                respect_limits,
-                position_tolerance,
-                structure_tolerance,
-                partial_pose,
-            ),
-        )
-    plan = _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance)
-    if plan is not None and plan.direct and partial_pose in PARTIAL_POSE_MODES:
+        held, sub = hold(chain, fixed_joints, opts)
+        return full_solution(chain, held, _solve(sub, target, opts))
+    return _solve(chain, target, opts)
+
+
+def _solve(chain, target, opts):
+    """:func:`solve` of a chain with no held joint, its options checked."""
+    plan = _plan(chain, opts)
+    if plan is not None and plan.direct:
         arr = _kernel_target(target, plan.is_pose)
         if arr is not None:
             out = plan.solve(arr)
             if out is not None:
                 return out
-    validate_tolerances(position_tolerance, structure_tolerance)
-    family = _short_arm(chain, solver, structure_tolerance, partial_pose)
+    family = _short_arm(chain, opts)
     if family is not None:
         canonical, given = convert(chain, family, target, batch=False)
-        out = _run(
-            chain,
-            canonical,
-            solver,
-            respect_limits,
-            position_tolerance,
-            structure_tolerance,
-            batch=False,
-        )[0]
+        out = _run(chain, canonical, opts, batch=False)[0]
         if given is not None:
-            apply_partial_pose(chain, family, out, *given, partial_pose, position_tolerance)
+            apply_partial_pose(chain, family, out, *given, opts.partial_pose,
+                               opts.position_tolerance)
         out.joint_names = list(chain.joint_names)
         return out
-    out = _run(
-        chain, target, solver, respect_limits, position_tolerance, structure_tolerance, batch=False
-    )[0]
+    out = _run(chain, target, opts, batch=False)[0]
     out.joint_names = list(chain.joint_names)
     return out  # a Solution (a BatchSolution's item or the single-target fast path's)
 
 
-def _end_held(
-    chain, target, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
-):
+def _end_held(chain, target, fixed_joints, opts):
     """
     :func:`solve` of a pose with the first or last joint held, by moving the pose (EndHold).
 
     None where that does not apply (another hold, a point target, a target the kernels refuse):
     the general route of held joints answers then, with its own words.
     """
-    end = end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+    end = end_hold(chain, fixed_joints, opts)
     if end is None:
         return None
     held, eh = end
-    plan = _plan(eh.sub, solver, respect_limits, position_tolerance, structure_tolerance)
+    plan = _plan(eh.sub, opts)
     arr = _kernel_target(target, True)
     if plan is None or not plan.direct or not plan.is_pose or arr is None:
         return None
@@ -442,9 +411,7 @@ def _end_held(
     return None if out is None else full_solution(chain, held, out)
 
 
-def _middle_held(
-    chain, target, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
-):
+def _middle_held(chain, target, fixed_joints, opts):
     """
     :func:`solve` of a pose with a middle joint of a 7-joint arm held (MiddleHold).
 
@@ -452,11 +419,9 @@ def _middle_held(
     singular target of a near-family chain) and for a value :func:`hold` keeps (its plan made
     already, for any solver): the general route of held joints answers then.
     """
-    if is_recent_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+    if is_recent_hold(chain, fixed_joints, opts):
         return None  # a value held again: hold()'s chain and plan are made
-    mid = middle_hold(
-        chain, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
-    )
+    mid = middle_hold(chain, fixed_joints, opts)
     arr = _kernel_target(target, True) if mid is not None else None
     if arr is None or pose_check(arr) != TARGET_OK:
         return None
@@ -495,27 +460,23 @@ def _kernel_target(target, is_pose):
     return arr if arr.shape == shape else None
 
 
-def _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance):
+def _plan(chain, opts):
     """
-    Return the chain's :class:`~ik_core.pipeline.Plan` for these options, made on first use.
+    Return the chain's :class:`~ik_core.pipeline.Plan` for the options ``opts``, made on first use.
 
     None where :func:`solve` takes the Python path for every target: a solver choice that
-    refines its branches, or options that raise (the Python path raises them, after the
-    target's own checks, in the documented order).  An arm with fewer than six joints has a
-    plan for its canonical targets (``direct`` False: :func:`solve` converts its target first).
+    refines its branches or appends virtual joints, or one that raises (the Python path raises
+    it, after the target's own checks).  An arm with fewer than six joints has a plan for its
+    canonical targets (``direct`` False: :func:`solve` converts its target first).
     """
     plans = chain.cache.single_plans
-    key = (solver, respect_limits, position_tolerance, structure_tolerance)
     try:
-        return plans[key]
+        return plans[opts]
     except KeyError:
         pass
-    except TypeError:  # an unhashable option: the Python path words the error
-        return None
     try:
-        validate_tolerances(position_tolerance, structure_tolerance)
-        choice = choose_solver(chain, solver, structure_tolerance)
-    except (ValueError, UnsupportedChain):
+        choice = choose_solver(chain, opts.solver, opts.structure_tolerance)
+    except UnsupportedChain:
         return None
     s = choice.solver
     # not direct: the target is converted first (a short arm), or a singular one also takes the
@@ -530,14 +491,15 @@ def _plan(chain, solver, respect_limits, position_tolerance, structure_tolerance
             chain,
             s.kernel_plan(choice.chain),
             s.target_kind(choice.chain) == 'pose',
-            bool(respect_limits),
-            float(position_tolerance),
+            opts.respect_limits,
+            opts.position_tolerance,
             s.name,
             direct,
             choice.reversed,
+            opts.max_branches,
         )
     )
-    plans[key] = plan
+    plans[opts] = plan
     return plan
 
 
@@ -551,6 +513,7 @@ def solve_batch(
     strict=False,
     partial_pose=DEFAULT_PARTIAL_POSE,
     fixed_joints=None,
+    max_branches=MAX_BRANCHES,
 ) -> BatchSolution:
     """
     Return every branch for N targets: the same branches as :func:`solve`, target by target.
@@ -589,6 +552,10 @@ def solve_batch(
         of equal values.
     strict : bool
         Raise ``ValueError`` for the first row that cannot be solved, as :func:`solve` does.
+    max_branches : int
+        The most branches one target gets, 2π copies included (joints that turn more than once:
+        every branch first once, then twice, …; ``copies_left_out`` counts the rest); an integer
+        from 1 to 65536.
 
     Returns
     -------
@@ -605,88 +572,39 @@ def solve_batch(
         As :func:`solve`.
 
     """
-    validate_tolerances(position_tolerance, structure_tolerance)
+    opts = solve_options(
+        solver, respect_limits, position_tolerance, structure_tolerance, partial_pose, max_branches
+    )
+    return _batch(chain, targets, opts, strict, fixed_joints)
+
+
+def _batch(chain, targets, opts, strict, fixed_joints=None):
+    """:func:`solve_batch` with its options checked."""
     columns = held_columns(fixed_joints, targets)
     if columns is not None:
-        return _solve_batch_held_columns(
-            chain,
-            targets,
-            columns,
-            solver,
-            respect_limits,
-            position_tolerance,
-            structure_tolerance,
-            strict,
-            partial_pose,
-        )
+        return _solve_batch_held_columns(chain, targets, columns, opts, strict)
     if fixed_joints:
-        end = end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
+        end = end_hold(chain, fixed_joints, opts)
         poses = np.asarray(targets, dtype=np.float64) if end is not None else None
         if poses is not None and poses.ndim == 3 and poses.shape[1:] == (4, 4):
             held, eh = end
-            return _end_held_batch(
-                chain,
-                poses,
-                eh,
-                held[eh.joint],
-                solver,
-                respect_limits,
-                position_tolerance,
-                structure_tolerance,
-                strict,
-            )
-        out = _middle_held_batch(
-            chain, targets, fixed_joints, solver, respect_limits, position_tolerance,
-            structure_tolerance, strict,
-        )
+            return _end_held_batch(chain, poses, eh, held[eh.joint], opts, strict)
+        out = _middle_held_batch(chain, targets, fixed_joints, opts, strict)
         if out is not None:
             return out
-        held, sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)
-        return full_batch(
-            chain,
-            held,
-            solve_batch(
-                sub,
-                targets,
-                solver,
-                respect_limits,
-                position_tolerance,
-                structure_tolerance,
-                strict,
-                partial_pose,
-            ),
-        )
-    family = _short_arm(chain, solver, structure_tolerance, partial_pose)
+        held, sub = hold(chain, fixed_joints, opts)
+        return full_batch(chain, held, _batch(sub, targets, opts, strict))
+    family = _short_arm(chain, opts)
     if family is not None:
         canonical, (kind, given) = convert(chain, family, targets, batch=True)
-        out = _solve_batch(
-            chain,
-            canonical,
-            solver,
-            respect_limits,
-            position_tolerance,
-            structure_tolerance,
-            strict,
-        )
+        out = _solve_batch(chain, canonical, opts, strict)
         return apply_partial_pose_batch(
-            chain, family, out, kind, given, partial_pose, position_tolerance
+            chain, family, out, kind, given, opts.partial_pose, opts.position_tolerance
         )
-    return _solve_batch(
-        chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
-    )
+    return _solve_batch(chain, targets, opts, strict)
 
 
-def _end_held_batch(
-    chain,
-    poses,
-    eh,
-    value,
-    solver,
-    respect_limits,
-    position_tolerance,
-    structure_tolerance,
-    strict,
-):
+def _end_held_batch(chain, poses, eh, value, opts, strict):
     """
     :func:`solve_batch` of ``poses`` with the first or last joint (``eh``) held at ``value``.
 
@@ -696,24 +614,13 @@ def _end_held_batch(
     bad = {} if strict else validate_target_rows(poses)[2]
     if strict:
         validate_targets(poses, batch=True)
-    out = _solve_batch(
-        eh.sub,
-        eh.targets(value, np.ascontiguousarray(poses)),
-        solver,
-        respect_limits,
-        position_tolerance,
-        structure_tolerance,
-        strict,
-    )
+    out = _solve_batch(eh.sub, eh.targets(value, np.ascontiguousarray(poses)), opts, strict)
     for i, reason in bad.items():  # worded with the given values, not the moved ones
         out.reasons[i] = reason
     return full_batch(chain, {eh.joint: value}, out)
 
 
-def _middle_held_batch(
-    chain, targets, fixed_joints, solver, respect_limits, position_tolerance,
-    structure_tolerance, strict,
-):
+def _middle_held_batch(chain, targets, fixed_joints, opts, strict):
     """
     :func:`solve_batch` of poses with a middle joint of a 7-joint arm held (MiddleHold).
 
@@ -721,9 +628,7 @@ def _middle_held_batch(
     chain is solved again on the remaining chain (:func:`hold`'s route), as :func:`solve` does.
     None where that does not apply (as :func:`_middle_held`).
     """
-    mid = middle_hold(
-        chain, fixed_joints, solver, respect_limits, position_tolerance, structure_tolerance
-    )
+    mid = middle_hold(chain, fixed_joints, opts)
     poses = np.asarray(targets, dtype=np.float64) if mid is not None else None
     if poses is None or poses.ndim != 3 or poses.shape[1:] != (4, 4):
         return None
@@ -736,98 +641,56 @@ def _middle_held_batch(
         validate_targets(poses, batch=True)
     out = plan.solve_rows(np.ascontiguousarray(poses))
     if singular:
-        rows = np.flatnonzero(
-            (out.count == 0) | np.any(out.flag_bits & DOUBLE_ROOT, axis=1)
-        )
+        rows = np.flatnonzero((out.count == 0) | np.any(out.flag_bits & DOUBLE_ROOT, axis=1))
         if rows.size:
-            sub = hold(chain, fixed_joints, solver, respect_limits, structure_tolerance)[1]
-            out.put_rows(
-                rows,
-                solve_batch(
-                    sub, poses[rows], solver, respect_limits, position_tolerance,
-                    structure_tolerance,
-                ),
-            )
+            sub = hold(chain, fixed_joints, opts)[1]
+            out.put_rows(rows, _batch(sub, poses[rows], opts, False))
     return full_batch(chain, held, out)
 
 
-def _solve_batch_held_columns(
-    chain,
-    targets,
-    columns,
-    solver,
-    respect_limits,
-    position_tolerance,
-    structure_tolerance,
-    strict,
-    partial_pose,
-):
+def _solve_batch_held_columns(chain, targets, columns, opts, strict):
     """
     :func:`solve_batch` with a held value per target (``columns``: {joint key: (N,) radians}).
 
     One joint, the first or last, and pose targets: each pose moved by its own held value
     (:class:`~ik_core.held_joints.EndHold`) and the batch solved once on the remaining chain.
-    Otherwise the targets are solved in groups of equal held values.  A group whose values
-    :func:`solve_batch` refuses (outside the joint's limits) gets no branch and that reason,
-    unless ``strict``.
+    Otherwise the targets are solved in groups of equal held values (a middle joint: each group
+    on its moved plan).  A group whose values :func:`solve_batch` refuses (outside the joint's
+    limits) gets no branch and that reason, unless ``strict``.
     """
     arr = np.asarray(targets, dtype=np.float64)
     keys = list(columns)
     values = np.stack([columns[k] for k in keys], axis=1)  # (N, held joints)
     if len(keys) == 1 and arr.ndim == 3 and arr.shape[1:] == (4, 4) and len(arr):
-        end = end_hold(chain, {keys[0]: float(values[0, 0])}, solver, False, structure_tolerance)
+        end = end_hold(chain, {keys[0]: float(values[0, 0])}, opts._replace(respect_limits=False))
         if end is not None:
             eh = end[1]
             lo, hi = chain.limits[eh.joint].tolist()
             column = values[:, 0]
             inside = (column >= lo - LIMIT_TOLERANCE) & (column <= hi + LIMIT_TOLERANCE)
-            if not respect_limits or np.all(inside):
-                return _end_held_batch(
-                    chain,
-                    arr,
-                    eh,
-                    column,
-                    solver,
-                    respect_limits,
-                    position_tolerance,
-                    structure_tolerance,
-                    strict,
-                )
+            if not opts.respect_limits or np.all(inside):
+                return _end_held_batch(chain, arr, eh, column, opts, strict)
     groups, which = np.unique(values, axis=0, return_inverse=True)
-    out = BatchSolution.empty(len(arr), chain.n, solver)
+    out = BatchSolution.empty(len(arr), chain.n, opts.solver)
     for g, held in enumerate(groups.tolist()):
         rows = np.flatnonzero(which.ravel() == g)
         try:
-            part = solve_batch(
-                chain,
-                arr[rows],
-                solver,
-                respect_limits,
-                position_tolerance,
-                structure_tolerance,
-                strict,
-                partial_pose,
-                dict(zip(keys, held)),
-            )
+            part = _batch(chain, arr[rows], opts, strict, dict(zip(keys, held)))
         except (ValueError, UnsupportedChain) as e:
             if strict:
                 raise
-            part = BatchSolution.empty(len(rows), chain.n, solver)
+            part = BatchSolution.empty(len(rows), chain.n, opts.solver)
             part.reasons = [str(e)] * len(rows)
         out.solver = part.solver
         out.put_rows(rows, part)
     return out
 
 
-def _solve_batch(
-    chain, targets, solver, respect_limits, position_tolerance, structure_tolerance, strict
-):
-    """:func:`solve_batch` of checked tolerances, its targets as the solver's kernel takes them."""
+def _solve_batch(chain, targets, opts, strict):
+    """:func:`solve_batch` of checked options, its targets as the solver's kernel takes them."""
     if strict:
         kind, arr = validate_targets(targets, batch=True)
     else:
         arr = np.asarray(targets, dtype=np.float64)
         kind = batch_kind(arr)
-    return _run(
-        chain, arr, solver, respect_limits, position_tolerance, structure_tolerance, True, kind
-    )
+    return _run(chain, arr, opts, True, kind)

@@ -70,7 +70,7 @@ from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
 from .model.poe_kernel import fk_residual, poe_frame, poe_point  # noqa: F401
 from .numerics.jit import batch_kernel, kernel, prange
 from .solvers.base import Candidates  # noqa: F401 (re-exported)
-from .turn_copies import kernel_limit_mode, within_bound
+from .turn_copies import kernel_limit_mode, MAX_BRANCHES, within_bound
 
 MERGE_TOL = 1e-6
 # branches are ordered by their angles rounded to 1e-9 rad, so rounding never reorders ties
@@ -159,7 +159,7 @@ class Solution:
         self.solver = solver
         self.joint_names = [] if joint_names is None else joint_names
         self.offset = offset  # (k, 2) arms with < 6 joints: see ik_core.short_arms
-        # 2π copies beyond ik_core.turn_copies.MAX_BRANCHES rows, not returned
+        # 2π copies beyond the max_branches rows of the solve, not returned
         self.copies_left_out = int(copies_left_out)
 
     @property
@@ -233,7 +233,7 @@ class BatchSolution:
     reasons: list
     solver: str
     offset: np.ndarray | None = None  # (N, K, 2) arms with < 6 joints: see ik_core.short_arms
-    # (N,) 2π copies beyond ik_core.turn_copies.MAX_BRANCHES rows, not returned (None: none)
+    # (N,) 2π copies beyond the max_branches rows of the solve, not returned (None: none)
     copies_left_out: np.ndarray | None = None
 
     @property
@@ -715,7 +715,14 @@ def finalize_batch(
 
 
 def finalize(
-    chain, targets, cand: Candidates, solver: str, respect_limits=True, tolerance=1e-6, check=-1
+    chain,
+    targets,
+    cand: Candidates,
+    solver: str,
+    respect_limits=True,
+    tolerance=1e-6,
+    check=-1,
+    max_branches=MAX_BRANCHES,
 ) -> BatchSolution:
     """
     Validate, wrap, de-duplicate, apply limits and order (module doc, steps 1–5) for N targets.
@@ -723,7 +730,8 @@ def finalize(
     ``targets`` (N, 3) points or (N, 4, 4) poses; ``cand`` the solver's :class:`Candidates`.
     The work is :func:`finalize_batch`'s (for one target as for many); the reasons of targets
     without a branch are worded here from its status codes.  ``check`` (≥ 0) overrides the FK
-    check's mode for pose targets (``CHECK_*``; a plan's ``check``).
+    check's mode for pose targets (``CHECK_*``; a plan's ``check``).  A target gets at most
+    ``max_branches`` rows (:func:`~ik_core.turn_copies.within_bound`).
     """
     a = chain.arrays
     q = np.ascontiguousarray(cand.q, dtype=np.float64)
@@ -754,7 +762,7 @@ def finalize(
         tolerance,
     )
     q_out, r_out, b_out, count, left_out = within_bound(a.limits, q_out, r_out, b_out, count,
-                                                        bounded)
+                                                        bounded, max_branches)
     reasons = [''] * N
     for t in np.flatnonzero(count == 0).tolist():
         reasons[t] = no_branch_reason(

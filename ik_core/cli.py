@@ -34,7 +34,7 @@ from .cli_angles import (
 )
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .solvers import choose_solver, SOLVERS
-from .turn_copies import copies_left_out_words
+from .turn_copies import copies_left_out_words, MAX_BRANCHES
 
 
 def add_target_arguments(parser):
@@ -64,7 +64,8 @@ def add_target_arguments(parser):
     add_degrees_argument(parser)
 
 
-def solve_target(args, solver, respect_limits=True, position_tolerance=None):
+def solve_target(args, solver, respect_limits=True, position_tolerance=None,
+                 max_branches=MAX_BRANCHES):
     """
     Load the chain of ``args`` and solve its target: ``(chain, target, solution, why)``.
 
@@ -92,6 +93,7 @@ def solve_target(args, solver, respect_limits=True, position_tolerance=None):
         solver=solver,
         respect_limits=respect_limits,
         fixed_joints=holds or None,
+        max_branches=max_branches,
         **options,
     )
     if holds:
@@ -136,6 +138,13 @@ def _parser():
         default=DEFAULT_POSITION_TOLERANCE,
         help=f'FK check of every branch, m (default {DEFAULT_POSITION_TOLERANCE:g})',
     )
+    s.add_argument(
+        '--max-branches',
+        type=int,
+        default=MAX_BRANCHES,
+        help='the most branches printed, 2π copies of joints that turn more than once included '
+        f'(default {MAX_BRANCHES}; the rest are counted)',
+    )
     e = sub.add_parser('experiment', help='reproduce a published experiment and write its plots')
     e.add_argument(
         'name',
@@ -168,7 +177,7 @@ def _parser():
     return p
 
 
-def format_solution(chain, sol, why, unit=None):
+def format_solution(chain, sol, why, unit=None, max_branches=MAX_BRANCHES):
     """
     Return the text ``solve`` prints: the robot, the solver and why, every branch and residual.
 
@@ -187,7 +196,7 @@ def format_solution(chain, sol, why, unit=None):
         f'{sol.count} branches ({unit.word}; residual in m, for poses the larger of m and rad):'
     )
     if sol.copies_left_out:
-        lines.append(copies_left_out_words(sol.copies_left_out))
+        lines.append(copies_left_out_words(sol.copies_left_out, max_branches))
     head = (
         '  #  ' + ''.join(f'{name:>12}' for name in chain.joint_names) + '    residual      flags'
     )
@@ -225,12 +234,16 @@ def main(argv=None):
         return plot_commands.run(args)
     try:
         chain, _, sol, why = solve_target(
-            args, args.solver, respect_limits=not args.no_limits, position_tolerance=args.tolerance
+            args,
+            args.solver,
+            respect_limits=not args.no_limits,
+            position_tolerance=args.tolerance,
+            max_branches=args.max_branches,
         )
     except ValueError as e:  # a bad input, or an unsupported chain (an UnsupportedChain)
         print(f'error: {e}', file=sys.stderr)
         return 2
-    print(format_solution(chain, sol, why, AngleUnit(args.degrees)))
+    print(format_solution(chain, sol, why, AngleUnit(args.degrees), args.max_branches))
     return 0 if sol.count else 1
 
 

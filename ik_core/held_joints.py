@@ -95,23 +95,22 @@ class MiddleHold:
     route.
     """
 
-    __slots__ = ('chain', 'joint', 'options', 'mask', 'thresholds', 'templates')
+    __slots__ = ('chain', 'joint', 'opts', 'mask', 'thresholds', 'templates')
 
     # structure codes kept per held joint and options
     TEMPLATES = 16
 
-    def __init__(self, chain, joint, solver, respect_limits, position_tolerance,
-                 structure_tolerance):
+    def __init__(self, chain, joint, opts):
         self.chain = chain
         self.joint = joint
-        self.options = (solver, respect_limits, position_tolerance, structure_tolerance)
+        self.opts = opts
         self.mask = np.zeros(chain.n, dtype=np.bool_)
         self.mask[joint] = True
         # every threshold a structure test of the remaining chain compares with (module doc of
         # ik_core.solvers: exact, general-from and structure tolerance; the general elimination's
         # opening pair; axis_relation's parallel and meeting tests)
         self.thresholds = np.unique(
-            [REFINE_DEVIATION, 1e-9, GENERAL_FROM, PAIR_TOL, float(structure_tolerance)]
+            [REFINE_DEVIATION, 1e-9, GENERAL_FROM, PAIR_TOL, opts.structure_tolerance]
         )
         self.templates = {}
 
@@ -143,27 +142,27 @@ class MiddleHold:
                           home), singular
 
     def _template(self, value):
-        solver, respect_limits, position_tolerance, structure_tolerance = self.options
+        opts = self.opts
         sub = held_chain(self.chain, {self.joint: value})
         try:
-            choice = choose_solver(sub, solver, structure_tolerance)
-        except (UnsupportedChain, ValueError):
+            choice = choose_solver(sub, opts.solver, opts.structure_tolerance)
+        except UnsupportedChain:
             return None
         s = choice.solver
         if s.name != 'general' or choice.refine or choice.reversed or choice.augmented:
             return None
-        plan = Plan(sub, s.kernel_plan(sub), True, bool(respect_limits),
-                    float(position_tolerance), s.name)
+        plan = Plan(sub, s.kernel_plan(sub), True, opts.respect_limits, opts.position_tolerance,
+                    s.name, max_branches=opts.max_branches)
         return plan, s.arrangement(sub), choice.singular is not None
 
 
-def middle_hold(chain, fixed_joints, solver, respect_limits, position_tolerance,
-                structure_tolerance):
+def middle_hold(chain, fixed_joints, opts):
     """
     Return ``(held {index: value}, MiddleHold)`` when ``fixed_joints`` holds one middle joint.
 
     Else None, and for a value outside the joint's limits with ``respect_limits`` (:func:`hold`
     refuses it, in its words).  Only a 7-joint chain: six joints remain, the elimination's.
+    ``opts`` a :class:`~ik_core.options.SolveOptions`.
     """
     if not hasattr(fixed_joints, 'items') or len(fixed_joints) != 1 or chain.n != 7:
         return None
@@ -174,22 +173,13 @@ def middle_hold(chain, fixed_joints, solver, respect_limits, position_tolerance,
     (joint, value), = held.items()
     if joint in (0, chain.n - 1):
         return None
-    if respect_limits:
+    if opts.respect_limits:
         lo, hi = chain.limits[joint].tolist()
         if not lo - LIMIT_TOLERANCE <= value <= hi + LIMIT_TOLERANCE:
             return None
-    key = (joint, solver, bool(respect_limits), position_tolerance, structure_tolerance)
-    try:
-        hash(key)
-    except TypeError:
-        return None
-    mid = chain.cache.get(
-        'middle_holds',
-        key,
-        lambda: MiddleHold(chain, joint, solver, respect_limits, position_tolerance,
-                           structure_tolerance),
+    return held, chain.cache.get(
+        'middle_holds', (joint, opts), lambda: MiddleHold(chain, joint, opts)
     )
-    return held, mid
 
 
 def held_columns(fixed_joints, targets):
@@ -226,12 +216,13 @@ def held_columns(fixed_joints, targets):
     return out
 
 
-def end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+def end_hold(chain, fixed_joints, opts):
     """
     Return ``(held {index: value}, EndHold)`` when ``fixed_joints`` holds the first or last joint.
 
-    Else None.  The held value is checked (a number, inside the limits with ``respect_limits``)
-    on every call; the remaining chain and its solver once per joint and options.
+    Else None.  ``opts`` a :class:`~ik_core.options.SolveOptions`.  The held value is checked (a
+    number, inside the limits with ``respect_limits``) on every call; the remaining chain and its
+    solver once per joint and options.
     """
     if not hasattr(fixed_joints, 'items') or len(fixed_joints) != 1 or chain.n < 3:
         return None
@@ -239,50 +230,45 @@ def end_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
     (joint, value), = held.items()
     if joint not in (0, chain.n - 1):
         return None
-    if respect_limits:
+    if opts.respect_limits:
         _check_limits(chain, held)
-    key = (joint, solver, bool(respect_limits), structure_tolerance)
-    try:
-        hash(key)
-    except TypeError:
-        return None
 
     def build():
-        sub = _checked_hold(chain, {joint: 0.0}, solver, False, structure_tolerance)[1]
+        sub = _checked_hold(chain, {joint: 0.0}, opts._replace(respect_limits=False))[1]
         return EndHold(chain, joint, sub)
 
     try:
-        return held, chain.cache.get('end_holds', key, build)
+        return held, chain.cache.get('end_holds', (joint, opts), build)
     except UnsupportedChain:  # refused: hold() words it with the value given
         return None
 
 
-def hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+def hold(chain, fixed_joints, opts):
     """
     ``(held {index: value}, the remaining chain)``, validated and with a solver for it.
+
+    ``opts`` a :class:`~ik_core.options.SolveOptions`.
 
     The last :data:`~ik_core.model.held.HELD_CACHE_SIZE` holds that passed are kept in
     ``chain.cache.holds`` (a stream of targets at one held value checks it once); one that
     raises is checked, and raises, every time.
     """
-    key = _hold_key(fixed_joints, solver, respect_limits, structure_tolerance)
-    check = partial(
-        _checked_hold, chain, fixed_joints, solver, respect_limits, structure_tolerance
-    )
+    key = _hold_key(fixed_joints, opts)
+    check = partial(_checked_hold, chain, fixed_joints, opts)
     if key is None:
         return check()
     return chain.cache.get_recent('holds', key, check, HELD_CACHE_SIZE)
 
 
-def is_recent_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+def is_recent_hold(chain, fixed_joints, opts):
     """Return True if :func:`hold` keeps this hold (a value held again: its plan is made)."""
-    key = _hold_key(fixed_joints, solver, respect_limits, structure_tolerance)
+    key = _hold_key(fixed_joints, opts)
     return key is not None and key in chain.cache.holds
 
 
-def _hold_key(fixed_joints, solver, respect_limits, structure_tolerance):
+def _hold_key(fixed_joints, opts):
     try:
-        key = (tuple(fixed_joints.items()), solver, bool(respect_limits), structure_tolerance)
+        key = (tuple(fixed_joints.items()), opts)
         hash(key)
     except (AttributeError, TypeError):  # not a mapping, or unhashable: the checks word it
         return None
@@ -299,11 +285,12 @@ def _check_limits(chain, held):
             )
 
 
-def _checked_hold(chain, fixed_joints, solver, respect_limits, structure_tolerance):
+def _checked_hold(chain, fixed_joints, opts):
     held = held_indices(chain, fixed_joints)
-    if respect_limits:
+    if opts.respect_limits:
         _check_limits(chain, held)
     sub = held_chain(chain, held)
+    solver, structure_tolerance = opts.solver, opts.structure_tolerance
     try:
         choose_solver(sub, solver, structure_tolerance)
         reason, name = degenerate_6r(sub), solver

@@ -391,6 +391,7 @@ class Plan:
         'r1',
         'bounded',
         'limits',
+        'max_branches',
     )
 
     def __init__(
@@ -403,11 +404,13 @@ class Plan:
         solver_name,
         direct=True,
         reverse=False,
+        max_branches=MAX_BRANCHES,
     ):
         a = chain.arrays
         n = JOINTS[kernel_plan.code]
         mode, self.bounded = kernel_limit_mode(a, respect_limits, kernel_plan.rows)
         self.limits = a.limits
+        self.max_branches = max_branches
         rows_out = kernel_plan.rows * (a.max_copies if mode == LIMITS_COPIES else 1)
         self.reach = reach_bound(chain)
         far = FAR_FACTOR * self.reach + tolerance
@@ -501,10 +504,10 @@ class Plan:
             res = out[HEADER + R * n:HEADER + R * n + count]
             bits = out[HEADER + R * (n + 1):HEADER + R * (n + 1) + count]
             left = 0
-            if self.bounded or count > MAX_BRANCHES:
+            if self.bounded or count > self.max_branches:
                 q, res, bits, kept, left = within_bound(
                     self.limits, q[None], res[None], bits[None].astype(np.int64),
-                    np.array([count]), self.bounded,
+                    np.array([count]), self.bounded, self.max_branches,
                 )
                 m = int(kept[0])
                 q, res, bits = q[0, :m], res[0, :m], bits[0, :m]
@@ -541,7 +544,9 @@ class Plan:
         res = np.full((N, K), np.nan)
         flags = np.zeros((N, K), dtype=np.int64)
         run_in_chunks(N, expand_rows, self.blob, uq, ures, uflags, head, count, q, res, flags)
-        q, res, flags, count, left = within_bound(self.limits, q, res, flags, count, self.bounded)
+        q, res, flags, count, left = within_bound(
+            self.limits, q, res, flags, count, self.bounded, self.max_branches
+        )
         reasons = [''] * N
         for t in np.flatnonzero(count == 0).tolist():
             row = poses[t, :3, 3] if not self.is_pose else poses[t]

@@ -59,6 +59,7 @@ from .flags import singular_branches
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .model.held import held_chain
 from .numerics.jit import PARALLEL_MIN_ROWS
+from .options import solve_options
 from .paths import (
     continuous_trajectory,
     finite_difference_velocities,
@@ -68,11 +69,11 @@ from .paths import (
     timestamps,
 )
 from .short_arms import check_partial_pose, DEFAULT_PARTIAL_POSE, short_arm_family
-from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
+from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE, SOLVERS, unknown_solver_words
 from .solvers.base import validate_tolerances
 from .solvers.redundancy import hold_refusal, holdable_words, PROBE_VALUES
 from .text import REASON_LIMIT, shorten, shorten_all
-from .turn_copies import copies_left_out_words
+from .turn_copies import copies_left_out_words, MAX_BRANCHES
 
 _TWO_PI = 2.0 * math.pi
 
@@ -270,6 +271,9 @@ class IkSession:
         The joint a 7-joint arm holds ("" = none).
     redundancy_value : str or float
         ``"current"`` (the latest joint state's angle) or the held angle in radians.
+    max_branches : int
+        As in :func:`ik_core.solve`: the most branches one target gets (2π copies included);
+        the attribute of that name may be set later.
 
     Raises
     ------
@@ -292,9 +296,11 @@ class IkSession:
         partial_pose=DEFAULT_PARTIAL_POSE,
         redundancy_joint='',
         redundancy_value='current',
+        max_branches=MAX_BRANCHES,
     ):
         self.lock = threading.RLock()  # every change of state and settings; see the module doc
         validate_tolerances(position_tolerance, structure_tolerance)
+        self.max_branches = solve_options(max_branches=max_branches).max_branches
         self.chain = chain
         self.loaded_limits = chain.limits  # the robot file's: narrowed ones stay inside them
         self.structure_tolerance = structure_tolerance
@@ -343,6 +349,7 @@ class IkSession:
             'position_tolerance': self.position_tolerance,
             'structure_tolerance': self.structure_tolerance,
             'fixed_joints': self._held(),
+            'max_branches': self.max_branches,
         }
         solve(self.chain, target, **settings)
         # and a path's chunks and the branch following along it: else the first path would load
@@ -514,7 +521,7 @@ class IkSession:
     def check_solver(self, name):
         """None if ``name`` can serve this chain, else the reason it cannot."""
         if name != 'auto' and name not in SOLVERS:
-            return f'unknown solver {shorten(name)!r}; choose one of {["auto", *SOLVERS]}'
+            return unknown_solver_words(name)
         try:
             choose_solver(self._choice_chain(), name, self.structure_tolerance)
         except UnsupportedChain as e:
@@ -787,6 +794,7 @@ class IkSession:
                 structure_tolerance=self.structure_tolerance,
                 partial_pose=self.partial_pose,
                 fixed_joints=self._held(),
+                max_branches=self.max_branches,
             )
         except ValueError as e:  # NaN/inf, malformed pose, unsupported chain
             return self._fail(str(e), target, (time.perf_counter() - t0) * 1e6)
@@ -810,7 +818,7 @@ class IkSession:
                 return self._fail(msg + "; singular_policy is 'reject'", target, us)
             warning = msg + '; publishing the documented representatives'
         if sol.copies_left_out:
-            note = copies_left_out_words(sol.copies_left_out)
+            note = copies_left_out_words(sol.copies_left_out, self.max_branches)
             warning = f'{warning}; {note}' if warning else note
         ref = self._reference_list()
         # many branches (joints that turn more than once): one vectorized distance
@@ -869,6 +877,7 @@ class IkSession:
                 'structure_tolerance': self.structure_tolerance,
                 'partial_pose': self.partial_pose,
                 'fixed_joints': self._held(),
+                'max_branches': self.max_branches,
             }
             pose_kind = self.target_kind() == 'pose'
             tool_R = self.tool_R if self.tool_R is not None else chain.home[:3, :3]

@@ -4,13 +4,14 @@ The 2π copies of branches on joints that turn more than once, bounded per targe
 A joint whose limits are wider than one turn reaches an angle ``v`` also as ``v + 2πk`` for
 every ``k`` that stays inside them: each such copy is a branch (the robot moves differently to
 it).  The copies multiply over the joints: six joints of ±100 rad give about 10⁹ copies of each
-branch.  :data:`MAX_BRANCHES` bounds the rows of one target.  The kernels lay out the copies
-themselves while their worst case (``ChainArrays.max_copies`` times the family's rows) fits
-:data:`COPIES_BUFFER_ROWS`; beyond that they return each branch once (its lowest copy inside
-the limits, ``LIMITS_SHIFT``).  Either way, a target with more than :data:`MAX_BRANCHES` rows
-gets them from :func:`bounded_copies`: every branch first once, then twice, and so on, each
-branch's copies in ``itertools.product`` order of its joints' turns (as the kernels' own
-copies).  The number left out is each Solution's ``copies_left_out``.
+branch.  The solve option ``max_branches`` (default :data:`MAX_BRANCHES`) bounds the rows of one
+target.  The kernels lay out the copies themselves while their worst case
+(``ChainArrays.max_copies`` times the family's rows) fits :data:`COPIES_BUFFER_ROWS`; beyond that
+they return each branch once (its lowest copy inside the limits, ``LIMITS_SHIFT``).  Either way, a
+target with more than ``max_branches`` rows gets them from :func:`bounded_copies`: every branch
+first once, then twice, and so on, each branch's copies in ``itertools.product`` order of its
+joints' turns (as the kernels' own copies).  The number left out is each Solution's
+``copies_left_out``.
 
 Angles in radians; limits ``(n, 2)`` as :class:`~ik_core.model.chain.Chain`'s.
 """
@@ -22,18 +23,19 @@ import numpy as np
 from .geometry.angles import TWO_PI
 from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
 
-# the most branches (2π copies included) one target gets; the arms in urdf/ have at most 512
-# (the UR5e's ±2π joints: 2⁶ copies of each of 8 branches)
+# the most branches (2π copies included) one target gets by default (the solve option
+# max_branches); the arms in urdf/ have at most 512 (the UR5e's ±2π joints: 2⁶ copies of each of
+# 8 branches)
 MAX_BRANCHES = 1024
 # the most rows the kernels lay out for one target (a UR5e's worst case is 8 · 3⁶ = 5832)
 COPIES_BUFFER_ROWS = 1 << 16
 
 
-def copies_left_out_words(count):
-    """Say that ``count`` 2π copies were left out (the CLI's line, the node's warning)."""
+def copies_left_out_words(count, cap=MAX_BRANCHES):
+    """Say that ``count`` 2π copies were left out, beyond ``cap`` (the CLI's line, the node's)."""
     return (
-        f'{count} 2π copies left out: more than {MAX_BRANCHES} branches (joints that turn more '
-        'than once); narrow the joint limits for fewer'
+        f'{count} 2π copies left out: more than {cap} branches (joints that turn more '
+        'than once); narrow the joint limits, or raise max_branches, for more'
     )
 
 
@@ -41,7 +43,7 @@ def kernel_limit_mode(arrays, respect_limits, rows):
     """
     Return ``(mode, bounded)``: the kernels' limit mode for a family of ``rows`` candidates.
 
-    ``bounded``: the copies would pass :data:`MAX_BRANCHES`, so the kernels give each branch
+    ``bounded``: the copies would pass :data:`COPIES_BUFFER_ROWS`, so the kernels give each branch
     once (``LIMITS_SHIFT``) and :func:`bounded_copies` makes the copies.
     """
     mode = arrays.limit_mode(respect_limits)
@@ -50,9 +52,9 @@ def kernel_limit_mode(arrays, respect_limits, rows):
     return mode, False
 
 
-def within_bound(limits, q, residual, bits, count, lowest):
+def within_bound(limits, q, residual, bits, count, lowest, cap=MAX_BRANCHES):
     """
-    Return a finalized batch ``(q, residual, bits, count, left_out)`` within MAX_BRANCHES rows.
+    Return a finalized batch ``(q, residual, bits, count, left_out)`` within ``cap`` rows each.
 
     ``lowest``: the rows are each branch once at its lowest copy (``kernel_limit_mode``'s
     ``bounded``), laid out here; else the kernels' copies, and a target with more rows than the
@@ -60,8 +62,8 @@ def within_bound(limits, q, residual, bits, count, lowest):
     copies).  ``left_out`` None when nothing is left out.
     """
     if lowest:
-        return bounded_copies(limits, q, residual, bits, count)
-    over = np.flatnonzero(np.asarray(count) > MAX_BRANCHES)
+        return bounded_copies(limits, q, residual, bits, count, cap)
+    over = np.flatnonzero(np.asarray(count) > cap)
     if over.size == 0:
         return q, residual, bits, count, None
     n = q.shape[2]
@@ -81,7 +83,7 @@ def within_bound(limits, q, residual, bits, count, lowest):
         first_bits[j, : len(keep)] = bits[t, keep]
         first_count[j] = len(keep)
     bq, bres, bbits, bcount, bleft = bounded_copies(limits, first, first_res, first_bits,
-                                                    first_count)
+                                                    first_count, cap)
     width = max(q.shape[1] if np.any(np.asarray(count) > 0) else 0, bq.shape[1])
     q = q[:, :width].copy()
     residual, bits, count = residual[:, :width].copy(), bits[:, :width].copy(), count.copy()

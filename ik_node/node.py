@@ -71,8 +71,9 @@ from ik_core.session import (
     value_reason,
 )
 from ik_core.short_arms import DEFAULT_PARTIAL_POSE, PARTIAL_POSE_MODES
-from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS
+from ik_core.solvers import DEFAULT_STRUCTURE_TOLERANCE, SOLVERS, unknown_solver_words
 from ik_core.text import REASON_LIMIT, shorten, shorten_all
+from ik_core.turn_copies import MAX_BRANCHES
 from nav_msgs.msg import Path as PathMsg
 import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType, SetParametersResult
@@ -386,6 +387,16 @@ class IkNode(Node):
             ),
         )
         self.declare_parameter(
+            'max_branches',
+            MAX_BRANCHES,
+            _ranged(
+                'max_branches',
+                'the most branches one answer carries, 2π copies of joints that turn more than '
+                'once included (the rest are counted on ~/status and /diagnostics)',
+                P.PARAMETER_INTEGER,
+            ),
+        )
+        self.declare_parameter(
             'trajectory.steps',
             50,
             _ranged('trajectory.steps', 'path sampling steps per segment', P.PARAMETER_INTEGER),
@@ -683,6 +694,7 @@ class IkNode(Node):
             raise StartupError(f'no solver for the robot ({label}): {e}{hint}') from None
         self._apply_tool_orientation(session)
         session.jump_threshold = float(gp('trajectory.jump_threshold'))
+        session.max_branches = int(gp('max_branches'))
         return session
 
     def _declare_joint_limits(self, session):
@@ -910,7 +922,7 @@ class IkNode(Node):
         if self.session is not None:
             return self.session.check_solver(name)
         if name != 'auto' and name not in SOLVERS:
-            return f'unknown solver {shorten(name)!r}; choose one of {["auto", *SOLVERS]}'
+            return unknown_solver_words(name)
         return None
 
     def apply_parameters(self, params):
@@ -937,6 +949,8 @@ class IkNode(Node):
                 self.session.set_partial_pose(p.value)
             elif p.name == 'trajectory.jump_threshold':
                 self.session.jump_threshold = float(p.value)
+            elif p.name == 'max_branches':
+                self.session.max_branches = int(p.value)
         held = any(p.name.startswith('redundancy.') for p in params)
         limits = None
         if any(p.name.startswith(JOINT_LIMITS) for p in params):

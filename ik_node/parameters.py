@@ -19,6 +19,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 
+from ik_core.turn_copies import COPIES_BUFFER_ROWS
+
 
 @dataclass(frozen=True)
 class Range:
@@ -48,6 +50,7 @@ RANGES = {
     'trajectory.max_poses': Range(1, 1_000_000, 'poses'),
     'qos.depth': Range(1, 100_000, 'messages'),
     'markers.max_rate_hz': Range(0.1, 1000.0, 'Hz', zero='every target'),
+    'max_branches': Range(1, COPIES_BUFFER_ROWS, 'branches per target'),
 }
 
 

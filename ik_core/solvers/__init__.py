@@ -121,6 +121,11 @@ class SolverChoice:
         return self.solver.name
 
 
+def unknown_solver_words(solver):
+    """Say that ``solver`` is no solver's name, and name the solvers."""
+    return f'unknown solver {shorten(solver)!r}; choose one of {["auto", *SOLVERS]}'
+
+
 def _idealized(chain, tol):
     def build():
         fam = classify_chain(chain, length_tol=tol * chain.scale, angle_tol=tol)
@@ -179,7 +184,7 @@ def choose_solver(
 
 def _choose(chain, solver, structure_tolerance):
     if solver != 'auto' and solver not in SOLVERS:
-        raise ValueError(f'unknown solver {shorten(solver)!r}; choose one of {["auto", *SOLVERS]}')
+        raise ValueError(unknown_solver_words(solver))
     if chain.n > 6:
         from .redundancy import redundant_refusal  # it chooses solvers for the chains that remain
 

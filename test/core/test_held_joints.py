@@ -231,19 +231,21 @@ def test_self_motion_of_the_panda_has_gaps_where_its_limits_leave_no_branch():
 def test_a_checked_hold_is_kept_and_a_refused_one_is_refused_every_time():
     """A stream at one held value checks the hold once; the cache never turns an error into one."""
     from ik_core.held_joints import hold
+    from ik_core.options import solve_options
 
+    on, off = solve_options(), solve_options(respect_limits=False)
     limits = np.tile([-1.0, 1.0], (7, 1))
     chain = Chain(iiwa14_dh().axes, iiwa14_dh().points, iiwa14_dh().home, limits=limits)
-    first = hold(chain, {'joint3': 0.5}, 'auto', True, 1e-3)
-    assert hold(chain, {'joint3': 0.5}, 'auto', True, 1e-3) is first
-    assert hold(chain, {2: 0.5}, 'auto', True, 1e-3)[0] == first[0] == {2: 0.5}
+    first = hold(chain, {'joint3': 0.5}, on)
+    assert hold(chain, {'joint3': 0.5}, on) is first
+    assert hold(chain, {2: 0.5}, on)[0] == first[0] == {2: 0.5}
     for _ in range(2):
         with pytest.raises(ValueError, match='outside its limits'):
-            hold(chain, {'joint3': 1.5}, 'auto', True, 1e-3)
-    assert hold(chain, {'joint3': 1.5}, 'auto', False, 1e-3)[0] == {2: 1.5}
+            hold(chain, {'joint3': 1.5}, on)
+    assert hold(chain, {'joint3': 1.5}, off)[0] == {2: 1.5}
     for _ in range(2):
         with pytest.raises(ValueError, match='must be finite'):
-            hold(chain, {'joint3': float('nan')}, 'auto', True, 1e-3)
+            hold(chain, {'joint3': float('nan')}, on)
 
 
 def test_full_vectors_put_every_held_value_between_the_free_joints():

@@ -1,5 +1,5 @@
 """
-2π copies on joints that turn more than once: at most MAX_BRANCHES rows a target, the rest counted.
+2π copies on joints that turn more than once: at most max_branches rows a target, the rest counted.
 
 A UR5e with wide limits on every joint: each branch of the wrapped solution reaches the pose at
 every ``v + 2πk`` inside the limits, a product over the joints.  Up to the bound every copy is
@@ -88,3 +88,46 @@ def test_copies_left_out_are_said_by_the_cli_and_the_node_session(tmp_path):
     out = run_in_process('solve', '--urdf', urdf, '--pose', *T[:3, 3], *rpy)
     assert out.returncode == 0, out.stderr
     assert f'{MAX_BRANCHES} branches' in out.stdout and '2π copies left out' in out.stdout
+
+
+@pytest.mark.parametrize('cap', [1, 37, 4096])
+def test_max_branches_bounds_the_rows_of_solve_solve_batch_and_the_session(cap):
+    chain = _ur5e(100.0)
+    target = chain.fk(Q)
+    total, wrapped = _every_copy(chain, target)
+    sol = solve(chain, target, max_branches=cap)
+    assert sol.count == min(cap, total) and sol.copies_left_out == total - sol.count
+    if cap >= len(wrapped.q):  # every branch at least once
+        kept = {tuple(np.round(np.angle(np.exp(1j * q)), 6)) for q in sol.q}
+        assert kept == {tuple(np.round(q, 6)) for q in wrapped.q}
+    batch = solve_batch(chain, np.stack([target, target]), max_branches=cap)
+    assert batch.count.tolist() == [sol.count] * 2
+    assert np.array_equal(batch[0].q, sol.q)
+    session = IkSession(chain, max_branches=cap)
+    result = session.solve_pose(target)
+    assert len(result.q) == sol.count and f'more than {cap} branches' in result.warning
+
+
+@pytest.mark.parametrize('bad', [0, -3, 65537, 2.5, float('nan'), True, '12', None])
+def test_a_bad_max_branches_is_refused_naming_it(bad):
+    chain = _ur5e(None)
+    with pytest.raises(ValueError, match='max_branches must be an integer from 1 to 65536'):
+        solve(chain, chain.fk(Q), max_branches=bad)
+    with pytest.raises(ValueError, match='max_branches must be'):
+        solve_batch(chain, chain.fk(Q)[None], max_branches=bad)
+    with pytest.raises(ValueError, match='max_branches must be'):
+        IkSession(chain, max_branches=bad)
+
+
+def test_the_cli_takes_max_branches(tmp_path):
+    chain = _ur5e(None)
+    T = chain.fk(Q)
+    R = T[:3, :3]
+    rpy = (math.atan2(R[2, 1], R[2, 2]), -math.asin(R[2, 0]), math.atan2(R[1, 0], R[0, 0]))
+    out = run_in_process('solve', '--urdf', URDF_DIR / 'ur5e.urdf', '--pose', *T[:3, 3], *rpy,
+                         '--max-branches', '5')
+    assert out.returncode == 0, out.stderr
+    assert '5 branches' in out.stdout and 'more than 5 branches' in out.stdout
+    out = run_in_process('solve', '--urdf', URDF_DIR / 'ur5e.urdf', '--pose', *T[:3, 3], *rpy,
+                         '--max-branches', '0')
+    assert out.returncode == 2 and 'max_branches must be' in out.stderr

@@ -131,6 +131,19 @@ def test_impossible_trajectory_rates_are_refused_with_the_range(node, value):
     assert node.get_parameter('trajectory.rate_hz').value == 50.0
 
 
+def test_max_branches_is_a_parameter_set_at_run_time_within_its_range(node):
+    from rclpy.parameter import Parameter
+
+    assert node.session.max_branches == 1024
+    for bad in (0, 65537):
+        result = node.set_parameters([Parameter('max_branches', value=bad)])[0]
+        assert not result.successful
+        assert 'max_branches must be from 1 to 65536 branches per target' in result.reason
+    assert node.set_parameters([Parameter('max_branches', value=3)])[0].successful
+    assert node.session.max_branches == 3
+    assert len(node.session.solve_point(np.array([1.7018, 0.0164, 1.8294])).q) <= 3
+
+
 def test_branches_and_markers_are_built_only_while_someone_subscribes(node, monkeypatch):
     """~/solutions and ~/markers are volatile: with no subscriber nothing is written for them."""
     solutions, markers, listeners = [], [], {'solutions': 0, 'markers': 0}
