@@ -1319,6 +1319,22 @@ def _shut_down(executor):
         pass
 
 
+# s a failure inside spin waits for rclpy's signal thread to shut the context down (SIGINT is
+# raised in the main thread as soon as it arrives, inside whatever call the executor is in, while
+# that thread shuts the context down a moment later)
+SIGNAL_SHUTDOWN_WAIT_S = 1.0
+
+
+def _shutting_down():
+    """Return True if the context is shut down, or is within SIGNAL_SHUTDOWN_WAIT_S."""
+    deadline = time.monotonic() + SIGNAL_SHUTDOWN_WAIT_S
+    while rclpy.ok():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.01)
+    return True
+
+
 def main(args=None):
     """
     Console script ``ik_node``: run until SIGINT/SIGTERM (exit 0); exit 1 if it cannot serve.
@@ -1353,7 +1369,7 @@ def main(args=None):
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:  # a signal that shuts the context down while spin builds its wait set
-        if rclpy.ok():
+        if not _shutting_down():
             raise
     finally:
         executor.shutdown(timeout_sec=1.0)
