@@ -421,15 +421,11 @@ def _middle_held(chain, target, fixed_joints, opts):
     """
     if is_recent_hold(chain, fixed_joints, opts):
         return None  # a value held again: hold()'s chain and plan are made
-    mid = middle_hold(chain, fixed_joints, opts)
-    arr = _kernel_target(target, True) if mid is not None else None
-    if arr is None or pose_check(arr) != TARGET_OK:
+    arr = _kernel_target(target, True)
+    mid = middle_hold(chain, fixed_joints, opts) if arr is not None else None
+    if mid is None or pose_check(arr) != TARGET_OK:
         return None
-    held, mh = mid
-    moved = mh.plan(held[mh.joint])
-    if moved is None:
-        return None
-    plan, singular = moved
+    held, plan, singular = mid
     out = plan.solve(arr)
     if out is None or singular and (out.count == 0 or np.any(out.flag_bits & DOUBLE_ROOT)):
         return None
@@ -628,15 +624,13 @@ def _middle_held_batch(chain, targets, fixed_joints, opts, strict):
     chain is solved again on the remaining chain (:func:`hold`'s route), as :func:`solve` does.
     None where that does not apply (as :func:`_middle_held`).
     """
+    poses = np.asarray(targets, dtype=np.float64)
+    if poses.ndim != 3 or poses.shape[1:] != (4, 4):
+        return None
     mid = middle_hold(chain, fixed_joints, opts)
-    poses = np.asarray(targets, dtype=np.float64) if mid is not None else None
-    if poses is None or poses.ndim != 3 or poses.shape[1:] != (4, 4):
+    if mid is None:
         return None
-    held, mh = mid
-    moved = mh.plan(held[mh.joint])
-    if moved is None:
-        return None
-    plan, singular = moved
+    held, plan, singular = mid
     if strict:
         validate_targets(poses, batch=True)
     out = plan.solve_rows(np.ascontiguousarray(poses))

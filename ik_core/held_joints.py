@@ -158,11 +158,13 @@ class MiddleHold:
 
 def middle_hold(chain, fixed_joints, opts):
     """
-    Return ``(held {index: value}, MiddleHold)`` when ``fixed_joints`` holds one middle joint.
+    Return ``(held {index: value}, plan, singular)`` when ``fixed_joints`` holds a middle joint.
 
-    Else None, and for a value outside the joint's limits with ``respect_limits`` (:func:`hold`
-    refuses it, in its words).  Only a 7-joint chain: six joints remain, the elimination's.
-    ``opts`` a :class:`~ik_core.options.SolveOptions`.
+    ``plan`` and ``singular`` :meth:`MiddleHold.plan`'s at the held value.  Else None: another
+    hold, a chain that is not a 7-joint one (six joints remain, the elimination's), a value
+    outside the joint's limits with ``respect_limits`` (:func:`hold` refuses it, in its words),
+    or a structure whose choice is not the elimination.  ``opts`` a
+    :class:`~ik_core.options.SolveOptions`.
     """
     if not hasattr(fixed_joints, 'items') or len(fixed_joints) != 1 or chain.n != 7:
         return None
@@ -177,9 +179,10 @@ def middle_hold(chain, fixed_joints, opts):
         lo, hi = chain.limits[joint].tolist()
         if not lo - LIMIT_TOLERANCE <= value <= hi + LIMIT_TOLERANCE:
             return None
-    return held, chain.cache.get(
+    moved = chain.cache.get(
         'middle_holds', (joint, opts), lambda: MiddleHold(chain, joint, opts)
-    )
+    ).plan(value)
+    return None if moved is None else (held, *moved)
 
 
 def held_columns(fixed_joints, targets):

@@ -8,7 +8,6 @@ the generating configuration is among them, and a new value builds no chain.
 """
 
 from ik_core import solve, solve_batch
-from ik_core.held_joints import middle_hold
 from ik_core.options import solve_options
 import numpy as np
 import pytest
@@ -54,7 +53,7 @@ def test_each_new_held_value_gives_every_branch_and_builds_no_chain(file, joint)
     qs = random_configurations(chain, rng, 30)
     for q in qs:
         _check(chain, q, solve(chain, chain.fk(q), fixed_joints={joint: float(q[joint])}))
-    mid = middle_hold(chain, {joint: 0.0}, solve_options())[1]
+    mid = chain.cache.middle_holds[(joint, solve_options())]
     # a remaining chain is built once per structure code (to choose its solver), not per value
     assert 1 <= len(mid.templates) <= 4
     assert len(chain.cache.held) <= len(mid.templates)
@@ -67,7 +66,7 @@ def test_the_value_that_makes_two_axes_parallel_is_a_structure_of_its_own():
     q = random_configurations(chain, rng, 1)[0]
     q[2] = 0.7
     _check(chain, q, solve(chain, chain.fk(q), fixed_joints={2: 0.7}))
-    mid = middle_hold(chain, {2: 0.0}, solve_options())[1]
+    mid = chain.cache.middle_holds[(2, solve_options())]
     generic = set(mid.templates)
     q[2] = 0.0  # joint_a2's and joint_a4's axes parallel
     _check(chain, q, solve(chain, chain.fk(q), fixed_joints={2: 0.0}))
