@@ -15,6 +15,8 @@ from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
 from .model import Chain
 from .model.urdf import load_urdf
+from .options import SolveOptions
+from .reasons import Reason, ReasonCode
 from .self_motion import self_motion, SelfMotion
 from .short_arms import ArmTarget
 from .solvers import choose_solver, SOLVERS
@@ -25,7 +27,10 @@ __all__ = [
     'SOLVERS',
     'BatchSolution',
     'Chain',
+    'Reason',
+    'ReasonCode',
     'SelfMotion',
+    'SolveOptions',
     'Solution',
     'UnsupportedChain',
     'choose_solver',

@@ -32,6 +32,7 @@ from .model.augmented import short_arm_rows
 from .model.chain import LIMIT_TOLERANCE
 from .options import DEFAULT_POSITION_TOLERANCE, solve_options
 from .pipeline import as_poses, candidates, Plan, reversed_candidates
+from .reasons import Reason, ReasonCode
 from .refine import refine_branches
 from .short_arms import (
     apply_partial_pose,
@@ -147,9 +148,10 @@ def _augmented(chain, arr, choice, opts, batch):
 VIRTUAL_POLISH_STEPS = 3
 VIRTUAL_POLISH_MAX_STEPS = 8
 # the reason of a target the augmented arm reaches only with its virtual joints turned
-VIRTUAL_WORDS = (
+VIRTUAL_WORDS = Reason(
+    ReasonCode.UNREACHABLE,
     'unreachable: this arm cannot take this pose (the arm with virtual joints reaches it only '
-    'with them turned)'
+    'with them turned)',
 )
 
 
@@ -674,7 +676,7 @@ def _solve_batch_held_columns(chain, targets, columns, opts, strict):
             if strict:
                 raise
             part = BatchSolution.empty(len(rows), chain.n, opts.solver)
-            part.reasons = [str(e)] * len(rows)
+            part.reasons = [Reason(ReasonCode.REFUSED, str(e))] * len(rows)
         out.solver = part.solver
         out.put_rows(rows, part)
     return out

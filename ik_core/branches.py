@@ -53,7 +53,7 @@ import math
 
 import numpy as np
 
-from .flags import (  # noqa: F401 (re-exported)  # noqa: F401 (re-exported)
+from .flags import (  # noqa: F401 (re-exported)
     CHECK_ATTITUDE,
     CHECK_POINT,
     CHECK_POSE,
@@ -69,6 +69,7 @@ from .model.chain import LIMIT_TOLERANCE, LIMITS_COPIES, LIMITS_SHIFT
 # fk_residual is re-exported
 from .model.poe_kernel import fk_residual, poe_frame, poe_point  # noqa: F401
 from .numerics.jit import batch_kernel, kernel, prange
+from .reasons import Reason, reason_code, ReasonCode
 from .solvers.base import Candidates  # noqa: F401 (re-exported)
 from .turn_copies import kernel_limit_mode, MAX_BRANCHES, within_bound
 
@@ -186,6 +187,11 @@ class Solution:
     def reason(self, text):
         self._reason = text
 
+    @property
+    def reason_code(self):
+        """Return the :class:`~ik_core.reasons.ReasonCode` of :attr:`reason` (NONE: branches)."""
+        return reason_code(self.reason)
+
     def __reduce__(self):
         """Pickle and copy with the reason worded (a function of it does not pickle)."""
         return (
@@ -235,6 +241,11 @@ class BatchSolution:
     offset: np.ndarray | None = None  # (N, K, 2) arms with < 6 joints: see ik_core.short_arms
     # (N,) 2π copies beyond the max_branches rows of the solve, not returned (None: none)
     copies_left_out: np.ndarray | None = None
+
+    @property
+    def reason_codes(self) -> np.ndarray:
+        """Return each target's :class:`~ik_core.reasons.ReasonCode` as an int array (N,)."""
+        return np.array([reason_code(r) for r in self.reasons], dtype=np.int64).reshape(-1)
 
     @property
     def flags(self):
@@ -773,16 +784,18 @@ def finalize(
 
 def no_branch_reason(status, n_unique, solver_reason, n_finite, best, tolerance):
     """
-    Why a target has no branch.
+    Why a target has no branch: a :class:`~ik_core.reasons.Reason`.
 
     From what the finalize kernels return and the solver's own reason.
     """
     if status == FINALIZE_OUTSIDE_LIMITS:
-        return f'all {int(n_unique)} branches lie outside the joint limits'
+        return Reason(
+            ReasonCode.OUTSIDE_LIMITS, f'all {int(n_unique)} branches lie outside the joint limits'
+        )
     if solver_reason:
         return solver_reason
-    return (
+    return Reason(
+        ReasonCode.FK_CHECK,
         f'no candidate passed the FK check ({int(n_finite)} candidates, best residual '
-        f'{float(best):.3g} > '
-        f'tolerance {tolerance:g})'
+        f'{float(best):.3g} > tolerance {tolerance:g})',
     )

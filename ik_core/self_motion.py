@@ -26,6 +26,7 @@ from .api import DEFAULT_POSITION_TOLERANCE, solve
 from .branches import joint_difference
 from .errors import UnsupportedChain
 from .model.held import held_indices
+from .reasons import Reason, ReasonCode
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE
 from .solvers.redundancy import hold_refusal, holdable_words
 
@@ -168,7 +169,7 @@ def self_motion(
             )
         except UnsupportedChain as e:
             per_sample.append((np.empty((0, n)), np.empty(0)))
-            reasons[s] = f'at this value: {e.reason}'
+            reasons[s] = Reason(ReasonCode.REFUSED, f'at this value: {e.reason}')
             continue
         name = name or sol.solver
         per_sample.append((sol.q, sol.residual))

@@ -55,6 +55,7 @@ from .model.families import (
     YAW_PITCH_4,
     YAW_PITCH_5,
 )
+from .reasons import Reason, ReasonCode
 from .solvers.base import validate_target_rows, validate_targets
 from .solvers.short_arm_targets import (
     canonical_target_rows,
@@ -277,10 +278,11 @@ def offsets(chain, kind, given, q):
 
 def _refusal(family, count, off):
     best = int(np.argmin(np.max(off, axis=1)))
-    return (
+    return Reason(
+        ReasonCode.POSE_NOT_TAKEN,
         f"partial_pose is 'reject' and the arm cannot take the given pose: it controls "
         f'{CONTROLLED[family]}; the closest of its {count} branches is {off[best, 0]:.4g} m '
-        f'and {off[best, 1]:.4g} rad from it'
+        f'and {off[best, 1]:.4g} rad from it',
     )
 
 

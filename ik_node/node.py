@@ -62,6 +62,7 @@ from geometry_msgs.msg import PointStamped, PoseStamped
 from ik_core import DEFAULT_POSITION_TOLERANCE, load_urdf, UnsupportedChain
 from ik_core.answer_status import path_status, target_status
 from ik_core.model.urdf_source import path_label
+from ik_core.reasons import reason_code
 from ik_core.session import (
     IkSession,
     OwnOutputs,
@@ -114,8 +115,8 @@ DIAGNOSTICS_PERIOD_S = 1.0
 # (~10 ms).
 TAKE_BATCH = 50
 # /diagnostics counts unanswered targets by reason, "rejected: <reason>", and refused paths, "paths
-# rejected: <reason>": the first of these that occurs in the error message (ik_core.session and
-# ik_node.validation word them), else "other"
+# rejected: <reason>": an ik_core reason by its code (ik_core.reasons.ReasonCode.key); the node's
+# and the session's own refusals by the first of these that occurs in the message, else "other"
 REJECTION_REASONS = (
     ('zero quaternion', ('zero quaternion',)),
     ('not finite', ('must be three finite numbers', 'must be finite', 'not finite')),
@@ -142,7 +143,10 @@ JOINT_LIMITS = 'joint_limits.'  # the prefix of the per-joint limit parameters
 
 
 def rejection_reason(error):
-    """Return the ``rejected: <reason>`` key word of an error message (see REJECTION_REASONS)."""
+    """Return the ``rejected: <reason>`` key word of an error (see REJECTION_REASONS)."""
+    code = reason_code(error)
+    if code:  # an ik_core Reason (not NONE, not words)
+        return code.key
     return next((r for r, words in REJECTION_REASONS if any(w in error for w in words)), 'other')
 
 

@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from ..numerics.jit import kernel
+from ..reasons import Reason, ReasonCode
 
 
 @dataclass
@@ -152,6 +153,7 @@ def _kind_of(arr, batch):
 
 # a target's own status, before any solver runs; TARGET_FAR: beyond reach by far (beyond_reach)
 TARGET_OK, TARGET_NOT_FINITE, TARGET_NOT_RIGID, TARGET_FAR = 0, 1, 2, 3
+_STATUS_CODES = {TARGET_NOT_FINITE: ReasonCode.NOT_FINITE, TARGET_NOT_RIGID: ReasonCode.NOT_RIGID}
 RIGID_TOLERANCE = 1e-6  # |RᵀR − I| and |det R − 1| of a pose target
 ROW_TOLERANCE = 1e-12  # |last row − (0, 0, 0, 1)| of a pose target
 
@@ -209,14 +211,15 @@ def _check_point_rows(arr, out):
 
 def _bad_rows(arr, kind):
     """
-    ``{row: (what, why)}`` of the targets ``arr`` (N, ...) that cannot be solved.
+    ``{row: status}`` of the targets ``arr`` (N, ...) that cannot be solved.
 
-    NaN or infinite values, and poses that are not rigid transforms (:func:`pose_check`).
+    NaN or infinite values (``TARGET_NOT_FINITE``), and poses that are not rigid transforms
+    (``TARGET_NOT_RIGID``, :func:`pose_check`).
     """
     codes = np.empty(arr.shape[0], dtype=np.int64)
     check = _check_pose_rows if kind == 'pose' else _check_point_rows
     check(np.ascontiguousarray(arr, dtype=np.float64), codes)
-    return {i: _target_what_why(int(codes[i]), arr[i]) for i in np.flatnonzero(codes).tolist()}
+    return {i: int(codes[i]) for i in np.flatnonzero(codes).tolist()}
 
 
 def _target_what_why(status, target):
@@ -227,20 +230,21 @@ def _target_what_why(status, target):
 
 def target_words(status, target, r1, reach):
     """
-    Why a target of status ``status`` (not ``TARGET_OK``) gets no branch, in words.
+    Why a target of status ``status`` (not ``TARGET_OK``) gets no branch: a ``Reason``.
 
     ``target`` (3,) or (4, 4); ``r1`` joint 1's axis point and ``reach`` the chain's
     :func:`reach_bound`, for ``TARGET_FAR``.
     """
     if status != TARGET_FAR:
-        return ' '.join(_target_what_why(status, target))
+        return Reason(_STATUS_CODES[status], ' '.join(_target_what_why(status, target)))
     target = np.asarray(target)
     pos = target[:3, 3] if target.ndim == 2 else target
     dist = float(np.max(np.abs(pos - r1)))
-    return (
+    return Reason(
+        ReasonCode.UNREACHABLE,
         f"unreachable: the target is at least {dist:.4g} m from joint 1's axis point, "
         "beyond the arm's reach "
-        f'(at most {reach:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times'
+        f'(at most {reach:.4g} m: the sum of its links) by more than {FAR_FACTOR:g} times',
     )
 
 
@@ -270,7 +274,7 @@ def validate_targets(targets, batch: bool):
     bad = _bad_rows(arr, kind)
     if bad:
         i = min(bad)
-        what, why = bad[i]
+        what, why = _target_what_why(bad[i], arr[i])
         raise ValueError(f'{what} {"#" + str(i) + " " if batch else ""}{why}')
     return kind, arr
 
@@ -286,4 +290,7 @@ def validate_target_rows(targets):
     """
     arr = _writeable(np.asarray(targets, dtype=float))
     kind = _kind_of(arr, True)
-    return kind, arr, {i: f'{what} {why}' for i, (what, why) in _bad_rows(arr, kind).items()}
+    return kind, arr, {
+        i: Reason(_STATUS_CODES[st], ' '.join(_target_what_why(st, arr[i])))
+        for i, st in _bad_rows(arr, kind).items()
+    }

@@ -133,6 +133,7 @@ from ..geometry.angles import wrap
 from ..geometry.vec3 import cross, dot, norm, rotate, sub, vec_at
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import inline_kernel, kernel
+from ..reasons import family_reason
 from ..subproblems import PK_TOL
 from ..subproblems.pk1_point_registration import pk1_rotate_onto_one
 
@@ -537,7 +538,7 @@ def cga_spherical_wrist(consts, target, out_q, out_flags):
 
 def reason_text(code, d0, d1):
     """Return the words of a reason code of :func:`cga_candidates` ('' for 0)."""
-    return REASONS[code].format(d0, d1) if code else ''
+    return family_reason(REASONS, code, d0, d1)
 
 
 # ------------------------------------------------------------------------- Python views for tests

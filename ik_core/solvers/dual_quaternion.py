@@ -90,6 +90,7 @@ from ..geometry.quaternions import pure_one, quat_mul_one
 from ..geometry.vec3 import add, cross, div, dot, norm, scale, sub, vec_at
 from ..model.families import classify_chain, SPHERICAL_WRIST
 from ..numerics.jit import inline_kernel, kernel
+from ..reasons import family_reason
 from ..subproblems._common import as_batch, sqrt_snapped_one
 from ..subproblems.pk2_two_axes import pk2_plane_terms_one
 
@@ -445,7 +446,7 @@ def reason_text(reach, code, d0, d1):
 
     ``reach`` is the chain's ``|u|``, which some reasons quote.
     """
-    return REASONS[code].format(d0, d1, reach) if code else ''
+    return family_reason(REASONS, code, d0, d1, reach)
 
 
 def dq_constants(chain, D, A):

@@ -112,6 +112,7 @@ from ..numerics.deflation import deflate_invariant_subspace
 from ..numerics.hessenberg_qr import real_eigenvalues
 from ..numerics.householder import householder_qr, qr_least_squares
 from ..numerics.jit import inline_kernel, kernel
+from ..reasons import family_reason
 from ..subproblems import pk1_rotate_onto_one
 
 CANDIDATE_ROWS = 32
@@ -169,7 +170,7 @@ _COMBINATION = np.array(
 
 def reason_text(code, d0, d1):
     """Return the words of a reason code of the general kernel ('' for 0)."""
-    return REASONS[code].format(d0, d1) if code else ''
+    return family_reason(REASONS, code, d0, d1, degenerate=(_DEGENERATE_B, _SINGULAR_LEADING))
 
 
 @inline_kernel

@@ -86,6 +86,7 @@ from ..model.families import (
     YAW_PITCH_4,
 )
 from ..numerics.jit import kernel
+from ..reasons import family_reason
 from ..subproblems import (
     pk1_rotate_onto_one,
     pk2_two_axes_one,
@@ -122,7 +123,7 @@ REASONS = {
 
 def reason_text(code, d0, d1):
     """Return the words of a reason code of the position kernels ('' for 0)."""
-    return REASONS[code].format(d0, d1) if code else ''
+    return family_reason(REASONS, code, d0, d1)
 
 
 def position_constants(axes, points, p0, family, c=None):

@@ -89,6 +89,7 @@ from ..geometry.angles import wrap
 from ..model.dh import standard_dh_from_chain
 from ..numerics import quartic_real_roots_one
 from ..numerics.jit import inline_kernel, kernel
+from ..reasons import family_reason
 
 # Pieper's elimination needs |a1| and |sin α1| (when not 0) at least this large relative to the
 # robot's size (a chain closer to a1 = 0 or α1 = 0 is solved on its idealized geometry and refined,
@@ -592,7 +593,7 @@ def pieper_candidates(c, p, out_q, out_flags):
 
 def reason_text(code, d0, d1):
     """Return the words of a reason code of :func:`pieper_candidates` ('' for 0)."""
-    return REASONS[code].format(d0, d1) if code else ''
+    return family_reason(REASONS, code, d0, d1)
 
 
 # ------------------------------------------------------------------------- Python views for tests

@@ -33,6 +33,7 @@ import numpy as np
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub, vec_at
 from ..numerics.jit import kernel
+from ..reasons import family_reason
 from ..subproblems import pk1_rotate_onto_one, pk3_circle_sphere_one, PK_TOL
 
 # constants of the planar kernels: axes 1-3 (axis 3 = axis 2 for 2R), their points, the tool
@@ -50,7 +51,7 @@ REASONS = {
 
 def reason_text(code, d0, d1):
     """Return the words of a reason code of the planar kernels ('' for 0)."""
-    return REASONS[code].format(d0, d1) if code else ''
+    return family_reason(REASONS, code, d0, d1)
 
 
 def planar_constants(chain):

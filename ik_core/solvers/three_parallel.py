@@ -103,6 +103,7 @@ from ..geometry import perpendicular_unit
 from ..geometry.vec3 import add, axpy, cross, dot, norm, rotate, scale, sub, vec_at
 from ..model.families import AXES_56_INTERSECTING
 from ..numerics.jit import inline_kernel, kernel
+from ..reasons import family_reason
 from ..subproblems import (
     pk1_rotate_onto_one,
     pk3_circle_sphere_one,
@@ -139,7 +140,7 @@ REASONS = {
 
 def reason_text(code, d0, d1):
     """Return the words of a reason code of the three-parallel kernels ('' for 0)."""
-    return REASONS[code].format(d0, d1) if code else ''
+    return family_reason(REASONS, code, d0, d1)
 
 
 def support(chain, family):

@@ -41,6 +41,7 @@ from .planar import clear_rows, parallel_pair
 from ..flags import DOUBLE_ROOT, joint_free_flag
 from ..geometry.vec3 import add, dot, rotate, sub, vec_at
 from ..numerics.jit import kernel
+from ..reasons import family_reason
 from ..subproblems import pk1_rotate_onto_one, pk2_two_axes_one, PK_TOL, sp4_circle_plane_one
 
 # constants: axes 1-5 (axis 5 = axis 4 for 4 joints), their points, p0, R0 (row-major)
@@ -61,7 +62,7 @@ REASONS = {
 
 def reason_text(code, d0, d1):
     """Return the words of a reason code of the yaw-pitch kernels ('' for 0)."""
-    return REASONS[code].format(d0, d1) if code else ''
+    return family_reason(REASONS, code, d0, d1)
 
 
 def yaw_pitch_constants(chain):
