@@ -7,18 +7,21 @@ its family's compiled pipeline (the target's checks, the family kernel, then FK 
 de-duplication, joint limits and ordering), a batch the same stages over its rows.  Any target
 type (a list, a tuple, an array of any layout) is copied into the kernels' array type first.
 Held joints are solved on the chain that remains (:mod:`ik_core.held_joints`: a held end joint
-moves the target, a held middle joint the plan); arms with fewer
-than six joints by their canonical targets (:mod:`ik_core.short_arms`).  A near-degenerate chain
-is solved on its idealized copy and its candidates refined on the true chain before finalize.
+moves the target, a held middle joint the plan); arms with fewer than six joints by their
+canonical targets (:mod:`ik_core.short_arms`), or on virtual joints
+(:mod:`ik_core.augmented_route`).  A near-degenerate chain is solved on its idealized copy and
+refined on the true chain (:mod:`ik_core.refined_route`).  The options are checked once, into a
+:class:`~ik_core.options.SolveOptions` every route takes.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .branches import angle_distance, BatchSolution, finalize, REFINED, Solution
+from .augmented_route import solve_augmented
+from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
-from .flags import DOUBLE_ROOT, joint_free_bit
+from .flags import DOUBLE_ROOT
 from .held_joints import (
     end_hold,
     full_batch,
@@ -28,12 +31,11 @@ from .held_joints import (
     is_recent_hold,
     middle_hold,
 )
-from .model.augmented import short_arm_rows
 from .model.chain import LIMIT_TOLERANCE
 from .options import DEFAULT_POSITION_TOLERANCE, solve_options
-from .pipeline import as_poses, candidates, Plan, reversed_candidates
+from .pipeline import as_poses, Plan
 from .reasons import Reason, ReasonCode
-from .refine import refine_branches
+from .refined_route import complete_singular_rows, solve_refined
 from .short_arms import (
     apply_partial_pose,
     apply_partial_pose_batch,
@@ -44,13 +46,8 @@ from .short_arms import (
 from .solvers import choose_solver, DEFAULT_STRUCTURE_TOLERANCE
 from .solvers.base import (
     batch_kind,
-    beyond_reach,
-    Candidates,
     pose_check,
-    reach_bound,
-    TARGET_FAR,
     TARGET_OK,
-    target_words,
     validate_target_rows,
     validate_targets,
 )
@@ -76,7 +73,7 @@ def _run(chain, targets, opts, batch, kind=None):
                 f'a {chain.n}-joint arm off the short-arm families takes '
                 f'{s.target_kind(choice.chain)} targets it reaches exactly, not a {kind}',
             )
-        return _augmented(chain, arr, choice, opts, batch)
+        return solve_augmented(chain, arr, choice, opts, batch, _run)
     if kind != s.target_kind(chain):
         raise UnsupportedChain(
             s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
@@ -84,192 +81,9 @@ def _run(chain, targets, opts, batch, kind=None):
     if not choice.refine:
         out = _plan(chain, opts).solve_rows(as_poses(arr))
         if choice.singular is not None:
-            _refine_singular_rows(chain, arr, kind, choice.singular, out, opts)
+            complete_singular_rows(chain, arr, kind, choice.singular, out, opts)
         return out if batch else [out[0]]
-    return _refined(chain, arr, kind, choice, opts, batch)
-
-
-def _augmented(chain, arr, choice, opts, batch):
-    """
-    Solve a short arm on its augmented arm (``choice.chain``), keep the branches at zero virtual.
-
-    The augmented arm's branches without limits; those whose virtual joints are at zero
-    (:func:`~ik_core.model.augmented.short_arm_rows`; polished on the short arm where they are
-    not exactly) are finalized on the short arm (its limits, the FK check, 2π copies).
-    """
-    _, arr, bad = validate_target_rows(arr) if batch else (None, arr, {})
-    name = choice.solver.name
-    longer = opts._replace(
-        solver='general' if choice.chain.n == 6 else 'auto',
-        respect_limits=False,
-        structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
-    )
-    virtual = sum(joint_free_bit(i) for i in range(chain.n, choice.chain.n))
-    good = np.setdiff1d(np.arange(arr.shape[0]), list(bad))
-    out = BatchSolution.empty(arr.shape[0], chain.n, name)
-    if good.size:
-        sub = arr[good]
-        longer = _run(choice.chain, sub, longer, True, 'pose' if sub.ndim == 3 else 'point')
-        q, keep, polish = short_arm_rows(longer.q, chain.n)
-        bits = np.where(keep, longer.flag_bits & ~virtual, 0)
-        if np.any(polish):
-            rows = np.flatnonzero(np.any(polish, axis=1))
-            near = np.where(polish[rows, :, None], q[rows], np.nan)
-            done = refine_branches(
-                chain, near, sub[rows], VIRTUAL_POLISH_STEPS, VIRTUAL_POLISH_MAX_STEPS
-            )
-            q[rows] = np.where(polish[rows, :, None], done, q[rows])
-        reasons = [
-            longer.reasons[i] or ('' if np.any(keep[i]) else VIRTUAL_WORDS)
-            for i in range(len(good))
-        ]
-        out.put_rows(
-            good,
-            finalize(
-                chain,
-                sub,
-                Candidates(q, bits, reasons),
-                name,
-                respect_limits=opts.respect_limits,
-                tolerance=opts.position_tolerance,
-                max_branches=opts.max_branches,
-            ),
-        )
-    for i, reason in bad.items():
-        out.reasons[i] = reason
-    return out if batch else [out[0]]
-
-
-# Gauss–Newton steps on the short arm for a kept branch whose virtual joints are not within
-# VIRTUAL_EXACT of zero (within VIRTUAL_ZERO, it is that close to the short arm's branch:
-# quadratic convergence); one not converged by VIRTUAL_POLISH_MAX_STEPS is not a branch of the
-# short arm (an arm 1e-9 rad off its family has near-branches, where its family has branches,
-# that miss the target by about that much and never converge) and is dropped
-VIRTUAL_POLISH_STEPS = 3
-VIRTUAL_POLISH_MAX_STEPS = 8
-# the reason of a target the augmented arm reaches only with its virtual joints turned
-VIRTUAL_WORDS = Reason(
-    ReasonCode.UNREACHABLE,
-    'unreachable: this arm cannot take this pose (the arm with virtual joints reaches it only '
-    'with them turned)',
-)
-
-
-def _refine_singular_rows(chain, arr, kind, refined, out, opts):
-    """
-    Complete ``out``'s singular rows (a double root, or no branch) with ``refined``'s branches.
-
-    ``out``: the general elimination's BatchSolution of ``arr`` on a near-family chain, changed in
-    place.  At a singular target the elimination returns points of the self-motion as double
-    roots, or finds its matrix polynomial degenerate and no branch; the idealized-and-refined
-    route returns the self-motion as one branch with its free joint named.  Such a row's
-    branches become the refined route's, then the elimination's other branches that none of
-    those is within :data:`SAME_BRANCH_RAD` of (refinement can miss some); a row neither finds
-    keeps the elimination's reason.
-    """
-    K = out.q.shape[1]
-    live = np.arange(K)[None, :] < out.count[:, None]
-    double = np.any(live & ((out.flag_bits & DOUBLE_ROOT) != 0), axis=1)
-    rows = np.flatnonzero(double | (out.count == 0))
-    if rows.size == 0:
-        return
-    extra = _refined(chain, arr[rows], kind, refined, opts, True)
-    for j, i in enumerate(rows.tolist()):
-        k, m = int(out.count[i]), int(extra.count[j])
-        known = [(extra.q[j, e], _determined_joints(int(extra.flag_bits[j, e]), chain.n))
-                 for e in range(m)]
-        keep = [b for b in range(k) if not _among(out.q[i, b], int(out.flag_bits[i, b]), known)]
-        row = BatchSolution(
-            np.concatenate([extra.q[j, :m], out.q[i, keep]])[None],
-            np.array([m + len(keep)]),
-            np.concatenate([extra.residual[j, :m], out.residual[i, keep]])[None],
-            np.concatenate([extra.flag_bits[j, :m], out.flag_bits[i, keep]])[None],
-            [out.reasons[i] if m + len(keep) == 0 else ''],
-            out.solver,
-        )
-        out.put_rows([i], row)
-
-
-# branches of two routes closer than this in every joint (rad, wrapped) are the same branch
-SAME_BRANCH_RAD = 1e-6
-
-
-def _determined_joints(bits, n):
-    """Return the joints a branch with flag ``bits`` fixes: those before its first free joint."""
-    free = [i for i in range(n) if bits & joint_free_bit(i)]
-    return slice(0, free[0] if free else n)
-
-
-def _among(q, bits, known):
-    """
-    Return True if branch ``q`` is one of ``known`` (``(q, determined joints)`` pairs).
-
-    It is when it is within :data:`SAME_BRANCH_RAD` of one, or, a double root, a point of the
-    self-motion of one with a free joint (equal in the joints that branch determines).
-    """
-    for other, fixed in known:
-        d = angle_distance(other, q)
-        if np.max(d) <= SAME_BRANCH_RAD:
-            return True
-        if bits & DOUBLE_ROOT and fixed.stop < len(q) and np.max(d[fixed]) <= SAME_BRANCH_RAD:
-            return True
-    return False
-
-
-def _refined(chain, arr, kind, choice, opts, batch):
-    """Solve on the chain's idealized family, refine the candidates on the true chain, finalize."""
-    _, arr, bad = validate_target_rows(arr) if batch else (kind, arr, {})
-    s = choice.solver
-
-    def run_good(sub):
-        far = beyond_reach(chain, sub, opts.position_tolerance)
-        if far is not None:
-            return _with_far_rows(chain, sub, far, s.name, run_good, True)
-        cand = (
-            reversed_candidates(s, choice.chain, sub)
-            if choice.reversed
-            else candidates(s, choice.chain, sub)
-        )
-        cand.q = refine_branches(chain, cand.q, sub)
-        cand.flags |= REFINED
-        check = s.kernel_plan(choice.chain).check if hasattr(s, 'kernel_plan') else -1
-        return finalize(
-            chain,
-            sub,
-            cand,
-            s.name,
-            respect_limits=opts.respect_limits,
-            tolerance=opts.position_tolerance,
-            check=check,
-            max_branches=opts.max_branches,
-        )
-
-    if bad or arr.shape[0] == 0:
-        mask = np.zeros(arr.shape[0], dtype=bool)
-        mask[list(bad)] = True
-        out = _with_far_rows(chain, arr, (mask, None), s.name, run_good, True)
-        for i, reason in bad.items():
-            out.reasons[i] = reason
-    else:
-        out = run_good(arr)
-    return out if batch else [out[0]]
-
-
-def _with_far_rows(chain, arr, far, solver_name, run_near, batch):
-    """
-    Zero branches for the rows of ``far`` (``(mask, distances)``; distances None: refused rows).
-
-    Their reason is ``unreachable`` beyond the reach (:func:`~ik_core.solvers.base.reach_bound`);
-    the other rows by ``run_near``.
-    """
-    mask, dist = far
-    out = BatchSolution.empty(arr.shape[0], chain.n, solver_name)
-    if dist is not None:
-        for i in np.flatnonzero(mask).tolist():
-            out.reasons[i] = target_words(TARGET_FAR, arr[i], chain.points[0], reach_bound(chain))
-    if not np.all(mask):
-        out.put_rows(np.flatnonzero(~mask), run_near(arr[~mask]))
-    return out if batch else [out[0]]
+    return solve_refined(chain, arr, kind, choice, opts, batch)
 
 
 def _short_arm(chain, opts):
@@ -478,7 +292,7 @@ def _plan(chain, opts):
         return None
     s = choice.solver
     # not direct: the target is converted first (a short arm), or a singular one also takes the
-    # refined route (the general elimination on a near-family chain: _refine_singular_rows)
+    # refined route (the general elimination on a near-family chain: complete_singular_rows)
     direct = (
         short_arm_family(chain) is None or s.name != 'paden_kahan'
     ) and choice.singular is None

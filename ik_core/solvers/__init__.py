@@ -111,7 +111,7 @@ class SolverChoice:
     reversed: bool = False  # noqa: A003 (the field's name in every caller)
     # the general elimination on a near-family chain: the idealized-and-refined choice that also
     # solves its targets where the elimination finds a double root (points of a self-motion it
-    # does not name) or no branch (ik_core.api._refine_singular_rows)
+    # does not name) or no branch (ik_core.refined_route.complete_singular_rows)
     singular: 'SolverChoice | None' = None
     # ``chain`` is the short arm with this many virtual joints appended (ik_core.model.augmented)
     augmented: int = 0
