@@ -14,6 +14,8 @@ The values, every one a string:
 * ``branches``: how many branches the answer carries (0 on ERROR);
 * ``max_residual``: the worst FK residual over the branches (m for points; for poses the larger
   of the position error in m and the rotation error in rad), ``''`` without branches.
+* ``reason`` (targets): ``''`` when answered, else the kind of the reason, the same word as the
+  node's ``/diagnostics`` counter ``rejected: <kind>`` (a solver's reason by its code).
 
 Paths have one status per path: ``branches`` is the fewest branches of any step, ``steps`` the
 number of poses, ``max_residual`` the worst residual of the followed branches.
@@ -23,6 +25,7 @@ from __future__ import annotations
 
 import math
 
+from .reasons import reason_code
 from .text import REASON_LIMIT, shorten
 
 OK, WARN, ERROR = 0, 1, 2
@@ -38,12 +41,14 @@ def _residual_text(residuals):
     return '' if math.isnan(worst) else f'{worst:.3g}'
 
 
-def target_status(result, solver, stamp, frame_id):
+def target_status(result, solver, stamp, frame_id, reason_key=None):
     """
     ``(level, message, values)`` of one target's :class:`~ik_core.session.TargetResult`.
 
     ``solver`` names the solver in use, ``stamp`` is the target's ``(sec, nanosec)`` and
-    ``frame_id`` its frame as sent.
+    ``frame_id`` its frame as sent.  ``reason_key``: the kind of an unanswered target's reason
+    (the ``reason`` value; by default its :class:`~ik_core.reasons.ReasonCode`'s key, or
+    ``'other'`` for words without a code).
     """
     values = {
         'stamp': _stamp_text(stamp),
@@ -51,6 +56,7 @@ def target_status(result, solver, stamp, frame_id):
         'solver': solver,
         'branches': str(len(result.q) if result.ok else 0),
         'max_residual': _residual_text(result.residual if result.ok else ()),
+        'reason': '' if result.ok else reason_key or _reason_key(result.error),
     }
     if not result.ok:
         return ERROR, shorten(result.error, REASON_LIMIT), values
@@ -61,6 +67,11 @@ def target_status(result, solver, stamp, frame_id):
     if notes:
         return WARN, shorten('; '.join(notes), REASON_LIMIT), values
     return OK, f'{len(result.q)} branches', values
+
+
+def _reason_key(error):
+    code = reason_code(error)
+    return code.key if code else 'other'
 
 
 def path_status(result, solver, stamp, frame_id, steps):

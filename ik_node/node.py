@@ -1250,7 +1250,11 @@ class IkNode(Node):
             )
         if self.pub_status.get_subscription_count():
             level, message, values = target_status(
-                result, self.session.choice.name, stamp, header.frame_id
+                result,
+                self.session.choice.name,
+                stamp,
+                header.frame_id,
+                None if result.ok else rejection_reason(result.error),
             )
             self.pub_status.publish(
                 conv.diagnostic_status(f'{self.get_name()}: answer', '', level, message, values)

@@ -82,11 +82,12 @@ def test_one_answer_and_one_status_per_target_the_chosen_branch_first(listener):
     v = _values(status)
     assert status.level == b'\x00' and status.message == '4 branches'
     assert v['branches'] == '4' and v['solver'] == 'pieper' and v['frame_id'] == ''
-    assert float(v['max_residual']) < 1e-6
+    assert float(v['max_residual']) < 1e-6 and v['reason'] == ''
     far = listener.send_point((10.0, 10.0, 10.0))
     answer, status = _of(listener, far)
     assert len(answer.points) == 0 and status.level == b'\x02'
     assert 'unreachable' in status.message and _values(status)['branches'] == '0'
+    assert _values(status)['reason'] == 'unreachable'  # from the reason's code
 
 
 def test_a_path_has_one_status_and_a_singular_step_follows_singular_policy(listener):
