@@ -35,7 +35,7 @@ from .model.chain import LIMIT_TOLERANCE
 from .options import DEFAULT_POSITION_TOLERANCE, solve_options
 from .pipeline import as_poses, Plan
 from .reasons import Reason, ReasonCode
-from .refined_route import complete_singular_rows, solve_refined
+from .refined_route import complete_singular_rows
 from .short_arms import (
     apply_partial_pose,
     apply_partial_pose_batch,
@@ -78,12 +78,10 @@ def _run(chain, targets, opts, batch, kind=None):
         raise UnsupportedChain(
             s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
         )
-    if not choice.refine:
-        out = _plan(chain, opts).solve_rows(as_poses(arr))
-        if choice.singular is not None:
-            complete_singular_rows(chain, arr, kind, choice.singular, out, opts)
-        return out if batch else [out[0]]
-    return solve_refined(chain, arr, kind, choice, opts, batch)
+    out = _plan(chain, opts).solve_rows(as_poses(arr))
+    if choice.singular is not None:
+        complete_singular_rows(chain, arr, _choice_plan(chain, choice.singular, opts), out)
+    return out if batch else [out[0]]
 
 
 def _short_arm(chain, opts):
@@ -276,10 +274,10 @@ def _plan(chain, opts):
     """
     Return the chain's :class:`~ik_core.pipeline.Plan` for the options ``opts``, made on first use.
 
-    None where :func:`solve` takes the Python path for every target: a solver choice that
-    refines its branches or appends virtual joints, or one that raises (the Python path raises
-    it, after the target's own checks).  An arm with fewer than six joints has a plan for its
-    canonical targets (``direct`` False: :func:`solve` converts its target first).
+    None where :func:`solve` takes the Python path for every target: a solver choice that appends
+    virtual joints, or one that raises (the Python path raises it, after the target's own checks).
+    An arm with fewer than six joints has a plan for its canonical targets (``direct`` False:
+    :func:`solve` converts its target first).
     """
     plans = chain.cache.single_plans
     try:
@@ -290,16 +288,26 @@ def _plan(chain, opts):
         choice = choose_solver(chain, opts.solver, opts.structure_tolerance)
     except UnsupportedChain:
         return None
+    plan = plans[opts] = None if choice.augmented else _choice_plan(chain, choice, opts)
+    return plan
+
+
+def _choice_plan(chain, choice, opts):
+    """
+    Return the :class:`~ik_core.pipeline.Plan` of a :class:`~ik_core.solvers.SolverChoice`.
+
+    Kept per chain, choice and options (a near-family chain's ``singular`` choice has one too).
+    """
     s = choice.solver
     # not direct: the target is converted first (a short arm), or a singular one also takes the
-    # refined route (the general elimination on a near-family chain: complete_singular_rows)
+    # refined plan (the general elimination on a near-family chain: complete_singular_rows)
     direct = (
         short_arm_family(chain) is None or s.name != 'paden_kahan'
     ) and choice.singular is None
-    plan = (
-        None
-        if choice.refine or choice.augmented
-        else Plan(
+    return chain.cache.get(
+        'choice_plans',
+        (id(choice), opts),  # the entry keeps the choice: its id stays its own
+        lambda: (choice, Plan(
             chain,
             s.kernel_plan(choice.chain),
             s.target_kind(choice.chain) == 'pose',
@@ -309,10 +317,9 @@ def _plan(chain, opts):
             direct,
             choice.reversed,
             opts.max_branches,
-        )
-    )
-    plans[opts] = plan
-    return plan
+            choice.refine,
+        )),
+    )[1]
 
 
 def solve_batch(

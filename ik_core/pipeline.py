@@ -35,8 +35,11 @@ The packed array (``blob``), float64::
     [11] the FK check: a pose target's (``CHECK_POSE``, or the family's ``KernelPlan.check``), or
          ``CHECK_POINT``
     [12] 1: the family solves the reversed chain (tool to base) for the inverse target, else 0
-    [13:13+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
-    limits (n, 2), each C-ordered
+    [13] 1: the family solves the chain's idealized copy, its candidates refined on the chain
+         (:func:`~ik_core.refine.refine_target`) before the FK check, else 0
+    [14] the chain's size (m, :attr:`~ik_core.model.chain.Chain.scale`), for the refinement
+    [15:15+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
+    limits (n, 2), each C-ordered: the chain's own (the idealized copy's only in the constants)
 
 The output of one target (``out``), float64, :data:`HEADER` entries then R·n joint values, R
 residuals and R flag masks (exact in float64)::
@@ -60,10 +63,11 @@ from .branches import (
     no_branch_reason,
     Solution,
 )
-from .flags import CHECK_POINT, CHECK_POSE, joint_free_flag, remap_joint_flags
+from .flags import CHECK_POINT, CHECK_POSE, joint_free_flag, REFINED, remap_joint_flags
 from .model.chain import LIMITS_COPIES
 from .model.reversal import inverse_poses
 from .numerics.jit import inline_kernel, kernel, run_in_chunks, say_compiling, will_compile
+from .refine import REFINE_ITERATIONS, REFINE_MAX_ITERATIONS, refine_target
 from .solvers.base import (
     Candidates,
     FAR_FACTOR,
@@ -106,7 +110,7 @@ COMPILE_SECONDS = {
     'yaw_pitch_5': 3,
 }
 SHARED_COMPILE_SECONDS = 8
-_FIXED = 13  # blob entries before the constants
+_FIXED = 15  # blob entries before the constants
 
 
 @inline_kernel
@@ -193,6 +197,12 @@ def _stage(blob, pose, check, uq, ures, uflags, head):
         _unreverse(cand_q, cand_flags, rows)
     else:
         reason, d0, d1 = family_candidates(_consts(blob), pose, cand_q, cand_flags)
+    if blob[13] != 0.0:  # candidates of the idealized copy: refined on the chain itself
+        start = cand_q.copy()
+        refine_target(axes, points, home, blob[14], pose, check != CHECK_POINT, start, cand_q,
+                      REFINE_ITERATIONS, REFINE_MAX_ITERATIONS)
+        for k in range(rows):
+            cand_flags[k] |= REFINED
     u, n_out, st, f, b = finalize_check(
         axes, points, home, limits, mode, pose, check, cand_q, cand_flags, tol, uq, ures, uflags
     )
@@ -372,6 +382,8 @@ class Plan:
     One chain, solver and option set, packed for its family's pipeline (module doc).
 
     :meth:`solve` runs one target, :meth:`solve_rows` a batch; both the same compiled stages.
+    ``kernel_plan`` is the family's plan of the chain, of its reversed chain (``reverse``), or of
+    its idealized copy (``refine``: the candidates refined on ``chain`` before the FK check).
     """
 
     __slots__ = (
@@ -405,6 +417,7 @@ class Plan:
         direct=True,
         reverse=False,
         max_branches=MAX_BRANCHES,
+        refine=False,
     ):
         a = chain.arrays
         n = JOINTS[kernel_plan.code]
@@ -430,6 +443,8 @@ class Plan:
             consts.size,
             check,
             1.0 if reverse else 0.0,
+            1.0 if refine else 0.0,
+            chain.scale,
         ]
         self.blob = np.concatenate(
             [

@@ -38,6 +38,7 @@ class ChainCache:
     - ``holdable``: ``(solver, structure_tolerance)`` → the joints of a 7R that may be held;
     - ``single_plans``: ``(solver, respect_limits, position_tolerance,
       structure_tolerance)`` → ``solve()``'s compiled plan, or None for the Python path;
+    - ``choice_plans``: ``(id of a SolverChoice, options)`` → ``(the choice, its plan)``;
     - ``held``: a hold's ``((index, value), ...)`` → the chain of the free joints, oldest
       first (:func:`ik_core.model.held.held_chain` keeps the last few);
     - ``holds``: ``(fixed_joints items, solver, respect_limits, structure_tolerance)`` → a
@@ -55,7 +56,7 @@ class ChainCache:
     _ONCE = ('family', 'wrist_subchain', 'reversed', 'reach_bound', 'short_arm_family',
              'degenerate_6r')
     _TABLES = ('models', 'plans', 'choices', 'idealized', 'holdable', 'single_plans',
-               'end_holds', 'middle_holds', 'augmented')
+               'end_holds', 'middle_holds', 'choice_plans', 'augmented')
     __slots__ = _ONCE + _TABLES + ('held', 'holds')
 
     def __init__(self):

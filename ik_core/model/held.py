@@ -34,7 +34,8 @@ import math
 import numpy as np
 
 from .chain import Chain
-from ..numerics.jit import inline_kernel, kernel
+from .poe_kernel import joint_exponential, product4
+from ..numerics.jit import kernel
 
 # remaining chains kept per chain (a sweep's samples, a node's current values)
 HELD_CACHE_SIZE = 256
@@ -130,9 +131,9 @@ def held_arrays(axes, points, home, held, q, out_axes, out_points, out_home):
     Write the chain of the free joints into ``out_axes``, ``out_points`` (m, 3) and ``out_home``.
 
     ``held`` (n,) booleans, ``q`` (n,) the held values (radians; the others unread).  The module
-    doc's ``H``, the product of the held joints' exponentials from the first on, moves every later
-    free joint's line (axis ``R_H h``, point ``H p``) and the home pose (``H M``); Rodrigues'
-    ``e^{ξ v} = [R, (I − R) p]``, ``R = I + sin v K + (1 − cos v) K²``, ``K = [h]×``.
+    doc's ``H``, the product of the held joints' exponentials from the first on
+    (:func:`~ik_core.model.poe_kernel.joint_exponential`), moves every later free joint's line
+    (axis ``R_H h``, point ``H p``) and the home pose (``H M``).
     """
     n = axes.shape[0]
     G = np.eye(4)
@@ -142,25 +143,15 @@ def held_arrays(axes, points, home, held, q, out_axes, out_points, out_home):
     for j in range(n):
         h, p = axes[j], points[j]
         if held[j]:
-            s, w = math.sin(q[j]), 1.0 - math.cos(q[j])
-            K = np.zeros((3, 3))
-            K[0, 1], K[0, 2], K[1, 2] = -h[2], h[1], -h[0]
-            K[1, 0], K[2, 0], K[2, 1] = h[2], -h[1], h[0]
-            for r in range(3):
-                for c in range(3):
-                    K2 = K[r, 0] * K[0, c] + K[r, 1] * K[1, c] + K[r, 2] * K[2, c]
-                    E[r, c] = (1.0 if r == c else 0.0) + s * K[r, c] + w * K2
-            for r in range(3):
-                E[r, 3] = p[r] - (E[r, 0] * p[0] + E[r, 1] * p[1] + E[r, 2] * p[2])
-            E[3, 3] = 1.0
-            _product(G, E, GE)
+            joint_exponential(h, p, q[j], E)
+            product4(G, E, GE)
             G[:, :] = GE
             continue
         for r in range(3):
             out_axes[m, r] = G[r, 0] * h[0] + G[r, 1] * h[1] + G[r, 2] * h[2]
             out_points[m, r] = G[r, 0] * p[0] + G[r, 1] * p[1] + G[r, 2] * p[2] + G[r, 3]
         m += 1
-    _product(G, home, out_home)
+    product4(G, home, out_home)
 
 
 @kernel
@@ -254,19 +245,9 @@ def end_held_target(c, first, v, target, out):
             E[j, 3] -= E[j, i] * t
     E[3, 3] = 1.0
     if first:
-        _product(E, target, out)
+        product4(E, target, out)
     else:
         EM, G = np.empty((4, 4)), np.empty((4, 4))
-        _product(E, c[24:40].reshape((4, 4)), EM)
-        _product(c[40:56].reshape((4, 4)), EM, G)
-        _product(target, G, out)
-
-
-@inline_kernel
-def _product(a, b, out):
-    """``out = a b`` for 4 × 4 matrices."""
-    for i in range(4):
-        for j in range(4):
-            out[i, j] = (
-                a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j] + a[i, 3] * b[3, j]
-            )
+        product4(E, c[24:40].reshape((4, 4)), EM)
+        product4(c[40:56].reshape((4, 4)), EM, G)
+        product4(target, G, out)

@@ -130,3 +130,32 @@ def rotation_error(x, y, z, target):
     cos = (dot(tx, x) + dot(ty, y) + dot(tz, z) - 1.0) / 2.0
     v = (dot(tz, y) - dot(ty, z), dot(tx, z) - dot(tz, x), dot(ty, x) - dot(tx, y))
     return math.atan2(0.5 * norm(v), cos)
+
+
+@kernel
+def joint_exponential(h, r, theta, out):
+    """
+    Write ``e^{ξ θ}`` of the joint with unit axis ``h`` through ``r`` into ``out`` (4, 4).
+
+    ``[R, (I − R) r]``, ``R = I + sin θ K + (1 − cos θ) K²``, ``K = [h]×`` (Rodrigues).
+    """
+    s, w = math.sin(theta), 1.0 - math.cos(theta)
+    k = ((0.0, -h[2], h[1]), (h[2], 0.0, -h[0]), (-h[1], h[0], 0.0))
+    for a in range(3):
+        for b in range(3):
+            k2 = k[a][0] * k[0][b] + k[a][1] * k[1][b] + k[a][2] * k[2][b]
+            out[a, b] = (1.0 if a == b else 0.0) + s * k[a][b] + w * k2
+    for a in range(3):
+        out[a, 3] = r[a] - (out[a, 0] * r[0] + out[a, 1] * r[1] + out[a, 2] * r[2])
+        out[3, a] = 0.0
+    out[3, 3] = 1.0
+
+
+@kernel
+def product4(a, b, out):
+    """``out = a b`` for 4 × 4 matrices (``out`` another array than ``a`` and ``b``)."""
+    for i in range(4):
+        for j in range(4):
+            out[i, j] = (
+                a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j] + a[i, 3] * b[3, j]
+            )
