@@ -13,9 +13,12 @@ its rows and then :func:`expand_rows`, each split over the batch threads
 
 Per family
 ----------
-The family kernel is a global name of these functions, ``family_candidates``.  For each family
-:func:`family_pipeline` makes copies of them whose globals bind that name to the family's kernel
-(and their names carry the family's, so that each has a cache entry of its own).  A chain
+The family kernel is a global name of these functions, ``family_candidates``, and what is done
+with its candidates before the FK check another, ``refine_candidates``.  For each family
+:func:`family_pipeline` makes copies of them whose globals bind the first to the family's kernel
+and the second to :func:`_as_found` (a chain of the family) or :func:`_refined` (a chain near it,
+solved on its idealized copy: the refinement is compiled only into those copies), and whose names
+carry the family's, so that each has a cache entry of its own.  A chain
 therefore compiles only its own family's pipeline and what every family shares (finalize, the FK
 check, the numerics it calls), on first use; the other families stay uncompiled.
 
@@ -63,13 +66,11 @@ from .branches import (
     no_branch_reason,
     Solution,
 )
-from .flags import CHECK_POINT, CHECK_POSE, joint_free_flag, REFINED, remap_joint_flags
+from .flags import CHECK_POINT, CHECK_POSE, joint_free_flag, REFINED
 from .model.chain import LIMITS_COPIES
-from .model.reversal import inverse_poses
 from .numerics.jit import inline_kernel, kernel, run_in_chunks, say_compiling, will_compile
 from .refine import REFINE_ITERATIONS, REFINE_MAX_ITERATIONS, refine_target
 from .solvers.base import (
-    Candidates,
     FAR_FACTOR,
     point_check,
     pose_check,
@@ -180,6 +181,27 @@ def family_candidates(consts, target, out_q, out_flags):
     raise NotImplementedError('only the family copies of the pipeline run a family kernel')
 
 
+def refine_candidates(blob, pose, check, cand_q, cand_flags):
+    """Stand for :func:`_refined` or :func:`_as_found`: each copy of the pipeline binds one."""
+    raise NotImplementedError('only the copies of the pipeline refine or keep candidates')
+
+
+@inline_kernel
+def _as_found(blob, pose, check, cand_q, cand_flags):
+    """Keep the family kernel's candidates as they are (a plan of the chain's own family)."""
+
+
+@inline_kernel
+def _refined(blob, pose, check, cand_q, cand_flags):
+    """Refine the candidates of the chain's idealized copy on the chain itself, flag them."""
+    axes, points, home, limits = _chain(blob)
+    start = cand_q.copy()
+    refine_target(axes, points, home, blob[14], pose, check != CHECK_POINT, start, cand_q,
+                  REFINE_ITERATIONS, REFINE_MAX_ITERATIONS)
+    for k in range(cand_q.shape[0]):
+        cand_flags[k] |= REFINED
+
+
 def _stage(blob, pose, check, uq, ures, uflags, head):
     """
     Run the family kernel on a checked target ``pose`` (4, 4), then finalize's stage 1.
@@ -197,12 +219,7 @@ def _stage(blob, pose, check, uq, ures, uflags, head):
         _unreverse(cand_q, cand_flags, rows)
     else:
         reason, d0, d1 = family_candidates(_consts(blob), pose, cand_q, cand_flags)
-    if blob[13] != 0.0:  # candidates of the idealized copy: refined on the chain itself
-        start = cand_q.copy()
-        refine_target(axes, points, home, blob[14], pose, check != CHECK_POINT, start, cand_q,
-                      REFINE_ITERATIONS, REFINE_MAX_ITERATIONS)
-        for k in range(rows):
-            cand_flags[k] |= REFINED
+    refine_candidates(blob, pose, check, cand_q, cand_flags)
     u, n_out, st, f, b = finalize_check(
         axes, points, home, limits, mode, pose, check, cand_q, cand_flags, tol, uq, ures, uflags
     )
@@ -303,50 +320,24 @@ def expand_rows(blob, uq, ures, uflags, head, count, q, res, flags, lo, hi):
             )
 
 
-def _candidates_rows(consts, targets, out_q, out_flags, reasons, details):
-    """Write the family kernel's raw candidates of every target (N, 4, 4) (refinement route)."""
-    for i in range(targets.shape[0]):
-        r, d0, d1 = family_candidates(consts, targets[i], out_q[i], out_flags[i])
-        reasons[i] = r
-        details[i, 0] = d0
-        details[i, 1] = d1
-
-
 class FamilyPipeline:
     """
     One family's compiled copies of the pipeline (module doc), each compiled on first call.
 
     ``point`` and ``pose``: one target; ``rows``: a range of a batch's rows (:func:`_stage_rows`,
-    run by :meth:`Plan.solve_rows` on the batch threads); ``candidates``: the family kernel's raw
-    candidates for a batch (the refinement route).
+    run by :meth:`Plan.solve_rows` on the batch threads).  ``refined_point``, ``refined_pose``
+    and ``refined_rows``: the same for a plan of the chain's idealized copy, whose candidates are
+    refined on the chain (:func:`_refined`); an exact chain's entry points compile no refinement.
     """
 
     def __init__(self, code):
         tag = FAMILY_IDS[code]
-        scope = dict(globals())
-        scope['family_candidates'] = FAMILY_KERNELS[code]
-
-        def copy(fn):
-            code_ = fn.__code__.replace(
-                co_name=f'{fn.__name__}_{tag}', co_qualname=f'{fn.__qualname__}_{tag}'
-            )
-            twin = types.FunctionType(code_, scope, code_.co_name, fn.__defaults__)
-            twin.__module__, twin.__doc__ = fn.__module__, fn.__doc__
-            return twin
-
-        # the copies call one another through ``scope``: each name bound to the family's copy.
-        # The stages are inlined into the entry points: each is compiled once, as part of them,
-        # and not as a layer whose linked code the compiler optimizes again (module doc)
-        for fn in (_stage, _solve_into, _row_status):
-            scope[fn.__name__] = inline_kernel(copy(fn))
-        for fn in (_solve_point, _solve_pose, _stage_rows):
-            scope[fn.__name__] = kernel(copy(fn))
         self.family = tag
         self.words = FAMILY_NAMES[code]
-        self.point = scope['_solve_point']
-        self.pose = scope['_solve_pose']
-        self.rows = scope['_stage_rows']
-        self.candidates = kernel(copy(_candidates_rows))
+        self.point, self.pose, self.rows = _entry_points(code, tag, _as_found)
+        self.refined_point, self.refined_pose, self.refined_rows = _entry_points(
+            code, f'{tag}_refined', _refined
+        )
         self.announced = set()  # ids of the entry points announce has checked
 
     def announce(self, dispatcher):
@@ -364,6 +355,34 @@ class FamilyPipeline:
         if seconds and will_compile(finalize_check):
             seconds += SHARED_COMPILE_SECONDS
         say_compiling(dispatcher, f'the family {self.words!r}', seconds)
+
+
+def _entry_points(code, tag, refine):
+    """
+    Return family ``code``'s compiled ``(point, pose, rows)`` entry points, named after ``tag``.
+
+    Copies of the stages whose globals bind ``family_candidates`` to the family's kernel and
+    ``refine_candidates`` to ``refine``; the copies call one another through that scope, each
+    name bound to its copy.  The stages are inlined into the entry points: each is compiled once,
+    as part of them, and not as a layer whose linked code the compiler optimizes again.
+    """
+    scope = dict(globals())
+    scope['family_candidates'] = FAMILY_KERNELS[code]
+    scope['refine_candidates'] = refine
+
+    def copy(fn):
+        code_ = fn.__code__.replace(
+            co_name=f'{fn.__name__}_{tag}', co_qualname=f'{fn.__qualname__}_{tag}'
+        )
+        twin = types.FunctionType(code_, scope, code_.co_name, fn.__defaults__)
+        twin.__module__, twin.__doc__ = fn.__module__, fn.__doc__
+        return twin
+
+    for fn in (_stage, _solve_into, _row_status):
+        scope[fn.__name__] = inline_kernel(copy(fn))
+    for fn in (_solve_point, _solve_pose, _stage_rows):
+        scope[fn.__name__] = kernel(copy(fn))
+    return scope['_solve_point'], scope['_solve_pose'], scope['_stage_rows']
 
 
 _PIPELINES = {}
@@ -463,9 +482,13 @@ class Plan:
         self.out_size = HEADER + rows_out * (n + 2)
         self.is_pose = is_pose
         pipeline = family_pipeline(kernel_plan.code)
-        self.run = pipeline.pose if is_pose else pipeline.point
+        if refine:
+            self.run = pipeline.refined_pose if is_pose else pipeline.refined_point
+            self.rows = pipeline.refined_rows
+        else:
+            self.run = pipeline.pose if is_pose else pipeline.point
+            self.rows = pipeline.rows
         pipeline.announce(self.run)
-        self.rows = pipeline.rows
         self.solver = solver_name
         self.reason_text = kernel_plan.reason_text
         self.tolerance = tolerance
@@ -589,67 +612,3 @@ def as_poses(targets):
     poses = np.zeros((targets.shape[0], 4, 4))
     poses[:, :3, 3] = targets
     return poses
-
-
-def run_candidates(plan, targets):
-    """
-    Return the raw candidates of ``plan`` (a :class:`~ik_core.solvers.registry.KernelPlan`).
-
-    For validated targets (N, 3) or (N, 4, 4): ``(q (N, rows, n), flags, reasons)``, for the
-    route that refines candidates on the true chain; ``reasons`` a :class:`ReasonWords`.
-    """
-    targets = np.asarray(targets, dtype=np.float64)
-    N = targets.shape[0]
-    poses = as_poses(targets)
-    n = JOINTS[plan.code]
-    q = np.empty((N, plan.rows, n))
-    flags = np.empty((N, plan.rows), dtype=np.int64)
-    reasons, details = np.empty(N, dtype=np.int64), np.empty((N, 2))
-    # read-only, as the plan's packed array is: one compiled copy of every family kernel
-    consts = np.asarray(plan.consts, dtype=np.float64).ravel().view()
-    consts.setflags(write=False)
-    family_pipeline(plan.code).candidates(consts, poses, q, flags, reasons, details)
-    return q, flags, ReasonWords(plan.reason_text, reasons, details)
-
-
-def candidates(solver, chain, targets) -> Candidates:
-    """``solver``'s raw :class:`Candidates` on ``chain`` for validated targets."""
-    return Candidates(*run_candidates(solver.kernel_plan(chain), targets))
-
-
-def reversed_candidates(solver, rev, poses):
-    """
-    ``solver``'s candidates on ``rev`` (the reversed chain) for ``poses`` (N, 4, 4).
-
-    In the chain's joint order: columns reversed, ``joint{k}_free`` flags renamed.
-    """
-    cand = candidates(solver, rev, inverse_poses(np.asarray(poses, dtype=np.float64)))
-    cand.q = np.ascontiguousarray(cand.q[..., ::-1])
-    cand.flags = remap_joint_flags(cand.flags, range(rev.n - 1, -1, -1))
-    return cand
-
-
-class ReasonWords:
-    """
-    The reasons of a batch's rows as words, worded when read (most rows are never read).
-
-    ``words[i]`` is ``reason_text(codes[i], *details[i])``: "" for a row with candidates.
-    """
-
-    __slots__ = ('reason_text', 'codes', 'details')
-
-    def __init__(self, reason_text, codes, details):
-        self.reason_text = reason_text
-        self.codes = codes
-        self.details = details
-
-    def __len__(self):
-        return self.codes.shape[0]
-
-    def __getitem__(self, i):
-        return self.reason_text(
-            int(self.codes[i]), float(self.details[i, 0]), float(self.details[i, 1])
-        )
-
-    def __iter__(self):
-        return (self[i] for i in range(len(self)))

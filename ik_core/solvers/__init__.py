@@ -20,7 +20,7 @@ Reversed chains: a 6R chain that no solver supports as given, but whose reversed
 (:func:`ik_core.model.reversal.reversed_chain`: tool to base) one does, is solved that way
 (``reversed=True``, ``chain`` the reversed chain): the target inverted, the branches'
 columns reversed back into the chain's joint order and their flags renamed to its joint
-numbers, then checked by FK on the chain itself (:func:`reversed_candidates`).
+numbers, then checked by FK on the chain itself (the plan's ``reverse``, :mod:`ik_core.pipeline`).
 
 Short arms no family takes (a yaw–pitch–pitch–roll arm, a pan–tilt unit, a 5-joint arm a few
 microradians off its family): ``auto`` solves the arm with virtual joints appended

@@ -10,8 +10,8 @@ kernel (numba's ``_cache_file._load_index()``) lists the types it was compiled f
 from ik_core import solve, solve_batch
 from ik_core.geometry.vec3 import vec_at
 from ik_core.numerics.jit import PARALLEL_MIN_ROWS
-from ik_core.pipeline import candidates, family_pipeline
-from ik_core.solvers import registry, SOLVERS
+from ik_core.pipeline import family_pipeline
+from ik_core.solvers import registry
 from ik_core.solvers.general import general_candidates
 from ik_core.solvers.pieper import pieper_candidates
 from ik_core.warmup import family_chains
@@ -23,7 +23,7 @@ def _compiled_types(dispatcher):
     return [key[0] for key in dispatcher._cache._cache_file._load_index()]
 
 
-def test_single_batch_and_raw_candidate_paths_compile_each_family_kernel_once():
+def test_single_and_batch_paths_compile_each_family_kernel_once():
     rng = np.random.default_rng(3)
     chains = family_chains()
     for family in ('3r_generic', '6r_wrist_dq_paper'):
@@ -35,14 +35,13 @@ def test_single_batch_and_raw_candidate_paths_compile_each_family_kernel_once():
             solve(chain, targets[0], solver=name)
             solve_batch(chain, targets[:2], solver=name)
             solve_batch(chain, targets, solver=name)
-            candidates(SOLVERS[name], chain, targets[:2])  # the raw-candidates path
     pipelines = [
         family_pipeline(code)
         for code in (registry.PIEPER_3R, registry.PIEPER_SPHERICAL_WRIST, registry.GENERAL_6R)
     ]
     entries = [pipelines[0].point, pipelines[1].pose, pipelines[2].pose]
     for p in pipelines:
-        entries += [p.rows, p.candidates]
+        entries.append(p.rows)
     for dispatcher in entries + [pieper_candidates, general_candidates]:
         assert len(_compiled_types(dispatcher)) == 1, (dispatcher, _compiled_types(dispatcher))
 
