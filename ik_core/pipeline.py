@@ -111,6 +111,9 @@ COMPILE_SECONDS = {
     'yaw_pitch_5': 3,
 }
 SHARED_COMPILE_SECONDS = 8
+# a family's refined entry points also compile the refinement (refine_target: the Jacobian, an LU
+# solve, the pseudo-inverse) when no entry point has compiled it yet
+REFINE_COMPILE_SECONDS = 10
 _FIXED = 15  # blob entries before the constants
 
 
@@ -354,6 +357,9 @@ class FamilyPipeline:
         seconds = COMPILE_SECONDS.get(self.family)
         if seconds and will_compile(finalize_check):
             seconds += SHARED_COMPILE_SECONDS
+        refined = dispatcher in (self.refined_point, self.refined_pose, self.refined_rows)
+        if seconds and refined and will_compile(refine_target):
+            seconds += REFINE_COMPILE_SECONDS
         say_compiling(dispatcher, f'the family {self.words!r}', seconds)
 
 
