@@ -5,7 +5,7 @@ The lecture's a1 = 0 example, random chains of every family, 6R arms with a sphe
 agreement with pieper, singular wrists and near-degenerate chains.
 """
 
-from ik_core import Chain, choose_solver, load_urdf, solve, solve_batch, UnsupportedChain
+from ik_core import Chain, choose_solver, load_urdf, solve, solve_batch, SOLVERS, UnsupportedChain
 from ik_core.geometry import rodrigues
 from ik_core.model.families import classify_chain
 from ik_core.subproblems import pk2_two_axes, pk3_circle_sphere
@@ -100,13 +100,19 @@ def test_random_3r_chains_of_each_family(family):
 
 @pytest.mark.parametrize('family', ['3r_intersecting_23', '3r_parallel_23'])
 def test_pieper_and_paden_kahan_agree_on_shared_3r_chains(family):
+    rng = np.random.default_rng(4100 + len(family))  # its own draws: not the module's, by order
+    compared = 0
     for _ in range(200):
-        chain, _ = random_3r_chain(RNG, family)
-        q = RNG.uniform(-np.pi, np.pi, 3)
+        chain, _ = random_3r_chain(rng, family)
+        q = rng.uniform(-np.pi, np.pi, 3)
+        if SOLVERS['pieper'].support(chain) is not None:
+            continue  # not shared: pieper refuses axes 1 and 2 that nearly intersect
         p = chain.fk_position(q)
         a = solve(chain, p, solver='paden_kahan', respect_limits=False)
         b = solve(chain, p, solver='pieper', respect_limits=False)
         assert same_branch_sets(a.q, b.q), (a.q, b.q)
+        compared += 1
+    assert compared >= 150
 
 
 @pytest.mark.parametrize('family', FAMILIES_3R + ['3r_generic'])
