@@ -81,7 +81,7 @@ from .solvers.base import (
     TARGET_OK,
     target_words,
 )
-from .solvers.registry import FAMILY_IDS, FAMILY_KERNELS, FAMILY_NAMES, JOINTS
+from .solvers.registry import FAMILIES
 from .turn_copies import kernel_limit_mode, MAX_BRANCHES, within_bound
 
 HEADER = 8
@@ -334,9 +334,9 @@ class FamilyPipeline:
     """
 
     def __init__(self, code):
-        tag = FAMILY_IDS[code]
+        tag = FAMILIES[code].name
         self.family = tag
-        self.words = FAMILY_NAMES[code]
+        self.words = FAMILIES[code].words
         self.point, self.pose, self.rows = _entry_points(code, tag, _as_found)
         self.refined_point, self.refined_pose, self.refined_rows = _entry_points(
             code, f'{tag}_refined', _refined
@@ -373,7 +373,7 @@ def _entry_points(code, tag, refine):
     as part of them, and not as a layer whose linked code the compiler optimizes again.
     """
     scope = dict(globals())
-    scope['family_candidates'] = FAMILY_KERNELS[code]
+    scope['family_candidates'] = FAMILIES[code].kernel
     scope['refine_candidates'] = refine
 
     def copy(fn):
@@ -445,7 +445,7 @@ class Plan:
         refine=False,
     ):
         a = chain.arrays
-        n = JOINTS[kernel_plan.code]
+        n = FAMILIES[kernel_plan.code].joints
         mode, self.bounded = kernel_limit_mode(a, respect_limits, kernel_plan.rows)
         self.limits = a.limits
         self.max_branches = max_branches

@@ -82,7 +82,7 @@ def family_chains():
 
 
 # a chain of family_chains() and a solver that run each family (the family is its name in
-# registry.FAMILY_IDS, as ``--family`` takes it); a test checks each against the solvers' choice
+# registry.FAMILIES, as ``--family`` takes it); a test checks each against the solvers' choice
 FAMILIES = {
     'pieper_3r': ('3r_generic', 'pieper'),
     'cga_3r': ('3r_generic', 'cga'),

@@ -1,11 +1,11 @@
 """
-The registry of compiled families: one code per family kernel, one switch that runs it.
+The registry of compiled families: one :class:`Family` per family kernel, named once.
 
 A solver that has a compiled kernel for a chain gives a :class:`KernelPlan` for it
 (:meth:`kernel_plan`): the family's code, the chain's constants packed for the kernel,
 how many candidate rows the kernel writes and how its reason codes read.
-:data:`FAMILY_KERNELS` is the single place where a code names its kernel (EAIK's
-``KinematicClass``); :mod:`ik_core.pipeline` compiles, per family and on first use, the
+:data:`FAMILIES` is the single place where a code names its kernel, its name and its words
+(EAIK's ``KinematicClass``); :mod:`ik_core.pipeline` compiles, per family and on first use, the
 pipeline that runs it and the compiled finalize for one target or a batch.
 
 Every family kernel has the signature ``(consts, target (4, 4), out_q (rows, n),
@@ -41,76 +41,20 @@ from ..numerics.jit import inline_kernel
 
 PIEPER_3R = 1
 PIEPER_SPHERICAL_WRIST = 2
-FAMILY_NAMES = {
-    PIEPER_3R: 'pieper: 3R position',
-    PIEPER_SPHERICAL_WRIST: 'pieper: 6R, spherical wrist',
-}
-JOINTS = {PIEPER_3R: 3, PIEPER_SPHERICAL_WRIST: 6}
 # paden_kahan: the 3R decompositions, each also before a spherical wrist (its generic first three
 # are PIEPER_SPHERICAL_WRIST), and the two three-parallel variants
 PK_3R_INTERSECTING_12, PK_3R_INTERSECTING_23, PK_3R_PARALLEL_23 = 3, 4, 5
 PK_WRIST_INTERSECTING_12, PK_WRIST_INTERSECTING_23, PK_WRIST_PARALLEL_23 = 6, 7, 8
 PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW = 9, 10
-FAMILY_NAMES.update(
-    {
-        PK_3R_INTERSECTING_12: 'paden_kahan: 3R, axes 1 and 2 intersecting',
-        PK_3R_INTERSECTING_23: 'paden_kahan: 3R, axes 2 and 3 intersecting',
-        PK_3R_PARALLEL_23: 'paden_kahan: 3R, axes 2 and 3 parallel',
-        PK_WRIST_INTERSECTING_12: 'paden_kahan: 6R, spherical wrist, axes 1 and 2 intersecting',
-        PK_WRIST_INTERSECTING_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 intersecting',
-        PK_WRIST_PARALLEL_23: 'paden_kahan: 6R, spherical wrist, axes 2 and 3 parallel',
-        PK_THREE_PARALLEL_56_INTERSECTING: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 '
-        'intersecting',
-        PK_THREE_PARALLEL_56_SKEW: 'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 skew',
-    }
-)
-JOINTS.update(
-    {
-        PK_3R_INTERSECTING_12: 3,
-        PK_3R_INTERSECTING_23: 3,
-        PK_3R_PARALLEL_23: 3,
-        PK_WRIST_INTERSECTING_12: 6,
-        PK_WRIST_INTERSECTING_23: 6,
-        PK_WRIST_PARALLEL_23: 6,
-        PK_THREE_PARALLEL_56_INTERSECTING: 6,
-        PK_THREE_PARALLEL_56_SKEW: 6,
-    }
-)
 # dual_quaternion: the paper's new 3R sub-problem, alone and before its spherical wrist
 DQ_3R, DQ_SPHERICAL_WRIST = 11, 12
-FAMILY_NAMES.update(
-    {
-        DQ_3R: 'dual_quaternion: 3R, axes 2 and 3 intersecting',
-        DQ_SPHERICAL_WRIST: 'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
-    }
-)
-JOINTS.update({DQ_3R: 3, DQ_SPHERICAL_WRIST: 6})
 # paden_kahan: arms with fewer than six joints (flag codes 30-39)
 PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5 = 30, 31, 32, 33
-FAMILY_NAMES.update(
-    {
-        PLANAR_2R: 'paden_kahan: 2R planar, a point in the plane',
-        PLANAR_3R: 'paden_kahan: 3R planar, a point and the tool angle',
-        YAW_PITCH_4: 'paden_kahan: 4 joints, base yaw and three pitch axes: a point and the pitch',
-        YAW_PITCH_5: 'paden_kahan: 5 joints, base yaw, three pitch axes, wrist roll: a point, '
-        'pitch '
-        'and roll',
-    }
-)
-JOINTS.update({PLANAR_2R: 2, PLANAR_3R: 3, YAW_PITCH_4: 4, YAW_PITCH_5: 5})
 # cga: the circle–circle meet for 3R position, alone and before a spherical wrist
 CGA_3R, CGA_SPHERICAL_WRIST = 20, 21
-FAMILY_NAMES.update(
-    {
-        CGA_3R: 'cga: 3R position, circle–circle meet',
-        CGA_SPHERICAL_WRIST: 'cga: 6R, spherical wrist, circle–circle meet for the wrist centre',
-    }
-)
-JOINTS.update({CGA_3R: 3, CGA_SPHERICAL_WRIST: 6})
 # general: the Raghavan–Roth / Manocha–Canny elimination for any 6R arm
 GENERAL_6R = 50
-FAMILY_NAMES[GENERAL_6R] = 'general: 6R, Raghavan–Roth elimination'
-JOINTS[GENERAL_6R] = 6
+# the codes are FAMILIES' keys (below, after the kernels)
 
 
 @dataclass(frozen=True)
@@ -155,47 +99,160 @@ def pieper_spherical_wrist(consts, target, out_q, out_flags):
     return reason, d0, d1
 
 
-# each family's name, as ``python -m ik_core warmup --family`` and the cache's entries take it
-FAMILY_IDS = {
-    PIEPER_3R: 'pieper_3r',
-    PIEPER_SPHERICAL_WRIST: 'pieper_spherical_wrist',
-    PK_3R_INTERSECTING_12: 'pk_3r_intersecting_12',
-    PK_3R_INTERSECTING_23: 'pk_3r_intersecting_23',
-    PK_3R_PARALLEL_23: 'pk_3r_parallel_23',
-    PK_WRIST_INTERSECTING_12: 'pk_wrist_intersecting_12',
-    PK_WRIST_INTERSECTING_23: 'pk_wrist_intersecting_23',
-    PK_WRIST_PARALLEL_23: 'pk_wrist_parallel_23',
-    PK_THREE_PARALLEL_56_INTERSECTING: 'pk_three_parallel_56_intersecting',
-    PK_THREE_PARALLEL_56_SKEW: 'pk_three_parallel_56_skew',
-    DQ_3R: 'dq_3r',
-    DQ_SPHERICAL_WRIST: 'dq_spherical_wrist',
-    PLANAR_2R: 'planar_2r',
-    PLANAR_3R: 'planar_3r',
-    YAW_PITCH_4: 'yaw_pitch_4',
-    YAW_PITCH_5: 'yaw_pitch_5',
-    CGA_3R: 'cga_3r',
-    CGA_SPHERICAL_WRIST: 'cga_spherical_wrist',
-    GENERAL_6R: 'general_6r',
-}
-# the one place where a family code names its kernel (EAIK's ``KinematicClass``)
-FAMILY_KERNELS = {
-    PIEPER_3R: pieper_3r,
-    PIEPER_SPHERICAL_WRIST: pieper_spherical_wrist,
-    PK_3R_INTERSECTING_12: pk_3r_intersecting_12,
-    PK_3R_INTERSECTING_23: pk_3r_intersecting_23,
-    PK_3R_PARALLEL_23: pk_3r_parallel_23,
-    PK_WRIST_INTERSECTING_12: pk_wrist_intersecting_12,
-    PK_WRIST_INTERSECTING_23: pk_wrist_intersecting_23,
-    PK_WRIST_PARALLEL_23: pk_wrist_parallel_23,
-    PK_THREE_PARALLEL_56_INTERSECTING: tp_56_intersecting,
-    PK_THREE_PARALLEL_56_SKEW: tp_56_skew,
-    DQ_3R: dq_3r_candidates,
-    DQ_SPHERICAL_WRIST: dq_spherical_wrist_candidates,
-    PLANAR_2R: planar_2r,
-    PLANAR_3R: planar_3r,
-    YAW_PITCH_4: yaw_pitch_4,
-    YAW_PITCH_5: yaw_pitch_5,
-    CGA_3R: cga_3r,
-    CGA_SPHERICAL_WRIST: cga_spherical_wrist,
-    GENERAL_6R: general_candidates,
+@dataclass(frozen=True)
+class Family:
+    """
+    One compiled family, named once.
+
+    ``code`` the number a plan packs (:data:`FAMILIES`' key), ``name`` the one
+    ``python -m ik_core warmup --family`` and the kernel cache's entries take, ``words`` the one a
+    log line says, ``joints`` its chains' joints and ``kernel`` its family kernel (the one place a
+    code names its kernel, as EAIK's ``KinematicClass``).
+    """
+
+    code: int
+    name: str
+    words: str
+    joints: int
+    kernel: object
+
+
+FAMILIES = {
+    f.code: f
+    for f in (
+        Family(
+            PIEPER_3R,
+            'pieper_3r',
+            'pieper: 3R position',
+            3,
+            pieper_3r,
+        ),
+        Family(
+            PIEPER_SPHERICAL_WRIST,
+            'pieper_spherical_wrist',
+            'pieper: 6R, spherical wrist',
+            6,
+            pieper_spherical_wrist,
+        ),
+        Family(
+            PK_3R_INTERSECTING_12,
+            'pk_3r_intersecting_12',
+            'paden_kahan: 3R, axes 1 and 2 intersecting',
+            3,
+            pk_3r_intersecting_12,
+        ),
+        Family(
+            PK_3R_INTERSECTING_23,
+            'pk_3r_intersecting_23',
+            'paden_kahan: 3R, axes 2 and 3 intersecting',
+            3,
+            pk_3r_intersecting_23,
+        ),
+        Family(
+            PK_3R_PARALLEL_23,
+            'pk_3r_parallel_23',
+            'paden_kahan: 3R, axes 2 and 3 parallel',
+            3,
+            pk_3r_parallel_23,
+        ),
+        Family(
+            PK_WRIST_INTERSECTING_12,
+            'pk_wrist_intersecting_12',
+            'paden_kahan: 6R, spherical wrist, axes 1 and 2 intersecting',
+            6,
+            pk_wrist_intersecting_12,
+        ),
+        Family(
+            PK_WRIST_INTERSECTING_23,
+            'pk_wrist_intersecting_23',
+            'paden_kahan: 6R, spherical wrist, axes 2 and 3 intersecting',
+            6,
+            pk_wrist_intersecting_23,
+        ),
+        Family(
+            PK_WRIST_PARALLEL_23,
+            'pk_wrist_parallel_23',
+            'paden_kahan: 6R, spherical wrist, axes 2 and 3 parallel',
+            6,
+            pk_wrist_parallel_23,
+        ),
+        Family(
+            PK_THREE_PARALLEL_56_INTERSECTING,
+            'pk_three_parallel_56_intersecting',
+            'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 intersecting',
+            6,
+            tp_56_intersecting,
+        ),
+        Family(
+            PK_THREE_PARALLEL_56_SKEW,
+            'pk_three_parallel_56_skew',
+            'paden_kahan: 6R, axes 2, 3, 4 parallel, axes 5 and 6 skew',
+            6,
+            tp_56_skew,
+        ),
+        Family(
+            DQ_3R,
+            'dq_3r',
+            'dual_quaternion: 3R, axes 2 and 3 intersecting',
+            3,
+            dq_3r_candidates,
+        ),
+        Family(
+            DQ_SPHERICAL_WRIST,
+            'dq_spherical_wrist',
+            'dual_quaternion: 6R, spherical wrist, axes 2 and 3 intersecting',
+            6,
+            dq_spherical_wrist_candidates,
+        ),
+        Family(
+            CGA_3R,
+            'cga_3r',
+            'cga: 3R position, circle–circle meet',
+            3,
+            cga_3r,
+        ),
+        Family(
+            CGA_SPHERICAL_WRIST,
+            'cga_spherical_wrist',
+            'cga: 6R, spherical wrist, circle–circle meet for the wrist centre',
+            6,
+            cga_spherical_wrist,
+        ),
+        Family(
+            PLANAR_2R,
+            'planar_2r',
+            'paden_kahan: 2R planar, a point in the plane',
+            2,
+            planar_2r,
+        ),
+        Family(
+            PLANAR_3R,
+            'planar_3r',
+            'paden_kahan: 3R planar, a point and the tool angle',
+            3,
+            planar_3r,
+        ),
+        Family(
+            YAW_PITCH_4,
+            'yaw_pitch_4',
+            'paden_kahan: 4 joints, base yaw and three pitch axes: a point and the pitch',
+            4,
+            yaw_pitch_4,
+        ),
+        Family(
+            YAW_PITCH_5,
+            'yaw_pitch_5',
+            'paden_kahan: 5 joints, base yaw, three pitch axes, wrist roll: a point, pitch and '
+            'roll',
+            5,
+            yaw_pitch_5,
+        ),
+        Family(
+            GENERAL_6R,
+            'general_6r',
+            'general: 6R, Raghavan–Roth elimination',
+            6,
+            general_candidates,
+        ),
+    )
 }
