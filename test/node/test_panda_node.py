@@ -147,3 +147,22 @@ def test_a_held_value_outside_its_joints_limits_is_refused_also_when_the_joint_c
         ('redundancy.value', 0.6),
     ]
     assert node_panda.set_params(restore) == (True, '')
+
+
+def test_a_held_middle_joint_follows_the_current_value_of_each_joint_state(node_panda):
+    """joint3 held at the robot's current value: a new value every target (MiddleHold)."""
+    chain = load_urdf(URDF)
+    held = [('redundancy.joint', 'joint3'), ('redundancy.value', 'current')]
+    assert node_panda.set_params(held) == (True, '')
+    for k, v in enumerate((0.2, -0.7, 1.1)):
+        q = Q.copy()
+        q[2] = v
+        assert node_panda.wait_reference(q, chain.joint_names)
+        T = chain.fk(q)
+        want = solve(chain, T, fixed_joints={'joint3': v})
+        stamp = node_panda.send_pose(T)
+        got = _answer(node_panda, stamp, want.count)
+        assert np.all(got[:, 2] == v) and _same(got, want.q), k
+        assert any(np.allclose(b, q, atol=1e-6) for b in got), k
+    restore = [('redundancy.joint', 'joint7'), ('redundancy.value', 0.6)]
+    assert node_panda.set_params(restore) == (True, '')
