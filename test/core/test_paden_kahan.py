@@ -117,11 +117,12 @@ def test_pieper_and_paden_kahan_agree_on_shared_3r_chains(family):
 
 @pytest.mark.parametrize('family', FAMILIES_3R + ['3r_generic'])
 def test_random_6r_spherical_wrist_arms(family):
+    rng = np.random.default_rng(6200 + len(family))  # its own draws: not the module's, by order
     for _ in range(150):
-        chain, scale = random_spherical_wrist_6r(RNG, family)
+        chain, scale = random_spherical_wrist_6r(rng, family)
         fam = classify_chain(chain)
         assert fam.name == '6r_spherical_wrist' and fam.position == family
-        q = RNG.uniform(-np.pi, np.pi, 6)
+        q = rng.uniform(-np.pi, np.pi, 6)
         T = chain.fk(q)
         sol = solve(chain, T, solver='paden_kahan')
         assert 2 <= sol.count <= 8, sol.reason
