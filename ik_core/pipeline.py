@@ -38,10 +38,9 @@ The packed array (``blob``), float64::
     [11] the FK check: a pose target's (``CHECK_POSE``, or the family's ``KernelPlan.check``), or
          ``CHECK_POINT``
     [12] 1: the family solves the reversed chain (tool to base) for the inverse target, else 0
-    [13] 1: the family solves the chain's idealized copy, its candidates refined on the chain
-         (:func:`~ik_core.refine.refine_target`) before the FK check, else 0
-    [14] the chain's size (m, :attr:`~ik_core.model.chain.Chain.scale`), for the refinement
-    [15:15+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
+    [13] the chain's size (m, :attr:`~ik_core.model.chain.Chain.scale`), for the refinement of a
+         plan of its idealized copy (which runs the family's refined entry points)
+    [14:14+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
     limits (n, 2), each C-ordered: the chain's own (the idealized copy's only in the constants)
 
 The output of one target (``out``), float64, :data:`HEADER` entries then R·n joint values, R
@@ -114,7 +113,7 @@ SHARED_COMPILE_SECONDS = 8
 # a family's refined entry points also compile the refinement (refine_target: the Jacobian, an LU
 # solve, the pseudo-inverse) when no entry point has compiled it yet
 REFINE_COMPILE_SECONDS = 10
-_FIXED = 15  # blob entries before the constants
+_FIXED = 14  # blob entries before the constants
 
 
 @inline_kernel
@@ -199,7 +198,7 @@ def _refined(blob, pose, check, cand_q, cand_flags):
     """Refine the candidates of the chain's idealized copy on the chain itself, flag them."""
     axes, points, home, limits = _chain(blob)
     start = cand_q.copy()
-    refine_target(axes, points, home, blob[14], pose, check != CHECK_POINT, start, cand_q,
+    refine_target(axes, points, home, blob[13], pose, check != CHECK_POINT, start, cand_q,
                   REFINE_ITERATIONS, REFINE_MAX_ITERATIONS)
     for k in range(cand_q.shape[0]):
         cand_flags[k] |= REFINED
@@ -468,7 +467,6 @@ class Plan:
             consts.size,
             check,
             1.0 if reverse else 0.0,
-            1.0 if refine else 0.0,
             chain.scale,
         ]
         self.blob = np.concatenate(
@@ -511,7 +509,8 @@ class Plan:
         ``points`` (n, 3) and ``home`` (4, 4) its POE arrays, the first axis point the same: a
         held middle joint's remaining chain at another value
         (:class:`~ik_core.held_joints.MiddleHold`), with no :class:`~ik_core.model.chain.Chain`
-        built.  The far limit is the moved chain's reach bound's.
+        built.  The far limit is the moved chain's reach bound's; the size kept ([13]) is read
+        only by the refined entry points, which a moved plan (the chain's own family) does not run.
         """
         twin = object.__new__(Plan)
         for name in Plan.__slots__:
