@@ -13,6 +13,10 @@ Two sources, both reported on ``/diagnostics`` (``targets_dropped``, and per sou
   says on which topic the count is incomplete.
 
 A publisher that starts again (a sequence number not above the last one) starts a new count.
+
+A message the middleware reports lost on a topic whose gaps are counted leaves a gap too, so
+``targets_dropped`` adds the lost events only of topics whose gaps are not counted (several
+publishers, or no message taken yet): each lost message is counted once.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ class TargetDrops:
 
     def __init__(self):
         self.lost_events = 0  # the middleware's count
+        self.lost_uncovered = 0  # of those, the ones on a topic whose gaps are not counted
         self.gaps = 0  # sequence numbers skipped by the only publisher of a topic
         self._last = {}  # topic -> last sequence number of its only publisher
         self.uncounted = {}  # topic -> publishers while there were several
@@ -41,14 +46,16 @@ class TargetDrops:
             self.gaps += seq - last - 1
         self._last[topic] = seq
 
-    def lost(self, change):
-        """Add the middleware's count of lost messages (an event's ``total_count_change``)."""
+    def lost(self, topic, change):
+        """Add the middleware's count of messages lost on ``topic`` (``total_count_change``)."""
         self.lost_events += int(change)
+        if topic not in self._last:  # no gap will show them
+            self.lost_uncovered += int(change)
 
     def values(self):
         """Key/values for /diagnostics."""
         out = {
-            'targets_dropped': str(self.lost_events + self.gaps),
+            'targets_dropped': str(self.lost_uncovered + self.gaps),
             'targets_dropped_middleware': str(self.lost_events),
             'targets_dropped_sequence_gaps': str(self.gaps),
         }

@@ -518,18 +518,21 @@ class IkNode(Node):
         )
         self.pub_answer = self.create_publisher(JointTrajectory, '~/answer', reliable, **quiet)
         self.pub_status = self.create_publisher(DiagnosticStatus, '~/status', reliable, **quiet)
-        # the target subscriptions keep rclpy's default warnings and count the middleware's
-        # lost-message events (see ik_node.drops)
-        counted = {
-            'event_callbacks': SubscriptionEventCallbacks(
-                message_lost=lambda e: self.drops.lost(e.total_count_change)
-            )
-        }
+
+        def counted(topic):
+            """Keep rclpy's default warnings and count the middleware's lost-message events."""
+            return {
+                'event_callbacks': SubscriptionEventCallbacks(
+                    message_lost=lambda e: self.drops.lost(topic, e.total_count_change)
+                )
+            }
+
         self.sub_target = self.create_subscription(
-            PointStamped, '~/target', self.on_target, targets_qos, **counted
+            PointStamped, '~/target', self.on_target, targets_qos, **counted('~/target')
         )
         self.sub_target_pose = self.create_subscription(
-            PoseStamped, '~/target_pose', self.on_target_pose, targets_qos, **counted
+            PoseStamped, '~/target_pose', self.on_target_pose, targets_qos,
+            **counted('~/target_pose'),
         )
         quiet_sub = {'event_callbacks': SubscriptionEventCallbacks(use_default_callbacks=False)}
         paths_qos = QoSProfile(depth=PATH_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
