@@ -201,6 +201,39 @@ def test_targets_lost_in_a_full_queue_are_counted(echo_node):
     assert int(client.latest_values()['targets_dropped_sequence_gaps']) > gaps
 
 
+def test_targets_lost_from_several_publishers_are_counted(echo_node):
+    from geometry_msgs.msg import PointStamped
+
+    _, client = echo_node
+    pubs = [client.node.create_publisher(PointStamped, '/ik_echo/target', 10) for _ in range(3)]
+    try:
+        assert spin_until(client.executor, lambda: all(p.get_subscription_count() for p in pubs))
+
+        def send(pub):
+            msg = PointStamped()
+            msg.header.stamp.sec = client._next_stamp()
+            msg.point.x, msg.point.y, msg.point.z = SEED
+            pub.publish(msg)
+
+        before = _taken(client)
+        for pub in pubs:  # each publisher's first target taken: its count starts at 1
+            send(pub)
+        assert spin_until(client.executor, lambda: _taken(client) >= before + 3, 10.0)
+        before = _taken(client)
+        # three publishers in turn, far faster than answered: the 50-deep queue overflows
+        for _ in range(1000):
+            for pub in pubs:
+                send(pub)
+        spin_until(client.executor, lambda: _taken(client) >= before + 3000, 30.0)
+        spin_until(client.executor, lambda: False, 1.2)
+        v = client.latest_values()
+        assert abs(_taken(client) - before - 3000) <= 30, v
+        assert int(v['targets_dropped']) > 0 and 'publishers' in v['targets_dropped_estimated']
+    finally:
+        for pub in pubs:
+            client.node.destroy_publisher(pub)
+
+
 def test_a_second_node_of_the_same_name_warns_at_start_up(echo_node):
     import selectors
 
