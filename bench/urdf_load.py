@@ -5,7 +5,8 @@ Prints three tables; not a test (timings on shared machines are noisy):
 
 1. fresh processes (``--runs`` of each, median and range): ``import yourdfpy`` alone, and in a
    process that has imported ``ik_core``: ``import ik_core``, the first ``load_urdf`` (which
-   imports yourdfpy), a second ``load_urdf``;
+   imports yourdfpy), a second ``load_urdf``; then with yourdfpy imported by
+   ``import_yourdfpy_without_meshes`` (as the node and the CLI do) and the first load after it;
 2. ``load_urdf`` of every shipped robot, warm (median of 20);
 3. ``load_urdf`` of a chain of one revolute joint and N fixed links, N up to 64,000 (16 MiB of
    text holds about 150,000): linear means a constant time per link.
@@ -41,6 +42,16 @@ t2 = time.perf_counter()
 ik_core.load_urdf({path!r})
 t3 = time.perf_counter()
 print(json.dumps([t1 - t0, t2 - t1, t3 - t2]))
+"""
+_FRESH_HIDDEN = """
+import json, time
+t0 = time.perf_counter()
+import ik_core
+from ik_core.model.urdf_model import import_yourdfpy_without_meshes
+import_yourdfpy_without_meshes()
+t1 = time.perf_counter()
+ik_core.load_urdf({path!r})
+print(json.dumps([t1 - t0, time.perf_counter() - t1]))
 """
 _YOURDFPY_ALONE = """
 import json, time
@@ -93,6 +104,9 @@ def tables(runs):
     out.append(_row('import ik_core', fresh[:, 0]))
     out.append(_row('first load_urdf(ur5e), yourdfpy imported', fresh[:, 1]))
     out.append(_row('second load_urdf(ur5e)', fresh[:, 2]))
+    hidden = _fresh(_FRESH_HIDDEN.format(path=path), runs)
+    out.append(_row('import ik_core, yourdfpy without meshes', hidden[:, 0]))
+    out.append(_row('first load_urdf(ur5e), after that', hidden[:, 1]))
 
     out += ['', 'shipped robots, warm (ms, median of 20)']
     for urdf in sorted((REPO / 'urdf').glob('*.urdf')):

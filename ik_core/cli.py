@@ -33,6 +33,7 @@ from .cli_angles import (
     parse_holds,
 )
 from .geometry import homogeneous, xyz_fixed_to_matrix
+from .model.urdf_model import import_yourdfpy_without_meshes
 from .solvers import choose_solver, SOLVERS
 from .turn_copies import copies_left_out_words, MAX_BRANCHES
 
@@ -210,6 +211,8 @@ def format_solution(chain, sol, why, unit=None, max_branches=MAX_BRANCHES):
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    if args.command != 'warmup':
+        import_yourdfpy_without_meshes()  # reads URDF as kinematics only
     if args.command == 'warmup':
         from .warmup import warmup
 

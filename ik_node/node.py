@@ -61,6 +61,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped, PoseStamped
 from ik_core import DEFAULT_POSITION_TOLERANCE, load_urdf, UnsupportedChain
 from ik_core.answer_status import path_status, target_status
+from ik_core.model.urdf_model import import_yourdfpy_without_meshes
 from ik_core.model.urdf_source import path_label
 from ik_core.reasons import reason_code
 from ik_core.session import (
@@ -1354,6 +1355,7 @@ def main(args=None):
     that the executor's thread waits at most that long for the interpreter
     while the path thread solves a path.
     """
+    import_yourdfpy_without_meshes()  # the node reads URDF as kinematics only
     rclpy.init(args=args)
     # made first: a signal during the node's start-up (loading the robot) shuts the context down,
     # and an executor could no longer be made

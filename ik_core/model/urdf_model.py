@@ -4,8 +4,11 @@ A URDF's kinematic tree as yourdfpy parses it, with the checks a robot file need
 yourdfpy (the product card's URDF package) parses the ``<robot>`` element into its model
 (``yourdfpy.Robot``: links, and joints with type, parent, child, ``origin`` 4 × 4, ``axis``,
 ``limit``, ``mimic``); :class:`UrdfModel` holds that model and its tree.  yourdfpy is imported
-on the first load (importing it imports trimesh and scipy.spatial, about a second; a process
-that never loads a URDF does not pay it; ``bench/urdf_load.py`` measures it).
+on the first load: it imports trimesh, which imports every optional package of its own it finds
+(scipy.spatial, networkx, shapely, rtree, embree, PIL, ...), about a second and 60 MB; a process
+that never loads a URDF does not pay it, and one that never loads a mesh can hide those packages
+first (:func:`import_yourdfpy_without_meshes`, as the node and the CLI do; ``bench/urdf_load.py``
+measures both).
 
 What yourdfpy does not check, and a robot file needs, is checked here:
 
@@ -114,6 +117,40 @@ def check_joint_numbers(root):
             sub = joint.find(role)
             if sub is None or not sub.get('link'):
                 raise UrdfError(f'{where} has no <{role} link="...">')
+
+
+# trimesh's optional packages: it imports each one it finds, and falls back without it
+TRIMESH_OPTIONAL = (
+    'scipy.spatial', 'scipy.sparse', 'scipy.optimize', 'scipy.interpolate', 'scipy.ndimage',
+    'scipy.stats', 'scipy.signal', 'scipy.cluster', 'networkx', 'shapely', 'rtree', 'embreex',
+    'manifold3d', 'mapbox_earcut', 'PIL', 'svg', 'xxhash', 'charset_normalizer', 'sympy',
+    'pyglet', 'jsonschema', 'requests', 'httpx', 'collada', 'meshio', 'openctm', 'colorlog',
+)
+
+
+def import_yourdfpy_without_meshes():
+    """
+    Import yourdfpy with trimesh's optional packages (:data:`TRIMESH_OPTIONAL`) hidden.
+
+    For a process that owns its imports and never loads a mesh (the node, the CLI): a URDF is
+    read as kinematics only, so trimesh's geometry packages are never used, and hiding them
+    makes the import about 0.1 s and 10 MB instead of about a second and 60 MB.  They stay
+    importable afterwards; trimesh in this process keeps its fallbacks for them.  Nothing is
+    hidden when yourdfpy is imported already.
+    """
+    import sys
+
+    if 'yourdfpy' in sys.modules:
+        return
+    hidden = [name for name in TRIMESH_OPTIONAL if name not in sys.modules]
+    for name in hidden:
+        sys.modules[name] = None  # import raises ImportError, find_spec returns None
+    try:
+        import yourdfpy  # noqa: F401
+    finally:
+        for name in hidden:
+            if sys.modules.get(name, 0) is None:
+                del sys.modules[name]
 
 
 def _yourdfpy_robot(root):

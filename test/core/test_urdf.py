@@ -186,3 +186,23 @@ def test_a_missing_origin_axis_or_limit_takes_the_urdf_defaults():
     assert np.allclose(chain.axes, [[1, 0, 0]]) and np.allclose(chain.points, [[0, 0, 0]])
     assert np.allclose(chain.home, np.eye(4))
     assert chain.limits.tolist() == [[-np.inf, np.inf]]
+
+
+def test_yourdfpy_imported_without_meshes_reads_urdf_and_leaves_the_hidden_packages_importable():
+    import subprocess
+    import sys
+
+    code = (
+        'import sys\n'
+        'from ik_core.model.urdf_model import import_yourdfpy_without_meshes, TRIMESH_OPTIONAL\n'
+        'import_yourdfpy_without_meshes()\n'
+        "assert sys.modules.get('networkx') is None and sys.modules.get('shapely') is None\n"
+        'assert all(sys.modules.get(name, 0) is not None for name in TRIMESH_OPTIONAL)\n'
+        'import ik_core\n'
+        f'chain = ik_core.load_urdf({str(URDF_DIR / "makers" / "ur5e.urdf")!r})\n'
+        'assert chain.n == 6\n'
+        'import networkx, scipy.spatial\n'
+        'scipy.spatial.cKDTree([[0.0, 0.0]])\n'
+    )
+    r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
