@@ -10,7 +10,9 @@ Held joints are solved on the chain that remains (:mod:`ik_core.held_joints`: a 
 moves the target, a held middle joint the plan); arms with fewer than six joints by their
 canonical targets (:mod:`ik_core.short_arms`), or on virtual joints
 (:mod:`ik_core.augmented_route`).  A near-degenerate chain is solved on its idealized copy and
-refined on the true chain (:mod:`ik_core.refined_route`).  The options are checked once, into a
+refined on the true chain (:mod:`ik_core.refined_route`).  A chain with mimic joints is solved as
+its free chain, and the branches with each mimic joint at its master's value kept
+(:mod:`ik_core.mimic_route`).  The options are checked once, into a
 :class:`~ik_core.options.SolveOptions` every route takes.
 """
 
@@ -31,6 +33,7 @@ from .held_joints import (
     is_recent_hold,
     middle_hold,
 )
+from .mimic_route import coupled_batch, coupled_solution, free_fixed_joints
 from .model.chain import LIMIT_TOLERANCE
 from .options import DEFAULT_POSITION_TOLERANCE, solve_options
 from .pipeline import as_poses, Plan
@@ -170,6 +173,14 @@ def solve(
     opts = solve_options(
         solver, respect_limits, position_tolerance, structure_tolerance, partial_pose, max_branches
     )
+    if chain.mimic:
+        free = _solve_held(chain.free, target, opts, free_fixed_joints(chain, fixed_joints))
+        return coupled_solution(chain, free, target, opts)
+    return _solve_held(chain, target, opts, fixed_joints)
+
+
+def _solve_held(chain, target, opts, fixed_joints):
+    """:func:`solve` of a chain with no mimic joint, its options checked."""
     if fixed_joints:
         out = _end_held(chain, target, fixed_joints, opts)
         if out is None:
@@ -399,6 +410,9 @@ def solve_batch(
 
 def _batch(chain, targets, opts, strict, fixed_joints=None):
     """:func:`solve_batch` with its options checked."""
+    if chain.mimic:
+        free = _batch(chain.free, targets, opts, strict, free_fixed_joints(chain, fixed_joints))
+        return coupled_batch(chain, free, _target_rows(targets, len(free)), opts)
     columns = held_columns(fixed_joints, targets)
     if columns is not None:
         return _solve_batch_held_columns(chain, targets, columns, opts, strict)
@@ -421,6 +435,15 @@ def _batch(chain, targets, opts, strict, fixed_joints=None):
             chain, family, out, kind, given, opts.partial_pose, opts.position_tolerance
         )
     return _solve_batch(chain, targets, opts, strict)
+
+
+def _target_rows(targets, count):
+    """Return the rows of a batch as float arrays where they are numbers, else ``count`` Nones."""
+    try:
+        rows = np.asarray(targets, dtype=np.float64)
+    except (TypeError, ValueError):
+        return [None] * count
+    return rows if rows.shape[:1] == (count,) else [None] * count
 
 
 def _end_held_batch(chain, poses, eh, value, opts, strict):

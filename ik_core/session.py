@@ -58,6 +58,7 @@ from .errors import UnsupportedChain
 from .flags import singular_branches
 from .geometry import homogeneous, xyz_fixed_to_matrix
 from .model.held import held_chain
+from .model.mimic import coupled
 from .numerics.jit import PARALLEL_MIN_ROWS
 from .options import solve_options
 from .paths import (
@@ -607,11 +608,19 @@ class IkSession:
                 why = f'joint {shorten(name)!r} is named twice (positions {index[name]} and {i})'
                 return 'duplicate names', why, None
             index[name] = i
-        missing = [n for n in self.chain.joint_names if n not in index]
+        # a mimic joint follows its master (joint_state_publisher leaves mimic joints out)
+        followers = {m.joint for m in self.chain.mimic}
+        chain_names = self.chain.joint_names
+        missing = [n for i, n in enumerate(chain_names) if n not in index and i not in followers]
         if missing:
             why = f'no position for {shorten_all(missing)} (the names: {shorten_all(names)})'
             return 'other joints', why, None
-        q = np.array([positions[index[n]] for n in self.chain.joint_names], dtype=float)
+        q = np.array(
+            [positions[index[n]] if n in index else 0.0 for n in self.chain.joint_names],
+            dtype=float,
+        )
+        if followers:
+            q = coupled(self.chain.mimic, q)
         bad = np.flatnonzero(~np.isfinite(q))
         if bad.size:
             i = bad[0]

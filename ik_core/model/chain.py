@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from .chain_cache import ChainCache
+from .mimic import check_mimic
 from .poe_kernel import poe_point_rows, poe_pose_rows
 from ..geometry import skew
 
@@ -184,6 +185,9 @@ class Chain:
         The frames the chain runs between (the URDF link names).
     name : str
         The robot's name.
+    mimic : sequence of Mimic, optional
+        Joints whose angle follows another joint's (:mod:`ik_core.model.mimic`); a joint vector
+        is then a full vector with them at their masters' values.
 
     Attributes
     ----------
@@ -213,6 +217,7 @@ class Chain:
         base_link='base_link',
         tip_link='tool0',
         name='',
+        mimic=(),
     ):
         axes = np.array(axes, dtype=float).reshape(-1, 3)
         points = np.array(points, dtype=float).reshape(-1, 3)
@@ -260,6 +265,7 @@ class Chain:
         self.base_link = base_link
         self.tip_link = tip_link
         self.name = name
+        self.mimic = check_mimic(mimic, n)
         # what is derived from the structure (fixed at load time), made on first use
         self.cache = ChainCache()
         # frames rigidly attached to the base ({name: pose in the base frame}); URDF fills it
@@ -308,6 +314,30 @@ class Chain:
             self.home,
             self.joint_names,
             limits,
+            self.base_link,
+            self.tip_link,
+            self.name,
+            self.mimic,
+        )
+        other.fixed_frames = dict(self.fixed_frames)
+        return other
+
+    @cached_property
+    def free(self) -> 'Chain':
+        """
+        Return this chain without its mimic couplings: each mimic joint a joint of its own.
+
+        The chain itself when it has none (:mod:`ik_core.mimic_route` solves a coupled chain on
+        this one).
+        """
+        if not self.mimic:
+            return self
+        other = Chain(
+            self.axes,
+            self.points,
+            self.home,
+            self.joint_names,
+            self.limits,
             self.base_link,
             self.tip_link,
             self.name,

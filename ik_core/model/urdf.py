@@ -16,8 +16,14 @@ Conventions
   frame (URDF default ``1 0 0``); any non-zero axis is normalised (scaled by its largest
   component first, so ``0 1e200 0`` is the y axis).
 * Revolute and continuous joints become POE joints; fixed joints are folded into the transforms
-  between them.  Prismatic, planar and floating joints, joints of unknown type and mimic joints
-  in the chain are refused naming the joint; off the chain they are ignored.
+  between them.  Prismatic, planar and floating joints and joints of unknown type in the chain
+  are refused naming the joint; off the chain they are ignored.
+* A mimic joint in the chain (``<mimic joint multiplier offset>``) stays a joint of the chain,
+  coupled to its master (``Chain.mimic``, :mod:`ik_core.model.mimic`); one with multiplier 0 is
+  fixed at its offset and folded like a fixed joint.  Refused naming the joint: a master that is
+  not a moving joint of the chain, mimic joints that loop, and a chain of more than
+  :data:`MAX_FREE_JOINTS` moving joints with a mimic joint among them.  Mimic joints off the
+  chain are ignored.
 * Limits: ``revolute`` uses ``<limit lower upper>`` (an absent bound is unbounded), each within
   ±:data:`~ik_core.model.urdf_model.MAX_ANGLE_RAD`; ``continuous`` is ``(-inf, inf)``.
 """
@@ -27,15 +33,19 @@ from __future__ import annotations
 import numpy as np
 
 from .chain import Chain
+from .mimic import resolve_masters
 from .urdf_arm import arm_tip
 from .urdf_model import MAX_ANGLE_RAD, read_model, UrdfModel
 from .urdf_source import read_urdf_xml
 from ..errors import UrdfError
-from ..geometry import transform_inverse
+from ..geometry import homogeneous, rodrigues, transform_inverse
 from ..text import shorten, shorten_all
 
 SUPPORTED_MOVING = ('revolute', 'continuous')
 REJECTED_MOVING = ('prismatic', 'planar', 'floating')
+# the most moving joints of a chain with mimic joints: they are solved as joints of their own
+# (ik_core.mimic_route), and more than six leave a pose target a continuum of configurations
+MAX_FREE_JOINTS = 6
 
 
 def _select_chain(model: UrdfModel, base_link, tip_link):
@@ -88,11 +98,6 @@ def _check_moving(j):
         )
     if j.type not in SUPPORTED_MOVING:
         raise UrdfError(f"{where} has unknown type '{shorten(j.type)}'")
-    if j.mimic is not None:
-        raise UrdfError(
-            f"{where} mimics joint '{shorten(j.mimic.joint or '')}'; mimic joints inside the "
-            'chain are not supported'
-        )
 
 
 def unit_axis(axis, where):
@@ -129,9 +134,38 @@ def _limits(j, where):
     return lo, hi
 
 
+def _mimic_of(j):
+    """``(master, multiplier, offset)`` of a mimic joint (URDF defaults 1 and 0), else None."""
+    if j.mimic is None:
+        return None
+    a = 1.0 if j.mimic.multiplier is None else float(j.mimic.multiplier)
+    b = 0.0 if j.mimic.offset is None else float(j.mimic.offset)
+    return j.mimic.joint or '', a, b
+
+
+def _couplings(names, mimics, base_link, tip_link):
+    """Return the chain's :class:`~ik_core.model.mimic.Mimic` couplings (UrdfError: refused)."""
+    if not mimics:
+        return ()
+    try:
+        mimic = resolve_masters(names, mimics)
+    except ValueError as e:
+        raise UrdfError(
+            f"{e} ('{shorten(base_link)}' to '{shorten(tip_link)}')"
+        ) from None
+    if len(names) > MAX_FREE_JOINTS:
+        raise UrdfError(
+            f"joint '{shorten(names[mimic[0].joint])}' mimics joint "
+            f"'{shorten(names[mimic[0].master])}': the chain's {len(names)} moving joints, its "
+            f'mimic joints solved as joints of their own, are more than the {MAX_FREE_JOINTS} a '
+            'pose determines; such a coupled chain reduces to no supported family'
+        )
+    return mimic
+
+
 def _chain(model, base_link, tip_link, joints):
     T = np.eye(4)
-    axes, points, names, limits = [], [], [], []
+    axes, points, names, limits, mimics = [], [], [], [], {}
     for j in joints:
         if j.origin is not None:  # bounded numbers (urdf_model): a product of them is finite
             T = T @ j.origin
@@ -139,10 +173,17 @@ def _chain(model, base_link, tip_link, joints):
             continue
         _check_moving(j)
         where = f"joint '{shorten(j.name)}'"
-        axes.append(T[:3, :3] @ unit_axis(j.axis, where))
+        axis = unit_axis(j.axis, where)
+        mimic = _mimic_of(j)
+        if mimic is not None and mimic[1] == 0.0:  # a joint held at its offset: a fixed joint
+            T = T @ homogeneous(rodrigues(axis, mimic[2]), np.zeros(3))
+            continue
+        axes.append(T[:3, :3] @ axis)
         points.append(T[:3, 3].copy())
         names.append(j.name)
         limits.append(_limits(j, where))
+        if mimic is not None:
+            mimics[j.name] = mimic
     if not axes:
         raise UrdfError(
             f"no revolute joint between '{shorten(base_link)}' and '{shorten(tip_link)}'"
@@ -156,6 +197,7 @@ def _chain(model, base_link, tip_link, joints):
         base_link=base_link,
         tip_link=tip_link,
         name=model.name,
+        mimic=_couplings(names, mimics, base_link, tip_link),
     )
     chain.fixed_frames = _fixed_frames(model, base_link)
     return chain
@@ -187,9 +229,9 @@ def load_urdf(path_or_xml, base_link=None, tip_link=None) -> Chain:
     UrdfError
         A ``ValueError`` of one line naming the file and the joint or link at fault: not a
         regular file or too large, not XML, a number urdfdom would not read, repeated names,
-        no joints, a loop, a missing link, an ambiguous tip, a prismatic/planar/floating or
-        mimic joint in the chain, a zero axis, limits beyond the bound, a chain with no
-        revolute joint.
+        no joints, a loop, a missing link, an ambiguous tip, a prismatic/planar/floating joint
+        or an unsolvable mimic joint in the chain, a zero axis, limits beyond the bound, a
+        chain with no revolute joint.
 
     """
     root, label = read_urdf_xml(path_or_xml)

@@ -41,6 +41,8 @@ MAX_ORIGIN_M = 1e6
 # rad: the largest |angle| of an <origin rpy> or a joint limit (159 turns); wider limits give
 # no arm anything a continuous joint does not, and their 2π copies multiply branches
 MAX_ANGLE_RAD = 1e3
+# the largest |multiplier| of a <mimic>: gear ratios between joints are small numbers
+MAX_MIMIC_MULTIPLIER = 1e3
 
 # one number as urdfdom's strToDouble reads it (an istream in the classic "C" locale): ASCII
 # digits, an optional sign, point and exponent; no inf, nan, hex, underscores or other digits
@@ -53,7 +55,7 @@ _JOINT_NUMBERS = {
     'origin': (('xyz', 3, MAX_ORIGIN_M, 'm'), ('rpy', 3, MAX_ANGLE_RAD, 'rad')),
     'axis': (('xyz', 3, None, ''),),
     'limit': tuple((name, 1, None, '') for name in ('lower', 'upper', 'effort', 'velocity')),
-    'mimic': (('multiplier', 1, None, ''), ('offset', 1, None, '')),
+    'mimic': (('multiplier', 1, MAX_MIMIC_MULTIPLIER, ''), ('offset', 1, MAX_ANGLE_RAD, 'rad')),
 }
 
 

@@ -108,7 +108,7 @@ def test_base_and_tip_select_a_sub_chain():
         ('no_joints.urdf', {}, 'no joints'),
         ('loop.urdf', {}, 'loop|two parent|root'),
         ('prismatic_in_chain.urdf', {}, "joint 'slider' is prismatic"),
-        ('mimic_in_chain.urdf', {}, "joint 'j2' mimics joint 'j1'"),
+        ('mimic_master_off_chain.urdf', {}, "joint 'j2' mimics joint 'side', which is not"),
         ('zero_axis.urdf', {}, "joint 'j1' has a zero axis"),
         ('nan_axis.urdf', {}, "joint 'j1': <axis xyz=\"0 nan 1\"> must be 3 numbers"),
         ('missing_parent_link.urdf', {}, "parent link 'ghost_link', which does not exist"),

@@ -251,7 +251,7 @@ CORPUS = [
     ('no_joints.urdf', 'no joints'),
     ('loop.urdf', 'loop'),
     ('prismatic_in_chain.urdf', "joint 'slider' is prismatic"),
-    ('mimic_in_chain.urdf', "joint 'j2' mimics joint 'j1'"),
+    ('mimic_master_off_chain.urdf', "joint 'j2' mimics joint 'side', which is not"),
     ('zero_axis.urdf', "joint 'j1' has a zero axis"),
     ('nan_axis.urdf', 'joint \'j1\': <axis xyz="0 nan 1"> must be 3 numbers'),
     ('missing_parent_link.urdf', "parent link 'ghost_link', which does not exist"),
