@@ -14,6 +14,7 @@ ik_node:
     # tip_link: tool0                 # unset: the end of the arm below base_link (docs/robots.md)
     solver: auto             # auto | pieper | paden_kahan | dual_quaternion | cga | general (run time)
     # tool_orientation_rpy: [0.0, 0.0, 0.0]   # 6-DOF arms fed points; unset: the home orientation
+    look_at_axis: [1.0, 0.0, 0.0]  # pan-tilt units: the tool axis ~/look_at points (tool frame)
     respect_joint_limits: true
     # numeric parameters outside their range are refused (at start-up the node exits 1)
     position_tolerance: 1.0e-6    # m (rad for orientations); 1e-12 to 0.01

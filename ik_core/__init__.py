@@ -13,6 +13,7 @@ Pure Python + numpy; never imports ROS.  Layers, bottom to top:
 from .api import DEFAULT_POSITION_TOLERANCE, solve, solve_batch
 from .branches import BatchSolution, Solution
 from .errors import UnsupportedChain
+from .look_at import look_at
 from .model import Chain
 from .model.urdf import load_urdf
 from .options import SolveOptions
@@ -35,6 +36,7 @@ __all__ = [
     'UnsupportedChain',
     'choose_solver',
     'load_urdf',
+    'look_at',
     'self_motion',
     'solve',
     'solve_batch',

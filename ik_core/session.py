@@ -57,6 +57,8 @@ from .branches import BatchSolution, closest_branch, continuous_joints
 from .errors import UnsupportedChain
 from .flags import singular_branches
 from .geometry import homogeneous, xyz_fixed_to_matrix
+from .look_at import DEFAULT_LOOK_AXIS
+from .look_at import look_at as look_at_point
 from .model.held import held_chain
 from .model.mimic import coupled
 from .numerics.jit import PARALLEL_MIN_ROWS
@@ -318,6 +320,7 @@ class IkSession:
         self.respect_limits = bool(respect_limits)
         self.position_tolerance = float(position_tolerance)
         self.tool_R = None
+        self.look_axis = DEFAULT_LOOK_AXIS  # the tool-frame axis of look-at targets
         self.set_tool_rpy(tool_rpy)
         self.set_singular_policy(singular_policy)
         self.set_partial_pose(partial_pose)
@@ -551,6 +554,25 @@ class IkSession:
             )
         return None
 
+    @staticmethod
+    def check_look_axis(axis):
+        """None if ``axis`` is three finite numbers, not all zero, else the reason."""
+        v = np.asarray(list(axis), dtype=float)
+        if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.any(v):
+            return (
+                'look_at_axis must be three finite numbers, not all zero (a direction in the '
+                f'tool frame), got {shorten(v.tolist())}'
+            )
+        return None
+
+    def set_look_axis(self, axis):
+        """Set the tool-frame axis that look-at targets point at their point."""
+        reason = self.check_look_axis(axis)
+        if reason is not None:
+            raise ValueError(reason)
+        with self.lock:
+            self.look_axis = tuple(float(v) for v in axis)
+
     def set_tool_rpy(self, rpy):
         reason = self.check_tool_rpy(rpy)
         if reason is not None:
@@ -767,6 +789,30 @@ class IkSession:
             return self._solve(homogeneous(R, p))
         return self._solve(p)
 
+    def solve_look_at(self, point, frame_id=''):
+        """
+        Return the answer to a look-at target: the tool's axis pointed at ``point``.
+
+        A pan–tilt unit's (:func:`ik_core.look_at.look_at`, the tool-frame axis
+        :attr:`look_axis`) → :class:`TargetResult`.
+        """
+        with self.lock:
+            self.stats.received += 1
+            try:
+                p = np.asarray(point, dtype=float)
+                if p.shape != (3,) or not np.all(np.isfinite(p)):
+                    raise ValueError(
+                        'look-at point must be three finite numbers, got '
+                        f'{shorten(np.asarray(point).tolist())}'
+                    )
+                T_base = self._to_base(frame_id)
+            except ValueError as e:
+                return self._fail(str(e))
+            if T_base is not None:
+                p = T_base[:3, :3] @ p + T_base[:3, 3]
+            self.stats.last_target = 'look at [{:.6f}, {:.6f}, {:.6f}] m'.format(*p.tolist())
+            return self._solve(p, look_at=True)
+
     def solve_pose(self, T, frame_id=''):
         """Return a PoseStamped's content (as a 4×4) → :class:`TargetResult`."""
         with self.lock:
@@ -791,20 +837,30 @@ class IkSession:
         self.stats.last_target = 'pose p=[{:.6f}, {:.6f}, {:.6f}] m'.format(*T[:3, 3].tolist())
         return self._solve(T)
 
-    def _solve(self, target):
+    def _solve(self, target, look_at=False):
         t0 = time.perf_counter()
         try:
-            sol = solve(
-                self.chain,
-                target,
-                solver=self.solver,
-                respect_limits=self.respect_limits,
-                position_tolerance=self.position_tolerance,
-                structure_tolerance=self.structure_tolerance,
-                partial_pose=self.partial_pose,
-                fixed_joints=self._held(),
-                max_branches=self.max_branches,
-            )
+            if look_at:
+                sol = look_at_point(
+                    self.chain,
+                    target,
+                    self.look_axis,
+                    respect_limits=self.respect_limits,
+                    position_tolerance=self.position_tolerance,
+                    max_branches=self.max_branches,
+                )
+            else:
+                sol = solve(
+                    self.chain,
+                    target,
+                    solver=self.solver,
+                    respect_limits=self.respect_limits,
+                    position_tolerance=self.position_tolerance,
+                    structure_tolerance=self.structure_tolerance,
+                    partial_pose=self.partial_pose,
+                    fixed_joints=self._held(),
+                    max_branches=self.max_branches,
+                )
         except ValueError as e:  # NaN/inf, malformed pose, unsupported chain
             return self._fail(str(e), target, (time.perf_counter() - t0) * 1e6)
         us = (time.perf_counter() - t0) * 1e6

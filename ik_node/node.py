@@ -4,8 +4,9 @@ The ik_node ROS 2 node: a thin rclpy adapter over :class:`ik_core.session.IkSess
 Topics (relative to the node; remap as usual):
 
 * in  ``~/target`` (geometry_msgs/PointStamped), ``~/target_pose``
-  (geometry_msgs/PoseStamped, 6-DOF arms), ``~/path`` (nav_msgs/Path: every
-  pose solved, one continuous branch followed), ``joint_states``
+  (geometry_msgs/PoseStamped, 6-DOF arms), ``~/look_at`` (geometry_msgs/PointStamped:
+  a pan–tilt unit points its tool axis, ``look_at_axis``, at the point), ``~/path``
+  (nav_msgs/Path: every pose solved, one continuous branch followed), ``joint_states``
   (sensor_msgs/JointState from other nodes: seeds the branch choice; a
   message equal to our own last output is ignored, so remapping our output
   onto it does not feed back).  Every message is checked by
@@ -61,6 +62,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped, PoseStamped
 from ik_core import DEFAULT_POSITION_TOLERANCE, load_urdf, UnsupportedChain
 from ik_core.answer_status import path_status, target_status
+from ik_core.look_at import DEFAULT_LOOK_AXIS
 from ik_core.model.urdf_model import import_yourdfpy_without_meshes
 from ik_core.model.urdf_source import path_label
 from ik_core.reasons import reason_code
@@ -332,6 +334,17 @@ class IkNode(Node):
             ),
         )
         self.declare_parameter(
+            'look_at_axis',
+            list(DEFAULT_LOOK_AXIS),
+            _descriptor(
+                'the tool-frame direction that ~/look_at targets point at their point (a '
+                "pan–tilt unit); default the tool frame's x axis",
+                P.PARAMETER_DOUBLE_ARRAY,
+                False,
+                '3 finite numbers, not all zero',
+            ),
+        )
+        self.declare_parameter(
             'tool_orientation_rpy',
             Parameter.Type.DOUBLE_ARRAY,
             _descriptor(
@@ -536,6 +549,9 @@ class IkNode(Node):
             **counted('~/target_pose'),
         )
         quiet_sub = {'event_callbacks': SubscriptionEventCallbacks(use_default_callbacks=False)}
+        self.sub_look_at = self.create_subscription(
+            PointStamped, '~/look_at', self.on_look_at, targets_qos, **quiet_sub
+        )
         paths_qos = QoSProfile(depth=PATH_QOS_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
         self.create_subscription(PathMsg, '~/path', self.on_path, paths_qos, raw=True, **quiet_sub)
         self.create_subscription(
@@ -747,6 +763,7 @@ class IkNode(Node):
             rpy = None  # unset: the home orientation
         try:
             session.set_tool_rpy(None if rpy is None else list(rpy))
+            session.set_look_axis(list(self.get_parameter('look_at_axis').value))
         except ValueError as e:
             raise StartupError(str(e)) from None
 
@@ -910,6 +927,8 @@ class IkNode(Node):
             )
         if p.name in RANGES:
             return range_reason(p.name, p.value)
+        if p.name == 'look_at_axis':
+            return IkSession.check_look_axis([] if p.value is None else list(p.value))
         if p.name == 'tool_orientation_rpy':
             value = [] if p.value is None else list(p.value)
             if len(value) not in (0, 3):
@@ -953,6 +972,8 @@ class IkNode(Node):
                 self.session.set_singular_policy(p.value)
             elif p.name == 'tool_orientation_rpy':
                 self.session.set_tool_rpy(None if p.value is None else list(p.value))
+            elif p.name == 'look_at_axis':
+                self.session.set_look_axis(list(p.value))
             elif p.name == 'partial_pose':
                 self.session.set_partial_pose(p.value)
             elif p.name == 'trajectory.jump_threshold':
@@ -1045,6 +1066,9 @@ class IkNode(Node):
     def on_target(self, msg, info):
         self._take_targets(self.sub_target, msg, info, '~/target', self._point)
 
+    def on_look_at(self, msg, info):
+        self._take_targets(self.sub_look_at, msg, info, '~/look_at', self._look_at)
+
     def on_target_pose(self, msg, info):
         self._take_targets(self.sub_target_pose, msg, info, '~/target_pose', self._pose)
 
@@ -1064,6 +1088,15 @@ class IkNode(Node):
         except val.MessageError as e:
             return self.answer(msg.header, self.session.reject(str(e)))
         self.answer(msg.header, self.session.solve_point(p, frame))
+
+    def _look_at(self, msg):
+        if self.session is None:
+            return self._no_robot('look-at target', msg.header)
+        try:
+            frame, p = val.point_target(msg)
+        except val.MessageError as e:
+            return self.answer(msg.header, self.session.reject(str(e)))
+        self.answer(msg.header, self.session.solve_look_at(p, frame))
 
     def _pose(self, msg):
         if self.session is None:
