@@ -7,10 +7,11 @@ tool frame's origin ``o`` along ``d``, the tool-frame direction ``axis`` at the 
 points at ``p`` exactly when a point of the ray at distance ``|p - c|`` from ``c`` is carried onto
 ``p``; the ray meets that sphere in at most two points ``x`` (the roots ``s`` of
 ``|o + s d - c|² = |p - c|²`` with ``s > 0``), and each is a point target of the arm with its tool
-point moved to ``x``: Paden–Kahan subproblem 2 about ``c`` (the 3R lecture's PK2, both solutions),
-finalized as every solve's branches (:func:`ik_core.branches.finalize`: the FK check, the limits
-and their 2π copies, the order).  The branches of both are the look-at's, every one; a
-branch's residual is the distance of ``p`` from the point of the ray it brings there (m).
+point moved to ``x``: the pan–tilt family's Paden–Kahan subproblem 2 about ``c``
+(:mod:`ik_core.solvers.pan_tilt`, both solutions), finalized as every solve's branches
+(:func:`ik_core.branches.finalize`: the FK check, the limits and their 2π copies, the order).
+The branches of both are the look-at's, every one; a branch's residual is the distance of ``p``
+from the point of the ray it brings there (m).
 
 Refused in one line: a chain of another length, axes that do not meet (within ``1e-9`` of the
 arm's size), a zero ``axis``, a point at the centre ``c`` (every direction looks at it).  A point
@@ -25,16 +26,14 @@ import numpy as np
 
 from .branches import finalize, ORDER_RESOLUTION, Solution
 from .errors import UnsupportedChain
-from .flags import joint_free_bit
 from .geometry import homogeneous
-from .geometry.vec3 import vec
 from .model.chain import Chain
 from .options import DEFAULT_POSITION_TOLERANCE, solve_options
 from .reasons import Reason, ReasonCode
 from .short_arms import DEFAULT_PARTIAL_POSE
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE
 from .solvers.base import Candidates
-from .subproblems.pk2_two_axes import pk2_two_axes_one
+from .solvers.pan_tilt import pan_tilt_2r, pan_tilt_constants
 from .turn_copies import MAX_BRANCHES
 
 # the tool frame's x axis: the forward direction of a ROS body frame (REP 103)
@@ -86,19 +85,16 @@ def _pointed_at(chain, x, c, p, opts):
     """
     Return the branches that carry the tool-frame point ``x`` (at the home pose) onto ``p``.
 
-    Both turn about the centre ``c``: ``R(k1, q1) R(k2, q2) (x - c) = p - c``, Paden–Kahan
-    subproblem 2, finalized (FK check, limits, order) on the arm with its tool point at ``x``.
+    The pan–tilt family's kernel (:func:`~ik_core.solvers.pan_tilt.pan_tilt_2r`: PK2 about
+    ``c``) on the arm with its tool point at ``x``, finalized on that arm (FK check, limits,
+    order).
     """
-    r = pk2_two_axes_one(vec(chain.axes[0]), vec(chain.axes[1]), vec(x - c), vec(p - c))
-    count, t1a, t2a, t1b, t2b, _, f1a, f2a, f1b, f2b = r[:10]
-    q = np.array([[[t1a, t2a], [t1b, t2b]]])[:, :count]
-    bits = np.array([[
-        joint_free_bit(0) * f1 + joint_free_bit(1) * f2 for f1, f2 in ((f1a, f2a), (f1b, f2b))
-    ][:count]], dtype=np.int64)
     pointed = Chain(
         chain.axes, chain.points, homogeneous(chain.home[:3, :3], x), chain.joint_names,
         chain.limits, chain.base_link, chain.tip_link, chain.name,
     )
+    q, bits = np.empty((1, 2, 2)), np.empty((1, 2), dtype=np.int64)
+    pan_tilt_2r(pan_tilt_constants(pointed, c), homogeneous(None, p), q[0], bits[0])
     return finalize(
         pointed, p[None], Candidates(q, bits, ['']), SOLVER_NAME, opts.respect_limits,
         opts.position_tolerance, max_branches=opts.max_branches,

@@ -108,6 +108,8 @@ COMPILE_SECONDS = {
     'planar_3r': 3,
     'yaw_pitch_4': 4,
     'yaw_pitch_5': 3,
+    'pan_tilt_2r': 5,
+    'position_roll_4': 9,
 }
 SHARED_COMPILE_SECONDS = 8
 # a family's refined entry points also compile the refinement (refine_target: the Jacobian, an LU

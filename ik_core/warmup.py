@@ -25,6 +25,7 @@ import numpy as np
 
 from .api import solve, solve_batch
 from .branches import BatchSolution
+from .geometry import translation
 from .model.chain import Chain
 from .numerics.jit import CACHE_DIR, PARALLEL_MIN_ROWS
 from .paths import follow_branches
@@ -68,6 +69,15 @@ def family_chains():
         '5r_yaw_pitch_roll': Chain.from_dh(
             a=[0.0, 0.1, 0.1, 0, 0], alpha=[90 * _DEG, 0, 0, 90 * _DEG, 0], d=[0.1, 0, 0, 0, 0.05]
         ),
+        # a pan–tilt: pan about z, tilt about y, meeting 0.1 m up, the tool 0.05 m ahead
+        '2r_intersecting': Chain(
+            [[0, 0, 1.0], [0, 1.0, 0]], [[0, 0, 0.1], [0, 0, 0.1]], translation([0.05, 0, 0.1])
+        ),
+        # Kinova's 4-DOF Mico: a yaw, two pitch axes, a roll about the forearm through the tool
+        '4r_position_roll': Chain.from_dh(
+            a=[0.0, 0.29, 0.0, 0.0], alpha=[90 * _DEG, 180 * _DEG, 90 * _DEG, 0.0],
+            d=[0.2755, 0.0, -0.0070, 0.25],
+        ),
         '6r_three_parallel': Chain.from_dh(
             a=[0, -0.425, -0.3922, 0, 0, 0],
             alpha=[90 * _DEG, 0, 0, 90 * _DEG, -90 * _DEG, 0],
@@ -103,6 +113,8 @@ FAMILIES = {
     'planar_3r': ('3r_planar', 'paden_kahan'),
     'yaw_pitch_4': ('4r_yaw_pitch', 'paden_kahan'),
     'yaw_pitch_5': ('5r_yaw_pitch_roll', 'paden_kahan'),
+    'pan_tilt_2r': ('2r_intersecting', 'paden_kahan'),
+    'position_roll_4': ('4r_position_roll', 'paden_kahan'),
 }
 
 

@@ -23,11 +23,19 @@ Families (adjacent-axis relations, see :meth:`Chain.axis_relation`):
 ``5r_yaw_pitch_roll``   5 joints, the 4-joint family followed by a wrist roll
                         axis 5 perpendicular to the pitch axes: a point, pitch
                         and roll
+``2r_intersecting``     2 joints, axes 1 and 2 meet at ``point`` (a pan–tilt
+                        unit): a point on its sphere
+``4r_position_roll``    4 joints (not ``4r_yaw_pitch``), the tool point on axis
+                        4, the first three with it one of the first three 3R
+                        families (``position``; ``point`` its c): a pose it
+                        reaches (yaw–pitch–pitch–roll arms)
 ``unsupported``         anything else (the reason says what was measured)
 ======================  ===================================================
 
-The arms with fewer than six joints (the last four rows, :data:`SHORT_ARMS`) carry no
-``pairs``: their solvers take them as they are, and the FK check judges every branch.
+The arms with fewer than six joints (the four rows above the last three, :data:`SHORT_ARMS`)
+take the components of a target they control (:mod:`ik_core.short_arms`); the pan–tilt and
+position–roll arms take whole points and poses, which they reach exactly or not at all.  None
+carries ``pairs``: their solvers take them as they are, and the FK check judges every branch.
 
 The first matching row wins (1–2 before 2–3 before parallel; a spherical
 wrist before three parallel axes).  Lengths are
@@ -59,6 +67,8 @@ PLANAR_3R = '3r_planar'
 YAW_PITCH_4 = '4r_yaw_pitch'
 YAW_PITCH_5 = '5r_yaw_pitch_roll'
 SHORT_ARMS = (PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5)
+PAN_TILT = '2r_intersecting'
+POSITION_ROLL_4 = '4r_position_roll'
 UNSUPPORTED = 'unsupported'
 
 
@@ -249,11 +259,66 @@ def _rounding_hint(dot):
     )
 
 
+def _classify_pan_tilt(chain: Chain, not_planar, length_tol, angle_tol) -> Family:
+    """Return a 2-joint arm that is not planar (``not_planar`` says why): a pan–tilt, or not."""
+    r = chain.axis_relation(0, 1, tol=length_tol, angle_tol=angle_tol)
+    if r.kind != 'intersecting':
+        return Family(
+            UNSUPPORTED,
+            None,
+            f'2 joints but not planar ({not_planar}), and the axes do not meet ({r.kind}, '
+            f'{r.distance:.4g} m apart)',
+        )
+    c = 0.5 * (r.point_i + r.point_j)
+    return Family(
+        PAN_TILT,
+        PAN_TILT,
+        f'axes 1 and 2 intersect at {np.round(c, 6).tolist()}: a pan–tilt unit',
+        point=c,
+        deviation=r.distance,
+    )
+
+
+def _classify_position_roll(chain: Chain, not_yaw_pitch, length_tol, angle_tol) -> Family:
+    """
+    Return the family of a 4-joint arm off the yaw-pitch family (``not_yaw_pitch`` says why).
+
+    Its tool point on axis 4, and the first three joints with that tool point a 3R family of the
+    Paden–Kahan decompositions.
+    """
+    p0 = chain.home[:3, 3]
+    off = float(np.linalg.norm(np.cross(p0 - chain.points[3], chain.axes[3])))
+    if off > length_tol:
+        return Family(
+            UNSUPPORTED,
+            None,
+            f'{not_yaw_pitch}; nor is the tool point on axis 4 ({off:.4g} m from it)',
+        )
+    sub = Chain(chain.axes[:3], chain.points[:3], translation(p0))
+    pos = _classify_3r(sub, (0, 1, 2), length_tol, angle_tol)
+    if pos.name == GENERIC_3R:
+        return Family(
+            UNSUPPORTED,
+            None,
+            f'{not_yaw_pitch}; the tool point is on axis 4, but the first three axes are no 3R '
+            f'decomposition: {pos.reason}',
+        )
+    return Family(
+        POSITION_ROLL_4,
+        pos.name,
+        f'the tool point is on axis 4; first three: {pos.reason}',
+        point=pos.point,
+        deviation=pos.deviation,
+    )
+
+
 def _classify_short(chain: Chain, length_tol, angle_tol) -> Family:
     """Return the arms with 2, 4 or 5 joints, and the planar 3R arm (module table)."""
     n = chain.n
     if n in (2, 3):
         why = _parallel_run(chain, 0, n - 1, length_tol, angle_tol)
+        if why and n == 2:
+            return _classify_pan_tilt(chain, why, length_tol, angle_tol)
         if why:
             return Family(UNSUPPORTED, None, f'{n} joints but not planar: {why}')
         name = PLANAR_2R if n == 2 else PLANAR_3R
@@ -273,12 +338,13 @@ def _classify_short(chain: Chain, length_tol, angle_tol) -> Family:
                 f'{np.degrees(np.arccos(min(roll_dot, 1.0))):.6g} deg)' + _rounding_hint(roll_dot)
             )
     if why:
-        return Family(
-            UNSUPPORTED,
-            None,
+        why = (
             f'{n} joints but not a base yaw with parallel pitch axes '
-            f'2, 3, 4{" and a wrist roll" if n == 5 else ""}: {why}',
+            f'2, 3, 4{" and a wrist roll" if n == 5 else ""}: {why}'
         )
+        if n == 4:
+            return _classify_position_roll(chain, why, length_tol, angle_tol)
+        return Family(UNSUPPORTED, None, why)
     name = YAW_PITCH_4 if n == 4 else YAW_PITCH_5
     what = 'a base yaw and three parallel pitch axes' + (', then a wrist roll' if n == 5 else '')
     return Family(name, name, f'axis 1 is perpendicular to the parallel axes 2, 3, 4: {what}')

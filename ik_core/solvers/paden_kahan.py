@@ -30,7 +30,9 @@ when none does), then PK2 + PK1 for the wrist: up to 8 branches.
 Arms with fewer than six joints: :mod:`.planar` (2R and 3R planar: PK3 + PK1) and
 :mod:`.yaw_pitch` (a base yaw, three pitch axes and a wrist roll: PK1 or PK2 for the
 attitude, subproblem 4 for the yaw, PK3 + PK1 for the elbow); their targets are the
-components the arm controls (:mod:`ik_core.short_arms`).
+components the arm controls (:mod:`ik_core.short_arms`).  :mod:`.pan_tilt` (2 joints whose axes
+meet: PK2) and :mod:`.position_roll` (4 joints, the tool point on axis 4: the 3R decomposition
+above, then PK1 for joint 4: :func:`pk_position_roll_4`) take whole points and poses.
 
 6R with axes 2 ∥ 3 ∥ 4 (the UR family): :mod:`.three_parallel` — θ1 and θ5
 by subproblem 4 (axes 5, 6 intersecting) or 6 (not), θ6 by PK1, the planar
@@ -59,9 +61,11 @@ them), each a short chain of subproblem kernels, registered in
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from . import planar, three_parallel, yaw_pitch
+from . import pan_tilt, planar, three_parallel, yaw_pitch
 from .base import FamilySolver
 from .spherical_wrist import (
     spherical_wrist_constants,
@@ -71,15 +75,18 @@ from .spherical_wrist import (
     wrist_subchain,
 )
 from ..flags import CHECK_ATTITUDE, CHECK_POINT, CHECK_POSE, DOUBLE_ROOT, joint_free_flag
-from ..geometry.vec3 import add, axpy, dot, norm, rotate, sub, vec_at
+from ..geometry import perpendicular_unit
+from ..geometry.vec3 import add, axpy, dot, mat_vec, norm, rotate, sub, vec_at
 from ..model.families import (
     classify_chain,
     GENERIC_3R,
     INTERSECTING_12,
     INTERSECTING_23,
+    PAN_TILT,
     PARALLEL_23,
     PLANAR_2R,
     PLANAR_3R,
+    POSITION_ROLL_4,
     SHORT_ARMS,
     SPHERICAL_WRIST,
     THREE_PARALLEL,
@@ -355,6 +362,66 @@ def pk_wrist_parallel_23(consts, target, out_q, out_flags):
     return reason, d0, d1
 
 
+# the position–roll arms (4 joints, the tool point on axis 4): joint 4 leaves the tool point
+# where it is, so the first three joints take it to the target's point by the 3R decomposition
+# that fits them (above), and then, with R4 = R123ᵀ R_d M_Rᵀ and a unit x4 ⟂ ω4,
+# R4 x4 = cos θ4 x4 + sin θ4 (ω4 × x4): θ4 = atan2((ω4 × x4)ᵀ v, x4ᵀ v), v = R123ᵀ R_d M_Rᵀ x4
+# (PK1 written out).  A pose the arm cannot take gets candidates the FK check of the whole pose
+# refuses.  Constants: the position variant (ROLL_VARIANTS), axes 1-4, x4, ω4 × x4, M_Rᵀ x4,
+# then position_constants with the tool point
+_R_VARIANT, _R_AXES, _R_X4, _R_W4X4, _R_MX4 = 0, 1, 13, 16, 19
+ROLL_CONSTS = 22
+ROLL_VARIANTS = {INTERSECTING_12: 0, INTERSECTING_23: 1, PARALLEL_23: 2}
+
+
+def roll_constants(chain, position_family):
+    """Return the roll's constants (``ROLL_CONSTS`` floats) for a position family's variant."""
+    w4 = chain.axes[3]
+    x4 = perpendicular_unit(w4)
+    out = np.concatenate([
+        [float(ROLL_VARIANTS[position_family])],
+        chain.axes[:4].ravel(),
+        x4,
+        np.cross(w4, x4),
+        chain.home[:3, :3].T @ x4,
+    ])
+    assert out.shape == (ROLL_CONSTS,)
+    return out
+
+
+@kernel
+def pk_position_roll_4(consts, target, out_q, out_flags):
+    """
+    Family kernel: 4 joints, the tool point on axis 4 (the comment above); up to 4 rows.
+
+    ``consts``: :func:`roll_constants`, then :func:`position_constants` of the first three joints
+    with the tool point; the position's reason codes.  The three variants are one kernel.
+    """
+    q3, f3 = np.empty((4, 3)), np.empty(4, dtype=np.int64)
+    pc = consts[ROLL_CONSTS:]
+    p = (target[0, 3], target[1, 3], target[2, 3])
+    variant = consts[_R_VARIANT]
+    if variant == 0.0:
+        reason, d0, d1 = intersecting_12_one(pc, p, q3, f3)
+    elif variant == 1.0:
+        reason, d0, d1 = intersecting_23_one(pc, p, q3, f3)
+    else:
+        reason, d0, d1 = parallel_23_one(pc, p, q3, f3)
+    x4, w4x4 = vec_at(consts, _R_X4), vec_at(consts, _R_W4X4)
+    for k in range(4):
+        out_flags[k] = f3[k]
+        for j in range(3):
+            out_q[k, j] = q3[k, j]
+        if q3[k, 0] != q3[k, 0]:
+            out_q[k, 3] = np.nan
+            continue
+        v = mat_vec(target, vec_at(consts, _R_MX4))  # R_d M_Rᵀ x4, then R123ᵀ: joint 1 first
+        for j in range(3):
+            v = rotate(vec_at(consts, _R_AXES + 3 * j), -q3[k, j], v)
+        out_q[k, 3] = math.atan2(dot(v, w4x4), dot(v, x4))
+    return reason, d0, d1
+
+
 class PadenKahanSolver(FamilySolver):
     """Paden–Kahan decompositions: 3R position IK; 6R pose IK (spherical wrist, three parallel)."""
 
@@ -370,7 +437,13 @@ class PadenKahanSolver(FamilySolver):
 
     def support(self, chain):
         fam = self.family(chain)
-        if fam.name in SHORT_ARMS:
+        if fam.name in SHORT_ARMS or fam.name == PAN_TILT:
+            return None
+        if fam.name == POSITION_ROLL_4:
+            if np.linalg.norm(np.cross(chain.axes[0], chain.axes[1])) < 1e-9 and (
+                fam.position == PARALLEL_23
+            ):
+                return 'axes 1, 2 and 3 are parallel: the tool point moves in a plane'
             return None
         if chain.n == 3:
             if fam.name in POSITION_FAMILIES:
@@ -422,6 +495,22 @@ class PadenKahanSolver(FamilySolver):
                 planar.reason_text,
                 CHECK_POINT if two else CHECK_POSE,
             )
+        if fam.name == PAN_TILT:
+            return reg.KernelPlan(
+                reg.PAN_TILT_2R,
+                pan_tilt.pan_tilt_constants(chain, fam.point),
+                2,
+                pan_tilt.reason_text,
+                CHECK_POINT,
+            )
+        if fam.name == POSITION_ROLL_4:
+            consts = np.concatenate([
+                roll_constants(chain, fam.position),
+                position_constants(
+                    chain.axes[:3], chain.points[:3], chain.home[:3, 3], fam.position, fam.point
+                ),
+            ])
+            return reg.KernelPlan(reg.POSITION_ROLL_4, consts, 4, reason_text, CHECK_POSE)
         if fam.name in SHORT_ARMS:  # the yaw-pitch arms
             four = fam.name == YAW_PITCH_4
             return reg.KernelPlan(

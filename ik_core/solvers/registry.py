@@ -28,10 +28,12 @@ from .paden_kahan import (
     pk_3r_intersecting_12,
     pk_3r_intersecting_23,
     pk_3r_parallel_23,
+    pk_position_roll_4,
     pk_wrist_intersecting_12,
     pk_wrist_intersecting_23,
     pk_wrist_parallel_23,
 )
+from .pan_tilt import pan_tilt_2r
 from .pieper import pieper_candidates
 from .planar import planar_2r, planar_3r
 from .spherical_wrist import wrist_center_one, WRIST_CONSTS, wrist_rows
@@ -50,6 +52,7 @@ PK_THREE_PARALLEL_56_INTERSECTING, PK_THREE_PARALLEL_56_SKEW = 9, 10
 DQ_3R, DQ_SPHERICAL_WRIST = 11, 12
 # paden_kahan: arms with fewer than six joints (flag codes 30-39)
 PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5 = 30, 31, 32, 33
+PAN_TILT_2R, POSITION_ROLL_4 = 34, 35
 # cga: the circle–circle meet for 3R position, alone and before a spherical wrist
 CGA_3R, CGA_SPHERICAL_WRIST = 20, 21
 # general: the Raghavan–Roth / Manocha–Canny elimination for any 6R arm
@@ -246,6 +249,20 @@ FAMILIES = {
             'roll',
             5,
             yaw_pitch_5,
+        ),
+        Family(
+            PAN_TILT_2R,
+            'pan_tilt_2r',
+            'paden_kahan: 2 joints whose axes meet (a pan–tilt unit): a point',
+            2,
+            pan_tilt_2r,
+        ),
+        Family(
+            POSITION_ROLL_4,
+            'position_roll_4',
+            'paden_kahan: 4 joints, the tool point on axis 4: a 3R position and the roll',
+            4,
+            pk_position_roll_4,
         ),
         Family(
             GENERAL_6R,

@@ -133,9 +133,10 @@ ROUTES = {
         URDF_DIR / 'panda.urdf', ('joint7', 'column'), {}
     ),
     'reversed, held end joint (Panda)': (URDF_DIR / 'panda.urdf', ('joint7', 'scalar'), {}),
-    'short arm on virtual joints (Kinova Mico)': (
-        MAKERS_DIR / 'kinova_mico_m1n4s200.urdf', None, {}
+    'short arm on virtual joints (SO-101 maker)': (
+        MAKERS_DIR / 'so101_new_calib.urdf', None, {}
     ),
+    'position-roll family (Kinova Mico)': (MAKERS_DIR / 'kinova_mico_m1n4s200.urdf', None, {}),
     'short arm family (PX100)': (URDF_DIR / 'px100.urdf', None, {}),
     'joints that turn more than once (UR5e, ±2π)': (
         URDF_DIR / 'ur5e.urdf', None, {'max_branches': 100}
