@@ -1,9 +1,9 @@
 """
 A short arm that no family takes, solved as the arm with virtual joints appended.
 
-:func:`~ik_core.solvers.choose_solver` chooses this route (``SolverChoice.augmented``) for a 2-,
-4- or 5-joint arm off the short-arm families: :mod:`ik_core.model.augmented` appends joints to
-make the arm a 6R (or 3R), the general elimination (or ``auto``) solves that one, and the branches
+:func:`~ik_core.solvers.choose_solver` chooses this route (``SolverChoice.augmented``) for a 4-
+or 5-joint arm off the short-arm families: :mod:`ik_core.model.augmented` appends joints to
+make the arm a 6R, the general elimination solves that one, and the branches
 whose virtual joints are at zero are the short arm's (polished on it where they are not exactly),
 finalized on the short arm.
 """
@@ -48,7 +48,7 @@ def solve_augmented(chain, arr, choice, opts, batch, run):
     _, arr, bad = validate_target_rows(arr) if batch else (None, arr, {})
     name = choice.solver.name
     longer = opts._replace(
-        solver='general' if choice.chain.n == 6 else 'auto',
+        solver='general',
         respect_limits=False,
         structure_tolerance=DEFAULT_STRUCTURE_TOLERANCE,
     )

@@ -7,8 +7,8 @@ tool frame's origin ``o`` along ``d``, the tool-frame direction ``axis`` at the 
 points at ``p`` exactly when a point of the ray at distance ``|p - c|`` from ``c`` is carried onto
 ``p``; the ray meets that sphere in at most two points ``x`` (the roots ``s`` of
 ``|o + s d - c|² = |p - c|²`` with ``s > 0``), and each is a point target of the arm with its tool
-point moved to ``x``: the pan–tilt family's Paden–Kahan subproblem 2 about ``c``
-(:mod:`ik_core.solvers.pan_tilt`, both solutions), finalized as every solve's branches
+point moved to ``x``, solved by the pan–tilt family (:mod:`ik_core.solvers.pan_tilt`: both
+solutions), finalized as every solve's branches
 (:func:`ik_core.branches.finalize`: the FK check, the limits and their 2π copies, the order).
 The branches of both are the look-at's, every one; a branch's residual is the distance of ``p``
 from the point of the ray it brings there (m).
@@ -85,16 +85,16 @@ def _pointed_at(chain, x, c, p, opts):
     """
     Return the branches that carry the tool-frame point ``x`` (at the home pose) onto ``p``.
 
-    The pan–tilt family's kernel (:func:`~ik_core.solvers.pan_tilt.pan_tilt_2r`: PK2 about
-    ``c``) on the arm with its tool point at ``x``, finalized on that arm (FK check, limits,
-    order).
+    The pan–tilt family's kernel (:func:`~ik_core.solvers.pan_tilt.pan_tilt_2r`) on the arm
+    with its tool point at ``x`` (``x`` and ``p`` equally far from ``c``: a point it reaches),
+    finalized on that arm (FK check, limits, order).
     """
     pointed = Chain(
         chain.axes, chain.points, homogeneous(chain.home[:3, :3], x), chain.joint_names,
         chain.limits, chain.base_link, chain.tip_link, chain.name,
     )
     q, bits = np.empty((1, 2, 2)), np.empty((1, 2), dtype=np.int64)
-    pan_tilt_2r(pan_tilt_constants(pointed, c), homogeneous(None, p), q[0], bits[0])
+    pan_tilt_2r(pan_tilt_constants(pointed), homogeneous(None, p), q[0], bits[0])
     return finalize(
         pointed, p[None], Candidates(q, bits, ['']), SOLVER_NAME, opts.respect_limits,
         opts.position_tolerance, max_branches=opts.max_branches,

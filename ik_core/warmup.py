@@ -70,7 +70,7 @@ def family_chains():
             a=[0.0, 0.1, 0.1, 0, 0], alpha=[90 * _DEG, 0, 0, 90 * _DEG, 0], d=[0.1, 0, 0, 0, 0.05]
         ),
         # a pan–tilt: pan about z, tilt about y, meeting 0.1 m up, the tool 0.05 m ahead
-        '2r_intersecting': Chain(
+        '2r_pan_tilt': Chain(
             [[0, 0, 1.0], [0, 1.0, 0]], [[0, 0, 0.1], [0, 0, 0.1]], translation([0.05, 0, 0.1])
         ),
         # Kinova's 4-DOF Mico: a yaw, two pitch axes, a roll about the forearm through the tool
@@ -113,7 +113,7 @@ FAMILIES = {
     'planar_3r': ('3r_planar', 'paden_kahan'),
     'yaw_pitch_4': ('4r_yaw_pitch', 'paden_kahan'),
     'yaw_pitch_5': ('5r_yaw_pitch_roll', 'paden_kahan'),
-    'pan_tilt_2r': ('2r_intersecting', 'paden_kahan'),
+    'pan_tilt_2r': ('2r_pan_tilt', 'paden_kahan'),
     'position_roll_4': ('4r_position_roll', 'paden_kahan'),
 }
 

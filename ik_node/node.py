@@ -50,6 +50,7 @@ waiting behind it (a further one is refused with that reason).
 
 from __future__ import annotations
 
+import faulthandler
 import logging
 from pathlib import Path
 import queue
@@ -1388,6 +1389,9 @@ def main(args=None):
     that the executor's thread waits at most that long for the interpreter
     while the path thread solves a path.
     """
+    # a crash in native code (numba's threads, the middleware) leaves every thread's Python stack
+    # in the log instead of a bare exit status
+    faulthandler.enable()
     import_yourdfpy_without_meshes()  # the node reads URDF as kinematics only
     rclpy.init(args=args)
     # made first: a signal during the node's start-up (loading the robot) shuts the context down,

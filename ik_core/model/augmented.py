@@ -1,19 +1,18 @@
 """
 A short arm as a longer one: virtual joints after its last joint, for a complete solver.
 
-An arm of fewer joints than its target has components (a 4- or 5-joint arm and a pose, a 2-joint
-arm and a point) that no family of :mod:`ik_core.model.families` takes — a yaw–pitch–pitch–roll
-arm, a pan–tilt unit with intersecting or skew axes, a short arm a few microradians off its
-family — is solved as the arm with ``m`` virtual revolute joints appended (6 joints for a pose,
-3 for a point).  Conventions: product of exponentials in the base frame (as
+A 4- or 5-joint arm (fewer joints than a pose has components) that no family of
+:mod:`ik_core.model.families` takes — a yaw–pitch–pitch–roll arm whose tool point is off its roll
+axis, a short arm a few microradians off its family — is solved as the arm with ``m`` virtual
+revolute joints appended (6 joints).  Conventions: product of exponentials in the base frame (as
 :class:`~ik_core.model.chain.Chain`); the virtual joint ``k`` turns about
 :data:`VIRTUAL_AXES` ``[k]`` through the home tool point plus ``scale ·``
 :data:`VIRTUAL_OFFSETS` ``[k]``.
 
 At zero virtual angles the augmented arm's FK is the short arm's, FK₆(q, 0) = FKₙ(q), so the
 short arm's branches for a target it reaches are exactly the augmented arm's branches whose
-virtual joints are at zero: a complete solver of the longer arm (the general elimination for
-6R, the 3R position solvers) gives them all.  Its other branches (virtual joints not at zero)
+virtual joints are at zero: a complete solver of the longer arm (the general elimination)
+gives them all.  Its other branches (virtual joints not at zero)
 are discarded.  The virtual axes are fixed, generic directions (no two parallel, none through
 another's line), so that the augmented arm has finitely many branches for a target.
 """

@@ -23,8 +23,9 @@ Families (adjacent-axis relations, see :meth:`Chain.axis_relation`):
 ``5r_yaw_pitch_roll``   5 joints, the 4-joint family followed by a wrist roll
                         axis 5 perpendicular to the pitch axes: a point, pitch
                         and roll
-``2r_intersecting``     2 joints, axes 1 and 2 meet at ``point`` (a pan–tilt
-                        unit): a point on its sphere
+``2r_pan_tilt``         2 joints, axes 1 and 2 not parallel (a pan–tilt unit;
+                        ``point`` where they meet, if they do): a point it
+                        reaches
 ``4r_position_roll``    4 joints (not ``4r_yaw_pitch``), the tool point on axis
                         4, the first three with it one of the first three 3R
                         families (``position``; ``point`` its c): a pose it
@@ -67,7 +68,7 @@ PLANAR_3R = '3r_planar'
 YAW_PITCH_4 = '4r_yaw_pitch'
 YAW_PITCH_5 = '5r_yaw_pitch_roll'
 SHORT_ARMS = (PLANAR_2R, PLANAR_3R, YAW_PITCH_4, YAW_PITCH_5)
-PAN_TILT = '2r_intersecting'
+PAN_TILT = '2r_pan_tilt'
 POSITION_ROLL_4 = '4r_position_roll'
 UNSUPPORTED = 'unsupported'
 
@@ -260,23 +261,14 @@ def _rounding_hint(dot):
 
 
 def _classify_pan_tilt(chain: Chain, not_planar, length_tol, angle_tol) -> Family:
-    """Return a 2-joint arm that is not planar (``not_planar`` says why): a pan–tilt, or not."""
+    """Return a 2-joint arm that is not planar (``not_planar`` says why): a pan–tilt unit."""
     r = chain.axis_relation(0, 1, tol=length_tol, angle_tol=angle_tol)
-    if r.kind != 'intersecting':
-        return Family(
-            UNSUPPORTED,
-            None,
-            f'2 joints but not planar ({not_planar}), and the axes do not meet ({r.kind}, '
-            f'{r.distance:.4g} m apart)',
-        )
-    c = 0.5 * (r.point_i + r.point_j)
-    return Family(
-        PAN_TILT,
-        PAN_TILT,
-        f'axes 1 and 2 intersect at {np.round(c, 6).tolist()}: a pan–tilt unit',
-        point=c,
-        deviation=r.distance,
+    c = 0.5 * (r.point_i + r.point_j) if r.kind == 'intersecting' else None
+    where = (
+        f'meet at {np.round(c, 6).tolist()}' if c is not None
+        else f'are {r.kind} ({r.distance:.4g} m apart)'
     )
+    return Family(PAN_TILT, PAN_TILT, f'axes 1 and 2 {where}: a pan–tilt unit', point=c)
 
 
 def _classify_position_roll(chain: Chain, not_yaw_pitch, length_tol, angle_tol) -> Family:

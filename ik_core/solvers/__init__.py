@@ -262,8 +262,8 @@ def _choose(chain, solver, structure_tolerance):
 
 
 # the joints a short arm is augmented to, by its joint count: a pose for 4 and 5 joints (the
-# general elimination), a point for 2 (the 3R position solvers)
-AUGMENTED_JOINTS = {2: 3, 4: 6, 5: 6}
+# general elimination); every 2-joint arm is of a family (planar, or pan–tilt)
+AUGMENTED_JOINTS = {4: 6, 5: 6}
 
 
 def _augmented_choice(chain, structure_tolerance, refusals):
@@ -278,14 +278,13 @@ def _augmented_choice(chain, structure_tolerance, refusals):
         return None
     longer = augmented_chain(chain, joints)
     try:
-        inner = choose_solver(longer, 'auto' if joints == 3 else 'general', structure_tolerance)
+        inner = choose_solver(longer, 'general', structure_tolerance)
     except UnsupportedChain:
         return None
-    what = 'a pose' if joints == 6 else 'a point'
     return SolverChoice(
         inner.solver,
         f'auto: {inner.name} on the arm with {joints - chain.n} virtual joints after its last '
-        f'({joints} joints for {what}), its branches with the virtual joints at zero; not '
+        f'({joints} joints for a pose), its branches with the virtual joints at zero; not '
         + '; '.join(refusals),
         longer,
         augmented=joints - chain.n,

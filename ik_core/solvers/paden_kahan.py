@@ -31,8 +31,8 @@ Arms with fewer than six joints: :mod:`.planar` (2R and 3R planar: PK3 + PK1) an
 :mod:`.yaw_pitch` (a base yaw, three pitch axes and a wrist roll: PK1 or PK2 for the
 attitude, subproblem 4 for the yaw, PK3 + PK1 for the elbow); their targets are the
 components the arm controls (:mod:`ik_core.short_arms`).  :mod:`.pan_tilt` (2 joints whose axes
-meet: PK2) and :mod:`.position_roll` (4 joints, the tool point on axis 4: the 3R decomposition
-above, then PK1 for joint 4: :func:`pk_position_roll_4`) take whole points and poses.
+are not parallel: subproblem 4, PK1) and :func:`pk_position_roll_4` (4 joints, the tool point on
+axis 4: the 3R decomposition above, then PK1 for joint 4) take whole points and poses.
 
 6R with axes 2 ∥ 3 ∥ 4 (the UR family): :mod:`.three_parallel` — θ1 and θ5
 by subproblem 4 (axes 5, 6 intersecting) or 6 (not), θ6 by PK1, the planar
@@ -498,7 +498,7 @@ class PadenKahanSolver(FamilySolver):
         if fam.name == PAN_TILT:
             return reg.KernelPlan(
                 reg.PAN_TILT_2R,
-                pan_tilt.pan_tilt_constants(chain, fam.point),
+                pan_tilt.pan_tilt_constants(chain),
                 2,
                 pan_tilt.reason_text,
                 CHECK_POINT,

@@ -253,7 +253,7 @@ FAMILIES = {
         Family(
             PAN_TILT_2R,
             'pan_tilt_2r',
-            'paden_kahan: 2 joints whose axes meet (a pan–tilt unit): a point',
+            'paden_kahan: 2 joints, axes not parallel (a pan–tilt unit): a point',
             2,
             pan_tilt_2r,
         ),

@@ -1,7 +1,7 @@
 """
 Short arms no family takes, solved with virtual joints appended (ik_core.model.augmented).
 
-Random 2-, 4- and 5-joint arms (random axes and points): at zero virtual angles the augmented
+Random 4- and 5-joint arms (random axes and points): at zero virtual angles the augmented
 arm's FK is the short arm's; ``auto`` returns, for the short arm's own FK targets, the generating
 configuration and branches that reproduce the target, the same from ``solve_batch``, and no branch
 that random-start Gauss–Newton on the short arm finds and it does not.
@@ -34,24 +34,24 @@ def random_arm(rng, n):
 
 
 def _target(chain, q):
-    return chain.fk(q) if chain.n > 2 else chain.fk_position(q)
+    return chain.fk(q)
 
 
-@pytest.mark.parametrize('n', [2, 4, 5])
+@pytest.mark.parametrize('n', [4, 5])
 def test_the_augmented_arm_at_zero_virtual_angles_is_the_short_arm(n):
     chain = random_arm(RNG, n)
-    longer = augmented_chain(chain, 3 if n == 2 else 6)
+    longer = augmented_chain(chain, 6)
     for q in RNG.uniform(-np.pi, np.pi, (5, n)):
         full = np.concatenate([q, np.zeros(longer.n - n)])
         assert np.allclose(longer.fk(full), chain.fk(q), atol=1e-14)
 
 
-@pytest.mark.parametrize('n', [2, 4, 5])
+@pytest.mark.parametrize('n', [4, 5])
 def test_a_random_short_arm_gets_every_branch_of_its_own_fk_targets(n):
     for _ in range(3):
         chain = random_arm(RNG, n)
         choice = choose_solver(chain)
-        assert choice.augmented == (1 if n == 2 else 6 - n), choice.why
+        assert choice.augmented == 6 - n, choice.why
         qs = RNG.uniform(-np.pi, np.pi, (3, n))
         targets = np.array([_target(chain, q) for q in qs])
         batch = solve_batch(chain, targets, respect_limits=False)

@@ -1,9 +1,10 @@
 """
 The pan–tilt and position–roll families of paden_kahan.
 
-Pan–tilt: 2 joints whose axes meet; position–roll: 4 joints, the tool point on axis 4.  Every
-branch exact, the generating configuration among them, and the same branch set as the arm with
-virtual joints solved by the general elimination (a complete method).
+Pan–tilt: 2 joints whose axes are not parallel; position–roll: 4 joints, the tool point on axis
+4.  Every branch exact and the generating configuration among them; no branch that random-start
+Gauss–Newton on the arm finds is missing, and a position–roll arm has the branch set of the arm
+with virtual joints solved by the general elimination (a complete method).
 """
 
 from ik_core import Chain, choose_solver, load_urdf, solve
@@ -12,6 +13,7 @@ from ik_core.augmented_route import solve_augmented
 from ik_core.geometry import homogeneous, rodrigues
 from ik_core.model.families import classify_chain, PAN_TILT, POSITION_ROLL_4
 from ik_core.options import solve_options
+from ik_core.refine import refine_branches
 from ik_core.solvers import _augmented_choice
 import numpy as np
 import pytest
@@ -24,11 +26,13 @@ def _unit(v):
 
 
 def _random_pan_tilt(rng):
+    """Return a 2-joint arm: axes that meet at a random point, or (every other one) skew."""
     c = rng.normal(size=3) * 0.2
     k1, k2 = _unit(rng.normal(size=3)), _unit(rng.normal(size=3))
     R = rodrigues(_unit(rng.normal(size=3)), rng.uniform(-np.pi, np.pi))
     home = homogeneous(R, c + rng.normal(size=3) * 0.3)
-    return Chain([k1, k2], [c + 0.3 * k1, c - 0.2 * k2], home)
+    miss = 0.05 * _unit(np.cross(k1, k2)) if rng.random() < 0.5 else np.zeros(3)
+    return Chain([k1, k2], [c + 0.3 * k1, c + miss - 0.2 * k2], home)
 
 
 def _random_position_roll(rng):
@@ -56,6 +60,15 @@ def _virtual_joint_branches(chain, target):
     return solve_augmented(chain, np.asarray(target)[None], choice, opts, True, _run)[0]
 
 
+def _gauss_newton_branches(chain, target, rng):
+    """Return the configurations random-start Gauss–Newton on the arm finds for ``target``."""
+    starts = rng.uniform(-np.pi, np.pi, (1, 150, chain.n))
+    found = refine_branches(chain, starts, np.asarray(target)[None], iterations=60)[0]
+    found = found[np.all(np.isfinite(found), axis=1)]
+    reach = chain.fk_position(found) if chain.n == 2 else chain.fk(found)
+    return found[np.abs(reach - target).reshape(len(found), -1).max(axis=1) < 1e-10]
+
+
 @pytest.mark.parametrize(
     'make,family,kind',
     [
@@ -63,7 +76,7 @@ def _virtual_joint_branches(chain, target):
         (_random_position_roll, POSITION_ROLL_4, 'pose'),
     ],
 )
-def test_random_arms_of_the_family_get_every_branch_of_the_complete_method(make, family, kind):
+def test_random_arms_of_the_family_get_every_branch(make, family, kind):
     rng = np.random.default_rng(11)
     for _ in range(12):
         chain = make(rng)
@@ -73,9 +86,12 @@ def test_random_arms_of_the_family_get_every_branch_of_the_complete_method(make,
             target = chain.fk_position(q) if kind == 'point' else chain.fk(q)
             sol = solve(chain, target, respect_limits=False)
             assert contains(sol.q, q) and np.all(sol.residual <= 1e-9)
-            complete = _virtual_joint_branches(chain, target)
-            assert len(missing(complete.q, sol.q)) == 0, 'a branch the complete method finds'
-            assert len(missing(sol.q, complete.q)) == 0, 'a branch only the family finds'
+            probe = _gauss_newton_branches(chain, target, rng)
+            assert len(missing(probe, sol.q)) == 0, 'a branch Gauss–Newton finds'
+            if kind == 'pose':
+                complete = _virtual_joint_branches(chain, target)
+                assert len(missing(complete.q, sol.q)) == 0, 'a branch the complete method finds'
+                assert len(missing(sol.q, complete.q)) == 0, 'a branch only the family finds'
 
 
 @pytest.mark.parametrize(

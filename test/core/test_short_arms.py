@@ -308,16 +308,6 @@ def test_structures_outside_the_families_are_solved_on_the_arm_with_virtual_join
     turned = tilted.fk(q) @ homogeneous(rodrigues(np.array([0.0, 1.0, 0.0]), 0.3), np.zeros(3))
     sol = solve(tilted, turned, respect_limits=False)  # a pose this arm cannot take
     assert sol.count == 0 and 'unreachable' in sol.reason
-    # a pan–tilt unit with skew axes (1 cm apart) and its tool point
-    skew = Chain(
-        np.array([[0, 0, 1.0], [1.0, 0, 0]]),
-        np.array([[0, 0, 0], [0, 0.01, 0.1]]),
-        homogeneous(np.eye(3), np.array([0.05, 0.2, 0.15])),
-    )
-    assert choose_solver(skew).augmented == 1
-    for q in RNG.uniform(-np.pi, np.pi, (5, 2)):
-        sol = solve(skew, skew.fk_position(q), respect_limits=False)
-        assert contains_config(sol.q, q) and np.all(sol.residual <= 1e-9)
 
 
 def test_prismatic_joint_is_refused_naming_scara(tmp_path):
@@ -332,3 +322,16 @@ def test_prismatic_joint_is_refused_naming_scara(tmp_path):
     )
     with pytest.raises(ValueError, match='SCARA'):
         load_urdf(f)
+
+
+def test_a_pan_tilt_with_skew_axes_is_solved_by_its_family():
+    # axes 1 cm apart, and its tool point
+    skew = Chain(
+        np.array([[0, 0, 1.0], [1.0, 0, 0]]),
+        np.array([[0, 0, 0], [0, 0.01, 0.1]]),
+        homogeneous(np.eye(3), np.array([0.05, 0.2, 0.15])),
+    )
+    assert choose_solver(skew).name == 'paden_kahan' and not choose_solver(skew).augmented
+    for q in RNG.uniform(-np.pi, np.pi, (5, 2)):
+        sol = solve(skew, skew.fk_position(q), respect_limits=False)
+        assert contains_config(sol.q, q) and np.all(sol.residual <= 1e-9)
