@@ -7,7 +7,7 @@ The method: scale each polynomial by its largest coefficient, drop leading
 coefficients that vanish relative to it (a root has gone to infinity; the
 caller decides what infinity means, e.g. ``θ = π`` for ``t = tan(θ/2)``),
 take Ferrari's closed form where it passes its check
-(:mod:`.quartic_closed_form`), else the eigenvalues of the companion matrix,
+(:mod:`.quartic_closed_form`), else every root by the Aberth–Ehrlich iteration,
 keep the roots whose imaginary part is small relative to ``1 + |t|`` — a
 double root splits into a complex pair with an imaginary part of order √ε,
 so near-real pairs are kept as candidates, not dropped — and polish each kept
@@ -26,16 +26,15 @@ import math
 
 import numpy as np
 
-from .hessenberg_qr import real_eigenvalues
 from .jit import kernel, parallel_kernel, prange
 from .quartic_closed_form import quartic_roots
 
 LEADING_TOL = 1e-13
-# the eigenvalues split a real double root of a quartic with coefficients near 1 into a pair up
+# rounding splits a real double root of a quartic with coefficients near 1 into a pair up
 # to ~1.3e-6 (relative to 1 + |t|) off the real axis (3000 roots 1e-9 apart,
 # test_near_double_real_roots_are_not_lost): kept as real with a margin, judged by the caller's FK
 IMAG_TOL = 3e-6
-AMBIGUOUS_IMAG = 1e-3  # closed-form roots this close to real are recomputed by eigenvalues
+AMBIGUOUS_IMAG = 1e-3  # closed-form roots this close to real are recomputed by the iteration
 
 
 @kernel
@@ -72,19 +71,60 @@ def _sort_nan_last(r):
         r[j + 1] = v
 
 
-@kernel
-def _companion_eigenvalues(c, degree):
-    """
-    Return the roots of ``c`` (descending, ``c[0] ≠ 0``, degree ≥ 1).
+# Aberth–Ehrlich iteration: steps at most; converged when every step is below STEP_TOL
+# (relative to 1 + |z|); a multiple root's cluster stops shrinking at rounding, so below
+# STALL_FROM three steps that do not shrink end it too
+ABERTH_STEPS = 200
+ABERTH_STEP_TOL = 1e-15
+ABERTH_STALL_FROM = 1e-6
 
-    Its companion matrix's eigenvalues.
+
+@kernel
+def _all_roots(c, degree):
     """
-    comp = np.zeros((degree, degree))
-    for j in range(degree):
-        comp[0, j] = -c[j + 1] / c[0]
-    for j in range(1, degree):
-        comp[j, j - 1] = 1.0
-    return real_eigenvalues(comp)
+    Return every complex root of ``c`` (descending, ``c[0] ≠ 0``, 1 ≤ degree ≤ 4).
+
+    The Aberth–Ehrlich simultaneous iteration: each root ``z_k`` takes the Newton ratio
+    ``w = p/p'`` corrected for the others, ``z_k -= w / (1 - w Σ_{j≠k} 1/(z_k - z_j))``
+    (cubic convergence to simple roots, linear to multiple ones), from points on a circle of
+    twice Fujiwara's bound on the roots' size, turned off the real axis.
+    """
+    out = np.empty(degree, dtype=np.complex128)
+    if degree == 1:
+        out[0] = -c[1] / c[0]
+        return out
+    radius = 0.0
+    for k in range(1, degree + 1):
+        radius = max(radius, abs(c[k] / c[0]) ** (1.0 / k))
+    radius = 2.0 * radius if radius > 0.0 else 1.0
+    for k in range(degree):
+        out[k] = radius * cmath.exp(1j * (2.0 * math.pi * k / degree + 0.4))
+    last, stalled = math.inf, 0
+    for _ in range(ABERTH_STEPS):
+        biggest = 0.0
+        for k in range(degree):
+            z = out[k]
+            p, dp = c[0] + 0j, 0j
+            for j in range(1, degree + 1):
+                dp = dp * z + p
+                p = p * z + c[j]
+            if p == 0:
+                continue
+            ratio = p / dp if dp != 0 else p
+            others = 0j
+            for j in range(degree):
+                if j != k:
+                    others += 1.0 / (z - out[j])
+            w = ratio / (1.0 - ratio * others)
+            out[k] = z - w
+            biggest = max(biggest, abs(w) / (1.0 + abs(z)))
+        if biggest < ABERTH_STEP_TOL:
+            break
+        stalled = stalled + 1 if biggest < ABERTH_STALL_FROM and biggest >= last else 0
+        if stalled >= 3:
+            break
+        last = biggest
+    return out
 
 
 @kernel
@@ -128,14 +168,14 @@ def quartic_real_roots_one(coeffs, imag_tol, leading_tol, zero_scale, polish, ha
         ok = quartic_roots(cs, ev)
         if ok:
             # a near-real pair the closed form cannot resolve (a near-double root: Ferrari is less
-            # accurate there than the eigenvalues) goes to the eigenvalues too, so no root is lost
+            # accurate there than the iteration) goes to the iteration too, so no root is lost
             for k in range(4):
                 im = abs(ev[k].imag)
                 size = 1.0 + abs(ev[k]) ** 2 if half_angle else 1.0 + abs(ev[k])
                 if im > imag_tol * size and im < AMBIGUOUS_IMAG * (1.0 + abs(ev[k])):
                     ok = False
         if not ok:
-            ev = _companion_eigenvalues(cs, 4)
+            ev = _all_roots(cs, degree)
         for k in range(4):
             t = ev[k]
             size = 1.0 + abs(t) ** 2 if half_angle else 1.0 + abs(t)
@@ -151,7 +191,7 @@ def quartic_real_roots_one(coeffs, imag_tol, leading_tol, zero_scale, polish, ha
         for k in range(c.shape[0]):
             big = max(big, abs(c[k]))
         c = c / big
-        ev = _companion_eigenvalues(c, degree)
+        ev = _all_roots(c, degree)
         m = 0
         for k in range(degree):
             if abs(ev[k].imag) <= imag_tol * (1.0 + abs(ev[k])):
