@@ -47,11 +47,12 @@ HEADER = (
 
 
 def _family(choice):
+    """Return the solver and family auto runs: a refined choice's at the structure tolerance."""
     fam = classify_chain(
         choice.chain,
         length_tol=DEFAULT_STRUCTURE_TOLERANCE * choice.chain.scale,
         angle_tol=DEFAULT_STRUCTURE_TOLERANCE,
-    )
+    ) if choice.refine else classify_chain(choice.chain)
     if choice.name == 'general':
         return 'general'
     return f'{choice.name} ({fam.name}: {fam.position})'
