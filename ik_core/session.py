@@ -770,19 +770,22 @@ class IkSession:
         with self.lock:
             return self._solve_point(point, frame_id)
 
+    def _base_point(self, point, frame_id, what):
+        """Return ``point`` (in ``frame_id``) in the base frame; ValueError naming ``what``."""
+        p = np.asarray(point, dtype=float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise ValueError(
+                f'{what} must be three finite numbers, got {shorten(np.asarray(point).tolist())}'
+            )
+        T_base = self._to_base(frame_id)
+        return p if T_base is None else T_base[:3, :3] @ p + T_base[:3, 3]
+
     def _solve_point(self, point, frame_id):
         self.stats.received += 1
         try:
-            p = np.asarray(point, dtype=float)
-            if p.shape != (3,) or not np.all(np.isfinite(p)):
-                raise ValueError(
-                    f'target point must be three finite numbers, got {np.asarray(point).tolist()}'
-                )
-            T_base = self._to_base(frame_id)
+            p = self._base_point(point, frame_id, 'target point')
         except ValueError as e:
             return self._fail(str(e))
-        if T_base is not None:
-            p = T_base[:3, :3] @ p + T_base[:3, 3]
         self.stats.last_target = 'point [{:.6f}, {:.6f}, {:.6f}] m'.format(*p.tolist())
         if self.target_kind() == 'pose':
             R = self.tool_R if self.tool_R is not None else self.chain.home[:3, :3]
@@ -799,17 +802,9 @@ class IkSession:
         with self.lock:
             self.stats.received += 1
             try:
-                p = np.asarray(point, dtype=float)
-                if p.shape != (3,) or not np.all(np.isfinite(p)):
-                    raise ValueError(
-                        'look-at point must be three finite numbers, got '
-                        f'{shorten(np.asarray(point).tolist())}'
-                    )
-                T_base = self._to_base(frame_id)
+                p = self._base_point(point, frame_id, 'look-at point')
             except ValueError as e:
                 return self._fail(str(e))
-            if T_base is not None:
-                p = T_base[:3, :3] @ p + T_base[:3, 3]
             self.stats.last_target = 'look at [{:.6f}, {:.6f}, {:.6f}] m'.format(*p.tolist())
             return self._solve(p, look_at=True)
 

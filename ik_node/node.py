@@ -1081,23 +1081,19 @@ class IkNode(Node):
             self.drops.taken(what, seq, publishers)
             self.guarded(what, lambda m=m: solve(m))
 
-    def _point(self, msg):
+    def _point(self, msg, what='target', look_at=False):
+        """Answer a PointStamped: a point target, or (``look_at``) a look-at target."""
         if self.session is None:
-            return self._no_robot('target', msg.header)
+            return self._no_robot(what, msg.header)
         try:
             frame, p = val.point_target(msg)
         except val.MessageError as e:
             return self.answer(msg.header, self.session.reject(str(e)))
-        self.answer(msg.header, self.session.solve_point(p, frame))
+        solve = self.session.solve_look_at if look_at else self.session.solve_point
+        self.answer(msg.header, solve(p, frame))
 
     def _look_at(self, msg):
-        if self.session is None:
-            return self._no_robot('look-at target', msg.header)
-        try:
-            frame, p = val.point_target(msg)
-        except val.MessageError as e:
-            return self.answer(msg.header, self.session.reject(str(e)))
-        self.answer(msg.header, self.session.solve_look_at(p, frame))
+        self._point(msg, 'look-at target', look_at=True)
 
     def _pose(self, msg):
         if self.session is None:
