@@ -34,6 +34,7 @@ from .short_arms import DEFAULT_PARTIAL_POSE
 from .solvers import DEFAULT_STRUCTURE_TOLERANCE
 from .solvers.base import Candidates
 from .solvers.pan_tilt import pan_tilt_2r, pan_tilt_constants
+from .text import shorten
 from .turn_copies import MAX_BRANCHES
 
 # the tool frame's x axis: the forward direction of a ROS body frame (REP 103)
@@ -57,15 +58,23 @@ def _pan_tilt_centre(chain):
     return 0.5 * (rel.point_i + rel.point_j)
 
 
-def look_axis(chain, axis):
-    """Return the tool's axis in the base frame at the home pose: ``axis`` (tool frame), unit."""
+def check_look_axis(axis):
+    """Return None if ``axis`` is three finite numbers, not all zero, else the reason."""
     a = np.asarray(axis, dtype=float)
     if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ValueError(f'look-at axis must be three finite numbers, got {a.tolist()}')
-    size = float(np.max(np.abs(a)))
-    if size == 0.0:
-        raise ValueError('look-at axis must not be zero')
-    a = a / size
+        return f'look-at axis must be three finite numbers, got {shorten(a.tolist())}'
+    if not np.any(a):
+        return 'look-at axis must not be zero: three finite numbers, not all zero (a direction)'
+    return None
+
+
+def look_axis(chain, axis):
+    """Return the tool's axis in the base frame at the home pose: ``axis`` (tool frame), unit."""
+    reason = check_look_axis(axis)
+    if reason is not None:
+        raise ValueError(reason)
+    a = np.asarray(axis, dtype=float)
+    a = a / float(np.max(np.abs(a)))  # scaled first: no overflow or underflow in the norm
     return chain.home[:3, :3] @ (a / np.linalg.norm(a))
 
 

@@ -57,7 +57,7 @@ from .branches import BatchSolution, closest_branch, continuous_joints
 from .errors import UnsupportedChain
 from .flags import singular_branches
 from .geometry import homogeneous, xyz_fixed_to_matrix
-from .look_at import DEFAULT_LOOK_AXIS
+from .look_at import check_look_axis, DEFAULT_LOOK_AXIS
 from .look_at import look_at as look_at_point
 from .model.held import held_chain
 from .model.mimic import coupled
@@ -554,20 +554,9 @@ class IkSession:
             )
         return None
 
-    @staticmethod
-    def check_look_axis(axis):
-        """None if ``axis`` is three finite numbers, not all zero, else the reason."""
-        v = np.asarray(list(axis), dtype=float)
-        if v.shape != (3,) or not np.all(np.isfinite(v)) or not np.any(v):
-            return (
-                'look_at_axis must be three finite numbers, not all zero (a direction in the '
-                f'tool frame), got {shorten(v.tolist())}'
-            )
-        return None
-
     def set_look_axis(self, axis):
         """Set the tool-frame axis that look-at targets point at their point."""
-        reason = self.check_look_axis(axis)
+        reason = check_look_axis(axis)
         if reason is not None:
             raise ValueError(reason)
         with self.lock:

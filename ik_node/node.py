@@ -63,7 +63,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import PointStamped, PoseStamped
 from ik_core import DEFAULT_POSITION_TOLERANCE, load_urdf, UnsupportedChain
 from ik_core.answer_status import path_status, target_status
-from ik_core.look_at import DEFAULT_LOOK_AXIS
+from ik_core.look_at import check_look_axis, DEFAULT_LOOK_AXIS
 from ik_core.model.urdf_model import import_yourdfpy_without_meshes
 from ik_core.model.urdf_source import path_label
 from ik_core.reasons import reason_code
@@ -929,7 +929,7 @@ class IkNode(Node):
         if p.name in RANGES:
             return range_reason(p.name, p.value)
         if p.name == 'look_at_axis':
-            return IkSession.check_look_axis([] if p.value is None else list(p.value))
+            return check_look_axis([] if p.value is None else list(p.value))
         if p.name == 'tool_orientation_rpy':
             value = [] if p.value is None else list(p.value)
             if len(value) not in (0, 3):
