@@ -7,9 +7,10 @@ temporary directory), so nothing compiled earlier is reused:
 * the first solve of the default 3R robot (process start to answer);
 * the first pose of the UR5e (a 6R family);
 * the full ``python -m ik_core warmup`` (every family, on the machine's cores);
-* a cold ik_node: seconds to its first log line, to the line that says it compiles, and to its
-  robot line (serving), with its peak RSS; then the same node started again on the now warm
-  cache (seconds to serving and RSS once serving);
+* a cold ik_node: seconds to its first log line, to the line that says it compiles, to the
+  first ``/diagnostics`` status that says it, and to its robot line (serving), with its peak
+  RSS; then the same node started again on the now warm cache (seconds to serving and RSS once
+  serving);
 * with ``--fresh-clone``: ``make run`` on a clone of this repository's HEAD in a temporary
   directory, install included.
 
@@ -77,14 +78,54 @@ def _rss_mb(pid):
     return float('nan')
 
 
+def _listen_for_compiling(env, seen, ready, stop):
+    """
+    Subscribe to ``/diagnostics`` in ``env``'s ROS domain; note the first compile status.
+
+    ``seen['diagnostics']``: seconds after ``seen['t0']`` (the node's start) of the first status
+    that says it compiles.  Sets ``ready`` once subscribed; runs until ``stop`` is set.
+    """
+    for key in ('FASTDDS_BUILTIN_TRANSPORTS', 'ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_DOMAIN_ID'):
+        os.environ[key] = env[key]  # this process's DDS stays on this host too
+    from diagnostic_msgs.msg import DiagnosticArray
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node('cold_start_listener', context=context)
+
+    def on_diagnostics(msg):
+        if any(s.message.startswith('compiling the kernels') for s in msg.status):
+            seen.setdefault('diagnostics', time.perf_counter() - seen['t0'])
+
+    node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, 10)
+    ready.set()
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    while not stop.is_set():
+        executor.spin_once(timeout_sec=0.1)
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+
+
 def _node(env, timeout=900):
     """
-    Start ik_node on the default robot; return its times to each log milestone and its RSS.
+    Start ik_node on the default robot; return its times to each milestone and its RSS.
 
-    ``(first line s, compiling line s, serving s, peak RSS MB)``: NaN for a milestone not seen.
+    ``(first line s, compiling line s, compiling on /diagnostics s, serving s, peak RSS MB)``:
+    NaN for a milestone not seen.
     """
     ik_node = str(Path(sys.executable).parent / 'ik_node')
-    t0 = time.perf_counter()
+    seen = {}
+    ready, stop = threading.Event(), threading.Event()
+    listener = threading.Thread(
+        target=_listen_for_compiling, args=(env, seen, ready, stop), daemon=True
+    )
+    listener.start()
+    ready.wait(60)
+    t0 = seen['t0'] = time.perf_counter()
     proc = subprocess.Popen(
         [ik_node, '--ros-args', '-r', '__node:=ik_cold_start'],
         env=env,
@@ -92,7 +133,6 @@ def _node(env, timeout=900):
         stderr=subprocess.STDOUT,
         text=True,
     )
-    seen = {}
 
     def read():
         for line in proc.stdout:
@@ -115,8 +155,12 @@ def _node(env, timeout=900):
     except subprocess.TimeoutExpired:
         proc.kill()
         proc.wait()
+    stop.set()
+    listener.join(10)
     nan = float('nan')
-    return seen.get('first', nan), seen.get('compiling', nan), seen.get('serving', nan), rss
+    return tuple(
+        seen.get(k, nan) for k in ('first', 'compiling', 'diagnostics', 'serving')
+    ) + (rss,)
 
 
 def main():
@@ -136,19 +180,20 @@ def main():
         took = _timed([python, '-m', 'ik_core', 'warmup'], _env(tmp / 'warmup'))
         rows.append(('full warmup (s)', f'{took:.1f}', '<= 90'))
         print(rows[-1], flush=True)
-        first, compiling, serving, rss = _node(_env(tmp / 'node'))
+        first, compiling, diagnostics, serving, rss = _node(_env(tmp / 'node'))
         rows += [
             ('cold node: first log line (s)', f'{first:.1f}', '<= 5'),
             ('cold node: says it compiles (s)', f'{compiling:.1f}', '<= 5'),
+            ('cold node: compiling on /diagnostics (s)', f'{diagnostics:.1f}', '<= 5'),
             ('cold node: serving (s)', f'{serving:.1f}', '-'),
             ('cold node: peak RSS (MB)', f'{rss:.0f}', '<= 400'),
         ]
-        _, _, serving, rss = _node(_env(tmp / 'node'))
+        serving, rss = _node(_env(tmp / 'node'))[3:]
         rows += [
             ('warm node: serving (s)', f'{serving:.1f}', '-'),
             ('warm node: peak RSS (MB)', f'{rss:.0f}', '<= 250'),
         ]
-        print(rows[-6:], flush=True)
+        print(rows[-7:], flush=True)
         if args.fresh_clone:
             clone = tmp / 'clone'
             subprocess.run(['git', 'clone', '-q', str(REPO), str(clone)], check=True)

@@ -66,6 +66,7 @@ from ik_core.answer_status import path_status, target_status
 from ik_core.look_at import check_look_axis, DEFAULT_LOOK_AXIS
 from ik_core.model.urdf_model import import_yourdfpy_without_meshes
 from ik_core.model.urdf_source import path_label
+from ik_core.numerics.jit import COMPILING
 from ik_core.reasons import reason_code
 from ik_core.session import (
     IkSession,
@@ -101,6 +102,7 @@ from trajectory_msgs.msg import JointTrajectory
 from . import cdr
 from . import conversions as conv
 from . import validation as val
+from .compiling import CompileReport
 from .description import DescriptionStatus
 from .drops import TargetDrops
 from .markers import BranchMarkers
@@ -248,23 +250,36 @@ def queued_messages(context, sub, msg, info=None):
 
 
 class _CoreLogForward(logging.Handler):
-    """Records of the ``ik_core`` logger (a kernel compile said aloud) as the node's log lines."""
+    """
+    Records of the ``ik_core`` logger (a kernel compile said aloud) as the node's log lines.
 
-    def __init__(self, logger):
+    A compile's announcement (its :data:`~ik_core.numerics.jit.COMPILING` attribute) also goes
+    to ``on_compile(what, seconds)``.
+    """
+
+    def __init__(self, logger, on_compile=None):
         super().__init__(logging.INFO)
         self.logger = logger
+        self.on_compile = on_compile
 
     def emit(self, record):
         text = shorten(record.getMessage(), REASON_LIMIT)
         (self.logger.warning if record.levelno >= logging.WARNING else self.logger.info)(text)
+        compiling = getattr(record, COMPILING, None)
+        if compiling is not None and self.on_compile is not None:
+            self.on_compile(*compiling)
 
 
-def forward_core_log(logger):
-    """Send the ``ik_core`` logger's records to ``logger`` (rclpy's), instead of bare stderr."""
+def forward_core_log(logger, on_compile=None):
+    """
+    Send the ``ik_core`` logger's records to ``logger`` (rclpy's), instead of bare stderr.
+
+    ``on_compile(what, seconds)``: called with each compile's announcement.
+    """
     core = logging.getLogger('ik_core')
     for old in [h for h in core.handlers if isinstance(h, _CoreLogForward)]:
         core.removeHandler(old)
-    core.addHandler(_CoreLogForward(logger))
+    core.addHandler(_CoreLogForward(logger, on_compile))
     core.propagate = False
 
 
@@ -273,7 +288,9 @@ class IkNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
-        forward_core_log(self.get_logger())
+        # a kernel compile (first use on this machine) is reported on /diagnostics while it runs
+        self.compiling = CompileReport(self._publish_compiling, self.get_logger().info)
+        forward_core_log(self.get_logger(), self.compiling.started)
         try:
             self._declare_parameters()
             self.check_ranges()
@@ -501,32 +518,37 @@ class IkNode(Node):
         topic = self.get_parameter('robot_description_topic').value
         # the topic's descriptions, when there is one (before any callback: parameters report)
         self.description = DescriptionStatus(self._resolved(topic)) if topic else None
-        # None until a robot description arrives on the topic (see ik_node.description)
-        self.session = None if topic else self._load_session()
+        depth = int(self.get_parameter('qos.depth').value)
+        reliable = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
+        # QoS event handlers are waitables that rclpy's executor adds to its wait set on every
+        # wake-up (~20 µs each here); only the target subscriptions keep the default
+        # incompatible-QoS/type warnings, where a mismatch is a user's usual mistake
+        quiet = {'event_callbacks': PublisherEventCallbacks(use_default_callbacks=False)}
+        # before the robot: loading it may compile its family's kernels, reported here
+        self.pub_diagnostics = self.create_publisher(
+            DiagnosticArray, '/diagnostics', reliable, **quiet
+        )
+        # None until a robot description arrives on the topic (see ik_node.description); None
+        # also while it loads (the compile report reads it)
+        self.session = None
+        if not topic:
+            self.session = self._load_session()
+        self.compiling.done()
         # the joint positions we published (chain order): known when they come back as input
         self.own_outputs = OwnOutputs()
         self.drops = TargetDrops()
         # (timer, joint path, next index) of the joint-state stream of the last path
         self._stream = None
         self._diag_lock = threading.Lock()  # the path thread reports too
-        depth = int(self.get_parameter('qos.depth').value)
-        reliable = QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE)
         sensor = QoSProfile(
             depth=depth,
             reliability=qos_profile_sensor_data.reliability,
             durability=qos_profile_sensor_data.durability,
         )
         targets_qos = sensor if self.get_parameter('qos.sensor_data').value else reliable
-        # QoS event handlers are waitables that rclpy's executor adds to its wait set on every
-        # wake-up (~20 µs each here); only the target subscriptions keep the default
-        # incompatible-QoS/type warnings, where a mismatch is a user's usual mistake
-        quiet = {'event_callbacks': PublisherEventCallbacks(use_default_callbacks=False)}
         self.pub_solutions = self.create_publisher(JointState, '~/solutions', reliable, **quiet)
         self.pub_joint_states = self.create_publisher(
             JointState, '~/joint_states', reliable, **quiet
-        )
-        self.pub_diagnostics = self.create_publisher(
-            DiagnosticArray, '/diagnostics', reliable, **quiet
         )
         self.pub_trajectory = self.create_publisher(
             JointTrajectory, '~/trajectory', reliable, **quiet
@@ -1043,7 +1065,10 @@ class IkNode(Node):
         """
         try:
             fn()
+            if self.compiling.done():  # fn compiled kernels: the usual status follows at once
+                self.publish_diagnostics()
         except Exception as e:
+            self.compiling.done()
             if not self.context.ok():
                 if not self._shutdown_noted:
                     self._shutdown_noted = True
@@ -1328,7 +1353,23 @@ class IkNode(Node):
             self.paths.stop()
         super().destroy_node()
 
+    def _publish_compiling(self, level, message, values):
+        """Publish the status of a compile in progress (:class:`CompileReport`'s thread)."""
+        session = self.session
+        self.pub_diagnostics.publish(
+            conv.diagnostic_array(
+                self.get_clock().now().to_msg(),
+                f'{self.get_name()}: IK',
+                '' if session is None else shorten(session.chain.name),
+                level,
+                shorten(message, REASON_LIMIT),
+                values,
+            )
+        )
+
     def publish_diagnostics(self):
+        if self.compiling.active:  # its own thread reports it until it is done
+            return
         with self._diag_lock:
             self._diag_at = time.monotonic()
             self._diag_pending = False

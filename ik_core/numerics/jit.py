@@ -176,12 +176,19 @@ def will_compile(dispatcher):
         return True
 
 
+# the attribute of the log record of a compile announcement: ``(what, usual seconds or None)``,
+# so that a listener (the node's /diagnostics) knows the record without reading its text
+COMPILING = 'ik_core_compiling'
+
+
 def say_compiling(dispatcher, what, seconds=None):
     """
     Say once, on the ``ik_core`` logger, that ``dispatcher`` compiles on its next call.
 
     ``what`` names it for people (a family's words; each ``what`` is said once), ``seconds`` the
-    usual time.  Later calls for the same dispatcher cost a set lookup.
+    usual time.  The record carries both as its :data:`COMPILING` attribute.  Later calls for
+    the same dispatcher cost a set lookup.  The compile itself runs in the caller's thread,
+    right after this returns: what said it knows it is over when that call returns.
     """
     if id(dispatcher) in _checked or what in _checked:
         return
@@ -191,7 +198,10 @@ def say_compiling(dispatcher, what, seconds=None):
     about = f', about {seconds:.0f} s' if seconds else ''
     _checked.add(what)  # one announcement for all of a family's kernels
     _log.warning(
-        'ik_core: compiling the kernels of %s (first use on this machine%s)', what, about
+        'ik_core: compiling the kernels of %s (first use on this machine%s)',
+        what,
+        about,
+        extra={COMPILING: (what, seconds)},
     )
 
 
