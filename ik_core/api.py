@@ -36,7 +36,7 @@ from .held_joints import (
 from .mimic_route import coupled_batch, coupled_solution, free_fixed_joints
 from .model.chain import LIMIT_TOLERANCE
 from .options import DEFAULT_POSITION_TOLERANCE, solve_options
-from .pipeline import as_poses, Plan
+from .pipeline import kernel_rows, Plan
 from .reasons import Reason, ReasonCode
 from .refined_route import complete_singular_rows
 from .short_arms import (
@@ -81,7 +81,7 @@ def _run(chain, targets, opts, batch, kind=None):
         raise UnsupportedChain(
             s.name, f'a {chain.n}-joint chain takes {s.target_kind(chain)} targets, not a {kind}'
         )
-    out = _plan(chain, opts).solve_rows(as_poses(arr))
+    out = _plan(chain, opts).solve_rows(kernel_rows(arr))
     if choice.singular is not None:
         complete_singular_rows(chain, arr, _choice_plan(chain, choice.singular, opts), out)
     return out if batch else [out[0]]
@@ -479,7 +479,7 @@ def _middle_held_batch(chain, targets, fixed_joints, opts, strict):
     held, plan, singular = mid
     if strict:
         validate_targets(poses, batch=True)
-    out = plan.solve_rows(np.ascontiguousarray(poses))
+    out = plan.solve_rows(kernel_rows(poses))
     if singular:
         rows = np.flatnonzero((out.count == 0) | np.any(out.flag_bits & DOUBLE_ROOT, axis=1))
         if rows.size:

@@ -4,12 +4,13 @@ The compiled per-target pipeline, one copy per family, compiled on the family's 
 Layer 5 of ik_core, above the solvers' registry (:mod:`ik_core.solvers.registry`) and the
 finalize kernels (:mod:`ik_core.branches`).
 
-One target goes through :func:`_stage` (the target's checks, the family kernel on the target or,
-for a reversed chain, on its inverse, then finalize's FK check, de-duplication and ordering) and
-:func:`~ik_core.branches.finalize_expand` (joint limits, 2π copies).  :func:`_solve_point` and
-:func:`_solve_pose` run both for one target; a batch runs the same two, :func:`_stage_rows` over
-its rows and then :func:`expand_rows`, each split over the batch threads
-(:func:`~ik_core.numerics.jit.run_in_chunks`).
+A target goes through its checks (:func:`_target_pose`), :func:`_stage` (the family kernel on
+the target or, for a reversed chain, on its inverse, then finalize's FK check, de-duplication and
+ordering) and :func:`~ik_core.branches.finalize_expand` (joint limits, 2π copies).  One compiled
+function does it for a range of rows, :func:`_solve_rows`: one target is a batch of one row,
+expanded at once; a batch runs it over its rows split over the batch threads
+(:func:`~ik_core.numerics.jit.run_in_chunks`), then :func:`expand_rows` once its largest branch
+count is known (so that no row holds room for every 2π copy of every branch).
 
 Per family
 ----------
@@ -20,7 +21,10 @@ and the second to :func:`_as_found` (a chain of the family) or :func:`_refined` 
 solved on its idealized copy: the refinement is compiled only into those copies), and whose names
 carry the family's, so that each has a cache entry of its own.  A chain
 therefore compiles only its own family's pipeline and what every family shares (finalize, the FK
-check, the numerics it calls), on first use; the other families stay uncompiled.
+check, the numerics it calls), on first use; the other families stay uncompiled.  A family has
+one entry point (two with the refined copy), one argument type each: numba optimizes again all
+the code an entry point links, so each entry point costs about as much compile time as the
+family's kernels themselves.
 
 The plan
 --------
@@ -39,16 +43,21 @@ The packed array (``blob``), float64::
          ``CHECK_POINT``
     [12] 1: the family solves the reversed chain (tool to base) for the inverse target, else 0
     [13] the chain's size (m, :attr:`~ik_core.model.chain.Chain.scale`), for the refinement of a
-         plan of its idealized copy (which runs the family's refined entry points)
+         plan of its idealized copy (which runs the family's refined entry point)
     [14:14+m] the family's constants, then axes (n, 3), points (n, 3), home (4, 4),
     limits (n, 2), each C-ordered: the chain's own (the idealized copy's only in the constants)
 
-The output of one target (``out``), float64, :data:`HEADER` entries then R·n joint values, R
-residuals and R flag masks (exact in float64)::
+The output of a target (a row of ``out``), float64, :data:`HEADER` entries then R·n joint
+values, R residuals and R flag masks (exact in float64); R is the plan's output rows (one target,
+expanded) or the family's candidate rows (a batch, before :func:`expand_rows`)::
 
     [0] reason  [1] detail0  [2] detail1  [3] n_unique  [4] status  [5] n_finite  [6] best
     [7] the target's own status (``TARGET_OK``, ``TARGET_NOT_FINITE``, ``TARGET_NOT_RIGID``,
         ``TARGET_FAR``)
+    [8] the output rows the target makes, 2π copies included (-1: the target was refused)
+
+Targets (``targets``): (N, 3) points or (N, 16) poses, row-major, C-contiguous writeable
+float64 (:func:`kernel_rows`): every caller's type is the one the entry point is compiled for.
 """
 
 from __future__ import annotations
@@ -83,36 +92,36 @@ from .solvers.base import (
 from .solvers.registry import FAMILIES
 from .turn_copies import kernel_limit_mode, MAX_BRANCHES, within_bound
 
-HEADER = 8
+HEADER = 9
 # seconds a family's kernels take to compile, for the announcement of a compile: measured by
 # ``python -m ik_core warmup`` on an empty cache (2-core machine, two families at a time), with
 # the kernels every family shares compiled already; the first family on an empty cache also
-# compiles those (finalize_check and the eigenvalue and quartic numerics: SHARED_COMPILE_SECONDS)
+# compiles those (finalize_check, finalize_expand, the quartic numerics: SHARED_COMPILE_SECONDS)
 COMPILE_SECONDS = {
-    'pieper_3r': 12,
-    'cga_3r': 14,
-    'pk_3r_intersecting_12': 8,
-    'pk_3r_intersecting_23': 8,
-    'dq_3r': 8,
-    'pk_3r_parallel_23': 8,
-    'pk_wrist_intersecting_12': 7,
-    'cga_spherical_wrist': 10,
-    'pieper_spherical_wrist': 6,
-    'pk_wrist_intersecting_23': 5,
-    'dq_spherical_wrist': 9,
-    'pk_wrist_parallel_23': 5,
-    'general_6r': 39,
-    'pk_three_parallel_56_intersecting': 11,
-    'pk_three_parallel_56_skew': 13,
+    'pieper_3r': 8,
+    'cga_3r': 13,
+    'pk_3r_intersecting_12': 3,
+    'pk_3r_intersecting_23': 3,
+    'dq_3r': 3,
+    'pk_3r_parallel_23': 3,
+    'pk_wrist_intersecting_12': 4,
+    'cga_spherical_wrist': 7,
+    'pieper_spherical_wrist': 4,
+    'pk_wrist_intersecting_23': 4,
+    'dq_spherical_wrist': 8,
+    'pk_wrist_parallel_23': 4,
+    'general_6r': 40,
+    'pk_three_parallel_56_intersecting': 5,
+    'pk_three_parallel_56_skew': 8,
     'planar_2r': 6,
-    'planar_3r': 3,
-    'yaw_pitch_4': 4,
-    'yaw_pitch_5': 3,
-    'pan_tilt_2r': 5,
-    'position_roll_4': 9,
+    'planar_3r': 4,
+    'yaw_pitch_4': 5,
+    'yaw_pitch_5': 5,
+    'pan_tilt_2r': 3,
+    'position_roll_4': 8,
 }
 SHARED_COMPILE_SECONDS = 8
-# a family's refined entry points also compile the refinement (refine_target: the Jacobian, an LU
+# a family's refined entry point also compiles the refinement (refine_target: the Jacobian, an LU
 # solve, the pseudo-inverse) when no entry point has compiled it yet
 REFINE_COMPILE_SECONDS = 10
 _FIXED = 14  # blob entries before the constants
@@ -231,96 +240,116 @@ def _stage(blob, pose, check, uq, ures, uflags, head):
     return n_out
 
 
-def _solve_into(blob, pose, out):
-    """:func:`_stage` then :func:`finalize_expand` for a checked target into ``out``."""
-    n, R, mode = int(blob[1]), int(blob[3]), int(blob[4])
-    limits = _chain(blob)[3]
-    out_q = out[HEADER:HEADER + R * n].reshape((R, n))
-    out_res = out[HEADER + R * n:HEADER + R * n + R]
-    out_flags = np.empty(R, dtype=np.int64)
-    count = _stage(blob, pose, int(blob[11]), out_q, out_res, out_flags, out)
-    finalize_expand(
-        limits, mode, out_q, out_res, out_flags, int(out[3]), out_q, out_res, out_flags
-    )
-    base = HEADER + R * n + R
-    for k in range(count):
-        out[base + k] = out_flags[k]
-    out[7] = TARGET_OK
+def _stage_into(blob, pose, check, row, R, expand, flags):
+    """
+    :func:`_stage` for a checked target ``pose`` into ``row`` (one row of the output).
+
+    ``R`` the rows ``row`` holds; with ``expand`` also :func:`finalize_expand` (joint limits,
+    2π copies) in place.  ``flags`` (R,) int64 scratch.  Returns the output rows the target makes.
+    """
+    n, mode = int(blob[1]), int(blob[4])
+    q = row[HEADER:HEADER + R * n].reshape((R, n))
+    res = row[HEADER + R * n:HEADER + R * n + R]
+    count = _stage(blob, pose, check, q, res, flags, row)
+    kept = int(row[3])  # the distinct branches, before the limits and the copies
+    if expand:
+        finalize_expand(_chain(blob)[3], mode, q, res, flags, kept, q, res, flags)
+        kept = count
+    base = HEADER + R * (n + 1)
+    for k in range(kept):
+        row[base + k] = flags[k]
     return count
 
 
-def _solve_point(blob, point, out):
-    """One point target (3,): its branch count into ``out``, or -1 (a bad or far target)."""
-    st = point_check(point)
-    if st != TARGET_OK:
-        out[7] = st
-        return -1
-    if not _near(blob, point[0], point[1], point[2]):
-        out[7] = TARGET_FAR
-        return -1
-    pose = np.zeros((4, 4))
-    pose[0, 3], pose[1, 3], pose[2, 3] = point[0], point[1], point[2]
-    return _solve_into(blob, pose, out)
+@kernel
+def _target_pose(blob, target, pose):
+    """
+    Return a target row's own status, with its pose written into ``pose`` (4, 4).
 
-
-def _solve_pose(blob, pose, out):
-    """One pose target (4, 4): its branch count into ``out``, or -1 (a bad or far target)."""
-    st = pose_check(pose)
-    if st != TARGET_OK:
-        out[7] = st
-        return -1
-    if not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
-        out[7] = TARGET_FAR
-        return -1
-    return _solve_into(blob, pose, out)
-
-
-def _row_status(blob, pose):
-    """Return a batch row's own status: a point's or pose's checks, then the far test."""
-    if int(blob[11]) == CHECK_POINT:
-        for k in range(3):
-            if not math.isfinite(pose[k, 3]):
-                return TARGET_NOT_FINITE
+    ``target``: a point (3,), or a pose (16,) row-major; a point is a translation column (the
+    rotation zero).  A point's check is its finiteness, a pose's :func:`pose_check` (only its
+    translation's finiteness for a point plan), then the far test.
+    """
+    if target.shape[0] == 3:
+        st = point_check(target)
+        pose[:, :] = 0.0
+        pose[0, 3], pose[1, 3], pose[2, 3] = target[0], target[1], target[2]
     else:
-        st = pose_check(pose)
-        if st != TARGET_OK:
-            return st
+        for i in range(4):
+            for j in range(4):
+                pose[i, j] = target[4 * i + j]
+        st = TARGET_OK
+        if int(blob[11]) != CHECK_POINT:
+            st = pose_check(pose)
+        else:
+            for k in range(3):
+                if not math.isfinite(pose[k, 3]):
+                    st = TARGET_NOT_FINITE
+    if st != TARGET_OK:
+        return st
     if not _near(blob, pose[0, 3], pose[1, 3], pose[2, 3]):
         return TARGET_FAR
     return TARGET_OK
 
 
-def _stage_rows(blob, poses, uq, ures, uflags, head, count, lo, hi):
+def _solve_rows(blob, targets, out, expand, lo, hi):
     """
-    Rows ``lo … hi − 1`` of targets ``poses`` (N, 4, 4) through their checks and :func:`_stage`.
+    Rows ``lo … hi − 1`` of ``targets`` through the pipeline into the same rows of ``out``.
 
-    A point target is a translation column.  Writes row t's distinct branches into ``uq[t]``,
-    ``ures[t]``, ``uflags[t]`` (N, rows, …), its :data:`HEADER` numbers into ``head[t]`` and the
-    output rows they make into ``count[t]``.
+    The one entry point of a family: one target is a batch of one row.  ``targets`` (N, 3)
+    points or (N, 16) row-major poses; ``out`` (N, ``HEADER`` + R·(n + 2)) in the layout of the
+    module doc.  With ``expand`` a row holds R = the plan's output rows (limits and 2π copies
+    applied here); without, the family's candidate rows, expanded by :func:`expand_rows` once
+    the batch's largest count is known.  Returns row ``lo``'s output rows (-1: its target was
+    refused, ``out[lo, 7]`` says why).
     """
+    R = int(blob[3]) if expand else int(blob[2])
     check = int(blob[11])
+    pose = np.zeros((4, 4))
+    flags = np.empty(R, dtype=np.int64)
+    first = -1
     for t in range(lo, hi):
-        st = _row_status(blob, poses[t])
-        head[t, 7] = st
-        count[t] = 0
+        row = out[t]
+        st = _target_pose(blob, targets[t], pose)
+        row[7] = st
+        count = -1
         if st == TARGET_OK:
-            count[t] = _stage(blob, poses[t], check, uq[t], ures[t], uflags[t], head[t])
+            count = _stage_into(blob, pose, check, row, R, expand, flags)
+        row[8] = count
+        if t == lo:
+            first = count
+    return first
 
 
 @kernel
-def expand_rows(blob, uq, ures, uflags, head, count, q, res, flags, lo, hi):
+def expand_rows(blob, packed, q, res, flags, lo, hi):
     """
-    Rows ``lo … hi − 1`` of :func:`_stage_rows`' output into ``q``, ``res``, ``flags`` (N, K, …).
+    Rows ``lo … hi − 1`` of a batch's unexpanded output ``packed`` into ``q``, ``res``, ``flags``.
 
-    :func:`~ik_core.branches.finalize_expand` (joint limits, 2π copies) of each row; every
-    family shares this kernel.
+    ``packed`` (N, ``HEADER`` + rows·(n + 2)) as :func:`_solve_rows` writes it without
+    ``expand``; ``q`` (N, K, n), ``res`` (N, K), ``flags`` (N, K).  :func:`finalize_expand`
+    (joint limits, 2π copies) of each row; every family shares this kernel.
     """
-    mode = int(blob[4])
+    n, rows, mode = int(blob[1]), int(blob[2]), int(blob[4])
     limits = _chain(blob)[3]
+    uflags = np.empty(rows, dtype=np.int64)
     for t in range(lo, hi):
-        if count[t]:
+        row = packed[t]
+        if row[8] > 0:
+            kept = int(row[3])
+            base = HEADER + rows * (n + 1)
+            for k in range(kept):
+                uflags[k] = np.int64(row[base + k])
             finalize_expand(
-                limits, mode, uq[t], ures[t], uflags[t], int(head[t, 3]), q[t], res[t], flags[t]
+                limits,
+                mode,
+                row[HEADER:HEADER + rows * n].reshape((rows, n)),
+                row[HEADER + rows * n:HEADER + rows * n + rows],
+                uflags,
+                kept,
+                q[t],
+                res[t],
+                flags[t],
             )
 
 
@@ -328,20 +357,18 @@ class FamilyPipeline:
     """
     One family's compiled copies of the pipeline (module doc), each compiled on first call.
 
-    ``point`` and ``pose``: one target; ``rows``: a range of a batch's rows (:func:`_stage_rows`,
-    run by :meth:`Plan.solve_rows` on the batch threads).  ``refined_point``, ``refined_pose``
-    and ``refined_rows``: the same for a plan of the chain's idealized copy, whose candidates are
-    refined on the chain (:func:`_refined`); an exact chain's entry points compile no refinement.
+    ``run``: :func:`_solve_rows` of a chain of the family, for one target and for a batch's
+    rows alike; ``refined_run``: the same for a plan of the chain's idealized copy, whose
+    candidates are refined on the chain (:func:`_refined`).  An exact chain's entry point
+    compiles no refinement.
     """
 
     def __init__(self, code):
         tag = FAMILIES[code].name
         self.family = tag
         self.words = FAMILIES[code].words
-        self.point, self.pose, self.rows = _entry_points(code, tag, _as_found)
-        self.refined_point, self.refined_pose, self.refined_rows = _entry_points(
-            code, f'{tag}_refined', _refined
-        )
+        self.run = _entry_point(code, tag, _as_found)
+        self.refined_run = _entry_point(code, f'{tag}_refined', _refined)
         self.announced = set()  # ids of the entry points announce has checked
 
     def announce(self, dispatcher):
@@ -358,20 +385,21 @@ class FamilyPipeline:
         seconds = COMPILE_SECONDS.get(self.family)
         if seconds and will_compile(finalize_check):
             seconds += SHARED_COMPILE_SECONDS
-        refined = dispatcher in (self.refined_point, self.refined_pose, self.refined_rows)
-        if seconds and refined and will_compile(refine_target):
+        if seconds and dispatcher is self.refined_run and will_compile(refine_target):
             seconds += REFINE_COMPILE_SECONDS
         say_compiling(dispatcher, f'the family {self.words!r}', seconds)
 
 
-def _entry_points(code, tag, refine):
+def _entry_point(code, tag, refine):
     """
-    Return family ``code``'s compiled ``(point, pose, rows)`` entry points, named after ``tag``.
+    Return family ``code``'s compiled :func:`_solve_rows`, named after ``tag``.
 
-    Copies of the stages whose globals bind ``family_candidates`` to the family's kernel and
+    A copy of the stages whose globals bind ``family_candidates`` to the family's kernel and
     ``refine_candidates`` to ``refine``; the copies call one another through that scope, each
-    name bound to its copy.  The stages are inlined into the entry points: each is compiled once,
-    as part of them, and not as a layer whose linked code the compiler optimizes again.
+    name bound to its copy.  The stages are inlined into the one entry point, so that the
+    family's code is typed once and its linked kernels optimized once more, in it: every entry
+    point re-optimizes all the code it links (numba links callees' modules into the caller's
+    and optimizes the whole), which is why one target and a batch share it.
     """
     scope = dict(globals())
     scope['family_candidates'] = FAMILIES[code].kernel
@@ -385,11 +413,10 @@ def _entry_points(code, tag, refine):
         twin.__module__, twin.__doc__ = fn.__module__, fn.__doc__
         return twin
 
-    for fn in (_stage, _solve_into, _row_status):
+    for fn in (_stage, _stage_into):
         scope[fn.__name__] = inline_kernel(copy(fn))
-    for fn in (_solve_point, _solve_pose, _stage_rows):
-        scope[fn.__name__] = kernel(copy(fn))
-    return scope['_solve_point'], scope['_solve_pose'], scope['_stage_rows']
+    scope['_solve_rows'] = kernel(copy(_solve_rows))
+    return scope['_solve_rows']
 
 
 _PIPELINES = {}
@@ -419,7 +446,6 @@ class Plan:
         'out_size',
         'is_pose',
         'run',
-        'rows',
         'solver',
         'reason_text',
         'tolerance',
@@ -488,12 +514,7 @@ class Plan:
         self.out_size = HEADER + rows_out * (n + 2)
         self.is_pose = is_pose
         pipeline = family_pipeline(kernel_plan.code)
-        if refine:
-            self.run = pipeline.refined_pose if is_pose else pipeline.refined_point
-            self.rows = pipeline.refined_rows
-        else:
-            self.run = pipeline.pose if is_pose else pipeline.point
-            self.rows = pipeline.rows
+        self.run = pipeline.refined_run if refine else pipeline.run
         pipeline.announce(self.run)
         self.solver = solver_name
         self.reason_text = kernel_plan.reason_text
@@ -512,7 +533,7 @@ class Plan:
         held middle joint's remaining chain at another value
         (:class:`~ik_core.held_joints.MiddleHold`), with no :class:`~ik_core.model.chain.Chain`
         built.  The far limit is the moved chain's reach bound's; the size kept ([13]) is read
-        only by the refined entry points, which a moved plan (the chain's own family) does not run.
+        only by the refined entry point, which a moved plan (the chain's own family) does not run.
         """
         twin = object.__new__(Plan)
         for name in Plan.__slots__:
@@ -539,8 +560,9 @@ class Plan:
         None for a target that is not finite or not rigid (:func:`ik_core.solve` raises, naming
         the value); one beyond reach by far gets no branch and its reason.
         """
-        out = np.empty(self.out_size)
-        count = self.run(self.blob, target, out)
+        out2 = np.empty((1, self.out_size))
+        count = self.run(self.blob, target.reshape(1, -1), out2, True, 0, 1)
+        out = out2[0]
         if count < 0 and out[7] != TARGET_FAR:
             return None
         n, R = self.n, self.rows_out
@@ -569,38 +591,36 @@ class Plan:
             list(self.joint_names),
         )
 
-    def solve_rows(self, poses) -> BatchSolution:
+    def solve_rows(self, targets) -> BatchSolution:
         """
-        Return the :class:`BatchSolution` of targets ``poses`` (N, 4, 4) C-contiguous float64.
+        Return the :class:`BatchSolution` of ``targets``: (N, 3) points or (N, 4, 4) poses.
 
-        A point target is a translation column (:func:`as_poses`).  A row that is not finite, not
+        C-contiguous, writeable float64 (:func:`kernel_rows`).  A row that is not finite, not
         rigid or beyond reach gets no branch and its reason.
         """
-        N, n, rows = poses.shape[0], self.n, int(self.blob[2])
-        family_pipeline(int(self.blob[0])).announce(self.rows)
-        uq = np.empty((N, rows, n))
-        ures = np.empty((N, rows))
-        uflags = np.empty((N, rows), dtype=np.int64)
-        head = np.zeros((N, HEADER))
-        count = np.zeros(N, dtype=np.int64)
-        run_in_chunks(N, self.rows, self.blob, poses, uq, ures, uflags, head, count)
+        N, n, rows = targets.shape[0], self.n, int(self.blob[2])
+        flat = targets.reshape(N, 3 if targets.ndim == 2 else 16)
+        packed = np.empty((N, HEADER + rows * (n + 2)))
+        run_in_chunks(N, self.run, self.blob, flat, packed, False)
+        count = packed[:, 8].astype(np.int64)
+        np.maximum(count, 0, out=count)
         K = int(count.max()) if N else 0
         q = np.full((N, K, n), np.nan)
         res = np.full((N, K), np.nan)
         flags = np.zeros((N, K), dtype=np.int64)
-        run_in_chunks(N, expand_rows, self.blob, uq, ures, uflags, head, count, q, res, flags)
+        run_in_chunks(N, expand_rows, self.blob, packed, q, res, flags)
         q, res, flags, count, left = within_bound(
             self.limits, q, res, flags, count, self.bounded, self.max_branches
         )
         reasons = [''] * N
         for t in np.flatnonzero(count == 0).tolist():
-            row = poses[t, :3, 3] if not self.is_pose else poses[t]
-            reasons[t] = self.reason(head[t].tolist(), row)
+            row = targets[t] if targets.ndim == 2 or self.is_pose else targets[t, :3, 3]
+            reasons[t] = self.reason(packed[t, :HEADER].tolist(), row)
         return BatchSolution(q, count, res, flags, reasons, self.solver, copies_left_out=left)
 
     def reason(self, codes, target):
         """Word why ``target`` has no branch, from the :data:`HEADER` numbers the kernel wrote."""
-        code, d0, d1, n_unique, status, n_finite, best, own = codes
+        code, d0, d1, n_unique, status, n_finite, best, own, _ = codes
         if own != TARGET_OK:
             return target_words(int(own), np.asarray(target), self.r1, self.reach)
         return no_branch_reason(
@@ -608,14 +628,18 @@ class Plan:
         )
 
 
-def as_poses(targets):
+def kernel_rows(targets):
     """
-    Return validated targets (N, 3) or (N, 4, 4) as (N, 4, 4) C-contiguous float64.
+    Return validated targets (N, 3) or (N, 4, 4) as the kernel takes them.
 
-    A point is a translation column.
+    C-contiguous, writeable, native float64: the array itself when it is one (no copy), else
+    a copy (every type then runs the one compiled specialization).
     """
-    if targets.ndim == 3:
-        return np.ascontiguousarray(targets, dtype=np.float64)
-    poses = np.zeros((targets.shape[0], 4, 4))
-    poses[:, :3, 3] = targets
-    return poses
+    if (
+        targets.dtype == np.float64
+        and targets.flags.c_contiguous
+        and targets.flags.writeable
+        and targets.dtype.isnative
+    ):
+        return targets
+    return np.array(targets, dtype=np.float64, order='C')

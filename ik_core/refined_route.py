@@ -13,7 +13,7 @@ import numpy as np
 
 from .branches import angle_distance, BatchSolution
 from .flags import DOUBLE_ROOT, joint_free_bit
-from .pipeline import as_poses
+from .pipeline import kernel_rows
 
 
 def complete_singular_rows(chain, arr, refined, out):
@@ -35,7 +35,7 @@ def complete_singular_rows(chain, arr, refined, out):
     rows = np.flatnonzero(double | (out.count == 0))
     if rows.size == 0:
         return
-    extra = refined.solve_rows(as_poses(arr[rows]))
+    extra = refined.solve_rows(kernel_rows(arr[rows]))
     for j, i in enumerate(rows.tolist()):
         k, m = int(out.count[i]), int(extra.count[j])
         known = [(extra.q[j, e], _determined_joints(int(extra.flag_bits[j, e]), chain.n))

@@ -29,9 +29,11 @@ from .geometry import translation
 from .model.chain import Chain
 from .numerics.jit import CACHE_DIR, PARALLEL_MIN_ROWS
 from .paths import follow_branches
+from .pipeline import COMPILE_SECONDS
 
 _DEG = np.pi / 180.0
 SHARED = 'shared'
+SHARED_SECONDS = 6  # what SHARED takes to compile, for the order of a parallel warmup
 
 
 def family_chains():
@@ -211,8 +213,10 @@ def warmup(names=None, jobs=None, echo=print):
     else:
         # spawned workers: a forked child of a process that has used numba's threads can hang
         context = multiprocessing.get_context('spawn')
+        # the longest first, so that no long one starts last while the other workers idle
+        longest = sorted(names, key=lambda name: -COMPILE_SECONDS.get(name, SHARED_SECONDS))
         with ProcessPoolExecutor(jobs, mp_context=context) as pool:
-            futures = {pool.submit(warm_family, name): name for name in names}
+            futures = {pool.submit(warm_family, name): name for name in longest}
             for future in as_completed(futures):
                 report(futures[future], future.result())
     took = time.perf_counter() - start

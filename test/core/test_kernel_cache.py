@@ -141,7 +141,7 @@ def test_a_3r_solve_compiles_or_loads_no_6r_family():
         'sol = ik_core.solve(chain, [1.7018, 0.0164, 1.8294])\n'
         'print(json.dumps({"branches": sol.count,'
         ' "pipelines": sorted(p.family for p in pipeline._PIPELINES.values()),'
-        ' "entry": len(pipeline.family_pipeline(registry.PIEPER_3R).point.signatures),'
+        ' "entry": len(pipeline.family_pipeline(registry.PIEPER_3R).run.signatures),'
         ' "general": len(general.general_candidates.signatures)}))\n'
     )
     r = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True, timeout=600)

@@ -39,9 +39,7 @@ def test_single_and_batch_paths_compile_each_family_kernel_once():
         family_pipeline(code)
         for code in (registry.PIEPER_3R, registry.PIEPER_SPHERICAL_WRIST, registry.GENERAL_6R)
     ]
-    entries = [pipelines[0].point, pipelines[1].pose, pipelines[2].pose]
-    for p in pipelines:
-        entries.append(p.rows)
+    entries = [p.run for p in pipelines]  # one target and a batch: one entry point
     for dispatcher in entries + [pieper_candidates, general_candidates]:
         assert len(_compiled_types(dispatcher)) == 1, (dispatcher, _compiled_types(dispatcher))
 
@@ -50,8 +48,8 @@ def test_each_family_has_a_pipeline_of_its_own_with_a_cache_entry_of_its_own():
     one = family_pipeline(registry.PIEPER_3R)
     other = family_pipeline(registry.CGA_3R)
     assert one is family_pipeline(registry.PIEPER_3R)
-    assert one.point is not other.point
-    names = {one.point._cache._cache_file._index_name, other.point._cache._cache_file._index_name}
+    assert one.run is not other.run
+    names = {one.run._cache._cache_file._index_name, other.run._cache._cache_file._index_name}
     assert len(names) == 2
 
 
