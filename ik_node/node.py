@@ -531,9 +531,11 @@ class IkNode(Node):
         # None until a robot description arrives on the topic (see ik_node.description); None
         # also while it loads (the compile report reads it)
         self.session = None
-        if not topic:
-            self.session = self._load_session()
-        self.compiling.done()
+        try:
+            if not topic:
+                self.session = self._load_session()
+        finally:  # loaded or refused: its compile, if any, is over
+            self.compiling.done()
         # the joint positions we published (chain order): known when they come back as input
         self.own_outputs = OwnOutputs()
         self.drops = TargetDrops()
@@ -1355,17 +1357,7 @@ class IkNode(Node):
 
     def _publish_compiling(self, level, message, values):
         """Publish the status of a compile in progress (:class:`CompileReport`'s thread)."""
-        session = self.session
-        self.pub_diagnostics.publish(
-            conv.diagnostic_array(
-                self.get_clock().now().to_msg(),
-                f'{self.get_name()}: IK',
-                '' if session is None else shorten(session.chain.name),
-                level,
-                shorten(message, REASON_LIMIT),
-                values,
-            )
-        )
+        self._publish_status(self.session, level, shorten(message, REASON_LIMIT), values)
 
     def publish_diagnostics(self):
         if self.compiling.active:  # its own thread reports it until it is done
@@ -1381,6 +1373,10 @@ class IkNode(Node):
             if self.description is not None:
                 values.update(self.description.values())
         values.update(self.drops.values())
+        self._publish_status(session, level, message, values)
+
+    def _publish_status(self, session, level, message, values):
+        """Publish one ``<node>: IK`` status on /diagnostics, its hardware id the robot's name."""
         self.pub_diagnostics.publish(
             conv.diagnostic_array(
                 self.get_clock().now().to_msg(),
