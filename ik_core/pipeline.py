@@ -78,6 +78,7 @@ from .flags import CHECK_POINT, CHECK_POSE, joint_free_flag, REFINED
 from .model.chain import LIMITS_COPIES
 from .numerics.jit import inline_kernel, kernel, run_in_chunks, say_compiling, will_compile
 from .refine import REFINE_ITERATIONS, REFINE_MAX_ITERATIONS, refine_target
+from .shared_stages import start_shared_stages_compile
 from .solvers.base import (
     FAR_FACTOR,
     point_check,
@@ -382,6 +383,8 @@ class FamilyPipeline:
         if id(dispatcher) in self.announced:
             return
         self.announced.add(id(dispatcher))
+        if will_compile(dispatcher):
+            start_shared_stages_compile()  # on another core, while this one compiles the family
         seconds = COMPILE_SECONDS.get(self.family)
         if seconds and will_compile(finalize_check):
             seconds += SHARED_COMPILE_SECONDS

@@ -30,6 +30,7 @@ from .model.chain import Chain
 from .numerics.jit import CACHE_DIR, PARALLEL_MIN_ROWS
 from .paths import follow_branches
 from .pipeline import COMPILE_SECONDS
+from .shared_stages import HELPER_SWITCH
 
 _DEG = np.pi / 180.0
 SHARED = 'shared'
@@ -198,6 +199,8 @@ def warmup(names=None, jobs=None, echo=print):
     for old in prune_stale_caches():
         echo(f'  removed the stale kernel cache {old}')
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(names)))
+    # every worker compiles the shared stages with its first family: no helper process for them
+    os.environ[HELPER_SWITCH] = '0'
     start = time.perf_counter()
     width = len(str(len(names)))
     done = 0
