@@ -54,6 +54,7 @@ import faulthandler
 import logging
 from pathlib import Path
 import queue
+import signal
 import sys
 import threading
 import time
@@ -1414,6 +1415,26 @@ def _shutting_down():
     return True
 
 
+# the node while it spins: SIGINT then only lets rclpy shut the context down (_on_sigint)
+_spinning = []
+
+
+def _on_sigint(signum, frame):
+    """
+    Python's handler of SIGINT, which rclpy's own handler calls after its own work.
+
+    rclpy's handler wakes its signal thread, which shuts the context down; its executor's spin
+    then ends (ExternalShutdownException) and the node is destroyed after that shutdown.  So
+    while the node spins this raises nothing: a KeyboardInterrupt there would end spin at once,
+    inside whatever rclpy call it is in, and the node would be destroyed while the signal thread
+    still shuts the context down (which can crash in native code).  During start-up and during
+    a kernel compile, which can take tens of seconds, it raises KeyboardInterrupt, as Python's
+    default handler does, so that the node stops at once.
+    """
+    if not _spinning or _spinning[0].compiling.active:
+        raise KeyboardInterrupt
+
+
 def main(args=None):
     """
     Console script ``ik_node``: run until SIGINT/SIGTERM (exit 0); exit 1 if it cannot serve.
@@ -1426,6 +1447,7 @@ def main(args=None):
     # in the log instead of a bare exit status
     faulthandler.enable()
     import_yourdfpy_without_meshes()  # the node reads URDF as kinematics only
+    signal.signal(signal.SIGINT, _on_sigint)  # before rclpy.init, whose handler calls it
     rclpy.init(args=args)
     # made first: a signal during the node's start-up (loading the robot) shuts the context down,
     # and an executor could no longer be made
@@ -1446,6 +1468,7 @@ def main(args=None):
         _shut_down(executor)
         return 0
     sys.setswitchinterval(SWITCH_INTERVAL_S)
+    _spinning.append(node)
     try:
         executor.add_node(node)
         executor.spin()

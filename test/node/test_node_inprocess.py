@@ -180,3 +180,22 @@ def test_what_ik_core_says_aloud_goes_to_the_nodes_log(node, monkeypatch):
         'ik_core: compiling the kernels of %s (first use on this machine)', 'the family x'
     )
     assert said == ['ik_core: compiling the kernels of the family x (first use on this machine)']
+
+
+def test_sigint_interrupts_start_up_and_compiles_but_not_a_spinning_node(node, monkeypatch):
+    import signal
+
+    from ik_node import node as node_module
+
+    monkeypatch.setattr(node_module, '_spinning', [])
+    with pytest.raises(KeyboardInterrupt):  # start-up: stop at once
+        node_module._on_sigint(signal.SIGINT, None)
+    node_module._spinning.append(node)
+    # spinning: rclpy's signal thread shuts the context down, spin ends, then the node goes
+    assert node_module._on_sigint(signal.SIGINT, None) is None
+    node.compiling.started('the family under test', None)
+    try:
+        with pytest.raises(KeyboardInterrupt):  # a compile of tens of seconds: stop at once
+            node_module._on_sigint(signal.SIGINT, None)
+    finally:
+        node.compiling.done()
