@@ -200,7 +200,20 @@ def warmup(names=None, jobs=None, echo=print):
         echo(f'  removed the stale kernel cache {old}')
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(names)))
     # every worker compiles the shared stages with its first family: no helper process for them
+    # (the spawned workers inherit this; it is restored when they are done)
+    switch = os.environ.get(HELPER_SWITCH)
     os.environ[HELPER_SWITCH] = '0'
+    try:
+        return _warm(names, jobs, echo)
+    finally:
+        if switch is None:
+            del os.environ[HELPER_SWITCH]
+        else:
+            os.environ[HELPER_SWITCH] = switch
+
+
+def _warm(names, jobs, echo):
+    """:func:`warmup` of checked ``names`` on ``jobs`` workers; returns the seconds it took."""
     start = time.perf_counter()
     width = len(str(len(names)))
     done = 0
