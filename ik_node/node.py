@@ -143,9 +143,11 @@ REJECTION_REASONS = (
 PATH_QOS_DEPTH = 4  # history of ~/path: paths not taken yet (each of trajectory.max_poses at most)
 PATH_QUEUE = 4  # paths taken and waiting for the path thread; one more is refused
 SWITCH_INTERVAL_S = 0.001  # main(): a waiting thread gets the interpreter in 1 ms (default 5 ms)
-# s after start-up: the graph is looked at once for another node of the same name (discovery on
-# one host takes well under a second; the node serves meanwhile)
+# the graph is looked at for another node of the same name every SAME_NAME_CHECK_S after
+# start-up, SAME_NAME_CHECKS times or until one is found (discovery on one host usually takes
+# well under a second, but several seconds on a loaded machine; the node serves meanwhile)
 SAME_NAME_CHECK_S = 1.5
+SAME_NAME_CHECKS = 6
 JOINT_LIMITS = 'joint_limits.'  # the prefix of the per-joint limit parameters
 
 
@@ -610,15 +612,18 @@ class IkNode(Node):
         else:
             self._declare_joint_limits(self.session)
             self.get_logger().info(f'robot {self._robot_text(self.session)}')
+        self._same_name_checks = SAME_NAME_CHECKS
         self._same_name_timer = self.create_timer(
             SAME_NAME_CHECK_S, lambda: self.guarded('the start-up check', self._check_same_name)
         )
 
     def _check_same_name(self):
         """Warn once if another node of this name and namespace is on the graph."""
-        self.destroy_timer(self._same_name_timer)
+        self._same_name_checks -= 1
         me = (self.get_name(), self.get_namespace())
         count = sum(1 for n in self.get_node_names_and_namespaces() if n == me)
+        if count > 1 or self._same_name_checks <= 0:
+            self.destroy_timer(self._same_name_timer)
         if count > 1:
             name = self.get_fully_qualified_name()
             self.get_logger().warn(

@@ -3,7 +3,7 @@
 from ik_core.pipeline import COMPILE_SECONDS
 from ik_core.solvers import choose_solver
 from ik_core.solvers.registry import FAMILIES as REGISTRY
-from ik_core.warmup import FAMILIES, family_chains
+from ik_core.warmup import FAMILIES, family_chains, SHARED
 
 
 def test_every_family_has_a_chain_and_solver_that_run_it():
@@ -18,3 +18,17 @@ def test_every_family_has_a_chain_and_solver_that_run_it():
 def test_every_family_has_its_compile_seconds_for_the_announcement():
     assert sorted(COMPILE_SECONDS) == sorted(f.name for f in REGISTRY.values())
     assert all(0 < s < 120 for s in COMPILE_SECONDS.values())
+
+
+def test_warmup_leaves_the_compile_helper_switch_as_it_found_it(monkeypatch):
+    import os
+
+    from ik_core.shared_stages import HELPER_SWITCH
+    from ik_core.warmup import warmup
+
+    monkeypatch.delenv(HELPER_SWITCH, raising=False)
+    warmup([SHARED], jobs=1, echo=lambda line: None)
+    assert HELPER_SWITCH not in os.environ  # later families of this process keep their helper
+    monkeypatch.setenv(HELPER_SWITCH, '1')
+    warmup([SHARED], jobs=1, echo=lambda line: None)
+    assert os.environ[HELPER_SWITCH] == '1'
